@@ -1,0 +1,80 @@
+//! Writing images and other outputs atomically.
+//!
+//! Every output is written to a temporary file beside its destination and renamed into
+//! place, so a failed or interrupted write never leaves a partial file under the final
+//! name.
+
+mod exr;
+mod hdr;
+mod pfm;
+
+use crate::{Error, Result, RgbImage};
+use std::io::Write;
+use std::path::Path;
+
+pub use hdr::encode_hdr;
+pub use pfm::encode_pfm;
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| Error::Invalid(format!("{}: not a file path", path.display())))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".{}.tmp", std::process::id()));
+    let tmp = dir.join(tmp_name);
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::io(path, e));
+    }
+    Ok(())
+}
+
+/// Output image formats, chosen by the file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageFormat {
+    Hdr,
+    Exr,
+    Pfm,
+}
+
+impl ImageFormat {
+    /// The format for `path`'s extension (`.hdr`, `.exr`, `.pfm`).
+    pub fn from_path(path: &Path) -> Result<Self> {
+        match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+            Some("hdr") => Ok(ImageFormat::Hdr),
+            Some("exr") => Ok(ImageFormat::Exr),
+            Some("pfm") => Ok(ImageFormat::Pfm),
+            _ => Err(Error::Invalid(format!(
+                "{}: unknown output extension (use .hdr, .exr or .pfm)",
+                path.display()
+            ))),
+        }
+    }
+}
+
+/// Encodes `img` in `format` into memory.
+pub fn encode(img: &RgbImage, format: ImageFormat) -> Result<Vec<u8>> {
+    match format {
+        ImageFormat::Hdr => Ok(encode_hdr(img)),
+        ImageFormat::Exr => exr::encode_exr(img),
+        ImageFormat::Pfm => Ok(encode_pfm(img)),
+    }
+}
+
+/// Writes `img` to `path` atomically, in the format its extension names.
+pub fn save(img: &RgbImage, path: &Path) -> Result<()> {
+    let bytes = encode(img, ImageFormat::from_path(path)?)?;
+    write_atomic(path, &bytes)
+}

@@ -1,0 +1,44 @@
+//! One error type for every fallible operation of glint-core.
+//!
+//! Each variant carries enough context for a one-line message that names the file (when
+//! there is one) and the fault; the CLI prints it and exits with status 2.
+
+use std::path::{Path, PathBuf};
+
+/// Errors from decoding, layout detection, SH work and writing.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The operating system refused a read or a write.
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    /// The file is not a valid image of the format it claims to be.
+    #[error("{path}: {msg}")]
+    Decode { path: PathBuf, msg: String },
+    /// The file declares dimensions beyond the documented limits.
+    #[error("{path}: image of {width}x{height} exceeds the limit ({limit})")]
+    TooLarge { path: PathBuf, width: u64, height: u64, limit: String },
+    /// The image does not fit the requested or any auto-detected layout.
+    #[error("{path}: {msg}")]
+    Layout { path: PathBuf, msg: String },
+    /// An argument is out of its valid range.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Result with [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// A decode error for `path`.
+    pub fn decode(path: &Path, msg: impl Into<String>) -> Self {
+        Error::Decode { path: path.to_path_buf(), msg: msg.into() }
+    }
+    /// A layout error for `path`.
+    pub fn layout(path: &Path, msg: impl Into<String>) -> Self {
+        Error::Layout { path: path.to_path_buf(), msg: msg.into() }
+    }
+    /// An I/O error for `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Error::Io { path: path.to_path_buf(), source }
+    }
+}

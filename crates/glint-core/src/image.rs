@@ -1,0 +1,81 @@
+//! A linear floating-point RGB image, row 0 at the top.
+
+/// Linear RGB radiance in the file's units, row-major, row 0 = top row of the file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RgbImage {
+    pub width: usize,
+    pub height: usize,
+    pub pixels: Vec<[f32; 3]>,
+}
+
+impl RgbImage {
+    /// An image of `width`×`height` black texels.
+    pub fn new(width: usize, height: usize) -> Self {
+        RgbImage { width, height, pixels: vec![[0.0; 3]; width * height] }
+    }
+
+    /// The texel at column `x`, row `y`.
+    #[inline]
+    pub fn get(&self, x: usize, y: usize) -> [f32; 3] {
+        self.pixels[y * self.width + x]
+    }
+
+    /// Mutable texel at column `x`, row `y`.
+    #[inline]
+    pub fn get_mut(&mut self, x: usize, y: usize) -> &mut [f32; 3] {
+        &mut self.pixels[y * self.width + x]
+    }
+
+    /// Row `y` as texels.
+    #[inline]
+    pub fn row(&self, y: usize) -> &[[f32; 3]] {
+        &self.pixels[y * self.width..(y + 1) * self.width]
+    }
+
+    /// All channels as one flat slice (r, g, b, r, g, b, ...).
+    pub fn as_flat(&self) -> &[f32] {
+        self.pixels.as_flattened()
+    }
+
+    /// Replaces NaN, infinite and negative channel values with 0 and returns how many
+    /// texels had at least one such channel.
+    pub fn sanitize(&mut self) -> usize {
+        let mut bad = 0;
+        for p in &mut self.pixels {
+            let mut hit = false;
+            for c in p.iter_mut() {
+                if !c.is_finite() || *c < 0.0 {
+                    *c = 0.0;
+                    hit = true;
+                }
+            }
+            bad += hit as usize;
+        }
+        bad
+    }
+
+    /// Copies the `w`×`h` block whose top-left texel is (`x0`, `y0`).
+    pub fn crop(&self, x0: usize, y0: usize, w: usize, h: usize) -> RgbImage {
+        let mut out = RgbImage::new(w, h);
+        for y in 0..h {
+            out.pixels[y * w..(y + 1) * w]
+                .copy_from_slice(&self.pixels[(y0 + y) * self.width + x0..(y0 + y) * self.width + x0 + w]);
+        }
+        out
+    }
+
+    /// The image turned by 180° (used by the vertical cross, whose −Z cell is upside down).
+    pub fn rotated_180(&self) -> RgbImage {
+        let mut out = self.clone();
+        out.pixels.reverse();
+        out
+    }
+
+    /// Writes `src` with its top-left texel at (`x0`, `y0`).
+    pub fn blit(&mut self, src: &RgbImage, x0: usize, y0: usize) {
+        for y in 0..src.height {
+            let dst = (y0 + y) * self.width + x0;
+            self.pixels[dst..dst + src.width].copy_from_slice(src.row(y));
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! Brute-force references that the fast paths are tested against.
+//!
+//! [`irradiance_brute_force`] is the paper's eq. 8 summed over every texel in f64:
+//! E(n) = Σ_i L_i max(0, n·ω_i) ΔΩ_i, with the same texel directions and exact solid
+//! angles as the SH projection. [`error_report`] compares SH irradiance with it over the
+//! fixed normals of [`crate::sphere::fibonacci_sphere`] (2000 by default), on luminance
+//! (Rec. 709 weights) so that the relative error is defined wherever any light arrives.
+
+use crate::envmap::EnvMap;
+use crate::sh::{self, Kind, ShCoeffs};
+use crate::sphere::fibonacci_sphere;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Number of normals of the standard error report.
+pub const REPORT_NORMALS: usize = 2000;
+
+/// Rec. 709 luminance weights.
+pub const LUMINANCE: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+/// Luminance of a linear Rec. 709 triplet.
+#[inline]
+pub fn luminance(c: [f64; 3]) -> f64 {
+    LUMINANCE[0] * c[0] + LUMINANCE[1] * c[1] + LUMINANCE[2] * c[2]
+}
+
+/// Every texel with non-zero solid angle as (direction, radiance·ΔΩ), in structure-of-
+/// arrays form for a vectorisable inner loop.
+pub struct TexelSoa {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    pub r: Vec<f64>,
+    pub g: Vec<f64>,
+    pub b: Vec<f64>,
+}
+
+/// Collects the texels of `env`.
+pub fn texels(env: &EnvMap) -> TexelSoa {
+    let mut t = TexelSoa { x: vec![], y: vec![], z: vec![], r: vec![], g: vec![], b: vec![] };
+    for (k, img) in env.images().iter().enumerate() {
+        let mut dirs = vec![[0.0; 3]; img.width];
+        let mut om = vec![0.0; img.width];
+        for yy in 0..img.height {
+            env.row_geometry(k, yy, &mut dirs, &mut om);
+            for ((p, d), o) in img.row(yy).iter().zip(&dirs).zip(&om) {
+                if *o > 0.0 {
+                    t.x.push(d[0]);
+                    t.y.push(d[1]);
+                    t.z.push(d[2]);
+                    t.r.push(p[0] as f64 * o);
+                    t.g.push(p[1] as f64 * o);
+                    t.b.push(p[2] as f64 * o);
+                }
+            }
+        }
+    }
+    t
+}
+
+/// E(n) at each normal by summing over every texel (f64, parallel over normals).
+pub fn irradiance_brute_force(env: &EnvMap, normals: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let t = texels(env);
+    irradiance_brute_force_texels(&t, normals)
+}
+
+/// [`irradiance_brute_force`] on collected texels.
+pub fn irradiance_brute_force_texels(t: &TexelSoa, normals: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    normals
+        .par_iter()
+        .map(|n| {
+            let mut acc = [0.0f64; 3];
+            for i in 0..t.x.len() {
+                let c = (n[0] * t.x[i] + n[1] * t.y[i] + n[2] * t.z[i]).max(0.0);
+                acc[0] += c * t.r[i];
+                acc[1] += c * t.g[i];
+                acc[2] += c * t.b[i];
+            }
+            acc
+        })
+        .collect()
+}
+
+/// Relative error of SH irradiance against brute force over a set of normals.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ErrorReport {
+    pub normals: usize,
+    pub mean_rel_error: f64,
+    pub max_rel_error: f64,
+}
+
+/// Per-normal relative luminance errors |E_sh − E_bf| / E_bf (normals with E_bf = 0 are
+/// skipped).
+pub fn relative_errors(sh_irradiance: &ShCoeffs, normals: &[[f64; 3]], brute: &[[f64; 3]]) -> Vec<f64> {
+    assert_eq!(sh_irradiance.kind, Kind::Irradiance);
+    let k = sh::basis::normalisation(sh_irradiance.order);
+    let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
+    normals
+        .iter()
+        .zip(brute)
+        .filter_map(|(n, b)| {
+            let yb = luminance(*b);
+            (yb > 0.0).then(|| {
+                let ys = luminance(sh_irradiance.eval_with(&k, *n, &mut scratch));
+                (ys - yb).abs() / yb
+            })
+        })
+        .collect()
+}
+
+/// Summarises relative errors.
+pub fn summarise(errors: &[f64], normals: usize) -> ErrorReport {
+    let mean = if errors.is_empty() { 0.0 } else { errors.iter().sum::<f64>() / errors.len() as f64 };
+    let max = errors.iter().cloned().fold(0.0, f64::max);
+    ErrorReport { normals, mean_rel_error: mean, max_rel_error: max }
+}
+
+/// SH irradiance (from `irradiance`, any order) against brute force on the standard
+/// [`REPORT_NORMALS`] normals.
+pub fn error_report(env: &EnvMap, irradiance: &ShCoeffs) -> ErrorReport {
+    let normals = fibonacci_sphere(REPORT_NORMALS);
+    let brute = irradiance_brute_force(env, &normals);
+    summarise(&relative_errors(irradiance, &normals, &brute), normals.len())
+}
+
+/// κ_N = sup_{t∈[−1,1]} |max(0, t) − k_N(t)|, the largest error of the clamped cosine's
+/// truncated Legendre series k_N(t) = Σ_{l≤N} A_l (2l+1)/(4π) P_l(t). By the addition
+/// theorem, |E(n) − E_N(n)| ≤ κ_N ∫ L dω for any non-negative L and every n: a rigorous
+/// bound on the SH irradiance truncation error (evaluated on 200001 points of t; the
+/// kink at t = 0 is one of them).
+pub fn truncation_bound(order: usize) -> f64 {
+    let coef: Vec<f64> = (0..=order)
+        .map(|l| sh::cosine_lobe(l) * (2 * l + 1) as f64 / (4.0 * std::f64::consts::PI))
+        .collect();
+    let n = 200_001;
+    (0..n)
+        .map(|i| {
+            let t = -1.0 + 2.0 * i as f64 / (n - 1) as f64;
+            let (mut p0, mut p1) = (1.0, t);
+            let mut k = coef[0];
+            if order >= 1 {
+                k += coef[1] * t;
+            }
+            for l in 2..=order {
+                let p2 = ((2 * l - 1) as f64 * t * p1 - (l - 1) as f64 * p0) / l as f64;
+                p0 = p1;
+                p1 = p2;
+                k += coef[l] * p2;
+            }
+            (t.max(0.0) - k).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// ∫ L dω over the map, per channel (Σ L_i ΔΩ_i).
+pub fn radiant_integral(t: &TexelSoa) -> [f64; 3] {
+    [t.r.iter().sum(), t.g.iter().sum(), t.b.iter().sum()]
+}
