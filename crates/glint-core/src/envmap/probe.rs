@@ -5,7 +5,8 @@
 //! Centre = −Z, right = +X, up = +Y, the rim ρ = 1 = +Z. Pixels with ρ > 1 carry no
 //! direction. dΩ = π sin(πρ)/ρ dx dy; a texel's solid angle is that integrand over the
 //! part of the texel inside the unit disc, by Gauss–Legendre quadrature (4×4 points on
-//! whole texels, 32×32 sub-cells of 2×2 points on texels the rim cuts); the texel's
+//! whole texels, sub-cells of at most 1/64 of the radius, 2×2 points each, on
+//! texels the rim cuts); the texel's
 //! direction is the solid-angle-weighted mean direction over the same points.
 
 use std::f64::consts::PI;
@@ -97,11 +98,12 @@ pub fn texel_geometry(size: usize, c: usize, r: usize) -> (f64, [f64; 3]) {
             }
         }
     } else {
-        const N: usize = 32;
-        let sub = h / N as f64;
+        // Sub-cells of at most 1/64 of the disc radius (and at least 8×8 per texel).
+        let n = ((h * 64.0).ceil() as usize).max(8);
+        let sub = h / n as f64;
         let half = sub * 0.5;
-        for i in 0..N {
-            for j in 0..N {
+        for i in 0..n {
+            for j in 0..n {
                 let cx = x0 + (i as f64 + 0.5) * sub;
                 let cy = y1 - (j as f64 + 0.5) * sub;
                 for xi in GL2_X {
