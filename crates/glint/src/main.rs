@@ -1,1 +1,46 @@
-fn main() {}
+//! glint: physically based image-based lighting from HDR environment maps.
+//!
+//! Every subcommand prints one line `error: <file>: <fault>` and exits with status 2 on
+//! bad input; outputs are written atomically (temp file, then rename).
+
+mod bench;
+mod convert;
+mod progress;
+mod sh;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "glint", version, about = "Physically based image-based lighting: SH lighting, \
+prefiltered reflections and reference renders from HDR environment maps")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Project an environment map onto spherical harmonics.
+    Sh(sh::ShArgs),
+    /// Convert an environment map between layouts.
+    Convert(convert::ConvertArgs),
+    /// Benchmarks (wall-clock medians, figures as ratios against a baseline in the same run).
+    Bench(bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Sh(a) => sh::run(a),
+        Command::Convert(a) => convert::run(a),
+        Command::Bench(a) => bench::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
