@@ -9,9 +9,11 @@
 //! windowing) → [`reference`] (brute-force integrals that check the fast path) and
 //! [`encode`] (atomic writers).
 
+pub mod brdf;
 pub mod decode;
 pub mod encode;
 pub mod envmap;
+pub mod ibl;
 pub mod error;
 pub mod image;
 pub mod reference;

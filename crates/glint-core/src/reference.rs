@@ -33,11 +33,13 @@ pub struct TexelSoa {
     pub r: Vec<f64>,
     pub g: Vec<f64>,
     pub b: Vec<f64>,
+    /// ΔΩ_i.
+    pub omega: Vec<f64>,
 }
 
 /// Collects the texels of `env`.
 pub fn texels(env: &EnvMap) -> TexelSoa {
-    let mut t = TexelSoa { x: vec![], y: vec![], z: vec![], r: vec![], g: vec![], b: vec![] };
+    let mut t = TexelSoa { x: vec![], y: vec![], z: vec![], r: vec![], g: vec![], b: vec![], omega: vec![] };
     for (k, img) in env.images().iter().enumerate() {
         let mut dirs = vec![[0.0; 3]; img.width];
         let mut om = vec![0.0; img.width];
@@ -51,6 +53,7 @@ pub fn texels(env: &EnvMap) -> TexelSoa {
                     t.r.push(p[0] as f64 * o);
                     t.g.push(p[1] as f64 * o);
                     t.b.push(p[2] as f64 * o);
+                    t.omega.push(*o);
                 }
             }
         }

@@ -6,6 +6,7 @@
 
 mod exr;
 mod hdr;
+pub mod ktx2;
 mod pfm;
 
 use crate::{Error, Result, RgbImage};

@@ -1,0 +1,133 @@
+//! The four materials every renderer shares, with the meanings of
+//! ../shared/references/cases.json:
+//!
+//! | type | parameters | BRDF |
+//! |---|---|---|
+//! | `diffuse` | albedo (RGB) | albedo/π |
+//! | `cooktorrance` | m, f0 (RGB), model | F·D·G / (4 (n·l)(n·v)) |
+//! | `paper` | kd (RGB), ks, m, f0 (RGB), model | kd/π + ks·F·D·G / (4 (n·l)(n·v)) |
+//! | `dielectric` | ior | smooth glass: Fresnel reflection + refraction (delta) |
+//!
+//! `model` is `beckmann` (default: Beckmann D, Cook–Torrance G, the paper and the
+//! references) or `ggx` (GGX D, height-correlated Smith G); m is the Beckmann RMS slope or
+//! the GGX α. F is Schlick's with the given f0.
+
+use super::microfacet::{specular, Distribution};
+use crate::{Error, Result};
+use glam::DVec3;
+use std::f64::consts::FRAC_1_PI;
+
+/// A surface material.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Material {
+    Diffuse { albedo: [f64; 3] },
+    CookTorrance { m: f64, f0: [f64; 3], model: Distribution },
+    Paper { kd: [f64; 3], ks: f64, m: f64, f0: [f64; 3], model: Distribution },
+    Dielectric { ior: f64 },
+}
+
+fn rgb(v: &serde_json::Value, field: &str, ctx: &str) -> Result<[f64; 3]> {
+    let bad = || Error::Invalid(format!("{ctx}: material field '{field}' must be a number or [r, g, b] in [0, 1]"));
+    let c = match v.get(field) {
+        Some(serde_json::Value::Number(n)) => [n.as_f64().ok_or_else(bad)?; 3],
+        Some(serde_json::Value::Array(a)) if a.len() == 3 => {
+            let mut c = [0.0; 3];
+            for (i, x) in a.iter().enumerate() {
+                c[i] = x.as_f64().ok_or_else(bad)?;
+            }
+            c
+        }
+        Some(_) => return Err(bad()),
+        None => return Err(Error::Invalid(format!("{ctx}: material lacks field '{field}'"))),
+    };
+    if c.iter().any(|x| !(0.0..=1.0).contains(x)) {
+        return Err(bad());
+    }
+    Ok(c)
+}
+
+fn number(v: &serde_json::Value, field: &str, ctx: &str) -> Result<f64> {
+    v.get(field)
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: material lacks field '{field}'")))?
+        .as_f64()
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: material field '{field}' must be a number")))
+}
+
+/// Checks a roughness value.
+pub fn check_roughness(m: f64, ctx: &str) -> Result<f64> {
+    if !(m > 0.0 && m <= 2.0) {
+        return Err(Error::Invalid(format!("{ctx}: roughness m = {m} is out of range (0, 2]")));
+    }
+    Ok(m)
+}
+
+impl Material {
+    /// Parses the `material` object of a cases.json case or scene file; `ctx` names the
+    /// file and field in messages.
+    pub fn from_json(v: &serde_json::Value, ctx: &str) -> Result<Material> {
+        let ty = v
+            .get("type")
+            .and_then(|t| t.as_str())
+            .ok_or_else(|| Error::Invalid(format!("{ctx}: material has no \"type\"")))?;
+        let model = match v.get("model").and_then(|m| m.as_str()) {
+            None => Distribution::Beckmann,
+            Some(s) => Distribution::parse(s)
+                .ok_or_else(|| Error::Invalid(format!("{ctx}: unknown microfacet model '{s}' (beckmann, ggx)")))?,
+        };
+        Ok(match ty {
+            "diffuse" => Material::Diffuse { albedo: rgb(v, "albedo", ctx)? },
+            "cooktorrance" => Material::CookTorrance {
+                m: check_roughness(number(v, "m", ctx)?, ctx)?,
+                f0: rgb(v, "f0", ctx)?,
+                model,
+            },
+            "paper" => {
+                let ks = number(v, "ks", ctx)?;
+                if !(0.0..=1.0).contains(&ks) {
+                    return Err(Error::Invalid(format!("{ctx}: ks = {ks} is out of range [0, 1]")));
+                }
+                Material::Paper {
+                    kd: rgb(v, "kd", ctx)?,
+                    ks,
+                    m: check_roughness(number(v, "m", ctx)?, ctx)?,
+                    f0: rgb(v, "f0", ctx)?,
+                    model,
+                }
+            }
+            "dielectric" => {
+                let ior = number(v, "ior", ctx)?;
+                if !(ior > 1.0 && ior <= 4.0) {
+                    return Err(Error::Invalid(format!("{ctx}: ior = {ior} is out of range (1, 4]")));
+                }
+                Material::Dielectric { ior }
+            }
+            other => {
+                return Err(Error::Invalid(format!(
+                    "{ctx}: unknown material type '{other}' (diffuse, cooktorrance, paper, dielectric)"
+                )))
+            }
+        })
+    }
+
+    /// True for materials with only delta lobes (smooth glass).
+    pub fn is_delta(&self) -> bool {
+        matches!(self, Material::Dielectric { .. })
+    }
+
+    /// The BRDF f(wo, wi) in 1/sr for local unit vectors (n = +Z), without the cosine;
+    /// 0 below the surface and for delta materials.
+    pub fn eval(&self, wo: DVec3, wi: DVec3) -> [f64; 3] {
+        if wo.z <= 0.0 || wi.z <= 0.0 {
+            return [0.0; 3];
+        }
+        match *self {
+            Material::Diffuse { albedo } => albedo.map(|a| a * FRAC_1_PI),
+            Material::CookTorrance { m, f0, model } => specular(model, m, f0, wo, wi),
+            Material::Paper { kd, ks, m, f0, model } => {
+                let s = specular(model, m, f0, wo, wi);
+                [kd[0] * FRAC_1_PI + ks * s[0], kd[1] * FRAC_1_PI + ks * s[1], kd[2] * FRAC_1_PI + ks * s[2]]
+            }
+            Material::Dielectric { .. } => [0.0; 3],
+        }
+    }
+}

@@ -1,0 +1,55 @@
+//! Reflectance models: microfacet terms, the four materials of cases.json, the paper's
+//! point-light shading model, importance sampling and low-discrepancy sequences.
+//!
+//! Vectors are world-space `DVec3`; "local" vectors are in a shading frame with the normal
+//! along +Z. BRDF values are in 1/sr; radiance in the units of the environment map.
+//! docs/paper-corrections.md lists where the formulas differ from the paper's text.
+
+pub mod material;
+pub mod microfacet;
+pub mod sampling;
+pub mod sequence;
+pub mod shading;
+
+pub use material::Material;
+pub use microfacet::Distribution;
+
+use glam::DVec3;
+
+/// An orthonormal frame (t, b, n) around unit normal `n` (Duff et al. 2017, branchless).
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    pub t: DVec3,
+    pub b: DVec3,
+    pub n: DVec3,
+}
+
+impl Frame {
+    /// The frame whose +Z is `n` (unit length).
+    pub fn from_normal(n: DVec3) -> Self {
+        let sign = 1f64.copysign(n.z);
+        let a = -1.0 / (sign + n.z);
+        let b = n.x * n.y * a;
+        Frame {
+            t: DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+            b: DVec3::new(b, sign + n.y * n.y * a, -n.y),
+            n,
+        }
+    }
+    /// Local (x along t, y along b, z along n) to world.
+    #[inline]
+    pub fn to_world(&self, v: DVec3) -> DVec3 {
+        self.t * v.x + self.b * v.y + self.n * v.z
+    }
+    /// World to local.
+    #[inline]
+    pub fn to_local(&self, v: DVec3) -> DVec3 {
+        DVec3::new(v.dot(self.t), v.dot(self.b), v.dot(self.n))
+    }
+}
+
+/// Mirror reflection of `v` (pointing away from the surface) about `n`: 2(v·n)n − v.
+#[inline]
+pub fn reflect(v: DVec3, n: DVec3) -> DVec3 {
+    2.0 * v.dot(n) * n - v
+}

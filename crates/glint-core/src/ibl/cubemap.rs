@@ -1,0 +1,90 @@
+//! Cube maps with mip chains (faces px, nx, py, ny, pz, nz in the OpenGL/KTX orientation of
+//! docs/conventions.md), solid-angle-weighted downsampling, and trilinear lookup.
+
+use crate::envmap::{cube, EnvMap, LatLongRows, Layout};
+use crate::{Result, RgbImage};
+use rayon::prelude::*;
+
+/// A cube map with levels 0 (largest) .. n−1; level k has faces of size max(1, size >> k).
+#[derive(Clone, Debug)]
+pub struct CubeMips {
+    /// levels[k][face]
+    pub levels: Vec<Vec<RgbImage>>,
+}
+
+impl CubeMips {
+    /// Edge of level 0.
+    pub fn size(&self) -> usize {
+        self.levels[0][0].width
+    }
+
+    /// Number of levels of a full chain for `size` (down to 1×1).
+    pub fn full_chain(size: usize) -> usize {
+        (usize::BITS - size.max(1).leading_zeros()) as usize
+    }
+
+    /// `env` resampled to a cube of `size` and a full solid-angle-weighted mip chain.
+    pub fn from_env(env: &EnvMap, size: usize) -> Result<CubeMips> {
+        let base = if env.layout() == Layout::Faces && env.images()[0].width == size {
+            env.images().to_vec()
+        } else {
+            env.convert(Layout::Faces, size, LatLongRows::Centre)?.images().to_vec()
+        };
+        let mut levels = vec![base];
+        while levels.last().unwrap()[0].width > 1 {
+            let prev = levels.last().unwrap();
+            levels.push(prev.par_iter().map(downsample).collect());
+        }
+        Ok(CubeMips { levels })
+    }
+
+    /// Trilinear lookup in direction `d` at fractional level `lod` (clamped to the chain).
+    #[inline]
+    pub fn sample(&self, d: [f64; 3], lod: f64) -> [f32; 3] {
+        let max = (self.levels.len() - 1) as f64;
+        let lod = lod.clamp(0.0, max);
+        let l0 = lod.floor() as usize;
+        let t = (lod - l0 as f64) as f32;
+        let a = self.sample_level(d, l0);
+        if t == 0.0 || l0 + 1 >= self.levels.len() {
+            return a;
+        }
+        let b = self.sample_level(d, l0 + 1);
+        [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
+    }
+
+    /// Bilinear lookup within one level (clamped at face edges).
+    #[inline]
+    pub fn sample_level(&self, d: [f64; 3], level: usize) -> [f32; 3] {
+        let faces = &self.levels[level];
+        let s = faces[0].width;
+        let (f, x, y) = cube::texel_of(s, d);
+        crate::envmap::bilinear(&faces[f], x - 0.5, y - 0.5, false)
+    }
+}
+
+/// 2×2 → 1 with texel solid angles as weights (odd sizes keep the last row/column).
+fn downsample(img: &RgbImage) -> RgbImage {
+    let s = img.width;
+    let n = (s / 2).max(1);
+    let mut out = RgbImage::new(n, n);
+    for y in 0..n {
+        for x in 0..n {
+            let mut acc = [0f64; 3];
+            let mut wsum = 0.0;
+            for dy in 0..2 {
+                for dx in 0..2 {
+                    let (sx, sy) = ((2 * x + dx).min(s - 1), (2 * y + dy).min(s - 1));
+                    let w = cube::texel_solid_angle(s, sx, sy);
+                    let p = img.get(sx, sy);
+                    for c in 0..3 {
+                        acc[c] += w * p[c] as f64;
+                    }
+                    wsum += w;
+                }
+            }
+            *out.get_mut(x, y) = [(acc[0] / wsum) as f32, (acc[1] / wsum) as f32, (acc[2] / wsum) as f32];
+        }
+    }
+    out
+}

@@ -1,0 +1,85 @@
+//! The DFG table, the second factor of the split sum (Karis 2013), with the single-scatter
+//! directional albedo for multiple-scattering compensation (Turquin 2019; Fdez-Agüera 2019).
+//!
+//! For view cosine μ = n·v and roughness r, with Schlick F = F0 + (1−F0)F_c, F_c = (1−v·h)⁵:
+//!   A(μ, r) = ∫ f_ss/F · (1 − F_c) (n·l) dl,   B(μ, r) = ∫ f_ss/F · F_c (n·l) dl,
+//!   E_ss(μ, r) = ∫ f_ss|_{F=1} (n·l) dl = A + B,
+//! so the split-sum specular is prefiltered(r)·(F0·A + B), and shading multiplies it by
+//! the compensation 1 + F0(1/E_ss − 1). Texel (i, j) of an N×N table holds μ = (i+0.5)/N
+//! (column) and r = (j+0.5)/N (row, top row = smallest r); lookups are bilinear between
+//! texel centres, clamped. Integrals by N_s Hammersley half vectors h ~ D(h)(n·h):
+//! weight f·(n·l)/pdf(l) = G (v·h) / ((n·h)(n·v)).
+
+use crate::brdf::microfacet::{g, Distribution};
+use crate::brdf::sampling::half_vector;
+use crate::brdf::sequence::hammersley;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// An N×N DFG table: entries [A, B, E_ss], row-major, row = roughness.
+#[derive(Clone, Debug)]
+pub struct DfgTable {
+    pub size: usize,
+    pub distribution: Distribution,
+    pub data: Vec<[f64; 3]>,
+}
+
+/// (A, B, E_ss) at one (μ, r) by `samples` Hammersley half vectors.
+pub fn dfg_entry(dist: Distribution, n_v: f64, r: f64, samples: u32) -> [f64; 3] {
+    let n_v = n_v.clamp(1e-6, 1.0);
+    let v = DVec3::new((1.0 - n_v * n_v).sqrt(), 0.0, n_v);
+    let (mut a, mut b) = (0.0, 0.0);
+    for i in 0..samples {
+        let h = half_vector(dist, hammersley(i, samples), r).dir;
+        let v_h = v.dot(h);
+        let l = 2.0 * v_h * h - v;
+        if l.z <= 0.0 || v_h <= 0.0 {
+            continue;
+        }
+        let w = g(dist, h.z, n_v, l.z, v_h, r) * v_h / (h.z * n_v);
+        let fc = (1.0 - v_h).powi(5);
+        a += (1.0 - fc) * w;
+        b += fc * w;
+    }
+    let n = samples as f64;
+    [a / n, b / n, (a + b) / n]
+}
+
+/// The full table.
+pub fn dfg_table(size: usize, dist: Distribution, samples: u32) -> DfgTable {
+    let data = (0..size * size)
+        .into_par_iter()
+        .map(|k| {
+            let (i, j) = (k % size, k / size);
+            dfg_entry(dist, (i as f64 + 0.5) / size as f64, (j as f64 + 0.5) / size as f64, samples)
+        })
+        .collect();
+    DfgTable { size, distribution: dist, data }
+}
+
+impl DfgTable {
+    /// Bilinear lookup at (μ, r).
+    pub fn lookup(&self, n_v: f64, r: f64) -> [f64; 3] {
+        let n = self.size as f64;
+        let x = (n_v * n - 0.5).clamp(0.0, n - 1.0);
+        let y = (r * n - 0.5).clamp(0.0, n - 1.0);
+        let (x0, y0) = (x.floor() as usize, y.floor() as usize);
+        let (x1, y1) = ((x0 + 1).min(self.size - 1), (y0 + 1).min(self.size - 1));
+        let (fx, fy) = (x - x0 as f64, y - y0 as f64);
+        let at = |x: usize, y: usize| self.data[y * self.size + x];
+        let mut out = [0.0; 3];
+        for c in 0..3 {
+            let top = at(x0, y0)[c] * (1.0 - fx) + at(x1, y0)[c] * fx;
+            let bot = at(x0, y1)[c] * (1.0 - fx) + at(x1, y1)[c] * fx;
+            out[c] = top * (1.0 - fy) + bot * fy;
+        }
+        out
+    }
+}
+
+/// Multiple-scattering compensation factor 1 + F0(1/E_ss − 1) (per channel of F0).
+#[inline]
+pub fn multiscatter_factor(f0: [f64; 3], e_ss: f64) -> [f64; 3] {
+    let k = 1.0 / e_ss.max(1e-6) - 1.0;
+    [1.0 + f0[0] * k, 1.0 + f0[1] * k, 1.0 + f0[2] * k]
+}
