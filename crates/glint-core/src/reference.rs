@@ -67,21 +67,60 @@ pub fn irradiance_brute_force(env: &EnvMap, normals: &[[f64; 3]]) -> Vec<[f64; 3
     irradiance_brute_force_texels(&t, normals)
 }
 
-/// [`irradiance_brute_force`] on collected texels.
+/// [`irradiance_brute_force`] on collected texels. Normals are processed in chunks of 32
+/// and texels in blocks of 4096 (which stay in cache for the whole chunk), so the texel
+/// arrays stream from memory once per chunk instead of once per normal. Each normal's sum
+/// runs over the texels in their order: the result does not depend on the thread count.
 pub fn irradiance_brute_force_texels(t: &TexelSoa, normals: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    normals
-        .par_iter()
-        .map(|n| {
-            let mut acc = [0.0f64; 3];
-            for i in 0..t.x.len() {
-                let c = (n[0] * t.x[i] + n[1] * t.y[i] + n[2] * t.z[i]).max(0.0);
-                acc[0] += c * t.r[i];
-                acc[1] += c * t.g[i];
-                acc[2] += c * t.b[i];
+    const NORMALS_PER_TASK: usize = 32;
+    const BLOCK: usize = 4096;
+    let chunks: Vec<Vec<[f64; 3]>> = normals
+        .par_chunks(NORMALS_PER_TASK)
+        .map(|ns| {
+            let mut acc = vec![[0.0f64; 3]; ns.len()];
+            let n = t.x.len();
+            let mut start = 0;
+            while start < n {
+                let end = (start + BLOCK).min(n);
+                for (a, nrm) in acc.iter_mut().zip(ns) {
+                    let s = block_sum(t, start, end, *nrm);
+                    for c in 0..3 {
+                        a[c] += s[c];
+                    }
+                }
+                start = end;
             }
             acc
         })
-        .collect()
+        .collect();
+    chunks.into_iter().flatten().collect()
+}
+
+/// Σ_{i in start..end} max(0, n·ω_i) L_i ΔΩ_i over one block: four independent partial
+/// sums (texel i goes to lane i mod 4, so the loop vectorises and is not bound by the
+/// latency of one addition chain), combined in a fixed order at the end.
+#[inline]
+fn block_sum(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f64; 3] {
+    const L: usize = 4;
+    let (x, y, z) = (&t.x[start..end], &t.y[start..end], &t.z[start..end]);
+    let (r, g, b) = (&t.r[start..end], &t.g[start..end], &t.b[start..end]);
+    let mut acc = [[0.0f64; L]; 3];
+    let full = x.len() / L * L;
+    for i in (0..full).step_by(L) {
+        for k in 0..L {
+            let c = (n[0] * x[i + k] + n[1] * y[i + k] + n[2] * z[i + k]).max(0.0);
+            acc[0][k] += c * r[i + k];
+            acc[1][k] += c * g[i + k];
+            acc[2][k] += c * b[i + k];
+        }
+    }
+    for i in full..x.len() {
+        let c = (n[0] * x[i] + n[1] * y[i] + n[2] * z[i]).max(0.0);
+        acc[0][i - full] += c * r[i];
+        acc[1][i - full] += c * g[i];
+        acc[2][i - full] += c * b[i];
+    }
+    acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
 }
 
 /// Relative error of SH irradiance against brute force over a set of normals.

@@ -3,6 +3,7 @@
 //! Every subcommand prints one line `error: <file>: <fault>` and exits with status 2 on
 //! bad input; outputs are written atomically (temp file, then rename).
 
+mod bake;
 mod bench;
 mod convert;
 mod progress;
@@ -23,6 +24,8 @@ struct Cli {
 enum Command {
     /// Project an environment map onto spherical harmonics.
     Sh(sh::ShArgs),
+    /// Bake an IBL bundle: SH, irradiance cube, prefiltered specular cube, DFG table.
+    Bake(bake::BakeArgs),
     /// Convert an environment map between layouts.
     Convert(convert::ConvertArgs),
     /// Benchmarks (wall-clock medians, figures as ratios against a baseline in the same run).
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sh(a) => sh::run(a),
+        Command::Bake(a) => bake::run(a),
         Command::Convert(a) => convert::run(a),
         Command::Bench(a) => bench::run(a),
     };

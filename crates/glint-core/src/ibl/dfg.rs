@@ -5,9 +5,10 @@
 //!   A(μ, r) = ∫ f_ss/F · (1 − F_c) (n·l) dl,   B(μ, r) = ∫ f_ss/F · F_c (n·l) dl,
 //!   E_ss(μ, r) = ∫ f_ss|_{F=1} (n·l) dl = A + B,
 //! so the split-sum specular is prefiltered(r)·(F0·A + B), and shading multiplies it by
-//! the compensation 1 + F0(1/E_ss − 1). Texel (i, j) of an N×N table holds μ = (i+0.5)/N
-//! (column) and r = (j+0.5)/N (row, top row = smallest r); lookups are bilinear between
-//! texel centres, clamped. Integrals by N_s Hammersley half vectors h ~ D(h)(n·h):
+//! the compensation 1 + F0(1/E_ss − 1). Texel (i, j) of an N×N table holds μ = i/(N−1)
+//! (column) and r = j/(N−1) (row, top row = r = 0), so both ends of each axis are
+//! stored exactly; a shader samples it at uv = (x·(N−1) + 0.5)/N for x = μ, r. Lookups are
+//! bilinear, clamped. μ = 0 is evaluated at μ = 10⁻⁴. Integrals by N_s Hammersley half vectors h ~ D(h)(n·h):
 //! weight f·(n·l)/pdf(l) = G (v·h) / ((n·h)(n·v)).
 
 use crate::brdf::microfacet::{g, Distribution};
@@ -24,15 +25,19 @@ pub struct DfgTable {
     pub data: Vec<[f64; 3]>,
 }
 
-/// (A, B, E_ss) at one (μ, r) by `samples` Hammersley half vectors.
-pub fn dfg_entry(dist: Distribution, n_v: f64, r: f64, samples: u32) -> [f64; 3] {
-    let n_v = n_v.clamp(1e-6, 1.0);
+/// The `samples` Hammersley half vectors of roughness `r` (they do not depend on μ).
+pub fn half_vectors(dist: Distribution, r: f64, samples: u32) -> Vec<DVec3> {
+    (0..samples).map(|i| half_vector(dist, hammersley(i, samples), r).dir).collect()
+}
+
+/// (A, B, E_ss) at one (μ, r) from the half vectors of [`half_vectors`].
+pub fn dfg_entry_with(dist: Distribution, n_v: f64, r: f64, hs: &[DVec3]) -> [f64; 3] {
+    let n_v = n_v.clamp(1e-4, 1.0);
     let v = DVec3::new((1.0 - n_v * n_v).sqrt(), 0.0, n_v);
     let (mut a, mut b) = (0.0, 0.0);
-    for i in 0..samples {
-        let h = half_vector(dist, hammersley(i, samples), r).dir;
-        let v_h = v.dot(h);
-        let l = 2.0 * v_h * h - v;
+    for h in hs {
+        let v_h = v.dot(*h);
+        let l = 2.0 * v_h * *h - v;
         if l.z <= 0.0 || v_h <= 0.0 {
             continue;
         }
@@ -41,28 +46,35 @@ pub fn dfg_entry(dist: Distribution, n_v: f64, r: f64, samples: u32) -> [f64; 3]
         a += (1.0 - fc) * w;
         b += fc * w;
     }
-    let n = samples as f64;
+    let n = hs.len() as f64;
     [a / n, b / n, (a + b) / n]
 }
 
-/// The full table.
+/// (A, B, E_ss) at one (μ, r) by `samples` Hammersley half vectors.
+pub fn dfg_entry(dist: Distribution, n_v: f64, r: f64, samples: u32) -> [f64; 3] {
+    dfg_entry_with(dist, n_v, r, &half_vectors(dist, r, samples))
+}
+
+/// The full table (rows in parallel; each row's half vectors are drawn once).
 pub fn dfg_table(size: usize, dist: Distribution, samples: u32) -> DfgTable {
-    let data = (0..size * size)
+    let n = (size.max(2) - 1) as f64;
+    let rows: Vec<Vec<[f64; 3]>> = (0..size)
         .into_par_iter()
-        .map(|k| {
-            let (i, j) = (k % size, k / size);
-            dfg_entry(dist, (i as f64 + 0.5) / size as f64, (j as f64 + 0.5) / size as f64, samples)
+        .map(|j| {
+            let r = j as f64 / n;
+            let hs = half_vectors(dist, r, samples);
+            (0..size).map(|i| dfg_entry_with(dist, (i as f64 / n).max(1e-4), r, &hs)).collect()
         })
         .collect();
-    DfgTable { size, distribution: dist, data }
+    DfgTable { size, distribution: dist, data: rows.into_iter().flatten().collect() }
 }
 
 impl DfgTable {
     /// Bilinear lookup at (μ, r).
     pub fn lookup(&self, n_v: f64, r: f64) -> [f64; 3] {
-        let n = self.size as f64;
-        let x = (n_v * n - 0.5).clamp(0.0, n - 1.0);
-        let y = (r * n - 0.5).clamp(0.0, n - 1.0);
+        let n = (self.size.max(2) - 1) as f64;
+        let x = (n_v * n).clamp(0.0, n);
+        let y = (r * n).clamp(0.0, n);
         let (x0, y0) = (x.floor() as usize, y.floor() as usize);
         let (x1, y1) = ((x0 + 1).min(self.size - 1), (y0 + 1).min(self.size - 1));
         let (fx, fy) = (x - x0 as f64, y - y0 as f64);

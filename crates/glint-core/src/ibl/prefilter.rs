@@ -67,6 +67,92 @@ fn lobe_samples(r: f64, n: u32, dist: Distribution, source_size: usize, source_l
         .collect()
 }
 
+/// A lobe sample prepared for the inner loop: direction (local, f32), weight, and the
+/// source level pair (level, level+1) with the blend between them.
+#[derive(Clone, Copy)]
+struct FastSample {
+    l: [f32; 3],
+    weight: f32,
+    level: usize,
+    frac: f32,
+}
+
+/// The source cube in one contiguous f32 array per level (faces px..nz), for the
+/// prefilter's inner loop: face selection by the major axis, clamp-to-edge bilinear taps.
+struct FastCube {
+    /// (face size, texels of faces px..nz as RGBA with A unused, 16-byte aligned SIMD)
+    levels: Vec<(usize, Vec<glam::Vec4>)>,
+}
+
+impl FastCube {
+    fn new(c: &CubeMips) -> Self {
+        FastCube {
+            levels: c
+                .levels
+                .iter()
+                .map(|l| (l[0].width, l.iter().flat_map(|f| f.pixels.iter().map(|p| glam::Vec4::new(p[0], p[1], p[2], 0.0))).collect()))
+                .collect(),
+        }
+    }
+
+    /// Face index and face coordinates (s, t) ∈ [0, 1]² of `d` (OpenGL major axis).
+    #[inline(always)]
+    fn face_st(d: [f32; 3]) -> (usize, f32, f32) {
+        let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
+        let (face, sc, tc, ma) = if ax >= ay && ax >= az {
+            if d[0] > 0.0 { (0, -d[2], -d[1], ax) } else { (1, d[2], -d[1], ax) }
+        } else if ay >= az {
+            if d[1] > 0.0 { (2, d[0], d[2], ay) } else { (3, d[0], -d[2], ay) }
+        } else if d[2] > 0.0 {
+            (4, d[0], -d[1], az)
+        } else {
+            (5, -d[0], -d[1], az)
+        };
+        let inv = 0.5 / ma;
+        (face, sc * inv + 0.5, tc * inv + 0.5)
+    }
+
+    #[inline(always)]
+    fn bilinear(&self, level: usize, face: usize, s: f32, t: f32) -> glam::Vec4 {
+        let (n, data) = (self.levels[level].0, &self.levels[level].1);
+        let maxc = (n - 1) as f32;
+        let x = (s * n as f32 - 0.5).clamp(0.0, maxc);
+        let y = (t * n as f32 - 0.5).clamp(0.0, maxc);
+        let (x0, y0) = (x as usize, y as usize); // x, y ≥ 0: truncation is floor
+        let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+        let (x1, y1) = ((x0 + 1).min(n - 1), (y0 + 1).min(n - 1));
+        let base = face * n * n;
+        let row0 = &data[base + y0 * n..base + y0 * n + n];
+        let row1 = &data[base + y1 * n..base + y1 * n + n];
+        let top = row0[x0].lerp(row0[x1], fx);
+        let bot = row1[x0].lerp(row1[x1], fx);
+        top.lerp(bot, fy)
+    }
+
+    #[inline(always)]
+    fn trilinear(&self, d: glam::Vec3, level: usize, frac: f32) -> glam::Vec4 {
+        let (face, s, t) = Self::face_st([d.x, d.y, d.z]);
+        let a = self.bilinear(level, face, s, t);
+        if frac == 0.0 || level + 1 >= self.levels.len() {
+            return a;
+        }
+        a.lerp(self.bilinear(level + 1, face, s, t), frac)
+    }
+}
+
+/// Σ_i w_i L(frame(n)·l_i, lod_i) for one output texel of direction `n`.
+#[inline(never)]
+fn prefilter_texel(src: &FastCube, samples: &[FastSample], n: [f64; 3]) -> [f32; 3] {
+    let frame = Frame::from_normal(DVec3::from_array(n));
+    let (t, b, nn) = (frame.t.as_vec3(), frame.b.as_vec3(), frame.n.as_vec3());
+    let mut acc = glam::Vec4::ZERO;
+    for smp in samples {
+        let l = t * smp.l[0] + b * smp.l[1] + nn * smp.l[2];
+        acc += smp.weight * src.trilinear(l, smp.level, smp.frac);
+    }
+    [acc.x, acc.y, acc.z]
+}
+
 /// The prefiltered specular cube of `source` (a cube with mips of the environment) and the
 /// roughness of each level.
 pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips, Vec<f64>)> {
@@ -79,6 +165,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
     let levels = CubeMips::full_chain(params.size);
     let src_size = source.size();
     let src_levels = source.levels.len();
+    let fast_src = FastCube::new(source);
     let mut out = Vec::with_capacity(levels);
     let mut roughness = Vec::with_capacity(levels);
     for k in 0..levels {
@@ -86,7 +173,19 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
         let r = roughness_for_level(k, levels);
         roughness.push(r);
         let samples = if k == 0 { vec![] } else { lobe_samples(r, params.samples, params.distribution, src_size, src_levels) };
-        let wsum: f64 = samples.iter().map(|s| s.weight).sum();
+        let fast: Vec<FastSample> = samples
+            .iter()
+            .map(|s| {
+                let l0 = s.lod.floor().min((src_levels - 1) as f64);
+                FastSample {
+                    l: [s.l.x as f32, s.l.y as f32, s.l.z as f32],
+                    weight: s.weight as f32,
+                    level: l0 as usize,
+                    frac: (s.lod - l0) as f32,
+                }
+            })
+            .collect();
+        let wsum: f32 = fast.iter().map(|s| s.weight).sum();
         let faces: Vec<RgbImage> = (0..6)
             .into_par_iter()
             .map(|f| {
@@ -99,16 +198,8 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
                             *px = source.sample(n, (src_size as f64 / s as f64).log2());
                             continue;
                         }
-                        let frame = Frame::from_normal(DVec3::from_array(n));
-                        let mut acc = [0f64; 3];
-                        for smp in &samples {
-                            let l = frame.to_world(smp.l);
-                            let v = source.sample(l.to_array(), smp.lod);
-                            acc[0] += smp.weight * v[0] as f64;
-                            acc[1] += smp.weight * v[1] as f64;
-                            acc[2] += smp.weight * v[2] as f64;
-                        }
-                        *px = [(acc[0] / wsum) as f32, (acc[1] / wsum) as f32, (acc[2] / wsum) as f32];
+                        let acc = prefilter_texel(&fast_src, &fast, n);
+                        *px = [acc[0] / wsum, acc[1] / wsum, acc[2] / wsum];
                     }
                 });
                 img

@@ -1,0 +1,138 @@
+//! IBL bake stages against brute force: the specular prefilter, DFG table, energy
+//! compensation (white furnace), irradiance cube, and KTX2 files read back by the
+//! independent `ktx2` crate.
+
+use glam::DVec3;
+use glint_core::brdf::microfacet::{fresnel_schlick, specular, Distribution};
+use glint_core::envmap::{EnvMap, LoadOptions};
+use glint_core::ibl::dfg::{dfg_table, multiscatter_factor};
+use glint_core::ibl::prefilter::{prefilter, prefiltered_reference, PrefilterParams};
+use glint_core::ibl::CubeMips;
+use glint_core::reference::{luminance, texels};
+use glint_core::sphere::fibonacci_sphere;
+use glint_core::testing::shared_file;
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// ∫ f(l)·(n·l) dl over the hemisphere for view `v`, by quadrature in the half-vector
+/// domain: θ_h through the lobe's own CDF so that narrow lobes are resolved
+/// (Gauss–Legendre-free midpoint rule, 2000 × 256 points), then l = reflect(v, h) with
+/// dl = 4 (v·h) dh. Independent of the sampling code of the table.
+fn albedo_quadrature(dist: Distribution, r: f64, n_v: f64, weight: impl Fn(f64) -> f64) -> f64 {
+    let v = DVec3::new((1.0 - n_v * n_v).sqrt(), 0.0, n_v);
+    let (nt, np) = (2000usize, 256usize);
+    let mut s = 0.0;
+    for i in 0..nt {
+        // u ∈ (0,1) → tan²θ_h via the distribution's CDF of D cos (exact maps, written here).
+        let u = (i as f64 + 0.5) / nt as f64;
+        let (cos_h, pdf_h) = match dist {
+            Distribution::Beckmann => {
+                let tan2 = -r * r * (1.0 - u).ln();
+                let c = 1.0 / (1.0 + tan2).sqrt();
+                (c, glint_core::brdf::microfacet::beckmann_d(c, r) * c)
+            }
+            Distribution::Ggx => {
+                let tan2 = r * r * u / (1.0 - u);
+                let c = 1.0 / (1.0 + tan2).sqrt();
+                (c, glint_core::brdf::microfacet::ggx_d(c, r) * c)
+            }
+        };
+        let sin_h = (1.0 - cos_h * cos_h).sqrt();
+        for j in 0..np {
+            let phi = 2.0 * PI * (j as f64 + 0.5) / np as f64;
+            let h = DVec3::new(sin_h * phi.cos(), sin_h * phi.sin(), cos_h);
+            let v_h = v.dot(h);
+            if v_h <= 0.0 {
+                continue;
+            }
+            let l = 2.0 * v_h * h - v;
+            if l.z <= 0.0 {
+                continue;
+            }
+            let f = specular(dist, r, [1.0; 3], v, l)[0]; // F = 1
+            // dω_l = 4 (v·h) dω_h and dω_h = du dφ / pdf_h(θ) per unit (u, φ/2π) measure.
+            let dw_h = (1.0 / nt as f64) * (1.0 / np as f64) / pdf_h;
+            s += f * l.z * weight(v_h) * 4.0 * v_h * dw_h;
+        }
+    }
+    s
+}
+
+#[test]
+fn dfg_table_matches_numerical_integration() {
+    for dist in [Distribution::Beckmann, Distribution::Ggx] {
+        let lut = dfg_table(32, dist, 1024);
+        let mut worst = 0.0f64;
+        for (k, (mu, r)) in [(0.9, 0.1), (0.5, 0.5), (0.2, 0.8), (0.7, 0.3), (0.35, 0.95), (0.95, 0.6)].iter().enumerate() {
+            let got = lut.lookup(*mu, *r);
+            let a = albedo_quadrature(dist, *r, *mu, |vh| 1.0 - (1.0 - vh).powi(5));
+            let b = albedo_quadrature(dist, *r, *mu, |vh| (1.0 - vh).powi(5));
+            let e = albedo_quadrature(dist, *r, *mu, |_| 1.0);
+            for (g, x) in got.iter().zip([a, b, e]) {
+                worst = worst.max((g - x).abs());
+                // ≤ 0.5% absolute: 1024 Hammersley samples plus bilinear interpolation on
+                // a 32² table (the default 128² is finer still).
+                assert!((g - x).abs() <= 0.005, "{dist:?} point {k} (μ={mu}, r={r}): table {g} vs quadrature {x}");
+            }
+        }
+        eprintln!("{dist:?}: worst DFG error {worst:.2e}");
+    }
+}
+
+#[test]
+fn white_furnace_with_compensation_reflects_all_energy() {
+    // Uniform white environment, F0 = 1: reflected fraction = E_ss(μ, r) (quadrature, not
+    // the table); compensated = E_ss · (1 + F0 (1/E_ss,table − 1)).
+    for dist in [Distribution::Beckmann, Distribution::Ggx] {
+        let lut = dfg_table(64, dist, 1024);
+        let mut worst_uncomp = 1.0f64;
+        for r in [0.1, 0.3, 0.5, 0.7, 0.9, 1.0] {
+            for mu in [0.2, 0.5, 0.9] {
+                let e_ss = albedo_quadrature(dist, r, mu, |_| 1.0);
+                let k = multiscatter_factor([1.0; 3], lut.lookup(mu, r)[2])[0];
+                let comp = e_ss * k;
+                assert!(comp >= 0.99 && comp <= 1.01, "{dist:?} r={r} μ={mu}: compensated {comp}");
+                worst_uncomp = worst_uncomp.min(e_ss);
+            }
+        }
+        // Without compensation a rough conductor visibly loses energy.
+        assert!(worst_uncomp < 0.8, "{dist:?}: uncompensated minimum {worst_uncomp}");
+        eprintln!("{dist:?}: uncompensated minimum albedo {worst_uncomp:.3}");
+    }
+    // Schlick at normal incidence is F0, at grazing 1.
+    assert_eq!(fresnel_schlick([0.04; 3], 1.0)[0], 0.04);
+    assert_eq!(fresnel_schlick([0.04; 3], 0.0)[0], 1.0);
+}
+
+#[test]
+fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
+    let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else { return };
+    let env = EnvMap::load(&p, LoadOptions::default()).unwrap().env;
+    let t0 = Instant::now();
+    let source = CubeMips::from_env(&env, 256).unwrap();
+    let (cube, rough) =
+        prefilter(&source, PrefilterParams { size: 128, samples: 1024, distribution: Distribution::Beckmann }).unwrap();
+    eprintln!("prefilter 128² (+source 256²): {:.2} s", t0.elapsed().as_secs_f64());
+    let tex = texels(&env);
+    // At the texels' own directions (what the bake computes); every level with a lobe.
+    for level in 1..rough.len() {
+        let r = rough[level];
+        let faces = &cube.levels[level];
+        let s = faces[0].width;
+        let total = 6 * s * s;
+        let stride = (total / 120).max(1);
+        let mut errs = vec![];
+        for t in (0..total).step_by(stride) {
+            let (f, x, y) = (t / (s * s), t % s, (t / s) % s);
+            let d = glint_core::envmap::cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
+            let got = faces[f].get(x, y).map(|v| v as f64);
+            let want = prefiltered_reference(&env, &tex, d, r, Distribution::Beckmann);
+            let (g, w) = (luminance(got), luminance(want));
+            errs.push((g - w).abs() / w);
+        }
+        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+        let max = errs.iter().cloned().fold(0.0, f64::max);
+        eprintln!("level {level} ({s}², m = {r:.3}): mean rel err {:.3}%, max {:.3}% over {} texels", 100.0 * mean, 100.0 * max, errs.len());
+        assert!(mean <= 0.02 && max <= 0.10, "level {level} m={r}: mean {mean}, max {max}");
+    }
+}
