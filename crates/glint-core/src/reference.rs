@@ -98,29 +98,96 @@ pub fn irradiance_brute_force_texels(t: &TexelSoa, normals: &[[f64; 3]]) -> Vec<
 
 /// Σ_{i in start..end} max(0, n·ω_i) L_i ΔΩ_i over one block: four independent partial
 /// sums (texel i goes to lane i mod 4, so the loop vectorises and is not bound by the
-/// latency of one addition chain), combined in a fixed order at the end.
+/// latency of one addition chain), combined in a fixed order at the end. Compiled twice,
+/// for AVX (picked at run time) and the x86-64 baseline; Rust never fuses a multiply and
+/// an add, so both give the same bits.
 #[inline]
 fn block_sum(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f64; 3] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            return unsafe { block_sum_avx(t, start, end, n) };
+        }
+    }
+    block_sum_portable(t, start, end, n)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn block_sum_avx(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f64; 3] {
+    use std::arch::x86_64::*;
+    let len = end - start;
+    let full = len / 4 * 4;
+    let p = |v: &Vec<f64>| v[start..end].as_ptr();
+    let (px, py, pz, pr, pg, pb) = (p(&t.x), p(&t.y), p(&t.z), p(&t.r), p(&t.g), p(&t.b));
+    let (nx, ny, nz) = (_mm256_set1_pd(n[0]), _mm256_set1_pd(n[1]), _mm256_set1_pd(n[2]));
+    let zero = _mm256_setzero_pd();
+    let (mut ar, mut ag, mut ab) = (zero, zero, zero);
+    let mut i = 0;
+    while i < full {
+        // Same operation order as the portable loop: ((n0·x + n1·y) + n2·z), then max.
+        let d = _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(nx, _mm256_loadu_pd(px.add(i))), _mm256_mul_pd(ny, _mm256_loadu_pd(py.add(i)))),
+            _mm256_mul_pd(nz, _mm256_loadu_pd(pz.add(i))),
+        );
+        let c = _mm256_max_pd(d, zero);
+        ar = _mm256_add_pd(ar, _mm256_mul_pd(c, _mm256_loadu_pd(pr.add(i))));
+        ag = _mm256_add_pd(ag, _mm256_mul_pd(c, _mm256_loadu_pd(pg.add(i))));
+        ab = _mm256_add_pd(ab, _mm256_mul_pd(c, _mm256_loadu_pd(pb.add(i))));
+        i += 4;
+    }
+    let mut lanes = [[0.0f64; 4]; 3];
+    _mm256_storeu_pd(lanes[0].as_mut_ptr(), ar);
+    _mm256_storeu_pd(lanes[1].as_mut_ptr(), ag);
+    _mm256_storeu_pd(lanes[2].as_mut_ptr(), ab);
+    for k in full..len {
+        let v = n[0] * t.x[start + k] + n[1] * t.y[start + k] + n[2] * t.z[start + k];
+        let c = if v > 0.0 { v } else { 0.0 };
+        lanes[0][k - full] += c * t.r[start + k];
+        lanes[1][k - full] += c * t.g[start + k];
+        lanes[2][k - full] += c * t.b[start + k];
+    }
+    lanes.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+}
+
+#[inline(always)]
+fn block_sum_portable(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f64; 3] {
     const L: usize = 4;
     let (x, y, z) = (&t.x[start..end], &t.y[start..end], &t.z[start..end]);
     let (r, g, b) = (&t.r[start..end], &t.g[start..end], &t.b[start..end]);
-    let mut acc = [[0.0f64; L]; 3];
+    let (mut ar, mut ag, mut ab) = ([0.0f64; L], [0.0f64; L], [0.0f64; L]);
     let full = x.len() / L * L;
-    for i in (0..full).step_by(L) {
+    let it = x[..full]
+        .chunks_exact(L)
+        .zip(y[..full].chunks_exact(L))
+        .zip(z[..full].chunks_exact(L))
+        .zip(r[..full].chunks_exact(L).zip(g[..full].chunks_exact(L)).zip(b[..full].chunks_exact(L)));
+    for (((xs, ys), zs), ((rs, gs), bs)) in it {
+        let xs: &[f64; L] = xs.try_into().unwrap();
+        let ys: &[f64; L] = ys.try_into().unwrap();
+        let zs: &[f64; L] = zs.try_into().unwrap();
+        let rs: &[f64; L] = rs.try_into().unwrap();
+        let gs: &[f64; L] = gs.try_into().unwrap();
+        let bs: &[f64; L] = bs.try_into().unwrap();
+        let mut c = [0.0f64; L];
         for k in 0..L {
-            let c = (n[0] * x[i + k] + n[1] * y[i + k] + n[2] * z[i + k]).max(0.0);
-            acc[0][k] += c * r[i + k];
-            acc[1][k] += c * g[i + k];
-            acc[2][k] += c * b[i + k];
+            let v = n[0] * xs[k] + n[1] * ys[k] + n[2] * zs[k];
+            c[k] = if v > 0.0 { v } else { 0.0 }; // maxpd; no NaN can occur here
+        }
+        for k in 0..L {
+            ar[k] += c[k] * rs[k];
+            ag[k] += c[k] * gs[k];
+            ab[k] += c[k] * bs[k];
         }
     }
     for i in full..x.len() {
         let c = (n[0] * x[i] + n[1] * y[i] + n[2] * z[i]).max(0.0);
-        acc[0][i - full] += c * r[i];
-        acc[1][i - full] += c * g[i];
-        acc[2][i - full] += c * b[i];
+        ar[i - full] += c * r[i];
+        ag[i - full] += c * g[i];
+        ab[i - full] += c * b[i];
     }
-    acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+    [ar, ag, ab].map(|a| (a[0] + a[1]) + (a[2] + a[3]))
 }
 
 /// Relative error of SH irradiance against brute force over a set of normals.
@@ -197,4 +264,22 @@ pub fn truncation_bound(order: usize) -> f64 {
 /// ∫ L dω over the map, per channel (Σ L_i ΔΩ_i).
 pub fn radiant_integral(t: &TexelSoa) -> [f64; 3] {
     [t.r.iter().sum(), t.g.iter().sum(), t.b.iter().sum()]
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn avx_and_portable_block_sums_have_the_same_bits() {
+        let n = 1003;
+        let v = |k: usize| (0..n).map(|i| (((i * 7919 + k * 104729) % 1000) as f64 / 500.0) - 1.0).collect::<Vec<_>>();
+        let t = TexelSoa { x: v(1), y: v(2), z: v(3), r: v(4), g: v(5), b: v(6), omega: v(7) };
+        let nrm = [0.48, 0.6, 0.64];
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: AVX checked just above.
+            let a = unsafe { block_sum_avx(&t, 3, n, nrm) };
+            assert_eq!(a, block_sum_portable(&t, 3, n, nrm));
+        }
+    }
 }

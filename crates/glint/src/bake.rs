@@ -81,6 +81,8 @@ pub struct BakeArgs {
 pub struct Timings {
     pub decode_ms: f64,
     pub sh_ms: f64,
+    /// The SH error report (brute-force irradiance at 2000 normals) for bake.json.
+    pub report_ms: f64,
     pub irradiance_ms: f64,
     pub specular_ms: f64,
     pub dfg_ms: f64,
@@ -122,10 +124,6 @@ pub struct Bundle {
     pub roughness: Vec<f64>,
     pub dfg: DfgTable,
     pub timings: Timings,
-    pub invalid_texels: usize,
-    pub layout: Layout,
-    pub width: usize,
-    pub height: usize,
 }
 
 fn ms(t: Instant) -> f64 {
@@ -163,7 +161,9 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
     let t = Instant::now();
     let sh = sh::project(env, 2);
     let sh_ms = ms(t);
+    let t = Instant::now();
     let sh_report = reference::error_report(env, &sh.to_irradiance());
+    let report_ms = ms(t);
     let t = Instant::now();
     pb.set_message("irradiance cube");
     let irradiance = irradiance_cube_from_sh(&sh.to_irradiance(), args.irradiance_size);
@@ -187,11 +187,7 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
         specular,
         roughness,
         dfg,
-        timings: Timings { sh_ms, irradiance_ms, specular_ms, dfg_ms, ..Default::default() },
-        invalid_texels: 0,
-        layout: env.layout(),
-        width: 0,
-        height: 0,
+        timings: Timings { sh_ms, report_ms, irradiance_ms, specular_ms, dfg_ms, ..Default::default() },
     })
 }
 
