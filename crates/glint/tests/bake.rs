@@ -1,0 +1,131 @@
+//! `glint bake` end to end: the bundle's files, read back by the independent `ktx2` crate.
+
+use glint_core::testing::{repo_dir, shared_dir};
+use std::path::Path;
+use std::process::Command;
+
+fn glint(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_glint")).args(args).output().expect("run glint")
+}
+
+/// Checks one bundle directory; `size` is the specular level-0 edge.
+fn check_bundle(dir: &Path, size: u32, format_vk: u32) {
+    let spec = std::fs::read(dir.join("specular.ktx2")).unwrap();
+    let r = ktx2::Reader::new(&spec[..]).expect("specular.ktx2 parses");
+    let h = r.header();
+    assert_eq!((h.pixel_width, h.pixel_height, h.face_count), (size, size, 6));
+    assert_eq!(h.level_count, u32::BITS - size.leading_zeros(), "every mip down to 1×1");
+    assert_eq!(h.format.map(|f| f.value()), Some(format_vk));
+    let kv: Vec<(String, Vec<u8>)> = r.key_value_data().map(|(k, v)| (k.to_string(), v.to_vec())).collect();
+    let rough = kv.iter().find(|(k, _)| k == "glint.roughness").expect("roughness metadata");
+    let rough: Vec<f64> = serde_json::from_slice(rough.1.strip_suffix(&[0]).unwrap()).unwrap();
+    assert_eq!(rough.len() as u32, h.level_count);
+    assert_eq!(rough[0], 0.0);
+    assert_eq!(*rough.last().unwrap(), 1.0);
+    let irr = std::fs::read(dir.join("irradiance.ktx2")).unwrap();
+    let ri = ktx2::Reader::new(&irr[..]).expect("irradiance.ktx2 parses");
+    assert_eq!((ri.header().face_count, ri.header().level_count), (6, 1));
+    let dfg = std::fs::read(dir.join("dfg.ktx2")).unwrap();
+    let rd = ktx2::Reader::new(&dfg[..]).expect("dfg.ktx2 parses");
+    assert_eq!(rd.header().format.map(|f| f.value()), Some(109), "DFG stored as 32-bit float");
+    assert_eq!(rd.header().face_count, 1);
+    let exr = glint_core::decode::load(&dir.join("dfg.exr")).unwrap().image;
+    assert_eq!(exr.width as u32, rd.header().pixel_width);
+    // dfg.exr and dfg.ktx2 hold the same numbers.
+    let level = rd.levels().next().unwrap();
+    for (i, p) in exr.pixels.iter().enumerate() {
+        for c in 0..3 {
+            let o = i * 16 + 4 * c;
+            assert_eq!(f32::from_le_bytes(level.data[o..o + 4].try_into().unwrap()), p[c]);
+        }
+    }
+    let bake: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("bake.json")).unwrap()).unwrap();
+    assert_eq!(bake["roughness_per_mip"].as_array().unwrap().len() as u32, h.level_count);
+    for k in ["sh_ms", "irradiance_ms", "specular_ms", "dfg_ms", "total_ms"] {
+        assert!(bake["timings"][k].as_f64().unwrap() >= 0.0, "timing {k}");
+    }
+    assert_eq!(bake["sh_report"]["normals"], 2000);
+    let sh: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("sh.json")).unwrap()).unwrap();
+    assert_eq!(sh["coefficients"].as_array().unwrap().len(), 9);
+    // No temporary files left behind.
+    for e in std::fs::read_dir(dir).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().to_string();
+        assert!(!name.ends_with(".tmp"), "temporary file {name} left");
+    }
+}
+
+#[test]
+fn bake_writes_a_bundle_the_ktx2_crate_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
+    for (format, vk) in [("rgba16f", 97), ("rgb9e5", 123), ("rgba32f", 109)] {
+        let out = dir.path().join(format);
+        let o = glint(&[
+            "bake", map.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "32", "--samples", "64", "--lut-size", "16",
+            "--format", format, "--previews", "-q",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        check_bundle(&out, 32, vk);
+        assert!(out.join("preview_specular_0.exr").exists() && out.join("preview_irradiance.exr").exists());
+    }
+    let ggx = dir.path().join("ggx");
+    let o = glint(&["bake", map.to_str().unwrap(), "-o", ggx.to_str().unwrap(), "--size", "16", "--samples", "32", "--lut-size", "8", "--model", "ggx", "-q"]);
+    assert!(o.status.success());
+    check_bundle(&ggx, 16, 97);
+}
+
+#[test]
+fn bake_runs_on_every_shared_map() {
+    let Some(shared) = shared_dir() else {
+        let _ = glint_core::testing::shared_file("data/hdr");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut n = 0;
+    for sub in ["data/hdr", "data/hdr/dwab"] {
+        for e in std::fs::read_dir(shared.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            if !p.is_file() {
+                continue;
+            }
+            let out = dir.path().join(p.file_stem().unwrap());
+            let o = glint(&["bake", p.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "16", "--samples", "32", "--lut-size", "8", "-q"]);
+            assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
+            check_bundle(&out, 16, 97);
+            n += 1;
+        }
+    }
+    assert!(n >= 12, "baked {n} maps");
+}
+
+#[test]
+fn bake_bad_input_is_refused_clearly() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
+    let m = map.to_str().unwrap();
+    let out = dir.path().join("b");
+    let o_s = out.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--size", "0"], "zero-size"),
+        (vec!["--size", "100"], "power of two"),
+        (vec!["--samples", "0"], "--samples"),
+        (vec!["--lut-size", "1"], "--lut-size"),
+        (vec!["--irradiance-size", "0"], "--irradiance-size"),
+    ] {
+        let mut a = vec!["bake", m, "-o", o_s];
+        a.extend(args);
+        let o = glint(&a);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle) && err.lines().count() == 1, "{err}");
+        assert!(!out.exists(), "nothing written on a refused bake");
+    }
+    // An output "directory" below a regular file cannot be created.
+    let file = dir.path().join("file.txt");
+    std::fs::write(&file, b"x").unwrap();
+    let bad = file.join("bundle");
+    let o = glint(&["bake", m, "-o", bad.to_str().unwrap(), "--size", "8", "--samples", "8", "--lut-size", "4", "-q"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bundle") && err.contains("output directory"), "{err}");
+}
