@@ -17,7 +17,11 @@ fn map() -> EnvMap {
     let mut img = RgbImage::new(w, h);
     for y in 0..h {
         for x in 0..w {
-            let sun = if (x as i64 - 170).abs() < 3 && (y as i64 - 60).abs() < 3 { 6e4 } else { 0.0 };
+            let sun = if (x as i64 - 170).abs() < 3 && (y as i64 - 60).abs() < 3 {
+                6e4
+            } else {
+                0.0
+            };
             *img.get_mut(x, y) = [1.0 - y as f32 / h as f32 + sun, 0.8 + sun, 0.6 + sun];
         }
     }
@@ -27,13 +31,29 @@ fn map() -> EnvMap {
 fn benches(c: &mut Criterion) {
     let env = map();
     let source = CubeMips::from_env(&env, 64).unwrap();
-    c.bench_function("cube_source_64_from_latlong_512", |b| b.iter(|| CubeMips::from_env(black_box(&env), 64).unwrap()));
-    c.bench_function("prefilter_64_256samples", |b| {
-        b.iter(|| prefilter(black_box(&source), PrefilterParams { size: 64, samples: 256, distribution: Distribution::Beckmann }).unwrap())
+    c.bench_function("cube_source_64_from_latlong_512", |b| {
+        b.iter(|| CubeMips::from_env(black_box(&env), 64).unwrap())
     });
-    c.bench_function("dfg_32_1024samples", |b| b.iter(|| dfg_table(32, Distribution::Beckmann, 1024)));
+    c.bench_function("prefilter_64_256samples", |b| {
+        b.iter(|| {
+            prefilter(
+                black_box(&source),
+                PrefilterParams {
+                    size: 64,
+                    samples: 256,
+                    distribution: Distribution::Beckmann,
+                },
+            )
+            .unwrap()
+        })
+    });
+    c.bench_function("dfg_32_1024samples", |b| {
+        b.iter(|| dfg_table(32, Distribution::Beckmann, 1024))
+    });
     let irr = project(&env, 2).to_irradiance();
-    c.bench_function("irradiance_cube_32_from_sh", |b| b.iter(|| irradiance_cube_from_sh(black_box(&irr), 32)));
+    c.bench_function("irradiance_cube_32_from_sh", |b| {
+        b.iter(|| irradiance_cube_from_sh(black_box(&irr), 32))
+    });
 }
 
 criterion_group! {

@@ -22,18 +22,30 @@ fn benches(c: &mut Criterion) {
     let env = map(1024, 512);
     let mut g = c.benchmark_group("sh_project_latlong_1024x512");
     for order in [2usize, 8] {
-        g.bench_with_input(BenchmarkId::from_parameter(order), &order, |b, &o| b.iter(|| project(black_box(&env), o)));
+        g.bench_with_input(BenchmarkId::from_parameter(order), &order, |b, &o| {
+            b.iter(|| project(black_box(&env), o))
+        });
     }
     g.finish();
-    let cube = env.convert(Layout::Faces, 128, LatLongRows::Centre).unwrap();
-    c.bench_function("sh_project_faces_128_order2", |b| b.iter(|| project(black_box(&cube), 2)));
+    let cube = env
+        .convert(Layout::Faces, 128, LatLongRows::Centre)
+        .unwrap();
+    c.bench_function("sh_project_faces_128_order2", |b| {
+        b.iter(|| project(black_box(&cube), 2))
+    });
     let k = basis::normalisation(8);
     let mut out = vec![0.0; 81];
-    c.bench_function("sh_basis_order8", |b| b.iter(|| basis::eval_with(8, &k, black_box([0.48, 0.6, 0.64]), &mut out)));
-    c.bench_function("sh_basis_order2_fast", |b| b.iter(|| basis::eval_order2(black_box([0.48, 0.6, 0.64]))));
+    c.bench_function("sh_basis_order8", |b| {
+        b.iter(|| basis::eval_with(8, &k, black_box([0.48, 0.6, 0.64]), &mut out))
+    });
+    c.bench_function("sh_basis_order2_fast", |b| {
+        b.iter(|| basis::eval_order2(black_box([0.48, 0.6, 0.64])))
+    });
     let sh = project(&env, 8);
     let r = rotate::rotation_y(33.0);
-    c.bench_function("sh_rotate_order8", |b| b.iter(|| rotate::rotate(black_box(&sh), r)));
+    c.bench_function("sh_rotate_order8", |b| {
+        b.iter(|| rotate::rotate(black_box(&sh), r))
+    });
     let small = map(256, 128);
     let normals = fibonacci_sphere(64);
     c.bench_function("brute_force_irradiance_256x128_64normals", |b| {

@@ -10,13 +10,21 @@ use std::path::{Path, PathBuf};
 pub enum Error {
     /// The operating system refused a read or a write.
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     /// The file is not a valid image of the format it claims to be.
     #[error("{path}: {msg}")]
     Decode { path: PathBuf, msg: String },
     /// The file declares dimensions beyond the documented limits.
     #[error("{path}: image of {width}x{height} exceeds the limit ({limit})")]
-    TooLarge { path: PathBuf, width: u64, height: u64, limit: String },
+    TooLarge {
+        path: PathBuf,
+        width: u64,
+        height: u64,
+        limit: String,
+    },
     /// The image does not fit the requested or any auto-detected layout.
     #[error("{path}: {msg}")]
     Layout { path: PathBuf, msg: String },
@@ -31,14 +39,23 @@ pub type Result<T> = std::result::Result<T, Error>;
 impl Error {
     /// A decode error for `path`.
     pub fn decode(path: &Path, msg: impl Into<String>) -> Self {
-        Error::Decode { path: path.to_path_buf(), msg: msg.into() }
+        Error::Decode {
+            path: path.to_path_buf(),
+            msg: msg.into(),
+        }
     }
     /// A layout error for `path`.
     pub fn layout(path: &Path, msg: impl Into<String>) -> Self {
-        Error::Layout { path: path.to_path_buf(), msg: msg.into() }
+        Error::Layout {
+            path: path.to_path_buf(),
+            msg: msg.into(),
+        }
     }
     /// An I/O error for `path`.
     pub fn io(path: &Path, source: std::io::Error) -> Self {
-        Error::Io { path: path.to_path_buf(), source }
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     }
 }

@@ -11,7 +11,11 @@ pub struct RgbImage {
 impl RgbImage {
     /// An image of `width`×`height` black texels.
     pub fn new(width: usize, height: usize) -> Self {
-        RgbImage { width, height, pixels: vec![[0.0; 3]; width * height] }
+        RgbImage {
+            width,
+            height,
+            pixels: vec![[0.0; 3]; width * height],
+        }
     }
 
     /// The texel at column `x`, row `y`.
@@ -58,8 +62,9 @@ impl RgbImage {
     pub fn crop(&self, x0: usize, y0: usize, w: usize, h: usize) -> RgbImage {
         let mut out = RgbImage::new(w, h);
         for y in 0..h {
-            out.pixels[y * w..(y + 1) * w]
-                .copy_from_slice(&self.pixels[(y0 + y) * self.width + x0..(y0 + y) * self.width + x0 + w]);
+            out.pixels[y * w..(y + 1) * w].copy_from_slice(
+                &self.pixels[(y0 + y) * self.width + x0..(y0 + y) * self.width + x0 + w],
+            );
         }
         out
     }

@@ -39,7 +39,15 @@ pub struct TexelSoa {
 
 /// Collects the texels of `env`.
 pub fn texels(env: &EnvMap) -> TexelSoa {
-    let mut t = TexelSoa { x: vec![], y: vec![], z: vec![], r: vec![], g: vec![], b: vec![], omega: vec![] };
+    let mut t = TexelSoa {
+        x: vec![],
+        y: vec![],
+        z: vec![],
+        r: vec![],
+        g: vec![],
+        b: vec![],
+        omega: vec![],
+    };
     for (k, img) in env.images().iter().enumerate() {
         let mut dirs = vec![[0.0; 3]; img.width];
         let mut om = vec![0.0; img.width];
@@ -121,14 +129,21 @@ unsafe fn block_sum_avx(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> 
     let full = len / 4 * 4;
     let p = |v: &Vec<f64>| v[start..end].as_ptr();
     let (px, py, pz, pr, pg, pb) = (p(&t.x), p(&t.y), p(&t.z), p(&t.r), p(&t.g), p(&t.b));
-    let (nx, ny, nz) = (_mm256_set1_pd(n[0]), _mm256_set1_pd(n[1]), _mm256_set1_pd(n[2]));
+    let (nx, ny, nz) = (
+        _mm256_set1_pd(n[0]),
+        _mm256_set1_pd(n[1]),
+        _mm256_set1_pd(n[2]),
+    );
     let zero = _mm256_setzero_pd();
     let (mut ar, mut ag, mut ab) = (zero, zero, zero);
     let mut i = 0;
     while i < full {
         // Same operation order as the portable loop: ((n0·x + n1·y) + n2·z), then max.
         let d = _mm256_add_pd(
-            _mm256_add_pd(_mm256_mul_pd(nx, _mm256_loadu_pd(px.add(i))), _mm256_mul_pd(ny, _mm256_loadu_pd(py.add(i)))),
+            _mm256_add_pd(
+                _mm256_mul_pd(nx, _mm256_loadu_pd(px.add(i))),
+                _mm256_mul_pd(ny, _mm256_loadu_pd(py.add(i))),
+            ),
             _mm256_mul_pd(nz, _mm256_loadu_pd(pz.add(i))),
         );
         let c = _mm256_max_pd(d, zero);
@@ -162,7 +177,12 @@ fn block_sum_portable(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f
         .chunks_exact(L)
         .zip(y[..full].chunks_exact(L))
         .zip(z[..full].chunks_exact(L))
-        .zip(r[..full].chunks_exact(L).zip(g[..full].chunks_exact(L)).zip(b[..full].chunks_exact(L)));
+        .zip(
+            r[..full]
+                .chunks_exact(L)
+                .zip(g[..full].chunks_exact(L))
+                .zip(b[..full].chunks_exact(L)),
+        );
     for (((xs, ys), zs), ((rs, gs), bs)) in it {
         let xs: &[f64; L] = xs.try_into().unwrap();
         let ys: &[f64; L] = ys.try_into().unwrap();
@@ -200,7 +220,11 @@ pub struct ErrorReport {
 
 /// Per-normal relative luminance errors |E_sh − E_bf| / E_bf (normals with E_bf = 0 are
 /// skipped).
-pub fn relative_errors(sh_irradiance: &ShCoeffs, normals: &[[f64; 3]], brute: &[[f64; 3]]) -> Vec<f64> {
+pub fn relative_errors(
+    sh_irradiance: &ShCoeffs,
+    normals: &[[f64; 3]],
+    brute: &[[f64; 3]],
+) -> Vec<f64> {
     assert_eq!(sh_irradiance.kind, Kind::Irradiance);
     let k = sh::basis::normalisation(sh_irradiance.order);
     let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
@@ -219,9 +243,17 @@ pub fn relative_errors(sh_irradiance: &ShCoeffs, normals: &[[f64; 3]], brute: &[
 
 /// Summarises relative errors.
 pub fn summarise(errors: &[f64], normals: usize) -> ErrorReport {
-    let mean = if errors.is_empty() { 0.0 } else { errors.iter().sum::<f64>() / errors.len() as f64 };
+    let mean = if errors.is_empty() {
+        0.0
+    } else {
+        errors.iter().sum::<f64>() / errors.len() as f64
+    };
     let max = errors.iter().cloned().fold(0.0, f64::max);
-    ErrorReport { normals, mean_rel_error: mean, max_rel_error: max }
+    ErrorReport {
+        normals,
+        mean_rel_error: mean,
+        max_rel_error: max,
+    }
 }
 
 /// SH irradiance (from `irradiance`, any order) against brute force on the standard
@@ -229,7 +261,10 @@ pub fn summarise(errors: &[f64], normals: usize) -> ErrorReport {
 pub fn error_report(env: &EnvMap, irradiance: &ShCoeffs) -> ErrorReport {
     let normals = fibonacci_sphere(REPORT_NORMALS);
     let brute = irradiance_brute_force(env, &normals);
-    summarise(&relative_errors(irradiance, &normals, &brute), normals.len())
+    summarise(
+        &relative_errors(irradiance, &normals, &brute),
+        normals.len(),
+    )
 }
 
 /// κ_N = sup_{t∈[−1,1]} |max(0, t) − k_N(t)|, the largest error of the clamped cosine's
@@ -273,8 +308,20 @@ mod tests {
     #[test]
     fn avx_and_portable_block_sums_have_the_same_bits() {
         let n = 1003;
-        let v = |k: usize| (0..n).map(|i| (((i * 7919 + k * 104729) % 1000) as f64 / 500.0) - 1.0).collect::<Vec<_>>();
-        let t = TexelSoa { x: v(1), y: v(2), z: v(3), r: v(4), g: v(5), b: v(6), omega: v(7) };
+        let v = |k: usize| {
+            (0..n)
+                .map(|i| (((i * 7919 + k * 104729) % 1000) as f64 / 500.0) - 1.0)
+                .collect::<Vec<_>>()
+        };
+        let t = TexelSoa {
+            x: v(1),
+            y: v(2),
+            z: v(3),
+            r: v(4),
+            g: v(5),
+            b: v(6),
+            omega: v(7),
+        };
         let nrm = [0.48, 0.6, 0.64];
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: AVX checked just above.

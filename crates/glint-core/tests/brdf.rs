@@ -4,8 +4,8 @@ use glam::DVec3;
 use glint_core::brdf::material::Material;
 use glint_core::brdf::microfacet::{beckmann_d, d, fresnel_dielectric, ggx_d, Distribution};
 use glint_core::brdf::sampling::{
-    beckmann_half_vector, cosine_hemisphere, cosine_hemisphere_pdf, ggx_half_vector, ggx_visible_normal,
-    ggx_visible_normal_pdf, microfacet_reflection, microfacet_reflection_pdf,
+    beckmann_half_vector, cosine_hemisphere, cosine_hemisphere_pdf, ggx_half_vector,
+    ggx_visible_normal, ggx_visible_normal_pdf, microfacet_reflection, microfacet_reflection_pdf,
 };
 use glint_core::brdf::sequence::{hammersley, sobol_owen};
 use glint_core::brdf::shading::{shade_point_lights, PointLight};
@@ -22,7 +22,8 @@ fn hemisphere_integral(f: impl Fn(DVec3) -> f64, nt: usize, nphi: usize) -> f64 
         let sin = (1.0 - cos * cos).max(0.0).sqrt();
         for j in 0..nphi {
             let phi = 2.0 * PI * (j as f64 + 0.5) / nphi as f64;
-            s += f(DVec3::new(sin * phi.cos(), sin * phi.sin(), cos)) * dcos * 2.0 * PI / nphi as f64;
+            s += f(DVec3::new(sin * phi.cos(), sin * phi.sin(), cos)) * dcos * 2.0 * PI
+                / nphi as f64;
         }
     }
     s
@@ -34,7 +35,10 @@ fn beckmann_and_ggx_are_normalised() {
         // D depends on θ only: ∫ D cos dω = 2π ∫ D(u) u du over u = cos θ ∈ [0, 1].
         for dist in [Distribution::Beckmann, Distribution::Ggx] {
             let total = hemisphere_integral(|h| d(dist, h.z, m) * h.z, 200_000, 1);
-            assert!((total - 1.0).abs() < 1e-3, "{dist:?} m={m}: ∫D cos = {total}");
+            assert!(
+                (total - 1.0).abs() < 1e-3,
+                "{dist:?} m={m}: ∫D cos = {total}"
+            );
         }
     }
 }
@@ -51,7 +55,11 @@ fn beckmann_formula_matches_its_definition() {
 }
 
 /// Histogram test: bins in (cos θ, φ); expected counts from the pdf integrated per bin.
-fn histogram_matches_pdf(name: &str, sample: impl Fn([f64; 2]) -> Option<DVec3>, pdf: impl Fn(DVec3) -> f64) {
+fn histogram_matches_pdf(
+    name: &str,
+    sample: impl Fn([f64; 2]) -> Option<DVec3>,
+    pdf: impl Fn(DVec3) -> f64,
+) {
     let n = 400_000u32;
     let (nb_t, nb_p) = (16usize, 8usize);
     let mut hist = vec![0f64; nb_t * nb_p];
@@ -92,23 +100,37 @@ fn histogram_matches_pdf(name: &str, sample: impl Fn([f64; 2]) -> Option<DVec3>,
             let got = hist[bt * nb_p + bp];
             // Poisson noise (the QMC points do better) plus the bin-quadrature error.
             let tol = 5.0 * expected.sqrt() + 0.01 * expected + 5.0;
-            assert!((got - expected).abs() < tol, "{name}: bin ({bt},{bp}) got {got}, expected {expected:.1}");
+            assert!(
+                (got - expected).abs() < tol,
+                "{name}: bin ({bt},{bp}) got {got}, expected {expected:.1}"
+            );
         }
     }
     let inside = 1.0 - escaped as f64 / n as f64;
-    assert!((total - inside).abs() < 5e-3, "{name}: pdf integrates to {total}, samples inside {inside}");
+    assert!(
+        (total - inside).abs() < 5e-3,
+        "{name}: pdf integrates to {total}, samples inside {inside}"
+    );
 }
 
 #[test]
 fn every_sampler_matches_its_pdf() {
-    histogram_matches_pdf("cosine", |u| Some(cosine_hemisphere(u).dir), cosine_hemisphere_pdf);
+    histogram_matches_pdf(
+        "cosine",
+        |u| Some(cosine_hemisphere(u).dir),
+        cosine_hemisphere_pdf,
+    );
     for m in [0.1, 0.4, 0.9] {
         histogram_matches_pdf(
             &format!("beckmann h m={m}"),
             |u| Some(beckmann_half_vector(u, m).dir),
             |h| beckmann_d(h.z, m) * h.z,
         );
-        histogram_matches_pdf(&format!("ggx h a={m}"), |u| Some(ggx_half_vector(u, m).dir), |h| ggx_d(h.z, m) * h.z);
+        histogram_matches_pdf(
+            &format!("ggx h a={m}"),
+            |u| Some(ggx_half_vector(u, m).dir),
+            |h| ggx_d(h.z, m) * h.z,
+        );
         let wo = DVec3::new(0.6, 0.0, 0.8);
         histogram_matches_pdf(
             &format!("ggx vndf a={m}"),
@@ -134,18 +156,34 @@ fn sampler_pdfs_agree_with_returned_pdfs() {
             let s = microfacet_reflection(dist, wo, 0.35, u);
             if s.dir.z > 0.0 {
                 let p = microfacet_reflection_pdf(dist, wo, s.dir, 0.35);
-                assert!((p - s.pdf).abs() < 1e-9 * p.max(1.0), "{dist:?}: {p} vs {}", s.pdf);
+                assert!(
+                    (p - s.pdf).abs() < 1e-9 * p.max(1.0),
+                    "{dist:?}: {p} vs {}",
+                    s.pdf
+                );
             }
         }
     }
 }
 
 fn materials() -> Vec<Material> {
-    let mut v = vec![Material::Diffuse { albedo: [0.8, 0.5, 0.2] }];
+    let mut v = vec![Material::Diffuse {
+        albedo: [0.8, 0.5, 0.2],
+    }];
     for model in [Distribution::Beckmann, Distribution::Ggx] {
         for m in [1e-4, 0.05, 0.3, 1.0] {
-            v.push(Material::CookTorrance { m, f0: [0.95, 0.64, 0.54], model });
-            v.push(Material::Paper { kd: [0.5, 0.1, 0.1], ks: 1.0, m, f0: [0.04; 3], model });
+            v.push(Material::CookTorrance {
+                m,
+                f0: [0.95, 0.64, 0.54],
+                model,
+            });
+            v.push(Material::Paper {
+                kd: [0.5, 0.1, 0.1],
+                ks: 1.0,
+                m,
+                f0: [0.04; 3],
+                model,
+            });
         }
     }
     v
@@ -160,7 +198,12 @@ fn reciprocity_and_no_nan_at_grazing_angles() {
             let s = (1.0 - z * z).sqrt();
             DVec3::new(s * (2.0 * PI * u[1]).cos(), s * (2.0 * PI * u[1]).sin(), z)
         })
-        .chain([DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 1e-12).normalize(), DVec3::Z, DVec3::new(-1.0, 0.0, 0.0)])
+        .chain([
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 1e-12).normalize(),
+            DVec3::Z,
+            DVec3::new(-1.0, 0.0, 0.0),
+        ])
         .collect();
     for mat in materials() {
         for a in &dirs {
@@ -168,8 +211,14 @@ fn reciprocity_and_no_nan_at_grazing_angles() {
                 let f1 = mat.eval(*a, *b);
                 let f2 = mat.eval(*b, *a);
                 for c in 0..3 {
-                    assert!(f1[c].is_finite() && f1[c] >= 0.0, "{mat:?}: f({a},{b}) = {f1:?}");
-                    assert!((f1[c] - f2[c]).abs() <= 1e-9 * f1[c].abs().max(1e-300), "{mat:?}: reciprocity");
+                    assert!(
+                        f1[c].is_finite() && f1[c] >= 0.0,
+                        "{mat:?}: f({a},{b}) = {f1:?}"
+                    );
+                    assert!(
+                        (f1[c] - f2[c]).abs() <= 1e-9 * f1[c].abs().max(1e-300),
+                        "{mat:?}: reciprocity"
+                    );
                 }
             }
         }
@@ -194,7 +243,10 @@ fn paper_point_light_model_has_inverse_square_falloff_and_lambert_limit() {
     let white = Material::Diffuse { albedo: [1.0; 3] };
     let n = DVec3::Y;
     let v = DVec3::Y;
-    let light = |d: f64| PointLight { position: DVec3::new(0.0, d, 0.0), intensity: [10.0; 3] };
+    let light = |d: f64| PointLight {
+        position: DVec3::new(0.0, d, 0.0),
+        intensity: [10.0; 3],
+    };
     let a = shade_point_lights(&white, DVec3::ZERO, n, v, &[light(1.0)], [0.0; 3]);
     let b = shade_point_lights(&white, DVec3::ZERO, n, v, &[light(2.0)], [0.0; 3]);
     assert!((a[0] / b[0] - 4.0).abs() < 1e-12, "1/r²");
@@ -206,16 +258,36 @@ fn paper_point_light_model_has_inverse_square_falloff_and_lambert_limit() {
 #[test]
 fn material_json_errors_name_the_field() {
     let ok = serde_json::json!({"type": "cooktorrance", "m": 0.15, "f0": [0.967, 0.802, 0.325]});
-    assert!(matches!(Material::from_json(&ok, "c").unwrap(), Material::CookTorrance { .. }));
+    assert!(matches!(
+        Material::from_json(&ok, "c").unwrap(),
+        Material::CookTorrance { .. }
+    ));
     for (bad, needle) in [
-        (serde_json::json!({"type": "metal"}), "unknown material type 'metal'"),
-        (serde_json::json!({"type": "cooktorrance", "m": 0.0, "f0": 0.5}), "roughness"),
-        (serde_json::json!({"type": "cooktorrance", "m": 3.0, "f0": 0.5}), "roughness"),
-        (serde_json::json!({"type": "paper", "kd": [0.5, 0.1], "ks": 1, "m": 0.3, "f0": 0.04}), "kd"),
+        (
+            serde_json::json!({"type": "metal"}),
+            "unknown material type 'metal'",
+        ),
+        (
+            serde_json::json!({"type": "cooktorrance", "m": 0.0, "f0": 0.5}),
+            "roughness",
+        ),
+        (
+            serde_json::json!({"type": "cooktorrance", "m": 3.0, "f0": 0.5}),
+            "roughness",
+        ),
+        (
+            serde_json::json!({"type": "paper", "kd": [0.5, 0.1], "ks": 1, "m": 0.3, "f0": 0.04}),
+            "kd",
+        ),
         (serde_json::json!({"type": "dielectric"}), "ior"),
-        (serde_json::json!({"type": "cooktorrance", "m": 0.2, "f0": 0.5, "model": "phong"}), "phong"),
+        (
+            serde_json::json!({"type": "cooktorrance", "m": 0.2, "f0": 0.5, "model": "phong"}),
+            "phong",
+        ),
     ] {
-        let e = Material::from_json(&bad, "scene.json: material").unwrap_err().to_string();
+        let e = Material::from_json(&bad, "scene.json: material")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(needle) && e.starts_with("scene.json"), "{e}");
     }
 }
@@ -233,6 +305,9 @@ fn low_discrepancy_sequences_are_deterministic_and_stratified() {
             cols[(p[0] * 16.0) as usize] += 1;
             rows[(p[1] * 16.0) as usize] += 1;
         }
-        assert!(cols.iter().all(|c| *c == 1) && rows.iter().all(|c| *c == 1), "seed {seed}");
+        assert!(
+            cols.iter().all(|c| *c == 1) && rows.iter().all(|c| *c == 1),
+            "seed {seed}"
+        );
     }
 }

@@ -13,7 +13,11 @@ fn gradient(w: usize, h: usize) -> RgbImage {
     let mut img = RgbImage::new(w, h);
     for y in 0..h {
         for x in 0..w {
-            *img.get_mut(x, y) = [x as f32 * 0.5 + 0.25, y as f32 * 2.0 + 1.0, (x * y) as f32 * 0.125 + 0.5];
+            *img.get_mut(x, y) = [
+                x as f32 * 0.5 + 0.25,
+                y as f32 * 2.0 + 1.0,
+                (x * y) as f32 * 0.125 + 0.5,
+            ];
         }
     }
     img
@@ -67,16 +71,36 @@ fn every_orientation_of_the_resolution_line() {
     }
     let cases: Vec<(String, Box<dyn Fn(usize) -> (usize, usize)>)> = vec![
         (format!("-Y {h} +X {w}"), Box::new(move |i| (i % w, i / w))),
-        (format!("+Y {h} +X {w}"), Box::new(move |i| (i % w, h - 1 - i / w))),
-        (format!("-Y {h} -X {w}"), Box::new(move |i| (w - 1 - i % w, i / w))),
-        (format!("+Y {h} -X {w}"), Box::new(move |i| (w - 1 - i % w, h - 1 - i / w))),
+        (
+            format!("+Y {h} +X {w}"),
+            Box::new(move |i| (i % w, h - 1 - i / w)),
+        ),
+        (
+            format!("-Y {h} -X {w}"),
+            Box::new(move |i| (w - 1 - i % w, i / w)),
+        ),
+        (
+            format!("+Y {h} -X {w}"),
+            Box::new(move |i| (w - 1 - i % w, h - 1 - i / w)),
+        ),
         (format!("+X {w} -Y {h}"), Box::new(move |i| (i / h, i % h))),
-        (format!("-X {w} -Y {h}"), Box::new(move |i| (w - 1 - i / h, i % h))),
-        (format!("+X {w} +Y {h}"), Box::new(move |i| (i / h, h - 1 - i % h))),
-        (format!("-X {w} +Y {h}"), Box::new(move |i| (w - 1 - i / h, h - 1 - i % h))),
+        (
+            format!("-X {w} -Y {h}"),
+            Box::new(move |i| (w - 1 - i / h, i % h)),
+        ),
+        (
+            format!("+X {w} +Y {h}"),
+            Box::new(move |i| (i / h, h - 1 - i % h)),
+        ),
+        (
+            format!("-X {w} +Y {h}"),
+            Box::new(move |i| (w - 1 - i / h, h - 1 - i % h)),
+        ),
     ];
     for (res, order) in cases {
-        let back = decode_bytes(p(), &flat_hdr(&img, &res, order)).unwrap().image;
+        let back = decode_bytes(p(), &flat_hdr(&img, &res, order))
+            .unwrap()
+            .image;
         assert_eq!((back.width, back.height), (w, h), "{res}");
         for y in 0..h {
             for x in 0..w {
@@ -91,7 +115,10 @@ fn old_style_rle_repeats_the_previous_texel() {
     let mut f = b"#?RADIANCE\n\n-Y 1 +X 5\n".to_vec();
     f.extend_from_slice(&[7, 0, 0, 136, 1, 1, 1, 3, 9, 0, 0, 136]);
     let img = decode_bytes(p(), &f).unwrap().image;
-    assert_eq!(img.pixels.iter().map(|p| p[0]).collect::<Vec<_>>(), vec![7.0, 7.0, 7.0, 7.0, 9.0]);
+    assert_eq!(
+        img.pixels.iter().map(|p| p[0]).collect::<Vec<_>>(),
+        vec![7.0, 7.0, 7.0, 7.0, 9.0]
+    );
 }
 
 #[test]
@@ -111,7 +138,9 @@ fn pfm_both_byte_orders_grey_and_bottom_to_top() {
 #[test]
 fn exr_round_trip_is_exact() {
     let img = gradient(33, 17);
-    let back = decode_bytes(p(), &encode(&img, ImageFormat::Exr).unwrap()).unwrap().image;
+    let back = decode_bytes(p(), &encode(&img, ImageFormat::Exr).unwrap())
+        .unwrap()
+        .image;
     assert_eq!(back, img);
 }
 
@@ -124,7 +153,11 @@ fn png_is_srgb_decoded_to_linear() {
     assert_eq!(img.pixels[0], [0.0; 3]);
     assert!((img.pixels[1][0] - 1.0).abs() < 1e-6);
     // sRGB 188/255 = 0.737 → ((0.737+0.055)/1.055)^2.4 = 0.503
-    assert!((img.pixels[2][0] - 0.5029).abs() < 1e-3, "{}", img.pixels[2][0]);
+    assert!(
+        (img.pixels[2][0] - 0.5029).abs() < 1e-3,
+        "{}",
+        img.pixels[2][0]
+    );
 }
 
 #[test]
@@ -144,7 +177,10 @@ fn decode_err(bytes: &[u8]) -> String {
         Ok(_) => panic!("decoding should fail"),
         Err(e) => {
             let s = e.to_string();
-            assert!(s.starts_with("bad.hdr: "), "message must name the file: {s}");
+            assert!(
+                s.starts_with("bad.hdr: "),
+                "message must name the file: {s}"
+            );
             assert!(!s.contains('\n'), "one line: {s}");
             s
         }
@@ -162,7 +198,9 @@ fn bad_input_gives_clear_errors() {
     let huge = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n";
     let e = decode_bytes(Path::new("bad.hdr"), huge).unwrap_err();
     assert!(matches!(e, Error::TooLarge { .. }), "{e}");
-    assert!(e.to_string().contains("100000x100000") && e.to_string().contains(&MAX_TEXELS.to_string()));
+    assert!(
+        e.to_string().contains("100000x100000") && e.to_string().contains(&MAX_TEXELS.to_string())
+    );
     assert!(decode_err(b"#?RADIANCE\n\n-Y 2 +Z 2\n").contains("resolution"));
     assert!(decode_err(b"PF\n100000 100000\n-1.0\n").contains("exceeds"));
     assert!(decode_err(b"PF\n4 4\n-1.0\n\x00\x00").contains("truncated"));
@@ -176,10 +214,16 @@ fn exr_without_rgb_or_y_is_refused_naming_the_channels() {
         (4, 4),
         LayerAttributes::named("z"),
         Encoding::FAST_LOSSLESS,
-        AnyChannels::sort(smallvec::smallvec![AnyChannel::new("Z", FlatSamples::F32(vec![1.0; 16]))]),
+        AnyChannels::sort(smallvec::smallvec![AnyChannel::new(
+            "Z",
+            FlatSamples::F32(vec![1.0; 16])
+        )]),
     );
     let mut buf = std::io::Cursor::new(Vec::new());
-    Image::from_layer(layer).write().to_buffered(&mut buf).unwrap();
+    Image::from_layer(layer)
+        .write()
+        .to_buffered(&mut buf)
+        .unwrap();
     let s = decode_err(buf.get_ref());
     assert!(s.contains("no R,G,B or Y") && s.contains('Z'), "{s}");
 }

@@ -9,7 +9,9 @@ use std::f64::consts::PI;
 
 /// A blank map of `layout` with edge/width `size`.
 fn blank(layout: Layout, size: usize, rows: LatLongRows) -> EnvMap {
-    EnvMap::latlong(RgbImage::new(4, 2), rows).convert(layout, size, rows).unwrap()
+    EnvMap::latlong(RgbImage::new(4, 2), rows)
+        .convert(layout, size, rows)
+        .unwrap()
 }
 
 /// Fills every texel with f(texel direction).
@@ -50,7 +52,12 @@ fn solid_angles_sum_to_4pi_for_every_layout_and_odd_sizes() {
                 let env = blank(layout, size, rows);
                 let total = env.total_solid_angle();
                 let rel = (total - 4.0 * PI).abs() / (4.0 * PI);
-                assert!(rel < 1e-6, "{} size {size} {:?}: total {total}, rel err {rel:e}", layout.name(), rows);
+                assert!(
+                    rel < 1e-6,
+                    "{} size {size} {:?}: total {total}, rel err {rel:e}",
+                    layout.name(),
+                    rows
+                );
             }
         }
     }
@@ -69,16 +76,36 @@ fn constant_map_gives_only_l00_and_pi_c_irradiance() {
         let l00 = c as f64 * (4.0 * PI).sqrt();
         let rel = (sh.coeffs[0][0] - l00).abs() / l00;
         // The solid angles sum to 4π to 1e-6; the rest is f32 summation.
-        assert!(rel < 1e-6, "{}: L00 {} vs {l00}, rel {rel:e}", layout.name(), sh.coeffs[0][0]);
+        assert!(
+            rel < 1e-6,
+            "{}: L00 {} vs {l00}, rel {rel:e}",
+            layout.name(),
+            sh.coeffs[0][0]
+        );
         for (i, v) in sh.coeffs.iter().enumerate().skip(1) {
             // Texel-centre quadrature integrates Y_lm (l > 0) to zero only up to the
             // midpoint-rule error h²/24·|∂²Y| ≈ (π/256)²/24·l(l+1)·|Y| ≲ 1e-4 (l ≤ 4).
-            assert!(v[0].abs() < 1e-4 * l00, "{}: coefficient {i} = {}", layout.name(), v[0]);
+            assert!(
+                v[0].abs() < 1e-4 * l00,
+                "{}: coefficient {i} = {}",
+                layout.name(),
+                v[0]
+            );
         }
         let e = sh.to_irradiance();
-        for d in [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.6, 0.0, 0.8]] {
+        for d in [
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.6, 0.0, 0.8],
+        ] {
             let v = e.eval(d);
-            assert!((v[0] - PI * c as f64).abs() < 1e-4 * PI * c as f64, "{}: E = {}", layout.name(), v[0]);
+            assert!(
+                (v[0] - PI * c as f64).abs() < 1e-4 * PI * c as f64,
+                "{}: E = {}",
+                layout.name(),
+                v[0]
+            );
         }
     }
 }
@@ -87,7 +114,15 @@ fn constant_map_gives_only_l00_and_pi_c_irradiance() {
 fn map_equal_to_one_basis_function_recovers_it_for_every_layout() {
     let order = 4;
     for (layout, size, rows) in CASES {
-        for (l, m) in [(1usize, -1i64), (1, 1), (2, -2), (2, 0), (3, 2), (4, -3), (4, 4)] {
+        for (l, m) in [
+            (1usize, -1i64),
+            (1, 1),
+            (2, -2),
+            (2, 0),
+            (3, 2),
+            (4, -3),
+            (4, 4),
+        ] {
             let q = l * l + (l as i64 + m) as usize;
             let mut env = blank(layout, size, rows);
             fill(&mut env, |d| {
@@ -117,7 +152,9 @@ fn lcg_map(w: usize, h: usize, seed: u64) -> RgbImage {
     let mut s = seed;
     for p in &mut img.pixels {
         for c in p.iter_mut() {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             *c = ((s >> 40) as f32 / (1u64 << 24) as f32).powi(3) * 10.0;
         }
     }
@@ -135,7 +172,12 @@ fn latlong_fast_path_equals_direct_projection() {
             for (a, b) in fast.coeffs.iter().zip(&direct.coeffs) {
                 for ch in 0..3 {
                     // f32 moment lanes against f64 per-texel sums: ~1e-6 relative.
-                    assert!((a[ch] - b[ch]).abs() < 2e-6 * scale, "order {order}: {} vs {}", a[ch], b[ch]);
+                    assert!(
+                        (a[ch] - b[ch]).abs() < 2e-6 * scale,
+                        "order {order}: {} vs {}",
+                        a[ch],
+                        b[ch]
+                    );
                 }
             }
         }
@@ -147,13 +189,22 @@ fn projection_has_the_same_bits_for_one_and_two_threads() {
     let env = EnvMap::latlong(lcg_map(512, 256, 9), LatLongRows::Centre);
     let cube = env.convert(Layout::Faces, 48, LatLongRows::Centre).unwrap();
     let run = |threads: usize, e: &EnvMap| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| project(e, 8))
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| project(e, 8))
     };
     for e in [&env, &cube] {
         let a = run(1, e);
         let b = run(2, e);
         let c = run(3, e);
-        let bits = |s: &glint_core::sh::ShCoeffs| s.coeffs.iter().flat_map(|c| c.map(f64::to_bits)).collect::<Vec<_>>();
+        let bits = |s: &glint_core::sh::ShCoeffs| {
+            s.coeffs
+                .iter()
+                .flat_map(|c| c.map(f64::to_bits))
+                .collect::<Vec<_>>()
+        };
         assert_eq!(bits(&a), bits(&b));
         assert_eq!(bits(&a), bits(&c));
     }
@@ -183,7 +234,11 @@ fn rotating_coefficients_equals_projecting_the_rotated_map() {
         }
         m
     };
-    let rt = [[r2[0][0], r2[1][0], r2[2][0]], [r2[0][1], r2[1][1], r2[2][1]], [r2[0][2], r2[1][2], r2[2][2]]];
+    let rt = [
+        [r2[0][0], r2[1][0], r2[2][0]],
+        [r2[0][1], r2[1][1], r2[2][1]],
+        [r2[0][2], r2[1][2], r2[2][2]],
+    ];
     let mut env = EnvMap::latlong(RgbImage::new(512, 256), LatLongRows::Centre);
     let mut rotated = env.clone();
     fill(&mut env, |d| src.eval(d).map(|v| v as f32));
@@ -202,7 +257,12 @@ fn rotating_coefficients_equals_projecting_the_rotated_map() {
         for ch in 0..3 {
             // Both are midpoint quadratures of the same band-limited function on a 512×256
             // grid: each differs from the exact coefficient by ~h²·l(l+1)/24·|c| ≲ 1e-3·|c|.
-            assert!((x[ch] - y[ch]).abs() < 2e-3, "coefficient {i}: {} vs {}", x[ch], y[ch]);
+            assert!(
+                (x[ch] - y[ch]).abs() < 2e-3,
+                "coefficient {i}: {} vs {}",
+                x[ch],
+                y[ch]
+            );
         }
     }
 }

@@ -50,7 +50,7 @@ fn albedo_quadrature(dist: Distribution, r: f64, n_v: f64, weight: impl Fn(f64) 
                 continue;
             }
             let f = specular(dist, r, [1.0; 3], v, l)[0]; // F = 1
-            // dω_l = 4 (v·h) dω_h and dω_h = du dφ / pdf_h(θ) per unit (u, φ/2π) measure.
+                                                          // dω_l = 4 (v·h) dω_h and dω_h = du dφ / pdf_h(θ) per unit (u, φ/2π) measure.
             let dw_h = (1.0 / nt as f64) * (1.0 / np as f64) / pdf_h;
             s += f * l.z * weight(v_h) * 4.0 * v_h * dw_h;
         }
@@ -63,7 +63,17 @@ fn dfg_table_matches_numerical_integration() {
     for dist in [Distribution::Beckmann, Distribution::Ggx] {
         let lut = dfg_table(32, dist, 1024);
         let mut worst = 0.0f64;
-        for (k, (mu, r)) in [(0.9, 0.1), (0.5, 0.5), (0.2, 0.8), (0.7, 0.3), (0.35, 0.95), (0.95, 0.6)].iter().enumerate() {
+        for (k, (mu, r)) in [
+            (0.9, 0.1),
+            (0.5, 0.5),
+            (0.2, 0.8),
+            (0.7, 0.3),
+            (0.35, 0.95),
+            (0.95, 0.6),
+        ]
+        .iter()
+        .enumerate()
+        {
             let got = lut.lookup(*mu, *r);
             let a = albedo_quadrature(dist, *r, *mu, |vh| 1.0 - (1.0 - vh).powi(5));
             let b = albedo_quadrature(dist, *r, *mu, |vh| (1.0 - vh).powi(5));
@@ -72,7 +82,10 @@ fn dfg_table_matches_numerical_integration() {
                 worst = worst.max((g - x).abs());
                 // ≤ 0.5% absolute: 1024 Hammersley samples plus bilinear interpolation on
                 // a 32² table (the default 128² is finer still).
-                assert!((g - x).abs() <= 0.005, "{dist:?} point {k} (μ={mu}, r={r}): table {g} vs quadrature {x}");
+                assert!(
+                    (g - x).abs() <= 0.005,
+                    "{dist:?} point {k} (μ={mu}, r={r}): table {g} vs quadrature {x}"
+                );
             }
         }
         eprintln!("{dist:?}: worst DFG error {worst:.2e}");
@@ -91,12 +104,18 @@ fn white_furnace_with_compensation_reflects_all_energy() {
                 let e_ss = albedo_quadrature(dist, r, mu, |_| 1.0);
                 let k = multiscatter_factor([1.0; 3], lut.lookup(mu, r)[2])[0];
                 let comp = e_ss * k;
-                assert!(comp >= 0.99 && comp <= 1.01, "{dist:?} r={r} μ={mu}: compensated {comp}");
+                assert!(
+                    comp >= 0.99 && comp <= 1.01,
+                    "{dist:?} r={r} μ={mu}: compensated {comp}"
+                );
                 worst_uncomp = worst_uncomp.min(e_ss);
             }
         }
         // Without compensation a rough conductor visibly loses energy.
-        assert!(worst_uncomp < 0.8, "{dist:?}: uncompensated minimum {worst_uncomp}");
+        assert!(
+            worst_uncomp < 0.8,
+            "{dist:?}: uncompensated minimum {worst_uncomp}"
+        );
         eprintln!("{dist:?}: uncompensated minimum albedo {worst_uncomp:.3}");
     }
     // Schlick at normal incidence is F0, at grazing 1.
@@ -106,13 +125,25 @@ fn white_furnace_with_compensation_reflects_all_energy() {
 
 #[test]
 fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
-    let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else { return };
+    let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else {
+        return;
+    };
     let env = EnvMap::load(&p, LoadOptions::default()).unwrap().env;
     let t0 = Instant::now();
     let source = CubeMips::from_env(&env, 256).unwrap();
-    let (cube, rough) =
-        prefilter(&source, PrefilterParams { size: 128, samples: 1024, distribution: Distribution::Beckmann }).unwrap();
-    eprintln!("prefilter 128² (+source 256²): {:.2} s", t0.elapsed().as_secs_f64());
+    let (cube, rough) = prefilter(
+        &source,
+        PrefilterParams {
+            size: 128,
+            samples: 1024,
+            distribution: Distribution::Beckmann,
+        },
+    )
+    .unwrap();
+    eprintln!(
+        "prefilter 128² (+source 256²): {:.2} s",
+        t0.elapsed().as_secs_f64()
+    );
     let tex = texels(&env);
     // At the texels' own directions (what the bake computes); every level with a lobe.
     for level in 1..rough.len() {
@@ -132,7 +163,15 @@ fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
         }
         let mean = errs.iter().sum::<f64>() / errs.len() as f64;
         let max = errs.iter().cloned().fold(0.0, f64::max);
-        eprintln!("level {level} ({s}², m = {r:.3}): mean rel err {:.3}%, max {:.3}% over {} texels", 100.0 * mean, 100.0 * max, errs.len());
-        assert!(mean <= 0.02 && max <= 0.10, "level {level} m={r}: mean {mean}, max {max}");
+        eprintln!(
+            "level {level} ({s}², m = {r:.3}): mean rel err {:.3}%, max {:.3}% over {} texels",
+            100.0 * mean,
+            100.0 * max,
+            errs.len()
+        );
+        assert!(
+            mean <= 0.02 && max <= 0.10,
+            "level {level} m={r}: mean {mean}, max {max}"
+        );
     }
 }

@@ -44,11 +44,18 @@ fn decode_texel(format: TexelFormat, b: &[u8]) -> [f32; 3] {
 #[test]
 fn cube_with_mips_round_trips_through_the_ktx2_crate() {
     let levels = cube_levels(16);
-    for format in [TexelFormat::Rgba16f, TexelFormat::Rgba32f, TexelFormat::Rgb9e5] {
+    for format in [
+        TexelFormat::Rgba16f,
+        TexelFormat::Rgba32f,
+        TexelFormat::Rgb9e5,
+    ] {
         let bytes = encode_ktx2(&Ktx2Texture {
             format,
             levels: &levels,
-            metadata: vec![("glint.roughness".into(), "[0,0.25,0.5,0.75,1]".into()), ("KTXorientation".into(), "rd".into())],
+            metadata: vec![
+                ("glint.roughness".into(), "[0,0.25,0.5,0.75,1]".into()),
+                ("KTXorientation".into(), "rd".into()),
+            ],
         })
         .unwrap();
         let r = ktx2::Reader::new(&bytes[..]).expect("ktx2 crate parses the file");
@@ -63,35 +70,59 @@ fn cube_with_mips_round_trips_through_the_ktx2_crate() {
         assert_eq!(blocks[0].header, ktx2::DfdHeader::BASIC);
         let basic = ktx2::DfdBlockBasic::parse(blocks[0].data).unwrap();
         assert_eq!(basic.header.color_model, Some(ktx2::ColorModel::RGBSDA));
-        assert_eq!(basic.header.color_primaries, Some(ktx2::ColorPrimaries::BT709));
-        assert_eq!(basic.header.transfer_function, Some(ktx2::TransferFunction::Linear));
+        assert_eq!(
+            basic.header.color_primaries,
+            Some(ktx2::ColorPrimaries::BT709)
+        );
+        assert_eq!(
+            basic.header.transfer_function,
+            Some(ktx2::TransferFunction::Linear)
+        );
         assert_eq!(basic.header.bytes_planes[0] as usize, format.texel_bytes());
         let samples: Vec<_> = basic.sample_information().collect();
         match format {
             TexelFormat::Rgb9e5 => {
                 assert_eq!(samples.len(), 6);
-                assert_eq!((samples[1].bit_offset, samples[1].bit_length.get()), (27, 5));
+                assert_eq!(
+                    (samples[1].bit_offset, samples[1].bit_length.get()),
+                    (27, 5)
+                );
             }
             _ => {
                 assert_eq!(samples.len(), 4);
-                let bits = if format == TexelFormat::Rgba16f { 16 } else { 32 };
+                let bits = if format == TexelFormat::Rgba16f {
+                    16
+                } else {
+                    32
+                };
                 for (c, s) in samples.iter().enumerate() {
                     assert_eq!(s.bit_offset as usize, c * bits);
                     assert_eq!(s.bit_length.get() as usize, bits);
-                    assert!(s.channel_type_qualifiers.contains(ktx2::ChannelTypeQualifiers::FLOAT));
+                    assert!(s
+                        .channel_type_qualifiers
+                        .contains(ktx2::ChannelTypeQualifiers::FLOAT));
                 }
                 assert_eq!(samples[3].channel_type, 15, "alpha channel id");
             }
         }
-        let kv: Vec<(String, Vec<u8>)> = r.key_value_data().map(|(k, v)| (k.to_string(), v.to_vec())).collect();
-        assert!(kv.iter().any(|(k, v)| k == "glint.roughness" && v.starts_with(b"[0,0.25")));
+        let kv: Vec<(String, Vec<u8>)> = r
+            .key_value_data()
+            .map(|(k, v)| (k.to_string(), v.to_vec()))
+            .collect();
+        assert!(kv
+            .iter()
+            .any(|(k, v)| k == "glint.roughness" && v.starts_with(b"[0,0.25")));
         assert!(kv.windows(2).all(|w| w[0].0 <= w[1].0), "keys sorted");
         // Levels: sizes and every texel of every face.
         let lv: Vec<_> = r.levels().collect();
         assert_eq!(lv.len(), 5);
         for (k, level) in lv.iter().enumerate() {
             let s = 16 >> k;
-            assert_eq!(level.data.len(), 6 * s * s * format.texel_bytes(), "level {k} length");
+            assert_eq!(
+                level.data.len(),
+                6 * s * s * format.texel_bytes(),
+                "level {k} length"
+            );
             for f in 0..6 {
                 for i in 0..s * s {
                     let off = (f * s * s + i) * format.texel_bytes();
@@ -104,7 +135,10 @@ fn cube_with_mips_round_trips_through_the_ktx2_crate() {
                             TexelFormat::Rgba16f => want[c].abs() * 4.9e-4,
                             TexelFormat::Rgb9e5 => want[0].max(want[1]).max(want[2]) / 511.0,
                         };
-                        assert!((got[c] - want[c]).abs() <= tol, "{format:?} level {k} face {f} texel {i}: {got:?} vs {want:?}");
+                        assert!(
+                            (got[c] - want[c]).abs() <= tol,
+                            "{format:?} level {k} face {f} texel {i}: {got:?} vs {want:?}"
+                        );
                     }
                 }
             }
@@ -114,22 +148,54 @@ fn cube_with_mips_round_trips_through_the_ktx2_crate() {
 
 #[test]
 fn two_d_texture_and_bad_input() {
-    let img = RgbImage { width: 4, height: 2, pixels: (0..8).map(|i| [i as f32; 3]).collect() };
-    let bytes = encode_ktx2(&Ktx2Texture { format: TexelFormat::Rgba32f, levels: &[vec![img.clone()]], metadata: vec![] }).unwrap();
+    let img = RgbImage {
+        width: 4,
+        height: 2,
+        pixels: (0..8).map(|i| [i as f32; 3]).collect(),
+    };
+    let bytes = encode_ktx2(&Ktx2Texture {
+        format: TexelFormat::Rgba32f,
+        levels: &[vec![img.clone()]],
+        metadata: vec![],
+    })
+    .unwrap();
     let r = ktx2::Reader::new(&bytes[..]).unwrap();
-    assert_eq!((r.header().pixel_width, r.header().pixel_height, r.header().face_count), (4, 2, 1));
+    assert_eq!(
+        (
+            r.header().pixel_width,
+            r.header().pixel_height,
+            r.header().face_count
+        ),
+        (4, 2, 1)
+    );
     // A level of the wrong size, and no data, are refused.
     let bad = vec![vec![img.clone()], vec![img]];
-    assert!(encode_ktx2(&Ktx2Texture { format: TexelFormat::Rgba16f, levels: &bad, metadata: vec![] }).is_err());
-    assert!(encode_ktx2(&Ktx2Texture { format: TexelFormat::Rgba16f, levels: &[], metadata: vec![] }).is_err());
+    assert!(encode_ktx2(&Ktx2Texture {
+        format: TexelFormat::Rgba16f,
+        levels: &bad,
+        metadata: vec![]
+    })
+    .is_err());
+    assert!(encode_ktx2(&Ktx2Texture {
+        format: TexelFormat::Rgba16f,
+        levels: &[],
+        metadata: vec![]
+    })
+    .is_err());
 }
 
 #[test]
 fn rgb9e5_packing() {
     assert_eq!(unpack_rgb9e5(pack_rgb9e5([0.0; 3])), [0.0; 3]);
-    assert_eq!(unpack_rgb9e5(pack_rgb9e5([1.0, 0.5, 0.25])), [1.0, 0.5, 0.25]);
+    assert_eq!(
+        unpack_rgb9e5(pack_rgb9e5([1.0, 0.5, 0.25])),
+        [1.0, 0.5, 0.25]
+    );
     let big = unpack_rgb9e5(pack_rgb9e5([1e9, 0.0, 0.0]));
-    assert!((big[0] - 65408.0).abs() < 1.0, "clamped to the format's maximum");
+    assert!(
+        (big[0] - 65408.0).abs() < 1.0,
+        "clamped to the format's maximum"
+    );
     for v in [0.001f32, 0.37, 12.5, 60000.0] {
         let p = unpack_rgb9e5(pack_rgb9e5([v, v / 3.0, v / 7.0]));
         assert!((p[0] - v).abs() <= v / 511.0, "{v}: {p:?}");

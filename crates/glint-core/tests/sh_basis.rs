@@ -54,7 +54,12 @@ fn fast_path_matches_general_recurrence_and_constants() {
         let g = eval(2, d);
         let f = eval_order2(d);
         for i in 0..9 {
-            assert!((g[i] - f[i]).abs() < 1e-14, "coefficient {i}: {} vs {}", g[i], f[i]);
+            assert!(
+                (g[i] - f[i]).abs() < 1e-14,
+                "coefficient {i}: {} vs {}",
+                g[i],
+                f[i]
+            );
         }
         // The printed constants of DEVELOPERS.md, to their 6 digits.
         let [x, y, z] = d;
@@ -100,7 +105,11 @@ fn basis_is_orthonormal_up_to_order_8() {
     for a in 0..n {
         for b in 0..n {
             let expect = if a == b { 1.0 } else { 0.0 };
-            assert!((gram[a * n + b] - expect).abs() < 1e-12, "<Y{a}, Y{b}> = {}", gram[a * n + b]);
+            assert!(
+                (gram[a * n + b] - expect).abs() < 1e-12,
+                "<Y{a}, Y{b}> = {}",
+                gram[a * n + b]
+            );
         }
     }
 }
@@ -164,7 +173,11 @@ fn cosine_lobe_matches_numerical_funk_hecke() {
             a += 0.5 * w * t * p;
         }
         a *= 2.0 * PI;
-        assert!((a - cosine_lobe(l)).abs() < 1e-12, "A_{l}: numeric {a} vs {}", cosine_lobe(l));
+        assert!(
+            (a - cosine_lobe(l)).abs() < 1e-12,
+            "A_{l}: numeric {a} vs {}",
+            cosine_lobe(l)
+        );
     }
     assert!((cosine_lobe(0) - PI).abs() < 1e-15);
     assert!((cosine_lobe(1) - 2.0 * PI / 3.0).abs() < 1e-15);
@@ -175,7 +188,11 @@ fn cosine_lobe_matches_numerical_funk_hecke() {
 fn rh_matrix_equals_sh_irradiance() {
     let mut sh = ShCoeffs::zeros(2, Kind::Radiance);
     for (i, c) in sh.coeffs.iter_mut().enumerate() {
-        *c = [(i as f64 * 0.37).sin(), (i as f64 * 0.71).cos(), 0.1 * i as f64 - 0.3];
+        *c = [
+            (i as f64 * 0.37).sin(),
+            (i as f64 * 0.71).cos(),
+            0.1 * i as f64 - 0.3,
+        ];
     }
     let m = rh_matrices(&sh);
     let e = sh.to_irradiance();
@@ -204,7 +221,11 @@ fn rotation_satisfies_y_of_rd_equals_d_y_of_d_for_every_band() {
                     for n in 0..w {
                         acc += bands[l][m * w + n] * y[l * l + n];
                     }
-                    assert!((acc - yr[l * l + m]).abs() < 1e-11, "band {l} row {m}: {acc} vs {}", yr[l * l + m]);
+                    assert!(
+                        (acc - yr[l * l + m]).abs() < 1e-11,
+                        "band {l} row {m}: {acc} vs {}",
+                        yr[l * l + m]
+                    );
                 }
             }
         }
@@ -216,12 +237,20 @@ fn rotation_identity_and_inverse_are_exact() {
     let order = 8;
     let mut sh = ShCoeffs::zeros(order, Kind::Radiance);
     for (i, c) in sh.coeffs.iter_mut().enumerate() {
-        *c = [(i as f64).sin(), (i as f64 * 1.3).cos(), 1.0 / (1.0 + i as f64)];
+        *c = [
+            (i as f64).sin(),
+            (i as f64 * 1.3).cos(),
+            1.0 / (1.0 + i as f64),
+        ];
     }
     let id = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
     assert_eq!(rotate(&sh, id), sh, "identity must be exact");
     let r = random_rotation(99);
-    let rt = [[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]];
+    let rt = [
+        [r[0][0], r[1][0], r[2][0]],
+        [r[0][1], r[1][1], r[2][1]],
+        [r[0][2], r[1][2], r[2][2]],
+    ];
     let back = rotate(&rotate(&sh, r), rt);
     for (a, b) in back.coeffs.iter().zip(&sh.coeffs) {
         for ch in 0..3 {

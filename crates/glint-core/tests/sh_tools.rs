@@ -12,7 +12,11 @@ use std::f64::consts::PI;
 fn sample_sh(order: usize) -> ShCoeffs {
     let mut sh = ShCoeffs::zeros(order, Kind::Radiance);
     for (i, c) in sh.coeffs.iter_mut().enumerate() {
-        let v = if i == 0 { 3.0 } else { (i as f64 * 0.9).sin() * 0.8 };
+        let v = if i == 0 {
+            3.0
+        } else {
+            (i as f64 * 0.9).sin() * 0.8
+        };
         *c = [v, 0.5 * v + 0.1, -0.3 * v + 0.05];
     }
     sh
@@ -21,7 +25,9 @@ fn sample_sh(order: usize) -> ShCoeffs {
 #[test]
 fn hann_and_lanczos_weights_have_their_closed_forms() {
     let h = weights(Window::Hann, 2);
-    assert!((h[0] - 1.0).abs() < 1e-15 && (h[1] - 0.75).abs() < 1e-15 && (h[2] - 0.25).abs() < 1e-15);
+    assert!(
+        (h[0] - 1.0).abs() < 1e-15 && (h[1] - 0.75).abs() < 1e-15 && (h[2] - 0.25).abs() < 1e-15
+    );
     let l = weights(Window::Lanczos, 2);
     let sinc = |x: f64| (PI * x).sin() / (PI * x);
     assert!((l[1] - sinc(1.0 / 3.0)).abs() < 1e-15 && (l[2] - sinc(2.0 / 3.0)).abs() < 1e-15);
@@ -59,7 +65,11 @@ fn auto_window_is_the_weakest_lanczos_cutoff_that_removes_negative_irradiance() 
     let cutoff = w.cutoff.expect("a cutoff is needed");
     assert!(min_irradiance(&w.coeffs) >= 0.0);
     // Slightly weaker is negative again: the chosen cutoff is (to bisection accuracy) the weakest.
-    let weaker = sh.scaled_bands(&(0..=order).map(|l| lanczos_cutoff(l, cutoff * 1.01)).collect::<Vec<_>>());
+    let weaker = sh.scaled_bands(
+        &(0..=order)
+            .map(|l| lanczos_cutoff(l, cutoff * 1.01))
+            .collect::<Vec<_>>(),
+    );
     assert!(min_irradiance(&weaker) < 0.0);
     // A map that does not ring is left alone.
     let mut flat = ShCoeffs::zeros(order, Kind::Radiance);
@@ -119,13 +129,23 @@ fn filament_export_gives_irradiance_over_pi_in_its_shader() {
 #[test]
 fn reconstruction_projects_back_to_the_same_coefficients() {
     let sh = sample_sh(4);
-    for (layout, size) in [(Layout::LatLong, 512), (Layout::Faces, 128), (Layout::AngularProbe, 256)] {
+    for (layout, size) in [
+        (Layout::LatLong, 512),
+        (Layout::Faces, 128),
+        (Layout::AngularProbe, 256),
+    ] {
         let env = reconstruct(&sh, layout, size, LatLongRows::Centre).unwrap();
         let back = project(&env, 4);
         for (a, b) in back.coeffs.iter().zip(&sh.coeffs) {
             for ch in 0..3 {
                 // Midpoint quadrature of a band-4 function: ≲ h²·l(l+1)/24·|c| ≈ 1e-3.
-                assert!((a[ch] - b[ch]).abs() < 3e-3, "{}: {} vs {}", layout.name(), a[ch], b[ch]);
+                assert!(
+                    (a[ch] - b[ch]).abs() < 3e-3,
+                    "{}: {} vs {}",
+                    layout.name(),
+                    a[ch],
+                    b[ch]
+                );
             }
         }
     }
@@ -133,7 +153,9 @@ fn reconstruction_projects_back_to_the_same_coefficients() {
 
 #[test]
 fn conversion_between_layouts_preserves_the_lighting() {
-    let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else { return };
+    let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else {
+        return;
+    };
     let src = EnvMap::load(&p, LoadOptions::default()).unwrap().env;
     let reference = project(&src, 2);
     let l00 = reference.coeffs[0][2];
@@ -146,15 +168,30 @@ fn conversion_between_layouts_preserves_the_lighting() {
     ] {
         let conv = src.convert(layout, size, LatLongRows::Centre).unwrap();
         let sh = project(&conv, 2);
-        let worst = sh.coeffs.iter().zip(&reference.coeffs).flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs())).fold(0.0, f64::max);
+        let worst = sh
+            .coeffs
+            .iter()
+            .zip(&reference.coeffs)
+            .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
+            .fold(0.0, f64::max);
         // Box-filtered bilinear resampling, as the shared derived files (≤ 0.25% of L00).
-        assert!(worst < 0.003 * l00, "{}: {worst} vs L00 {l00}", layout.name());
+        assert!(
+            worst < 0.003 * l00,
+            "{}: {worst} vs L00 {l00}",
+            layout.name()
+        );
         // Writing and re-reading the layout's own files gives the same map.
         for (name, img) in conv.to_files() {
             if name.is_none() && layout != Layout::LatLong {
-                let back = EnvMap::from_image(std::path::Path::new("x"), img, None, LatLongRows::Centre).unwrap();
+                let back =
+                    EnvMap::from_image(std::path::Path::new("x"), img, None, LatLongRows::Centre)
+                        .unwrap();
                 assert_eq!(back.layout(), layout);
-                assert!(back.images() == conv.images(), "{}: cross/probe round trip", layout.name());
+                assert!(
+                    back.images() == conv.images(),
+                    "{}: cross/probe round trip",
+                    layout.name()
+                );
             }
         }
     }
@@ -186,13 +223,19 @@ fn bilinear_lookup_hits_texel_values_at_texel_centres() {
 #[test]
 fn cube_and_probe_mappings_invert_their_directions() {
     for layout in [Layout::Faces, Layout::AngularProbe] {
-        let env = EnvMap::latlong(glint_core::RgbImage::new(4, 2), LatLongRows::Centre).convert(layout, 32, LatLongRows::Centre).unwrap();
+        let env = EnvMap::latlong(glint_core::RgbImage::new(4, 2), LatLongRows::Centre)
+            .convert(layout, 32, LatLongRows::Centre)
+            .unwrap();
         for k in 0..env.images().len() {
             for (x, y) in [(0.0, 0.0), (5.0, 17.0), (31.0, 31.0), (16.0, 3.0)] {
                 if let Some(d) = env.direction_of(k, x, y) {
                     let (k2, x2, y2) = env.texel_of(d);
                     assert_eq!(k2, k);
-                    assert!((x2 - x).abs() < 1e-9 && (y2 - y).abs() < 1e-9, "{}: ({x},{y}) → ({x2},{y2})", layout.name());
+                    assert!(
+                        (x2 - x).abs() < 1e-9 && (y2 - y).abs() < 1e-9,
+                        "{}: ({x},{y}) → ({x2},{y2})",
+                        layout.name()
+                    );
                 }
             }
         }

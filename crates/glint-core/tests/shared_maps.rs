@@ -23,14 +23,20 @@ const MAPS: [&str; 10] = [
     "polyhaven_night.hdr",
 ];
 
-fn load(rel: &str, rows: LatLongRows, layout: Option<Layout>) -> Option<glint_core::envmap::Loaded> {
+fn load(
+    rel: &str,
+    rows: LatLongRows,
+    layout: Option<Layout>,
+) -> Option<glint_core::envmap::Loaded> {
     let p = shared_file(rel)?;
     Some(EnvMap::load(&p, LoadOptions { layout, rows }).unwrap_or_else(|e| panic!("{rel}: {e}")))
 }
 
 #[test]
 fn derived_layouts_match_the_latlong_read_with_rows_on_the_poles() {
-    let Some(src) = load("data/hdr/royal_esplanade_1k.hdr", LatLongRows::Poles, None) else { return };
+    let Some(src) = load("data/hdr/royal_esplanade_1k.hdr", LatLongRows::Poles, None) else {
+        return;
+    };
     let reference = project(&src.env, 2);
     let l00 = reference.coeffs[0].iter().cloned().fold(0.0, f64::max);
     let files = [
@@ -42,7 +48,9 @@ fn derived_layouts_match_the_latlong_read_with_rows_on_the_poles() {
         ("data/derived/royal_esplanade_1k.pfm", Layout::LatLong),
     ];
     for (rel, layout) in files {
-        let Some(d) = load(rel, LatLongRows::Poles, None) else { return };
+        let Some(d) = load(rel, LatLongRows::Poles, None) else {
+            return;
+        };
         assert_eq!(d.env.layout(), layout, "{rel}: detected layout");
         let sh = project(&d.env, 2);
         let mut worst = 0.0f64;
@@ -51,21 +59,37 @@ fn derived_layouts_match_the_latlong_read_with_rows_on_the_poles() {
                 worst = worst.max((a[ch] - b[ch]).abs());
             }
         }
-        eprintln!("{rel}: max |ΔL| = {worst:.5} = {:.4}% of L00", 100.0 * worst / l00);
+        eprintln!(
+            "{rel}: max |ΔL| = {worst:.5} = {:.4}% of L00",
+            100.0 * worst / l00
+        );
         // LAYOUTS.md: resampling moved the SH by ≤ 0.25% of L00; 0.3% is the bound.
-        assert!(worst < 0.003 * l00, "{rel}: max coefficient difference {worst} > 0.3% of L00 {l00}");
+        assert!(
+            worst < 0.003 * l00,
+            "{rel}: max coefficient difference {worst} > 0.3% of L00 {l00}"
+        );
     }
     // The same file read with texel-centre rows differs by ~1.7% (LAYOUTS.md): the option matters.
     let centre = load("data/hdr/royal_esplanade_1k.hdr", LatLongRows::Centre, None).unwrap();
     let shc = project(&centre.env, 2);
-    let diff = shc.coeffs.iter().zip(&reference.coeffs).map(|(a, b)| (a[0] - b[0]).abs()).fold(0.0, f64::max);
-    assert!(diff > 0.01 * l00, "row placement should move SH by ~1.7% of L00, moved {diff}");
+    let diff = shc
+        .coeffs
+        .iter()
+        .zip(&reference.coeffs)
+        .map(|(a, b)| (a[0] - b[0]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        diff > 0.01 * l00,
+        "row placement should move SH by ~1.7% of L00, moved {diff}"
+    );
 }
 
 #[test]
 fn shared_layouts_sh_json_agrees_with_our_projection() {
     // layouts_sh.json was made by an independent (Python) integration of the same files.
-    let Some(p) = shared_file("data/derived/layouts_sh.json") else { return };
+    let Some(p) = shared_file("data/derived/layouts_sh.json") else {
+        return;
+    };
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap();
     let expect = &json["sh_source_texel_centre_convention"];
     let src = load("data/hdr/royal_esplanade_1k.hdr", LatLongRows::Centre, None).unwrap();
@@ -74,7 +98,11 @@ fn shared_layouts_sh_json_agrees_with_our_projection() {
         for ch in 0..3 {
             let e = expect[i][ch].as_f64().unwrap();
             // The file prints 6 decimals; our f32 moments add ~1e-6 relative.
-            assert!((sh.coeffs[i][ch] - e).abs() < 2e-5 + 1e-5 * e.abs(), "coefficient {i}/{ch}: {} vs {e}", sh.coeffs[i][ch]);
+            assert!(
+                (sh.coeffs[i][ch] - e).abs() < 2e-5 + 1e-5 * e.abs(),
+                "coefficient {i}/{ch}: {} vs {e}",
+                sh.coeffs[i][ch]
+            );
         }
     }
 }
@@ -82,19 +110,32 @@ fn shared_layouts_sh_json_agrees_with_our_projection() {
 #[test]
 fn dwab_exr_decodes_with_negative_texels_reported() {
     for rel in ["data/hdr/dwab/sky.exr", "data/hdr/dwab/sunset.exr"] {
-        let Some(d) = load(rel, LatLongRows::Centre, None) else { return };
+        let Some(d) = load(rel, LatLongRows::Centre, None) else {
+            return;
+        };
         assert_eq!((d.width, d.height), (512, 256));
         assert!(d.invalid_texels > 0, "{rel}: the file has negative texels");
-        assert!(d.env.images()[0].pixels.iter().all(|p| p.iter().all(|c| c.is_finite() && *c >= 0.0)));
+        assert!(d.env.images()[0]
+            .pixels
+            .iter()
+            .all(|p| p.iter().all(|c| c.is_finite() && *c >= 0.0)));
     }
 }
 
 #[test]
 fn exr_and_pfm_copies_are_bit_identical_to_the_hdr() {
-    let Some(h) = load("data/hdr/royal_esplanade_1k.hdr", LatLongRows::Centre, None) else { return };
-    for rel in ["data/derived/royal_esplanade_1k_zip.exr", "data/derived/royal_esplanade_1k.pfm"] {
+    let Some(h) = load("data/hdr/royal_esplanade_1k.hdr", LatLongRows::Centre, None) else {
+        return;
+    };
+    for rel in [
+        "data/derived/royal_esplanade_1k_zip.exr",
+        "data/derived/royal_esplanade_1k.pfm",
+    ] {
         let d = load(rel, LatLongRows::Centre, None).unwrap();
-        assert!(d.env.images()[0] == h.env.images()[0], "{rel} differs from the .hdr");
+        assert!(
+            d.env.images()[0] == h.env.images()[0],
+            "{rel} differs from the .hdr"
+        );
     }
 }
 
@@ -111,7 +152,9 @@ fn sh_irradiance_against_brute_force_on_every_map() {
     let normals = fibonacci_sphere(REPORT_NORMALS);
     println!("map | order | mean rel err | max rel err | bound kappa_N*Phi/min E");
     for name in MAPS {
-        let Some(d) = load(&format!("data/hdr/{name}"), LatLongRows::Centre, None) else { return };
+        let Some(d) = load(&format!("data/hdr/{name}"), LatLongRows::Centre, None) else {
+            return;
+        };
         let t = texels(&d.env);
         let brute = irradiance_brute_force_texels(&t, &normals);
         let phi = luminance(radiant_integral(&t));
@@ -145,14 +188,21 @@ fn sh_irradiance_against_brute_force_on_every_map() {
         }
         // Truncation error falls with each even band added (A_l = 0 for odd l > 1).
         for w in means.windows(2) {
-            assert!(w[1] < w[0], "{name}: mean error must fall with order ({means:?})");
+            assert!(
+                w[1] < w[0],
+                "{name}: mean error must fall with order ({means:?})"
+            );
         }
         if name == "polyhaven_studio.hdr" || name == "royal_esplanade_1k.hdr" {
             // Small bright sources over a dark surround: where E(n) is small the SH9 ringing
             // of the bright lobe dominates; the relative error there is tens of percent.
             let e2 = sh8.truncated(2).to_irradiance();
             let r = summarise(&relative_errors(&e2, &normals, &brute), normals.len());
-            assert!(r.max_rel_error > 0.2, "{name}: SH9 max relative error {} (expected large)", r.max_rel_error);
+            assert!(
+                r.max_rel_error > 0.2,
+                "{name}: SH9 max relative error {} (expected large)",
+                r.max_rel_error
+            );
         }
     }
 }

@@ -139,10 +139,16 @@ fn model(m: ModelArg) -> Distribution {
 
 fn check(args: &BakeArgs) -> Result<()> {
     if args.size == 0 || !args.size.is_power_of_two() || args.size > 4096 {
-        bail!("--size {} must be a power of two in 1..=4096 (zero-size cubes are invalid)", args.size);
+        bail!(
+            "--size {} must be a power of two in 1..=4096 (zero-size cubes are invalid)",
+            args.size
+        );
     }
     if args.irradiance_size == 0 || args.irradiance_size > 1024 {
-        bail!("--irradiance-size {} must be in 1..=1024", args.irradiance_size);
+        bail!(
+            "--irradiance-size {} must be in 1..=1024",
+            args.irradiance_size
+        );
     }
     if args.samples == 0 || args.samples > 1 << 20 {
         bail!("--samples {} must be in 1..=1048576", args.samples);
@@ -171,9 +177,19 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
     pb.set_message("specular prefilter");
     let t = Instant::now();
     // The source: a cube at least as fine as the map (power of two nearest its density).
-    let density = ((env.texel_count() as f64 / 6.0).sqrt()).log2().round().exp2() as usize;
+    let density = ((env.texel_count() as f64 / 6.0).sqrt())
+        .log2()
+        .round()
+        .exp2() as usize;
     let source = CubeMips::from_env(env, density.max(args.size).min(2048))?;
-    let (specular, roughness) = prefilter(&source, PrefilterParams { size: args.size, samples: args.samples, distribution: dist })?;
+    let (specular, roughness) = prefilter(
+        &source,
+        PrefilterParams {
+            size: args.size,
+            samples: args.samples,
+            distribution: dist,
+        },
+    )?;
     let specular_ms = ms(t);
     pb.set_message("DFG table");
     let t = Instant::now();
@@ -187,7 +203,14 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
         specular,
         roughness,
         dfg,
-        timings: Timings { sh_ms, report_ms, irradiance_ms, specular_ms, dfg_ms, ..Default::default() },
+        timings: Timings {
+            sh_ms,
+            report_ms,
+            irradiance_ms,
+            specular_ms,
+            dfg_ms,
+            ..Default::default()
+        },
     })
 }
 
@@ -201,7 +224,11 @@ fn texel_format(f: FormatArg) -> TexelFormat {
 
 fn dfg_image(dfg: &DfgTable) -> RgbImage {
     let n = dfg.size;
-    RgbImage { width: n, height: n, pixels: dfg.data.iter().map(|v| v.map(|c| c as f32)).collect() }
+    RgbImage {
+        width: n,
+        height: n,
+        pixels: dfg.data.iter().map(|v| v.map(|c| c as f32)).collect(),
+    }
 }
 
 pub fn run(args: BakeArgs) -> Result<()> {
@@ -210,7 +237,10 @@ pub fn run(args: BakeArgs) -> Result<()> {
     let t = Instant::now();
     let loaded = EnvMap::load(
         &args.input,
-        LoadOptions { layout: args.layout.map(Layout::from), rows: args.latlong_rows.into() },
+        LoadOptions {
+            layout: args.layout.map(Layout::from),
+            rows: args.latlong_rows.into(),
+        },
     )?;
     if loaded.invalid_texels > 0 {
         eprintln!(
@@ -220,8 +250,12 @@ pub fn run(args: BakeArgs) -> Result<()> {
         );
     }
     let decode_ms = ms(t);
-    std::fs::create_dir_all(&args.output)
-        .with_context(|| format!("{}: cannot create the output directory", args.output.display()))?;
+    std::fs::create_dir_all(&args.output).with_context(|| {
+        format!(
+            "{}: cannot create the output directory",
+            args.output.display()
+        )
+    })?;
     let mut b = compute(&args, &loaded.env, args.quiet)?;
     b.timings.decode_ms = decode_ms;
     let t = Instant::now();
@@ -229,7 +263,10 @@ pub fn run(args: BakeArgs) -> Result<()> {
     let fmt = texel_format(args.format);
     let meta = |extra: Vec<(String, String)>| {
         let mut m = vec![
-            ("KTXwriter".to_string(), format!("glint {}", env!("CARGO_PKG_VERSION"))),
+            (
+                "KTXwriter".to_string(),
+                format!("glint {}", env!("CARGO_PKG_VERSION")),
+            ),
             ("KTXorientation".to_string(), "rd".to_string()),
         ];
         m.extend(extra);
@@ -246,7 +283,10 @@ pub fn run(args: BakeArgs) -> Result<()> {
                 metadata: meta(vec![
                     ("glint.roughness".into(), rough_json.clone()),
                     ("glint.model".into(), model_name.into()),
-                    ("glint.roughness_mapping".into(), "level k of L: r = k/(L-1); Beckmann m or GGX alpha = r".into()),
+                    (
+                        "glint.roughness_mapping".into(),
+                        "level k of L: r = k/(L-1); Beckmann m or GGX alpha = r".into(),
+                    ),
                 ]),
             })?,
         ),
@@ -255,7 +295,10 @@ pub fn run(args: BakeArgs) -> Result<()> {
             encode_ktx2(&Ktx2Texture {
                 format: fmt,
                 levels: std::slice::from_ref(&b.irradiance),
-                metadata: meta(vec![("glint.content".into(), "irradiance E(n) from order-2 SH, negative clamped to 0".into())]),
+                metadata: meta(vec![(
+                    "glint.content".into(),
+                    "irradiance E(n) from order-2 SH, negative clamped to 0".into(),
+                )]),
             })?,
         ),
         (
@@ -289,16 +332,25 @@ pub fn run(args: BakeArgs) -> Result<()> {
         invalid_texels: loaded.invalid_texels,
         report: Some(b.sh_report.clone()),
     };
-    write_atomic(&out("sh.json"), (serde_json::to_string_pretty(&sh_json)? + "\n").as_bytes())?;
+    write_atomic(
+        &out("sh.json"),
+        (serde_json::to_string_pretty(&sh_json)? + "\n").as_bytes(),
+    )?;
     names.push("sh.json");
     if args.previews {
         for (k, level) in b.specular.levels.iter().enumerate() {
             let cube = EnvMap::cube(level.clone(), Layout::CrossHorizontal)?;
             let img = &cube.to_files()[0].1;
-            write_atomic(&out(&format!("preview_specular_{k}.exr")), &encode(img, ImageFormat::Exr)?)?;
+            write_atomic(
+                &out(&format!("preview_specular_{k}.exr")),
+                &encode(img, ImageFormat::Exr)?,
+            )?;
         }
         let cube = EnvMap::cube(b.irradiance.clone(), Layout::CrossHorizontal)?;
-        write_atomic(&out("preview_irradiance.exr"), &encode(&cube.to_files()[0].1, ImageFormat::Exr)?)?;
+        write_atomic(
+            &out("preview_irradiance.exr"),
+            &encode(&cube.to_files()[0].1, ImageFormat::Exr)?,
+        )?;
         names.push("preview_*.exr");
     }
     b.timings.write_ms = ms(t);
@@ -324,7 +376,10 @@ pub fn run(args: BakeArgs) -> Result<()> {
         invalid_texels: loaded.invalid_texels,
         files: names,
     };
-    write_atomic(&out("bake.json"), (serde_json::to_string_pretty(&json)? + "\n").as_bytes())?;
+    write_atomic(
+        &out("bake.json"),
+        (serde_json::to_string_pretty(&json)? + "\n").as_bytes(),
+    )?;
     if !args.quiet {
         eprintln!(
             "baked {} in {:.0} ms (SH {:.0}, irradiance {:.0}, specular {:.0}, DFG {:.0}) → {}",
@@ -341,7 +396,8 @@ pub fn run(args: BakeArgs) -> Result<()> {
 }
 
 /// How the DFG texture is laid out (also in the files' metadata).
-pub const DFG_LAYOUT: &str = "R = A (F0 scale), G = B (F0 bias), B = E_ss (single-scatter albedo, F = 1); \
+pub const DFG_LAYOUT: &str =
+    "R = A (F0 scale), G = B (F0 bias), B = E_ss (single-scatter albedo, F = 1); \
 texel (i, j): N.V = i/(N-1), roughness = j/(N-1), row 0 at the top";
 
 /// For `glint bench bake`.

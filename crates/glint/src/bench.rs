@@ -83,8 +83,17 @@ fn synthetic_map(w: usize, h: usize) -> RgbImage {
             s ^= s << 17;
             let n = (s >> 40) as f32 / (1u64 << 24) as f32;
             let sky = 1.0 - y as f32 / h as f32;
-            let sun = if (x as i64 - (w / 3) as i64).abs() < 6 && (y as i64 - (h / 4) as i64).abs() < 6 { 5e4 } else { 0.0 };
-            *img.get_mut(x, y) = [sky * 0.6 + 0.1 * n + sun, sky * 0.8 + 0.1 * n + sun, sky + 0.1 * n + sun];
+            let sun =
+                if (x as i64 - (w / 3) as i64).abs() < 6 && (y as i64 - (h / 4) as i64).abs() < 6 {
+                    5e4
+                } else {
+                    0.0
+                };
+            *img.get_mut(x, y) = [
+                sky * 0.6 + 0.1 * n + sun,
+                sky * 0.8 + 0.1 * n + sun,
+                sky + 0.1 * n + sun,
+            ];
         }
     }
     img
@@ -93,7 +102,12 @@ fn synthetic_map(w: usize, h: usize) -> RgbImage {
 pub fn run(args: BenchArgs) -> Result<()> {
     match args.what {
         BenchWhat::Sh { json, reps } => bench_sh(json, reps.max(3)),
-        BenchWhat::Bake { json, reps, input, peer } => bench_bake(json, reps.max(1), input, peer),
+        BenchWhat::Bake {
+            json,
+            reps,
+            input,
+            peer,
+        } => bench_bake(json, reps.max(1), input, peer),
     }
 }
 
@@ -115,7 +129,14 @@ fn bench_sh(json: bool, reps: usize) -> Result<()> {
                 tp.push(t.elapsed().as_secs_f64() * 1e3);
             }
             let (p, s) = (median(tp), median(ts));
-            cases.push(ShCase { width: w, height: h, order, project_ms: p, stream_ms: s, ratio: p / s });
+            cases.push(ShCase {
+                width: w,
+                height: h,
+                order,
+                project_ms: p,
+                stream_ms: s,
+                ratio: p / s,
+            });
         }
     }
     let threads = rayon::current_num_threads();
@@ -123,7 +144,10 @@ fn bench_sh(json: bool, reps: usize) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&ShBench { cases })?);
     } else {
         println!("SH projection vs streaming sum ({threads} threads, median of {reps})");
-        println!("{:>10} {:>6} {:>12} {:>12} {:>7}", "size", "order", "project ms", "stream ms", "ratio");
+        println!(
+            "{:>10} {:>6} {:>12} {:>12} {:>7}",
+            "size", "order", "project ms", "stream ms", "ratio"
+        );
         for c in &cases {
             println!(
                 "{:>10} {:>6} {:>12.3} {:>12.3} {:>7.2}",
@@ -196,7 +220,10 @@ fn accuracy_of(
             let d = glint_core::envmap::cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
             let want = prefiltered_reference(env, &tex, to_env_frame(d), roughness(k), dist);
             let got = faces[f].get(x, y).map(|v| v as f64);
-            let (g, w) = (glint_core::reference::luminance(got), glint_core::reference::luminance(want));
+            let (g, w) = (
+                glint_core::reference::luminance(got),
+                glint_core::reference::luminance(want),
+            );
             if w > 0.0 {
                 errs.push((g - w).abs() / w);
             }
@@ -225,7 +252,10 @@ fn read_ktx2_cube(path: &std::path::Path) -> Option<Vec<Vec<RgbImage>>> {
             let mut img = RgbImage::new(s, s);
             for (i, p) in img.pixels.iter_mut().enumerate() {
                 let o = ((f * s * s) + i) * 8;
-                let c = |j: usize| half::f16::from_le_bytes([level.data[o + 2 * j], level.data[o + 2 * j + 1]]).to_f32();
+                let c = |j: usize| {
+                    half::f16::from_le_bytes([level.data[o + 2 * j], level.data[o + 2 * j + 1]])
+                        .to_f32()
+                };
                 *p = [c(0), c(1), c(2)];
             }
             faces.push(img);
@@ -235,9 +265,19 @@ fn read_ktx2_cube(path: &std::path::Path) -> Option<Vec<Vec<RgbImage>>> {
     Some(out)
 }
 
-pub fn bench_bake(json: bool, reps: usize, input: Option<std::path::PathBuf>, peer: bool) -> Result<()> {
+pub fn bench_bake(
+    json: bool,
+    reps: usize,
+    input: Option<std::path::PathBuf>,
+    peer: bool,
+) -> Result<()> {
     use crate::bake::{bench_args, compute};
-    let input = input.unwrap_or_else(|| std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/venice_sunset_1k.hdr")));
+    let input = input.unwrap_or_else(|| {
+        std::path::PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/venice_sunset_1k.hdr"
+        ))
+    });
     let args = bench_args(&input);
     let env = EnvMap::load(&input, Default::default())?.env;
     let mut runs = vec![];
@@ -248,7 +288,11 @@ pub fn bench_bake(json: bool, reps: usize, input: Option<std::path::PathBuf>, pe
         input.display(),
         peer_dir.display()
     );
-    let have_peer = peer && std::process::Command::new("forge-ibl-bake").arg("--help").output().is_ok();
+    let have_peer = peer
+        && std::process::Command::new("forge-ibl-bake")
+            .arg("--help")
+            .output()
+            .is_ok();
     for _ in 0..reps {
         let t = Instant::now();
         let b = compute(&args, &env, true)?;
@@ -257,17 +301,37 @@ pub fn bench_bake(json: bool, reps: usize, input: Option<std::path::PathBuf>, pe
         if have_peer {
             let t = Instant::now();
             let st = std::process::Command::new("forge-ibl-bake")
-                .args(["--input", &input.to_string_lossy(), "--out", &peer_dir.to_string_lossy()])
-                .args(["--specular-size", "256", "--samples", "1024", "--lut-size", "128"])
+                .args([
+                    "--input",
+                    &input.to_string_lossy(),
+                    "--out",
+                    &peer_dir.to_string_lossy(),
+                ])
+                .args([
+                    "--specular-size",
+                    "256",
+                    "--samples",
+                    "1024",
+                    "--lut-size",
+                    "128",
+                ])
                 .output()?;
             if st.status.success() {
                 peer_ms.push(t.elapsed().as_secs_f64() * 1e3);
             }
         }
     }
-    let med = |f: &dyn Fn(&crate::bake::Bundle, f64) -> f64| median(runs.iter().map(|(b, t)| f(b, *t)).collect());
+    let med = |f: &dyn Fn(&crate::bake::Bundle, f64) -> f64| {
+        median(runs.iter().map(|(b, t)| f(b, *t)).collect())
+    };
     let last = &runs.last().unwrap().0;
-    let ours = accuracy_of(&env, &last.specular.levels, |k| last.roughness[k], glint_core::brdf::Distribution::Beckmann, |d| d);
+    let ours = accuracy_of(
+        &env,
+        &last.specular.levels,
+        |k| last.roughness[k],
+        glint_core::brdf::Distribution::Beckmann,
+        |d| d,
+    );
     let total_ms = med(&|_, t| t);
     let peer_result = if !peer_ms.is_empty() {
         let p = median(peer_ms);
@@ -284,7 +348,12 @@ pub fn bench_bake(json: bool, reps: usize, input: Option<std::path::PathBuf>, pe
             )
         });
         let _ = std::fs::remove_dir_all(&peer_dir);
-        Some(PeerBench { command: peer_cmd, total_ms: p, speedup: p / total_ms, accuracy: acc })
+        Some(PeerBench {
+            command: peer_cmd,
+            total_ms: p,
+            speedup: p / total_ms,
+            accuracy: acc,
+        })
     } else {
         None
     };
@@ -306,10 +375,18 @@ pub fn bench_bake(json: bool, reps: usize, input: Option<std::path::PathBuf>, pe
     if json {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        println!("bake of {} to a {}² cube, {} samples, {}² DFG (median of {reps})", out.input, out.size, out.samples, out.lut_size);
+        println!(
+            "bake of {} to a {}² cube, {} samples, {}² DFG (median of {reps})",
+            out.input, out.size, out.samples, out.lut_size
+        );
         println!("  SH {:.1} ms, SH report {:.1} ms, irradiance {:.1} ms, specular {:.1} ms, DFG {:.1} ms; total {:.1} ms",
             out.sh_ms, out.report_ms, out.irradiance_ms, out.specular_ms, out.dfg_ms, out.total_ms);
-        println!("  specular vs brute force: mean {:.3}%, max {:.3}% ({} texels)", 100.0 * ours.mean_rel_error, 100.0 * ours.max_rel_error, ours.texels);
+        println!(
+            "  specular vs brute force: mean {:.3}%, max {:.3}% ({} texels)",
+            100.0 * ours.mean_rel_error,
+            100.0 * ours.max_rel_error,
+            ours.texels
+        );
         match &out.peer {
             Some(p) => {
                 println!("  peer `{}`: {:.1} ms → glint is {:.1}× faster", p.command, p.total_ms, p.speedup);

@@ -30,9 +30,19 @@ pub struct ConvertArgs {
 
 pub fn run(a: ConvertArgs) -> Result<()> {
     let rows = a.latlong_rows.into();
-    let loaded = EnvMap::load(&a.input, LoadOptions { layout: a.in_layout.map(Layout::from), rows })?;
+    let loaded = EnvMap::load(
+        &a.input,
+        LoadOptions {
+            layout: a.in_layout.map(Layout::from),
+            rows,
+        },
+    )?;
     if loaded.invalid_texels > 0 {
-        eprintln!("warning: {}: {} invalid texels set to 0", a.input.display(), loaded.invalid_texels);
+        eprintln!(
+            "warning: {}: {} invalid texels set to 0",
+            a.input.display(),
+            loaded.invalid_texels
+        );
     }
     let layout: Layout = a.layout.into();
     let out = loaded.env.convert(layout, a.size, rows)?;
@@ -44,10 +54,15 @@ pub fn run(a: ConvertArgs) -> Result<()> {
         } else if a.output.is_dir() {
             a.output.join("{face}.hdr").to_string_lossy().to_string()
         } else {
-            bail!("{}: for --layout faces give a directory or a path containing {{face}}", a.output.display());
+            bail!(
+                "{}: for --layout faces give a directory or a path containing {{face}}",
+                a.output.display()
+            );
         };
         // Check the format once before writing any face.
-        glint_core::encode::ImageFormat::from_path(std::path::Path::new(&pattern.replace("{face}", "px")))?;
+        glint_core::encode::ImageFormat::from_path(std::path::Path::new(
+            &pattern.replace("{face}", "px"),
+        ))?;
         for (name, img) in files {
             let p = PathBuf::from(pattern.replace("{face}", name.unwrap_or("face")));
             save(&img, &p)?;

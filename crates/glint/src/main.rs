@@ -13,8 +13,12 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "glint", version, about = "Physically based image-based lighting: SH lighting, \
-prefiltered reflections and reference renders from HDR environment maps")]
+#[command(
+    name = "glint",
+    version,
+    about = "Physically based image-based lighting: SH lighting, \
+prefiltered reflections and reference renders from HDR environment maps"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

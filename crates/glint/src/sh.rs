@@ -146,7 +146,10 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
     pb.set_message(format!("decoding {}", args.input.display()));
     let loaded = EnvMap::load(
         &args.input,
-        LoadOptions { layout: args.layout.map(Layout::from), rows: args.latlong_rows.into() },
+        LoadOptions {
+            layout: args.layout.map(Layout::from),
+            rows: args.latlong_rows.into(),
+        },
     )?;
     if loaded.invalid_texels > 0 {
         pb.suspend(|| {
@@ -165,13 +168,21 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         WindowArg::Auto => Window::Auto,
     };
     // Project to order 8 when a report is asked for (it lists every order); truncate after.
-    let proj_order = if args.report { 8.max(args.order) } else { args.order };
+    let proj_order = if args.report {
+        8.max(args.order)
+    } else {
+        args.order
+    };
     let mut full = sh::project(&loaded.env, proj_order);
     if args.rotate_y != 0.0 {
         full = sh::rotate::rotate(&full, sh::rotate::rotation_y(args.rotate_y));
     }
     let radiance = sh::window::apply(&full.truncated(args.order), window).coeffs;
-    let out = if args.irradiance { radiance.to_irradiance() } else { radiance.clone() };
+    let out = if args.irradiance {
+        radiance.to_irradiance()
+    } else {
+        radiance.clone()
+    };
 
     let mut per_order = vec![];
     let report = if args.report {
@@ -197,10 +208,19 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         bar.finish_and_clear();
         for order in [0usize, 1, 2, 4, 6, 8] {
             let e = full.truncated(order).to_irradiance();
-            per_order.push((order, reference::summarise(&reference::relative_errors(&e, &normals, &brute), normals.len())));
+            per_order.push((
+                order,
+                reference::summarise(
+                    &reference::relative_errors(&e, &normals, &brute),
+                    normals.len(),
+                ),
+            ));
         }
         let chosen = radiance.to_irradiance();
-        Some(reference::summarise(&reference::relative_errors(&chosen, &normals, &brute), normals.len()))
+        Some(reference::summarise(
+            &reference::relative_errors(&chosen, &normals, &brute),
+            normals.len(),
+        ))
     } else {
         pb.finish_and_clear();
         None
@@ -220,7 +240,11 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         invalid_texels: img.invalid_texels,
         report,
     };
-    Ok(ShResult { json, radiance, per_order })
+    Ok(ShResult {
+        json,
+        radiance,
+        per_order,
+    })
 }
 
 fn coefficient_label(i: usize) -> String {
@@ -231,7 +255,10 @@ fn coefficient_label(i: usize) -> String {
 
 pub fn run(args: ShArgs) -> Result<()> {
     if matches!(args.format, FormatArg::Three | FormatArg::Filament) && args.order != 2 {
-        bail!("--format {:?} holds bands 0..2 only: use --order 2", args.format);
+        bail!(
+            "--format {:?} holds bands 0..2 only: use --order 2",
+            args.format
+        );
     }
     if args.format == FormatArg::Three && args.irradiance {
         bail!("--format three takes radiance coefficients (three.js applies the cosine lobe itself): drop --irradiance");
@@ -262,7 +289,13 @@ pub fn run(args: ShArgs) -> Result<()> {
                 s += &format!("invalid texels set to 0: {}\n", j.invalid_texels);
             }
             for (i, c) in j.coefficients.iter().enumerate() {
-                s += &format!("{:>6}  {:>14.6} {:>14.6} {:>14.6}\n", coefficient_label(i), c[0], c[1], c[2]);
+                s += &format!(
+                    "{:>6}  {:>14.6} {:>14.6} {:>14.6}\n",
+                    coefficient_label(i),
+                    c[0],
+                    c[1],
+                    c[2]
+                );
             }
             if let Some(r) = &j.report {
                 s += &format!(
@@ -270,7 +303,11 @@ pub fn run(args: ShArgs) -> Result<()> {
                     r.normals
                 );
                 for (o, e) in &res.per_order {
-                    s += &format!(" {o:>5}  {:>11.4}%  {:>10.4}%\n", 100.0 * e.mean_rel_error, 100.0 * e.max_rel_error);
+                    s += &format!(
+                        " {o:>5}  {:>11.4}%  {:>10.4}%\n",
+                        100.0 * e.mean_rel_error,
+                        100.0 * e.max_rel_error
+                    );
                 }
                 s += &format!(
                     " chosen (order {}, window {}): mean {:.4}%, max {:.4}%\n",

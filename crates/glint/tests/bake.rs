@@ -5,7 +5,10 @@ use std::path::Path;
 use std::process::Command;
 
 fn glint(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glint")).args(args).output().expect("run glint")
+    Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(args)
+        .output()
+        .expect("run glint")
 }
 
 /// Checks one bundle directory; `size` is the specular level-0 edge.
@@ -13,11 +16,24 @@ fn check_bundle(dir: &Path, size: u32, format_vk: u32) {
     let spec = std::fs::read(dir.join("specular.ktx2")).unwrap();
     let r = ktx2::Reader::new(&spec[..]).expect("specular.ktx2 parses");
     let h = r.header();
-    assert_eq!((h.pixel_width, h.pixel_height, h.face_count), (size, size, 6));
-    assert_eq!(h.level_count, u32::BITS - size.leading_zeros(), "every mip down to 1×1");
+    assert_eq!(
+        (h.pixel_width, h.pixel_height, h.face_count),
+        (size, size, 6)
+    );
+    assert_eq!(
+        h.level_count,
+        u32::BITS - size.leading_zeros(),
+        "every mip down to 1×1"
+    );
     assert_eq!(h.format.map(|f| f.value()), Some(format_vk));
-    let kv: Vec<(String, Vec<u8>)> = r.key_value_data().map(|(k, v)| (k.to_string(), v.to_vec())).collect();
-    let rough = kv.iter().find(|(k, _)| k == "glint.roughness").expect("roughness metadata");
+    let kv: Vec<(String, Vec<u8>)> = r
+        .key_value_data()
+        .map(|(k, v)| (k.to_string(), v.to_vec()))
+        .collect();
+    let rough = kv
+        .iter()
+        .find(|(k, _)| k == "glint.roughness")
+        .expect("roughness metadata");
     let rough: Vec<f64> = serde_json::from_slice(rough.1.strip_suffix(&[0]).unwrap()).unwrap();
     assert_eq!(rough.len() as u32, h.level_count);
     assert_eq!(rough[0], 0.0);
@@ -27,25 +43,45 @@ fn check_bundle(dir: &Path, size: u32, format_vk: u32) {
     assert_eq!((ri.header().face_count, ri.header().level_count), (6, 1));
     let dfg = std::fs::read(dir.join("dfg.ktx2")).unwrap();
     let rd = ktx2::Reader::new(&dfg[..]).expect("dfg.ktx2 parses");
-    assert_eq!(rd.header().format.map(|f| f.value()), Some(109), "DFG stored as 32-bit float");
+    assert_eq!(
+        rd.header().format.map(|f| f.value()),
+        Some(109),
+        "DFG stored as 32-bit float"
+    );
     assert_eq!(rd.header().face_count, 1);
-    let exr = glint_core::decode::load(&dir.join("dfg.exr")).unwrap().image;
+    let exr = glint_core::decode::load(&dir.join("dfg.exr"))
+        .unwrap()
+        .image;
     assert_eq!(exr.width as u32, rd.header().pixel_width);
     // dfg.exr and dfg.ktx2 hold the same numbers.
     let level = rd.levels().next().unwrap();
     for (i, p) in exr.pixels.iter().enumerate() {
         for c in 0..3 {
             let o = i * 16 + 4 * c;
-            assert_eq!(f32::from_le_bytes(level.data[o..o + 4].try_into().unwrap()), p[c]);
+            assert_eq!(
+                f32::from_le_bytes(level.data[o..o + 4].try_into().unwrap()),
+                p[c]
+            );
         }
     }
-    let bake: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("bake.json")).unwrap()).unwrap();
-    assert_eq!(bake["roughness_per_mip"].as_array().unwrap().len() as u32, h.level_count);
-    for k in ["sh_ms", "irradiance_ms", "specular_ms", "dfg_ms", "total_ms"] {
+    let bake: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("bake.json")).unwrap()).unwrap();
+    assert_eq!(
+        bake["roughness_per_mip"].as_array().unwrap().len() as u32,
+        h.level_count
+    );
+    for k in [
+        "sh_ms",
+        "irradiance_ms",
+        "specular_ms",
+        "dfg_ms",
+        "total_ms",
+    ] {
         assert!(bake["timings"][k].as_f64().unwrap() >= 0.0, "timing {k}");
     }
     assert_eq!(bake["sh_report"]["normals"], 2000);
-    let sh: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("sh.json")).unwrap()).unwrap();
+    let sh: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("sh.json")).unwrap()).unwrap();
     assert_eq!(sh["coefficients"].as_array().unwrap().len(), 9);
     // No temporary files left behind.
     for e in std::fs::read_dir(dir).unwrap() {
@@ -61,15 +97,44 @@ fn bake_writes_a_bundle_the_ktx2_crate_reads() {
     for (format, vk) in [("rgba16f", 97), ("rgb9e5", 123), ("rgba32f", 109)] {
         let out = dir.path().join(format);
         let o = glint(&[
-            "bake", map.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "32", "--samples", "64", "--lut-size", "16",
-            "--format", format, "--previews", "-q",
+            "bake",
+            map.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "32",
+            "--samples",
+            "64",
+            "--lut-size",
+            "16",
+            "--format",
+            format,
+            "--previews",
+            "-q",
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         check_bundle(&out, 32, vk);
-        assert!(out.join("preview_specular_0.exr").exists() && out.join("preview_irradiance.exr").exists());
+        assert!(
+            out.join("preview_specular_0.exr").exists()
+                && out.join("preview_irradiance.exr").exists()
+        );
     }
     let ggx = dir.path().join("ggx");
-    let o = glint(&["bake", map.to_str().unwrap(), "-o", ggx.to_str().unwrap(), "--size", "16", "--samples", "32", "--lut-size", "8", "--model", "ggx", "-q"]);
+    let o = glint(&[
+        "bake",
+        map.to_str().unwrap(),
+        "-o",
+        ggx.to_str().unwrap(),
+        "--size",
+        "16",
+        "--samples",
+        "32",
+        "--lut-size",
+        "8",
+        "--model",
+        "ggx",
+        "-q",
+    ]);
     assert!(o.status.success());
     check_bundle(&ggx, 16, 97);
 }
@@ -89,8 +154,25 @@ fn bake_runs_on_every_shared_map() {
                 continue;
             }
             let out = dir.path().join(p.file_stem().unwrap());
-            let o = glint(&["bake", p.to_str().unwrap(), "-o", out.to_str().unwrap(), "--size", "16", "--samples", "32", "--lut-size", "8", "-q"]);
-            assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
+            let o = glint(&[
+                "bake",
+                p.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--size",
+                "16",
+                "--samples",
+                "32",
+                "--lut-size",
+                "8",
+                "-q",
+            ]);
+            assert!(
+                o.status.success(),
+                "{}: {}",
+                p.display(),
+                String::from_utf8_lossy(&o.stderr)
+            );
             check_bundle(&out, 16, 97);
             n += 1;
         }
@@ -124,8 +206,23 @@ fn bake_bad_input_is_refused_clearly() {
     let file = dir.path().join("file.txt");
     std::fs::write(&file, b"x").unwrap();
     let bad = file.join("bundle");
-    let o = glint(&["bake", m, "-o", bad.to_str().unwrap(), "--size", "8", "--samples", "8", "--lut-size", "4", "-q"]);
+    let o = glint(&[
+        "bake",
+        m,
+        "-o",
+        bad.to_str().unwrap(),
+        "--size",
+        "8",
+        "--samples",
+        "8",
+        "--lut-size",
+        "4",
+        "-q",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("bundle") && err.contains("output directory"), "{err}");
+    assert!(
+        err.contains("bundle") && err.contains("output directory"),
+        "{err}"
+    );
 }

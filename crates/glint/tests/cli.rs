@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn glint(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glint")).args(args).output().expect("run glint")
+    Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(args)
+        .output()
+        .expect("run glint")
 }
 
 fn bundled_map() -> PathBuf {
@@ -13,13 +16,27 @@ fn bundled_map() -> PathBuf {
 }
 
 fn json(out: &Output) -> serde_json::Value {
-    assert!(out.status.success(), "glint failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "glint failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
 const KEYS: [&str; 12] = [
-    "input", "layout", "width", "height", "order", "basis", "frame", "kind", "window", "coefficients",
-    "invalid_texels", "report",
+    "input",
+    "layout",
+    "width",
+    "height",
+    "order",
+    "basis",
+    "frame",
+    "kind",
+    "window",
+    "coefficients",
+    "invalid_texels",
+    "report",
 ];
 
 fn check_schema(v: &serde_json::Value, order: usize) {
@@ -30,7 +47,10 @@ fn check_schema(v: &serde_json::Value, order: usize) {
     let mut got = keys.clone();
     got.sort();
     assert_eq!(got, sorted, "exactly the documented keys");
-    assert_eq!(v["basis"], "real SH, no Condon-Shortley phase, index l*l+l+m");
+    assert_eq!(
+        v["basis"],
+        "real SH, no Condon-Shortley phase, index l*l+l+m"
+    );
     assert_eq!(v["frame"], "right-handed, +Y up");
     assert_eq!(v["order"], order);
     let c = v["coefficients"].as_array().unwrap();
@@ -53,7 +73,10 @@ fn sh_json_schema_in_documented_key_order() {
     }
     assert_eq!(v["kind"], "radiance");
     assert_eq!(v["report"]["normals"], 2000);
-    assert!(v["report"]["max_rel_error"].as_f64().unwrap() > v["report"]["mean_rel_error"].as_f64().unwrap());
+    assert!(
+        v["report"]["max_rel_error"].as_f64().unwrap()
+            > v["report"]["mean_rel_error"].as_f64().unwrap()
+    );
 }
 
 #[test]
@@ -67,23 +90,42 @@ fn sh_runs_on_every_shared_map() {
         for e in std::fs::read_dir(dir.join(sub)).unwrap() {
             let p = e.unwrap().path();
             let name = p.file_name().unwrap().to_string_lossy().to_string();
-            let is_face = ["px", "nx", "py", "ny", "pz", "nz"].iter().any(|f| name == format!("{f}.hdr"));
+            let is_face = ["px", "nx", "py", "ny", "pz", "nz"]
+                .iter()
+                .any(|f| name == format!("{f}.hdr"));
             if p.is_file() && !is_face && ["hdr", "exr", "pfm"].iter().any(|x| name.ends_with(x)) {
                 inputs.push(p);
             }
         }
     }
     inputs.push(dir.join("data/derived"));
-    assert!(inputs.len() >= 18, "expected the shared maps, found {}", inputs.len());
+    assert!(
+        inputs.len() >= 18,
+        "expected the shared maps, found {}",
+        inputs.len()
+    );
     for p in inputs {
-        let out = glint(&["sh", p.to_str().unwrap(), "--order", "3", "--irradiance", "-q"]);
+        let out = glint(&[
+            "sh",
+            p.to_str().unwrap(),
+            "--order",
+            "3",
+            "--irradiance",
+            "-q",
+        ]);
         let v = json(&out);
         check_schema(&v, 3);
         assert_eq!(v["kind"], "irradiance");
         let name = p.to_string_lossy();
         if name.contains("dwab") {
-            assert!(v["invalid_texels"].as_u64().unwrap() > 0, "{name}: negative texels are counted");
-            assert!(String::from_utf8_lossy(&out.stderr).contains("warning"), "{name}: warned on stderr");
+            assert!(
+                v["invalid_texels"].as_u64().unwrap() > 0,
+                "{name}: negative texels are counted"
+            );
+            assert!(
+                String::from_utf8_lossy(&out.stderr).contains("warning"),
+                "{name}: warned on stderr"
+            );
         }
         let e00 = v["coefficients"][0][1].as_f64().unwrap();
         assert!(e00.is_finite() && e00 > 0.0, "{name}");
@@ -94,18 +136,23 @@ fn sh_runs_on_every_shared_map() {
 fn formats_three_filament_text_and_windows() {
     let map = bundled_map();
     let m = map.to_str().unwrap();
-    let three: Vec<f64> = serde_json::from_slice(&glint(&["sh", m, "--format", "three", "-q"]).stdout).unwrap();
+    let three: Vec<f64> =
+        serde_json::from_slice(&glint(&["sh", m, "--format", "three", "-q"]).stdout).unwrap();
     assert_eq!(three.len(), 27);
     let base = json(&glint(&["sh", m, "-q"]));
     for i in 0..9 {
         for ch in 0..3 {
-            assert_eq!(three[3 * i + ch], base["coefficients"][i][ch].as_f64().unwrap());
+            assert_eq!(
+                three[3 * i + ch],
+                base["coefficients"][i][ch].as_f64().unwrap()
+            );
         }
     }
     let fil = String::from_utf8(glint(&["sh", m, "--format", "filament", "-q"]).stdout).unwrap();
     assert_eq!(fil.lines().count(), 9);
     assert!(fil.lines().next().unwrap().contains("L00"));
-    let text = String::from_utf8(glint(&["sh", m, "--format", "text", "--report", "-q"]).stdout).unwrap();
+    let text =
+        String::from_utf8(glint(&["sh", m, "--format", "text", "--report", "-q"]).stdout).unwrap();
     assert!(text.contains("L2,2") && text.contains("mean rel err"));
     for w in ["hann", "lanczos", "auto"] {
         let v = json(&glint(&["sh", m, "--window", w, "--order", "4", "-q"]));
@@ -118,7 +165,10 @@ fn formats_three_filament_text_and_windows() {
     // --rotate-y 360 is the identity.
     let r = json(&glint(&["sh", m, "--rotate-y", "360", "-q"]));
     for i in 0..9 {
-        let (a, b) = (r["coefficients"][i][0].as_f64().unwrap(), base["coefficients"][i][0].as_f64().unwrap());
+        let (a, b) = (
+            r["coefficients"][i][0].as_f64().unwrap(),
+            base["coefficients"][i][0].as_f64().unwrap(),
+        );
         assert!((a - b).abs() < 1e-9);
     }
 }
@@ -127,11 +177,21 @@ fn formats_three_filament_text_and_windows() {
 fn output_file_is_written_atomically() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sh.json");
-    let o = glint(&["sh", bundled_map().to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    let o = glint(&[
+        "sh",
+        bundled_map().to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success());
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
     check_schema(&v, 2);
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        1,
+        "no temporary file left behind"
+    );
 }
 
 /// Runs a failing command; checks exit code 2, one stderr line naming `name`, no panic,
@@ -147,10 +207,20 @@ fn expect_failure(args: &[&str], name: &str, fault: &str) {
     assert!(!err.contains("panicked"), "{err}");
     let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
     assert_eq!(lines.len(), 1, "one line: {err}");
-    assert!(lines[0].starts_with("error: ") && lines[0].contains(name), "names the file: {err}");
-    assert!(lines[0].to_lowercase().contains(fault), "names the fault '{fault}': {err}");
+    assert!(
+        lines[0].starts_with("error: ") && lines[0].contains(name),
+        "names the file: {err}"
+    );
+    assert!(
+        lines[0].to_lowercase().contains(fault),
+        "names the fault '{fault}': {err}"
+    );
     assert!(!out.exists(), "no output file on failure");
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "no temporary file left");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "no temporary file left"
+    );
 }
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
@@ -175,12 +245,24 @@ fn bad_input_gives_one_line_exit_2_and_no_output() {
     let header_len = header_end + full[header_end..].iter().position(|b| *b == b'\n').unwrap() + 1;
     let t = write(d, "header_only.hdr", &full[..header_len]);
     expect_failure(&["sh", t.to_str().unwrap()], "header_only.hdr", "truncated");
-    let t = write(d, "half.hdr", &full[..header_len + (full.len() - header_len) / 2]);
+    let t = write(
+        d,
+        "half.hdr",
+        &full[..header_len + (full.len() - header_len) / 2],
+    );
     expect_failure(&["sh", t.to_str().unwrap()], "half.hdr", "truncated");
     let t = write(d, "magic.hdr", b"P6\n2 2\n255\n............");
     expect_failure(&["sh", t.to_str().unwrap()], "magic.hdr", "wrong magic");
-    let t = write(d, "huge.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n");
-    expect_failure(&["sh", t.to_str().unwrap()], "huge.hdr", "exceeds the limit");
+    let t = write(
+        d,
+        "huge.hdr",
+        b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n",
+    );
+    expect_failure(
+        &["sh", t.to_str().unwrap()],
+        "huge.hdr",
+        "exceeds the limit",
+    );
     let t = write(d, "aspect.hdr", &hdr(50, 30));
     expect_failure(&["sh", t.to_str().unwrap()], "aspect.hdr", "aspect ratio");
     let t = write(d, "missing.hdr", &[]);
@@ -193,7 +275,10 @@ fn bad_input_gives_one_line_exit_2_and_no_output() {
             (8, 4),
             LayerAttributes::named("depth"),
             Encoding::FAST_LOSSLESS,
-            AnyChannels::sort(smallvec::smallvec![AnyChannel::new("Z", FlatSamples::F32(vec![1.0; 32]))]),
+            AnyChannels::sort(smallvec::smallvec![AnyChannel::new(
+                "Z",
+                FlatSamples::F32(vec![1.0; 32])
+            )]),
         );
         let p = d.join("depth.exr");
         Image::from_layer(layer).write().to_file(&p).unwrap();
@@ -211,9 +296,15 @@ fn bad_input_gives_one_line_exit_2_and_no_output() {
     let pattern = faces.join("{face}.hdr");
     expect_failure(&["sh", pattern.to_str().unwrap()], "nz.hdr", "face is 8x8");
     write(&faces, "nz.hdr", &hdr(16, 16));
-    assert!(glint(&["sh", faces.to_str().unwrap(), "-q"]).status.success());
+    assert!(glint(&["sh", faces.to_str().unwrap(), "-q"])
+        .status
+        .success());
     // Order out of range.
-    expect_failure(&["sh", bundled_map().to_str().unwrap(), "--order", "9"], "--order", "out of range");
+    expect_failure(
+        &["sh", bundled_map().to_str().unwrap(), "--order", "9"],
+        "--order",
+        "out of range",
+    );
 }
 
 #[test]
@@ -231,15 +322,35 @@ fn convert_writes_every_layout_and_reads_back() {
     ] {
         let o = dir.path().join(out);
         std::fs::create_dir_all(dir.path().join("faces")).unwrap();
-        let r = glint(&["convert", src.to_str().unwrap(), o.to_str().unwrap(), "--layout", layout, "--size", size]);
-        assert!(r.status.success(), "{layout}: {}", String::from_utf8_lossy(&r.stderr));
+        let r = glint(&[
+            "convert",
+            src.to_str().unwrap(),
+            o.to_str().unwrap(),
+            "--layout",
+            layout,
+            "--size",
+            size,
+        ]);
+        assert!(
+            r.status.success(),
+            "{layout}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
         let v = json(&glint(&["sh", o.to_str().unwrap(), "-q"]));
         assert_eq!(v["layout"], layout);
         let c = v["coefficients"][0][2].as_f64().unwrap();
         // Downsampled 4–8× with a box filter: band 0 moves well under 1%.
         assert!((c - l00).abs() < 0.01 * l00, "{layout}: L00 {c} vs {l00}");
     }
-    let bad = glint(&["convert", src.to_str().unwrap(), dir.path().join("x.png").to_str().unwrap(), "--layout", "latlong", "--size", "64"]);
+    let bad = glint(&[
+        "convert",
+        src.to_str().unwrap(),
+        dir.path().join("x.png").to_str().unwrap(),
+        "--layout",
+        "latlong",
+        "--size",
+        "64",
+    ]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("extension"));
 }
@@ -251,7 +362,14 @@ fn bench_sh_json_has_the_documented_fields() {
     let cases = v["cases"].as_array().unwrap();
     assert_eq!(cases.len(), 4);
     for c in cases {
-        for k in ["width", "height", "order", "project_ms", "stream_ms", "ratio"] {
+        for k in [
+            "width",
+            "height",
+            "order",
+            "project_ms",
+            "stream_ms",
+            "ratio",
+        ] {
             assert!(c.get(k).is_some(), "missing {k}");
         }
         assert!(c["project_ms"].as_f64().unwrap() > 0.0);

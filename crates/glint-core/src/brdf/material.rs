@@ -20,14 +20,32 @@ use std::f64::consts::FRAC_1_PI;
 /// A surface material.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Material {
-    Diffuse { albedo: [f64; 3] },
-    CookTorrance { m: f64, f0: [f64; 3], model: Distribution },
-    Paper { kd: [f64; 3], ks: f64, m: f64, f0: [f64; 3], model: Distribution },
-    Dielectric { ior: f64 },
+    Diffuse {
+        albedo: [f64; 3],
+    },
+    CookTorrance {
+        m: f64,
+        f0: [f64; 3],
+        model: Distribution,
+    },
+    Paper {
+        kd: [f64; 3],
+        ks: f64,
+        m: f64,
+        f0: [f64; 3],
+        model: Distribution,
+    },
+    Dielectric {
+        ior: f64,
+    },
 }
 
 fn rgb(v: &serde_json::Value, field: &str, ctx: &str) -> Result<[f64; 3]> {
-    let bad = || Error::Invalid(format!("{ctx}: material field '{field}' must be a number or [r, g, b] in [0, 1]"));
+    let bad = || {
+        Error::Invalid(format!(
+            "{ctx}: material field '{field}' must be a number or [r, g, b] in [0, 1]"
+        ))
+    };
     let c = match v.get(field) {
         Some(serde_json::Value::Number(n)) => [n.as_f64().ok_or_else(bad)?; 3],
         Some(serde_json::Value::Array(a)) if a.len() == 3 => {
@@ -38,7 +56,11 @@ fn rgb(v: &serde_json::Value, field: &str, ctx: &str) -> Result<[f64; 3]> {
             c
         }
         Some(_) => return Err(bad()),
-        None => return Err(Error::Invalid(format!("{ctx}: material lacks field '{field}'"))),
+        None => {
+            return Err(Error::Invalid(format!(
+                "{ctx}: material lacks field '{field}'"
+            )))
+        }
     };
     if c.iter().any(|x| !(0.0..=1.0).contains(x)) {
         return Err(bad());
@@ -56,7 +78,9 @@ fn number(v: &serde_json::Value, field: &str, ctx: &str) -> Result<f64> {
 /// Checks a roughness value.
 pub fn check_roughness(m: f64, ctx: &str) -> Result<f64> {
     if !(m > 0.0 && m <= 2.0) {
-        return Err(Error::Invalid(format!("{ctx}: roughness m = {m} is out of range (0, 2]")));
+        return Err(Error::Invalid(format!(
+            "{ctx}: roughness m = {m} is out of range (0, 2]"
+        )));
     }
     Ok(m)
 }
@@ -71,11 +95,16 @@ impl Material {
             .ok_or_else(|| Error::Invalid(format!("{ctx}: material has no \"type\"")))?;
         let model = match v.get("model").and_then(|m| m.as_str()) {
             None => Distribution::Beckmann,
-            Some(s) => Distribution::parse(s)
-                .ok_or_else(|| Error::Invalid(format!("{ctx}: unknown microfacet model '{s}' (beckmann, ggx)")))?,
+            Some(s) => Distribution::parse(s).ok_or_else(|| {
+                Error::Invalid(format!(
+                    "{ctx}: unknown microfacet model '{s}' (beckmann, ggx)"
+                ))
+            })?,
         };
         Ok(match ty {
-            "diffuse" => Material::Diffuse { albedo: rgb(v, "albedo", ctx)? },
+            "diffuse" => Material::Diffuse {
+                albedo: rgb(v, "albedo", ctx)?,
+            },
             "cooktorrance" => Material::CookTorrance {
                 m: check_roughness(number(v, "m", ctx)?, ctx)?,
                 f0: rgb(v, "f0", ctx)?,
@@ -84,7 +113,9 @@ impl Material {
             "paper" => {
                 let ks = number(v, "ks", ctx)?;
                 if !(0.0..=1.0).contains(&ks) {
-                    return Err(Error::Invalid(format!("{ctx}: ks = {ks} is out of range [0, 1]")));
+                    return Err(Error::Invalid(format!(
+                        "{ctx}: ks = {ks} is out of range [0, 1]"
+                    )));
                 }
                 Material::Paper {
                     kd: rgb(v, "kd", ctx)?,
@@ -97,15 +128,15 @@ impl Material {
             "dielectric" => {
                 let ior = number(v, "ior", ctx)?;
                 if !(ior > 1.0 && ior <= 4.0) {
-                    return Err(Error::Invalid(format!("{ctx}: ior = {ior} is out of range (1, 4]")));
+                    return Err(Error::Invalid(format!(
+                        "{ctx}: ior = {ior} is out of range (1, 4]"
+                    )));
                 }
                 Material::Dielectric { ior }
             }
-            other => {
-                return Err(Error::Invalid(format!(
-                    "{ctx}: unknown material type '{other}' (diffuse, cooktorrance, paper, dielectric)"
-                )))
-            }
+            other => return Err(Error::Invalid(format!(
+                "{ctx}: unknown material type '{other}' (diffuse, cooktorrance, paper, dielectric)"
+            ))),
         })
     }
 
@@ -123,9 +154,19 @@ impl Material {
         match *self {
             Material::Diffuse { albedo } => albedo.map(|a| a * FRAC_1_PI),
             Material::CookTorrance { m, f0, model } => specular(model, m, f0, wo, wi),
-            Material::Paper { kd, ks, m, f0, model } => {
+            Material::Paper {
+                kd,
+                ks,
+                m,
+                f0,
+                model,
+            } => {
                 let s = specular(model, m, f0, wo, wi);
-                [kd[0] * FRAC_1_PI + ks * s[0], kd[1] * FRAC_1_PI + ks * s[1], kd[2] * FRAC_1_PI + ks * s[2]]
+                [
+                    kd[0] * FRAC_1_PI + ks * s[0],
+                    kd[1] * FRAC_1_PI + ks * s[1],
+                    kd[2] * FRAC_1_PI + ks * s[2],
+                ]
             }
             Material::Dielectric { .. } => [0.0; 3],
         }

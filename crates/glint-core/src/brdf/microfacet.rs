@@ -123,7 +123,11 @@ pub fn g(dist: Distribution, n_h: f64, n_v: f64, n_l: f64, v_h: f64, r: f64) -> 
 #[inline]
 pub fn fresnel_schlick(f0: [f64; 3], v_h: f64) -> [f64; 3] {
     let c = (1.0 - v_h.clamp(0.0, 1.0)).powi(5);
-    [f0[0] + (1.0 - f0[0]) * c, f0[1] + (1.0 - f0[1]) * c, f0[2] + (1.0 - f0[2]) * c]
+    [
+        f0[0] + (1.0 - f0[0]) * c,
+        f0[1] + (1.0 - f0[1]) * c,
+        f0[2] + (1.0 - f0[2]) * c,
+    ]
 }
 
 /// Exact unpolarised Fresnel reflectance of a dielectric interface for incidence cosine
@@ -143,7 +147,13 @@ pub fn fresnel_dielectric(cos_i: f64, eta: f64) -> (f64, f64) {
 
 /// The microfacet specular BRDF F·D·G / (4 (n·l)(n·v)) for unit local vectors (n = +Z),
 /// per channel; 0 when either direction is below the surface.
-pub fn specular(dist: Distribution, r: f64, f0: [f64; 3], wo: glam::DVec3, wi: glam::DVec3) -> [f64; 3] {
+pub fn specular(
+    dist: Distribution,
+    r: f64,
+    f0: [f64; 3],
+    wo: glam::DVec3,
+    wi: glam::DVec3,
+) -> [f64; 3] {
     let (n_v, n_l) = (wo.z, wi.z);
     if n_v <= 0.0 || n_l <= 0.0 {
         return [0.0; 3];

@@ -17,7 +17,10 @@ pub fn cosine_hemisphere(u: [f64; 2]) -> Sample {
     let r = u[0].sqrt();
     let phi = 2.0 * PI * u[1];
     let z = (1.0 - u[0]).max(0.0).sqrt();
-    Sample { dir: DVec3::new(r * phi.cos(), r * phi.sin(), z), pdf: z / PI }
+    Sample {
+        dir: DVec3::new(r * phi.cos(), r * phi.sin(), z),
+        pdf: z / PI,
+    }
 }
 
 /// Pdf of [`cosine_hemisphere`].
@@ -32,7 +35,10 @@ pub fn beckmann_half_vector(u: [f64; 2], m: f64) -> Sample {
     let sin = (1.0 - cos * cos).max(0.0).sqrt();
     let phi = 2.0 * PI * u[1];
     let h = DVec3::new(sin * phi.cos(), sin * phi.sin(), cos);
-    Sample { dir: h, pdf: beckmann_d(cos, m) * cos }
+    Sample {
+        dir: h,
+        pdf: beckmann_d(cos, m) * cos,
+    }
 }
 
 /// GGX visible-normal sampling (Heitz 2018): h ~ G1(wo) max(0, wo·h) D(h) / wo.z.
@@ -40,7 +46,11 @@ pub fn ggx_visible_normal(wo: DVec3, a: f64, u: [f64; 2]) -> Sample {
     let a = a.max(super::microfacet::MIN_ROUGHNESS);
     let vh = DVec3::new(a * wo.x, a * wo.y, wo.z).normalize();
     let lensq = vh.x * vh.x + vh.y * vh.y;
-    let t1 = if lensq > 0.0 { DVec3::new(-vh.y, vh.x, 0.0) / lensq.sqrt() } else { DVec3::X };
+    let t1 = if lensq > 0.0 {
+        DVec3::new(-vh.y, vh.x, 0.0) / lensq.sqrt()
+    } else {
+        DVec3::X
+    };
     let t2 = vh.cross(t1);
     let r = u[0].sqrt();
     let phi = 2.0 * PI * u[1];
@@ -49,7 +59,10 @@ pub fn ggx_visible_normal(wo: DVec3, a: f64, u: [f64; 2]) -> Sample {
     let p2 = (1.0 - s) * (1.0 - p1 * p1).max(0.0).sqrt() + s * r * phi.sin();
     let nh = t1 * p1 + t2 * p2 + vh * (1.0 - p1 * p1 - p2 * p2).max(0.0).sqrt();
     let h = DVec3::new(a * nh.x, a * nh.y, nh.z.max(1e-12)).normalize();
-    Sample { dir: h, pdf: ggx_visible_normal_pdf(wo, h, a) }
+    Sample {
+        dir: h,
+        pdf: ggx_visible_normal_pdf(wo, h, a),
+    }
 }
 
 /// Pdf of [`ggx_visible_normal`] for half vector `h`.
@@ -69,7 +82,14 @@ pub fn microfacet_reflection(dist: Distribution, wo: DVec3, r: f64, u: [f64; 2])
     };
     let wo_h = wo.dot(h.dir);
     let wi = 2.0 * wo_h * h.dir - wo;
-    Sample { dir: wi, pdf: if wo_h > 0.0 { h.pdf / (4.0 * wo_h) } else { 0.0 } }
+    Sample {
+        dir: wi,
+        pdf: if wo_h > 0.0 {
+            h.pdf / (4.0 * wo_h)
+        } else {
+            0.0
+        },
+    }
 }
 
 /// Pdf of [`microfacet_reflection`] producing `wi`.
@@ -80,7 +100,9 @@ pub fn microfacet_reflection_pdf(dist: Distribution, wo: DVec3, wi: DVec3, r: f6
         return 0.0;
     }
     let ph = match dist {
-        Distribution::Beckmann => beckmann_d(h.z, r.max(super::microfacet::MIN_ROUGHNESS)) * h.z.max(0.0),
+        Distribution::Beckmann => {
+            beckmann_d(h.z, r.max(super::microfacet::MIN_ROUGHNESS)) * h.z.max(0.0)
+        }
         Distribution::Ggx => ggx_visible_normal_pdf(wo, h, r),
     };
     ph / (4.0 * wo_h)
@@ -94,7 +116,10 @@ pub fn ggx_half_vector(u: [f64; 2], a: f64) -> Sample {
     let cos = 1.0 / (1.0 + tan2).sqrt();
     let sin = (1.0 - cos * cos).max(0.0).sqrt();
     let phi = 2.0 * PI * u[1];
-    Sample { dir: DVec3::new(sin * phi.cos(), sin * phi.sin(), cos), pdf: ggx_d(cos, a) * cos }
+    Sample {
+        dir: DVec3::new(sin * phi.cos(), sin * phi.sin(), cos),
+        pdf: ggx_d(cos, a) * cos,
+    }
 }
 
 /// Half vector distributed as D(h)·cos θ_h for either model.

@@ -19,7 +19,10 @@ fn to_unit(bits: u32) -> f64 {
 /// The i-th of n Hammersley points.
 #[inline]
 pub fn hammersley(i: u32, n: u32) -> [f64; 2] {
-    [(i as f64 + 0.5) / n as f64, to_unit(radical_inverse_bits(i))]
+    [
+        (i as f64 + 0.5) / n as f64,
+        to_unit(radical_inverse_bits(i)),
+    ]
 }
 
 /// Second Sobol dimension (generator matrix from the polynomial x + 1).
@@ -69,7 +72,10 @@ pub fn hash_u32(mut x: u32) -> u32 {
 #[inline]
 pub fn sobol_owen(i: u32, seed: u32) -> [f64; 2] {
     let index = owen_scramble(i, hash_u32(seed ^ 0xa511_e9b3));
-    let x = owen_scramble(index.reverse_bits(), hash_u32(seed.wrapping_add(0x68bc_21eb)));
+    let x = owen_scramble(
+        index.reverse_bits(),
+        hash_u32(seed.wrapping_add(0x68bc_21eb)),
+    );
     let y = owen_scramble(sobol_dim1(index), hash_u32(seed.wrapping_add(0x02e5_be93)));
     [to_unit(x), to_unit(y)]
 }

@@ -24,7 +24,14 @@ pub struct PointLight {
 
 /// Outgoing radiance at `p` with unit normal `n`, viewed from unit direction `v`
 /// (towards the viewer), lit by `lights` and ambient radiance `ambient`.
-pub fn shade_point_lights(material: &Material, p: DVec3, n: DVec3, v: DVec3, lights: &[PointLight], ambient: [f64; 3]) -> [f64; 3] {
+pub fn shade_point_lights(
+    material: &Material,
+    p: DVec3,
+    n: DVec3,
+    v: DVec3,
+    lights: &[PointLight],
+    ambient: [f64; 3],
+) -> [f64; 3] {
     let frame = Frame::from_normal(n);
     let wo = frame.to_local(v);
     let kd = match *material {

@@ -21,13 +21,21 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     }
     let size = header.layer_size;
     check_size(path, size.0 as u64, size.1 as u64)?;
-    let names: Vec<String> = header.channels.list.iter().map(|c| c.name.to_string()).collect();
+    let names: Vec<String> = header
+        .channels
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
     let has = |n: &str| names.iter().any(|c| c == n);
     let rgb = has("R") && has("G") && has("B");
     if !rgb && !has("Y") {
         return Err(Error::decode(
             path,
-            format!("OpenEXR file has no R,G,B or Y channels (channels: {})", names.join(",")),
+            format!(
+                "OpenEXR file has no R,G,B or Y channels (channels: {})",
+                names.join(",")
+            ),
         ));
     }
     let compression = header.compression;
@@ -40,10 +48,14 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
         .all_attributes()
         .from_buffered(std::io::Cursor::new(bytes))
         .map_err(|e| match e {
-            exr::error::Error::NotSupported(msg) => {
-                Error::decode(path, format!("OpenEXR compression {compression:?} not supported: {msg}"))
-            }
-            other => Error::decode(path, format!("cannot decode OpenEXR ({compression:?} compression): {other}")),
+            exr::error::Error::NotSupported(msg) => Error::decode(
+                path,
+                format!("OpenEXR compression {compression:?} not supported: {msg}"),
+            ),
+            other => Error::decode(
+                path,
+                format!("cannot decode OpenEXR ({compression:?} compression): {other}"),
+            ),
         })?;
     let layer = &image.layer_data;
     let (w, h) = (layer.size.0, layer.size.1);
@@ -57,9 +69,16 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     };
     let mut img = RgbImage::new(w, h);
     if rgb {
-        let (r, g, b) = (channel("R").unwrap_or_default(), channel("G").unwrap_or_default(), channel("B").unwrap_or_default());
+        let (r, g, b) = (
+            channel("R").unwrap_or_default(),
+            channel("G").unwrap_or_default(),
+            channel("B").unwrap_or_default(),
+        );
         if r.len() != w * h || g.len() != w * h || b.len() != w * h {
-            return Err(Error::decode(path, "OpenEXR channel is subsampled or has the wrong size"));
+            return Err(Error::decode(
+                path,
+                "OpenEXR channel is subsampled or has the wrong size",
+            ));
         }
         for (i, p) in img.pixels.iter_mut().enumerate() {
             *p = [r[i], g[i], b[i]];
@@ -67,7 +86,10 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     } else {
         let y = channel("Y").unwrap_or_default();
         if y.len() != w * h {
-            return Err(Error::decode(path, "OpenEXR Y channel is subsampled or has the wrong size"));
+            return Err(Error::decode(
+                path,
+                "OpenEXR Y channel is subsampled or has the wrong size",
+            ));
         }
         for (p, v) in img.pixels.iter_mut().zip(y) {
             *p = [v; 3];

@@ -22,7 +22,12 @@ struct Axis {
 }
 
 fn parse_axis(path: &Path, sign_axis: &str, len: &str) -> Result<Axis> {
-    let bad = || Error::decode(path, format!("bad resolution line near '{sign_axis} {len}'"));
+    let bad = || {
+        Error::decode(
+            path,
+            format!("bad resolution line near '{sign_axis} {len}'"),
+        )
+    };
     let (positive, is_y) = match sign_axis {
         "-Y" => (false, true),
         "+Y" => (true, true),
@@ -31,7 +36,11 @@ fn parse_axis(path: &Path, sign_axis: &str, len: &str) -> Result<Axis> {
         _ => return Err(bad()),
     };
     let len: u64 = len.parse().map_err(|_| bad())?;
-    Ok(Axis { is_y, positive, len: len.min(u64::from(u32::MAX)) as usize })
+    Ok(Axis {
+        is_y,
+        positive,
+        len: len.min(u64::from(u32::MAX)) as usize,
+    })
 }
 
 pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
@@ -43,7 +52,12 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
         let end = bytes[pos..]
             .iter()
             .position(|&b| b == b'\n')
-            .ok_or_else(|| Error::decode(path, "truncated header (no blank line before the resolution)"))?;
+            .ok_or_else(|| {
+                Error::decode(
+                    path,
+                    "truncated header (no blank line before the resolution)",
+                )
+            })?;
         let line = &bytes[pos..pos + end];
         pos += end + 1;
         if pos > MAX_HEADER {
@@ -64,7 +78,10 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
             if !format_ok {
                 return Err(Error::decode(
                     path,
-                    format!("unsupported pixel format '{}' (only 32-bit_rle_rgbe)", String::from_utf8_lossy(f)),
+                    format!(
+                        "unsupported pixel format '{}' (only 32-bit_rle_rgbe)",
+                        String::from_utf8_lossy(f)
+                    ),
                 ));
             }
         }
@@ -83,9 +100,16 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     let major = parse_axis(path, parts[0], parts[1])?;
     let minor = parse_axis(path, parts[2], parts[3])?;
     if major.is_y == minor.is_y {
-        return Err(Error::decode(path, format!("bad resolution line '{res}' (axes repeat)")));
+        return Err(Error::decode(
+            path,
+            format!("bad resolution line '{res}' (axes repeat)"),
+        ));
     }
-    let (width, height) = if major.is_y { (minor.len, major.len) } else { (major.len, minor.len) };
+    let (width, height) = if major.is_y {
+        (minor.len, major.len)
+    } else {
+        (major.len, minor.len)
+    };
     check_size(path, width as u64, height as u64)?;
 
     // Decode scanlines in file order: `major.len` scanlines of `minor.len` texels.
@@ -95,7 +119,10 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     let mut data = &bytes[pos..];
     for (i, line) in rgbe.chunks_exact_mut(line_len).enumerate() {
         data = read_scanline(data, line).map_err(|msg| {
-            Error::decode(path, format!("truncated or corrupt pixel data at scanline {i} of {n_lines}: {msg}"))
+            Error::decode(
+                path,
+                format!("truncated or corrupt pixel data at scanline {i} of {n_lines}: {msg}"),
+            )
         })?;
     }
 
@@ -125,7 +152,11 @@ pub fn rgbe_to_f32(p: [u8; 4]) -> [f32; 3] {
         return [0.0; 3];
     }
     let exp = p[3] as i32 - 136;
-    let f = if exp >= -126 { f32::from_bits(((exp + 127) as u32) << 23) } else { 2f32.powi(exp) };
+    let f = if exp >= -126 {
+        f32::from_bits(((exp + 127) as u32) << 23)
+    } else {
+        2f32.powi(exp)
+    };
     [p[0] as f32 * f, p[1] as f32 * f, p[2] as f32 * f]
 }
 
@@ -140,7 +171,12 @@ fn take(data: &[u8], n: usize) -> std::result::Result<(&[u8], &[u8]), String> {
 /// Reads one scanline into `out`; returns the rest of the data.
 fn read_scanline<'a>(data: &'a [u8], out: &mut [[u8; 4]]) -> std::result::Result<&'a [u8], String> {
     let w = out.len();
-    if (8..0x8000).contains(&w) && data.len() >= 4 && data[0] == 2 && data[1] == 2 && data[2] & 0x80 == 0 {
+    if (8..0x8000).contains(&w)
+        && data.len() >= 4
+        && data[0] == 2
+        && data[1] == 2
+        && data[2] & 0x80 == 0
+    {
         let n = ((data[2] as usize) << 8) | data[3] as usize;
         if n != w {
             return Err(format!("RLE scanline length {n} != width {w}"));

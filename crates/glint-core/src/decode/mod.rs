@@ -30,7 +30,10 @@ pub struct Decoded {
 /// Refuses dimensions beyond the limits, before anything is allocated.
 pub(crate) fn check_size(path: &Path, width: u64, height: u64) -> Result<()> {
     if width == 0 || height == 0 {
-        return Err(Error::decode(path, format!("image has zero size ({width}x{height})")));
+        return Err(Error::decode(
+            path,
+            format!("image has zero size ({width}x{height})"),
+        ));
     }
     if width > MAX_SIDE || height > MAX_SIDE || width * height > MAX_TEXELS {
         return Err(Error::TooLarge {
@@ -94,5 +97,8 @@ pub fn decode_bytes(path: &Path, bytes: &[u8]) -> Result<Decoded> {
         }
     };
     let invalid_texels = image.sanitize();
-    Ok(Decoded { image, invalid_texels })
+    Ok(Decoded {
+        image,
+        invalid_texels,
+    })
 }

@@ -46,11 +46,22 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     let (w, h) = (w as usize, h as usize);
     let need = w * h * channels * 4;
     let data = bytes.get(pos..pos + need).ok_or_else(|| {
-        Error::decode(path, format!("truncated pixel data ({} of {need} bytes)", bytes.len().saturating_sub(pos)))
+        Error::decode(
+            path,
+            format!(
+                "truncated pixel data ({} of {need} bytes)",
+                bytes.len().saturating_sub(pos)
+            ),
+        )
     })?;
     let little = scale < 0.0;
     let read = |i: usize| {
-        let b = [data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]];
+        let b = [
+            data[4 * i],
+            data[4 * i + 1],
+            data[4 * i + 2],
+            data[4 * i + 3],
+        ];
         if little {
             f32::from_le_bytes(b)
         } else {
@@ -62,7 +73,11 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
         let y = h - 1 - file_row; // bottom-to-top
         for x in 0..w {
             let i = (file_row * w + x) * channels;
-            *img.get_mut(x, y) = if channels == 3 { [read(i), read(i + 1), read(i + 2)] } else { [read(i); 3] };
+            *img.get_mut(x, y) = if channels == 3 {
+                [read(i), read(i + 1), read(i + 2)]
+            } else {
+                [read(i); 3]
+            };
         }
     }
     Ok(img)

@@ -12,7 +12,10 @@ pub(super) fn encode_exr(img: &RgbImage) -> Result<Vec<u8>> {
     let layer = Layer::new(
         (w, h),
         LayerAttributes::named("rgb"),
-        Encoding { compression: Compression::ZIP16, ..Encoding::default() },
+        Encoding {
+            compression: Compression::ZIP16,
+            ..Encoding::default()
+        },
         channels,
     );
     let image = Image::from_layer(layer);

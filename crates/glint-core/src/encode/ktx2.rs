@@ -12,7 +12,9 @@
 use crate::{Error, Result, RgbImage};
 
 /// The KTX2 file identifier.
-pub const IDENTIFIER: [u8; 12] = [0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A];
+pub const IDENTIFIER: [u8; 12] = [
+    0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32, 0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A,
+];
 
 /// Texel formats glint writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,7 +91,13 @@ pub const RGB9E5_MAX: f32 = 511.0 / 512.0 * 65536.0;
 
 /// Packs RGB into E5B9G9R9 (EXT_texture_shared_exponent rules, rounding to nearest).
 pub fn pack_rgb9e5(p: [f32; 3]) -> u32 {
-    let c = p.map(|v| if v.is_finite() { v.clamp(0.0, RGB9E5_MAX) } else { 0.0 });
+    let c = p.map(|v| {
+        if v.is_finite() {
+            v.clamp(0.0, RGB9E5_MAX)
+        } else {
+            0.0
+        }
+    });
     let maxc = c[0].max(c[1]).max(c[2]);
     if maxc <= 0.0 {
         return 0;
@@ -109,7 +117,11 @@ pub fn pack_rgb9e5(p: [f32; 3]) -> u32 {
 pub fn unpack_rgb9e5(v: u32) -> [f32; 3] {
     let e = (v >> 27) as i32;
     let s = 2f32.powi(e - 15 - 9);
-    [(v & 511) as f32 * s, ((v >> 9) & 511) as f32 * s, ((v >> 18) & 511) as f32 * s]
+    [
+        (v & 511) as f32 * s,
+        ((v >> 9) & 511) as f32 * s,
+        ((v >> 18) & 511) as f32 * s,
+    ]
 }
 
 /// A texture to write: `levels[k][face]`, each face square or 2D of the level's size.
@@ -135,10 +147,26 @@ pub fn data_format_descriptor(format: TexelFormat) -> Vec<u8> {
     let minus_one = (-1.0f32).to_bits();
     let samples: Vec<(u16, u8, u8, u32, u32)> = match format {
         TexelFormat::Rgba16f => (0..4u8)
-            .map(|c| (16 * c as u16, 15, (if c == 3 { 15 } else { c }) | F | S, minus_one, one))
+            .map(|c| {
+                (
+                    16 * c as u16,
+                    15,
+                    (if c == 3 { 15 } else { c }) | F | S,
+                    minus_one,
+                    one,
+                )
+            })
             .collect(),
         TexelFormat::Rgba32f => (0..4u8)
-            .map(|c| (32 * c as u16, 31, (if c == 3 { 15 } else { c }) | F | S, minus_one, one))
+            .map(|c| {
+                (
+                    32 * c as u16,
+                    31,
+                    (if c == 3 { 15 } else { c }) | F | S,
+                    minus_one,
+                    one,
+                )
+            })
             .collect(),
         // Shared exponent, as KTX-Software writes it: per channel a 9-bit mantissa
         // (upper 8448) and the shared 5-bit exponent at bit 27 (bias 15, upper 31).
@@ -151,7 +179,7 @@ pub fn data_format_descriptor(format: TexelFormat) -> Vec<u8> {
     d.extend_from_slice(&((4 + block_size) as u32).to_le_bytes()); // dfdTotalSize
     d.extend_from_slice(&0u32.to_le_bytes()); // vendorId 0 (Khronos), descriptorType 0 (basic)
     d.extend_from_slice(&(2u32 | ((block_size as u32) << 16)).to_le_bytes()); // version 2, block size
-    // colorModel RGBSDA (1), primaries BT.709 (1), transfer linear (1), flags straight alpha (0)
+                                                                              // colorModel RGBSDA (1), primaries BT.709 (1), transfer linear (1), flags straight alpha (0)
     d.extend_from_slice(&[1, 1, 1, 0]);
     d.extend_from_slice(&[0, 0, 0, 0]); // texel block 1×1×1×1
     d.extend_from_slice(&[format.texel_bytes() as u8, 0, 0, 0, 0, 0, 0, 0]); // bytesPlane0..7
@@ -180,7 +208,9 @@ pub fn encode_ktx2(tex: &Ktx2Texture) -> Result<Vec<u8>> {
     for (k, l) in levels.iter().enumerate() {
         let (ew, eh) = ((w >> k).max(1), (h >> k).max(1));
         if l.len() != faces || l.iter().any(|f| f.width != ew || f.height != eh) {
-            return Err(Error::Invalid(format!("KTX2: level {k} must hold {faces} images of {ew}x{eh}")));
+            return Err(Error::Invalid(format!(
+                "KTX2: level {k} must hold {faces} images of {ew}x{eh}"
+            )));
         }
     }
     let dfd = data_format_descriptor(tex.format);
@@ -232,10 +262,25 @@ pub fn encode_ktx2(tex: &Ktx2Texture) -> Result<Vec<u8>> {
     let mut out = Vec::with_capacity(pos);
     out.extend_from_slice(&IDENTIFIER);
     let faces_u = faces as u32;
-    for v in [tex.format.vk_format(), tex.format.type_size(), w as u32, h as u32, 0, 0, faces_u, n_levels as u32, 0] {
+    for v in [
+        tex.format.vk_format(),
+        tex.format.type_size(),
+        w as u32,
+        h as u32,
+        0,
+        0,
+        faces_u,
+        n_levels as u32,
+        0,
+    ] {
         out.extend_from_slice(&v.to_le_bytes());
     }
-    for v in [dfd_offset as u32, dfd.len() as u32, if kvd.is_empty() { 0 } else { kvd_offset as u32 }, kvd.len() as u32] {
+    for v in [
+        dfd_offset as u32,
+        dfd.len() as u32,
+        if kvd.is_empty() { 0 } else { kvd_offset as u32 },
+        kvd.len() as u32,
+    ] {
         out.extend_from_slice(&v.to_le_bytes());
     }
     out.extend_from_slice(&0u64.to_le_bytes()); // sgd offset

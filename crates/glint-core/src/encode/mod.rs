@@ -53,7 +53,12 @@ pub enum ImageFormat {
 impl ImageFormat {
     /// The format for `path`'s extension (`.hdr`, `.exr`, `.pfm`).
     pub fn from_path(path: &Path) -> Result<Self> {
-        match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref()
+        {
             Some("hdr") => Ok(ImageFormat::Hdr),
             Some("exr") => Ok(ImageFormat::Exr),
             Some("pfm") => Ok(ImageFormat::Pfm),

@@ -10,11 +10,11 @@ pub const FACE_NAMES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
 
 /// (AXIS, RIGHT, DOWN) of each face.
 pub const FACE_FRAMES: [[[f64; 3]; 3]; 6] = [
-    [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0]],  // px
-    [[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],  // nx
-    [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],    // py
-    [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],  // ny
-    [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]],   // pz
+    [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0]], // px
+    [[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]], // nx
+    [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],   // py
+    [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]], // ny
+    [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]],  // pz
     [[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]], // nz
 ];
 
@@ -87,6 +87,8 @@ pub fn texel_solid_angle(size: usize, c: usize, r: usize) -> f64 {
 }
 
 /// Cells (column, row) of each face in the horizontal cross (4×3 cells).
-pub const CROSS_HORIZONTAL_CELLS: [(usize, usize); 6] = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+pub const CROSS_HORIZONTAL_CELLS: [(usize, usize); 6] =
+    [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
 /// Cells (column, row) of each face in the vertical cross (3×4 cells); nz is turned 180°.
-pub const CROSS_VERTICAL_CELLS: [(usize, usize); 6] = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (1, 3)];
+pub const CROSS_VERTICAL_CELLS: [(usize, usize); 6] =
+    [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (1, 3)];

@@ -62,7 +62,10 @@ pub fn row_band(rows: LatLongRows, h: usize, j: usize) -> (f64, f64) {
                 return (0.0, PI);
             }
             let step = PI / (h - 1) as f64;
-            (((j as f64 - 0.5) * step).max(0.0), ((j as f64 + 0.5) * step).min(PI))
+            (
+                ((j as f64 - 0.5) * step).max(0.0),
+                ((j as f64 + 0.5) * step).min(PI),
+            )
         }
     }
 }

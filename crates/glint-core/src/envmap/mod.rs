@@ -33,8 +33,13 @@ pub enum Layout {
 
 impl Layout {
     /// All layouts, in a fixed order.
-    pub const ALL: [Layout; 5] =
-        [Layout::LatLong, Layout::AngularProbe, Layout::CrossHorizontal, Layout::CrossVertical, Layout::Faces];
+    pub const ALL: [Layout; 5] = [
+        Layout::LatLong,
+        Layout::AngularProbe,
+        Layout::CrossHorizontal,
+        Layout::CrossVertical,
+        Layout::Faces,
+    ];
 
     /// The name used on the command line and in JSON.
     pub fn name(self) -> &'static str {
@@ -113,7 +118,11 @@ pub struct Loaded {
 impl EnvMap {
     /// A lat-long map (any aspect ratio; 2:1 is the norm).
     pub fn latlong(image: RgbImage, rows: LatLongRows) -> Self {
-        EnvMap { layout: Layout::LatLong, rows, storage: Storage::Single(image) }
+        EnvMap {
+            layout: Layout::LatLong,
+            rows,
+            storage: Storage::Single(image),
+        }
     }
 
     /// An angular probe; the image must be square.
@@ -124,13 +133,20 @@ impl EnvMap {
                 image.width, image.height
             )));
         }
-        Ok(EnvMap { layout: Layout::AngularProbe, rows: LatLongRows::Centre, storage: Storage::Single(image) })
+        Ok(EnvMap {
+            layout: Layout::AngularProbe,
+            rows: LatLongRows::Centre,
+            storage: Storage::Single(image),
+        })
     }
 
     /// A cube from six square faces of one size, in order px, nx, py, ny, pz, nz.
     pub fn cube(faces: Vec<RgbImage>, layout: Layout) -> Result<Self> {
         if faces.len() != 6 {
-            return Err(Error::Invalid(format!("a cube needs 6 faces, got {}", faces.len())));
+            return Err(Error::Invalid(format!(
+                "a cube needs 6 faces, got {}",
+                faces.len()
+            )));
         }
         let s = faces[0].width;
         for (f, img) in faces.iter().enumerate() {
@@ -143,7 +159,11 @@ impl EnvMap {
                 )));
             }
         }
-        Ok(EnvMap { layout, rows: LatLongRows::Centre, storage: Storage::Cube(faces) })
+        Ok(EnvMap {
+            layout,
+            rows: LatLongRows::Centre,
+            storage: Storage::Cube(faces),
+        })
     }
 
     /// Splits a cross image into faces.
@@ -153,7 +173,10 @@ impl EnvMap {
             Layout::CrossVertical => (cube::CROSS_VERTICAL_CELLS, 3, 4),
             _ => return Err(Error::Invalid("not a cross layout".into())),
         };
-        if image.width % cols != 0 || image.height % rws != 0 || image.width / cols != image.height / rws {
+        if image.width % cols != 0
+            || image.height % rws != 0
+            || image.width / cols != image.height / rws
+        {
             return Err(Error::Invalid(format!(
                 "{} needs {cols}x{rws} square cells, image is {}x{}",
                 layout.name(),
@@ -178,7 +201,12 @@ impl EnvMap {
     }
 
     /// Interprets a decoded image with `layout` (detected from the aspect ratio if None).
-    pub fn from_image(path: &Path, image: RgbImage, layout: Option<Layout>, rows: LatLongRows) -> Result<Self> {
+    pub fn from_image(
+        path: &Path,
+        image: RgbImage,
+        layout: Option<Layout>,
+        rows: LatLongRows,
+    ) -> Result<Self> {
         let (w, h) = (image.width, image.height);
         let layout = match layout {
             Some(l) => l,
@@ -199,7 +227,9 @@ impl EnvMap {
         match layout {
             Layout::LatLong => Ok(EnvMap::latlong(image, rows)),
             Layout::AngularProbe => EnvMap::probe(image).map_err(wrap),
-            Layout::CrossHorizontal | Layout::CrossVertical => EnvMap::from_cross(&image, layout).map_err(wrap),
+            Layout::CrossHorizontal | Layout::CrossVertical => {
+                EnvMap::from_cross(&image, layout).map_err(wrap)
+            }
             Layout::Faces => Err(Error::layout(
                 path,
                 "layout 'faces' needs a directory or a path containing {face}, not one image",
@@ -214,10 +244,18 @@ impl EnvMap {
         if is_faces || opts.layout == Some(Layout::Faces) {
             return load_faces(path);
         }
-        let Decoded { image, invalid_texels } = decode::load(path)?;
+        let Decoded {
+            image,
+            invalid_texels,
+        } = decode::load(path)?;
         let (width, height) = (image.width, image.height);
         let env = EnvMap::from_image(path, image, opts.layout, opts.rows)?;
-        Ok(Loaded { env, invalid_texels, width, height })
+        Ok(Loaded {
+            env,
+            invalid_texels,
+            width,
+            height,
+        })
     }
 
     /// The layout this map was given in.
@@ -328,7 +366,8 @@ impl EnvMap {
         let img = &self.images()[image];
         match self.layout {
             Layout::LatLong => {
-                let theta = latlong::row_theta(self.rows, img.height, y).clamp(0.0, std::f64::consts::PI);
+                let theta =
+                    latlong::row_theta(self.rows, img.height, y).clamp(0.0, std::f64::consts::PI);
                 Some(latlong::direction(theta, latlong::column_phi(img.width, x)))
             }
             Layout::AngularProbe => probe::direction(img.width, x + 0.5, y + 0.5),
@@ -398,7 +437,10 @@ impl EnvMap {
     pub fn convert(&self, layout: Layout, size: usize, rows: LatLongRows) -> Result<EnvMap> {
         use rayon::prelude::*;
         if size == 0 || size as u64 > decode::MAX_SIDE {
-            return Err(Error::Invalid(format!("output size {size} out of range 1..={}", decode::MAX_SIDE)));
+            return Err(Error::Invalid(format!(
+                "output size {size} out of range 1..={}",
+                decode::MAX_SIDE
+            )));
         }
         let blank = |w: usize, h: usize| RgbImage::new(w, h);
         let mut target = match layout {
@@ -418,28 +460,35 @@ impl EnvMap {
         let geometry = target.clone();
         for (idx, img) in target.images_mut().iter_mut().enumerate() {
             let w = img.width;
-            img.pixels.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-                for (x, px) in row.iter_mut().enumerate() {
-                    let mut acc = [0f64; 3];
-                    let mut n = 0usize;
-                    for sy in 0..k {
-                        for sx in 0..k {
-                            let fx = x as f64 - 0.5 + (sx as f64 + 0.5) / k as f64;
-                            let fy = y as f64 - 0.5 + (sy as f64 + 0.5) / k as f64;
-                            if let Some(d) = geometry.direction_of(idx, fx, fy) {
-                                let v = self.radiance(d);
-                                for c in 0..3 {
-                                    acc[c] += v[c] as f64;
+            img.pixels
+                .par_chunks_mut(w)
+                .enumerate()
+                .for_each(|(y, row)| {
+                    for (x, px) in row.iter_mut().enumerate() {
+                        let mut acc = [0f64; 3];
+                        let mut n = 0usize;
+                        for sy in 0..k {
+                            for sx in 0..k {
+                                let fx = x as f64 - 0.5 + (sx as f64 + 0.5) / k as f64;
+                                let fy = y as f64 - 0.5 + (sy as f64 + 0.5) / k as f64;
+                                if let Some(d) = geometry.direction_of(idx, fx, fy) {
+                                    let v = self.radiance(d);
+                                    for c in 0..3 {
+                                        acc[c] += v[c] as f64;
+                                    }
+                                    n += 1;
                                 }
-                                n += 1;
                             }
                         }
+                        if n > 0 {
+                            *px = [
+                                (acc[0] / n as f64) as f32,
+                                (acc[1] / n as f64) as f32,
+                                (acc[2] / n as f64) as f32,
+                            ];
+                        }
                     }
-                    if n > 0 {
-                        *px = [(acc[0] / n as f64) as f32, (acc[1] / n as f64) as f32, (acc[2] / n as f64) as f32];
-                    }
-                }
-            });
+                });
         }
         Ok(target)
     }
@@ -475,10 +524,16 @@ const FACE_EXTENSIONS: [&str; 6] = ["hdr", "exr", "pfm", "png", "jpg", "jpeg"];
 fn face_paths(path: &Path) -> Result<Vec<PathBuf>> {
     let pattern = path.to_string_lossy();
     if pattern.contains("{face}") {
-        return Ok(cube::FACE_NAMES.iter().map(|f| PathBuf::from(pattern.replace("{face}", f))).collect());
+        return Ok(cube::FACE_NAMES
+            .iter()
+            .map(|f| PathBuf::from(pattern.replace("{face}", f)))
+            .collect());
     }
     if !path.is_dir() {
-        return Err(Error::layout(path, "layout 'faces' needs a directory or a path containing {face}"));
+        return Err(Error::layout(
+            path,
+            "layout 'faces' needs a directory or a path containing {face}",
+        ));
     }
     cube::FACE_NAMES
         .iter()
@@ -488,7 +543,10 @@ fn face_paths(path: &Path) -> Result<Vec<PathBuf>> {
                 .map(|e| path.join(format!("{f}.{e}")))
                 .find(|p| p.is_file())
                 .ok_or_else(|| {
-                    Error::layout(path, format!("face {f} is missing (looked for {f}.hdr/.exr/.pfm/.png/.jpg)"))
+                    Error::layout(
+                        path,
+                        format!("face {f} is missing (looked for {f}.hdr/.exr/.pfm/.png/.jpg)"),
+                    )
                 })
         })
         .collect()
@@ -500,20 +558,33 @@ fn load_faces(path: &Path) -> Result<Loaded> {
     let mut invalid = 0;
     for (f, p) in paths.iter().enumerate() {
         if !p.is_file() {
-            return Err(Error::layout(p, format!("face {} is missing", cube::FACE_NAMES[f])));
+            return Err(Error::layout(
+                p,
+                format!("face {} is missing", cube::FACE_NAMES[f]),
+            ));
         }
         let d = decode::load(p)?;
         let img = d.image;
         invalid += d.invalid_texels;
         if img.width != img.height {
-            return Err(Error::layout(p, format!("face is {}x{}, not square", img.width, img.height)));
+            return Err(Error::layout(
+                p,
+                format!("face is {}x{}, not square", img.width, img.height),
+            ));
         }
         if let Some(first) = faces.first() {
             let first: &RgbImage = first;
             if img.width != first.width {
                 return Err(Error::layout(
                     p,
-                    format!("face is {}x{}, but {} is {}x{}", img.width, img.height, paths[0].display(), first.width, first.height),
+                    format!(
+                        "face is {}x{}, but {} is {}x{}",
+                        img.width,
+                        img.height,
+                        paths[0].display(),
+                        first.width,
+                        first.height
+                    ),
                 ));
             }
         }
@@ -521,5 +592,10 @@ fn load_faces(path: &Path) -> Result<Loaded> {
     }
     let s = faces[0].width;
     let env = EnvMap::cube(faces, Layout::Faces)?;
-    Ok(Loaded { env, invalid_texels: invalid, width: s, height: s })
+    Ok(Loaded {
+        env,
+        invalid_texels: invalid,
+        width: s,
+        height: s,
+    })
 }

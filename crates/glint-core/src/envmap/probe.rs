@@ -28,7 +28,11 @@ pub fn texel_of(size: usize, d: [f64; 3]) -> (f64, f64) {
     let theta = (-d[2]).clamp(-1.0, 1.0).acos();
     let rho = theta / PI;
     let rxy = (d[0] * d[0] + d[1] * d[1]).sqrt();
-    let (nx, ny) = if rxy < 1e-15 { (0.0, 0.0) } else { (rho * d[0] / rxy, rho * d[1] / rxy) };
+    let (nx, ny) = if rxy < 1e-15 {
+        (0.0, 0.0)
+    } else {
+        (rho * d[0] / rxy, rho * d[1] / rxy)
+    };
     let s = size as f64;
     ((nx + 1.0) * 0.5 * s, (1.0 - ny) * 0.5 * s)
 }
@@ -59,8 +63,18 @@ fn density(x: f64, y: f64) -> f64 {
     }
 }
 
-const GL4_X: [f64; 4] = [-0.861_136_311_594_052_6, -0.339_981_043_584_856_3, 0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
-const GL4_W: [f64; 4] = [0.347_854_845_137_453_9, 0.652_145_154_862_546_1, 0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
+const GL4_X: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
+];
+const GL4_W: [f64; 4] = [
+    0.347_854_845_137_453_9,
+    0.652_145_154_862_546_1,
+    0.652_145_154_862_546_1,
+    0.347_854_845_137_453_9,
+];
 const GL2_X: [f64; 2] = [-0.577_350_269_189_625_8, 0.577_350_269_189_625_8];
 
 /// Solid angle and mean direction of texel (c, r) of an S×S probe.
@@ -68,8 +82,16 @@ pub fn texel_geometry(size: usize, c: usize, r: usize) -> (f64, [f64; 3]) {
     let h = 2.0 / size as f64;
     let x0 = c as f64 * h - 1.0; // left edge in x
     let y1 = 1.0 - r as f64 * h; // top edge in y
-    // Distances from the centre to the nearest and farthest texel points.
-    let nearest = |lo: f64, hi: f64| if lo > 0.0 { lo } else if hi < 0.0 { -hi } else { 0.0 };
+                                 // Distances from the centre to the nearest and farthest texel points.
+    let nearest = |lo: f64, hi: f64| {
+        if lo > 0.0 {
+            lo
+        } else if hi < 0.0 {
+            -hi
+        } else {
+            0.0
+        }
+    };
     let far = |lo: f64, hi: f64| lo.abs().max(hi.abs());
     let (xa, xb, ya, yb) = (x0, x0 + h, y1 - h, y1);
     let rmin = (nearest(xa, xb).powi(2) + nearest(ya, yb).powi(2)).sqrt();
@@ -94,7 +116,11 @@ pub fn texel_geometry(size: usize, c: usize, r: usize) -> (f64, [f64; 3]) {
         let (cx, cy) = (x0 + half, y1 - half);
         for (i, xi) in GL4_X.iter().enumerate() {
             for (j, yj) in GL4_X.iter().enumerate() {
-                add(cx + half * xi, cy + half * yj, GL4_W[i] * GL4_W[j] * half * half);
+                add(
+                    cx + half * xi,
+                    cy + half * yj,
+                    GL4_W[i] * GL4_W[j] * half * half,
+                );
             }
         }
     } else {

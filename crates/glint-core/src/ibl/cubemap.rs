@@ -28,7 +28,9 @@ impl CubeMips {
         let base = if env.layout() == Layout::Faces && env.images()[0].width == size {
             env.images().to_vec()
         } else {
-            env.convert(Layout::Faces, size, LatLongRows::Centre)?.images().to_vec()
+            env.convert(Layout::Faces, size, LatLongRows::Centre)?
+                .images()
+                .to_vec()
         };
         let mut levels = vec![base];
         while levels.last().unwrap()[0].width > 1 {
@@ -50,7 +52,11 @@ impl CubeMips {
             return a;
         }
         let b = self.sample_level(d, l0 + 1);
-        [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
+        [
+            a[0] + (b[0] - a[0]) * t,
+            a[1] + (b[1] - a[1]) * t,
+            a[2] + (b[2] - a[2]) * t,
+        ]
     }
 
     /// Bilinear lookup within one level (clamped at face edges).
@@ -83,7 +89,11 @@ fn downsample(img: &RgbImage) -> RgbImage {
                     wsum += w;
                 }
             }
-            *out.get_mut(x, y) = [(acc[0] / wsum) as f32, (acc[1] / wsum) as f32, (acc[2] / wsum) as f32];
+            *out.get_mut(x, y) = [
+                (acc[0] / wsum) as f32,
+                (acc[1] / wsum) as f32,
+                (acc[2] / wsum) as f32,
+            ];
         }
     }
     out

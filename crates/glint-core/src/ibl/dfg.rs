@@ -27,7 +27,9 @@ pub struct DfgTable {
 
 /// The `samples` Hammersley half vectors of roughness `r` (they do not depend on μ).
 pub fn half_vectors(dist: Distribution, r: f64, samples: u32) -> Vec<DVec3> {
-    (0..samples).map(|i| half_vector(dist, hammersley(i, samples), r).dir).collect()
+    (0..samples)
+        .map(|i| half_vector(dist, hammersley(i, samples), r).dir)
+        .collect()
 }
 
 /// (A, B, E_ss) at one (μ, r) from the half vectors of [`half_vectors`].
@@ -63,10 +65,16 @@ pub fn dfg_table(size: usize, dist: Distribution, samples: u32) -> DfgTable {
         .map(|j| {
             let r = j as f64 / n;
             let hs = half_vectors(dist, r, samples);
-            (0..size).map(|i| dfg_entry_with(dist, (i as f64 / n).max(1e-4), r, &hs)).collect()
+            (0..size)
+                .map(|i| dfg_entry_with(dist, (i as f64 / n).max(1e-4), r, &hs))
+                .collect()
         })
         .collect();
-    DfgTable { size, distribution: dist, data: rows.into_iter().flatten().collect() }
+    DfgTable {
+        size,
+        distribution: dist,
+        data: rows.into_iter().flatten().collect(),
+    }
 }
 
 impl DfgTable {

@@ -20,7 +20,11 @@ pub fn irradiance_cube_from_sh(irradiance: &ShCoeffs, size: usize) -> Vec<RgbIma
                 for x in 0..size {
                     let d = cube::direction(f, size, x as f64 + 0.5, y as f64 + 0.5);
                     let e = irradiance.eval_with(&k, d, &mut scratch);
-                    *img.get_mut(x, y) = [e[0].max(0.0) as f32, e[1].max(0.0) as f32, e[2].max(0.0) as f32];
+                    *img.get_mut(x, y) = [
+                        e[0].max(0.0) as f32,
+                        e[1].max(0.0) as f32,
+                        e[2].max(0.0) as f32,
+                    ];
                 }
             }
             img
@@ -37,7 +41,11 @@ pub fn irradiance_cube_direct(env: &EnvMap, size: usize) -> Vec<RgbImage> {
                 .map(|i| cube::direction(f, size, (i % size) as f64 + 0.5, (i / size) as f64 + 0.5))
                 .collect();
             let e = irradiance_brute_force_texels(&t, &normals);
-            RgbImage { width: size, height: size, pixels: e.iter().map(|v| v.map(|c| c as f32)).collect() }
+            RgbImage {
+                width: size,
+                height: size,
+                pixels: e.iter().map(|v| v.map(|c| c as f32)).collect(),
+            }
         })
         .collect()
 }

@@ -50,7 +50,13 @@ struct LobeSample {
     lod: f64,
 }
 
-fn lobe_samples(r: f64, n: u32, dist: Distribution, source_size: usize, source_levels: usize) -> Vec<LobeSample> {
+fn lobe_samples(
+    r: f64,
+    n: u32,
+    dist: Distribution,
+    source_size: usize,
+    source_levels: usize,
+) -> Vec<LobeSample> {
     let omega_p = 4.0 * std::f64::consts::PI / (6.0 * (source_size * source_size) as f64);
     (0..n)
         .filter_map(|i| {
@@ -61,8 +67,13 @@ fn lobe_samples(r: f64, n: u32, dist: Distribution, source_size: usize, source_l
             }
             let dh = d(dist, h.z, r);
             let omega_s = 4.0 / (n as f64 * dh.max(1e-300));
-            let lod = (0.5 * (omega_s / omega_p).log2() + 1.0).clamp(0.0, (source_levels - 1) as f64);
-            Some(LobeSample { l, weight: l.z, lod })
+            let lod =
+                (0.5 * (omega_s / omega_p).log2() + 1.0).clamp(0.0, (source_levels - 1) as f64);
+            Some(LobeSample {
+                l,
+                weight: l.z,
+                lod,
+            })
         })
         .collect()
 }
@@ -90,7 +101,18 @@ impl FastCube {
             levels: c
                 .levels
                 .iter()
-                .map(|l| (l[0].width, l.iter().flat_map(|f| f.pixels.iter().map(|p| glam::Vec4::new(p[0], p[1], p[2], 0.0))).collect()))
+                .map(|l| {
+                    (
+                        l[0].width,
+                        l.iter()
+                            .flat_map(|f| {
+                                f.pixels
+                                    .iter()
+                                    .map(|p| glam::Vec4::new(p[0], p[1], p[2], 0.0))
+                            })
+                            .collect(),
+                    )
+                })
                 .collect(),
         }
     }
@@ -100,9 +122,17 @@ impl FastCube {
     fn face_st(d: [f32; 3]) -> (usize, f32, f32) {
         let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
         let (face, sc, tc, ma) = if ax >= ay && ax >= az {
-            if d[0] > 0.0 { (0, -d[2], -d[1], ax) } else { (1, d[2], -d[1], ax) }
+            if d[0] > 0.0 {
+                (0, -d[2], -d[1], ax)
+            } else {
+                (1, d[2], -d[1], ax)
+            }
         } else if ay >= az {
-            if d[1] > 0.0 { (2, d[0], d[2], ay) } else { (3, d[0], -d[2], ay) }
+            if d[1] > 0.0 {
+                (2, d[0], d[2], ay)
+            } else {
+                (3, d[0], -d[2], ay)
+            }
         } else if d[2] > 0.0 {
             (4, d[0], -d[1], az)
         } else {
@@ -157,7 +187,10 @@ fn prefilter_texel(src: &FastCube, samples: &[FastSample], n: [f64; 3]) -> [f32;
 /// roughness of each level.
 pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips, Vec<f64>)> {
     if params.size == 0 || !params.size.is_power_of_two() {
-        return Err(Error::Invalid(format!("cube size {} must be a power of two ≥ 1", params.size)));
+        return Err(Error::Invalid(format!(
+            "cube size {} must be a power of two ≥ 1",
+            params.size
+        )));
     }
     if params.samples == 0 {
         return Err(Error::Invalid("samples must be at least 1".into()));
@@ -172,7 +205,11 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
         let s = (params.size >> k).max(1);
         let r = roughness_for_level(k, levels);
         roughness.push(r);
-        let samples = if k == 0 { vec![] } else { lobe_samples(r, params.samples, params.distribution, src_size, src_levels) };
+        let samples = if k == 0 {
+            vec![]
+        } else {
+            lobe_samples(r, params.samples, params.distribution, src_size, src_levels)
+        };
         let fast: Vec<FastSample> = samples
             .iter()
             .map(|s| {
@@ -190,18 +227,21 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
             .into_par_iter()
             .map(|f| {
                 let mut img = RgbImage::new(s, s);
-                img.pixels.par_chunks_mut(s).enumerate().for_each(|(y, row)| {
-                    for (x, px) in row.iter_mut().enumerate() {
-                        let n = cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
-                        if k == 0 {
-                            // Mirror level: the source at this size (a plain resample).
-                            *px = source.sample(n, (src_size as f64 / s as f64).log2());
-                            continue;
+                img.pixels
+                    .par_chunks_mut(s)
+                    .enumerate()
+                    .for_each(|(y, row)| {
+                        for (x, px) in row.iter_mut().enumerate() {
+                            let n = cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
+                            if k == 0 {
+                                // Mirror level: the source at this size (a plain resample).
+                                *px = source.sample(n, (src_size as f64 / s as f64).log2());
+                                continue;
+                            }
+                            let acc = prefilter_texel(&fast_src, &fast, n);
+                            *px = [acc[0] / wsum, acc[1] / wsum, acc[2] / wsum];
                         }
-                        let acc = prefilter_texel(&fast_src, &fast, n);
-                        *px = [acc[0] / wsum, acc[1] / wsum, acc[2] / wsum];
-                    }
-                });
+                    });
                 img
             })
             .collect();
@@ -212,7 +252,13 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
 
 /// Brute-force P(n, r) in f64 over every texel of the source map (the definition in the
 /// module doc, with the texels' exact solid angles). r = 0 returns the nearest texel.
-pub fn prefiltered_reference(env: &EnvMap, texels: &TexelSoa, n: [f64; 3], r: f64, dist: Distribution) -> [f64; 3] {
+pub fn prefiltered_reference(
+    env: &EnvMap,
+    texels: &TexelSoa,
+    n: [f64; 3],
+    r: f64,
+    dist: Distribution,
+) -> [f64; 3] {
     if r == 0.0 {
         let (k, x, y) = env.nearest_texel(n);
         return env.images()[k].get(x, y).map(|v| v as f64);

@@ -71,7 +71,8 @@ pub fn eval_with(order: usize, k: &[f64], d: [f64; 3], out: &mut [f64]) {
                 p_prev = p;
                 p = z * (2 * m + 1) as f64 * pmm;
             } else if l > m + 1 {
-                let next = ((2 * l - 1) as f64 * z * p - (l + m - 1) as f64 * p_prev) / (l - m) as f64;
+                let next =
+                    ((2 * l - 1) as f64 * z * p - (l + m - 1) as f64 * p_prev) / (l - m) as f64;
                 p_prev = p;
                 p = next;
             }

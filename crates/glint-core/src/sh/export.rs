@@ -59,12 +59,24 @@ pub fn filament(radiance: &ShCoeffs) -> [[f64; 3]; 9] {
 /// Filament's shader polynomial p_i(n).
 pub fn filament_polynomials(n: [f64; 3]) -> [f64; 9] {
     let [x, y, z] = n;
-    [1.0, y, z, x, y * x, y * z, 3.0 * z * z - 1.0, z * x, x * x - y * y]
+    [
+        1.0,
+        y,
+        z,
+        x,
+        y * x,
+        y * z,
+        3.0 * z * z - 1.0,
+        z * x,
+        x * x - y * y,
+    ]
 }
 
 /// Text in the style of cmgen's sh.txt (one line per coefficient).
 pub fn filament_text(radiance: &ShCoeffs) -> String {
-    const NAMES: [&str; 9] = ["L00", "L1-1", "L10", "L11", "L2-2", "L2-1", "L20", "L21", "L22"];
+    const NAMES: [&str; 9] = [
+        "L00", "L1-1", "L10", "L11", "L2-2", "L2-1", "L20", "L21", "L22",
+    ];
     let mut s = String::new();
     for (i, c) in filament(radiance).iter().enumerate() {
         s.push_str(&format!(

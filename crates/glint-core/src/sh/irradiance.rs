@@ -17,7 +17,7 @@ pub fn cosine_lobe(l: usize) -> f64 {
         l => {
             let half = l / 2;
             let sign = if half % 2 == 1 { 1.0 } else { -1.0 }; // (−1)^{l/2−1}
-            // l! / (2^l (l/2)!²) = C(l, l/2) / 2^l, computed as a product to stay exact.
+                                                               // l! / (2^l (l/2)!²) = C(l, l/2) / 2^l, computed as a product to stay exact.
             let mut binom_over_pow = 1.0;
             for k in 1..=half {
                 binom_over_pow *= (half + k) as f64 / (k as f64 * 4.0);
@@ -30,7 +30,11 @@ pub fn cosine_lobe(l: usize) -> f64 {
 /// The Ramamoorthi–Hanrahan 4×4 matrices (one per channel) of order-2 radiance
 /// coefficients: E(n) = (n, 1)ᵀ M (n, 1) for unit n = (x, y, z), their eq. 12.
 pub fn rh_matrices(radiance: &ShCoeffs) -> [[[f64; 4]; 4]; 3] {
-    assert_eq!(radiance.kind, Kind::Radiance, "RH matrices take radiance coefficients");
+    assert_eq!(
+        radiance.kind,
+        Kind::Radiance,
+        "RH matrices take radiance coefficients"
+    );
     assert!(radiance.order >= 2, "RH matrices need bands 0..2");
     const C1: f64 = 0.429043;
     const C2: f64 = 0.511664;
@@ -44,7 +48,12 @@ pub fn rh_matrices(radiance: &ShCoeffs) -> [[[f64; 4]; 4]; 3] {
             [C1 * l(2, 2), C1 * l(2, -2), C1 * l(2, 1), C2 * l(1, 1)],
             [C1 * l(2, -2), -C1 * l(2, 2), C1 * l(2, -1), C2 * l(1, -1)],
             [C1 * l(2, 1), C1 * l(2, -1), C3 * l(2, 0), C2 * l(1, 0)],
-            [C2 * l(1, 1), C2 * l(1, -1), C2 * l(1, 0), C4 * l(0, 0) - C5 * l(2, 0)],
+            [
+                C2 * l(1, 1),
+                C2 * l(1, -1),
+                C2 * l(1, 0),
+                C4 * l(0, 0) - C5 * l(2, 0),
+            ],
         ];
     }
     out

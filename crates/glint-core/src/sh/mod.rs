@@ -46,7 +46,11 @@ pub struct ShCoeffs {
 impl ShCoeffs {
     /// All-zero coefficients.
     pub fn zeros(order: usize, kind: Kind) -> Self {
-        ShCoeffs { order, kind, coeffs: vec![[0.0; 3]; num_coeffs(order)] }
+        ShCoeffs {
+            order,
+            kind,
+            coeffs: vec![[0.0; 3]; num_coeffs(order)],
+        }
     }
 
     /// Value at unit direction `d`: Σ c_lm Y_lm(d).
@@ -71,7 +75,11 @@ impl ShCoeffs {
     /// The first bands 0..=order (order must not exceed self.order).
     pub fn truncated(&self, order: usize) -> ShCoeffs {
         assert!(order <= self.order);
-        ShCoeffs { order, kind: self.kind, coeffs: self.coeffs[..num_coeffs(order)].to_vec() }
+        ShCoeffs {
+            order,
+            kind: self.kind,
+            coeffs: self.coeffs[..num_coeffs(order)].to_vec(),
+        }
     }
 
     /// Multiplies band l by `w[l]`.

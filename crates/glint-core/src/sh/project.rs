@@ -22,14 +22,22 @@ use std::f64::consts::PI;
 
 /// Projects `env` onto bands 0..=order (radiance coefficients).
 pub fn project(env: &EnvMap, order: usize) -> ShCoeffs {
-    assert!(order <= basis::MAX_ORDER, "SH order {order} above {}", basis::MAX_ORDER);
+    assert!(
+        order <= basis::MAX_ORDER,
+        "SH order {order} above {}",
+        basis::MAX_ORDER
+    );
     let parts: Vec<Vec<[f64; 3]>> = if env.layout() == Layout::LatLong {
         let img = &env.images()[0];
         cached_plan(img.width, img.height, env.rows(), order).task_sums(img)
     } else {
         project_generic_rows(env, order)
     };
-    ShCoeffs { order, kind: Kind::Radiance, coeffs: sum_in_order(&parts, order) }
+    ShCoeffs {
+        order,
+        kind: Kind::Radiance,
+        coeffs: sum_in_order(&parts, order),
+    }
 }
 
 /// Per-row contributions for cube and probe layouts.
@@ -94,7 +102,11 @@ fn row_moments(row: &[f32], tables: &ColumnTables, mc: &mut [[f64; 3]], ms: &mut
         let a0 = lanes::sum(r);
         add_lanes(&mut tc[0], &a0);
         for m in 1..h {
-            let (ac, as_) = lanes::dot_pair(r, &tables.cos[m][start..start + block], &tables.sin[m][start..start + block]);
+            let (ac, as_) = lanes::dot_pair(
+                r,
+                &tables.cos[m][start..start + block],
+                &tables.sin[m][start..start + block],
+            );
             add_lanes(&mut tc[m], &ac);
             add_lanes(&mut ts[m], &as_);
         }
@@ -109,7 +121,11 @@ fn row_moments(row: &[f32], tables: &ColumnTables, mc: &mut [[f64; 3]], ms: &mut
     }
     for m in 0..h {
         mc[m] = fold_channels(&tc[m]);
-        ms[m] = if m == 0 { [0.0; 3] } else { fold_channels(&ts[m]) };
+        ms[m] = if m == 0 {
+            [0.0; 3]
+        } else {
+            fold_channels(&ts[m])
+        };
     }
 }
 
@@ -175,7 +191,11 @@ mod lanes {
         {
             let mut oc = [0f32; LANES];
             let mut os = [0f32; LANES];
-            for ((rc, cc), sc) in r.chunks_exact(LANES).zip(c.chunks_exact(LANES)).zip(s.chunks_exact(LANES)) {
+            for ((rc, cc), sc) in r
+                .chunks_exact(LANES)
+                .zip(c.chunks_exact(LANES))
+                .zip(s.chunks_exact(LANES))
+            {
                 for k in 0..LANES {
                     oc[k] += rc[k] * cc[k];
                     os[k] += rc[k] * sc[k];
@@ -216,7 +236,11 @@ mod lanes {
         use std::arch::x86_64::*;
 
         #[target_feature(enable = "avx")]
-        pub unsafe fn dot_pair_avx(r: &[f32], c: &[f32], s: &[f32]) -> ([f32; LANES], [f32; LANES]) {
+        pub unsafe fn dot_pair_avx(
+            r: &[f32],
+            c: &[f32],
+            s: &[f32],
+        ) -> ([f32; LANES], [f32; LANES]) {
             let mut ac = [_mm256_setzero_ps(); LANES / 8];
             let mut as_ = [_mm256_setzero_ps(); LANES / 8];
             let n = r.len() / LANES;
@@ -225,8 +249,10 @@ mod lanes {
                 for g in 0..LANES / 8 {
                     let o = base + 8 * g;
                     let x = _mm256_loadu_ps(r.as_ptr().add(o));
-                    ac[g] = _mm256_add_ps(ac[g], _mm256_mul_ps(x, _mm256_loadu_ps(c.as_ptr().add(o))));
-                    as_[g] = _mm256_add_ps(as_[g], _mm256_mul_ps(x, _mm256_loadu_ps(s.as_ptr().add(o))));
+                    ac[g] =
+                        _mm256_add_ps(ac[g], _mm256_mul_ps(x, _mm256_loadu_ps(c.as_ptr().add(o))));
+                    as_[g] =
+                        _mm256_add_ps(as_[g], _mm256_mul_ps(x, _mm256_loadu_ps(s.as_ptr().add(o))));
                 }
             }
             let mut oc = [0f32; LANES];
@@ -239,7 +265,11 @@ mod lanes {
         }
 
         #[target_feature(enable = "sse2")]
-        pub unsafe fn dot_pair_sse2(r: &[f32], c: &[f32], s: &[f32]) -> ([f32; LANES], [f32; LANES]) {
+        pub unsafe fn dot_pair_sse2(
+            r: &[f32],
+            c: &[f32],
+            s: &[f32],
+        ) -> ([f32; LANES], [f32; LANES]) {
             let mut ac = [_mm_setzero_ps(); LANES / 4];
             let mut as_ = [_mm_setzero_ps(); LANES / 4];
             let n = r.len() / LANES;
@@ -298,7 +328,9 @@ mod lanes {
         #[test]
         fn avx_sse2_and_portable_agree_bit_for_bit() {
             let n = LANES * 8;
-            let r: Vec<f32> = (0..n).map(|i| ((i * 7919) % 1000) as f32 * 0.0137).collect();
+            let r: Vec<f32> = (0..n)
+                .map(|i| ((i * 7919) % 1000) as f32 * 0.0137)
+                .collect();
             let c: Vec<f32> = (0..n).map(|i| (i as f32 * 0.01).cos()).collect();
             let s: Vec<f32> = (0..n).map(|i| (i as f32 * 0.01).sin()).collect();
             let mut pc = [0f32; LANES];
@@ -375,7 +407,11 @@ fn fourier_points(order: usize) -> FourierPoints {
         p,
         phi_cs: (0..p).map(|s| (phi(s).cos(), phi(s).sin())).collect(),
         harmonics: (0..p)
-            .map(|s| (0..=order).map(|k| ((k as f64 * phi(s)).cos(), (k as f64 * phi(s)).sin())).collect())
+            .map(|s| {
+                (0..=order)
+                    .map(|k| ((k as f64 * phi(s)).cos(), (k as f64 * phi(s)).sin()))
+                    .collect()
+            })
             .collect(),
     }
 }
@@ -383,7 +419,15 @@ fn fourier_points(order: usize) -> FourierPoints {
 /// Fourier coefficients in φ of every Y_q on the lat-long row at polar angle θ:
 /// Y_q(θ, φ) = a[q][0] + Σ_k a[q][k] cos kφ + b[q][k] sin kφ, exact from the P samples
 /// (the highest frequency, order, is below P/2). Writes a and b, each n·(order+1).
-fn row_fourier(order: usize, k_norm: &[f64], fp: &FourierPoints, theta: f64, y: &mut [f64], a: &mut [f64], b: &mut [f64]) {
+fn row_fourier(
+    order: usize,
+    k_norm: &[f64],
+    fp: &FourierPoints,
+    theta: f64,
+    y: &mut [f64],
+    a: &mut [f64],
+    b: &mut [f64],
+) {
     let n = basis::num_coeffs(order);
     let h = order + 1;
     a.fill(0.0);
@@ -440,7 +484,10 @@ impl LatLongPlan {
                 let mut a = vec![0.0; n * hh];
                 let mut b = vec![0.0; n * hh];
                 row_fourier(order, &k_norm, &fp, theta, &mut y, &mut a, &mut b);
-                (a.iter().map(|v| v * omega).collect(), b.iter().map(|v| v * omega).collect())
+                (
+                    a.iter().map(|v| v * omega).collect(),
+                    b.iter().map(|v| v * omega).collect(),
+                )
             })
             .collect();
         let mut wa = Vec::with_capacity(h * n * hh);
@@ -449,7 +496,15 @@ impl LatLongPlan {
             wa.extend(a);
             wb.extend(b);
         }
-        LatLongPlan { w, h, rows, order, tables: column_tables(w, order), wa, wb }
+        LatLongPlan {
+            w,
+            h,
+            rows,
+            order,
+            tables: column_tables(w, order),
+            wa,
+            wb,
+        }
     }
 
     /// True when this plan fits a `w`×`h` map with `rows` at `order`.
@@ -459,7 +514,10 @@ impl LatLongPlan {
 
     /// Per-task contributions (ROWS_PER_TASK rows each, in row order).
     fn task_sums(&self, img: &crate::RgbImage) -> Vec<Vec<[f64; 3]>> {
-        assert!(img.width == self.w && img.height == self.h, "plan does not fit the image");
+        assert!(
+            img.width == self.w && img.height == self.h,
+            "plan does not fit the image"
+        );
         let (w, hgt) = (self.w, self.h);
         let n = basis::num_coeffs(self.order);
         let hh = self.order + 1;
@@ -471,7 +529,12 @@ impl LatLongPlan {
                 let mut mc = vec![[0f64; 3]; hh];
                 let mut ms = vec![[0f64; 3]; hh];
                 for j in t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(hgt) {
-                    row_moments(&flat[3 * w * j..3 * w * (j + 1)], &self.tables, &mut mc, &mut ms);
+                    row_moments(
+                        &flat[3 * w * j..3 * w * (j + 1)],
+                        &self.tables,
+                        &mut mc,
+                        &mut ms,
+                    );
                     let base = j * n * hh;
                     for (q, aq) in acc.iter_mut().enumerate() {
                         let wa = &self.wa[base + q * hh..base + (q + 1) * hh];
@@ -490,7 +553,11 @@ impl LatLongPlan {
 
     /// Projects a lat-long image of the plan's size.
     pub fn project(&self, img: &crate::RgbImage) -> ShCoeffs {
-        ShCoeffs { order: self.order, kind: Kind::Radiance, coeffs: sum_in_order(&self.task_sums(img), self.order) }
+        ShCoeffs {
+            order: self.order,
+            kind: Kind::Radiance,
+            coeffs: sum_in_order(&self.task_sums(img), self.order),
+        }
     }
 }
 
@@ -508,7 +575,12 @@ fn sum_in_order(parts: &[Vec<[f64; 3]>], order: usize) -> Vec<[f64; 3]> {
 }
 
 /// The plan cache: the last few plans used, most recent first.
-fn cached_plan(w: usize, h: usize, rows: latlong::LatLongRows, order: usize) -> std::sync::Arc<LatLongPlan> {
+fn cached_plan(
+    w: usize,
+    h: usize,
+    rows: latlong::LatLongRows,
+    order: usize,
+) -> std::sync::Arc<LatLongPlan> {
     use std::sync::{Arc, Mutex, OnceLock};
     static CACHE: OnceLock<Mutex<Vec<Arc<LatLongPlan>>>> = OnceLock::new();
     const CAPACITY: usize = 4;
@@ -532,7 +604,11 @@ fn cached_plan(w: usize, h: usize, rows: latlong::LatLongRows, order: usize) -> 
 /// benchmarks of the fast path.
 pub fn project_direct(env: &EnvMap, order: usize) -> ShCoeffs {
     let rows = project_generic_rows(env, order);
-    ShCoeffs { order, kind: Kind::Radiance, coeffs: sum_in_order(&rows, order) }
+    ShCoeffs {
+        order,
+        kind: Kind::Radiance,
+        coeffs: sum_in_order(&rows, order),
+    }
 }
 
 /// Sum of every channel of every texel, parallel over rows with the same vectorised lanes

@@ -42,11 +42,17 @@ pub fn band_matrices(r: [[f64; 3]; 3], order: usize) -> Vec<Vec<f64>> {
         let mut d = vec![0.0; width * width];
         for m in -l..=l {
             for n in -l..=l {
-                let denom = if n.abs() < l { ((l + n) * (l - n)) as f64 } else { (2 * l * (2 * l - 1)) as f64 };
+                let denom = if n.abs() < l {
+                    ((l + n) * (l - n)) as f64
+                } else {
+                    (2 * l * (2 * l - 1)) as f64
+                };
                 let dm0 = (m == 0) as i64 as f64;
                 let am = m.abs();
                 let u = (((l + m) * (l - m)) as f64 / denom).sqrt();
-                let v = 0.5 * ((1.0 + dm0) * ((l + am - 1) * (l + am)) as f64 / denom).sqrt() * (1.0 - 2.0 * dm0);
+                let v = 0.5
+                    * ((1.0 + dm0) * ((l + am - 1) * (l + am)) as f64 / denom).sqrt()
+                    * (1.0 - 2.0 * dm0);
                 let w = -0.5 * (((l - am - 1) * (l - am)) as f64 / denom).sqrt() * (1.0 - dm0);
                 let mut val = 0.0;
                 if u != 0.0 {

@@ -83,7 +83,9 @@ pub const AUTO_CHECK_DIRECTIONS: usize = 4096;
 /// Minimum over channels and check directions of the irradiance of windowed radiance
 /// coefficients.
 fn min_irradiance(radiance: &ShCoeffs, sigma: &[f64], dirs: &[[f64; 3]]) -> f64 {
-    let a: Vec<f64> = (0..=radiance.order).map(|l| cosine_lobe(l) * sigma[l]).collect();
+    let a: Vec<f64> = (0..=radiance.order)
+        .map(|l| cosine_lobe(l) * sigma[l])
+        .collect();
     let e = radiance.scaled_bands(&a);
     let k = super::basis::normalisation(e.order);
     let mut scratch = vec![0.0; e.coeffs.len()];
@@ -106,18 +108,34 @@ pub struct Windowed {
 
 /// Applies `window` to radiance coefficients.
 pub fn apply(radiance: &ShCoeffs, window: Window) -> Windowed {
-    assert_eq!(radiance.kind, Kind::Radiance, "windows apply to radiance coefficients");
+    assert_eq!(
+        radiance.kind,
+        Kind::Radiance,
+        "windows apply to radiance coefficients"
+    );
     let order = radiance.order;
     if window != Window::Auto {
         let sigma = weights(window, order);
-        return Windowed { coeffs: radiance.scaled_bands(&sigma), sigma, cutoff: None };
+        return Windowed {
+            coeffs: radiance.scaled_bands(&sigma),
+            sigma,
+            cutoff: None,
+        };
     }
     let dirs = fibonacci_sphere(AUTO_CHECK_DIRECTIONS);
     let ones = vec![1.0; order + 1];
     if order == 0 || min_irradiance(radiance, &ones, &dirs) >= 0.0 {
-        return Windowed { coeffs: radiance.clone(), sigma: ones, cutoff: None };
+        return Windowed {
+            coeffs: radiance.clone(),
+            sigma: ones,
+            cutoff: None,
+        };
     }
-    let sig = |w: f64| (0..=order).map(|l| lanczos_cutoff(l, w)).collect::<Vec<_>>();
+    let sig = |w: f64| {
+        (0..=order)
+            .map(|l| lanczos_cutoff(l, w))
+            .collect::<Vec<_>>()
+    };
     // Bisection on w in [1, 64(N+1)]: lo always non-negative, hi negative or the limit.
     let (mut lo, mut hi) = (1.0f64, 64.0 * (order + 1) as f64);
     if min_irradiance(radiance, &sig(hi), &dirs) >= 0.0 {
@@ -133,6 +151,9 @@ pub fn apply(radiance: &ShCoeffs, window: Window) -> Windowed {
         }
     }
     let sigma = sig(lo);
-    Windowed { coeffs: radiance.scaled_bands(&sigma), sigma, cutoff: Some(lo) }
+    Windowed {
+        coeffs: radiance.scaled_bands(&sigma),
+        sigma,
+        cutoff: Some(lo),
+    }
 }
-
