@@ -247,3 +247,20 @@ fn cube_and_probe_mappings_invert_their_directions() {
     let d = cube::direction(4, 2, 1.0, 2.0); // bottom edge of pz
     assert!(d[1] < -0.7 && d[2] > 0.7);
 }
+
+#[test]
+fn f32_face_selection_agrees_with_the_f64_mapping() {
+    use glint_core::envmap::cube::{face_st_f32, texel_of};
+    for d in fibonacci_sphere(5000) {
+        let (f, x, y) = texel_of(1, d);
+        let (g, s, t) = face_st_f32([d[0] as f32, d[1] as f32, d[2] as f32]);
+        // Ties between two major axes may pick either face; elsewhere they must agree.
+        let a = [d[0].abs(), d[1].abs(), d[2].abs()];
+        let mut sorted = a;
+        sorted.sort_by(|p, q| q.partial_cmp(p).unwrap());
+        if sorted[0] - sorted[1] > 1e-6 {
+            assert_eq!(f, g);
+            assert!((x - s as f64).abs() < 1e-5 && (y - t as f64).abs() < 1e-5);
+        }
+    }
+}

@@ -10,7 +10,7 @@ use clap::{Args, ValueEnum};
 use glint_core::brdf::Distribution;
 use glint_core::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
 use glint_core::encode::{encode, write_atomic, ImageFormat};
-use glint_core::envmap::{EnvMap, Layout, LoadOptions};
+use glint_core::envmap::{EnvMap, Layout};
 use glint_core::ibl::dfg::{dfg_table, DfgTable};
 use glint_core::ibl::irradiance::irradiance_cube_from_sh;
 use glint_core::ibl::prefilter::{prefilter, PrefilterParams};
@@ -235,20 +235,12 @@ pub fn run(args: BakeArgs) -> Result<()> {
     check(&args)?;
     let t_total = Instant::now();
     let t = Instant::now();
-    let loaded = EnvMap::load(
+    let loaded = crate::sh::load_input(
         &args.input,
-        LoadOptions {
-            layout: args.layout.map(Layout::from),
-            rows: args.latlong_rows.into(),
-        },
+        args.layout,
+        args.latlong_rows,
+        &indicatif::ProgressBar::hidden(),
     )?;
-    if loaded.invalid_texels > 0 {
-        eprintln!(
-            "warning: {}: {} texels were NaN, infinite or negative and were set to 0",
-            args.input.display(),
-            loaded.invalid_texels
-        );
-    }
     let decode_ms = ms(t);
     std::fs::create_dir_all(&args.output).with_context(|| {
         format!(

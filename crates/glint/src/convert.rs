@@ -4,7 +4,7 @@ use crate::sh::{LayoutArg, RowsArg};
 use anyhow::{bail, Result};
 use clap::Args;
 use glint_core::encode::save;
-use glint_core::envmap::{EnvMap, Layout, LoadOptions};
+use glint_core::envmap::Layout;
 use std::path::PathBuf;
 
 /// Arguments of `glint convert`.
@@ -30,20 +30,12 @@ pub struct ConvertArgs {
 
 pub fn run(a: ConvertArgs) -> Result<()> {
     let rows = a.latlong_rows.into();
-    let loaded = EnvMap::load(
+    let loaded = crate::sh::load_input(
         &a.input,
-        LoadOptions {
-            layout: a.in_layout.map(Layout::from),
-            rows,
-        },
+        a.in_layout,
+        a.latlong_rows,
+        &indicatif::ProgressBar::hidden(),
     )?;
-    if loaded.invalid_texels > 0 {
-        eprintln!(
-            "warning: {}: {} invalid texels set to 0",
-            a.input.display(),
-            loaded.invalid_texels
-        );
-    }
     let layout: Layout = a.layout.into();
     let out = loaded.env.convert(layout, a.size, rows)?;
     let files = out.to_files();

@@ -109,6 +109,32 @@ pub struct ShArgs {
     pub quiet: bool,
 }
 
+/// Loads the input map of a command and warns (on stderr) about invalid texels.
+pub fn load_input(
+    input: &std::path::Path,
+    layout: Option<LayoutArg>,
+    rows: RowsArg,
+    pb: &indicatif::ProgressBar,
+) -> Result<glint_core::envmap::Loaded> {
+    let loaded = EnvMap::load(
+        input,
+        LoadOptions {
+            layout: layout.map(Layout::from),
+            rows: rows.into(),
+        },
+    )?;
+    if loaded.invalid_texels > 0 {
+        pb.suspend(|| {
+            eprintln!(
+                "warning: {}: {} texels were NaN, infinite or negative and were set to 0",
+                input.display(),
+                loaded.invalid_texels
+            )
+        });
+    }
+    Ok(loaded)
+}
+
 /// The JSON document of `glint sh --format json` (field order is the documented one).
 #[derive(Serialize)]
 pub struct ShJson {
@@ -144,22 +170,7 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
     }
     let pb = progress::spinner(args.quiet);
     pb.set_message(format!("decoding {}", args.input.display()));
-    let loaded = EnvMap::load(
-        &args.input,
-        LoadOptions {
-            layout: args.layout.map(Layout::from),
-            rows: args.latlong_rows.into(),
-        },
-    )?;
-    if loaded.invalid_texels > 0 {
-        pb.suspend(|| {
-            eprintln!(
-                "warning: {}: {} texels were NaN, infinite or negative and were set to 0",
-                args.input.display(),
-                loaded.invalid_texels
-            )
-        });
-    }
+    let loaded = load_input(&args.input, args.layout, args.latlong_rows, &pb)?;
     pb.set_message("projecting onto SH");
     let window = match args.window {
         WindowArg::None => Window::None,

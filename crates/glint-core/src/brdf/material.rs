@@ -134,9 +134,11 @@ impl Material {
                 }
                 Material::Dielectric { ior }
             }
-            other => return Err(Error::Invalid(format!(
+            other => {
+                return Err(Error::Invalid(format!(
                 "{ctx}: unknown material type '{other}' (diffuse, cooktorrance, paper, dielectric)"
-            ))),
+            )))
+            }
         })
     }
 

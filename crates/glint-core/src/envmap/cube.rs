@@ -69,6 +69,32 @@ pub fn texel_of(size: usize, d: [f64; 3]) -> (usize, f64, f64) {
     (face, s * size as f64, t * size as f64)
 }
 
+/// [`texel_of`] in f32 for inner loops: face and face coordinates (s, t) ∈ [0, 1]² of `d`
+/// by the same major-axis rule (tested against [`texel_of`]).
+#[inline(always)]
+pub fn face_st_f32(d: [f32; 3]) -> (usize, f32, f32) {
+    let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
+    let (face, sc, tc, ma) = if ax >= ay && ax >= az {
+        if d[0] > 0.0 {
+            (0, -d[2], -d[1], ax)
+        } else {
+            (1, d[2], -d[1], ax)
+        }
+    } else if ay >= az {
+        if d[1] > 0.0 {
+            (2, d[0], d[2], ay)
+        } else {
+            (3, d[0], -d[2], ay)
+        }
+    } else if d[2] > 0.0 {
+        (4, d[0], -d[1], az)
+    } else {
+        (5, -d[0], -d[1], az)
+    };
+    let inv = 0.5 / ma;
+    (face, sc * inv + 0.5, tc * inv + 0.5)
+}
+
 /// Solid angle subtended by the face-plane rectangle [0, a]×[0, b] (unit distance).
 #[inline]
 fn area_element(a: f64, b: f64) -> f64 {

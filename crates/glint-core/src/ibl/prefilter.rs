@@ -117,31 +117,6 @@ impl FastCube {
         }
     }
 
-    /// Face index and face coordinates (s, t) ∈ [0, 1]² of `d` (OpenGL major axis).
-    #[inline(always)]
-    fn face_st(d: [f32; 3]) -> (usize, f32, f32) {
-        let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
-        let (face, sc, tc, ma) = if ax >= ay && ax >= az {
-            if d[0] > 0.0 {
-                (0, -d[2], -d[1], ax)
-            } else {
-                (1, d[2], -d[1], ax)
-            }
-        } else if ay >= az {
-            if d[1] > 0.0 {
-                (2, d[0], d[2], ay)
-            } else {
-                (3, d[0], -d[2], ay)
-            }
-        } else if d[2] > 0.0 {
-            (4, d[0], -d[1], az)
-        } else {
-            (5, -d[0], -d[1], az)
-        };
-        let inv = 0.5 / ma;
-        (face, sc * inv + 0.5, tc * inv + 0.5)
-    }
-
     #[inline(always)]
     fn bilinear(&self, level: usize, face: usize, s: f32, t: f32) -> glam::Vec4 {
         let (n, data) = (self.levels[level].0, &self.levels[level].1);
@@ -161,7 +136,7 @@ impl FastCube {
 
     #[inline(always)]
     fn trilinear(&self, d: glam::Vec3, level: usize, frac: f32) -> glam::Vec4 {
-        let (face, s, t) = Self::face_st([d.x, d.y, d.z]);
+        let (face, s, t) = cube::face_st_f32([d.x, d.y, d.z]);
         let a = self.bilinear(level, face, s, t);
         if frac == 0.0 || level + 1 >= self.levels.len() {
             return a;
