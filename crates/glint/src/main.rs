@@ -8,6 +8,7 @@ mod bench;
 mod convert;
 mod progress;
 mod sh;
+mod trace;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -32,6 +33,12 @@ enum Command {
     Bake(bake::BakeArgs),
     /// Convert an environment map between layouts.
     Convert(convert::ConvertArgs),
+    /// Path-trace a scene (a scene file or one case of a cases.json) to EXR.
+    Trace(trace::TraceArgs),
+    /// Compare two EXR images (bias, relative errors, RMSE, PSNR, z-scores).
+    Compare(trace::CompareArgs),
+    /// Render every case of a cases.json and compare with its reference.
+    Validate(trace::ValidateArgs),
     /// Benchmarks (wall-clock medians, figures as ratios against a baseline in the same run).
     Bench(bench::BenchArgs),
 }
@@ -42,6 +49,9 @@ fn main() -> ExitCode {
         Command::Sh(a) => sh::run(a),
         Command::Bake(a) => bake::run(a),
         Command::Convert(a) => convert::run(a),
+        Command::Trace(a) => trace::run_trace(a),
+        Command::Compare(a) => trace::run_compare(a),
+        Command::Validate(a) => trace::run_validate(a),
         Command::Bench(a) => bench::run(a),
     };
     match result {

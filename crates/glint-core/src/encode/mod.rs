@@ -84,3 +84,11 @@ pub fn save(img: &RgbImage, path: &Path) -> Result<()> {
     let bytes = encode(img, ImageFormat::from_path(path)?)?;
     write_atomic(path, &bytes)
 }
+
+/// Encodes 8-bit sRGB RGB pixels as PNG.
+pub fn encode_png_rgb8(out: &mut Vec<u8>, width: u32, height: u32, rgb: &[u8]) -> Result<()> {
+    use image::ImageEncoder;
+    image::codecs::png::PngEncoder::new(out)
+        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
+        .map_err(|e| Error::Invalid(format!("cannot encode PNG: {e}")))
+}

@@ -1,0 +1,54 @@
+//! Cameras of cases.json: orthographic (half_width = horizontal half extent) and
+//! perspective (fov_deg = full horizontal field of view), looking from `origin` to
+//! `target` with `up`; image right = normalize(forward × up). Pixel (row r, column c),
+//! (0, 0) top-left; a sample at (c + ξ₀, r + ξ₁) for the box filter.
+
+use glam::DVec3;
+
+/// A camera.
+#[derive(Clone, Copy, Debug)]
+pub struct Camera {
+    pub origin: DVec3,
+    pub forward: DVec3,
+    pub right: DVec3,
+    pub up: DVec3,
+    pub kind: Projection,
+    pub width: usize,
+    pub height: usize,
+}
+
+/// Projection and its parameter.
+#[derive(Clone, Copy, Debug)]
+pub enum Projection {
+    Orthographic { half_width: f64 },
+    Perspective { fov_deg: f64 },
+}
+
+impl Camera {
+    /// A camera looking from `origin` at `target`.
+    pub fn look_at(origin: DVec3, target: DVec3, up: DVec3, kind: Projection, width: usize, height: usize) -> Self {
+        let forward = (target - origin).normalize();
+        let right = forward.cross(up).normalize();
+        let up = right.cross(forward);
+        Camera { origin, forward, right, up, kind, width, height }
+    }
+
+    /// The ray (origin, unit direction) through image position (x, y) in pixels
+    /// (x right from the left edge, y down from the top edge).
+    pub fn ray(&self, x: f64, y: f64) -> (DVec3, DVec3) {
+        let sx = x / self.width as f64 * 2.0 - 1.0;
+        let sy = 1.0 - y / self.height as f64 * 2.0;
+        let aspect = self.height as f64 / self.width as f64;
+        match self.kind {
+            Projection::Orthographic { half_width } => {
+                let o = self.origin + self.right * (sx * half_width) + self.up * (sy * half_width * aspect);
+                (o, self.forward)
+            }
+            Projection::Perspective { fov_deg } => {
+                let t = (fov_deg.to_radians() * 0.5).tan();
+                let d = self.forward + self.right * (sx * t) + self.up * (sy * t * aspect);
+                (self.origin, d.normalize())
+            }
+        }
+    }
+}

@@ -1,0 +1,115 @@
+//! Image comparison (`glint compare`, `glint validate`): luminance statistics of image A
+//! against reference B over a mask.
+//!
+//! - bias = Σ(Y_A − Y_B) / Σ Y_B (relative bias of the mean; robust to dark pixels),
+//! - mean and 95th-percentile of |Y_A − Y_B| / Y_B over pixels with Y_B > 0,
+//! - RMSE of Y and PSNR = 20 log₁₀(max Y_B / RMSE),
+//! - with SE channels in both: z = (Y_A − Y_B) / √(σ_A² + σ_B²) per pixel, σ = Σ w_c SE_c
+//!   (the channels' noise is correlated, so their SEs add linearly), and the mean and
+//!   standard deviation of z. z std ≈ 1 means the difference is noise.
+//!
+//! Y = 0.2126 R + 0.7152 G + 0.0722 B.
+
+use crate::exrio::Channels;
+use crate::{Error, Result};
+use serde::Serialize;
+
+const W: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+/// The statistics of a comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct Stats {
+    pub pixels: usize,
+    pub bias: f64,
+    pub mean_rel_err: f64,
+    pub p95_rel_err: f64,
+    pub rmse: f64,
+    pub psnr: f64,
+    pub z_mean: Option<f64>,
+    pub z_std: Option<f64>,
+}
+
+fn lum(c: [f32; 3]) -> f64 {
+    W[0] * c[0] as f64 + W[1] * c[1] as f64 + W[2] * c[2] as f64
+}
+
+/// The object mask of an image with N channels: |N| > 0.5.
+pub fn mask_from_normals(img: &Channels) -> Option<Vec<bool>> {
+    let n = img.triplets(["N.X", "N.Y", "N.Z"])?;
+    Some(n.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > 0.5).collect())
+}
+
+/// Compares `a` against reference `b` on the pixels where `mask` is true (all if None).
+pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stats> {
+    if a.width != b.width || a.height != b.height {
+        return Err(Error::Invalid(format!("image sizes differ: {}x{} vs {}x{}", a.width, a.height, b.width, b.height)));
+    }
+    let rgb = |c: &Channels| c.triplets(["R", "G", "B"]).ok_or_else(|| Error::Invalid("image lacks R, G, B channels".into()));
+    let (ca, cb) = (rgb(a)?, rgb(b)?);
+    let se = |c: &Channels| c.triplets(["SE.R", "SE.G", "SE.B"]);
+    let (sa, sb) = (se(a), se(b));
+    let mut rel = vec![];
+    let (mut sum_d, mut sum_b, mut sq, mut maxb) = (0.0, 0.0, 0.0, 0.0f64);
+    let mut zs = vec![];
+    let mut count = 0;
+    for i in 0..ca.len() {
+        if let Some(m) = mask {
+            if !m[i] {
+                continue;
+            }
+        }
+        count += 1;
+        let (ya, yb) = (lum(ca[i]), lum(cb[i]));
+        sum_d += ya - yb;
+        sum_b += yb;
+        sq += (ya - yb).powi(2);
+        maxb = maxb.max(yb);
+        if yb > 0.0 {
+            rel.push((ya - yb).abs() / yb);
+        }
+        if let (Some(sa), Some(sb)) = (&sa, &sb) {
+            let s = lum(sa[i]).powi(2) + lum(sb[i]).powi(2);
+            if s > 0.0 {
+                zs.push((ya - yb) / s.sqrt());
+            }
+        }
+    }
+    if count == 0 {
+        return Err(Error::Invalid("no pixels to compare (empty mask)".into()));
+    }
+    rel.sort_by(|x, y| x.total_cmp(y));
+    let mean_rel = rel.iter().sum::<f64>() / rel.len().max(1) as f64;
+    let p95 = if rel.is_empty() { 0.0 } else { rel[((rel.len() - 1) as f64 * 0.95).round() as usize] };
+    let rmse = (sq / count as f64).sqrt();
+    let (z_mean, z_std) = if zs.is_empty() {
+        (None, None)
+    } else {
+        let m = zs.iter().sum::<f64>() / zs.len() as f64;
+        let v = zs.iter().map(|z| (z - m).powi(2)).sum::<f64>() / zs.len() as f64;
+        (Some(m), Some(v.sqrt()))
+    };
+    Ok(Stats {
+        pixels: count,
+        bias: if sum_b > 0.0 { sum_d / sum_b } else { 0.0 },
+        mean_rel_err: mean_rel,
+        p95_rel_err: p95,
+        rmse,
+        psnr: if rmse > 0.0 { 20.0 * (maxb / rmse).log10() } else { f64::INFINITY },
+        z_mean,
+        z_std,
+    })
+}
+
+/// Per-pixel relative luminance error |Y_A − Y_B| / Y_B (0 outside the mask).
+pub fn relative_error_map(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Vec<f32> {
+    let (ca, cb) = (a.triplets(["R", "G", "B"]).unwrap_or_default(), b.triplets(["R", "G", "B"]).unwrap_or_default());
+    (0..ca.len().min(cb.len()))
+        .map(|i| {
+            if mask.map(|m| !m[i]).unwrap_or(false) {
+                return 0.0;
+            }
+            let (ya, yb) = (lum(ca[i]), lum(cb[i]));
+            if yb > 0.0 { ((ya - yb).abs() / yb) as f32 } else { 0.0 }
+        })
+        .collect()
+}

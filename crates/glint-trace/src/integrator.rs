@@ -1,0 +1,308 @@
+//! The reference path tracer: unidirectional path tracing with next-event estimation of the
+//! environment and BSDF sampling, combined by multiple importance sampling (power
+//! heuristic), Russian roulette from path depth 5, Mitsuba's `max_depth` meaning (maximum
+//! path length: 1 = only the environment, 2 = direct lighting), a box pixel filter, and the
+//! standard error of each pixel from independent passes.
+//!
+//! Materials (glint-core `Material`): diffuse (cosine sampling), cooktorrance and paper
+//! (microfacet half-vector sampling, mixed with cosine sampling for paper), dielectric
+//! (smooth glass: Fresnel reflection or refraction chosen by the Fresnel reflectance,
+//! total internal reflection, radiance scaled by (η_i/η_t)² on refraction). Mesh materials
+//! are two-sided: the shading normal is flipped towards the viewer when it faces away.
+//! Deterministic per seed: every (pixel, pass) has its own PCG32 stream.
+
+use crate::rng::{mix64, Pcg32};
+use crate::scene::{Hit, Scene, Shape};
+use glam::DVec3;
+use glint_core::brdf::microfacet::{fresnel_dielectric, fresnel_schlick};
+use glint_core::brdf::sampling::{cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf};
+use glint_core::brdf::{Frame, Material};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Render settings.
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    pub spp: u32,
+    pub max_depth: u32,
+    pub seed: u64,
+    /// Independent passes for the standard error (spp is split evenly; at least 2).
+    pub passes: u32,
+}
+
+/// A rendered image: mean radiance, its standard error, and the first-hit shading normal
+/// (box-filtered; zero where every sample escaped).
+pub struct Rendered {
+    pub width: usize,
+    pub height: usize,
+    pub rgb: Vec<[f32; 3]>,
+    pub se: Vec<[f32; 3]>,
+    pub normal: Vec<[f32; 3]>,
+    pub samples: u64,
+}
+
+/// Passes used for `spp` samples: spp/64 as the references do, but at least 16 (so the
+/// standard error has ≥ 15 degrees of freedom and z-scores are nearly normal), at most spp.
+pub fn default_passes(spp: u32) -> u32 {
+    (spp / 64).max(16).min(spp.max(1))
+}
+
+#[inline]
+fn mis(a: f64, b: f64) -> f64 {
+    let (a2, b2) = (a * a, b * b);
+    if a2 + b2 == 0.0 {
+        0.0
+    } else {
+        a2 / (a2 + b2)
+    }
+}
+
+fn luminance(c: [f64; 3]) -> f64 {
+    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+}
+
+/// Probability of sampling the specular lobe of a `paper` material for view cosine.
+fn paper_spec_prob(kd: [f64; 3], ks: f64, f0: [f64; 3], cos_o: f64) -> f64 {
+    let f = fresnel_schlick(f0, cos_o);
+    let s = ks * (f[0] + f[1] + f[2]) / 3.0;
+    let d = (kd[0] + kd[1] + kd[2]) / 3.0;
+    (s / (s + d).max(1e-12)).clamp(0.05, 0.95)
+}
+
+/// Pdf of sampling `wi` from `wo` (local frame) for non-delta materials.
+fn bsdf_pdf(m: &Material, wo: DVec3, wi: DVec3) -> f64 {
+    if wo.z <= 0.0 || wi.z <= 0.0 {
+        return 0.0;
+    }
+    match *m {
+        Material::Diffuse { .. } => cosine_hemisphere_pdf(wi),
+        Material::CookTorrance { m: r, model, .. } => microfacet_reflection_pdf(model, wo, wi, r),
+        Material::Paper { kd, ks, m: r, f0, model } => {
+            let ps = paper_spec_prob(kd, ks, f0, wo.z);
+            ps * microfacet_reflection_pdf(model, wo, wi, r) + (1.0 - ps) * cosine_hemisphere_pdf(wi)
+        }
+        Material::Dielectric { .. } => 0.0,
+    }
+}
+
+/// A BSDF sample: direction (local), weight f·cos/pdf, pdf, and whether it is a delta.
+struct BsdfSample {
+    wi: DVec3,
+    weight: [f64; 3],
+    pdf: f64,
+    delta: bool,
+}
+
+fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Option<BsdfSample> {
+    match *m {
+        Material::Dielectric { ior } => {
+            // Local frame: +Z is the outward normal; `entering` says where wo is.
+            let (eta, cos_o) = if entering { (ior, wo.z) } else { (1.0 / ior, -wo.z) };
+            let (f, cos_t) = fresnel_dielectric(cos_o, eta);
+            if rng.next_f64() < f {
+                let wi = DVec3::new(-wo.x, -wo.y, wo.z);
+                Some(BsdfSample { wi, weight: [1.0; 3], pdf: 0.0, delta: true })
+            } else {
+                // Refraction: wi = −wo/η + (cos_o/η − cos_t) n, n on wo's side.
+                let n = if entering { DVec3::Z } else { -DVec3::Z };
+                let wi = (-wo / eta + n * (cos_o / eta - cos_t)).normalize();
+                let scale = 1.0 / (eta * eta);
+                Some(BsdfSample { wi, weight: [scale; 3], pdf: 0.0, delta: true })
+            }
+        }
+        _ => {
+            if wo.z <= 0.0 {
+                return None;
+            }
+            let u = rng.next_2d();
+            let wi = match *m {
+                Material::Diffuse { .. } => cosine_hemisphere(u).dir,
+                Material::CookTorrance { m: r, model, .. } => microfacet_reflection(model, wo, r, u).dir,
+                Material::Paper { kd, ks, m: r, f0, model } => {
+                    if rng.next_f64() < paper_spec_prob(kd, ks, f0, wo.z) {
+                        microfacet_reflection(model, wo, r, u).dir
+                    } else {
+                        cosine_hemisphere(u).dir
+                    }
+                }
+                Material::Dielectric { .. } => unreachable!(),
+            };
+            if wi.z <= 0.0 {
+                return None;
+            }
+            let pdf = bsdf_pdf(m, wo, wi);
+            if pdf <= 0.0 {
+                return None;
+            }
+            let f = m.eval(wo, wi);
+            let c = wi.z / pdf;
+            Some(BsdfSample { wi, weight: [f[0] * c, f[1] * c, f[2] * c], pdf, delta: false })
+        }
+    }
+}
+
+/// Offset of a spawned ray origin from its surface point.
+#[inline]
+fn offset(p: DVec3, n: DVec3, dir: DVec3) -> DVec3 {
+    let eps = 1e-5 * (1.0 + p.abs().max_element());
+    if dir.dot(n) >= 0.0 {
+        p + n * eps
+    } else {
+        p - n * eps
+    }
+}
+
+/// One camera path; returns (radiance, first-hit shading normal or zero).
+fn trace_path(scene: &Scene, mut o: DVec3, mut d: DVec3, max_depth: u32, rng: &mut Pcg32) -> ([f64; 3], DVec3) {
+    let mut l = [0.0f64; 3];
+    let mut beta = [1.0f64; 3];
+    let mut first_normal = DVec3::ZERO;
+    let mut prev_pdf = 0.0;
+    let mut prev_delta = true; // the camera ray counts as "delta": no MIS on env hits
+    let mut depth = 0u32; // index of the current path vertex (0 = first surface)
+    loop {
+        let hit: Option<Hit> = scene.intersect(o, d);
+        let Some(h) = hit else {
+            let le = scene.env.eval(d);
+            let w = if prev_delta { 1.0 } else { mis(prev_pdf, scene.env.pdf(d)) };
+            for c in 0..3 {
+                l[c] += beta[c] * le[c] * w;
+            }
+            break;
+        };
+        let obj = &scene.objects[h.object];
+        let two_sided = matches!(obj.shape, Shape::Mesh { .. });
+        let wo_world = -d;
+        let is_glass = obj.material.is_delta();
+        // Shading normal: flipped towards the viewer for two-sided (mesh) materials.
+        let mut ns = h.n_shade;
+        if two_sided && !is_glass && wo_world.dot(ns) < 0.0 {
+            ns = -ns;
+        }
+        if depth == 0 {
+            first_normal = h.n_shade;
+        }
+        if depth + 1 >= max_depth {
+            break;
+        }
+        let frame = Frame::from_normal(ns);
+        let wo = frame.to_local(wo_world);
+        // Next-event estimation of the environment.
+        if !is_glass && wo.z > 0.0 {
+            let (wi_w, le, pdf_e) = scene.env.sample(rng.next_2d());
+            let wi = frame.to_local(wi_w);
+            if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) > 0.0 {
+                let f = obj.material.eval(wo, wi);
+                if f.iter().any(|v| *v > 0.0) && !scene.occluded(offset(h.p, h.n_geo, wi_w), wi_w) {
+                    let w = mis(pdf_e, bsdf_pdf(&obj.material, wo, wi)) * wi.z / pdf_e;
+                    for c in 0..3 {
+                        l[c] += beta[c] * f[c] * le[c] * w;
+                    }
+                }
+            }
+        }
+        // Continue the path by sampling the BSDF.
+        let entering = wo_world.dot(h.n_geo) > 0.0;
+        let s = if is_glass {
+            let f = Frame::from_normal(h.n_geo);
+            let wo_g = f.to_local(wo_world);
+            sample_bsdf(&obj.material, wo_g, entering, rng).map(|s| (s, f))
+        } else {
+            sample_bsdf(&obj.material, wo, true, rng).map(|s| (s, frame))
+        };
+        let Some((s, f)) = s else { break };
+        let wi_w = f.to_world(s.wi);
+        if !is_glass && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) <= 0.0 {
+            break; // shading-normal sample that leaves through the geometry
+        }
+        for c in 0..3 {
+            beta[c] *= s.weight[c];
+        }
+        prev_pdf = s.pdf;
+        prev_delta = s.delta;
+        o = offset(h.p, h.n_geo, wi_w);
+        d = wi_w;
+        depth += 1;
+        if depth >= 5 {
+            let q = beta[0].max(beta[1]).max(beta[2]).min(0.95);
+            if q <= 0.0 || rng.next_f64() >= q {
+                break;
+            }
+            for b in beta.iter_mut() {
+                *b /= q;
+            }
+        }
+        if luminance(beta) == 0.0 {
+            break;
+        }
+    }
+    (l, first_normal)
+}
+
+/// Renders `scene`; `progress` is called with the number of rows finished.
+pub fn render(scene: &Scene, s: Settings, progress: &(dyn Fn(usize) + Sync)) -> Rendered {
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let passes = s.passes.clamp(1, s.spp.max(1));
+    let per_pass = (s.spp / passes).max(1);
+    let done = AtomicUsize::new(0);
+    let rows: Vec<Vec<([f32; 3], [f32; 3], [f32; 3])>> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            let row: Vec<_> = (0..w)
+                .map(|x| {
+                    let pix = (y * w + x) as u64;
+                    let mut pass_means = Vec::with_capacity(passes as usize);
+                    let mut nsum = DVec3::ZERO;
+                    for pass in 0..passes {
+                        let mut rng = Pcg32::new(mix64(s.seed ^ mix64(pix)), mix64(pass as u64 + 1));
+                        let mut acc = [0.0f64; 3];
+                        for _ in 0..per_pass {
+                            let [ux, uy] = rng.next_2d();
+                            let (o, d) = scene.camera.ray(x as f64 + ux, y as f64 + uy);
+                            let (l, n) = trace_path(scene, o, d, s.max_depth, &mut rng);
+                            for c in 0..3 {
+                                acc[c] += if l[c].is_finite() { l[c] } else { 0.0 };
+                            }
+                            nsum += n;
+                        }
+                        pass_means.push(acc.map(|v| v / per_pass as f64));
+                    }
+                    let np = passes as f64;
+                    let mut mean = [0.0; 3];
+                    for m in &pass_means {
+                        for c in 0..3 {
+                            mean[c] += m[c] / np;
+                        }
+                    }
+                    let mut se = [0.0; 3];
+                    if passes > 1 {
+                        for c in 0..3 {
+                            let var = pass_means.iter().map(|m| (m[c] - mean[c]).powi(2)).sum::<f64>() / (np - 1.0);
+                            se[c] = (var / np).sqrt();
+                        }
+                    }
+                    let n = nsum / (passes * per_pass) as f64;
+                    (mean.map(|v| v as f32), se.map(|v| v as f32), n.as_vec3().to_array())
+                })
+                .collect();
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+            row
+        })
+        .collect();
+    let mut out = Rendered {
+        width: w,
+        height: h,
+        rgb: Vec::with_capacity(w * h),
+        se: Vec::with_capacity(w * h),
+        normal: Vec::with_capacity(w * h),
+        samples: (w * h) as u64 * (passes * per_pass) as u64,
+    };
+    for row in rows {
+        for (a, b, c) in row {
+            out.rgb.push(a);
+            out.se.push(b);
+            out.normal.push(c);
+        }
+    }
+    out
+}

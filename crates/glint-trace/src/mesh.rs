@@ -1,0 +1,156 @@
+//! Triangle meshes: the in-memory [`Mesh`] type, OBJ loading (tobj), angle-weighted
+//! smooth normals, and analytic spheres.
+//!
+//! A `Mesh` holds world-space positions, one unit shading normal per vertex (interpolated
+//! across each triangle), and triangles as vertex-index triples, counter-clockwise seen
+//! from outside. Units are those of the file; +Y up.
+
+use crate::{Error, Result};
+use glam::Vec3A;
+use std::path::Path;
+
+/// An indexed triangle mesh.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub indices: Vec<[u32; 3]>,
+}
+
+/// An analytic sphere.
+#[derive(Clone, Copy, Debug)]
+pub struct Sphere {
+    pub center: [f64; 3],
+    pub radius: f64,
+}
+
+impl Mesh {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// The corners of triangle `t`.
+    #[inline]
+    pub fn triangle(&self, t: usize) -> [Vec3A; 3] {
+        let [a, b, c] = self.indices[t];
+        [
+            Vec3A::from(self.positions[a as usize]),
+            Vec3A::from(self.positions[b as usize]),
+            Vec3A::from(self.positions[c as usize]),
+        ]
+    }
+
+    /// Angle-weighted vertex normals (each face normal weighted by its corner angle).
+    pub fn angle_weighted_normals(&self) -> Vec<[f32; 3]> {
+        let mut acc = vec![Vec3A::ZERO; self.positions.len()];
+        for t in 0..self.indices.len() {
+            let p = self.triangle(t);
+            let n = (p[1] - p[0]).cross(p[2] - p[0]);
+            if n.length_squared() == 0.0 {
+                continue;
+            }
+            let n = n.normalize();
+            for k in 0..3 {
+                let e1 = (p[(k + 1) % 3] - p[k]).normalize_or_zero();
+                let e2 = (p[(k + 2) % 3] - p[k]).normalize_or_zero();
+                let angle = e1.dot(e2).clamp(-1.0, 1.0).acos();
+                acc[self.indices[t][k] as usize] += n * angle;
+            }
+        }
+        acc.iter().map(|v| v.normalize_or(Vec3A::Y).to_array()).collect()
+    }
+
+    /// Checks indices, finiteness and that there are triangles; `name` labels messages.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        if self.indices.is_empty() {
+            return Err(Error::Invalid(format!("{name}: mesh has no faces")));
+        }
+        let n = self.positions.len() as u32;
+        for (t, tri) in self.indices.iter().enumerate() {
+            if let Some(bad) = tri.iter().find(|i| **i >= n) {
+                return Err(Error::Invalid(format!(
+                    "{name}: face {} uses vertex index {} but there are {n} vertices",
+                    t + 1,
+                    bad + 1
+                )));
+            }
+        }
+        if let Some(i) = self.positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+            return Err(Error::Invalid(format!("{name}: vertex {} has a NaN or infinite coordinate", i + 1)));
+        }
+        Ok(())
+    }
+}
+
+/// Loads an OBJ file: every object, triangulated, with its `vn` normals when every vertex
+/// has one, else angle-weighted normals. Errors name the file and, where it can, the line.
+pub fn load_obj(path: &Path) -> Result<Mesh> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let name = path.display().to_string();
+    // Indices out of range and non-finite coordinates, found on the text with line numbers
+    // (tobj would otherwise panic or accept them).
+    let nv = text.lines().filter(|l| l.trim_start().starts_with("v ")).count();
+    let nn = text.lines().filter(|l| l.trim_start().starts_with("vn ")).count();
+    for (ln, line) in text.lines().enumerate() {
+        let l = line.trim_start();
+        if let Some(rest) = l.strip_prefix("v ") {
+            if rest.split_whitespace().take(3).any(|c| c.parse::<f32>().map(|v| !v.is_finite()).unwrap_or(true)) {
+                return Err(Error::decode(path, format!("line {}: vertex coordinate is NaN, infinite or not a number", ln + 1)));
+            }
+        } else if let Some(rest) = l.strip_prefix("f ") {
+            for corner in rest.split_whitespace() {
+                let mut parts = corner.split('/');
+                let vi: i64 = parts.next().and_then(|s| s.parse().ok()).ok_or_else(|| {
+                    Error::decode(path, format!("line {}: bad face corner '{corner}'", ln + 1))
+                })?;
+                let resolved = if vi < 0 { nv as i64 + vi + 1 } else { vi };
+                if resolved < 1 || resolved > nv as i64 {
+                    return Err(Error::decode(
+                        path,
+                        format!("line {}: face index {vi} out of range (1..={nv} vertices)", ln + 1),
+                    ));
+                }
+                if let Some(ni) = parts.nth(1).filter(|s| !s.is_empty()) {
+                    let ni: i64 = ni.parse().map_err(|_| Error::decode(path, format!("line {}: bad normal index", ln + 1)))?;
+                    let r = if ni < 0 { nn as i64 + ni + 1 } else { ni };
+                    if r < 1 || r > nn as i64 {
+                        return Err(Error::decode(path, format!("line {}: normal index {ni} out of range (1..={nn})", ln + 1)));
+                    }
+                }
+            }
+        }
+    }
+    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
+    let (models, _) = tobj::load_obj_buf(&mut std::io::BufReader::new(text.as_bytes()), &opts, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| Error::decode(path, format!("invalid OBJ: {e}")))?;
+    let mut mesh = Mesh::default();
+    let mut all_normals = true;
+    for m in &models {
+        let base = mesh.positions.len() as u32;
+        let p = &m.mesh.positions;
+        for v in p.chunks_exact(3) {
+            mesh.positions.push([v[0], v[1], v[2]]);
+        }
+        if m.mesh.normals.len() == p.len() {
+            for v in m.mesh.normals.chunks_exact(3) {
+                mesh.normals.push(Vec3A::new(v[0], v[1], v[2]).normalize_or(Vec3A::Y).to_array());
+            }
+        } else {
+            all_normals = false;
+        }
+        for t in m.mesh.indices.chunks_exact(3) {
+            mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
+        }
+    }
+    if mesh.indices.is_empty() {
+        return Err(Error::decode(path, "OBJ has no faces"));
+    }
+    if !all_normals || mesh.normals.len() != mesh.positions.len() {
+        mesh.normals = mesh.angle_weighted_normals();
+    }
+    mesh.validate(&name)?;
+    Ok(mesh)
+}

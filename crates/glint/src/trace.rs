@@ -1,0 +1,287 @@
+//! `glint trace`, `glint compare`, `glint validate`: the reference path tracer and image
+//! comparison against references such as ../shared/references.
+
+use crate::progress;
+use anyhow::{bail, Result};
+use clap::{Args, ValueEnum};
+use glint_trace::compare::{compare, mask_from_normals, Stats};
+use glint_trace::exrio::{read_channels, write_rendered};
+use glint_trace::integrator::{default_passes, render, Settings};
+use glint_trace::scene::{case_names, load_case, load_scene_file, Scene};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `glint trace`.
+#[derive(Args)]
+pub struct TraceArgs {
+    /// A scene JSON (same shape as one case of a cases.json).
+    pub scene: Option<PathBuf>,
+    /// A cases.json ...
+    #[arg(long, requires = "case")]
+    pub cases: Option<PathBuf>,
+    /// ... and the name of one of its cases.
+    #[arg(long, requires = "cases")]
+    pub case: Option<String>,
+    /// Samples per pixel (default: the scene's spp).
+    #[arg(long)]
+    pub spp: Option<u32>,
+    /// Maximum path length (default: the scene's max_depth).
+    #[arg(long)]
+    pub max_depth: Option<u32>,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Independent passes for the standard error (default spp/64, at least 2).
+    #[arg(long)]
+    pub passes: Option<u32>,
+    /// Output EXR (channels R,G,B, SE.R,SE.G,SE.B, N.X,N.Y,N.Z).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+fn load(scene: &Option<PathBuf>, cases: &Option<PathBuf>, case: &Option<String>) -> Result<Scene> {
+    Ok(match (scene, cases, case) {
+        (_, Some(c), Some(n)) => load_case(c, n)?,
+        (Some(s), None, None) => load_scene_file(s)?,
+        _ => bail!("give a scene file, or --cases FILE --case NAME"),
+    })
+}
+
+fn settings(scene: &Scene, spp: Option<u32>, max_depth: Option<u32>, seed: u64, passes: Option<u32>) -> Result<Settings> {
+    let spp = spp.unwrap_or(scene.spp);
+    if spp == 0 {
+        bail!("--spp must be at least 1");
+    }
+    Ok(Settings { spp, max_depth: max_depth.unwrap_or(scene.max_depth).max(1), seed, passes: passes.unwrap_or(default_passes(spp)) })
+}
+
+pub fn run_trace(a: TraceArgs) -> Result<()> {
+    let scene = load(&a.scene, &a.cases, &a.case)?;
+    let s = settings(&scene, a.spp, a.max_depth, a.seed, a.passes)?;
+    let t = Instant::now();
+    let bar = progress::bar(scene.camera.height as u64, &format!("tracing {}", scene.name), a.quiet);
+    let img = render(&scene, s, &|_| bar.inc(1));
+    bar.finish_and_clear();
+    let secs = t.elapsed().as_secs_f64();
+    write_rendered(&a.output, &img)?;
+    if !a.quiet {
+        eprintln!(
+            "{}: {}x{} at {} spp in {:.2} s ({:.2} M samples/s) → {}",
+            scene.name,
+            img.width,
+            img.height,
+            s.spp,
+            secs,
+            img.samples as f64 / secs / 1e6,
+            a.output.display()
+        );
+    }
+    Ok(())
+}
+
+/// Arguments of `glint compare`.
+#[derive(Args)]
+pub struct CompareArgs {
+    /// The image to check.
+    pub a: PathBuf,
+    /// The reference.
+    pub b: PathBuf,
+    /// Compare only object pixels (|N| > 0.5 in the reference's N channels).
+    #[arg(long)]
+    pub mask_from_normals: bool,
+    /// Write a PNG heat map of the relative error (0 black … ≥ 10% white).
+    #[arg(long)]
+    pub heatmap: Option<PathBuf>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run_compare(a: CompareArgs) -> Result<()> {
+    let ia = read_channels(&a.a)?;
+    let ib = read_channels(&a.b)?;
+    let mask = if a.mask_from_normals {
+        Some(mask_from_normals(&ib).ok_or_else(|| anyhow::anyhow!("{}: no N.X, N.Y, N.Z channels for the mask", a.b.display()))?)
+    } else {
+        None
+    };
+    let st = compare(&ia, &ib, mask.as_deref())?;
+    if let Some(h) = &a.heatmap {
+        let err = glint_trace::compare::relative_error_map(&ia, &ib, mask.as_deref());
+        let mut png = Vec::new();
+        let pixels: Vec<u8> = err
+            .iter()
+            .flat_map(|e| {
+                let t = (e / 0.1).clamp(0.0, 1.0);
+                // black → red → yellow → white
+                let r = (t * 3.0).min(1.0);
+                let g = (t * 3.0 - 1.0).clamp(0.0, 1.0);
+                let b = (t * 3.0 - 2.0).clamp(0.0, 1.0);
+                [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
+            })
+            .collect();
+        image_png(&mut png, ia.width as u32, ia.height as u32, &pixels)?;
+        glint_core::encode::write_atomic(h, &png)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&st)?);
+    } else {
+        print_stats(&st);
+    }
+    Ok(())
+}
+
+fn image_png(out: &mut Vec<u8>, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
+    glint_core::encode::encode_png_rgb8(out, w, h, rgb)?;
+    Ok(())
+}
+
+fn print_stats(s: &Stats) {
+    println!(
+        "pixels {}  bias {:+.3}%  mean rel err {:.3}%  p95 {:.3}%  RMSE {:.4e}  PSNR {:.2} dB  z mean {}  z std {}",
+        s.pixels,
+        100.0 * s.bias,
+        100.0 * s.mean_rel_err,
+        100.0 * s.p95_rel_err,
+        s.rmse,
+        s.psnr,
+        s.z_mean.map(|v| format!("{v:+.3}")).unwrap_or("-".into()),
+        s.z_std.map(|v| format!("{v:.3}")).unwrap_or("-".into())
+    );
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
+pub enum RendererArg {
+    Trace,
+    All,
+}
+
+/// Arguments of `glint validate`.
+#[derive(Args)]
+pub struct ValidateArgs {
+    /// A cases.json with reference EXRs.
+    #[arg(long)]
+    pub cases: PathBuf,
+    /// Which renderer(s).
+    #[arg(long, value_enum, default_value = "trace")]
+    pub renderer: RendererArg,
+    /// Samples per pixel (default: 64, far below the references; the tolerance accounts for
+    /// both images' noise through z).
+    #[arg(long, default_value_t = 64)]
+    pub spp: u32,
+    /// Only the cases whose name contains this.
+    #[arg(long)]
+    pub only: Option<String>,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long)]
+    pub json: bool,
+    /// Keep the renders in this directory.
+    #[arg(long)]
+    pub keep: Option<PathBuf>,
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+#[derive(Serialize)]
+struct CaseRow {
+    name: String,
+    renderer: &'static str,
+    bias: f64,
+    mean_rel_err: f64,
+    p95_rel_err: f64,
+    z_std: Option<f64>,
+    pass: bool,
+    seconds: f64,
+}
+
+/// Tolerances of the path tracer (docs/validation.md): |bias| ≤ 1% and z std ≤ 1.5.
+pub const TRACE_MAX_BIAS: f64 = 0.01;
+pub const TRACE_MAX_Z_STD: f64 = 1.5;
+
+pub fn run_validate(a: ValidateArgs) -> Result<()> {
+    let names = case_names(&a.cases)?;
+    let mut rows = vec![];
+    for name in names.iter().filter(|n| a.only.as_ref().map(|o| n.contains(o.as_str())).unwrap_or(true)) {
+        let t = Instant::now();
+        let scene = load_case(&a.cases, name)?;
+        let Some(refp) = scene.reference.clone() else { bail!("{}: case {name} names no reference", a.cases.display()) };
+        if !refp.is_file() {
+            bail!("{}: case {name}: reference file {} is missing", a.cases.display(), refp.display());
+        }
+        let reference = read_channels(&refp)?;
+        let s = settings(&scene, Some(a.spp), None, a.seed, None)?;
+        let bar = progress::bar(scene.camera.height as u64, &format!("validate {name}"), a.quiet);
+        let img = render(&scene, s, &|_| bar.inc(1));
+        bar.finish_and_clear();
+        let tmp = tempdir_path(&a.keep, name);
+        write_rendered(&tmp, &img)?;
+        let ours = read_channels(&tmp)?;
+        if a.keep.is_none() {
+            let _ = std::fs::remove_file(&tmp);
+        }
+        let mask = mask_from_normals(&reference)
+            .ok_or_else(|| anyhow::anyhow!("{}: reference has no N channels", refp.display()))?;
+        let st = compare(&ours, &reference, Some(&mask))?;
+        let pass = st.bias.abs() <= TRACE_MAX_BIAS && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false);
+        rows.push(CaseRow {
+            name: name.clone(),
+            renderer: "trace",
+            bias: st.bias,
+            mean_rel_err: st.mean_rel_err,
+            p95_rel_err: st.p95_rel_err,
+            z_std: st.z_std,
+            pass,
+            seconds: t.elapsed().as_secs_f64(),
+        });
+        if !a.json && !a.quiet {
+            let r = rows.last().unwrap();
+            eprintln!(
+                "{:<52} {:<6} bias {:+7.3}%  mean {:6.2}%  p95 {:6.2}%  z std {:5.2}  {:>6.1} s  {}",
+                r.name,
+                r.renderer,
+                100.0 * r.bias,
+                100.0 * r.mean_rel_err,
+                100.0 * r.p95_rel_err,
+                r.z_std.unwrap_or(f64::NAN),
+                r.seconds,
+                if r.pass { "pass" } else { "FAIL" }
+            );
+        }
+    }
+    let failed = rows.iter().filter(|r| !r.pass).count();
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "cases": rows }))?);
+    } else {
+        println!("{:<52} {:<8} {:>9} {:>9} {:>9} {:>7} {:>8}  result", "case", "renderer", "bias", "mean rel", "p95 rel", "z std", "seconds");
+        for r in &rows {
+            println!(
+                "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
+                r.name,
+                r.renderer,
+                100.0 * r.bias,
+                100.0 * r.mean_rel_err,
+                100.0 * r.p95_rel_err,
+                r.z_std.unwrap_or(f64::NAN),
+                r.seconds,
+                if r.pass { "pass" } else { "FAIL" }
+            );
+        }
+    }
+    if failed > 0 {
+        bail!("{failed} of {} cases exceed their tolerance", rows.len());
+    }
+    Ok(())
+}
+
+fn tempdir_path(keep: &Option<PathBuf>, name: &str) -> PathBuf {
+    match keep {
+        Some(d) => {
+            let _ = std::fs::create_dir_all(d);
+            d.join(format!("{name}.exr"))
+        }
+        None => std::env::temp_dir().join(format!("glint-validate-{}-{name}.exr", std::process::id())),
+    }
+}
