@@ -12,5 +12,6 @@ pub mod integrator;
 pub mod mesh;
 pub mod rng;
 pub mod scene;
+pub mod teapot;
 
 pub use glint_core::{Error, Result};

@@ -167,9 +167,10 @@ pub struct ValidateArgs {
     /// Which renderer(s).
     #[arg(long, value_enum, default_value = "trace")]
     pub renderer: RendererArg,
-    /// Samples per pixel (default: 64, far below the references; the tolerance accounts for
-    /// both images' noise through z).
-    #[arg(long, default_value_t = 64)]
+    /// Samples per pixel (default 256, far below the references: the z-scores account for
+    /// both images' noise; below ~256 spp the heavy-tailed noise of small bright lamps on
+    /// glossy metal makes the estimated SE unreliable, see docs/validation.md).
+    #[arg(long, default_value_t = 256)]
     pub spp: u32,
     /// Only the cases whose name contains this.
     #[arg(long)]

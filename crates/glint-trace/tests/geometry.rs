@@ -1,0 +1,170 @@
+//! Meshes, the teapot and the BVH against independent answers.
+
+use glam::Vec3A;
+use glint_core::testing::shared_file;
+use glint_trace::bvh::{closest_brute_force, Bvh, Ray};
+use glint_trace::mesh::{load_obj, Mesh};
+use glint_trace::rng::Pcg32;
+use glint_trace::teapot::{teapot, PAPER_TESSELLATION, PAPER_VERTICES};
+use std::collections::HashMap;
+
+fn edge_use(m: &Mesh) -> HashMap<(u32, u32), usize> {
+    let mut e = HashMap::new();
+    for t in &m.indices {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *e.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    e
+}
+
+#[test]
+fn teapot_matches_the_shared_obj_at_12x12_and_the_paper_preset_size() {
+    let m = teapot(12);
+    assert_eq!((m.positions.len(), m.indices.len()), (4657, 9120));
+    if let Some(p) = shared_file("data/mesh/teapot_newell.obj") {
+        let obj = load_obj(&p).unwrap();
+        assert_eq!((obj.positions.len(), obj.indices.len()), (4657, 9120));
+        // Same surface: every vertex of ours is within 1e-5 of one of the OBJ's (6 decimals).
+        let mut grid: HashMap<(i64, i64, i64), Vec<[f32; 3]>> = HashMap::new();
+        let key = |p: [f32; 3]| ((p[0] * 1000.0) as i64, (p[1] * 1000.0) as i64, (p[2] * 1000.0) as i64);
+        for q in &obj.positions {
+            grid.entry(key(*q)).or_default().push(*q);
+        }
+        for v in &m.positions {
+            let (kx, ky, kz) = key(*v);
+            let mut best = f32::INFINITY;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        for q in grid.get(&(kx + dx, ky + dy, kz + dz)).into_iter().flatten() {
+                            best = best.min(Vec3A::from(*q).distance(Vec3A::from(*v)));
+                        }
+                    }
+                }
+            }
+            assert!(best < 2e-5, "vertex {v:?} is {best} from the OBJ");
+        }
+    }
+    let paper = teapot(PAPER_TESSELLATION);
+    assert!(paper.positions.len() >= PAPER_VERTICES, "{} vertices", paper.positions.len());
+}
+
+#[test]
+fn teapot_seams_are_welded_normals_are_finite_and_outward() {
+    for n in [4, 12, 20] {
+        let m = teapot(n);
+        let edges = edge_use(&m);
+        // Welded: no edge is used by more than two triangles, and the open boundary is only
+        // the original's (rim, lid seam, where spout and handle meet the body): it grows
+        // with n, 16·n edges, not with the number of patch seams (32 patches × 4n).
+        assert!(edges.values().all(|c| *c <= 2));
+        let boundary = edges.values().filter(|c| **c == 1).count();
+        assert_eq!(boundary, 16 * n, "n = {n}: {boundary} boundary edges");
+        let mut signed_volume = 0.0f64;
+        for (t, tri) in m.indices.iter().enumerate() {
+            let p = m.triangle(t);
+            signed_volume += p[0].dot(p[1].cross(p[2])) as f64 / 6.0;
+            let fnrm = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+            for v in tri {
+                let vn = Vec3A::from(m.normals[*v as usize]);
+                assert!(vn.is_finite() && (vn.length() - 1.0).abs() < 1e-4);
+                let _ = fnrm;
+            }
+        }
+        assert!(signed_volume > 0.0, "faces point outward (signed volume {signed_volume})");
+        // Vertex normals agree with their faces nearly everywhere (the welded handle corner
+        // is the known exception, MESHES.md).
+        let mut bad = 0;
+        for (t, tri) in m.indices.iter().enumerate() {
+            let p = m.triangle(t);
+            let fnrm = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+            bad += tri.iter().filter(|v| Vec3A::from(m.normals[**v as usize]).dot(fnrm) < 0.0).count();
+        }
+        assert!(bad <= 6, "n = {n}: {bad} corners whose normal faces away from their triangle");
+    }
+}
+
+fn random_unit(r: &mut Pcg32) -> Vec3A {
+    let z = 2.0 * r.next_f64() - 1.0;
+    let phi = 2.0 * std::f64::consts::PI * r.next_f64();
+    let s = (1.0 - z * z).sqrt();
+    Vec3A::new((s * phi.cos()) as f32, (s * phi.sin()) as f32, z as f32)
+}
+
+#[test]
+fn bvh_closest_hits_equal_brute_force() {
+    let m = teapot(8);
+    let bvh = Bvh::build(&m);
+    let mut r = Pcg32::new(3, 7);
+    let mut hits = 0;
+    for _ in 0..3000 {
+        let origin = random_unit(&mut r) * 3.0;
+        let target = random_unit(&mut r) * 0.6;
+        let ray = Ray { origin, dir: (target - origin).normalize(), t_max: f32::INFINITY };
+        let a = bvh.closest(&ray);
+        let b = closest_brute_force(&m, &ray);
+        match (a, b) {
+            (Some(a), Some(b)) => {
+                hits += 1;
+                assert_eq!(a.tri, b.tri, "same triangle");
+                assert_eq!(a.t, b.t);
+            }
+            (None, None) => {}
+            (a, b) => panic!("bvh {a:?} vs brute force {b:?}"),
+        }
+        assert_eq!(bvh.any_hit(&ray), b.is_some());
+    }
+    assert!(hits > 1000);
+}
+
+#[test]
+fn closed_mesh_is_watertight_from_inside() {
+    // An icosphere is closed: every ray from its centre must hit exactly one triangle,
+    // including rays aimed at vertices and edges shared by several triangles.
+    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else { return };
+    let m = load_obj(&p).unwrap();
+    let bvh = Bvh::build(&m);
+    let mut dirs: Vec<Vec3A> = m.positions.iter().map(|v| Vec3A::from(*v).normalize()).collect();
+    for t in &m.indices {
+        for k in 0..3 {
+            let (a, b) = (Vec3A::from(m.positions[t[k] as usize]), Vec3A::from(m.positions[t[(k + 1) % 3] as usize]));
+            dirs.push(((a + b) * 0.5).normalize()); // edge midpoints
+        }
+    }
+    let mut r = Pcg32::new(11, 1);
+    for _ in 0..20000 {
+        dirs.push(random_unit(&mut r));
+    }
+    for d in dirs {
+        let ray = Ray { origin: Vec3A::ZERO, dir: d, t_max: f32::INFINITY };
+        assert!(bvh.closest(&ray).is_some(), "ray {d:?} slipped through");
+    }
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn bad_obj_files_give_errors_naming_file_and_line() {
+    let d = tempfile::tempdir().unwrap();
+    let cases = [
+        ("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"),
+        ("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "line 4"),
+        ("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "line 2"),
+        ("normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n", "line 5"),
+    ];
+    for (name, text, needle) in cases {
+        let p = write(d.path(), name, text);
+        let e = load_obj(&p).unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains(needle), "{e}");
+    }
+    // A valid file without normals gets angle-weighted ones.
+    let p = write(d.path(), "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let m = load_obj(&p).unwrap();
+    assert_eq!(m.normals[0], [0.0, 0.0, 1.0]);
+}
