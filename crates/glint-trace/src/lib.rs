@@ -10,6 +10,7 @@ pub mod envlight;
 pub mod exrio;
 pub mod integrator;
 pub mod mesh;
+pub mod prt;
 pub mod rng;
 pub mod scene;
 pub mod teapot;

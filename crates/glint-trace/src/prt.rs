@@ -1,0 +1,237 @@
+//! Precomputed radiance transfer for diffuse surfaces (Sloan, Kautz & Snyder 2002; the
+//! paper's eq. 9–11): per vertex a transfer vector T with E(x) ≈ Σ_i T_i(x) L_i for the
+//! lighting's SH radiance coefficients L_i, so the outgoing radiance of a diffuse surface
+//! of albedo ρ is (ρ/π) Σ T_i L_i.
+//!
+//! - unshadowed: T_lm = ∫ max(0, n·ω) Y_lm(ω) dω = A_l Y_lm(n) (analytic);
+//! - shadowed: T_lm = ∫ V(ω) max(0, n·ω) Y_lm(ω) dω, estimated with R cosine-distributed
+//!   directions from an Owen-scrambled Sobol sequence (seeded by the vertex index):
+//!   T_lm ≈ (π/R) Σ_k V(ω_k) Y_lm(ω_k), the paper's G(ω) = V(ω)(N·ω);
+//! - interreflected: B further bounces of diffuse light between surfaces, each bounce
+//!   T^b(x) = (ρ/R) Σ_{k blocked} T^{b−1}(y_k), with y_k the first hit of ray k and
+//!   T^{b−1}(y_k) interpolated from its triangle's vertices; T = Σ_b T^b.
+//!
+//! Ray origins are offset along the geometric normal by 10⁻⁴ of the mesh size (no
+//! self-shadow acne). Deterministic: the same mesh and parameters give the same bits.
+
+use crate::bvh::{Bvh, Ray};
+use crate::mesh::Mesh;
+use crate::{Error, Result};
+use glam::{DVec3, Vec3A};
+use glint_core::brdf::sampling::cosine_hemisphere;
+use glint_core::brdf::sequence::sobol_owen;
+use glint_core::brdf::Frame;
+use glint_core::sh::{basis, cosine_lobe};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Transfer modes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Unshadowed = 0,
+    Shadowed = 1,
+    Interreflected = 2,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Unshadowed => "unshadowed",
+            Mode::Shadowed => "shadowed",
+            Mode::Interreflected => "interreflected",
+        }
+    }
+}
+
+/// PRT bake parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct PrtParams {
+    pub order: usize,
+    pub rays: u32,
+    pub bounces: u32,
+    pub mode: Mode,
+    /// Albedo for interreflection.
+    pub albedo: f64,
+}
+
+/// Per-vertex transfer vectors: `data[v * n + i]`, n = (order+1)².
+#[derive(Clone, Debug)]
+pub struct Transfer {
+    pub order: usize,
+    pub mode: Mode,
+    pub vertices: usize,
+    pub data: Vec<f32>,
+}
+
+impl Transfer {
+    /// Coefficients of vertex `v`.
+    pub fn vertex(&self, v: usize) -> &[f32] {
+        let n = basis::num_coeffs(self.order);
+        &self.data[v * n..(v + 1) * n]
+    }
+}
+
+/// Bakes transfer vectors for every vertex of `mesh` (with its BVH).
+pub fn bake(mesh: &Mesh, bvh: &Bvh, p: PrtParams, progress: &(dyn Fn(usize) + Sync)) -> Result<Transfer> {
+    let all: Vec<usize> = (0..mesh.positions.len()).collect();
+    bake_vertices(mesh, bvh, p, &all, progress)
+}
+
+/// Bakes transfer vectors for the listed vertices only (unshadowed or shadowed; the
+/// interreflected mode needs every vertex and bakes all). The result holds one vector per
+/// listed vertex, in the order given.
+pub fn bake_vertices(mesh: &Mesh, bvh: &Bvh, p: PrtParams, vertices: &[usize], progress: &(dyn Fn(usize) + Sync)) -> Result<Transfer> {
+    if !(2..=5).contains(&p.order) {
+        return Err(Error::Invalid(format!("PRT order {} out of range 2..=5", p.order)));
+    }
+    if p.mode != Mode::Unshadowed && p.rays == 0 {
+        return Err(Error::Invalid("PRT needs at least 1 ray per vertex".into()));
+    }
+    let n = basis::num_coeffs(p.order);
+    let k = basis::normalisation(p.order);
+    let all: Vec<usize>;
+    let vertices = if p.mode == Mode::Interreflected && vertices.len() != mesh.positions.len() {
+        all = (0..mesh.positions.len()).collect();
+        &all[..]
+    } else {
+        vertices
+    };
+    let nv = vertices.len();
+    let size = {
+        let (mut lo, mut hi) = (Vec3A::splat(f32::INFINITY), Vec3A::splat(f32::NEG_INFINITY));
+        for q in &mesh.positions {
+            lo = lo.min(Vec3A::from(*q));
+            hi = hi.max(Vec3A::from(*q));
+        }
+        (hi - lo).max_element().max(1e-6)
+    };
+    let eps = 1e-4 * size;
+    // Direct (shadowed or not) transfer, and for interreflection the hit records.
+    struct VertexRays {
+        hits: Vec<(u32, f32, f32)>, // (triangle, b1, b2) of blocked rays
+    }
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<(Vec<f64>, VertexRays)> = vertices
+        .par_iter()
+        .map(|&v| {
+            let nrm = DVec3::from(Vec3A::from(mesh.normals[v]).as_dvec3());
+            let mut t = vec![0.0f64; n];
+            let mut rec = VertexRays { hits: vec![] };
+            let mut y = vec![0.0; n];
+            if p.mode == Mode::Unshadowed {
+                basis::eval_with(p.order, &k, nrm.to_array(), &mut y);
+                for l in 0..=p.order {
+                    for m in 0..(2 * l + 1) {
+                        let i = l * l + m;
+                        t[i] = cosine_lobe(l) * y[i];
+                    }
+                }
+            } else {
+                let frame = Frame::from_normal(nrm);
+                let origin = Vec3A::from(mesh.positions[v]) + Vec3A::from(nrm.as_vec3()) * eps;
+                let w = std::f64::consts::PI / p.rays as f64;
+                for r in 0..p.rays {
+                    let d = frame.to_world(cosine_hemisphere(sobol_owen(r, v as u32)).dir);
+                    let ray = Ray { origin, dir: Vec3A::from(d.as_vec3()), t_max: f32::INFINITY };
+                    let blocked = if p.mode == Mode::Interreflected {
+                        match bvh.closest(&ray) {
+                            Some(h) => {
+                                rec.hits.push((h.tri, h.b1, h.b2));
+                                true
+                            }
+                            None => false,
+                        }
+                    } else {
+                        bvh.any_hit(&ray)
+                    };
+                    if !blocked {
+                        basis::eval_with(p.order, &k, d.to_array(), &mut y);
+                        for i in 0..n {
+                            t[i] += w * y[i];
+                        }
+                    }
+                }
+            }
+            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+            (t, rec)
+        })
+        .collect();
+    let mut total: Vec<f64> = results.iter().flat_map(|(t, _)| t.iter().copied()).collect();
+    if p.mode == Mode::Interreflected {
+        let mut prev = total.clone();
+        for _ in 0..p.bounces {
+            let next: Vec<Vec<f64>> = results
+                .par_iter()
+                .map(|(_, rec)| {
+                    let mut acc = vec![0.0f64; n];
+                    for &(tri, b1, b2) in &rec.hits {
+                        let [a, b, c] = mesh.indices[tri as usize];
+                        let (wa, wb, wc) = ((1.0 - b1 - b2) as f64, b1 as f64, b2 as f64);
+                        for i in 0..n {
+                            acc[i] += wa * prev[a as usize * n + i] + wb * prev[b as usize * n + i] + wc * prev[c as usize * n + i];
+                        }
+                    }
+                    let s = p.albedo / p.rays as f64;
+                    acc.iter().map(|x| x * s).collect()
+                })
+                .collect();
+            prev = next.into_iter().flatten().collect();
+            for (t, b) in total.iter_mut().zip(&prev) {
+                *t += b;
+            }
+        }
+    }
+    Ok(Transfer { order: p.order, mode: p.mode, vertices: nv, data: total.iter().map(|v| *v as f32).collect() })
+}
+
+/// File magic of .prt files.
+pub const MAGIC: &[u8; 8] = b"GLINTPRT";
+/// Format version.
+pub const VERSION: u32 = 1;
+/// Header size in bytes.
+pub const HEADER_LEN: usize = 40;
+
+/// Serialises transfer vectors (docs/prt-format.md): a 40-byte little-endian header —
+/// magic "GLINTPRT", version u32, order u32, vertex count u32, mode u32 (0 unshadowed,
+/// 1 shadowed, 2 interreflected), rays u32, bounces u32, albedo f32, coefficient count
+/// u32 — then vertex count × (order+1)² f32, vertex-major.
+pub fn encode(t: &Transfer, p: &PrtParams) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_LEN + t.data.len() * 4);
+    out.extend_from_slice(MAGIC);
+    for v in [VERSION, t.order as u32, t.vertices as u32, t.mode as u32, p.rays, p.bounces] {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+    out.extend_from_slice(&(p.albedo as f32).to_le_bytes());
+    out.extend_from_slice(&(basis::num_coeffs(t.order) as u32).to_le_bytes());
+    for v in &t.data {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+    out
+}
+
+/// Reads a .prt file.
+pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
+    if bytes.len() < HEADER_LEN || &bytes[..8] != MAGIC {
+        return Err(Error::decode(path, "not a glint PRT file (wrong magic)"));
+    }
+    let u = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+    if u(8) != VERSION {
+        return Err(Error::decode(path, format!("unsupported PRT version {}", u(8))));
+    }
+    let (order, nv, mode, nc) = (u(12) as usize, u(16) as usize, u(20), u(36) as usize);
+    if !(2..=5).contains(&order) || nc != basis::num_coeffs(order) {
+        return Err(Error::decode(path, "bad PRT order"));
+    }
+    let mode = match mode {
+        0 => Mode::Unshadowed,
+        1 => Mode::Shadowed,
+        2 => Mode::Interreflected,
+        m => return Err(Error::decode(path, format!("bad PRT mode {m}"))),
+    };
+    let need = HEADER_LEN + nv.checked_mul(nc * 4).ok_or_else(|| Error::decode(path, "vertex count overflows"))?;
+    if bytes.len() != need {
+        return Err(Error::decode(path, format!("PRT file is {} bytes, header says {need}", bytes.len())));
+    }
+    let data = bytes[HEADER_LEN..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
+    Ok(Transfer { order, mode, vertices: nv, data })
+}
