@@ -106,11 +106,11 @@ impl RayPre {
 }
 
 /// Watertight ray–triangle intersection; returns (t, b1, b2) with t in (0, t_max).
-#[inline]
+#[inline(always)]
 fn intersect_tri(p: &RayPre, v: &[Vec3A; 3], t_max: f32) -> Option<(f32, f32, f32)> {
-    let a = v[0] - p.org;
-    let b = v[1] - p.org;
-    let c = v[2] - p.org;
+    let a = (v[0] - p.org).to_array();
+    let b = (v[1] - p.org).to_array();
+    let c = (v[2] - p.org).to_array();
     let (ax, ay) = (a[p.kx] - p.sx * a[p.kz], a[p.ky] - p.sy * a[p.kz]);
     let (bx, by) = (b[p.kx] - p.sx * b[p.kz], b[p.ky] - p.sy * b[p.kz]);
     let (cx, cy) = (c[p.kx] - p.sx * c[p.kz], c[p.ky] - p.sy * c[p.kz]);
@@ -140,12 +140,25 @@ fn intersect_tri(p: &RayPre, v: &[Vec3A; 3], t_max: f32) -> Option<(f32, f32, f3
     Some((t, vv * inv, w * inv))
 }
 
-#[inline]
+/// max/min without NaN fix-ups (maxss/minss): slab distances are never NaN here except
+/// for 0·∞ on a box face, where either answer is conservative.
+#[inline(always)]
+fn fmax(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+#[inline(always)]
+fn fmin(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+#[inline(always)]
 fn hit_box(p: &RayPre, n: &Node, t_max: f32) -> bool {
     let t0 = (Vec3A::from(n.min) - p.org) * p.inv_dir;
     let t1 = (Vec3A::from(n.max) - p.org) * p.inv_dir;
-    let tmin = t0.min(t1).max_element().max(0.0);
-    let tmax = t0.max(t1).min_element().min(t_max);
+    let (near, far) = (t0.min(t1), t0.max(t1));
+    let tmin = fmax(fmax(near.x, near.y), fmax(near.z, 0.0));
+    let tmax = fmin(fmin(far.x, far.y), fmin(far.z, t_max));
+    // A relative margin of 2 ulps keeps the slab test conservative (Ize 2013).
     tmin <= tmax * 1.000_000_2
 }
 

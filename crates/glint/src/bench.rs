@@ -45,6 +45,22 @@ pub enum BenchWhat {
         #[arg(long)]
         peer: bool,
     },
+    /// BVH build time, shadow rays per second and the shadowed PRT bake (order 2, 1024
+    /// rays per vertex) on the paper teapot.
+    Prt {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Path-traced samples per second on case 6 (the teapot) of a cases.json.
+    Trace {
+        #[arg(long)]
+        json: bool,
+        /// cases.json (default ../shared/references/cases.json).
+        #[arg(long)]
+        cases: Option<std::path::PathBuf>,
+        #[arg(long, default_value_t = 64)]
+        spp: u32,
+    },
 }
 
 #[derive(Serialize)]
@@ -108,6 +124,8 @@ pub fn run(args: BenchArgs) -> Result<()> {
             input,
             peer,
         } => bench_bake(json, reps.max(1), input, peer),
+        BenchWhat::Prt { json } => bench_prt(json),
+        BenchWhat::Trace { json, cases, spp } => bench_trace(json, cases, spp),
     }
 }
 
@@ -396,6 +414,116 @@ pub fn bench_bake(
             }
             None => println!("  peer: not measured (install with `cargo install forge-ibl-bake` and pass --peer)"),
         }
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// glint bench prt / glint bench trace
+// ---------------------------------------------------------------------------------------
+
+#[derive(Serialize)]
+pub struct PrtBench {
+    pub vertices: usize,
+    pub triangles: usize,
+    pub bvh_build_ms: f64,
+    pub shadow_rays_per_s: f64,
+    pub prt_bake_s: f64,
+    pub order: usize,
+    pub rays_per_vertex: u32,
+}
+
+/// Incoherent shadow rays from every vertex of the paper teapot along cosine-distributed
+/// directions, the BVH build, and the full shadowed order-2 bake with 1024 rays per vertex.
+pub fn bench_prt(json: bool) -> Result<()> {
+    use glam::Vec3A;
+    use glint_core::brdf::{sampling::cosine_hemisphere, sequence::sobol_owen, Frame};
+    use glint_trace::bvh::{Bvh, Ray};
+    use glint_trace::prt::{bake, Mode, PrtParams};
+    let mesh = glint_trace::teapot::teapot(glint_trace::teapot::PAPER_TESSELLATION);
+    let mut builds = vec![];
+    let mut bvh = None;
+    for _ in 0..5 {
+        let t = Instant::now();
+        bvh = Some(Bvh::build(&mesh));
+        builds.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    let bvh = bvh.unwrap();
+    let rays: Vec<Ray> = (0..mesh.positions.len())
+        .flat_map(|v| {
+            let n = Vec3A::from(mesh.normals[v]);
+            let f = Frame::from_normal(n.as_dvec3());
+            let o = Vec3A::from(mesh.positions[v]) + n * 2e-4;
+            (0..64u32).map(move |k| Ray {
+                origin: o,
+                dir: Vec3A::from(f.to_world(cosine_hemisphere(sobol_owen(k, v as u32)).dir).as_vec3()),
+                t_max: f32::INFINITY,
+            })
+        })
+        .collect();
+    black_box(bvh.any_hit_batch(&rays));
+    let mut rates = vec![];
+    for _ in 0..5 {
+        let t = Instant::now();
+        black_box(bvh.any_hit_batch(black_box(&rays)));
+        rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
+    }
+    let params = PrtParams { order: 2, rays: 1024, bounces: 0, mode: Mode::Shadowed, albedo: 0.8 };
+    let t = Instant::now();
+    black_box(bake(&mesh, &bvh, params, &|_| {})?);
+    let bake_s = t.elapsed().as_secs_f64();
+    let out = PrtBench {
+        vertices: mesh.positions.len(),
+        triangles: mesh.indices.len(),
+        bvh_build_ms: median(builds),
+        shadow_rays_per_s: median(rates),
+        prt_bake_s: bake_s,
+        order: 2,
+        rays_per_vertex: 1024,
+    };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "teapot {} vertices, {} triangles: BVH build {:.1} ms, {:.2} M shadow rays/s ({} threads), shadowed PRT order 2 × 1024 rays: {:.2} s",
+            out.vertices,
+            out.triangles,
+            out.bvh_build_ms,
+            out.shadow_rays_per_s / 1e6,
+            rayon::current_num_threads(),
+            out.prt_bake_s
+        );
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+pub struct TraceBench {
+    pub case: String,
+    pub width: usize,
+    pub height: usize,
+    pub spp: u32,
+    pub seconds: f64,
+    pub samples_per_s: f64,
+}
+
+/// Path-traced samples per second on shared case 6 (the teapot).
+pub fn bench_trace(json: bool, cases: Option<std::path::PathBuf>, spp: u32) -> Result<()> {
+    use glint_trace::integrator::{default_passes, render, Settings};
+    let cases = cases.unwrap_or_else(|| std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/references/cases.json")));
+    let names = glint_trace::scene::case_names(&cases)?;
+    let name = names.iter().find(|n| n.starts_with("s6")).cloned().unwrap_or_else(|| names[0].clone());
+    let scene = glint_trace::scene::load_case(&cases, &name)?;
+    let s = Settings { spp, max_depth: scene.max_depth, seed: 1, passes: default_passes(spp) };
+    black_box(render(&scene, Settings { spp: 1, passes: 1, ..s }, &|_| {}));
+    let t = Instant::now();
+    let img = render(&scene, s, &|_| {});
+    let secs = t.elapsed().as_secs_f64();
+    let out = TraceBench { case: name, width: img.width, height: img.height, spp, seconds: secs, samples_per_s: img.samples as f64 / secs };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("{}: {}x{} at {} spp in {:.2} s: {:.2} M samples/s", out.case, out.width, out.height, spp, secs, out.samples_per_s / 1e6);
     }
     Ok(())
 }
