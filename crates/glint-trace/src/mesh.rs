@@ -154,3 +154,90 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     mesh.validate(&name)?;
     Ok(mesh)
 }
+
+/// Loads every triangle primitive of a glTF 2.0 / GLB file, each transformed by its node's
+/// world matrix (normals by the inverse transpose), into one mesh. Primitives without
+/// normals get angle-weighted ones; non-triangle primitives are skipped.
+pub fn load_gltf(path: &Path) -> Result<Mesh> {
+    let (doc, buffers, _) = gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
+    let mut mesh = Mesh::default();
+    let mut missing_normals = false;
+    fn visit(
+        node: gltf::Node,
+        parent: glam::Mat4,
+        buffers: &[gltf::buffer::Data],
+        mesh: &mut Mesh,
+        missing: &mut bool,
+    ) {
+        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(m) = node.mesh() {
+            let nmat = glam::Mat3::from_mat4(world).inverse().transpose();
+            for prim in m.primitives() {
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    continue;
+                }
+                let reader = prim.reader(|b| Some(&buffers[b.index()]));
+                let Some(pos) = reader.read_positions() else { continue };
+                let base = mesh.positions.len() as u32;
+                let pos: Vec<[f32; 3]> = pos.collect();
+                let count = pos.len();
+                for p in &pos {
+                    mesh.positions.push(world.transform_point3(glam::Vec3::from(*p)).to_array());
+                }
+                match reader.read_normals() {
+                    Some(ns) => {
+                        for n in ns {
+                            mesh.normals.push((nmat * glam::Vec3::from(n)).normalize_or(glam::Vec3::Y).to_array());
+                        }
+                    }
+                    None => {
+                        *missing = true;
+                        mesh.normals.extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
+                    }
+                }
+                let idx: Vec<u32> = match reader.read_indices() {
+                    Some(i) => i.into_u32().collect(),
+                    None => (0..count as u32).collect(),
+                };
+                let flip = world.determinant() < 0.0;
+                for t in idx.chunks_exact(3) {
+                    let t = if flip { [t[0], t[2], t[1]] } else { [t[0], t[1], t[2]] };
+                    mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
+                }
+            }
+        }
+        for c in node.children() {
+            visit(c, world, buffers, mesh, missing);
+        }
+    }
+    let scene = doc.default_scene().or_else(|| doc.scenes().next());
+    match scene {
+        Some(s) => {
+            for n in s.nodes() {
+                visit(n, glam::Mat4::IDENTITY, &buffers, &mut mesh, &mut missing_normals);
+            }
+        }
+        None => {
+            for n in doc.nodes() {
+                visit(n, glam::Mat4::IDENTITY, &buffers, &mut mesh, &mut missing_normals);
+            }
+        }
+    }
+    if mesh.indices.is_empty() {
+        return Err(Error::decode(path, "glTF file has no triangle primitives"));
+    }
+    mesh.validate(&path.display().to_string())?;
+    if missing_normals {
+        mesh.normals = mesh.angle_weighted_normals();
+    }
+    Ok(mesh)
+}
+
+/// Loads a mesh by extension: .obj, .gltf or .glb.
+pub fn load_mesh(path: &Path) -> Result<Mesh> {
+    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+        Some("obj") => load_obj(path),
+        Some("gltf") | Some("glb") => load_gltf(path),
+        _ => Err(Error::Invalid(format!("{}: unknown mesh format (use .obj, .gltf or .glb)", path.display()))),
+    }
+}

@@ -5,7 +5,7 @@
 use crate::bvh::{Bvh, Ray, TriHit};
 use crate::camera::{Camera, Projection};
 use crate::envlight::EnvLight;
-use crate::mesh::{load_obj, Mesh, Sphere};
+use crate::mesh::{load_mesh, Mesh, Sphere};
 use crate::{Error, Result};
 use glam::{DVec3, Vec3A};
 use glint_core::brdf::Material;
@@ -87,7 +87,7 @@ fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<O
         "mesh" => {
             let p = field(o, "path", ctx)?.as_str().ok_or_else(|| Error::Invalid(format!("{ctx}: \"path\" must be a string")))?;
             let path = base.join(p);
-            let mesh = load_obj(&path)?;
+            let mesh = load_mesh(&path)?;
             let bvh = Bvh::build(&mesh);
             Shape::Mesh { mesh: Arc::new(mesh), bvh: Arc::new(bvh) }
         }

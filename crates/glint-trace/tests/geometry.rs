@@ -168,3 +168,40 @@ fn bad_obj_files_give_errors_naming_file_and_line() {
     let m = load_obj(&p).unwrap();
     assert_eq!(m.normals[0], [0.0, 0.0, 1.0]);
 }
+
+#[test]
+fn gltf_primitives_are_loaded_with_their_node_transforms() {
+    let d = tempfile::tempdir().unwrap();
+    let mut bin = Vec::new();
+    for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        bin.extend_from_slice(&v.to_le_bytes());
+    }
+    for i in [0u16, 1, 2, 0] {
+        bin.extend_from_slice(&i.to_le_bytes());
+    }
+    std::fs::write(d.path().join("tri.bin"), &bin).unwrap();
+    let json = r#"{
+      "asset": {"version": "2.0"},
+      "buffers": [{"uri": "tri.bin", "byteLength": 44}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+        {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}
+      ],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+      "nodes": [{"children": [1], "translation": [10, 0, 0]}, {"mesh": 0, "scale": [2, 2, 2]}],
+      "scenes": [{"nodes": [0]}],
+      "scene": 0
+    }"#;
+    let p = d.path().join("tri.gltf");
+    std::fs::write(&p, json).unwrap();
+    let m = glint_trace::mesh::load_gltf(&p).unwrap();
+    assert_eq!(m.positions, vec![[10.0, 0.0, 0.0], [12.0, 0.0, 0.0], [10.0, 2.0, 0.0]]);
+    assert_eq!(m.indices, vec![[0, 1, 2]]);
+    assert_eq!(m.normals[0], [0.0, 0.0, 1.0]);
+    // A glTF with no triangles is refused.
+    let empty = json.replace(r#""indices": 1"#, r#""indices": 1, "mode": 1"#);
+    std::fs::write(d.path().join("lines.gltf"), empty).unwrap();
+    let e = glint_trace::mesh::load_gltf(&d.path().join("lines.gltf")).unwrap_err().to_string();
+    assert!(e.contains("no triangle"), "{e}");
+}
