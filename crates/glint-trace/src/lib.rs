@@ -11,6 +11,7 @@ pub mod exrio;
 pub mod integrator;
 pub mod mesh;
 pub mod prt;
+pub mod prt_render;
 pub mod rng;
 pub mod scene;
 pub mod teapot;

@@ -51,6 +51,10 @@ pub struct Hit {
     /// Shading normal, unit (interpolated for meshes).
     pub n_shade: DVec3,
     pub object: usize,
+    /// Triangle and barycentrics (b1, b2) of corners 1 and 2, for mesh hits.
+    pub tri: u32,
+    pub b1: f32,
+    pub b2: f32,
 }
 
 fn field<'a>(v: &'a Value, key: &str, ctx: &str) -> Result<&'a Value> {
@@ -215,7 +219,7 @@ impl Scene {
                         t_max = t;
                         let p = o + d * t;
                         let n = (p - DVec3::from_array(s.center)) / s.radius;
-                        best = Some(Hit { t, p, n_geo: n, n_shade: n, object: i });
+                        best = Some(Hit { t, p, n_geo: n, n_shade: n, object: i, tri: 0, b1: 0.0, b2: 0.0 });
                     }
                 }
                 Shape::Mesh { mesh, bvh } => {
@@ -233,7 +237,7 @@ impl Scene {
                             let ns = (na * (1.0 - b1 - b2) + nb * b1 + nc * b2).normalize_or(Vec3A::from(ng.as_vec3())).as_dvec3();
                             // The hit point from barycentrics (more precise than o + t d).
                             let p = (pa * (1.0 - b1 - b2) + pb * b1 + pc * b2).as_dvec3();
-                            best = Some(Hit { t, p, n_geo: ng, n_shade: ns, object: i });
+                            best = Some(Hit { t, p, n_geo: ng, n_shade: ns, object: i, tri, b1, b2 });
                         }
                     }
                 }

@@ -7,6 +7,7 @@ mod bake;
 mod bench;
 mod convert;
 mod progress;
+mod prt;
 mod sh;
 mod trace;
 
@@ -33,6 +34,8 @@ enum Command {
     Bake(bake::BakeArgs),
     /// Convert an environment map between layouts.
     Convert(convert::ConvertArgs),
+    /// Bake per-vertex PRT transfer vectors of a diffuse mesh.
+    Prt(prt::PrtArgs),
     /// Path-trace a scene (a scene file or one case of a cases.json) to EXR.
     Trace(trace::TraceArgs),
     /// Compare two EXR images (bias, relative errors, RMSE, PSNR, z-scores).
@@ -49,6 +52,7 @@ fn main() -> ExitCode {
         Command::Sh(a) => sh::run(a),
         Command::Bake(a) => bake::run(a),
         Command::Convert(a) => convert::run(a),
+        Command::Prt(a) => prt::run(a),
         Command::Trace(a) => trace::run_trace(a),
         Command::Compare(a) => trace::run_compare(a),
         Command::Validate(a) => trace::run_validate(a),

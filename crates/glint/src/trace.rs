@@ -155,6 +155,7 @@ fn print_stats(s: &Stats) {
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
 pub enum RendererArg {
     Trace,
+    Prt,
     All,
 }
 
@@ -182,6 +183,12 @@ pub struct ValidateArgs {
     /// Keep the renders in this directory.
     #[arg(long)]
     pub keep: Option<PathBuf>,
+    /// SH order of the PRT renderer's lighting and transfer (2..=5).
+    #[arg(long, default_value_t = 5)]
+    pub prt_order: usize,
+    /// Rays per vertex of the PRT renderer's bakes.
+    #[arg(long, default_value_t = 512)]
+    pub prt_rays: u32,
     #[arg(short, long)]
     pub quiet: bool,
 }
@@ -198,6 +205,43 @@ struct CaseRow {
     seconds: f64,
 }
 
+/// PRT renderer tolerances (docs/validation.md): the SH irradiance error that
+/// `glint sh --report` predicts for the case's map at the PRT order (mean over 2000
+/// normals), plus margins for the reference's noise, the transfer's Monte Carlo error and
+/// silhouette pixels: |bias| ≤ predicted + 1%, mean relative error ≤ predicted + 2%.
+pub const PRT_BIAS_MARGIN: f64 = 0.01;
+pub const PRT_MEAN_MARGIN: f64 = 0.02;
+
+/// Renders a case with the PRT renderer, or None when it has non-diffuse objects; also
+/// returns the predicted SH error (mean relative irradiance error at the PRT order).
+fn render_prt_case(scene: &Scene, order: usize, rays: u32, seed: u64) -> Result<Option<(glint_trace::integrator::Rendered, f64)>> {
+    use glint_core::brdf::Material;
+    use glint_trace::prt::{bake, Mode, PrtParams};
+    use glint_trace::scene::Shape;
+    if !(2..=5).contains(&order) {
+        bail!("--prt-order {order} is out of range 2..=5");
+    }
+    if scene.objects.iter().any(|o| !matches!(o.material, Material::Diffuse { .. })) {
+        return Ok(None);
+    }
+    let env = glint_core::envmap::EnvMap::load(&scene.env_path, glint_core::envmap::LoadOptions { layout: None, rows: scene.env_rows })?.env;
+    let unrotated = glint_core::sh::project(&env, order);
+    let predicted = glint_core::reference::error_report(&env, &unrotated.to_irradiance()).mean_rel_error;
+    let light = glint_core::sh::rotate::rotate(&unrotated, glint_core::sh::rotate::rotation_y(scene.env_rotation_deg));
+    let mut transfers = vec![];
+    for o in &scene.objects {
+        transfers.push(match (&o.shape, &o.material) {
+            (Shape::Mesh { mesh, bvh }, Material::Diffuse { albedo }) => {
+                let mode = if scene.max_depth <= 2 { Mode::Shadowed } else { Mode::Interreflected };
+                let params = PrtParams { order, rays, bounces: scene.max_depth.saturating_sub(2).min(4), mode, albedo: (albedo[0] + albedo[1] + albedo[2]) / 3.0 };
+                Some(bake(mesh, bvh, params, &|_| {})?)
+            }
+            _ => None,
+        });
+    }
+    Ok(glint_trace::prt_render::render_prt(scene, &transfers, &light, 16, seed).map(|r| (r, predicted)))
+}
+
 /// Tolerances of the path tracer (docs/validation.md): |bias| ≤ 1% and z std ≤ 1.5.
 pub const TRACE_MAX_BIAS: f64 = 0.01;
 pub const TRACE_MAX_Z_STD: f64 = 1.5;
@@ -205,52 +249,78 @@ pub const TRACE_MAX_Z_STD: f64 = 1.5;
 pub fn run_validate(a: ValidateArgs) -> Result<()> {
     let names = case_names(&a.cases)?;
     let mut rows = vec![];
+    let renderers: Vec<&'static str> = match a.renderer {
+        RendererArg::Trace => vec!["trace"],
+        RendererArg::Prt => vec!["prt"],
+        RendererArg::All => vec!["trace", "prt"],
+    };
+    let mut skipped = vec![];
     for name in names.iter().filter(|n| a.only.as_ref().map(|o| n.contains(o.as_str())).unwrap_or(true)) {
-        let t = Instant::now();
         let scene = load_case(&a.cases, name)?;
         let Some(refp) = scene.reference.clone() else { bail!("{}: case {name} names no reference", a.cases.display()) };
         if !refp.is_file() {
             bail!("{}: case {name}: reference file {} is missing", a.cases.display(), refp.display());
         }
         let reference = read_channels(&refp)?;
-        let s = settings(&scene, Some(a.spp), None, a.seed, None)?;
-        let bar = progress::bar(scene.camera.height as u64, &format!("validate {name}"), a.quiet);
-        let img = render(&scene, s, &|_| bar.inc(1));
-        bar.finish_and_clear();
-        let tmp = tempdir_path(&a.keep, name);
-        write_rendered(&tmp, &img)?;
-        let ours = read_channels(&tmp)?;
-        if a.keep.is_none() {
-            let _ = std::fs::remove_file(&tmp);
-        }
         let mask = mask_from_normals(&reference)
             .ok_or_else(|| anyhow::anyhow!("{}: reference has no N channels", refp.display()))?;
-        let st = compare(&ours, &reference, Some(&mask))?;
-        let pass = st.bias.abs() <= TRACE_MAX_BIAS && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false);
-        rows.push(CaseRow {
-            name: name.clone(),
-            renderer: "trace",
-            bias: st.bias,
-            mean_rel_err: st.mean_rel_err,
-            p95_rel_err: st.p95_rel_err,
-            z_std: st.z_std,
-            pass,
-            seconds: t.elapsed().as_secs_f64(),
-        });
-        if !a.json && !a.quiet {
-            let r = rows.last().unwrap();
-            eprintln!(
-                "{:<52} {:<6} bias {:+7.3}%  mean {:6.2}%  p95 {:6.2}%  z std {:5.2}  {:>6.1} s  {}",
-                r.name,
-                r.renderer,
-                100.0 * r.bias,
-                100.0 * r.mean_rel_err,
-                100.0 * r.p95_rel_err,
-                r.z_std.unwrap_or(f64::NAN),
-                r.seconds,
-                if r.pass { "pass" } else { "FAIL" }
-            );
+        for &renderer in &renderers {
+            let t = Instant::now();
+            let bar = progress::bar(scene.camera.height as u64, &format!("validate {name} ({renderer})"), a.quiet);
+            let (img, predicted) = if renderer == "trace" {
+                let s = settings(&scene, Some(a.spp), None, a.seed, None)?;
+                (Some(render(&scene, s, &|_| bar.inc(1))), 0.0)
+            } else {
+                match render_prt_case(&scene, a.prt_order, a.prt_rays, a.seed)? {
+                    Some((r, p)) => (Some(r), p),
+                    None => (None, 0.0),
+                }
+            };
+            bar.finish_and_clear();
+            let Some(img) = img else {
+                skipped.push(format!("{name} ({renderer}: not a diffuse scene)"));
+                continue;
+            };
+            let tmp = tempdir_path(&a.keep, &format!("{name}_{renderer}"));
+            write_rendered(&tmp, &img)?;
+            let ours = read_channels(&tmp)?;
+            if a.keep.is_none() {
+                let _ = std::fs::remove_file(&tmp);
+            }
+            let st = compare(&ours, &reference, Some(&mask))?;
+            let pass = if renderer == "trace" {
+                st.bias.abs() <= TRACE_MAX_BIAS && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false)
+            } else {
+                st.bias.abs() <= predicted + PRT_BIAS_MARGIN && st.mean_rel_err <= predicted + PRT_MEAN_MARGIN
+            };
+            rows.push(CaseRow {
+                name: name.clone(),
+                renderer,
+                bias: st.bias,
+                mean_rel_err: st.mean_rel_err,
+                p95_rel_err: st.p95_rel_err,
+                z_std: if renderer == "trace" { st.z_std } else { None },
+                pass,
+                seconds: t.elapsed().as_secs_f64(),
+            });
+            if !a.json && !a.quiet {
+                let r = rows.last().unwrap();
+                eprintln!(
+                    "{:<52} {:<6} bias {:+7.3}%  mean {:6.2}%  p95 {:6.2}%  z std {:5.2}  {:>6.1} s  {}",
+                    r.name,
+                    r.renderer,
+                    100.0 * r.bias,
+                    100.0 * r.mean_rel_err,
+                    100.0 * r.p95_rel_err,
+                    r.z_std.unwrap_or(f64::NAN),
+                    r.seconds,
+                    if r.pass { "pass" } else { "FAIL" }
+                );
+            }
         }
+    }
+    if !skipped.is_empty() && !a.quiet {
+        eprintln!("skipped: {}", skipped.join(", "));
     }
     let failed = rows.iter().filter(|r| !r.pass).count();
     if a.json {
