@@ -94,7 +94,9 @@ impl RayPre {
         }
         RayPre {
             org: r.origin,
-            inv_dir: Vec3A::ONE / d,
+            // ±∞ for zero components would give 0·∞ = NaN on slab planes; the largest
+            // finite float keeps the slab test exact and NaN-free.
+            inv_dir: (Vec3A::ONE / d).clamp(Vec3A::splat(-f32::MAX), Vec3A::splat(f32::MAX)),
             kx,
             ky,
             kz,
