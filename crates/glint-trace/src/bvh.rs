@@ -32,7 +32,10 @@ struct Aabb {
 
 impl Aabb {
     fn empty() -> Self {
-        Aabb { min: Vec3A::splat(f32::INFINITY), max: Vec3A::splat(f32::NEG_INFINITY) }
+        Aabb {
+            min: Vec3A::splat(f32::INFINITY),
+            max: Vec3A::splat(f32::NEG_INFINITY),
+        }
     }
     fn grow(&mut self, p: Vec3A) {
         self.min = self.min.min(p);
@@ -86,7 +89,13 @@ impl RayPre {
     fn new(r: &Ray) -> Self {
         let d = r.dir;
         let a = d.abs();
-        let kz = if a.x >= a.y && a.x >= a.z { 0 } else if a.y >= a.z { 1 } else { 2 };
+        let kz = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
         let mut kx = (kz + 1) % 3;
         let mut ky = (kx + 1) % 3;
         if d[kz] < 0.0 {
@@ -146,11 +155,19 @@ fn intersect_tri(p: &RayPre, v: &[Vec3A; 3], t_max: f32) -> Option<(f32, f32, f3
 /// for 0·∞ on a box face, where either answer is conservative.
 #[inline(always)]
 fn fmax(a: f32, b: f32) -> f32 {
-    if a > b { a } else { b }
+    if a > b {
+        a
+    } else {
+        b
+    }
 }
 #[inline(always)]
 fn fmin(a: f32, b: f32) -> f32 {
-    if a < b { a } else { b }
+    if a < b {
+        a
+    } else {
+        b
+    }
 }
 
 #[inline(always)]
@@ -184,7 +201,11 @@ impl Bvh {
                 for v in p {
                     b.grow(v);
                 }
-                BuildTri { bounds: b, centroid: (b.min + b.max) * 0.5, id: t as u32 }
+                BuildTri {
+                    bounds: b,
+                    centroid: (b.min + b.max) * 0.5,
+                    id: t as u32,
+                }
             })
             .collect();
         let mut nodes = Vec::with_capacity(2 * items.len().max(1));
@@ -192,7 +213,11 @@ impl Bvh {
         build_rec(&mut items, 0, n, &mut nodes);
         let tri_ids: Vec<u32> = items.iter().map(|i| i.id).collect();
         let tris = tri_ids.iter().map(|&i| mesh.triangle(i as usize)).collect();
-        Bvh { nodes, tris, tri_ids }
+        Bvh {
+            nodes,
+            tris,
+            tri_ids,
+        }
     }
 
     /// Number of nodes.
@@ -215,7 +240,12 @@ impl Bvh {
                     for k in n.offset as usize..n.offset as usize + n.count as usize {
                         if let Some((t, b1, b2)) = intersect_tri(&p, &self.tris[k], t_max) {
                             t_max = t;
-                            best = Some(TriHit { t, tri: self.tri_ids[k], b1, b2 });
+                            best = Some(TriHit {
+                                t,
+                                tri: self.tri_ids[k],
+                                b1,
+                                b2,
+                            });
                         }
                     }
                 } else {
@@ -284,7 +314,12 @@ pub fn closest_brute_force(mesh: &Mesh, ray: &Ray) -> Option<TriHit> {
     for t in 0..mesh.triangle_count() {
         if let Some((th, b1, b2)) = intersect_tri(&p, &mesh.triangle(t), t_max) {
             t_max = th;
-            best = Some(TriHit { t: th, tri: t as u32, b1, b2 });
+            best = Some(TriHit {
+                t: th,
+                tri: t as u32,
+                b1,
+                b2,
+            });
         }
     }
     best
@@ -298,7 +333,13 @@ fn build_rec(items: &mut [BuildTri], start: usize, end: usize, nodes: &mut Vec<N
         cb.grow(it.centroid);
     }
     let me = nodes.len();
-    nodes.push(Node { min: bounds.min.to_array(), max: bounds.max.to_array(), offset: start as u32, count: (end - start) as u16, axis: 0 });
+    nodes.push(Node {
+        min: bounds.min.to_array(),
+        max: bounds.max.to_array(),
+        offset: start as u32,
+        count: (end - start) as u16,
+        axis: 0,
+    });
     let n = end - start;
     if n <= MAX_LEAF {
         return me;
@@ -359,7 +400,13 @@ fn build_rec(items: &mut [BuildTri], start: usize, end: usize, nodes: &mut Vec<N
         (axis, i)
     } else if n > MAX_LEAF * 4 || !best.0.is_finite() {
         // Degenerate centroids (all equal) or SAH prefers a leaf that is too big: median split.
-        let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
         items[start..end].sort_by(|a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
         (axis, start + n / 2)
     } else {
@@ -374,7 +421,15 @@ fn build_rec(items: &mut [BuildTri], start: usize, end: usize, nodes: &mut Vec<N
     me
 }
 
-fn build_children(items: &mut [BuildTri], start: usize, mid: usize, end: usize, axis: usize, me: usize, nodes: &mut Vec<Node>) {
+fn build_children(
+    items: &mut [BuildTri],
+    start: usize,
+    mid: usize,
+    end: usize,
+    axis: usize,
+    me: usize,
+    nodes: &mut Vec<Node>,
+) {
     build_rec(items, start, mid, nodes);
     let right = build_rec(items, mid, end, nodes);
     nodes[me].count = 0;

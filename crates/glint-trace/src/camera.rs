@@ -26,11 +26,26 @@ pub enum Projection {
 
 impl Camera {
     /// A camera looking from `origin` at `target`.
-    pub fn look_at(origin: DVec3, target: DVec3, up: DVec3, kind: Projection, width: usize, height: usize) -> Self {
+    pub fn look_at(
+        origin: DVec3,
+        target: DVec3,
+        up: DVec3,
+        kind: Projection,
+        width: usize,
+        height: usize,
+    ) -> Self {
         let forward = (target - origin).normalize();
         let right = forward.cross(up).normalize();
         let up = right.cross(forward);
-        Camera { origin, forward, right, up, kind, width, height }
+        Camera {
+            origin,
+            forward,
+            right,
+            up,
+            kind,
+            width,
+            height,
+        }
     }
 
     /// The ray (origin, unit direction) through image position (x, y) in pixels
@@ -41,7 +56,9 @@ impl Camera {
         let aspect = self.height as f64 / self.width as f64;
         match self.kind {
             Projection::Orthographic { half_width } => {
-                let o = self.origin + self.right * (sx * half_width) + self.up * (sy * half_width * aspect);
+                let o = self.origin
+                    + self.right * (sx * half_width)
+                    + self.up * (sy * half_width * aspect);
                 (o, self.forward)
             }
             Projection::Perspective { fov_deg } => {

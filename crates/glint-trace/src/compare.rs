@@ -36,15 +36,25 @@ fn lum(c: [f32; 3]) -> f64 {
 /// The object mask of an image with N channels: |N| > 0.5.
 pub fn mask_from_normals(img: &Channels) -> Option<Vec<bool>> {
     let n = img.triplets(["N.X", "N.Y", "N.Z"])?;
-    Some(n.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > 0.5).collect())
+    Some(
+        n.iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() > 0.5)
+            .collect(),
+    )
 }
 
 /// Compares `a` against reference `b` on the pixels where `mask` is true (all if None).
 pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stats> {
     if a.width != b.width || a.height != b.height {
-        return Err(Error::Invalid(format!("image sizes differ: {}x{} vs {}x{}", a.width, a.height, b.width, b.height)));
+        return Err(Error::Invalid(format!(
+            "image sizes differ: {}x{} vs {}x{}",
+            a.width, a.height, b.width, b.height
+        )));
     }
-    let rgb = |c: &Channels| c.triplets(["R", "G", "B"]).ok_or_else(|| Error::Invalid("image lacks R, G, B channels".into()));
+    let rgb = |c: &Channels| {
+        c.triplets(["R", "G", "B"])
+            .ok_or_else(|| Error::Invalid("image lacks R, G, B channels".into()))
+    };
     let (ca, cb) = (rgb(a)?, rgb(b)?);
     let se = |c: &Channels| c.triplets(["SE.R", "SE.G", "SE.B"]);
     let (sa, sb) = (se(a), se(b));
@@ -79,7 +89,11 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
     }
     rel.sort_by(|x, y| x.total_cmp(y));
     let mean_rel = rel.iter().sum::<f64>() / rel.len().max(1) as f64;
-    let p95 = if rel.is_empty() { 0.0 } else { rel[((rel.len() - 1) as f64 * 0.95).round() as usize] };
+    let p95 = if rel.is_empty() {
+        0.0
+    } else {
+        rel[((rel.len() - 1) as f64 * 0.95).round() as usize]
+    };
     let rmse = (sq / count as f64).sqrt();
     let (z_mean, z_std) = if zs.is_empty() {
         (None, None)
@@ -94,7 +108,11 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
         mean_rel_err: mean_rel,
         p95_rel_err: p95,
         rmse,
-        psnr: if rmse > 0.0 { 20.0 * (maxb / rmse).log10() } else { f64::INFINITY },
+        psnr: if rmse > 0.0 {
+            20.0 * (maxb / rmse).log10()
+        } else {
+            f64::INFINITY
+        },
         z_mean,
         z_std,
     })
@@ -102,14 +120,21 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
 
 /// Per-pixel relative luminance error |Y_A − Y_B| / Y_B (0 outside the mask).
 pub fn relative_error_map(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Vec<f32> {
-    let (ca, cb) = (a.triplets(["R", "G", "B"]).unwrap_or_default(), b.triplets(["R", "G", "B"]).unwrap_or_default());
+    let (ca, cb) = (
+        a.triplets(["R", "G", "B"]).unwrap_or_default(),
+        b.triplets(["R", "G", "B"]).unwrap_or_default(),
+    );
     (0..ca.len().min(cb.len()))
         .map(|i| {
             if mask.map(|m| !m[i]).unwrap_or(false) {
                 return 0.0;
             }
             let (ya, yb) = (lum(ca[i]), lum(cb[i]));
-            if yb > 0.0 { ((ya - yb).abs() / yb) as f32 } else { 0.0 }
+            if yb > 0.0 {
+                ((ya - yb).abs() / yb) as f32
+            } else {
+                0.0
+            }
         })
         .collect()
 }

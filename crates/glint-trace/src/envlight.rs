@@ -6,10 +6,10 @@
 //! Radiance seen in world direction w is map(R_y(deg)⁻¹ w) (cases.json conventions),
 //! interpolated bilinearly between texel centres with the map's row placement.
 
+use glam::DVec3;
 use glint_core::envmap::{latlong, EnvMap, LatLongRows, Layout};
 use glint_core::reference::luminance;
 use glint_core::sh::rotate::rotation_y;
-use glam::DVec3;
 use std::f64::consts::PI;
 
 /// The environment emitter.
@@ -55,7 +55,12 @@ impl EnvLight {
         };
         let img = &env.images()[0];
         let (w, h, rows) = (img.width, img.height, env.rows());
-        let mean: f64 = img.pixels.iter().map(|p| luminance(p.map(|v| v as f64))).sum::<f64>() / (w * h) as f64;
+        let mean: f64 = img
+            .pixels
+            .iter()
+            .map(|p| luminance(p.map(|v| v as f64)))
+            .sum::<f64>()
+            / (w * h) as f64;
         let floor = 1e-3 * mean.max(1e-12);
         // A cell's weight: the largest luminance among its texel and 4 neighbours (the
         // bilinear function inside the cell never exceeds it), plus a floor so that every
@@ -90,7 +95,16 @@ impl EnvLight {
             col_cdf.push(c);
         }
         let cell_p = cell_w.iter().map(|v| v / total).collect();
-        Ok(EnvLight { env, rot: rotation_y(rotation_deg), w, h, rows, row_cdf, col_cdf, cell_p })
+        Ok(EnvLight {
+            env,
+            rot: rotation_y(rotation_deg),
+            w,
+            h,
+            rows,
+            row_cdf,
+            col_cdf,
+            cell_p,
+        })
     }
 
     /// Radiance arriving from world direction `dir` (unit).
@@ -108,7 +122,9 @@ impl EnvLight {
         let x = ((phi / (2.0 * PI) * self.w as f64) as usize).min(self.w - 1);
         let y = match self.rows {
             LatLongRows::Centre => ((theta / PI * self.h as f64) as usize).min(self.h - 1),
-            LatLongRows::Poles => ((theta / PI * (self.h - 1) as f64).round() as usize).min(self.h - 1),
+            LatLongRows::Poles => {
+                ((theta / PI * (self.h - 1) as f64).round() as usize).min(self.h - 1)
+            }
         };
         (x, y)
     }
@@ -133,7 +149,8 @@ impl EnvLight {
         let phi = 2.0 * PI * (x as f64 + uc.clamp(0.0, 1.0)) / self.w as f64;
         let m = DVec3::new(phi.sin() * sin, cos, -phi.cos() * sin);
         let dir = mat_vec(&self.rot, m);
-        let pdf = self.cell_p[y * self.w + x] / latlong::texel_solid_angle(self.rows, self.w, self.h, y);
+        let pdf =
+            self.cell_p[y * self.w + x] / latlong::texel_solid_angle(self.rows, self.w, self.h, y);
         (dir, self.eval(dir), pdf)
     }
 }

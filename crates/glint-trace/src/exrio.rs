@@ -21,7 +21,11 @@ impl Channels {
     }
     /// The three channels `prefix`R/G/B (or X/Y/Z) as triplets, if present.
     pub fn triplets(&self, names: [&str; 3]) -> Option<Vec<[f32; 3]>> {
-        let (a, b, c) = (self.get(names[0])?, self.get(names[1])?, self.get(names[2])?);
+        let (a, b, c) = (
+            self.get(names[0])?,
+            self.get(names[1])?,
+            self.get(names[2])?,
+        );
         Some((0..a.len()).map(|i| [a[i], b[i], c[i]]).collect())
     }
 }
@@ -40,9 +44,16 @@ pub fn read_channels(path: &Path) -> Result<Channels> {
     let (w, h) = (layer.size.0, layer.size.1);
     let mut data = HashMap::new();
     for ch in &layer.channel_data.list {
-        data.insert(ch.name.to_string(), ch.sample_data.values_as_f32().collect());
+        data.insert(
+            ch.name.to_string(),
+            ch.sample_data.values_as_f32().collect(),
+        );
     }
-    Ok(Channels { width: w, height: h, data })
+    Ok(Channels {
+        width: w,
+        height: h,
+        data,
+    })
 }
 
 /// Writes a render with the reference channel names, atomically.
@@ -64,7 +75,12 @@ pub fn write_rendered(path: &Path, r: &Rendered) -> Result<()> {
         let v: Vec<f32> = (0..n).map(|i| src[i][k]).collect();
         list.push(AnyChannel::new(name, FlatSamples::F32(v)));
     }
-    let layer = Layer::new((r.width, r.height), LayerAttributes::named("glint"), Encoding::FAST_LOSSLESS, AnyChannels::sort(list));
+    let layer = Layer::new(
+        (r.width, r.height),
+        LayerAttributes::named("glint"),
+        Encoding::FAST_LOSSLESS,
+        AnyChannels::sort(list),
+    );
     let mut buf = std::io::Cursor::new(Vec::new());
     Image::from_layer(layer)
         .write()

@@ -15,7 +15,9 @@ use crate::rng::{mix64, Pcg32};
 use crate::scene::{Hit, Scene, Shape};
 use glam::DVec3;
 use glint_core::brdf::microfacet::{fresnel_dielectric, fresnel_schlick};
-use glint_core::brdf::sampling::{cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf};
+use glint_core::brdf::sampling::{
+    cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf,
+};
 use glint_core::brdf::{Frame, Material};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -77,9 +79,16 @@ fn bsdf_pdf(m: &Material, wo: DVec3, wi: DVec3) -> f64 {
     match *m {
         Material::Diffuse { .. } => cosine_hemisphere_pdf(wi),
         Material::CookTorrance { m: r, model, .. } => microfacet_reflection_pdf(model, wo, wi, r),
-        Material::Paper { kd, ks, m: r, f0, model } => {
+        Material::Paper {
+            kd,
+            ks,
+            m: r,
+            f0,
+            model,
+        } => {
             let ps = paper_spec_prob(kd, ks, f0, wo.z);
-            ps * microfacet_reflection_pdf(model, wo, wi, r) + (1.0 - ps) * cosine_hemisphere_pdf(wi)
+            ps * microfacet_reflection_pdf(model, wo, wi, r)
+                + (1.0 - ps) * cosine_hemisphere_pdf(wi)
         }
         Material::Dielectric { .. } => 0.0,
     }
@@ -97,17 +106,31 @@ fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Opti
     match *m {
         Material::Dielectric { ior } => {
             // Local frame: +Z is the outward normal; `entering` says where wo is.
-            let (eta, cos_o) = if entering { (ior, wo.z) } else { (1.0 / ior, -wo.z) };
+            let (eta, cos_o) = if entering {
+                (ior, wo.z)
+            } else {
+                (1.0 / ior, -wo.z)
+            };
             let (f, cos_t) = fresnel_dielectric(cos_o, eta);
             if rng.next_f64() < f {
                 let wi = DVec3::new(-wo.x, -wo.y, wo.z);
-                Some(BsdfSample { wi, weight: [1.0; 3], pdf: 0.0, delta: true })
+                Some(BsdfSample {
+                    wi,
+                    weight: [1.0; 3],
+                    pdf: 0.0,
+                    delta: true,
+                })
             } else {
                 // Refraction: wi = −wo/η + (cos_o/η − cos_t) n, n on wo's side.
                 let n = if entering { DVec3::Z } else { -DVec3::Z };
                 let wi = (-wo / eta + n * (cos_o / eta - cos_t)).normalize();
                 let scale = 1.0 / (eta * eta);
-                Some(BsdfSample { wi, weight: [scale; 3], pdf: 0.0, delta: true })
+                Some(BsdfSample {
+                    wi,
+                    weight: [scale; 3],
+                    pdf: 0.0,
+                    delta: true,
+                })
             }
         }
         _ => {
@@ -117,8 +140,16 @@ fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Opti
             let u = rng.next_2d();
             let wi = match *m {
                 Material::Diffuse { .. } => cosine_hemisphere(u).dir,
-                Material::CookTorrance { m: r, model, .. } => microfacet_reflection(model, wo, r, u).dir,
-                Material::Paper { kd, ks, m: r, f0, model } => {
+                Material::CookTorrance { m: r, model, .. } => {
+                    microfacet_reflection(model, wo, r, u).dir
+                }
+                Material::Paper {
+                    kd,
+                    ks,
+                    m: r,
+                    f0,
+                    model,
+                } => {
                     if rng.next_f64() < paper_spec_prob(kd, ks, f0, wo.z) {
                         microfacet_reflection(model, wo, r, u).dir
                     } else {
@@ -136,7 +167,12 @@ fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Opti
             }
             let f = m.eval(wo, wi);
             let c = wi.z / pdf;
-            Some(BsdfSample { wi, weight: [f[0] * c, f[1] * c, f[2] * c], pdf, delta: false })
+            Some(BsdfSample {
+                wi,
+                weight: [f[0] * c, f[1] * c, f[2] * c],
+                pdf,
+                delta: false,
+            })
         }
     }
 }
@@ -153,7 +189,13 @@ fn offset(p: DVec3, n: DVec3, dir: DVec3) -> DVec3 {
 }
 
 /// One camera path; returns (radiance, first-hit shading normal or zero).
-fn trace_path(scene: &Scene, mut o: DVec3, mut d: DVec3, max_depth: u32, rng: &mut Pcg32) -> ([f64; 3], DVec3) {
+fn trace_path(
+    scene: &Scene,
+    mut o: DVec3,
+    mut d: DVec3,
+    max_depth: u32,
+    rng: &mut Pcg32,
+) -> ([f64; 3], DVec3) {
     let mut l = [0.0f64; 3];
     let mut beta = [1.0f64; 3];
     let mut first_normal = DVec3::ZERO;
@@ -164,7 +206,11 @@ fn trace_path(scene: &Scene, mut o: DVec3, mut d: DVec3, max_depth: u32, rng: &m
         let hit: Option<Hit> = scene.intersect(o, d);
         let Some(h) = hit else {
             let le = scene.env.eval(d);
-            let w = if prev_delta { 1.0 } else { mis(prev_pdf, scene.env.pdf(d)) };
+            let w = if prev_delta {
+                1.0
+            } else {
+                mis(prev_pdf, scene.env.pdf(d))
+            };
             for c in 0..3 {
                 l[c] += beta[c] * le[c] * w;
             }
@@ -254,7 +300,8 @@ pub fn render(scene: &Scene, s: Settings, progress: &(dyn Fn(usize) + Sync)) -> 
                     let mut pass_means = Vec::with_capacity(passes as usize);
                     let mut nsum = DVec3::ZERO;
                     for pass in 0..passes {
-                        let mut rng = Pcg32::new(mix64(s.seed ^ mix64(pix)), mix64(pass as u64 + 1));
+                        let mut rng =
+                            Pcg32::new(mix64(s.seed ^ mix64(pix)), mix64(pass as u64 + 1));
                         let mut acc = [0.0f64; 3];
                         for _ in 0..per_pass {
                             let [ux, uy] = rng.next_2d();
@@ -277,12 +324,20 @@ pub fn render(scene: &Scene, s: Settings, progress: &(dyn Fn(usize) + Sync)) -> 
                     let mut se = [0.0; 3];
                     if passes > 1 {
                         for c in 0..3 {
-                            let var = pass_means.iter().map(|m| (m[c] - mean[c]).powi(2)).sum::<f64>() / (np - 1.0);
+                            let var = pass_means
+                                .iter()
+                                .map(|m| (m[c] - mean[c]).powi(2))
+                                .sum::<f64>()
+                                / (np - 1.0);
                             se[c] = (var / np).sqrt();
                         }
                     }
                     let n = nsum / (passes * per_pass) as f64;
-                    (mean.map(|v| v as f32), se.map(|v| v as f32), n.as_vec3().to_array())
+                    (
+                        mean.map(|v| v as f32),
+                        se.map(|v| v as f32),
+                        n.as_vec3().to_array(),
+                    )
                 })
                 .collect();
             progress(done.fetch_add(1, Ordering::Relaxed) + 1);

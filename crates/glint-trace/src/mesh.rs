@@ -58,7 +58,9 @@ impl Mesh {
                 acc[self.indices[t][k] as usize] += n * angle;
             }
         }
-        acc.iter().map(|v| v.normalize_or(Vec3A::Y).to_array()).collect()
+        acc.iter()
+            .map(|v| v.normalize_or(Vec3A::Y).to_array())
+            .collect()
     }
 
     /// Checks indices, finiteness and that there are triangles; `name` labels messages.
@@ -76,8 +78,15 @@ impl Mesh {
                 )));
             }
         }
-        if let Some(i) = self.positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-            return Err(Error::Invalid(format!("{name}: vertex {} has a NaN or infinite coordinate", i + 1)));
+        if let Some(i) = self
+            .positions
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        {
+            return Err(Error::Invalid(format!(
+                "{name}: vertex {} has a NaN or infinite coordinate",
+                i + 1
+            )));
         }
         Ok(())
     }
@@ -90,13 +99,29 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     let name = path.display().to_string();
     // Indices out of range and non-finite coordinates, found on the text with line numbers
     // (tobj would otherwise panic or accept them).
-    let nv = text.lines().filter(|l| l.trim_start().starts_with("v ")).count();
-    let nn = text.lines().filter(|l| l.trim_start().starts_with("vn ")).count();
+    let nv = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("v "))
+        .count();
+    let nn = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("vn "))
+        .count();
     for (ln, line) in text.lines().enumerate() {
         let l = line.trim_start();
         if let Some(rest) = l.strip_prefix("v ") {
-            if rest.split_whitespace().take(3).any(|c| c.parse::<f32>().map(|v| !v.is_finite()).unwrap_or(true)) {
-                return Err(Error::decode(path, format!("line {}: vertex coordinate is NaN, infinite or not a number", ln + 1)));
+            if rest
+                .split_whitespace()
+                .take(3)
+                .any(|c| c.parse::<f32>().map(|v| !v.is_finite()).unwrap_or(true))
+            {
+                return Err(Error::decode(
+                    path,
+                    format!(
+                        "line {}: vertex coordinate is NaN, infinite or not a number",
+                        ln + 1
+                    ),
+                ));
             }
         } else if let Some(rest) = l.strip_prefix("f ") {
             for corner in rest.split_whitespace() {
@@ -108,24 +133,38 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
                 if resolved < 1 || resolved > nv as i64 {
                     return Err(Error::decode(
                         path,
-                        format!("line {}: face index {vi} out of range (1..={nv} vertices)", ln + 1),
+                        format!(
+                            "line {}: face index {vi} out of range (1..={nv} vertices)",
+                            ln + 1
+                        ),
                     ));
                 }
                 if let Some(ni) = parts.nth(1).filter(|s| !s.is_empty()) {
-                    let ni: i64 = ni.parse().map_err(|_| Error::decode(path, format!("line {}: bad normal index", ln + 1)))?;
+                    let ni: i64 = ni.parse().map_err(|_| {
+                        Error::decode(path, format!("line {}: bad normal index", ln + 1))
+                    })?;
                     let r = if ni < 0 { nn as i64 + ni + 1 } else { ni };
                     if r < 1 || r > nn as i64 {
-                        return Err(Error::decode(path, format!("line {}: normal index {ni} out of range (1..={nn})", ln + 1)));
+                        return Err(Error::decode(
+                            path,
+                            format!("line {}: normal index {ni} out of range (1..={nn})", ln + 1),
+                        ));
                     }
                 }
             }
         }
     }
-    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    let (models, _) = tobj::load_obj_buf(&mut std::io::BufReader::new(text.as_bytes()), &opts, |_| {
-        Err(tobj::LoadError::OpenFileFailed)
-    })
-    .map_err(|e| Error::decode(path, format!("invalid OBJ: {e}")))?;
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let (models, _) =
+        tobj::load_obj_buf(&mut std::io::BufReader::new(text.as_bytes()), &opts, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+        .map_err(|e| Error::decode(path, format!("invalid OBJ: {e}")))?;
     let mut mesh = Mesh::default();
     let mut all_normals = true;
     for m in &models {
@@ -136,7 +175,11 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
         }
         if m.mesh.normals.len() == p.len() {
             for v in m.mesh.normals.chunks_exact(3) {
-                mesh.normals.push(Vec3A::new(v[0], v[1], v[2]).normalize_or(Vec3A::Y).to_array());
+                mesh.normals.push(
+                    Vec3A::new(v[0], v[1], v[2])
+                        .normalize_or(Vec3A::Y)
+                        .to_array(),
+                );
             }
         } else {
             all_normals = false;
@@ -159,7 +202,8 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
 /// world matrix (normals by the inverse transpose), into one mesh. Primitives without
 /// normals get angle-weighted ones; non-triangle primitives are skipped.
 pub fn load_gltf(path: &Path) -> Result<Mesh> {
-    let (doc, buffers, _) = gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
+    let (doc, buffers, _) =
+        gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
     let mut mesh = Mesh::default();
     let mut missing_normals = false;
     fn visit(
@@ -177,22 +221,30 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
                     continue;
                 }
                 let reader = prim.reader(|b| Some(&buffers[b.index()]));
-                let Some(pos) = reader.read_positions() else { continue };
+                let Some(pos) = reader.read_positions() else {
+                    continue;
+                };
                 let base = mesh.positions.len() as u32;
                 let pos: Vec<[f32; 3]> = pos.collect();
                 let count = pos.len();
                 for p in &pos {
-                    mesh.positions.push(world.transform_point3(glam::Vec3::from(*p)).to_array());
+                    mesh.positions
+                        .push(world.transform_point3(glam::Vec3::from(*p)).to_array());
                 }
                 match reader.read_normals() {
                     Some(ns) => {
                         for n in ns {
-                            mesh.normals.push((nmat * glam::Vec3::from(n)).normalize_or(glam::Vec3::Y).to_array());
+                            mesh.normals.push(
+                                (nmat * glam::Vec3::from(n))
+                                    .normalize_or(glam::Vec3::Y)
+                                    .to_array(),
+                            );
                         }
                     }
                     None => {
                         *missing = true;
-                        mesh.normals.extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
+                        mesh.normals
+                            .extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
                     }
                 }
                 let idx: Vec<u32> = match reader.read_indices() {
@@ -201,7 +253,11 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
                 };
                 let flip = world.determinant() < 0.0;
                 for t in idx.chunks_exact(3) {
-                    let t = if flip { [t[0], t[2], t[1]] } else { [t[0], t[1], t[2]] };
+                    let t = if flip {
+                        [t[0], t[2], t[1]]
+                    } else {
+                        [t[0], t[1], t[2]]
+                    };
                     mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
                 }
             }
@@ -214,12 +270,24 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
     match scene {
         Some(s) => {
             for n in s.nodes() {
-                visit(n, glam::Mat4::IDENTITY, &buffers, &mut mesh, &mut missing_normals);
+                visit(
+                    n,
+                    glam::Mat4::IDENTITY,
+                    &buffers,
+                    &mut mesh,
+                    &mut missing_normals,
+                );
             }
         }
         None => {
             for n in doc.nodes() {
-                visit(n, glam::Mat4::IDENTITY, &buffers, &mut mesh, &mut missing_normals);
+                visit(
+                    n,
+                    glam::Mat4::IDENTITY,
+                    &buffers,
+                    &mut mesh,
+                    &mut missing_normals,
+                );
             }
         }
     }
@@ -235,9 +303,17 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
 
 /// Loads a mesh by extension: .obj, .gltf or .glb.
 pub fn load_mesh(path: &Path) -> Result<Mesh> {
-    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .as_deref()
+    {
         Some("obj") => load_obj(path),
         Some("gltf") | Some("glb") => load_gltf(path),
-        _ => Err(Error::Invalid(format!("{}: unknown mesh format (use .obj, .gltf or .glb)", path.display()))),
+        _ => Err(Error::Invalid(format!(
+            "{}: unknown mesh format (use .obj, .gltf or .glb)",
+            path.display()
+        ))),
     }
 }

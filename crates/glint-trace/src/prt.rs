@@ -72,7 +72,12 @@ impl Transfer {
 }
 
 /// Bakes transfer vectors for every vertex of `mesh` (with its BVH).
-pub fn bake(mesh: &Mesh, bvh: &Bvh, p: PrtParams, progress: &(dyn Fn(usize) + Sync)) -> Result<Transfer> {
+pub fn bake(
+    mesh: &Mesh,
+    bvh: &Bvh,
+    p: PrtParams,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Transfer> {
     let all: Vec<usize> = (0..mesh.positions.len()).collect();
     bake_vertices(mesh, bvh, p, &all, progress)
 }
@@ -80,9 +85,18 @@ pub fn bake(mesh: &Mesh, bvh: &Bvh, p: PrtParams, progress: &(dyn Fn(usize) + Sy
 /// Bakes transfer vectors for the listed vertices only (unshadowed or shadowed; the
 /// interreflected mode needs every vertex and bakes all). The result holds one vector per
 /// listed vertex, in the order given.
-pub fn bake_vertices(mesh: &Mesh, bvh: &Bvh, p: PrtParams, vertices: &[usize], progress: &(dyn Fn(usize) + Sync)) -> Result<Transfer> {
+pub fn bake_vertices(
+    mesh: &Mesh,
+    bvh: &Bvh,
+    p: PrtParams,
+    vertices: &[usize],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Transfer> {
     if !(2..=5).contains(&p.order) {
-        return Err(Error::Invalid(format!("PRT order {} out of range 2..=5", p.order)));
+        return Err(Error::Invalid(format!(
+            "PRT order {} out of range 2..=5",
+            p.order
+        )));
     }
     if p.mode != Mode::Unshadowed && p.rays == 0 {
         return Err(Error::Invalid("PRT needs at least 1 ray per vertex".into()));
@@ -132,7 +146,11 @@ pub fn bake_vertices(mesh: &Mesh, bvh: &Bvh, p: PrtParams, vertices: &[usize], p
                 let w = std::f64::consts::PI / p.rays as f64;
                 for r in 0..p.rays {
                     let d = frame.to_world(cosine_hemisphere(sobol_owen(r, v as u32)).dir);
-                    let ray = Ray { origin, dir: Vec3A::from(d.as_vec3()), t_max: f32::INFINITY };
+                    let ray = Ray {
+                        origin,
+                        dir: Vec3A::from(d.as_vec3()),
+                        t_max: f32::INFINITY,
+                    };
                     let blocked = if p.mode == Mode::Interreflected {
                         match bvh.closest(&ray) {
                             Some(h) => {
@@ -156,7 +174,10 @@ pub fn bake_vertices(mesh: &Mesh, bvh: &Bvh, p: PrtParams, vertices: &[usize], p
             (t, rec)
         })
         .collect();
-    let mut total: Vec<f64> = results.iter().flat_map(|(t, _)| t.iter().copied()).collect();
+    let mut total: Vec<f64> = results
+        .iter()
+        .flat_map(|(t, _)| t.iter().copied())
+        .collect();
     if p.mode == Mode::Interreflected {
         let mut prev = total.clone();
         for _ in 0..p.bounces {
@@ -168,7 +189,9 @@ pub fn bake_vertices(mesh: &Mesh, bvh: &Bvh, p: PrtParams, vertices: &[usize], p
                         let [a, b, c] = mesh.indices[tri as usize];
                         let (wa, wb, wc) = ((1.0 - b1 - b2) as f64, b1 as f64, b2 as f64);
                         for i in 0..n {
-                            acc[i] += wa * prev[a as usize * n + i] + wb * prev[b as usize * n + i] + wc * prev[c as usize * n + i];
+                            acc[i] += wa * prev[a as usize * n + i]
+                                + wb * prev[b as usize * n + i]
+                                + wc * prev[c as usize * n + i];
                         }
                     }
                     let s = p.albedo / p.rays as f64;
@@ -181,7 +204,12 @@ pub fn bake_vertices(mesh: &Mesh, bvh: &Bvh, p: PrtParams, vertices: &[usize], p
             }
         }
     }
-    Ok(Transfer { order: p.order, mode: p.mode, vertices: nv, data: total.iter().map(|v| *v as f32).collect() })
+    Ok(Transfer {
+        order: p.order,
+        mode: p.mode,
+        vertices: nv,
+        data: total.iter().map(|v| *v as f32).collect(),
+    })
 }
 
 /// File magic of .prt files.
@@ -198,7 +226,14 @@ pub const HEADER_LEN: usize = 40;
 pub fn encode(t: &Transfer, p: &PrtParams) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER_LEN + t.data.len() * 4);
     out.extend_from_slice(MAGIC);
-    for v in [VERSION, t.order as u32, t.vertices as u32, t.mode as u32, p.rays, p.bounces] {
+    for v in [
+        VERSION,
+        t.order as u32,
+        t.vertices as u32,
+        t.mode as u32,
+        p.rays,
+        p.bounces,
+    ] {
         out.extend_from_slice(&v.to_le_bytes());
     }
     out.extend_from_slice(&(p.albedo as f32).to_le_bytes());
@@ -216,7 +251,10 @@ pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
     }
     let u = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
     if u(8) != VERSION {
-        return Err(Error::decode(path, format!("unsupported PRT version {}", u(8))));
+        return Err(Error::decode(
+            path,
+            format!("unsupported PRT version {}", u(8)),
+        ));
     }
     let (order, nv, mode, nc) = (u(12) as usize, u(16) as usize, u(20), u(36) as usize);
     if !(2..=5).contains(&order) || nc != basis::num_coeffs(order) {
@@ -228,10 +266,23 @@ pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
         2 => Mode::Interreflected,
         m => return Err(Error::decode(path, format!("bad PRT mode {m}"))),
     };
-    let need = HEADER_LEN + nv.checked_mul(nc * 4).ok_or_else(|| Error::decode(path, "vertex count overflows"))?;
+    let need = HEADER_LEN
+        + nv.checked_mul(nc * 4)
+            .ok_or_else(|| Error::decode(path, "vertex count overflows"))?;
     if bytes.len() != need {
-        return Err(Error::decode(path, format!("PRT file is {} bytes, header says {need}", bytes.len())));
+        return Err(Error::decode(
+            path,
+            format!("PRT file is {} bytes, header says {need}", bytes.len()),
+        ));
     }
-    let data = bytes[HEADER_LEN..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
-    Ok(Transfer { order, mode, vertices: nv, data })
+    let data = bytes[HEADER_LEN..]
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    Ok(Transfer {
+        order,
+        mode,
+        vertices: nv,
+        data,
+    })
 }

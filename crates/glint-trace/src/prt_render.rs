@@ -16,8 +16,18 @@ use rayon::prelude::*;
 
 /// Renders `scene` with PRT; `transfers[i]` is the bake of object i (None for spheres).
 /// Returns None if an object is not diffuse.
-pub fn render_prt(scene: &Scene, transfers: &[Option<Transfer>], light: &ShCoeffs, spp: u32, seed: u64) -> Option<Rendered> {
-    if scene.objects.iter().any(|o| !matches!(o.material, Material::Diffuse { .. })) {
+pub fn render_prt(
+    scene: &Scene,
+    transfers: &[Option<Transfer>],
+    light: &ShCoeffs,
+    spp: u32,
+    seed: u64,
+) -> Option<Rendered> {
+    if scene
+        .objects
+        .iter()
+        .any(|o| !matches!(o.material, Material::Diffuse { .. }))
+    {
         return None;
     }
     let (w, h) = (scene.camera.width, scene.camera.height);
@@ -46,12 +56,19 @@ pub fn render_prt(scene: &Scene, transfers: &[Option<Transfer>], light: &ShCoeff
                 };
                 nsum += hit.n_shade;
                 let obj = &scene.objects[hit.object];
-                let Material::Diffuse { albedo } = obj.material else { unreachable!() };
+                let Material::Diffuse { albedo } = obj.material else {
+                    unreachable!()
+                };
                 match (&obj.shape, &transfers[hit.object]) {
                     (Shape::Mesh { mesh, .. }, Some(tr)) => {
                         let [va, vb, vc] = mesh.indices[hit.tri as usize];
-                        let (wa, wb, wc) = ((1.0 - hit.b1 - hit.b2) as f64, hit.b1 as f64, hit.b2 as f64);
-                        let (ta, tb, tc) = (tr.vertex(va as usize), tr.vertex(vb as usize), tr.vertex(vc as usize));
+                        let (wa, wb, wc) =
+                            ((1.0 - hit.b1 - hit.b2) as f64, hit.b1 as f64, hit.b2 as f64);
+                        let (ta, tb, tc) = (
+                            tr.vertex(va as usize),
+                            tr.vertex(vb as usize),
+                            tr.vertex(vc as usize),
+                        );
                         for i in 0..n {
                             t[i] = wa * ta[i] as f64 + wb * tb[i] as f64 + wc * tc[i] as f64;
                         }

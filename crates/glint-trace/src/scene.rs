@@ -58,11 +58,14 @@ pub struct Hit {
 }
 
 fn field<'a>(v: &'a Value, key: &str, ctx: &str) -> Result<&'a Value> {
-    v.get(key).ok_or_else(|| Error::Invalid(format!("{ctx}: missing field \"{key}\"")))
+    v.get(key)
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: missing field \"{key}\"")))
 }
 
 fn num(v: &Value, key: &str, ctx: &str) -> Result<f64> {
-    field(v, key, ctx)?.as_f64().ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be a number")))
+    field(v, key, ctx)?
+        .as_f64()
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be a number")))
 }
 
 fn vec3(v: &Value, key: &str, ctx: &str) -> Result<DVec3> {
@@ -72,7 +75,9 @@ fn vec3(v: &Value, key: &str, ctx: &str) -> Result<DVec3> {
         .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be [x, y, z]")))?;
     let c: Vec<f64> = a.iter().filter_map(|x| x.as_f64()).collect();
     if c.len() != 3 {
-        return Err(Error::Invalid(format!("{ctx}: field \"{key}\" must hold 3 numbers")));
+        return Err(Error::Invalid(format!(
+            "{ctx}: field \"{key}\" must hold 3 numbers"
+        )));
     }
     Ok(DVec3::new(c[0], c[1], c[2]))
 }
@@ -84,18 +89,32 @@ fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<O
         "sphere" => {
             let radius = num(o, "radius", ctx)?;
             if !(radius > 0.0 && radius.is_finite()) {
-                return Err(Error::Invalid(format!("{ctx}: sphere radius must be positive")));
+                return Err(Error::Invalid(format!(
+                    "{ctx}: sphere radius must be positive"
+                )));
             }
-            Shape::Sphere(Sphere { center: vec3(o, "center", ctx)?.to_array(), radius })
+            Shape::Sphere(Sphere {
+                center: vec3(o, "center", ctx)?.to_array(),
+                radius,
+            })
         }
         "mesh" => {
-            let p = field(o, "path", ctx)?.as_str().ok_or_else(|| Error::Invalid(format!("{ctx}: \"path\" must be a string")))?;
+            let p = field(o, "path", ctx)?
+                .as_str()
+                .ok_or_else(|| Error::Invalid(format!("{ctx}: \"path\" must be a string")))?;
             let path = base.join(p);
             let mesh = load_mesh(&path)?;
             let bvh = Bvh::build(&mesh);
-            Shape::Mesh { mesh: Arc::new(mesh), bvh: Arc::new(bvh) }
+            Shape::Mesh {
+                mesh: Arc::new(mesh),
+                bvh: Arc::new(bvh),
+            }
         }
-        other => return Err(Error::Invalid(format!("{ctx}: unknown object type '{other}' (sphere, mesh)"))),
+        other => {
+            return Err(Error::Invalid(format!(
+                "{ctx}: unknown object type '{other}' (sphere, mesh)"
+            )))
+        }
     };
     Ok(Object { shape, material })
 }
@@ -104,48 +123,103 @@ fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<O
 /// messages).
 pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
     let base = file.parent().unwrap_or(Path::new("."));
-    let name = c.get("name").and_then(|n| n.as_str()).unwrap_or("scene").to_string();
+    let name = c
+        .get("name")
+        .and_then(|n| n.as_str())
+        .unwrap_or("scene")
+        .to_string();
     let ctx = format!("{}: case {name}", file.display());
-    let env_rel = field(c, "env", &ctx)?.as_str().ok_or_else(|| Error::Invalid(format!("{ctx}: \"env\" must be a path")))?;
+    let env_rel = field(c, "env", &ctx)?
+        .as_str()
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: \"env\" must be a path")))?;
     let env_path = base.join(env_rel);
     let rows = match c.get("env_latlong_rows").and_then(|v| v.as_str()) {
         None => LatLongRows::Centre,
-        Some(s) => LatLongRows::parse(s)
-            .ok_or_else(|| Error::Invalid(format!("{ctx}: env_latlong_rows must be \"centre\" or \"poles\", not '{s}'")))?,
+        Some(s) => LatLongRows::parse(s).ok_or_else(|| {
+            Error::Invalid(format!(
+                "{ctx}: env_latlong_rows must be \"centre\" or \"poles\", not '{s}'"
+            ))
+        })?,
     };
-    let rot = c.get("env_rotation_deg").and_then(|v| v.as_f64()).unwrap_or(0.0);
+    let rot = c
+        .get("env_rotation_deg")
+        .and_then(|v| v.as_f64())
+        .unwrap_or(0.0);
     let env = EnvMap::load(&env_path, LoadOptions { layout: None, rows })?.env;
     let env = EnvLight::new(env, rot)?;
     let mut objects = vec![];
     match (c.get("object"), c.get("objects")) {
-        (Some(o), _) => objects.push(parse_object(o, field(c, "material", &ctx)?, base, &format!("{ctx}.object"))?),
+        (Some(o), _) => objects.push(parse_object(
+            o,
+            field(c, "material", &ctx)?,
+            base,
+            &format!("{ctx}.object"),
+        )?),
         (None, Some(Value::Array(list))) => {
             for (i, o) in list.iter().enumerate() {
-                let m = o.get("material").or_else(|| c.get("material")).ok_or_else(|| {
-                    Error::Invalid(format!("{ctx}.objects[{i}]: missing field \"material\""))
-                })?;
+                let m = o
+                    .get("material")
+                    .or_else(|| c.get("material"))
+                    .ok_or_else(|| {
+                        Error::Invalid(format!("{ctx}.objects[{i}]: missing field \"material\""))
+                    })?;
                 objects.push(parse_object(o, m, base, &format!("{ctx}.objects[{i}]"))?);
             }
         }
-        _ => return Err(Error::Invalid(format!("{ctx}: needs \"object\" or \"objects\""))),
+        _ => {
+            return Err(Error::Invalid(format!(
+                "{ctx}: needs \"object\" or \"objects\""
+            )))
+        }
     }
     let cam = field(c, "camera", &ctx)?;
     let cctx = format!("{ctx}.camera");
     let width = num(c, "width", &ctx)? as usize;
     let height = num(c, "height", &ctx)? as usize;
     if width == 0 || height == 0 || width > 16384 || height > 16384 {
-        return Err(Error::Invalid(format!("{ctx}: width and height must be in 1..=16384")));
+        return Err(Error::Invalid(format!(
+            "{ctx}: width and height must be in 1..=16384"
+        )));
     }
     let kind = match field(cam, "type", &cctx)?.as_str().unwrap_or("") {
-        "orthographic" => Projection::Orthographic { half_width: num(cam, "half_width", &cctx)? },
-        "perspective" => Projection::Perspective { fov_deg: num(cam, "fov_deg", &cctx)? },
-        other => return Err(Error::Invalid(format!("{cctx}: unknown camera type '{other}' (orthographic, perspective)"))),
+        "orthographic" => Projection::Orthographic {
+            half_width: num(cam, "half_width", &cctx)?,
+        },
+        "perspective" => Projection::Perspective {
+            fov_deg: num(cam, "fov_deg", &cctx)?,
+        },
+        other => {
+            return Err(Error::Invalid(format!(
+                "{cctx}: unknown camera type '{other}' (orthographic, perspective)"
+            )))
+        }
     };
-    let camera = Camera::look_at(vec3(cam, "origin", &cctx)?, vec3(cam, "target", &cctx)?, vec3(cam, "up", &cctx)?, kind, width, height);
+    let camera = Camera::look_at(
+        vec3(cam, "origin", &cctx)?,
+        vec3(cam, "target", &cctx)?,
+        vec3(cam, "up", &cctx)?,
+        kind,
+        width,
+        height,
+    );
     let max_depth = c.get("max_depth").and_then(|v| v.as_u64()).unwrap_or(16) as u32;
     let spp = c.get("spp").and_then(|v| v.as_u64()).unwrap_or(64) as u32;
-    let reference = c.get("reference").and_then(|v| v.as_str()).map(|r| base.join(r));
-    Ok(Scene { name, env, env_path, env_rows: rows, env_rotation_deg: rot, objects, camera, max_depth, spp, reference })
+    let reference = c
+        .get("reference")
+        .and_then(|v| v.as_str())
+        .map(|r| base.join(r));
+    Ok(Scene {
+        name,
+        env,
+        env_path,
+        env_rows: rows,
+        env_rotation_deg: rot,
+        objects,
+        camera,
+        max_depth,
+        spp,
+        reference,
+    })
 }
 
 fn read_json(path: &Path) -> Result<Value> {
@@ -160,13 +234,19 @@ pub fn case_names(cases: &Path) -> Result<Vec<String>> {
         .get("cases")
         .and_then(|c| c.as_array())
         .ok_or_else(|| Error::decode(cases, "no \"cases\" array"))?;
-    Ok(list.iter().filter_map(|c| c.get("name").and_then(|n| n.as_str()).map(String::from)).collect())
+    Ok(list
+        .iter()
+        .filter_map(|c| c.get("name").and_then(|n| n.as_str()).map(String::from))
+        .collect())
 }
 
 /// Loads case `name` of `cases`.
 pub fn load_case(cases: &Path, name: &str) -> Result<Scene> {
     let v = read_json(cases)?;
-    let list = v.get("cases").and_then(|c| c.as_array()).ok_or_else(|| Error::decode(cases, "no \"cases\" array"))?;
+    let list = v
+        .get("cases")
+        .and_then(|c| c.as_array())
+        .ok_or_else(|| Error::decode(cases, "no \"cases\" array"))?;
     let c = list
         .iter()
         .find(|c| c.get("name").and_then(|n| n.as_str()) == Some(name))
@@ -195,7 +275,11 @@ fn hit_sphere(s: &Sphere, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
     let (t0, t1) = {
         let x0 = q / a;
         let x1 = (oc.length_squared() - s.radius * s.radius) / q;
-        if x0 < x1 { (x0, x1) } else { (x1, x0) }
+        if x0 < x1 {
+            (x0, x1)
+        } else {
+            (x1, x0)
+        }
     };
     let eps = 1e-9 * (1.0 + s.radius);
     if t0 > eps && t0 < t_max {
@@ -219,11 +303,24 @@ impl Scene {
                         t_max = t;
                         let p = o + d * t;
                         let n = (p - DVec3::from_array(s.center)) / s.radius;
-                        best = Some(Hit { t, p, n_geo: n, n_shade: n, object: i, tri: 0, b1: 0.0, b2: 0.0 });
+                        best = Some(Hit {
+                            t,
+                            p,
+                            n_geo: n,
+                            n_shade: n,
+                            object: i,
+                            tri: 0,
+                            b1: 0.0,
+                            b2: 0.0,
+                        });
                     }
                 }
                 Shape::Mesh { mesh, bvh } => {
-                    let ray = Ray { origin: Vec3A::from(o.as_vec3()), dir: Vec3A::from(d.as_vec3()), t_max: t_max.min(f32::MAX as f64) as f32 };
+                    let ray = Ray {
+                        origin: Vec3A::from(o.as_vec3()),
+                        dir: Vec3A::from(d.as_vec3()),
+                        t_max: t_max.min(f32::MAX as f64) as f32,
+                    };
                     if let Some(TriHit { t, tri, b1, b2 }) = bvh.closest(&ray) {
                         let t = t as f64;
                         if t < t_max {
@@ -234,10 +331,21 @@ impl Scene {
                             let na = Vec3A::from(mesh.normals[a as usize]);
                             let nb = Vec3A::from(mesh.normals[b as usize]);
                             let nc = Vec3A::from(mesh.normals[c as usize]);
-                            let ns = (na * (1.0 - b1 - b2) + nb * b1 + nc * b2).normalize_or(Vec3A::from(ng.as_vec3())).as_dvec3();
+                            let ns = (na * (1.0 - b1 - b2) + nb * b1 + nc * b2)
+                                .normalize_or(Vec3A::from(ng.as_vec3()))
+                                .as_dvec3();
                             // The hit point from barycentrics (more precise than o + t d).
                             let p = (pa * (1.0 - b1 - b2) + pb * b1 + pc * b2).as_dvec3();
-                            best = Some(Hit { t, p, n_geo: ng, n_shade: ns, object: i, tri, b1, b2 });
+                            best = Some(Hit {
+                                t,
+                                p,
+                                n_geo: ng,
+                                n_shade: ns,
+                                object: i,
+                                tri,
+                                b1,
+                                b2,
+                            });
                         }
                     }
                 }
@@ -256,7 +364,11 @@ impl Scene {
                     }
                 }
                 Shape::Mesh { bvh, .. } => {
-                    let ray = Ray { origin: Vec3A::from(o.as_vec3()), dir: Vec3A::from(d.as_vec3()), t_max: f32::MAX };
+                    let ray = Ray {
+                        origin: Vec3A::from(o.as_vec3()),
+                        dir: Vec3A::from(d.as_vec3()),
+                        t_max: f32::MAX,
+                    };
                     if bvh.any_hit(&ray) {
                         return true;
                     }

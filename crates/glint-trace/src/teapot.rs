@@ -30,14 +30,24 @@ fn parse() -> (Vec<[usize; 16]>, Vec<DVec3>) {
     let np: usize = lines.next().unwrap().parse().unwrap();
     let patches = (0..np)
         .map(|_| {
-            let v: Vec<usize> = lines.next().unwrap().split(',').map(|s| s.trim().parse::<usize>().unwrap() - 1).collect();
+            let v: Vec<usize> = lines
+                .next()
+                .unwrap()
+                .split(',')
+                .map(|s| s.trim().parse::<usize>().unwrap() - 1)
+                .collect();
             v.try_into().unwrap()
         })
         .collect();
     let nv: usize = lines.next().unwrap().parse().unwrap();
     let verts = (0..nv)
         .map(|_| {
-            let c: Vec<f64> = lines.next().unwrap().split(',').map(|s| s.trim().parse().unwrap()).collect();
+            let c: Vec<f64> = lines
+                .next()
+                .unwrap()
+                .split(',')
+                .map(|s| s.trim().parse().unwrap())
+                .collect();
             DVec3::new(c[0], c[1], c[2])
         })
         .collect();
@@ -56,7 +66,13 @@ pub fn teapot(n: usize) -> Mesh {
     let mut positions: Vec<DVec3> = vec![];
     let mut index_of: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
     let tol = 1e-5;
-    let cell = |p: DVec3| ((p.x / tol).floor() as i64, (p.y / tol).floor() as i64, (p.z / tol).floor() as i64);
+    let cell = |p: DVec3| {
+        (
+            (p.x / tol).floor() as i64,
+            (p.y / tol).floor() as i64,
+            (p.z / tol).floor() as i64,
+        )
+    };
     let mut weld = |p: DVec3, positions: &mut Vec<DVec3>| -> u32 {
         let (cx, cy, cz) = cell(p);
         for dx in -1..=1 {
@@ -101,8 +117,16 @@ pub fn teapot(n: usize) -> Mesh {
                 let i01 = grid[a * (n + 1) + b + 1];
                 // The data winds inward; flipped triangles face outward.
                 for t in [[i00, i11, i10], [i00, i01, i11]] {
-                    let (p0, p1, p2) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
-                    if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && (p1 - p0).cross(p2 - p0).length() > 1e-12 {
+                    let (p0, p1, p2) = (
+                        positions[t[0] as usize],
+                        positions[t[1] as usize],
+                        positions[t[2] as usize],
+                    );
+                    if t[0] != t[1]
+                        && t[1] != t[2]
+                        && t[0] != t[2]
+                        && (p1 - p0).cross(p2 - p0).length() > 1e-12
+                    {
                         tris.push(t);
                     }
                 }
@@ -122,7 +146,11 @@ pub fn teapot(n: usize) -> Mesh {
         }
     }
     // +Y up, centre the bounding box, largest extent 2.
-    let pts: Vec<DVec3> = used.iter().map(|&i| positions[i as usize]).map(|p| DVec3::new(p.x, p.z, -p.y)).collect();
+    let pts: Vec<DVec3> = used
+        .iter()
+        .map(|&i| positions[i as usize])
+        .map(|p| DVec3::new(p.x, p.z, -p.y))
+        .collect();
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for p in &pts {
         lo = lo.min(*p);
@@ -131,7 +159,10 @@ pub fn teapot(n: usize) -> Mesh {
     let centre = (lo + hi) * 0.5;
     let scale = 2.0 / (hi - lo).max_element();
     let mut mesh = Mesh {
-        positions: pts.iter().map(|p| ((*p - centre) * scale).as_vec3().to_array()).collect(),
+        positions: pts
+            .iter()
+            .map(|p| ((*p - centre) * scale).as_vec3().to_array())
+            .collect(),
         normals: vec![],
         indices: tris,
     };

@@ -28,7 +28,13 @@ fn teapot_matches_the_shared_obj_at_12x12_and_the_paper_preset_size() {
         assert_eq!((obj.positions.len(), obj.indices.len()), (4657, 9120));
         // Same surface: every vertex of ours is within 1e-5 of one of the OBJ's (6 decimals).
         let mut grid: HashMap<(i64, i64, i64), Vec<[f32; 3]>> = HashMap::new();
-        let key = |p: [f32; 3]| ((p[0] * 1000.0) as i64, (p[1] * 1000.0) as i64, (p[2] * 1000.0) as i64);
+        let key = |p: [f32; 3]| {
+            (
+                (p[0] * 1000.0) as i64,
+                (p[1] * 1000.0) as i64,
+                (p[2] * 1000.0) as i64,
+            )
+        };
         for q in &obj.positions {
             grid.entry(key(*q)).or_default().push(*q);
         }
@@ -48,7 +54,11 @@ fn teapot_matches_the_shared_obj_at_12x12_and_the_paper_preset_size() {
         }
     }
     let paper = teapot(PAPER_TESSELLATION);
-    assert!(paper.positions.len() >= PAPER_VERTICES, "{} vertices", paper.positions.len());
+    assert!(
+        paper.positions.len() >= PAPER_VERTICES,
+        "{} vertices",
+        paper.positions.len()
+    );
 }
 
 #[test]
@@ -73,16 +83,25 @@ fn teapot_seams_are_welded_normals_are_finite_and_outward() {
                 let _ = fnrm;
             }
         }
-        assert!(signed_volume > 0.0, "faces point outward (signed volume {signed_volume})");
+        assert!(
+            signed_volume > 0.0,
+            "faces point outward (signed volume {signed_volume})"
+        );
         // Vertex normals agree with their faces nearly everywhere (the welded handle corner
         // is the known exception, MESHES.md).
         let mut bad = 0;
         for (t, tri) in m.indices.iter().enumerate() {
             let p = m.triangle(t);
             let fnrm = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
-            bad += tri.iter().filter(|v| Vec3A::from(m.normals[**v as usize]).dot(fnrm) < 0.0).count();
+            bad += tri
+                .iter()
+                .filter(|v| Vec3A::from(m.normals[**v as usize]).dot(fnrm) < 0.0)
+                .count();
         }
-        assert!(bad <= 6, "n = {n}: {bad} corners whose normal faces away from their triangle");
+        assert!(
+            bad <= 6,
+            "n = {n}: {bad} corners whose normal faces away from their triangle"
+        );
     }
 }
 
@@ -102,7 +121,11 @@ fn bvh_closest_hits_equal_brute_force() {
     for _ in 0..3000 {
         let origin = random_unit(&mut r) * 3.0;
         let target = random_unit(&mut r) * 0.6;
-        let ray = Ray { origin, dir: (target - origin).normalize(), t_max: f32::INFINITY };
+        let ray = Ray {
+            origin,
+            dir: (target - origin).normalize(),
+            t_max: f32::INFINITY,
+        };
         let a = bvh.closest(&ray);
         let b = closest_brute_force(&m, &ray);
         match (a, b) {
@@ -123,13 +146,22 @@ fn bvh_closest_hits_equal_brute_force() {
 fn closed_mesh_is_watertight_from_inside() {
     // An icosphere is closed: every ray from its centre must hit exactly one triangle,
     // including rays aimed at vertices and edges shared by several triangles.
-    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else { return };
+    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else {
+        return;
+    };
     let m = load_obj(&p).unwrap();
     let bvh = Bvh::build(&m);
-    let mut dirs: Vec<Vec3A> = m.positions.iter().map(|v| Vec3A::from(*v).normalize()).collect();
+    let mut dirs: Vec<Vec3A> = m
+        .positions
+        .iter()
+        .map(|v| Vec3A::from(*v).normalize())
+        .collect();
     for t in &m.indices {
         for k in 0..3 {
-            let (a, b) = (Vec3A::from(m.positions[t[k] as usize]), Vec3A::from(m.positions[t[(k + 1) % 3] as usize]));
+            let (a, b) = (
+                Vec3A::from(m.positions[t[k] as usize]),
+                Vec3A::from(m.positions[t[(k + 1) % 3] as usize]),
+            );
             dirs.push(((a + b) * 0.5).normalize()); // edge midpoints
         }
     }
@@ -138,7 +170,11 @@ fn closed_mesh_is_watertight_from_inside() {
         dirs.push(random_unit(&mut r));
     }
     for d in dirs {
-        let ray = Ray { origin: Vec3A::ZERO, dir: d, t_max: f32::INFINITY };
+        let ray = Ray {
+            origin: Vec3A::ZERO,
+            dir: d,
+            t_max: f32::INFINITY,
+        };
         assert!(bvh.closest(&ray).is_some(), "ray {d:?} slipped through");
     }
 }
@@ -154,9 +190,21 @@ fn bad_obj_files_give_errors_naming_file_and_line() {
     let d = tempfile::tempdir().unwrap();
     let cases = [
         ("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"),
-        ("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", "line 4"),
-        ("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "line 2"),
-        ("normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n", "line 5"),
+        (
+            "range.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n",
+            "line 4",
+        ),
+        (
+            "nan.obj",
+            "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
+            "line 2",
+        ),
+        (
+            "normal.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n",
+            "line 5",
+        ),
     ];
     for (name, text, needle) in cases {
         let p = write(d.path(), name, text);
@@ -196,12 +244,17 @@ fn gltf_primitives_are_loaded_with_their_node_transforms() {
     let p = d.path().join("tri.gltf");
     std::fs::write(&p, json).unwrap();
     let m = glint_trace::mesh::load_gltf(&p).unwrap();
-    assert_eq!(m.positions, vec![[10.0, 0.0, 0.0], [12.0, 0.0, 0.0], [10.0, 2.0, 0.0]]);
+    assert_eq!(
+        m.positions,
+        vec![[10.0, 0.0, 0.0], [12.0, 0.0, 0.0], [10.0, 2.0, 0.0]]
+    );
     assert_eq!(m.indices, vec![[0, 1, 2]]);
     assert_eq!(m.normals[0], [0.0, 0.0, 1.0]);
     // A glTF with no triangles is refused.
     let empty = json.replace(r#""indices": 1"#, r#""indices": 1, "mode": 1"#);
     std::fs::write(d.path().join("lines.gltf"), empty).unwrap();
-    let e = glint_trace::mesh::load_gltf(&d.path().join("lines.gltf")).unwrap_err().to_string();
+    let e = glint_trace::mesh::load_gltf(&d.path().join("lines.gltf"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("no triangle"), "{e}");
 }

@@ -11,12 +11,20 @@ use glint_trace::prt::{bake, bake_vertices, decode, encode, Mode, PrtParams};
 use rayon::prelude::*;
 
 fn params(order: usize, mode: Mode, rays: u32) -> PrtParams {
-    PrtParams { order, rays, bounces: 2, mode, albedo: 0.8 }
+    PrtParams {
+        order,
+        rays,
+        bounces: 2,
+        mode,
+        albedo: 0.8,
+    }
 }
 
 #[test]
 fn unshadowed_transfer_is_the_clamped_cosine_projection() {
-    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else { return };
+    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else {
+        return;
+    };
     let mesh = load_obj(&p).unwrap();
     let bvh = Bvh::build(&mesh);
     let t = bake(&mesh, &bvh, params(4, Mode::Unshadowed, 0), &|_| {}).unwrap();
@@ -37,21 +45,30 @@ fn unshadowed_transfer_is_the_clamped_cosine_projection() {
                     continue;
                 }
                 basis::eval_with(4, &k, w, &mut y);
-                let dw = th.sin() * (std::f64::consts::PI / nt as f64) * (2.0 * std::f64::consts::PI / np as f64);
+                let dw = th.sin()
+                    * (std::f64::consts::PI / nt as f64)
+                    * (2.0 * std::f64::consts::PI / np as f64);
                 for i in 0..25 {
                     q[i] += c * y[i] * dw;
                 }
             }
         }
         for i in 0..25 {
-            assert!((t.vertex(v)[i] as f64 - q[i]).abs() < 2e-4, "vertex {v} coefficient {i}: {} vs {}", t.vertex(v)[i], q[i]);
+            assert!(
+                (t.vertex(v)[i] as f64 - q[i]).abs() < 2e-4,
+                "vertex {v} coefficient {i}: {} vs {}",
+                t.vertex(v)[i],
+                q[i]
+            );
         }
     }
 }
 
 #[test]
 fn shadowed_transfer_of_a_convex_mesh_equals_unshadowed() {
-    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else { return };
+    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else {
+        return;
+    };
     let mesh = load_obj(&p).unwrap();
     let bvh = Bvh::build(&mesh);
     let u = bake(&mesh, &bvh, params(3, Mode::Unshadowed, 0), &|_| {}).unwrap();
@@ -71,13 +88,24 @@ fn shadowed_transfer_of_a_convex_mesh_equals_unshadowed() {
 
 #[test]
 fn bunny_shadowed_irradiance_converges_with_order_to_the_ray_traced_integral() {
-    let (Some(mp), Some(ep)) = (shared_file("data/mesh/bunny.obj"), shared_file("data/hdr/polyhaven_forest.hdr")) else { return };
+    let (Some(mp), Some(ep)) = (
+        shared_file("data/mesh/bunny.obj"),
+        shared_file("data/hdr/polyhaven_forest.hdr"),
+    ) else {
+        return;
+    };
     let mesh = load_obj(&mp).unwrap();
     let bvh = Bvh::build(&mesh);
     // A 128×64 version of the map keeps the brute force affordable (8192 texels).
-    let env = EnvMap::load(&ep, LoadOptions::default()).unwrap().env.convert(Layout::LatLong, 128, LatLongRows::Centre).unwrap();
+    let env = EnvMap::load(&ep, LoadOptions::default())
+        .unwrap()
+        .env
+        .convert(Layout::LatLong, 128, LatLongRows::Centre)
+        .unwrap();
     let tex = texels(&env);
-    let verts: Vec<usize> = (0..mesh.positions.len()).step_by(mesh.positions.len() / 150).collect();
+    let verts: Vec<usize> = (0..mesh.positions.len())
+        .step_by(mesh.positions.len() / 150)
+        .collect();
     let size = 2.0f32;
     // Brute force: E(x) = Σ_i L_i V(x, ω_i) max(0, n·ω_i) ΔΩ_i, luminance.
     let brute: Vec<f64> = verts
@@ -89,7 +117,13 @@ fn bunny_shadowed_irradiance_converges_with_order_to_the_ray_traced_integral() {
             for i in 0..tex.x.len() {
                 let d = Vec3A::new(tex.x[i] as f32, tex.y[i] as f32, tex.z[i] as f32);
                 let c = n.dot(d);
-                if c <= 0.0 || bvh.any_hit(&Ray { origin: o, dir: d, t_max: f32::INFINITY }) {
+                if c <= 0.0
+                    || bvh.any_hit(&Ray {
+                        origin: o,
+                        dir: d,
+                        t_max: f32::INFINITY,
+                    })
+                {
                     continue;
                 }
                 e += c as f64 * (0.2126 * tex.r[i] + 0.7152 * tex.g[i] + 0.0722 * tex.b[i]);
@@ -100,7 +134,14 @@ fn bunny_shadowed_irradiance_converges_with_order_to_the_ray_traced_integral() {
     let sh = project(&env, 5);
     let mut errs = vec![];
     for order in [2usize, 3, 4, 5] {
-        let t = bake_vertices(&mesh, &bvh, params(order, Mode::Shadowed, 8192), &verts, &|_| {}).unwrap();
+        let t = bake_vertices(
+            &mesh,
+            &bvh,
+            params(order, Mode::Shadowed, 8192),
+            &verts,
+            &|_| {},
+        )
+        .unwrap();
         let mut err = 0.0;
         for (k, _) in verts.iter().enumerate() {
             let tv = t.vertex(k);
@@ -117,12 +158,17 @@ fn bunny_shadowed_irradiance_converges_with_order_to_the_ray_traced_integral() {
     }
     eprintln!("bunny shadowed irradiance, mean rel error by order 2..5: {errs:?}");
     assert!(errs[3] < errs[0], "order 5 must beat order 2: {errs:?}");
-    assert!(errs[2] < errs[0] && errs[3] <= errs[1] * 1.05, "error falls with order: {errs:?}");
+    assert!(
+        errs[2] < errs[0] && errs[3] <= errs[1] * 1.05,
+        "error falls with order: {errs:?}"
+    );
 }
 
 #[test]
 fn prt_file_round_trips_and_rejects_garbage() {
-    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else { return };
+    let Some(p) = shared_file("data/mesh/icosphere_subdiv3.obj") else {
+        return;
+    };
     let mesh = load_obj(&p).unwrap();
     let bvh = Bvh::build(&mesh);
     let pp = params(2, Mode::Shadowed, 64);
@@ -131,9 +177,19 @@ fn prt_file_round_trips_and_rejects_garbage() {
     assert_eq!(&bytes[..8], b"GLINTPRT");
     let back = decode(std::path::Path::new("x.prt"), &bytes).unwrap();
     assert_eq!(back.data, t.data);
-    assert_eq!((back.order, back.vertices, back.mode), (2, mesh.positions.len(), Mode::Shadowed));
-    assert!(decode(std::path::Path::new("x.prt"), &bytes[..100]).unwrap_err().to_string().contains("bytes"));
-    assert!(decode(std::path::Path::new("x.prt"), b"NOTAPRTFILE.......................................").is_err());
+    assert_eq!(
+        (back.order, back.vertices, back.mode),
+        (2, mesh.positions.len(), Mode::Shadowed)
+    );
+    assert!(decode(std::path::Path::new("x.prt"), &bytes[..100])
+        .unwrap_err()
+        .to_string()
+        .contains("bytes"));
+    assert!(decode(
+        std::path::Path::new("x.prt"),
+        b"NOTAPRTFILE......................................."
+    )
+    .is_err());
     // Deterministic.
     assert_eq!(bake(&mesh, &bvh, pp, &|_| {}).unwrap().data, t.data);
 }

@@ -456,7 +456,10 @@ pub fn bench_prt(json: bool) -> Result<()> {
             let o = Vec3A::from(mesh.positions[v]) + n * 2e-4;
             (0..64u32).map(move |k| Ray {
                 origin: o,
-                dir: Vec3A::from(f.to_world(cosine_hemisphere(sobol_owen(k, v as u32)).dir).as_vec3()),
+                dir: Vec3A::from(
+                    f.to_world(cosine_hemisphere(sobol_owen(k, v as u32)).dir)
+                        .as_vec3(),
+                ),
                 t_max: f32::INFINITY,
             })
         })
@@ -468,7 +471,13 @@ pub fn bench_prt(json: bool) -> Result<()> {
         black_box(bvh.any_hit_batch(black_box(&rays)));
         rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
     }
-    let params = PrtParams { order: 2, rays: 1024, bounces: 0, mode: Mode::Shadowed, albedo: 0.8 };
+    let params = PrtParams {
+        order: 2,
+        rays: 1024,
+        bounces: 0,
+        mode: Mode::Shadowed,
+        albedo: 0.8,
+    };
     let t = Instant::now();
     black_box(bake(&mesh, &bvh, params, &|_| {})?);
     let bake_s = t.elapsed().as_secs_f64();
@@ -510,20 +519,57 @@ pub struct TraceBench {
 /// Path-traced samples per second on shared case 6 (the teapot).
 pub fn bench_trace(json: bool, cases: Option<std::path::PathBuf>, spp: u32) -> Result<()> {
     use glint_trace::integrator::{default_passes, render, Settings};
-    let cases = cases.unwrap_or_else(|| std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/references/cases.json")));
+    let cases = cases.unwrap_or_else(|| {
+        std::path::PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/references/cases.json"
+        ))
+    });
     let names = glint_trace::scene::case_names(&cases)?;
-    let name = names.iter().find(|n| n.starts_with("s6")).cloned().unwrap_or_else(|| names[0].clone());
+    let name = names
+        .iter()
+        .find(|n| n.starts_with("s6"))
+        .cloned()
+        .unwrap_or_else(|| names[0].clone());
     let scene = glint_trace::scene::load_case(&cases, &name)?;
-    let s = Settings { spp, max_depth: scene.max_depth, seed: 1, passes: default_passes(spp) };
-    black_box(render(&scene, Settings { spp: 1, passes: 1, ..s }, &|_| {}));
+    let s = Settings {
+        spp,
+        max_depth: scene.max_depth,
+        seed: 1,
+        passes: default_passes(spp),
+    };
+    black_box(render(
+        &scene,
+        Settings {
+            spp: 1,
+            passes: 1,
+            ..s
+        },
+        &|_| {},
+    ));
     let t = Instant::now();
     let img = render(&scene, s, &|_| {});
     let secs = t.elapsed().as_secs_f64();
-    let out = TraceBench { case: name, width: img.width, height: img.height, spp, seconds: secs, samples_per_s: img.samples as f64 / secs };
+    let out = TraceBench {
+        case: name,
+        width: img.width,
+        height: img.height,
+        spp,
+        seconds: secs,
+        samples_per_s: img.samples as f64 / secs,
+    };
     if json {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        println!("{}: {}x{} at {} spp in {:.2} s: {:.2} M samples/s", out.case, out.width, out.height, spp, secs, out.samples_per_s / 1e6);
+        println!(
+            "{}: {}x{} at {} spp in {:.2} s: {:.2} M samples/s",
+            out.case,
+            out.width,
+            out.height,
+            spp,
+            secs,
+            out.samples_per_s / 1e6
+        );
     }
     Ok(())
 }

@@ -52,7 +52,9 @@ pub fn run(a: PrtArgs) -> Result<()> {
         bail!("--albedo {} is out of range [0, 1]", a.albedo);
     }
     let mesh = if a.mesh == "teapot" {
-        let n = a.teapot_tess.unwrap_or(glint_trace::teapot::PAPER_TESSELLATION);
+        let n = a
+            .teapot_tess
+            .unwrap_or(glint_trace::teapot::PAPER_TESSELLATION);
         if n == 0 || n > 256 {
             bail!("--teapot-tess {n} is out of range 1..=256");
         }
@@ -67,7 +69,13 @@ pub fn run(a: PrtArgs) -> Result<()> {
         ModeArg::Shadowed => Mode::Shadowed,
         ModeArg::Interreflected => Mode::Interreflected,
     };
-    let params = PrtParams { order: a.order, rays: a.rays, bounces: a.bounces, mode, albedo: a.albedo };
+    let params = PrtParams {
+        order: a.order,
+        rays: a.rays,
+        bounces: a.bounces,
+        mode,
+        albedo: a.albedo,
+    };
     let bar = progress::bar(mesh.positions.len() as u64, "PRT transfer", a.quiet);
     let tr = bake(&mesh, &bvh, params, &|_| bar.inc(1))?;
     bar.finish_and_clear();

@@ -35,9 +35,13 @@ pub struct TraceArgs {
     /// Independent passes for the standard error (default spp/64, at least 2).
     #[arg(long)]
     pub passes: Option<u32>,
-    /// Output EXR (channels R,G,B, SE.R,SE.G,SE.B, N.X,N.Y,N.Z).
+    /// Output: .exr (channels R,G,B, SE.R,SE.G,SE.B, N.X,N.Y,N.Z), or .png (tone-mapped
+    /// with ACES filmic and sRGB, for viewing).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// Exposure multiplier for .png output.
+    #[arg(long, default_value_t = 1.0)]
+    pub exposure: f32,
     #[arg(short, long)]
     pub quiet: bool,
 }
@@ -50,23 +54,54 @@ fn load(scene: &Option<PathBuf>, cases: &Option<PathBuf>, case: &Option<String>)
     })
 }
 
-fn settings(scene: &Scene, spp: Option<u32>, max_depth: Option<u32>, seed: u64, passes: Option<u32>) -> Result<Settings> {
+fn settings(
+    scene: &Scene,
+    spp: Option<u32>,
+    max_depth: Option<u32>,
+    seed: u64,
+    passes: Option<u32>,
+) -> Result<Settings> {
     let spp = spp.unwrap_or(scene.spp);
     if spp == 0 {
         bail!("--spp must be at least 1");
     }
-    Ok(Settings { spp, max_depth: max_depth.unwrap_or(scene.max_depth).max(1), seed, passes: passes.unwrap_or(default_passes(spp)) })
+    Ok(Settings {
+        spp,
+        max_depth: max_depth.unwrap_or(scene.max_depth).max(1),
+        seed,
+        passes: passes.unwrap_or(default_passes(spp)),
+    })
 }
 
 pub fn run_trace(a: TraceArgs) -> Result<()> {
     let scene = load(&a.scene, &a.cases, &a.case)?;
     let s = settings(&scene, a.spp, a.max_depth, a.seed, a.passes)?;
     let t = Instant::now();
-    let bar = progress::bar(scene.camera.height as u64, &format!("tracing {}", scene.name), a.quiet);
+    let bar = progress::bar(
+        scene.camera.height as u64,
+        &format!("tracing {}", scene.name),
+        a.quiet,
+    );
     let img = render(&scene, s, &|_| bar.inc(1));
     bar.finish_and_clear();
     let secs = t.elapsed().as_secs_f64();
-    write_rendered(&a.output, &img)?;
+    if a.output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.eq_ignore_ascii_case("png"))
+        .unwrap_or(false)
+    {
+        let mut png = Vec::new();
+        glint_core::encode::encode_png_rgb8(
+            &mut png,
+            img.width as u32,
+            img.height as u32,
+            &glint_core::encode::tonemap_srgb8(&img.rgb, a.exposure),
+        )?;
+        glint_core::encode::write_atomic(&a.output, &png)?;
+    } else {
+        write_rendered(&a.output, &img)?;
+    }
     if !a.quiet {
         eprintln!(
             "{}: {}x{} at {} spp in {:.2} s ({:.2} M samples/s) → {}",
@@ -103,7 +138,9 @@ pub fn run_compare(a: CompareArgs) -> Result<()> {
     let ia = read_channels(&a.a)?;
     let ib = read_channels(&a.b)?;
     let mask = if a.mask_from_normals {
-        Some(mask_from_normals(&ib).ok_or_else(|| anyhow::anyhow!("{}: no N.X, N.Y, N.Z channels for the mask", a.b.display()))?)
+        Some(mask_from_normals(&ib).ok_or_else(|| {
+            anyhow::anyhow!("{}: no N.X, N.Y, N.Z channels for the mask", a.b.display())
+        })?)
     } else {
         None
     };
@@ -214,32 +251,65 @@ pub const PRT_MEAN_MARGIN: f64 = 0.02;
 
 /// Renders a case with the PRT renderer, or None when it has non-diffuse objects; also
 /// returns the predicted SH error (mean relative irradiance error at the PRT order).
-fn render_prt_case(scene: &Scene, order: usize, rays: u32, seed: u64) -> Result<Option<(glint_trace::integrator::Rendered, f64)>> {
+fn render_prt_case(
+    scene: &Scene,
+    order: usize,
+    rays: u32,
+    seed: u64,
+) -> Result<Option<(glint_trace::integrator::Rendered, f64)>> {
     use glint_core::brdf::Material;
     use glint_trace::prt::{bake, Mode, PrtParams};
     use glint_trace::scene::Shape;
     if !(2..=5).contains(&order) {
         bail!("--prt-order {order} is out of range 2..=5");
     }
-    if scene.objects.iter().any(|o| !matches!(o.material, Material::Diffuse { .. })) {
+    if scene
+        .objects
+        .iter()
+        .any(|o| !matches!(o.material, Material::Diffuse { .. }))
+    {
         return Ok(None);
     }
-    let env = glint_core::envmap::EnvMap::load(&scene.env_path, glint_core::envmap::LoadOptions { layout: None, rows: scene.env_rows })?.env;
+    let env = glint_core::envmap::EnvMap::load(
+        &scene.env_path,
+        glint_core::envmap::LoadOptions {
+            layout: None,
+            rows: scene.env_rows,
+        },
+    )?
+    .env;
     let unrotated = glint_core::sh::project(&env, order);
-    let predicted = glint_core::reference::error_report(&env, &unrotated.to_irradiance()).mean_rel_error;
-    let light = glint_core::sh::rotate::rotate(&unrotated, glint_core::sh::rotate::rotation_y(scene.env_rotation_deg));
+    let predicted =
+        glint_core::reference::error_report(&env, &unrotated.to_irradiance()).mean_rel_error;
+    let light = glint_core::sh::rotate::rotate(
+        &unrotated,
+        glint_core::sh::rotate::rotation_y(scene.env_rotation_deg),
+    );
     let mut transfers = vec![];
     for o in &scene.objects {
         transfers.push(match (&o.shape, &o.material) {
             (Shape::Mesh { mesh, bvh }, Material::Diffuse { albedo }) => {
-                let mode = if scene.max_depth <= 2 { Mode::Shadowed } else { Mode::Interreflected };
-                let params = PrtParams { order, rays, bounces: scene.max_depth.saturating_sub(2).min(4), mode, albedo: (albedo[0] + albedo[1] + albedo[2]) / 3.0 };
+                let mode = if scene.max_depth <= 2 {
+                    Mode::Shadowed
+                } else {
+                    Mode::Interreflected
+                };
+                let params = PrtParams {
+                    order,
+                    rays,
+                    bounces: scene.max_depth.saturating_sub(2).min(4),
+                    mode,
+                    albedo: (albedo[0] + albedo[1] + albedo[2]) / 3.0,
+                };
                 Some(bake(mesh, bvh, params, &|_| {})?)
             }
             _ => None,
         });
     }
-    Ok(glint_trace::prt_render::render_prt(scene, &transfers, &light, 16, seed).map(|r| (r, predicted)))
+    Ok(
+        glint_trace::prt_render::render_prt(scene, &transfers, &light, 16, seed)
+            .map(|r| (r, predicted)),
+    )
 }
 
 /// Tolerances of the path tracer (docs/validation.md): |bias| ≤ 1% and z std ≤ 1.5.
@@ -255,18 +325,33 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
         RendererArg::All => vec!["trace", "prt"],
     };
     let mut skipped = vec![];
-    for name in names.iter().filter(|n| a.only.as_ref().map(|o| n.contains(o.as_str())).unwrap_or(true)) {
+    for name in names.iter().filter(|n| {
+        a.only
+            .as_ref()
+            .map(|o| n.contains(o.as_str()))
+            .unwrap_or(true)
+    }) {
         let scene = load_case(&a.cases, name)?;
-        let Some(refp) = scene.reference.clone() else { bail!("{}: case {name} names no reference", a.cases.display()) };
+        let Some(refp) = scene.reference.clone() else {
+            bail!("{}: case {name} names no reference", a.cases.display())
+        };
         if !refp.is_file() {
-            bail!("{}: case {name}: reference file {} is missing", a.cases.display(), refp.display());
+            bail!(
+                "{}: case {name}: reference file {} is missing",
+                a.cases.display(),
+                refp.display()
+            );
         }
         let reference = read_channels(&refp)?;
         let mask = mask_from_normals(&reference)
             .ok_or_else(|| anyhow::anyhow!("{}: reference has no N channels", refp.display()))?;
         for &renderer in &renderers {
             let t = Instant::now();
-            let bar = progress::bar(scene.camera.height as u64, &format!("validate {name} ({renderer})"), a.quiet);
+            let bar = progress::bar(
+                scene.camera.height as u64,
+                &format!("validate {name} ({renderer})"),
+                a.quiet,
+            );
             let (img, predicted) = if renderer == "trace" {
                 let s = settings(&scene, Some(a.spp), None, a.seed, None)?;
                 (Some(render(&scene, s, &|_| bar.inc(1))), 0.0)
@@ -289,9 +374,11 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
             }
             let st = compare(&ours, &reference, Some(&mask))?;
             let pass = if renderer == "trace" {
-                st.bias.abs() <= TRACE_MAX_BIAS && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false)
+                st.bias.abs() <= TRACE_MAX_BIAS
+                    && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false)
             } else {
-                st.bias.abs() <= predicted + PRT_BIAS_MARGIN && st.mean_rel_err <= predicted + PRT_MEAN_MARGIN
+                st.bias.abs() <= predicted + PRT_BIAS_MARGIN
+                    && st.mean_rel_err <= predicted + PRT_MEAN_MARGIN
             };
             rows.push(CaseRow {
                 name: name.clone(),
@@ -324,9 +411,15 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
     }
     let failed = rows.iter().filter(|r| !r.pass).count();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({ "cases": rows }))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({ "cases": rows }))?
+        );
     } else {
-        println!("{:<52} {:<8} {:>9} {:>9} {:>9} {:>7} {:>8}  result", "case", "renderer", "bias", "mean rel", "p95 rel", "z std", "seconds");
+        println!(
+            "{:<52} {:<8} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
+            "case", "renderer", "bias", "mean rel", "p95 rel", "z std", "seconds"
+        );
         for r in &rows {
             println!(
                 "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
@@ -353,6 +446,8 @@ fn tempdir_path(keep: &Option<PathBuf>, name: &str) -> PathBuf {
             let _ = std::fs::create_dir_all(d);
             d.join(format!("{name}.exr"))
         }
-        None => std::env::temp_dir().join(format!("glint-validate-{}-{name}.exr", std::process::id())),
+        None => {
+            std::env::temp_dir().join(format!("glint-validate-{}-{name}.exr", std::process::id()))
+        }
     }
 }

@@ -4,21 +4,48 @@ use glint_core::testing::{shared_dir, shared_file};
 use std::process::Command;
 
 fn glint(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glint")).args(args).output().expect("run glint")
+    Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(args)
+        .output()
+        .expect("run glint")
 }
 
 /// Every shared case passes with the path tracer (256 spp; tolerances in docs/validation.md)
 /// and the diffuse ones with the PRT renderer.
 #[test]
 fn validate_passes_every_shared_case() {
-    let Some(cases) = shared_file("references/cases.json") else { return };
-    let o = glint(&["validate", "--cases", cases.to_str().unwrap(), "--renderer", "all", "--json", "-q"]);
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|_| panic!("{}", String::from_utf8_lossy(&o.stderr)));
+    let Some(cases) = shared_file("references/cases.json") else {
+        return;
+    };
+    let o = glint(&[
+        "validate",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--renderer",
+        "all",
+        "--json",
+        "-q",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|_| panic!("{}", String::from_utf8_lossy(&o.stderr)));
     let rows = v["cases"].as_array().unwrap();
     assert_eq!(rows.iter().filter(|r| r["renderer"] == "trace").count(), 9);
-    assert_eq!(rows.iter().filter(|r| r["renderer"] == "prt").count(), 5, "the five diffuse cases");
+    assert_eq!(
+        rows.iter().filter(|r| r["renderer"] == "prt").count(),
+        5,
+        "the five diffuse cases"
+    );
     for r in rows {
-        for k in ["name", "renderer", "bias", "mean_rel_err", "p95_rel_err", "z_std", "pass", "seconds"] {
+        for k in [
+            "name",
+            "renderer",
+            "bias",
+            "mean_rel_err",
+            "p95_rel_err",
+            "z_std",
+            "pass",
+            "seconds",
+        ] {
             assert!(r.get(k).is_some(), "missing {k}");
         }
         assert_eq!(r["pass"], true, "{r}");
@@ -28,10 +55,23 @@ fn validate_passes_every_shared_case() {
 
 #[test]
 fn trace_writes_reference_channels_and_compare_reads_them() {
-    let Some(cases) = shared_file("references/cases.json") else { return };
+    let Some(cases) = shared_file("references/cases.json") else {
+        return;
+    };
     let d = tempfile::tempdir().unwrap();
     let out = d.path().join("s1.exr");
-    let o = glint(&["trace", "--cases", cases.to_str().unwrap(), "--case", "s1_diffuse_sphere_venice_sunset", "--spp", "16", "-o", out.to_str().unwrap(), "-q"]);
+    let o = glint(&[
+        "trace",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--case",
+        "s1_diffuse_sphere_venice_sunset",
+        "--spp",
+        "16",
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let ch = glint_trace::exrio::read_channels(&out).unwrap();
     for c in ["R", "G", "B", "SE.R", "SE.G", "SE.B", "N.X", "N.Y", "N.Z"] {
@@ -39,18 +79,44 @@ fn trace_writes_reference_channels_and_compare_reads_them() {
     }
     // Same seed, same bytes; another seed, other bytes.
     let out2 = d.path().join("s1b.exr");
-    glint(&["trace", "--cases", cases.to_str().unwrap(), "--case", "s1_diffuse_sphere_venice_sunset", "--spp", "16", "-o", out2.to_str().unwrap(), "-q"]);
+    glint(&[
+        "trace",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--case",
+        "s1_diffuse_sphere_venice_sunset",
+        "--spp",
+        "16",
+        "-o",
+        out2.to_str().unwrap(),
+        "-q",
+    ]);
     assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&out2).unwrap());
-    let reference = shared_dir().unwrap().join("references/s1_diffuse_sphere_venice_sunset.exr");
+    let reference = shared_dir()
+        .unwrap()
+        .join("references/s1_diffuse_sphere_venice_sunset.exr");
     let heat = d.path().join("heat.png");
-    let o = glint(&["compare", out.to_str().unwrap(), reference.to_str().unwrap(), "--mask-from-normals", "--json", "--heatmap", heat.to_str().unwrap()]);
+    let o = glint(&[
+        "compare",
+        out.to_str().unwrap(),
+        reference.to_str().unwrap(),
+        "--mask-from-normals",
+        "--json",
+        "--heatmap",
+        heat.to_str().unwrap(),
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["bias"].as_f64().unwrap().abs() < 0.01);
     assert!(v["z_std"].as_f64().unwrap() < 1.5);
     assert!(v["pixels"].as_u64().unwrap() > 40000);
     assert!(heat.exists());
     // Comparing an image with itself: zero error, infinite PSNR.
-    let o = glint(&["compare", out.to_str().unwrap(), out.to_str().unwrap(), "--json"]);
+    let o = glint(&[
+        "compare",
+        out.to_str().unwrap(),
+        out.to_str().unwrap(),
+        "--json",
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["rmse"], 0.0);
 }
@@ -70,14 +136,23 @@ fn scene_errors_name_the_file_and_field() {
     let run = |v: &serde_json::Value| {
         let p = d.path().join("scene.json");
         std::fs::write(&p, serde_json::to_vec(v).unwrap()).unwrap();
-        glint(&["trace", p.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"])
+        glint(&[
+            "trace",
+            p.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "-q",
+        ])
     };
     assert!(run(&base).status.success());
     let mut bad = base.clone();
     bad["material"] = serde_json::json!({"type": "velvet"});
     let o = run(&bad);
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.code() == Some(2) && e.contains("scene.json") && e.contains("velvet"), "{e}");
+    assert!(
+        o.status.code() == Some(2) && e.contains("scene.json") && e.contains("velvet"),
+        "{e}"
+    );
     let mut bad = base.clone();
     bad["camera"]["type"] = "fisheye".into();
     assert!(String::from_utf8_lossy(&run(&bad).stderr).contains("fisheye"));
@@ -98,16 +173,38 @@ fn scene_errors_name_the_file_and_field() {
         "width": 8, "height": 8, "reference": "nope.exr"}]});
     let p = d.path().join("cases.json");
     std::fs::write(&p, serde_json::to_vec(&cases).unwrap()).unwrap();
-    let o = glint(&["validate", "--cases", p.to_str().unwrap(), "--spp", "4", "-q"]);
+    let o = glint(&[
+        "validate",
+        "--cases",
+        p.to_str().unwrap(),
+        "--spp",
+        "4",
+        "-q",
+    ]);
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.code() == Some(2) && e.contains("nope.exr") && e.contains("missing"), "{e}");
+    assert!(
+        o.status.code() == Some(2) && e.contains("nope.exr") && e.contains("missing"),
+        "{e}"
+    );
 }
 
 #[test]
 fn prt_command_writes_a_readable_file() {
     let d = tempfile::tempdir().unwrap();
     let out = d.path().join("t.prt");
-    let o = glint(&["prt", "teapot", "--teapot-tess", "6", "--order", "3", "--rays", "32", "-o", out.to_str().unwrap(), "-q"]);
+    let o = glint(&[
+        "prt",
+        "teapot",
+        "--teapot-tess",
+        "6",
+        "--order",
+        "3",
+        "--rays",
+        "32",
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let t = glint_trace::prt::decode(&out, &std::fs::read(&out).unwrap()).unwrap();
     assert_eq!(t.order, 3);

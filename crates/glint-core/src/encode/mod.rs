@@ -92,3 +92,22 @@ pub fn encode_png_rgb8(out: &mut Vec<u8>, width: u32, height: u32, rgb: &[u8]) -
         .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::Invalid(format!("cannot encode PNG: {e}")))
 }
+
+/// Linear radiance → 8-bit sRGB for viewing: scaled by `exposure`, ACES filmic tone curve
+/// (Narkowicz 2015 fit), then the sRGB transfer function.
+pub fn tonemap_srgb8(rgb: &[[f32; 3]], exposure: f32) -> Vec<u8> {
+    fn aces(x: f32) -> f32 {
+        let (a, b, c, d, e) = (2.51, 0.03, 2.43, 0.59, 0.14);
+        ((x * (a * x + b)) / (x * (c * x + d) + e)).clamp(0.0, 1.0)
+    }
+    fn srgb(v: f32) -> f32 {
+        if v <= 0.003_130_8 {
+            12.92 * v
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        }
+    }
+    rgb.iter()
+        .flat_map(|p| p.map(|v| (srgb(aces((v * exposure).max(0.0))) * 255.0 + 0.5) as u8))
+        .collect()
+}
