@@ -2,9 +2,7 @@
 //! reports the headline shadow-ray rate).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use glam::Vec3A;
-use glint_core::brdf::{sampling::cosine_hemisphere, sequence::sobol_owen, Frame};
-use glint_trace::bvh::{Bvh, Ray};
+use glint_trace::bvh::Bvh;
 use glint_trace::teapot::{teapot, PAPER_TESSELLATION};
 use std::hint::black_box;
 
@@ -14,22 +12,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| Bvh::build(black_box(&mesh)))
     });
     let bvh = Bvh::build(&mesh);
-    let rays: Vec<Ray> = (0..mesh.positions.len())
-        .step_by(4)
-        .flat_map(|v| {
-            let n = Vec3A::from(mesh.normals[v]);
-            let f = Frame::from_normal(n.as_dvec3());
-            let o = Vec3A::from(mesh.positions[v]) + n * 2e-4;
-            (0..8u32).map(move |k| Ray {
-                origin: o,
-                dir: Vec3A::from(
-                    f.to_world(cosine_hemisphere(sobol_owen(k, v as u32)).dir)
-                        .as_vec3(),
-                ),
-                t_max: f32::INFINITY,
-            })
-        })
-        .collect();
+    let rays = glint_trace::bvh::surface_shadow_rays(&mesh, 8, 4);
     c.bench_function("bvh_any_hit_88k_shadow_rays", |b| {
         b.iter(|| rays.iter().filter(|r| bvh.any_hit(black_box(r))).count())
     });

@@ -306,6 +306,29 @@ impl Bvh {
     }
 }
 
+/// Incoherent shadow rays for benchmarks: from every `stride`-th vertex of `mesh`
+/// (offset 2·10⁻⁴ along its normal), `per_vertex` cosine-distributed directions from the
+/// vertex's Owen-scrambled Sobol sequence.
+pub fn surface_shadow_rays(mesh: &Mesh, per_vertex: u32, stride: usize) -> Vec<Ray> {
+    use glint_core::brdf::{sampling::cosine_hemisphere, sequence::sobol_owen, Frame};
+    (0..mesh.positions.len())
+        .step_by(stride.max(1))
+        .flat_map(|v| {
+            let n = Vec3A::from(mesh.normals[v]);
+            let f = Frame::from_normal(n.as_dvec3());
+            let o = Vec3A::from(mesh.positions[v]) + n * 2e-4;
+            (0..per_vertex).map(move |k| Ray {
+                origin: o,
+                dir: Vec3A::from(
+                    f.to_world(cosine_hemisphere(sobol_owen(k, v as u32)).dir)
+                        .as_vec3(),
+                ),
+                t_max: f32::INFINITY,
+            })
+        })
+        .collect()
+}
+
 /// Brute-force closest hit over every triangle (for tests).
 pub fn closest_brute_force(mesh: &Mesh, ray: &Ray) -> Option<TriHit> {
     let p = RayPre::new(ray);

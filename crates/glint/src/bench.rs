@@ -436,9 +436,7 @@ pub struct PrtBench {
 /// Incoherent shadow rays from every vertex of the paper teapot along cosine-distributed
 /// directions, the BVH build, and the full shadowed order-2 bake with 1024 rays per vertex.
 pub fn bench_prt(json: bool) -> Result<()> {
-    use glam::Vec3A;
-    use glint_core::brdf::{sampling::cosine_hemisphere, sequence::sobol_owen, Frame};
-    use glint_trace::bvh::{Bvh, Ray};
+    use glint_trace::bvh::Bvh;
     use glint_trace::prt::{bake, Mode, PrtParams};
     let mesh = glint_trace::teapot::teapot(glint_trace::teapot::PAPER_TESSELLATION);
     let mut builds = vec![];
@@ -449,21 +447,7 @@ pub fn bench_prt(json: bool) -> Result<()> {
         builds.push(t.elapsed().as_secs_f64() * 1e3);
     }
     let bvh = bvh.unwrap();
-    let rays: Vec<Ray> = (0..mesh.positions.len())
-        .flat_map(|v| {
-            let n = Vec3A::from(mesh.normals[v]);
-            let f = Frame::from_normal(n.as_dvec3());
-            let o = Vec3A::from(mesh.positions[v]) + n * 2e-4;
-            (0..64u32).map(move |k| Ray {
-                origin: o,
-                dir: Vec3A::from(
-                    f.to_world(cosine_hemisphere(sobol_owen(k, v as u32)).dir)
-                        .as_vec3(),
-                ),
-                t_max: f32::INFINITY,
-            })
-        })
-        .collect();
+    let rays = glint_trace::bvh::surface_shadow_rays(&mesh, 64, 1);
     black_box(bvh.any_hit_batch(&rays));
     let mut rates = vec![];
     for _ in 0..5 {

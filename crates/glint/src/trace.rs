@@ -391,18 +391,7 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
                 seconds: t.elapsed().as_secs_f64(),
             });
             if !a.json && !a.quiet {
-                let r = rows.last().unwrap();
-                eprintln!(
-                    "{:<52} {:<6} bias {:+7.3}%  mean {:6.2}%  p95 {:6.2}%  z std {:5.2}  {:>6.1} s  {}",
-                    r.name,
-                    r.renderer,
-                    100.0 * r.bias,
-                    100.0 * r.mean_rel_err,
-                    100.0 * r.p95_rel_err,
-                    r.z_std.unwrap_or(f64::NAN),
-                    r.seconds,
-                    if r.pass { "pass" } else { "FAIL" }
-                );
+                eprintln!("{}", rows.last().map(format_row).unwrap_or_default());
             }
         }
     }
@@ -421,23 +410,28 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
             "case", "renderer", "bias", "mean rel", "p95 rel", "z std", "seconds"
         );
         for r in &rows {
-            println!(
-                "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
-                r.name,
-                r.renderer,
-                100.0 * r.bias,
-                100.0 * r.mean_rel_err,
-                100.0 * r.p95_rel_err,
-                r.z_std.unwrap_or(f64::NAN),
-                r.seconds,
-                if r.pass { "pass" } else { "FAIL" }
-            );
+            println!("{}", format_row(r));
         }
     }
     if failed > 0 {
         bail!("{failed} of {} cases exceed their tolerance", rows.len());
     }
     Ok(())
+}
+
+/// One table row of `glint validate`.
+fn format_row(r: &CaseRow) -> String {
+    format!(
+        "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
+        r.name,
+        r.renderer,
+        100.0 * r.bias,
+        100.0 * r.mean_rel_err,
+        100.0 * r.p95_rel_err,
+        r.z_std.unwrap_or(f64::NAN),
+        r.seconds,
+        if r.pass { "pass" } else { "FAIL" }
+    )
 }
 
 fn tempdir_path(keep: &Option<PathBuf>, name: &str) -> PathBuf {
