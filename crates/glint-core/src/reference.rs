@@ -210,6 +210,113 @@ fn block_sum_portable(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f
     [ar, ag, ab].map(|a| (a[0] + a[1]) + (a[2] + a[3]))
 }
 
+/// The luminance of [`irradiance_brute_force_texels`] at each normal, computed directly:
+/// Y(E(n)) = Σ_i max(0, n·ω_i) Y(L_i) ΔΩ_i (luminance is linear, so this is the same sum
+/// with one channel instead of three). Four normals share each pass over a texel block.
+pub fn irradiance_luminance_brute_force(t: &TexelSoa, normals: &[[f64; 3]]) -> Vec<f64> {
+    let lum: Vec<f64> = (0..t.x.len()).map(|i| LUMINANCE[0] * t.r[i] + LUMINANCE[1] * t.g[i] + LUMINANCE[2] * t.b[i]).collect();
+    const NORMALS_PER_TASK: usize = 32;
+    const BLOCK: usize = 4096;
+    let chunks: Vec<Vec<f64>> = normals
+        .par_chunks(NORMALS_PER_TASK)
+        .map(|ns| {
+            let mut acc = vec![0.0f64; ns.len()];
+            let n = t.x.len();
+            let mut start = 0;
+            while start < n {
+                let end = (start + BLOCK).min(n);
+                for (a, quad) in acc.chunks_mut(4).zip(ns.chunks(4)) {
+                    let mut q = [[0.0; 3]; 4];
+                    q[..quad.len()].copy_from_slice(quad);
+                    let s = lum_block4(t, &lum, start, end, q);
+                    for (k, v) in a.iter_mut().enumerate() {
+                        *v += s[k];
+                    }
+                }
+                start = end;
+            }
+            acc
+        })
+        .collect();
+    chunks.into_iter().flatten().collect()
+}
+
+/// For four normals: Σ_{i in start..end} max(0, n·ω_i) Y_i, each in lane order i mod 4.
+#[inline]
+fn lum_block4(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: [[f64; 3]; 4]) -> [f64; 4] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            return unsafe { lum_block4_avx(t, lum, start, end, ns) };
+        }
+    }
+    lum_block4_portable(t, lum, start, end, ns)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn lum_block4_avx(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: [[f64; 3]; 4]) -> [f64; 4] {
+    use std::arch::x86_64::*;
+    let len = end - start;
+    let full = len / 4 * 4;
+    let (px, py, pz, pl) = (t.x[start..end].as_ptr(), t.y[start..end].as_ptr(), t.z[start..end].as_ptr(), lum[start..end].as_ptr());
+    let zero = _mm256_setzero_pd();
+    let nb: [[__m256d; 3]; 4] = ns.map(|n| [_mm256_set1_pd(n[0]), _mm256_set1_pd(n[1]), _mm256_set1_pd(n[2])]);
+    let mut acc = [zero; 4];
+    let mut i = 0;
+    while i < full {
+        let (x, y, z, l) = (_mm256_loadu_pd(px.add(i)), _mm256_loadu_pd(py.add(i)), _mm256_loadu_pd(pz.add(i)), _mm256_loadu_pd(pl.add(i)));
+        for k in 0..4 {
+            let d = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nb[k][0], x), _mm256_mul_pd(nb[k][1], y)), _mm256_mul_pd(nb[k][2], z));
+            acc[k] = _mm256_add_pd(acc[k], _mm256_mul_pd(_mm256_max_pd(d, zero), l));
+        }
+        i += 4;
+    }
+    let mut lanes = [[0.0f64; 4]; 4];
+    for k in 0..4 {
+        _mm256_storeu_pd(lanes[k].as_mut_ptr(), acc[k]);
+    }
+    for j in full..len {
+        for k in 0..4 {
+            let v = ns[k][0] * t.x[start + j] + ns[k][1] * t.y[start + j] + ns[k][2] * t.z[start + j];
+            lanes[k][j - full] += (if v > 0.0 { v } else { 0.0 }) * lum[start + j];
+        }
+    }
+    lanes.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+}
+
+#[inline(always)]
+fn lum_block4_portable(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: [[f64; 3]; 4]) -> [f64; 4] {
+    let mut lanes = [[0.0f64; 4]; 4];
+    for j in 0..end - start {
+        let i = start + j;
+        for k in 0..4 {
+            let v = ns[k][0] * t.x[i] + ns[k][1] * t.y[i] + ns[k][2] * t.z[i];
+            lanes[k][j % 4] += (if v > 0.0 { v } else { 0.0 }) * lum[i];
+        }
+    }
+    lanes.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
+}
+
+/// Relative luminance errors against brute-force luminance irradiance (see
+/// [`relative_errors`]).
+pub fn relative_errors_luminance(sh_irradiance: &ShCoeffs, normals: &[[f64; 3]], brute_lum: &[f64]) -> Vec<f64> {
+    assert_eq!(sh_irradiance.kind, Kind::Irradiance);
+    let k = sh::basis::normalisation(sh_irradiance.order);
+    let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
+    normals
+        .iter()
+        .zip(brute_lum)
+        .filter_map(|(n, &yb)| {
+            (yb > 0.0).then(|| {
+                let ys = luminance(sh_irradiance.eval_with(&k, *n, &mut scratch));
+                (ys - yb).abs() / yb
+            })
+        })
+        .collect()
+}
+
 /// Relative error of SH irradiance against brute force over a set of normals.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ErrorReport {
@@ -260,11 +367,8 @@ pub fn summarise(errors: &[f64], normals: usize) -> ErrorReport {
 /// [`REPORT_NORMALS`] normals.
 pub fn error_report(env: &EnvMap, irradiance: &ShCoeffs) -> ErrorReport {
     let normals = fibonacci_sphere(REPORT_NORMALS);
-    let brute = irradiance_brute_force(env, &normals);
-    summarise(
-        &relative_errors(irradiance, &normals, &brute),
-        normals.len(),
-    )
+    let brute = irradiance_luminance_brute_force(&texels(env), &normals);
+    summarise(&relative_errors_luminance(irradiance, &normals, &brute), normals.len())
 }
 
 /// κ_N = sup_{t∈[−1,1]} |max(0, t) − k_N(t)|, the largest error of the clamped cosine's
@@ -304,6 +408,26 @@ pub fn radiant_integral(t: &TexelSoa) -> [f64; 3] {
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
+
+    #[test]
+    fn luminance_brute_force_is_the_luminance_of_the_rgb_one() {
+        let n = 1003;
+        let v = |k: usize| (0..n).map(|i| (((i * 7919 + k * 104729) % 1000) as f64 / 500.0) - 1.0).collect::<Vec<_>>();
+        let pos = |k: usize| v(k).iter().map(|x| x.abs()).collect::<Vec<_>>();
+        let t = TexelSoa { x: v(1), y: v(2), z: v(3), r: pos(4), g: pos(5), b: pos(6), omega: pos(7) };
+        let normals: Vec<[f64; 3]> = crate::sphere::fibonacci_sphere(37);
+        let rgb = irradiance_brute_force_texels(&t, &normals);
+        let lum = irradiance_luminance_brute_force(&t, &normals);
+        for (a, b) in rgb.iter().zip(&lum) {
+            assert!((luminance(*a) - b).abs() <= 1e-12 * b.abs().max(1.0));
+        }
+        if std::arch::is_x86_feature_detected!("avx") {
+            let l: Vec<f64> = (0..n).map(|i| t.r[i]).collect();
+            let ns = [normals[0], normals[1], normals[2], normals[3]];
+            // SAFETY: AVX checked just above.
+            assert_eq!(unsafe { lum_block4_avx(&t, &l, 5, n, ns) }, lum_block4_portable(&t, &l, 5, n, ns));
+        }
+    }
 
     #[test]
     fn avx_and_portable_block_sums_have_the_same_bits() {

@@ -213,7 +213,7 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         let bar = progress::bar(normals.len() as u64, "brute-force irradiance", args.quiet);
         let mut brute = Vec::with_capacity(normals.len());
         for chunk in normals.chunks(100) {
-            brute.extend(reference::irradiance_brute_force_texels(&t, chunk));
+            brute.extend(reference::irradiance_luminance_brute_force(&t, chunk));
             bar.inc(chunk.len() as u64);
         }
         bar.finish_and_clear();
@@ -222,14 +222,14 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
             per_order.push((
                 order,
                 reference::summarise(
-                    &reference::relative_errors(&e, &normals, &brute),
+                    &reference::relative_errors_luminance(&e, &normals, &brute),
                     normals.len(),
                 ),
             ));
         }
         let chosen = radiance.to_irradiance();
         Some(reference::summarise(
-            &reference::relative_errors(&chosen, &normals, &brute),
+            &reference::relative_errors_luminance(&chosen, &normals, &brute),
             normals.len(),
         ))
     } else {

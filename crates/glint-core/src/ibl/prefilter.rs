@@ -117,6 +117,7 @@ impl FastCube {
         }
     }
 
+    #[cfg(test)]
     #[inline(always)]
     fn bilinear(&self, level: usize, face: usize, s: f32, t: f32) -> glam::Vec4 {
         let (n, data) = (self.levels[level].0, &self.levels[level].1);
@@ -134,6 +135,7 @@ impl FastCube {
         top.lerp(bot, fy)
     }
 
+    #[cfg(test)]
     #[inline(always)]
     fn trilinear(&self, d: glam::Vec3, level: usize, frac: f32) -> glam::Vec4 {
         let (face, s, t) = cube::face_st_f32([d.x, d.y, d.z]);
@@ -145,7 +147,103 @@ impl FastCube {
     }
 }
 
+/// Four lobe samples in structure-of-arrays form, all reading the same pair of source
+/// levels (`level`, `level` + 1); padding lanes have weight 0.
+struct SampleQuad {
+    lx: glam::Vec4,
+    ly: glam::Vec4,
+    lz: glam::Vec4,
+    w: glam::Vec4,
+    frac: [f32; 4],
+    level: usize,
+}
+
+/// Groups samples by source level, four at a time.
+fn quads(fast: &[FastSample]) -> Vec<SampleQuad> {
+    let mut sorted: Vec<FastSample> = fast.to_vec();
+    sorted.sort_by_key(|s| s.level);
+    let mut out = vec![];
+    for group in sorted.chunk_by(|a, b| a.level == b.level) {
+        for c in group.chunks(4) {
+            let mut q = SampleQuad {
+                lx: glam::Vec4::ZERO,
+                ly: glam::Vec4::ZERO,
+                lz: glam::Vec4::ONE,
+                w: glam::Vec4::ZERO,
+                frac: [0.0; 4],
+                level: c[0].level,
+            };
+            for (j, smp) in c.iter().enumerate() {
+                q.lx[j] = smp.l[0];
+                q.ly[j] = smp.l[1];
+                q.lz[j] = smp.l[2];
+                q.w[j] = smp.weight;
+                q.frac[j] = smp.frac;
+            }
+            out.push(q);
+        }
+    }
+    out
+}
+
+/// [`prefilter_texel`] four samples at a time: rotation into the texel's frame, face
+/// selection by the major axis and face coordinates in SIMD, then the bilinear taps per
+/// lane. Same arithmetic per sample as the scalar path.
+#[inline(never)]
+fn prefilter_texel4(src: &FastCube, quads: &[SampleQuad], n: [f64; 3]) -> [f32; 3] {
+    use glam::Vec4;
+    let frame = Frame::from_normal(DVec3::from_array(n));
+    let (t, b, nn) = (frame.t.as_vec3(), frame.b.as_vec3(), frame.n.as_vec3());
+    let zero = Vec4::ZERO;
+    let mut acc = Vec4::ZERO;
+    for q in quads {
+        let dx = q.lx * t.x + q.ly * b.x + q.lz * nn.x;
+        let dy = q.lx * t.y + q.ly * b.y + q.lz * nn.y;
+        let dz = q.lx * t.z + q.ly * b.z + q.lz * nn.z;
+        let (ax, ay, az) = (dx.abs(), dy.abs(), dz.abs());
+        let xm = ax.cmpge(ay) & ax.cmpge(az);
+        let ym = !xm & ay.cmpge(az);
+        let (px, py, pz) = (dx.cmpgt(zero), dy.cmpgt(zero), dz.cmpgt(zero));
+        let ma = Vec4::select(xm, ax, Vec4::select(ym, ay, az));
+        let sc = Vec4::select(xm, Vec4::select(px, -dz, dz), Vec4::select(ym, dx, Vec4::select(pz, dx, -dx)));
+        let tc = Vec4::select(xm, -dy, Vec4::select(ym, Vec4::select(py, dz, -dz), -dy));
+        let face = Vec4::select(
+            xm,
+            Vec4::select(px, Vec4::splat(0.0), Vec4::splat(1.0)),
+            Vec4::select(ym, Vec4::select(py, Vec4::splat(2.0), Vec4::splat(3.0)), Vec4::select(pz, Vec4::splat(4.0), Vec4::splat(5.0))),
+        );
+        let inv = Vec4::splat(0.5) / ma;
+        let s = sc * inv + Vec4::splat(0.5);
+        let tt = tc * inv + Vec4::splat(0.5);
+        let levels = if q.level + 1 < src.levels.len() { 2 } else { 1 };
+        let mut vals = [[Vec4::ZERO; 4]; 2];
+        for (li, val) in vals.iter_mut().enumerate().take(levels) {
+            let (size, data) = (src.levels[q.level + li].0, &src.levels[q.level + li].1);
+            let nf = size as f32;
+            let maxc = Vec4::splat(nf - 1.0);
+            let x = (s * nf - Vec4::splat(0.5)).clamp(zero, maxc).to_array();
+            let y = (tt * nf - Vec4::splat(0.5)).clamp(zero, maxc).to_array();
+            let fa = face.to_array();
+            for j in 0..4 {
+                let (x0, y0) = (x[j] as usize, y[j] as usize);
+                let (fx, fy) = (x[j] - x0 as f32, y[j] - y0 as f32);
+                let (x1, y1) = ((x0 + 1).min(size - 1), (y0 + 1).min(size - 1));
+                let base = fa[j] as usize * size * size;
+                let (r0, r1) = (base + y0 * size, base + y1 * size);
+                val[j] = data[r0 + x0].lerp(data[r0 + x1], fx).lerp(data[r1 + x0].lerp(data[r1 + x1], fx), fy);
+            }
+        }
+        let w = q.w.to_array();
+        for j in 0..4 {
+            let v = if levels == 2 && q.frac[j] != 0.0 { vals[0][j].lerp(vals[1][j], q.frac[j]) } else { vals[0][j] };
+            acc += w[j] * v;
+        }
+    }
+    [acc.x, acc.y, acc.z]
+}
+
 /// Σ_i w_i L(frame(n)·l_i, lod_i) for one output texel of direction `n`.
+#[cfg(test)]
 #[inline(never)]
 fn prefilter_texel(src: &FastCube, samples: &[FastSample], n: [f64; 3]) -> [f32; 3] {
     let frame = Frame::from_normal(DVec3::from_array(n));
@@ -198,6 +296,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
             })
             .collect();
         let wsum: f32 = fast.iter().map(|s| s.weight).sum();
+        let quads = quads(&fast);
         let faces: Vec<RgbImage> = (0..6)
             .into_par_iter()
             .map(|f| {
@@ -213,7 +312,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
                                 *px = source.sample(n, (src_size as f64 / s as f64).log2());
                                 continue;
                             }
-                            let acc = prefilter_texel(&fast_src, &fast, n);
+                            let acc = prefilter_texel4(&fast_src, &quads, n);
                             *px = [acc[0] / wsum, acc[1] / wsum, acc[2] / wsum];
                         }
                     });
@@ -269,4 +368,50 @@ pub fn prefiltered_reference(
         }
     }
     [t[0] / t[3], t[1] / t[3], t[2] / t[3]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simd_and_scalar_texel_paths_agree() {
+        // A small random source cube and a real lobe.
+        let mut levels = vec![];
+        let mut size = 16;
+        let mut seed = 1u32;
+        while size >= 1 {
+            let faces = (0..6)
+                .map(|_| {
+                    let mut img = RgbImage::new(size, size);
+                    for p in &mut img.pixels {
+                        seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
+                        let v = (seed >> 8) as f32 / (1 << 24) as f32;
+                        *p = [v, 0.5 * v, v * v];
+                    }
+                    img
+                })
+                .collect();
+            levels.push(faces);
+            size /= 2;
+        }
+        let cube = CubeMips { levels };
+        let src = FastCube::new(&cube);
+        let samples = lobe_samples(0.3, 256, Distribution::Beckmann, 16, cube.levels.len());
+        let fast: Vec<FastSample> = samples
+            .iter()
+            .map(|s| {
+                let l0 = s.lod.floor().min((cube.levels.len() - 1) as f64);
+                FastSample { l: [s.l.x as f32, s.l.y as f32, s.l.z as f32], weight: s.weight as f32, level: l0 as usize, frac: (s.lod - l0) as f32 }
+            })
+            .collect();
+        let q = quads(&fast);
+        for n in [[0.0, 0.0, 1.0], [0.6, 0.0, 0.8], [-0.48, 0.6, -0.64], [0.0, -1.0, 0.0]] {
+            let a = prefilter_texel(&src, &fast, n);
+            let b = prefilter_texel4(&src, &q, n);
+            for c in 0..3 {
+                assert!((a[c] - b[c]).abs() <= 1e-5 * a[c].abs().max(1.0), "{n:?}: {a:?} vs {b:?}");
+            }
+        }
+    }
 }
