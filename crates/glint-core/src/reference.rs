@@ -214,7 +214,9 @@ fn block_sum_portable(t: &TexelSoa, start: usize, end: usize, n: [f64; 3]) -> [f
 /// Y(E(n)) = Σ_i max(0, n·ω_i) Y(L_i) ΔΩ_i (luminance is linear, so this is the same sum
 /// with one channel instead of three). Four normals share each pass over a texel block.
 pub fn irradiance_luminance_brute_force(t: &TexelSoa, normals: &[[f64; 3]]) -> Vec<f64> {
-    let lum: Vec<f64> = (0..t.x.len()).map(|i| LUMINANCE[0] * t.r[i] + LUMINANCE[1] * t.g[i] + LUMINANCE[2] * t.b[i]).collect();
+    let lum: Vec<f64> = (0..t.x.len())
+        .map(|i| LUMINANCE[0] * t.r[i] + LUMINANCE[1] * t.g[i] + LUMINANCE[2] * t.b[i])
+        .collect();
     const NORMALS_PER_TASK: usize = 32;
     const BLOCK: usize = 4096;
     let chunks: Vec<Vec<f64>> = normals
@@ -256,19 +258,44 @@ fn lum_block4(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: [[f64; 3]
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-unsafe fn lum_block4_avx(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: [[f64; 3]; 4]) -> [f64; 4] {
+unsafe fn lum_block4_avx(
+    t: &TexelSoa,
+    lum: &[f64],
+    start: usize,
+    end: usize,
+    ns: [[f64; 3]; 4],
+) -> [f64; 4] {
     use std::arch::x86_64::*;
     let len = end - start;
     let full = len / 4 * 4;
-    let (px, py, pz, pl) = (t.x[start..end].as_ptr(), t.y[start..end].as_ptr(), t.z[start..end].as_ptr(), lum[start..end].as_ptr());
+    let (px, py, pz, pl) = (
+        t.x[start..end].as_ptr(),
+        t.y[start..end].as_ptr(),
+        t.z[start..end].as_ptr(),
+        lum[start..end].as_ptr(),
+    );
     let zero = _mm256_setzero_pd();
-    let nb: [[__m256d; 3]; 4] = ns.map(|n| [_mm256_set1_pd(n[0]), _mm256_set1_pd(n[1]), _mm256_set1_pd(n[2])]);
+    let nb: [[__m256d; 3]; 4] = ns.map(|n| {
+        [
+            _mm256_set1_pd(n[0]),
+            _mm256_set1_pd(n[1]),
+            _mm256_set1_pd(n[2]),
+        ]
+    });
     let mut acc = [zero; 4];
     let mut i = 0;
     while i < full {
-        let (x, y, z, l) = (_mm256_loadu_pd(px.add(i)), _mm256_loadu_pd(py.add(i)), _mm256_loadu_pd(pz.add(i)), _mm256_loadu_pd(pl.add(i)));
+        let (x, y, z, l) = (
+            _mm256_loadu_pd(px.add(i)),
+            _mm256_loadu_pd(py.add(i)),
+            _mm256_loadu_pd(pz.add(i)),
+            _mm256_loadu_pd(pl.add(i)),
+        );
         for k in 0..4 {
-            let d = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nb[k][0], x), _mm256_mul_pd(nb[k][1], y)), _mm256_mul_pd(nb[k][2], z));
+            let d = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(nb[k][0], x), _mm256_mul_pd(nb[k][1], y)),
+                _mm256_mul_pd(nb[k][2], z),
+            );
             acc[k] = _mm256_add_pd(acc[k], _mm256_mul_pd(_mm256_max_pd(d, zero), l));
         }
         i += 4;
@@ -279,7 +306,8 @@ unsafe fn lum_block4_avx(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns
     }
     for j in full..len {
         for k in 0..4 {
-            let v = ns[k][0] * t.x[start + j] + ns[k][1] * t.y[start + j] + ns[k][2] * t.z[start + j];
+            let v =
+                ns[k][0] * t.x[start + j] + ns[k][1] * t.y[start + j] + ns[k][2] * t.z[start + j];
             lanes[k][j - full] += (if v > 0.0 { v } else { 0.0 }) * lum[start + j];
         }
     }
@@ -287,7 +315,13 @@ unsafe fn lum_block4_avx(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns
 }
 
 #[inline(always)]
-fn lum_block4_portable(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: [[f64; 3]; 4]) -> [f64; 4] {
+fn lum_block4_portable(
+    t: &TexelSoa,
+    lum: &[f64],
+    start: usize,
+    end: usize,
+    ns: [[f64; 3]; 4],
+) -> [f64; 4] {
     let mut lanes = [[0.0f64; 4]; 4];
     for j in 0..end - start {
         let i = start + j;
@@ -301,7 +335,11 @@ fn lum_block4_portable(t: &TexelSoa, lum: &[f64], start: usize, end: usize, ns: 
 
 /// Relative luminance errors against brute-force luminance irradiance (see
 /// [`relative_errors`]).
-pub fn relative_errors_luminance(sh_irradiance: &ShCoeffs, normals: &[[f64; 3]], brute_lum: &[f64]) -> Vec<f64> {
+pub fn relative_errors_luminance(
+    sh_irradiance: &ShCoeffs,
+    normals: &[[f64; 3]],
+    brute_lum: &[f64],
+) -> Vec<f64> {
     assert_eq!(sh_irradiance.kind, Kind::Irradiance);
     let k = sh::basis::normalisation(sh_irradiance.order);
     let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
@@ -368,7 +406,10 @@ pub fn summarise(errors: &[f64], normals: usize) -> ErrorReport {
 pub fn error_report(env: &EnvMap, irradiance: &ShCoeffs) -> ErrorReport {
     let normals = fibonacci_sphere(REPORT_NORMALS);
     let brute = irradiance_luminance_brute_force(&texels(env), &normals);
-    summarise(&relative_errors_luminance(irradiance, &normals, &brute), normals.len())
+    summarise(
+        &relative_errors_luminance(irradiance, &normals, &brute),
+        normals.len(),
+    )
 }
 
 /// κ_N = sup_{t∈[−1,1]} |max(0, t) − k_N(t)|, the largest error of the clamped cosine's
@@ -412,9 +453,21 @@ mod tests {
     #[test]
     fn luminance_brute_force_is_the_luminance_of_the_rgb_one() {
         let n = 1003;
-        let v = |k: usize| (0..n).map(|i| (((i * 7919 + k * 104729) % 1000) as f64 / 500.0) - 1.0).collect::<Vec<_>>();
+        let v = |k: usize| {
+            (0..n)
+                .map(|i| (((i * 7919 + k * 104729) % 1000) as f64 / 500.0) - 1.0)
+                .collect::<Vec<_>>()
+        };
         let pos = |k: usize| v(k).iter().map(|x| x.abs()).collect::<Vec<_>>();
-        let t = TexelSoa { x: v(1), y: v(2), z: v(3), r: pos(4), g: pos(5), b: pos(6), omega: pos(7) };
+        let t = TexelSoa {
+            x: v(1),
+            y: v(2),
+            z: v(3),
+            r: pos(4),
+            g: pos(5),
+            b: pos(6),
+            omega: pos(7),
+        };
         let normals: Vec<[f64; 3]> = crate::sphere::fibonacci_sphere(37);
         let rgb = irradiance_brute_force_texels(&t, &normals);
         let lum = irradiance_luminance_brute_force(&t, &normals);
@@ -425,7 +478,10 @@ mod tests {
             let l: Vec<f64> = (0..n).map(|i| t.r[i]).collect();
             let ns = [normals[0], normals[1], normals[2], normals[3]];
             // SAFETY: AVX checked just above.
-            assert_eq!(unsafe { lum_block4_avx(&t, &l, 5, n, ns) }, lum_block4_portable(&t, &l, 5, n, ns));
+            assert_eq!(
+                unsafe { lum_block4_avx(&t, &l, 5, n, ns) },
+                lum_block4_portable(&t, &l, 5, n, ns)
+            );
         }
     }
 

@@ -205,12 +205,20 @@ fn prefilter_texel4(src: &FastCube, quads: &[SampleQuad], n: [f64; 3]) -> [f32; 
         let ym = !xm & ay.cmpge(az);
         let (px, py, pz) = (dx.cmpgt(zero), dy.cmpgt(zero), dz.cmpgt(zero));
         let ma = Vec4::select(xm, ax, Vec4::select(ym, ay, az));
-        let sc = Vec4::select(xm, Vec4::select(px, -dz, dz), Vec4::select(ym, dx, Vec4::select(pz, dx, -dx)));
+        let sc = Vec4::select(
+            xm,
+            Vec4::select(px, -dz, dz),
+            Vec4::select(ym, dx, Vec4::select(pz, dx, -dx)),
+        );
         let tc = Vec4::select(xm, -dy, Vec4::select(ym, Vec4::select(py, dz, -dz), -dy));
         let face = Vec4::select(
             xm,
             Vec4::select(px, Vec4::splat(0.0), Vec4::splat(1.0)),
-            Vec4::select(ym, Vec4::select(py, Vec4::splat(2.0), Vec4::splat(3.0)), Vec4::select(pz, Vec4::splat(4.0), Vec4::splat(5.0))),
+            Vec4::select(
+                ym,
+                Vec4::select(py, Vec4::splat(2.0), Vec4::splat(3.0)),
+                Vec4::select(pz, Vec4::splat(4.0), Vec4::splat(5.0)),
+            ),
         );
         let inv = Vec4::splat(0.5) / ma;
         let s = sc * inv + Vec4::splat(0.5);
@@ -230,12 +238,18 @@ fn prefilter_texel4(src: &FastCube, quads: &[SampleQuad], n: [f64; 3]) -> [f32; 
                 let (x1, y1) = ((x0 + 1).min(size - 1), (y0 + 1).min(size - 1));
                 let base = fa[j] as usize * size * size;
                 let (r0, r1) = (base + y0 * size, base + y1 * size);
-                val[j] = data[r0 + x0].lerp(data[r0 + x1], fx).lerp(data[r1 + x0].lerp(data[r1 + x1], fx), fy);
+                val[j] = data[r0 + x0]
+                    .lerp(data[r0 + x1], fx)
+                    .lerp(data[r1 + x0].lerp(data[r1 + x1], fx), fy);
             }
         }
         let w = q.w.to_array();
         for j in 0..4 {
-            let v = if levels == 2 && q.frac[j] != 0.0 { vals[0][j].lerp(vals[1][j], q.frac[j]) } else { vals[0][j] };
+            let v = if levels == 2 && q.frac[j] != 0.0 {
+                vals[0][j].lerp(vals[1][j], q.frac[j])
+            } else {
+                vals[0][j]
+            };
             acc += w[j] * v;
         }
     }
@@ -402,15 +416,28 @@ mod tests {
             .iter()
             .map(|s| {
                 let l0 = s.lod.floor().min((cube.levels.len() - 1) as f64);
-                FastSample { l: [s.l.x as f32, s.l.y as f32, s.l.z as f32], weight: s.weight as f32, level: l0 as usize, frac: (s.lod - l0) as f32 }
+                FastSample {
+                    l: [s.l.x as f32, s.l.y as f32, s.l.z as f32],
+                    weight: s.weight as f32,
+                    level: l0 as usize,
+                    frac: (s.lod - l0) as f32,
+                }
             })
             .collect();
         let q = quads(&fast);
-        for n in [[0.0, 0.0, 1.0], [0.6, 0.0, 0.8], [-0.48, 0.6, -0.64], [0.0, -1.0, 0.0]] {
+        for n in [
+            [0.0, 0.0, 1.0],
+            [0.6, 0.0, 0.8],
+            [-0.48, 0.6, -0.64],
+            [0.0, -1.0, 0.0],
+        ] {
             let a = prefilter_texel(&src, &fast, n);
             let b = prefilter_texel4(&src, &q, n);
             for c in 0..3 {
-                assert!((a[c] - b[c]).abs() <= 1e-5 * a[c].abs().max(1.0), "{n:?}: {a:?} vs {b:?}");
+                assert!(
+                    (a[c] - b[c]).abs() <= 1e-5 * a[c].abs().max(1.0),
+                    "{n:?}: {a:?} vs {b:?}"
+                );
             }
         }
     }
