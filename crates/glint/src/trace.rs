@@ -77,12 +77,13 @@ pub fn run_trace(a: TraceArgs) -> Result<()> {
     let scene = load(&a.scene, &a.cases, &a.case)?;
     let s = settings(&scene, a.spp, a.max_depth, a.seed, a.passes)?;
     let t = Instant::now();
-    let bar = progress::bar(
-        scene.camera.height as u64,
+    let row_samples = scene.camera.width as u64 * s.spp as u64;
+    let bar = progress::samples_bar(
+        row_samples * scene.camera.height as u64,
         &format!("tracing {}", scene.name),
         a.quiet,
     );
-    let img = render(&scene, s, &|_| bar.inc(1));
+    let img = render(&scene, s, &|_| bar.inc(row_samples));
     bar.finish_and_clear();
     let secs = t.elapsed().as_secs_f64();
     if a.output
