@@ -9,7 +9,6 @@ use glint_core::ibl::dfg::{dfg_table, multiscatter_factor};
 use glint_core::ibl::prefilter::{prefilter, prefiltered_reference, PrefilterParams};
 use glint_core::ibl::CubeMips;
 use glint_core::reference::{luminance, texels};
-use glint_core::sphere::fibonacci_sphere;
 use glint_core::testing::shared_file;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -173,5 +172,40 @@ fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
             mean <= 0.02 && max <= 0.10,
             "level {level} m={r}: mean {mean}, max {max}"
         );
+    }
+}
+
+#[test]
+fn irradiance_cube_from_sh_matches_direct_convolution() {
+    use glint_core::envmap::{EnvMap, LatLongRows};
+    use glint_core::ibl::irradiance::{irradiance_cube_direct, irradiance_cube_from_sh};
+    use glint_core::sh::{Kind, ShCoeffs};
+    // A positive band-limited map (bands 0..2): its irradiance is exactly order 2, so the
+    // SH cube and the direct convolution differ only by the quadrature of the 256×128 map.
+    let mut sh = ShCoeffs::zeros(2, Kind::Radiance);
+    sh.coeffs[0] = [3.0, 2.0, 1.0];
+    sh.coeffs[1] = [0.8, 0.5, 0.2];
+    sh.coeffs[3] = [-0.4, 0.1, 0.3];
+    sh.coeffs[6] = [0.3, -0.2, 0.1];
+    let env = glint_core::sh::reconstruct::reconstruct(
+        &sh,
+        glint_core::envmap::Layout::LatLong,
+        256,
+        LatLongRows::Centre,
+    )
+    .unwrap();
+    let env = EnvMap::latlong(env.images()[0].clone(), LatLongRows::Centre);
+    let a = irradiance_cube_from_sh(&glint_core::sh::project(&env, 2).to_irradiance(), 8);
+    let b = irradiance_cube_direct(&env, 8);
+    for (fa, fb) in a.iter().zip(&b) {
+        for (pa, pb) in fa.pixels.iter().zip(&fb.pixels) {
+            for c in 0..3 {
+                // Midpoint quadrature on π/128 texels: ≲ 1e-3 relative.
+                assert!(
+                    (pa[c] - pb[c]).abs() <= 2e-3 * pb[c].abs().max(0.1),
+                    "{pa:?} vs {pb:?}"
+                );
+            }
+        }
     }
 }
