@@ -84,6 +84,8 @@ pub struct Timings {
     /// The SH error report (brute-force irradiance at 2000 normals) for bake.json.
     pub report_ms: f64,
     pub irradiance_ms: f64,
+    /// Of `specular_ms`: resampling the map to the source cube and its mips.
+    pub source_ms: f64,
     pub specular_ms: f64,
     pub dfg_ms: f64,
     pub write_ms: f64,
@@ -182,6 +184,7 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
         .round()
         .exp2() as usize;
     let source = CubeMips::from_env(env, density.max(args.size).min(2048))?;
+    let source_ms = ms(t);
     let (specular, roughness) = prefilter(
         &source,
         PrefilterParams {
@@ -207,6 +210,7 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
             sh_ms,
             report_ms,
             irradiance_ms,
+            source_ms,
             specular_ms,
             dfg_ms,
             ..Default::default()

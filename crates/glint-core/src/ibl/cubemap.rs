@@ -33,9 +33,12 @@ impl CubeMips {
                 .to_vec()
         };
         let mut levels = vec![base];
-        while levels.last().unwrap()[0].width > 1 {
-            let prev = levels.last().unwrap();
-            levels.push(prev.par_iter().map(downsample).collect());
+        while let Some(prev) = levels.last().filter(|l| l[0].width > 1) {
+            // The texel solid angles are the same on every face: one table per level.
+            let s = prev[0].width;
+            let weights: Vec<f64> = (0..s * s).map(|i| cube::texel_solid_angle(s, i % s, i / s)).collect();
+            let next = prev.par_iter().map(|f| downsample(f, &weights)).collect();
+            levels.push(next);
         }
         Ok(CubeMips { levels })
     }
@@ -69,8 +72,9 @@ impl CubeMips {
     }
 }
 
-/// 2×2 → 1 with texel solid angles as weights (odd sizes keep the last row/column).
-fn downsample(img: &RgbImage) -> RgbImage {
+/// 2×2 → 1 with texel solid angles as weights (`weights[y·s + x]`; odd sizes keep the
+/// last row/column).
+fn downsample(img: &RgbImage, weights: &[f64]) -> RgbImage {
     let s = img.width;
     let n = (s / 2).max(1);
     let mut out = RgbImage::new(n, n);
@@ -81,7 +85,7 @@ fn downsample(img: &RgbImage) -> RgbImage {
             for dy in 0..2 {
                 for dx in 0..2 {
                     let (sx, sy) = ((2 * x + dx).min(s - 1), (2 * y + dy).min(s - 1));
-                    let w = cube::texel_solid_angle(s, sx, sy);
+                    let w = weights[sy * s + sx];
                     let p = img.get(sx, sy);
                     for c in 0..3 {
                         acc[c] += w * p[c] as f64;
