@@ -370,20 +370,8 @@ pub fn relative_errors(
     normals: &[[f64; 3]],
     brute: &[[f64; 3]],
 ) -> Vec<f64> {
-    assert_eq!(sh_irradiance.kind, Kind::Irradiance);
-    let k = sh::basis::normalisation(sh_irradiance.order);
-    let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
-    normals
-        .iter()
-        .zip(brute)
-        .filter_map(|(n, b)| {
-            let yb = luminance(*b);
-            (yb > 0.0).then(|| {
-                let ys = luminance(sh_irradiance.eval_with(&k, *n, &mut scratch));
-                (ys - yb).abs() / yb
-            })
-        })
-        .collect()
+    let lum: Vec<f64> = brute.iter().map(|b| luminance(*b)).collect();
+    relative_errors_luminance(sh_irradiance, normals, &lum)
 }
 
 /// Summarises relative errors.

@@ -170,11 +170,12 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
     let sh = sh::project(env, 2);
     let sh_ms = ms(t);
     let t = Instant::now();
-    let sh_report = reference::error_report(env, &sh.to_irradiance());
+    let sh_irradiance = sh.to_irradiance();
+    let sh_report = reference::error_report(env, &sh_irradiance);
     let report_ms = ms(t);
     let t = Instant::now();
     pb.set_message("irradiance cube");
-    let irradiance = irradiance_cube_from_sh(&sh.to_irradiance(), args.irradiance_size);
+    let irradiance = irradiance_cube_from_sh(&sh_irradiance, args.irradiance_size);
     let irradiance_ms = ms(t);
     pb.set_message("specular prefilter");
     let t = Instant::now();

@@ -36,7 +36,9 @@ impl CubeMips {
         while let Some(prev) = levels.last().filter(|l| l[0].width > 1) {
             // The texel solid angles are the same on every face: one table per level.
             let s = prev[0].width;
-            let weights: Vec<f64> = (0..s * s).map(|i| cube::texel_solid_angle(s, i % s, i / s)).collect();
+            let weights: Vec<f64> = (0..s * s)
+                .map(|i| cube::texel_solid_angle(s, i % s, i / s))
+                .collect();
             let next = prev.par_iter().map(|f| downsample(f, &weights)).collect();
             levels.push(next);
         }

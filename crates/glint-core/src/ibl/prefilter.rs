@@ -88,6 +88,23 @@ struct FastSample {
     frac: f32,
 }
 
+/// The inner-loop form of `samples`: f32 direction and weight, and the source level pair
+/// (⌊lod⌋ clamped to the chain) with the blend towards the next level.
+fn fast_samples(samples: &[LobeSample], src_levels: usize) -> Vec<FastSample> {
+    samples
+        .iter()
+        .map(|s| {
+            let l0 = s.lod.floor().min((src_levels - 1) as f64);
+            FastSample {
+                l: [s.l.x as f32, s.l.y as f32, s.l.z as f32],
+                weight: s.weight as f32,
+                level: l0 as usize,
+                frac: (s.lod - l0) as f32,
+            }
+        })
+        .collect()
+}
+
 /// The source cube in one contiguous f32 array per level (faces px..nz), for the
 /// prefilter's inner loop: face selection by the major axis, clamp-to-edge bilinear taps.
 struct FastCube {
@@ -297,18 +314,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
         } else {
             lobe_samples(r, params.samples, params.distribution, src_size, src_levels)
         };
-        let fast: Vec<FastSample> = samples
-            .iter()
-            .map(|s| {
-                let l0 = s.lod.floor().min((src_levels - 1) as f64);
-                FastSample {
-                    l: [s.l.x as f32, s.l.y as f32, s.l.z as f32],
-                    weight: s.weight as f32,
-                    level: l0 as usize,
-                    frac: (s.lod - l0) as f32,
-                }
-            })
-            .collect();
+        let fast = fast_samples(&samples, src_levels);
         let wsum: f32 = fast.iter().map(|s| s.weight).sum();
         let quads = quads(&fast);
         let faces: Vec<RgbImage> = (0..6)
@@ -412,18 +418,7 @@ mod tests {
         let cube = CubeMips { levels };
         let src = FastCube::new(&cube);
         let samples = lobe_samples(0.3, 256, Distribution::Beckmann, 16, cube.levels.len());
-        let fast: Vec<FastSample> = samples
-            .iter()
-            .map(|s| {
-                let l0 = s.lod.floor().min((cube.levels.len() - 1) as f64);
-                FastSample {
-                    l: [s.l.x as f32, s.l.y as f32, s.l.z as f32],
-                    weight: s.weight as f32,
-                    level: l0 as usize,
-                    frac: (s.lod - l0) as f32,
-                }
-            })
-            .collect();
+        let fast = fast_samples(&samples, cube.levels.len());
         let q = quads(&fast);
         for n in [
             [0.0, 0.0, 1.0],

@@ -91,12 +91,20 @@ const FLUSH: usize = 32;
 /// LANES floats, 3 KiB): every moment of a block is taken while the block is in L1,
 /// so the arithmetic overlaps the streaming of the row from memory. f32 lane sums are
 /// flushed to f64 after each block.
-fn row_moments(row: &[f32], tables: &ColumnTables, mc: &mut [[f64; 3]], ms: &mut [[f64; 3]]) {
+/// `tc` and `ts` are caller-owned scratch of `mc.len()` lane arrays (reused across rows).
+fn row_moments(
+    row: &[f32],
+    tables: &ColumnTables,
+    mc: &mut [[f64; 3]],
+    ms: &mut [[f64; 3]],
+    tc: &mut [[f64; LANES]],
+    ts: &mut [[f64; LANES]],
+) {
     let h = mc.len();
     let block = LANES * FLUSH;
     let full = row.len() / block * block;
-    let mut tc = vec![[0f64; LANES]; h];
-    let mut ts = vec![[0f64; LANES]; h];
+    tc.fill([0f64; LANES]);
+    ts.fill([0f64; LANES]);
     for start in (0..full).step_by(block) {
         let r = &row[start..start + block];
         let a0 = lanes::sum(r);
@@ -528,12 +536,16 @@ impl LatLongPlan {
                 let mut acc = vec![[0f64; 3]; n];
                 let mut mc = vec![[0f64; 3]; hh];
                 let mut ms = vec![[0f64; 3]; hh];
+                let mut tc = vec![[0f64; LANES]; hh];
+                let mut ts = vec![[0f64; LANES]; hh];
                 for j in t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(hgt) {
                     row_moments(
                         &flat[3 * w * j..3 * w * (j + 1)],
                         &self.tables,
                         &mut mc,
                         &mut ms,
+                        &mut tc,
+                        &mut ts,
                     );
                     let base = j * n * hh;
                     for (q, aq) in acc.iter_mut().enumerate() {
