@@ -107,6 +107,16 @@ impl EnvLight {
         })
     }
 
+    /// The map in its own frame (lat-long; other layouts were resampled).
+    pub fn map(&self) -> &EnvMap {
+        &self.env
+    }
+
+    /// The rotation world = R · map (row-major).
+    pub fn rotation(&self) -> [[f64; 3]; 3] {
+        self.rot
+    }
+
     /// Radiance arriving from world direction `dir` (unit).
     pub fn eval(&self, dir: DVec3) -> [f64; 3] {
         let m = mat_t_vec(&self.rot, dir);

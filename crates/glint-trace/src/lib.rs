@@ -3,6 +3,7 @@
 //!
 //! Frames and conventions: docs/conventions.md; the scene schema: docs/scene-format.md.
 
+pub mod builtin;
 pub mod bvh;
 pub mod camera;
 pub mod compare;

@@ -1,0 +1,133 @@
+//! What the real-time renderer needs from an environment map, baked on the CPU with
+//! glint-core (or on the GPU, [`crate::bake`]): the lat-long map itself (skybox and
+//! mirror/refraction lookups, with its row placement), its SH radiance coefficients (map
+//! frame), prefiltered specular cubes (one per microfacet model in use; level k holds
+//! roughness k/(levels − 1)) and the DFG tables of both models.
+
+use glint_core::brdf::microfacet::Distribution;
+use glint_core::envmap::{EnvMap, LatLongRows, Layout};
+use glint_core::ibl::cubemap::CubeMips;
+use glint_core::ibl::dfg::{dfg_table, DfgTable};
+use glint_core::ibl::prefilter::{prefilter, PrefilterParams};
+use glint_core::sh::{project, ShCoeffs};
+use glint_core::{Result, RgbImage};
+
+/// Bake settings.
+#[derive(Clone, Copy, Debug)]
+pub struct EnvOptions {
+    /// Edge of the prefiltered cube's level 0 (power of two).
+    pub cube_size: usize,
+    /// Importance samples per prefiltered texel.
+    pub samples: u32,
+    /// DFG table edge.
+    pub dfg_size: usize,
+    /// SH order of the lighting (diffuse irradiance and PRT), 0..=8.
+    pub sh_order: usize,
+    /// Widest lat-long map kept for the skybox (wider maps are resampled).
+    pub max_sky_width: usize,
+}
+
+impl Default for EnvOptions {
+    fn default() -> Self {
+        EnvOptions {
+            cube_size: 256,
+            samples: 512,
+            dfg_size: 64,
+            sh_order: 2,
+            max_sky_width: 4096,
+        }
+    }
+}
+
+/// The baked environment.
+#[derive(Clone, Debug)]
+pub struct Environment {
+    /// The lat-long map (map frame) and its row placement.
+    pub latlong: RgbImage,
+    pub rows: LatLongRows,
+    /// SH radiance coefficients in the map frame.
+    pub sh: ShCoeffs,
+    /// Prefiltered cubes, one per model in use.
+    pub specular: Vec<(Distribution, CubeMips)>,
+    /// DFG tables: [Beckmann, GGX].
+    pub dfg: [DfgTable; 2],
+}
+
+/// Index of a model in the DFG array and the shader's `kind.y`.
+pub fn model_index(d: Distribution) -> usize {
+    match d {
+        Distribution::Beckmann => 0,
+        Distribution::Ggx => 1,
+    }
+}
+
+impl Environment {
+    /// Bakes `env` for the models in `models` (at least Beckmann is always baked).
+    pub fn bake(env: &EnvMap, models: &[Distribution], opts: EnvOptions) -> Result<Environment> {
+        let ll = lat_long(env, opts.max_sky_width)?;
+        let sh = project(&ll, opts.sh_order);
+        let source = CubeMips::from_env(&ll, opts.cube_size)?;
+        let mut wanted = vec![Distribution::Beckmann];
+        for m in models {
+            if !wanted.contains(m) {
+                wanted.push(*m);
+            }
+        }
+        let mut specular = vec![];
+        for dist in wanted {
+            let (cube, _) = prefilter(
+                &source,
+                PrefilterParams {
+                    size: opts.cube_size,
+                    samples: opts.samples,
+                    distribution: dist,
+                },
+            )?;
+            specular.push((dist, cube));
+        }
+        let dfg_samples = 1024;
+        Ok(Environment {
+            rows: ll.rows(),
+            latlong: ll.images()[0].clone(),
+            sh,
+            specular,
+            dfg: [
+                dfg_table(opts.dfg_size, Distribution::Beckmann, dfg_samples),
+                dfg_table(opts.dfg_size, Distribution::Ggx, dfg_samples),
+            ],
+        })
+    }
+
+    /// Number of mip levels of the prefiltered cubes.
+    pub fn levels(&self) -> usize {
+        self.specular[0].1.levels.len()
+    }
+
+    /// Edge of level 0 of the prefiltered cubes.
+    pub fn cube_size(&self) -> usize {
+        self.specular[0].1.size()
+    }
+
+    /// First array layer (of 6 per model) of `model`'s prefiltered cube; models that were
+    /// not baked fall back to the first cube.
+    pub fn layer_base(&self, model: Distribution) -> usize {
+        6 * self
+            .specular
+            .iter()
+            .position(|(d, _)| *d == model)
+            .unwrap_or(0)
+    }
+}
+
+/// `env` as a lat-long map no wider than `max_width` (its own rows kept when it is one).
+pub fn lat_long(env: &EnvMap, max_width: usize) -> Result<EnvMap> {
+    if env.layout() == Layout::LatLong && env.images()[0].width <= max_width {
+        return Ok(env.clone());
+    }
+    let w = if env.layout() == Layout::LatLong {
+        max_width
+    } else {
+        (4 * env.images()[0].width).min(max_width)
+    };
+    env.convert(Layout::LatLong, w, env.rows())
+}

@@ -1,0 +1,531 @@
+//! The real-time shading of shaders/render.wgsl in Rust (f32, same operations in the same
+//! order), for scenes of analytic spheres: the reference the GPU render is tested against
+//! (`cpu_gpu_agreement`), so that the BRDF and SH code cannot drift between the two.
+//! It reads the same uniform blocks ([`crate::uniforms`]) and the same texel data as the
+//! GPU upload ([`Textures`]). One sample per pixel at the pixel centre (the MSAA = 1 path).
+
+use crate::environment::Environment;
+use crate::uniforms::{Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR};
+use glam::Vec3;
+use rayon::prelude::*;
+use std::f32::consts::PI;
+
+/// Texel data exactly as uploaded.
+pub struct Textures {
+    /// Lat-long map, row-major RGB.
+    pub sky: Vec<[f32; 3]>,
+    pub sky_w: usize,
+    pub sky_h: usize,
+    /// cube[level][layer] = face texels (6 layers per model).
+    pub cube: Vec<Vec<Vec<[f32; 3]>>>,
+    /// dfg[model] = N×N texels (A, B, E_ss).
+    pub dfg: [Vec<[f32; 3]>; 2],
+    pub dfg_size: usize,
+}
+
+impl Textures {
+    /// The data of `env` as the renderer uploads it.
+    pub fn new(env: &Environment) -> Textures {
+        let levels = env.levels();
+        let cube = (0..levels)
+            .map(|k| {
+                env.specular
+                    .iter()
+                    .flat_map(|(_, c)| c.levels[k].iter().map(|f| f.pixels.clone()))
+                    .collect()
+            })
+            .collect();
+        let dfg = [0, 1].map(|m| {
+            env.dfg[m]
+                .data
+                .iter()
+                .map(|e| [e[0] as f32, e[1] as f32, e[2] as f32])
+                .collect()
+        });
+        Textures {
+            sky: env.latlong.pixels.clone(),
+            sky_w: env.latlong.width,
+            sky_h: env.latlong.height,
+            cube,
+            dfg,
+            dfg_size: env.dfg[0].size,
+        }
+    }
+}
+
+fn v3(a: [f32; 4]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+fn t3(a: [f32; 3]) -> Vec3 {
+    Vec3::from_array(a)
+}
+
+fn mix(a: Vec3, b: Vec3, t: f32) -> Vec3 {
+    a * (1.0 - t) + b * t
+}
+
+/// `reflect_f`.
+fn reflect(i: Vec3, n: Vec3) -> Vec3 {
+    i - (2.0 * n.dot(i)) * n
+}
+
+/// `normalize_f`.
+fn normalize(v: Vec3) -> Vec3 {
+    v / v.dot(v).sqrt()
+}
+
+/// `refract_f`.
+fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
+    let d = n.dot(i);
+    let k = 1.0 - eta * eta * (1.0 - d * d);
+    if k < 0.0 {
+        Vec3::ZERO
+    } else {
+        eta * i - (eta * d + k.sqrt()) * n
+    }
+}
+
+/// A camera ray.
+#[derive(Clone, Copy)]
+pub struct Ray {
+    pub o: Vec3,
+    pub d: Vec3,
+}
+
+/// The shading context: uniforms and textures.
+pub struct Shader<'a> {
+    pub g: &'a Globals,
+    pub tex: &'a Textures,
+}
+
+impl Shader<'_> {
+    /// `camera_ray`.
+    pub fn camera_ray(&self, x: f32, y: f32) -> Ray {
+        let c = &self.g.cam;
+        let sx = x / c.params[2] * 2.0 - 1.0;
+        let sy = 1.0 - y / c.params[3] * 2.0;
+        let aspect = c.params[3] / c.params[2];
+        if c.params[0] < 0.5 {
+            let o = v3(c.origin) + v3(c.right) * (sx * c.params[1]) + v3(c.up) * (sy * c.params[1] * aspect);
+            return Ray { o, d: v3(c.forward) };
+        }
+        let t = c.params[1];
+        let d = v3(c.forward) + v3(c.right) * (sx * t) + v3(c.up) * (sy * t * aspect);
+        Ray {
+            o: v3(c.origin),
+            d: normalize(d),
+        }
+    }
+
+    fn to_map(&self, w: Vec3) -> Vec3 {
+        let r = &self.g.env_rot;
+        Vec3::new(v3(r[0]).dot(w), v3(r[1]).dot(w), v3(r[2]).dot(w))
+    }
+
+    fn sky_texel(&self, x: i32, y: i32) -> Vec3 {
+        let (w, h) = (self.tex.sky_w as i32, self.tex.sky_h as i32);
+        let xx = ((x % w) + w) % w;
+        let yy = y.clamp(0, h - 1);
+        t3(self.tex.sky[(yy * w + xx) as usize])
+    }
+
+    /// `env_radiance`.
+    pub fn env_radiance(&self, world_dir: Vec3) -> Vec3 {
+        let d = normalize(self.to_map(world_dir));
+        let (w, h) = (self.g.counts2[1] as f32, self.g.counts2[2] as f32);
+        let theta = atan2_precise((d.x * d.x + d.z * d.z).sqrt(), d.y);
+        let mut phi = atan2_precise(d.x, -d.z);
+        if phi < 0.0 {
+            phi += 2.0 * PI;
+        }
+        let x = phi / (2.0 * PI) * w - 0.5;
+        let y = if self.g.counts2[3] == 0 {
+            theta / PI * h - 0.5
+        } else {
+            theta / PI * (h - 1.0)
+        };
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (xi, yi) = (x0 as i32, y0 as i32);
+        let top = mix(self.sky_texel(xi, yi), self.sky_texel(xi + 1, yi), fx);
+        let bot = mix(self.sky_texel(xi, yi + 1), self.sky_texel(xi + 1, yi + 1), fx);
+        mix(top, bot, fy)
+    }
+
+    fn cube_texel(&self, face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> Vec3 {
+        let data = &self.tex.cube[level as usize];
+        if i >= 0 && i < n && j >= 0 && j < n {
+            return t3(data[(base + face) as usize][(j * n + i) as usize]);
+        }
+        let nf = n as f32;
+        let a = 2.0 * (i as f32 + 0.5) / nf - 1.0;
+        let b = 2.0 * (j as f32 + 0.5) / nf - 1.0;
+        let (qf, s, t) = face_st(face_point(face, a, b));
+        let ii = ((s * nf).floor() as i32).clamp(0, n - 1);
+        let jj = ((t * nf).floor() as i32).clamp(0, n - 1);
+        t3(data[(base + qf) as usize][(jj * n + ii) as usize])
+    }
+
+    fn cube_bilinear(&self, d: Vec3, level: i32, base: i32) -> Vec3 {
+        let n = ((self.g.counts[2] as i32) >> level).max(1);
+        let (f, s, t) = face_st(d);
+        let x = s * n as f32 - 0.5;
+        let y = t * n as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (xi, yi) = (x0 as i32, y0 as i32);
+        let top = mix(
+            self.cube_texel(f, xi, yi, n, level, base),
+            self.cube_texel(f, xi + 1, yi, n, level, base),
+            fx,
+        );
+        let bot = mix(
+            self.cube_texel(f, xi, yi + 1, n, level, base),
+            self.cube_texel(f, xi + 1, yi + 1, n, level, base),
+            fx,
+        );
+        mix(top, bot, fy)
+    }
+
+    /// `prefiltered`.
+    pub fn prefiltered(&self, world_dir: Vec3, r: f32, base: i32) -> Vec3 {
+        let d = self.to_map(world_dir);
+        let last = (self.g.counts[1] - 1) as f32;
+        let lod = (r * last).clamp(0.0, last);
+        let l0 = lod.floor();
+        let t = lod - l0;
+        let a = self.cube_bilinear(d, l0 as i32, base);
+        if t == 0.0 {
+            return a;
+        }
+        mix(a, self.cube_bilinear(d, l0 as i32 + 1, base), t)
+    }
+
+    /// `dfg`.
+    pub fn dfg(&self, mu: f32, r: f32, model: u32) -> Vec3 {
+        let n = self.g.counts2[0] as i32;
+        let last = (n - 1) as f32;
+        let x = mu.clamp(0.0, 1.0) * last;
+        let y = r.clamp(0.0, 1.0) * last;
+        let x0 = (x.floor() as i32).min(n - 2);
+        let y0 = (y.floor() as i32).min(n - 2);
+        let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+        let t = &self.tex.dfg[model as usize];
+        let at = |i: i32, j: i32| t3(t[(j * n + i) as usize]);
+        let top = mix(at(x0, y0), at(x0 + 1, y0), fx);
+        let bot = mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx);
+        mix(top, bot, fy)
+    }
+
+    /// `sh_sum_irr`.
+    pub fn sh_sum_irr(&self, d: Vec3, order: u32) -> Vec3 {
+        let mut acc = Vec3::ZERO;
+        let (mut cm, mut sm, mut pmm) = (1.0f32, 0.0f32, 1.0f32);
+        for m in 0..=order {
+            if m > 0 {
+                pmm *= (2 * m - 1) as f32;
+                let c = cm * d.x - sm * d.y;
+                let s = sm * d.x + cm * d.y;
+                cm = c;
+                sm = s;
+            }
+            let mut p_prev = 0.0f32;
+            let mut p = pmm;
+            for l in m..=order {
+                if l == m + 1 {
+                    p_prev = p;
+                    p = d.z * (2 * m + 1) as f32 * pmm;
+                } else if l > m + 1 {
+                    let next = ((2 * l - 1) as f32 * d.z * p - (l + m - 1) as f32 * p_prev) / (l - m) as f32;
+                    p_prev = p;
+                    p = next;
+                }
+                let i = (l * l + l) as usize;
+                let sh = &self.g.sh_irr;
+                if m == 0 {
+                    acc += v3(sh[i]) * p;
+                } else {
+                    acc += v3(sh[i + m as usize]) * (p * cm) + v3(sh[i - m as usize]) * (p * sm);
+                }
+            }
+        }
+        acc
+    }
+
+    fn glass_sphere(&self, p: Vec3, d: Vec3, c: Vec3, radius: f32, ior: f32) -> Vec3 {
+        let n = (p - c) / radius;
+        let cos_i = -d.dot(n);
+        let f = fresnel_dielectric(cos_i, ior);
+        let mut color = f * self.env_radiance(reflect(d, n));
+        let mut t_dir = refract(d, n, 1.0 / ior);
+        let mut q = p;
+        let mut thr = 1.0 - f;
+        for _ in 0..self.g.flags[2] {
+            let t = -2.0 * (q - c).dot(t_dir);
+            q += t * t_dir;
+            let n_in = (q - c) / radius;
+            let cos_t = t_dir.dot(n_in);
+            let f2 = fresnel_dielectric(cos_t, 1.0 / ior);
+            let out = refract(t_dir, -n_in, ior);
+            if f2 < 1.0 {
+                color += thr * (1.0 - f2) * self.env_radiance(out);
+            }
+            thr *= f2;
+            t_dir = reflect(t_dir, -n_in);
+        }
+        color
+    }
+
+    /// `shade` for spheres (no PRT; mesh glass is not ported).
+    pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
+        let kind = obj.kind[0];
+        let model = obj.kind[1];
+        if kind == 3 {
+            return self.glass_sphere(p, d, v3(obj.sphere), obj.sphere[3], obj.params[2]);
+        }
+        let v = -d;
+        let n_v = n.dot(v).clamp(1e-4, 1.0);
+        let (kd, ks) = match kind {
+            0 => (v3(obj.kd), 0.0),
+            1 => (Vec3::ZERO, 1.0),
+            _ => (v3(obj.kd), obj.params[0]),
+        };
+        let m = obj.params[1];
+        let f0 = v3(obj.f0);
+        let g = self.g;
+        let mut color = kd * v3(g.ambient);
+        if g.flags[0] & FLAG_DIFFUSE != 0 {
+            color += kd * self.sh_sum_irr(n, g.counts[0]).max(Vec3::ZERO);
+        }
+        if ks > 0.0 && g.flags[0] & FLAG_SPECULAR != 0 {
+            let r = reflect(d, n);
+            let pre = self.prefiltered(r, m, obj.params[3] as i32);
+            let ab = self.dfg(n_v, m, model);
+            let mut spec = pre * (f0 * ab.x + Vec3::splat(ab.y));
+            if g.flags[0] & FLAG_MULTISCATTER != 0 {
+                spec *= Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
+            }
+            color += ks * spec;
+        }
+        for i in 0..g.counts[3] as usize {
+            let lp = v3(g.lights[i].position) - p;
+            let r2 = lp.dot(lp);
+            if r2 <= 0.0 {
+                continue;
+            }
+            let l = lp / r2.sqrt();
+            let n_l = n.dot(l);
+            if n_l <= 0.0 {
+                continue;
+            }
+            let h = normalize(l + v);
+            let n_h = n.dot(h);
+            let v_h = v.dot(h).max(1e-6);
+            let mut f = kd / PI;
+            if ks > 0.0 {
+                f += ks
+                    * schlick(f0, v_h)
+                    * (distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m));
+            }
+            color += f * n_l * v3(g.lights[i].intensity) / r2;
+        }
+        color
+    }
+
+    /// Renders spheres over the skybox, one ray per pixel centre. Returns row-major RGB.
+    pub fn render_spheres(&self, objects: &[ObjectU]) -> Vec<[f32; 3]> {
+        let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
+        (0..w * h)
+            .into_par_iter()
+            .map(|i| {
+                let (x, y) = ((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
+                let ray = self.camera_ray(x, y);
+                let mut best: Option<(f32, &ObjectU)> = None;
+                for o in objects {
+                    let t = hit_sphere(o, ray);
+                    if t > 0.0 && best.is_none_or(|(bt, _)| t < bt) {
+                        best = Some((t, o));
+                    }
+                }
+                let c = match best {
+                    Some((t, o)) => {
+                        let p = ray.o + t * ray.d;
+                        let n = normalize(p - v3(o.sphere));
+                        self.shade(o, p, n, ray.d)
+                    }
+                    None if self.g.flags[0] & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
+                    None => Vec3::ZERO,
+                };
+                c.min(Vec3::splat(crate::renderer::HDR_MAX)).to_array()
+            })
+            .collect()
+    }
+}
+
+/// `atan_unit`: atan x for x ∈ [0, 1] (range reduction, Taylor series to x^15).
+pub fn atan_unit(x: f32) -> f32 {
+    let (a, off) = if x > 0.414_213_56 {
+        ((x - 1.0) / (x + 1.0), PI * 0.25)
+    } else {
+        (x, 0.0)
+    };
+    let a2 = a * a;
+    let p = ((((((((-1.0 / 15.0) * a2 + 1.0 / 13.0) * a2 - 1.0 / 11.0) * a2 + 1.0 / 9.0) * a2
+        - 1.0 / 7.0)
+        * a2
+        + 1.0 / 5.0)
+        * a2
+        - 1.0 / 3.0)
+        * a2
+        + 1.0);
+    off + a * p
+}
+
+/// `atan2_precise`.
+pub fn atan2_precise(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    if ax == 0.0 && ay == 0.0 {
+        return 0.0;
+    }
+    let mut r = if ay <= ax {
+        atan_unit(ay / ax)
+    } else {
+        PI * 0.5 - atan_unit(ax / ay)
+    };
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 {
+        r = -r;
+    }
+    r
+}
+
+/// `hit_sphere`.
+pub fn hit_sphere(obj: &ObjectU, ray: Ray) -> f32 {
+    let oc = ray.o - v3(obj.sphere);
+    let b = oc.dot(ray.d);
+    let r2 = obj.sphere[3] * obj.sphere[3];
+    let f = oc - b * ray.d;
+    let disc = r2 - f.dot(f);
+    if disc < 0.0 {
+        return -1.0;
+    }
+    let c = oc.dot(oc) - r2;
+    let sb = if b < 0.0 { -1.0 } else { 1.0 };
+    let q = -b - sb * disc.sqrt();
+    let (mut t0, mut t1) = (c / q, q);
+    if t0 > t1 {
+        std::mem::swap(&mut t0, &mut t1);
+    }
+    if t0 > 0.0 {
+        return t0;
+    }
+    if t1 > 0.0 {
+        return t1;
+    }
+    -1.0
+}
+
+/// `face_st`.
+pub fn face_st(d: Vec3) -> (i32, f32, f32) {
+    let a = d.abs();
+    let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
+        if d.x > 0.0 {
+            (0, -d.z, -d.y, a.x)
+        } else {
+            (1, d.z, -d.y, a.x)
+        }
+    } else if a.y >= a.z {
+        if d.y > 0.0 {
+            (2, d.x, d.z, a.y)
+        } else {
+            (3, d.x, -d.z, a.y)
+        }
+    } else if d.z > 0.0 {
+        (4, d.x, -d.y, a.z)
+    } else {
+        (5, -d.x, -d.y, a.z)
+    };
+    let inv = 0.5 / ma;
+    (face, sc * inv + 0.5, tc * inv + 0.5)
+}
+
+/// `face_point`.
+pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
+    match face {
+        0 => Vec3::new(1.0, -b, -a),
+        1 => Vec3::new(-1.0, -b, a),
+        2 => Vec3::new(a, 1.0, b),
+        3 => Vec3::new(a, -1.0, -b),
+        4 => Vec3::new(a, -b, 1.0),
+        _ => Vec3::new(-a, -b, -1.0),
+    }
+}
+
+/// `schlick`.
+pub fn schlick(f0: Vec3, v_h: f32) -> Vec3 {
+    let fc = (1.0 - v_h.clamp(0.0, 1.0)).powf(5.0);
+    f0 + (Vec3::ONE - f0) * fc
+}
+
+/// `distribution`.
+pub fn distribution(model: u32, n_h: f32, m: f32) -> f32 {
+    if n_h <= 0.0 {
+        return 0.0;
+    }
+    let c2 = n_h * n_h;
+    let m2 = m * m;
+    if model == 0 {
+        let tan2 = (1.0 - c2) / c2;
+        return (-tan2 / m2).exp() / (PI * m2 * c2 * c2);
+    }
+    let k = c2 * (m2 - 1.0) + 1.0;
+    m2 / (PI * k * k)
+}
+
+/// `visibility`: G/(4 (n·l)(n·v)).
+pub fn visibility(model: u32, n_h: f32, n_v: f32, n_l: f32, v_h: f32, m: f32) -> f32 {
+    if model == 0 {
+        let gg = 1.0f32.min((2.0 * n_h * n_v / v_h).min(2.0 * n_h * n_l / v_h));
+        return gg / (4.0 * n_l * n_v);
+    }
+    let a2 = m * m;
+    let lv = n_l * (n_v * n_v * (1.0 - a2) + a2).sqrt();
+    let ll = n_v * (n_l * n_l * (1.0 - a2) + a2).sqrt();
+    0.5 / (lv + ll)
+}
+
+/// `fresnel_dielectric`.
+pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
+    let c = cos_i.clamp(0.0, 1.0);
+    let s2 = (1.0 - c * c) / (eta * eta);
+    if s2 >= 1.0 {
+        return 1.0;
+    }
+    let ct = (1.0 - s2).sqrt();
+    let rs = (c - eta * ct) / (c + eta * ct);
+    let rp = (eta * c - ct) / (eta * c + ct);
+    0.5 * (rs * rs + rp * rp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atan2_precise_matches_f64() {
+        let mut worst = 0.0f64;
+        for i in 0..20000 {
+            let a = i as f64 / 20000.0 * 2.0 * std::f64::consts::PI;
+            for r in [1e-3, 0.5, 1.0, 7.0] {
+                let (y, x) = ((a.sin() * r) as f32, (a.cos() * r) as f32);
+                let e = (atan2_precise(y, x) as f64 - (y as f64).atan2(x as f64)).abs();
+                worst = worst.max(e.min(2.0 * std::f64::consts::PI - e));
+            }
+        }
+        // Series truncation 2e-8 plus a few f32 roundings of values ≤ π.
+        assert!(worst < 1e-6, "worst {worst:e}");
+    }
+}

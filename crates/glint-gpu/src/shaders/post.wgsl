@@ -1,0 +1,59 @@
+// glint output pass: exposure, tone mapping, sRGB (by the target format).
+
+struct PostIn {
+    @builtin(position) pos: vec4f,
+}
+
+@vertex
+fn vs_post(@builtin(vertex_index) vi: u32) -> PostIn {
+    let x = f32(i32(vi & 1u) * 4 - 1);
+    let y = f32(i32(vi >> 1u) * 4 - 1);
+    return PostIn(vec4f(x, y, 0.0, 1.0));
+}
+
+
+@group(0) @binding(0) var<uniform> post: vec4f; // x: exposure scale, y: tone mapper
+@group(0) @binding(1) var hdr: texture_2d<f32>;
+
+fn aces(x: vec3f) -> vec3f {
+    let a = 2.51;
+    let b = 0.03;
+    let c = 2.43;
+    let d = 0.59;
+    let e = 0.14;
+    return clamp((x * (a * x + b)) / (x * (c * x + d) + e), vec3f(0.0), vec3f(1.0));
+}
+
+// Khronos PBR Neutral tone mapper (Khronos 3D Commerce, 2024).
+fn pbr_neutral(color_in: vec3f) -> vec3f {
+    let start = 0.8 - 0.04;
+    let desat = 0.15;
+    var color = color_in;
+    let x = min(color.r, min(color.g, color.b));
+    var offset = 0.04;
+    if x < 0.08 {
+        offset = x - 6.25 * x * x;
+    }
+    color = color - offset;
+    let peak = max(color.r, max(color.g, color.b));
+    if peak < start {
+        return color;
+    }
+    let dd = 1.0 - start;
+    let new_peak = 1.0 - dd * dd / (peak + dd - start);
+    color = color * (new_peak / peak);
+    let gg = 1.0 - 1.0 / (desat * (peak - new_peak) + 1.0);
+    return mix(color, vec3f(new_peak), gg);
+}
+
+@fragment
+fn fs_post(in: PostIn) -> @location(0) vec4f {
+    let c = max(textureLoad(hdr, vec2i(in.pos.xy), 0).xyz * post.x, vec3f(0.0));
+    var o = c;
+    if post.y == 1.0 {
+        o = aces(c);
+    } else if post.y == 2.0 {
+        o = pbr_neutral(c);
+    }
+    return vec4f(clamp(o, vec3f(0.0), vec3f(1.0)), 1.0);
+}

@@ -1,0 +1,661 @@
+// glint real-time shading (WGSL). Mirrors crates/glint-gpu/src/shade.rs line for line; the
+// test `cpu_gpu_agreement` renders both and compares. Conventions (docs/conventions.md):
+// world right-handed, +Y up; lat-long maps with d = (sin φ sin θ, cos θ, −cos φ sin θ);
+// cube faces in the OpenGL/KTX orientation; SH real, orthonormal, no Condon–Shortley phase,
+// index l² + l + m. Radiance is linear. The environment seen in world direction w is
+// map(M w) with M = R⁻¹ (rows env_rot0..2).
+
+struct Camera {
+    origin: vec4f,
+    forward: vec4f,
+    right: vec4f,
+    up: vec4f,
+    // x: 0 orthographic / 1 perspective, y: half_width or tan(fov/2), z: width, w: height (px)
+    params: vec4f,
+    // x: near, y: far
+    clip: vec4f,
+}
+
+struct Light {
+    position: vec4f,
+    intensity: vec4f,
+}
+
+struct Globals {
+    cam: Camera,
+    env_rot0: vec4f,
+    env_rot1: vec4f,
+    env_rot2: vec4f,
+    ambient: vec4f,
+    // x: SH order of sh_irr, y: specular mip levels, z: cube size, w: point lights
+    counts: vec4u,
+    // x: DFG size, y: lat-long width, z: lat-long height, w: rows (0 centre, 1 poles)
+    counts2: vec4u,
+    // x: flags (1 diffuse, 2 specular, 4 skybox, 8 multiple-scattering), y: MSAA samples,
+    // z: glass internal bounces, w: SH order of sh_rad (PRT)
+    flags: vec4u,
+    // x: exposure scale, y: tone mapper (0 none, 1 ACES, 2 Khronos PBR Neutral)
+    output: vec4f,
+    lights: array<Light, 4>,
+    // K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π
+    sh_irr: array<vec4f, 81>,
+    // L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis)
+    sh_rad: array<vec4f, 81>,
+}
+
+struct Object {
+    // x: material (0 diffuse, 1 cooktorrance, 2 paper, 3 dielectric), y: model (0 Beckmann,
+    // 1 GGX), z: shape (0 mesh, 1 sphere), w: 1 if PRT transfer is bound
+    kind: vec4u,
+    kd: vec4f,
+    f0: vec4f,
+    // x: ks, y: m, z: ior, w: first layer of this model's prefiltered cube
+    params: vec4f,
+    // centre, radius (the bounding sphere for meshes)
+    sphere: vec4f,
+}
+
+@group(0) @binding(0) var<uniform> g: Globals;
+@group(0) @binding(1) var spec_cube: texture_2d_array<f32>;
+@group(0) @binding(2) var dfg_lut: texture_2d_array<f32>;
+@group(0) @binding(3) var sky: texture_2d<f32>;
+@group(1) @binding(0) var<uniform> obj: Object;
+@group(1) @binding(1) var<storage, read> transfer: array<f32>;
+
+const PI: f32 = 3.14159265358979;
+// Largest radiance written to the HDR target (below the f16 maximum of the MSAA target).
+const HDR_MAX: f32 = 65000.0;
+
+// reflect, refract and normalize written out, in the same operation order as shade.rs
+// (the built-ins may be evaluated differently, and glass magnifies any difference).
+fn reflect_f(i: vec3f, n: vec3f) -> vec3f {
+    return i - (2.0 * dot(n, i)) * n;
+}
+
+fn refract_f(i: vec3f, n: vec3f, eta: f32) -> vec3f {
+    let d = dot(n, i);
+    let k = 1.0 - eta * eta * (1.0 - d * d);
+    if k < 0.0 {
+        return vec3f(0.0);
+    }
+    return eta * i - (eta * d + sqrt(k)) * n;
+}
+
+fn normalize_f(v: vec3f) -> vec3f {
+    return v / sqrt(dot(v, v));
+}
+
+struct Ray {
+    o: vec3f,
+    d: vec3f,
+}
+
+// glint_trace::camera::Camera::ray
+fn camera_ray(x: f32, y: f32) -> Ray {
+    let c = g.cam;
+    let sx = x / c.params.z * 2.0 - 1.0;
+    let sy = 1.0 - y / c.params.w * 2.0;
+    let aspect = c.params.w / c.params.z;
+    if c.params.x < 0.5 {
+        let o = c.origin.xyz + c.right.xyz * (sx * c.params.y) + c.up.xyz * (sy * c.params.y * aspect);
+        return Ray(o, c.forward.xyz);
+    }
+    let t = c.params.y;
+    let d = c.forward.xyz + c.right.xyz * (sx * t) + c.up.xyz * (sy * t * aspect);
+    return Ray(c.origin.xyz, normalize_f(d));
+}
+
+// Clip coordinates of world point p for the camera above (depth in [0, 1]).
+fn project(p: vec3f) -> vec4f {
+    let c = g.cam;
+    let rel = p - c.origin.xyz;
+    let xc = dot(rel, c.right.xyz);
+    let yc = dot(rel, c.up.xyz);
+    let zc = dot(rel, c.forward.xyz);
+    let aspect = c.params.w / c.params.z;
+    let n = c.clip.x;
+    let f = c.clip.y;
+    if c.params.x < 0.5 {
+        let hw = c.params.y;
+        return vec4f(xc / hw, yc / (hw * aspect), (zc - n) / (f - n), 1.0);
+    }
+    let t = c.params.y;
+    return vec4f(xc / t, yc / (t * aspect), (zc - n) * f / (f - n), zc);
+}
+
+fn to_map(w: vec3f) -> vec3f {
+    return vec3f(dot(g.env_rot0.xyz, w), dot(g.env_rot1.xyz, w), dot(g.env_rot2.xyz, w));
+}
+
+// ---- environment lookups ------------------------------------------------------------
+
+fn sky_texel(x: i32, y: i32) -> vec3f {
+    let w = i32(g.counts2.y);
+    let h = i32(g.counts2.z);
+    let xx = ((x % w) + w) % w;
+    let yy = clamp(y, 0, h - 1);
+    return textureLoad(sky, vec2i(xx, yy), 0).xyz;
+}
+
+// atan of x ∈ [0, 1]: reduced to |a| ≤ tan(π/8) by atan x = π/4 + atan((x−1)/(x+1)),
+// then the Taylor series to a^15 (truncation ≤ tan(π/8)^17/17 ≈ 2e-8 rad). GPU atan2 and
+// acos are allowed errors of many ulp; this one is the same on the GPU and in shade.rs.
+fn atan_unit(x: f32) -> f32 {
+    var a = x;
+    var off = 0.0;
+    if x > 0.41421356 {
+        a = (x - 1.0) / (x + 1.0);
+        off = PI * 0.25;
+    }
+    let a2 = a * a;
+    let p = ((((((((-1.0 / 15.0) * a2 + 1.0 / 13.0) * a2 - 1.0 / 11.0) * a2 + 1.0 / 9.0) * a2 - 1.0 / 7.0) * a2 + 1.0 / 5.0) * a2 - 1.0 / 3.0) * a2 + 1.0);
+    return off + a * p;
+}
+
+// atan2(y, x) in (−π, π] from atan_unit.
+fn atan2_precise(y: f32, x: f32) -> f32 {
+    let ax = abs(x);
+    let ay = abs(y);
+    if ax == 0.0 && ay == 0.0 {
+        return 0.0;
+    }
+    var r: f32;
+    if ay <= ax {
+        r = atan_unit(ay / ax);
+    } else {
+        r = PI * 0.5 - atan_unit(ax / ay);
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 {
+        r = -r;
+    }
+    return r;
+}
+
+// The full-resolution lat-long map, bilinear between texel centres (periodic in u,
+// clamped in v), rows at v = (j + 0.5)/H (centre) or j/(H − 1) (poles).
+fn env_radiance(world_dir: vec3f) -> vec3f {
+    let d = normalize_f(to_map(world_dir));
+    let w = f32(g.counts2.y);
+    let h = f32(g.counts2.z);
+    let theta = atan2_precise(sqrt(d.x * d.x + d.z * d.z), d.y);
+    var phi = atan2_precise(d.x, -d.z);
+    if phi < 0.0 {
+        phi = phi + 2.0 * PI;
+    }
+    let x = phi / (2.0 * PI) * w - 0.5;
+    var y: f32;
+    if g.counts2.w == 0u {
+        y = theta / PI * h - 0.5;
+    } else {
+        y = theta / PI * (h - 1.0);
+    }
+    let x0 = floor(x);
+    let y0 = floor(y);
+    let fx = x - x0;
+    let fy = y - y0;
+    let xi = i32(x0);
+    let yi = i32(y0);
+    let top = mix(sky_texel(xi, yi), sky_texel(xi + 1, yi), fx);
+    let bot = mix(sky_texel(xi, yi + 1), sky_texel(xi + 1, yi + 1), fx);
+    return mix(top, bot, fy);
+}
+
+struct FaceSt {
+    face: i32,
+    s: f32,
+    t: f32,
+}
+
+// glint_core::envmap::cube::face_st_f32 (OpenGL major-axis rule).
+fn face_st(d: vec3f) -> FaceSt {
+    let a = abs(d);
+    var face: i32;
+    var sc: f32;
+    var tc: f32;
+    var ma: f32;
+    if a.x >= a.y && a.x >= a.z {
+        ma = a.x;
+        if d.x > 0.0 { face = 0; sc = -d.z; tc = -d.y; } else { face = 1; sc = d.z; tc = -d.y; }
+    } else if a.y >= a.z {
+        ma = a.y;
+        if d.y > 0.0 { face = 2; sc = d.x; tc = d.z; } else { face = 3; sc = d.x; tc = -d.z; }
+    } else {
+        ma = a.z;
+        if d.z > 0.0 { face = 4; sc = d.x; tc = -d.y; } else { face = 5; sc = -d.x; tc = -d.y; }
+    }
+    let inv = 0.5 / ma;
+    return FaceSt(face, sc * inv + 0.5, tc * inv + 0.5);
+}
+
+// Face-plane point of (a, b) ∈ [−1, 1]² (glint_core::envmap::cube::FACE_FRAMES).
+fn face_point(face: i32, a: f32, b: f32) -> vec3f {
+    switch face {
+        case 0: { return vec3f(1.0, -b, -a); }
+        case 1: { return vec3f(-1.0, -b, a); }
+        case 2: { return vec3f(a, 1.0, b); }
+        case 3: { return vec3f(a, -1.0, -b); }
+        case 4: { return vec3f(a, -b, 1.0); }
+        default: { return vec3f(-a, -b, -1.0); }
+    }
+}
+
+// Texel (i, j) of `face` at `level` (faces of size n); a texel outside the face is taken
+// from the face its centre's direction falls on (seamless filtering across edges).
+fn cube_texel(face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> vec3f {
+    if i >= 0 && i < n && j >= 0 && j < n {
+        return textureLoad(spec_cube, vec2i(i, j), base + face, level).xyz;
+    }
+    let nf = f32(n);
+    let a = 2.0 * (f32(i) + 0.5) / nf - 1.0;
+    let b = 2.0 * (f32(j) + 0.5) / nf - 1.0;
+    let q = face_st(face_point(face, a, b));
+    let ii = clamp(i32(floor(q.s * nf)), 0, n - 1);
+    let jj = clamp(i32(floor(q.t * nf)), 0, n - 1);
+    return textureLoad(spec_cube, vec2i(ii, jj), base + q.face, level).xyz;
+}
+
+fn cube_bilinear(d: vec3f, level: i32, base: i32) -> vec3f {
+    let n = max(1, i32(g.counts.z) >> u32(level));
+    let q = face_st(d);
+    let x = q.s * f32(n) - 0.5;
+    let y = q.t * f32(n) - 0.5;
+    let x0 = floor(x);
+    let y0 = floor(y);
+    let fx = x - x0;
+    let fy = y - y0;
+    let xi = i32(x0);
+    let yi = i32(y0);
+    let top = mix(cube_texel(q.face, xi, yi, n, level, base), cube_texel(q.face, xi + 1, yi, n, level, base), fx);
+    let bot = mix(cube_texel(q.face, xi, yi + 1, n, level, base), cube_texel(q.face, xi + 1, yi + 1, n, level, base), fx);
+    return mix(top, bot, fy);
+}
+
+// Prefiltered radiance for roughness r (level k holds r = k/(levels − 1)), trilinear.
+fn prefiltered(world_dir: vec3f, r: f32, base: i32) -> vec3f {
+    let d = to_map(world_dir);
+    let last = f32(g.counts.y - 1u);
+    let lod = clamp(r * last, 0.0, last);
+    let l0 = floor(lod);
+    let t = lod - l0;
+    let a = cube_bilinear(d, i32(l0), base);
+    if t == 0.0 {
+        return a;
+    }
+    return mix(a, cube_bilinear(d, i32(l0) + 1, base), t);
+}
+
+// DFG table (A, B, E_ss) at (μ = n·v, r): texel (i, j) holds μ = i/(N−1), r = j/(N−1).
+fn dfg(mu: f32, r: f32, model: u32) -> vec3f {
+    let n = i32(g.counts2.x);
+    let last = f32(n - 1);
+    let x = clamp(mu, 0.0, 1.0) * last;
+    let y = clamp(r, 0.0, 1.0) * last;
+    let x0 = min(i32(floor(x)), n - 2);
+    let y0 = min(i32(floor(y)), n - 2);
+    let fx = x - f32(x0);
+    let fy = y - f32(y0);
+    let layer = i32(model);
+    let top = mix(textureLoad(dfg_lut, vec2i(x0, y0), layer, 0).xyz, textureLoad(dfg_lut, vec2i(x0 + 1, y0), layer, 0).xyz, fx);
+    let bot = mix(textureLoad(dfg_lut, vec2i(x0, y0 + 1), layer, 0).xyz, textureLoad(dfg_lut, vec2i(x0 + 1, y0 + 1), layer, 0).xyz, fx);
+    return mix(top, bot, fy);
+}
+
+// Σ_lm c_lm P̄_lm(d): the SH sum with the normalisation folded into c (glint_core::sh::basis
+// recurrence: Q_l^m(z) in l, (x + iy)^m for the azimuth).
+fn sh_sum_irr(d: vec3f, order: u32) -> vec3f {
+    var acc = vec3f(0.0);
+    var cm = 1.0;
+    var sm = 0.0;
+    var pmm = 1.0;
+    for (var m = 0u; m <= order; m = m + 1u) {
+        if m > 0u {
+            pmm = pmm * f32(2u * m - 1u);
+            let c = cm * d.x - sm * d.y;
+            let s = sm * d.x + cm * d.y;
+            cm = c;
+            sm = s;
+        }
+        var p_prev = 0.0;
+        var p = pmm;
+        for (var l = m; l <= order; l = l + 1u) {
+            if l == m + 1u {
+                p_prev = p;
+                p = d.z * f32(2u * m + 1u) * pmm;
+            } else if l > m + 1u {
+                let next = (f32(2u * l - 1u) * d.z * p - f32(l + m - 1u) * p_prev) / f32(l - m);
+                p_prev = p;
+                p = next;
+            }
+            let i = l * l + l;
+            if m == 0u {
+                acc = acc + g.sh_irr[i].xyz * p;
+            } else {
+                acc = acc + g.sh_irr[i + m].xyz * (p * cm) + g.sh_irr[i - m].xyz * (p * sm);
+            }
+        }
+    }
+    return acc;
+}
+
+// ---- BRDF terms (glint_core::brdf::microfacet) --------------------------------------
+
+fn schlick(f0: vec3f, v_h: f32) -> vec3f {
+    let fc = pow(1.0 - clamp(v_h, 0.0, 1.0), 5.0);
+    return f0 + (vec3f(1.0) - f0) * fc;
+}
+
+// Beckmann D = exp(−tan²θ_h/m²)/(π m² cos⁴θ_h); GGX D = α²/(π (cos²θ_h(α²−1)+1)²).
+fn distribution(model: u32, n_h: f32, m: f32) -> f32 {
+    if n_h <= 0.0 {
+        return 0.0;
+    }
+    let c2 = n_h * n_h;
+    let m2 = m * m;
+    if model == 0u {
+        let tan2 = (1.0 - c2) / c2;
+        return exp(-tan2 / m2) / (PI * m2 * c2 * c2);
+    }
+    let k = c2 * (m2 - 1.0) + 1.0;
+    return m2 / (PI * k * k);
+}
+
+// G · 1/(4 (n·l)(n·v)): Cook–Torrance V-cavity (Beckmann) or height-correlated Smith (GGX).
+fn visibility(model: u32, n_h: f32, n_v: f32, n_l: f32, v_h: f32, m: f32) -> f32 {
+    if model == 0u {
+        let gg = min(1.0, min(2.0 * n_h * n_v / v_h, 2.0 * n_h * n_l / v_h));
+        return gg / (4.0 * n_l * n_v);
+    }
+    let a2 = m * m;
+    let lv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
+    let ll = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
+    return 0.5 / (lv + ll);
+}
+
+// Exact unpolarised Fresnel reflectance for relative index eta = n_t/n_i at cos θ_i.
+fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
+    let c = clamp(cos_i, 0.0, 1.0);
+    let s2 = (1.0 - c * c) / (eta * eta);
+    if s2 >= 1.0 {
+        return 1.0;
+    }
+    let ct = sqrt(1.0 - s2);
+    let rs = (c - eta * ct) / (c + eta * ct);
+    let rp = (eta * c - ct) / (eta * c + ct);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// ---- shading ------------------------------------------------------------------------
+
+// Smooth glass sphere (centre c, radius r) hit at p from direction d: Fresnel reflection
+// plus the exact refracted path through both interfaces; inside a sphere every internal
+// hit has the same angle, so each internal bounce k adds (1−F)² F^k L(out_k).
+fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
+    let n = (p - c) / radius;
+    let cos_i = -dot(d, n);
+    let f = fresnel_dielectric(cos_i, ior);
+    var color = f * env_radiance(reflect_f(d, n));
+    var t_dir = refract_f(d, n, 1.0 / ior);
+    var q = p;
+    var thr = 1.0 - f;
+    for (var k = 0u; k < g.flags.z; k = k + 1u) {
+        let t = -2.0 * dot(q - c, t_dir);
+        q = q + t * t_dir;
+        let n_in = (q - c) / radius;
+        let cos_t = dot(t_dir, n_in);
+        let f2 = fresnel_dielectric(cos_t, 1.0 / ior);
+        let out = refract_f(t_dir, -n_in, ior);
+        if f2 < 1.0 {
+            color = color + thr * (1.0 - f2) * env_radiance(out);
+        }
+        thr = thr * f2;
+        t_dir = reflect_f(t_dir, -n_in);
+    }
+    return color;
+}
+
+// Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
+// PRT diffuse Σ T_i L_i when obj.kind.w = 1.
+fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
+    let kind = obj.kind.x;
+    let model = obj.kind.y;
+    if kind == 3u {
+        if obj.kind.z == 1u {
+            return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.params.z);
+        }
+        // Mesh glass (approximation, docs/realtime.md): refraction at the surface, exit
+        // through the object's bounding sphere.
+        let n = n_in;
+        let cos_i = clamp(-dot(d, n), 0.0, 1.0);
+        let f = fresnel_dielectric(cos_i, obj.params.z);
+        var color = f * env_radiance(reflect_f(d, n));
+        let t_dir = refract_f(d, n, 1.0 / obj.params.z);
+        let c = obj.sphere.xyz;
+        let oc = p - c;
+        let b = dot(oc, t_dir);
+        let cc = dot(oc, oc) - obj.sphere.w * obj.sphere.w;
+        let t = -b + sqrt(max(b * b - cc, 0.0));
+        let q = p + t * t_dir;
+        let n_out = normalize_f(q - c);
+        let f2 = fresnel_dielectric(dot(t_dir, n_out), 1.0 / obj.params.z);
+        if f2 < 1.0 {
+            color = color + (1.0 - f) * (1.0 - f2) * env_radiance(refract_f(t_dir, -n_out, obj.params.z));
+        }
+        return color;
+    }
+    let n = n_in;
+    let v = -d;
+    let n_v = clamp(dot(n, v), 1e-4, 1.0);
+    var kd = vec3f(0.0);
+    var ks = 0.0;
+    if kind == 0u {
+        kd = obj.kd.xyz;
+    } else if kind == 1u {
+        ks = 1.0;
+    } else {
+        kd = obj.kd.xyz;
+        ks = obj.params.x;
+    }
+    let m = obj.params.y;
+    let f0 = obj.f0.xyz;
+    var color = kd * g.ambient.xyz;
+    if (g.flags.x & 1u) != 0u {
+        if obj.kind.w == 1u {
+            color = color + kd / PI * max(e_prt, vec3f(0.0));
+        } else {
+            color = color + kd * max(sh_sum_irr(n, g.counts.x), vec3f(0.0));
+        }
+    }
+    if ks > 0.0 && (g.flags.x & 2u) != 0u {
+        let r = reflect_f(d, n);
+        let pre = prefiltered(r, m, i32(obj.params.w));
+        let ab = dfg(n_v, m, model);
+        var spec = pre * (f0 * ab.x + vec3f(ab.y));
+        if (g.flags.x & 8u) != 0u {
+            spec = spec * (vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0));
+        }
+        color = color + ks * spec;
+    }
+    for (var i = 0u; i < g.counts.w; i = i + 1u) {
+        let lp = g.lights[i].position.xyz - p;
+        let r2 = dot(lp, lp);
+        if r2 <= 0.0 {
+            continue;
+        }
+        let l = lp / sqrt(r2);
+        let n_l = dot(n, l);
+        if n_l <= 0.0 {
+            continue;
+        }
+        let h = normalize_f(l + v);
+        let n_h = dot(n, h);
+        let v_h = max(dot(v, h), 1e-6);
+        var f = kd / PI;
+        if ks > 0.0 {
+            f = f + ks * schlick(f0, v_h) * (distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m));
+        }
+        color = color + f * n_l * g.lights[i].intensity.xyz / r2;
+    }
+    return color;
+}
+
+// ---- skybox -------------------------------------------------------------------------
+
+struct SkyOut {
+    @builtin(position) pos: vec4f,
+}
+
+@vertex
+fn vs_sky(@builtin(vertex_index) vi: u32) -> SkyOut {
+    let x = f32(i32(vi & 1u) * 4 - 1);
+    let y = f32(i32(vi >> 1u) * 4 - 1);
+    return SkyOut(vec4f(x, y, 1.0, 1.0));
+}
+
+@fragment
+fn fs_sky(in: SkyOut) -> @location(0) vec4f {
+    if (g.flags.x & 4u) == 0u {
+        return vec4f(0.0, 0.0, 0.0, 1.0);
+    }
+    let ray = camera_ray(in.pos.x, in.pos.y);
+    return vec4f(min(env_radiance(ray.d), vec3f(HDR_MAX)), 1.0);
+}
+
+// ---- meshes -------------------------------------------------------------------------
+
+struct MeshOut {
+    @builtin(position) pos: vec4f,
+    @location(0) world: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) e_prt: vec3f,
+}
+
+@vertex
+fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(vertex_index) vi: u32) -> MeshOut {
+    var e = vec3f(0.0);
+    if obj.kind.w == 1u {
+        let order = g.flags.w;
+        let nc = (order + 1u) * (order + 1u);
+        for (var i = 0u; i < nc; i = i + 1u) {
+            e = e + transfer[vi * nc + i] * g.sh_rad[i].xyz;
+        }
+    }
+    return MeshOut(project(position), position, normal, e);
+}
+
+fn view_dir_to(p: vec3f) -> vec3f {
+    if g.cam.params.x < 0.5 {
+        return g.cam.forward.xyz;
+    }
+    return normalize_f(p - g.cam.origin.xyz);
+}
+
+@fragment
+fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
+    let d = view_dir_to(in.world);
+    var n = normalize_f(in.normal);
+    // Two-sided: the shading normal faces the viewer.
+    if dot(n, d) > 0.0 {
+        n = -n;
+    }
+    return vec4f(min(shade(in.world, n, d, in.e_prt), vec3f(HDR_MAX)), 1.0);
+}
+
+// ---- analytic spheres (ray-cast impostors on their bounding box) ---------------------
+
+struct SphereOut {
+    @builtin(position) pos: vec4f,
+}
+
+@vertex
+fn vs_sphere(@builtin(vertex_index) vi: u32) -> SphereOut {
+    // 36 vertices of a cube around the sphere (12 triangles).
+    var corners = array<vec3f, 8>(
+        vec3f(-1.0, -1.0, -1.0), vec3f(1.0, -1.0, -1.0), vec3f(-1.0, 1.0, -1.0), vec3f(1.0, 1.0, -1.0),
+        vec3f(-1.0, -1.0, 1.0), vec3f(1.0, -1.0, 1.0), vec3f(-1.0, 1.0, 1.0), vec3f(1.0, 1.0, 1.0));
+    var idx = array<u32, 36>(
+        0u, 2u, 1u, 1u, 2u, 3u, 4u, 5u, 6u, 5u, 7u, 6u,
+        0u, 1u, 4u, 1u, 5u, 4u, 2u, 6u, 3u, 3u, 6u, 7u,
+        0u, 4u, 2u, 2u, 4u, 6u, 1u, 3u, 5u, 3u, 7u, 5u);
+    let p = obj.sphere.xyz + corners[idx[vi]] * (obj.sphere.w * 1.05);
+    return SphereOut(project(p));
+}
+
+// Nearest hit distance of the ray (unit direction) with the sphere, or −1. The
+// discriminant is r² − |oc − b d|² (no cancellation of b² against |oc|², Haines et al.,
+// Ray Tracing Gems ch. 7), and the far root from the product of the roots.
+fn hit_sphere(ray: Ray) -> f32 {
+    let oc = ray.o - obj.sphere.xyz;
+    let b = dot(oc, ray.d);
+    let r2 = obj.sphere.w * obj.sphere.w;
+    let f = oc - b * ray.d;
+    let disc = r2 - dot(f, f);
+    if disc < 0.0 {
+        return -1.0;
+    }
+    let c = dot(oc, oc) - r2;
+    var sb = 1.0;
+    if b < 0.0 {
+        sb = -1.0;
+    }
+    let q = -b - sb * sqrt(disc);
+    var t0 = c / q;
+    var t1 = q;
+    if t0 > t1 {
+        let tmp = t0;
+        t0 = t1;
+        t1 = tmp;
+    }
+    if t0 > 0.0 {
+        return t0;
+    }
+    if t1 > 0.0 {
+        return t1;
+    }
+    return -1.0;
+}
+
+struct SphereFrag {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+    @builtin(sample_mask) mask: u32,
+}
+
+// Standard 4× sample positions (Vulkan / D3D), relative to the pixel's top-left corner.
+const SAMPLE_POS = array<vec2f, 4>(vec2f(0.375, 0.125), vec2f(0.875, 0.375), vec2f(0.125, 0.625), vec2f(0.625, 0.875));
+
+@fragment
+fn fs_sphere(in: SphereOut) -> SphereFrag {
+    let corner = floor(in.pos.xy);
+    var ray = camera_ray(in.pos.x, in.pos.y);
+    var t = hit_sphere(ray);
+    var mask = 0xffffffffu;
+    if g.flags.y > 1u {
+        mask = 0u;
+        var first = -1;
+        for (var s = 0; s < 4; s = s + 1) {
+            let sp = corner + SAMPLE_POS[s];
+            if hit_sphere(camera_ray(sp.x, sp.y)) > 0.0 {
+                mask = mask | (1u << u32(s));
+                if first < 0 {
+                    first = s;
+                }
+            }
+        }
+        if t <= 0.0 && first >= 0 {
+            let sp = corner + SAMPLE_POS[first];
+            ray = camera_ray(sp.x, sp.y);
+            t = hit_sphere(ray);
+        }
+    }
+    if t <= 0.0 || mask == 0u {
+        discard;
+    }
+    let p = ray.o + t * ray.d;
+    let n = normalize_f(p - obj.sphere.xyz);
+    let clip = project(p);
+    return SphereFrag(vec4f(min(shade(p, n, ray.d, vec3f(0.0)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+}
+

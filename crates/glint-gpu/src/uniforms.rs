@@ -1,0 +1,293 @@
+//! The uniform blocks of shaders/render.wgsl (std140-compatible, every member 16 bytes)
+//! and how a scene, an environment and the view settings fill them. The CPU port
+//! ([`crate::shade`]) reads the same structs, so both see identical inputs.
+
+use crate::environment::{model_index, Environment};
+use crate::Tonemap;
+use bytemuck::{Pod, Zeroable};
+use glint_core::brdf::shading::PointLight;
+use glint_core::brdf::Material;
+use glint_core::sh::rotate::{rotate, rotation_y};
+use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
+use glint_trace::camera::{Camera, Projection};
+use glint_trace::scene::{Object, Shape};
+
+/// Highest SH order the shader's arrays hold.
+pub const MAX_SH_ORDER: usize = 8;
+/// Point lights the shader takes.
+pub const MAX_LIGHTS: usize = 4;
+const NC: usize = (MAX_SH_ORDER + 1) * (MAX_SH_ORDER + 1);
+
+/// `Camera` of the shader.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CameraU {
+    pub origin: [f32; 4],
+    pub forward: [f32; 4],
+    pub right: [f32; 4],
+    pub up: [f32; 4],
+    pub params: [f32; 4],
+    pub clip: [f32; 4],
+}
+
+/// `Light` of the shader.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct LightU {
+    pub position: [f32; 4],
+    pub intensity: [f32; 4],
+}
+
+/// `Globals` of the shader.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Globals {
+    pub cam: CameraU,
+    pub env_rot: [[f32; 4]; 3],
+    pub ambient: [f32; 4],
+    pub counts: [u32; 4],
+    pub counts2: [u32; 4],
+    pub flags: [u32; 4],
+    pub output: [f32; 4],
+    pub lights: [LightU; MAX_LIGHTS],
+    pub sh_irr: [[f32; 4]; NC],
+    pub sh_rad: [[f32; 4]; NC],
+}
+
+/// `Object` of the shader, padded to the 256-byte dynamic-offset alignment.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct ObjectU {
+    pub kind: [u32; 4],
+    pub kd: [f32; 4],
+    pub f0: [f32; 4],
+    pub params: [f32; 4],
+    pub sphere: [f32; 4],
+    pub pad: [[f32; 4]; 11],
+}
+
+/// Flag bits of `flags.x`.
+pub const FLAG_DIFFUSE: u32 = 1;
+pub const FLAG_SPECULAR: u32 = 2;
+pub const FLAG_SKYBOX: u32 = 4;
+pub const FLAG_MULTISCATTER: u32 = 8;
+
+/// Run-time view settings (what the viewer's panel changes).
+#[derive(Clone, Debug)]
+pub struct View {
+    pub camera: Camera,
+    /// Environment rotation about +Y (world = R_y · map), degrees.
+    pub env_rotation_deg: f64,
+    /// Exposure in stops (scale 2^EV) of both outputs.
+    pub exposure_ev: f32,
+    pub tonemap: Tonemap,
+    pub diffuse: bool,
+    pub specular: bool,
+    pub skybox: bool,
+    pub multiscatter: bool,
+    /// Use PRT transfer where an object has it (else SH irradiance).
+    pub prt: bool,
+    /// Internal bounces followed in glass spheres.
+    pub glass_bounces: u32,
+    /// Ambient radiance I_a of the paper's ambient term.
+    pub ambient: [f32; 3],
+    pub lights: Vec<PointLight>,
+    /// MSAA samples: 1 or 4.
+    pub msaa: u32,
+}
+
+impl View {
+    /// Defaults for `camera`: SH diffuse, specular, skybox, compensation on, no ambient,
+    /// no point lights, ACES, 4× MSAA.
+    pub fn new(camera: Camera) -> View {
+        View {
+            camera,
+            env_rotation_deg: 0.0,
+            exposure_ev: 0.0,
+            tonemap: Tonemap::Aces,
+            diffuse: true,
+            specular: true,
+            skybox: true,
+            multiscatter: true,
+            prt: true,
+            glass_bounces: 4,
+            ambient: [0.0; 3],
+            lights: vec![],
+            msaa: 4,
+        }
+    }
+}
+
+fn v4(v: glam::DVec3, w: f32) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, w]
+}
+
+/// The camera block; `far` bounds the scene's depth range.
+pub fn camera_block(c: &Camera, far: f32) -> CameraU {
+    let (kind, p) = match c.kind {
+        Projection::Orthographic { half_width } => (0.0, half_width as f32),
+        Projection::Perspective { fov_deg } => (1.0, (fov_deg.to_radians() * 0.5).tan() as f32),
+    };
+    CameraU {
+        origin: v4(c.origin, 1.0),
+        forward: v4(c.forward, 0.0),
+        right: v4(c.right, 0.0),
+        up: v4(c.up, 0.0),
+        params: [kind, p, c.width as f32, c.height as f32],
+        clip: [1e-3, far.max(1.0), 0.0, 0.0],
+    }
+}
+
+/// SH radiance of the environment in the world frame for rotation `deg` about +Y.
+pub fn world_sh(env: &Environment, deg: f64) -> ShCoeffs {
+    rotate(&env.sh, rotation_y(deg))
+}
+
+/// Fills the globals. `sh_world` is [`world_sh`] (rotated once per frame on the CPU, cost
+/// independent of the map size); `prt_order` the order of the bound transfers.
+pub fn globals(
+    view: &View,
+    env: &Environment,
+    sh_world: &ShCoeffs,
+    prt_order: usize,
+    far: f32,
+) -> Globals {
+    let mut g = Globals::zeroed();
+    g.cam = camera_block(&view.camera, far);
+    let r = rotation_y(view.env_rotation_deg);
+    // M = R⁻¹ = Rᵀ: row i of M is column i of R.
+    for i in 0..3 {
+        g.env_rot[i] = [r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, 0.0];
+    }
+    g.ambient = [view.ambient[0], view.ambient[1], view.ambient[2], 0.0];
+    let order = sh_world.order.min(MAX_SH_ORDER);
+    let nl = view.lights.len().min(MAX_LIGHTS);
+    g.counts = [
+        order as u32,
+        env.levels() as u32,
+        env.cube_size() as u32,
+        nl as u32,
+    ];
+    g.counts2 = [
+        env.dfg[0].size as u32,
+        env.latlong.width as u32,
+        env.latlong.height as u32,
+        match env.rows {
+            glint_core::envmap::LatLongRows::Centre => 0,
+            glint_core::envmap::LatLongRows::Poles => 1,
+        },
+    ];
+    let mut flags = 0;
+    for (on, bit) in [
+        (view.diffuse, FLAG_DIFFUSE),
+        (view.specular, FLAG_SPECULAR),
+        (view.skybox, FLAG_SKYBOX),
+        (view.multiscatter, FLAG_MULTISCATTER),
+    ] {
+        if on {
+            flags |= bit;
+        }
+    }
+    g.flags = [flags, view.msaa, view.glass_bounces, prt_order as u32];
+    g.output = [2f32.powf(view.exposure_ev), view.tonemap.code(), 0.0, 0.0];
+    for (i, l) in view.lights.iter().take(nl).enumerate() {
+        g.lights[i] = LightU {
+            position: v4(l.position, 1.0),
+            intensity: [
+                l.intensity[0] as f32,
+                l.intensity[1] as f32,
+                l.intensity[2] as f32,
+                0.0,
+            ],
+        };
+    }
+    let k = basis::normalisation(order);
+    for l in 0..=order {
+        let a = cosine_lobe(l) / std::f64::consts::PI;
+        for i in l * l..(l + 1) * (l + 1) {
+            let c = sh_world.coeffs[i];
+            g.sh_irr[i] = [
+                (k[i] * a * c[0]) as f32,
+                (k[i] * a * c[1]) as f32,
+                (k[i] * a * c[2]) as f32,
+                0.0,
+            ];
+        }
+    }
+    for i in 0..basis::num_coeffs(prt_order.min(sh_world.order)) {
+        let c = sh_world.coeffs[i];
+        g.sh_rad[i] = [c[0] as f32, c[1] as f32, c[2] as f32, 0.0];
+    }
+    g
+}
+
+/// Bounding sphere (centre, radius) of an object.
+pub fn bounding_sphere(o: &Object) -> [f32; 4] {
+    match &o.shape {
+        Shape::Sphere(s) => [
+            s.center[0] as f32,
+            s.center[1] as f32,
+            s.center[2] as f32,
+            s.radius as f32,
+        ],
+        Shape::Mesh { mesh, .. } => {
+            let mut lo = [f32::INFINITY; 3];
+            let mut hi = [f32::NEG_INFINITY; 3];
+            for p in &mesh.positions {
+                for c in 0..3 {
+                    lo[c] = lo[c].min(p[c]);
+                    hi[c] = hi[c].max(p[c]);
+                }
+            }
+            let c = [0, 1, 2].map(|i| 0.5 * (lo[i] + hi[i]));
+            let r = mesh
+                .positions
+                .iter()
+                .map(|p| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt())
+                .fold(0.0f32, f32::max);
+            [c[0], c[1], c[2], r]
+        }
+    }
+}
+
+fn rgb4(c: [f64; 3]) -> [f32; 4] {
+    [c[0] as f32, c[1] as f32, c[2] as f32, 0.0]
+}
+
+/// The object block of `o`; `has_prt` when a transfer is bound for it.
+pub fn object_block(o: &Object, env: &Environment, has_prt: bool) -> ObjectU {
+    let mut u = ObjectU::zeroed();
+    let shape = matches!(o.shape, Shape::Sphere(_)) as u32;
+    let (kind, model, kd, f0, ks, m, ior) = match o.material {
+        Material::Diffuse { albedo } => (0, None, albedo, [0.0; 3], 0.0, 1.0, 1.5),
+        Material::CookTorrance { m, f0, model } => (1, Some(model), [0.0; 3], f0, 1.0, m, 1.5),
+        Material::Paper {
+            kd,
+            ks,
+            m,
+            f0,
+            model,
+        } => (2, Some(model), kd, f0, ks, m, 1.5),
+        Material::Dielectric { ior } => (3, None, [0.0; 3], [0.0; 3], 0.0, 0.0, ior),
+    };
+    let model = model.unwrap_or_default();
+    u.kind = [kind, model_index(model) as u32, shape, has_prt as u32];
+    u.kd = rgb4(kd);
+    u.f0 = rgb4(f0);
+    u.params = [ks as f32, m as f32, ior as f32, env.layer_base(model) as f32];
+    u.sphere = bounding_sphere(o);
+    u
+}
+
+/// Depth range covering every object seen from `camera`.
+pub fn far_plane(objects: &[Object], camera: &Camera) -> f32 {
+    let o = camera.origin.as_vec3();
+    objects
+        .iter()
+        .map(|ob| {
+            let s = bounding_sphere(ob);
+            (glam::Vec3::new(s[0], s[1], s[2]) - o).length() + 2.0 * s[3]
+        })
+        .fold(10.0f32, f32::max)
+        * 1.5
+}

@@ -1,0 +1,77 @@
+//! CPU/GPU agreement: the Rust port of the real-time shading (glint_gpu::shade) and the
+//! wgpu render of the same sphere scenes agree per pixel. Linear output, 1× MSAA, f32
+//! target. Tolerance: 1e-3 relative — f32 arithmetic in both (about 1e-6 relative per
+//! operation) plus the GPU's transcendental functions (Vulkan allows a few ulp for exp,
+//! pow, sqrt; acos/atan2 a few 1e-6 absolute), far inside 1e-3 except where a lookup lands
+//! on a different side of a texel boundary — which bilinear filtering makes continuous.
+//! The map is the bundled one clamped to 64: the sun (≈ 5000 next to ≈ 1) would turn a
+//! direction rounding difference of 1e-6 texel into a 1e-2 relative change through the
+//! glass ball's refraction chain — a property of the input, not of the shading code.
+
+mod common;
+use common::*;
+use glint_core::envmap::LatLongRows;
+use glint_core::brdf::shading::PointLight;
+use glint_gpu::renderer::Renderer;
+use glint_gpu::shade::{Shader, Textures};
+use glint_gpu::uniforms::View;
+
+fn compare(name: &str, gpu_img: &[[f32; 3]], cpu_img: &[[f32; 3]]) -> (f64, usize) {
+    let mut worst = 0.0f64;
+    let mut bad = 0;
+    for (a, b) in gpu_img.iter().zip(cpu_img) {
+        for c in 0..3 {
+            let (a, b) = (a[c] as f64, b[c] as f64);
+            let rel = (a - b).abs() / b.abs().max(1e-3);
+            if rel > 1e-3 {
+                bad += 1;
+            }
+            worst = worst.max(rel);
+        }
+    }
+    eprintln!("{name}: worst relative difference {worst:.3e}, {bad} channels above 1e-3");
+    (worst, bad)
+}
+
+fn check(camera: glint_trace::camera::Camera, rotation: f64, lights: bool, name: &str) {
+    let Some(gpu) = gpu() else { return };
+    let mut map = bundled_env(LatLongRows::Poles);
+    for img in map.images_mut() {
+        for p in &mut img.pixels {
+            *p = p.map(|v| v.min(64.0));
+        }
+    }
+    let env = small_env(&map);
+    let objects = four_spheres();
+    let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
+    let mut view = View::new(camera);
+    view.env_rotation_deg = rotation;
+    view.ambient = [0.05, 0.05, 0.05];
+    if lights {
+        view.lights = vec![PointLight {
+            position: glam::DVec3::new(2.0, 3.0, 3.0),
+            intensity: [20.0, 18.0, 15.0],
+        }];
+    }
+    let gpu_img = r.render_linear(&gpu, &view).unwrap();
+    let g = r.last_globals.unwrap();
+    let tex = Textures::new(r.environment());
+    let cpu_img = Shader { g: &g, tex: &tex }.render_spheres(r.object_blocks());
+    let (_, bad) = compare(name, &gpu_img, &cpu_img);
+    assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
+}
+
+#[test]
+fn orthographic_spheres_agree() {
+    check(ortho(160, 160), 0.0, false, "orthographic");
+}
+
+#[test]
+fn perspective_rotated_lit_spheres_agree() {
+    check(perspective(200, 150), 70.0, true, "perspective, rotated 70°, point light");
+}
+
+#[test]
+fn orthographic_rotated_spheres_agree() {
+    check(ortho(160, 160), 70.0, false, "orthographic, rotated 70°");
+}

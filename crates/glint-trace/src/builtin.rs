@@ -1,0 +1,151 @@
+//! The built-in scenes of the paper (Xu & Fu 2015, fig. 5–7): a polished-metal Newell
+//! teapot (`paper-teapot`), glass balls of several sizes (`paper-glass`), and both together
+//! (`paper`, the default of `glint render` and `glint view`). The teapot is the paper's
+//! preset tessellation (teapot::PAPER_TESSELLATION, ≥ 42739 vertices), centred, largest
+//! extent 2, resting with its base at y = −0.49; the balls rest on the same (invisible)
+//! floor. Cameras are perspective, +Y up, 40° horizontal field of view.
+
+use crate::bvh::Bvh;
+use crate::camera::{Camera, Projection};
+use crate::envlight::EnvLight;
+use crate::mesh::{Mesh, Sphere};
+use crate::scene::{Object, Scene, Shape};
+use crate::teapot::{teapot, PAPER_TESSELLATION};
+use crate::{Error, Result};
+use glam::DVec3;
+use glint_core::brdf::microfacet::Distribution;
+use glint_core::brdf::Material;
+use glint_core::envmap::EnvMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Names of the built-in scenes.
+pub const BUILTIN_SCENES: [&str; 3] = ["paper", "paper-teapot", "paper-glass"];
+
+/// The polished metal of the teapot (paper model: a little diffuse, a sharp silver lobe).
+pub fn teapot_material() -> Material {
+    Material::Paper {
+        kd: [0.08, 0.08, 0.08],
+        ks: 1.0,
+        m: 0.08,
+        f0: [0.95, 0.93, 0.88],
+        model: Distribution::Beckmann,
+    }
+}
+
+/// Glass of the balls.
+pub fn glass_material() -> Material {
+    Material::Dielectric { ior: 1.5 }
+}
+
+/// y of the floor the objects rest on.
+const FLOOR: f64 = -0.49;
+
+fn teapot_object(offset: [f32; 3]) -> Object {
+    let mut mesh: Mesh = teapot(PAPER_TESSELLATION);
+    // Rest the base on the floor, then move.
+    let ymin = mesh
+        .positions
+        .iter()
+        .map(|p| p[1])
+        .fold(f32::INFINITY, f32::min);
+    for p in &mut mesh.positions {
+        p[0] += offset[0];
+        p[1] += offset[1] + FLOOR as f32 - ymin;
+        p[2] += offset[2];
+    }
+    let bvh = Bvh::build(&mesh);
+    Object {
+        shape: Shape::Mesh {
+            mesh: Arc::new(mesh),
+            bvh: Arc::new(bvh),
+        },
+        material: teapot_material(),
+    }
+}
+
+fn ball(x: f64, z: f64, radius: f64) -> Object {
+    Object {
+        shape: Shape::Sphere(Sphere {
+            center: [x, FLOOR + radius, z],
+            radius,
+        }),
+        material: glass_material(),
+    }
+}
+
+/// True if `name` is a built-in scene.
+pub fn is_builtin(name: &str) -> bool {
+    BUILTIN_SCENES.contains(&name)
+}
+
+/// Builds built-in scene `name` at `width`×`height` under `env` (rotated by
+/// `rotation_deg` about +Y); `env_path` is recorded for messages.
+pub fn builtin_scene(
+    name: &str,
+    env: EnvMap,
+    env_path: PathBuf,
+    rotation_deg: f64,
+    width: usize,
+    height: usize,
+) -> Result<Scene> {
+    let (objects, origin, target) = match name {
+        "paper-teapot" => (
+            vec![teapot_object([0.0, 0.0, 0.0])],
+            DVec3::new(0.0, 0.9, 3.6),
+            DVec3::new(0.0, -0.05, 0.0),
+        ),
+        "paper-glass" => (
+            vec![
+                ball(-0.75, 0.0, 0.5),
+                ball(0.45, -0.2, 0.38),
+                ball(1.15, 0.55, 0.25),
+                ball(-0.05, 0.75, 0.16),
+            ],
+            DVec3::new(0.0, 0.9, 3.6),
+            DVec3::new(0.1, -0.1, 0.1),
+        ),
+        "paper" => (
+            vec![
+                teapot_object([-0.55, 0.0, -0.2]),
+                ball(0.95, -0.1, 0.42),
+                ball(0.55, 0.75, 0.24),
+                ball(1.45, 0.7, 0.16),
+            ],
+            DVec3::new(0.15, 1.0, 4.4),
+            DVec3::new(0.2, -0.1, 0.1),
+        ),
+        other => {
+            return Err(Error::Invalid(format!(
+                "unknown scene '{other}' (built-in scenes: {}; or a scene JSON file)",
+                BUILTIN_SCENES.join(", ")
+            )))
+        }
+    };
+    if width == 0 || height == 0 || width > 16384 || height > 16384 {
+        return Err(Error::Invalid(
+            "image width and height must be in 1..=16384".into(),
+        ));
+    }
+    let camera = Camera::look_at(
+        origin,
+        target,
+        DVec3::Y,
+        Projection::Perspective { fov_deg: 40.0 },
+        width,
+        height,
+    );
+    let rows = env.rows();
+    Ok(Scene {
+        name: name.to_string(),
+        env: EnvLight::new(env, rotation_deg)?,
+        env_path,
+        env_rows: rows,
+        env_rotation_deg: rotation_deg,
+        objects,
+        camera,
+        max_depth: 16,
+        spp: 64,
+        reference: None,
+    })
+}
