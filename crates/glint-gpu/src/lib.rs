@@ -8,6 +8,7 @@
 //! kept in step with shaders/render.wgsl by the `cpu_gpu_agreement` test.
 //! Conventions: docs/conventions.md; the model and its approximations: docs/realtime.md.
 
+pub mod bake;
 pub mod context;
 pub mod environment;
 pub mod renderer;

@@ -72,6 +72,10 @@ pub struct BakeArgs {
     /// Lat-long row placement.
     #[arg(long, value_enum, default_value = "centre")]
     pub latlong_rows: RowsArg,
+    /// Run the SH projection and the specular prefilter as GPU compute passes (wgpu; any
+    /// adapter, Mesa's software Vulkan included).
+    #[arg(long)]
+    pub gpu: bool,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -166,8 +170,18 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
     let dist = model(args.model);
     let pb = progress::spinner(quiet);
     pb.set_message("SH projection and error report");
+    let gpu = if args.gpu {
+        let g = glint_gpu::Gpu::new()?;
+        let b = glint_gpu::bake::GpuBaker::new(&g);
+        Some((g, b))
+    } else {
+        None
+    };
     let t = Instant::now();
-    let sh = sh::project(env, 2);
+    let sh = match &gpu {
+        Some((g, b)) => b.project_sh(g, env, 2)?,
+        None => sh::project(env, 2),
+    };
     let sh_ms = ms(t);
     let t = Instant::now();
     let sh_irradiance = sh.to_irradiance();
@@ -186,14 +200,22 @@ pub fn compute(args: &BakeArgs, env: &EnvMap, quiet: bool) -> Result<Bundle> {
         .exp2() as usize;
     let source = CubeMips::from_env(env, density.max(args.size).min(2048))?;
     let source_ms = ms(t);
-    let (specular, roughness) = prefilter(
-        &source,
-        PrefilterParams {
-            size: args.size,
-            samples: args.samples,
-            distribution: dist,
-        },
-    )?;
+    let params = PrefilterParams {
+        size: args.size,
+        samples: args.samples,
+        distribution: dist,
+    };
+    let (specular, roughness) = match &gpu {
+        Some((g, b)) => {
+            let cube = b.prefilter(g, &source, params)?;
+            let levels = cube.levels.len();
+            let r = (0..levels)
+                .map(|k| glint_core::ibl::prefilter::roughness_for_level(k, levels))
+                .collect();
+            (cube, r)
+        }
+        None => prefilter(&source, params)?,
+    };
     let specular_ms = ms(t);
     pb.set_message("DFG table");
     let t = Instant::now();
@@ -411,6 +433,7 @@ pub fn bench_args(input: &Path) -> BakeArgs {
         previews: false,
         layout: None,
         latlong_rows: RowsArg::Centre,
+        gpu: false,
         quiet: true,
     }
 }

@@ -8,6 +8,7 @@ mod bench;
 mod convert;
 mod progress;
 mod prt;
+mod render;
 mod sh;
 mod trace;
 
@@ -36,6 +37,8 @@ enum Command {
     Convert(convert::ConvertArgs),
     /// Bake per-vertex PRT transfer vectors of a diffuse mesh.
     Prt(prt::PrtArgs),
+    /// Render a scene with the real-time GPU renderer (headless) to PNG or EXR.
+    Render(render::RenderArgs),
     /// Path-trace a scene (a scene file or one case of a cases.json) to EXR.
     Trace(trace::TraceArgs),
     /// Compare two EXR images (bias, relative errors, RMSE, PSNR, z-scores).
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Bake(a) => bake::run(a),
         Command::Convert(a) => convert::run(a),
         Command::Prt(a) => prt::run(a),
+        Command::Render(a) => render::run(a),
         Command::Trace(a) => trace::run_trace(a),
         Command::Compare(a) => trace::run_compare(a),
         Command::Validate(a) => trace::run_validate(a),

@@ -287,6 +287,27 @@ fn prefilter_texel(src: &FastCube, samples: &[FastSample], n: [f64; 3]) -> [f32;
     [acc.x, acc.y, acc.z]
 }
 
+/// The lobe samples of level `k` of a `levels`-level chain in the inner-loop form the CPU
+/// prefilter uses (for GPU ports): local direction (n = +Z), weight (n·l), source level
+/// ⌊lod⌋ and the blend towards the next level. Empty for level 0 (the mirror level).
+pub fn level_samples(
+    k: usize,
+    levels: usize,
+    params: PrefilterParams,
+    source: &CubeMips,
+) -> Vec<([f32; 3], f32, usize, f32)> {
+    if k == 0 {
+        return vec![];
+    }
+    let r = roughness_for_level(k, levels);
+    let src_levels = source.levels.len();
+    let samples = lobe_samples(r, params.samples, params.distribution, source.size(), src_levels);
+    fast_samples(&samples, src_levels)
+        .into_iter()
+        .map(|s| (s.l, s.weight, s.level, s.frac))
+        .collect()
+}
+
 /// The prefiltered specular cube of `source` (a cube with mips of the environment) and the
 /// roughness of each level.
 pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips, Vec<f64>)> {

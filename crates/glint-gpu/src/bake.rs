@@ -1,0 +1,403 @@
+//! GPU baking (`glint bake --gpu`, `glint render --gpu-bake`): the SH projection and the
+//! specular prefilter as wgpu compute passes (shaders/bake.wgsl), so that a changing map
+//! (a video frame) can be re-lit every frame. Same quadrature as the CPU code:
+//! - SH: one invocation per lat-long row sums L·Y(d)·ω over the row's texel centres in f32;
+//!   the H row moments are added in f64 on the CPU (deterministic order);
+//! - prefilter: glint-core's lobe samples (Hammersley half vectors, filtered importance
+//!   sampling lods) and its clamp-to-edge trilinear taps of the source mips. Level 0 (the
+//!   mirror level) is the source resampled, as on the CPU.
+//!
+//! The source cube and its mips are built on the CPU (a resample, linear in the texels).
+
+use crate::environment::{lat_long, EnvOptions, Environment};
+use crate::{Error, Gpu, Result};
+use glint_core::brdf::microfacet::Distribution;
+use glint_core::envmap::{latlong, EnvMap};
+use glint_core::ibl::cubemap::CubeMips;
+use glint_core::ibl::dfg::dfg_table;
+use glint_core::ibl::prefilter::{level_samples, PrefilterParams};
+use glint_core::sh::{basis, Kind, ShCoeffs};
+use glint_core::RgbImage;
+use wgpu::util::DeviceExt;
+
+/// Compute pipelines for baking on one device.
+pub struct GpuBaker {
+    project: wgpu::ComputePipeline,
+    prefilter: wgpu::ComputePipeline,
+}
+
+
+
+
+/// Reads a storage buffer back as f32s.
+fn read_back(gpu: &Gpu, src: &wgpu::Buffer) -> Result<Vec<f32>> {
+    let size = src.size();
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("bake readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut enc = gpu.device.create_command_encoder(&Default::default());
+    enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
+    gpu.queue.submit([enc.finish()]);
+    let slice = staging.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.wait();
+    rx.recv()
+        .map_err(|_| Error::Invalid("GPU readback lost".into()))?
+        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
+    let out = bytemuck::pod_collect_to_vec::<u8, f32>(&data);
+    drop(data);
+    staging.unmap();
+    Ok(out)
+}
+
+fn rgba(pixels: &[[f32; 3]]) -> Vec<f32> {
+    pixels
+        .iter()
+        .flat_map(|p| [p[0], p[1], p[2], 0.0])
+        .collect()
+}
+
+impl GpuBaker {
+    /// Compiles the compute pipelines.
+    pub fn new(gpu: &Gpu) -> GpuBaker {
+        let module = gpu
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("bake.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(include_str!("shaders/bake.wgsl").into()),
+            });
+        let mk = |entry: &str| {
+            gpu.device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: None,
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                })
+        };
+        GpuBaker {
+            project: mk("project_rows"),
+            prefilter: mk("prefilter_level"),
+        }
+    }
+
+    /// SH radiance coefficients of a lat-long `env` (order ≤ 8).
+    pub fn project_sh(&self, gpu: &Gpu, env: &EnvMap, order: usize) -> Result<ShCoeffs> {
+        if order > 8 {
+            return Err(Error::Invalid(format!("GPU SH order {order} above 8")));
+        }
+        let env = lat_long(env, 8192)?;
+        let img = &env.images()[0];
+        let (w, h) = (img.width, img.height);
+        let nc = basis::num_coeffs(order);
+        let rows: Vec<f32> = (0..h)
+            .flat_map(|j| {
+                let th = latlong::row_theta(env.rows(), h, j as f64);
+                let om = latlong::texel_solid_angle(env.rows(), w, h, j);
+                [th.cos() as f32, th.sin() as f32, om as f32, 0.0]
+            })
+            .collect();
+        let k: Vec<f32> = basis::normalisation(order)
+            .iter()
+            .map(|&v| v as f32)
+            .collect();
+        let dev = &gpu.device;
+        let tex = dev.create_texture_with_data(
+            &gpu.queue,
+            &wgpu::TextureDescriptor {
+                label: Some("sh source"),
+                size: wgpu::Extent3d {
+                    width: w as u32,
+                    height: h as u32,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba32Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            bytemuck::cast_slice(&rgba(&img.pixels)),
+        );
+        let params = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("project params"),
+            contents: bytemuck::cast_slice(&[w as u32, h as u32, order as u32, 0]),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let rows_buf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("rows"),
+            contents: bytemuck::cast_slice(&rows),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let k_buf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("knorm"),
+            contents: bytemuck::cast_slice(&k),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let moments = dev.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("moments"),
+            size: (h * nc * 16) as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let group = dev.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("project"),
+            layout: &self.project.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(
+                        &tex.create_view(&Default::default()),
+                    ),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: rows_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: k_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: moments.as_entire_binding(),
+                },
+            ],
+        });
+        let mut enc = dev.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.project);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups((h as u32).div_ceil(64), 1, 1);
+        }
+        gpu.queue.submit([enc.finish()]);
+        let m = read_back(gpu, &moments)?;
+        let mut sh = ShCoeffs::zeros(order, Kind::Radiance);
+        for j in 0..h {
+            for i in 0..nc {
+                for c in 0..3 {
+                    sh.coeffs[i][c] += m[(j * nc + i) * 4 + c] as f64;
+                }
+            }
+        }
+        Ok(sh)
+    }
+
+    /// The prefiltered specular cube of `source` (levels ≥ 1 on the GPU).
+    pub fn prefilter(&self, gpu: &Gpu, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips> {
+        if params.size == 0 || !params.size.is_power_of_two() || params.samples == 0 {
+            return Err(Error::Invalid(
+                "prefilter: size must be a power of two and samples ≥ 1".into(),
+            ));
+        }
+        let dev = &gpu.device;
+        let src_size = source.size() as u32;
+        let src_levels = source.levels.len() as u32;
+        let tex = dev.create_texture(&wgpu::TextureDescriptor {
+            label: Some("prefilter source"),
+            size: wgpu::Extent3d {
+                width: src_size,
+                height: src_size,
+                depth_or_array_layers: 6,
+            },
+            mip_level_count: src_levels,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        for (k, level) in source.levels.iter().enumerate() {
+            let n = level[0].width as u32;
+            let data: Vec<f32> = level.iter().flat_map(|f| rgba(&f.pixels)).collect();
+            gpu.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &tex,
+                    mip_level: k as u32,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                bytemuck::cast_slice(&data),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(n * 16),
+                    rows_per_image: Some(n),
+                },
+                wgpu::Extent3d {
+                    width: n,
+                    height: n,
+                    depth_or_array_layers: 6,
+                },
+            );
+        }
+        let view = tex.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let levels = CubeMips::full_chain(params.size);
+        let mut out = Vec::with_capacity(levels);
+        for k in 0..levels {
+            let s = (params.size >> k).max(1);
+            if k == 0 {
+                let lod = (source.size() as f64 / s as f64).log2();
+                let faces = (0..6)
+                    .map(|f| {
+                        let mut img = RgbImage::new(s, s);
+                        for y in 0..s {
+                            for x in 0..s {
+                                let n = glint_core::envmap::cube::direction(
+                                    f,
+                                    s,
+                                    x as f64 + 0.5,
+                                    y as f64 + 0.5,
+                                );
+                                *img.get_mut(x, y) = source.sample(n, lod);
+                            }
+                        }
+                        img
+                    })
+                    .collect();
+                out.push(faces);
+                continue;
+            }
+            let samples = level_samples(k, levels, params, source);
+            let wsum: f32 = samples.iter().map(|s| s.1).sum();
+            let lobe: Vec<f32> = samples
+                .iter()
+                .flat_map(|(l, w, lv, fr)| [l[0], l[1], l[2], *w, *lv as f32, *fr, 0.0, 0.0])
+                .collect();
+            let lobe_buf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lobe"),
+                contents: bytemuck::cast_slice(if lobe.is_empty() { &[0f32; 8] } else { &lobe }),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+            let mut p = [0u8; 32];
+            p[..16].copy_from_slice(bytemuck::cast_slice(&[
+                s as u32,
+                src_size,
+                src_levels,
+                samples.len() as u32,
+            ]));
+            p[16..].copy_from_slice(bytemuck::cast_slice(&[
+                if wsum > 0.0 { 1.0 / wsum } else { 0.0 },
+                0.0f32,
+                0.0,
+                0.0,
+            ]));
+            let pbuf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("prefilter params"),
+                contents: &p,
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            let outb = dev.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("prefiltered level"),
+                size: (6 * s * s * 16) as u64,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            });
+            let group = dev.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("prefilter"),
+                layout: &self.prefilter.get_bind_group_layout(0),
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: pbuf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: lobe_buf.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: outb.as_entire_binding(),
+                    },
+                ],
+            });
+            let mut enc = dev.create_command_encoder(&Default::default());
+            {
+                let mut pass = enc.begin_compute_pass(&Default::default());
+                pass.set_pipeline(&self.prefilter);
+                pass.set_bind_group(0, &group, &[]);
+                pass.dispatch_workgroups((s as u32).div_ceil(8), (s as u32).div_ceil(8), 6);
+            }
+            gpu.queue.submit([enc.finish()]);
+            let data = read_back(gpu, &outb)?;
+            let faces = (0..6)
+                .map(|f| {
+                    let mut img = RgbImage::new(s, s);
+                    for (i, px) in img.pixels.iter_mut().enumerate() {
+                        let o = (f * s * s + i) * 4;
+                        *px = [data[o], data[o + 1], data[o + 2]];
+                    }
+                    img
+                })
+                .collect();
+            out.push(faces);
+        }
+        Ok(CubeMips { levels: out })
+    }
+}
+
+/// [`Environment::bake`] with the SH projection and the prefilter on the GPU.
+pub fn bake_environment(
+    gpu: &Gpu,
+    env: &EnvMap,
+    models: &[Distribution],
+    opts: EnvOptions,
+) -> Result<Environment> {
+    let baker = GpuBaker::new(gpu);
+    let ll = lat_long(env, opts.max_sky_width)?;
+    let sh = baker.project_sh(gpu, &ll, opts.sh_order)?;
+    let source = CubeMips::from_env(&ll, opts.cube_size)?;
+    let mut wanted = vec![Distribution::Beckmann];
+    for m in models {
+        if !wanted.contains(m) {
+            wanted.push(*m);
+        }
+    }
+    let mut specular = vec![];
+    for dist in wanted {
+        let cube = baker.prefilter(
+            gpu,
+            &source,
+            PrefilterParams {
+                size: opts.cube_size,
+                samples: opts.samples,
+                distribution: dist,
+            },
+        )?;
+        specular.push((dist, cube));
+    }
+    Ok(Environment {
+        rows: ll.rows(),
+        latlong: ll.images()[0].clone(),
+        sh,
+        specular,
+        dfg: [
+            dfg_table(opts.dfg_size, Distribution::Beckmann, 1024),
+            dfg_table(opts.dfg_size, Distribution::Ggx, 1024),
+        ],
+    })
+}

@@ -1,0 +1,183 @@
+// glint GPU baking: SH projection of a lat-long map (per-row moments; the rows are summed in
+// f64 on the CPU) and the split-sum specular prefilter (the CPU's lobe samples, the CPU's
+// clamp-to-edge trilinear taps). Mirrors glint_core::sh::project and
+// glint_core::ibl::prefilter.
+
+const PI: f32 = 3.14159265358979;
+
+// ---- SH projection ------------------------------------------------------------------
+
+struct ProjectParams {
+    // x: width, y: height, z: order
+    dims: vec4u,
+}
+
+@group(0) @binding(0) var<uniform> pp: ProjectParams;
+@group(0) @binding(1) var map: texture_2d<f32>;
+// per row: (cos θ, sin θ, texel solid angle, 0)
+@group(0) @binding(2) var<storage, read> rows: array<vec4f>;
+// K_lm with the √2 of m ≠ 0, per coefficient index
+@group(0) @binding(3) var<storage, read> knorm: array<f32>;
+// [row · (order+1)² + index] = Σ_i L_ij Y(d_ij) ω_j
+@group(0) @binding(4) var<storage, read_write> moments: array<vec4f>;
+
+@compute @workgroup_size(64)
+fn project_rows(@builtin(global_invocation_id) id: vec3u) {
+    let j = id.x;
+    let w = pp.dims.x;
+    let order = pp.dims.z;
+    if j >= pp.dims.y {
+        return;
+    }
+    let nc = (order + 1u) * (order + 1u);
+    var acc: array<vec3f, 81>;
+    for (var i = 0u; i < nc; i = i + 1u) {
+        acc[i] = vec3f(0.0);
+    }
+    let ct = rows[j].x;
+    let st = rows[j].y;
+    for (var col = 0u; col < w; col = col + 1u) {
+        let phi = 2.0 * PI * (f32(col) + 0.5) / f32(w);
+        let d = vec3f(sin(phi) * st, ct, -cos(phi) * st);
+        let l = textureLoad(map, vec2u(col, j), 0).xyz;
+        var cm = 1.0;
+        var sm = 0.0;
+        var pmm = 1.0;
+        for (var m = 0u; m <= order; m = m + 1u) {
+            if m > 0u {
+                pmm = pmm * f32(2u * m - 1u);
+                let c = cm * d.x - sm * d.y;
+                let s = sm * d.x + cm * d.y;
+                cm = c;
+                sm = s;
+            }
+            var p_prev = 0.0;
+            var p = pmm;
+            for (var ll = m; ll <= order; ll = ll + 1u) {
+                if ll == m + 1u {
+                    p_prev = p;
+                    p = d.z * f32(2u * m + 1u) * pmm;
+                } else if ll > m + 1u {
+                    let next = (f32(2u * ll - 1u) * d.z * p - f32(ll + m - 1u) * p_prev) / f32(ll - m);
+                    p_prev = p;
+                    p = next;
+                }
+                let i = ll * ll + ll;
+                if m == 0u {
+                    acc[i] = acc[i] + l * (knorm[i] * p);
+                } else {
+                    acc[i + m] = acc[i + m] + l * (knorm[i + m] * p * cm);
+                    acc[i - m] = acc[i - m] + l * (knorm[i - m] * p * sm);
+                }
+            }
+        }
+    }
+    let omega = rows[j].z;
+    for (var i = 0u; i < nc; i = i + 1u) {
+        moments[j * nc + i] = vec4f(acc[i] * omega, 0.0);
+    }
+}
+
+// ---- specular prefilter -------------------------------------------------------------
+
+struct PrefilterParams {
+    // x: output face size, y: source size, z: source levels, w: samples
+    dims: vec4u,
+    // x: 1 / Σ weights
+    scale: vec4f,
+}
+
+struct LobeSample {
+    // xyz: local direction (n = +Z), w: weight
+    l: vec4f,
+    // x: source level, y: blend to the next
+    lv: vec4f,
+}
+
+@group(0) @binding(0) var<uniform> fp: PrefilterParams;
+@group(0) @binding(1) var src: texture_2d_array<f32>;
+@group(0) @binding(2) var<storage, read> lobe: array<LobeSample>;
+// [face · s² + y · s + x]
+@group(0) @binding(3) var<storage, read_write> outp: array<vec4f>;
+
+fn face_point(face: u32, a: f32, b: f32) -> vec3f {
+    switch face {
+        case 0u: { return vec3f(1.0, -b, -a); }
+        case 1u: { return vec3f(-1.0, -b, a); }
+        case 2u: { return vec3f(a, 1.0, b); }
+        case 3u: { return vec3f(a, -1.0, -b); }
+        case 4u: { return vec3f(a, -b, 1.0); }
+        default: { return vec3f(-a, -b, -1.0); }
+    }
+}
+
+// Clamp-to-edge bilinear tap of one face (glint_core::ibl::prefilter's FastCube).
+fn tap(level: u32, face: u32, s: f32, t: f32) -> vec3f {
+    let n = max(1u, fp.dims.y >> level);
+    let nf = f32(n);
+    let x = clamp(s * nf - 0.5, 0.0, nf - 1.0);
+    let y = clamp(t * nf - 0.5, 0.0, nf - 1.0);
+    let x0 = u32(x);
+    let y0 = u32(y);
+    let fx = x - f32(x0);
+    let fy = y - f32(y0);
+    let x1 = min(x0 + 1u, n - 1u);
+    let y1 = min(y0 + 1u, n - 1u);
+    let a = textureLoad(src, vec2u(x0, y0), face, level).xyz;
+    let b = textureLoad(src, vec2u(x1, y0), face, level).xyz;
+    let c = textureLoad(src, vec2u(x0, y1), face, level).xyz;
+    let d = textureLoad(src, vec2u(x1, y1), face, level).xyz;
+    return mix(mix(a, b, fx), mix(c, d, fx), fy);
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn prefilter_level(@builtin(global_invocation_id) id: vec3u) {
+    let s = fp.dims.x;
+    if id.x >= s || id.y >= s {
+        return;
+    }
+    let face = id.z;
+    let a = 2.0 * (f32(id.x) + 0.5) / f32(s) - 1.0;
+    let b = 2.0 * (f32(id.y) + 0.5) / f32(s) - 1.0;
+    let n = normalize(face_point(face, a, b));
+    // glint_core::brdf::Frame::from_normal (Duff et al. 2017)
+    var sign = 1.0;
+    if n.z < 0.0 {
+        sign = -1.0;
+    }
+    let ka = -1.0 / (sign + n.z);
+    let kb = n.x * n.y * ka;
+    let t = vec3f(1.0 + sign * n.x * n.x * ka, sign * kb, -sign * n.x);
+    let bt = vec3f(kb, sign + n.y * n.y * ka, -n.y);
+    var acc = vec3f(0.0);
+    let last = fp.dims.z - 1u;
+    for (var i = 0u; i < fp.dims.w; i = i + 1u) {
+        let smp = lobe[i];
+        let l = t * smp.l.x + bt * smp.l.y + n * smp.l.z;
+        let al = abs(l);
+        var f: u32;
+        var sc: f32;
+        var tc: f32;
+        var ma: f32;
+        if al.x >= al.y && al.x >= al.z {
+            ma = al.x;
+            if l.x > 0.0 { f = 0u; sc = -l.z; tc = -l.y; } else { f = 1u; sc = l.z; tc = -l.y; }
+        } else if al.y >= al.z {
+            ma = al.y;
+            if l.y > 0.0 { f = 2u; sc = l.x; tc = l.z; } else { f = 3u; sc = l.x; tc = -l.z; }
+        } else {
+            ma = al.z;
+            if l.z > 0.0 { f = 4u; sc = l.x; tc = -l.y; } else { f = 5u; sc = -l.x; tc = -l.y; }
+        }
+        let inv = 0.5 / ma;
+        let fs = sc * inv + 0.5;
+        let ft = tc * inv + 0.5;
+        let lv = u32(smp.lv.x);
+        var v = tap(lv, f, fs, ft);
+        if lv < last && smp.lv.y != 0.0 {
+            v = mix(v, tap(lv + 1u, f, fs, ft), smp.lv.y);
+        }
+        acc = acc + smp.l.w * v;
+    }
+    outp[face * s * s + id.y * s + id.x] = vec4f(acc * fp.scale.x, 0.0);
+}
