@@ -194,6 +194,7 @@ fn print_stats(s: &Stats) {
 pub enum RendererArg {
     Trace,
     Prt,
+    Realtime,
     All,
 }
 
@@ -259,8 +260,6 @@ fn render_prt_case(
     seed: u64,
 ) -> Result<Option<(glint_trace::integrator::Rendered, f64)>> {
     use glint_core::brdf::Material;
-    use glint_trace::prt::{bake, Mode, PrtParams};
-    use glint_trace::scene::Shape;
     if !(2..=5).contains(&order) {
         bail!("--prt-order {order} is out of range 2..=5");
     }
@@ -286,6 +285,23 @@ fn render_prt_case(
         &unrotated,
         glint_core::sh::rotate::rotation_y(scene.env_rotation_deg),
     );
+    let transfers = case_transfers(scene, order, rays)?;
+    Ok(
+        glint_trace::prt_render::render_prt(scene, &transfers, &light, 16, seed)
+            .map(|r| (r, predicted)),
+    )
+}
+
+/// PRT transfers for the diffuse meshes of a case, in the mode its max_depth asks for
+/// (shadowed for direct light only, interreflected otherwise).
+fn case_transfers(
+    scene: &Scene,
+    order: usize,
+    rays: u32,
+) -> Result<Vec<Option<glint_trace::prt::Transfer>>> {
+    use glint_core::brdf::Material;
+    use glint_trace::prt::{bake, Mode, PrtParams};
+    use glint_trace::scene::Shape;
     let mut transfers = vec![];
     for o in &scene.objects {
         transfers.push(match (&o.shape, &o.material) {
@@ -307,10 +323,90 @@ fn render_prt_case(
             _ => None,
         });
     }
-    Ok(
-        glint_trace::prt_render::render_prt(scene, &transfers, &light, 16, seed)
-            .map(|r| (r, predicted)),
-    )
+    Ok(transfers)
+}
+
+/// Realtime renderer tolerances (docs/validation.md). Diffuse scenes: as the PRT renderer
+/// (the SH error predicted for the map at the renderer's order, plus margins). Glossy
+/// metal and plastic (split-sum approximation: n = v = r lobe, no inter-reflection):
+/// |bias| ≤ 5%, mean relative error ≤ 15%. Glass spheres (exact two-interface path, 4
+/// internal bounces, lat-long lookups): |bias| ≤ 2%, mean ≤ 5%.
+pub const REALTIME_GLOSSY_BIAS: f64 = 0.05;
+pub const REALTIME_GLOSSY_MEAN: f64 = 0.15;
+pub const REALTIME_GLASS_BIAS: f64 = 0.02;
+pub const REALTIME_GLASS_MEAN: f64 = 0.05;
+
+/// SH order of the realtime renderer's diffuse lighting and transfer in `validate`.
+pub const REALTIME_SH_ORDER: usize = 4;
+
+/// Renders a case with the real-time GPU renderer; returns the image and its tolerances
+/// (max |bias|, max mean relative error).
+fn render_realtime_case(
+    gpu: &glint_gpu::Gpu,
+    cases: &std::path::Path,
+    name: &str,
+    scene: &Scene,
+    rays: u32,
+) -> Result<(glint_trace::integrator::Rendered, f64, f64)> {
+    use glint_core::brdf::Material;
+    let args = crate::render::SceneArgs {
+        scene: String::new(),
+        cases: Some(cases.to_path_buf()),
+        case: Some(name.to_string()),
+        env: None,
+        latlong_rows: "centre".into(),
+        env_rotation: None,
+        size: None,
+        sh_order: REALTIME_SH_ORDER,
+        cube_size: 256,
+        samples: 512,
+        prt: false,
+        prt_file: None,
+        prt_rays: rays,
+        gpu_bake: false,
+        lights: vec![],
+        ambient: 0.0,
+        msaa: 4,
+    };
+    let mut p = crate::render::prepare(&args, Some(gpu))?;
+    let all_diffuse = scene
+        .objects
+        .iter()
+        .all(|o| matches!(o.material, Material::Diffuse { .. }));
+    let glass = scene.objects.iter().any(|o| o.material.is_delta());
+    let (bias, mean) = if all_diffuse {
+        let env = glint_core::envmap::EnvMap::load(
+            &scene.env_path,
+            glint_core::envmap::LoadOptions {
+                layout: None,
+                rows: scene.env_rows,
+            },
+        )?
+        .env;
+        let sh = glint_core::sh::project(&env, REALTIME_SH_ORDER);
+        let predicted =
+            glint_core::reference::error_report(&env, &sh.to_irradiance()).mean_rel_error;
+        p.transfers = case_transfers(&p.scene, REALTIME_SH_ORDER, rays)?;
+        (predicted + PRT_BIAS_MARGIN, predicted + PRT_MEAN_MARGIN)
+    } else if glass {
+        (REALTIME_GLASS_BIAS, REALTIME_GLASS_MEAN)
+    } else {
+        (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN)
+    };
+    let (w, h) = (p.scene.camera.width, p.scene.camera.height);
+    let rgb = crate::render::render_linear(gpu, p)?;
+    Ok((
+        glint_trace::integrator::Rendered {
+            width: w,
+            height: h,
+            rgb,
+            se: vec![[0.0; 3]; w * h],
+            normal: vec![[0.0; 3]; w * h],
+            samples: (w * h) as u64,
+        },
+        bias,
+        mean,
+    ))
 }
 
 /// Tolerances of the path tracer (docs/validation.md): |bias| ≤ 1% and z std ≤ 1.5.
@@ -323,7 +419,13 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
     let renderers: Vec<&'static str> = match a.renderer {
         RendererArg::Trace => vec!["trace"],
         RendererArg::Prt => vec!["prt"],
-        RendererArg::All => vec!["trace", "prt"],
+        RendererArg::Realtime => vec!["realtime"],
+        RendererArg::All => vec!["trace", "prt", "realtime"],
+    };
+    let gpu = if renderers.contains(&"realtime") {
+        Some(glint_gpu::Gpu::new()?)
+    } else {
+        None
     };
     let mut skipped = vec![];
     for name in names.iter().filter(|n| {
@@ -353,9 +455,15 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
                 &format!("validate {name} ({renderer})"),
                 a.quiet,
             );
+            let mut tol = (0.0, 0.0);
             let (img, predicted) = if renderer == "trace" {
                 let s = settings(&scene, Some(a.spp), None, a.seed, None)?;
                 (Some(render(&scene, s, &|_| bar.inc(1))), 0.0)
+            } else if renderer == "realtime" {
+                let g = gpu.as_ref().expect("GPU opened above");
+                let (r, b, m) = render_realtime_case(g, &a.cases, name, &scene, a.prt_rays)?;
+                tol = (b, m);
+                (Some(r), 0.0)
             } else {
                 match render_prt_case(&scene, a.prt_order, a.prt_rays, a.seed)? {
                     Some((r, p)) => (Some(r), p),
@@ -377,6 +485,8 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
             let pass = if renderer == "trace" {
                 st.bias.abs() <= TRACE_MAX_BIAS
                     && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false)
+            } else if renderer == "realtime" {
+                st.bias.abs() <= tol.0 && st.mean_rel_err <= tol.1
             } else {
                 st.bias.abs() <= predicted + PRT_BIAS_MARGIN
                     && st.mean_rel_err <= predicted + PRT_MEAN_MARGIN
