@@ -826,69 +826,19 @@ impl Renderer {
         gpu.wait();
     }
 
-    fn read_texture(&self, gpu: &Gpu, tex: &wgpu::Texture, bpp: u32) -> Result<Vec<u8>> {
-        let (w, h) = (tex.width(), tex.height());
-        let row = w * bpp;
-        let padded = row.div_ceil(256) * 256;
-        let buf = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: (padded * h) as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let mut enc = self.device.create_command_encoder(&Default::default());
-        enc.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: tex,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &buf,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded),
-                    rows_per_image: Some(h),
-                },
-            },
-            tex.size(),
-        );
-        gpu.queue.submit([enc.finish()]);
-        let slice = buf.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        gpu.wait();
-        rx.recv()
-            .map_err(|_| Error::Invalid("GPU readback lost".into()))?
-            .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
-        let mut out = Vec::with_capacity((row * h) as usize);
-        for y in 0..h as usize {
-            out.extend_from_slice(&data[y * padded as usize..y * padded as usize + row as usize]);
-        }
-        drop(data);
-        buf.unmap();
-        Ok(out)
-    }
-
     /// Renders `view` and reads back the linear HDR image (before exposure and tone
     /// mapping), row-major RGB.
     pub fn render_linear(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<[f32; 3]>> {
         self.render(gpu, view);
         let t = self.targets.as_ref().unwrap();
         Ok(if self.hdr_format == wgpu::TextureFormat::Rgba32Float {
-            let bytes = self.read_texture(gpu, &t.hdr, 16)?;
+            let bytes = read_texture(gpu, &t.hdr, 16)?;
             bytemuck::pod_collect_to_vec::<u8, f32>(&bytes)
                 .chunks_exact(4)
                 .map(|p| [p[0], p[1], p[2]])
                 .collect()
         } else {
-            let bytes = self.read_texture(gpu, &t.hdr, 8)?;
+            let bytes = read_texture(gpu, &t.hdr, 8)?;
             bytemuck::pod_collect_to_vec::<u8, u16>(&bytes)
                 .chunks_exact(4)
                 .map(|p| [0, 1, 2].map(|c| half::f16::from_bits(p[c]).to_f32()))
@@ -900,10 +850,61 @@ impl Renderer {
     pub fn render_srgb8(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<u8>> {
         self.render(gpu, view);
         let t = self.targets.as_ref().unwrap();
-        let bytes = self.read_texture(gpu, &t.ldr, 4)?;
+        let bytes = read_texture(gpu, &t.ldr, 4)?;
         Ok(bytes
             .chunks_exact(4)
             .flat_map(|p| [p[0], p[1], p[2]])
             .collect())
     }
+}
+
+/// Reads a single-sample texture of `bpp` bytes per texel back, rows unpadded.
+pub fn read_texture(gpu: &Gpu, tex: &wgpu::Texture, bpp: u32) -> Result<Vec<u8>> {
+    let (w, h) = (tex.width(), tex.height());
+    let row = w * bpp;
+    let padded = row.div_ceil(256) * 256;
+    let buf = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: (padded * h) as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut enc = gpu.device.create_command_encoder(&Default::default());
+    enc.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: tex,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buf,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(h),
+            },
+        },
+        tex.size(),
+    );
+    gpu.queue.submit([enc.finish()]);
+    let slice = buf.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.wait();
+    rx.recv()
+        .map_err(|_| Error::Invalid("GPU readback lost".into()))?
+        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
+    let mut out = Vec::with_capacity((row * h) as usize);
+    for y in 0..h as usize {
+        out.extend_from_slice(&data[y * padded as usize..y * padded as usize + row as usize]);
+    }
+    drop(data);
+    buf.unmap();
+    Ok(out)
 }

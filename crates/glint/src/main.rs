@@ -11,6 +11,7 @@ mod prt;
 mod render;
 mod sh;
 mod trace;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -39,6 +40,8 @@ enum Command {
     Prt(prt::PrtArgs),
     /// Render a scene with the real-time GPU renderer (headless) to PNG or EXR.
     Render(render::RenderArgs),
+    /// Interactive viewer: orbit camera, environment and material controls.
+    View(view::ViewArgs),
     /// Path-trace a scene (a scene file or one case of a cases.json) to EXR.
     Trace(trace::TraceArgs),
     /// Compare two EXR images (bias, relative errors, RMSE, PSNR, z-scores).
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
         Command::Convert(a) => convert::run(a),
         Command::Prt(a) => prt::run(a),
         Command::Render(a) => render::run(a),
+        Command::View(a) => view::run(a),
         Command::Trace(a) => trace::run_trace(a),
         Command::Compare(a) => trace::run_compare(a),
         Command::Validate(a) => trace::run_validate(a),
