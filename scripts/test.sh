@@ -4,9 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# Debian packages the tests need (none beyond a C compiler for now; the GPU issue adds
-# Mesa's software Vulkan here).
-APT_PACKAGES=(gcc)
+# Debian packages the tests need: a C compiler, Mesa's software Vulkan (llvmpipe) for the
+# wgpu renderer and GPU baking, and Xvfb for the viewer test.
+APT_PACKAGES=(gcc mesa-vulkan-drivers libvulkan1 xvfb xauth)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
@@ -29,5 +29,9 @@ if ! command -v cargo >/dev/null 2>&1; then
   fi
 fi
 
-# Tests that read ../shared skip with a message when it is absent, except under CI=true.
+# Mesa's device-select layer warns about XDG_RUNTIME_DIR on headless machines; harmless.
+export NODEVICE_SELECT=1
+
+# Tests that read ../shared, or need a GPU adapter or xvfb-run, skip with a message when
+# those are absent, except under CI=true, where they fail.
 cargo test --release --workspace --locked "$@"

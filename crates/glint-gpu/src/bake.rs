@@ -26,9 +26,6 @@ pub struct GpuBaker {
     prefilter: wgpu::ComputePipeline,
 }
 
-
-
-
 /// Reads a storage buffer back as f32s.
 fn read_back(gpu: &Gpu, src: &wgpu::Buffer) -> Result<Vec<f32>> {
     let size = src.size();
@@ -202,7 +199,12 @@ impl GpuBaker {
     }
 
     /// The prefiltered specular cube of `source` (levels ≥ 1 on the GPU).
-    pub fn prefilter(&self, gpu: &Gpu, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips> {
+    pub fn prefilter(
+        &self,
+        gpu: &Gpu,
+        source: &CubeMips,
+        params: PrefilterParams,
+    ) -> Result<CubeMips> {
         if params.size == 0 || !params.size.is_power_of_two() || params.samples == 0 {
             return Err(Error::Invalid(
                 "prefilter: size must be a power of two and samples ≥ 1".into(),

@@ -18,7 +18,8 @@ Mesa's software Vulkan: apt install mesa-vulkan-drivers libvulkan1";
 impl Gpu {
     /// A headless device on the first adapter wgpu finds.
     pub fn new() -> Result<Gpu> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         Self::with_instance(instance, None)
     }
 

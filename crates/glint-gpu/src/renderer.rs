@@ -402,7 +402,14 @@ impl Renderer {
                 cache: None,
             })
         };
-        let sky_pipe = mk("sky", "vs_sky", "fs_sky", &[], None, depth(false, wgpu::CompareFunction::Always));
+        let sky_pipe = mk(
+            "sky",
+            "vs_sky",
+            "fs_sky",
+            &[],
+            None,
+            depth(false, wgpu::CompareFunction::Always),
+        );
         let vlayout = wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -466,7 +473,11 @@ impl Renderer {
     }
 
     /// Replaces the objects (and their transfers).
-    pub fn set_objects(&mut self, objects: &[Object], transfers: &[Option<Transfer>]) -> Result<()> {
+    pub fn set_objects(
+        &mut self,
+        objects: &[Object],
+        transfers: &[Option<Transfer>],
+    ) -> Result<()> {
         let device = &self.device;
         let mut order = None;
         for (i, t) in transfers.iter().enumerate() {
@@ -552,8 +563,11 @@ impl Renderer {
 
     fn write_objects(&self) {
         if !self.object_blocks.is_empty() {
-            self.queue
-                .write_buffer(&self.objects_buf, 0, bytemuck::cast_slice(&self.object_blocks));
+            self.queue.write_buffer(
+                &self.objects_buf,
+                0,
+                bytemuck::cast_slice(&self.object_blocks),
+            );
         }
     }
 
@@ -738,7 +752,10 @@ impl Renderer {
         self.last_globals = Some(g);
         let t = self.targets.as_ref().unwrap();
         let hdr_view = t.hdr.create_view(&Default::default());
-        let msaa_view = t.msaa_color.as_ref().map(|m| m.create_view(&Default::default()));
+        let msaa_view = t
+            .msaa_color
+            .as_ref()
+            .map(|m| m.create_view(&Default::default()));
         let depth_view = t.depth.create_view(&Default::default());
         {
             let (view_tex, resolve) = match &msaa_view {
@@ -791,7 +808,11 @@ impl Renderer {
         let (out_view, format) = match output {
             Some((v, f)) => (v.clone(), f),
             None => (
-                self.targets.as_ref().unwrap().ldr.create_view(&Default::default()),
+                self.targets
+                    .as_ref()
+                    .unwrap()
+                    .ldr
+                    .create_view(&Default::default()),
                 LDR_FORMAT,
             ),
         };

@@ -5,7 +5,9 @@
 //! GPU upload ([`Textures`]). One sample per pixel at the pixel centre (the MSAA = 1 path).
 
 use crate::environment::Environment;
-use crate::uniforms::{Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR};
+use crate::uniforms::{
+    Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
+};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::f32::consts::PI;
@@ -107,8 +109,13 @@ impl Shader<'_> {
         let sy = 1.0 - y / c.params[3] * 2.0;
         let aspect = c.params[3] / c.params[2];
         if c.params[0] < 0.5 {
-            let o = v3(c.origin) + v3(c.right) * (sx * c.params[1]) + v3(c.up) * (sy * c.params[1] * aspect);
-            return Ray { o, d: v3(c.forward) };
+            let o = v3(c.origin)
+                + v3(c.right) * (sx * c.params[1])
+                + v3(c.up) * (sy * c.params[1] * aspect);
+            return Ray {
+                o,
+                d: v3(c.forward),
+            };
         }
         let t = c.params[1];
         let d = v3(c.forward) + v3(c.right) * (sx * t) + v3(c.up) * (sy * t * aspect);
@@ -149,7 +156,11 @@ impl Shader<'_> {
         let (fx, fy) = (x - x0, y - y0);
         let (xi, yi) = (x0 as i32, y0 as i32);
         let top = mix(self.sky_texel(xi, yi), self.sky_texel(xi + 1, yi), fx);
-        let bot = mix(self.sky_texel(xi, yi + 1), self.sky_texel(xi + 1, yi + 1), fx);
+        let bot = mix(
+            self.sky_texel(xi, yi + 1),
+            self.sky_texel(xi + 1, yi + 1),
+            fx,
+        );
         mix(top, bot, fy)
     }
 
@@ -237,7 +248,8 @@ impl Shader<'_> {
                     p_prev = p;
                     p = d.z * (2 * m + 1) as f32 * pmm;
                 } else if l > m + 1 {
-                    let next = ((2 * l - 1) as f32 * d.z * p - (l + m - 1) as f32 * p_prev) / (l - m) as f32;
+                    let next = ((2 * l - 1) as f32 * d.z * p - (l + m - 1) as f32 * p_prev)
+                        / (l - m) as f32;
                     p_prev = p;
                     p = next;
                 }

@@ -243,7 +243,9 @@ pub fn bounding_sphere(o: &Object) -> [f32; 4] {
             let r = mesh
                 .positions
                 .iter()
-                .map(|p| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt())
+                .map(|p| {
+                    ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2)).sqrt()
+                })
                 .fold(0.0f32, f32::max);
             [c[0], c[1], c[2], r]
         }
@@ -274,7 +276,12 @@ pub fn object_block(o: &Object, env: &Environment, has_prt: bool) -> ObjectU {
     u.kind = [kind, model_index(model) as u32, shape, has_prt as u32];
     u.kd = rgb4(kd);
     u.f0 = rgb4(f0);
-    u.params = [ks as f32, m as f32, ior as f32, env.layer_base(model) as f32];
+    u.params = [
+        ks as f32,
+        m as f32,
+        ior as f32,
+        env.layer_base(model) as f32,
+    ];
     u.sphere = bounding_sphere(o);
     u
 }

@@ -10,8 +10,8 @@
 
 mod common;
 use common::*;
-use glint_core::envmap::LatLongRows;
 use glint_core::brdf::shading::PointLight;
+use glint_core::envmap::LatLongRows;
 use glint_gpu::renderer::Renderer;
 use glint_gpu::shade::{Shader, Textures};
 use glint_gpu::uniforms::View;
@@ -68,7 +68,12 @@ fn orthographic_spheres_agree() {
 
 #[test]
 fn perspective_rotated_lit_spheres_agree() {
-    check(perspective(200, 150), 70.0, true, "perspective, rotated 70°, point light");
+    check(
+        perspective(200, 150),
+        70.0,
+        true,
+        "perspective, rotated 70°, point light",
+    );
 }
 
 #[test]

@@ -77,7 +77,8 @@ fn gpu_prefilter_equals_cpu() {
             for (fa, fb) in a.iter().zip(b) {
                 for (pa, pb) in fa.pixels.iter().zip(&fb.pixels) {
                     for c in 0..3 {
-                        let rel = (pa[c] as f64 - pb[c] as f64).abs() / (pa[c] as f64).abs().max(1e-6);
+                        let rel =
+                            (pa[c] as f64 - pb[c] as f64).abs() / (pa[c] as f64).abs().max(1e-6);
                         worst = worst.max(rel);
                         // Same samples, same taps; the sums differ only in f32 rounding
                         // order (≤ N·2⁻²⁴ ≈ 8e-6 relative for N = 128 positive terms) and

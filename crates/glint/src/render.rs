@@ -96,8 +96,12 @@ pub fn parse_size(s: &str) -> Result<(usize, usize)> {
         .split_once(['x', 'X'])
         .ok_or_else(|| anyhow!("--size must be WxH, e.g. 1280x720, not '{s}'"))?;
     let (w, h): (usize, usize) = (
-        w.trim().parse().map_err(|_| anyhow!("--size: bad width '{w}'"))?,
-        h.trim().parse().map_err(|_| anyhow!("--size: bad height '{h}'"))?,
+        w.trim()
+            .parse()
+            .map_err(|_| anyhow!("--size: bad width '{w}'"))?,
+        h.trim()
+            .parse()
+            .map_err(|_| anyhow!("--size: bad height '{h}'"))?,
     );
     if w == 0 || h == 0 || w > 8192 || h > 8192 {
         bail!("--size {s}: width and height must be in 1..=8192");
@@ -145,7 +149,10 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
         bail!("--sh-order {} is out of range 0..=8", a.sh_order);
     }
     if !a.cube_size.is_power_of_two() || !(4..=2048).contains(&a.cube_size) {
-        bail!("--cube-size {} must be a power of two in 4..=2048", a.cube_size);
+        bail!(
+            "--cube-size {} must be a power of two in 4..=2048",
+            a.cube_size
+        );
     }
     if a.samples == 0 {
         bail!("--samples must be at least 1");
@@ -293,8 +300,12 @@ pub fn render_linear(gpu: &Gpu, p: Prepared) -> Result<Vec<[f32; 3]>> {
 }
 
 pub fn run(a: RenderArgs) -> Result<()> {
-    let tonemap = Tonemap::parse(&a.tonemap)
-        .ok_or_else(|| anyhow!("--tonemap must be aces, neutral or none, not '{}'", a.tonemap))?;
+    let tonemap = Tonemap::parse(&a.tonemap).ok_or_else(|| {
+        anyhow!(
+            "--tonemap must be aces, neutral or none, not '{}'",
+            a.tonemap
+        )
+    })?;
     let ext = a
         .output
         .extension()

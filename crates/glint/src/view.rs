@@ -185,18 +185,19 @@ impl Running {
             None,
             None,
         );
-        let egui_renderer = egui_wgpu::Renderer::new(
-            &gpu.device,
-            format,
-            egui_wgpu::RendererOptions::default(),
-        );
+        let egui_renderer =
+            egui_wgpu::Renderer::new(&gpu.device, format, egui_wgpu::RendererOptions::default());
         Ok(Running {
             window,
             surface,
             config,
             gpu,
             renderer,
-            message: format!("{} under {}", prepared.scene.name, prepared.scene.env_path.display()),
+            message: format!(
+                "{} under {}",
+                prepared.scene.name,
+                prepared.scene.env_path.display()
+            ),
             prepared,
             orbit,
             egui_ctx,
@@ -277,7 +278,10 @@ impl Running {
             "json" => args.scene = path.to_string_lossy().into_owned(),
             "obj" | "gltf" | "glb" => {
                 // A one-object scene file next to nothing: written to a temp JSON.
-                let env = args.env.clone().unwrap_or_else(crate::render::default_env_path);
+                let env = args
+                    .env
+                    .clone()
+                    .unwrap_or_else(crate::render::default_env_path);
                 let json = serde_json::json!({
                     "name": path.file_stem().map(|s| s.to_string_lossy().into_owned()),
                     "env": std::fs::canonicalize(&env).unwrap_or(env),
@@ -286,7 +290,8 @@ impl Running {
                     "camera": {"type": "perspective", "origin": [0, 0.8, 4.5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_deg": 35},
                     "width": self.config.width, "height": self.config.height
                 });
-                let tmp = std::env::temp_dir().join(format!("glint-view-{}.json", std::process::id()));
+                let tmp =
+                    std::env::temp_dir().join(format!("glint-view-{}.json", std::process::id()));
                 if let Err(e) = std::fs::write(&tmp, json.to_string()) {
                     self.message = format!("error: {e}");
                     return;
@@ -294,7 +299,10 @@ impl Running {
                 args.scene = tmp.to_string_lossy().into_owned();
             }
             _ => {
-                self.message = format!("{}: not a map (.hdr .exr .pfm) or mesh (.obj .gltf .glb)", path.display());
+                self.message = format!(
+                    "{}: not a map (.hdr .exr .pfm) or mesh (.obj .gltf .glb)",
+                    path.display()
+                );
                 return;
             }
         }
@@ -310,66 +318,76 @@ impl Running {
         } else {
             self.frame_ms.iter().sum::<f64>() / self.frame_ms.len() as f64
         };
-        egui::Panel::left("glint").default_size(260.0).show(ui, |ui| {
-            ui.heading("glint");
-            let (adapter, backend) = self.gpu.describe();
-            ui.label(format!("{adapter} ({backend})"));
-            ui.label(format!("{ms:.2} ms/frame  {:.1} FPS", if ms > 0.0 { 1000.0 / ms } else { 0.0 }));
-            if let Some((_, label)) = &self.pending {
-                ui.horizontal(|ui| {
-                    ui.spinner();
-                    ui.label(format!("baking: {label}"));
+        egui::Panel::left("glint")
+            .default_size(260.0)
+            .show(ui, |ui| {
+                ui.heading("glint");
+                let (adapter, backend) = self.gpu.describe();
+                ui.label(format!("{adapter} ({backend})"));
+                ui.label(format!(
+                    "{ms:.2} ms/frame  {:.1} FPS",
+                    if ms > 0.0 { 1000.0 / ms } else { 0.0 }
+                ));
+                if let Some((_, label)) = &self.pending {
+                    ui.horizontal(|ui| {
+                        ui.spinner();
+                        ui.label(format!("baking: {label}"));
+                    });
+                }
+                ui.label(&self.message);
+                ui.separator();
+                ui.label("Scene");
+                let mut scene = self.args.scene.clone();
+                egui::ComboBox::from_id_salt("scene")
+                    .selected_text(&scene)
+                    .show_ui(ui, |ui| {
+                        for s in glint_trace::builtin::BUILTIN_SCENES {
+                            ui.selectable_value(&mut scene, s.to_string(), s);
+                        }
+                    });
+                if scene != self.args.scene && self.pending.is_none() {
+                    let mut a = self.args.clone();
+                    a.scene = scene.clone();
+                    a.cases = None;
+                    a.case = None;
+                    reload = Some(a);
+                }
+                ui.label("Drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
+                ui.separator();
+                let v = &mut self.prepared.view;
+                ui.add(
+                    egui::Slider::new(&mut v.env_rotation_deg, -180.0..=180.0)
+                        .text("env rotation °"),
+                );
+                ui.add(egui::Slider::new(&mut v.exposure_ev, -6.0..=6.0).text("exposure EV"));
+                egui::ComboBox::from_id_salt("tonemap")
+                    .selected_text(v.tonemap.name())
+                    .show_ui(ui, |ui| {
+                        for t in [Tonemap::Aces, Tonemap::Neutral, Tonemap::None] {
+                            ui.selectable_value(&mut v.tonemap, t, t.name());
+                        }
+                    });
+                ui.checkbox(&mut v.diffuse, "diffuse");
+                ui.checkbox(&mut v.specular, "specular");
+                ui.checkbox(&mut v.skybox, "skybox");
+                ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
+                let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
+                ui.add_enabled_ui(has_prt, |ui| {
+                    ui.checkbox(&mut v.prt, "PRT shadows (else SH)")
                 });
-            }
-            ui.label(&self.message);
-            ui.separator();
-            ui.label("Scene");
-            let mut scene = self.args.scene.clone();
-            egui::ComboBox::from_id_salt("scene")
-                .selected_text(&scene)
-                .show_ui(ui, |ui| {
-                    for s in glint_trace::builtin::BUILTIN_SCENES {
-                        ui.selectable_value(&mut scene, s.to_string(), s);
-                    }
-                });
-            if scene != self.args.scene && self.pending.is_none() {
-                let mut a = self.args.clone();
-                a.scene = scene.clone();
-                a.cases = None;
-                a.case = None;
-                reload = Some(a);
-            }
-            ui.label("Drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
-            ui.separator();
-            let v = &mut self.prepared.view;
-            ui.add(egui::Slider::new(&mut v.env_rotation_deg, -180.0..=180.0).text("env rotation °"));
-            ui.add(egui::Slider::new(&mut v.exposure_ev, -6.0..=6.0).text("exposure EV"));
-            egui::ComboBox::from_id_salt("tonemap")
-                .selected_text(v.tonemap.name())
-                .show_ui(ui, |ui| {
-                    for t in [Tonemap::Aces, Tonemap::Neutral, Tonemap::None] {
-                        ui.selectable_value(&mut v.tonemap, t, t.name());
-                    }
-                });
-            ui.checkbox(&mut v.diffuse, "diffuse");
-            ui.checkbox(&mut v.specular, "specular");
-            ui.checkbox(&mut v.skybox, "skybox");
-            ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
-            let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
-            ui.add_enabled_ui(has_prt, |ui| ui.checkbox(&mut v.prt, "PRT shadows (else SH)"));
-            if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
-                let mut a = self.args.clone();
-                a.prt = true;
-                reload = Some(a);
-            }
-            ui.separator();
-            let n = self.prepared.scene.objects.len();
-            if n > 0 {
-                ui.add(egui::Slider::new(&mut self.selected, 0..=n - 1).text("object"));
-                let m = &mut self.prepared.scene.objects[self.selected.min(n - 1)].material;
-                materials_changed |= material_ui(ui, m);
-            }
-        });
+                if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
+                    let mut a = self.args.clone();
+                    a.prt = true;
+                    reload = Some(a);
+                }
+                ui.separator();
+                let n = self.prepared.scene.objects.len();
+                if n > 0 {
+                    ui.add(egui::Slider::new(&mut self.selected, 0..=n - 1).text("object"));
+                    let m = &mut self.prepared.scene.objects[self.selected.min(n - 1)].material;
+                    materials_changed |= material_ui(ui, m);
+                }
+            });
         (materials_changed, reload)
     }
 
@@ -430,8 +448,11 @@ impl Running {
             _ => unreachable!(),
         };
         let mut enc = self.gpu.device.create_command_encoder(&Default::default());
-        self.renderer
-            .encode(&mut enc, &self.prepared.view, Some((&target, self.config.format)));
+        self.renderer.encode(
+            &mut enc,
+            &self.prepared.view,
+            Some((&target, self.config.format)),
+        );
         let ppp = self.window.scale_factor() as f32;
         let jobs = self.egui_ctx.tessellate(out.shapes, ppp);
         let screen = egui_wgpu::ScreenDescriptor {
@@ -488,10 +509,21 @@ impl Running {
             );
             let rgb: Vec<u8> = bytes
                 .chunks_exact(4)
-                .flat_map(|p| if bgra { [p[2], p[1], p[0]] } else { [p[0], p[1], p[2]] })
+                .flat_map(|p| {
+                    if bgra {
+                        [p[2], p[1], p[0]]
+                    } else {
+                        [p[0], p[1], p[2]]
+                    }
+                })
                 .collect();
             let mut png = vec![];
-            glint_core::encode::encode_png_rgb8(&mut png, self.config.width, self.config.height, &rgb)?;
+            glint_core::encode::encode_png_rgb8(
+                &mut png,
+                self.config.width,
+                self.config.height,
+                &rgb,
+            )?;
             glint_core::encode::write_atomic(path, &png)?;
         }
         let now = Instant::now();
@@ -585,7 +617,9 @@ impl ApplicationHandler for App {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        let Some(r) = self.running.as_mut() else { return };
+        let Some(r) = self.running.as_mut() else {
+            return;
+        };
         let consumed = r.egui_state.on_window_event(&r.window, &event).consumed;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
@@ -598,7 +632,10 @@ impl ApplicationHandler for App {
             WindowEvent::MouseInput { state, button, .. } if !consumed => {
                 r.drag = (state == ElementState::Pressed).then_some((button, r.cursor));
             }
-            WindowEvent::MouseInput { state: ElementState::Released, .. } => r.drag = None,
+            WindowEvent::MouseInput {
+                state: ElementState::Released,
+                ..
+            } => r.drag = None,
             WindowEvent::CursorMoved { position, .. } => {
                 let p = (position.x, position.y);
                 if let Some((button, last)) = r.drag {
@@ -628,7 +665,11 @@ impl ApplicationHandler for App {
             }
             WindowEvent::RedrawRequested => {
                 let last = self.args.frames.is_some_and(|n| r.frames + 1 >= n);
-                let shot = if last { self.args.screenshot.as_deref() } else { None };
+                let shot = if last {
+                    self.args.screenshot.as_deref()
+                } else {
+                    None
+                };
                 if let Err(e) = r.frame(shot) {
                     self.error = Some(e);
                     event_loop.exit();

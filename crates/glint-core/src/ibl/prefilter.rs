@@ -301,7 +301,13 @@ pub fn level_samples(
     }
     let r = roughness_for_level(k, levels);
     let src_levels = source.levels.len();
-    let samples = lobe_samples(r, params.samples, params.distribution, source.size(), src_levels);
+    let samples = lobe_samples(
+        r,
+        params.samples,
+        params.distribution,
+        source.size(),
+        src_levels,
+    );
     fast_samples(&samples, src_levels)
         .into_iter()
         .map(|s| (s.l, s.weight, s.level, s.frac))

@@ -1,0 +1,310 @@
+//! The real-time renderer end to end: `glint render`, `glint view` (under xvfb-run),
+//! `glint validate --renderer realtime`, `glint bench frame`, `glint bake --gpu`.
+//! They need a wgpu adapter (Mesa's software Vulkan in CI): without one they skip, except
+//! under CI=true, where they fail.
+
+use glint_core::testing::{repo_dir, shared_file};
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn glint(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(args)
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .expect("run glint")
+}
+
+fn ci() -> bool {
+    std::env::var("CI").as_deref() == Ok("true")
+}
+
+/// True when a GPU adapter exists; under CI=true its absence fails the test.
+fn have_gpu(dir: &Path) -> bool {
+    let out = glint(&[
+        "render",
+        "--scene",
+        "paper-glass",
+        "--size",
+        "16x16",
+        "--cube-size",
+        "16",
+        "--samples",
+        "8",
+        "-q",
+        "-o",
+        dir.join("probe.png").to_str().unwrap(),
+    ]);
+    if out.status.success() {
+        return true;
+    }
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!ci(), "CI=true and the GPU renderer fails: {err}");
+    assert!(err.contains("no GPU adapter"), "unexpected failure: {err}");
+    eprintln!("skipping: {err}");
+    false
+}
+
+/// Mean and standard deviation of an 8-bit RGB PNG's values.
+fn png_stats(path: &Path) -> (u32, u32, f64, f64) {
+    let img = image::open(path).expect("PNG decodes").to_rgb8();
+    let v: Vec<f64> = img.as_raw().iter().map(|&b| b as f64).collect();
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+    (img.width(), img.height(), mean, var.sqrt())
+}
+
+#[test]
+fn render_writes_the_default_paper_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    // The default: scene `paper` under the bundled map, 1280×720, glint.png in the cwd.
+    let out = Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(["render", "--cube-size", "64", "--samples", "32", "--json"])
+        .current_dir(dir.path())
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["scene"], "paper");
+    assert!(v["adapter"].as_str().is_some_and(|s| !s.is_empty()));
+    let (w, h, mean, sd) = png_stats(&dir.path().join("glint.png"));
+    assert_eq!((w, h), (1280, 720));
+    assert!(
+        mean > 20.0 && mean < 250.0 && sd > 10.0,
+        "not blank: mean {mean}, sd {sd}"
+    );
+    // Linear EXR of the same scene at another size.
+    let exr = dir.path().join("paper.exr");
+    let out = glint(&[
+        "render",
+        "--scene",
+        "paper-teapot",
+        "--size",
+        "96x64",
+        "--cube-size",
+        "32",
+        "--samples",
+        "16",
+        "-q",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(exr.is_file());
+}
+
+#[test]
+fn render_rejects_bad_input_without_writing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_png = dir.path().join("x.png");
+    let o = out_png.to_str().unwrap();
+    for (args, needle) in [
+        (
+            vec!["render", "--scene", "no-such-scene", "-o", o],
+            "unknown scene",
+        ),
+        (vec!["render", "--size", "12", "-o", o], "--size"),
+        (vec!["render", "--size", "0x10", "-o", o], "--size"),
+        (vec!["render", "--tonemap", "fancy", "-o", o], "--tonemap"),
+        (
+            vec!["render", "--env", "/nonexistent.hdr", "-o", o],
+            "nonexistent",
+        ),
+        (
+            vec!["render", "-o", dir.path().join("x.bmp").to_str().unwrap()],
+            ".png or .exr",
+        ),
+        (vec!["render", "--light", "1,2,3", "-o", o], "--light"),
+    ] {
+        let out = glint(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!out_png.exists(), "{args:?} left an output file");
+    }
+}
+
+#[test]
+fn viewer_draws_frames_under_xvfb_and_exits() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let has_xvfb = Command::new("sh")
+        .args(["-c", "command -v xvfb-run"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_xvfb {
+        assert!(!ci(), "CI=true and xvfb-run is missing");
+        eprintln!("skipping: xvfb-run not installed");
+        return;
+    }
+    let shot = dir.path().join("view.png");
+    let out = Command::new("xvfb-run")
+        .args([
+            "-a",
+            "-s",
+            "-screen 0 1280x720x24",
+            env!("CARGO_BIN_EXE_glint"),
+        ])
+        .args([
+            "view",
+            "--cube-size",
+            "64",
+            "--samples",
+            "32",
+            "--frames",
+            "5",
+        ])
+        .arg("--screenshot")
+        .arg(&shot)
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "viewer failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (w, h, mean, sd) = png_stats(&shot);
+    assert!(w > 0 && h > 0);
+    assert!(
+        mean > 20.0 && sd > 10.0,
+        "screenshot blank: mean {mean}, sd {sd}"
+    );
+}
+
+#[test]
+fn validate_realtime_passes_every_shared_case() {
+    let Some(cases) = shared_file("references/cases.json") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let out = glint(&[
+        "validate",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--renderer",
+        "realtime",
+        "--prt-rays",
+        "256",
+        "--json",
+        "-q",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "validate failed: {}\n{}",
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let rows = v["cases"].as_array().unwrap();
+    assert_eq!(rows.len(), 9, "every case rendered");
+    assert!(rows
+        .iter()
+        .all(|r| r["pass"] == true && r["renderer"] == "realtime"));
+}
+
+#[test]
+fn bench_frame_reports_frame_times() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let out = glint(&[
+        "bench",
+        "frame",
+        "--json",
+        "--frames",
+        "3",
+        "--scene",
+        "paper-glass",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["adapter"].as_str().is_some_and(|s| !s.is_empty()));
+    assert!(v["backend"].as_str().is_some());
+    let cases = v["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 4);
+    for c in cases {
+        let ms = c["frame_ms"].as_f64().unwrap();
+        assert!(ms > 0.0 && (c["fps"].as_f64().unwrap() * ms - 1000.0).abs() < 1e-6);
+        assert!(["sh", "prt"].contains(&c["mode"].as_str().unwrap()));
+        assert!([720, 1080].contains(&c["height"].as_u64().unwrap()));
+    }
+}
+
+#[test]
+fn bake_gpu_writes_a_bundle_like_the_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
+    let mut sh = vec![];
+    for (name, gpu) in [("cpu", false), ("gpu", true)] {
+        let out_dir = dir.path().join(name);
+        let mut args = vec![
+            "bake",
+            map.to_str().unwrap(),
+            "-o",
+            out_dir.to_str().unwrap(),
+            "--size",
+            "32",
+            "--samples",
+            "64",
+            "--lut-size",
+            "16",
+            "-q",
+        ];
+        if gpu {
+            args.push("--gpu");
+        }
+        let out = glint(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        for f in [
+            "sh.json",
+            "specular.ktx2",
+            "irradiance.ktx2",
+            "dfg.ktx2",
+            "bake.json",
+        ] {
+            assert!(out_dir.join(f).is_file(), "{name}: {f}");
+        }
+        let v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out_dir.join("sh.json")).unwrap()).unwrap();
+        sh.push(v["coefficients"].clone());
+    }
+    let (a, b) = (sh[0].as_array().unwrap(), sh[1].as_array().unwrap());
+    let l00 = a[0][0].as_f64().unwrap().abs();
+    for (x, y) in a.iter().zip(b) {
+        for c in 0..3 {
+            let d = (x[c].as_f64().unwrap() - y[c].as_f64().unwrap()).abs();
+            // f32 row sums on the GPU: ≤ W·2⁻²⁴ relative to Σ|terms| ≲ 1e-4·L00 here.
+            assert!(d <= 1e-4 * l00, "SH differs by {d} (L00 {l00})");
+        }
+    }
+}
