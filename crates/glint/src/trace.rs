@@ -9,14 +9,21 @@ use glint_trace::exrio::{read_channels, write_rendered};
 use glint_trace::integrator::{default_passes, render, Settings};
 use glint_trace::scene::{case_names, load_case, load_scene_file, Scene};
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `glint trace`.
 #[derive(Args)]
 pub struct TraceArgs {
-    /// A scene JSON (same shape as one case of a cases.json).
+    /// A scene JSON (same shape as one case of a cases.json), or a built-in scene name
+    /// (paper, paper-teapot, paper-glass; under --env, default the bundled map).
     pub scene: Option<PathBuf>,
+    /// Environment map of a built-in scene.
+    #[arg(long)]
+    pub env: Option<PathBuf>,
+    /// Image size WxH of a built-in scene (default 1280x720).
+    #[arg(long)]
+    pub size: Option<String>,
     /// A cases.json ...
     #[arg(long, requires = "case")]
     pub cases: Option<PathBuf>,
@@ -46,7 +53,31 @@ pub struct TraceArgs {
     pub quiet: bool,
 }
 
-fn load(scene: &Option<PathBuf>, cases: &Option<PathBuf>, case: &Option<String>) -> Result<Scene> {
+fn load(a: &TraceArgs) -> Result<Scene> {
+    let (scene, cases, case) = (&a.scene, &a.cases, &a.case);
+    if let Some(name) = scene.as_ref().and_then(|s| s.to_str()) {
+        if glint_trace::builtin::is_builtin(name) && !Path::new(name).exists() {
+            let path = a
+                .env
+                .clone()
+                .unwrap_or_else(crate::render::default_env_path);
+            let env = glint_core::envmap::EnvMap::load(
+                &path,
+                glint_core::envmap::LoadOptions {
+                    layout: None,
+                    rows: glint_core::envmap::LatLongRows::Centre,
+                },
+            )?
+            .env;
+            let (w, h) = match &a.size {
+                Some(s) => crate::render::parse_size(s)?,
+                None => (1280, 720),
+            };
+            return Ok(glint_trace::builtin::builtin_scene(
+                name, env, path, 0.0, w, h,
+            )?);
+        }
+    }
     Ok(match (scene, cases, case) {
         (_, Some(c), Some(n)) => load_case(c, n)?,
         (Some(s), None, None) => load_scene_file(s)?,
@@ -74,7 +105,7 @@ fn settings(
 }
 
 pub fn run_trace(a: TraceArgs) -> Result<()> {
-    let scene = load(&a.scene, &a.cases, &a.case)?;
+    let scene = load(&a)?;
     let s = settings(&scene, a.spp, a.max_depth, a.seed, a.passes)?;
     let t = Instant::now();
     let row_samples = scene.camera.width as u64 * s.spp as u64;
