@@ -61,12 +61,15 @@ pub struct Renderer {
     post_layout: wgpu::BindGroupLayout,
     env_group: wgpu::BindGroup,
     sky_pipe: wgpu::RenderPipeline,
-    mesh_pipe: wgpu::RenderPipeline,
-    sphere_pipe: wgpu::RenderPipeline,
+    /// (sphere?, material kind) → pipeline specialised for that kind.
+    object_pipes: HashMap<(bool, u32), wgpu::RenderPipeline>,
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
     post_module: wgpu::ShaderModule,
     post_pipes: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
     items: Vec<Item>,
     has_transfer: Vec<bool>,
+    item_keys: Vec<(bool, u32)>,
     dummy_group: wgpu::BindGroup,
     object_blocks: Vec<ObjectU>,
     prt_order: usize,
@@ -237,6 +240,121 @@ fn env_bind_group(
     })
 }
 
+/// What a pipeline draws.
+#[derive(Clone, Copy)]
+enum PipeKind {
+    Sky,
+    /// A mesh pipeline for material kind k.
+    Mesh(u32),
+    /// A sphere-impostor pipeline for material kind k.
+    Sphere(u32),
+}
+
+/// (sphere?, material kind code of the shader).
+fn pipe_key(o: &Object) -> (bool, u32) {
+    let kind = match o.material {
+        glint_core::brdf::Material::Diffuse { .. } => 0,
+        glint_core::brdf::Material::CookTorrance { .. } => 1,
+        glint_core::brdf::Material::Paper { .. } => 2,
+        glint_core::brdf::Material::Dielectric { .. } => 3,
+    };
+    (matches!(o.shape, Shape::Sphere(_)), kind)
+}
+
+/// A render pipeline of render.wgsl; object pipelines are specialised for one material
+/// kind through the `SHADE_KIND` override constant.
+fn make_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    hdr_format: wgpu::TextureFormat,
+    msaa: u32,
+    kind: PipeKind,
+) -> wgpu::RenderPipeline {
+    let (label, vs, fs, cull, write, compare, shade_kind) = match kind {
+        PipeKind::Sky => (
+            "sky",
+            "vs_sky",
+            "fs_sky",
+            None,
+            false,
+            wgpu::CompareFunction::Always,
+            255,
+        ),
+        PipeKind::Mesh(k) => (
+            "mesh",
+            "vs_mesh",
+            "fs_mesh",
+            None,
+            true,
+            wgpu::CompareFunction::Less,
+            k,
+        ),
+        // Back faces of the bounding box: each covered pixel runs the ray cast once.
+        PipeKind::Sphere(k) => (
+            "sphere",
+            "vs_sphere",
+            "fs_sphere",
+            Some(wgpu::Face::Front),
+            true,
+            wgpu::CompareFunction::Less,
+            k,
+        ),
+    };
+    let vlayout = [Some(wgpu::VertexBufferLayout {
+        array_stride: 24,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+    })];
+    let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
+        PipeKind::Mesh(_) => &vlayout,
+        _ => &[],
+    };
+    let constants = [("SHADE_KIND", shade_kind as f64)];
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        zero_initialize_workgroup_memory: true,
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vs),
+            compilation_options: options.clone(),
+            buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: cull,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(write),
+            depth_compare: Some(compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: msaa,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fs),
+            compilation_options: options,
+            targets: &[Some(wgpu::ColorTargetState {
+                format: hdr_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 /// The group-1 bind group of object slot `slot` with its transfer (or a dummy buffer).
 fn object_group(
     device: &wgpu::Device,
@@ -352,86 +470,7 @@ impl Renderer {
             bind_group_layouts: &[Some(&env_layout), Some(&obj_layout)],
             immediate_size: 0,
         });
-        let depth = |write: bool, compare| {
-            Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(write),
-                depth_compare: Some(compare),
-                stencil: Default::default(),
-                bias: Default::default(),
-            })
-        };
-        let target = [Some(wgpu::ColorTargetState {
-            format: hdr_format,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-        let ms = wgpu::MultisampleState {
-            count: msaa,
-            mask: !0,
-            alpha_to_coverage_enabled: false,
-        };
-        let mk = |label: &str,
-                  vs: &str,
-                  fs: &str,
-                  buffers: &[Option<wgpu::VertexBufferLayout>],
-                  cull: Option<wgpu::Face>,
-                  depth_state: Option<wgpu::DepthStencilState>| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers,
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: cull,
-                    ..Default::default()
-                },
-                depth_stencil: depth_state,
-                multisample: ms,
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &target,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let sky_pipe = mk(
-            "sky",
-            "vs_sky",
-            "fs_sky",
-            &[],
-            None,
-            depth(false, wgpu::CompareFunction::Always),
-        );
-        let vlayout = wgpu::VertexBufferLayout {
-            array_stride: 24,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-        };
-        let mesh_pipe = mk(
-            "mesh",
-            "vs_mesh",
-            "fs_mesh",
-            &[Some(vlayout)],
-            None,
-            depth(true, wgpu::CompareFunction::Less),
-        );
-        // Back faces of the bounding box: each covered pixel runs the ray cast once.
-        let sphere_pipe = mk(
-            "sphere",
-            "vs_sphere",
-            "fs_sphere",
-            &[],
-            Some(wgpu::Face::Front),
-            depth(true, wgpu::CompareFunction::Less),
-        );
+        let sky_pipe = make_pipeline(&device, &module, &layout, hdr_format, msaa, PipeKind::Sky);
         let far = far_plane(objects, camera);
         let objects_buf = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("objects"),
@@ -454,12 +493,14 @@ impl Renderer {
             post_layout,
             env_group,
             sky_pipe,
-            mesh_pipe,
-            sphere_pipe,
+            object_pipes: HashMap::new(),
+            module,
+            layout,
             post_module,
             post_pipes: HashMap::new(),
             items: vec![],
             has_transfer: vec![],
+            item_keys: vec![],
             object_blocks: vec![],
             prt_order: 0,
             far,
@@ -515,6 +556,7 @@ impl Renderer {
         }
         self.items.clear();
         self.has_transfer.clear();
+        self.item_keys = objects.iter().map(pipe_key).collect();
         self.object_blocks.clear();
         for (i, o) in objects.iter().enumerate() {
             let tr = transfers.get(i).and_then(|t| t.as_ref());
@@ -549,11 +591,38 @@ impl Renderer {
             self.items.push(Item { draw, group });
         }
         self.write_objects();
+        for o in objects {
+            self.ensure_object_pipe(o);
+        }
         Ok(())
+    }
+
+    fn ensure_object_pipe(&mut self, o: &Object) {
+        let key = pipe_key(o);
+        if !self.object_pipes.contains_key(&key) {
+            let kind = if key.0 {
+                PipeKind::Sphere(key.1)
+            } else {
+                PipeKind::Mesh(key.1)
+            };
+            let p = make_pipeline(
+                &self.device,
+                &self.module,
+                &self.layout,
+                self.hdr_format,
+                self.msaa,
+                kind,
+            );
+            self.object_pipes.insert(key, p);
+        }
     }
 
     /// Updates the materials of the objects (same shapes, same order).
     pub fn set_materials(&mut self, objects: &[Object]) {
+        for o in objects {
+            self.ensure_object_pipe(o);
+        }
+        self.item_keys = objects.iter().map(pipe_key).collect();
         for (i, o) in objects.iter().enumerate().take(self.object_blocks.len()) {
             let has_prt = self.object_blocks[i].kind[3] == 1;
             self.object_blocks[i] = object_block(o, &self.env, has_prt);
@@ -789,17 +858,16 @@ impl Renderer {
             pass.set_pipeline(&self.sky_pipe);
             pass.set_bind_group(1, &self.dummy_group, &[]);
             pass.draw(0..3, 0..1);
-            for item in &self.items {
+            for (item, key) in self.items.iter().zip(&self.item_keys) {
                 pass.set_bind_group(1, &item.group, &[]);
+                pass.set_pipeline(&self.object_pipes[key]);
                 match &item.draw {
                     Draw::Mesh(m) => {
-                        pass.set_pipeline(&self.mesh_pipe);
                         pass.set_vertex_buffer(0, m.vertices.slice(..));
                         pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
                         pass.draw_indexed(0..m.count, 0, 0..1);
                     }
                     Draw::Sphere => {
-                        pass.set_pipeline(&self.sphere_pipe);
                         pass.draw(0..36, 0..1);
                     }
                 }

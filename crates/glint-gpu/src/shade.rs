@@ -231,6 +231,18 @@ impl Shader<'_> {
 
     /// `sh_sum_irr`.
     pub fn sh_sum_irr(&self, d: Vec3, order: u32) -> Vec3 {
+        if order == 2 {
+            let c = |i: usize| v3(self.g.sh_irr[i]);
+            return c(0)
+                + c(1) * d.y
+                + c(2) * d.z
+                + c(3) * d.x
+                + c(4) * (6.0 * d.x * d.y)
+                + c(5) * (3.0 * d.z * d.y)
+                + c(6) * (1.5 * d.z * d.z - 0.5)
+                + c(7) * (3.0 * d.z * d.x)
+                + c(8) * (3.0 * (d.x * d.x - d.y * d.y));
+        }
         let mut acc = Vec3::ZERO;
         let (mut cm, mut sm, mut pmm) = (1.0f32, 0.0f32, 1.0f32);
         for m in 0..=order {

@@ -4,9 +4,9 @@
 //! operation) plus the GPU's transcendental functions (Vulkan allows a few ulp for exp,
 //! pow, sqrt; acos/atan2 a few 1e-6 absolute), far inside 1e-3 except where a lookup lands
 //! on a different side of a texel boundary — which bilinear filtering makes continuous.
-//! The map is the bundled one clamped to 64: the sun (≈ 5000 next to ≈ 1) would turn a
-//! direction rounding difference of 1e-6 texel into a 1e-2 relative change through the
-//! glass ball's refraction chain — a property of the input, not of the shading code.
+//! The map is the bundled one, sun included: with the stable sphere intersection and the
+//! written-out reflect/refract/normalize/atan2 of both sides, the directions agree to a
+//! few ulp even through the glass ball's refraction chain (measured worst: 1e-6).
 
 mod common;
 use common::*;
@@ -33,15 +33,16 @@ fn compare(name: &str, gpu_img: &[[f32; 3]], cpu_img: &[[f32; 3]]) -> (f64, usiz
     (worst, bad)
 }
 
-fn check(camera: glint_trace::camera::Camera, rotation: f64, lights: bool, name: &str) {
+fn check(
+    camera: glint_trace::camera::Camera,
+    rotation: f64,
+    lights: bool,
+    sh_order: usize,
+    name: &str,
+) {
     let Some(gpu) = gpu() else { return };
-    let mut map = bundled_env(LatLongRows::Poles);
-    for img in map.images_mut() {
-        for p in &mut img.pixels {
-            *p = p.map(|v| v.min(64.0));
-        }
-    }
-    let env = small_env(&map);
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, sh_order);
     let objects = four_spheres();
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
     let mut view = View::new(camera);
@@ -63,7 +64,13 @@ fn check(camera: glint_trace::camera::Camera, rotation: f64, lights: bool, name:
 
 #[test]
 fn orthographic_spheres_agree() {
-    check(ortho(160, 160), 0.0, false, "orthographic");
+    check(
+        ortho(160, 160),
+        0.0,
+        false,
+        2,
+        "orthographic, SH order 2 (unrolled)",
+    );
 }
 
 #[test]
@@ -72,11 +79,18 @@ fn perspective_rotated_lit_spheres_agree() {
         perspective(200, 150),
         70.0,
         true,
-        "perspective, rotated 70°, point light",
+        4,
+        "perspective, rotated 70°, point light, SH order 4 (recurrence)",
     );
 }
 
 #[test]
 fn orthographic_rotated_spheres_agree() {
-    check(ortho(160, 160), 70.0, false, "orthographic, rotated 70°");
+    check(
+        ortho(160, 160),
+        70.0,
+        false,
+        8,
+        "orthographic, rotated 70°, SH order 8",
+    );
 }

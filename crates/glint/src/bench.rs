@@ -148,6 +148,9 @@ fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         lights: vec![],
         ambient: 0.0,
         msaa: 4,
+        no_specular: false,
+        no_diffuse: false,
+        no_skybox: false,
     };
     if !json {
         eprintln!("preparing {scene} (environment and PRT bake)…");

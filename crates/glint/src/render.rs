@@ -88,6 +88,15 @@ pub struct SceneArgs {
     /// MSAA samples (1 or 4).
     #[arg(long, default_value_t = 4)]
     pub msaa: u32,
+    /// Leave out the specular term.
+    #[arg(long)]
+    pub no_specular: bool,
+    /// Leave out the diffuse (SH or PRT) term.
+    #[arg(long)]
+    pub no_diffuse: bool,
+    /// Black background instead of the environment.
+    #[arg(long)]
+    pub no_skybox: bool,
 }
 
 /// Parses "WxH".
@@ -247,6 +256,9 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
     view.env_rotation_deg = rotation;
     view.ambient = [a.ambient; 3];
     view.msaa = a.msaa;
+    view.specular = !a.no_specular;
+    view.diffuse = !a.no_diffuse;
+    view.skybox = !a.no_skybox;
     view.lights = a
         .lights
         .iter()

@@ -398,6 +398,9 @@ fn render_realtime_case(
         lights: vec![],
         ambient: 0.0,
         msaa: 4,
+        no_specular: false,
+        no_diffuse: false,
+        no_skybox: false,
     };
     let mut p = crate::render::prepare(&args, Some(gpu))?;
     let all_diffuse = scene

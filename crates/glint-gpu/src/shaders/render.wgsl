@@ -63,6 +63,10 @@ struct Object {
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
 
 const PI: f32 = 3.14159265358979;
+// Material kind this pipeline is specialised for (0 diffuse, 1 cooktorrance, 2 paper,
+// 3 dielectric), or 255: read it from the object block. The renderer creates one pipeline
+// per kind in use, so each fragment shader holds only its material's code.
+override SHADE_KIND: u32 = 255u;
 // Largest radiance written to the HDR target (below the f16 maximum of the MSAA target).
 const HDR_MAX: f32 = 65000.0;
 
@@ -306,6 +310,14 @@ fn dfg(mu: f32, r: f32, model: u32) -> vec3f {
 // Σ_lm c_lm P̄_lm(d): the SH sum with the normalisation folded into c (glint_core::sh::basis
 // recurrence: Q_l^m(z) in l, (x + iy)^m for the azimuth).
 fn sh_sum_irr(d: vec3f, order: u32) -> vec3f {
+    if order == 2u {
+        // The same sum unrolled for the paper's 9 coefficients (P̄ of the recurrence).
+        let c = g.sh_irr;
+        return c[0].xyz + c[1].xyz * d.y + c[2].xyz * d.z + c[3].xyz * d.x
+            + c[4].xyz * (6.0 * d.x * d.y) + c[5].xyz * (3.0 * d.z * d.y)
+            + c[6].xyz * (1.5 * d.z * d.z - 0.5) + c[7].xyz * (3.0 * d.z * d.x)
+            + c[8].xyz * (3.0 * (d.x * d.x - d.y * d.y));
+    }
     var acc = vec3f(0.0);
     var cm = 1.0;
     var sm = 0.0;
@@ -419,7 +431,10 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i when obj.kind.w = 1.
 fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
-    let kind = obj.kind.x;
+    var kind = obj.kind.x;
+    if SHADE_KIND != 255u {
+        kind = SHADE_KIND;
+    }
     let model = obj.kind.y;
     if kind == 3u {
         if obj.kind.z == 1u {

@@ -45,6 +45,10 @@ pub fn bundled_env(rows: LatLongRows) -> EnvMap {
 }
 
 pub fn small_env(env: &EnvMap) -> Environment {
+    small_env_order(env, 2)
+}
+
+pub fn small_env_order(env: &EnvMap, sh_order: usize) -> Environment {
     Environment::bake(
         env,
         &[Distribution::Beckmann, Distribution::Ggx],
@@ -52,7 +56,7 @@ pub fn small_env(env: &EnvMap) -> Environment {
             cube_size: 64,
             samples: 64,
             dfg_size: 32,
-            sh_order: 2,
+            sh_order,
             max_sky_width: 4096,
         },
     )
