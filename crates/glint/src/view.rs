@@ -107,6 +107,7 @@ struct Running {
     selected: usize,
     frames: u32,
     args: SceneArgs,
+    env_text: String,
 }
 
 struct App {
@@ -210,6 +211,7 @@ impl Running {
             cursor: (0.0, 0.0),
             selected: 0,
             frames: 0,
+            env_text: prepared_env_text(&scene_args),
             args: scene_args,
         })
     }
@@ -352,7 +354,19 @@ impl Running {
                     a.case = None;
                     reload = Some(a);
                 }
-                ui.label("Drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
+                ui.label("Environment map");
+            ui.horizontal(|ui| {
+                ui.text_edit_singleline(&mut self.env_text);
+                if ui.button("load").clicked() && self.pending.is_none() {
+                    let mut a = self.args.clone();
+                    a.env = Some(PathBuf::from(self.env_text.trim()));
+                    if !glint_trace::builtin::is_builtin(&a.scene) {
+                        a.scene = "paper".into();
+                    }
+                    reload = Some(a);
+                }
+            });
+            ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
                 ui.separator();
                 let v = &mut self.prepared.view;
                 ui.add(
@@ -536,6 +550,14 @@ impl Running {
         self.frames += 1;
         Ok(())
     }
+}
+
+fn prepared_env_text(a: &SceneArgs) -> String {
+    a.env
+        .clone()
+        .unwrap_or_else(crate::render::default_env_path)
+        .display()
+        .to_string()
 }
 
 /// Material controls; true when something changed.
