@@ -94,3 +94,36 @@ fn orthographic_rotated_spheres_agree() {
         "orthographic, rotated 70°, SH order 8",
     );
 }
+
+/// The sphere cases of ../shared/references/cases.json, with their maps, row placement,
+/// rotation and cameras.
+#[test]
+fn shared_sphere_cases_agree() {
+    let Some(cases) = glint_core::testing::shared_file("references/cases.json") else {
+        return;
+    };
+    let Some(gpu) = gpu() else { return };
+    let mut n = 0;
+    for name in glint_trace::scene::case_names(&cases).unwrap() {
+        let scene = glint_trace::scene::load_case(&cases, &name).unwrap();
+        if !scene
+            .objects
+            .iter()
+            .all(|o| matches!(o.shape, glint_trace::scene::Shape::Sphere(_)))
+        {
+            continue;
+        }
+        n += 1;
+        let env = small_env(scene.env.map());
+        let mut r = Renderer::new(&gpu, &scene.objects, &scene.camera, env, &[], 1).unwrap();
+        let mut view = View::new(scene.camera);
+        view.env_rotation_deg = scene.env_rotation_deg;
+        let gpu_img = r.render_linear(&gpu, &view).unwrap();
+        let g = r.last_globals.unwrap();
+        let tex = Textures::new(r.environment());
+        let cpu_img = Shader { g: &g, tex: &tex }.render_spheres(r.object_blocks());
+        let (_, bad) = compare(&name, &gpu_img, &cpu_img);
+        assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
+    }
+    assert!(n >= 5, "the shared set has at least five sphere cases");
+}

@@ -3,12 +3,13 @@
 //! (`paper`, the default of `glint render` and `glint view`). The teapot is the paper's
 //! preset tessellation (teapot::PAPER_TESSELLATION, ≥ 42739 vertices), centred, largest
 //! extent 2, resting with its base at y = −0.49; the balls rest on the same (invisible)
-//! floor. Cameras are perspective, +Y up, 40° horizontal field of view.
+//! floor. Cameras are perspective, +Y up, 40° horizontal field of view. [`mesh_scene`]
+//! puts any OBJ/glTF under a map the same way.
 
 use crate::bvh::Bvh;
 use crate::camera::{Camera, Projection};
 use crate::envlight::EnvLight;
-use crate::mesh::{Mesh, Sphere};
+use crate::mesh::{load_mesh, Mesh, Sphere};
 use crate::scene::{Object, Scene, Shape};
 use crate::teapot::{teapot, PAPER_TESSELLATION};
 use crate::{Error, Result};
@@ -16,7 +17,7 @@ use glam::DVec3;
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::Material;
 use glint_core::envmap::EnvMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// Names of the built-in scenes.
@@ -143,6 +144,75 @@ pub fn builtin_scene(
         env_rows: rows,
         env_rotation_deg: rotation_deg,
         objects,
+        camera,
+        max_depth: 16,
+        spp: 64,
+        reference: None,
+    })
+}
+
+/// True if `path` names a mesh file glint reads (.obj, .gltf, .glb).
+pub fn is_mesh_file(path: &Path) -> bool {
+    matches!(
+        path.extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref(),
+        Some("obj" | "gltf" | "glb")
+    )
+}
+
+/// A scene of one mesh file under `env`: the teapot's polished metal, and a perspective
+/// camera (40° horizontal) that frames the mesh's bounding sphere from +Z, a little above.
+pub fn mesh_scene(
+    path: &Path,
+    env: EnvMap,
+    env_path: PathBuf,
+    rotation_deg: f64,
+    width: usize,
+    height: usize,
+) -> Result<Scene> {
+    let mesh = load_mesh(path)?;
+    let n = mesh.positions.len().max(1) as f64;
+    let c = mesh.positions.iter().fold(DVec3::ZERO, |a, p| {
+        a + DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+    }) / n;
+    let r = mesh
+        .positions
+        .iter()
+        .map(|p| (DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) - c).length())
+        .fold(1e-6, f64::max);
+    let aspect = height.max(1) as f64 / width.max(1) as f64;
+    // The sphere fits the narrower of the two half-angles.
+    let half = (20f64.to_radians().tan() * aspect.min(1.0)).atan();
+    let distance = 1.1 * r / half.sin();
+    let origin = c + distance * DVec3::new(0.0, 0.35, 1.0).normalize();
+    let bvh = Bvh::build(&mesh);
+    let camera = Camera::look_at(
+        origin,
+        c,
+        DVec3::Y,
+        Projection::Perspective { fov_deg: 40.0 },
+        width,
+        height,
+    );
+    let rows = env.rows();
+    Ok(Scene {
+        name: path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "mesh".into()),
+        env: EnvLight::new(env, rotation_deg)?,
+        env_path,
+        env_rows: rows,
+        env_rotation_deg: rotation_deg,
+        objects: vec![Object {
+            shape: Shape::Mesh {
+                mesh: Arc::new(mesh),
+                bvh: Arc::new(bvh),
+            },
+            material: teapot_material(),
+        }],
         camera,
         max_depth: 16,
         spp: 64,

@@ -13,7 +13,7 @@ use glint_gpu::environment::{EnvOptions, Environment};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::View;
 use glint_gpu::{Gpu, Tonemap};
-use glint_trace::builtin::{builtin_scene, is_builtin};
+use glint_trace::builtin::{builtin_scene, is_builtin, is_mesh_file, mesh_scene};
 use glint_trace::camera::Camera;
 use glint_trace::prt::{bake, Mode, PrtParams, Transfer};
 use glint_trace::scene::{load_case, load_scene_file, Scene, Shape};
@@ -35,7 +35,8 @@ pub fn default_env_path() -> PathBuf {
 /// Scene and environment options shared by `render`, `view` and `bench frame`.
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
-    /// Built-in scene (paper, paper-teapot, paper-glass) or a scene JSON file.
+    /// Built-in scene (paper, paper-teapot, paper-glass), a mesh (.obj, .gltf, .glb) or a
+    /// scene JSON file.
     #[arg(long, default_value = "paper")]
     pub scene: String,
     /// A cases.json (with --case): render that case with its camera.
@@ -170,7 +171,7 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
     let mut scene = match (&a.cases, &a.case) {
         (Some(c), Some(n)) => load_case(c, n)?,
         (Some(_), None) | (None, Some(_)) => bail!("--cases and --case go together"),
-        (None, None) if is_builtin(&a.scene) => {
+        (None, None) if is_builtin(&a.scene) || is_mesh_file(Path::new(&a.scene)) => {
             let path = a.env.clone().unwrap_or_else(default_env_path);
             let rows = LatLongRows::parse(&a.latlong_rows)
                 .ok_or_else(|| anyhow!("--latlong-rows must be centre or poles"))?;
@@ -182,13 +183,18 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
             }
             let env = EnvMap::load(&path, LoadOptions { layout: None, rows })?.env;
             let (w, h) = size.unwrap_or((1280, 720));
-            builtin_scene(&a.scene, env, path, a.env_rotation.unwrap_or(0.0), w, h)?
+            let rot = a.env_rotation.unwrap_or(0.0);
+            if is_builtin(&a.scene) {
+                builtin_scene(&a.scene, env, path, rot, w, h)?
+            } else {
+                mesh_scene(Path::new(&a.scene), env, path, rot, w, h)?
+            }
         }
         (None, None) => {
             let p = Path::new(&a.scene);
             if !p.is_file() {
                 bail!(
-                    "unknown scene '{}' (built-in scenes: paper, paper-teapot, paper-glass; or a scene JSON file)",
+                    "unknown scene '{}' (built-in scenes: paper, paper-teapot, paper-glass; or a mesh or scene JSON file)",
                     a.scene
                 );
             }

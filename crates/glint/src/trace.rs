@@ -15,8 +15,9 @@ use std::time::Instant;
 /// Arguments of `glint trace`.
 #[derive(Args)]
 pub struct TraceArgs {
-    /// A scene JSON (same shape as one case of a cases.json), or a built-in scene name
-    /// (paper, paper-teapot, paper-glass; under --env, default the bundled map).
+    /// A scene JSON (same shape as one case of a cases.json), a built-in scene name
+    /// (paper, paper-teapot, paper-glass) or a mesh (.obj, .gltf, .glb); the last two under
+    /// --env (default the bundled map).
     pub scene: Option<PathBuf>,
     /// Environment map of a built-in scene.
     #[arg(long)]
@@ -56,7 +57,8 @@ pub struct TraceArgs {
 fn load(a: &TraceArgs) -> Result<Scene> {
     let (scene, cases, case) = (&a.scene, &a.cases, &a.case);
     if let Some(name) = scene.as_ref().and_then(|s| s.to_str()) {
-        if glint_trace::builtin::is_builtin(name) && !Path::new(name).exists() {
+        let mesh = glint_trace::builtin::is_mesh_file(Path::new(name));
+        if mesh || (glint_trace::builtin::is_builtin(name) && !Path::new(name).exists()) {
             let path = a
                 .env
                 .clone()

@@ -273,33 +273,14 @@ impl Running {
         match ext.as_str() {
             "hdr" | "exr" | "pfm" => {
                 args.env = Some(path.clone());
-                if !glint_trace::builtin::is_builtin(&args.scene) {
+                if !glint_trace::builtin::is_builtin(&args.scene)
+                    && !glint_trace::builtin::is_mesh_file(std::path::Path::new(&args.scene))
+                {
                     args.scene = "paper".into();
                 }
             }
             "json" => args.scene = path.to_string_lossy().into_owned(),
-            "obj" | "gltf" | "glb" => {
-                // A one-object scene file next to nothing: written to a temp JSON.
-                let env = args
-                    .env
-                    .clone()
-                    .unwrap_or_else(crate::render::default_env_path);
-                let json = serde_json::json!({
-                    "name": path.file_stem().map(|s| s.to_string_lossy().into_owned()),
-                    "env": std::fs::canonicalize(&env).unwrap_or(env),
-                    "object": {"type": "mesh", "path": std::fs::canonicalize(&path).unwrap_or(path.clone())},
-                    "material": {"type": "paper", "kd": [0.3, 0.3, 0.3], "ks": 0.8, "m": 0.15, "f0": [0.95, 0.93, 0.88]},
-                    "camera": {"type": "perspective", "origin": [0, 0.8, 4.5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_deg": 35},
-                    "width": self.config.width, "height": self.config.height
-                });
-                let tmp =
-                    std::env::temp_dir().join(format!("glint-view-{}.json", std::process::id()));
-                if let Err(e) = std::fs::write(&tmp, json.to_string()) {
-                    self.message = format!("error: {e}");
-                    return;
-                }
-                args.scene = tmp.to_string_lossy().into_owned();
-            }
+            "obj" | "gltf" | "glb" => args.scene = path.to_string_lossy().into_owned(),
             _ => {
                 self.message = format!(
                     "{}: not a map (.hdr .exr .pfm) or mesh (.obj .gltf .glb)",
@@ -355,18 +336,20 @@ impl Running {
                     reload = Some(a);
                 }
                 ui.label("Environment map");
-            ui.horizontal(|ui| {
-                ui.text_edit_singleline(&mut self.env_text);
-                if ui.button("load").clicked() && self.pending.is_none() {
-                    let mut a = self.args.clone();
-                    a.env = Some(PathBuf::from(self.env_text.trim()));
-                    if !glint_trace::builtin::is_builtin(&a.scene) {
-                        a.scene = "paper".into();
+                ui.horizontal(|ui| {
+                    ui.text_edit_singleline(&mut self.env_text);
+                    if ui.button("load").clicked() && self.pending.is_none() {
+                        let mut a = self.args.clone();
+                        a.env = Some(PathBuf::from(self.env_text.trim()));
+                        if !glint_trace::builtin::is_builtin(&a.scene)
+                            && !glint_trace::builtin::is_mesh_file(std::path::Path::new(&a.scene))
+                        {
+                            a.scene = "paper".into();
+                        }
+                        reload = Some(a);
                     }
-                    reload = Some(a);
-                }
-            });
-            ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
+                });
+                ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
                 ui.separator();
                 let v = &mut self.prepared.view;
                 ui.add(
