@@ -151,6 +151,7 @@ fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         no_specular: false,
         no_diffuse: false,
         no_skybox: false,
+        all_models: false,
     };
     if !json {
         eprintln!("preparing {scene} (environment and PRT bake)…");

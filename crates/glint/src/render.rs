@@ -98,6 +98,10 @@ pub struct SceneArgs {
     /// Black background instead of the environment.
     #[arg(long)]
     pub no_skybox: bool,
+    /// Prefilter for both microfacet models whatever the materials use (the viewer, where
+    /// the model can be switched at run time).
+    #[arg(skip)]
+    pub all_models: bool,
 }
 
 /// Parses "WxH".
@@ -205,7 +209,7 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
         scene.camera = resized(&scene.camera, w, h);
     }
     let rotation = a.env_rotation.unwrap_or(scene.env_rotation_deg);
-    let models: Vec<Distribution> = scene
+    let mut models: Vec<Distribution> = scene
         .objects
         .iter()
         .filter_map(|o| match o.material {
@@ -213,6 +217,9 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
             _ => None,
         })
         .collect();
+    if a.all_models {
+        models.extend([Distribution::Beckmann, Distribution::Ggx]);
+    }
     let opts = EnvOptions {
         cube_size: a.cube_size,
         samples: a.samples,

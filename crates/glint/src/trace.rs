@@ -403,6 +403,7 @@ fn render_realtime_case(
         no_specular: false,
         no_diffuse: false,
         no_skybox: false,
+        all_models: false,
     };
     let mut p = crate::render::prepare(&args, Some(gpu))?;
     let all_diffuse = scene

@@ -36,6 +36,10 @@ pub struct ViewArgs {
     /// With --frames: write the last frame (window contents, panel included) to this PNG.
     #[arg(long)]
     pub screenshot: Option<PathBuf>,
+    /// Test flag: after the first frame, re-bake the scene in the background and keep
+    /// drawing until it is swapped in (prints the frames drawn meanwhile).
+    #[arg(long, hide = true)]
+    pub reload_test: bool,
 }
 
 /// Metal presets (F0, linear sRGB; Hoffman, "Physics and math of shading", 2013).
@@ -108,6 +112,9 @@ struct Running {
     frames: u32,
     args: SceneArgs,
     env_text: String,
+    /// Frames drawn while a bake was pending.
+    frames_while_baking: u32,
+    reloads_done: u32,
 }
 
 struct App {
@@ -167,6 +174,7 @@ impl Running {
         surface.configure(&gpu.device, &config);
         let mut scene_args = args.scene.clone();
         scene_args.size = Some(format!("{w}x{h}"));
+        scene_args.all_models = true;
         let prepared = prepare(&scene_args, None)?;
         let renderer = Renderer::new(
             &gpu,
@@ -212,6 +220,8 @@ impl Running {
             selected: 0,
             frames: 0,
             env_text: prepared_env_text(&scene_args),
+            frames_while_baking: 0,
+            reloads_done: 0,
             args: scene_args,
         })
     }
@@ -231,7 +241,23 @@ impl Running {
         let Some((rx, _)) = &self.pending else { return };
         let Ok(result) = rx.try_recv() else { return };
         self.pending = None;
-        match result.and_then(|l| {
+        let old = &self.prepared.scene;
+        let carry: Option<Vec<Material>> = (old.objects.len()
+            == result
+                .as_ref()
+                .map(|l| l.prepared.scene.objects.len())
+                .unwrap_or(0)
+            && result
+                .as_ref()
+                .is_ok_and(|l| l.prepared.scene.name == old.name))
+        .then(|| old.objects.iter().map(|o| o.material.clone()).collect());
+        match result.and_then(|mut l| {
+            // Same scene reloaded (new map, PRT bake): keep the edited materials.
+            if let Some(m) = &carry {
+                for (o, m) in l.prepared.scene.objects.iter_mut().zip(m) {
+                    o.material = m.clone();
+                }
+            }
             let r = Renderer::new(
                 &self.gpu,
                 &l.prepared.scene.objects,
@@ -243,6 +269,7 @@ impl Running {
             Ok((l, r))
         }) {
             Ok((l, r)) => {
+                self.reloads_done += 1;
                 let keep = self.prepared.view.clone();
                 self.renderer = r;
                 if l.prepared.scene.name != self.prepared.scene.name {
@@ -531,6 +558,9 @@ impl Running {
         }
         self.last = now;
         self.frames += 1;
+        if self.pending.is_some() {
+            self.frames_while_baking += 1;
+        }
         Ok(())
     }
 }
@@ -669,7 +699,12 @@ impl ApplicationHandler for App {
                 r.orbit.distance = (r.orbit.distance * (1.0 - 0.1 * lines)).clamp(0.05, 1e4);
             }
             WindowEvent::RedrawRequested => {
-                let last = self.args.frames.is_some_and(|n| r.frames + 1 >= n);
+                if self.args.reload_test && r.frames == 1 && r.pending.is_none() {
+                    let a = r.args.clone();
+                    r.load(a, "reload test".into());
+                }
+                let reloaded = !self.args.reload_test || r.reloads_done > 0;
+                let last = reloaded && self.args.frames.is_some_and(|n| r.frames + 1 >= n);
                 let shot = if last {
                     self.args.screenshot.as_deref()
                 } else {
@@ -681,6 +716,12 @@ impl ApplicationHandler for App {
                     return;
                 }
                 if last {
+                    if self.args.reload_test {
+                        eprintln!(
+                            "frames drawn while baking: {}, reloads: {}",
+                            r.frames_while_baking, r.reloads_done
+                        );
+                    }
                     event_loop.exit();
                     return;
                 }
