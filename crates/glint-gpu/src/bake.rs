@@ -1,7 +1,8 @@
 //! GPU baking (`glint bake --gpu`, `glint render --gpu-bake`): the SH projection and the
 //! specular prefilter as wgpu compute passes (shaders/bake.wgsl), so that a changing map
 //! (a video frame) can be re-lit every frame. Same quadrature as the CPU code:
-//! - SH: one invocation per lat-long row sums L·Y(d)·ω over the row's texel centres in f32;
+//! - SH: one invocation per (lat-long row, coefficient) sums L·Y(d)·ω over the row's texel
+//!   centres in f32;
 //!   the H row moments are added in f64 on the CPU (deterministic order);
 //! - prefilter: glint-core's lobe samples (Hammersley half vectors, filtered importance
 //!   sampling lods) and its clamp-to-edge trilinear taps of the source mips. Level 0 (the
@@ -14,7 +15,6 @@ use crate::{Error, Gpu, Result};
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{latlong, EnvMap};
 use glint_core::ibl::cubemap::CubeMips;
-use glint_core::ibl::dfg::dfg_table;
 use glint_core::ibl::prefilter::{level_samples, PrefilterParams};
 use glint_core::sh::{basis, Kind, ShCoeffs};
 use glint_core::RgbImage;
@@ -38,22 +38,9 @@ fn read_back(gpu: &Gpu, src: &wgpu::Buffer) -> Result<Vec<f32>> {
     let mut enc = gpu.device.create_command_encoder(&Default::default());
     enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
     gpu.queue.submit([enc.finish()]);
-    let slice = staging.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    gpu.wait();
-    rx.recv()
-        .map_err(|_| Error::Invalid("GPU readback lost".into()))?
-        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
-    let out = bytemuck::pod_collect_to_vec::<u8, f32>(&data);
-    drop(data);
-    staging.unmap();
-    Ok(out)
+    Ok(bytemuck::pod_collect_to_vec::<u8, f32>(
+        &gpu.map_read(&staging)?,
+    ))
 }
 
 fn rgba(pixels: &[[f32; 3]]) -> Vec<f32> {
@@ -70,7 +57,13 @@ impl GpuBaker {
             .device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("bake.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(include_str!("shaders/bake.wgsl").into()),
+                source: wgpu::ShaderSource::Wgsl(
+                    concat!(
+                        include_str!("shaders/common.wgsl"),
+                        include_str!("shaders/bake.wgsl")
+                    )
+                    .into(),
+                ),
             });
         let mk = |entry: &str| {
             gpu.device
@@ -183,7 +176,7 @@ impl GpuBaker {
             let mut pass = enc.begin_compute_pass(&Default::default());
             pass.set_pipeline(&self.project);
             pass.set_bind_group(0, &group, &[]);
-            pass.dispatch_workgroups((h as u32).div_ceil(64), 1, 1);
+            pass.dispatch_workgroups((h as u32).div_ceil(64), nc as u32, 1);
         }
         gpu.queue.submit([enc.finish()]);
         let m = read_back(gpu, &moments)?;
@@ -370,36 +363,11 @@ pub fn bake_environment(
     opts: EnvOptions,
 ) -> Result<Environment> {
     let baker = GpuBaker::new(gpu);
-    let ll = lat_long(env, opts.max_sky_width)?;
-    let sh = baker.project_sh(gpu, &ll, opts.sh_order)?;
-    let source = CubeMips::from_env(&ll, opts.cube_size)?;
-    let mut wanted = vec![Distribution::Beckmann];
-    for m in models {
-        if !wanted.contains(m) {
-            wanted.push(*m);
-        }
-    }
-    let mut specular = vec![];
-    for dist in wanted {
-        let cube = baker.prefilter(
-            gpu,
-            &source,
-            PrefilterParams {
-                size: opts.cube_size,
-                samples: opts.samples,
-                distribution: dist,
-            },
-        )?;
-        specular.push((dist, cube));
-    }
-    Ok(Environment {
-        rows: ll.rows(),
-        latlong: ll.images()[0].clone(),
-        sh,
-        specular,
-        dfg: [
-            dfg_table(opts.dfg_size, Distribution::Beckmann, 1024),
-            dfg_table(opts.dfg_size, Distribution::Ggx, 1024),
-        ],
-    })
+    Environment::bake_with(
+        env,
+        models,
+        opts,
+        &|ll, order| baker.project_sh(gpu, ll, order),
+        &|source, params| baker.prefilter(gpu, source, params),
+    )
 }

@@ -62,6 +62,26 @@ impl Gpu {
         (info.name, format!("{:?}", info.backend).to_lowercase())
     }
 
+    /// Maps `staging` (MAP_READ, its copy already submitted), waits, and returns its bytes.
+    pub fn map_read(&self, staging: &wgpu::Buffer) -> Result<Vec<u8>> {
+        let slice = staging.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.wait();
+        rx.recv()
+            .map_err(|_| Error::Invalid("GPU readback lost".into()))?
+            .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
+        let out = data.to_vec();
+        drop(data);
+        staging.unmap();
+        Ok(out)
+    }
+
     /// Blocks until all submitted work is done.
     pub fn wait(&self) {
         let _ = self.device.poll(wgpu::PollType::wait_indefinitely());

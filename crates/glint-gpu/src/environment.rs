@@ -62,10 +62,29 @@ pub fn model_index(d: Distribution) -> usize {
 }
 
 impl Environment {
-    /// Bakes `env` for the models in `models` (at least Beckmann is always baked).
+    /// Bakes `env` for the models in `models` (at least Beckmann is always baked) with
+    /// glint-core on the CPU.
     pub fn bake(env: &EnvMap, models: &[Distribution], opts: EnvOptions) -> Result<Environment> {
+        Self::bake_with(
+            env,
+            models,
+            opts,
+            &|ll, order| Ok(project(ll, order)),
+            &|source, params| Ok(prefilter(source, params)?.0),
+        )
+    }
+
+    /// [`Environment::bake`] with the SH projection and the specular prefilter supplied
+    /// (the GPU baker passes its compute passes).
+    pub fn bake_with(
+        env: &EnvMap,
+        models: &[Distribution],
+        opts: EnvOptions,
+        project_sh: &dyn Fn(&EnvMap, usize) -> Result<ShCoeffs>,
+        prefilter_cube: &dyn Fn(&CubeMips, PrefilterParams) -> Result<CubeMips>,
+    ) -> Result<Environment> {
         let ll = lat_long(env, opts.max_sky_width)?;
-        let sh = project(&ll, opts.sh_order);
+        let sh = project_sh(&ll, opts.sh_order)?;
         let source = CubeMips::from_env(&ll, opts.cube_size)?;
         let mut wanted = vec![Distribution::Beckmann];
         for m in models {
@@ -74,16 +93,13 @@ impl Environment {
             }
         }
         let mut specular = vec![];
-        for dist in wanted {
-            let (cube, _) = prefilter(
-                &source,
-                PrefilterParams {
-                    size: opts.cube_size,
-                    samples: opts.samples,
-                    distribution: dist,
-                },
-            )?;
-            specular.push((dist, cube));
+        for distribution in wanted {
+            let params = PrefilterParams {
+                size: opts.cube_size,
+                samples: opts.samples,
+                distribution,
+            };
+            specular.push((distribution, prefilter_cube(&source, params)?));
         }
         let dfg_samples = 1024;
         Ok(Environment {

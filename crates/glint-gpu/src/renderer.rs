@@ -414,11 +414,23 @@ impl Renderer {
         };
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("render.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/render.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("shaders/common.wgsl"),
+                    include_str!("shaders/render.wgsl")
+                )
+                .into(),
+            ),
         });
         let post_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("post.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/post.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("shaders/common.wgsl"),
+                    include_str!("shaders/post.wgsl")
+                )
+                .into(),
+            ),
         });
         let env_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("environment"),
@@ -977,23 +989,10 @@ pub fn read_texture(gpu: &Gpu, tex: &wgpu::Texture, bpp: u32) -> Result<Vec<u8>>
         tex.size(),
     );
     gpu.queue.submit([enc.finish()]);
-    let slice = buf.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    gpu.wait();
-    rx.recv()
-        .map_err(|_| Error::Invalid("GPU readback lost".into()))?
-        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
+    let data = gpu.map_read(&buf)?;
     let mut out = Vec::with_capacity((row * h) as usize);
     for y in 0..h as usize {
         out.extend_from_slice(&data[y * padded as usize..y * padded as usize + row as usize]);
     }
-    drop(data);
-    buf.unmap();
     Ok(out)
 }

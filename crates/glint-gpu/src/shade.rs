@@ -243,36 +243,14 @@ impl Shader<'_> {
                 + c(7) * (3.0 * d.z * d.x)
                 + c(8) * (3.0 * (d.x * d.x - d.y * d.y));
         }
+        let y = sh_unnormalised(d, order);
         let mut acc = Vec3::ZERO;
-        let (mut cm, mut sm, mut pmm) = (1.0f32, 0.0f32, 1.0f32);
-        for m in 0..=order {
-            if m > 0 {
-                pmm *= (2 * m - 1) as f32;
-                let c = cm * d.x - sm * d.y;
-                let s = sm * d.x + cm * d.y;
-                cm = c;
-                sm = s;
-            }
-            let mut p_prev = 0.0f32;
-            let mut p = pmm;
-            for l in m..=order {
-                if l == m + 1 {
-                    p_prev = p;
-                    p = d.z * (2 * m + 1) as f32 * pmm;
-                } else if l > m + 1 {
-                    let next = ((2 * l - 1) as f32 * d.z * p - (l + m - 1) as f32 * p_prev)
-                        / (l - m) as f32;
-                    p_prev = p;
-                    p = next;
-                }
-                let i = (l * l + l) as usize;
-                let sh = &self.g.sh_irr;
-                if m == 0 {
-                    acc += v3(sh[i]) * p;
-                } else {
-                    acc += v3(sh[i + m as usize]) * (p * cm) + v3(sh[i - m as usize]) * (p * sm);
-                }
-            }
+        for (i, yi) in y
+            .iter()
+            .enumerate()
+            .take(((order + 1) * (order + 1)) as usize)
+        {
+            acc += v3(self.g.sh_irr[i]) * *yi;
         }
         acc
     }
@@ -385,6 +363,42 @@ impl Shader<'_> {
             })
             .collect()
     }
+}
+
+/// `sh_unnormalised` (common.wgsl): P̄_lm(d) for bands 0..=order.
+pub fn sh_unnormalised(d: Vec3, order: u32) -> [f32; 81] {
+    let mut out = [0.0f32; 81];
+    let (mut cm, mut sm, mut pmm) = (1.0f32, 0.0f32, 1.0f32);
+    for m in 0..=order {
+        if m > 0 {
+            pmm *= (2 * m - 1) as f32;
+            let c = cm * d.x - sm * d.y;
+            let s = sm * d.x + cm * d.y;
+            cm = c;
+            sm = s;
+        }
+        let mut p_prev = 0.0f32;
+        let mut p = pmm;
+        for l in m..=order {
+            if l == m + 1 {
+                p_prev = p;
+                p = d.z * (2 * m + 1) as f32 * pmm;
+            } else if l > m + 1 {
+                let next =
+                    ((2 * l - 1) as f32 * d.z * p - (l + m - 1) as f32 * p_prev) / (l - m) as f32;
+                p_prev = p;
+                p = next;
+            }
+            let i = (l * l + l) as usize;
+            if m == 0 {
+                out[i] = p;
+            } else {
+                out[i + m as usize] = p * cm;
+                out[i - m as usize] = p * sm;
+            }
+        }
+    }
+    out
 }
 
 /// `atan_unit`: atan x for x ∈ [0, 1] (range reduction, Taylor series to x^15).

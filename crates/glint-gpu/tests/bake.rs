@@ -16,7 +16,7 @@ fn gpu_sh_projection_equals_cpu() {
     let baker = GpuBaker::new(&gpu);
     for rows in [LatLongRows::Centre, LatLongRows::Poles] {
         let env = bundled_env(rows);
-        for order in [2usize, 5] {
+        for order in [2usize, 5, 8] {
             let cpu = glint_core::sh::project(&env, order);
             let gpu_sh = baker.project_sh(&gpu, &env, order).unwrap();
             // Rigorous bound for the GPU's f32 row sums: each of the W terms of a row is

@@ -136,9 +136,28 @@ pub fn builtin_scene(
         width,
         height,
     );
+    scene_of(
+        name.to_string(),
+        env,
+        env_path,
+        rotation_deg,
+        objects,
+        camera,
+    )
+}
+
+/// A scene of `objects` under `env` (rotated by `rotation_deg`) seen by `camera`.
+fn scene_of(
+    name: String,
+    env: EnvMap,
+    env_path: PathBuf,
+    rotation_deg: f64,
+    objects: Vec<Object>,
+    camera: Camera,
+) -> Result<Scene> {
     let rows = env.rows();
     Ok(Scene {
-        name: name.to_string(),
+        name,
         env: EnvLight::new(env, rotation_deg)?,
         env_path,
         env_rows: rows,
@@ -196,26 +215,16 @@ pub fn mesh_scene(
         width,
         height,
     );
-    let rows = env.rows();
-    Ok(Scene {
-        name: path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "mesh".into()),
-        env: EnvLight::new(env, rotation_deg)?,
-        env_path,
-        env_rows: rows,
-        env_rotation_deg: rotation_deg,
-        objects: vec![Object {
-            shape: Shape::Mesh {
-                mesh: Arc::new(mesh),
-                bvh: Arc::new(bvh),
-            },
-            material: teapot_material(),
-        }],
-        camera,
-        max_depth: 16,
-        spp: 64,
-        reference: None,
-    })
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "mesh".into());
+    let object = Object {
+        shape: Shape::Mesh {
+            mesh: Arc::new(mesh),
+            bvh: Arc::new(bvh),
+        },
+        material: teapot_material(),
+    };
+    scene_of(name, env, env_path, rotation_deg, vec![object], camera)
 }

@@ -130,29 +130,8 @@ fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
     use glint_gpu::renderer::Renderer;
     let gpu = glint_gpu::Gpu::new()?;
     let (adapter, backend) = gpu.describe();
-    let args = crate::render::SceneArgs {
-        scene: scene.clone(),
-        cases: None,
-        case: None,
-        env: None,
-        latlong_rows: "centre".into(),
-        env_rotation: None,
-        size: None,
-        sh_order: 2,
-        cube_size: 256,
-        samples: 256,
-        prt: true,
-        prt_file: None,
-        prt_rays: 256,
-        gpu_bake: false,
-        lights: vec![],
-        ambient: 0.0,
-        msaa: 4,
-        no_specular: false,
-        no_diffuse: false,
-        no_skybox: false,
-        all_models: false,
-    };
+    let mut args = crate::render::SceneArgs::new(scene.clone());
+    args.prt = true;
     if !json {
         eprintln!("preparing {scene} (environment and PRT bake)…");
     }

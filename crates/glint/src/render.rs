@@ -104,6 +104,35 @@ pub struct SceneArgs {
     pub all_models: bool,
 }
 
+impl SceneArgs {
+    /// The defaults of `glint render` for `scene`.
+    pub fn new(scene: String) -> SceneArgs {
+        SceneArgs {
+            scene,
+            cases: None,
+            case: None,
+            env: None,
+            latlong_rows: "centre".into(),
+            env_rotation: None,
+            size: None,
+            sh_order: 2,
+            cube_size: 256,
+            samples: 256,
+            prt: false,
+            prt_file: None,
+            prt_rays: 256,
+            gpu_bake: false,
+            lights: vec![],
+            ambient: 0.0,
+            msaa: 4,
+            no_specular: false,
+            no_diffuse: false,
+            no_skybox: false,
+            all_models: false,
+        }
+    }
+}
+
 /// Parses "WxH".
 pub fn parse_size(s: &str) -> Result<(usize, usize)> {
     let (w, h) = s
@@ -398,4 +427,25 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Wrap {
+        #[command(flatten)]
+        a: SceneArgs,
+    }
+
+    #[test]
+    fn scene_args_new_matches_the_command_line_defaults() {
+        let w = Wrap::try_parse_from(["glint"]).unwrap();
+        assert_eq!(
+            format!("{:?}", w.a),
+            format!("{:?}", SceneArgs::new("paper".into()))
+        );
+    }
 }

@@ -284,6 +284,22 @@ struct CaseRow {
 pub const PRT_BIAS_MARGIN: f64 = 0.01;
 pub const PRT_MEAN_MARGIN: f64 = 0.02;
 
+/// The order-`order` SH radiance of the case's map (its own frame, unrotated) and the mean
+/// relative SH irradiance error `glint sh --report` predicts for it.
+fn predicted_sh_error(scene: &Scene, order: usize) -> Result<(glint_core::sh::ShCoeffs, f64)> {
+    let env = glint_core::envmap::EnvMap::load(
+        &scene.env_path,
+        glint_core::envmap::LoadOptions {
+            layout: None,
+            rows: scene.env_rows,
+        },
+    )?
+    .env;
+    let sh = glint_core::sh::project(&env, order);
+    let predicted = glint_core::reference::error_report(&env, &sh.to_irradiance()).mean_rel_error;
+    Ok((sh, predicted))
+}
+
 /// Renders a case with the PRT renderer, or None when it has non-diffuse objects; also
 /// returns the predicted SH error (mean relative irradiance error at the PRT order).
 fn render_prt_case(
@@ -303,17 +319,7 @@ fn render_prt_case(
     {
         return Ok(None);
     }
-    let env = glint_core::envmap::EnvMap::load(
-        &scene.env_path,
-        glint_core::envmap::LoadOptions {
-            layout: None,
-            rows: scene.env_rows,
-        },
-    )?
-    .env;
-    let unrotated = glint_core::sh::project(&env, order);
-    let predicted =
-        glint_core::reference::error_report(&env, &unrotated.to_irradiance()).mean_rel_error;
+    let (unrotated, predicted) = predicted_sh_error(scene, order)?;
     let light = glint_core::sh::rotate::rotate(
         &unrotated,
         glint_core::sh::rotate::rotation_y(scene.env_rotation_deg),
@@ -382,29 +388,12 @@ fn render_realtime_case(
     rays: u32,
 ) -> Result<(glint_trace::integrator::Rendered, f64, f64)> {
     use glint_core::brdf::Material;
-    let args = crate::render::SceneArgs {
-        scene: String::new(),
-        cases: Some(cases.to_path_buf()),
-        case: Some(name.to_string()),
-        env: None,
-        latlong_rows: "centre".into(),
-        env_rotation: None,
-        size: None,
-        sh_order: REALTIME_SH_ORDER,
-        cube_size: 256,
-        samples: 512,
-        prt: false,
-        prt_file: None,
-        prt_rays: rays,
-        gpu_bake: false,
-        lights: vec![],
-        ambient: 0.0,
-        msaa: 4,
-        no_specular: false,
-        no_diffuse: false,
-        no_skybox: false,
-        all_models: false,
-    };
+    let mut args = crate::render::SceneArgs::new(String::new());
+    args.cases = Some(cases.to_path_buf());
+    args.case = Some(name.to_string());
+    args.sh_order = REALTIME_SH_ORDER;
+    args.samples = 512;
+    args.prt_rays = rays;
     let mut p = crate::render::prepare(&args, Some(gpu))?;
     let all_diffuse = scene
         .objects
@@ -412,17 +401,7 @@ fn render_realtime_case(
         .all(|o| matches!(o.material, Material::Diffuse { .. }));
     let glass = scene.objects.iter().any(|o| o.material.is_delta());
     let (bias, mean) = if all_diffuse {
-        let env = glint_core::envmap::EnvMap::load(
-            &scene.env_path,
-            glint_core::envmap::LoadOptions {
-                layout: None,
-                rows: scene.env_rows,
-            },
-        )?
-        .env;
-        let sh = glint_core::sh::project(&env, REALTIME_SH_ORDER);
-        let predicted =
-            glint_core::reference::error_report(&env, &sh.to_irradiance()).mean_rel_error;
+        let (_, predicted) = predicted_sh_error(scene, REALTIME_SH_ORDER)?;
         p.transfers = case_transfers(&p.scene, REALTIME_SH_ORDER, rays)?;
         (predicted + PRT_BIAS_MARGIN, predicted + PRT_MEAN_MARGIN)
     } else if glass {

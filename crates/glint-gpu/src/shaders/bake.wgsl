@@ -3,7 +3,6 @@
 // clamp-to-edge trilinear taps). Mirrors glint_core::sh::project and
 // glint_core::ibl::prefilter.
 
-const PI: f32 = 3.14159265358979;
 
 // ---- SH projection ------------------------------------------------------------------
 
@@ -21,61 +20,67 @@ struct ProjectParams {
 // [row · (order+1)² + index] = Σ_i L_ij Y(d_ij) ω_j
 @group(0) @binding(4) var<storage, read_write> moments: array<vec4f>;
 
-@compute @workgroup_size(64)
+// P̄_lm(d) of one basis function (the recurrence of common.wgsl's sh_unnormalised, for
+// one (l, m) only).
+fn sh_one(d: vec3f, l: u32, m_signed: i32) -> f32 {
+    let m = u32(abs(m_signed));
+    var cm = 1.0;
+    var sm = 0.0;
+    var pmm = 1.0;
+    for (var k = 1u; k <= m; k = k + 1u) {
+        pmm = pmm * f32(2u * k - 1u);
+        let c = cm * d.x - sm * d.y;
+        let s = sm * d.x + cm * d.y;
+        cm = c;
+        sm = s;
+    }
+    var p_prev = 0.0;
+    var p = pmm;
+    for (var ll = m + 1u; ll <= l; ll = ll + 1u) {
+        if ll == m + 1u {
+            p_prev = p;
+            p = d.z * f32(2u * m + 1u) * pmm;
+        } else {
+            let next = (f32(2u * ll - 1u) * d.z * p - f32(ll + m - 1u) * p_prev) / f32(ll - m);
+            p_prev = p;
+            p = next;
+        }
+    }
+    if m_signed > 0 {
+        return p * cm;
+    }
+    if m_signed < 0 {
+        return p * sm;
+    }
+    return p;
+}
+
+// One invocation per (row, coefficient): Σ over the row's texels of L·K·P̄·ω. No large
+// per-invocation arrays (llvmpipe loses rows of a per-row, all-coefficient version at
+// orders ≥ 5), and (order + 1)² times the parallelism.
+@compute @workgroup_size(64, 1, 1)
 fn project_rows(@builtin(global_invocation_id) id: vec3u) {
     let j = id.x;
+    let i = id.y;
     let w = pp.dims.x;
     let order = pp.dims.z;
-    if j >= pp.dims.y {
+    let nc = (order + 1u) * (order + 1u);
+    if j >= pp.dims.y || i >= nc {
         return;
     }
-    let nc = (order + 1u) * (order + 1u);
-    var acc: array<vec3f, 81>;
-    for (var i = 0u; i < nc; i = i + 1u) {
-        acc[i] = vec3f(0.0);
-    }
+    let l = u32(floor(sqrt(f32(i)) + 1e-3));
+    let m = i32(i) - i32(l * l + l);
     let ct = rows[j].x;
     let st = rows[j].y;
+    let k = knorm[i];
+    var acc = vec3f(0.0);
     for (var col = 0u; col < w; col = col + 1u) {
         let phi = 2.0 * PI * (f32(col) + 0.5) / f32(w);
         let d = vec3f(sin(phi) * st, ct, -cos(phi) * st);
-        let l = textureLoad(map, vec2u(col, j), 0).xyz;
-        var cm = 1.0;
-        var sm = 0.0;
-        var pmm = 1.0;
-        for (var m = 0u; m <= order; m = m + 1u) {
-            if m > 0u {
-                pmm = pmm * f32(2u * m - 1u);
-                let c = cm * d.x - sm * d.y;
-                let s = sm * d.x + cm * d.y;
-                cm = c;
-                sm = s;
-            }
-            var p_prev = 0.0;
-            var p = pmm;
-            for (var ll = m; ll <= order; ll = ll + 1u) {
-                if ll == m + 1u {
-                    p_prev = p;
-                    p = d.z * f32(2u * m + 1u) * pmm;
-                } else if ll > m + 1u {
-                    let next = (f32(2u * ll - 1u) * d.z * p - f32(ll + m - 1u) * p_prev) / f32(ll - m);
-                    p_prev = p;
-                    p = next;
-                }
-                let i = ll * ll + ll;
-                if m == 0u {
-                    acc[i] = acc[i] + l * (knorm[i] * p);
-                } else {
-                    acc[i + m] = acc[i + m] + l * (knorm[i + m] * p * cm);
-                    acc[i - m] = acc[i - m] + l * (knorm[i - m] * p * sm);
-                }
-            }
-        }
+        let lr = textureLoad(map, vec2u(col, j), 0).xyz;
+        acc = acc + lr * (k * sh_one(d, l, m));
     }
-    let omega = rows[j].z;
-    for (var i = 0u; i < nc; i = i + 1u) {
-        moments[j * nc + i] = vec4f(acc[i] * omega, 0.0);
-    }
+    moments[j * nc + i] = vec4f(acc * rows[j].z, 0.0);
 }
 
 // ---- specular prefilter -------------------------------------------------------------
@@ -99,17 +104,6 @@ struct LobeSample {
 @group(0) @binding(2) var<storage, read> lobe: array<LobeSample>;
 // [face · s² + y · s + x]
 @group(0) @binding(3) var<storage, read_write> outp: array<vec4f>;
-
-fn face_point(face: u32, a: f32, b: f32) -> vec3f {
-    switch face {
-        case 0u: { return vec3f(1.0, -b, -a); }
-        case 1u: { return vec3f(-1.0, -b, a); }
-        case 2u: { return vec3f(a, 1.0, b); }
-        case 3u: { return vec3f(a, -1.0, -b); }
-        case 4u: { return vec3f(a, -b, 1.0); }
-        default: { return vec3f(-a, -b, -1.0); }
-    }
-}
 
 // Clamp-to-edge bilinear tap of one face (glint_core::ibl::prefilter's FastCube).
 fn tap(level: u32, face: u32, s: f32, t: f32) -> vec3f {
@@ -154,24 +148,10 @@ fn prefilter_level(@builtin(global_invocation_id) id: vec3u) {
     for (var i = 0u; i < fp.dims.w; i = i + 1u) {
         let smp = lobe[i];
         let l = t * smp.l.x + bt * smp.l.y + n * smp.l.z;
-        let al = abs(l);
-        var f: u32;
-        var sc: f32;
-        var tc: f32;
-        var ma: f32;
-        if al.x >= al.y && al.x >= al.z {
-            ma = al.x;
-            if l.x > 0.0 { f = 0u; sc = -l.z; tc = -l.y; } else { f = 1u; sc = l.z; tc = -l.y; }
-        } else if al.y >= al.z {
-            ma = al.y;
-            if l.y > 0.0 { f = 2u; sc = l.x; tc = l.z; } else { f = 3u; sc = l.x; tc = -l.z; }
-        } else {
-            ma = al.z;
-            if l.z > 0.0 { f = 4u; sc = l.x; tc = -l.y; } else { f = 5u; sc = -l.x; tc = -l.y; }
-        }
-        let inv = 0.5 / ma;
-        let fs = sc * inv + 0.5;
-        let ft = tc * inv + 0.5;
+        let q = face_st(l);
+        let f = u32(q.face);
+        let fs = q.s;
+        let ft = q.t;
         let lv = u32(smp.lv.x);
         var v = tap(lv, f, fs, ft);
         if lv < last && smp.lv.y != 0.0 {

@@ -6,9 +6,7 @@ struct PostIn {
 
 @vertex
 fn vs_post(@builtin(vertex_index) vi: u32) -> PostIn {
-    let x = f32(i32(vi & 1u) * 4 - 1);
-    let y = f32(i32(vi >> 1u) * 4 - 1);
-    return PostIn(vec4f(x, y, 0.0, 1.0));
+    return PostIn(fullscreen_corner(vi, 0.0));
 }
 
 

@@ -62,7 +62,6 @@ struct Object {
 @group(1) @binding(0) var<uniform> obj: Object;
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
 
-const PI: f32 = 3.14159265358979;
 // Material kind this pipeline is specialised for (0 diffuse, 1 cooktorrance, 2 paper,
 // 3 dielectric), or 255: read it from the object block. The renderer creates one pipeline
 // per kind in use, so each fragment shader holds only its material's code.
@@ -207,45 +206,6 @@ fn env_radiance(world_dir: vec3f) -> vec3f {
     return mix(top, bot, fy);
 }
 
-struct FaceSt {
-    face: i32,
-    s: f32,
-    t: f32,
-}
-
-// glint_core::envmap::cube::face_st_f32 (OpenGL major-axis rule).
-fn face_st(d: vec3f) -> FaceSt {
-    let a = abs(d);
-    var face: i32;
-    var sc: f32;
-    var tc: f32;
-    var ma: f32;
-    if a.x >= a.y && a.x >= a.z {
-        ma = a.x;
-        if d.x > 0.0 { face = 0; sc = -d.z; tc = -d.y; } else { face = 1; sc = d.z; tc = -d.y; }
-    } else if a.y >= a.z {
-        ma = a.y;
-        if d.y > 0.0 { face = 2; sc = d.x; tc = d.z; } else { face = 3; sc = d.x; tc = -d.z; }
-    } else {
-        ma = a.z;
-        if d.z > 0.0 { face = 4; sc = d.x; tc = -d.y; } else { face = 5; sc = -d.x; tc = -d.y; }
-    }
-    let inv = 0.5 / ma;
-    return FaceSt(face, sc * inv + 0.5, tc * inv + 0.5);
-}
-
-// Face-plane point of (a, b) ∈ [−1, 1]² (glint_core::envmap::cube::FACE_FRAMES).
-fn face_point(face: i32, a: f32, b: f32) -> vec3f {
-    switch face {
-        case 0: { return vec3f(1.0, -b, -a); }
-        case 1: { return vec3f(-1.0, -b, a); }
-        case 2: { return vec3f(a, 1.0, b); }
-        case 3: { return vec3f(a, -1.0, -b); }
-        case 4: { return vec3f(a, -b, 1.0); }
-        default: { return vec3f(-a, -b, -1.0); }
-    }
-}
-
 // Texel (i, j) of `face` at `level` (faces of size n); a texel outside the face is taken
 // from the face its centre's direction falls on (seamless filtering across edges).
 fn cube_texel(face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> vec3f {
@@ -255,7 +215,7 @@ fn cube_texel(face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> vec3f
     let nf = f32(n);
     let a = 2.0 * (f32(i) + 0.5) / nf - 1.0;
     let b = 2.0 * (f32(j) + 0.5) / nf - 1.0;
-    let q = face_st(face_point(face, a, b));
+    let q = face_st(face_point(u32(face), a, b));
     let ii = clamp(i32(floor(q.s * nf)), 0, n - 1);
     let jj = clamp(i32(floor(q.t * nf)), 0, n - 1);
     return textureLoad(spec_cube, vec2i(ii, jj), base + q.face, level).xyz;
@@ -307,8 +267,7 @@ fn dfg(mu: f32, r: f32, model: u32) -> vec3f {
     return mix(top, bot, fy);
 }
 
-// Σ_lm c_lm P̄_lm(d): the SH sum with the normalisation folded into c (glint_core::sh::basis
-// recurrence: Q_l^m(z) in l, (x + iy)^m for the azimuth).
+// Σ_lm c_lm P̄_lm(d): the SH sum with the normalisation folded into c.
 fn sh_sum_irr(d: vec3f, order: u32) -> vec3f {
     if order == 2u {
         // The same sum unrolled for the paper's 9 coefficients (P̄ of the recurrence).
@@ -318,36 +277,11 @@ fn sh_sum_irr(d: vec3f, order: u32) -> vec3f {
             + c[6].xyz * (1.5 * d.z * d.z - 0.5) + c[7].xyz * (3.0 * d.z * d.x)
             + c[8].xyz * (3.0 * (d.x * d.x - d.y * d.y));
     }
+    var y: array<f32, 81>;
+    sh_unnormalised(d, order, &y);
     var acc = vec3f(0.0);
-    var cm = 1.0;
-    var sm = 0.0;
-    var pmm = 1.0;
-    for (var m = 0u; m <= order; m = m + 1u) {
-        if m > 0u {
-            pmm = pmm * f32(2u * m - 1u);
-            let c = cm * d.x - sm * d.y;
-            let s = sm * d.x + cm * d.y;
-            cm = c;
-            sm = s;
-        }
-        var p_prev = 0.0;
-        var p = pmm;
-        for (var l = m; l <= order; l = l + 1u) {
-            if l == m + 1u {
-                p_prev = p;
-                p = d.z * f32(2u * m + 1u) * pmm;
-            } else if l > m + 1u {
-                let next = (f32(2u * l - 1u) * d.z * p - f32(l + m - 1u) * p_prev) / f32(l - m);
-                p_prev = p;
-                p = next;
-            }
-            let i = l * l + l;
-            if m == 0u {
-                acc = acc + g.sh_irr[i].xyz * p;
-            } else {
-                acc = acc + g.sh_irr[i + m].xyz * (p * cm) + g.sh_irr[i - m].xyz * (p * sm);
-            }
-        }
+    for (var i = 0u; i < (order + 1u) * (order + 1u); i = i + 1u) {
+        acc = acc + g.sh_irr[i].xyz * y[i];
     }
     return acc;
 }
@@ -524,9 +458,7 @@ struct SkyOut {
 
 @vertex
 fn vs_sky(@builtin(vertex_index) vi: u32) -> SkyOut {
-    let x = f32(i32(vi & 1u) * 4 - 1);
-    let y = f32(i32(vi >> 1u) * 4 - 1);
-    return SkyOut(vec4f(x, y, 1.0, 1.0));
+    return SkyOut(fullscreen_corner(vi, 1.0));
 }
 
 @fragment
