@@ -240,6 +240,14 @@ fn env_bind_group(
     })
 }
 
+/// Where the output pass draws: a view of `format`, the image's top-left corner at
+/// `offset` pixels (the viewer leaves room for its panel).
+pub struct Output<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
+    pub offset: [u32; 2],
+}
+
 /// What a pipeline draws.
 #[derive(Clone, Copy)]
 enum PipeKind {
@@ -802,7 +810,7 @@ impl Renderer {
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         view: &View,
-        output: Option<(&wgpu::TextureView, wgpu::TextureFormat)>,
+        output: Option<Output<'_>>,
     ) {
         let (w, h) = (view.camera.width as u32, view.camera.height as u32);
         self.ensure_targets(w, h);
@@ -825,11 +833,6 @@ impl Renderer {
         }
         self.queue
             .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&g));
-        self.queue.write_buffer(
-            &self.post_buf,
-            0,
-            bytemuck::cast_slice(&[g.output[0], g.output[1], 0.0, 0.0]),
-        );
         self.last_globals = Some(g);
         let t = self.targets.as_ref().unwrap();
         let hdr_view = t.hdr.create_view(&Default::default());
@@ -885,8 +888,14 @@ impl Renderer {
                 }
             }
         }
+        let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
+        self.queue.write_buffer(
+            &self.post_buf,
+            0,
+            bytemuck::cast_slice(&[g.output[0], g.output[1], offset[0] as f32, offset[1] as f32]),
+        );
         let (out_view, format) = match output {
-            Some((v, f)) => (v.clone(), f),
+            Some(o) => (o.view.clone(), o.format),
             None => (
                 self.targets
                     .as_ref()
@@ -916,6 +925,14 @@ impl Renderer {
         });
         pass.set_pipeline(&self.post_pipes[&format]);
         pass.set_bind_group(0, &t.post_group, &[]);
+        pass.set_viewport(
+            offset[0] as f32,
+            offset[1] as f32,
+            w as f32,
+            h as f32,
+            0.0,
+            1.0,
+        );
         pass.draw(0..3, 0..1);
     }
 

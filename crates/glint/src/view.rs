@@ -112,6 +112,10 @@ struct Running {
     frames: u32,
     args: SceneArgs,
     env_text: String,
+    /// Maps offered in the panel: those beside the current one and in ../shared/data/hdr.
+    maps: Vec<PathBuf>,
+    /// Width of the panel in pixels (the scene is drawn right of it).
+    panel_px: u32,
     /// Frames drawn while a bake was pending.
     frames_while_baking: u32,
     reloads_done: u32,
@@ -220,7 +224,9 @@ impl Running {
             selected: 0,
             frames: 0,
             env_text: prepared_env_text(&scene_args),
+            maps: nearby_maps(&scene_args),
             frames_while_baking: 0,
+            panel_px: 0,
             reloads_done: 0,
             args: scene_args,
         })
@@ -328,7 +334,7 @@ impl Running {
         } else {
             self.frame_ms.iter().sum::<f64>() / self.frame_ms.len() as f64
         };
-        egui::Panel::left("glint")
+        let panel = egui::Panel::left("glint")
             .default_size(260.0)
             .show(ui, |ui| {
                 ui.heading("glint");
@@ -363,6 +369,36 @@ impl Running {
                     reload = Some(a);
                 }
                 ui.label("Environment map");
+                let current = PathBuf::from(self.env_text.trim());
+                let mut pick = None;
+                egui::ComboBox::from_id_salt("maps")
+                    .selected_text(
+                        current
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_default(),
+                    )
+                    .show_ui(ui, |ui| {
+                        for m in &self.maps {
+                            let name = m.file_name().unwrap_or_default().to_string_lossy();
+                            if ui.selectable_label(*m == current, name).clicked() {
+                                pick = Some(m.clone());
+                            }
+                        }
+                    });
+                if let Some(m) = pick {
+                    self.env_text = m.display().to_string();
+                    if self.pending.is_none() {
+                        let mut a = self.args.clone();
+                        a.env = Some(m);
+                        if !glint_trace::builtin::is_builtin(&a.scene)
+                            && !glint_trace::builtin::is_mesh_file(std::path::Path::new(&a.scene))
+                        {
+                            a.scene = "paper".into();
+                        }
+                        reload = Some(a);
+                    }
+                }
                 ui.horizontal(|ui| {
                     ui.text_edit_singleline(&mut self.env_text);
                     if ui.button("load").clicked() && self.pending.is_none() {
@@ -412,6 +448,8 @@ impl Running {
                     materials_changed |= material_ui(ui, m);
                 }
             });
+        let ppp = ui.ctx().pixels_per_point();
+        self.panel_px = (panel.response.rect.right() * ppp).round().max(0.0) as u32;
         (materials_changed, reload)
     }
 
@@ -419,7 +457,12 @@ impl Running {
     /// texture of the window's format that is written to that PNG.
     fn frame(&mut self, shot: Option<&std::path::Path>) -> Result<()> {
         self.poll_pending();
-        let (w, h) = (self.config.width as usize, self.config.height as usize);
+        // The scene fills the window right of the panel (its width from the last frame).
+        let px = self.panel_px.min(self.config.width - 1);
+        let (w, h) = (
+            (self.config.width - px) as usize,
+            self.config.height as usize,
+        );
         self.prepared.view.camera = self.orbit.camera(w, h);
         let raw = self.egui_state.take_egui_input(&self.window);
         let mut changed = false;
@@ -475,7 +518,11 @@ impl Running {
         self.renderer.encode(
             &mut enc,
             &self.prepared.view,
-            Some((&target, self.config.format)),
+            Some(glint_gpu::renderer::Output {
+                view: &target,
+                format: self.config.format,
+                offset: [self.panel_px.min(self.config.width - 1), 0],
+            }),
         );
         let ppp = self.window.scale_factor() as f32;
         let jobs = self.egui_ctx.tessellate(out.shapes, ppp);
@@ -563,6 +610,38 @@ impl Running {
         }
         Ok(())
     }
+}
+
+/// Environment maps (.hdr, .exr, .pfm) in the current map's directory and in
+/// ../shared/data/hdr when it exists, sorted, at most 200.
+fn nearby_maps(a: &SceneArgs) -> Vec<PathBuf> {
+    let current = a
+        .env
+        .clone()
+        .unwrap_or_else(crate::render::default_env_path);
+    let mut dirs = vec![current
+        .parent()
+        .map(|p| p.to_path_buf())
+        .unwrap_or_default()];
+    dirs.push(PathBuf::from("../shared/data/hdr"));
+    let mut maps: Vec<PathBuf> = dirs
+        .iter()
+        .filter_map(|d| std::fs::read_dir(d).ok())
+        .flat_map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())))
+        .filter(|p| {
+            matches!(
+                p.extension()
+                    .and_then(|e| e.to_str())
+                    .map(|e| e.to_ascii_lowercase())
+                    .as_deref(),
+                Some("hdr" | "exr" | "pfm")
+            )
+        })
+        .collect();
+    maps.sort();
+    maps.dedup();
+    maps.truncate(200);
+    maps
 }
 
 fn prepared_env_text(a: &SceneArgs) -> String {

@@ -10,7 +10,8 @@ fn vs_post(@builtin(vertex_index) vi: u32) -> PostIn {
 }
 
 
-@group(0) @binding(0) var<uniform> post: vec4f; // x: exposure scale, y: tone mapper
+// x: exposure scale, y: tone mapper, zw: the viewport's top-left corner (pixels)
+@group(0) @binding(0) var<uniform> post: vec4f;
 @group(0) @binding(1) var hdr: texture_2d<f32>;
 
 fn aces(x: vec3f) -> vec3f {
@@ -46,7 +47,7 @@ fn pbr_neutral(color_in: vec3f) -> vec3f {
 
 @fragment
 fn fs_post(in: PostIn) -> @location(0) vec4f {
-    let c = max(textureLoad(hdr, vec2i(in.pos.xy), 0).xyz * post.x, vec3f(0.0));
+    let c = max(textureLoad(hdr, vec2i(in.pos.xy - post.zw), 0).xyz * post.x, vec3f(0.0));
     var o = c;
     if post.y == 1.0 {
         o = aces(c);
