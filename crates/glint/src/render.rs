@@ -385,27 +385,28 @@ pub fn run(a: RenderArgs) -> Result<()> {
     )?;
     // The first frame compiles the pipelines; time the second.
     r.render(&gpu, &p.view);
+    // Timed: one frame rendered, completed and read back (encoding excluded).
     let t = Instant::now();
-    let bytes = if ext == "png" {
+    let (bytes, frame_ms) = if ext == "png" {
         let rgb = r.render_srgb8(&gpu, &p.view)?;
+        let frame_ms = t.elapsed().as_secs_f64() * 1e3;
         let mut png = vec![];
         glint_core::encode::encode_png_rgb8(&mut png, w as u32, h as u32, &rgb)?;
-        png
+        (png, frame_ms)
     } else {
         let scale = 2f32.powf(a.exposure);
-        let rgb: Vec<[f32; 3]> = r
-            .render_linear(&gpu, &p.view)?
-            .into_iter()
-            .map(|c| c.map(|v| v * scale))
-            .collect();
+        let linear = r.render_linear(&gpu, &p.view)?;
+        let frame_ms = t.elapsed().as_secs_f64() * 1e3;
         let img = glint_core::RgbImage {
             width: w,
             height: h,
-            pixels: rgb,
+            pixels: linear.into_iter().map(|c| c.map(|v| v * scale)).collect(),
         };
-        glint_core::encode::encode(&img, glint_core::encode::ImageFormat::Exr)?
+        (
+            glint_core::encode::encode(&img, glint_core::encode::ImageFormat::Exr)?,
+            frame_ms,
+        )
     };
-    let frame_ms = t.elapsed().as_secs_f64() * 1e3;
     glint_core::encode::write_atomic(&a.output, &bytes)?;
     let (adapter, backend) = gpu.describe();
     if a.json {
