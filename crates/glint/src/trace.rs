@@ -438,12 +438,22 @@ pub fn run_validate(a: ValidateArgs) -> Result<()> {
         RendererArg::Realtime => vec!["realtime"],
         RendererArg::All => vec!["trace", "prt", "realtime"],
     };
-    let gpu = if renderers.contains(&"realtime") {
-        Some(glint_gpu::Gpu::new()?)
-    } else {
-        None
-    };
+    let mut renderers = renderers;
     let mut skipped = vec![];
+    // `all` runs the real-time renderer where there is an adapter and says so where there
+    // is none; `--renderer realtime` without one is an error.
+    let gpu = match (renderers.contains(&"realtime"), a.renderer) {
+        (false, _) => None,
+        (true, RendererArg::All) => match glint_gpu::Gpu::new() {
+            Ok(g) => Some(g),
+            Err(e) => {
+                renderers.retain(|r| *r != "realtime");
+                skipped.push(format!("realtime renderer ({e})"));
+                None
+            }
+        },
+        (true, _) => Some(glint_gpu::Gpu::new()?),
+    };
     for name in names.iter().filter(|n| {
         a.only
             .as_ref()

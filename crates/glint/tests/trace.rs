@@ -10,8 +10,8 @@ fn glint(args: &[&str]) -> std::process::Output {
         .expect("run glint")
 }
 
-/// Every shared case passes with the path tracer (256 spp; tolerances in docs/validation.md)
-/// and the diffuse ones with the PRT renderer.
+/// Every shared case passes with the path tracer (256 spp; tolerances in docs/validation.md),
+/// the diffuse ones with the PRT renderer, and all with the real-time one.
 #[test]
 fn validate_passes_every_shared_case() {
     let Some(cases) = shared_file("references/cases.json") else {
@@ -35,6 +35,10 @@ fn validate_passes_every_shared_case() {
         5,
         "the five diffuse cases"
     );
+    // The real-time renderer joins where there is an adapter (tests/realtime.rs requires
+    // one under CI=true).
+    let realtime = rows.iter().filter(|r| r["renderer"] == "realtime").count();
+    assert!(realtime == 0 || realtime == 9, "{realtime} realtime rows");
     for r in rows {
         for k in [
             "name",
