@@ -11,6 +11,7 @@
 //! The source cube and its mips are built on the CPU (a resample, linear in the texels).
 
 use crate::environment::{lat_long, EnvOptions, Environment};
+use crate::renderer::upload_rgba32;
 use crate::{Error, Gpu, Result};
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{latlong, EnvMap};
@@ -41,13 +42,6 @@ fn read_back(gpu: &Gpu, src: &wgpu::Buffer) -> Result<Vec<f32>> {
     Ok(bytemuck::pod_collect_to_vec::<u8, f32>(
         &gpu.map_read(&staging)?,
     ))
-}
-
-fn rgba(pixels: &[[f32; 3]]) -> Vec<f32> {
-    pixels
-        .iter()
-        .flat_map(|p| [p[0], p[1], p[2], 0.0])
-        .collect()
 }
 
 impl GpuBaker {
@@ -103,24 +97,13 @@ impl GpuBaker {
             .map(|&v| v as f32)
             .collect();
         let dev = &gpu.device;
-        let tex = dev.create_texture_with_data(
+        let tex = upload_rgba32(
+            dev,
             &gpu.queue,
-            &wgpu::TextureDescriptor {
-                label: Some("sh source"),
-                size: wgpu::Extent3d {
-                    width: w as u32,
-                    height: h as u32,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba32Float,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            bytemuck::cast_slice(&rgba(&img.pixels)),
+            "sh source",
+            (w as u32, h as u32),
+            1,
+            &[vec![img.pixels.as_slice()]],
         );
         let params = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("project params"),
@@ -206,43 +189,19 @@ impl GpuBaker {
         let dev = &gpu.device;
         let src_size = source.size() as u32;
         let src_levels = source.levels.len() as u32;
-        let tex = dev.create_texture(&wgpu::TextureDescriptor {
-            label: Some("prefilter source"),
-            size: wgpu::Extent3d {
-                width: src_size,
-                height: src_size,
-                depth_or_array_layers: 6,
-            },
-            mip_level_count: src_levels,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba32Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
-        for (k, level) in source.levels.iter().enumerate() {
-            let n = level[0].width as u32;
-            let data: Vec<f32> = level.iter().flat_map(|f| rgba(&f.pixels)).collect();
-            gpu.queue.write_texture(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &tex,
-                    mip_level: k as u32,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                bytemuck::cast_slice(&data),
-                wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(n * 16),
-                    rows_per_image: Some(n),
-                },
-                wgpu::Extent3d {
-                    width: n,
-                    height: n,
-                    depth_or_array_layers: 6,
-                },
-            );
-        }
+        let levels: Vec<Vec<&[[f32; 3]]>> = source
+            .levels
+            .iter()
+            .map(|l| l.iter().map(|f| f.pixels.as_slice()).collect())
+            .collect();
+        let tex = upload_rgba32(
+            dev,
+            &gpu.queue,
+            "prefilter source",
+            (src_size, src_size),
+            6,
+            &levels,
+        );
         let view = tex.create_view(&wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()

@@ -109,7 +109,7 @@ fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
 }
 
 /// Uploads RGB f32 texels as an Rgba32Float texture (`layers` array layers per level).
-fn upload_rgba32(
+pub(crate) fn upload_rgba32(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     label: &str,
