@@ -286,7 +286,7 @@ fn make_pipeline(
             "fs_sky",
             None,
             false,
-            wgpu::CompareFunction::LessEqual,
+            wgpu::CompareFunction::Always,
             255,
         ),
         PipeKind::Mesh(k) => (
@@ -870,6 +870,9 @@ impl Renderer {
                 multiview_mask: None,
             });
             pass.set_bind_group(0, &self.env_group, &[]);
+            pass.set_pipeline(&self.sky_pipe);
+            pass.set_bind_group(1, &self.dummy_group, &[]);
+            pass.draw(0..3, 0..1);
             for (item, key) in self.items.iter().zip(&self.item_keys) {
                 pass.set_bind_group(1, &item.group, &[]);
                 pass.set_pipeline(&self.object_pipes[key]);
@@ -884,11 +887,6 @@ impl Renderer {
                     }
                 }
             }
-            // The sky last, at the far plane with depth test ≤: only uncovered pixels
-            // run its lookup.
-            pass.set_pipeline(&self.sky_pipe);
-            pass.set_bind_group(1, &self.dummy_group, &[]);
-            pass.draw(0..3, 0..1);
         }
         let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
         self.queue.write_buffer(
