@@ -127,3 +127,74 @@ fn shared_sphere_cases_agree() {
     }
     assert!(n >= 5, "the shared set has at least five sphere cases");
 }
+
+/// Khronos PBR Neutral (the reference formulation of the Khronos 3D Commerce group).
+fn pbr_neutral(c: [f32; 3]) -> [f32; 3] {
+    let start = 0.8 - 0.04;
+    let desat = 0.15;
+    let x = c[0].min(c[1]).min(c[2]);
+    let offset = if x < 0.08 { x - 6.25 * x * x } else { 0.04 };
+    let c = c.map(|v| v - offset);
+    let peak = c[0].max(c[1]).max(c[2]);
+    if peak < start {
+        return c;
+    }
+    let d = 1.0 - start;
+    let new_peak = 1.0 - d * d / (peak + d - start);
+    let c = c.map(|v| v * new_peak / peak);
+    let g = 1.0 - 1.0 / (desat * (peak - new_peak) + 1.0);
+    c.map(|v| v + (new_peak - v) * g)
+}
+
+fn aces(x: f32) -> f32 {
+    ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
+}
+
+fn srgb8(v: f32) -> f32 {
+    let v = v.clamp(0.0, 1.0);
+    255.0
+        * if v <= 0.003_130_8 {
+            12.92 * v
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        }
+}
+
+/// The output pass (exposure, ACES / PBR Neutral / none, sRGB by the target format) equals
+/// the same curves applied on the CPU to the GPU's linear image, within the 8-bit
+/// quantisation (±1 code value: the GPU's sRGB encoding may round either way).
+#[test]
+fn output_pass_matches_the_tone_curves() {
+    let Some(gpu) = gpu() else { return };
+    let env = small_env(&bundled_env(LatLongRows::Centre));
+    let objects = four_spheres();
+    let camera = ortho(96, 96);
+    let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
+    for (tonemap, ev) in [
+        (glint_gpu::Tonemap::Aces, 0.0f32),
+        (glint_gpu::Tonemap::Neutral, 0.5),
+        (glint_gpu::Tonemap::None, -1.0),
+    ] {
+        let mut view = View::new(camera);
+        view.tonemap = tonemap;
+        view.exposure_ev = ev;
+        let linear = r.render_linear(&gpu, &view).unwrap();
+        let ldr = r.render_srgb8(&gpu, &view).unwrap();
+        let scale = 2f32.powf(ev);
+        let mut worst = 0.0f32;
+        for (i, p) in linear.iter().enumerate() {
+            let c = p.map(|v| (v * scale).max(0.0));
+            let t = match tonemap {
+                glint_gpu::Tonemap::Aces => c.map(aces),
+                glint_gpu::Tonemap::Neutral => pbr_neutral(c),
+                glint_gpu::Tonemap::None => c,
+            };
+            for ch in 0..3 {
+                let d = (srgb8(t[ch]) - ldr[3 * i + ch] as f32).abs();
+                worst = worst.max(d);
+            }
+        }
+        eprintln!("{tonemap:?}: worst difference {worst:.2} code values");
+        assert!(worst <= 1.0 + 1e-3, "{tonemap:?}: {worst} code values");
+    }
+}
