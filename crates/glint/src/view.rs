@@ -52,6 +52,29 @@ const METALS: [(&str, [f64; 3]); 6] = [
     ("dielectric 4%", [0.04, 0.04, 0.04]),
 ];
 
+/// The viewer's point light, placed on a sphere around the orbit target.
+struct LightControl {
+    on: bool,
+    intensity: f64,
+    azimuth: f64,
+    elevation: f64,
+    distance: f64,
+}
+
+impl LightControl {
+    fn light(&self, target: DVec3) -> Option<glint_core::brdf::shading::PointLight> {
+        if !self.on {
+            return None;
+        }
+        let (sa, ca) = self.azimuth.to_radians().sin_cos();
+        let (se, ce) = self.elevation.to_radians().sin_cos();
+        Some(glint_core::brdf::shading::PointLight {
+            position: target + self.distance * DVec3::new(sa * ce, se, ca * ce),
+            intensity: [self.intensity; 3],
+        })
+    }
+}
+
 /// Orbit camera around `target`.
 struct Orbit {
     target: DVec3,
@@ -114,6 +137,9 @@ struct Running {
     env_text: String,
     /// Maps offered in the panel: those beside the current one and in ../shared/data/hdr.
     maps: Vec<PathBuf>,
+    light: LightControl,
+    /// Point lights given on the command line.
+    args_lights: Vec<glint_core::brdf::shading::PointLight>,
     /// Width of the panel in pixels (the scene is drawn right of it).
     panel_px: u32,
     /// Frames drawn while a bake was pending.
@@ -189,6 +215,7 @@ impl Running {
             prepared.view.msaa,
         )?;
         let orbit = Orbit::from_camera(&prepared.scene.camera, centre_of(&prepared));
+        let prepared_lights = prepared.view.lights.clone();
         let egui_ctx = egui::Context::default();
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),
@@ -227,6 +254,14 @@ impl Running {
             maps: nearby_maps(&scene_args),
             frames_while_baking: 0,
             panel_px: 0,
+            args_lights: prepared_lights.clone(),
+            light: LightControl {
+                on: false,
+                intensity: 20.0,
+                azimuth: 40.0,
+                elevation: 45.0,
+                distance: 4.0,
+            },
             reloads_done: 0,
             args: scene_args,
         })
@@ -431,6 +466,17 @@ impl Running {
                 ui.checkbox(&mut v.specular, "specular");
                 ui.checkbox(&mut v.skybox, "skybox");
                 ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
+                ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
+                v.ambient = [v.ambient[0]; 3];
+                // The paper's point light: on a sphere around the orbit target.
+                let l = &mut self.light;
+                ui.checkbox(&mut l.on, "point light (1/r²)");
+                if l.on {
+                    ui.add(egui::Slider::new(&mut l.intensity, 0.0..=200.0).text("I (W/sr)"));
+                    ui.add(egui::Slider::new(&mut l.azimuth, -180.0..=180.0).text("azimuth °"));
+                    ui.add(egui::Slider::new(&mut l.elevation, -10.0..=89.0).text("elevation °"));
+                    ui.add(egui::Slider::new(&mut l.distance, 0.5..=20.0).text("distance"));
+                }
                 let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
                 ui.add_enabled_ui(has_prt, |ui| {
                     ui.checkbox(&mut v.prt, "PRT shadows (else SH)")
@@ -464,6 +510,18 @@ impl Running {
             self.config.height as usize,
         );
         self.prepared.view.camera = self.orbit.camera(w, h);
+        if let Some(l) = self.light.light(self.orbit.target) {
+            // The panel's light replaces the command line's first light.
+            let mut lights = self.args_lights.clone();
+            if lights.is_empty() {
+                lights.push(l);
+            } else {
+                lights[0] = l;
+            }
+            self.prepared.view.lights = lights;
+        } else {
+            self.prepared.view.lights = self.args_lights.clone();
+        }
         let raw = self.egui_state.take_egui_input(&self.window);
         let mut changed = false;
         let mut reload = None;
