@@ -16,7 +16,7 @@ use crate::{Error, Gpu, Result};
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{latlong, EnvMap};
 use glint_core::ibl::cubemap::CubeMips;
-use glint_core::ibl::prefilter::{level_samples, PrefilterParams};
+use glint_core::ibl::prefilter::{level_samples, mirror_level, PrefilterParams};
 use glint_core::sh::{basis, Kind, ShCoeffs};
 use glint_core::RgbImage;
 use wgpu::util::DeviceExt;
@@ -211,25 +211,7 @@ impl GpuBaker {
         for k in 0..levels {
             let s = (params.size >> k).max(1);
             if k == 0 {
-                let lod = (source.size() as f64 / s as f64).log2();
-                let faces = (0..6)
-                    .map(|f| {
-                        let mut img = RgbImage::new(s, s);
-                        for y in 0..s {
-                            for x in 0..s {
-                                let n = glint_core::envmap::cube::direction(
-                                    f,
-                                    s,
-                                    x as f64 + 0.5,
-                                    y as f64 + 0.5,
-                                );
-                                *img.get_mut(x, y) = source.sample(n, lod);
-                            }
-                        }
-                        img
-                    })
-                    .collect();
-                out.push(faces);
+                out.push(mirror_level(source, s));
                 continue;
             }
             let samples = level_samples(k, levels, params, source);

@@ -56,7 +56,6 @@ pub struct Renderer {
     globals_buf: wgpu::Buffer,
     objects_buf: wgpu::Buffer,
     post_buf: wgpu::Buffer,
-    env_layout: wgpu::BindGroupLayout,
     obj_layout: wgpu::BindGroupLayout,
     post_layout: wgpu::BindGroupLayout,
     env_group: wgpu::BindGroup,
@@ -508,7 +507,6 @@ impl Renderer {
             hdr_format,
             globals_buf,
             post_buf,
-            env_layout,
             obj_layout,
             post_layout,
             env_group,
@@ -668,25 +666,6 @@ impl Renderer {
     /// The environment in use.
     pub fn environment(&self) -> &Environment {
         &self.env
-    }
-
-    /// Replaces the environment (a new map, or a re-bake); materials are re-resolved.
-    pub fn set_environment(&mut self, env: Environment, objects: &[Object]) {
-        self.env_group = env_bind_group(
-            &self.device,
-            &self.queue,
-            &self.env_layout,
-            &self.globals_buf,
-            &env,
-        );
-        self.env = env;
-        self.sh_cache = None;
-        self.set_materials(objects);
-    }
-
-    /// MSAA sample count.
-    pub fn msaa(&self) -> u32 {
-        self.msaa
     }
 
     fn ensure_targets(&mut self, width: u32, height: u32) {

@@ -466,28 +466,10 @@ pub fn hit_sphere(obj: &ObjectU, ray: Ray) -> f32 {
     -1.0
 }
 
-/// `face_st`.
+/// `face_st`: glint-core's f32 major-axis rule, the same operations as the WGSL.
 pub fn face_st(d: Vec3) -> (i32, f32, f32) {
-    let a = d.abs();
-    let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
-        if d.x > 0.0 {
-            (0, -d.z, -d.y, a.x)
-        } else {
-            (1, d.z, -d.y, a.x)
-        }
-    } else if a.y >= a.z {
-        if d.y > 0.0 {
-            (2, d.x, d.z, a.y)
-        } else {
-            (3, d.x, -d.z, a.y)
-        }
-    } else if d.z > 0.0 {
-        (4, d.x, -d.y, a.z)
-    } else {
-        (5, -d.x, -d.y, a.z)
-    };
-    let inv = 0.5 / ma;
-    (face, sc * inv + 0.5, tc * inv + 0.5)
+    let (face, s, t) = glint_core::envmap::cube::face_st_f32(d.to_array());
+    (face as i32, s, t)
 }
 
 /// `face_point`.

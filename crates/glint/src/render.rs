@@ -32,6 +32,36 @@ pub fn default_env_path() -> PathBuf {
     ))
 }
 
+/// True for a built-in scene name or a mesh file (the scenes built without a JSON).
+pub fn is_named_scene(name: &str) -> bool {
+    is_builtin(name) || is_mesh_file(Path::new(name))
+}
+
+/// A built-in scene or a mesh file under `env` (default: the bundled map) at `size`
+/// (default 1280×720).
+pub fn named_scene(
+    name: &str,
+    env: Option<&Path>,
+    rows: LatLongRows,
+    rotation_deg: f64,
+    size: Option<(usize, usize)>,
+) -> Result<Scene> {
+    let path = env.map(Path::to_path_buf).unwrap_or_else(default_env_path);
+    if !path.is_file() {
+        bail!(
+            "{}: environment map not found (give one with --env)",
+            path.display()
+        );
+    }
+    let map = EnvMap::load(&path, LoadOptions { layout: None, rows })?.env;
+    let (w, h) = size.unwrap_or((1280, 720));
+    Ok(if is_builtin(name) {
+        builtin_scene(name, map, path, rotation_deg, w, h)?
+    } else {
+        mesh_scene(Path::new(name), map, path, rotation_deg, w, h)?
+    })
+}
+
 /// Scene and environment options shared by `render`, `view` and `bench frame`.
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
@@ -204,24 +234,16 @@ pub fn prepare(a: &SceneArgs, gpu: Option<&Gpu>) -> Result<Prepared> {
     let mut scene = match (&a.cases, &a.case) {
         (Some(c), Some(n)) => load_case(c, n)?,
         (Some(_), None) | (None, Some(_)) => bail!("--cases and --case go together"),
-        (None, None) if is_builtin(&a.scene) || is_mesh_file(Path::new(&a.scene)) => {
-            let path = a.env.clone().unwrap_or_else(default_env_path);
+        (None, None) if is_named_scene(&a.scene) => {
             let rows = LatLongRows::parse(&a.latlong_rows)
                 .ok_or_else(|| anyhow!("--latlong-rows must be centre or poles"))?;
-            if !path.is_file() {
-                bail!(
-                    "{}: environment map not found (give one with --env)",
-                    path.display()
-                );
-            }
-            let env = EnvMap::load(&path, LoadOptions { layout: None, rows })?.env;
-            let (w, h) = size.unwrap_or((1280, 720));
-            let rot = a.env_rotation.unwrap_or(0.0);
-            if is_builtin(&a.scene) {
-                builtin_scene(&a.scene, env, path, rot, w, h)?
-            } else {
-                mesh_scene(Path::new(&a.scene), env, path, rot, w, h)?
-            }
+            named_scene(
+                &a.scene,
+                a.env.as_deref(),
+                rows,
+                a.env_rotation.unwrap_or(0.0),
+                size,
+            )?
         }
         (None, None) => {
             let p = Path::new(&a.scene);

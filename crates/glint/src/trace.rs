@@ -57,27 +57,21 @@ pub struct TraceArgs {
 fn load(a: &TraceArgs) -> Result<Scene> {
     let (scene, cases, case) = (&a.scene, &a.cases, &a.case);
     if let Some(name) = scene.as_ref().and_then(|s| s.to_str()) {
+        // A built-in name (unless a file of that name exists) or a mesh file.
         let mesh = glint_trace::builtin::is_mesh_file(Path::new(name));
         if mesh || (glint_trace::builtin::is_builtin(name) && !Path::new(name).exists()) {
-            let path = a
-                .env
-                .clone()
-                .unwrap_or_else(crate::render::default_env_path);
-            let env = glint_core::envmap::EnvMap::load(
-                &path,
-                glint_core::envmap::LoadOptions {
-                    layout: None,
-                    rows: glint_core::envmap::LatLongRows::Centre,
-                },
-            )?
-            .env;
-            let (w, h) = match &a.size {
-                Some(s) => crate::render::parse_size(s)?,
-                None => (1280, 720),
-            };
-            return Ok(glint_trace::builtin::builtin_scene(
-                name, env, path, 0.0, w, h,
-            )?);
+            let size = a
+                .size
+                .as_deref()
+                .map(crate::render::parse_size)
+                .transpose()?;
+            return crate::render::named_scene(
+                name,
+                a.env.as_deref(),
+                glint_core::envmap::LatLongRows::Centre,
+                0.0,
+                size,
+            );
         }
     }
     Ok(match (scene, cases, case) {
@@ -287,16 +281,10 @@ pub const PRT_MEAN_MARGIN: f64 = 0.02;
 /// The order-`order` SH radiance of the case's map (its own frame, unrotated) and the mean
 /// relative SH irradiance error `glint sh --report` predicts for it.
 fn predicted_sh_error(scene: &Scene, order: usize) -> Result<(glint_core::sh::ShCoeffs, f64)> {
-    let env = glint_core::envmap::EnvMap::load(
-        &scene.env_path,
-        glint_core::envmap::LoadOptions {
-            layout: None,
-            rows: scene.env_rows,
-        },
-    )?
-    .env;
-    let sh = glint_core::sh::project(&env, order);
-    let predicted = glint_core::reference::error_report(&env, &sh.to_irradiance()).mean_rel_error;
+    // The map the scene already holds (lat-long as loaded; other layouts resampled).
+    let env = scene.env.map();
+    let sh = glint_core::sh::project(env, order);
+    let predicted = glint_core::reference::error_report(env, &sh.to_irradiance()).mean_rel_error;
     Ok((sh, predicted))
 }
 

@@ -340,12 +340,7 @@ impl Running {
         let mut args = self.args.clone();
         match ext.as_str() {
             "hdr" | "exr" | "pfm" => {
-                args.env = Some(path.clone());
-                if !glint_trace::builtin::is_builtin(&args.scene)
-                    && !glint_trace::builtin::is_mesh_file(std::path::Path::new(&args.scene))
-                {
-                    args.scene = "paper".into();
-                }
+                args = with_env(args, path.clone());
             }
             "json" => args.scene = path.to_string_lossy().into_owned(),
             "obj" | "gltf" | "glb" => args.scene = path.to_string_lossy().into_owned(),
@@ -424,27 +419,14 @@ impl Running {
                 if let Some(m) = pick {
                     self.env_text = m.display().to_string();
                     if self.pending.is_none() {
-                        let mut a = self.args.clone();
-                        a.env = Some(m);
-                        if !glint_trace::builtin::is_builtin(&a.scene)
-                            && !glint_trace::builtin::is_mesh_file(std::path::Path::new(&a.scene))
-                        {
-                            a.scene = "paper".into();
-                        }
-                        reload = Some(a);
+                        reload = Some(with_env(self.args.clone(), m));
                     }
                 }
                 ui.horizontal(|ui| {
                     ui.text_edit_singleline(&mut self.env_text);
                     if ui.button("load").clicked() && self.pending.is_none() {
-                        let mut a = self.args.clone();
-                        a.env = Some(PathBuf::from(self.env_text.trim()));
-                        if !glint_trace::builtin::is_builtin(&a.scene)
-                            && !glint_trace::builtin::is_mesh_file(std::path::Path::new(&a.scene))
-                        {
-                            a.scene = "paper".into();
-                        }
-                        reload = Some(a);
+                        let m = PathBuf::from(self.env_text.trim());
+                        reload = Some(with_env(self.args.clone(), m));
                     }
                 });
                 ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
@@ -668,6 +650,16 @@ impl Running {
         }
         Ok(())
     }
+}
+
+/// `args` under another map. Built-in and mesh scenes keep their scene; a scene file names
+/// its own map, so it gives way to the default built-in scene.
+fn with_env(mut args: SceneArgs, map: PathBuf) -> SceneArgs {
+    args.env = Some(map);
+    if !crate::render::is_named_scene(&args.scene) {
+        args.scene = "paper".into();
+    }
+    args
 }
 
 /// Environment maps (.hdr, .exr, .pfm) in the current map's directory and in

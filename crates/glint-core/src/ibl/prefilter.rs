@@ -287,6 +287,23 @@ fn prefilter_texel(src: &FastCube, samples: &[FastSample], n: [f64; 3]) -> [f32;
     [acc.x, acc.y, acc.z]
 }
 
+/// Level 0 of the prefiltered chain (r = 0, the mirror level): `source` resampled to faces
+/// of size `s` by trilinear lookups at the matching source lod.
+pub fn mirror_level(source: &CubeMips, s: usize) -> Vec<RgbImage> {
+    let lod = (source.size() as f64 / s as f64).log2();
+    (0..6)
+        .into_par_iter()
+        .map(|f| {
+            let mut img = RgbImage::new(s, s);
+            for (i, px) in img.pixels.iter_mut().enumerate() {
+                let n = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
+                *px = source.sample(n, lod);
+            }
+            img
+        })
+        .collect()
+}
+
 /// The lobe samples of level `k` of a `levels`-level chain in the inner-loop form the CPU
 /// prefilter uses (for GPU ports): local direction (n = +Z), weight (n·l), source level
 /// ⌊lod⌋ and the blend towards the next level. Empty for level 0 (the mirror level).
@@ -336,11 +353,11 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
         let s = (params.size >> k).max(1);
         let r = roughness_for_level(k, levels);
         roughness.push(r);
-        let samples = if k == 0 {
-            vec![]
-        } else {
-            lobe_samples(r, params.samples, params.distribution, src_size, src_levels)
-        };
+        if k == 0 {
+            out.push(mirror_level(source, s));
+            continue;
+        }
+        let samples = lobe_samples(r, params.samples, params.distribution, src_size, src_levels);
         let fast = fast_samples(&samples, src_levels);
         let wsum: f32 = fast.iter().map(|s| s.weight).sum();
         let quads = quads(&fast);
@@ -354,11 +371,6 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
                     .for_each(|(y, row)| {
                         for (x, px) in row.iter_mut().enumerate() {
                             let n = cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
-                            if k == 0 {
-                                // Mirror level: the source at this size (a plain resample).
-                                *px = source.sample(n, (src_size as f64 / s as f64).log2());
-                                continue;
-                            }
                             let acc = prefilter_texel4(&fast_src, &quads, n);
                             *px = [acc[0] / wsum, acc[1] / wsum, acc[2] / wsum];
                         }
