@@ -10,7 +10,7 @@
 //!
 //! The source cube and its mips are built on the CPU (a resample, linear in the texels).
 
-use crate::environment::{lat_long, EnvOptions, Environment};
+use crate::environment::{lat_long, BakedEnvironment, EnvOptions};
 use crate::renderer::upload_rgba32;
 use crate::{Error, Gpu, Result};
 use glint_core::brdf::microfacet::Distribution;
@@ -296,19 +296,46 @@ impl GpuBaker {
     }
 }
 
-/// [`Environment::bake`] with the SH projection and the prefilter on the GPU.
+/// [`BakedEnvironment::bake`] with the SH projection and the prefilter on the GPU.
 pub fn bake_environment(
     gpu: &Gpu,
     env: &EnvMap,
     models: &[Distribution],
     opts: EnvOptions,
-) -> Result<Environment> {
+) -> Result<BakedEnvironment> {
     let baker = GpuBaker::new(gpu);
-    Environment::bake_with(
+    BakedEnvironment::bake_with(
         env,
         models,
         opts,
         &|ll, order| baker.project_sh(gpu, ll, order),
         &|source, params| baker.prefilter(gpu, source, params),
     )
+}
+
+/// The GPU's compute passes as the SH projection and prefilter of glint-core's bundle bake
+/// (`glint bake --gpu`).
+pub struct GpuBakeBackend<'a> {
+    gpu: &'a Gpu,
+    baker: GpuBaker,
+}
+
+impl<'a> GpuBakeBackend<'a> {
+    /// Compiles the compute pipelines on `gpu`.
+    pub fn new(gpu: &'a Gpu) -> GpuBakeBackend<'a> {
+        GpuBakeBackend {
+            gpu,
+            baker: GpuBaker::new(gpu),
+        }
+    }
+}
+
+impl glint_core::ibl::bundle::BakeBackend for GpuBakeBackend<'_> {
+    fn project_sh(&self, env: &EnvMap, order: usize) -> Result<ShCoeffs> {
+        self.baker.project_sh(self.gpu, env, order)
+    }
+
+    fn prefilter(&self, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips> {
+        self.baker.prefilter(self.gpu, source, params)
+    }
 }

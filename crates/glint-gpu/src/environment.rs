@@ -41,7 +41,7 @@ impl Default for EnvOptions {
 
 /// The baked environment.
 #[derive(Clone, Debug)]
-pub struct Environment {
+pub struct BakedEnvironment {
     /// The lat-long map (map frame) and its row placement.
     pub latlong: RgbImage,
     pub rows: LatLongRows,
@@ -61,10 +61,14 @@ pub fn model_index(d: Distribution) -> usize {
     }
 }
 
-impl Environment {
+impl BakedEnvironment {
     /// Bakes `env` for the models in `models` (at least Beckmann is always baked) with
     /// glint-core on the CPU.
-    pub fn bake(env: &EnvMap, models: &[Distribution], opts: EnvOptions) -> Result<Environment> {
+    pub fn bake(
+        env: &EnvMap,
+        models: &[Distribution],
+        opts: EnvOptions,
+    ) -> Result<BakedEnvironment> {
         Self::bake_with(
             env,
             models,
@@ -74,7 +78,7 @@ impl Environment {
         )
     }
 
-    /// [`Environment::bake`] with the SH projection and the specular prefilter supplied
+    /// [`BakedEnvironment::bake`] with the SH projection and the specular prefilter supplied
     /// (the GPU baker passes its compute passes).
     pub fn bake_with(
         env: &EnvMap,
@@ -82,7 +86,7 @@ impl Environment {
         opts: EnvOptions,
         project_sh: &dyn Fn(&EnvMap, usize) -> Result<ShCoeffs>,
         prefilter_cube: &dyn Fn(&CubeMips, PrefilterParams) -> Result<CubeMips>,
-    ) -> Result<Environment> {
+    ) -> Result<BakedEnvironment> {
         let ll = lat_long(env, opts.max_sky_width)?;
         let sh = project_sh(&ll, opts.sh_order)?;
         let source = CubeMips::from_env(&ll, opts.cube_size)?;
@@ -102,7 +106,7 @@ impl Environment {
             specular.push((distribution, prefilter_cube(&source, params)?));
         }
         let dfg_samples = 1024;
-        Ok(Environment {
+        Ok(BakedEnvironment {
             rows: ll.rows(),
             latlong: ll.images()[0].clone(),
             sh,

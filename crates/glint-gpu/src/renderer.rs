@@ -4,12 +4,12 @@
 //! format). Headless rendering reads either image back; the viewer draws the output pass
 //! into its window surface. Shaders: shaders/render.wgsl, shaders/post.wgsl.
 
-use crate::environment::Environment;
+use crate::environment::BakedEnvironment;
 use crate::uniforms::{far_plane, globals, object_block, world_sh, Globals, ObjectU, View};
 use crate::{Error, Gpu, Result};
 use glint_core::sh::ShCoeffs;
-use glint_trace::prt::Transfer;
-use glint_trace::scene::{Object, Shape};
+use glint_scene::prt::Transfer;
+use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
@@ -75,7 +75,7 @@ pub struct Renderer {
     far: f32,
     targets: Option<Targets>,
     /// Environment data the uniforms are filled from.
-    env: Environment,
+    env: BakedEnvironment,
     sh_cache: Option<(f64, ShCoeffs)>,
     /// The last globals uploaded.
     pub last_globals: Option<Globals>,
@@ -167,7 +167,7 @@ fn env_bind_group(
     queue: &wgpu::Queue,
     layout: &wgpu::BindGroupLayout,
     globals_buf: &wgpu::Buffer,
-    env: &Environment,
+    env: &BakedEnvironment,
 ) -> wgpu::BindGroup {
     let n = env.cube_size() as u32;
     let layers = 6 * env.specular.len() as u32;
@@ -404,8 +404,8 @@ impl Renderer {
     pub fn new(
         gpu: &Gpu,
         objects: &[Object],
-        camera: &glint_trace::camera::Camera,
-        env: Environment,
+        camera: &glint_scene::camera::Camera,
+        env: BakedEnvironment,
         transfers: &[Option<Transfer>],
         msaa: u32,
     ) -> Result<Renderer> {
@@ -664,7 +664,7 @@ impl Renderer {
     }
 
     /// The environment in use.
-    pub fn environment(&self) -> &Environment {
+    pub fn environment(&self) -> &BakedEnvironment {
         &self.env
     }
 

@@ -4,7 +4,7 @@
 //! It reads the same uniform blocks ([`crate::uniforms`]) and the same texel data as the
 //! GPU upload ([`Textures`]). One sample per pixel at the pixel centre (the MSAA = 1 path).
 
-use crate::environment::Environment;
+use crate::environment::BakedEnvironment;
 use crate::uniforms::{
     Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
 };
@@ -27,7 +27,7 @@ pub struct Textures {
 
 impl Textures {
     /// The data of `env` as the renderer uploads it.
-    pub fn new(env: &Environment) -> Textures {
+    pub fn new(env: &BakedEnvironment) -> Textures {
         let levels = env.levels();
         let cube = (0..levels)
             .map(|k| {

@@ -2,15 +2,15 @@
 //! and how a scene, an environment and the view settings fill them. The CPU port
 //! ([`crate::shade`]) reads the same structs, so both see identical inputs.
 
-use crate::environment::{model_index, Environment};
+use crate::environment::{model_index, BakedEnvironment};
 use crate::Tonemap;
 use bytemuck::{Pod, Zeroable};
 use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
 use glint_core::sh::rotate::{rotate, rotation_y};
 use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
-use glint_trace::camera::{Camera, Projection};
-use glint_trace::scene::{Object, Shape};
+use glint_scene::camera::{Camera, Projection};
+use glint_scene::scene::{Object, Shape};
 
 /// Highest SH order the shader's arrays hold.
 pub const MAX_SH_ORDER: usize = 8;
@@ -139,7 +139,7 @@ pub fn camera_block(c: &Camera, far: f32) -> CameraU {
 }
 
 /// SH radiance of the environment in the world frame for rotation `deg` about +Y.
-pub fn world_sh(env: &Environment, deg: f64) -> ShCoeffs {
+pub fn world_sh(env: &BakedEnvironment, deg: f64) -> ShCoeffs {
     rotate(&env.sh, rotation_y(deg))
 }
 
@@ -147,7 +147,7 @@ pub fn world_sh(env: &Environment, deg: f64) -> ShCoeffs {
 /// independent of the map size); `prt_order` the order of the bound transfers.
 pub fn globals(
     view: &View,
-    env: &Environment,
+    env: &BakedEnvironment,
     sh_world: &ShCoeffs,
     prt_order: usize,
     far: f32,
@@ -257,7 +257,7 @@ fn rgb4(c: [f64; 3]) -> [f32; 4] {
 }
 
 /// The object block of `o`; `has_prt` when a transfer is bound for it.
-pub fn object_block(o: &Object, env: &Environment, has_prt: bool) -> ObjectU {
+pub fn object_block(o: &Object, env: &BakedEnvironment, has_prt: bool) -> ObjectU {
     let mut u = ObjectU::zeroed();
     let shape = matches!(o.shape, Shape::Sphere(_)) as u32;
     let (kind, model, kd, f0, ks, m, ior) = match o.material {

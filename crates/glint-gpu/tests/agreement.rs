@@ -34,7 +34,7 @@ fn compare(name: &str, gpu_img: &[[f32; 3]], cpu_img: &[[f32; 3]]) -> (f64, usiz
 }
 
 fn check(
-    camera: glint_trace::camera::Camera,
+    camera: glint_scene::camera::Camera,
     rotation: f64,
     lights: bool,
     sh_order: usize,
@@ -104,20 +104,20 @@ fn shared_sphere_cases_agree() {
     };
     let Some(gpu) = gpu() else { return };
     let mut n = 0;
-    for name in glint_trace::scene::case_names(&cases).unwrap() {
-        let scene = glint_trace::scene::load_case(&cases, &name).unwrap();
+    for name in glint_scene::file::case_names(&cases).unwrap() {
+        let scene = glint_scene::file::load_case(&cases, &name).unwrap();
         if !scene
             .objects
             .iter()
-            .all(|o| matches!(o.shape, glint_trace::scene::Shape::Sphere(_)))
+            .all(|o| matches!(o.shape, glint_scene::scene::Shape::Sphere(_)))
         {
             continue;
         }
         n += 1;
-        let env = small_env(scene.env.map());
+        let env = small_env(&scene.environment.map);
         let mut r = Renderer::new(&gpu, &scene.objects, &scene.camera, env, &[], 1).unwrap();
         let mut view = View::new(scene.camera);
-        view.env_rotation_deg = scene.env_rotation_deg;
+        view.env_rotation_deg = scene.environment.rotation_deg;
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());

@@ -11,7 +11,7 @@ mod common;
 use common::*;
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{EnvMap, LatLongRows};
-use glint_gpu::environment::{EnvOptions, Environment};
+use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::View;
 
@@ -43,14 +43,17 @@ fn rotated_environment_equals_rebaked_rotated_map() {
     let models = [Distribution::Beckmann, Distribution::Ggx];
     let objects = four_spheres();
     let camera = ortho(128, 128);
-    let render = |env: Environment, deg: f64| {
+    let render = |env: BakedEnvironment, deg: f64| {
         let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
         let mut v = View::new(camera);
         v.env_rotation_deg = deg;
         r.render_linear(&gpu, &v).unwrap()
     };
-    let a = render(Environment::bake(&map, &models, opts).unwrap(), 90.0);
-    let b = render(Environment::bake(&rotated, &models, opts).unwrap(), 0.0);
+    let a = render(BakedEnvironment::bake(&map, &models, opts).unwrap(), 90.0);
+    let b = render(
+        BakedEnvironment::bake(&rotated, &models, opts).unwrap(),
+        0.0,
+    );
     // Object of each pixel: quadrants (diffuse, GGX metal, paper, glass) as in four_spheres.
     let mut glossy = (0.0f64, 0usize);
     for (i, (pa, pb)) in a.iter().zip(&b).enumerate() {

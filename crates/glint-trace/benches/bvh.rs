@@ -2,8 +2,8 @@
 //! reports the headline shadow-ray rate).
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use glint_scene::teapot::{teapot, PAPER_TESSELLATION};
 use glint_trace::bvh::Bvh;
-use glint_trace::teapot::{teapot, PAPER_TESSELLATION};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {

@@ -3,11 +3,12 @@
 //! any-hit traversal, and the watertight ray–triangle test of Woop, Benthin & Wald (2013),
 //! so rays cannot slip through edges shared by two triangles.
 
-use crate::mesh::Mesh;
 use glam::Vec3A;
+use glint_scene::mesh::Mesh;
 use rayon::prelude::*;
 
-/// A ray: origin, direction (need not be unit), and the interval (t_min, t_max).
+/// A ray: origin, direction (need not be unit), and the far end t_max of the interval
+/// (0, t_max) a hit must lie in.
 #[derive(Clone, Copy, Debug)]
 pub struct Ray {
     pub origin: Vec3A,

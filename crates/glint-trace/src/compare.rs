@@ -8,13 +8,12 @@
 //!   (the channels' noise is correlated, so their SEs add linearly), and the mean and
 //!   standard deviation of z. z std ≈ 1 means the difference is noise.
 //!
-//! Y = 0.2126 R + 0.7152 G + 0.0722 B.
+//! Y is Rec. 709 luminance (`glint_core::reference::luminance`).
 
 use crate::exrio::Channels;
 use crate::{Error, Result};
+use glint_core::reference::luminance;
 use serde::Serialize;
-
-const W: [f64; 3] = [0.2126, 0.7152, 0.0722];
 
 /// The statistics of a comparison.
 #[derive(Clone, Debug, Serialize)]
@@ -30,7 +29,7 @@ pub struct Stats {
 }
 
 fn lum(c: [f32; 3]) -> f64 {
-    W[0] * c[0] as f64 + W[1] * c[1] as f64 + W[2] * c[2] as f64
+    luminance(c.map(f64::from))
 }
 
 /// The object mask of an image with N channels: |N| > 0.5.

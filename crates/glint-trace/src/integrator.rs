@@ -12,13 +12,15 @@
 //! Deterministic per seed: every (pixel, pass) has its own PCG32 stream.
 
 use crate::rng::{mix64, Pcg32};
-use crate::scene::{Hit, Scene, Shape};
+use crate::scene::{Hit, TraceScene};
 use glam::DVec3;
 use glint_core::brdf::microfacet::{fresnel_dielectric, fresnel_schlick};
 use glint_core::brdf::sampling::{
     cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf,
 };
 use glint_core::brdf::{Frame, Material};
+use glint_core::reference::luminance;
+use glint_scene::scene::Shape;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -57,10 +59,6 @@ fn mis(a: f64, b: f64) -> f64 {
     } else {
         a2 / (a2 + b2)
     }
-}
-
-fn luminance(c: [f64; 3]) -> f64 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
 }
 
 /// Probability of sampling the specular lobe of a `paper` material for view cosine.
@@ -190,7 +188,7 @@ fn offset(p: DVec3, n: DVec3, dir: DVec3) -> DVec3 {
 
 /// One camera path; returns (radiance, first-hit shading normal or zero).
 fn trace_path(
-    scene: &Scene,
+    scene: &TraceScene,
     mut o: DVec3,
     mut d: DVec3,
     max_depth: u32,
@@ -216,7 +214,7 @@ fn trace_path(
             }
             break;
         };
-        let obj = &scene.objects[h.object];
+        let obj = &scene.scene.objects[h.object];
         let two_sided = matches!(obj.shape, Shape::Mesh { .. });
         let wo_world = -d;
         let is_glass = obj.material.is_delta();
@@ -286,8 +284,8 @@ fn trace_path(
 }
 
 /// Renders `scene`; `progress` is called with the number of rows finished.
-pub fn render(scene: &Scene, s: Settings, progress: &(dyn Fn(usize) + Sync)) -> Rendered {
-    let (w, h) = (scene.camera.width, scene.camera.height);
+pub fn render(scene: &TraceScene, s: Settings, progress: &(dyn Fn(usize) + Sync)) -> Rendered {
+    let (w, h) = (scene.scene.camera.width, scene.scene.camera.height);
     let passes = s.passes.clamp(1, s.spp.max(1));
     let per_pass = (s.spp / passes).max(1);
     let done = AtomicUsize::new(0);
@@ -305,7 +303,7 @@ pub fn render(scene: &Scene, s: Settings, progress: &(dyn Fn(usize) + Sync)) -> 
                         let mut acc = [0.0f64; 3];
                         for _ in 0..per_pass {
                             let [ux, uy] = rng.next_2d();
-                            let (o, d) = scene.camera.ray(x as f64 + ux, y as f64 + uy);
+                            let (o, d) = scene.scene.camera.ray(x as f64 + ux, y as f64 + uy);
                             let (l, n) = trace_path(scene, o, d, s.max_depth, &mut rng);
                             for c in 0..3 {
                                 acc[c] += if l[c].is_finite() { l[c] } else { 0.0 };

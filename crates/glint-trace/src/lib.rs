@@ -3,18 +3,14 @@
 //!
 //! Frames and conventions: docs/conventions.md; the scene schema: docs/scene-format.md.
 
-pub mod builtin;
 pub mod bvh;
-pub mod camera;
 pub mod compare;
 pub mod envlight;
 pub mod exrio;
 pub mod integrator;
-pub mod mesh;
 pub mod prt;
 pub mod prt_render;
 pub mod rng;
 pub mod scene;
-pub mod teapot;
 
 pub use glint_core::{Error, Result};

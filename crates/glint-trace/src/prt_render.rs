@@ -9,28 +9,30 @@
 use crate::integrator::Rendered;
 use crate::prt::Transfer;
 use crate::rng::{mix64, Pcg32};
-use crate::scene::{Scene, Shape};
+use crate::scene::TraceScene;
 use glint_core::brdf::Material;
 use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
+use glint_scene::scene::Shape;
 use rayon::prelude::*;
 
 /// Renders `scene` with PRT; `transfers[i]` is the bake of object i (None for spheres).
 /// Returns None if an object is not diffuse.
 pub fn render_prt(
-    scene: &Scene,
+    scene: &TraceScene,
     transfers: &[Option<Transfer>],
     light: &ShCoeffs,
     spp: u32,
     seed: u64,
 ) -> Option<Rendered> {
     if scene
+        .scene
         .objects
         .iter()
         .any(|o| !matches!(o.material, Material::Diffuse { .. }))
     {
         return None;
     }
-    let (w, h) = (scene.camera.width, scene.camera.height);
+    let (w, h) = (scene.scene.camera.width, scene.scene.camera.height);
     let order = light.order;
     let n = basis::num_coeffs(order);
     let k = basis::normalisation(order);
@@ -46,7 +48,7 @@ pub fn render_prt(
             let mut t = vec![0.0f64; n];
             for _ in 0..spp {
                 let [ux, uy] = rng.next_2d();
-                let (o, d) = scene.camera.ray(x as f64 + ux, y as f64 + uy);
+                let (o, d) = scene.scene.camera.ray(x as f64 + ux, y as f64 + uy);
                 let Some(hit) = scene.intersect(o, d) else {
                     let l = scene.env.eval(d);
                     for c in 0..3 {
@@ -55,7 +57,7 @@ pub fn render_prt(
                     continue;
                 };
                 nsum += hit.n_shade;
-                let obj = &scene.objects[hit.object];
+                let obj = &scene.scene.objects[hit.object];
                 let Material::Diffuse { albedo } = obj.material else {
                     unreachable!()
                 };

@@ -2,10 +2,10 @@
 
 use glam::Vec3A;
 use glint_core::testing::shared_file;
+use glint_scene::mesh::{load_obj, Mesh};
+use glint_scene::teapot::{teapot, PAPER_TESSELLATION, PAPER_VERTICES};
 use glint_trace::bvh::{closest_brute_force, Bvh, Ray};
-use glint_trace::mesh::{load_obj, Mesh};
 use glint_trace::rng::Pcg32;
-use glint_trace::teapot::{teapot, PAPER_TESSELLATION, PAPER_VERTICES};
 use std::collections::HashMap;
 
 fn edge_use(m: &Mesh) -> HashMap<(u32, u32), usize> {
@@ -243,7 +243,7 @@ fn gltf_primitives_are_loaded_with_their_node_transforms() {
     }"#;
     let p = d.path().join("tri.gltf");
     std::fs::write(&p, json).unwrap();
-    let m = glint_trace::mesh::load_gltf(&p).unwrap();
+    let m = glint_scene::mesh::load_gltf(&p).unwrap();
     assert_eq!(
         m.positions,
         vec![[10.0, 0.0, 0.0], [12.0, 0.0, 0.0], [10.0, 2.0, 0.0]]
@@ -253,7 +253,7 @@ fn gltf_primitives_are_loaded_with_their_node_transforms() {
     // A glTF with no triangles is refused.
     let empty = json.replace(r#""indices": 1"#, r#""indices": 1, "mode": 1"#);
     std::fs::write(d.path().join("lines.gltf"), empty).unwrap();
-    let e = glint_trace::mesh::load_gltf(&d.path().join("lines.gltf"))
+    let e = glint_scene::mesh::load_gltf(&d.path().join("lines.gltf"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("no triangle"), "{e}");

@@ -5,9 +5,10 @@ use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use glint_core::reference::texels;
 use glint_core::sh::{basis, project};
 use glint_core::testing::shared_file;
+use glint_scene::mesh::load_obj;
+use glint_scene::prt::{decode, encode, Mode, PrtParams};
 use glint_trace::bvh::{Bvh, Ray};
-use glint_trace::mesh::load_obj;
-use glint_trace::prt::{bake, bake_vertices, decode, encode, Mode, PrtParams};
+use glint_trace::prt::{bake, bake_vertices};
 use rayon::prelude::*;
 
 fn params(order: usize, mode: Mode, rays: u32) -> PrtParams {

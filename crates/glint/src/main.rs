@@ -3,17 +3,10 @@
 //! Every subcommand prints one line `error: <file>: <fault>` and exits with status 2 on
 //! bad input; outputs are written atomically (temp file, then rename).
 
-mod bake;
-mod bench;
-mod convert;
-mod progress;
-mod prt;
-mod render;
-mod sh;
-mod trace;
-mod view;
+mod cli;
 
 use clap::{Parser, Subcommand};
+use cli::{bake, bench, compare, convert, prt, render, sh, trace, validate};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -41,13 +34,14 @@ enum Command {
     /// Render a scene with the real-time GPU renderer (headless) to PNG or EXR.
     Render(render::RenderArgs),
     /// Interactive viewer: orbit camera, environment and material controls.
-    View(view::ViewArgs),
+    #[cfg(feature = "viewer")]
+    View(cli::view::ViewArgs),
     /// Path-trace a scene (a scene file or one case of a cases.json) to EXR.
     Trace(trace::TraceArgs),
     /// Compare two EXR images (bias, relative errors, RMSE, PSNR, z-scores).
-    Compare(trace::CompareArgs),
+    Compare(compare::CompareArgs),
     /// Render every case of a cases.json and compare with its reference.
-    Validate(trace::ValidateArgs),
+    Validate(validate::ValidateArgs),
     /// Benchmarks (wall-clock medians, figures as ratios against a baseline in the same run).
     Bench(bench::BenchArgs),
 }
@@ -60,10 +54,11 @@ fn main() -> ExitCode {
         Command::Convert(a) => convert::run(a),
         Command::Prt(a) => prt::run(a),
         Command::Render(a) => render::run(a),
-        Command::View(a) => view::run(a),
-        Command::Trace(a) => trace::run_trace(a),
-        Command::Compare(a) => trace::run_compare(a),
-        Command::Validate(a) => trace::run_validate(a),
+        #[cfg(feature = "viewer")]
+        Command::View(a) => cli::view::run(a),
+        Command::Trace(a) => trace::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Validate(a) => validate::run(a),
         Command::Bench(a) => bench::run(a),
     };
     match result {

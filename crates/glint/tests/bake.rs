@@ -1,15 +1,11 @@
 //! `glint bake` end to end: the bundle's files, read back by the independent `ktx2` crate.
 
+mod common;
+use common::glint;
+
 use glint_core::testing::{repo_dir, shared_dir};
 use std::path::Path;
 use std::process::Command;
-
-fn glint(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glint"))
-        .args(args)
-        .output()
-        .expect("run glint")
-}
 
 /// Checks one bundle directory; `size` is the specular level-0 edge.
 fn check_bundle(dir: &Path, size: u32, format_vk: u32) {

@@ -1,15 +1,11 @@
 //! The `glint` binary end to end: schemas, formats, and bad input.
 
+mod common;
+use common::glint;
+
 use glint_core::testing::{repo_dir, shared_dir, shared_file};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn glint(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glint"))
-        .args(args)
-        .output()
-        .expect("run glint")
-}
 
 fn bundled_map() -> PathBuf {
     repo_dir().join("assets/venice_sunset_1k.hdr")

@@ -7,18 +7,13 @@
 //! The real-time render depends on the adapter; its hash is compared only on the adapter
 //! it was recorded on (named in the file), and skipped with a message elsewhere.
 
+mod common;
+use common::glint;
+
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn glint(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glint"))
-        .args(args)
-        .env("NODEVICE_SELECT", "1")
-        .output()
-        .expect("run glint")
-}
 
 fn run_ok(args: &[&str]) -> Vec<u8> {
     let out = glint(args);
@@ -62,20 +57,53 @@ fn cpu_outputs(dir: &Path) -> BTreeMap<String, String> {
     let sh = String::from_utf8(sh).unwrap().replace(&map, "MAP");
     h.insert("sh.json".into(), sha256(sh.as_bytes()));
     run_ok(&[
-        "bake", &map, "-o", &d("bundle"), "--size", "32", "--samples", "64", "--lut-size", "32",
-        "--irradiance-size", "8", "-q",
+        "bake",
+        &map,
+        "-o",
+        &d("bundle"),
+        "--size",
+        "32",
+        "--samples",
+        "64",
+        "--lut-size",
+        "32",
+        "--irradiance-size",
+        "8",
+        "-q",
     ]);
     for f in ["specular.ktx2", "irradiance.ktx2", "dfg.ktx2", "dfg.exr"] {
         h.insert(format!("bake/{f}"), hash_file(&dir.join("bundle").join(f)));
     }
     run_ok(&[
-        "trace", "paper", "--env", &map, "--size", "48x27", "--spp", "8", "--seed", "7", "-q",
-        "-o", &d("trace.exr"),
+        "trace",
+        "paper",
+        "--env",
+        &map,
+        "--size",
+        "48x27",
+        "--spp",
+        "8",
+        "--seed",
+        "7",
+        "-q",
+        "-o",
+        &d("trace.exr"),
     ]);
     h.insert("trace.exr".into(), hash_file(&dir.join("trace.exr")));
     run_ok(&[
-        "prt", "teapot", "--teapot-tess", "6", "--rays", "64", "--mode", "interreflected",
-        "--bounces", "1", "-q", "-o", &d("teapot.prt"),
+        "prt",
+        "teapot",
+        "--teapot-tess",
+        "6",
+        "--rays",
+        "64",
+        "--mode",
+        "interreflected",
+        "--bounces",
+        "1",
+        "-q",
+        "-o",
+        &d("teapot.prt"),
     ]);
     h.insert("teapot.prt".into(), hash_file(&dir.join("teapot.prt")));
     h
@@ -85,8 +113,20 @@ fn cpu_outputs(dir: &Path) -> BTreeMap<String, String> {
 fn realtime_output(dir: &Path) -> Option<(String, String)> {
     let out_path = dir.join("realtime.exr").display().to_string();
     let out = glint(&[
-        "render", "--scene", "paper", "--env", &map(), "--size", "96x54", "--cube-size", "16",
-        "--samples", "16", "--json", "-o", &out_path,
+        "render",
+        "--scene",
+        "paper",
+        "--env",
+        &map(),
+        "--size",
+        "96x54",
+        "--cube-size",
+        "16",
+        "--samples",
+        "16",
+        "--json",
+        "-o",
+        &out_path,
     ]);
     if !out.status.success() {
         let err = String::from_utf8_lossy(&out.stderr);
@@ -127,9 +167,16 @@ fn outputs_are_byte_identical_to_the_recorded_ones() {
         want.insert(name.to_string(), hash.to_string());
     }
     for (name, hash) in &got {
-        assert_eq!(want.get(name), Some(hash), "{name} differs from the recorded output");
+        assert_eq!(
+            want.get(name),
+            Some(hash),
+            "{name} differs from the recorded output"
+        );
     }
-    let recorded: Vec<_> = want.keys().filter(|k| k.starts_with("realtime.exr@")).collect();
+    let recorded: Vec<_> = want
+        .keys()
+        .filter(|k| k.starts_with("realtime.exr@"))
+        .collect();
     match realtime {
         Some((hash, adapter)) => {
             let key = format!("realtime.exr@{adapter}");

@@ -3,21 +3,13 @@
 //! They need a wgpu adapter (Mesa's software Vulkan in CI): without one they skip, except
 //! under CI=true, where they fail.
 
+mod common;
+use common::ci;
+use common::glint;
+
 use glint_core::testing::{repo_dir, shared_file};
 use std::path::Path;
 use std::process::{Command, Output};
-
-fn glint(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glint"))
-        .args(args)
-        .env("NODEVICE_SELECT", "1")
-        .output()
-        .expect("run glint")
-}
-
-fn ci() -> bool {
-    std::env::var("CI").as_deref() == Ok("true")
-}
 
 /// True when a GPU adapter exists; under CI=true its absence fails the test.
 fn have_gpu(dir: &Path) -> bool {

@@ -1,14 +1,10 @@
 //! `glint trace`, `glint compare`, `glint validate` and `glint prt` end to end.
 
+mod common;
+use common::glint;
+
 use glint_core::testing::{shared_dir, shared_file};
 use std::process::Command;
-
-fn glint(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glint"))
-        .args(args)
-        .output()
-        .expect("run glint")
-}
 
 /// Every shared case passes with the path tracer (256 spp; tolerances in docs/validation.md),
 /// the diffuse ones with the PRT renderer, and all with the real-time one.
@@ -210,9 +206,9 @@ fn prt_command_writes_a_readable_file() {
         "-q",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let t = glint_trace::prt::decode(&out, &std::fs::read(&out).unwrap()).unwrap();
+    let t = glint_scene::prt::decode(&out, &std::fs::read(&out).unwrap()).unwrap();
     assert_eq!(t.order, 3);
-    assert_eq!(t.vertices, glint_trace::teapot::teapot(6).positions.len());
+    assert_eq!(t.vertices, glint_scene::teapot::teapot(6).positions.len());
     let o = glint(&["prt", "teapot", "--order", "7", "-o", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
 }

@@ -2,6 +2,7 @@
 //! environment, irradiance cube maps, and the DFG table. Each stage is a pure function of
 //! its inputs; `glint bake` writes their results as one bundle.
 
+pub mod bundle;
 pub mod cubemap;
 pub mod dfg;
 pub mod irradiance;

@@ -33,7 +33,12 @@ pub struct PrefilterParams {
     pub distribution: Distribution,
 }
 
-/// Roughness of level `k` of a chain of `levels` levels: k/(levels − 1).
+/// How the roughness of each mip level is defined (written into bake.json and the KTX2
+/// metadata of the specular cube); [`roughness_for_level`] computes it.
+pub const ROUGHNESS_MAPPING: &str = "level k of L: r = k/(L-1); Beckmann m or GGX alpha = r";
+
+/// Roughness of level `k` of a chain of `levels` levels: k/(levels − 1) (Beckmann m or
+/// GGX α; level 0 is the unfiltered mirror map).
 pub fn roughness_for_level(k: usize, levels: usize) -> f64 {
     if levels <= 1 {
         0.0

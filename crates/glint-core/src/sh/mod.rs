@@ -8,6 +8,7 @@
 pub mod basis;
 pub mod export;
 pub mod irradiance;
+pub mod json;
 pub mod project;
 pub mod reconstruct;
 pub mod rotate;

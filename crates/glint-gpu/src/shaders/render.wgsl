@@ -93,7 +93,7 @@ struct Ray {
     d: vec3f,
 }
 
-// glint_trace::camera::Camera::ray
+// glint_scene::camera::Camera::ray
 fn camera_ray(x: f32, y: f32) -> Ray {
     let c = g.cam;
     let sx = x / c.params.z * 2.0 - 1.0;

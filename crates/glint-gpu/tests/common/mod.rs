@@ -7,11 +7,11 @@ use glam::DVec3;
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::Material;
 use glint_core::envmap::{EnvMap, LatLongRows, LoadOptions};
-use glint_gpu::environment::{EnvOptions, Environment};
+use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 use glint_gpu::Gpu;
-use glint_trace::camera::{Camera, Projection};
-use glint_trace::mesh::Sphere;
-use glint_trace::scene::{Object, Shape};
+use glint_scene::camera::{Camera, Projection};
+use glint_scene::mesh::Sphere;
+use glint_scene::scene::{Object, Shape};
 use std::path::PathBuf;
 
 /// The GPU, or None (skip) outside CI.
@@ -44,12 +44,12 @@ pub fn bundled_env(rows: LatLongRows) -> EnvMap {
     .env
 }
 
-pub fn small_env(env: &EnvMap) -> Environment {
+pub fn small_env(env: &EnvMap) -> BakedEnvironment {
     small_env_order(env, 2)
 }
 
-pub fn small_env_order(env: &EnvMap, sh_order: usize) -> Environment {
-    Environment::bake(
+pub fn small_env_order(env: &EnvMap, sh_order: usize) -> BakedEnvironment {
+    BakedEnvironment::bake(
         env,
         &[Distribution::Beckmann, Distribution::Ggx],
         EnvOptions {

@@ -6,17 +6,14 @@
 //! floor. Cameras are perspective, +Y up, 40° horizontal field of view. [`mesh_scene`]
 //! puts any OBJ/glTF under a map the same way.
 
-use crate::bvh::Bvh;
 use crate::camera::{Camera, Projection};
-use crate::envlight::EnvLight;
 use crate::mesh::{load_mesh, Mesh, Sphere};
-use crate::scene::{Object, Scene, Shape};
+use crate::scene::{Environment, Object, Scene, Shape};
 use crate::teapot::{teapot, PAPER_TESSELLATION};
 use crate::{Error, Result};
 use glam::DVec3;
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::Material;
-use glint_core::envmap::EnvMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -55,11 +52,9 @@ fn teapot_object(offset: [f32; 3]) -> Object {
         p[1] += offset[1] + FLOOR as f32 - ymin;
         p[2] += offset[2];
     }
-    let bvh = Bvh::build(&mesh);
     Object {
         shape: Shape::Mesh {
             mesh: Arc::new(mesh),
-            bvh: Arc::new(bvh),
         },
         material: teapot_material(),
     }
@@ -80,13 +75,10 @@ pub fn is_builtin(name: &str) -> bool {
     BUILTIN_SCENES.contains(&name)
 }
 
-/// Builds built-in scene `name` at `width`×`height` under `env` (rotated by
-/// `rotation_deg` about +Y); `env_path` is recorded for messages.
+/// Builds built-in scene `name` at `width`×`height` under `environment`.
 pub fn builtin_scene(
     name: &str,
-    env: EnvMap,
-    env_path: PathBuf,
-    rotation_deg: f64,
+    environment: Environment,
     width: usize,
     height: usize,
 ) -> Result<Scene> {
@@ -136,38 +128,21 @@ pub fn builtin_scene(
         width,
         height,
     );
-    scene_of(
-        name.to_string(),
-        env,
-        env_path,
-        rotation_deg,
-        objects,
-        camera,
-    )
+    Ok(scene_of(name.to_string(), environment, objects, camera))
 }
 
-/// A scene of `objects` under `env` (rotated by `rotation_deg`) seen by `camera`.
-fn scene_of(
-    name: String,
-    env: EnvMap,
-    env_path: PathBuf,
-    rotation_deg: f64,
-    objects: Vec<Object>,
-    camera: Camera,
-) -> Result<Scene> {
-    let rows = env.rows();
-    Ok(Scene {
+/// A scene of `objects` under `environment` seen by `camera`, with the path tracer's
+/// defaults (max_depth 16, 64 spp).
+fn scene_of(name: String, environment: Environment, objects: Vec<Object>, camera: Camera) -> Scene {
+    Scene {
         name,
-        env: EnvLight::new(env, rotation_deg)?,
-        env_path,
-        env_rows: rows,
-        env_rotation_deg: rotation_deg,
+        environment,
         objects,
         camera,
         max_depth: 16,
         spp: 64,
         reference: None,
-    })
+    }
 }
 
 /// True if `path` names a mesh file glint reads (.obj, .gltf, .glb).
@@ -181,13 +156,12 @@ pub fn is_mesh_file(path: &Path) -> bool {
     )
 }
 
-/// A scene of one mesh file under `env`: the teapot's polished metal, and a perspective
-/// camera (40° horizontal) that frames the mesh's bounding sphere from +Z, a little above.
+/// A scene of one mesh file under `environment`: the teapot's polished metal, and a
+/// perspective camera (40° horizontal) that frames the mesh's bounding sphere from +Z, a
+/// little above.
 pub fn mesh_scene(
     path: &Path,
-    env: EnvMap,
-    env_path: PathBuf,
-    rotation_deg: f64,
+    environment: Environment,
     width: usize,
     height: usize,
 ) -> Result<Scene> {
@@ -206,7 +180,6 @@ pub fn mesh_scene(
     let half = (20f64.to_radians().tan() * aspect.min(1.0)).atan();
     let distance = 1.1 * r / half.sin();
     let origin = c + distance * DVec3::new(0.0, 0.35, 1.0).normalize();
-    let bvh = Bvh::build(&mesh);
     let camera = Camera::look_at(
         origin,
         c,
@@ -222,9 +195,21 @@ pub fn mesh_scene(
     let object = Object {
         shape: Shape::Mesh {
             mesh: Arc::new(mesh),
-            bvh: Arc::new(bvh),
         },
         material: teapot_material(),
     };
-    scene_of(name, env, env_path, rotation_deg, vec![object], camera)
+    Ok(scene_of(name, environment, vec![object], camera))
+}
+
+/// The bundled map (assets/venice_sunset_1k.hdr): the working directory's copy, else the
+/// repository's.
+pub fn default_environment_path() -> PathBuf {
+    let local = PathBuf::from("assets/venice_sunset_1k.hdr");
+    if local.is_file() {
+        return local;
+    }
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../assets/venice_sunset_1k.hdr"
+    ))
 }

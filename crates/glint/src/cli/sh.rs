@@ -1,15 +1,15 @@
 //! `glint sh`: SH projection of an environment map, with optional irradiance, windowing,
 //! error report against the brute-force integral, and export formats.
 
-use crate::progress;
+use crate::cli::progress;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use glint_core::encode::write_atomic;
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use glint_core::reference::{self, ErrorReport};
+use glint_core::sh::json::{ShJson, BASIS, FRAME};
 use glint_core::sh::{self, window::Window, ShCoeffs};
 use glint_core::sphere::fibonacci_sphere;
-use serde::Serialize;
 use std::path::PathBuf;
 
 /// Layout names on the command line.
@@ -134,28 +134,6 @@ pub fn load_input(
     }
     Ok(loaded)
 }
-
-/// The JSON document of `glint sh --format json` (field order is the documented one).
-#[derive(Serialize)]
-pub struct ShJson {
-    pub input: String,
-    pub layout: &'static str,
-    pub width: usize,
-    pub height: usize,
-    pub order: usize,
-    pub basis: &'static str,
-    pub frame: &'static str,
-    pub kind: &'static str,
-    pub window: &'static str,
-    pub coefficients: Vec<[f64; 3]>,
-    pub invalid_texels: usize,
-    pub report: Option<ErrorReport>,
-}
-
-/// The basis string of the JSON output.
-pub const BASIS: &str = "real SH, no Condon-Shortley phase, index l*l+l+m";
-/// The frame string of the JSON output.
-pub const FRAME: &str = "right-handed, +Y up";
 
 /// Everything `glint sh` computes, reusable by other commands (bake).
 pub struct ShResult {

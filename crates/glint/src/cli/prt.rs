@@ -1,10 +1,11 @@
 //! `glint prt`: per-vertex SH transfer vectors of a diffuse mesh (docs/prt-format.md).
 
-use crate::progress;
+use crate::cli::progress;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
+use glint_scene::prt::{encode, Mode, PrtParams};
 use glint_trace::bvh::Bvh;
-use glint_trace::prt::{bake, encode, Mode, PrtParams};
+use glint_trace::prt::bake;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -54,13 +55,13 @@ pub fn run(a: PrtArgs) -> Result<()> {
     let mesh = if a.mesh == "teapot" {
         let n = a
             .teapot_tess
-            .unwrap_or(glint_trace::teapot::PAPER_TESSELLATION);
+            .unwrap_or(glint_scene::teapot::PAPER_TESSELLATION);
         if n == 0 || n > 256 {
             bail!("--teapot-tess {n} is out of range 1..=256");
         }
-        glint_trace::teapot::teapot(n)
+        glint_scene::teapot::teapot(n)
     } else {
-        glint_trace::mesh::load_mesh(std::path::Path::new(&a.mesh))?
+        glint_scene::mesh::load_mesh(std::path::Path::new(&a.mesh))?
     };
     let t = Instant::now();
     let bvh = Bvh::build(&mesh);

@@ -6,15 +6,16 @@
 //! old scene keeps drawing meanwhile, with a spinner in the panel. `--frames N
 //! --screenshot F` draws N frames, writes the last one (panel included) and exits.
 
-use crate::render::{prepare, Prepared, SceneArgs};
+use crate::cli::render::SceneArgs;
 use anyhow::{anyhow, Result};
 use clap::Args;
 use glam::DVec3;
+use glint::realtime::Prepared;
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::Material;
 use glint_gpu::renderer::Renderer;
 use glint_gpu::{Gpu, Tonemap};
-use glint_trace::camera::Camera;
+use glint_scene::Camera;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::mpsc::{channel, Receiver};
@@ -205,7 +206,7 @@ impl Running {
         let mut scene_args = args.scene.clone();
         scene_args.size = Some(format!("{w}x{h}"));
         scene_args.all_models = true;
-        let prepared = prepare(&scene_args, None)?;
+        let prepared = prepare(&scene_args)?;
         let renderer = Renderer::new(
             &gpu,
             &prepared.scene.objects,
@@ -236,7 +237,7 @@ impl Running {
             message: format!(
                 "{} under {}",
                 prepared.scene.name,
-                prepared.scene.env_path.display()
+                prepared.scene.environment.path.display()
             ),
             prepared,
             orbit,
@@ -272,7 +273,7 @@ impl Running {
         let (tx, rx) = channel();
         let l = label.clone();
         std::thread::spawn(move || {
-            let r = prepare(&args, None).map(|prepared| Loaded { prepared, label: l });
+            let r = prepare(&args).map(|prepared| Loaded { prepared, label: l });
             let _ = tx.send(r);
         });
         self.pending = Some((rx, label));
@@ -387,7 +388,7 @@ impl Running {
                 egui::ComboBox::from_id_salt("scene")
                     .selected_text(&scene)
                     .show_ui(ui, |ui| {
-                        for s in glint_trace::builtin::BUILTIN_SCENES {
+                        for s in glint_scene::builtin::BUILTIN_SCENES {
                             ui.selectable_value(&mut scene, s.to_string(), s);
                         }
                     });
@@ -652,11 +653,17 @@ impl Running {
     }
 }
 
+/// Loads and prepares the scene `args` describe (environment baked on the CPU).
+fn prepare(args: &SceneArgs) -> Result<Prepared> {
+    let (request, settings) = args.settings()?;
+    Ok(glint::realtime::prepare(&request, &settings, None)?)
+}
+
 /// `args` under another map. Built-in and mesh scenes keep their scene; a scene file names
 /// its own map, so it gives way to the default built-in scene.
 fn with_env(mut args: SceneArgs, map: PathBuf) -> SceneArgs {
     args.env = Some(map);
-    if !crate::render::is_named_scene(&args.scene) {
+    if !glint_scene::SceneSource::from_name(&args.scene).takes_environment() {
         args.scene = "paper".into();
     }
     args
@@ -668,7 +675,7 @@ fn nearby_maps(a: &SceneArgs) -> Vec<PathBuf> {
     let current = a
         .env
         .clone()
-        .unwrap_or_else(crate::render::default_env_path);
+        .unwrap_or_else(glint_scene::builtin::default_environment_path);
     let mut dirs = vec![current
         .parent()
         .map(|p| p.to_path_buf())
@@ -697,7 +704,7 @@ fn nearby_maps(a: &SceneArgs) -> Vec<PathBuf> {
 fn prepared_env_text(a: &SceneArgs) -> String {
     a.env
         .clone()
-        .unwrap_or_else(crate::render::default_env_path)
+        .unwrap_or_else(glint_scene::builtin::default_environment_path)
         .display()
         .to_string()
 }

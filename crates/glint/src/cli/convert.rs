@@ -1,6 +1,6 @@
 //! `glint convert`: resample an environment map into another layout.
 
-use crate::sh::{LayoutArg, RowsArg};
+use crate::cli::sh::{LayoutArg, RowsArg};
 use anyhow::{bail, Result};
 use clap::Args;
 use glint_core::encode::save;
@@ -30,7 +30,7 @@ pub struct ConvertArgs {
 
 pub fn run(a: ConvertArgs) -> Result<()> {
     let rows = a.latlong_rows.into();
-    let loaded = crate::sh::load_input(
+    let loaded = crate::cli::sh::load_input(
         &a.input,
         a.in_layout,
         a.latlong_rows,

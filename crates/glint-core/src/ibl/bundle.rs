@@ -1,0 +1,413 @@
+//! The IBL bundle: one environment map baked into everything a renderer needs for
+//! image-based lighting — order-2 SH radiance with its error report, an irradiance cube,
+//! the prefiltered specular cube with its mip chain (split sum, filtered importance
+//! sampling), the DFG table — and written as one folder: specular.ktx2, irradiance.ktx2,
+//! dfg.ktx2, dfg.exr, sh.json, bake.json and optional EXR previews (docs/cli.md lists
+//! every file and field).
+//!
+//! The SH projection and the prefilter can be supplied by another implementation (the GPU
+//! compute passes of glint-gpu) through [`BakeBackend`].
+
+use crate::brdf::Distribution;
+use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
+use crate::encode::{encode, write_atomic, ImageFormat};
+use crate::envmap::{EnvMap, Layout};
+use crate::ibl::dfg::{dfg_table, DfgTable};
+use crate::ibl::irradiance::irradiance_cube_from_sh;
+use crate::ibl::prefilter::{prefilter, roughness_for_level, PrefilterParams, ROUGHNESS_MAPPING};
+use crate::ibl::CubeMips;
+use crate::reference::{self, ErrorReport};
+use crate::sh::json::{ShJson, BASIS, FRAME};
+use crate::sh::{self, ShCoeffs};
+use crate::{Error, Result, RgbImage};
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// SH order of the bundle's sh.json and irradiance cube.
+pub const BUNDLE_SH_ORDER: usize = 2;
+
+/// Hammersley samples per DFG texel.
+pub const DFG_SAMPLES: u32 = 1024;
+
+/// How the DFG texture is laid out (also in the files' metadata).
+pub const DFG_LAYOUT: &str =
+    "R = A (F0 scale), G = B (F0 bias), B = E_ss (single-scatter albedo, F = 1); \
+texel (i, j): N.V = i/(N-1), roughness = j/(N-1), row 0 at the top";
+
+/// What to bake (the defaults are `glint bake`'s).
+#[derive(Clone, Copy, Debug)]
+pub struct BundleSettings {
+    /// Face size of the specular cube's level 0 (a power of two, ≤ 4096).
+    pub size: usize,
+    /// Importance samples per specular texel.
+    pub samples: u32,
+    /// DFG table size (N×N, 2..=4096).
+    pub lut_size: usize,
+    /// Microfacet model of the specular lobe and the DFG table.
+    pub model: Distribution,
+    /// Face size of the irradiance cube (1..=1024).
+    pub irradiance_size: usize,
+}
+
+impl Default for BundleSettings {
+    fn default() -> Self {
+        BundleSettings {
+            size: 256,
+            samples: 1024,
+            lut_size: 128,
+            model: Distribution::Beckmann,
+            irradiance_size: 32,
+        }
+    }
+}
+
+impl BundleSettings {
+    /// Checks every size and count against its documented range.
+    pub fn check(&self) -> Result<()> {
+        let bad = |m: String| Err(Error::Invalid(m));
+        if self.size == 0 || !self.size.is_power_of_two() || self.size > 4096 {
+            return bad(format!(
+                "--size {} must be a power of two in 1..=4096 (zero-size cubes are invalid)",
+                self.size
+            ));
+        }
+        if self.irradiance_size == 0 || self.irradiance_size > 1024 {
+            return bad(format!(
+                "--irradiance-size {} must be in 1..=1024",
+                self.irradiance_size
+            ));
+        }
+        if self.samples == 0 || self.samples > 1 << 20 {
+            return bad(format!("--samples {} must be in 1..=1048576", self.samples));
+        }
+        if self.lut_size < 2 || self.lut_size > 4096 {
+            return bad(format!("--lut-size {} must be in 2..=4096", self.lut_size));
+        }
+        Ok(())
+    }
+}
+
+/// Another implementation of the two heavy stages (the GPU's compute passes).
+pub trait BakeBackend {
+    /// SH radiance coefficients of `env` to `order`.
+    fn project_sh(&self, env: &EnvMap, order: usize) -> Result<ShCoeffs>;
+    /// The prefiltered specular cube of `source` (roughness per level by
+    /// [`roughness_for_level`]).
+    fn prefilter(&self, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips>;
+}
+
+/// Wall-clock milliseconds of each stage (bake.json's `timings`).
+#[derive(Serialize, Default, Clone, Debug)]
+pub struct Timings {
+    /// Reading and decoding the map (set by the caller).
+    pub decode_ms: f64,
+    /// SH projection.
+    pub sh_ms: f64,
+    /// The SH error report (brute-force irradiance at 2000 normals) for bake.json.
+    pub report_ms: f64,
+    /// The irradiance cube.
+    pub irradiance_ms: f64,
+    /// Of `specular_ms`: resampling the map to the source cube and its mips.
+    pub source_ms: f64,
+    /// The specular prefilter, source included.
+    pub specular_ms: f64,
+    /// The DFG table.
+    pub dfg_ms: f64,
+    /// Encoding and writing the files.
+    pub write_ms: f64,
+    /// Everything, from the caller's start.
+    pub total_ms: f64,
+}
+
+/// Everything a bake computes, in memory.
+pub struct Bundle {
+    /// The settings it was baked with.
+    pub settings: BundleSettings,
+    /// Order-2 SH radiance.
+    pub sh: ShCoeffs,
+    /// SH irradiance against the brute-force integral.
+    pub sh_report: ErrorReport,
+    /// The irradiance cube's six faces (E(n) from the SH, negatives clamped to 0).
+    pub irradiance: Vec<RgbImage>,
+    /// The prefiltered specular cube, level 0 the mirror map.
+    pub specular: CubeMips,
+    /// Roughness of each specular level.
+    pub roughness: Vec<f64>,
+    /// The DFG table.
+    pub dfg: DfgTable,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Bakes every stage of the bundle from `env` (no files written). `backend` replaces the
+/// CPU's SH projection and prefilter; `stage` is told the name of each stage as it starts.
+pub fn bake_bundle(
+    env: &EnvMap,
+    settings: BundleSettings,
+    backend: Option<&dyn BakeBackend>,
+    stage: &dyn Fn(&str),
+) -> Result<Bundle> {
+    settings.check()?;
+    stage("SH projection and error report");
+    let t = Instant::now();
+    let sh = match backend {
+        Some(b) => b.project_sh(env, BUNDLE_SH_ORDER)?,
+        None => sh::project(env, BUNDLE_SH_ORDER),
+    };
+    let sh_ms = ms(t);
+    let t = Instant::now();
+    let sh_irradiance = sh.to_irradiance();
+    let sh_report = reference::error_report(env, &sh_irradiance);
+    let report_ms = ms(t);
+    stage("irradiance cube");
+    let t = Instant::now();
+    let irradiance = irradiance_cube_from_sh(&sh_irradiance, settings.irradiance_size);
+    let irradiance_ms = ms(t);
+    stage("specular prefilter");
+    let t = Instant::now();
+    // The source: a cube at least as fine as the map (power of two nearest its density).
+    let density = ((env.texel_count() as f64 / 6.0).sqrt())
+        .log2()
+        .round()
+        .exp2() as usize;
+    let source = CubeMips::from_env(env, density.max(settings.size).min(2048))?;
+    let source_ms = ms(t);
+    let params = PrefilterParams {
+        size: settings.size,
+        samples: settings.samples,
+        distribution: settings.model,
+    };
+    let (specular, roughness) = match backend {
+        Some(b) => {
+            let cube = b.prefilter(&source, params)?;
+            let levels = cube.levels.len();
+            let r = (0..levels)
+                .map(|k| roughness_for_level(k, levels))
+                .collect();
+            (cube, r)
+        }
+        None => prefilter(&source, params)?,
+    };
+    let specular_ms = ms(t);
+    stage("DFG table");
+    let t = Instant::now();
+    let dfg = dfg_table(settings.lut_size, settings.model, DFG_SAMPLES);
+    let dfg_ms = ms(t);
+    Ok(Bundle {
+        settings,
+        sh,
+        sh_report,
+        irradiance,
+        specular,
+        roughness,
+        dfg,
+        timings: Timings {
+            sh_ms,
+            report_ms,
+            irradiance_ms,
+            source_ms,
+            specular_ms,
+            dfg_ms,
+            ..Default::default()
+        },
+    })
+}
+
+/// Where the bundle's map came from (for sh.json and bake.json).
+#[derive(Clone, Debug)]
+pub struct SourceInfo {
+    /// The input path as given.
+    pub input: String,
+    /// Its layout.
+    pub layout: Layout,
+    /// Width of the file (of one face for face sets).
+    pub width: usize,
+    /// Height of the file.
+    pub height: usize,
+    /// Texels that were NaN, infinite or negative (set to 0).
+    pub invalid_texels: usize,
+}
+
+/// How to write a bundle.
+#[derive(Clone, Copy, Debug)]
+pub struct WriteSettings {
+    /// Texel format of the cube maps (the DFG table is always rgba32f).
+    pub format: TexelFormat,
+    /// Also write EXR previews (every specular level as a horizontal cross, irradiance).
+    pub previews: bool,
+}
+
+#[derive(Serialize)]
+struct BakeJson<'a> {
+    input: &'a str,
+    parameters: Parameters,
+    specular_levels: usize,
+    roughness_per_mip: &'a [f64],
+    roughness_mapping: &'static str,
+    dfg_layout: &'static str,
+    timings: Timings,
+    sh_report: &'a ErrorReport,
+    invalid_texels: usize,
+    files: Vec<&'static str>,
+}
+
+#[derive(Serialize)]
+struct Parameters {
+    size: usize,
+    samples: u32,
+    lut_size: usize,
+    format: &'static str,
+    model: &'static str,
+    irradiance_size: usize,
+    layout: &'static str,
+}
+
+fn dfg_image(dfg: &DfgTable) -> RgbImage {
+    let n = dfg.size;
+    RgbImage {
+        width: n,
+        height: n,
+        pixels: dfg.data.iter().map(|v| v.map(|c| c as f32)).collect(),
+    }
+}
+
+fn metadata(extra: Vec<(String, String)>) -> Vec<(String, String)> {
+    let mut m = vec![
+        (
+            "KTXwriter".to_string(),
+            format!("glint {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("KTXorientation".to_string(), "rd".to_string()),
+    ];
+    m.extend(extra);
+    m
+}
+
+fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>> {
+    let s = serde_json::to_string_pretty(v)
+        .map_err(|e| Error::Invalid(format!("JSON encoding failed: {e}")))?;
+    Ok((s + "\n").into_bytes())
+}
+
+/// Writes the bundle's files into `dir` (which must exist), each atomically, bake.json
+/// last; `started` is when the caller began (for `timings.total_ms`). Returns the names
+/// written.
+pub fn write_bundle(
+    dir: &Path,
+    bundle: &mut Bundle,
+    source: &SourceInfo,
+    out: WriteSettings,
+    started: Instant,
+) -> Result<Vec<&'static str>> {
+    let t = Instant::now();
+    let path = |name: &str| dir.join(name);
+    let model_name = bundle.settings.model.name();
+    let rough_json = serde_json::to_string(&bundle.roughness)
+        .map_err(|e| Error::Invalid(format!("JSON encoding failed: {e}")))?;
+    let files: Vec<(&'static str, Vec<u8>)> = vec![
+        (
+            "specular.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: out.format,
+                levels: &bundle.specular.levels,
+                metadata: metadata(vec![
+                    ("glint.roughness".into(), rough_json),
+                    ("glint.model".into(), model_name.into()),
+                    ("glint.roughness_mapping".into(), ROUGHNESS_MAPPING.into()),
+                ]),
+            })?,
+        ),
+        (
+            "irradiance.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: out.format,
+                levels: std::slice::from_ref(&bundle.irradiance),
+                metadata: metadata(vec![(
+                    "glint.content".into(),
+                    "irradiance E(n) from order-2 SH, negative clamped to 0".into(),
+                )]),
+            })?,
+        ),
+        (
+            "dfg.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: TexelFormat::Rgba32f,
+                levels: &[vec![dfg_image(&bundle.dfg)]],
+                metadata: metadata(vec![
+                    ("glint.model".into(), model_name.into()),
+                    ("glint.dfg_layout".into(), DFG_LAYOUT.into()),
+                ]),
+            })?,
+        ),
+        (
+            "dfg.exr",
+            encode(&dfg_image(&bundle.dfg), ImageFormat::Exr)?,
+        ),
+    ];
+    let mut names: Vec<&'static str> = files.iter().map(|f| f.0).collect();
+    for (name, bytes) in &files {
+        write_atomic(&path(name), bytes)?;
+    }
+    let sh_json = ShJson {
+        input: source.input.clone(),
+        layout: source.layout.name(),
+        width: source.width,
+        height: source.height,
+        order: BUNDLE_SH_ORDER,
+        basis: BASIS,
+        frame: FRAME,
+        kind: "radiance",
+        window: "none",
+        coefficients: bundle.sh.coeffs.clone(),
+        invalid_texels: source.invalid_texels,
+        report: Some(bundle.sh_report.clone()),
+    };
+    write_atomic(&path("sh.json"), &json_bytes(&sh_json)?)?;
+    names.push("sh.json");
+    if out.previews {
+        for (k, level) in bundle.specular.levels.iter().enumerate() {
+            let cube = EnvMap::cube(level.clone(), Layout::CrossHorizontal)?;
+            let img = &cube.to_files()[0].1;
+            write_atomic(
+                &path(&format!("preview_specular_{k}.exr")),
+                &encode(img, ImageFormat::Exr)?,
+            )?;
+        }
+        let cube = EnvMap::cube(bundle.irradiance.clone(), Layout::CrossHorizontal)?;
+        write_atomic(
+            &path("preview_irradiance.exr"),
+            &encode(&cube.to_files()[0].1, ImageFormat::Exr)?,
+        )?;
+        names.push("preview_*.exr");
+    }
+    bundle.timings.write_ms = ms(t);
+    bundle.timings.total_ms = ms(started);
+    names.push("bake.json");
+    let json = BakeJson {
+        input: &source.input,
+        parameters: Parameters {
+            size: bundle.settings.size,
+            samples: bundle.settings.samples,
+            lut_size: bundle.settings.lut_size,
+            format: out.format.name(),
+            model: model_name,
+            irradiance_size: bundle.settings.irradiance_size,
+            layout: source.layout.name(),
+        },
+        specular_levels: bundle.specular.levels.len(),
+        roughness_per_mip: &bundle.roughness,
+        roughness_mapping: ROUGHNESS_MAPPING,
+        dfg_layout: DFG_LAYOUT,
+        timings: bundle.timings.clone(),
+        sh_report: &bundle.sh_report,
+        invalid_texels: source.invalid_texels,
+        files: names.clone(),
+    };
+    write_atomic(&path("bake.json"), &json_bytes(&json)?)?;
+    Ok(names)
+}

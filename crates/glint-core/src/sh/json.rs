@@ -1,0 +1,39 @@
+//! The JSON document of SH coefficients that `glint sh --format json` prints and
+//! `glint bake` writes as sh.json (field order as documented in docs/cli.md).
+
+use crate::reference::ErrorReport;
+use serde::Serialize;
+
+/// The basis string of the JSON output.
+pub const BASIS: &str = "real SH, no Condon-Shortley phase, index l*l+l+m";
+/// The frame string of the JSON output.
+pub const FRAME: &str = "right-handed, +Y up";
+
+/// SH coefficients with where they came from.
+#[derive(Serialize)]
+pub struct ShJson {
+    /// The input file as given.
+    pub input: String,
+    /// Its layout name.
+    pub layout: &'static str,
+    /// Width of the file (of one face for face sets).
+    pub width: usize,
+    /// Height of the file.
+    pub height: usize,
+    /// Highest band.
+    pub order: usize,
+    /// [`BASIS`].
+    pub basis: &'static str,
+    /// [`FRAME`].
+    pub frame: &'static str,
+    /// "radiance" (L_lm) or "irradiance" (E_lm = A_l L_lm).
+    pub kind: &'static str,
+    /// The deringing window's name.
+    pub window: &'static str,
+    /// RGB coefficients, index l² + l + m.
+    pub coefficients: Vec<[f64; 3]>,
+    /// Texels that were NaN, infinite or negative (set to 0).
+    pub invalid_texels: usize,
+    /// The error report against the brute-force irradiance, when asked for.
+    pub report: Option<ErrorReport>,
+}

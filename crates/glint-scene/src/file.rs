@@ -1,0 +1,209 @@
+//! Scene input: one case of a cases.json ([`load_case`]) or a scene file of the same shape
+//! ([`load_scene_file`]); the schema, every field with its type, unit and default, is in
+//! docs/scene-format.md. Paths are relative to the JSON file. Errors name the file and the
+//! field.
+
+use crate::camera::{Camera, Projection};
+use crate::mesh::{load_mesh, Sphere};
+use crate::scene::{Environment, Object, Scene, Shape};
+use crate::{Error, Result};
+use glam::DVec3;
+use glint_core::brdf::Material;
+use glint_core::envmap::LatLongRows;
+use serde_json::Value;
+use std::path::Path;
+use std::sync::Arc;
+
+fn field<'a>(v: &'a Value, key: &str, ctx: &str) -> Result<&'a Value> {
+    v.get(key)
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: missing field \"{key}\"")))
+}
+
+fn num(v: &Value, key: &str, ctx: &str) -> Result<f64> {
+    field(v, key, ctx)?
+        .as_f64()
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be a number")))
+}
+
+fn vec3(v: &Value, key: &str, ctx: &str) -> Result<DVec3> {
+    let a = field(v, key, ctx)?
+        .as_array()
+        .filter(|a| a.len() == 3)
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be [x, y, z]")))?;
+    let c: Vec<f64> = a.iter().filter_map(|x| x.as_f64()).collect();
+    if c.len() != 3 {
+        return Err(Error::Invalid(format!(
+            "{ctx}: field \"{key}\" must hold 3 numbers"
+        )));
+    }
+    Ok(DVec3::new(c[0], c[1], c[2]))
+}
+
+fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<Object> {
+    let material = Material::from_json(material, &format!("{ctx}.material"))?;
+    let ty = field(o, "type", ctx)?.as_str().unwrap_or("");
+    let shape = match ty {
+        "sphere" => {
+            let radius = num(o, "radius", ctx)?;
+            if !(radius > 0.0 && radius.is_finite()) {
+                return Err(Error::Invalid(format!(
+                    "{ctx}: sphere radius must be positive"
+                )));
+            }
+            Shape::Sphere(Sphere {
+                center: vec3(o, "center", ctx)?.to_array(),
+                radius,
+            })
+        }
+        "mesh" => {
+            let p = field(o, "path", ctx)?
+                .as_str()
+                .ok_or_else(|| Error::Invalid(format!("{ctx}: \"path\" must be a string")))?;
+            Shape::Mesh {
+                mesh: Arc::new(load_mesh(&base.join(p))?),
+            }
+        }
+        other => {
+            return Err(Error::Invalid(format!(
+                "{ctx}: unknown object type '{other}' (sphere, mesh)"
+            )))
+        }
+    };
+    Ok(Object { shape, material })
+}
+
+/// Builds a scene from a case object; `file` is the JSON's path (for relative paths and
+/// messages).
+pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
+    let base = file.parent().unwrap_or(Path::new("."));
+    let name = c
+        .get("name")
+        .and_then(|n| n.as_str())
+        .unwrap_or("scene")
+        .to_string();
+    let ctx = format!("{}: case {name}", file.display());
+    let env_rel = field(c, "env", &ctx)?
+        .as_str()
+        .ok_or_else(|| Error::Invalid(format!("{ctx}: \"env\" must be a path")))?;
+    let env_path = base.join(env_rel);
+    let rows = match c.get("env_latlong_rows").and_then(|v| v.as_str()) {
+        None => LatLongRows::Centre,
+        Some(s) => LatLongRows::parse(s).ok_or_else(|| {
+            Error::Invalid(format!(
+                "{ctx}: env_latlong_rows must be \"centre\" or \"poles\", not '{s}'"
+            ))
+        })?,
+    };
+    let rot = c
+        .get("env_rotation_deg")
+        .and_then(|v| v.as_f64())
+        .unwrap_or(0.0);
+    let environment = Environment::load(&env_path, rows, rot)?;
+    let mut objects = vec![];
+    match (c.get("object"), c.get("objects")) {
+        (Some(o), _) => objects.push(parse_object(
+            o,
+            field(c, "material", &ctx)?,
+            base,
+            &format!("{ctx}.object"),
+        )?),
+        (None, Some(Value::Array(list))) => {
+            for (i, o) in list.iter().enumerate() {
+                let m = o
+                    .get("material")
+                    .or_else(|| c.get("material"))
+                    .ok_or_else(|| {
+                        Error::Invalid(format!("{ctx}.objects[{i}]: missing field \"material\""))
+                    })?;
+                objects.push(parse_object(o, m, base, &format!("{ctx}.objects[{i}]"))?);
+            }
+        }
+        _ => {
+            return Err(Error::Invalid(format!(
+                "{ctx}: needs \"object\" or \"objects\""
+            )))
+        }
+    }
+    let cam = field(c, "camera", &ctx)?;
+    let cctx = format!("{ctx}.camera");
+    let width = num(c, "width", &ctx)? as usize;
+    let height = num(c, "height", &ctx)? as usize;
+    if width == 0 || height == 0 || width > 16384 || height > 16384 {
+        return Err(Error::Invalid(format!(
+            "{ctx}: width and height must be in 1..=16384"
+        )));
+    }
+    let kind = match field(cam, "type", &cctx)?.as_str().unwrap_or("") {
+        "orthographic" => Projection::Orthographic {
+            half_width: num(cam, "half_width", &cctx)?,
+        },
+        "perspective" => Projection::Perspective {
+            fov_deg: num(cam, "fov_deg", &cctx)?,
+        },
+        other => {
+            return Err(Error::Invalid(format!(
+                "{cctx}: unknown camera type '{other}' (orthographic, perspective)"
+            )))
+        }
+    };
+    let camera = Camera::look_at(
+        vec3(cam, "origin", &cctx)?,
+        vec3(cam, "target", &cctx)?,
+        vec3(cam, "up", &cctx)?,
+        kind,
+        width,
+        height,
+    );
+    let max_depth = c.get("max_depth").and_then(|v| v.as_u64()).unwrap_or(16) as u32;
+    let spp = c.get("spp").and_then(|v| v.as_u64()).unwrap_or(64) as u32;
+    let reference = c
+        .get("reference")
+        .and_then(|v| v.as_str())
+        .map(|r| base.join(r));
+    Ok(Scene {
+        name,
+        environment,
+        objects,
+        camera,
+        max_depth,
+        spp,
+        reference,
+    })
+}
+
+fn read_json(path: &Path) -> Result<Value> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    serde_json::from_slice(&bytes).map_err(|e| Error::decode(path, format!("invalid JSON: {e}")))
+}
+
+/// The names of the cases in a cases.json.
+pub fn case_names(cases: &Path) -> Result<Vec<String>> {
+    let v = read_json(cases)?;
+    let list = v
+        .get("cases")
+        .and_then(|c| c.as_array())
+        .ok_or_else(|| Error::decode(cases, "no \"cases\" array"))?;
+    Ok(list
+        .iter()
+        .filter_map(|c| c.get("name").and_then(|n| n.as_str()).map(String::from))
+        .collect())
+}
+
+/// Loads case `name` of `cases`.
+pub fn load_case(cases: &Path, name: &str) -> Result<Scene> {
+    let v = read_json(cases)?;
+    let list = v
+        .get("cases")
+        .and_then(|c| c.as_array())
+        .ok_or_else(|| Error::decode(cases, "no \"cases\" array"))?;
+    let c = list
+        .iter()
+        .find(|c| c.get("name").and_then(|n| n.as_str()) == Some(name))
+        .ok_or_else(|| Error::Invalid(format!("{}: no case named '{name}'", cases.display())))?;
+    scene_from_value(c, cases)
+}
+
+/// Loads a scene file (one case object at the top level).
+pub fn load_scene_file(path: &Path) -> Result<Scene> {
+    scene_from_value(&read_json(path)?, path)
+}

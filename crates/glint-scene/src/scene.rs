@@ -1,0 +1,113 @@
+//! The scene description shared by every renderer: objects (spheres and meshes with their
+//! materials), a camera, the environment (a map and its rotation about +Y), and the path
+//! tracer's sampling settings. Pure data: acceleration structures (glint-trace) and GPU
+//! resources (glint-gpu) are built from it. Frames and units: docs/conventions.md.
+
+use crate::camera::Camera;
+use crate::mesh::{Mesh, Sphere};
+use crate::Result;
+use glint_core::brdf::Material;
+use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A shape: an analytic sphere or a triangle mesh (shared, so scenes clone cheaply).
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// An analytic sphere.
+    Sphere(Sphere),
+    /// A triangle mesh.
+    Mesh {
+        /// The mesh, world space.
+        mesh: Arc<Mesh>,
+    },
+}
+
+/// A shape with its material. Mesh materials are two-sided.
+#[derive(Clone, Debug)]
+pub struct Object {
+    /// The geometry, in world space.
+    pub shape: Shape,
+    /// Its material (glint-core's four models).
+    pub material: Material,
+}
+
+/// Width of the lat-long map that maps in other layouts are resampled to.
+pub const LATLONG_RESAMPLE_WIDTH: usize = 2048;
+
+/// The environment: a lat-long map in the file's radiance units and its rotation about +Y.
+/// Radiance seen in world direction w is map(R_y(rotation_deg)⁻¹ w) (docs/conventions.md).
+#[derive(Clone, Debug)]
+pub struct Environment {
+    /// The map, always lat-long (other layouts are resampled on construction).
+    pub map: EnvMap,
+    /// The file it was read from (messages, the viewer's panel).
+    pub path: PathBuf,
+    /// Rotation about +Y in degrees (right-handed; world = R_y · map).
+    pub rotation_deg: f64,
+}
+
+impl Environment {
+    /// An environment of `map` rotated by `rotation_deg`. Maps in other layouts are
+    /// resampled to a 2048×1024 lat-long with texel-centre rows.
+    pub fn new(map: EnvMap, path: PathBuf, rotation_deg: f64) -> Result<Environment> {
+        let map = if map.layout() == Layout::LatLong {
+            map
+        } else {
+            map.convert(Layout::LatLong, LATLONG_RESAMPLE_WIDTH, LatLongRows::Centre)?
+        };
+        Ok(Environment {
+            map,
+            path,
+            rotation_deg,
+        })
+    }
+
+    /// Reads the map at `path` (any format and layout glint-core decodes; lat-long rows
+    /// placed as `rows` says).
+    pub fn load(path: &Path, rows: LatLongRows, rotation_deg: f64) -> Result<Environment> {
+        let map = EnvMap::load(path, LoadOptions { layout: None, rows })?.env;
+        Environment::new(map, path.to_path_buf(), rotation_deg)
+    }
+
+    /// The lat-long row placement of the map.
+    pub fn rows(&self) -> LatLongRows {
+        self.map.rows()
+    }
+}
+
+/// Everything a renderer needs to draw one image.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// Case or scene name (messages, file names).
+    pub name: String,
+    /// The environment light.
+    pub environment: Environment,
+    /// The objects, in file order.
+    pub objects: Vec<Object>,
+    /// The camera, with the image size.
+    pub camera: Camera,
+    /// Maximum path length of the path tracer (Mitsuba's meaning: 1 = environment only,
+    /// 2 = direct light).
+    pub max_depth: u32,
+    /// Samples per pixel of the path tracer.
+    pub spp: u32,
+    /// The reference image, when the case names one.
+    pub reference: Option<PathBuf>,
+}
+
+impl Scene {
+    /// Index of the first mesh object.
+    pub fn first_mesh(&self) -> Option<usize> {
+        self.objects
+            .iter()
+            .position(|o| matches!(o.shape, Shape::Mesh { .. }))
+    }
+
+    /// True when every object's material is Lambertian.
+    pub fn all_diffuse(&self) -> bool {
+        self.objects
+            .iter()
+            .all(|o| matches!(o.material, Material::Diffuse { .. }))
+    }
+}

@@ -1,0 +1,138 @@
+//! `glint bench frame`: the real-time frame against a sky-only frame of the same size.
+
+use super::median;
+use anyhow::Result;
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct FrameCase {
+    scene: String,
+    mode: &'static str,
+    width: usize,
+    height: usize,
+    frame_ms: f64,
+    fps: f64,
+    /// frame_ms over the sky-only frame of the same size, measured in the same run.
+    ratio_to_sky: f64,
+}
+
+#[derive(Serialize)]
+struct SkyCase {
+    width: usize,
+    height: usize,
+    frame_ms: f64,
+}
+
+#[derive(Serialize)]
+struct FrameBench {
+    adapter: String,
+    backend: String,
+    frames: usize,
+    cases: Vec<FrameCase>,
+    /// Baseline: the environment alone (skybox pass + output pass), same sizes.
+    sky_only: Vec<SkyCase>,
+}
+
+/// Median time of `frames` frames, each submitted and waited for (GPU completion).
+fn time_frames(
+    gpu: &glint_gpu::Gpu,
+    r: &mut glint_gpu::renderer::Renderer,
+    view: &glint_gpu::uniforms::View,
+    frames: usize,
+) -> f64 {
+    for _ in 0..3 {
+        r.render(gpu, view);
+    }
+    median(
+        (0..frames)
+            .map(|_| {
+                let t = Instant::now();
+                r.render(gpu, view);
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+    )
+}
+
+pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
+    use glint_gpu::renderer::Renderer;
+    let gpu = glint_gpu::Gpu::new()?;
+    let (adapter, backend) = gpu.describe();
+    let mut args = crate::cli::render::SceneArgs::new(scene.clone());
+    args.prt = true;
+    let (request, settings) = args.settings()?;
+    if !json {
+        eprintln!("preparing {scene} (environment and PRT bake)…");
+    }
+    let p = glint::realtime::prepare(&request, &settings, Some(&gpu))?;
+    let mut cases = vec![];
+    let mut sky_only = vec![];
+    for (w, h) in [(1280usize, 720usize), (1920, 1080)] {
+        let camera = glint_scene::source::resized(&p.scene.camera, w, h);
+        let mut view = p.view.clone();
+        view.camera = camera;
+        let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], 4)?;
+        let sky_ms = time_frames(&gpu, &mut sky, &view, frames);
+        sky_only.push(SkyCase {
+            width: w,
+            height: h,
+            frame_ms: sky_ms,
+        });
+        let mut r = Renderer::new(
+            &gpu,
+            &p.scene.objects,
+            &camera,
+            p.environment.clone(),
+            &p.transfers,
+            4,
+        )?;
+        for mode in ["sh", "prt"] {
+            view.prt = mode == "prt";
+            let ms = time_frames(&gpu, &mut r, &view, frames);
+            cases.push(FrameCase {
+                scene: scene.clone(),
+                mode,
+                width: w,
+                height: h,
+                frame_ms: ms,
+                fps: 1000.0 / ms,
+                ratio_to_sky: ms / sky_ms,
+            });
+            if !json {
+                eprintln!(
+                    "{scene} {mode} {w}x{h}: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms)",
+                    1000.0 / ms
+                );
+            }
+        }
+    }
+    let out = FrameBench {
+        adapter,
+        backend,
+        frames,
+        cases,
+        sky_only,
+    };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("adapter: {} ({})", out.adapter, out.backend);
+        println!(
+            "{:<14} {:<5} {:>10} {:>10} {:>8} {:>8}",
+            "scene", "mode", "size", "frame ms", "FPS", "÷ sky"
+        );
+        for c in &out.cases {
+            println!(
+                "{:<14} {:<5} {:>10} {:>10.2} {:>8.1} {:>8.2}",
+                c.scene,
+                c.mode,
+                format!("{}x{}", c.width, c.height),
+                c.frame_ms,
+                c.fps,
+                c.ratio_to_sky
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,135 @@
+//! `glint bench`: wall-clock benchmarks whose figures are ratios against a baseline
+//! measured in the same run (the machines are shared and noisy).
+
+mod bake;
+mod frame;
+mod prt;
+mod sh;
+mod trace;
+
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use glint_core::RgbImage;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    pub what: BenchWhat,
+}
+
+#[derive(Subcommand)]
+pub enum BenchWhat {
+    /// SH projection of synthetic 2048×1024 and 4096×2048 lat-long maps against a plain
+    /// streaming sum over the same buffer.
+    Sh {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Timed repetitions per case (median reported).
+        #[arg(long, default_value_t = 15)]
+        reps: usize,
+    },
+    /// Bake a 1024×512 lat-long map to a 256² cube with 1024 samples per texel and a 128²
+    /// DFG table: wall time per stage, accuracy against the brute-force convolution, and
+    /// (with --peer) the Rust peer forge-ibl-bake measured side by side.
+    Bake {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Repetitions (median reported).
+        #[arg(long, default_value_t = 3)]
+        reps: usize,
+        /// Map to bake (default: the bundled venice_sunset_1k.hdr).
+        #[arg(long)]
+        input: Option<std::path::PathBuf>,
+        /// Also run `forge-ibl-bake` (if installed) with the same parameters.
+        #[arg(long)]
+        peer: bool,
+    },
+    /// BVH build time, shadow rays per second and the shadowed PRT bake (order 2, 1024
+    /// rays per vertex) on the paper teapot.
+    Prt {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Path-traced samples per second on case 6 (the teapot) of a cases.json.
+    Trace {
+        #[arg(long)]
+        json: bool,
+        /// cases.json (default ../shared/references/cases.json).
+        #[arg(long)]
+        cases: Option<std::path::PathBuf>,
+        #[arg(long, default_value_t = 64)]
+        spp: u32,
+    },
+    /// Real-time frames of a scene (default `paper`) at 1280×720 and 1920×1080, SH and PRT
+    /// diffuse, 4× MSAA, on the adapter found: median of submitted-and-completed frames.
+    Frame {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Timed frames per case (median reported).
+        #[arg(long, default_value_t = 30)]
+        frames: usize,
+        /// Built-in scene or scene file.
+        #[arg(long, default_value = "paper")]
+        scene: String,
+    },
+}
+
+/// The median of `v` (total order).
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// A deterministic synthetic HDR map: smooth sky gradient plus a bright "sun" and noise.
+pub(crate) fn synthetic_map(w: usize, h: usize) -> RgbImage {
+    let mut img = RgbImage::new(w, h);
+    let mut s = 0x9e37_79b9_7f4a_7c15u64;
+    for y in 0..h {
+        for x in 0..w {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let n = (s >> 40) as f32 / (1u64 << 24) as f32;
+            let sky = 1.0 - y as f32 / h as f32;
+            let sun =
+                if (x as i64 - (w / 3) as i64).abs() < 6 && (y as i64 - (h / 4) as i64).abs() < 6 {
+                    5e4
+                } else {
+                    0.0
+                };
+            *img.get_mut(x, y) = [
+                sky * 0.6 + 0.1 * n + sun,
+                sky * 0.8 + 0.1 * n + sun,
+                sky + 0.1 * n + sun,
+            ];
+        }
+    }
+    img
+}
+
+pub fn run(args: BenchArgs) -> Result<()> {
+    match args.what {
+        BenchWhat::Sh { json, reps } => sh::bench_sh(json, reps.max(3)),
+        BenchWhat::Bake {
+            json,
+            reps,
+            input,
+            peer,
+        } => bake::bench_bake(json, reps.max(1), input, peer),
+        BenchWhat::Prt { json } => prt::bench_prt(json),
+        BenchWhat::Trace { json, cases, spp } => trace::bench_trace(json, cases, spp),
+        BenchWhat::Frame {
+            json,
+            frames,
+            scene,
+        } => frame::bench_frame(json, frames.max(3), scene),
+    }
+}

@@ -1,0 +1,80 @@
+//! `glint compare`: two EXR images compared (bias, relative errors, RMSE, PSNR, z-scores),
+//! with an optional heat map of the relative error.
+
+use anyhow::Result;
+use clap::Args;
+use glint_trace::compare::{compare, mask_from_normals, Stats};
+use glint_trace::exrio::read_channels;
+use std::path::PathBuf;
+
+/// Arguments of `glint compare`.
+#[derive(Args)]
+pub struct CompareArgs {
+    /// The image to check.
+    pub a: PathBuf,
+    /// The reference.
+    pub b: PathBuf,
+    /// Compare only object pixels (|N| > 0.5 in the reference's N channels).
+    #[arg(long)]
+    pub mask_from_normals: bool,
+    /// Write a PNG heat map of the relative error (0 black … ≥ 10% white).
+    #[arg(long)]
+    pub heatmap: Option<PathBuf>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(a: CompareArgs) -> Result<()> {
+    let ia = read_channels(&a.a)?;
+    let ib = read_channels(&a.b)?;
+    let mask = if a.mask_from_normals {
+        Some(mask_from_normals(&ib).ok_or_else(|| {
+            anyhow::anyhow!("{}: no N.X, N.Y, N.Z channels for the mask", a.b.display())
+        })?)
+    } else {
+        None
+    };
+    let st = compare(&ia, &ib, mask.as_deref())?;
+    if let Some(h) = &a.heatmap {
+        let err = glint_trace::compare::relative_error_map(&ia, &ib, mask.as_deref());
+        let mut png = Vec::new();
+        let pixels: Vec<u8> = err
+            .iter()
+            .flat_map(|e| {
+                let t = (e / 0.1).clamp(0.0, 1.0);
+                // black → red → yellow → white
+                let r = (t * 3.0).min(1.0);
+                let g = (t * 3.0 - 1.0).clamp(0.0, 1.0);
+                let b = (t * 3.0 - 2.0).clamp(0.0, 1.0);
+                [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
+            })
+            .collect();
+        image_png(&mut png, ia.width as u32, ia.height as u32, &pixels)?;
+        glint_core::encode::write_atomic(h, &png)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&st)?);
+    } else {
+        print_stats(&st);
+    }
+    Ok(())
+}
+
+fn image_png(out: &mut Vec<u8>, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
+    glint_core::encode::encode_png_rgb8(out, w, h, rgb)?;
+    Ok(())
+}
+
+fn print_stats(s: &Stats) {
+    println!(
+        "pixels {}  bias {:+.3}%  mean rel err {:.3}%  p95 {:.3}%  RMSE {:.4e}  PSNR {:.2} dB  z mean {}  z std {}",
+        s.pixels,
+        100.0 * s.bias,
+        100.0 * s.mean_rel_err,
+        100.0 * s.p95_rel_err,
+        s.rmse,
+        s.psnr,
+        s.z_mean.map(|v| format!("{v:+.3}")).unwrap_or("-".into()),
+        s.z_std.map(|v| format!("{v:.3}")).unwrap_or("-".into())
+    );
+}

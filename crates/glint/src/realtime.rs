@@ -1,0 +1,263 @@
+//! The real-time renderer's preparation: a scene and its environment become what
+//! glint-gpu's `Renderer` draws — the baked environment (SH, prefiltered cubes per
+//! microfacet model, DFG tables; on the CPU or as GPU compute passes), PRT transfer
+//! vectors (baked with glint-trace's BVH or read from a .prt file), and the view settings.
+//! Used by `glint render`, `glint view`, `glint bench frame` and `glint validate`.
+
+use glint_core::brdf::microfacet::Distribution;
+use glint_core::brdf::shading::PointLight;
+use glint_core::brdf::Material;
+use glint_gpu::environment::{BakedEnvironment, EnvOptions};
+use glint_gpu::renderer::Renderer;
+use glint_gpu::uniforms::{View, MAX_LIGHTS, MAX_SH_ORDER};
+use glint_gpu::Gpu;
+use glint_scene::prt::{Mode, PrtParams, Transfer};
+use glint_scene::{Scene, SceneRequest, Shape};
+use glint_trace::bvh::Bvh;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use crate::{Error, Result};
+
+/// Where the diffuse transfer of meshes comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PrtSource {
+    /// None: SH irradiance (unshadowed).
+    None,
+    /// Shadowed transfer baked for every mesh with a diffuse part, `rays` per vertex.
+    Bake {
+        /// Rays per vertex.
+        rays: u32,
+    },
+    /// A .prt file (from `glint prt`) for the first mesh.
+    File(PathBuf),
+}
+
+/// How to prepare a scene for the real-time renderer (the defaults are `glint render`'s).
+#[derive(Clone, Debug)]
+pub struct RealtimeSettings {
+    /// SH order of the diffuse lighting, 0..=8.
+    pub sh_order: usize,
+    /// Face size of the prefiltered specular cube (a power of two, 4..=2048).
+    pub cube_size: usize,
+    /// Importance samples per prefiltered texel.
+    pub samples: u32,
+    /// Diffuse transfer of meshes.
+    pub prt: PrtSource,
+    /// Bake the environment on the GPU (needs a `Gpu`).
+    pub gpu_bake: bool,
+    /// The paper's point lights (at most [`MAX_LIGHTS`]).
+    pub lights: Vec<PointLight>,
+    /// Ambient radiance of the paper's ambient term.
+    pub ambient: f32,
+    /// MSAA samples, 1 or 4.
+    pub msaa: u32,
+    /// Draw the specular term.
+    pub specular: bool,
+    /// Draw the diffuse (SH or PRT) term.
+    pub diffuse: bool,
+    /// Draw the environment behind the objects.
+    pub skybox: bool,
+    /// Prefilter for both microfacet models whatever the materials use (the viewer, where
+    /// the model can be switched at run time).
+    pub all_models: bool,
+}
+
+impl Default for RealtimeSettings {
+    fn default() -> Self {
+        RealtimeSettings {
+            sh_order: 2,
+            cube_size: 256,
+            samples: 256,
+            prt: PrtSource::None,
+            gpu_bake: false,
+            lights: vec![],
+            ambient: 0.0,
+            msaa: 4,
+            specular: true,
+            diffuse: true,
+            skybox: true,
+            all_models: false,
+        }
+    }
+}
+
+/// Everything needed to draw frames of a scene.
+pub struct Prepared {
+    /// The scene.
+    pub scene: Scene,
+    /// Run-time settings (camera, rotation, terms, lights).
+    pub view: View,
+    /// The baked environment.
+    pub environment: BakedEnvironment,
+    /// Per object: its PRT transfer, if any.
+    pub transfers: Vec<Option<Transfer>>,
+    /// Wall-clock milliseconds of the environment bake.
+    pub bake_ms: f64,
+    /// Wall-clock milliseconds of the PRT bake or read.
+    pub prt_ms: f64,
+}
+
+impl Prepared {
+    /// A renderer for this scene (consumes a copy of the baked environment).
+    pub fn renderer(&self, gpu: &Gpu) -> Result<Renderer> {
+        Ok(Renderer::new(
+            gpu,
+            &self.scene.objects,
+            &self.scene.camera,
+            self.environment.clone(),
+            &self.transfers,
+            self.view.msaa,
+        )?)
+    }
+
+    /// Renders one frame and reads back its linear radiance (row-major, top row first).
+    pub fn render_linear(self, gpu: &Gpu) -> Result<Vec<[f32; 3]>> {
+        let mut r = Renderer::new(
+            gpu,
+            &self.scene.objects,
+            &self.scene.camera,
+            self.environment,
+            &self.transfers,
+            self.view.msaa,
+        )?;
+        Ok(r.render_linear(gpu, &self.view)?)
+    }
+}
+
+/// Loads the scene a request names and prepares it.
+pub fn prepare(
+    request: &SceneRequest,
+    settings: &RealtimeSettings,
+    gpu: Option<&Gpu>,
+) -> Result<Prepared> {
+    check(settings)?;
+    prepare_scene(glint_scene::load(request)?, settings, gpu)
+}
+
+fn check(s: &RealtimeSettings) -> Result<()> {
+    if s.sh_order > MAX_SH_ORDER {
+        return Err(Error::Invalid(format!(
+            "--sh-order {} is out of range 0..=8",
+            s.sh_order
+        )));
+    }
+    if !s.cube_size.is_power_of_two() || !(4..=2048).contains(&s.cube_size) {
+        return Err(Error::Invalid(format!(
+            "--cube-size {} must be a power of two in 4..=2048",
+            s.cube_size
+        )));
+    }
+    if s.samples == 0 {
+        return Err(Error::Invalid("--samples must be at least 1".into()));
+    }
+    if s.lights.len() > MAX_LIGHTS {
+        return Err(Error::Invalid(format!("at most {MAX_LIGHTS} point lights")));
+    }
+    Ok(())
+}
+
+/// The microfacet models the scene's materials use (both with `all_models`).
+fn models(scene: &Scene, all_models: bool) -> Vec<Distribution> {
+    let mut models: Vec<Distribution> = scene
+        .objects
+        .iter()
+        .filter_map(|o| match o.material {
+            Material::CookTorrance { model, .. } | Material::Paper { model, .. } => Some(model),
+            _ => None,
+        })
+        .collect();
+    if all_models {
+        models.extend([Distribution::Beckmann, Distribution::Ggx]);
+    }
+    models
+}
+
+/// True for materials with a Lambertian part.
+fn has_diffuse(m: &Material) -> bool {
+    match m {
+        Material::Diffuse { .. } => true,
+        Material::Paper { kd, .. } => kd.iter().any(|&k| k > 0.0),
+        _ => false,
+    }
+}
+
+/// Per object: its transfer from `source` (shadowed, order clamped to 1..=5 of the
+/// lighting's).
+fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<Option<Transfer>>> {
+    let mut transfers: Vec<Option<Transfer>> = vec![None; scene.objects.len()];
+    match source {
+        PrtSource::None => {}
+        PrtSource::File(f) => {
+            let bytes = std::fs::read(f).map_err(|e| Error::io(f, e))?;
+            let tr = glint_scene::prt::decode(f, &bytes)?;
+            let i = scene.first_mesh().ok_or_else(|| {
+                Error::Invalid(format!(
+                    "{}: the scene has no mesh for the transfer",
+                    f.display()
+                ))
+            })?;
+            transfers[i] = Some(tr);
+        }
+        PrtSource::Bake { rays } => {
+            let params = PrtParams {
+                order: sh_order.clamp(1, 5),
+                rays: (*rays).max(1),
+                bounces: 0,
+                mode: Mode::Shadowed,
+                albedo: 0.0,
+            };
+            for (i, o) in scene.objects.iter().enumerate() {
+                if let (Shape::Mesh { mesh }, true) = (&o.shape, has_diffuse(&o.material)) {
+                    let bvh = Bvh::build(mesh);
+                    transfers[i] = Some(glint_trace::prt::bake(mesh, &bvh, params, &|_| {})?);
+                }
+            }
+        }
+    }
+    Ok(transfers)
+}
+
+/// Prepares a loaded scene: bakes the environment (CPU, or GPU with `gpu_bake`) and the
+/// transfers, and fills the view from the settings.
+pub fn prepare_scene(
+    scene: Scene,
+    settings: &RealtimeSettings,
+    gpu: Option<&Gpu>,
+) -> Result<Prepared> {
+    check(settings)?;
+    let opts = EnvOptions {
+        cube_size: settings.cube_size,
+        samples: settings.samples,
+        sh_order: settings.sh_order,
+        ..EnvOptions::default()
+    };
+    let models = models(&scene, settings.all_models);
+    let map = &scene.environment.map;
+    let t = Instant::now();
+    let environment = match (settings.gpu_bake, gpu) {
+        (true, Some(g)) => glint_gpu::bake::bake_environment(g, map, &models, opts)?,
+        (true, None) => return Err(Error::Invalid("--gpu-bake needs a GPU".into())),
+        _ => BakedEnvironment::bake(map, &models, opts)?,
+    };
+    let bake_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let transfers = transfers(&scene, &settings.prt, settings.sh_order)?;
+    let prt_ms = t.elapsed().as_secs_f64() * 1e3;
+    let mut view = View::new(scene.camera);
+    view.env_rotation_deg = scene.environment.rotation_deg;
+    view.ambient = [settings.ambient; 3];
+    view.msaa = settings.msaa;
+    view.specular = settings.specular;
+    view.diffuse = settings.diffuse;
+    view.skybox = settings.skybox;
+    view.lights = settings.lights.clone();
+    Ok(Prepared {
+        scene,
+        view,
+        environment,
+        transfers,
+        bake_ms,
+        prt_ms,
+    })
+}

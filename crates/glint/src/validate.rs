@@ -1,0 +1,398 @@
+//! Validation against references: every case of a cases.json rendered by the path tracer,
+//! the PRT renderer and/or the real-time renderer, and compared with the case's reference
+//! EXR over the object pixels, with each renderer's tolerances (docs/validation.md).
+
+use crate::realtime::{prepare_scene, PrtSource, RealtimeSettings};
+use crate::{Error, Result};
+use glint_core::brdf::Material;
+use glint_core::sh::ShCoeffs;
+use glint_scene::prt::{Mode, PrtParams, Transfer};
+use glint_scene::{Scene, Shape};
+use glint_trace::compare::{compare, mask_from_normals};
+use glint_trace::exrio::{read_channels, write_rendered};
+use glint_trace::integrator::{default_passes, render, Rendered, Settings};
+use glint_trace::scene::TraceScene;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Tolerances of the path tracer: |bias| ≤ 1% and z std ≤ 1.5.
+pub const TRACE_MAX_BIAS: f64 = 0.01;
+/// See [`TRACE_MAX_BIAS`].
+pub const TRACE_MAX_Z_STD: f64 = 1.5;
+
+/// PRT renderer tolerances: the SH irradiance error that `glint sh --report` predicts for
+/// the case's map at the PRT order (mean over 2000 normals), plus margins for the
+/// reference's noise, the transfer's Monte Carlo error and silhouette pixels:
+/// |bias| ≤ predicted + 1%, mean relative error ≤ predicted + 2%.
+pub const PRT_BIAS_MARGIN: f64 = 0.01;
+/// See [`PRT_BIAS_MARGIN`].
+pub const PRT_MEAN_MARGIN: f64 = 0.02;
+
+/// Real-time renderer tolerances. Diffuse scenes: as the PRT renderer (the SH error
+/// predicted for the map at the renderer's order, plus margins). Glossy metal and plastic
+/// (split-sum approximation: n = v = r lobe, no inter-reflection): |bias| ≤ 5%, mean
+/// relative error ≤ 15%. Glass spheres (exact two-interface path, 4 internal bounces,
+/// lat-long lookups): |bias| ≤ 2%, mean ≤ 5%.
+pub const REALTIME_GLOSSY_BIAS: f64 = 0.05;
+/// See [`REALTIME_GLOSSY_BIAS`].
+pub const REALTIME_GLOSSY_MEAN: f64 = 0.15;
+/// See [`REALTIME_GLOSSY_BIAS`].
+pub const REALTIME_GLASS_BIAS: f64 = 0.02;
+/// See [`REALTIME_GLOSSY_BIAS`].
+pub const REALTIME_GLASS_MEAN: f64 = 0.05;
+/// SH order of the real-time renderer's diffuse lighting and transfer in validation.
+pub const REALTIME_SH_ORDER: usize = 4;
+/// Importance samples per prefiltered texel of the real-time renderer in validation.
+pub const REALTIME_SAMPLES: u32 = 512;
+
+/// A renderer under validation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RendererKind {
+    /// The reference path tracer.
+    Trace,
+    /// The PRT renderer (diffuse scenes only).
+    Prt,
+    /// The real-time GPU renderer.
+    Realtime,
+}
+
+impl RendererKind {
+    /// The name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            RendererKind::Trace => "trace",
+            RendererKind::Prt => "prt",
+            RendererKind::Realtime => "realtime",
+        }
+    }
+}
+
+/// What to validate.
+#[derive(Clone, Debug)]
+pub struct ValidateSettings {
+    /// A cases.json with reference EXRs.
+    pub cases: PathBuf,
+    /// The renderers, in order.
+    pub renderers: Vec<RendererKind>,
+    /// Skip the real-time renderer (with a note in the report) when no GPU adapter
+    /// exists, instead of failing.
+    pub realtime_optional: bool,
+    /// Samples per pixel of the path tracer.
+    pub spp: u32,
+    /// Only the cases whose name contains this.
+    pub only: Option<String>,
+    /// Seed of the path tracer and the PRT renderer.
+    pub seed: u64,
+    /// Keep the renders in this directory.
+    pub keep: Option<PathBuf>,
+    /// SH order of the PRT renderer's lighting and transfer (2..=5).
+    pub prt_order: usize,
+    /// Rays per vertex of the PRT bakes.
+    pub prt_rays: u32,
+}
+
+impl ValidateSettings {
+    /// The defaults of `glint validate` for `cases`: the path tracer at 256 spp.
+    pub fn new(cases: PathBuf) -> ValidateSettings {
+        ValidateSettings {
+            cases,
+            renderers: vec![RendererKind::Trace],
+            realtime_optional: false,
+            spp: 256,
+            only: None,
+            seed: 1,
+            keep: None,
+            prt_order: 5,
+            prt_rays: 512,
+        }
+    }
+}
+
+/// One case rendered by one renderer, compared with its reference.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseResult {
+    /// Case name.
+    pub name: String,
+    /// Renderer name ([`RendererKind::name`]).
+    pub renderer: &'static str,
+    /// Relative bias of the mean over object pixels.
+    pub bias: f64,
+    /// Mean per-pixel relative error.
+    pub mean_rel_err: f64,
+    /// 95th percentile of the per-pixel relative error.
+    pub p95_rel_err: f64,
+    /// Standard deviation of the z-scores (path tracer only).
+    pub z_std: Option<f64>,
+    /// Within the renderer's tolerances.
+    pub pass: bool,
+    /// Wall-clock seconds of the render.
+    pub seconds: f64,
+}
+
+/// The results of a validation run.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    /// One row per (case, renderer) rendered.
+    pub rows: Vec<CaseResult>,
+    /// What was left out, and why.
+    pub skipped: Vec<String>,
+}
+
+impl Report {
+    /// Rows outside their tolerance.
+    pub fn failed(&self) -> usize {
+        self.rows.iter().filter(|r| !r.pass).count()
+    }
+}
+
+/// Progress of a validation run (all methods default to doing nothing).
+pub trait Observer: Sync {
+    /// A render of `rows` image rows starts.
+    fn started(&self, _case: &str, _renderer: &str, _rows: u64) {}
+    /// One image row of the path tracer finished (called from worker threads).
+    fn row_done(&self) {}
+    /// A case's comparison is done.
+    fn finished(&self, _row: &CaseResult) {}
+}
+
+/// An observer that reports nothing.
+pub struct Silent;
+impl Observer for Silent {}
+
+/// The order-`order` SH radiance of the case's map (its own frame, unrotated) and the mean
+/// relative SH irradiance error `glint sh --report` predicts for it.
+fn predicted_sh_error(scene: &Scene, order: usize) -> (ShCoeffs, f64) {
+    let env = &scene.environment.map;
+    let sh = glint_core::sh::project(env, order);
+    let predicted = glint_core::reference::error_report(env, &sh.to_irradiance()).mean_rel_error;
+    (sh, predicted)
+}
+
+/// PRT transfers for the diffuse meshes of a case, in the mode its max_depth asks for
+/// (shadowed for direct light only, interreflected otherwise).
+fn case_transfers(ts: &TraceScene, order: usize, rays: u32) -> Result<Vec<Option<Transfer>>> {
+    let scene = ts.scene;
+    let mut transfers = vec![];
+    for (i, o) in scene.objects.iter().enumerate() {
+        transfers.push(match (&o.shape, &o.material) {
+            (Shape::Mesh { mesh }, Material::Diffuse { albedo }) => {
+                let mode = if scene.max_depth <= 2 {
+                    Mode::Shadowed
+                } else {
+                    Mode::Interreflected
+                };
+                let params = PrtParams {
+                    order,
+                    rays,
+                    bounces: scene.max_depth.saturating_sub(2).min(4),
+                    mode,
+                    albedo: (albedo[0] + albedo[1] + albedo[2]) / 3.0,
+                };
+                let bvh = ts.bvh(i).expect("meshes have a BVH");
+                Some(glint_trace::prt::bake(mesh, bvh, params, &|_| {})?)
+            }
+            _ => None,
+        });
+    }
+    Ok(transfers)
+}
+
+/// Renders a case with the PRT renderer, or None when it has non-diffuse objects; also
+/// returns the predicted SH error (mean relative irradiance error at the PRT order).
+fn render_prt_case(
+    ts: &TraceScene,
+    order: usize,
+    rays: u32,
+    seed: u64,
+) -> Result<Option<(Rendered, f64)>> {
+    if !(2..=5).contains(&order) {
+        return Err(Error::Invalid(format!(
+            "--prt-order {order} is out of range 2..=5"
+        )));
+    }
+    if !ts.scene.all_diffuse() {
+        return Ok(None);
+    }
+    let (unrotated, predicted) = predicted_sh_error(ts.scene, order);
+    let light = glint_core::sh::rotate::rotate(
+        &unrotated,
+        glint_core::sh::rotate::rotation_y(ts.scene.environment.rotation_deg),
+    );
+    let transfers = case_transfers(ts, order, rays)?;
+    Ok(
+        glint_trace::prt_render::render_prt(ts, &transfers, &light, 16, seed)
+            .map(|r| (r, predicted)),
+    )
+}
+
+/// Renders a case with the real-time GPU renderer; returns the image and its tolerances
+/// (max |bias|, max mean relative error).
+fn render_realtime_case(
+    gpu: &glint_gpu::Gpu,
+    ts: &TraceScene,
+    rays: u32,
+) -> Result<(Rendered, f64, f64)> {
+    let scene = ts.scene;
+    let settings = RealtimeSettings {
+        sh_order: REALTIME_SH_ORDER,
+        samples: REALTIME_SAMPLES,
+        ..RealtimeSettings::default()
+    };
+    let glass = scene.objects.iter().any(|o| o.material.is_delta());
+    let (bias, mean, transfers) = if scene.all_diffuse() {
+        let (_, predicted) = predicted_sh_error(scene, REALTIME_SH_ORDER);
+        let transfers = case_transfers(ts, REALTIME_SH_ORDER, rays)?;
+        (
+            predicted + PRT_BIAS_MARGIN,
+            predicted + PRT_MEAN_MARGIN,
+            Some(transfers),
+        )
+    } else if glass {
+        (REALTIME_GLASS_BIAS, REALTIME_GLASS_MEAN, None)
+    } else {
+        (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
+    };
+    debug_assert_eq!(settings.prt, PrtSource::None);
+    let mut p = prepare_scene(scene.clone(), &settings, Some(gpu))?;
+    if let Some(t) = transfers {
+        p.transfers = t;
+    }
+    let (w, h) = (p.scene.camera.width, p.scene.camera.height);
+    let rgb = p.render_linear(gpu)?;
+    Ok((
+        Rendered {
+            width: w,
+            height: h,
+            rgb,
+            se: vec![[0.0; 3]; w * h],
+            normal: vec![[0.0; 3]; w * h],
+            samples: (w * h) as u64,
+        },
+        bias,
+        mean,
+    ))
+}
+
+fn render_path(path: &Option<PathBuf>, name: &str) -> PathBuf {
+    match path {
+        Some(d) => {
+            let _ = std::fs::create_dir_all(d);
+            d.join(format!("{name}.exr"))
+        }
+        None => {
+            std::env::temp_dir().join(format!("glint-validate-{}-{name}.exr", std::process::id()))
+        }
+    }
+}
+
+/// Renders every selected case with every selected renderer and compares it with its
+/// reference.
+pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
+    if s.spp == 0 {
+        return Err(Error::Invalid("--spp must be at least 1".into()));
+    }
+    let names = glint_scene::file::case_names(&s.cases)?;
+    let mut report = Report::default();
+    let mut renderers = s.renderers.clone();
+    let gpu = if renderers.contains(&RendererKind::Realtime) {
+        match glint_gpu::Gpu::new() {
+            Ok(g) => Some(g),
+            Err(e) if s.realtime_optional => {
+                renderers.retain(|r| *r != RendererKind::Realtime);
+                report.skipped.push(format!("realtime renderer ({e})"));
+                None
+            }
+            Err(e) => return Err(e),
+        }
+    } else {
+        None
+    };
+    let selected = names.iter().filter(|n| {
+        s.only
+            .as_ref()
+            .map(|o| n.contains(o.as_str()))
+            .unwrap_or(true)
+    });
+    for name in selected {
+        let scene = glint_scene::file::load_case(&s.cases, name)?;
+        let Some(refp) = scene.reference.clone() else {
+            return Err(Error::Invalid(format!(
+                "{}: case {name} names no reference",
+                s.cases.display()
+            )));
+        };
+        if !refp.is_file() {
+            return Err(Error::Invalid(format!(
+                "{}: case {name}: reference file {} is missing",
+                s.cases.display(),
+                refp.display()
+            )));
+        }
+        let reference = read_channels(&refp)?;
+        let mask = mask_from_normals(&reference)
+            .ok_or_else(|| Error::decode(&refp, "reference has no N channels"))?;
+        let ts = TraceScene::new(&scene)?;
+        for &renderer in &renderers {
+            let t = Instant::now();
+            observer.started(name, renderer.name(), scene.camera.height as u64);
+            let (img, tolerance) = match renderer {
+                RendererKind::Trace => {
+                    let spp = s.spp;
+                    let settings = Settings {
+                        spp,
+                        max_depth: scene.max_depth.max(1),
+                        seed: s.seed,
+                        passes: default_passes(spp),
+                    };
+                    (Some(render(&ts, settings, &|_| observer.row_done())), None)
+                }
+                RendererKind::Realtime => {
+                    let g = gpu.as_ref().expect("GPU opened above");
+                    let (r, b, m) = render_realtime_case(g, &ts, s.prt_rays)?;
+                    (Some(r), Some((b, m)))
+                }
+                RendererKind::Prt => match render_prt_case(&ts, s.prt_order, s.prt_rays, s.seed)? {
+                    Some((r, p)) => (Some(r), Some((p + PRT_BIAS_MARGIN, p + PRT_MEAN_MARGIN))),
+                    None => (None, None),
+                },
+            };
+            let Some(img) = img else {
+                report
+                    .skipped
+                    .push(format!("{name} ({}: not a diffuse scene)", renderer.name()));
+                continue;
+            };
+            let tmp = render_path(&s.keep, &format!("{name}_{}", renderer.name()));
+            write_rendered(&tmp, &img)?;
+            let ours = read_channels(&tmp)?;
+            if s.keep.is_none() {
+                let _ = std::fs::remove_file(&tmp);
+            }
+            let st = compare(&ours, &reference, Some(&mask))?;
+            let pass = match tolerance {
+                None => {
+                    st.bias.abs() <= TRACE_MAX_BIAS
+                        && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false)
+                }
+                Some((bias, mean)) => st.bias.abs() <= bias && st.mean_rel_err <= mean,
+            };
+            report.rows.push(CaseResult {
+                name: name.clone(),
+                renderer: renderer.name(),
+                bias: st.bias,
+                mean_rel_err: st.mean_rel_err,
+                p95_rel_err: st.p95_rel_err,
+                z_std: if renderer == RendererKind::Trace {
+                    st.z_std
+                } else {
+                    None
+                },
+                pass,
+                seconds: t.elapsed().as_secs_f64(),
+            });
+            observer.finished(report.rows.last().expect("pushed"));
+        }
+    }
+    Ok(report)
+}
