@@ -1,10 +1,32 @@
 #!/usr/bin/env bash
 # The test command: installs what the test suite needs on a fresh Debian 12 machine
-# (scripts/packages.sh), then runs every test.
+# (scripts/packages.sh), then checks formatting and lints, runs every test (doctests
+# included), runs the examples, and checks that a headless build links no window crate.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/packages.sh
 
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
 # Tests that read ../shared, or need a GPU adapter or xvfb-run, skip with a message when
 # those are absent, except under CI=true, where they fail.
 cargo test --release --workspace --locked "$@"
+
+# The examples of the front door (docs in crates/glint/examples/).
+out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
+cargo run --release --locked -q -p glint --example sh_lighting
+cargo run --release --locked -q -p glint --example trace_scene -- paper-glass "$out/trace.exr"
+if [ "${CI:-}" = "true" ] || cargo run --release --locked -q -p glint -- render --size 8x8 \
+    --cube-size 4 --samples 1 -q -o "$out/probe.png" 2>/dev/null; then
+  cargo run --release --locked -q -p glint --example render_realtime -- "$out/realtime.png"
+else
+  echo "skipping the render_realtime example: no GPU adapter"
+fi
+
+# A headless build (no `viewer` feature) must not link winit or egui.
+if cargo tree --locked -p glint --no-default-features -e normal | grep -E ' (winit|egui)' ; then
+  echo "error: glint without the viewer feature still depends on a window crate" >&2
+  exit 1
+fi

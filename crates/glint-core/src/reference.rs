@@ -346,11 +346,10 @@ pub fn relative_errors_luminance(
     normals
         .iter()
         .zip(brute_lum)
-        .filter_map(|(n, &yb)| {
-            (yb > 0.0).then(|| {
-                let ys = luminance(sh_irradiance.eval_with(&k, *n, &mut scratch));
-                (ys - yb).abs() / yb
-            })
+        .filter(|(_, &yb)| yb > 0.0)
+        .map(|(n, &yb)| {
+            let ys = luminance(sh_irradiance.eval_with(&k, *n, &mut scratch));
+            (ys - yb).abs() / yb
         })
         .collect()
 }

@@ -69,7 +69,8 @@ fn every_orientation_of_the_resolution_line() {
             img.get_mut(x, y)[0] = (10 * y + x + 1) as f32;
         }
     }
-    let cases: Vec<(String, Box<dyn Fn(usize) -> (usize, usize)>)> = vec![
+    type Shape = Box<dyn Fn(usize) -> (usize, usize)>;
+    let cases: Vec<(String, Shape)> = vec![
         (format!("-Y {h} +X {w}"), Box::new(move |i| (i % w, i / w))),
         (
             format!("+Y {h} +X {w}"),

@@ -104,7 +104,7 @@ fn white_furnace_with_compensation_reflects_all_energy() {
                 let k = multiscatter_factor([1.0; 3], lut.lookup(mu, r)[2])[0];
                 let comp = e_ss * k;
                 assert!(
-                    comp >= 0.99 && comp <= 1.01,
+                    (0.99..=1.01).contains(&comp),
                     "{dist:?} r={r} μ={mu}: compensated {comp}"
                 );
                 worst_uncomp = worst_uncomp.min(e_ss);

@@ -8,20 +8,35 @@ use glam::DVec3;
 /// A camera.
 #[derive(Clone, Copy, Debug)]
 pub struct Camera {
+    /// Eye position (world).
     pub origin: DVec3,
+    /// Unit view direction.
     pub forward: DVec3,
+    /// Unit image right, forward × up.
     pub right: DVec3,
+    /// Unit image up, right × forward.
     pub up: DVec3,
+    /// Projection and its parameter.
     pub kind: Projection,
+    /// Image width in pixels.
     pub width: usize,
+    /// Image height in pixels.
     pub height: usize,
 }
 
 /// Projection and its parameter.
 #[derive(Clone, Copy, Debug)]
 pub enum Projection {
-    Orthographic { half_width: f64 },
-    Perspective { fov_deg: f64 },
+    /// Parallel rays.
+    Orthographic {
+        /// Horizontal half extent of the view, scene units.
+        half_width: f64,
+    },
+    /// Rays from the eye.
+    Perspective {
+        /// Full horizontal field of view, degrees.
+        fov_deg: f64,
+    },
 }
 
 impl Camera {

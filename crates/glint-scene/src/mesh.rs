@@ -12,15 +12,20 @@ use std::path::Path;
 /// An indexed triangle mesh.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
+    /// Vertex positions, world space.
     pub positions: Vec<[f32; 3]>,
+    /// Unit vertex normals, one per position.
     pub normals: Vec<[f32; 3]>,
+    /// Triangles as vertex indices, counter-clockwise seen from outside.
     pub indices: Vec<[u32; 3]>,
 }
 
 /// An analytic sphere.
 #[derive(Clone, Copy, Debug)]
 pub struct Sphere {
+    /// Centre, world space.
     pub center: [f64; 3],
+    /// Radius, scene units (> 0).
     pub radius: f64,
 }
 

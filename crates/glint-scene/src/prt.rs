@@ -11,12 +11,16 @@ use std::path::Path;
 /// Transfer modes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
+    /// T = A_l Y_lm(n): the cosine lobe alone (analytic).
     Unshadowed = 0,
+    /// Visibility V(ω)(n·ω) by ray casting.
     Shadowed = 1,
+    /// Shadowed plus diffuse bounces between surfaces.
     Interreflected = 2,
 }
 
 impl Mode {
+    /// The name on the command line and in files.
     pub fn name(self) -> &'static str {
         match self {
             Mode::Unshadowed => "unshadowed",
@@ -29,9 +33,13 @@ impl Mode {
 /// PRT bake parameters.
 #[derive(Clone, Copy, Debug)]
 pub struct PrtParams {
+    /// SH order, 2..=5.
     pub order: usize,
+    /// Rays per vertex (shadowed and interreflected).
     pub rays: u32,
+    /// Interreflection bounces.
     pub bounces: u32,
+    /// Transfer mode.
     pub mode: Mode,
     /// Albedo for interreflection.
     pub albedo: f64,
@@ -40,9 +48,13 @@ pub struct PrtParams {
 /// Per-vertex transfer vectors: `data[v * n + i]`, n = (order+1)².
 #[derive(Clone, Debug)]
 pub struct Transfer {
+    /// SH order of the vectors.
     pub order: usize,
+    /// How they were baked.
     pub mode: Mode,
+    /// Number of vertices.
     pub vertices: usize,
+    /// Coefficients, vertex-major.
     pub data: Vec<f32>,
 }
 

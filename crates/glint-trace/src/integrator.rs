@@ -289,7 +289,9 @@ pub fn render(scene: &TraceScene, s: Settings, progress: &(dyn Fn(usize) + Sync)
     let passes = s.passes.clamp(1, s.spp.max(1));
     let per_pass = (s.spp / passes).max(1);
     let done = AtomicUsize::new(0);
-    let rows: Vec<Vec<([f32; 3], [f32; 3], [f32; 3])>> = (0..h)
+    // Per row, per pixel: (mean, standard error, first-hit normal).
+    type Pixel = ([f32; 3], [f32; 3], [f32; 3]);
+    let rows: Vec<Vec<Pixel>> = (0..h)
         .into_par_iter()
         .map(|y| {
             let row: Vec<_> = (0..w)

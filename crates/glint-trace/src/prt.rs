@@ -16,7 +16,7 @@
 
 use crate::bvh::{Bvh, Ray};
 use crate::{Error, Result};
-use glam::{DVec3, Vec3A};
+use glam::Vec3A;
 use glint_core::brdf::sampling::cosine_hemisphere;
 use glint_core::brdf::sequence::sobol_owen;
 use glint_core::brdf::Frame;
@@ -82,7 +82,7 @@ pub fn bake_vertices(
     let results: Vec<(Vec<f64>, VertexRays)> = vertices
         .par_iter()
         .map(|&v| {
-            let nrm = DVec3::from(Vec3A::from(mesh.normals[v]).as_dvec3());
+            let nrm = Vec3A::from(mesh.normals[v]).as_dvec3();
             let mut t = vec![0.0f64; n];
             let mut rec = VertexRays { hits: vec![] };
             let mut y = vec![0.0; n];

@@ -34,7 +34,7 @@ fn unshadowed_transfer_is_the_clamped_cosine_projection() {
     let mut y = vec![0.0; 25];
     for v in [0usize, 100, 333, 641] {
         let n = Vec3A::from(mesh.normals[v]).as_dvec3();
-        let mut q = vec![0.0f64; 25];
+        let mut q = [0.0f64; 25];
         let (nt, np) = (400, 800);
         for i in 0..nt {
             let th = std::f64::consts::PI * (i as f64 + 0.5) / nt as f64;

@@ -101,14 +101,14 @@ pub struct Prepared {
 impl Prepared {
     /// A renderer for this scene (consumes a copy of the baked environment).
     pub fn renderer(&self, gpu: &Gpu) -> Result<Renderer> {
-        Ok(Renderer::new(
+        Renderer::new(
             gpu,
             &self.scene.objects,
             &self.scene.camera,
             self.environment.clone(),
             &self.transfers,
             self.view.msaa,
-        )?)
+        )
     }
 
     /// Renders one frame and reads back its linear radiance (row-major, top row first).
@@ -121,7 +121,7 @@ impl Prepared {
             &self.transfers,
             self.view.msaa,
         )?;
-        Ok(r.render_linear(gpu, &self.view)?)
+        r.render_linear(gpu, &self.view)
     }
 }
 

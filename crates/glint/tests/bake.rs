@@ -5,7 +5,6 @@ use common::glint;
 
 use glint_core::testing::{repo_dir, shared_dir};
 use std::path::Path;
-use std::process::Command;
 
 /// Checks one bundle directory; `size` is the specular level-0 edge.
 fn check_bundle(dir: &Path, size: u32, format_vk: u32) {

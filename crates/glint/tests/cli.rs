@@ -5,7 +5,7 @@ use common::glint;
 
 use glint_core::testing::{repo_dir, shared_dir, shared_file};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn bundled_map() -> PathBuf {
     repo_dir().join("assets/venice_sunset_1k.hdr")

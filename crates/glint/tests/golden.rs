@@ -13,7 +13,6 @@ use common::glint;
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn run_ok(args: &[&str]) -> Vec<u8> {
     let out = glint(args);
@@ -177,16 +176,13 @@ fn outputs_are_byte_identical_to_the_recorded_ones() {
         .keys()
         .filter(|k| k.starts_with("realtime.exr@"))
         .collect();
-    match realtime {
-        Some((hash, adapter)) => {
-            let key = format!("realtime.exr@{adapter}");
-            match want.get(&key) {
-                Some(w) => assert_eq!(w, &hash, "{key} differs from the recorded output"),
-                None => eprintln!(
-                    "skipping the real-time hash: recorded on {recorded:?}, this adapter is {adapter}"
-                ),
-            }
+    if let Some((hash, adapter)) = realtime {
+        let key = format!("realtime.exr@{adapter}");
+        match want.get(&key) {
+            Some(w) => assert_eq!(w, &hash, "{key} differs from the recorded output"),
+            None => eprintln!(
+                "skipping the real-time hash: recorded on {recorded:?}, this adapter is {adapter}"
+            ),
         }
-        None => {}
     }
 }

@@ -9,7 +9,7 @@ use common::glint;
 
 use glint_core::testing::{repo_dir, shared_file};
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 /// True when a GPU adapter exists; under CI=true its absence fails the test.
 fn have_gpu(dir: &Path) -> bool {

@@ -4,7 +4,6 @@ mod common;
 use common::glint;
 
 use glint_core::testing::{shared_dir, shared_file};
-use std::process::Command;
 
 /// Every shared case passes with the path tracer (256 spp; tolerances in docs/validation.md),
 /// the diffuse ones with the PRT renderer, and all with the real-time one.

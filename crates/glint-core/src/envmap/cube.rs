@@ -1,8 +1,8 @@
 //! Cube faces in the OpenGL / KTX convention (docs/conventions.md §Cube faces).
 //!
 //! Face order px, nx, py, ny, pz, nz. Texel (c, r) of a face of size S, row 0 at the top of
-//! the stored image: s = (c+0.5)/S, t = (r+0.5)/S, direction = normalize(AXIS + (2s−1)·RIGHT
-//! + (2t−1)·DOWN) with the table below, which is the OpenGL major-axis rule. The faces are
+//! the stored image: s = (c+0.5)/S, t = (r+0.5)/S,
+//! direction = normalize(AXIS + (2s−1)·RIGHT + (2t−1)·DOWN) with the table below, which is the OpenGL major-axis rule. The faces are
 //! sampled with the unmodified world direction.
 
 /// Face names in storage order.

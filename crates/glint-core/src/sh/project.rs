@@ -11,8 +11,8 @@
 //! (order+1)²·3. Other layouts evaluate the basis per texel.
 //!
 //! Determinism: each row's contribution is computed alone (f32 lanes flushed to f64 every
-//! 64 texels, then f64), rows are summed in row order; the result has the same bits for
-//! any thread count.
+//! 256 texels — `FLUSH` chunks of 8 — then f64), rows are summed in row order; the result
+//! has the same bits for any thread count.
 
 use super::basis;
 use super::{Kind, ShCoeffs};
