@@ -26,5 +26,13 @@ if ! command -v cargo >/dev/null 2>&1; then
   fi
 fi
 
+# clippy and rustfmt for the test command's lint and format checks (rustup components).
+for component in clippy rustfmt; do
+  tool=$([ "$component" = clippy ] && echo "cargo clippy" || echo "cargo fmt")
+  if ! $tool --version >/dev/null 2>&1 && command -v rustup >/dev/null 2>&1; then
+    rustup component add "$component" >/dev/null 2>&1 || true
+  fi
+done
+
 # Mesa's device-select layer warns about XDG_RUNTIME_DIR on headless machines; harmless.
 export NODEVICE_SELECT=1

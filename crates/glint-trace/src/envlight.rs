@@ -10,6 +10,7 @@ use glam::DVec3;
 use glint_core::envmap::{latlong, EnvMap, LatLongRows, Layout};
 use glint_core::reference::luminance;
 use glint_core::sh::rotate::rotation_y;
+use glint_scene::Environment;
 use std::f64::consts::PI;
 
 /// The environment emitter.
@@ -45,14 +46,16 @@ fn mat_t_vec(m: &[[f64; 3]; 3], v: DVec3) -> DVec3 {
 }
 
 impl EnvLight {
-    /// An emitter from `env` rotated by `rotation_deg` about +Y. Maps in other layouts are
-    /// resampled to a 2048×1024 lat-long (centre rows) for sampling and lookup.
-    pub fn new(env: EnvMap, rotation_deg: f64) -> glint_core::Result<Self> {
-        let env = if env.layout() == Layout::LatLong {
-            env
-        } else {
-            env.convert(Layout::LatLong, 2048, LatLongRows::Centre)?
-        };
+    /// The emitter of a scene's environment (its lat-long map, rotated by its
+    /// `rotation_deg` about +Y; glint-scene has resampled other layouts already).
+    pub fn new(environment: &Environment) -> glint_core::Result<Self> {
+        let env = environment.map.clone();
+        let rotation_deg = environment.rotation_deg;
+        if env.layout() != Layout::LatLong {
+            return Err(glint_core::Error::Invalid(
+                "the environment emitter needs a lat-long map".into(),
+            ));
+        }
         let img = &env.images()[0];
         let (w, h, rows) = (img.width, img.height, env.rows());
         let mean: f64 = img

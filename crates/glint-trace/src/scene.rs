@@ -70,10 +70,7 @@ impl<'a> TraceScene<'a> {
     /// The acceleration structures and the environment light of `scene`: one BVH per
     /// mesh, the environment's sampling distribution.
     pub fn new(scene: &'a Scene) -> Result<TraceScene<'a>> {
-        let env = EnvLight::new(
-            scene.environment.map.clone(),
-            scene.environment.rotation_deg,
-        )?;
+        let env = EnvLight::new(&scene.environment)?;
         let bvhs = scene
             .objects
             .iter()

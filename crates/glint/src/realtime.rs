@@ -99,7 +99,7 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// A renderer for this scene (consumes a copy of the baked environment).
+    /// A renderer for this scene (it owns a copy of the baked environment).
     pub fn renderer(&self, gpu: &Gpu) -> Result<Renderer> {
         Renderer::new(
             gpu,
@@ -111,17 +111,25 @@ impl Prepared {
         )
     }
 
-    /// Renders one frame and reads back its linear radiance (row-major, top row first).
+    /// Renders one frame and reads back its linear radiance (row-major, top row first);
+    /// the baked environment moves into the renderer instead of being copied.
     pub fn render_linear(self, gpu: &Gpu) -> Result<Vec<[f32; 3]>> {
+        let Prepared {
+            scene,
+            view,
+            environment,
+            transfers,
+            ..
+        } = self;
         let mut r = Renderer::new(
             gpu,
-            &self.scene.objects,
-            &self.scene.camera,
-            self.environment,
-            &self.transfers,
-            self.view.msaa,
+            &scene.objects,
+            &scene.camera,
+            environment,
+            &transfers,
+            view.msaa,
         )?;
-        r.render_linear(gpu, &self.view)
+        r.render_linear(gpu, &view)
     }
 }
 

@@ -2,7 +2,7 @@
 //! the PRT renderer and/or the real-time renderer, and compared with the case's reference
 //! EXR over the object pixels, with each renderer's tolerances (docs/validation.md).
 
-use crate::realtime::{prepare_scene, PrtSource, RealtimeSettings};
+use crate::realtime::{prepare_scene, RealtimeSettings};
 use crate::{Error, Result};
 use glint_core::brdf::Material;
 use glint_core::sh::ShCoeffs;
@@ -253,7 +253,6 @@ fn render_realtime_case(
     } else {
         (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
     };
-    debug_assert_eq!(settings.prt, PrtSource::None);
     let mut p = prepare_scene(scene.clone(), &settings, Some(gpu))?;
     if let Some(t) = transfers {
         p.transfers = t;

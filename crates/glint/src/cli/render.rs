@@ -132,14 +132,11 @@ fn parse_light(s: &str) -> Result<PointLight> {
 impl SceneArgs {
     /// The scene request and the real-time settings these arguments describe.
     pub fn settings(&self) -> Result<(SceneRequest, RealtimeSettings)> {
-        let source = match (&self.cases, &self.case) {
-            (Some(c), Some(n)) => SceneSource::Case {
-                cases: c.clone(),
-                name: n.clone(),
-            },
-            (Some(_), None) | (None, Some(_)) => bail!("--cases and --case go together"),
-            (None, None) => SceneSource::from_name(&self.scene),
-        };
+        let source = SceneSource::from_args(
+            Some(&self.scene),
+            self.cases.as_deref(),
+            self.case.as_deref(),
+        )?;
         let rows = LatLongRows::parse(&self.latlong_rows)
             .ok_or_else(|| anyhow!("--latlong-rows must be centre or poles"))?;
         let request = SceneRequest {

@@ -56,14 +56,8 @@ pub struct TraceArgs {
 }
 
 fn load(a: &TraceArgs) -> Result<Scene> {
-    let source = match (&a.scene, &a.cases, &a.case) {
-        (_, Some(c), Some(n)) => SceneSource::Case {
-            cases: c.clone(),
-            name: n.clone(),
-        },
-        (Some(s), None, None) => SceneSource::from_name(&s.to_string_lossy()),
-        _ => bail!("give a scene file, or --cases FILE --case NAME"),
-    };
+    let name = a.scene.as_ref().map(|s| s.to_string_lossy());
+    let source = SceneSource::from_args(name.as_deref(), a.cases.as_deref(), a.case.as_deref())?;
     let mut request = SceneRequest::new(source);
     request.environment = a.env.clone();
     request.size = a.size.as_deref().map(parse_size).transpose()?;

@@ -207,14 +207,7 @@ impl Running {
         scene_args.size = Some(format!("{w}x{h}"));
         scene_args.all_models = true;
         let prepared = prepare(&scene_args)?;
-        let renderer = Renderer::new(
-            &gpu,
-            &prepared.scene.objects,
-            &prepared.scene.camera,
-            prepared.environment.clone(),
-            &prepared.transfers,
-            prepared.view.msaa,
-        )?;
+        let renderer = prepared.renderer(&gpu)?;
         let orbit = Orbit::from_camera(&prepared.scene.camera, centre_of(&prepared));
         let prepared_lights = prepared.view.lights.clone();
         let egui_ctx = egui::Context::default();
@@ -300,14 +293,7 @@ impl Running {
                     o.material = m.clone();
                 }
             }
-            let r = Renderer::new(
-                &self.gpu,
-                &l.prepared.scene.objects,
-                &l.prepared.scene.camera,
-                l.prepared.environment.clone(),
-                &l.prepared.transfers,
-                l.prepared.view.msaa,
-            )?;
+            let r = l.prepared.renderer(&self.gpu)?;
             Ok((l, r))
         }) {
             Ok((l, r)) => {

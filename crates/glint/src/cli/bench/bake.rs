@@ -113,12 +113,7 @@ pub fn bench_bake(
     peer: bool,
 ) -> Result<()> {
     use glint_core::ibl::bundle::{bake_bundle, Bundle, BundleSettings};
-    let input = input.unwrap_or_else(|| {
-        std::path::PathBuf::from(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../assets/venice_sunset_1k.hdr"
-        ))
-    });
+    let input = input.unwrap_or_else(glint_scene::builtin::default_environment_path);
     let args = BundleSettings::default();
     let env = EnvMap::load(&input, Default::default())?.env;
     let mut runs = vec![];
