@@ -6,7 +6,7 @@
 
 use crate::environment::BakedEnvironment;
 use crate::uniforms::{
-    Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
+    material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -140,14 +140,14 @@ impl Shader<'_> {
     /// `env_radiance`.
     pub fn env_radiance(&self, world_dir: Vec3) -> Vec3 {
         let d = normalize(self.to_map(world_dir));
-        let (w, h) = (self.g.counts2[1] as f32, self.g.counts2[2] as f32);
+        let (w, h) = (self.g.latlong_width as f32, self.g.latlong_height as f32);
         let theta = atan2_precise((d.x * d.x + d.z * d.z).sqrt(), d.y);
         let mut phi = atan2_precise(d.x, -d.z);
         if phi < 0.0 {
             phi += 2.0 * PI;
         }
         let x = phi / (2.0 * PI) * w - 0.5;
-        let y = if self.g.counts2[3] == 0 {
+        let y = if self.g.latlong_rows == 0 {
             theta / PI * h - 0.5
         } else {
             theta / PI * (h - 1.0)
@@ -179,7 +179,7 @@ impl Shader<'_> {
     }
 
     fn cube_bilinear(&self, d: Vec3, level: i32, base: i32) -> Vec3 {
-        let n = ((self.g.counts[2] as i32) >> level).max(1);
+        let n = ((self.g.cube_size as i32) >> level).max(1);
         let (f, s, t) = face_st(d);
         let x = s * n as f32 - 0.5;
         let y = t * n as f32 - 0.5;
@@ -202,7 +202,7 @@ impl Shader<'_> {
     /// `prefiltered`.
     pub fn prefiltered(&self, world_dir: Vec3, r: f32, base: i32) -> Vec3 {
         let d = self.to_map(world_dir);
-        let last = (self.g.counts[1] - 1) as f32;
+        let last = (self.g.specular_levels - 1) as f32;
         let lod = (r * last).clamp(0.0, last);
         let l0 = lod.floor();
         let t = lod - l0;
@@ -215,7 +215,7 @@ impl Shader<'_> {
 
     /// `dfg`.
     pub fn dfg(&self, mu: f32, r: f32, model: u32) -> Vec3 {
-        let n = self.g.counts2[0] as i32;
+        let n = self.g.dfg_size as i32;
         let last = (n - 1) as f32;
         let x = mu.clamp(0.0, 1.0) * last;
         let y = r.clamp(0.0, 1.0) * last;
@@ -263,7 +263,7 @@ impl Shader<'_> {
         let mut t_dir = refract(d, n, 1.0 / ior);
         let mut q = p;
         let mut thr = 1.0 - f;
-        for _ in 0..self.g.flags[2] {
+        for _ in 0..self.g.glass_bounces {
             let t = -2.0 * (q - c).dot(t_dir);
             q += t * t_dir;
             let n_in = (q - c) / radius;
@@ -281,36 +281,36 @@ impl Shader<'_> {
 
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
-        let kind = obj.kind[0];
-        let model = obj.kind[1];
-        if kind == 3 {
-            return self.glass_sphere(p, d, v3(obj.sphere), obj.sphere[3], obj.params[2]);
+        let kind = obj.material;
+        let model = obj.model;
+        if kind == material_kind::DIELECTRIC {
+            return self.glass_sphere(p, d, v3(obj.sphere), obj.sphere[3], obj.ior);
         }
         let v = -d;
         let n_v = n.dot(v).clamp(1e-4, 1.0);
         let (kd, ks) = match kind {
-            0 => (v3(obj.kd), 0.0),
-            1 => (Vec3::ZERO, 1.0),
-            _ => (v3(obj.kd), obj.params[0]),
+            material_kind::DIFFUSE => (v3(obj.kd), 0.0),
+            material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
+            _ => (v3(obj.kd), obj.ks),
         };
-        let m = obj.params[1];
+        let m = obj.m;
         let f0 = v3(obj.f0);
         let g = self.g;
         let mut color = kd * v3(g.ambient);
-        if g.flags[0] & FLAG_DIFFUSE != 0 {
-            color += kd * self.sh_sum_irr(n, g.counts[0]).max(Vec3::ZERO);
+        if g.flags & FLAG_DIFFUSE != 0 {
+            color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
         }
-        if ks > 0.0 && g.flags[0] & FLAG_SPECULAR != 0 {
+        if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let r = reflect(d, n);
-            let pre = self.prefiltered(r, m, obj.params[3] as i32);
+            let pre = self.prefiltered(r, m, obj.layer_base as i32);
             let ab = self.dfg(n_v, m, model);
             let mut spec = pre * (f0 * ab.x + Vec3::splat(ab.y));
-            if g.flags[0] & FLAG_MULTISCATTER != 0 {
+            if g.flags & FLAG_MULTISCATTER != 0 {
                 spec *= Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
             }
             color += ks * spec;
         }
-        for i in 0..g.counts[3] as usize {
+        for i in 0..g.light_count as usize {
             let lp = v3(g.lights[i].position) - p;
             let r2 = lp.dot(lp);
             if r2 <= 0.0 {
@@ -356,7 +356,7 @@ impl Shader<'_> {
                         let n = normalize(p - v3(o.sphere));
                         self.shade(o, p, n, ray.d)
                     }
-                    None if self.g.flags[0] & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
+                    None if self.g.flags & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
                     None => Vec3::ZERO,
                 };
                 c.min(Vec3::splat(crate::renderer::HDR_MAX)).to_array()

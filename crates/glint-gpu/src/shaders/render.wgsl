@@ -27,30 +27,50 @@ struct Globals {
     env_rot1: vec4f,
     env_rot2: vec4f,
     ambient: vec4f,
-    // x: SH order of sh_irr, y: specular mip levels, z: cube size, w: point lights
-    counts: vec4u,
-    // x: DFG size, y: lat-long width, z: lat-long height, w: rows (0 centre, 1 poles)
-    counts2: vec4u,
-    // x: flags (1 diffuse, 2 specular, 4 skybox, 8 multiple-scattering), y: MSAA samples,
-    // z: glass internal bounces, w: SH order of sh_rad (PRT)
-    flags: vec4u,
-    // x: exposure scale, y: tone mapper (0 none, 1 ACES, 2 Khronos PBR Neutral)
-    output: vec4f,
-    lights: array<Light, 4>,
+    // Field for field glint_gpu::uniforms::Globals (its doc comments give the units).
+    sh_order: u32,
+    specular_levels: u32,
+    cube_size: u32,
+    light_count: u32,
+    dfg_size: u32,
+    latlong_width: u32,
+    latlong_height: u32,
+    // 0 centre, 1 poles
+    latlong_rows: u32,
+    // FLAG_* bits
+    flags: u32,
+    msaa_samples: u32,
+    glass_bounces: u32,
+    // SH order of sh_rad and of the PRT transfers
+    prt_order: u32,
+    exposure: f32,
+    // 0 none, 1 ACES, 2 Khronos PBR Neutral
+    tonemap: f32,
+    pad: vec2f,
+    lights: array<Light, MAX_LIGHTS>,
     // K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π
-    sh_irr: array<vec4f, 81>,
+    sh_irr: array<vec4f, MAX_SH_COEFFS>,
     // L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis)
-    sh_rad: array<vec4f, 81>,
+    sh_rad: array<vec4f, MAX_SH_COEFFS>,
 }
 
 struct Object {
-    // x: material (0 diffuse, 1 cooktorrance, 2 paper, 3 dielectric), y: model (0 Beckmann,
-    // 1 GGX), z: shape (0 mesh, 1 sphere), w: 1 if PRT transfer is bound
-    kind: vec4u,
+    // Field for field glint_gpu::uniforms::ObjectU.
+    // MATERIAL_* code
+    material: u32,
+    // 0 Beckmann, 1 GGX
+    model: u32,
+    // SHAPE_MESH or SHAPE_SPHERE
+    shape: u32,
+    // 1 if a PRT transfer is bound and PRT is on
+    has_prt: u32,
     kd: vec4f,
     f0: vec4f,
-    // x: ks, y: m, z: ior, w: first layer of this model's prefiltered cube
-    params: vec4f,
+    ks: f32,
+    m: f32,
+    ior: f32,
+    // first array layer of this model's prefiltered cube
+    layer_base: f32,
     // centre, radius (the bounding sphere for meshes)
     sphere: vec4f,
 }
@@ -62,12 +82,10 @@ struct Object {
 @group(1) @binding(0) var<uniform> obj: Object;
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
 
-// Material kind this pipeline is specialised for (0 diffuse, 1 cooktorrance, 2 paper,
-// 3 dielectric), or 255: read it from the object block. The renderer creates one pipeline
+// Material kind this pipeline is specialised for (a MATERIAL_* code), or 255: read it
+// from the object block. The renderer creates one pipeline
 // per kind in use, so each fragment shader holds only its material's code.
 override SHADE_KIND: u32 = 255u;
-// Largest radiance written to the HDR target (below the f16 maximum of the MSAA target).
-const HDR_MAX: f32 = 65000.0;
 
 // reflect, refract and normalize written out, in the same operation order as shade.rs
 // (the built-ins may be evaluated differently, and glass magnifies any difference).
@@ -133,8 +151,8 @@ fn to_map(w: vec3f) -> vec3f {
 // ---- environment lookups ------------------------------------------------------------
 
 fn sky_texel(x: i32, y: i32) -> vec3f {
-    let w = i32(g.counts2.y);
-    let h = i32(g.counts2.z);
+    let w = i32(g.latlong_width);
+    let h = i32(g.latlong_height);
     let xx = ((x % w) + w) % w;
     let yy = clamp(y, 0, h - 1);
     return textureLoad(sky, vec2i(xx, yy), 0).xyz;
@@ -181,8 +199,8 @@ fn atan2_precise(y: f32, x: f32) -> f32 {
 // clamped in v), rows at v = (j + 0.5)/H (centre) or j/(H − 1) (poles).
 fn env_radiance(world_dir: vec3f) -> vec3f {
     let d = normalize_f(to_map(world_dir));
-    let w = f32(g.counts2.y);
-    let h = f32(g.counts2.z);
+    let w = f32(g.latlong_width);
+    let h = f32(g.latlong_height);
     let theta = atan2_precise(sqrt(d.x * d.x + d.z * d.z), d.y);
     var phi = atan2_precise(d.x, -d.z);
     if phi < 0.0 {
@@ -190,7 +208,7 @@ fn env_radiance(world_dir: vec3f) -> vec3f {
     }
     let x = phi / (2.0 * PI) * w - 0.5;
     var y: f32;
-    if g.counts2.w == 0u {
+    if g.latlong_rows == 0u {
         y = theta / PI * h - 0.5;
     } else {
         y = theta / PI * (h - 1.0);
@@ -222,7 +240,7 @@ fn cube_texel(face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> vec3f
 }
 
 fn cube_bilinear(d: vec3f, level: i32, base: i32) -> vec3f {
-    let n = max(1, i32(g.counts.z) >> u32(level));
+    let n = max(1, i32(g.cube_size) >> u32(level));
     let q = face_st(d);
     let x = q.s * f32(n) - 0.5;
     let y = q.t * f32(n) - 0.5;
@@ -240,7 +258,7 @@ fn cube_bilinear(d: vec3f, level: i32, base: i32) -> vec3f {
 // Prefiltered radiance for roughness r (level k holds r = k/(levels − 1)), trilinear.
 fn prefiltered(world_dir: vec3f, r: f32, base: i32) -> vec3f {
     let d = to_map(world_dir);
-    let last = f32(g.counts.y - 1u);
+    let last = f32(g.specular_levels - 1u);
     let lod = clamp(r * last, 0.0, last);
     let l0 = floor(lod);
     let t = lod - l0;
@@ -253,7 +271,7 @@ fn prefiltered(world_dir: vec3f, r: f32, base: i32) -> vec3f {
 
 // DFG table (A, B, E_ss) at (μ = n·v, r): texel (i, j) holds μ = i/(N−1), r = j/(N−1).
 fn dfg(mu: f32, r: f32, model: u32) -> vec3f {
-    let n = i32(g.counts2.x);
+    let n = i32(g.dfg_size);
     let last = f32(n - 1);
     let x = clamp(mu, 0.0, 1.0) * last;
     let y = clamp(r, 0.0, 1.0) * last;
@@ -346,7 +364,7 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
     var t_dir = refract_f(d, n, 1.0 / ior);
     var q = p;
     var thr = 1.0 - f;
-    for (var k = 0u; k < g.flags.z; k = k + 1u) {
+    for (var k = 0u; k < g.glass_bounces; k = k + 1u) {
         let t = -2.0 * dot(q - c, t_dir);
         q = q + t * t_dir;
         let n_in = (q - c) / radius;
@@ -363,24 +381,24 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
 }
 
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
-// PRT diffuse Σ T_i L_i when obj.kind.w = 1.
+// PRT diffuse Σ T_i L_i when obj.has_prt = 1.
 fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
-    var kind = obj.kind.x;
+    var kind = obj.material;
     if SHADE_KIND != 255u {
         kind = SHADE_KIND;
     }
-    let model = obj.kind.y;
-    if kind == 3u {
-        if obj.kind.z == 1u {
-            return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.params.z);
+    let model = obj.model;
+    if kind == MATERIAL_DIELECTRIC {
+        if obj.shape == SHAPE_SPHERE {
+            return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.ior);
         }
         // Mesh glass (approximation, docs/realtime.md): refraction at the surface, exit
         // through the object's bounding sphere.
         let n = n_in;
         let cos_i = clamp(-dot(d, n), 0.0, 1.0);
-        let f = fresnel_dielectric(cos_i, obj.params.z);
+        let f = fresnel_dielectric(cos_i, obj.ior);
         var color = f * env_radiance(reflect_f(d, n));
-        let t_dir = refract_f(d, n, 1.0 / obj.params.z);
+        let t_dir = refract_f(d, n, 1.0 / obj.ior);
         let c = obj.sphere.xyz;
         let oc = p - c;
         let b = dot(oc, t_dir);
@@ -388,9 +406,9 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
         let t = -b + sqrt(max(b * b - cc, 0.0));
         let q = p + t * t_dir;
         let n_out = normalize_f(q - c);
-        let f2 = fresnel_dielectric(dot(t_dir, n_out), 1.0 / obj.params.z);
+        let f2 = fresnel_dielectric(dot(t_dir, n_out), 1.0 / obj.ior);
         if f2 < 1.0 {
-            color = color + (1.0 - f) * (1.0 - f2) * env_radiance(refract_f(t_dir, -n_out, obj.params.z));
+            color = color + (1.0 - f) * (1.0 - f2) * env_radiance(refract_f(t_dir, -n_out, obj.ior));
         }
         return color;
     }
@@ -399,35 +417,35 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
     let n_v = clamp(dot(n, v), 1e-4, 1.0);
     var kd = vec3f(0.0);
     var ks = 0.0;
-    if kind == 0u {
+    if kind == MATERIAL_DIFFUSE {
         kd = obj.kd.xyz;
-    } else if kind == 1u {
+    } else if kind == MATERIAL_COOK_TORRANCE {
         ks = 1.0;
     } else {
         kd = obj.kd.xyz;
-        ks = obj.params.x;
+        ks = obj.ks;
     }
-    let m = obj.params.y;
+    let m = obj.m;
     let f0 = obj.f0.xyz;
     var color = kd * g.ambient.xyz;
-    if (g.flags.x & 1u) != 0u {
-        if obj.kind.w == 1u {
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        if obj.has_prt == 1u {
             color = color + kd / PI * max(e_prt, vec3f(0.0));
         } else {
-            color = color + kd * max(sh_sum_irr(n, g.counts.x), vec3f(0.0));
+            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
         }
     }
-    if ks > 0.0 && (g.flags.x & 2u) != 0u {
+    if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
         let r = reflect_f(d, n);
-        let pre = prefiltered(r, m, i32(obj.params.w));
+        let pre = prefiltered(r, m, i32(obj.layer_base));
         let ab = dfg(n_v, m, model);
         var spec = pre * (f0 * ab.x + vec3f(ab.y));
-        if (g.flags.x & 8u) != 0u {
+        if (g.flags & FLAG_MULTISCATTER) != 0u {
             spec = spec * (vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0));
         }
         color = color + ks * spec;
     }
-    for (var i = 0u; i < g.counts.w; i = i + 1u) {
+    for (var i = 0u; i < g.light_count; i = i + 1u) {
         let lp = g.lights[i].position.xyz - p;
         let r2 = dot(lp, lp);
         if r2 <= 0.0 {
@@ -463,7 +481,7 @@ fn vs_sky(@builtin(vertex_index) vi: u32) -> SkyOut {
 
 @fragment
 fn fs_sky(in: SkyOut) -> @location(0) vec4f {
-    if (g.flags.x & 4u) == 0u {
+    if (g.flags & FLAG_SKYBOX) == 0u {
         return vec4f(0.0, 0.0, 0.0, 1.0);
     }
     let ray = camera_ray(in.pos.x, in.pos.y);
@@ -482,8 +500,8 @@ struct MeshOut {
 @vertex
 fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(vertex_index) vi: u32) -> MeshOut {
     var e = vec3f(0.0);
-    if obj.kind.w == 1u {
-        let order = g.flags.w;
+    if obj.has_prt == 1u {
+        let order = g.prt_order;
         let nc = (order + 1u) * (order + 1u);
         for (var i = 0u; i < nc; i = i + 1u) {
             e = e + transfer[vi * nc + i] * g.sh_rad[i].xyz;
@@ -579,7 +597,7 @@ fn fs_sphere(in: SphereOut) -> SphereFrag {
     var ray = camera_ray(in.pos.x, in.pos.y);
     var t = hit_sphere(ray);
     var mask = 0xffffffffu;
-    if g.flags.y > 1u {
+    if g.msaa_samples > 1u {
         mask = 0u;
         var first = -1;
         for (var s = 0; s < 4; s = s + 1) {

@@ -1,0 +1,342 @@
+//! The wgpu renderer: one HDR pass (skybox, meshes, ray-cast sphere impostors; 4× MSAA
+//! with an Rgba16Float target, or 1× with Rgba32Float for exact comparisons; Depth32Float),
+//! resolved, then an output pass (exposure, ACES / Khronos PBR Neutral, sRGB by the target
+//! format). Headless rendering reads either image back; the viewer draws the output pass
+//! into its window surface. Shaders: shaders/render.wgsl, shaders/post.wgsl.
+//!
+//! Modules: `pipelines` (shaders, layouts, pipelines), `targets` (render targets per
+//! image size), `uploads` (textures, buffers, bind groups, readback), `passes` (the
+//! frame's two passes).
+
+mod passes;
+mod pipelines;
+mod targets;
+mod uploads;
+
+pub use uploads::read_texture;
+pub(crate) use uploads::upload_rgba32;
+
+use crate::environment::BakedEnvironment;
+use crate::uniforms::{far_plane, globals, object_block, world_sh, Globals, ObjectU, View};
+use crate::{Error, Gpu, Result};
+use glint_core::sh::ShCoeffs;
+use glint_scene::prt::Transfer;
+use glint_scene::scene::{Object, Shape};
+use pipelines::{PipeKind, Pipelines};
+use targets::Targets;
+use uploads::{env_bind_group, object_group, objects_buffer, uniform_buffer, GpuMesh};
+
+/// Largest radiance written to the HDR target (the f16 maximum is 65504).
+pub const HDR_MAX: f32 = 65000.0;
+
+/// Format of the 8-bit offscreen output.
+pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// How an object is drawn.
+enum Draw {
+    Mesh(GpuMesh),
+    /// A ray-cast impostor on the sphere's bounding cube.
+    Sphere,
+}
+
+/// One object on the GPU.
+struct Item {
+    draw: Draw,
+    /// Group 1: the object's block and transfer.
+    group: wgpu::BindGroup,
+    /// The pipeline drawing it (follows the material).
+    pipe: PipeKind,
+    /// Whether a PRT transfer is bound.
+    has_transfer: bool,
+}
+
+/// Where the output pass draws: a view of `format`, the image's top-left corner at
+/// `offset` pixels (the viewer leaves room for its panel).
+pub struct Output<'a> {
+    /// The texture view drawn into.
+    pub view: &'a wgpu::TextureView,
+    /// Its format (sRGB formats encode, linear ones do not).
+    pub format: wgpu::TextureFormat,
+    /// Top-left corner of the image in the view, pixels.
+    pub offset: [u32; 2],
+}
+
+/// A scene on the GPU.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipelines: Pipelines,
+    globals_buf: wgpu::Buffer,
+    objects_buf: wgpu::Buffer,
+    post_buf: wgpu::Buffer,
+    env_group: wgpu::BindGroup,
+    /// Group 1 for the sky (which reads no object data).
+    dummy_group: wgpu::BindGroup,
+    items: Vec<Item>,
+    /// The object blocks as uploaded, one per item.
+    object_blocks: Vec<ObjectU>,
+    /// SH order of the bound transfers (0 without).
+    prt_order: usize,
+    /// Far clipping distance covering every object.
+    far: f32,
+    targets: Option<Targets>,
+    /// Environment data the uniforms are filled from.
+    env: BakedEnvironment,
+    /// World-frame SH for the last rotation, degrees.
+    sh_cache: Option<(f64, ShCoeffs)>,
+    /// The last globals uploaded.
+    pub last_globals: Option<Globals>,
+}
+
+impl Renderer {
+    /// Puts `objects` and `env` on the GPU; `transfers[i]` is the PRT bake of mesh object i
+    /// (its vertex count must match). `msaa` is 1 or 4.
+    pub fn new(
+        gpu: &Gpu,
+        objects: &[Object],
+        camera: &glint_scene::camera::Camera,
+        env: BakedEnvironment,
+        transfers: &[Option<Transfer>],
+        msaa: u32,
+    ) -> Result<Renderer> {
+        if msaa != 1 && msaa != 4 {
+            return Err(Error::Invalid(format!("MSAA must be 1 or 4, not {msaa}")));
+        }
+        let device = gpu.device.clone();
+        let queue = gpu.queue.clone();
+        let hdr_format = if msaa == 1 {
+            wgpu::TextureFormat::Rgba32Float
+        } else {
+            wgpu::TextureFormat::Rgba16Float
+        };
+        let pipelines = Pipelines::new(&device, msaa, hdr_format);
+        let globals_buf = uniform_buffer(&device, "globals", size_of::<Globals>() as u64);
+        let post_buf = uniform_buffer(&device, "post", 16);
+        let env_group = env_bind_group(&device, &queue, &pipelines.env_layout, &globals_buf, &env);
+        let objects_buf = objects_buffer(&device, objects.len());
+        let dummy_group = object_group(&device, &pipelines.object_layout, &objects_buf, 0, None);
+        let mut r = Renderer {
+            device,
+            queue,
+            pipelines,
+            globals_buf,
+            objects_buf,
+            post_buf,
+            env_group,
+            dummy_group,
+            items: vec![],
+            object_blocks: vec![],
+            prt_order: 0,
+            far: far_plane(objects, camera),
+            targets: None,
+            env,
+            sh_cache: None,
+            last_globals: None,
+        };
+        r.set_objects(objects, transfers)?;
+        Ok(r)
+    }
+
+    /// Replaces the objects (and their transfers).
+    pub fn set_objects(
+        &mut self,
+        objects: &[Object],
+        transfers: &[Option<Transfer>],
+    ) -> Result<()> {
+        self.prt_order = transfer_order(objects, transfers)?;
+        let device = &self.device;
+        if self.objects_buf.size() < objects_buffer_size(objects.len()) {
+            self.objects_buf = objects_buffer(device, objects.len());
+        }
+        self.items.clear();
+        self.object_blocks.clear();
+        for (i, o) in objects.iter().enumerate() {
+            let tr = transfers.get(i).and_then(|t| t.as_ref());
+            self.object_blocks
+                .push(object_block(o, &self.env, tr.is_some()));
+            let group = object_group(
+                device,
+                &self.pipelines.object_layout,
+                &self.objects_buf,
+                i,
+                tr,
+            );
+            let draw = match &o.shape {
+                Shape::Sphere(_) => Draw::Sphere,
+                Shape::Mesh { mesh, .. } => Draw::Mesh(GpuMesh::upload(device, mesh)),
+            };
+            let pipe = PipeKind::of(o);
+            self.pipelines.ensure(pipe);
+            self.items.push(Item {
+                draw,
+                group,
+                pipe,
+                has_transfer: tr.is_some(),
+            });
+        }
+        self.write_objects();
+        Ok(())
+    }
+
+    /// Updates the materials of the objects (same shapes, same order).
+    pub fn set_materials(&mut self, objects: &[Object]) {
+        for ((item, block), o) in self
+            .items
+            .iter_mut()
+            .zip(self.object_blocks.iter_mut())
+            .zip(objects)
+        {
+            item.pipe = PipeKind::of(o);
+            self.pipelines.ensure(item.pipe);
+            *block = object_block(o, &self.env, block.has_prt == 1);
+        }
+        self.write_objects();
+    }
+
+    /// Sets each object's `has_prt` flag to `prt` where a transfer is bound.
+    fn sync_prt(&mut self, prt: bool) {
+        let mut changed = false;
+        for (b, item) in self.object_blocks.iter_mut().zip(&self.items) {
+            let want = (prt && item.has_transfer) as u32;
+            if b.has_prt != want {
+                b.has_prt = want;
+                changed = true;
+            }
+        }
+        if changed {
+            self.write_objects();
+        }
+    }
+
+    fn write_objects(&self) {
+        if !self.object_blocks.is_empty() {
+            self.queue.write_buffer(
+                &self.objects_buf,
+                0,
+                bytemuck::cast_slice(&self.object_blocks),
+            );
+        }
+    }
+
+    /// The object blocks as uploaded (for the CPU port).
+    pub fn object_blocks(&self) -> &[ObjectU] {
+        &self.object_blocks
+    }
+
+    /// The environment in use.
+    pub fn environment(&self) -> &BakedEnvironment {
+        &self.env
+    }
+
+    fn ensure_targets(&mut self, width: u32, height: u32) {
+        if self
+            .targets
+            .as_ref()
+            .is_some_and(|t| t.width == width && t.height == height)
+        {
+            return;
+        }
+        self.targets = Some(Targets::new(
+            &self.device,
+            width,
+            height,
+            self.pipelines.msaa,
+            self.pipelines.hdr_format,
+            &self.pipelines.post_layout,
+            &self.post_buf,
+        ));
+    }
+
+    /// The uniforms for `view` (SH rotated on the CPU, cached per rotation).
+    pub fn globals_for(&mut self, view: &View) -> Globals {
+        let deg = view.env_rotation_deg;
+        if self.sh_cache.as_ref().is_none_or(|(d, _)| *d != deg) {
+            self.sh_cache = Some((deg, world_sh(&self.env, deg)));
+        }
+        let sh = &self.sh_cache.as_ref().expect("cached above").1;
+        let mut g = globals(view, &self.env, sh, self.prt_order, self.far);
+        g.msaa_samples = self.pipelines.msaa;
+        g
+    }
+
+    /// Renders one frame offscreen and waits for the GPU to finish it.
+    pub fn render(&mut self, gpu: &Gpu, view: &View) {
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        self.encode(&mut enc, view, None);
+        gpu.queue.submit([enc.finish()]);
+        gpu.wait();
+    }
+
+    /// Renders `view` and reads back the linear HDR image (before exposure and tone
+    /// mapping), row-major RGB.
+    pub fn render_linear(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<[f32; 3]>> {
+        self.render(gpu, view);
+        let t = self.targets.as_ref().expect("targets made by render");
+        Ok(
+            if self.pipelines.hdr_format == wgpu::TextureFormat::Rgba32Float {
+                let bytes = read_texture(gpu, &t.hdr, 16)?;
+                bytemuck::pod_collect_to_vec::<u8, f32>(&bytes)
+                    .chunks_exact(4)
+                    .map(|p| [p[0], p[1], p[2]])
+                    .collect()
+            } else {
+                let bytes = read_texture(gpu, &t.hdr, 8)?;
+                bytemuck::pod_collect_to_vec::<u8, u16>(&bytes)
+                    .chunks_exact(4)
+                    .map(|p| [0, 1, 2].map(|c| half::f16::from_bits(p[c]).to_f32()))
+                    .collect()
+            },
+        )
+    }
+
+    /// Renders `view` and reads back the tone-mapped 8-bit sRGB image, row-major RGB.
+    pub fn render_srgb8(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<u8>> {
+        self.render(gpu, view);
+        let t = self.targets.as_ref().expect("targets made by render");
+        let bytes = read_texture(gpu, &t.ldr, 4)?;
+        Ok(bytes
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect())
+    }
+}
+
+fn objects_buffer_size(count: usize) -> u64 {
+    uploads::OBJECT_BLOCK_BYTES * count.max(1) as u64
+}
+
+/// The common SH order of the bound transfers (0 without any); checks each transfer's
+/// vertex count against its mesh.
+fn transfer_order(objects: &[Object], transfers: &[Option<Transfer>]) -> Result<usize> {
+    let mut order = None;
+    for (i, t) in transfers.iter().enumerate() {
+        let Some(t) = t else { continue };
+        if let Some(Object {
+            shape: Shape::Mesh { mesh, .. },
+            ..
+        }) = objects.get(i)
+        {
+            if t.vertices != mesh.positions.len() {
+                return Err(Error::Invalid(format!(
+                    "PRT transfer has {} vertices, the mesh {}",
+                    t.vertices,
+                    mesh.positions.len()
+                )));
+            }
+        }
+        if order.is_some_and(|o| o != t.order) {
+            return Err(Error::Invalid("PRT transfers of different orders".into()));
+        }
+        order = Some(t.order);
+    }
+    let order = order.unwrap_or(0);
+    if order > crate::uniforms::MAX_SH_ORDER {
+        return Err(Error::Invalid(format!(
+            "PRT order {order} above {}",
+            crate::uniforms::MAX_SH_ORDER
+        )));
+    }
+    Ok(order)
+}

@@ -1,0 +1,135 @@
+//! The two passes of a frame: the HDR pass (sky, then every object with its pipeline and
+//! bind group; resolved when multisampled) and the output pass (exposure, tone mapping,
+//! sRGB by the target format) into the caller's view or the offscreen sRGB target.
+
+use super::uploads::GpuMesh;
+use super::{Draw, Output, Renderer, LDR_FORMAT};
+use crate::uniforms::View;
+
+impl Renderer {
+    /// Records the HDR pass and the output pass into `encoder`; the output goes to
+    /// `output` or, when None, to the offscreen sRGB target.
+    pub fn encode(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &View,
+        output: Option<Output<'_>>,
+    ) {
+        let (w, h) = (view.camera.width as u32, view.camera.height as u32);
+        self.ensure_targets(w, h);
+        self.sync_prt(view.prt);
+        let g = self.globals_for(view);
+        self.queue
+            .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&g));
+        self.last_globals = Some(g);
+        self.hdr_pass(encoder);
+        let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
+        self.queue.write_buffer(
+            &self.post_buf,
+            0,
+            bytemuck::cast_slice(&[g.exposure, g.tonemap, offset[0] as f32, offset[1] as f32]),
+        );
+        self.output_pass(encoder, output, [w, h]);
+    }
+
+    fn hdr_pass(&self, encoder: &mut wgpu::CommandEncoder) {
+        let t = self.targets.as_ref().expect("targets made by encode");
+        let hdr_view = t.hdr.create_view(&Default::default());
+        let msaa_view = t
+            .msaa_color
+            .as_ref()
+            .map(|m| m.create_view(&Default::default()));
+        let depth_view = t.depth.create_view(&Default::default());
+        let (view_tex, resolve) = match &msaa_view {
+            Some(m) => (m, Some(&hdr_view)),
+            None => (&hdr_view, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("hdr"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: view_tex,
+                depth_slice: None,
+                resolve_target: resolve,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.env_group, &[]);
+        pass.set_pipeline(self.pipelines.scene(super::PipeKind::Sky));
+        pass.set_bind_group(1, &self.dummy_group, &[]);
+        pass.draw(0..3, 0..1);
+        for item in &self.items {
+            pass.set_bind_group(1, &item.group, &[]);
+            pass.set_pipeline(self.pipelines.scene(item.pipe));
+            match &item.draw {
+                Draw::Mesh(GpuMesh {
+                    vertices,
+                    indices,
+                    count,
+                }) => {
+                    pass.set_vertex_buffer(0, vertices.slice(..));
+                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..*count, 0, 0..1);
+                }
+                // The 12 triangles of the bounding cube (render.wgsl vs_sphere).
+                Draw::Sphere => pass.draw(0..36, 0..1),
+            }
+        }
+    }
+
+    fn output_pass(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        output: Option<Output<'_>>,
+        [w, h]: [u32; 2],
+    ) {
+        let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
+        let t = self.targets.as_ref().expect("targets made by encode");
+        let (out_view, format) = match output {
+            Some(o) => (o.view.clone(), o.format),
+            None => (t.ldr.create_view(&Default::default()), LDR_FORMAT),
+        };
+        self.pipelines.post(format);
+        let t = self.targets.as_ref().expect("targets made by encode");
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("post"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &out_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(self.pipelines.post(format));
+        pass.set_bind_group(0, &t.post_group, &[]);
+        pass.set_viewport(
+            offset[0] as f32,
+            offset[1] as f32,
+            w as f32,
+            h as f32,
+            0.0,
+            1.0,
+        );
+        pass.draw(0..3, 0..1);
+    }
+}
