@@ -1,0 +1,209 @@
+//! The viewer's egui panel: adapter and frame time, scene and map choice, view settings,
+//! lights and the selected object's material.
+
+use super::loader::with_env;
+use super::Running;
+use crate::cli::render::SceneArgs;
+use glint_core::brdf::microfacet::Distribution;
+use glint_core::brdf::Material;
+use glint_gpu::Tonemap;
+use std::path::PathBuf;
+
+/// Metal presets (F0, linear sRGB; Hoffman, "Physics and math of shading", 2013).
+const METALS: [(&str, [f64; 3]); 6] = [
+    ("silver", [0.95, 0.93, 0.88]),
+    ("gold", [1.0, 0.78, 0.34]),
+    ("copper", [0.95, 0.64, 0.54]),
+    ("aluminium", [0.91, 0.92, 0.92]),
+    ("iron", [0.56, 0.57, 0.58]),
+    ("dielectric 4%", [0.04, 0.04, 0.04]),
+];
+
+impl Running {
+    /// Lays out the panel; returns (materials changed, scene to load).
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui) -> (bool, Option<SceneArgs>) {
+        let mut materials_changed = false;
+        let mut reload = None;
+        let ms: f64 = if self.frame_ms.is_empty() {
+            0.0
+        } else {
+            self.frame_ms.iter().sum::<f64>() / self.frame_ms.len() as f64
+        };
+        let panel = egui::Panel::left("glint")
+            .default_size(260.0)
+            .show(ui, |ui| {
+                ui.heading("glint");
+                let (adapter, backend) = self.gpu.describe();
+                ui.label(format!("{adapter} ({backend})"));
+                ui.label(format!(
+                    "{ms:.2} ms/frame  {:.1} FPS",
+                    if ms > 0.0 { 1000.0 / ms } else { 0.0 }
+                ));
+                if let Some((_, label)) = &self.pending {
+                    ui.horizontal(|ui| {
+                        ui.spinner();
+                        ui.label(format!("baking: {label}"));
+                    });
+                }
+                ui.label(&self.message);
+                ui.separator();
+                ui.label("Scene");
+                let mut scene = self.args.scene.clone();
+                egui::ComboBox::from_id_salt("scene")
+                    .selected_text(&scene)
+                    .show_ui(ui, |ui| {
+                        for s in glint_scene::builtin::BUILTIN_SCENES {
+                            ui.selectable_value(&mut scene, s.to_string(), s);
+                        }
+                    });
+                if scene != self.args.scene && self.pending.is_none() {
+                    let mut a = self.args.clone();
+                    a.scene = scene.clone();
+                    a.cases = None;
+                    a.case = None;
+                    reload = Some(a);
+                }
+                ui.label("Environment map");
+                let current = PathBuf::from(self.env_text.trim());
+                let mut pick = None;
+                egui::ComboBox::from_id_salt("maps")
+                    .selected_text(
+                        current
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_default(),
+                    )
+                    .show_ui(ui, |ui| {
+                        for m in &self.maps {
+                            let name = m.file_name().unwrap_or_default().to_string_lossy();
+                            if ui.selectable_label(*m == current, name).clicked() {
+                                pick = Some(m.clone());
+                            }
+                        }
+                    });
+                if let Some(m) = pick {
+                    self.env_text = m.display().to_string();
+                    if self.pending.is_none() {
+                        reload = Some(with_env(self.args.clone(), m));
+                    }
+                }
+                ui.horizontal(|ui| {
+                    ui.text_edit_singleline(&mut self.env_text);
+                    if ui.button("load").clicked() && self.pending.is_none() {
+                        let m = PathBuf::from(self.env_text.trim());
+                        reload = Some(with_env(self.args.clone(), m));
+                    }
+                });
+                ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
+                ui.separator();
+                let v = &mut self.prepared.view;
+                ui.add(
+                    egui::Slider::new(&mut v.env_rotation_deg, -180.0..=180.0)
+                        .text("env rotation °"),
+                );
+                ui.add(egui::Slider::new(&mut v.exposure_ev, -6.0..=6.0).text("exposure EV"));
+                egui::ComboBox::from_id_salt("tonemap")
+                    .selected_text(v.tonemap.name())
+                    .show_ui(ui, |ui| {
+                        for t in [Tonemap::Aces, Tonemap::Neutral, Tonemap::None] {
+                            ui.selectable_value(&mut v.tonemap, t, t.name());
+                        }
+                    });
+                ui.checkbox(&mut v.diffuse, "diffuse");
+                ui.checkbox(&mut v.specular, "specular");
+                ui.checkbox(&mut v.skybox, "skybox");
+                ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
+                ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
+                v.ambient = [v.ambient[0]; 3];
+                // The paper's point light: on a sphere around the orbit target.
+                let l = &mut self.light;
+                ui.checkbox(&mut l.on, "point light (1/r²)");
+                if l.on {
+                    ui.add(egui::Slider::new(&mut l.intensity, 0.0..=200.0).text("I (W/sr)"));
+                    ui.add(egui::Slider::new(&mut l.azimuth, -180.0..=180.0).text("azimuth °"));
+                    ui.add(egui::Slider::new(&mut l.elevation, -10.0..=89.0).text("elevation °"));
+                    ui.add(egui::Slider::new(&mut l.distance, 0.5..=20.0).text("distance"));
+                }
+                let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
+                ui.add_enabled_ui(has_prt, |ui| {
+                    ui.checkbox(&mut v.prt, "PRT shadows (else SH)")
+                });
+                if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
+                    let mut a = self.args.clone();
+                    a.prt = true;
+                    reload = Some(a);
+                }
+                ui.separator();
+                let n = self.prepared.scene.objects.len();
+                if n > 0 {
+                    ui.add(egui::Slider::new(&mut self.selected, 0..=n - 1).text("object"));
+                    let m = &mut self.prepared.scene.objects[self.selected.min(n - 1)].material;
+                    materials_changed |= material_ui(ui, m);
+                }
+            });
+        let ppp = ui.ctx().pixels_per_point();
+        self.panel_px = (panel.response.rect.right() * ppp).round().max(0.0) as u32;
+        (materials_changed, reload)
+    }
+}
+
+/// Material controls; true when something changed.
+fn material_ui(ui: &mut egui::Ui, m: &mut Material) -> bool {
+    let before = m.clone();
+    let color = |ui: &mut egui::Ui, label: &str, c: &mut [f64; 3]| {
+        let mut f = [c[0] as f32, c[1] as f32, c[2] as f32];
+        ui.horizontal(|ui| {
+            ui.color_edit_button_rgb(&mut f);
+            ui.label(label);
+        });
+        *c = [f[0] as f64, f[1] as f64, f[2] as f64];
+    };
+    let model_ui = |ui: &mut egui::Ui, model: &mut Distribution| {
+        ui.horizontal(|ui| {
+            ui.radio_value(model, Distribution::Beckmann, "Beckmann");
+            ui.radio_value(model, Distribution::Ggx, "GGX");
+        });
+    };
+    let presets = |ui: &mut egui::Ui, f0: &mut [f64; 3]| {
+        ui.horizontal_wrapped(|ui| {
+            for (name, v) in METALS {
+                if ui.small_button(name).clicked() {
+                    *f0 = v;
+                }
+            }
+        });
+    };
+    match m {
+        Material::Diffuse { albedo } => {
+            ui.label("diffuse");
+            color(ui, "albedo", albedo);
+        }
+        Material::CookTorrance { m: r, f0, model } => {
+            ui.label("Cook–Torrance metal");
+            color(ui, "F0", f0);
+            presets(ui, f0);
+            ui.add(egui::Slider::new(r, 0.02..=1.0).text("m"));
+            model_ui(ui, model);
+        }
+        Material::Paper {
+            kd,
+            ks,
+            m: r,
+            f0,
+            model,
+        } => {
+            ui.label("paper (ambient + Lambert + Cook–Torrance)");
+            color(ui, "kd", kd);
+            ui.add(egui::Slider::new(ks, 0.0..=1.0).text("ks"));
+            color(ui, "F0", f0);
+            presets(ui, f0);
+            ui.add(egui::Slider::new(r, 0.02..=1.0).text("m"));
+            model_ui(ui, model);
+        }
+        Material::Dielectric { ior } => {
+            ui.label("glass");
+            ui.add(egui::Slider::new(ior, 1.01..=2.5).text("IOR"));
+        }
+    }
+    *m != before
+}
