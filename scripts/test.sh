@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command: installs what the test suite needs on a fresh Debian 12 machine
-# (scripts/packages.sh), then checks formatting and lints, runs every test (doctests
+# (scripts/packages.sh), then checks formatting, lints and API docs, runs every test (doctests
 # included), runs the examples, and checks that a headless build links no window crate.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +12,9 @@ if cargo fmt --version >/dev/null 2>&1 && cargo clippy --version >/dev/null 2>&1
 else
   echo "skipping fmt and clippy: rustup components rustfmt/clippy are not installed" >&2
 fi
+# Every public item is documented (missing_docs in every library crate) and the docs'
+# links resolve.
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
 # Tests that read ../shared, or need a GPU adapter or xvfb-run, skip with a message when
 # those are absent, except under CI=true, where they fail.

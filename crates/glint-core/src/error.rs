@@ -11,23 +11,39 @@ pub enum Error {
     /// The operating system refused a read or a write.
     #[error("{path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The file is not a valid image of the format it claims to be.
     #[error("{path}: {msg}")]
-    Decode { path: PathBuf, msg: String },
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, in words.
+        msg: String,
+    },
     /// The file declares dimensions beyond the documented limits.
     #[error("{path}: image of {width}x{height} exceeds the limit ({limit})")]
     TooLarge {
+        /// The file.
         path: PathBuf,
+        /// Width it declares.
         width: u64,
+        /// Height it declares.
         height: u64,
+        /// The limit it exceeds, in words.
         limit: String,
     },
     /// The image does not fit the requested or any auto-detected layout.
     #[error("{path}: {msg}")]
-    Layout { path: PathBuf, msg: String },
+    Layout {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, in words.
+        msg: String,
+    },
     /// An argument is out of its valid range.
     #[error("{0}")]
     Invalid(String),

@@ -3,8 +3,11 @@
 /// Linear RGB radiance in the file's units, row-major, row 0 = top row of the file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RgbImage {
+    /// Width, pixels.
     pub width: usize,
+    /// Height, pixels.
     pub height: usize,
+    /// Row-major linear RGB, top row first.
     pub pixels: Vec<[f32; 3]>,
 }
 

@@ -6,7 +6,7 @@
 //!
 //! Data flow: [`decode`] (file → linear [`RgbImage`]) → [`envmap`] (layout: texel ↔
 //! direction, exact solid angles, lookup) → [`sh`] (projection, irradiance, rotation,
-//! windowing) → [`reference`] (brute-force integrals that check the fast path) and
+//! windowing) → [`mod@reference`] (brute-force integrals that check the fast path) and
 //! [`encode`] (atomic writers); [`ibl`] bakes the whole bundle (`ibl::bundle`).
 //!
 //! # Quickstart
@@ -29,6 +29,8 @@
 //! assert_eq!(bundle.specular.levels.len(), 5); // 16², 8², 4², 2², 1²
 //! # Ok::<(), glint_core::Error>(())
 //! ```
+
+#![warn(missing_docs)]
 
 pub mod brdf;
 pub mod decode;

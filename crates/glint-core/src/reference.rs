@@ -27,11 +27,17 @@ pub fn luminance(c: [f64; 3]) -> f64 {
 /// Every texel with non-zero solid angle as (direction, radiance·ΔΩ), in structure-of-
 /// arrays form for a vectorisable inner loop.
 pub struct TexelSoa {
+    /// Direction x of each texel.
     pub x: Vec<f64>,
+    /// Direction y.
     pub y: Vec<f64>,
+    /// Direction z.
     pub z: Vec<f64>,
+    /// Red radiance × ΔΩ.
     pub r: Vec<f64>,
+    /// Green radiance × ΔΩ.
     pub g: Vec<f64>,
+    /// Blue radiance × ΔΩ.
     pub b: Vec<f64>,
     /// ΔΩ_i.
     pub omega: Vec<f64>,
@@ -357,8 +363,11 @@ pub fn relative_errors_luminance(
 /// Relative error of SH irradiance against brute force over a set of normals.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ErrorReport {
+    /// Normals tested.
     pub normals: usize,
+    /// Mean relative error (luminance).
     pub mean_rel_error: f64,
+    /// Largest relative error.
     pub max_rel_error: f64,
 }
 

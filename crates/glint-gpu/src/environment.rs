@@ -44,6 +44,7 @@ impl Default for EnvOptions {
 pub struct BakedEnvironment {
     /// The lat-long map (map frame) and its row placement.
     pub latlong: RgbImage,
+    /// Row placement of `latlong` (docs/conventions.md).
     pub rows: LatLongRows,
     /// SH radiance coefficients in the map frame.
     pub sh: ShCoeffs,

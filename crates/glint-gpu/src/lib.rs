@@ -32,6 +32,8 @@
 //! # Ok::<(), glint_gpu::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod bake;
 pub mod context;
 pub mod environment;

@@ -16,12 +16,15 @@ use std::f32::consts::PI;
 pub struct Textures {
     /// Lat-long map, row-major RGB.
     pub sky: Vec<[f32; 3]>,
+    /// Lat-long width, texels.
     pub sky_w: usize,
+    /// Lat-long height, texels.
     pub sky_h: usize,
-    /// cube[level][layer] = face texels (6 layers per model).
+    /// `cube[level][layer]` = face texels (6 layers per model).
     pub cube: Vec<Vec<Vec<[f32; 3]>>>,
-    /// dfg[model] = N×N texels (A, B, E_ss).
+    /// `dfg[model]` = N×N texels (A, B, E_ss).
     pub dfg: [Vec<[f32; 3]>; 2],
+    /// Edge of each DFG table, texels.
     pub dfg_size: usize,
 }
 
@@ -91,13 +94,17 @@ fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
 /// A camera ray.
 #[derive(Clone, Copy)]
 pub struct Ray {
+    /// Origin.
     pub o: Vec3,
+    /// Direction (unit for perspective rays).
     pub d: Vec3,
 }
 
 /// The shading context: uniforms and textures.
 pub struct Shader<'a> {
+    /// The uniforms.
     pub g: &'a Globals,
+    /// The textures.
     pub tex: &'a Textures,
 }
 

@@ -22,11 +22,17 @@ const NC: usize = (MAX_SH_ORDER + 1) * (MAX_SH_ORDER + 1);
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct CameraU {
+    /// Camera position (xyz), world units.
     pub origin: [f32; 4],
+    /// View direction (xyz, unit).
     pub forward: [f32; 4],
+    /// Right vector (xyz, unit).
     pub right: [f32; 4],
+    /// Up vector (xyz, unit).
     pub up: [f32; 4],
+    /// x: 0 orthographic / 1 perspective, y: half width or tan(fov/2), z: width, w: height (px).
     pub params: [f32; 4],
+    /// x: near, y: far clipping distance.
     pub clip: [f32; 4],
 }
 
@@ -34,7 +40,9 @@ pub struct CameraU {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct LightU {
+    /// Position (xyz), world units.
     pub position: [f32; 4],
+    /// Radiant intensity (rgb), W/sr.
     pub intensity: [f32; 4],
 }
 
@@ -179,15 +187,21 @@ pub fn wgsl_constants() -> String {
 /// Run-time view settings (what the viewer's panel changes).
 #[derive(Clone, Debug)]
 pub struct View {
+    /// The camera.
     pub camera: Camera,
     /// Environment rotation about +Y (world = R_y · map), degrees.
     pub env_rotation_deg: f64,
     /// Exposure in stops (scale 2^EV) of both outputs.
     pub exposure_ev: f32,
+    /// Tone mapper of the 8-bit output.
     pub tonemap: Tonemap,
+    /// The diffuse (SH or PRT) term.
     pub diffuse: bool,
+    /// The specular term.
     pub specular: bool,
+    /// The environment as background.
     pub skybox: bool,
+    /// The multiple-scattering compensation of the specular term.
     pub multiscatter: bool,
     /// Use PRT transfer where an object has it (else SH irradiance).
     pub prt: bool,
@@ -195,6 +209,7 @@ pub struct View {
     pub glass_bounces: u32,
     /// Ambient radiance I_a of the paper's ambient term.
     pub ambient: [f32; 3],
+    /// Point lights (at most MAX_LIGHTS are used).
     pub lights: Vec<PointLight>,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,

@@ -1,8 +1,8 @@
 //! The Newell teapot from its 32 bicubic Bezier patches (the 1991 teaset data, public
 //! domain, embedded from data/teapot_newell_teaset.txt).
 //!
-//! Patch p with control points P[i][j] (index 4i + j of its 16) is evaluated as
-//! S(u, v) = Σ B_i(u) B_j(v) P[i][j] on a uniform (N+1)² grid, each quad split along its
+//! Patch p with control points `P[i][j]` (index 4i + j of its 16) is evaluated as
+//! S(u, v) = Σ B_i(u) B_j(v) `P[i][j]` on a uniform (N+1)² grid, each quad split along its
 //! (i, j)–(i+1, j+1) diagonal. The data's patches face inward, so every triangle is
 //! flipped; z-up is turned into +Y up by (x, y, z) → (x, z, −y); vertices closer than
 //! 1e-5 (source units) are welded so the seams between patches are shared; triangles of

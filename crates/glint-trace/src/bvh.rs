@@ -11,17 +11,24 @@ use rayon::prelude::*;
 /// (0, t_max) a hit must lie in.
 #[derive(Clone, Copy, Debug)]
 pub struct Ray {
+    /// Origin.
     pub origin: Vec3A,
+    /// Direction (need not be unit; t is in its units).
     pub dir: Vec3A,
+    /// Largest t considered.
     pub t_max: f32,
 }
 
 /// A triangle hit: distance, triangle index, barycentrics (b1, b2) of corners 1 and 2.
 #[derive(Clone, Copy, Debug)]
 pub struct TriHit {
+    /// Distance along the ray, in units of its direction.
     pub t: f32,
+    /// Triangle index.
     pub tri: u32,
+    /// Barycentric of corner 1.
     pub b1: f32,
+    /// Barycentric of corner 2.
     pub b2: f32,
 }
 

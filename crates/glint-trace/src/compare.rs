@@ -18,13 +18,21 @@ use serde::Serialize;
 /// The statistics of a comparison.
 #[derive(Clone, Debug, Serialize)]
 pub struct Stats {
+    /// Pixels compared.
     pub pixels: usize,
+    /// Relative bias of the mean luminance (test − reference) / reference.
     pub bias: f64,
+    /// Mean per-pixel relative error of luminance.
     pub mean_rel_err: f64,
+    /// 95th percentile of the per-pixel relative error.
     pub p95_rel_err: f64,
+    /// Root-mean-square error of luminance.
     pub rmse: f64,
+    /// Peak signal-to-noise ratio, dB.
     pub psnr: f64,
+    /// Mean of (test − reference) / standard error, where the standard error is known.
     pub z_mean: Option<f64>,
+    /// Standard deviation of that z-score.
     pub z_std: Option<f64>,
 }
 

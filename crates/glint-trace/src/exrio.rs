@@ -9,8 +9,11 @@ use std::path::Path;
 
 /// Named channels of one image.
 pub struct Channels {
+    /// Width, pixels.
     pub width: usize,
+    /// Height, pixels.
     pub height: usize,
+    /// Channels by name, row-major.
     pub data: HashMap<String, Vec<f32>>,
 }
 

@@ -27,8 +27,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// Render settings.
 #[derive(Clone, Copy, Debug)]
 pub struct Settings {
+    /// Samples per pixel.
     pub spp: u32,
+    /// Path length limit (1: camera ray and emission only, 2: direct lighting).
     pub max_depth: u32,
+    /// Seed of the per-pixel random streams.
     pub seed: u64,
     /// Independent passes for the standard error (spp is split evenly; at least 2).
     pub passes: u32,
@@ -37,11 +40,17 @@ pub struct Settings {
 /// A rendered image: mean radiance, its standard error, and the first-hit shading normal
 /// (box-filtered; zero where every sample escaped).
 pub struct Rendered {
+    /// Width, pixels.
     pub width: usize,
+    /// Height, pixels.
     pub height: usize,
+    /// Mean radiance per pixel, row-major.
     pub rgb: Vec<[f32; 3]>,
+    /// Standard error of the mean per pixel.
     pub se: Vec<[f32; 3]>,
+    /// First-hit shading normal per pixel.
     pub normal: Vec<[f32; 3]>,
+    /// Samples taken in total.
     pub samples: u64,
 }
 

@@ -22,6 +22,8 @@
 //! # Ok::<(), glint_trace::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod bvh;
 pub mod compare;
 pub mod envlight;

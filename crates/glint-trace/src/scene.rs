@@ -21,16 +21,21 @@ pub struct TraceScene<'a> {
 /// A surface hit.
 #[derive(Clone, Copy, Debug)]
 pub struct Hit {
+    /// Distance along the ray.
     pub t: f64,
+    /// Hit point, world.
     pub p: DVec3,
     /// Geometric normal, unit, outward.
     pub n_geo: DVec3,
     /// Shading normal, unit (interpolated for meshes).
     pub n_shade: DVec3,
+    /// Index of the object hit.
     pub object: usize,
     /// Triangle and barycentrics (b1, b2) of corners 1 and 2, for mesh hits.
     pub tri: u32,
+    /// Barycentric of corner 1.
     pub b1: f32,
+    /// Barycentric of corner 2.
     pub b2: f32,
 }
 

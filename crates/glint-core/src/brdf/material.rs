@@ -20,22 +20,36 @@ use std::f64::consts::FRAC_1_PI;
 /// A surface material.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Material {
+    /// Lambertian.
     Diffuse {
+        /// Diffuse albedo (linear RGB, 0..1).
         albedo: [f64; 3],
     },
+    /// Cook–Torrance metal (no diffuse part).
     CookTorrance {
+        /// Roughness: Beckmann m or GGX α.
         m: f64,
+        /// Fresnel reflectance at normal incidence (Schlick), linear RGB.
         f0: [f64; 3],
+        /// Microfacet distribution.
         model: Distribution,
     },
+    /// The paper's mix: ambient + Lambert k_d + k_s Cook–Torrance.
     Paper {
+        /// Diffuse albedo k_d (linear RGB).
         kd: [f64; 3],
+        /// Specular weight k_s.
         ks: f64,
+        /// Roughness: Beckmann m or GGX α.
         m: f64,
+        /// Fresnel reflectance at normal incidence, linear RGB.
         f0: [f64; 3],
+        /// Microfacet distribution.
         model: Distribution,
     },
+    /// Smooth dielectric (glass): Fresnel reflection and refraction.
     Dielectric {
+        /// Index of refraction (inside / outside).
         ior: f64,
     },
 }

@@ -19,12 +19,14 @@ pub enum Distribution {
 }
 
 impl Distribution {
+    /// The name `parse` accepts (`beckmann`, `ggx`).
     pub fn name(self) -> &'static str {
         match self {
             Distribution::Beckmann => "beckmann",
             Distribution::Ggx => "ggx",
         }
     }
+    /// Parses `beckmann` or `ggx`.
     pub fn parse(s: &str) -> Option<Self> {
         match s {
             "beckmann" => Some(Distribution::Beckmann),

@@ -19,8 +19,11 @@ use glam::DVec3;
 /// An orthonormal frame (t, b, n) around unit normal `n` (Duff et al. 2017, branchless).
 #[derive(Clone, Copy, Debug)]
 pub struct Frame {
+    /// Tangent (unit).
     pub t: DVec3,
+    /// Bitangent (unit).
     pub b: DVec3,
+    /// Normal (unit); (t, b, n) is right-handed.
     pub n: DVec3,
 }
 

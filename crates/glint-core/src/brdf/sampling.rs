@@ -8,7 +8,9 @@ use std::f64::consts::PI;
 /// A sampled direction and its pdf with respect to solid angle.
 #[derive(Clone, Copy, Debug)]
 pub struct Sample {
+    /// Sampled direction (unit, world frame).
     pub dir: DVec3,
+    /// Its probability density, per steradian.
     pub pdf: f64,
 }
 

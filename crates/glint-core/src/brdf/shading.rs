@@ -18,7 +18,9 @@ use glam::DVec3;
 /// A point light: position (world units) and radiant intensity per channel (W/sr).
 #[derive(Clone, Copy, Debug)]
 pub struct PointLight {
+    /// Position, world units.
     pub position: DVec3,
+    /// Radiant intensity I, W/sr per channel (radiance scale of the map); irradiance I cosθ / r².
     pub intensity: [f64; 3],
 }
 

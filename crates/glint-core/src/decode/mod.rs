@@ -22,6 +22,7 @@ pub const MAX_TEXELS: u64 = 1 << 27;
 /// A decoded image and how many of its texels were invalid (replaced by 0).
 #[derive(Clone, Debug)]
 pub struct Decoded {
+    /// The decoded texels (linear RGB).
     pub image: RgbImage,
     /// Texels with a NaN, infinite or negative channel, set to 0.
     pub invalid_texels: usize,
@@ -49,10 +50,15 @@ pub(crate) fn check_size(path: &Path, width: u64, height: u64) -> Result<()> {
 /// Image file formats glint reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// Radiance RGBE (.hdr).
     Hdr,
+    /// OpenEXR (.exr).
     Exr,
+    /// Portable float map (.pfm).
     Pfm,
+    /// PNG (sRGB, decoded to linear).
     Png,
+    /// JPEG (sRGB, decoded to linear).
     Jpeg,
 }
 

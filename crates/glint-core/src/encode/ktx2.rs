@@ -126,8 +126,9 @@ pub fn unpack_rgb9e5(v: u32) -> [f32; 3] {
 
 /// A texture to write: `levels[k][face]`, each face square or 2D of the level's size.
 pub struct Ktx2Texture<'a> {
+    /// Texel format of every level.
     pub format: TexelFormat,
-    /// levels[k][face]; 1 face for 2D, 6 for cube maps.
+    /// `levels[k][face]`; 1 face for 2D, 6 for cube maps.
     pub levels: &'a [Vec<RgbImage>],
     /// Key/value pairs (values written as NUL-terminated UTF-8).
     pub metadata: Vec<(String, String)>,

@@ -45,8 +45,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// Output image formats, chosen by the file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ImageFormat {
+    /// Radiance RGBE (.hdr).
     Hdr,
+    /// OpenEXR (.exr), f32.
     Exr,
+    /// Portable float map (.pfm).
     Pfm,
 }
 

@@ -108,10 +108,13 @@ pub struct LoadOptions {
 /// A loaded map, how many texels were invalid, and its source size.
 #[derive(Clone, Debug)]
 pub struct Loaded {
+    /// The map.
     pub env: EnvMap,
+    /// Texels that were NaN, infinite or negative (set to zero).
     pub invalid_texels: usize,
-    /// Width and height of the file (of one face for face sets).
+    /// Width of the file (of one face for face sets), texels.
     pub width: usize,
+    /// Height of the file (of one face for face sets), texels.
     pub height: usize,
 }
 

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 /// A cube map with levels 0 (largest) .. n−1; level k has faces of size max(1, size >> k).
 #[derive(Clone, Debug)]
 pub struct CubeMips {
-    /// levels[k][face]
+    /// `levels[k][face]`
     pub levels: Vec<Vec<RgbImage>>,
 }
 

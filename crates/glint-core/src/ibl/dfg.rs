@@ -20,8 +20,11 @@ use rayon::prelude::*;
 /// An N×N DFG table: entries [A, B, E_ss], row-major, row = roughness.
 #[derive(Clone, Debug)]
 pub struct DfgTable {
+    /// Edge of the table (N×N over (N·V, roughness)).
     pub size: usize,
+    /// Microfacet distribution it was integrated for.
     pub distribution: Distribution,
+    /// Row-major texels (A, B, E_ss).
     pub data: Vec<[f64; 3]>,
 }
 

@@ -21,7 +21,9 @@ pub use project::project;
 /// What a coefficient vector represents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// Coefficients of radiance L.
     Radiance,
+    /// Coefficients of irradiance E (the cosine lobe applied).
     Irradiance,
 }
 
@@ -38,7 +40,9 @@ impl Kind {
 /// RGB SH coefficients of bands 0..=order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShCoeffs {
+    /// SH order (bands 0..=order).
     pub order: usize,
+    /// What the coefficients represent.
     pub kind: Kind,
     /// (order+1)² RGB triplets, index l² + l + m.
     pub coeffs: Vec<[f64; 3]>,

@@ -17,9 +17,13 @@ use crate::sphere::fibonacci_sphere;
 /// A window choice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Window {
+    /// No window.
     None,
+    /// Hann window over the bands.
     Hann,
+    /// Lanczos σ-factors.
     Lanczos,
+    /// The smallest Hann cutoff that removes negative irradiance.
     Auto,
 }
 
@@ -101,8 +105,11 @@ fn min_irradiance(radiance: &ShCoeffs, sigma: &[f64], dirs: &[[f64; 3]]) -> f64 
 /// chosen (None when no window was needed).
 #[derive(Clone, Debug)]
 pub struct Windowed {
+    /// The windowed coefficients.
     pub coeffs: ShCoeffs,
+    /// Weight of each band l.
     pub sigma: Vec<f64>,
+    /// Cutoff chosen by Auto (None when no window was needed).
     pub cutoff: Option<f64>,
 }
 
