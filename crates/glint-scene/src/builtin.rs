@@ -145,15 +145,22 @@ fn scene_of(name: String, environment: Environment, objects: Vec<Object>, camera
     }
 }
 
+/// The lower-case extension of `path` ("" without one).
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        .unwrap_or_default()
+}
+
 /// True if `path` names a mesh file glint reads (.obj, .gltf, .glb).
 pub fn is_mesh_file(path: &Path) -> bool {
-    matches!(
-        path.extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase())
-            .as_deref(),
-        Some("obj" | "gltf" | "glb")
-    )
+    matches!(extension(path).as_str(), "obj" | "gltf" | "glb")
+}
+
+/// True if `path` names an HDR environment file (.hdr, .exr, .pfm).
+pub fn is_environment_file(path: &Path) -> bool {
+    matches!(extension(path).as_str(), "hdr" | "exr" | "pfm")
 }
 
 /// A scene of one mesh file under `environment`: the teapot's polished metal, and a

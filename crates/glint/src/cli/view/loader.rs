@@ -132,15 +132,7 @@ pub(super) fn nearby_maps(a: &SceneArgs) -> Vec<PathBuf> {
         .iter()
         .filter_map(|d| std::fs::read_dir(d).ok())
         .flat_map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())))
-        .filter(|p| {
-            matches!(
-                p.extension()
-                    .and_then(|e| e.to_str())
-                    .map(|e| e.to_ascii_lowercase())
-                    .as_deref(),
-                Some("hdr" | "exr" | "pfm")
-            )
-        })
+        .filter(|p| glint_scene::builtin::is_environment_file(p))
         .collect();
     maps.sort();
     maps.dedup();
