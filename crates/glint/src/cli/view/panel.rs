@@ -24,113 +24,15 @@ impl Running {
     pub(super) fn ui(&mut self, ui: &mut egui::Ui) -> (bool, Option<SceneArgs>) {
         let mut materials_changed = false;
         let mut reload = None;
-        let ms: f64 = if self.frame_ms.is_empty() {
-            0.0
-        } else {
-            self.frame_ms.iter().sum::<f64>() / self.frame_ms.len() as f64
-        };
         let panel = egui::Panel::left("glint")
             .default_size(260.0)
             .show(ui, |ui| {
-                ui.heading("glint");
-                let (adapter, backend) = self.gpu.describe();
-                ui.label(format!("{adapter} ({backend})"));
-                ui.label(format!(
-                    "{ms:.2} ms/frame  {:.1} FPS",
-                    if ms > 0.0 { 1000.0 / ms } else { 0.0 }
-                ));
-                if let Some((_, label)) = &self.pending {
-                    ui.horizontal(|ui| {
-                        ui.spinner();
-                        ui.label(format!("baking: {label}"));
-                    });
-                }
-                ui.label(&self.message);
+                self.status_ui(ui);
                 ui.separator();
-                ui.label("Scene");
-                let mut scene = self.args.scene.clone();
-                egui::ComboBox::from_id_salt("scene")
-                    .selected_text(&scene)
-                    .show_ui(ui, |ui| {
-                        for s in glint_scene::builtin::BUILTIN_SCENES {
-                            ui.selectable_value(&mut scene, s.to_string(), s);
-                        }
-                    });
-                if scene != self.args.scene && self.pending.is_none() {
-                    let mut a = self.args.clone();
-                    a.scene = scene.clone();
-                    a.cases = None;
-                    a.case = None;
-                    reload = Some(a);
-                }
-                ui.label("Environment map");
-                let current = PathBuf::from(self.env_text.trim());
-                let mut pick = None;
-                egui::ComboBox::from_id_salt("maps")
-                    .selected_text(
-                        current
-                            .file_name()
-                            .map(|n| n.to_string_lossy().into_owned())
-                            .unwrap_or_default(),
-                    )
-                    .show_ui(ui, |ui| {
-                        for m in &self.maps {
-                            let name = m.file_name().unwrap_or_default().to_string_lossy();
-                            if ui.selectable_label(*m == current, name).clicked() {
-                                pick = Some(m.clone());
-                            }
-                        }
-                    });
-                if let Some(m) = pick {
-                    self.env_text = m.display().to_string();
-                    if self.pending.is_none() {
-                        reload = Some(with_env(self.args.clone(), m));
-                    }
-                }
-                ui.horizontal(|ui| {
-                    ui.text_edit_singleline(&mut self.env_text);
-                    if ui.button("load").clicked() && self.pending.is_none() {
-                        let m = PathBuf::from(self.env_text.trim());
-                        reload = Some(with_env(self.args.clone(), m));
-                    }
-                });
-                ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
+                reload = self.scene_ui(ui);
                 ui.separator();
-                let v = &mut self.prepared.view;
-                ui.add(
-                    egui::Slider::new(&mut v.env_rotation_deg, -180.0..=180.0)
-                        .text("env rotation °"),
-                );
-                ui.add(egui::Slider::new(&mut v.exposure_ev, -6.0..=6.0).text("exposure EV"));
-                egui::ComboBox::from_id_salt("tonemap")
-                    .selected_text(v.tonemap.name())
-                    .show_ui(ui, |ui| {
-                        for t in [Tonemap::Aces, Tonemap::Neutral, Tonemap::None] {
-                            ui.selectable_value(&mut v.tonemap, t, t.name());
-                        }
-                    });
-                ui.checkbox(&mut v.diffuse, "diffuse");
-                ui.checkbox(&mut v.specular, "specular");
-                ui.checkbox(&mut v.skybox, "skybox");
-                ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
-                ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
-                v.ambient = [v.ambient[0]; 3];
-                // The paper's point light: on a sphere around the orbit target.
-                let l = &mut self.light;
-                ui.checkbox(&mut l.on, "point light (1/r²)");
-                if l.on {
-                    ui.add(egui::Slider::new(&mut l.intensity, 0.0..=200.0).text("I (W/sr)"));
-                    ui.add(egui::Slider::new(&mut l.azimuth, -180.0..=180.0).text("azimuth °"));
-                    ui.add(egui::Slider::new(&mut l.elevation, -10.0..=89.0).text("elevation °"));
-                    ui.add(egui::Slider::new(&mut l.distance, 0.5..=20.0).text("distance"));
-                }
-                let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
-                ui.add_enabled_ui(has_prt, |ui| {
-                    ui.checkbox(&mut v.prt, "PRT shadows (else SH)")
-                });
-                if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
-                    let mut a = self.args.clone();
-                    a.prt = true;
+                self.view_ui(ui);
+                if let Some(a) = self.lights_and_prt_ui(ui) {
                     reload = Some(a);
                 }
                 ui.separator();
@@ -144,6 +46,127 @@ impl Running {
         let ppp = ui.ctx().pixels_per_point();
         self.panel_px = (panel.response.rect.right() * ppp).round().max(0.0) as u32;
         (materials_changed, reload)
+    }
+
+    /// Adapter, frame time, the bake in progress and the last message.
+    fn status_ui(&self, ui: &mut egui::Ui) {
+        let ms: f64 = if self.frame_ms.is_empty() {
+            0.0
+        } else {
+            self.frame_ms.iter().sum::<f64>() / self.frame_ms.len() as f64
+        };
+        ui.heading("glint");
+        let (adapter, backend) = self.gpu.describe();
+        ui.label(format!("{adapter} ({backend})"));
+        ui.label(format!(
+            "{ms:.2} ms/frame  {:.1} FPS",
+            if ms > 0.0 { 1000.0 / ms } else { 0.0 }
+        ));
+        if let Some((_, label)) = &self.pending {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label(format!("baking: {label}"));
+            });
+        }
+        ui.label(&self.message);
+    }
+
+    /// Scene and environment-map choice; the scene to load if one was picked.
+    fn scene_ui(&mut self, ui: &mut egui::Ui) -> Option<SceneArgs> {
+        let mut reload = None;
+        ui.label("Scene");
+        let mut scene = self.args.scene.clone();
+        egui::ComboBox::from_id_salt("scene")
+            .selected_text(&scene)
+            .show_ui(ui, |ui| {
+                for s in glint_scene::builtin::BUILTIN_SCENES {
+                    ui.selectable_value(&mut scene, s.to_string(), s);
+                }
+            });
+        if scene != self.args.scene && self.pending.is_none() {
+            let mut a = self.args.clone();
+            a.scene = scene.clone();
+            a.cases = None;
+            a.case = None;
+            reload = Some(a);
+        }
+        ui.label("Environment map");
+        let current = PathBuf::from(self.env_text.trim());
+        let mut pick = None;
+        egui::ComboBox::from_id_salt("maps")
+            .selected_text(
+                current
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            )
+            .show_ui(ui, |ui| {
+                for m in &self.maps {
+                    let name = m.file_name().unwrap_or_default().to_string_lossy();
+                    if ui.selectable_label(*m == current, name).clicked() {
+                        pick = Some(m.clone());
+                    }
+                }
+            });
+        if let Some(m) = pick {
+            self.env_text = m.display().to_string();
+            if self.pending.is_none() {
+                reload = Some(with_env(self.args.clone(), m));
+            }
+        }
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.env_text);
+            if ui.button("load").clicked() && self.pending.is_none() {
+                let m = PathBuf::from(self.env_text.trim());
+                reload = Some(with_env(self.args.clone(), m));
+            }
+        });
+        ui.label("Or drop a .hdr/.exr map or an .obj/.glb mesh on the window.");
+        reload
+    }
+
+    /// Environment rotation, exposure, tone mapper, shading terms, ambient.
+    fn view_ui(&mut self, ui: &mut egui::Ui) {
+        let v = &mut self.prepared.view;
+        ui.add(egui::Slider::new(&mut v.env_rotation_deg, -180.0..=180.0).text("env rotation °"));
+        ui.add(egui::Slider::new(&mut v.exposure_ev, -6.0..=6.0).text("exposure EV"));
+        egui::ComboBox::from_id_salt("tonemap")
+            .selected_text(v.tonemap.name())
+            .show_ui(ui, |ui| {
+                for t in [Tonemap::Aces, Tonemap::Neutral, Tonemap::None] {
+                    ui.selectable_value(&mut v.tonemap, t, t.name());
+                }
+            });
+        ui.checkbox(&mut v.diffuse, "diffuse");
+        ui.checkbox(&mut v.specular, "specular");
+        ui.checkbox(&mut v.skybox, "skybox");
+        ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
+        ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
+        v.ambient = [v.ambient[0]; 3];
+    }
+
+    /// The paper's point light (on a sphere around the orbit target) and PRT; the scene
+    /// to reload when a PRT bake is asked for.
+    fn lights_and_prt_ui(&mut self, ui: &mut egui::Ui) -> Option<SceneArgs> {
+        let l = &mut self.light;
+        ui.checkbox(&mut l.on, "point light (1/r²)");
+        if l.on {
+            ui.add(egui::Slider::new(&mut l.intensity, 0.0..=200.0).text("I (W/sr)"));
+            ui.add(egui::Slider::new(&mut l.azimuth, -180.0..=180.0).text("azimuth °"));
+            ui.add(egui::Slider::new(&mut l.elevation, -10.0..=89.0).text("elevation °"));
+            ui.add(egui::Slider::new(&mut l.distance, 0.5..=20.0).text("distance"));
+        }
+        let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
+        let v = &mut self.prepared.view;
+        ui.add_enabled_ui(has_prt, |ui| {
+            ui.checkbox(&mut v.prt, "PRT shadows (else SH)")
+        });
+        if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
+            let mut a = self.args.clone();
+            a.prt = true;
+            return Some(a);
+        }
+        None
     }
 }
 
