@@ -47,6 +47,10 @@ pub enum Error {
     /// An argument is out of its valid range.
     #[error("{0}")]
     Invalid(String),
+    /// The GPU (wgpu) failed at run time: a validation error, out of memory, a lost
+    /// device. A runtime failure, not bad input (the CLI exits with status 1).
+    #[error("GPU error: {0}")]
+    Gpu(String),
 }
 
 /// Result with [`Error`].

@@ -46,7 +46,7 @@ fn read_back(gpu: &Gpu, src: &wgpu::Buffer) -> Result<Vec<f32>> {
 
 impl GpuBaker {
     /// Compiles the compute pipelines.
-    pub fn new(gpu: &Gpu) -> GpuBaker {
+    pub fn new(gpu: &Gpu) -> Result<GpuBaker> {
         let module = gpu
             .device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -70,10 +70,12 @@ impl GpuBaker {
                     cache: None,
                 })
         };
-        GpuBaker {
+        let baker = GpuBaker {
             project: mk("project_rows"),
             prefilter: mk("prefilter_level"),
-        }
+        };
+        gpu.check("creating the bake pipelines")?;
+        Ok(baker)
     }
 
     /// SH radiance coefficients of a lat-long `env` (order ≤ 8).
@@ -303,7 +305,7 @@ pub fn bake_environment(
     models: &[Distribution],
     opts: EnvOptions,
 ) -> Result<BakedEnvironment> {
-    let baker = GpuBaker::new(gpu);
+    let baker = GpuBaker::new(gpu)?;
     BakedEnvironment::bake_with(
         env,
         models,
@@ -322,11 +324,11 @@ pub struct GpuBakeBackend<'a> {
 
 impl<'a> GpuBakeBackend<'a> {
     /// Compiles the compute pipelines on `gpu`.
-    pub fn new(gpu: &'a Gpu) -> GpuBakeBackend<'a> {
-        GpuBakeBackend {
+    pub fn new(gpu: &'a Gpu) -> Result<GpuBakeBackend<'a>> {
+        Ok(GpuBakeBackend {
             gpu,
-            baker: GpuBaker::new(gpu),
-        }
+            baker: GpuBaker::new(gpu)?,
+        })
     }
 }
 

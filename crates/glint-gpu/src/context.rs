@@ -2,8 +2,10 @@
 //! GPU, Mesa's software Vulkan, llvmpipe); with none, the error says what to install.
 
 use crate::{Error, Result};
+use std::sync::{Arc, Mutex};
 
-/// A device and its queue.
+/// A device and its queue. wgpu errors (validation, out of memory, device lost) are
+/// captured instead of panicking; [`Gpu::check`] turns the first one into an error.
 pub struct Gpu {
     /// The wgpu instance.
     pub instance: wgpu::Instance,
@@ -13,6 +15,32 @@ pub struct Gpu {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    /// The first wgpu error since the last [`Gpu::check`], one line.
+    errors: Arc<Mutex<Option<String>>>,
+}
+
+/// The first line of a wgpu error report, with its innermost cause (wgpu's reports span
+/// several lines: the call, the resource, the cause).
+fn one_line(e: &dyn std::error::Error) -> String {
+    let mut msg = e.to_string();
+    let mut cause = e.source();
+    let mut last = None;
+    while let Some(c) = cause {
+        last = Some(c.to_string());
+        cause = c.source();
+    }
+    if let Some(c) = last {
+        if !msg.contains(&c) {
+            msg = format!("{msg}: {c}");
+        }
+    }
+    let msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
+    // Shader compilers report every error with its candidates; the first is the cause.
+    const MAX: usize = 400;
+    match msg.char_indices().nth(MAX) {
+        Some((i, _)) => format!("{} …", &msg[..i]),
+        None => msg,
+    }
 }
 
 /// The message for a machine without any adapter.
@@ -51,13 +79,37 @@ impl Gpu {
             required_limits: limits,
             ..Default::default()
         }))
-        .map_err(|e| Error::Invalid(format!("cannot open the GPU device: {e}")))?;
+        .map_err(|e| Error::Gpu(format!("cannot open the GPU device: {e}")))?;
+        let errors = Arc::new(Mutex::new(None::<String>));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            let mut first = sink.lock().unwrap_or_else(|p| p.into_inner());
+            first.get_or_insert_with(|| one_line(&e));
+        }));
+        let sink = errors.clone();
+        device.set_device_lost_callback(move |reason, msg| {
+            if reason != wgpu::DeviceLostReason::Destroyed {
+                let mut first = sink.lock().unwrap_or_else(|p| p.into_inner());
+                first.get_or_insert_with(|| format!("device lost ({reason:?}): {msg}"));
+            }
+        });
         Ok(Gpu {
             instance,
             adapter,
             device,
             queue,
+            errors,
         })
+    }
+
+    /// The first wgpu error captured since the last call, as [`Error::Gpu`] prefixed with
+    /// `what` (what glint was doing); Ok when there was none.
+    pub fn check(&self, what: &str) -> Result<()> {
+        let mut first = self.errors.lock().unwrap_or_else(|p| p.into_inner());
+        match first.take() {
+            Some(e) => Err(Error::Gpu(format!("{what}: {e}"))),
+            None => Ok(()),
+        }
     }
 
     /// Adapter name and backend, for reports.
@@ -74,20 +126,24 @@ impl Gpu {
             let _ = tx.send(r);
         });
         self.wait();
+        self.check("reading back from the GPU")?;
         rx.recv()
-            .map_err(|_| Error::Invalid("GPU readback lost".into()))?
-            .map_err(|e| Error::Invalid(format!("GPU readback failed: {e}")))?;
+            .map_err(|_| Error::Gpu("GPU readback lost".into()))?
+            .map_err(|e| Error::Gpu(format!("GPU readback failed: {e}")))?;
         let data = slice
             .get_mapped_range()
-            .map_err(|e| Error::Invalid(format!("GPU readback failed: {e:?}")))?;
+            .map_err(|e| Error::Gpu(format!("GPU readback failed: {e:?}")))?;
         let out = data.to_vec();
         drop(data);
         staging.unmap();
         Ok(out)
     }
 
-    /// Blocks until all submitted work is done.
+    /// Blocks until all submitted work is done (or the device is lost).
     pub fn wait(&self) {
-        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+        if let Err(e) = self.device.poll(wgpu::PollType::wait_indefinitely()) {
+            let mut first = self.errors.lock().unwrap_or_else(|p| p.into_inner());
+            first.get_or_insert_with(|| format!("waiting for the GPU: {e}"));
+        }
     }
 }

@@ -342,21 +342,37 @@ impl Shader<'_> {
         color
     }
 
+    /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).
+    fn nearest_sphere(&self, objects: &[ObjectU], i: usize) -> (Ray, Option<(f32, usize)>) {
+        let w = self.g.cam.params[2] as usize;
+        let (x, y) = ((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
+        let ray = self.camera_ray(x, y);
+        let mut best: Option<(f32, usize)> = None;
+        for (k, o) in objects.iter().enumerate() {
+            let t = hit_sphere(o, ray);
+            if t > 0.0 && best.is_none_or(|(bt, _)| t < bt) {
+                best = Some((t, k));
+            }
+        }
+        (ray, best)
+    }
+
+    /// Per pixel centre, the index of the sphere seen there (None: the sky).
+    pub fn sphere_ids(&self, objects: &[ObjectU]) -> Vec<Option<usize>> {
+        let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
+        (0..w * h)
+            .map(|i| self.nearest_sphere(objects, i).1.map(|(_, k)| k))
+            .collect()
+    }
+
     /// Renders spheres over the skybox, one ray per pixel centre. Returns row-major RGB.
     pub fn render_spheres(&self, objects: &[ObjectU]) -> Vec<[f32; 3]> {
         let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
         (0..w * h)
             .into_par_iter()
             .map(|i| {
-                let (x, y) = ((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
-                let ray = self.camera_ray(x, y);
-                let mut best: Option<(f32, &ObjectU)> = None;
-                for o in objects {
-                    let t = hit_sphere(o, ray);
-                    if t > 0.0 && best.is_none_or(|(bt, _)| t < bt) {
-                        best = Some((t, o));
-                    }
-                }
+                let (ray, best) = self.nearest_sphere(objects, i);
+                let best = best.map(|(t, k)| (t, &objects[k]));
                 let c = match best {
                     Some((t, o)) => {
                         let p = ray.o + t * ray.d;

@@ -16,21 +16,54 @@ use glint_gpu::renderer::Renderer;
 use glint_gpu::shade::{Shader, Textures};
 use glint_gpu::uniforms::View;
 
-fn compare(name: &str, gpu_img: &[[f32; 3]], cpu_img: &[[f32; 3]]) -> (f64, usize) {
-    let mut worst = 0.0f64;
+/// Per-pixel tolerance. 1e-3 relative for f32 arithmetic on both sides (module doc);
+/// plus one f16 ulp (2⁻¹⁰ relative; measured worst 9.7e-4) where the adapter cannot
+/// render to Rgba32Float (wgpu's OpenGL backend on llvmpipe); and on OpenGL 2e-2 inside
+/// glass spheres: the GLSL path compiles the same arithmetic differently (GLSL allows
+/// operation fusion without `precise`, which naga does not emit) and the refraction chain
+/// magnifies last-bit differences (measured worst 1.3e-2 on llvmpipe GL; 0 on Vulkan).
+fn tolerance(r: &Renderer, gpu: &glint_gpu::Gpu, glass: bool) -> f64 {
+    let f16 = r.hdr_format() == wgpu::TextureFormat::Rgba16Float;
+    let gl = gpu.adapter.get_info().backend == wgpu::Backend::Gl;
+    let base = 1e-3 + if f16 { 2f64.powi(-10) } else { 0.0 };
+    if gl && glass {
+        2e-2
+    } else {
+        base
+    }
+}
+
+/// Compares the renders; returns the channels beyond their pixel's tolerance.
+fn compare(
+    name: &str,
+    r: &Renderer,
+    gpu: &glint_gpu::Gpu,
+    shader: &Shader,
+    gpu_img: &[[f32; 3]],
+    cpu_img: &[[f32; 3]],
+) -> usize {
+    let blocks = r.object_blocks();
+    let ids = shader.sphere_ids(blocks);
+    let mut worst = [0.0f64; 2];
     let mut bad = 0;
-    for (a, b) in gpu_img.iter().zip(cpu_img) {
+    for ((a, b), id) in gpu_img.iter().zip(cpu_img).zip(&ids) {
+        let glass = id
+            .is_some_and(|k| blocks[k].material == glint_gpu::uniforms::material_kind::DIELECTRIC);
+        let tol = tolerance(r, gpu, glass);
         for c in 0..3 {
             let (a, b) = (a[c] as f64, b[c] as f64);
             let rel = (a - b).abs() / b.abs().max(1e-3);
-            if rel > 1e-3 {
+            if rel > tol {
                 bad += 1;
             }
-            worst = worst.max(rel);
+            worst[glass as usize] = worst[glass as usize].max(rel);
         }
     }
-    eprintln!("{name}: worst relative difference {worst:.3e}, {bad} channels above 1e-3");
-    (worst, bad)
+    eprintln!(
+        "{name}: worst relative difference {:.3e} (glass {:.3e}), {bad} channels beyond tolerance",
+        worst[0], worst[1]
+    );
+    bad
 }
 
 fn check(
@@ -57,8 +90,9 @@ fn check(
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
-    let cpu_img = Shader { g: &g, tex: &tex }.render_spheres(r.object_blocks());
-    let (_, bad) = compare(name, &gpu_img, &cpu_img);
+    let shader = Shader { g: &g, tex: &tex };
+    let cpu_img = shader.render_spheres(r.object_blocks());
+    let bad = compare(name, &r, &gpu, &shader, &gpu_img, &cpu_img);
     assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
 }
 
@@ -121,8 +155,9 @@ fn shared_sphere_cases_agree() {
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
-        let cpu_img = Shader { g: &g, tex: &tex }.render_spheres(r.object_blocks());
-        let (_, bad) = compare(&name, &gpu_img, &cpu_img);
+        let shader = Shader { g: &g, tex: &tex };
+        let cpu_img = shader.render_spheres(r.object_blocks());
+        let bad = compare(&name, &r, &gpu, &shader, &gpu_img, &cpu_img);
         assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
     }
     assert!(n >= 5, "the shared set has at least five sphere cases");

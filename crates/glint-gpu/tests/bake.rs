@@ -13,7 +13,7 @@ use glint_gpu::bake::GpuBaker;
 #[test]
 fn gpu_sh_projection_equals_cpu() {
     let Some(gpu) = gpu() else { return };
-    let baker = GpuBaker::new(&gpu);
+    let baker = GpuBaker::new(&gpu).unwrap();
     for rows in [LatLongRows::Centre, LatLongRows::Poles] {
         let env = bundled_env(rows);
         for order in [2usize, 5, 8] {
@@ -60,7 +60,7 @@ fn gpu_sh_projection_equals_cpu() {
 #[test]
 fn gpu_prefilter_equals_cpu() {
     let Some(gpu) = gpu() else { return };
-    let baker = GpuBaker::new(&gpu);
+    let baker = GpuBaker::new(&gpu).unwrap();
     let env = bundled_env(LatLongRows::Centre);
     let source = CubeMips::from_env(&env, 64).unwrap();
     for dist in [Distribution::Beckmann, Distribution::Ggx] {

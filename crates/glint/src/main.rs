@@ -1,7 +1,8 @@
 //! glint: physically based image-based lighting from HDR environment maps.
 //!
 //! Every subcommand prints one line `error: <file>: <fault>` and exits with status 2 on
-//! bad input; outputs are written atomically (temp file, then rename).
+//! bad input and 1 on a runtime failure (a GPU error); outputs are written atomically
+//! (temp file, then rename).
 
 mod cli;
 
@@ -65,7 +66,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(2)
+            let runtime = e
+                .chain()
+                .any(|c| matches!(c.downcast_ref(), Some(glint_core::Error::Gpu(_))));
+            ExitCode::from(if runtime { 1 } else { 2 })
         }
     }
 }

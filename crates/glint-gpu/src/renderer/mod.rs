@@ -1,5 +1,5 @@
 //! The wgpu renderer: one HDR pass (skybox, meshes, ray-cast sphere impostors; 4× MSAA
-//! with an Rgba16Float target, or 1× with Rgba32Float for exact comparisons; Depth32Float),
+//! with an Rgba16Float target, or 1× with Rgba32Float for exact comparisons where the adapter renders to it; Depth32Float),
 //! resolved, then an output pass (exposure, ACES / Khronos PBR Neutral, sRGB by the target
 //! format). Headless rendering reads either image back; the viewer draws the output pass
 //! into its window surface. Shaders: shaders/render.wgsl, shaders/post.wgsl.
@@ -22,6 +22,7 @@ use crate::{Error, Gpu, Result};
 use glint_core::sh::ShCoeffs;
 use glint_scene::prt::Transfer;
 use glint_scene::scene::{Object, Shape};
+pub use pipelines::SphereCoverage;
 use pipelines::{PipeKind, Pipelines};
 use targets::Targets;
 use uploads::{env_bind_group, object_group, objects_buffer, uniform_buffer, GpuMesh};
@@ -106,12 +107,9 @@ impl Renderer {
         }
         let device = gpu.device.clone();
         let queue = gpu.queue.clone();
-        let hdr_format = if msaa == 1 {
-            wgpu::TextureFormat::Rgba32Float
-        } else {
-            wgpu::TextureFormat::Rgba16Float
-        };
-        let pipelines = Pipelines::new(&device, msaa, hdr_format);
+        let hdr_format = hdr_format(gpu, msaa);
+        let coverage = SphereCoverage::for_backend(gpu.adapter.get_info().backend);
+        let pipelines = Pipelines::new(&device, msaa, hdr_format, coverage);
         let globals_buf = uniform_buffer(&device, "globals", size_of::<Globals>() as u64);
         let post_buf = uniform_buffer(&device, "post", 16);
         let env_group = env_bind_group(&device, &queue, &pipelines.env_layout, &globals_buf, &env);
@@ -136,6 +134,7 @@ impl Renderer {
             last_globals: None,
         };
         r.set_objects(objects, transfers)?;
+        gpu.check("creating the renderer")?;
         Ok(r)
     }
 
@@ -193,6 +192,27 @@ impl Renderer {
             *block = object_block(o, &self.env, block.has_prt == 1);
         }
         self.write_objects();
+    }
+
+    /// Format of the HDR target (what `render_linear` reads back).
+    pub fn hdr_format(&self) -> wgpu::TextureFormat {
+        self.pipelines.hdr_format
+    }
+
+    /// How sphere impostors write MSAA coverage (chosen for the backend by
+    /// [`SphereCoverage::for_backend`]).
+    pub fn sphere_coverage(&self) -> SphereCoverage {
+        self.pipelines.coverage
+    }
+
+    /// Overrides the sphere coverage mode (tests compare the two on one backend); the
+    /// sample mask fails at pipeline creation where the backend cannot write it.
+    pub fn set_sphere_coverage(&mut self, gpu: &Gpu, coverage: SphereCoverage) -> Result<()> {
+        self.pipelines.set_coverage(coverage);
+        for item in &self.items {
+            self.pipelines.ensure(item.pipe);
+        }
+        gpu.check("creating the sphere pipelines")
     }
 
     /// Sets each object's `has_prt` flag to `prt` where a transfer is bound.
@@ -262,17 +282,18 @@ impl Renderer {
     }
 
     /// Renders one frame offscreen and waits for the GPU to finish it.
-    pub fn render(&mut self, gpu: &Gpu, view: &View) {
+    pub fn render(&mut self, gpu: &Gpu, view: &View) -> Result<()> {
         let mut enc = self.device.create_command_encoder(&Default::default());
         self.encode(&mut enc, view, None);
         gpu.queue.submit([enc.finish()]);
         gpu.wait();
+        gpu.check("rendering")
     }
 
     /// Renders `view` and reads back the linear HDR image (before exposure and tone
     /// mapping), row-major RGB.
     pub fn render_linear(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<[f32; 3]>> {
-        self.render(gpu, view);
+        self.render(gpu, view)?;
         let t = self.targets.as_ref().expect("targets made by render");
         Ok(
             if self.pipelines.hdr_format == wgpu::TextureFormat::Rgba32Float {
@@ -293,13 +314,28 @@ impl Renderer {
 
     /// Renders `view` and reads back the tone-mapped 8-bit sRGB image, row-major RGB.
     pub fn render_srgb8(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<u8>> {
-        self.render(gpu, view);
+        self.render(gpu, view)?;
         let t = self.targets.as_ref().expect("targets made by render");
         let bytes = read_texture(gpu, &t.ldr, 4)?;
         Ok(bytes
             .chunks_exact(4)
             .flat_map(|p| [p[0], p[1], p[2]])
             .collect())
+    }
+}
+
+/// The HDR target's format: Rgba32Float at 1× MSAA for exact comparisons where the
+/// adapter can render to it (wgpu's OpenGL backend may not), else Rgba16Float.
+fn hdr_format(gpu: &Gpu, msaa: u32) -> wgpu::TextureFormat {
+    let f32_renderable = gpu
+        .adapter
+        .get_texture_format_features(wgpu::TextureFormat::Rgba32Float)
+        .allowed_usages
+        .contains(wgpu::TextureUsages::RENDER_ATTACHMENT);
+    if msaa == 1 && f32_renderable {
+        wgpu::TextureFormat::Rgba32Float
+    } else {
+        wgpu::TextureFormat::Rgba16Float
     }
 }
 

@@ -55,11 +55,34 @@ fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
+/// How sphere impostors mark the MSAA samples they cover.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SphereCoverage {
+    /// The fragment shader's sample-mask output: exactly the samples the ray hits.
+    SampleMask,
+    /// Alpha-to-coverage with alpha = covered samples / 4 (the driver picks the samples).
+    /// For backends whose shader translation cannot write the sample mask: naga's GLSL
+    /// output for wgpu's OpenGL backend (wgpu 30) assigns it with the wrong type.
+    AlphaToCoverage,
+}
+
+impl SphereCoverage {
+    /// The mode `backend` supports: the sample mask except on OpenGL/GLES.
+    pub fn for_backend(backend: wgpu::Backend) -> SphereCoverage {
+        match backend {
+            wgpu::Backend::Gl => SphereCoverage::AlphaToCoverage,
+            _ => SphereCoverage::SampleMask,
+        }
+    }
+}
+
 /// The renderer's shaders, layouts and pipelines (created on first use).
 pub(super) struct Pipelines {
     device: wgpu::Device,
     /// MSAA samples of the HDR pass.
     pub msaa: u32,
+    /// How sphere pipelines write coverage.
+    pub coverage: SphereCoverage,
     /// Format of the HDR target.
     pub hdr_format: wgpu::TextureFormat,
     module: wgpu::ShaderModule,
@@ -77,7 +100,12 @@ pub(super) struct Pipelines {
 
 impl Pipelines {
     /// Compiles the shaders and creates the layouts and the sky pipeline.
-    pub fn new(device: &wgpu::Device, msaa: u32, hdr_format: wgpu::TextureFormat) -> Pipelines {
+    pub fn new(
+        device: &wgpu::Device,
+        msaa: u32,
+        hdr_format: wgpu::TextureFormat,
+        coverage: SphereCoverage,
+    ) -> Pipelines {
         let render_src = format!(
             "{}{}{}",
             wgsl_constants(),
@@ -138,6 +166,7 @@ impl Pipelines {
         let mut p = Pipelines {
             device: device.clone(),
             msaa,
+            coverage,
             hdr_format,
             module,
             post_module,
@@ -157,6 +186,14 @@ impl Pipelines {
         if !self.scene.contains_key(&kind) {
             let pipe = self.create_scene_pipeline(kind);
             self.scene.insert(kind, pipe);
+        }
+    }
+
+    /// Switches the sphere pipelines to `coverage` (recreated on next use).
+    pub fn set_coverage(&mut self, coverage: SphereCoverage) {
+        if coverage != self.coverage {
+            self.coverage = coverage;
+            self.scene.retain(|k, _| !matches!(k, PipeKind::Sphere(_)));
         }
     }
 
@@ -198,7 +235,10 @@ impl Pipelines {
             PipeKind::Sphere(k) => (
                 "sphere",
                 "vs_sphere",
-                "fs_sphere",
+                match self.coverage {
+                    SphereCoverage::SampleMask => "fs_sphere",
+                    SphereCoverage::AlphaToCoverage => "fs_sphere_coverage",
+                },
                 Some(wgpu::Face::Front),
                 true,
                 wgpu::CompareFunction::Less,
@@ -243,7 +283,9 @@ impl Pipelines {
                 multisample: wgpu::MultisampleState {
                     count: self.msaa,
                     mask: !0,
-                    alpha_to_coverage_enabled: false,
+                    alpha_to_coverage_enabled: self.msaa > 1
+                        && self.coverage == SphereCoverage::AlphaToCoverage
+                        && matches!(kind, PipeKind::Sphere(_)),
                 },
                 fragment: Some(wgpu::FragmentState {
                     module: &self.module,

@@ -64,7 +64,13 @@ pub(super) fn uniform_buffer(device: &wgpu::Device, label: &str, size: u64) -> w
     })
 }
 
-/// Uploads RGB f32 texels as an Rgba32Float texture (`layers` array layers per level).
+/// Uploads RGB f32 texels as an Rgba32Float texture (`layers` array layers per level),
+/// to be bound as a 2D texture or 2D array.
+///
+/// A square texture whose layer count is a multiple of 6 gets one more, zero, layer:
+/// wgpu's OpenGL backend creates such textures as cube (array) textures, which then cannot
+/// be bound as the 2D arrays the shaders read (wgpu-hal 30, gles `get_info_from_desc`).
+/// The shaders never read the extra layer.
 pub(crate) fn upload_rgba32(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -73,12 +79,13 @@ pub(crate) fn upload_rgba32(
     layers: u32,
     levels: &[Vec<&[[f32; 3]]>],
 ) -> wgpu::Texture {
+    let cube_compatible = size.0 == size.1 && layers.is_multiple_of(6);
     let tex = device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
             width: size.0,
             height: size.1,
-            depth_or_array_layers: layers,
+            depth_or_array_layers: layers + cube_compatible as u32,
         },
         mip_level_count: levels.len() as u32,
         sample_count: 1,

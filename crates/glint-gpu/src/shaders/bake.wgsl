@@ -77,7 +77,7 @@ fn project_rows(@builtin(global_invocation_id) id: vec3u) {
     for (var col = 0u; col < w; col = col + 1u) {
         let phi = 2.0 * PI * (f32(col) + 0.5) / f32(w);
         let d = vec3f(sin(phi) * st, ct, -cos(phi) * st);
-        let lr = textureLoad(map, vec2u(col, j), 0).xyz;
+        let lr = textureLoad(map, vec2i(i32(col), i32(j)), 0).xyz;
         acc = acc + lr * (k * sh_one(d, l, m));
     }
     moments[j * nc + i] = vec4f(acc * rows[j].z, 0.0);
@@ -106,6 +106,8 @@ struct LobeSample {
 @group(0) @binding(3) var<storage, read_write> outp: array<vec4f>;
 
 // Clamp-to-edge bilinear tap of one face (glint_core::ibl::prefilter's FastCube).
+// Signed texel coordinates and level: naga's GLSL output for unsigned ones calls
+// textureSize with a uint level, which GLSL does not have (wgpu 30, OpenGL backend).
 fn tap(level: u32, face: u32, s: f32, t: f32) -> vec3f {
     let n = max(1u, fp.dims.y >> level);
     let nf = f32(n);
@@ -117,10 +119,10 @@ fn tap(level: u32, face: u32, s: f32, t: f32) -> vec3f {
     let fy = y - f32(y0);
     let x1 = min(x0 + 1u, n - 1u);
     let y1 = min(y0 + 1u, n - 1u);
-    let a = textureLoad(src, vec2u(x0, y0), face, level).xyz;
-    let b = textureLoad(src, vec2u(x1, y0), face, level).xyz;
-    let c = textureLoad(src, vec2u(x0, y1), face, level).xyz;
-    let d = textureLoad(src, vec2u(x1, y1), face, level).xyz;
+    let a = textureLoad(src, vec2i(i32(x0), i32(y0)), i32(face), i32(level)).xyz;
+    let b = textureLoad(src, vec2i(i32(x1), i32(y0)), i32(face), i32(level)).xyz;
+    let c = textureLoad(src, vec2i(i32(x0), i32(y1)), i32(face), i32(level)).xyz;
+    let d = textureLoad(src, vec2i(i32(x1), i32(y1)), i32(face), i32(level)).xyz;
     return mix(mix(a, b, fx), mix(c, d, fx), fy);
 }
 

@@ -582,19 +582,19 @@ fn hit_sphere(ray: Ray) -> f32 {
     return -1.0;
 }
 
-struct SphereFrag {
-    @location(0) color: vec4f,
-    @builtin(frag_depth) depth: f32,
-    @builtin(sample_mask) mask: u32,
+// What a sphere impostor writes: colour, depth, and the MSAA samples its ray hits.
+struct SphereSample {
+    color: vec4f,
+    depth: f32,
+    mask: u32,
 }
 
 // Standard 4× sample positions (Vulkan / D3D), relative to the pixel's top-left corner.
 const SAMPLE_POS = array<vec2f, 4>(vec2f(0.375, 0.125), vec2f(0.875, 0.375), vec2f(0.125, 0.625), vec2f(0.625, 0.875));
 
-@fragment
-fn fs_sphere(in: SphereOut) -> SphereFrag {
-    let corner = floor(in.pos.xy);
-    var ray = camera_ray(in.pos.x, in.pos.y);
+fn sphere_sample(pos: vec4f) -> SphereSample {
+    let corner = floor(pos.xy);
+    var ray = camera_ray(pos.x, pos.y);
     var t = hit_sphere(ray);
     var mask = 0xffffffffu;
     if g.msaa_samples > 1u {
@@ -621,6 +621,36 @@ fn fs_sphere(in: SphereOut) -> SphereFrag {
     let p = ray.o + t * ray.d;
     let n = normalize_f(p - obj.sphere.xyz);
     let clip = project(p);
-    return SphereFrag(vec4f(min(shade(p, n, ray.d, vec3f(0.0)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
 }
 
+struct SphereFrag {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+    @builtin(sample_mask) mask: u32,
+}
+
+// The sphere impostor with exact per-sample coverage (the sample-mask output).
+@fragment
+fn fs_sphere(in: SphereOut) -> SphereFrag {
+    let s = sphere_sample(in.pos);
+    return SphereFrag(s.color, s.depth, s.mask);
+}
+
+struct SphereCoverageFrag {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+}
+
+// The sphere impostor for backends without a usable sample-mask output (wgpu's OpenGL
+// backend): alpha = covered samples / 4 with alpha-to-coverage, so the resolved pixel
+// weights the sphere by the same coverage (which samples is the driver's choice).
+@fragment
+fn fs_sphere_coverage(in: SphereOut) -> SphereCoverageFrag {
+    let s = sphere_sample(in.pos);
+    var alpha = 1.0;
+    if g.msaa_samples > 1u {
+        alpha = f32(countOneBits(s.mask & 15u)) / 4.0;
+    }
+    return SphereCoverageFrag(vec4f(s.color.rgb, alpha), s.depth);
+}

@@ -118,7 +118,7 @@ pub fn run(args: BakeArgs) -> Result<()> {
     })?;
     let pb = progress::spinner(args.quiet);
     let gpu = if args.gpu { Some(Gpu::new()?) } else { None };
-    let backend = gpu.as_ref().map(GpuBakeBackend::new);
+    let backend = gpu.as_ref().map(GpuBakeBackend::new).transpose()?;
     let mut b = bake_bundle(
         &loaded.env,
         settings,

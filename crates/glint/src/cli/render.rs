@@ -221,7 +221,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let (bake_ms, prt_ms) = (p.bake_ms, p.prt_ms);
     let mut r = p.renderer(&gpu)?;
     // The first frame compiles the pipelines; time the second.
-    r.render(&gpu, &p.view);
+    r.render(&gpu, &p.view)?;
     // Timed: one frame rendered, completed and read back (encoding excluded).
     let t = Instant::now();
     let (bytes, frame_ms) = if ext == "png" {

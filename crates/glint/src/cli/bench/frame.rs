@@ -40,19 +40,17 @@ fn time_frames(
     r: &mut glint_gpu::renderer::Renderer,
     view: &glint_gpu::uniforms::View,
     frames: usize,
-) -> f64 {
+) -> anyhow::Result<f64> {
     for _ in 0..3 {
-        r.render(gpu, view);
+        r.render(gpu, view)?;
     }
-    median(
-        (0..frames)
-            .map(|_| {
-                let t = Instant::now();
-                r.render(gpu, view);
-                t.elapsed().as_secs_f64() * 1e3
-            })
-            .collect(),
-    )
+    let mut ms = Vec::with_capacity(frames);
+    for _ in 0..frames {
+        let t = Instant::now();
+        r.render(gpu, view)?;
+        ms.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(median(ms))
 }
 
 pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
@@ -73,7 +71,7 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         let mut view = p.view.clone();
         view.camera = camera;
         let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], 4)?;
-        let sky_ms = time_frames(&gpu, &mut sky, &view, frames);
+        let sky_ms = time_frames(&gpu, &mut sky, &view, frames)?;
         sky_only.push(SkyCase {
             width: w,
             height: h,
@@ -89,7 +87,7 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         )?;
         for mode in ["sh", "prt"] {
             view.prt = mode == "prt";
-            let ms = time_frames(&gpu, &mut r, &view, frames);
+            let ms = time_frames(&gpu, &mut r, &view, frames)?;
             cases.push(FrameCase {
                 scene: scene.clone(),
                 mode,

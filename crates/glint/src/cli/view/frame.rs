@@ -47,6 +47,7 @@ impl Running {
         self.gpu
             .queue
             .submit(extra.into_iter().chain([enc.finish()]));
+        self.gpu.check("drawing a frame")?;
         match (target, shot) {
             (FrameTarget::Window(f), _) => self.gpu.queue.present(f),
             (FrameTarget::Offscreen(tex), Some(path)) => self.write_screenshot(&tex, path)?,

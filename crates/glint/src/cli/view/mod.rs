@@ -112,9 +112,10 @@ impl Running {
             .with_title("glint")
             .with_inner_size(winit::dpi::PhysicalSize::new(1280u32, 720u32));
         let window = Arc::new(event_loop.create_window(attrs)?);
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle(
-            Box::new(event_loop.owned_display_handle()),
-        ));
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
         let surface = instance.create_surface(window.clone())?;
         let gpu = Gpu::with_instance(instance, Some(&surface))?;
         let size = window.inner_size();
