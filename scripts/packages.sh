@@ -2,8 +2,9 @@
 # when they are missing (as root, with apt-get), and finds cargo.
 #   gcc                          C compiler for crates that build C
 #   mesa-vulkan-drivers, libvulkan1   Mesa's software Vulkan (llvmpipe) for wgpu
+#   libegl1, libegl-mesa0, libgl1-mesa-dri   Mesa's OpenGL (llvmpipe) for wgpu's GL backend
 #   xvfb, xauth                  a virtual display for the viewer test
-APT_PACKAGES=(gcc mesa-vulkan-drivers libvulkan1 xvfb xauth)
+APT_PACKAGES=(gcc mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri xvfb xauth)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

@@ -19,6 +19,10 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 # Tests that read ../shared, or need a GPU adapter or xvfb-run, skip with a message when
 # those are absent, except under CI=true, where they fail.
 cargo test --release --workspace --locked "$@"
+# The GPU tests again on wgpu's OpenGL backend (Mesa llvmpipe GL): the agreement test,
+# coverage fallback, error capture, GPU bake (the CLI's OpenGL render is in
+# crates/glint/tests/realtime.rs).
+WGPU_BACKEND=gl cargo test --release -p glint-gpu --locked "$@"
 
 # The examples of the front door (docs in crates/glint/examples/).
 out="$(mktemp -d)"
