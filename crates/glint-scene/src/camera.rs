@@ -63,6 +63,49 @@ impl Camera {
         }
     }
 
+    /// [`Camera::look_at`] after checking its inputs: finite vectors, `origin` ≠ `target`,
+    /// `up` not parallel to the view direction, a perspective field of view in (0°, 180°)
+    /// or an orthographic half width > 0, and a size of at least 1×1. The error names the
+    /// offending field (`origin`, `target`, `up`, `fov_deg`, `half_width`, `width`/`height`).
+    pub fn checked_look_at(
+        origin: DVec3,
+        target: DVec3,
+        up: DVec3,
+        kind: Projection,
+        width: usize,
+        height: usize,
+    ) -> Result<Self, String> {
+        for (name, v) in [("origin", origin), ("target", target), ("up", up)] {
+            if !v.is_finite() {
+                return Err(format!("\"{name}\" has a NaN or infinite component"));
+            }
+        }
+        let view = target - origin;
+        if view.length() <= 1e-9 * origin.length().max(1.0) {
+            return Err("\"target\" equals \"origin\": no view direction".into());
+        }
+        if up.length() == 0.0 || view.normalize().cross(up.normalize()).length() < 1e-6 {
+            return Err("\"up\" is zero or parallel to the view direction".into());
+        }
+        match kind {
+            Projection::Perspective { fov_deg } if !(fov_deg > 0.0 && fov_deg < 180.0) => {
+                return Err(format!(
+                    "\"fov_deg\" = {fov_deg} must be in (0, 180) degrees"
+                ));
+            }
+            Projection::Orthographic { half_width }
+                if !(half_width > 0.0 && half_width.is_finite()) =>
+            {
+                return Err(format!("\"half_width\" = {half_width} must be > 0"));
+            }
+            _ => {}
+        }
+        if width == 0 || height == 0 {
+            return Err("\"width\" and \"height\" must be at least 1".into());
+        }
+        Ok(Self::look_at(origin, target, up, kind, width, height))
+    }
+
     /// The ray (origin, unit direction) through image position (x, y) in pixels
     /// (x right from the left edge, y down from the top edge).
     pub fn ray(&self, x: f64, y: f64) -> (DVec3, DVec3) {

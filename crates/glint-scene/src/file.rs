@@ -25,15 +25,36 @@ fn num(v: &Value, key: &str, ctx: &str) -> Result<f64> {
         .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be a number")))
 }
 
+/// Largest `spp` a scene file may ask for.
+pub const MAX_SPP: u32 = 1 << 20;
+/// Largest `max_depth` a scene file may ask for.
+pub const MAX_DEPTH: u32 = 1024;
+
+/// An optional whole-number field in 1..=max (default when absent).
+fn count(v: &Value, key: &str, default: u32, max: u32, ctx: &str) -> Result<u32> {
+    match v.get(key) {
+        None => Ok(default),
+        Some(x) => x
+            .as_u64()
+            .filter(|n| (1..=max as u64).contains(n))
+            .map(|n| n as u32)
+            .ok_or_else(|| {
+                Error::Invalid(format!(
+                    "{ctx}: field \"{key}\" must be a whole number in 1..={max}, not {x}"
+                ))
+            }),
+    }
+}
+
 fn vec3(v: &Value, key: &str, ctx: &str) -> Result<DVec3> {
     let a = field(v, key, ctx)?
         .as_array()
         .filter(|a| a.len() == 3)
         .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be [x, y, z]")))?;
     let c: Vec<f64> = a.iter().filter_map(|x| x.as_f64()).collect();
-    if c.len() != 3 {
+    if c.len() != 3 || c.iter().any(|x| !x.is_finite()) {
         return Err(Error::Invalid(format!(
-            "{ctx}: field \"{key}\" must hold 3 numbers"
+            "{ctx}: field \"{key}\" must hold 3 finite numbers"
         )));
     }
     Ok(DVec3::new(c[0], c[1], c[2]))
@@ -59,8 +80,10 @@ fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<O
             let p = field(o, "path", ctx)?
                 .as_str()
                 .ok_or_else(|| Error::Invalid(format!("{ctx}: \"path\" must be a string")))?;
+            let mesh =
+                load_mesh(&base.join(p)).map_err(|e| Error::Invalid(format!("{ctx}.path: {e}")))?;
             Shape::Mesh {
-                mesh: Arc::new(load_mesh(&base.join(p))?),
+                mesh: Arc::new(mesh),
             }
         }
         other => {
@@ -146,16 +169,17 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
             )))
         }
     };
-    let camera = Camera::look_at(
+    let camera = Camera::checked_look_at(
         vec3(cam, "origin", &cctx)?,
         vec3(cam, "target", &cctx)?,
         vec3(cam, "up", &cctx)?,
         kind,
         width,
         height,
-    );
-    let max_depth = c.get("max_depth").and_then(|v| v.as_u64()).unwrap_or(16) as u32;
-    let spp = c.get("spp").and_then(|v| v.as_u64()).unwrap_or(64) as u32;
+    )
+    .map_err(|e| Error::Invalid(format!("{cctx}: {e}")))?;
+    let max_depth = count(c, "max_depth", 16, MAX_DEPTH, &ctx)?;
+    let spp = count(c, "spp", 64, MAX_SPP, &ctx)?;
     let reference = c
         .get("reference")
         .and_then(|v| v.as_str())

@@ -93,6 +93,16 @@ impl Mesh {
                 i + 1
             )));
         }
+        let area = |t: usize| {
+            let [a, b, c] = self.triangle(t);
+            (b - a).cross(c - a).length()
+        };
+        if !(0..self.triangle_count()).any(|t| area(t) > 0.0) {
+            return Err(Error::Invalid(format!(
+                "{name}: every one of its {} triangles is degenerate (zero area)",
+                self.triangle_count()
+            )));
+        }
         Ok(())
     }
 }

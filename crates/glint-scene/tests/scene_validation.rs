@@ -1,0 +1,154 @@
+//! Scene files are validated before anything renders: each bad value below is a one-line
+//! error naming the file and the field (docs/scene-format.md, "Errors"), never a black
+//! image or a panic.
+
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+fn bundled_map() -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/venice_sunset_1k.hdr")
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// A valid scene: one diffuse sphere, a perspective camera.
+fn good() -> Value {
+    json!({
+        "name": "t",
+        "env": bundled_map(),
+        "width": 32, "height": 24,
+        "camera": {"type": "perspective", "fov_deg": 40.0,
+                   "origin": [0.0, 0.0, 4.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0]},
+        "object": {"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 1.0},
+        "material": {"type": "diffuse", "albedo": [0.8, 0.8, 0.8]}
+    })
+}
+
+fn load(v: &Value) -> Result<glint_scene::Scene, String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.json");
+    std::fs::write(&path, serde_json::to_vec(v).unwrap()).unwrap();
+    glint_scene::file::load_scene_file(&path).map_err(|e| e.to_string())
+}
+
+fn with(edit: impl Fn(&mut Value)) -> Value {
+    let mut v = good();
+    edit(&mut v);
+    v
+}
+
+#[test]
+fn the_valid_scene_loads() {
+    let s = load(&good()).unwrap();
+    assert_eq!(s.objects.len(), 1);
+}
+
+#[test]
+fn bad_scenes_are_one_line_errors_naming_file_and_field() {
+    let degenerate = {
+        let dir = tempfile::tempdir().unwrap().keep();
+        let p = dir.join("flat.obj");
+        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n").unwrap();
+        p
+    };
+    let cases: Vec<(&str, Value, &str)> = vec![
+        (
+            "origin = target",
+            with(|v| v["camera"]["target"] = json!([0.0, 0.0, 4.0])),
+            "\"target\" equals \"origin\"",
+        ),
+        (
+            "up parallel",
+            with(|v| v["camera"]["up"] = json!([0.0, 0.0, 1.0])),
+            "\"up\" is zero or parallel",
+        ),
+        (
+            "up zero",
+            with(|v| v["camera"]["up"] = json!([0.0, 0.0, 0.0])),
+            "\"up\" is zero or parallel",
+        ),
+        (
+            "fov 180",
+            with(|v| v["camera"]["fov_deg"] = json!(180.0)),
+            "\"fov_deg\" = 180",
+        ),
+        (
+            "fov 0",
+            with(|v| v["camera"]["fov_deg"] = json!(0.0)),
+            "\"fov_deg\" = 0",
+        ),
+        (
+            "fov negative",
+            with(|v| v["camera"]["fov_deg"] = json!(-10.0)),
+            "\"fov_deg\"",
+        ),
+        (
+            "ortho half width 0",
+            with(|v| {
+                v["camera"] = json!({"type": "orthographic", "half_width": 0.0,
+            "origin": [0.0, 0.0, 4.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0]})
+            }),
+            "\"half_width\"",
+        ),
+        (
+            "width 0",
+            with(|v| v["width"] = json!(0)),
+            "width and height",
+        ),
+        (
+            "height huge",
+            with(|v| v["height"] = json!(1e9)),
+            "width and height",
+        ),
+        (
+            "radius 0",
+            with(|v| v["object"]["radius"] = json!(0.0)),
+            "radius must be positive",
+        ),
+        (
+            "centre not 3 numbers",
+            with(|v| v["object"]["center"] = json!([0.0, "a", 0.0])),
+            "\"center\"",
+        ),
+        (
+            "ior below 1",
+            with(|v| v["material"] = json!({"type": "dielectric", "ior": 0.9})),
+            "ior",
+        ),
+        (
+            "ks above 1",
+            with(
+                |v| v["material"] = json!({"type": "paper", "kd": [0.5, 0.5, 0.5], "ks": 2.0, "m": 0.2, "f0": [0.04, 0.04, 0.04]}),
+            ),
+            "ks",
+        ),
+        ("spp 0", with(|v| v["spp"] = json!(0)), "\"spp\""),
+        (
+            "spp huge",
+            with(|v| v["spp"] = json!(1u64 << 40)),
+            "\"spp\"",
+        ),
+        (
+            "max_depth fractional",
+            with(|v| v["max_depth"] = json!(2.5)),
+            "\"max_depth\"",
+        ),
+        (
+            "degenerate mesh",
+            with(|v| v["object"] = json!({"type": "mesh", "path": degenerate.to_string_lossy()})),
+            "degenerate",
+        ),
+        (
+            "unknown camera",
+            with(|v| v["camera"]["type"] = json!("fisheye")),
+            "unknown camera type",
+        ),
+    ];
+    for (what, scene, needle) in cases {
+        let err = load(&scene).map(|_| ()).expect_err(what);
+        assert!(err.contains(needle), "{what}: {err}");
+        assert!(err.contains("scene.json"), "{what}: names the file: {err}");
+        assert!(!err.contains('\n'), "{what}: one line: {err}");
+    }
+}
