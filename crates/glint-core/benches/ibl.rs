@@ -42,6 +42,7 @@ fn benches(c: &mut Criterion) {
                     size: 64,
                     samples: 256,
                     distribution: Distribution::Beckmann,
+                    ladder: Default::default(),
                 },
             )
             .unwrap()

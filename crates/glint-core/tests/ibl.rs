@@ -136,6 +136,7 @@ fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
             size: 128,
             samples: 1024,
             distribution: Distribution::Beckmann,
+            ladder: Default::default(),
         },
     )
     .unwrap();

@@ -83,6 +83,10 @@ fn three_js_export_matches_three_js_formulas() {
     let sh = sample_sh(2);
     let arr = three_js(&sh);
     let e = sh.to_irradiance();
+    // three.js direction d sees glint's light from R_y(−90°)·d (the export's frame change).
+    let r = glint_core::sh::rotate::rotation_y(-glint_core::sh::export::THREE_JS_ROTATION_Y_DEG);
+    let to_glint =
+        |d: [f64; 3]| [0, 1, 2].map(|i| r[i][0] * d[0] + r[i][1] * d[1] + r[i][2] * d[2]);
     for d in fibonacci_sphere(50) {
         let [x, y, z] = d;
         // three.js SphericalHarmonics3.getIrradianceAt, constants as printed in its source.
@@ -97,13 +101,13 @@ fn three_js_export_matches_three_js_formulas() {
                 + c(6, ch) * (0.743125 * z * z - 0.247708)
                 + c(7, ch) * 2.0 * 0.429043 * x * z
                 + c(8, ch) * 0.429043 * (x * x - y * y);
-            let ours = e.eval(d)[ch];
+            let ours = e.eval(to_glint(d))[ch];
             assert!((v - ours).abs() < 2e-5 * 3.0, "irradiance {v} vs {ours}");
         }
-        let r = three_js_radiance_at(&arr, d);
-        let ours = sh.eval(d);
+        let rad = three_js_radiance_at(&arr, d);
+        let ours = sh.eval(to_glint(d));
         for ch in 0..3 {
-            assert!((r[ch] - ours[ch]).abs() < 1e-12);
+            assert!((rad[ch] - ours[ch]).abs() < 1e-9, "{rad:?} vs {ours:?}");
         }
     }
 }

@@ -103,6 +103,7 @@ impl BakedEnvironment {
                 size: opts.cube_size,
                 samples: opts.samples,
                 distribution,
+                ladder: Default::default(),
             };
             specular.push((distribution, prefilter_cube(&source, params)?));
         }

@@ -68,6 +68,7 @@ fn gpu_prefilter_equals_cpu() {
             size: 32,
             samples: 128,
             distribution: dist,
+            ladder: Default::default(),
         };
         let (cpu, _) = prefilter(&source, params).unwrap();
         let g = baker.prefilter(&gpu, &source, params).unwrap();

@@ -4,7 +4,7 @@
 //! The crates follow the data flow (docs/ARCHITECTURE.md): [`core`] (maps, SH, BRDFs, the
 //! IBL bundle bake, writers) → [`scene`] (the scene description) → [`trace`] (BVH, path
 //! tracer, PRT bake) and [`gpu`] (the wgpu renderer, GPU baking). This crate holds what
-//! spans them: the real-time preparation ([`realtime`]: scene → baked environment, PRT,
+//! spans them: baking maps for a target engine ([`bake`]), the real-time preparation ([`realtime`]: scene → baked environment, PRT,
 //! view) and validation against references ([`validate`]). The `glint` binary parses
 //! arguments, calls one of these or a crate's entry point, and prints.
 //!
@@ -24,6 +24,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bake;
 pub mod realtime;
 pub mod validate;
 

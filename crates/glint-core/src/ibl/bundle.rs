@@ -9,15 +9,15 @@
 //! compute passes of glint-gpu) through [`BakeBackend`].
 
 use crate::brdf::Distribution;
-use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
-use crate::encode::{encode, write_atomic, ImageFormat};
+use crate::encode::ktx2::TexelFormat;
+use crate::encode::write_atomic;
 use crate::envmap::{EnvMap, Layout};
 use crate::ibl::dfg::{dfg_table, DfgTable};
 use crate::ibl::irradiance::irradiance_cube_from_sh;
-use crate::ibl::prefilter::{prefilter, roughness_for_level, PrefilterParams, ROUGHNESS_MAPPING};
+use crate::ibl::prefilter::{prefilter, PrefilterParams};
+use crate::ibl::target::Target;
 use crate::ibl::CubeMips;
 use crate::reference::{self, ErrorReport};
-use crate::sh::json::{ShJson, BASIS, FRAME};
 use crate::sh::{self, ShCoeffs};
 use crate::{Error, Result, RgbImage};
 use serde::Serialize;
@@ -48,6 +48,8 @@ pub struct BundleSettings {
     pub model: Distribution,
     /// Face size of the irradiance cube (1..=1024).
     pub irradiance_size: usize,
+    /// The engine the bake is for: its roughness ladder, diffuse quantity, frame, files.
+    pub target: Target,
 }
 
 impl Default for BundleSettings {
@@ -58,6 +60,7 @@ impl Default for BundleSettings {
             lut_size: 128,
             model: Distribution::Beckmann,
             irradiance_size: 32,
+            target: Target::Glint,
         }
     }
 }
@@ -84,7 +87,9 @@ impl BundleSettings {
         if self.lut_size < 2 || self.lut_size > 4096 {
             return bad(format!("--lut-size {} must be in 2..=4096", self.lut_size));
         }
-        Ok(())
+        // The model must be one the target's engine reads (the format is checked when
+        // writing).
+        self.target.check(self.model, TexelFormat::Rgba16f)
     }
 }
 
@@ -93,7 +98,7 @@ pub trait BakeBackend {
     /// SH radiance coefficients of `env` to `order`.
     fn project_sh(&self, env: &EnvMap, order: usize) -> Result<ShCoeffs>;
     /// The prefiltered specular cube of `source` (roughness per level by
-    /// [`roughness_for_level`]).
+    /// `params.ladder`).
     fn prefilter(&self, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips>;
 }
 
@@ -140,7 +145,7 @@ pub struct Bundle {
     pub timings: Timings,
 }
 
-fn ms(t: Instant) -> f64 {
+pub(super) fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
@@ -181,13 +186,15 @@ pub fn bake_bundle(
         size: settings.size,
         samples: settings.samples,
         distribution: settings.model,
+        ladder: settings.target.ladder(),
     };
     let (specular, roughness) = match backend {
+        _ if !settings.target.needs_specular() => (CubeMips { levels: vec![] }, vec![]),
         Some(b) => {
             let cube = b.prefilter(&source, params)?;
             let levels = cube.levels.len();
             let r = (0..levels)
-                .map(|k| roughness_for_level(k, levels))
+                .map(|k| params.ladder.roughness(k, levels))
                 .collect();
             (cube, r)
         }
@@ -242,32 +249,79 @@ pub struct WriteSettings {
     pub previews: bool,
 }
 
+/// bake.json (docs/cli.md lists the fields).
 #[derive(Serialize)]
-struct BakeJson<'a> {
-    input: &'a str,
-    parameters: Parameters,
-    specular_levels: usize,
-    roughness_per_mip: &'a [f64],
-    roughness_mapping: &'static str,
-    dfg_layout: &'static str,
-    timings: Timings,
-    sh_report: &'a ErrorReport,
-    invalid_texels: usize,
-    files: Vec<&'static str>,
+pub(super) struct BakeJson<'a> {
+    pub target: &'static str,
+    pub engine: &'static str,
+    pub input: &'a str,
+    pub parameters: Parameters,
+    pub specular_levels: usize,
+    pub roughness_per_mip: &'a [f64],
+    pub roughness_ladder: &'static str,
+    pub roughness_mapping: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diffuse: Option<&'static str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dfg_layout: Option<&'static str>,
+    pub timings: Timings,
+    pub sh_report: &'a ErrorReport,
+    pub invalid_texels: usize,
+    pub files: Vec<&'static str>,
 }
 
+/// bake.json's `parameters`.
 #[derive(Serialize)]
-struct Parameters {
-    size: usize,
-    samples: u32,
-    lut_size: usize,
-    format: &'static str,
-    model: &'static str,
-    irradiance_size: usize,
-    layout: &'static str,
+pub(super) struct Parameters {
+    pub size: usize,
+    pub samples: u32,
+    pub lut_size: usize,
+    pub format: &'static str,
+    pub model: &'static str,
+    pub irradiance_size: usize,
+    pub layout: &'static str,
 }
 
-fn dfg_image(dfg: &DfgTable) -> RgbImage {
+impl<'a> BakeJson<'a> {
+    /// bake.json of `bundle` for its target; `files` are the names written before it.
+    pub fn new(
+        bundle: &'a Bundle,
+        source: &'a SourceInfo,
+        format: &'static str,
+        diffuse: Option<&'static str>,
+        dfg_layout: Option<&'static str>,
+        files: Vec<&'static str>,
+    ) -> BakeJson<'a> {
+        let target = bundle.settings.target;
+        let ladder = target.ladder();
+        BakeJson {
+            target: target.name(),
+            engine: target.engine(),
+            input: &source.input,
+            parameters: Parameters {
+                size: bundle.settings.size,
+                samples: bundle.settings.samples,
+                lut_size: bundle.settings.lut_size,
+                format,
+                model: bundle.settings.model.name(),
+                irradiance_size: bundle.settings.irradiance_size,
+                layout: source.layout.name(),
+            },
+            specular_levels: bundle.specular.levels.len(),
+            roughness_per_mip: &bundle.roughness,
+            roughness_ladder: ladder.name(),
+            roughness_mapping: ladder.description(),
+            diffuse,
+            dfg_layout,
+            timings: bundle.timings.clone(),
+            sh_report: &bundle.sh_report,
+            invalid_texels: source.invalid_texels,
+            files,
+        }
+    }
+}
+
+pub(super) fn dfg_image(dfg: &DfgTable) -> RgbImage {
     let n = dfg.size;
     RgbImage {
         width: n,
@@ -276,7 +330,7 @@ fn dfg_image(dfg: &DfgTable) -> RgbImage {
     }
 }
 
-fn metadata(extra: Vec<(String, String)>) -> Vec<(String, String)> {
+pub(super) fn metadata(extra: Vec<(String, String)>) -> Vec<(String, String)> {
     let mut m = vec![
         (
             "KTXwriter".to_string(),
@@ -288,15 +342,15 @@ fn metadata(extra: Vec<(String, String)>) -> Vec<(String, String)> {
     m
 }
 
-fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>> {
+pub(super) fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>> {
     let s = serde_json::to_string_pretty(v)
         .map_err(|e| Error::Invalid(format!("JSON encoding failed: {e}")))?;
     Ok((s + "\n").into_bytes())
 }
 
-/// Writes the bundle's files into `dir` (which must exist), each atomically, bake.json
-/// last; `started` is when the caller began (for `timings.total_ms`). Returns the names
-/// written.
+/// Writes the bundle's files for its target ([`BundleSettings::target`]) into `dir`
+/// (which must exist), each atomically, bake.json last; `started` is when the caller began
+/// (for `timings.total_ms`). Returns the names written.
 pub fn write_bundle(
     dir: &Path,
     bundle: &mut Bundle,
@@ -304,110 +358,16 @@ pub fn write_bundle(
     out: WriteSettings,
     started: Instant,
 ) -> Result<Vec<&'static str>> {
-    let t = Instant::now();
-    let path = |name: &str| dir.join(name);
-    let model_name = bundle.settings.model.name();
-    let rough_json = serde_json::to_string(&bundle.roughness)
-        .map_err(|e| Error::Invalid(format!("JSON encoding failed: {e}")))?;
-    let files: Vec<(&'static str, Vec<u8>)> = vec![
-        (
-            "specular.ktx2",
-            encode_ktx2(&Ktx2Texture {
-                format: out.format,
-                levels: &bundle.specular.levels,
-                metadata: metadata(vec![
-                    ("glint.roughness".into(), rough_json),
-                    ("glint.model".into(), model_name.into()),
-                    ("glint.roughness_mapping".into(), ROUGHNESS_MAPPING.into()),
-                ]),
-            })?,
-        ),
-        (
-            "irradiance.ktx2",
-            encode_ktx2(&Ktx2Texture {
-                format: out.format,
-                levels: std::slice::from_ref(&bundle.irradiance),
-                metadata: metadata(vec![(
-                    "glint.content".into(),
-                    "irradiance E(n) from order-2 SH, negative clamped to 0".into(),
-                )]),
-            })?,
-        ),
-        (
-            "dfg.ktx2",
-            encode_ktx2(&Ktx2Texture {
-                format: TexelFormat::Rgba32f,
-                levels: &[vec![dfg_image(&bundle.dfg)]],
-                metadata: metadata(vec![
-                    ("glint.model".into(), model_name.into()),
-                    ("glint.dfg_layout".into(), DFG_LAYOUT.into()),
-                ]),
-            })?,
-        ),
-        (
-            "dfg.exr",
-            encode(&dfg_image(&bundle.dfg), ImageFormat::Exr)?,
-        ),
-    ];
-    let mut names: Vec<&'static str> = files.iter().map(|f| f.0).collect();
-    for (name, bytes) in &files {
-        write_atomic(&path(name), bytes)?;
+    super::target::write(bundle.settings.target, dir, bundle, source, out, started)
+}
+
+/// Writes each (name, bytes) into `dir` atomically; returns the names.
+pub(super) fn write_files(
+    dir: &Path,
+    files: &[(&'static str, Vec<u8>)],
+) -> Result<Vec<&'static str>> {
+    for (name, bytes) in files {
+        write_atomic(&dir.join(name), bytes)?;
     }
-    let sh_json = ShJson {
-        input: source.input.clone(),
-        layout: source.layout.name(),
-        width: source.width,
-        height: source.height,
-        order: BUNDLE_SH_ORDER,
-        basis: BASIS,
-        frame: FRAME,
-        kind: "radiance",
-        window: "none",
-        coefficients: bundle.sh.coeffs.clone(),
-        invalid_texels: source.invalid_texels,
-        report: Some(bundle.sh_report.clone()),
-    };
-    write_atomic(&path("sh.json"), &json_bytes(&sh_json)?)?;
-    names.push("sh.json");
-    if out.previews {
-        for (k, level) in bundle.specular.levels.iter().enumerate() {
-            let cube = EnvMap::cube(level.clone(), Layout::CrossHorizontal)?;
-            let img = &cube.to_files()[0].1;
-            write_atomic(
-                &path(&format!("preview_specular_{k}.exr")),
-                &encode(img, ImageFormat::Exr)?,
-            )?;
-        }
-        let cube = EnvMap::cube(bundle.irradiance.clone(), Layout::CrossHorizontal)?;
-        write_atomic(
-            &path("preview_irradiance.exr"),
-            &encode(&cube.to_files()[0].1, ImageFormat::Exr)?,
-        )?;
-        names.push("preview_*.exr");
-    }
-    bundle.timings.write_ms = ms(t);
-    bundle.timings.total_ms = ms(started);
-    names.push("bake.json");
-    let json = BakeJson {
-        input: &source.input,
-        parameters: Parameters {
-            size: bundle.settings.size,
-            samples: bundle.settings.samples,
-            lut_size: bundle.settings.lut_size,
-            format: out.format.name(),
-            model: model_name,
-            irradiance_size: bundle.settings.irradiance_size,
-            layout: source.layout.name(),
-        },
-        specular_levels: bundle.specular.levels.len(),
-        roughness_per_mip: &bundle.roughness,
-        roughness_mapping: ROUGHNESS_MAPPING,
-        dfg_layout: DFG_LAYOUT,
-        timings: bundle.timings.clone(),
-        sh_report: &bundle.sh_report,
-        invalid_texels: source.invalid_texels,
-        files: names.clone(),
-    };
-    write_atomic(&path("bake.json"), &json_bytes(&json)?)?;
-    Ok(names)
+    Ok(files.iter().map(|f| f.0).collect())
 }

@@ -104,3 +104,43 @@ fn downsample(img: &RgbImage, weights: &[f64]) -> RgbImage {
     }
     out
 }
+
+/// The faces of the cube C′(x, y, z) = C(x, y, −z), from the faces of C (OpenGL/KTX
+/// orientation). A texel permutation, exact at every texel centre: ±X and ±Y keep their
+/// face, flipped left–right (±X) or top–bottom (±Y); +Z and −Z swap, flipped left–right.
+/// Engines whose shaders negate z before sampling (Bevy, the Khronos glTF Sample Viewer)
+/// read C′ to see C in the world frame.
+pub fn mirror_z(faces: &[RgbImage]) -> Vec<RgbImage> {
+    let flip_x = |f: &RgbImage| {
+        let mut out = f.clone();
+        for (dst, src) in out
+            .pixels
+            .chunks_exact_mut(f.width)
+            .zip(f.pixels.chunks_exact(f.width))
+        {
+            dst.iter_mut()
+                .zip(src.iter().rev())
+                .for_each(|(d, s)| *d = *s);
+        }
+        out
+    };
+    let flip_y = |f: &RgbImage| {
+        let mut out = f.clone();
+        for (dst, src) in out
+            .pixels
+            .chunks_exact_mut(f.width)
+            .zip(f.pixels.chunks_exact(f.width).rev())
+        {
+            dst.copy_from_slice(src);
+        }
+        out
+    };
+    vec![
+        flip_x(&faces[0]),
+        flip_x(&faces[1]),
+        flip_y(&faces[2]),
+        flip_y(&faces[3]),
+        flip_x(&faces[5]),
+        flip_x(&faces[4]),
+    ]
+}

@@ -6,6 +6,9 @@ pub mod bundle;
 pub mod cubemap;
 pub mod dfg;
 pub mod irradiance;
+pub mod ladder;
 pub mod prefilter;
+pub mod target;
 
 pub use cubemap::CubeMips;
+pub use ladder::RoughnessLadder;

@@ -4,14 +4,16 @@
 //! Level k of the output (faces of size max(1, size >> k)) holds, for each texel direction
 //! n, the lobe-weighted mean radiance
 //!   P(n, r) = ∫ L(l) D(h) (n·l)⁺ dl / ∫ D(h) (n·l)⁺ dl,   h = normalize(n + l),
-//! for roughness r_k = k/(levels − 1) (Beckmann m or GGX α = r_k): level 0 (r = 0) is the
-//! unfiltered mirror map. It is estimated from N half vectors h_i ~ D(h)(n·h) (Hammersley,
+//! for the roughness r_k its [`RoughnessLadder`] assigns to level k (Beckmann m or GGX α;
+//! glint's default ladder: r_k = k/(levels − 1)): level 0 (r = 0) is the unfiltered mirror
+//! map. It is estimated from N half vectors h_i ~ D(h)(n·h) (Hammersley,
 //! the same set for every texel), l_i = 2(n·h_i)h_i − n, weights (n·l_i)⁺; each sample is
 //! read from the source mip whose texel solid angle matches the sample's,
 //! lod = ½ log₂(Ω_s/Ω_p) + 1 with Ω_s = 1/(N·pdf(l_i)) = 4/(N·D(h_i)) and Ω_p the source's
 //! level-0 texel solid angle 4π/(6 S²). This is what keeps a 60000 cd/m² sun smooth.
 
 use super::cubemap::CubeMips;
+use super::ladder::RoughnessLadder;
 use crate::brdf::microfacet::{d, Distribution};
 use crate::brdf::sampling::half_vector;
 use crate::brdf::sequence::hammersley;
@@ -31,20 +33,8 @@ pub struct PrefilterParams {
     pub samples: u32,
     /// Lobe model.
     pub distribution: Distribution,
-}
-
-/// How the roughness of each mip level is defined (written into bake.json and the KTX2
-/// metadata of the specular cube); [`roughness_for_level`] computes it.
-pub const ROUGHNESS_MAPPING: &str = "level k of L: r = k/(L-1); Beckmann m or GGX alpha = r";
-
-/// Roughness of level `k` of a chain of `levels` levels: k/(levels − 1) (Beckmann m or
-/// GGX α; level 0 is the unfiltered mirror map).
-pub fn roughness_for_level(k: usize, levels: usize) -> f64 {
-    if levels <= 1 {
-        0.0
-    } else {
-        k as f64 / (levels - 1) as f64
-    }
+    /// Roughness of each level.
+    pub ladder: RoughnessLadder,
 }
 
 /// One precomputed sample of the lobe in the local frame (n = +Z).
@@ -321,7 +311,7 @@ pub fn level_samples(
     if k == 0 {
         return vec![];
     }
-    let r = roughness_for_level(k, levels);
+    let r = params.ladder.roughness(k, levels);
     let src_levels = source.levels.len();
     let samples = lobe_samples(
         r,
@@ -356,7 +346,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
     let mut roughness = Vec::with_capacity(levels);
     for k in 0..levels {
         let s = (params.size >> k).max(1);
-        let r = roughness_for_level(k, levels);
+        let r = params.ladder.roughness(k, levels);
         roughness.push(r);
         if k == 0 {
             out.push(mirror_level(source, s));

@@ -2,7 +2,11 @@
 //!
 //! - three.js (`SphericalHarmonics3`, `LightProbe`): 9 RGB radiance coefficients L_lm in
 //!   glint's basis and order (three.js evaluates 0.282095, 0.488603·y, ... itself, and
-//!   its `getIrradianceAt` applies A_l). Same world frame (+Y up, right-handed). The 27
+//!   its `getIrradianceAt` applies A_l), in three.js's frame: three.js maps an
+//!   equirectangular texture with u = atan2(d.z, d.x)/2π + 0.5 (`equirectUv`, shader chunk
+//!   common.glsl), so the map's u = 0.5 faces +X where glint puts +Z. The light three.js
+//!   shows from a lat-long file in direction d is glint's light in direction R_y(−90°)·d,
+//!   and the coefficients are glint's rotated by R_y(+90°) ([`three_js`] does it). The 27
 //!   numbers are `coefficients[i].x, .y, .z` in order, what `SphericalHarmonics3.fromArray`
 //!   reads.
 //! - Filament (`IndirectLight::Builder::irradiance(3, sh)`, cmgen's `sh.txt`):
@@ -31,13 +35,20 @@ pub const ORDER2_CONSTANTS: [f64; 9] = [
 /// Band of each of the 9 order-2 coefficients.
 const BAND: [usize; 9] = [0, 1, 1, 1, 2, 2, 2, 2, 2];
 
-/// The 27 numbers three.js `SphericalHarmonics3.fromArray` takes (radiance coefficients).
+/// Rotation from glint's world frame to three.js's for lat-long maps: R_y(+90°) (module
+/// doc; three.js direction = R_y(90°)·glint direction).
+pub const THREE_JS_ROTATION_Y_DEG: f64 = 90.0;
+
+/// The 27 numbers three.js `SphericalHarmonics3.fromArray` takes: radiance coefficients
+/// of the map as three.js lights a scene whose `environment` is the same lat-long file
+/// (converted to three.js's frame here; no flag needed).
 pub fn three_js(radiance: &ShCoeffs) -> [f64; 27] {
     assert_eq!(radiance.kind, Kind::Radiance);
     assert!(radiance.order >= 2);
+    let three = super::rotate::rotate(radiance, super::rotate::rotation_y(THREE_JS_ROTATION_Y_DEG));
     let mut out = [0.0; 27];
     for i in 0..9 {
-        out[3 * i..3 * i + 3].copy_from_slice(&radiance.coeffs[i]);
+        out[3 * i..3 * i + 3].copy_from_slice(&three.coeffs[i]);
     }
     out
 }

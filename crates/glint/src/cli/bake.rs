@@ -1,27 +1,51 @@
-//! `glint bake`: one IBL bundle from an environment map — SH (sh.json), an irradiance cube
-//! (irradiance.ktx2), the prefiltered specular cube with its mip chain (specular.ktx2), the
-//! DFG table (dfg.ktx2, dfg.exr), optional EXR previews, and bake.json with the parameters,
-//! the roughness of every mip, the timings and the SH error report.
+//! `glint bake`: IBL bundles from environment maps, for glint or another engine
+//! (`--target`): glint's bundle holds SH (sh.json), an irradiance cube (irradiance.ktx2),
+//! the prefiltered specular cube with its mip chain (specular.ktx2), the DFG table
+//! (dfg.ktx2, dfg.exr), optional EXR previews, and bake.json with the parameters, the
+//! roughness of every mip, the timings and the SH error report; docs/engines.md lists what
+//! the engine targets write. Several maps (or a folder) bake into OUT/<stem>/ each.
 
 use crate::cli::progress;
 use crate::cli::sh::{LayoutArg, RowsArg};
-use anyhow::{Context, Result};
+use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
+use glint::bake::{bake_batch, bake_map, expand_inputs, BakeSettings, MapReport};
 use glint_core::brdf::Distribution;
 use glint_core::encode::ktx2::TexelFormat;
-use glint_core::ibl::bundle::{
-    bake_bundle, write_bundle, BakeBackend, BundleSettings, SourceInfo, WriteSettings,
-};
+use glint_core::ibl::bundle::{BakeBackend, BundleSettings, WriteSettings};
+use glint_core::ibl::target::Target;
 use glint_gpu::bake::GpuBakeBackend;
 use glint_gpu::Gpu;
 use std::path::PathBuf;
-use std::time::Instant;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum FormatArg {
     Rgba16f,
     Rgb9e5,
     Rgba32f,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum TargetArg {
+    /// glint's own bundle (its renderer and metadata).
+    Glint,
+    /// Bevy 0.20 EnvironmentMapLight: specular.ktx2 and diffuse.ktx2.
+    Bevy,
+    /// Khronos glTF Sample Viewer: ggx.ktx2, lambertian.ktx2, ggx_lut.ktx2.
+    Khronos,
+    /// three.js: lightprobe.json (LightProbe in three.js's frame).
+    Three,
+}
+
+impl From<TargetArg> for Target {
+    fn from(t: TargetArg) -> Target {
+        match t {
+            TargetArg::Glint => Target::Glint,
+            TargetArg::Bevy => Target::Bevy,
+            TargetArg::Khronos => Target::Khronos,
+            TargetArg::Three => Target::Three,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -35,11 +59,16 @@ pub enum ModelArg {
 /// Arguments of `glint bake`.
 #[derive(Args, Clone)]
 pub struct BakeArgs {
-    /// Environment map (any layout glint reads).
-    pub input: PathBuf,
-    /// Output directory (created if missing).
+    /// Environment maps (any layout glint reads) or folders of them; with more than one
+    /// map each bundle goes to OUTPUT/<file stem>/.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Output folder (created if missing; replaced atomically).
     #[arg(short, long)]
     pub output: PathBuf,
+    /// The engine the bundle is for (docs/engines.md).
+    #[arg(long, value_enum, default_value = "glint")]
+    pub target: TargetArg,
     /// Face size of the specular cube's level 0 (a power of two).
     #[arg(long, default_value_t = 256)]
     pub size: usize,
@@ -52,9 +81,10 @@ pub struct BakeArgs {
     /// Texel format of the cube maps.
     #[arg(long, value_enum, default_value = "rgba16f")]
     pub format: FormatArg,
-    /// Microfacet model of the specular lobe and the DFG table.
-    #[arg(long, value_enum, default_value = "beckmann")]
-    pub model: ModelArg,
+    /// Microfacet model of the specular lobe and the DFG table (default: beckmann for
+    /// glint, ggx for the engines, which read GGX only).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
     /// Face size of the irradiance cube.
     #[arg(long, default_value_t = 32)]
     pub irradiance_size: usize,
@@ -71,6 +101,9 @@ pub struct BakeArgs {
     /// adapter, Mesa's software Vulkan included).
     #[arg(long)]
     pub gpu: bool,
+    /// Print a JSON summary (one entry per map) on stdout.
+    #[arg(long)]
+    pub json: bool,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -91,65 +124,94 @@ fn texel_format(f: FormatArg) -> TexelFormat {
     }
 }
 
-/// Runs `glint bake`.
-pub fn run(args: BakeArgs) -> Result<()> {
-    let settings = BundleSettings {
+/// The settings `args` describe (checked).
+fn settings(args: &BakeArgs) -> Result<BakeSettings> {
+    let target = Target::from(args.target);
+    let bundle = BundleSettings {
         size: args.size,
         samples: args.samples,
         lut_size: args.lut_size,
-        model: model(args.model),
+        model: args.model.map(model).unwrap_or(target.default_model()),
         irradiance_size: args.irradiance_size,
+        target,
     };
-    settings.check()?;
-    let started = Instant::now();
-    let t = Instant::now();
-    let loaded = crate::cli::sh::load_input(
-        &args.input,
-        args.layout,
-        args.latlong_rows,
-        &indicatif::ProgressBar::hidden(),
-    )?;
-    let decode_ms = t.elapsed().as_secs_f64() * 1e3;
-    std::fs::create_dir_all(&args.output).with_context(|| {
-        format!(
-            "{}: cannot create the output directory",
-            args.output.display()
-        )
-    })?;
-    let pb = progress::spinner(args.quiet);
-    let gpu = if args.gpu { Some(Gpu::new()?) } else { None };
-    let backend = gpu.as_ref().map(GpuBakeBackend::new).transpose()?;
-    let mut b = bake_bundle(
-        &loaded.env,
-        settings,
-        backend.as_ref().map(|b| b as &dyn BakeBackend),
-        &|stage| pb.set_message(stage.to_string()),
-    )?;
-    pb.finish_and_clear();
-    b.timings.decode_ms = decode_ms;
-    let source = SourceInfo {
-        input: args.input.display().to_string(),
-        layout: loaded.env.layout(),
-        width: loaded.width,
-        height: loaded.height,
-        invalid_texels: loaded.invalid_texels,
-    };
-    let out = WriteSettings {
+    bundle.check()?;
+    let write = WriteSettings {
         format: texel_format(args.format),
         previews: args.previews,
     };
-    write_bundle(&args.output, &mut b, &source, out, started)?;
+    target.check(bundle.model, write.format)?;
+    Ok(BakeSettings {
+        bundle,
+        write,
+        layout: args.layout.map(Into::into),
+        rows: args.latlong_rows.into(),
+    })
+}
+
+/// Runs `glint bake`.
+pub fn run(args: BakeArgs) -> Result<()> {
+    let settings = settings(&args)?;
+    let maps = expand_inputs(&args.inputs)?;
+    let batch = maps.len() > 1 || args.inputs.iter().any(|p| p.is_dir());
+    let gpu = if args.gpu { Some(Gpu::new()?) } else { None };
+    let backend = gpu.as_ref().map(GpuBakeBackend::new).transpose()?;
+    let backend = backend.as_ref().map(|b| b as &dyn BakeBackend);
+    let reports = if batch {
+        let pb = progress::bar(maps.len() as u64, "maps", args.quiet);
+        let r = bake_batch(&maps, &args.output, &settings, backend, &|i, _, map| {
+            pb.set_position(i as u64);
+            pb.set_message(map.display().to_string());
+        });
+        pb.finish_and_clear();
+        r
+    } else {
+        let pb = progress::spinner(args.quiet);
+        let r = bake_map(&maps[0], &args.output, &settings, backend, &|stage| {
+            pb.set_message(stage.to_string())
+        })?;
+        pb.finish_and_clear();
+        vec![r]
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&reports)?);
+    }
     if !args.quiet {
-        eprintln!(
-            "baked {} in {:.0} ms (SH {:.0}, irradiance {:.0}, specular {:.0}, DFG {:.0}) → {}",
-            args.input.display(),
-            b.timings.total_ms,
-            b.timings.sh_ms,
-            b.timings.irradiance_ms,
-            b.timings.specular_ms,
-            b.timings.dfg_ms,
-            args.output.display()
-        );
+        print_summary(&reports, batch);
+    }
+    let failed = reports.iter().filter(|r| r.error.is_some()).count();
+    if failed > 0 {
+        bail!("{failed} of {} maps failed", reports.len());
     }
     Ok(())
+}
+
+fn print_summary(reports: &[MapReport], batch: bool) {
+    if !batch {
+        let r = &reports[0];
+        eprintln!(
+            "baked {} in {:.0} ms → {}",
+            r.input.display(),
+            r.total_ms,
+            r.output.display()
+        );
+        return;
+    }
+    let width = reports
+        .iter()
+        .map(|r| r.input.display().to_string().chars().count())
+        .max()
+        .unwrap_or(3);
+    eprintln!("{:<width$} {:>8}  result", "map", "ms");
+    for r in reports {
+        let result = match &r.error {
+            None => format!("→ {}", r.output.display()),
+            Some(e) => format!("FAILED: {e}"),
+        };
+        eprintln!(
+            "{:<width$} {:>8.0}  {result}",
+            r.input.display().to_string(),
+            r.total_ms
+        );
+    }
 }

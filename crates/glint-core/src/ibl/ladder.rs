@@ -1,0 +1,68 @@
+//! Roughness ladders: which roughness each mip level of a prefiltered specular cube holds,
+//! and the inverse lookup a renderer uses to pick the (fractional) level for a material.
+//! A bake and the runtime that reads it must use the same ladder; every bundle names its
+//! ladder in bake.json and in the KTX2 metadata (docs/conventions.md, "Roughness per mip").
+//!
+//! Roughness here is the microfacet parameter the lobe is filtered with: Beckmann m or
+//! GGX α. Engines that expose a *perceptual* roughness r use α = r².
+
+/// A roughness ladder of an L-level chain (level 0 is always the unfiltered mirror map).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RoughnessLadder {
+    /// glint's own: level k holds roughness k/(L−1) (Beckmann m or GGX α); the renderer
+    /// reads level m·(L−1).
+    #[default]
+    Linear,
+    /// Linear in perceptual roughness, α = r²: level k holds α = (k/(L−1))², the runtime
+    /// reads level r·(L−1) = √α·(L−1). What Bevy (environment_map.wesl,
+    /// `radiance_level = perceptual_roughness * (levels − 1)`) and the Khronos glTF Sample
+    /// Viewer (ibl.glsl `getIBLRadianceGGX`, `lod = roughness * (u_MipCount − 1)`) read.
+    PerceptualLinear,
+}
+
+impl RoughnessLadder {
+    /// Roughness (Beckmann m or GGX α) held by level `k` of a `levels`-level chain.
+    pub fn roughness(self, k: usize, levels: usize) -> f64 {
+        if levels <= 1 {
+            return 0.0;
+        }
+        let t = k as f64 / (levels - 1) as f64;
+        match self {
+            RoughnessLadder::Linear => t,
+            RoughnessLadder::PerceptualLinear => t * t,
+        }
+    }
+
+    /// The fractional level a runtime reads for roughness `alpha` (the exact inverse of
+    /// [`RoughnessLadder::roughness`] between levels), clamped to the chain.
+    pub fn level(self, alpha: f64, levels: usize) -> f64 {
+        if levels <= 1 {
+            return 0.0;
+        }
+        let last = (levels - 1) as f64;
+        let t = match self {
+            RoughnessLadder::Linear => alpha,
+            RoughnessLadder::PerceptualLinear => alpha.max(0.0).sqrt(),
+        };
+        (t * last).clamp(0.0, last)
+    }
+
+    /// The name written into bake.json (`roughness_ladder`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RoughnessLadder::Linear => "linear",
+            RoughnessLadder::PerceptualLinear => "perceptual-linear",
+        }
+    }
+
+    /// One line defining the ladder (bake.json `roughness_mapping`, KTX2 metadata).
+    pub fn description(self) -> &'static str {
+        match self {
+            RoughnessLadder::Linear => "level k of L: r = k/(L-1); Beckmann m or GGX alpha = r",
+            RoughnessLadder::PerceptualLinear => {
+                "level k of L: perceptual roughness r = k/(L-1), GGX alpha = r^2; \
+read at level r*(L-1)"
+            }
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! `--target bevy`: the two cubes of Bevy 0.20's `EnvironmentMapLight`.
+//!
+//! Followed (bevy_pbr, crates/bevy_pbr/src/light_probe/environment_map.wesl,
+//! `compute_radiances`):
+//! - `radiance_level = perceptual_roughness * f32(smallest_specular_mip_level)`: level k
+//!   of specular.ktx2 holds perceptual roughness k/(L−1), GGX α = r²
+//!   ([`crate::ibl::RoughnessLadder::PerceptualLinear`]).
+//! - `irradiance_sample_dir.z = -irradiance_sample_dir.z` ("cube maps are left-handed"),
+//!   the same for the radiance direction: both cubes are written z-mirrored
+//!   ([`crate::ibl::cubemap::mirror_z`]) so that Bevy sees the map in the world frame.
+//! - `out.diffuse = (FmsEms + kD) * radiances.irradiance` with kD = diffuse colour · …:
+//!   diffuse.ktx2 holds E/π, the radiance a white Lambertian surface reflects.
+//! - Formats: rgba16f or rgb9e5 (rgba32f needs a device feature; refused).
+//! Bevy computes its own DFG term, so no LUT is written.
+
+use crate::encode::ktx2::{encode_ktx2, Ktx2Texture};
+use crate::encode::write_atomic;
+use crate::ibl::bundle::{
+    json_bytes, metadata, ms, write_files, BakeJson, Bundle, SourceInfo, WriteSettings,
+};
+use crate::ibl::cubemap::mirror_z;
+use crate::{Result, RgbImage};
+use std::path::Path;
+use std::time::Instant;
+
+/// `faces` × `scale`.
+pub(super) fn scaled(faces: &[RgbImage], scale: f32) -> Vec<RgbImage> {
+    faces
+        .iter()
+        .map(|f| RgbImage {
+            width: f.width,
+            height: f.height,
+            pixels: f.pixels.iter().map(|p| p.map(|c| c * scale)).collect(),
+        })
+        .collect()
+}
+
+pub(super) fn write(
+    dir: &Path,
+    bundle: &mut Bundle,
+    source: &SourceInfo,
+    out: WriteSettings,
+    started: Instant,
+) -> Result<Vec<&'static str>> {
+    let t = Instant::now();
+    let ladder = bundle.settings.target.ladder();
+    let specular: Vec<Vec<RgbImage>> = bundle.specular.levels.iter().map(|l| mirror_z(l)).collect();
+    let diffuse = vec![mirror_z(&scaled(
+        &bundle.irradiance,
+        std::f32::consts::FRAC_1_PI,
+    ))];
+    let tag = |content: &str| {
+        metadata(vec![
+            ("glint.target".into(), "bevy".into()),
+            ("glint.content".into(), content.into()),
+            (
+                "glint.roughness_mapping".into(),
+                ladder.description().into(),
+            ),
+        ])
+    };
+    let files = vec![
+        (
+            "specular.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: out.format,
+                levels: &specular,
+                metadata: tag("GGX prefiltered radiance, faces z-mirrored for Bevy's lookup"),
+            })?,
+        ),
+        (
+            "diffuse.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: out.format,
+                levels: &diffuse,
+                metadata: tag("E/pi (Lambertian radiance for albedo 1), faces z-mirrored"),
+            })?,
+        ),
+    ];
+    let mut names = write_files(dir, &files)?;
+    bundle.timings.write_ms = ms(t);
+    bundle.timings.total_ms = ms(started);
+    names.push("bake.json");
+    let json = BakeJson::new(
+        bundle,
+        source,
+        out.format.name(),
+        Some("diffuse.ktx2: E/pi, what Bevy multiplies by the diffuse colour"),
+        None,
+        names.clone(),
+    );
+    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
+    Ok(names)
+}

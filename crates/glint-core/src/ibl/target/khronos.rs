@@ -1,0 +1,123 @@
+//! `--target khronos`: the three textures of the Khronos glTF Sample Viewer's IBL.
+//!
+//! Followed (KhronosGroup/glTF-Sample-Viewer, source/Renderer/shaders/ibl.glsl):
+//! - `getIBLRadianceGGX`: `lod = roughness * float(u_MipCount - 1)` with the material's
+//!   perceptual roughness: level k of ggx.ktx2 holds r = k/(L−1), GGX α = r²
+//!   ([`crate::ibl::RoughnessLadder::PerceptualLinear`]).
+//! - `getSpecularSample` / `getDiffuseLight`: `textureLod(u_GGXEnvSampler,
+//!   u_EnvRotation * reflection, lod)`: the cubes are indexed by the world direction
+//!   (glTF's frame is glint's: right-handed, +Y up) rotated by the viewer's environment
+//!   rotation; written in the world frame, OpenGL/KTX face orientation.
+//! - `getIBLRadianceLambertian`: `(FmsEms + k_D) * irradiance` with k_D the diffuse
+//!   colour: lambertian.ktx2 holds E/π.
+//! - `f_ab = texture(u_GGXLUT, vec2(NdotV, roughness)).rg`: ggx_lut.ktx2, R = scale,
+//!   G = bias of F0 (B = their sum, E_ss), texel centres at N·V = (i + ½)/N and perceptual
+//!   roughness r = (j + ½)/N (GGX α = r²), row 0 first; rgba16f so WebGL filters it.
+
+use super::bevy::scaled;
+use crate::brdf::Distribution;
+use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
+use crate::encode::write_atomic;
+use crate::ibl::bundle::{
+    json_bytes, metadata, ms, write_files, BakeJson, Bundle, SourceInfo, WriteSettings, DFG_SAMPLES,
+};
+use crate::ibl::dfg::{dfg_entry_with, half_vectors};
+use crate::{Result, RgbImage};
+use rayon::prelude::*;
+use std::path::Path;
+use std::time::Instant;
+
+/// How ggx_lut.ktx2 is laid out (its metadata and bake.json).
+pub const KHRONOS_LUT_LAYOUT: &str = "R = scale, G = bias of F0 (B = E_ss); texel (i, j): \
+N.V = (i+0.5)/N, perceptual roughness r = (j+0.5)/N with GGX alpha = r^2; row 0 first";
+
+/// The GGX LUT in the Sample Viewer's layout (texel-centred, perceptual roughness).
+pub fn khronos_lut(size: usize, samples: u32) -> RgbImage {
+    let rows: Vec<Vec<[f32; 3]>> = (0..size)
+        .into_par_iter()
+        .map(|j| {
+            let r = (j as f64 + 0.5) / size as f64;
+            let hs = half_vectors(Distribution::Ggx, r * r, samples);
+            (0..size)
+                .map(|i| {
+                    let e = dfg_entry_with(
+                        Distribution::Ggx,
+                        (i as f64 + 0.5) / size as f64,
+                        r * r,
+                        &hs,
+                    );
+                    e.map(|c| c as f32)
+                })
+                .collect()
+        })
+        .collect();
+    RgbImage {
+        width: size,
+        height: size,
+        pixels: rows.into_iter().flatten().collect(),
+    }
+}
+
+pub(super) fn write(
+    dir: &Path,
+    bundle: &mut Bundle,
+    source: &SourceInfo,
+    out: WriteSettings,
+    started: Instant,
+) -> Result<Vec<&'static str>> {
+    let t = Instant::now();
+    let ladder = bundle.settings.target.ladder();
+    let lambertian = vec![scaled(&bundle.irradiance, std::f32::consts::FRAC_1_PI)];
+    let lut = khronos_lut(bundle.settings.lut_size, DFG_SAMPLES);
+    let tag = |content: &str| {
+        metadata(vec![
+            ("glint.target".into(), "khronos".into()),
+            ("glint.content".into(), content.into()),
+        ])
+    };
+    let mut ggx_meta = tag("GGX prefiltered radiance, world frame");
+    ggx_meta.push((
+        "glint.roughness_mapping".into(),
+        ladder.description().into(),
+    ));
+    let files = vec![
+        (
+            "ggx.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: out.format,
+                levels: &bundle.specular.levels,
+                metadata: ggx_meta,
+            })?,
+        ),
+        (
+            "lambertian.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: out.format,
+                levels: &lambertian,
+                metadata: tag("E/pi (Lambertian radiance for albedo 1), world frame"),
+            })?,
+        ),
+        (
+            "ggx_lut.ktx2",
+            encode_ktx2(&Ktx2Texture {
+                format: TexelFormat::Rgba16f,
+                levels: &[vec![lut]],
+                metadata: tag(KHRONOS_LUT_LAYOUT),
+            })?,
+        ),
+    ];
+    let mut names = write_files(dir, &files)?;
+    bundle.timings.write_ms = ms(t);
+    bundle.timings.total_ms = ms(started);
+    names.push("bake.json");
+    let json = BakeJson::new(
+        bundle,
+        source,
+        out.format.name(),
+        Some("lambertian.ktx2: E/pi, what the viewer multiplies by the diffuse colour"),
+        Some(KHRONOS_LUT_LAYOUT),
+        names.clone(),
+    );
+    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
+    Ok(names)
+}

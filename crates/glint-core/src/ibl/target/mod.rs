@@ -1,0 +1,127 @@
+//! Bake targets: what each engine's runtime reads from an IBL bake, and one writer per
+//! target. The bake itself ([`super::bundle::bake_bundle`]) is the same for all; a target
+//! fixes the microfacet model, the roughness ladder, the diffuse quantity, the frame of
+//! the cube faces, the formats the engine can sample, and the files. docs/engines.md
+//! cites, per target, the engine source lines followed.
+//!
+//! | target | specular | diffuse | frame of the cubes | other files |
+//! |---|---|---|---|---|
+//! | glint | model of the bake, [`RoughnessLadder::Linear`] | irradiance E | world | dfg.ktx2/.exr, sh.json |
+//! | bevy | GGX, [`RoughnessLadder::PerceptualLinear`] | E/π | z mirrored (Bevy negates z) | — |
+//! | khronos | GGX, perceptual-linear | E/π (Lambertian cube) | world | GGX LUT |
+//! | three | — | — | — | LightProbe JSON in three.js's frame |
+
+mod bevy;
+mod glint;
+mod khronos;
+mod three;
+
+use super::bundle::{Bundle, SourceInfo, WriteSettings};
+use super::ladder::RoughnessLadder;
+use crate::brdf::Distribution;
+use crate::encode::ktx2::TexelFormat;
+use crate::{Error, Result};
+use std::path::Path;
+
+/// The engine a bake is for (`glint bake --target`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Target {
+    /// glint's own bundle (its renderer, and any engine that reads glint's metadata).
+    #[default]
+    Glint,
+    /// Bevy 0.20 `EnvironmentMapLight` (specular and diffuse KTX2 cubes).
+    Bevy,
+    /// The Khronos glTF Sample Viewer (GGX and Lambertian cubes, GGX LUT).
+    Khronos,
+    /// three.js: a `LightProbe` (order-2 SH) in three.js's frame.
+    Three,
+}
+
+impl Target {
+    /// Every target, in a fixed order.
+    pub const ALL: [Target; 4] = [Target::Glint, Target::Bevy, Target::Khronos, Target::Three];
+
+    /// The name `--target` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Glint => "glint",
+            Target::Bevy => "bevy",
+            Target::Khronos => "khronos",
+            Target::Three => "three",
+        }
+    }
+
+    /// Parses a target name.
+    pub fn parse(s: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.name() == s)
+    }
+
+    /// The engine and the version whose code the target follows.
+    pub fn engine(self) -> &'static str {
+        match self {
+            Target::Glint => "glint",
+            Target::Bevy => "Bevy 0.20 (bevy_pbr light_probe/environment_map.wesl)",
+            Target::Khronos => "Khronos glTF Sample Viewer (source/Renderer/shaders/ibl.glsl)",
+            Target::Three => "three.js r187 (LightProbe, SphericalHarmonics3, equirectUv)",
+        }
+    }
+
+    /// The roughness ladder the engine's lookup reads.
+    pub fn ladder(self) -> RoughnessLadder {
+        match self {
+            Target::Glint | Target::Three => RoughnessLadder::Linear,
+            Target::Bevy | Target::Khronos => RoughnessLadder::PerceptualLinear,
+        }
+    }
+
+    /// The microfacet model when none is asked for.
+    pub fn default_model(self) -> Distribution {
+        match self {
+            Target::Glint | Target::Three => Distribution::Beckmann,
+            Target::Bevy | Target::Khronos => Distribution::Ggx,
+        }
+    }
+
+    /// Whether the target writes a prefiltered specular cube.
+    pub fn needs_specular(self) -> bool {
+        !matches!(self, Target::Three)
+    }
+
+    /// Checks that the engine can use a bake of `model` stored as `format`.
+    pub fn check(self, model: Distribution, format: TexelFormat) -> Result<()> {
+        let engine_model = matches!(self, Target::Bevy | Target::Khronos);
+        if engine_model && model != Distribution::Ggx {
+            return Err(Error::Invalid(format!(
+                "--target {} reads GGX prefiltered cubes: use --model ggx (or leave it out)",
+                self.name()
+            )));
+        }
+        if self == Target::Bevy && format == TexelFormat::Rgba32f {
+            return Err(Error::Invalid(
+                "--target bevy: Bevy cannot filter rgba32f textures without the \
+float32-filterable device feature; use --format rgba16f or rgb9e5"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Writes `bundle` as `target` expects into `dir` (which must exist), each file
+/// atomically, bake.json last. Returns the names written.
+pub(super) fn write(
+    target: Target,
+    dir: &Path,
+    bundle: &mut Bundle,
+    source: &SourceInfo,
+    out: WriteSettings,
+    started: std::time::Instant,
+) -> Result<Vec<&'static str>> {
+    target.check(bundle.settings.model, out.format)?;
+    match target {
+        Target::Glint => glint::write(dir, bundle, source, out, started),
+        Target::Bevy => bevy::write(dir, bundle, source, out, started),
+        Target::Khronos => khronos::write(dir, bundle, source, out, started),
+        Target::Three => three::write(dir, bundle, source, started),
+    }
+}

@@ -1,0 +1,187 @@
+//! Baking maps into bundles for a target engine, one map or many: the library side of
+//! `glint bake`. Each map's bundle is written into a temporary sibling folder and renamed
+//! into place, so an interrupted or failed bake never leaves a partial bundle and leaves a
+//! previous bundle of the same name intact. A batch bakes the maps one after the other
+//! (each stage uses every core), reports each map's failure without stopping the rest.
+
+use crate::core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
+use crate::core::ibl::bundle::{
+    bake_bundle, write_bundle, BakeBackend, BundleSettings, SourceInfo, WriteSettings,
+};
+use crate::{Error, Result};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What to bake and how to write it (every map of a batch alike).
+#[derive(Clone, Copy, Debug)]
+pub struct BakeSettings {
+    /// The bake: sizes, samples, model, target.
+    pub bundle: BundleSettings,
+    /// File format and previews.
+    pub write: WriteSettings,
+    /// Layout of the inputs (None: detected per file).
+    pub layout: Option<Layout>,
+    /// Lat-long row placement of the inputs.
+    pub rows: LatLongRows,
+}
+
+/// The outcome of one map.
+#[derive(Clone, Debug, Serialize)]
+pub struct MapReport {
+    /// The input map.
+    pub input: PathBuf,
+    /// The bundle's folder.
+    pub output: PathBuf,
+    /// The error, one line, if the map failed.
+    pub error: Option<String>,
+    /// Texels that were NaN, infinite or negative (set to 0).
+    pub invalid_texels: usize,
+    /// Wall-clock milliseconds for the map, decode included.
+    pub total_ms: f64,
+    /// Files written.
+    pub files: Vec<&'static str>,
+}
+
+/// The maps named by `inputs`: files as given, folders replaced by their .hdr, .exr and
+/// .pfm files (sorted by name, not recursive).
+pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut maps = vec![];
+    for p in inputs {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| Error::io(p, e))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.is_file() && crate::scene::builtin::is_environment_file(f))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                return Err(Error::Invalid(format!(
+                    "{}: no .hdr, .exr or .pfm maps in this folder",
+                    p.display()
+                )));
+            }
+            maps.extend(found);
+        } else {
+            maps.push(p.clone());
+        }
+    }
+    Ok(maps)
+}
+
+/// The bundle folder of `map` in a batch written to `out`: out/<file stem>.
+pub fn batch_folder(out: &Path, map: &Path) -> PathBuf {
+    out.join(map.file_stem().unwrap_or(map.as_os_str()))
+}
+
+/// Bakes `input` into the bundle folder `output` (replaced atomically when it exists).
+/// `stage` is told each stage's name; `backend` replaces the CPU's SH projection and
+/// prefilter.
+pub fn bake_map(
+    input: &Path,
+    output: &Path,
+    settings: &BakeSettings,
+    backend: Option<&dyn BakeBackend>,
+    stage: &dyn Fn(&str),
+) -> Result<MapReport> {
+    let started = Instant::now();
+    settings.bundle.check()?;
+    let t = Instant::now();
+    stage("decoding");
+    let loaded = EnvMap::load(
+        input,
+        LoadOptions {
+            layout: settings.layout,
+            rows: settings.rows,
+        },
+    )?;
+    let decode_ms = t.elapsed().as_secs_f64() * 1e3;
+    let mut bundle = bake_bundle(&loaded.env, settings.bundle, backend, stage)?;
+    bundle.timings.decode_ms = decode_ms;
+    let source = SourceInfo {
+        input: input.display().to_string(),
+        layout: loaded.env.layout(),
+        width: loaded.width,
+        height: loaded.height,
+        invalid_texels: loaded.invalid_texels,
+    };
+    stage("writing");
+    let files = write_folder_atomically(output, |dir| {
+        write_bundle(dir, &mut bundle, &source, settings.write, started)
+    })?;
+    Ok(MapReport {
+        input: input.to_path_buf(),
+        output: output.to_path_buf(),
+        error: None,
+        invalid_texels: loaded.invalid_texels,
+        total_ms: started.elapsed().as_secs_f64() * 1e3,
+        files,
+    })
+}
+
+/// Bakes every map into out/<stem>/, one after the other; `progress(i, n, map)` is called
+/// before each. A failed map is reported and the batch goes on.
+pub fn bake_batch(
+    maps: &[PathBuf],
+    out: &Path,
+    settings: &BakeSettings,
+    backend: Option<&dyn BakeBackend>,
+    progress: &dyn Fn(usize, usize, &Path),
+) -> Vec<MapReport> {
+    maps.iter()
+        .enumerate()
+        .map(|(i, map)| {
+            progress(i, maps.len(), map);
+            let folder = batch_folder(out, map);
+            let t = Instant::now();
+            bake_map(map, &folder, settings, backend, &|_| {}).unwrap_or_else(|e| MapReport {
+                input: map.clone(),
+                output: folder,
+                error: Some(e.to_string()),
+                invalid_texels: 0,
+                total_ms: t.elapsed().as_secs_f64() * 1e3,
+                files: vec![],
+            })
+        })
+        .collect()
+}
+
+/// Runs `write` on a fresh temporary folder beside `dir`, then puts it in `dir`'s place
+/// (an existing `dir` is moved aside first and removed after). On any error the temporary
+/// folder is removed and `dir` is left as it was.
+pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
+    let parent = match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
+    let name = dir
+        .file_name()
+        .ok_or_else(|| Error::Invalid(format!("{}: not a folder name", dir.display())))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    let result = write(&tmp).and_then(|v| {
+        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+        let had = dir.exists();
+        if had {
+            std::fs::rename(dir, &old).map_err(|e| Error::io(dir, e))?;
+        }
+        if let Err(e) = std::fs::rename(&tmp, dir) {
+            if had {
+                let _ = std::fs::rename(&old, dir);
+            }
+            return Err(Error::io(dir, e));
+        }
+        if had {
+            let _ = std::fs::remove_dir_all(&old);
+        }
+        Ok(v)
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}
