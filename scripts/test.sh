@@ -6,6 +6,18 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/packages.sh
 
+# node and npm for the engine tests (three.js, ktx-parse run in node:
+# crates/glint/tests/engines.rs), and the npm packages pinned by tests/engines/package-lock.json.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "glint: node and npm are missing; run as root or install them" >&2
+    exit 1
+  fi
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm
+fi
+npm ci --prefix tests/engines --no-audit --no-fund --loglevel=error
+
 if cargo fmt --version >/dev/null 2>&1 && cargo clippy --version >/dev/null 2>&1; then
   cargo fmt --all --check
   cargo clippy --workspace --all-targets --locked -- -D warnings

@@ -43,6 +43,7 @@ fn benches(c: &mut Criterion) {
                     samples: 256,
                     distribution: Distribution::Beckmann,
                     ladder: Default::default(),
+                    min_face: 1,
                 },
             )
             .unwrap()

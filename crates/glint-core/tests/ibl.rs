@@ -137,6 +137,7 @@ fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
             samples: 1024,
             distribution: Distribution::Beckmann,
             ladder: Default::default(),
+            min_face: 1,
         },
     )
     .unwrap();

@@ -208,7 +208,7 @@ impl GpuBaker {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
         });
-        let levels = CubeMips::full_chain(params.size);
+        let levels = params.levels();
         let mut out = Vec::with_capacity(levels);
         for k in 0..levels {
             let s = (params.size >> k).max(1);

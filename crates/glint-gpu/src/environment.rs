@@ -104,6 +104,7 @@ impl BakedEnvironment {
                 samples: opts.samples,
                 distribution,
                 ladder: Default::default(),
+                min_face: 1,
             };
             specular.push((distribution, prefilter_cube(&source, params)?));
         }

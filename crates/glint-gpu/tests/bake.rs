@@ -69,6 +69,7 @@ fn gpu_prefilter_equals_cpu() {
             samples: 128,
             distribution: dist,
             ladder: Default::default(),
+            min_face: 1,
         };
         let (cpu, _) = prefilter(&source, params).unwrap();
         let g = baker.prefilter(&gpu, &source, params).unwrap();

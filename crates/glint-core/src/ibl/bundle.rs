@@ -187,6 +187,7 @@ pub fn bake_bundle(
         samples: settings.samples,
         distribution: settings.model,
         ladder: settings.target.ladder(),
+        min_face: settings.target.min_face(settings.size),
     };
     let (specular, roughness) = match backend {
         _ if !settings.target.needs_specular() => (CubeMips { levels: vec![] }, vec![]),

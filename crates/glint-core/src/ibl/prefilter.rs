@@ -35,6 +35,17 @@ pub struct PrefilterParams {
     pub distribution: Distribution,
     /// Roughness of each level.
     pub ladder: RoughnessLadder,
+    /// Face size of the last level (1: the full chain down to 1×1; a power of two).
+    pub min_face: usize,
+}
+
+impl PrefilterParams {
+    /// Levels of the chain: from `size` down to `min_face` (at least one).
+    pub fn levels(&self) -> usize {
+        let full = CubeMips::full_chain(self.size);
+        let dropped = CubeMips::full_chain(self.min_face.clamp(1, self.size.max(1))) - 1;
+        full - dropped
+    }
 }
 
 /// One precomputed sample of the lobe in the local frame (n = +Z).
@@ -338,7 +349,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
     if params.samples == 0 {
         return Err(Error::Invalid("samples must be at least 1".into()));
     }
-    let levels = CubeMips::full_chain(params.size);
+    let levels = params.levels();
     let src_size = source.size();
     let src_levels = source.levels.len();
     let fast_src = FastCube::new(source);

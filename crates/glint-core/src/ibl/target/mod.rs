@@ -74,6 +74,20 @@ impl Target {
         }
     }
 
+    /// Face size of the specular cube's last level for a level-0 face of `size`. glint's
+    /// own chain goes down to 1×1. The engines read level r·(L−1) for whatever L the
+    /// file has, so the chain stops at 16×16 faces (or `size`, if smaller): on the
+    /// perceptual ladder the rough levels of a full chain land on 4×4 … 1×1 faces, whose
+    /// bilinear reconstruction of the lobe alone is off by 3% (measured at α = 0.51 on
+    /// 4×4), while with 16×16 last faces the engines' lookups match the brute-force
+    /// convolution within 2% (measured worst 1.8%, at α = 1; tests/targets.rs).
+    pub fn min_face(self, size: usize) -> usize {
+        match self {
+            Target::Glint | Target::Three => 1,
+            Target::Bevy | Target::Khronos => size.min(16),
+        }
+    }
+
     /// The microfacet model when none is asked for.
     pub fn default_model(self) -> Distribution {
         match self {

@@ -1,7 +1,9 @@
 //! `--target three`: a three.js `LightProbe` for the map, in three.js's frame.
 //!
-//! Followed (three.js r187): `LightProbe.fromJSON(json)` reads `json.intensity` and
-//! `this.sh.fromArray(json.sh)` (src/lights/LightProbe.js); `SphericalHarmonics3` holds
+//! Followed (three.js r187): lightprobe.json is a three.js JSON object document, which
+//! `new THREE.ObjectLoader().parse(json)` turns into a `LightProbe` (src/loaders/
+//! ObjectLoader.js, `case 'LightProbe'`: `new SphericalHarmonics3().fromArray(data.sh)`,
+//! `data.intensity`); `SphericalHarmonics3` holds
 //! radiance coefficients in glint's basis and order (src/math/SphericalHarmonics3.js,
 //! `getAt`, `getIrradianceAt`); a lat-long `scene.environment` is mapped by `equirectUv`
 //! (u = 0.5 at +X), so the coefficients are rotated into that frame
@@ -16,11 +18,38 @@ use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
 
-/// lightprobe.json: what `new THREE.LightProbe().fromJSON(json)` reads.
+/// lightprobe.json: a three.js JSON object document holding one `LightProbe`.
 #[derive(Serialize)]
 struct LightProbeJson {
+    metadata: Metadata,
+    object: ProbeObject,
+}
+
+#[derive(Serialize)]
+struct Metadata {
+    version: f64,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    generator: &'static str,
+}
+
+#[derive(Serialize)]
+struct ProbeObject {
+    uuid: &'static str,
+    #[serde(rename = "type")]
+    kind: &'static str,
+    name: &'static str,
+    layers: u32,
+    matrix: [f64; 16],
+    up: [f64; 3],
     sh: Vec<f64>,
     intensity: f64,
+    #[serde(rename = "userData")]
+    user_data: UserData,
+}
+
+#[derive(Serialize)]
+struct UserData {
     frame: &'static str,
 }
 
@@ -31,10 +60,28 @@ pub(super) fn write(
     started: Instant,
 ) -> Result<Vec<&'static str>> {
     let t = Instant::now();
+    let identity = [
+        1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+    ];
     let probe = LightProbeJson {
-        sh: three_js(&bundle.sh).to_vec(),
-        intensity: 1.0,
-        frame: "three.js world (equirectUv: u = 0.5 at +X), radiance, SphericalHarmonics3 order",
+        metadata: Metadata {
+            version: 4.7,
+            kind: "Object",
+            generator: "glint",
+        },
+        object: ProbeObject {
+            uuid: "00000000-0000-4000-8000-000000000000",
+            kind: "LightProbe",
+            name: "glint environment",
+            layers: 1,
+            matrix: identity,
+            up: [0.0, 1.0, 0.0],
+            sh: three_js(&bundle.sh).to_vec(),
+            intensity: 1.0,
+            user_data: UserData {
+                frame: "three.js world (equirectUv: u = 0.5 at +X); radiance coefficients",
+            },
+        },
     };
     write_atomic(&dir.join("lightprobe.json"), &json_bytes(&probe)?)?;
     bundle.timings.write_ms = ms(t);
