@@ -154,7 +154,13 @@ pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Resul
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
+    let cannot = |e: std::io::Error| {
+        Error::Invalid(format!(
+            "{}: cannot create the output directory ({e})",
+            dir.display()
+        ))
+    };
+    std::fs::create_dir_all(&parent).map_err(cannot)?;
     let name = dir
         .file_name()
         .ok_or_else(|| Error::Invalid(format!("{}: not a folder name", dir.display())))?
@@ -162,7 +168,7 @@ pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Resul
         .into_owned();
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::create_dir(&tmp).map_err(cannot)?;
     let result = write(&tmp).and_then(|v| {
         let old = parent.join(format!(".{name}.old-{}", std::process::id()));
         let had = dir.exists();

@@ -221,3 +221,141 @@ fn bake_bad_input_is_refused_clearly() {
         "{err}"
     );
 }
+
+/// Small, fast bake settings.
+const FAST: [&str; 7] = ["--size", "16", "--samples", "16", "--lut-size", "8", "-q"];
+
+#[test]
+fn batch_bake_writes_one_bundle_per_map_and_reports_failures() {
+    let Some(shared) = shared_dir() else {
+        let _ = glint_core::testing::shared_file("data/hdr");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let hdr = shared.join("data/hdr");
+    let missing = dir.path().join("missing.hdr");
+    let mut args = vec![
+        "bake",
+        hdr.to_str().unwrap(),
+        missing.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--json",
+    ];
+    args.extend(FAST);
+    let o = glint(&args);
+    // One map failed: non-zero exit, the others baked, the failure named in the summary.
+    assert_eq!(o.status.code(), Some(2));
+    let reports: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let reports = reports.as_array().unwrap();
+    let maps: Vec<_> = std::fs::read_dir(&hdr)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .collect();
+    assert_eq!(reports.len(), maps.len() + 1);
+    for r in reports {
+        let input = r["input"].as_str().unwrap();
+        if input.ends_with("missing.hdr") {
+            assert!(r["error"].as_str().unwrap().contains("missing.hdr"), "{r}");
+        } else {
+            assert!(r["error"].is_null(), "{r}");
+            let folder = Path::new(r["output"].as_str().unwrap());
+            check_bundle(folder, 16, 97);
+        }
+    }
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("1 of") && err.contains("failed"), "{err}");
+    // No temporary folders are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn a_failed_bake_leaves_the_previous_bundle_intact() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
+    let out = dir.path().join("bundle");
+    let mut args = vec!["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    args.extend(FAST);
+    assert!(glint(&args).status.success());
+    let before = std::fs::read(out.join("specular.ktx2")).unwrap();
+    // A truncated map: the bake fails after the output folder was named.
+    let bad = dir.path().join("bad.hdr");
+    std::fs::write(&bad, &std::fs::read(&map).unwrap()[..4000]).unwrap();
+    let mut args = vec!["bake", bad.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    args.extend(FAST);
+    let o = glint(&args);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read(out.join("specular.ktx2")).unwrap(), before);
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.starts_with('.')), "{names:?}");
+}
+
+#[test]
+fn engine_targets_write_their_files_and_refuse_what_the_engine_cannot_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
+    for (target, files) in [
+        ("bevy", vec!["specular.ktx2", "diffuse.ktx2", "bake.json"]),
+        (
+            "khronos",
+            vec!["ggx.ktx2", "lambertian.ktx2", "ggx_lut.ktx2", "bake.json"],
+        ),
+        ("three", vec!["lightprobe.json", "bake.json"]),
+    ] {
+        let out = dir.path().join(target);
+        let mut args = vec![
+            "bake",
+            map.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--target",
+            target,
+        ];
+        args.extend(FAST);
+        let o = glint(&args);
+        assert!(
+            o.status.success(),
+            "{target}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        for f in &files {
+            assert!(out.join(f).is_file(), "{target}: {f}");
+        }
+        let bake: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("bake.json")).unwrap()).unwrap();
+        assert_eq!(bake["target"], target);
+        if target != "three" {
+            assert_eq!(bake["roughness_ladder"], "perceptual-linear");
+            assert_eq!(bake["parameters"]["model"], "ggx");
+            // 16² level 0 down to the 16² last level: one level; the ladder is then [0].
+            assert_eq!(bake["specular_levels"], 1);
+        }
+    }
+    for (args, needle) in [
+        (
+            vec!["--target", "bevy", "--format", "rgba32f"],
+            "float32-filterable",
+        ),
+        (vec!["--target", "bevy", "--model", "beckmann"], "GGX"),
+        (vec!["--target", "khronos", "--model", "beckmann"], "GGX"),
+    ] {
+        let out = dir.path().join("refused");
+        let mut a = vec!["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        a.extend(args);
+        let o = glint(&a);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle) && err.lines().count() == 1, "{err}");
+        assert!(!out.exists());
+    }
+}
