@@ -36,6 +36,17 @@ cargo test --release --workspace --locked "$@"
 # crates/glint/tests/realtime.rs).
 WGPU_BACKEND=gl cargo test --release -p glint-gpu --locked "$@"
 
+# Bevy's own KTX2 loader on --target bevy bundles (tests/bevy: outside the workspace, its
+# Bevy build is long): cube views, filterable formats, the mip chains bake.json lists.
+bevy_out=target/bevy-check
+rm -rf "$bevy_out"
+for format in rgba16f rgb9e5; do
+  target/release/glint bake assets/venice_sunset_1k.hdr -o "$bevy_out/$format" \
+    --target bevy --format "$format" --size 64 --samples 64 -q
+done
+cargo run --release --locked --manifest-path tests/bevy/Cargo.toml -- \
+  "$bevy_out/rgba16f" "$bevy_out/rgb9e5"
+
 # The examples of the front door (docs in crates/glint/examples/).
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT

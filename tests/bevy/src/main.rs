@@ -9,7 +9,7 @@
 //!
 //! Prints one line per file; exits 1 on any failure. Run by scripts/test.sh.
 
-use bevy_image::ktx2::ktx2_buffer_to_image;
+use bevy_image::ktx2_buffer_to_image;
 use bevy_image::CompressedImageFormats;
 use std::path::Path;
 use wgpu_types::{Features, TextureFormatFeatureFlags, TextureViewDimension};
