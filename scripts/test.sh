@@ -44,7 +44,7 @@ for format in rgba16f rgb9e5; do
   target/release/glint bake assets/venice_sunset_1k.hdr -o "$bevy_out/$format" \
     --target bevy --format "$format" --size 64 --samples 64 -q
 done
-cargo run --release --locked --manifest-path tests/bevy/Cargo.toml -- \
+cargo run --locked --manifest-path tests/bevy/Cargo.toml -- \
   "$bevy_out/rgba16f" "$bevy_out/rgb9e5"
 
 # The examples of the front door (docs in crates/glint/examples/).

@@ -5,7 +5,7 @@
 //! as bake.json lists them (Bevy reads level `perceptual_roughness * (mips − 1)`), the
 //! diffuse cube one level, and the texel data size the descriptor implies.
 //!
-//!   cargo run --release --manifest-path tests/bevy/Cargo.toml -- BUNDLE_DIR...
+//!   cargo run --manifest-path tests/bevy/Cargo.toml -- BUNDLE_DIR...
 //!
 //! Prints one line per file; exits 1 on any failure. Run by scripts/test.sh.
 
