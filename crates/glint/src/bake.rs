@@ -146,8 +146,9 @@ pub fn bake_batch(
         .collect()
 }
 
-/// Runs `write` on a fresh temporary folder beside `dir`, then puts it in `dir`'s place
-/// (an existing `dir` is moved aside first and removed after). On any error the temporary
+/// Runs `write` on a fresh temporary folder beside `dir` (`.NAME.tmp-PID`; those left by
+/// killed bakes of the same folder are removed first), then puts it in `dir`'s place (an
+/// existing `dir` is moved aside first and removed after). On any error the temporary
 /// folder is removed and `dir` is left as it was.
 pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
     let parent = match dir.parent() {
@@ -166,8 +167,16 @@ pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Resul
         .ok_or_else(|| Error::Invalid(format!("{}: not a folder name", dir.display())))?
         .to_string_lossy()
         .into_owned();
+    // Temporary folders of earlier bakes of this folder that were killed before renaming.
+    if let Ok(entries) = std::fs::read_dir(&parent) {
+        let stale = format!(".{name}.tmp-");
+        for e in entries.flatten() {
+            if e.file_name().to_string_lossy().starts_with(&stale) {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
+    }
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir(&tmp).map_err(cannot)?;
     let result = write(&tmp).and_then(|v| {
         let old = parent.join(format!(".{name}.old-{}", std::process::id()));

@@ -359,3 +359,35 @@ fn engine_targets_write_their_files_and_refuse_what_the_engine_cannot_read() {
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn a_killed_bake_leaves_the_previous_bundle_intact() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
+    let out = dir.path().join("bundle");
+    let mut args = vec!["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()];
+    args.extend(FAST);
+    assert!(glint(&args).status.success());
+    let before = std::fs::read(out.join("specular.ktx2")).unwrap();
+    // A slow bake of the same folder, killed mid-bake.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args(["--size", "512", "--samples", "4096", "-q"])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(std::fs::read(out.join("specular.ktx2")).unwrap(), before);
+    // What a bake killed while writing leaves: its temporary folder, partly written. The
+    // next bake of the folder removes it.
+    let stale = dir.path().join(".bundle.tmp-999999");
+    std::fs::create_dir(&stale).unwrap();
+    std::fs::write(stale.join("specular.ktx2"), b"partial").unwrap();
+    assert!(glint(&args).status.success());
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["bundle".to_string()], "{names:?}");
+}
