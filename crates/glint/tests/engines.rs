@@ -84,7 +84,9 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
     let mut spec = vec![];
     // (target, formats, [(file, faces, levels)]); 32² level 0: glint's full chain has 6
     // levels, the engine targets stop at 16² (2 levels).
-    let targets: [(&str, &[&str], &[(&str, u32, u32)]); 3] = [
+    /// (file, faces, levels)
+    type Files = &'static [(&'static str, u32, u32)];
+    let targets: [(&str, &[&str], Files); 3] = [
         (
             "glint",
             &["rgba16f", "rgb9e5", "rgba32f"],

@@ -11,6 +11,7 @@
 //! - `out.diffuse = (FmsEms + kD) * radiances.irradiance` with kD = diffuse colour · …:
 //!   diffuse.ktx2 holds E/π, the radiance a white Lambertian surface reflects.
 //! - Formats: rgba16f or rgb9e5 (rgba32f needs a device feature; refused).
+//!
 //! Bevy computes its own DFG term, so no LUT is written.
 
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture};
