@@ -69,7 +69,7 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     Ok(maps)
 }
 
-/// The bundle folder of `map` in a batch written to `out`: out/<file stem>.
+/// The bundle folder of `map` in a batch written to `out`: `out/<file stem>`.
 pub fn batch_folder(out: &Path, map: &Path) -> PathBuf {
     out.join(map.file_stem().unwrap_or(map.as_os_str()))
 }
@@ -119,7 +119,7 @@ pub fn bake_map(
     })
 }
 
-/// Bakes every map into out/<stem>/, one after the other; `progress(i, n, map)` is called
+/// Bakes every map into `out/<stem>/`, one after the other; `progress(i, n, map)` is called
 /// before each. A failed map is reported and the batch goes on.
 pub fn bake_batch(
     maps: &[PathBuf],
