@@ -26,7 +26,7 @@
 //! // A small IBL bundle in memory (write it with `ibl::bundle::write_bundle`).
 //! let settings = BundleSettings { size: 16, samples: 16, lut_size: 16, ..Default::default() };
 //! let bundle = bake_bundle(&map, settings, None, &|_stage| {})?;
-//! assert_eq!(bundle.specular.levels.len(), 5); // 16², 8², 4², 2², 1²
+//! assert_eq!(bundle.specular.levels.len(), 3); // 16², 8², 4² (docs/conventions.md)
 //! # Ok::<(), glint_core::Error>(())
 //! ```
 

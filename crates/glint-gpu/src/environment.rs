@@ -9,6 +9,7 @@ use glint_core::envmap::{EnvMap, LatLongRows, Layout};
 use glint_core::ibl::cubemap::CubeMips;
 use glint_core::ibl::dfg::{dfg_table, DfgTable};
 use glint_core::ibl::prefilter::{prefilter, PrefilterParams};
+use glint_core::ibl::RoughnessLadder;
 use glint_core::sh::{project, ShCoeffs};
 use glint_core::{Result, RgbImage};
 
@@ -62,6 +63,10 @@ pub fn model_index(d: Distribution) -> usize {
     }
 }
 
+/// Face size of the prefiltered cube's last level: the texel-matched ladder ends at 4×4
+/// faces, where the roughness reaches 1 (docs/conventions.md, "Roughness per mip").
+pub const TEXEL_MATCHED_LAST_FACE: usize = 4;
+
 impl BakedEnvironment {
     /// Bakes `env` for the models in `models` (at least Beckmann is always baked) with
     /// glint-core on the CPU.
@@ -103,8 +108,8 @@ impl BakedEnvironment {
                 size: opts.cube_size,
                 samples: opts.samples,
                 distribution,
-                ladder: Default::default(),
-                min_face: 1,
+                ladder: RoughnessLadder::TexelMatched,
+                min_face: TEXEL_MATCHED_LAST_FACE.min(opts.cube_size),
             };
             specular.push((distribution, prefilter_cube(&source, params)?));
         }

@@ -206,11 +206,23 @@ impl Shader<'_> {
         mix(top, bot, fy)
     }
 
+    /// `specular_lod`: the level of roughness `r` on the texel-matched ladder.
+    pub fn specular_lod(&self, r: f32) -> f32 {
+        let last = (self.g.specular_levels - 1) as f32;
+        if self.g.specular_levels <= 1 {
+            return 0.0;
+        }
+        let r1 = (1.0 - last).exp2();
+        if r <= r1 {
+            return r.max(0.0) / r1;
+        }
+        (last + r.log2()).clamp(0.0, last)
+    }
+
     /// `prefiltered`.
     pub fn prefiltered(&self, world_dir: Vec3, r: f32, base: i32) -> Vec3 {
         let d = self.to_map(world_dir);
-        let last = (self.g.specular_levels - 1) as f32;
-        let lod = (r * last).clamp(0.0, last);
+        let lod = self.specular_lod(r);
         let l0 = lod.floor();
         let t = lod - l0;
         let a = self.cube_bilinear(d, l0 as i32, base);
@@ -218,6 +230,54 @@ impl Shader<'_> {
             return a;
         }
         mix(a, self.cube_bilinear(d, l0 as i32 + 1, base), t)
+    }
+
+    /// `fis_specular`: filtered importance sampling of the specular BRDF.
+    #[allow(clippy::too_many_arguments)]
+    pub fn fis_specular(
+        &self,
+        n: Vec3,
+        v: Vec3,
+        n_v: f32,
+        m: f32,
+        model: u32,
+        f0: Vec3,
+        base: i32,
+    ) -> Vec3 {
+        let up = if n.z.abs() > 0.999 {
+            Vec3::new(1.0, 0.0, 0.0)
+        } else {
+            Vec3::new(0.0, 0.0, 1.0)
+        };
+        let t = normalize(up.cross(n));
+        let b = n.cross(t);
+        let k = self.g.specular_samples;
+        let kf = k as f32;
+        let m2 = m * m;
+        let mut acc = Vec3::ZERO;
+        for i in 0..k {
+            let u1 = (i as f32 + 0.5) / kf;
+            let u2 = i.reverse_bits() as f32 * 2.328_306_4e-10; // `radical_inverse`
+            let tan2 = if model == 0 {
+                -m2 * (1.0 - u1).ln()
+            } else {
+                m2 * u1 / (1.0 - u1)
+            };
+            let cos_t = 1.0 / (1.0 + tan2).sqrt();
+            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+            let phi = 2.0 * PI * u2;
+            let h = t * (sin_t * phi.cos()) + b * (sin_t * phi.sin()) + n * cos_t;
+            let v_h = v.dot(h);
+            let l = (2.0 * v_h) * h - v;
+            let n_l = n.dot(l);
+            if v_h > 0.0 && n_l > 0.0 {
+                let pdf = distribution(model, cos_t, m) * cos_t / (4.0 * v_h);
+                let a_s = (1.0 / (kf * pdf * 4.0 * PI)).sqrt().clamp(0.0, 1.0);
+                let w = 4.0 * visibility(model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
+                acc += self.prefiltered(l, a_s, base) * schlick(f0, v_h) * w;
+            }
+        }
+        acc / kf
     }
 
     /// `dfg`.
@@ -308,10 +368,14 @@ impl Shader<'_> {
             color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
         }
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
-            let r = reflect(d, n);
-            let pre = self.prefiltered(r, m, obj.layer_base as i32);
             let ab = self.dfg(n_v, m, model);
-            let mut spec = pre * (f0 * ab.x + Vec3::splat(ab.y));
+            let mut spec = if g.specular_samples == 0 {
+                let r = dominant_direction(n, reflect(d, n), m);
+                let pre = self.prefiltered(r, m, obj.layer_base as i32);
+                pre * (f0 * ab.x + Vec3::splat(ab.y))
+            } else {
+                self.fis_specular(n, v, n_v, m, model, f0, obj.layer_base as i32)
+            };
             if g.flags & FLAG_MULTISCATTER != 0 {
                 spec *= Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
             }
@@ -386,6 +450,14 @@ impl Shader<'_> {
             })
             .collect()
     }
+}
+
+/// `dominant_direction`: the lobe's dominant direction for the prefiltered lookup
+/// (Lagarde & de Rousiers 2014, listing 22).
+pub fn dominant_direction(n: Vec3, r: Vec3, a: f32) -> Vec3 {
+    let s = (1.0 - a).clamp(0.0, 1.0);
+    let f = s * (s.sqrt() + a);
+    normalize(n + f * (r - n))
 }
 
 /// `sh_unnormalised` (common.wgsl): P̄_lm(d) for bands 0..=order.

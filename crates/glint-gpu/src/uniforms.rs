@@ -84,8 +84,11 @@ pub struct Globals {
     pub exposure: f32,
     /// Tone mapper code ([`crate::Tonemap`]: 0 none, 1 ACES, 2 Khronos PBR Neutral).
     pub tonemap: f32,
+    /// Specular mode: 0 the split sum, K > 0 filtered importance sampling of the BRDF
+    /// with K samples over the prefiltered chain ([`View::specular_samples`]).
+    pub specular_samples: u32,
     /// Padding to 16 bytes.
-    pub pad: [f32; 2],
+    pub pad: f32,
     /// Point lights (the first `light_count` are used).
     pub lights: [LightU; MAX_LIGHTS],
     /// K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π.
@@ -213,7 +216,15 @@ pub struct View {
     pub lights: Vec<PointLight>,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
+    /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
+    /// direction), K > 0 for filtered importance sampling (K BRDF samples, each read from
+    /// the prefiltered level matching its solid angle; docs/realtime.md). At most
+    /// [`MAX_SPECULAR_SAMPLES`].
+    pub specular_samples: u32,
 }
+
+/// Largest [`View::specular_samples`].
+pub const MAX_SPECULAR_SAMPLES: u32 = 256;
 
 impl View {
     /// Defaults for `camera`: SH diffuse, specular, skybox, compensation on, no ambient,
@@ -233,6 +244,7 @@ impl View {
             ambient: [0.0; 3],
             lights: vec![],
             msaa: 4,
+            specular_samples: 0,
         }
     }
 }
@@ -307,6 +319,7 @@ pub fn globals(
     g.msaa_samples = view.msaa;
     g.glass_bounces = view.glass_bounces;
     g.prt_order = prt_order as u32;
+    g.specular_samples = view.specular_samples.min(MAX_SPECULAR_SAMPLES);
     g.exposure = 2f32.powf(view.exposure_ev);
     g.tonemap = view.tonemap.code();
     for (i, l) in view.lights.iter().take(nl).enumerate() {

@@ -6,7 +6,12 @@
 //! - RMSE of Y and PSNR = 20 log₁₀(max Y_B / RMSE),
 //! - with SE channels in both: z = (Y_A − Y_B) / √(σ_A² + σ_B²) per pixel, σ = Σ w_c SE_c
 //!   (the channels' noise is correlated, so their SEs add linearly), and the mean and
-//!   standard deviation of z. z std ≈ 1 means the difference is noise.
+//!   standard deviation of z. z std ≈ 1 means the difference is noise,
+//! - block L1 = Σ_b |Ȳ_A,b − Ȳ_B,b| / Σ_b Ȳ_B,b over the 4×4-pixel blocks b holding masked
+//!   pixels, Ȳ the mean luminance of the block's masked pixels: the normalized L1 of block
+//!   means that docs/validation.md reports for specular accuracy (robust to per-pixel
+//!   noise and to sub-pixel shifts of sharp highlights, sensitive to their energy and
+//!   spread).
 //!
 //! Y is Rec. 709 luminance (`glint_core::reference::luminance`).
 
@@ -34,6 +39,40 @@ pub struct Stats {
     pub z_mean: Option<f64>,
     /// Standard deviation of that z-score.
     pub z_std: Option<f64>,
+    /// Normalized L1 of 4×4 block means of luminance (module doc).
+    pub block_l1: f64,
+}
+
+/// Edge of the blocks of [`Stats::block_l1`], pixels.
+pub const BLOCK: usize = 4;
+
+/// Normalized L1 of the 4×4 block means of luminance `ya` against `yb` over `mask`.
+fn block_l1(w: usize, h: usize, ya: &[f64], yb: &[f64], mask: Option<&[bool]>) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for by in (0..h).step_by(BLOCK) {
+        for bx in (0..w).step_by(BLOCK) {
+            let (mut sa, mut sb, mut n) = (0.0, 0.0, 0usize);
+            for y in by..(by + BLOCK).min(h) {
+                for x in bx..(bx + BLOCK).min(w) {
+                    let i = y * w + x;
+                    if mask.is_none_or(|m| m[i]) {
+                        sa += ya[i];
+                        sb += yb[i];
+                        n += 1;
+                    }
+                }
+            }
+            if n > 0 {
+                num += ((sa - sb) / n as f64).abs();
+                den += sb / n as f64;
+            }
+        }
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
 }
 
 fn lum(c: [f32; 3]) -> f64 {
@@ -94,6 +133,9 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
     if count == 0 {
         return Err(Error::Invalid("no pixels to compare (empty mask)".into()));
     }
+    let ya: Vec<f64> = ca.iter().map(|c| lum(*c)).collect();
+    let yb: Vec<f64> = cb.iter().map(|c| lum(*c)).collect();
+    let block_l1 = block_l1(a.width, a.height, &ya, &yb, mask);
     rel.sort_by(|x, y| x.total_cmp(y));
     let mean_rel = rel.iter().sum::<f64>() / rel.len().max(1) as f64;
     let p95 = if rel.is_empty() {
@@ -122,6 +164,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
         },
         z_mean,
         z_std,
+        block_l1,
     })
 }
 

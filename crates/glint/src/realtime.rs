@@ -54,6 +54,8 @@ pub struct RealtimeSettings {
     pub msaa: u32,
     /// Draw the specular term.
     pub specular: bool,
+    /// How the specular term is evaluated.
+    pub specular_mode: SpecularMode,
     /// Draw the diffuse (SH or PRT) term.
     pub diffuse: bool,
     /// Draw the environment behind the objects.
@@ -75,9 +77,49 @@ impl Default for RealtimeSettings {
             ambient: 0.0,
             msaa: 4,
             specular: true,
+            specular_mode: SpecularMode::default(),
             diffuse: true,
             skybox: true,
             all_models: false,
+        }
+    }
+}
+
+/// How the real-time renderer evaluates the specular term (docs/realtime.md).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SpecularMode {
+    /// The split sum: one prefiltered lookup in the lobe's dominant direction times the
+    /// DFG term.
+    #[default]
+    SplitSum,
+    /// Filtered importance sampling of the BRDF with this many samples over the
+    /// prefiltered chain (1..=256).
+    Fis(u32),
+}
+
+impl SpecularMode {
+    /// The view's `specular_samples`: 0 for the split sum.
+    pub fn samples(self) -> u32 {
+        match self {
+            SpecularMode::SplitSum => 0,
+            SpecularMode::Fis(k) => k,
+        }
+    }
+
+    /// Parses `split-sum` or `fis` (with `samples` samples).
+    pub fn parse(s: &str, samples: u32) -> Result<SpecularMode> {
+        match s {
+            "split-sum" => Ok(SpecularMode::SplitSum),
+            "fis" if (1..=glint_gpu::uniforms::MAX_SPECULAR_SAMPLES).contains(&samples) => {
+                Ok(SpecularMode::Fis(samples))
+            }
+            "fis" => Err(Error::Invalid(format!(
+                "--fis-samples {samples} must be in 1..={}",
+                glint_gpu::uniforms::MAX_SPECULAR_SAMPLES
+            ))),
+            _ => Err(Error::Invalid(format!(
+                "--specular '{s}': split-sum or fis"
+            ))),
         }
     }
 }
@@ -257,6 +299,7 @@ pub fn prepare_scene(
     view.ambient = [settings.ambient; 3];
     view.msaa = settings.msaa;
     view.specular = settings.specular;
+    view.specular_samples = settings.specular_mode.samples();
     view.diffuse = settings.diffuse;
     view.skybox = settings.skybox;
     view.lights = settings.lights.clone();

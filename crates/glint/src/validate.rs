@@ -43,6 +43,9 @@ pub const REALTIME_GLASS_BIAS: f64 = 0.02;
 pub const REALTIME_GLASS_MEAN: f64 = 0.05;
 /// SH order of the real-time renderer's diffuse lighting and transfer in validation.
 pub const REALTIME_SH_ORDER: usize = 4;
+/// The real-time renderer's specular mode in validation: filtered importance sampling
+/// with 32 samples, its most accurate mode (docs/validation.md, "Specular accuracy").
+pub const VALIDATE_SPECULAR: crate::realtime::SpecularMode = crate::realtime::SpecularMode::Fis(32);
 /// Importance samples per prefiltered texel of the real-time renderer in validation.
 pub const REALTIME_SAMPLES: u32 = 512;
 
@@ -90,6 +93,8 @@ pub struct ValidateSettings {
     pub prt_order: usize,
     /// Rays per vertex of the PRT bakes.
     pub prt_rays: u32,
+    /// Specular mode of the real-time renderer.
+    pub specular: crate::realtime::SpecularMode,
 }
 
 impl ValidateSettings {
@@ -105,6 +110,7 @@ impl ValidateSettings {
             keep: None,
             prt_order: 5,
             prt_rays: 512,
+            specular: VALIDATE_SPECULAR,
         }
     }
 }
@@ -124,6 +130,8 @@ pub struct CaseResult {
     pub p95_rel_err: f64,
     /// Standard deviation of the z-scores (path tracer only).
     pub z_std: Option<f64>,
+    /// Normalized L1 of 4×4 block means of luminance (glint_trace::compare).
+    pub block_l1: f64,
     /// Within the renderer's tolerances.
     pub pass: bool,
     /// Wall-clock seconds of the render.
@@ -232,11 +240,13 @@ fn render_realtime_case(
     gpu: &glint_gpu::Gpu,
     ts: &TraceScene,
     rays: u32,
+    specular: crate::realtime::SpecularMode,
 ) -> Result<(Rendered, f64, f64)> {
     let scene = ts.scene;
     let settings = RealtimeSettings {
         sh_order: REALTIME_SH_ORDER,
         samples: REALTIME_SAMPLES,
+        specular_mode: specular,
         ..RealtimeSettings::default()
     };
     let glass = scene.objects.iter().any(|o| o.material.is_delta());
@@ -254,6 +264,10 @@ fn render_realtime_case(
         (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
     };
     let mut p = prepare_scene(scene.clone(), &settings, Some(gpu))?;
+    // Like for like: the references' BSDFs scatter once (Mitsuba's cooktorrance plugin,
+    // glint's path tracer), so the multiple-scattering compensation (exact in the
+    // furnace test, glint-gpu) is left out here; it adds up to +20% at m = 0.8.
+    p.view.multiscatter = false;
     if let Some(t) = transfers {
         p.transfers = t;
     }
@@ -348,7 +362,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 }
                 RendererKind::Realtime => {
                     let g = gpu.as_ref().expect("GPU opened above");
-                    let (r, b, m) = render_realtime_case(g, &ts, s.prt_rays)?;
+                    let (r, b, m) = render_realtime_case(g, &ts, s.prt_rays, s.specular)?;
                     (Some(r), Some((b, m)))
                 }
                 RendererKind::Prt => match render_prt_case(&ts, s.prt_order, s.prt_rays, s.seed)? {
@@ -382,6 +396,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 bias: st.bias,
                 mean_rel_err: st.mean_rel_err,
                 p95_rel_err: st.p95_rel_err,
+                block_l1: st.block_l1,
                 z_std: if renderer == RendererKind::Trace {
                     st.z_std
                 } else {

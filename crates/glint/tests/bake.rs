@@ -15,10 +15,12 @@ fn check_bundle(dir: &Path, size: u32, format_vk: u32) {
         (h.pixel_width, h.pixel_height, h.face_count),
         (size, size, 6)
     );
+    // The texel-matched ladder's chain: level 0 down to 4×4 faces.
+    let last = size.min(4);
     assert_eq!(
         h.level_count,
-        u32::BITS - size.leading_zeros(),
-        "every mip down to 1×1"
+        (u32::BITS - size.leading_zeros()) - (u32::BITS - last.leading_zeros()) + 1,
+        "every mip down to {last}×{last}"
     );
     assert_eq!(h.format.map(|f| f.value()), Some(format_vk));
     let kv: Vec<(String, Vec<u8>)> = r
@@ -32,7 +34,13 @@ fn check_bundle(dir: &Path, size: u32, format_vk: u32) {
     let rough: Vec<f64> = serde_json::from_slice(rough.1.strip_suffix(&[0]).unwrap()).unwrap();
     assert_eq!(rough.len() as u32, h.level_count);
     assert_eq!(rough[0], 0.0);
-    assert_eq!(*rough.last().unwrap(), 1.0);
+    if rough.len() > 1 {
+        assert_eq!(*rough.last().unwrap(), 1.0);
+        // Doubling per level above the mirror one.
+        for k in 2..rough.len() {
+            assert!((rough[k] / rough[k - 1] - 2.0).abs() < 1e-12, "{rough:?}");
+        }
+    }
     let irr = std::fs::read(dir.join("irradiance.ktx2")).unwrap();
     let ri = ktx2::Reader::new(&irr[..]).expect("irradiance.ktx2 parses");
     assert_eq!((ri.header().face_count, ri.header().level_count), (6, 1));

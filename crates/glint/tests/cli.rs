@@ -136,12 +136,13 @@ fn formats_three_filament_text_and_windows() {
         serde_json::from_slice(&glint(&["sh", m, "--format", "three", "-q"]).stdout).unwrap();
     assert_eq!(three.len(), 27);
     let base = json(&glint(&["sh", m, "-q"]));
+    // In three.js's frame: glint's coefficients rotated by R_y(90°) (three.js's own code
+    // checks it in tests/engines.rs).
+    let turned = json(&glint(&["sh", m, "--rotate-y", "90", "-q"]));
     for i in 0..9 {
         for ch in 0..3 {
-            assert_eq!(
-                three[3 * i + ch],
-                base["coefficients"][i][ch].as_f64().unwrap()
-            );
+            let want = turned["coefficients"][i][ch].as_f64().unwrap();
+            assert!((three[3 * i + ch] - want).abs() < 1e-9 * (1.0 + want.abs()));
         }
     }
     let fil = String::from_utf8(glint(&["sh", m, "--format", "filament", "-q"]).stdout).unwrap();

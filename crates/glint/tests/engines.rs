@@ -82,8 +82,8 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
     let map = repo_dir().join("assets/venice_sunset_1k.hdr");
     let tmp = tempfile::tempdir().unwrap();
     let mut spec = vec![];
-    // (target, formats, [(file, faces, levels)]); 32² level 0: glint's full chain has 6
-    // levels, the engine targets stop at 16² (2 levels).
+    // (target, formats, [(file, faces, levels)]); 32² level 0: glint's chain stops at 4²
+    // (4 levels), the engine targets at 16² (2 levels).
     /// (file, faces, levels)
     type Files = &'static [(&'static str, u32, u32)];
     let targets: [(&str, &[&str], Files); 3] = [
@@ -91,7 +91,7 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
             "glint",
             &["rgba16f", "rgb9e5", "rgba32f"],
             &[
-                ("specular.ktx2", 6, 6),
+                ("specular.ktx2", 6, 4),
                 ("irradiance.ktx2", 6, 1),
                 ("dfg.ktx2", 1, 1),
             ],

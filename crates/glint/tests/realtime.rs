@@ -292,11 +292,11 @@ fn bench_frame_reports_frame_times() {
     assert!(v["adapter"].as_str().is_some_and(|s| !s.is_empty()));
     assert!(v["backend"].as_str().is_some());
     let cases = v["cases"].as_array().unwrap();
-    assert_eq!(cases.len(), 4);
+    assert_eq!(cases.len(), 6);
     for c in cases {
         let ms = c["frame_ms"].as_f64().unwrap();
         assert!(ms > 0.0 && (c["fps"].as_f64().unwrap() * ms - 1000.0).abs() < 1e-6);
-        assert!(["sh", "prt"].contains(&c["mode"].as_str().unwrap()));
+        assert!(["sh", "prt", "prt+fis16"].contains(&c["mode"].as_str().unwrap()));
         assert!([720, 1080].contains(&c["height"].as_u64().unwrap()));
     }
 }
@@ -354,5 +354,50 @@ fn bake_gpu_writes_a_bundle_like_the_cpu() {
             // f32 row sums on the GPU: ≤ W·2⁻²⁴ relative to Σ|terms| ≲ 1e-4·L00 here.
             assert!(d <= 1e-4 * l00, "SH differs by {d} (L00 {l00})");
         }
+    }
+}
+
+/// The metal-sphere references of docs/validation.md ("Specular accuracy"): the real-time
+/// renderer's default validation mode (FIS, 32 samples) stays within the measured block
+/// L1 plus the references' block noise: royal_esplanade (small lamps; measured worst
+/// 15.6%, reference noise ≤ 2.7%) ≤ 18.5%, the sun maps (worst 5.2%, noise ≤ 1%) ≤ 6.5%.
+/// These guard against regressions; the goals (≤ 5%) are not met yet.
+#[test]
+fn metal_spheres_stay_within_their_measured_accuracy() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/metal/cases.json");
+    let out = glint(&[
+        "validate",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--renderer",
+        "realtime",
+        "--json",
+        "-q",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    let rows = v["cases"].as_array().unwrap();
+    assert_eq!(rows.len(), 36);
+    for r in rows {
+        let name = r["name"].as_str().unwrap();
+        let l1 = r["block_l1"].as_f64().unwrap();
+        let bound = if name.contains("royal_esplanade") {
+            0.185
+        } else {
+            0.065
+        };
+        assert!(
+            l1 <= bound,
+            "{name}: block L1 {:.1}% > {:.1}%",
+            l1 * 100.0,
+            bound * 100.0
+        );
     }
 }

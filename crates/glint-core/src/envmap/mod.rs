@@ -328,6 +328,17 @@ impl EnvMap {
         }
     }
 
+    /// Solid angle of the texel that direction `d` falls in, sr.
+    pub fn texel_solid_angle_at(&self, d: [f64; 3]) -> f64 {
+        let (k, x, y) = self.nearest_texel(d);
+        let img = &self.images()[k];
+        match self.layout {
+            Layout::LatLong => latlong::texel_solid_angle(self.rows, img.width, img.height, y),
+            Layout::AngularProbe => probe::texel_geometry(img.width, x, y).0,
+            _ => cube::texel_solid_angle(img.width, x, y),
+        }
+    }
+
     /// Sum of all texel solid angles (4π up to rounding).
     pub fn total_solid_angle(&self) -> f64 {
         let mut total = 0.0;
@@ -456,18 +467,32 @@ impl EnvMap {
             Layout::AngularProbe => EnvMap::probe(blank(size, size))?,
             _ => EnvMap::cube((0..6).map(|_| blank(size, size)).collect(), layout)?,
         };
-        // Supersampling: enough points that each covers at most one source texel.
-        let src_omega = 4.0 * std::f64::consts::PI / self.texel_count() as f64;
-        let dst_omega = 4.0 * std::f64::consts::PI / target.texel_count() as f64;
-        let k = ((dst_omega / src_omega).sqrt().ceil() as usize).clamp(2, 16);
+        // Supersampling, per target texel: enough points that each covers at most one
+        // source texel *there* (the source's texels shrink towards a lat-long map's poles:
+        // a count from the average texel sizes misses small lamps near the zenith).
         let geometry = target.clone();
         for (idx, img) in target.images_mut().iter_mut().enumerate() {
             let w = img.width;
+            let mut row_dirs = vec![[0.0; 3]; w];
+            let mut row_omegas = vec![0.0; w];
+            let row_omega: Vec<Vec<f64>> = (0..img.height)
+                .map(|y| {
+                    geometry.row_geometry(idx, y, &mut row_dirs, &mut row_omegas);
+                    row_omegas.clone()
+                })
+                .collect();
             img.pixels
                 .par_chunks_mut(w)
                 .enumerate()
                 .for_each(|(y, row)| {
                     for (x, px) in row.iter_mut().enumerate() {
+                        let centre = geometry.direction_of(idx, x as f64, y as f64);
+                        let k = match centre.map(|d| self.texel_solid_angle_at(d)) {
+                            Some(o) if o > 0.0 => {
+                                ((row_omega[y][x] / o).sqrt().ceil() as usize).clamp(2, 32)
+                            }
+                            _ => 2,
+                        };
                         let mut acc = [0f64; 3];
                         let mut n = 0usize;
                         for sy in 0..k {

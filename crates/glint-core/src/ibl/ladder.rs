@@ -13,6 +13,13 @@ pub enum RoughnessLadder {
     /// reads level m·(L−1).
     #[default]
     Linear,
+    /// glint's principled ladder (`--target glint` and the real-time renderer): the chain
+    /// ends at 4×4 faces; level 0 is the mirror map and level k ≥ 1 of L holds roughness
+    /// 2^(k−(L−1)), doubling per level, so that every level's lobe (α ≈ 4/s for faces of
+    /// s texels) spans about two of its texels — fine levels are not wasted on wide lobes
+    /// nor wide lobes crammed into coarse ones. The lookup is the exact inverse: level
+    /// α/α₁ below α₁ = 2^(2−L) (between the mirror map and level 1), else (L−1) + log₂ α.
+    TexelMatched,
     /// Linear in perceptual roughness, α = r²: level k holds α = (k/(L−1))², the runtime
     /// reads level r·(L−1) = √α·(L−1). What Bevy (environment_map.wesl,
     /// `radiance_level = perceptual_roughness * (levels − 1)`) and the Khronos glTF Sample
@@ -30,6 +37,8 @@ impl RoughnessLadder {
         match self {
             RoughnessLadder::Linear => t,
             RoughnessLadder::PerceptualLinear => t * t,
+            RoughnessLadder::TexelMatched if k == 0 => 0.0,
+            RoughnessLadder::TexelMatched => (k as f64 - (levels - 1) as f64).exp2(),
         }
     }
 
@@ -43,6 +52,15 @@ impl RoughnessLadder {
         let t = match self {
             RoughnessLadder::Linear => alpha,
             RoughnessLadder::PerceptualLinear => alpha.max(0.0).sqrt(),
+            RoughnessLadder::TexelMatched => {
+                let alpha_1 = (1.0 - last).exp2();
+                let level = if alpha <= alpha_1 {
+                    alpha.max(0.0) / alpha_1
+                } else {
+                    last + alpha.log2()
+                };
+                return level.clamp(0.0, last);
+            }
         };
         (t * last).clamp(0.0, last)
     }
@@ -52,6 +70,7 @@ impl RoughnessLadder {
         match self {
             RoughnessLadder::Linear => "linear",
             RoughnessLadder::PerceptualLinear => "perceptual-linear",
+            RoughnessLadder::TexelMatched => "texel-matched",
         }
     }
 
@@ -62,6 +81,10 @@ impl RoughnessLadder {
             RoughnessLadder::PerceptualLinear => {
                 "level k of L: perceptual roughness r = k/(L-1), GGX alpha = r^2; \
 read at level r*(L-1)"
+            }
+            RoughnessLadder::TexelMatched => {
+                "level 0: mirror; level k >= 1 of L: r = 2^(k-(L-1)) (Beckmann m or GGX alpha; \
+the chain ends at 4x4 faces, r = 1); read at level r/r1 below r1 = 2^(2-L), else (L-1) + log2(r)"
             }
         }
     }

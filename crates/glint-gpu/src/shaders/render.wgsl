@@ -46,7 +46,9 @@ struct Globals {
     exposure: f32,
     // 0 none, 1 ACES, 2 Khronos PBR Neutral
     tonemap: f32,
-    pad: vec2f,
+    // 0: split sum; K > 0: filtered importance sampling with K samples
+    specular_samples: u32,
+    pad: f32,
     lights: array<Light, MAX_LIGHTS>,
     // K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π
     sh_irr: array<vec4f, MAX_SH_COEFFS>,
@@ -256,10 +258,34 @@ fn cube_bilinear(d: vec3f, level: i32, base: i32) -> vec3f {
 }
 
 // Prefiltered radiance for roughness r (level k holds r = k/(levels − 1)), trilinear.
+// The level of roughness r on the texel-matched ladder (glint_core::ibl::RoughnessLadder,
+// the exact inverse of the bake's): level 0 the mirror map, level k ≥ 1 of L holds
+// r = 2^(k − (L−1)); below r₁ = 2^(2−L) the lookup blends the mirror map and level 1.
+fn specular_lod(r: f32) -> f32 {
+    let last = f32(g.specular_levels - 1u);
+    if g.specular_levels <= 1u {
+        return 0.0;
+    }
+    let r1 = exp2(1.0 - last);
+    if r <= r1 {
+        return max(r, 0.0) / r1;
+    }
+    return clamp(last + log2(r), 0.0, last);
+}
+
+// The lobe's dominant direction for the prefiltered lookup (Lagarde & de Rousiers 2014,
+// "Moving Frostbite to PBR", listing 22): between n and the mirror direction r, towards n
+// as the roughness a grows; the split sum's n = v = r lobe otherwise points rough
+// reflections at grazing angles straight at what is behind the object.
+fn dominant_direction(n: vec3f, r: vec3f, a: f32) -> vec3f {
+    let s = clamp(1.0 - a, 0.0, 1.0);
+    let f = s * (sqrt(s) + a);
+    return normalize_f(n + f * (r - n));
+}
+
 fn prefiltered(world_dir: vec3f, r: f32, base: i32) -> vec3f {
     let d = to_map(world_dir);
-    let last = f32(g.specular_levels - 1u);
-    let lod = clamp(r * last, 0.0, last);
+    let lod = specular_lod(r);
     let l0 = floor(lod);
     let t = lod - l0;
     let a = cube_bilinear(d, i32(l0), base);
@@ -336,6 +362,62 @@ fn visibility(model: u32, n_h: f32, n_v: f32, n_l: f32, v_h: f32, m: f32) -> f32
     let lv = n_l * sqrt(n_v * n_v * (1.0 - a2) + a2);
     let ll = n_v * sqrt(n_l * n_l * (1.0 - a2) + a2);
     return 0.5 / (lv + ll);
+}
+
+// Van der Corput radical inverse of i (base 2), the bits reversed by shifts and masks
+// (the same on every backend).
+fn radical_inverse(i: u32) -> f32 {
+    var b = (i << 16u) | (i >> 16u);
+    b = ((b & 0x55555555u) << 1u) | ((b & 0xAAAAAAAAu) >> 1u);
+    b = ((b & 0x33333333u) << 2u) | ((b & 0xCCCCCCCCu) >> 2u);
+    b = ((b & 0x0F0F0F0Fu) << 4u) | ((b & 0xF0F0F0F0u) >> 4u);
+    b = ((b & 0x00FF00FFu) << 8u) | ((b & 0xFF00FF00u) >> 8u);
+    return f32(b) * 2.3283064365386963e-10;
+}
+
+// Filtered importance sampling of the specular BRDF over the prefiltered chain (Colbert &
+// Křivánek 2007, GPU Gems 3 ch. 20): K half vectors h ~ D(h)(n·h) (Hammersley), l the
+// reflection of v about h, each read from the prefiltered level whose lobe covers the
+// sample's solid angle Ω_s = 1/(K pdf(l)), pdf(l) = D (n·h)/(4 v·h): a lobe of roughness
+// a has solid angle ≈ 4π a², so a_s = √(Ω_s/4π). The estimator F D V (n·l)/pdf =
+// 4 F V (v·h)(n·l)/(n·h) keeps the true lobe's shape at grazing angles (off-specular,
+// stretched, masked), which the split sum's n = v = r lobe does not.
+fn fis_specular(n: vec3f, v: vec3f, n_v: f32, m: f32, model: u32, f0: vec3f, base: i32) -> vec3f {
+    var up = vec3f(0.0, 0.0, 1.0);
+    if abs(n.z) > 0.999 {
+        up = vec3f(1.0, 0.0, 0.0);
+    }
+    let t = normalize_f(cross(up, n));
+    let b = cross(n, t);
+    let k = g.specular_samples;
+    let kf = f32(k);
+    let m2 = m * m;
+    var acc = vec3f(0.0);
+    for (var i = 0u; i < k; i = i + 1u) {
+        let u1 = (f32(i) + 0.5) / kf;
+        let u2 = radical_inverse(i);
+        var tan2 = 0.0;
+        if model == 0u {
+            tan2 = -m2 * log(1.0 - u1);
+        } else {
+            tan2 = m2 * u1 / (1.0 - u1);
+        }
+        let cos_t = 1.0 / sqrt(1.0 + tan2);
+        let sin_t = sqrt(max(0.0, 1.0 - cos_t * cos_t));
+        let phi = 2.0 * PI * u2;
+        let h = t * (sin_t * cos(phi)) + b * (sin_t * sin(phi)) + n * cos_t;
+        let v_h = dot(v, h);
+        let l = (2.0 * v_h) * h - v;
+        let n_l = dot(n, l);
+        // Samples behind the surface or on the half vector's back side add nothing.
+        if v_h > 0.0 && n_l > 0.0 {
+            let pdf = distribution(model, cos_t, m) * cos_t / (4.0 * v_h);
+            let a_s = clamp(sqrt(1.0 / (kf * pdf * 4.0 * PI)), 0.0, 1.0);
+            let w = 4.0 * visibility(model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
+            acc = acc + prefiltered(l, a_s, base) * schlick(f0, v_h) * w;
+        }
+    }
+    return acc / kf;
 }
 
 // Exact unpolarised Fresnel reflectance for relative index eta = n_t/n_i at cos θ_i.
@@ -436,10 +518,15 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
         }
     }
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
-        let r = reflect_f(d, n);
-        let pre = prefiltered(r, m, i32(obj.layer_base));
         let ab = dfg(n_v, m, model);
-        var spec = pre * (f0 * ab.x + vec3f(ab.y));
+        var spec = vec3f(0.0);
+        if g.specular_samples == 0u {
+            let r = dominant_direction(n, reflect_f(d, n), m);
+            let pre = prefiltered(r, m, i32(obj.layer_base));
+            spec = pre * (f0 * ab.x + vec3f(ab.y));
+        } else {
+            spec = fis_specular(n, v, n_v, m, model, f0, i32(obj.layer_base));
+        }
         if (g.flags & FLAG_MULTISCATTER) != 0u {
             spec = spec * (vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0));
         }

@@ -73,6 +73,14 @@ pub struct SceneArgs {
     /// Leave out the specular term.
     #[arg(long)]
     pub no_specular: bool,
+    /// Specular term: split-sum (one prefiltered lookup in the dominant direction) or fis
+    /// (filtered importance sampling of the BRDF over the prefiltered chain; slower, exact
+    /// lobe shape at grazing angles).
+    #[arg(long, default_value = "split-sum")]
+    pub specular: String,
+    /// BRDF samples per pixel of --specular fis (1..=256).
+    #[arg(long, default_value_t = 16)]
+    pub fis_samples: u32,
     /// Leave out the diffuse (SH or PRT) term.
     #[arg(long)]
     pub no_diffuse: bool,
@@ -107,6 +115,8 @@ impl SceneArgs {
             ambient: 0.0,
             msaa: 4,
             no_specular: false,
+            specular: "split-sum".into(),
+            fis_samples: 16,
             no_diffuse: false,
             no_skybox: false,
             all_models: false,
@@ -167,6 +177,7 @@ impl SceneArgs {
             ambient: self.ambient,
             msaa: self.msaa,
             specular: !self.no_specular,
+            specular_mode: glint::realtime::SpecularMode::parse(&self.specular, self.fis_samples)?,
             diffuse: !self.no_diffuse,
             skybox: !self.no_skybox,
             all_models: self.all_models,

@@ -54,6 +54,12 @@ pub struct ValidateArgs {
     /// Rays per vertex of the PRT renderer's bakes.
     #[arg(long, default_value_t = 512)]
     pub prt_rays: u32,
+    /// Specular term of the real-time renderer: split-sum or fis.
+    #[arg(long, default_value = "fis")]
+    pub specular: String,
+    /// BRDF samples per pixel of --specular fis (1..=256).
+    #[arg(long, default_value_t = 32)]
+    pub fis_samples: u32,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -106,6 +112,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.keep = a.keep.clone();
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
+    s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
     let bars = Bars {
         quiet: a.quiet,
         table: !a.json,
@@ -122,8 +129,8 @@ pub fn run(a: ValidateArgs) -> Result<()> {
         );
     } else {
         println!(
-            "{:<52} {:<8} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
-            "case", "renderer", "bias", "mean rel", "p95 rel", "z std", "seconds"
+            "{:<52} {:<8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
+            "case", "renderer", "bias", "mean rel", "p95 rel", "block L1", "z std", "seconds"
         );
         for r in &report.rows {
             println!("{}", format_row(r));
@@ -142,12 +149,13 @@ pub fn run(a: ValidateArgs) -> Result<()> {
 /// One table row of `glint validate`.
 fn format_row(r: &CaseResult) -> String {
     format!(
-        "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
+        "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
         r.name,
         r.renderer,
         100.0 * r.bias,
         100.0 * r.mean_rel_err,
         100.0 * r.p95_rel_err,
+        100.0 * r.block_l1,
         r.z_std.unwrap_or(f64::NAN),
         r.seconds,
         if r.pass { "pass" } else { "FAIL" }

@@ -6,7 +6,7 @@
 //!
 //! | target | specular | diffuse | frame of the cubes | other files |
 //! |---|---|---|---|---|
-//! | glint | model of the bake, [`RoughnessLadder::Linear`] | irradiance E | world | dfg.ktx2/.exr, sh.json |
+//! | glint | model of the bake, [`RoughnessLadder::TexelMatched`] | irradiance E | world | dfg.ktx2/.exr, sh.json |
 //! | bevy | GGX, [`RoughnessLadder::PerceptualLinear`] | E/π | z mirrored (Bevy negates z) | — |
 //! | khronos | GGX, perceptual-linear | E/π (Lambertian cube) | world | GGX LUT |
 //! | three | — | — | — | LightProbe JSON in three.js's frame |
@@ -69,13 +69,13 @@ impl Target {
     /// The roughness ladder the engine's lookup reads.
     pub fn ladder(self) -> RoughnessLadder {
         match self {
-            Target::Glint | Target::Three => RoughnessLadder::Linear,
+            Target::Glint | Target::Three => RoughnessLadder::TexelMatched,
             Target::Bevy | Target::Khronos => RoughnessLadder::PerceptualLinear,
         }
     }
 
     /// Face size of the specular cube's last level for a level-0 face of `size`. glint's
-    /// own chain goes down to 1×1. The engines read level r·(L−1) for whatever L the
+    /// texel-matched ladder ends at 4×4 faces, where its roughness reaches 1. The engines read level r·(L−1) for whatever L the
     /// file has, so the chain stops at 16×16 faces (or `size`, if smaller): on the
     /// perceptual ladder the rough levels of a full chain land on 4×4 … 1×1 faces, whose
     /// bilinear reconstruction of the lobe alone is off by 3% (measured at α = 0.51 on
@@ -83,7 +83,7 @@ impl Target {
     /// convolution within 2% (measured worst 1.8%, at α = 1; tests/targets.rs).
     pub fn min_face(self, size: usize) -> usize {
         match self {
-            Target::Glint | Target::Three => 1,
+            Target::Glint | Target::Three => size.min(4),
             Target::Bevy | Target::Khronos => size.min(16),
         }
     }

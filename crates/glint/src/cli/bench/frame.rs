@@ -85,8 +85,10 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
             &p.transfers,
             4,
         )?;
-        for mode in ["sh", "prt"] {
-            view.prt = mode == "prt";
+        for mode in ["sh", "prt", "prt+fis16"] {
+            view.prt = mode != "sh";
+            // The specular term by filtered importance sampling, 16 samples (--specular fis).
+            view.specular_samples = if mode == "prt+fis16" { 16 } else { 0 };
             let ms = time_frames(&gpu, &mut r, &view, frames)?;
             cases.push(FrameCase {
                 scene: scene.clone(),
@@ -117,12 +119,12 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
     } else {
         println!("adapter: {} ({})", out.adapter, out.backend);
         println!(
-            "{:<14} {:<5} {:>10} {:>10} {:>8} {:>8}",
+            "{:<14} {:<9} {:>10} {:>10} {:>8} {:>8}",
             "scene", "mode", "size", "frame ms", "FPS", "÷ sky"
         );
         for c in &out.cases {
             println!(
-                "{:<14} {:<5} {:>10} {:>10.2} {:>8.1} {:>8.2}",
+                "{:<14} {:<9} {:>10} {:>10.2} {:>8.1} {:>8.2}",
                 c.scene,
                 c.mode,
                 format!("{}x{}", c.width, c.height),

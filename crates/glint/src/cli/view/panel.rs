@@ -141,6 +141,15 @@ impl Running {
         ui.checkbox(&mut v.specular, "specular");
         ui.checkbox(&mut v.skybox, "skybox");
         ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
+        let mut fis = v.specular_samples > 0;
+        ui.checkbox(&mut fis, "specular by FIS (else split sum)");
+        if fis {
+            let mut k = v.specular_samples.max(1);
+            ui.add(egui::Slider::new(&mut k, 1..=64).text("FIS samples"));
+            v.specular_samples = k;
+        } else {
+            v.specular_samples = 0;
+        }
         ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
         v.ambient = [v.ambient[0]; 3];
     }
