@@ -362,6 +362,41 @@ pub fn write_bundle(
     super::target::write(bundle.settings.target, dir, bundle, source, out, started)
 }
 
+/// What bake.json says about a target's files beyond the common fields.
+pub(super) struct BakeJsonExtras {
+    /// Texel format name of the cubes ("json" where none is written).
+    pub format: &'static str,
+    /// What the diffuse file holds.
+    pub diffuse: Option<&'static str>,
+    /// The layout of the BRDF table written.
+    pub dfg_layout: Option<&'static str>,
+}
+
+/// The end of every target's writer: the write and total timings (writing began at
+/// `write_started`, the bake at `started`), then bake.json listing `names` and itself.
+pub(super) fn finish_bundle(
+    dir: &Path,
+    bundle: &mut Bundle,
+    source: &SourceInfo,
+    extras: BakeJsonExtras,
+    mut names: Vec<&'static str>,
+    (write_started, started): (Instant, Instant),
+) -> Result<Vec<&'static str>> {
+    bundle.timings.write_ms = ms(write_started);
+    bundle.timings.total_ms = ms(started);
+    names.push("bake.json");
+    let json = BakeJson::new(
+        bundle,
+        source,
+        extras.format,
+        extras.diffuse,
+        extras.dfg_layout,
+        names.clone(),
+    );
+    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
+    Ok(names)
+}
+
 /// Writes each (name, bytes) into `dir` atomically; returns the names.
 pub(super) fn write_files(
     dir: &Path,

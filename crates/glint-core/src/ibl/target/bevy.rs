@@ -15,9 +15,8 @@
 //! Bevy computes its own DFG term, so no LUT is written.
 
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture};
-use crate::encode::write_atomic;
 use crate::ibl::bundle::{
-    json_bytes, metadata, ms, write_files, BakeJson, Bundle, SourceInfo, WriteSettings,
+    finish_bundle, metadata, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
 };
 use crate::ibl::cubemap::mirror_z;
 use crate::{Result, RgbImage};
@@ -78,18 +77,11 @@ pub(super) fn write(
             })?,
         ),
     ];
-    let mut names = write_files(dir, &files)?;
-    bundle.timings.write_ms = ms(t);
-    bundle.timings.total_ms = ms(started);
-    names.push("bake.json");
-    let json = BakeJson::new(
-        bundle,
-        source,
-        out.format.name(),
-        Some("diffuse.ktx2: E/pi, what Bevy multiplies by the diffuse colour"),
-        None,
-        names.clone(),
-    );
-    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
-    Ok(names)
+    let names = write_files(dir, &files)?;
+    let extras = BakeJsonExtras {
+        format: out.format.name(),
+        diffuse: Some("diffuse.ktx2: E/pi, what Bevy multiplies by the diffuse colour"),
+        dfg_layout: None,
+    };
+    finish_bundle(dir, bundle, source, extras, names, (t, started))
 }

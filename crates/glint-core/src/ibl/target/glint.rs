@@ -6,8 +6,8 @@ use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
 use crate::encode::{encode, write_atomic, ImageFormat};
 use crate::envmap::{EnvMap, Layout};
 use crate::ibl::bundle::{
-    dfg_image, json_bytes, metadata, ms, write_files, BakeJson, Bundle, SourceInfo, WriteSettings,
-    BUNDLE_SH_ORDER, DFG_LAYOUT,
+    dfg_image, finish_bundle, json_bytes, metadata, write_files, BakeJsonExtras, Bundle,
+    SourceInfo, WriteSettings, BUNDLE_SH_ORDER, DFG_LAYOUT,
 };
 use crate::sh::json::{ShJson, BASIS, FRAME};
 use crate::{Error, Result};
@@ -103,17 +103,10 @@ pub(super) fn write(
         )?;
         names.push("preview_*.exr");
     }
-    bundle.timings.write_ms = ms(t);
-    bundle.timings.total_ms = ms(started);
-    names.push("bake.json");
-    let json = BakeJson::new(
-        bundle,
-        source,
-        out.format.name(),
-        Some("irradiance.ktx2: irradiance E(n), W/m² per unit radiance of the map"),
-        Some(DFG_LAYOUT),
-        names.clone(),
-    );
-    write_atomic(&path("bake.json"), &json_bytes(&json)?)?;
-    Ok(names)
+    let extras = BakeJsonExtras {
+        format: out.format.name(),
+        diffuse: Some("irradiance.ktx2: irradiance E(n), W/m² per unit radiance of the map"),
+        dfg_layout: Some(DFG_LAYOUT),
+    };
+    finish_bundle(dir, bundle, source, extras, names, (t, started))
 }

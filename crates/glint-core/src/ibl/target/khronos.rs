@@ -17,9 +17,9 @@
 use super::bevy::scaled;
 use crate::brdf::Distribution;
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
-use crate::encode::write_atomic;
 use crate::ibl::bundle::{
-    json_bytes, metadata, ms, write_files, BakeJson, Bundle, SourceInfo, WriteSettings, DFG_SAMPLES,
+    finish_bundle, metadata, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
+    DFG_SAMPLES,
 };
 use crate::ibl::dfg::{dfg_entry_with, half_vectors};
 use crate::{Result, RgbImage};
@@ -106,18 +106,11 @@ pub(super) fn write(
             })?,
         ),
     ];
-    let mut names = write_files(dir, &files)?;
-    bundle.timings.write_ms = ms(t);
-    bundle.timings.total_ms = ms(started);
-    names.push("bake.json");
-    let json = BakeJson::new(
-        bundle,
-        source,
-        out.format.name(),
-        Some("lambertian.ktx2: E/pi, what the viewer multiplies by the diffuse colour"),
-        Some(KHRONOS_LUT_LAYOUT),
-        names.clone(),
-    );
-    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
-    Ok(names)
+    let names = write_files(dir, &files)?;
+    let extras = BakeJsonExtras {
+        format: out.format.name(),
+        diffuse: Some("lambertian.ktx2: E/pi, what the viewer multiplies by the diffuse colour"),
+        dfg_layout: Some(KHRONOS_LUT_LAYOUT),
+    };
+    finish_bundle(dir, bundle, source, extras, names, (t, started))
 }

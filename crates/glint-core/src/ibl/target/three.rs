@@ -11,7 +11,7 @@
 //! itself at run time, so no cube is written.
 
 use crate::encode::write_atomic;
-use crate::ibl::bundle::{json_bytes, ms, BakeJson, Bundle, SourceInfo};
+use crate::ibl::bundle::{finish_bundle, json_bytes, BakeJsonExtras, Bundle, SourceInfo};
 use crate::sh::export::three_js;
 use crate::Result;
 use serde::Serialize;
@@ -84,10 +84,17 @@ pub(super) fn write(
         },
     };
     write_atomic(&dir.join("lightprobe.json"), &json_bytes(&probe)?)?;
-    bundle.timings.write_ms = ms(t);
-    bundle.timings.total_ms = ms(started);
-    let names = vec!["lightprobe.json", "bake.json"];
-    let json = BakeJson::new(bundle, source, "json", None, None, names.clone());
-    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
-    Ok(names)
+    let extras = BakeJsonExtras {
+        format: "json",
+        diffuse: None,
+        dfg_layout: None,
+    };
+    finish_bundle(
+        dir,
+        bundle,
+        source,
+        extras,
+        vec!["lightprobe.json"],
+        (t, started),
+    )
 }
