@@ -107,6 +107,30 @@ impl Mesh {
     }
 }
 
+/// A binary glTF (GLB) header declares the file's length, and the gltf crate allocates
+/// that much before reading: refuse a length beyond the file's size (found by fuzzing: a
+/// 17-byte file declaring 4 GB).
+fn check_glb_header(path: &Path) -> Result<()> {
+    use std::io::Read;
+    let mut f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let size = f.metadata().map_err(|e| Error::io(path, e))?.len();
+    let mut head = [0u8; 12];
+    let n = f.read(&mut head).map_err(|e| Error::io(path, e))?;
+    if n >= 4 && &head[..4] == b"glTF" {
+        if n < 12 {
+            return Err(Error::decode(path, "GLB header truncated"));
+        }
+        let declared = u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as u64;
+        if declared > size {
+            return Err(Error::decode(
+                path,
+                format!("GLB header declares {declared} bytes but the file has {size}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Loads an OBJ file: every object, triangulated, with its `vn` normals when every vertex
 /// has one, else angle-weighted normals. Errors name the file and, where it can, the line.
 pub fn load_obj(path: &Path) -> Result<Mesh> {
@@ -217,6 +241,7 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
 /// world matrix (normals by the inverse transpose), into one mesh. Primitives without
 /// normals get angle-weighted ones; non-triangle primitives are skipped.
 pub fn load_gltf(path: &Path) -> Result<Mesh> {
+    check_glb_header(path)?;
     let (doc, buffers, _) =
         gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
     let mut mesh = Mesh::default();

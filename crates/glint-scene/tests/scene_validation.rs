@@ -152,3 +152,22 @@ fn bad_scenes_are_one_line_errors_naming_file_and_field() {
         assert!(!err.contains('\n'), "{what}: one line: {err}");
     }
 }
+
+/// Fuzzing regressions (fuzz/, docs/robustness.md): each input once crashed or exhausted
+/// memory and must now be a clean error.
+#[test]
+fn fuzz_crashers_are_clean_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    // gltf: a 17-byte GLB whose header declares 4 GB (the gltf crate allocated it).
+    let glb = dir.path().join("oom.glb");
+    std::fs::write(
+        &glb,
+        [
+            0x67, 0x6c, 0x54, 0x46, 0x02, 0x00, 0x00, 0x00, 0x31, 0x65, 0x00, 0xfe, 0xff, 0x31,
+            0x34, 0x31, 0xc2,
+        ],
+    )
+    .unwrap();
+    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
+    assert!(err.contains("declares") && err.contains("oom.glb"), "{err}");
+}
