@@ -8,6 +8,7 @@ use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{EnvMap, LatLongRows, Layout};
 use glint_core::ibl::cubemap::CubeMips;
 use glint_core::ibl::dfg::{dfg_table, DfgTable};
+use glint_core::ibl::ladder::TEXEL_MATCHED_LAST_FACE;
 use glint_core::ibl::prefilter::{prefilter, PrefilterParams};
 use glint_core::ibl::RoughnessLadder;
 use glint_core::sh::{project, ShCoeffs};
@@ -62,10 +63,6 @@ pub fn model_index(d: Distribution) -> usize {
         Distribution::Ggx => 1,
     }
 }
-
-/// Face size of the prefiltered cube's last level: the texel-matched ladder ends at 4×4
-/// faces, where the roughness reaches 1 (docs/conventions.md, "Roughness per mip").
-pub const TEXEL_MATCHED_LAST_FACE: usize = 4;
 
 impl BakedEnvironment {
     /// Bakes `env` for the models in `models` (at least Beckmann is always baked) with

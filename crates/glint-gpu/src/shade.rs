@@ -629,6 +629,35 @@ pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
 mod tests {
     use super::*;
 
+    /// The lookup of render.wgsl / this port (f32) is the inverse glint-core's ladder
+    /// defines for the bake (`RoughnessLadder::TexelMatched::level`, f64).
+    #[test]
+    fn specular_lod_is_the_bake_ladders_inverse() {
+        use glint_core::ibl::RoughnessLadder;
+        let tex = Textures {
+            sky: vec![],
+            sky_w: 0,
+            sky_h: 0,
+            cube: vec![],
+            dfg: [vec![], vec![]],
+            dfg_size: 0,
+        };
+        for levels in [1u32, 2, 5, 7, 9] {
+            let mut g = <Globals as bytemuck::Zeroable>::zeroed();
+            g.specular_levels = levels;
+            let shader = Shader { g: &g, tex: &tex };
+            for i in 0..=200 {
+                let r = i as f64 / 200.0;
+                let want = RoughnessLadder::TexelMatched.level(r, levels as usize);
+                let got = shader.specular_lod(r as f32) as f64;
+                assert!(
+                    (got - want).abs() < 1e-5,
+                    "L = {levels}, r = {r}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn atan2_precise_matches_f64() {
         let mut worst = 0.0f64;

@@ -104,6 +104,8 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
     let (ca, cb) = (rgb(a)?, rgb(b)?);
     let se = |c: &Channels| c.triplets(["SE.R", "SE.G", "SE.B"]);
     let (sa, sb) = (se(a), se(b));
+    let ya: Vec<f64> = ca.iter().map(|c| lum(*c)).collect();
+    let yb: Vec<f64> = cb.iter().map(|c| lum(*c)).collect();
     let mut rel = vec![];
     let (mut sum_d, mut sum_b, mut sq, mut maxb) = (0.0, 0.0, 0.0, 0.0f64);
     let mut zs = vec![];
@@ -115,7 +117,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
             }
         }
         count += 1;
-        let (ya, yb) = (lum(ca[i]), lum(cb[i]));
+        let (ya, yb) = (ya[i], yb[i]);
         sum_d += ya - yb;
         sum_b += yb;
         sq += (ya - yb).powi(2);
@@ -133,8 +135,6 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
     if count == 0 {
         return Err(Error::Invalid("no pixels to compare (empty mask)".into()));
     }
-    let ya: Vec<f64> = ca.iter().map(|c| lum(*c)).collect();
-    let yb: Vec<f64> = cb.iter().map(|c| lum(*c)).collect();
     let block_l1 = block_l1(a.width, a.height, &ya, &yb, mask);
     rel.sort_by(|x, y| x.total_cmp(y));
     let mean_rel = rel.iter().sum::<f64>() / rel.len().max(1) as f64;

@@ -284,21 +284,41 @@ fn batch_bake_writes_one_bundle_per_map_and_reports_failures() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
-#[test]
-fn a_failed_bake_leaves_the_previous_bundle_intact() {
+/// The bake arguments of `map` into `out` with [`FAST`] settings.
+fn fast_bake(map: &Path, out: &Path) -> Vec<String> {
+    let mut args: Vec<String> = ["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()]
+        .map(String::from)
+        .to_vec();
+    args.extend(FAST.map(String::from));
+    args
+}
+
+/// A bundle of the bundled map in a fresh folder: (the folder's parent, the map, the
+/// bundle, its specular.ktx2 bytes).
+fn bundle_baked_once() -> (
+    tempfile::TempDir,
+    std::path::PathBuf,
+    std::path::PathBuf,
+    Vec<u8>,
+) {
     let dir = tempfile::tempdir().unwrap();
     let map = repo_dir().join("assets/venice_sunset_1k.hdr");
     let out = dir.path().join("bundle");
-    let mut args = vec!["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()];
-    args.extend(FAST);
+    let args = fast_bake(&map, &out);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
     assert!(glint(&args).status.success());
     let before = std::fs::read(out.join("specular.ktx2")).unwrap();
+    (dir, map, out, before)
+}
+
+#[test]
+fn a_failed_bake_leaves_the_previous_bundle_intact() {
+    let (dir, map, out, before) = bundle_baked_once();
     // A truncated map: the bake fails after the output folder was named.
     let bad = dir.path().join("bad.hdr");
     std::fs::write(&bad, &std::fs::read(&map).unwrap()[..4000]).unwrap();
-    let mut args = vec!["bake", bad.to_str().unwrap(), "-o", out.to_str().unwrap()];
-    args.extend(FAST);
-    let o = glint(&args);
+    let args = fast_bake(&bad, &out);
+    let o = glint(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(std::fs::read(out.join("specular.ktx2")).unwrap(), before);
     let names: Vec<String> = std::fs::read_dir(dir.path())
@@ -370,13 +390,8 @@ fn engine_targets_write_their_files_and_refuse_what_the_engine_cannot_read() {
 
 #[test]
 fn a_killed_bake_leaves_the_previous_bundle_intact() {
-    let dir = tempfile::tempdir().unwrap();
-    let map = repo_dir().join("assets/venice_sunset_1k.hdr");
-    let out = dir.path().join("bundle");
-    let mut args = vec!["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()];
-    args.extend(FAST);
-    assert!(glint(&args).status.success());
-    let before = std::fs::read(out.join("specular.ktx2")).unwrap();
+    let (dir, map, out, before) = bundle_baked_once();
+    let args = fast_bake(&map, &out);
     // A slow bake of the same folder, killed mid-bake.
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_glint"))
         .args(["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()])
@@ -392,7 +407,9 @@ fn a_killed_bake_leaves_the_previous_bundle_intact() {
     let stale = dir.path().join(".bundle.tmp-999999");
     std::fs::create_dir(&stale).unwrap();
     std::fs::write(stale.join("specular.ktx2"), b"partial").unwrap();
-    assert!(glint(&args).status.success());
+    assert!(glint(&args.iter().map(String::as_str).collect::<Vec<_>>())
+        .status
+        .success());
     let names: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

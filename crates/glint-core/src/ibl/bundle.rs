@@ -89,7 +89,7 @@ impl BundleSettings {
         }
         // The model must be one the target's engine reads (the format is checked when
         // writing).
-        self.target.check(self.model, TexelFormat::Rgba16f)
+        self.target.check_model(self.model)
     }
 }
 

@@ -60,23 +60,41 @@ pub fn dfg_entry(dist: Distribution, n_v: f64, r: f64, samples: u32) -> [f64; 3]
     dfg_entry_with(dist, n_v, r, &half_vectors(dist, r, samples))
 }
 
-/// The full table (rows in parallel; each row's half vectors are drawn once).
-pub fn dfg_table(size: usize, dist: Distribution, samples: u32) -> DfgTable {
-    let n = (size.max(2) - 1) as f64;
+/// A size×size grid of (A, B, E_ss), row-major: texel (i, j) at μ = `n_v(i)` and
+/// roughness `roughness(j)` (rows in parallel; each row's half vectors are drawn once).
+pub fn dfg_grid(
+    size: usize,
+    dist: Distribution,
+    samples: u32,
+    n_v: impl Fn(usize) -> f64 + Sync,
+    roughness: impl Fn(usize) -> f64 + Sync,
+) -> Vec<[f64; 3]> {
     let rows: Vec<Vec<[f64; 3]>> = (0..size)
         .into_par_iter()
         .map(|j| {
-            let r = j as f64 / n;
+            let r = roughness(j);
             let hs = half_vectors(dist, r, samples);
             (0..size)
-                .map(|i| dfg_entry_with(dist, (i as f64 / n).max(1e-4), r, &hs))
+                .map(|i| dfg_entry_with(dist, n_v(i), r, &hs))
                 .collect()
         })
         .collect();
+    rows.into_iter().flatten().collect()
+}
+
+/// The full table: texel (i, j) at μ = i/(N−1) (at least 1e-4), r = j/(N−1).
+pub fn dfg_table(size: usize, dist: Distribution, samples: u32) -> DfgTable {
+    let n = (size.max(2) - 1) as f64;
     DfgTable {
         size,
         distribution: dist,
-        data: rows.into_iter().flatten().collect(),
+        data: dfg_grid(
+            size,
+            dist,
+            samples,
+            |i| (i as f64 / n).max(1e-4),
+            |j| j as f64 / n,
+        ),
     }
 }
 

@@ -6,6 +6,10 @@
 //! Roughness here is the microfacet parameter the lobe is filtered with: Beckmann m or
 //! GGX α. Engines that expose a *perceptual* roughness r use α = r².
 
+/// Face size of the last level of a [`RoughnessLadder::TexelMatched`] chain, where its
+/// roughness reaches 1.
+pub const TEXEL_MATCHED_LAST_FACE: usize = 4;
+
 /// A roughness ladder of an L-level chain (level 0 is always the unfiltered mirror map).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum RoughnessLadder {

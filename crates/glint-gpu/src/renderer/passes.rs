@@ -29,7 +29,7 @@ impl Renderer {
             0,
             bytemuck::cast_slice(&[g.exposure, g.tonemap, offset[0] as f32, offset[1] as f32]),
         );
-        self.output_pass(encoder, output, [w, h]);
+        self.output_pass(encoder, output, offset, [w, h]);
     }
 
     fn hdr_pass(&self, encoder: &mut wgpu::CommandEncoder) {
@@ -94,16 +94,15 @@ impl Renderer {
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         output: Option<Output<'_>>,
+        offset: [u32; 2],
         [w, h]: [u32; 2],
     ) {
-        let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
         let t = self.targets.as_ref().expect("targets made by encode");
         let (out_view, format) = match output {
             Some(o) => (o.view.clone(), o.format),
             None => (t.ldr.create_view(&Default::default()), LDR_FORMAT),
         };
-        self.pipelines.post(format);
-        let t = self.targets.as_ref().expect("targets made by encode");
+        let pipe = self.pipelines.post(format);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("post"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -120,7 +119,7 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(self.pipelines.post(format));
+        pass.set_pipeline(pipe);
         pass.set_bind_group(0, &t.post_group, &[]);
         pass.set_viewport(
             offset[0] as f32,

@@ -140,7 +140,7 @@ fn settings(args: &BakeArgs) -> Result<BakeSettings> {
         format: texel_format(args.format),
         previews: args.previews,
     };
-    target.check(bundle.model, write.format)?;
+    target.check_format(write.format)?;
     Ok(BakeSettings {
         bundle,
         write,

@@ -14,26 +14,15 @@
 //!
 //! Bevy computes its own DFG term, so no LUT is written.
 
+use super::{scaled, target_metadata, Target};
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture};
 use crate::ibl::bundle::{
-    finish_bundle, metadata, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
+    finish_bundle, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
 };
 use crate::ibl::cubemap::mirror_z;
 use crate::{Result, RgbImage};
 use std::path::Path;
 use std::time::Instant;
-
-/// `faces` × `scale`.
-pub(super) fn scaled(faces: &[RgbImage], scale: f32) -> Vec<RgbImage> {
-    faces
-        .iter()
-        .map(|f| RgbImage {
-            width: f.width,
-            height: f.height,
-            pixels: f.pixels.iter().map(|p| p.map(|c| c * scale)).collect(),
-        })
-        .collect()
-}
 
 pub(super) fn write(
     dir: &Path,
@@ -49,16 +38,7 @@ pub(super) fn write(
         &bundle.irradiance,
         std::f32::consts::FRAC_1_PI,
     ))];
-    let tag = |content: &str| {
-        metadata(vec![
-            ("glint.target".into(), "bevy".into()),
-            ("glint.content".into(), content.into()),
-            (
-                "glint.roughness_mapping".into(),
-                ladder.description().into(),
-            ),
-        ])
-    };
+    let tag = |content| target_metadata(Target::Bevy, content, Some(ladder));
     let files = vec![
         (
             "specular.ktx2",

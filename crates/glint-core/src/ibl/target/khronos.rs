@@ -14,16 +14,14 @@
 //!   G = bias of F0 (B = their sum, E_ss), texel centres at N·V = (i + ½)/N and perceptual
 //!   roughness r = (j + ½)/N (GGX α = r²), row 0 first; rgba16f so WebGL filters it.
 
-use super::bevy::scaled;
+use super::{scaled, target_metadata, Target};
 use crate::brdf::Distribution;
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
 use crate::ibl::bundle::{
-    finish_bundle, metadata, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
-    DFG_SAMPLES,
+    finish_bundle, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings, DFG_SAMPLES,
 };
-use crate::ibl::dfg::{dfg_entry_with, half_vectors};
+use crate::ibl::dfg::dfg_grid;
 use crate::{Result, RgbImage};
-use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
@@ -33,28 +31,14 @@ N.V = (i+0.5)/N, perceptual roughness r = (j+0.5)/N with GGX alpha = r^2; row 0 
 
 /// The GGX LUT in the Sample Viewer's layout (texel-centred, perceptual roughness).
 pub fn khronos_lut(size: usize, samples: u32) -> RgbImage {
-    let rows: Vec<Vec<[f32; 3]>> = (0..size)
-        .into_par_iter()
-        .map(|j| {
-            let r = (j as f64 + 0.5) / size as f64;
-            let hs = half_vectors(Distribution::Ggx, r * r, samples);
-            (0..size)
-                .map(|i| {
-                    let e = dfg_entry_with(
-                        Distribution::Ggx,
-                        (i as f64 + 0.5) / size as f64,
-                        r * r,
-                        &hs,
-                    );
-                    e.map(|c| c as f32)
-                })
-                .collect()
-        })
-        .collect();
+    let centre = |k: usize| (k as f64 + 0.5) / size as f64;
+    let grid = dfg_grid(size, Distribution::Ggx, samples, centre, |j| {
+        centre(j).powi(2)
+    });
     RgbImage {
         width: size,
         height: size,
-        pixels: rows.into_iter().flatten().collect(),
+        pixels: grid.iter().map(|e| e.map(|c| c as f32)).collect(),
     }
 }
 
@@ -69,17 +53,12 @@ pub(super) fn write(
     let ladder = bundle.settings.target.ladder();
     let lambertian = vec![scaled(&bundle.irradiance, std::f32::consts::FRAC_1_PI)];
     let lut = khronos_lut(bundle.settings.lut_size, DFG_SAMPLES);
-    let tag = |content: &str| {
-        metadata(vec![
-            ("glint.target".into(), "khronos".into()),
-            ("glint.content".into(), content.into()),
-        ])
-    };
-    let mut ggx_meta = tag("GGX prefiltered radiance, world frame");
-    ggx_meta.push((
-        "glint.roughness_mapping".into(),
-        ladder.description().into(),
-    ));
+    let tag = |content| target_metadata(Target::Khronos, content, None);
+    let ggx_meta = target_metadata(
+        Target::Khronos,
+        "GGX prefiltered radiance, world frame",
+        Some(ladder),
+    );
     let files = vec![
         (
             "ggx.ktx2",

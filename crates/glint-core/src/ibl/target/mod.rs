@@ -17,10 +17,10 @@ mod khronos;
 mod three;
 
 use super::bundle::{Bundle, SourceInfo, WriteSettings};
-use super::ladder::RoughnessLadder;
+use super::ladder::{RoughnessLadder, TEXEL_MATCHED_LAST_FACE};
 use crate::brdf::Distribution;
 use crate::encode::ktx2::TexelFormat;
-use crate::{Error, Result};
+use crate::{Error, Result, RgbImage};
 use std::path::Path;
 
 /// The engine a bake is for (`glint bake --target`).
@@ -83,7 +83,7 @@ impl Target {
     /// convolution within 2% (measured worst 1.8%, at α = 1; tests/targets.rs).
     pub fn min_face(self, size: usize) -> usize {
         match self {
-            Target::Glint | Target::Three => size.min(4),
+            Target::Glint | Target::Three => size.min(TEXEL_MATCHED_LAST_FACE),
             Target::Bevy | Target::Khronos => size.min(16),
         }
     }
@@ -103,6 +103,12 @@ impl Target {
 
     /// Checks that the engine can use a bake of `model` stored as `format`.
     pub fn check(self, model: Distribution, format: TexelFormat) -> Result<()> {
+        self.check_model(model)?;
+        self.check_format(format)
+    }
+
+    /// Checks that the engine reads prefiltered cubes of `model`.
+    pub fn check_model(self, model: Distribution) -> Result<()> {
         let engine_model = matches!(self, Target::Bevy | Target::Khronos);
         if engine_model && model != Distribution::Ggx {
             return Err(Error::Invalid(format!(
@@ -110,6 +116,11 @@ impl Target {
                 self.name()
             )));
         }
+        Ok(())
+    }
+
+    /// Checks that the engine can sample textures of `format`.
+    pub fn check_format(self, format: TexelFormat) -> Result<()> {
         if self == Target::Bevy && format == TexelFormat::Rgba32f {
             return Err(Error::Invalid(
                 "--target bevy: Bevy cannot filter rgba32f textures without the \
@@ -119,6 +130,35 @@ float32-filterable device feature; use --format rgba16f or rgb9e5"
         }
         Ok(())
     }
+}
+
+/// `faces` × `scale` (E → E/π for the engines that read the Lambertian radiance).
+pub(super) fn scaled(faces: &[RgbImage], scale: f32) -> Vec<RgbImage> {
+    faces
+        .iter()
+        .map(|f| RgbImage {
+            width: f.width,
+            height: f.height,
+            pixels: f.pixels.iter().map(|p| p.map(|c| c * scale)).collect(),
+        })
+        .collect()
+}
+
+/// The KTX2 metadata of a target's file: writer and orientation, `glint.target`,
+/// `glint.content` and, for the specular cube, `glint.roughness_mapping`.
+pub(super) fn target_metadata(
+    target: Target,
+    content: &str,
+    ladder: Option<RoughnessLadder>,
+) -> Vec<(String, String)> {
+    let mut m = vec![
+        ("glint.target".to_string(), target.name().to_string()),
+        ("glint.content".to_string(), content.to_string()),
+    ];
+    if let Some(l) = ladder {
+        m.push(("glint.roughness_mapping".into(), l.description().into()));
+    }
+    super::bundle::metadata(m)
 }
 
 /// Writes `bundle` as `target` expects into `dir` (which must exist), each file
@@ -131,7 +171,7 @@ pub(super) fn write(
     out: WriteSettings,
     started: std::time::Instant,
 ) -> Result<Vec<&'static str>> {
-    target.check(bundle.settings.model, out.format)?;
+    target.check_format(out.format)?;
     match target {
         Target::Glint => glint::write(dir, bundle, source, out, started),
         Target::Bevy => bevy::write(dir, bundle, source, out, started),

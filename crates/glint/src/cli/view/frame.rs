@@ -82,7 +82,7 @@ impl Running {
         let raw = self.egui_state.take_egui_input(&self.window);
         let mut changed = false;
         let mut reload = None;
-        let out = self.egui_ctx.clone().run_ui(raw, |ui| {
+        let mut out = self.egui_ctx.clone().run_ui(raw, |ui| {
             let (c, r) = self.ui(ui);
             changed |= c;
             if r.is_some() {
@@ -97,7 +97,7 @@ impl Running {
             self.load(a, "scene".into());
         }
         self.egui_state
-            .handle_platform_output(&self.window, out.platform_output.clone());
+            .handle_platform_output(&self.window, std::mem::take(&mut out.platform_output));
         out
     }
 
