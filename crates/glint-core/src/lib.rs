@@ -39,6 +39,7 @@ pub mod envmap;
 pub mod error;
 pub mod ibl;
 pub mod image;
+pub mod lights;
 pub mod reference;
 pub mod sh;
 pub mod sphere;

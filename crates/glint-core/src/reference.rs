@@ -360,6 +360,34 @@ pub fn relative_errors_luminance(
         .collect()
 }
 
+/// Relative luminance errors of SH irradiance plus the analytic irradiance of `lights`
+/// (world frame) against brute-force luminance irradiance of the original map.
+pub fn relative_errors_luminance_lit(
+    sh_irradiance: &ShCoeffs,
+    lights: &[crate::lights::DistantLight],
+    normals: &[[f64; 3]],
+    brute_lum: &[f64],
+) -> Vec<f64> {
+    assert_eq!(sh_irradiance.kind, Kind::Irradiance);
+    let k = sh::basis::normalisation(sh_irradiance.order);
+    let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
+    normals
+        .iter()
+        .zip(brute_lum)
+        .filter(|(_, &yb)| yb > 0.0)
+        .map(|(n, &yb)| {
+            let mut e = sh_irradiance.eval_with(&k, *n, &mut scratch);
+            for l in lights {
+                let el = l.irradiance_at(*n);
+                for c in 0..3 {
+                    e[c] += el[c];
+                }
+            }
+            (luminance(e) - yb).abs() / yb
+        })
+        .collect()
+}
+
 /// Relative error of SH irradiance against brute force over a set of normals.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ErrorReport {

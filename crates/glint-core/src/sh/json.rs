@@ -34,6 +34,32 @@ pub struct ShJson {
     pub coefficients: Vec<[f64; 3]>,
     /// Texels that were NaN, infinite or negative (set to 0).
     pub invalid_texels: usize,
-    /// The error report against the brute-force irradiance, when asked for.
+    /// The error report against the brute-force irradiance, when asked for (with
+    /// extraction: the residual's SH plus the lights, against the original map).
     pub report: Option<ErrorReport>,
+    /// The extracted lights, when asked for (the coefficients are then the residual's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lights: Option<Vec<crate::lights::LightEntry>>,
+    /// With extraction and a report: the same order's error without extraction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub report_without_extraction: Option<ErrorReport>,
+    /// With `--target-error`: the order and extraction chosen.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chosen: Option<Choice>,
+}
+
+/// What `glint sh --target-error` chose: the smallest order (and whether to extract
+/// lights) whose mean relative irradiance error meets the target.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Choice {
+    /// The target, a fraction (0.02 = 2%).
+    pub target_error: f64,
+    /// The order chosen.
+    pub order: usize,
+    /// Whether lights are extracted.
+    pub extract_lights: bool,
+    /// Its mean relative error.
+    pub mean_rel_error: f64,
+    /// Whether the target is met (false: the best candidate, order 8 with extraction).
+    pub met: bool,
 }

@@ -6,10 +6,12 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use glint_core::encode::write_atomic;
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
+use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, LightCount, LightEntry};
 use glint_core::reference::{self, ErrorReport};
-use glint_core::sh::json::{ShJson, BASIS, FRAME};
+use glint_core::sh::json::{Choice, ShJson, BASIS, FRAME};
 use glint_core::sh::{self, window::Window, ShCoeffs};
 use glint_core::sphere::fibonacci_sphere;
+use glint_scene::scene::LATLONG_RESAMPLE_WIDTH;
 use std::path::PathBuf;
 
 /// Layout names on the command line.
@@ -98,6 +100,18 @@ pub struct ShArgs {
     /// Rotate the lighting about +Y by this many degrees (right-handed) before output.
     #[arg(long, default_value_t = 0.0)]
     pub rotate_y: f64,
+    /// Extract concentrated lights (sun, lamps) as analytic discs first: `auto` or a count
+    /// 1..=8; the coefficients are then the residual map's, and the lights are printed
+    /// (docs/realtime.md, "Extracted lights").
+    #[arg(long, value_name = "auto|K")]
+    pub extract_lights: Option<String>,
+    /// Light detection threshold, × the map's mean luminance.
+    #[arg(long, default_value_t = glint_core::lights::AUTO_THRESHOLD)]
+    pub light_threshold: f64,
+    /// Pick the smallest order, and whether to extract lights, whose mean relative
+    /// irradiance error is at most this (a fraction, or a percentage with %: 0.02 = 2%).
+    #[arg(long, value_name = "X")]
+    pub target_error: Option<String>,
     /// Output format.
     #[arg(long, value_enum, default_value = "json")]
     pub format: FormatArg,
@@ -139,8 +153,28 @@ pub fn load_input(
 pub struct ShResult {
     pub json: ShJson,
     pub radiance: ShCoeffs,
-    pub per_order: Vec<(usize, ErrorReport)>,
+    /// Error per order without extraction, and with it (when lights were extracted).
+    pub per_order: Vec<(usize, ErrorReport, Option<ErrorReport>)>,
+    /// The extracted lights (world frame).
+    pub lights: Vec<DistantLight>,
 }
+
+/// Parses `--target-error`: a fraction, or a percentage with a % suffix.
+fn parse_target(s: &str) -> Result<f64> {
+    let (num, scale) = match s.strip_suffix('%') {
+        Some(p) => (p, 0.01),
+        None => (s, 1.0),
+    };
+    match num.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v.is_finite() => Ok(v * scale),
+        _ => bail!(
+            "--target-error: expected a positive fraction or percentage (0.02 or 2%), got {s:?}"
+        ),
+    }
+}
+
+/// The orders the report and `--target-error` consider.
+const REPORT_ORDERS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
 
 pub fn compute(args: &ShArgs) -> Result<ShResult> {
     if args.order > 8 {
@@ -149,6 +183,41 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
     let pb = progress::spinner(args.quiet);
     pb.set_message(format!("decoding {}", args.input.display()));
     let loaded = load_input(&args.input, args.layout, args.latlong_rows, &pb)?;
+    let target = args.target_error.as_deref().map(parse_target).transpose()?;
+    let report_asked = args.report || target.is_some();
+    // Lights: asked for, or considered by --target-error (automatic detection).
+    let extract = match (&args.extract_lights, target) {
+        (Some(s), _) => Some(LightCount::parse(s)?),
+        (None, Some(_)) => Some(LightCount::Auto),
+        (None, None) => None,
+    };
+    let extraction = match extract {
+        Some(count) => {
+            pb.set_message("extracting lights");
+            let ll = if loaded.env.layout() == Layout::LatLong {
+                loaded.env.clone()
+            } else {
+                loaded
+                    .env
+                    .convert(Layout::LatLong, LATLONG_RESAMPLE_WIDTH, LatLongRows::Centre)?
+            };
+            let settings = ExtractSettings {
+                count,
+                threshold: args.light_threshold,
+            };
+            Some((extract_lights(&ll, &settings)?, settings))
+        }
+        None => None,
+    };
+    let lights: Vec<DistantLight> = extraction
+        .as_ref()
+        .map(|(e, _)| {
+            e.lights
+                .iter()
+                .map(|l| l.rotated_y(args.rotate_y))
+                .collect()
+        })
+        .unwrap_or_default();
     pb.set_message("projecting onto SH");
     let window = match args.window {
         WindowArg::None => Window::None,
@@ -157,24 +226,33 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         WindowArg::Auto => Window::Auto,
     };
     // Project to order 8 when a report is asked for (it lists every order); truncate after.
-    let proj_order = if args.report {
+    let proj_order = if report_asked {
         8.max(args.order)
     } else {
         args.order
     };
-    let mut full = sh::project(&loaded.env, proj_order);
-    if args.rotate_y != 0.0 {
-        full = sh::rotate::rotate(&full, sh::rotate::rotation_y(args.rotate_y));
-    }
-    let radiance = sh::window::apply(&full.truncated(args.order), window).coeffs;
-    let out = if args.irradiance {
-        radiance.to_irradiance()
-    } else {
-        radiance.clone()
+    let rotate = |c: ShCoeffs| {
+        if args.rotate_y != 0.0 {
+            sh::rotate::rotate(&c, sh::rotate::rotation_y(args.rotate_y))
+        } else {
+            c
+        }
     };
+    // The original map's SH (only needed without extraction, or for the comparison).
+    let full = if extraction.is_none() || report_asked {
+        Some(rotate(sh::project(&loaded.env, proj_order)))
+    } else {
+        None
+    };
+    let full_residual = extraction
+        .as_ref()
+        .map(|(e, _)| rotate(sh::project(&e.residual, proj_order)));
 
     let mut per_order = vec![];
-    let report = if args.report {
+    let mut report_without = None;
+    let mut chosen = None;
+    let mut order = args.order;
+    let report = if report_asked {
         pb.set_message("brute-force reference");
         pb.finish_and_clear();
         let normals = fibonacci_sphere(reference::REPORT_NORMALS);
@@ -195,32 +273,98 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
             bar.inc(chunk.len() as u64);
         }
         bar.finish_and_clear();
-        for order in [0usize, 1, 2, 4, 6, 8] {
-            let e = full.truncated(order).to_irradiance();
-            per_order.push((
-                order,
-                reference::summarise(
-                    &reference::relative_errors_luminance(&e, &normals, &brute),
-                    normals.len(),
+        let full = full.as_ref().expect("projected for the report");
+        let plain = |c: &ShCoeffs| {
+            reference::summarise(
+                &reference::relative_errors_luminance(&c.to_irradiance(), &normals, &brute),
+                normals.len(),
+            )
+        };
+        let lit = |c: &ShCoeffs| {
+            reference::summarise(
+                &reference::relative_errors_luminance_lit(
+                    &c.to_irradiance(),
+                    &lights,
+                    &normals,
+                    &brute,
                 ),
-            ));
+                normals.len(),
+            )
+        };
+        for o in REPORT_ORDERS {
+            let with = full_residual.as_ref().map(|r| lit(&r.truncated(o)));
+            per_order.push((o, plain(&full.truncated(o)), with));
         }
-        let chosen = radiance.to_irradiance();
-        Some(reference::summarise(
-            &reference::relative_errors_luminance(&chosen, &normals, &brute),
-            normals.len(),
-        ))
+        if let Some(t) = target {
+            let pick = per_order.iter().find_map(|(o, without, with)| {
+                if without.mean_rel_error <= t {
+                    Some((*o, false, without.mean_rel_error))
+                } else {
+                    with.as_ref()
+                        .filter(|w| w.mean_rel_error <= t)
+                        .map(|w| (*o, true, w.mean_rel_error))
+                }
+            });
+            let (o, ex, err, met) = match pick {
+                Some((o, ex, err)) => (o, ex, err, true),
+                None => {
+                    let (o, _, with) = per_order.last().expect("orders");
+                    let w = with.as_ref().expect("extraction runs with --target-error");
+                    (*o, true, w.mean_rel_error, false)
+                }
+            };
+            order = o;
+            chosen = Some(Choice {
+                target_error: t,
+                order: o,
+                extract_lights: ex,
+                mean_rel_error: err,
+                met,
+            });
+        }
+        let use_lights = chosen
+            .as_ref()
+            .map_or(extraction.is_some(), |c| c.extract_lights);
+        let source = if use_lights {
+            full_residual.as_ref().expect("residual")
+        } else {
+            full
+        };
+        let windowed = sh::window::apply(&source.truncated(order), window).coeffs;
+        if use_lights {
+            report_without = Some(plain(
+                &sh::window::apply(&full.truncated(order), window).coeffs,
+            ));
+            Some(lit(&windowed))
+        } else {
+            Some(plain(&windowed))
+        }
     } else {
         pb.finish_and_clear();
         None
     };
+    let use_lights = chosen
+        .as_ref()
+        .map_or(extraction.is_some(), |c| c.extract_lights);
+    let source = if use_lights {
+        full_residual.as_ref().expect("residual")
+    } else {
+        full.as_ref().expect("original")
+    };
+    let radiance = sh::window::apply(&source.truncated(order), window).coeffs;
+    let out = if args.irradiance {
+        radiance.to_irradiance()
+    } else {
+        radiance.clone()
+    };
+    let lights = if use_lights { lights } else { vec![] };
     let img = &loaded;
     let json = ShJson {
         input: args.input.display().to_string(),
         layout: img.env.layout().name(),
         width: img.width,
         height: img.height,
-        order: args.order,
+        order,
         basis: BASIS,
         frame: FRAME,
         kind: out.kind.name(),
@@ -228,11 +372,15 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         coefficients: out.coeffs.clone(),
         invalid_texels: img.invalid_texels,
         report,
+        lights: use_lights.then(|| lights.iter().map(LightEntry::from).collect()),
+        report_without_extraction: report_without,
+        chosen,
     };
     Ok(ShResult {
         json,
         radiance,
         per_order,
+        lights,
     })
 }
 
@@ -286,16 +434,58 @@ pub fn run(args: ShArgs) -> Result<()> {
                     c[2]
                 );
             }
-            if let Some(r) = &j.report {
+            if !res.lights.is_empty() {
                 s += &format!(
-                    "SH irradiance vs brute force over {} Fibonacci normals (luminance):\n order  mean rel err  max rel err\n",
-                    r.normals
+                    "extracted lights (world frame; the coefficients above are the residual map's):\n {:>3}  {:>28}  {:>9}  {:>10}  {}\n",
+                    "#", "direction", "radius°", "Ω (sr)", "irradiance = radiance × Ω (RGB)"
                 );
-                for (o, e) in &res.per_order {
+                for (i, l) in res.lights.iter().enumerate() {
+                    let d = l.direction;
+                    let e = l.irradiance();
                     s += &format!(
-                        " {o:>5}  {:>11.4}%  {:>10.4}%\n",
+                        " {i:>3}  ({:>7.4}, {:>7.4}, {:>7.4})  {:>9.3}  {:>10.3e}  {:.4} {:.4} {:.4}\n",
+                        d[0], d[1], d[2], l.angular_radius.to_degrees(), l.solid_angle(), e[0], e[1], e[2]
+                    );
+                }
+            }
+            if let Some(r) = &j.report {
+                let with = res.per_order.iter().any(|(_, _, w)| w.is_some());
+                s += &format!(
+                    "SH irradiance vs brute force over {} Fibonacci normals (luminance):\n order  mean rel err  max rel err{}\n",
+                    r.normals,
+                    if with { "   with lights: mean        max" } else { "" }
+                );
+                for (o, e, w) in &res.per_order {
+                    s += &format!(
+                        " {o:>5}  {:>11.4}%  {:>10.4}%",
                         100.0 * e.mean_rel_error,
                         100.0 * e.max_rel_error
+                    );
+                    if let Some(w) = w {
+                        s += &format!(
+                            "  {:>18.4}%  {:>9.4}%",
+                            100.0 * w.mean_rel_error,
+                            100.0 * w.max_rel_error
+                        );
+                    }
+                    s += "\n";
+                }
+                if let Some(c) = &j.chosen {
+                    s += &format!(
+                        " target {:.4}%: order {}{} ({:.4}%){}\n",
+                        100.0 * c.target_error,
+                        c.order,
+                        if c.extract_lights {
+                            " with extracted lights"
+                        } else {
+                            ""
+                        },
+                        100.0 * c.mean_rel_error,
+                        if c.met {
+                            ""
+                        } else {
+                            " — not met; the best candidate"
+                        }
                     );
                 }
                 s += &format!(

@@ -84,6 +84,9 @@ pub(super) fn write(
         coefficients: bundle.sh.coeffs.clone(),
         invalid_texels: source.invalid_texels,
         report: Some(bundle.sh_report.clone()),
+        lights: None,
+        report_without_extraction: None,
+        chosen: None,
     };
     write_atomic(&path("sh.json"), &json_bytes(&sh_json)?)?;
     names.push("sh.json");
