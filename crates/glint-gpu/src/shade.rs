@@ -346,6 +346,46 @@ impl Shader<'_> {
         color
     }
 
+    /// render.wgsl's `distant_light` without the shadow lookup (the shadow maps are not
+    /// ported: the agreement test runs with FLAG_SHADOWS off, and the shadows are
+    /// checked against the path tracer instead).
+    #[allow(clippy::too_many_arguments)]
+    fn distant_light(
+        &self,
+        i: usize,
+        n: Vec3,
+        d: Vec3,
+        v: Vec3,
+        n_v: f32,
+        kd: Vec3,
+        ks: f32,
+        m: f32,
+        f0: Vec3,
+        model: u32,
+        ms: Vec3,
+    ) -> Vec3 {
+        let dl = &self.g.distant[i];
+        let c = v3(dl.direction);
+        let s2 = dl.radiance[3];
+        let mut col = kd / PI * v3(dl.radiance) * cap_clamped_cosine(n.dot(c), s2);
+        if ks > 0.0 {
+            let sin_s = s2.sqrt();
+            let l = disc_representative(reflect(d, n), c, dl.direction[3], sin_s);
+            let n_l = n.dot(l);
+            if n_l > 0.0 {
+                let h = normalize(l + v);
+                let n_h = n.dot(h);
+                let v_h = v.dot(h).max(1e-6);
+                let m_wide = (m + 0.5 * sin_s).min(1.0);
+                let norm = (m / m_wide) * (m / m_wide);
+                let brdf =
+                    distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m) * norm;
+                col += ks * ms * schlick(f0, v_h) * (brdf * n_l * PI * s2) * v3(dl.radiance);
+            }
+        }
+        col
+    }
+
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
         let kind = obj.material;
@@ -364,12 +404,13 @@ impl Shader<'_> {
         let f0 = v3(obj.f0);
         let g = self.g;
         let mut color = kd * v3(g.ambient);
+        let mut ms = Vec3::ONE;
         if g.flags & FLAG_DIFFUSE != 0 {
             color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
         }
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let ab = self.dfg(n_v, m, model);
-            let mut spec = if g.specular_samples == 0 {
+            let spec = if g.specular_samples == 0 {
                 let r = dominant_direction(n, reflect(d, n), m);
                 let pre = self.prefiltered(r, m, obj.layer_base as i32);
                 pre * (f0 * ab.x + Vec3::splat(ab.y))
@@ -377,9 +418,22 @@ impl Shader<'_> {
                 self.fis_specular(n, v, n_v, m, model, f0, obj.layer_base as i32)
             };
             if g.flags & FLAG_MULTISCATTER != 0 {
-                spec *= Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
+                ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
             }
-            color += ks * spec;
+            color += ks * (spec * ms);
+        }
+        let kd_l = if g.flags & FLAG_DIFFUSE != 0 {
+            kd
+        } else {
+            Vec3::ZERO
+        };
+        let ks_l = if g.flags & FLAG_SPECULAR != 0 {
+            ks
+        } else {
+            0.0
+        };
+        for i in 0..g.distant_count as usize {
+            color += self.distant_light(i, n, d, v, n_v, kd_l, ks_l, m, f0, model, ms);
         }
         for i in 0..g.light_count as usize {
             let lp = v3(g.lights[i].position) - p;
@@ -577,6 +631,34 @@ pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
         4 => Vec3::new(a, -b, 1.0),
         _ => Vec3::new(-a, -b, -1.0),
     }
+}
+
+/// render.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).
+pub fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
+    let s2 = s2_in.max(1e-12);
+    let ct = ct_in.clamp(-1.0, 1.0);
+    if ct * ct > s2 {
+        return PI * s2 * ct.max(0.0);
+    }
+    let st = (1.0 - ct * ct).max(0.0).sqrt();
+    let x = (1.0 / s2 - 1.0).max(0.0).sqrt();
+    let y = (-x * ct / st.max(1e-6)).clamp(-1.0, 1.0);
+    let sty = st * (1.0 - y * y).max(0.0).sqrt();
+    ((ct * y.acos() - x * sty) * s2 + (sty / x.max(1e-6)).atan()).max(0.0)
+}
+
+/// render.wgsl's `disc_representative`.
+pub fn disc_representative(r: Vec3, c: Vec3, cos_s: f32, sin_s: f32) -> Vec3 {
+    let cr = r.dot(c);
+    if cr >= cos_s {
+        return r;
+    }
+    let t = r - cr * c;
+    let tl = t.dot(t).sqrt();
+    if tl < 1e-6 {
+        return c;
+    }
+    c * cos_s + (t / tl) * sin_s
 }
 
 /// `schlick`.

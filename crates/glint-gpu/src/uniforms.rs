@@ -7,6 +7,7 @@ use crate::Tonemap;
 use bytemuck::{Pod, Zeroable};
 use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
+use glint_core::lights::DistantLight;
 use glint_core::sh::rotate::{rotate, rotation_y};
 use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
 use glint_scene::camera::{Camera, Projection};
@@ -16,6 +17,12 @@ use glint_scene::scene::{Object, Shape};
 pub const MAX_SH_ORDER: usize = 8;
 /// Point lights the shader takes.
 pub const MAX_LIGHTS: usize = 4;
+/// Distant (extracted) disc lights the shader takes: glint-core's extraction limit.
+pub const MAX_DISTANT_LIGHTS: usize = glint_core::lights::MAX_LIGHTS;
+/// Distant lights with a shadow map (the strongest; the others are unshadowed).
+pub const MAX_SHADOWED_LIGHTS: usize = 4;
+/// Edge of each shadow map, texels.
+pub const SHADOW_MAP_SIZE: u32 = 2048;
 const NC: usize = (MAX_SH_ORDER + 1) * (MAX_SH_ORDER + 1);
 
 /// `Camera` of the shader.
@@ -44,6 +51,27 @@ pub struct LightU {
     pub position: [f32; 4],
     /// Radiant intensity (rgb), W/sr.
     pub intensity: [f32; 4],
+}
+
+/// `DistantLight` of the shader: a disc light at infinity (glint-core's
+/// [`DistantLight`](glint_core::lights::DistantLight), world frame) and its shadow map's
+/// orthographic frame.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct DistantU {
+    /// xyz: unit direction towards the light, world frame; w: cos σ (σ the angular radius).
+    pub direction: [f32; 4],
+    /// rgb: mean radiance over the disc; w: sin²σ.
+    pub radiance: [f32; 4],
+    /// Shadow map: xyz its frame's origin (on the light's side of the scene), w its half
+    /// width, world units.
+    pub shadow_origin: [f32; 4],
+    /// xyz: the frame's right vector; w: its depth range, world units.
+    pub shadow_right: [f32; 4],
+    /// xyz: the frame's up vector; w: the shadow map's array layer, −1 without one.
+    pub shadow_up: [f32; 4],
+    /// x: tan σ; y: a shadow texel's size, world units; z: the map's edge, texels.
+    pub shadow_params: [f32; 4],
 }
 
 /// `Globals` of the shader (field for field; the WGSL struct has the same names).
@@ -87,10 +115,12 @@ pub struct Globals {
     /// Specular mode: 0 the split sum, K > 0 filtered importance sampling of the BRDF
     /// with K samples over the prefiltered chain ([`View::specular_samples`]).
     pub specular_samples: u32,
-    /// Padding to 16 bytes.
-    pub pad: f32,
+    /// Distant lights in `distant`.
+    pub distant_count: u32,
     /// Point lights (the first `light_count` are used).
     pub lights: [LightU; MAX_LIGHTS],
+    /// Distant disc lights (the first `distant_count` are used).
+    pub distant: [DistantU; MAX_DISTANT_LIGHTS],
     /// K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π.
     pub sh_irr: [[f32; 4]; NC],
     /// L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis).
@@ -163,6 +193,8 @@ pub const FLAG_SPECULAR: u32 = 2;
 pub const FLAG_SKYBOX: u32 = 4;
 /// Flag bit: the multiple-scattering compensation.
 pub const FLAG_MULTISCATTER: u32 = 8;
+/// Flag bit: distant lights are shadowed by their shadow maps.
+pub const FLAG_SHADOWS: u32 = 16;
 
 /// WGSL declarations of the constants above (and of the array bounds), prepended to
 /// shaders/render.wgsl so that Rust and WGSL share one definition.
@@ -179,10 +211,12 @@ pub fn wgsl_constants() -> String {
         ("FLAG_SPECULAR", FLAG_SPECULAR),
         ("FLAG_SKYBOX", FLAG_SKYBOX),
         ("FLAG_MULTISCATTER", FLAG_MULTISCATTER),
+        ("FLAG_SHADOWS", FLAG_SHADOWS),
     ] {
         s += &format!("const {name}: u32 = {v}u;\n");
     }
     s += &format!("const MAX_LIGHTS: u32 = {MAX_LIGHTS}u;\nconst MAX_SH_COEFFS: u32 = {NC}u;\n");
+    s += &format!("const MAX_DISTANT_LIGHTS: u32 = {MAX_DISTANT_LIGHTS}u;\n");
     s += &format!("const HDR_MAX: f32 = {:?};\n", crate::renderer::HDR_MAX);
     s
 }
@@ -214,6 +248,11 @@ pub struct View {
     pub ambient: [f32; 3],
     /// Point lights (at most MAX_LIGHTS are used).
     pub lights: Vec<PointLight>,
+    /// Distant disc lights extracted from the map, in the map's frame (rotated with the
+    /// environment; at most [`MAX_DISTANT_LIGHTS`]).
+    pub distant_lights: Vec<DistantLight>,
+    /// Shadow maps for the distant lights.
+    pub shadows: bool,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
     /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
@@ -243,6 +282,8 @@ impl View {
             glass_bounces: 4,
             ambient: [0.0; 3],
             lights: vec![],
+            distant_lights: vec![],
+            shadows: true,
             msaa: 4,
             specular_samples: 0,
         }
@@ -275,13 +316,15 @@ pub fn world_sh(env: &BakedEnvironment, deg: f64) -> ShCoeffs {
 }
 
 /// Fills the globals. `sh_world` is [`world_sh`] (rotated once per frame on the CPU, cost
-/// independent of the map size); `prt_order` the order of the bound transfers.
+/// independent of the map size); `prt_order` the order of the bound transfers; `bounds`
+/// the scene's bounding sphere (centre, radius), which the shadow maps cover.
 pub fn globals(
     view: &View,
     env: &BakedEnvironment,
     sh_world: &ShCoeffs,
     prt_order: usize,
     far: f32,
+    bounds: [f32; 4],
 ) -> Globals {
     let mut g = Globals::zeroed();
     g.cam = camera_block(&view.camera, far);
@@ -310,6 +353,7 @@ pub fn globals(
         (view.specular, FLAG_SPECULAR),
         (view.skybox, FLAG_SKYBOX),
         (view.multiscatter, FLAG_MULTISCATTER),
+        (view.shadows, FLAG_SHADOWS),
     ] {
         if on {
             flags |= bit;
@@ -333,6 +377,11 @@ pub fn globals(
             ],
         };
     }
+    let nd = view.distant_lights.len().min(MAX_DISTANT_LIGHTS);
+    g.distant_count = nd as u32;
+    for (i, l) in view.distant_lights.iter().take(nd).enumerate() {
+        g.distant[i] = distant_block(&l.rotated_y(view.env_rotation_deg), i, bounds);
+    }
     let k = basis::normalisation(order);
     for l in 0..=order {
         let a = cosine_lobe(l) / std::f64::consts::PI;
@@ -351,6 +400,97 @@ pub fn globals(
         g.sh_rad[i] = [c[0] as f32, c[1] as f32, c[2] as f32, 0.0];
     }
     g
+}
+
+/// The block of distant light `l` (world frame), the `index`-th: the strongest
+/// [`MAX_SHADOWED_LIGHTS`] get a shadow map covering `bounds`.
+pub fn distant_block(l: &DistantLight, index: usize, bounds: [f32; 4]) -> DistantU {
+    let c = glam::DVec3::from(l.direction).normalize();
+    let sigma = l
+        .angular_radius
+        .clamp(0.0, glint_core::lights::MAX_ANGULAR_RADIUS);
+    let centre = glam::DVec3::new(bounds[0] as f64, bounds[1] as f64, bounds[2] as f64);
+    let radius = (bounds[3] as f64).max(1e-3) * 1.02;
+    let forward = -c;
+    let helper = if forward.y.abs() < 0.99 {
+        glam::DVec3::Y
+    } else {
+        glam::DVec3::X
+    };
+    let right = forward.cross(helper).normalize();
+    let up = right.cross(forward);
+    let origin = centre + c * radius;
+    let layer = if index < MAX_SHADOWED_LIGHTS {
+        index as f32
+    } else {
+        -1.0
+    };
+    DistantU {
+        direction: v4(c, sigma.cos() as f32),
+        radiance: [
+            l.radiance[0] as f32,
+            l.radiance[1] as f32,
+            l.radiance[2] as f32,
+            sigma.sin().powi(2) as f32,
+        ],
+        shadow_origin: v4(origin, radius as f32),
+        shadow_right: v4(right, (2.0 * radius) as f32),
+        shadow_up: v4(up, layer),
+        shadow_params: [
+            sigma.tan() as f32,
+            (2.0 * radius / SHADOW_MAP_SIZE as f64) as f32,
+            SHADOW_MAP_SIZE as f32,
+            0.0,
+        ],
+    }
+}
+
+/// The globals of the shadow pass of distant light `index`: `main` with its camera
+/// replaced by the light's orthographic frame (vs_mesh and vs_sphere then project into
+/// the shadow map).
+pub fn shadow_globals(main: &Globals, index: usize) -> Globals {
+    let d = &main.distant[index];
+    let mut g = *main;
+    g.cam = CameraU {
+        origin: d.shadow_origin,
+        forward: [-d.direction[0], -d.direction[1], -d.direction[2], 0.0],
+        right: [d.shadow_right[0], d.shadow_right[1], d.shadow_right[2], 0.0],
+        up: [d.shadow_up[0], d.shadow_up[1], d.shadow_up[2], 0.0],
+        params: [
+            0.0,
+            d.shadow_origin[3],
+            d.shadow_params[2],
+            d.shadow_params[2],
+        ],
+        clip: [0.0, d.shadow_right[3], 0.0, 0.0],
+    };
+    g.cam.origin[3] = 1.0;
+    g.msaa_samples = 1;
+    g
+}
+
+/// Bounding sphere (centre, radius) of several objects (the union of theirs).
+pub fn scene_bounds(objects: &[Object]) -> [f32; 4] {
+    let spheres: Vec<[f32; 4]> = objects.iter().map(bounding_sphere).collect();
+    if spheres.is_empty() {
+        return [0.0, 0.0, 0.0, 1.0];
+    }
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for s in &spheres {
+        for c in 0..3 {
+            lo[c] = lo[c].min(s[c] - s[3]);
+            hi[c] = hi[c].max(s[c] + s[3]);
+        }
+    }
+    let c = [0, 1, 2].map(|i| 0.5 * (lo[i] + hi[i]));
+    let r = spheres
+        .iter()
+        .map(|s| {
+            ((s[0] - c[0]).powi(2) + (s[1] - c[1]).powi(2) + (s[2] - c[2]).powi(2)).sqrt() + s[3]
+        })
+        .fold(0.0f32, f32::max);
+    [c[0], c[1], c[2], r]
 }
 
 /// Bounding sphere (centre, radius) of an object.

@@ -142,6 +142,7 @@ fn scene_of(name: String, environment: Environment, objects: Vec<Object>, camera
         max_depth: 16,
         spp: 64,
         reference: None,
+        ground: None,
     }
 }
 

@@ -4,6 +4,7 @@
 //! field.
 
 use crate::camera::{Camera, Projection};
+use crate::ground::Ground;
 use crate::mesh::{load_mesh, Sphere};
 use crate::scene::{Environment, Object, Scene, Shape};
 use crate::{Error, Result};
@@ -184,7 +185,7 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         .get("reference")
         .and_then(|v| v.as_str())
         .map(|r| base.join(r));
-    Ok(Scene {
+    let mut scene = Scene {
         name,
         environment,
         objects,
@@ -192,7 +193,14 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         max_depth,
         spp,
         reference,
-    })
+        ground: None,
+    };
+    if let Some(v) = c.get("ground") {
+        if let Some(g) = Ground::from_value(v, &scene, &ctx)? {
+            scene.set_ground(g)?;
+        }
+    }
+    Ok(scene)
 }
 
 fn read_json(path: &Path) -> Result<Value> {

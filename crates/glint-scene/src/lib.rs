@@ -27,6 +27,7 @@
 pub mod builtin;
 pub mod camera;
 pub mod file;
+pub mod ground;
 pub mod mesh;
 pub mod prt;
 pub mod scene;
@@ -35,6 +36,7 @@ pub mod teapot;
 
 pub use camera::{Camera, Projection};
 pub use glint_core::{Error, Result};
+pub use ground::Ground;
 pub use mesh::{load_mesh, Mesh, Sphere};
 pub use prt::Transfer;
 pub use scene::{Environment, Object, Scene, Shape};

@@ -94,9 +94,22 @@ pub struct Scene {
     pub spp: u32,
     /// The reference image, when the case names one.
     pub reference: Option<PathBuf>,
+    /// The ground plane, when there is one (it is also the last of `objects`).
+    pub ground: Option<crate::ground::Ground>,
 }
 
 impl Scene {
+    /// Adds `ground` as the last object (replacing a ground the scene has).
+    pub fn set_ground(&mut self, ground: crate::ground::Ground) -> Result<()> {
+        ground.check()?;
+        if self.ground.is_some() {
+            self.objects.pop();
+        }
+        self.objects.push(ground.object());
+        self.ground = Some(ground);
+        Ok(())
+    }
+
     /// Index of the first mesh object.
     pub fn first_mesh(&self) -> Option<usize> {
         self.objects

@@ -91,6 +91,9 @@ pub struct SceneRequest {
     pub rotation_deg: Option<f64>,
     /// Image size replacing the scene's (built-in and mesh scenes: 1280×720).
     pub size: Option<(usize, usize)>,
+    /// Add a ground plane: under the objects at the defaults, with the given albedo
+    /// (replaces a ground the scene has).
+    pub ground: Option<f64>,
 }
 
 impl SceneRequest {
@@ -102,6 +105,7 @@ impl SceneRequest {
             rows: LatLongRows::Centre,
             rotation_deg: None,
             size: None,
+            ground: None,
         }
     }
 }
@@ -175,6 +179,13 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
     }
     if let Some(r) = req.rotation_deg {
         scene.environment.rotation_deg = r;
+    }
+    if let Some(albedo) = req.ground {
+        let mut g = scene
+            .ground
+            .unwrap_or_else(|| crate::ground::Ground::under(&scene));
+        g.albedo = [albedo; 3];
+        scene.set_ground(g)?;
     }
     Ok(scene)
 }

@@ -36,6 +36,24 @@ pub fn bake(
     bake_vertices(mesh, bvh, p, &all, progress)
 }
 
+/// A shadow-ray test against everything else in a scene: `(origin, unit direction)` →
+/// blocked.
+pub type Occluder<'a> = &'a (dyn Fn(glam::DVec3, glam::DVec3) -> bool + Sync);
+
+/// [`bake`] with the rest of the scene as occluders too (a ground plane shadowed by the
+/// objects standing on it): a ray is blocked when it hits the mesh or `others` reports a
+/// hit. Occlusion by other objects carries no interreflection from them.
+pub fn bake_in_scene(
+    mesh: &Mesh,
+    bvh: &Bvh,
+    p: PrtParams,
+    others: Occluder<'_>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Transfer> {
+    let all: Vec<usize> = (0..mesh.positions.len()).collect();
+    bake_impl(mesh, bvh, p, &all, Some(others), progress)
+}
+
 /// Bakes transfer vectors for the listed vertices only (unshadowed or shadowed; the
 /// interreflected mode needs every vertex and bakes all). The result holds one vector per
 /// listed vertex, in the order given.
@@ -44,6 +62,17 @@ pub fn bake_vertices(
     bvh: &Bvh,
     p: PrtParams,
     vertices: &[usize],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Transfer> {
+    bake_impl(mesh, bvh, p, vertices, None, progress)
+}
+
+fn bake_impl(
+    mesh: &Mesh,
+    bvh: &Bvh,
+    p: PrtParams,
+    vertices: &[usize],
+    others: Option<Occluder<'_>>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Transfer> {
     if !(2..=5).contains(&p.order) {
@@ -115,7 +144,7 @@ pub fn bake_vertices(
                         }
                     } else {
                         bvh.any_hit(&ray)
-                    };
+                    } || others.is_some_and(|f| f(origin.as_dvec3(), d));
                     if !blocked {
                         basis::eval_with(p.order, &k, d.to_array(), &mut y);
                         for i in 0..n {

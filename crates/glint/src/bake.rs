@@ -4,10 +4,12 @@
 //! previous bundle of the same name intact. A batch bakes the maps one after the other
 //! (each stage uses every core), reports each map's failure without stopping the rest.
 
+use crate::core::encode::write_atomic;
 use crate::core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use crate::core::ibl::bundle::{
     bake_bundle, write_bundle, BakeBackend, BundleSettings, SourceInfo, WriteSettings,
 };
+use crate::core::lights::{extract_lights, ExtractSettings, LightsJson};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -24,6 +26,9 @@ pub struct BakeSettings {
     pub layout: Option<Layout>,
     /// Lat-long row placement of the inputs.
     pub rows: LatLongRows,
+    /// Extract concentrated lights first: the bundle holds the residual map and
+    /// lights.json the lights (docs/realtime.md, "Extracted lights").
+    pub extract: Option<ExtractSettings>,
 }
 
 /// The outcome of one map.
@@ -96,7 +101,25 @@ pub fn bake_map(
         },
     )?;
     let decode_ms = t.elapsed().as_secs_f64() * 1e3;
-    let mut bundle = bake_bundle(&loaded.env, settings.bundle, backend, stage)?;
+    let extraction = match &settings.extract {
+        Some(x) => {
+            stage("extracting lights");
+            let ll = if loaded.env.layout() == Layout::LatLong {
+                loaded.env.clone()
+            } else {
+                loaded.env.convert(
+                    Layout::LatLong,
+                    crate::scene::scene::LATLONG_RESAMPLE_WIDTH,
+                    LatLongRows::Centre,
+                )?
+            };
+            let e = extract_lights(&ll, x)?;
+            Some(LightsJson::new(&e, x, 0.0)).zip(Some(e.residual))
+        }
+        None => None,
+    };
+    let map = extraction.as_ref().map_or(&loaded.env, |(_, r)| r);
+    let mut bundle = bake_bundle(map, settings.bundle, backend, stage)?;
     bundle.timings.decode_ms = decode_ms;
     let source = SourceInfo {
         input: input.display().to_string(),
@@ -107,7 +130,15 @@ pub fn bake_map(
     };
     stage("writing");
     let files = write_folder_atomically(output, |dir| {
-        write_bundle(dir, &mut bundle, &source, settings.write, started)
+        let mut files = write_bundle(dir, &mut bundle, &source, settings.write, started)?;
+        if let Some((lights, _)) = &extraction {
+            let mut text = serde_json::to_string_pretty(lights)
+                .map_err(|e| Error::Invalid(format!("lights.json: {e}")))?;
+            text.push('\n');
+            write_atomic(&dir.join("lights.json"), text.as_bytes())?;
+            files.push("lights.json");
+        }
+        Ok(files)
     })?;
     Ok(MapReport {
         input: input.to_path_buf(),

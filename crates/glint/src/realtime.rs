@@ -7,13 +7,13 @@
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
+use glint_core::lights::{extract_lights, DistantLight, ExtractSettings};
 use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::{View, MAX_LIGHTS, MAX_SH_ORDER};
 use glint_gpu::Gpu;
 use glint_scene::prt::{Mode, PrtParams, Transfer};
 use glint_scene::{Scene, SceneRequest, Shape};
-use glint_trace::bvh::Bvh;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -63,6 +63,11 @@ pub struct RealtimeSettings {
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     pub all_models: bool,
+    /// Extract the map's concentrated lights as analytic disc lights (the SH, PRT and
+    /// specular prefilter then use the residual map; the sky and glass see the original).
+    pub extract_lights: Option<ExtractSettings>,
+    /// Shadow maps for the extracted lights.
+    pub shadows: bool,
 }
 
 impl Default for RealtimeSettings {
@@ -81,6 +86,8 @@ impl Default for RealtimeSettings {
             diffuse: true,
             skybox: true,
             all_models: false,
+            extract_lights: None,
+            shadows: true,
         }
     }
 }
@@ -138,6 +145,9 @@ pub struct Prepared {
     pub bake_ms: f64,
     /// Wall-clock milliseconds of the PRT bake or read.
     pub prt_ms: f64,
+    /// The lights extracted from the map (map frame; also in `view.distant_lights`) and
+    /// the share of the map's power they carry.
+    pub extraction: Option<(Vec<DistantLight>, f64)>,
 }
 
 impl Prepared {
@@ -257,10 +267,19 @@ fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<O
                 mode: Mode::Shadowed,
                 albedo: 0.0,
             };
+            // Every object shadows every mesh (a ground under a teapot).
+            let ts = glint_trace::scene::TraceScene::new(scene)?;
+            let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
             for (i, o) in scene.objects.iter().enumerate() {
                 if let (Shape::Mesh { mesh }, true) = (&o.shape, has_diffuse(&o.material)) {
-                    let bvh = Bvh::build(mesh);
-                    transfers[i] = Some(glint_trace::prt::bake(mesh, &bvh, params, &|_| {})?);
+                    let bvh = ts.bvh(i).expect("meshes have a BVH");
+                    transfers[i] = Some(glint_trace::prt::bake_in_scene(
+                        mesh,
+                        bvh,
+                        params,
+                        &others,
+                        &|_| {},
+                    )?);
                 }
             }
         }
@@ -283,13 +302,25 @@ pub fn prepare_scene(
         ..EnvOptions::default()
     };
     let models = models(&scene, settings.all_models);
-    let map = &scene.environment.map;
     let t = Instant::now();
-    let environment = match (settings.gpu_bake, gpu) {
+    let extraction = match &settings.extract_lights {
+        Some(x) => Some(extract_lights(&scene.environment.map, x)?),
+        None => None,
+    };
+    let map = extraction
+        .as_ref()
+        .map_or(&scene.environment.map, |e| &e.residual);
+    let mut environment = match (settings.gpu_bake, gpu) {
         (true, Some(g)) => glint_gpu::bake::bake_environment(g, map, &models, opts)?,
         (true, None) => return Err(Error::Invalid("--gpu-bake needs a GPU".into())),
         _ => BakedEnvironment::bake(map, &models, opts)?,
     };
+    if extraction.is_some() {
+        // What is seen directly and through glass keeps the lights.
+        let sky = glint_gpu::environment::lat_long(&scene.environment.map, opts.max_sky_width)?;
+        environment.latlong = sky.images()[0].clone();
+        environment.rows = sky.rows();
+    }
     let bake_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
     let transfers = transfers(&scene, &settings.prt, settings.sh_order)?;
@@ -303,6 +334,14 @@ pub fn prepare_scene(
     view.diffuse = settings.diffuse;
     view.skybox = settings.skybox;
     view.lights = settings.lights.clone();
+    view.shadows = settings.shadows;
+    let extraction = extraction.map(|e| {
+        let fraction = e.extracted_fraction();
+        (e.lights, fraction)
+    });
+    if let Some((lights, _)) = &extraction {
+        view.distant_lights = lights.clone();
+    }
     Ok(Prepared {
         scene,
         view,
@@ -310,5 +349,6 @@ pub fn prepare_scene(
         transfers,
         bake_ms,
         prt_ms,
+        extraction,
     })
 }

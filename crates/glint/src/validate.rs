@@ -95,6 +95,8 @@ pub struct ValidateSettings {
     pub prt_rays: u32,
     /// Specular mode of the real-time renderer.
     pub specular: crate::realtime::SpecularMode,
+    /// Light extraction for the real-time renderer (docs/realtime.md).
+    pub extract_lights: Option<glint_core::lights::ExtractSettings>,
 }
 
 impl ValidateSettings {
@@ -111,6 +113,7 @@ impl ValidateSettings {
             prt_order: 5,
             prt_rays: 512,
             specular: VALIDATE_SPECULAR,
+            extract_lights: None,
         }
     }
 }
@@ -177,6 +180,23 @@ fn predicted_sh_error(scene: &Scene, order: usize) -> (ShCoeffs, f64) {
     (sh, predicted)
 }
 
+/// With light extraction: the mean relative irradiance error of the residual's SH at
+/// `order` plus the lights' exact irradiance, against the original map's brute force.
+fn predicted_lit_error(
+    scene: &Scene,
+    order: usize,
+    x: &glint_core::lights::ExtractSettings,
+) -> Result<f64> {
+    use glint_core::reference;
+    let env = &scene.environment.map;
+    let e = glint_core::lights::extract_lights(env, x)?;
+    let sh = glint_core::sh::project(&e.residual, order).to_irradiance();
+    let normals = glint_core::sphere::fibonacci_sphere(reference::REPORT_NORMALS);
+    let brute = reference::irradiance_luminance_brute_force(&reference::texels(env), &normals);
+    let errors = reference::relative_errors_luminance_lit(&sh, &e.lights, &normals, &brute);
+    Ok(reference::summarise(&errors, normals.len()).mean_rel_error)
+}
+
 /// PRT transfers for the diffuse meshes of a case, in the mode its max_depth asks for
 /// (shadowed for direct light only, interreflected otherwise).
 fn case_transfers(ts: &TraceScene, order: usize, rays: u32) -> Result<Vec<Option<Transfer>>> {
@@ -198,7 +218,14 @@ fn case_transfers(ts: &TraceScene, order: usize, rays: u32) -> Result<Vec<Option
                     albedo: (albedo[0] + albedo[1] + albedo[2]) / 3.0,
                 };
                 let bvh = ts.bvh(i).expect("meshes have a BVH");
-                Some(glint_trace::prt::bake(mesh, bvh, params, &|_| {})?)
+                let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
+                Some(glint_trace::prt::bake_in_scene(
+                    mesh,
+                    bvh,
+                    params,
+                    &others,
+                    &|_| {},
+                )?)
             }
             _ => None,
         });
@@ -241,17 +268,22 @@ fn render_realtime_case(
     ts: &TraceScene,
     rays: u32,
     specular: crate::realtime::SpecularMode,
+    extract: Option<glint_core::lights::ExtractSettings>,
 ) -> Result<(Rendered, f64, f64)> {
     let scene = ts.scene;
     let settings = RealtimeSettings {
         sh_order: REALTIME_SH_ORDER,
         samples: REALTIME_SAMPLES,
         specular_mode: specular,
+        extract_lights: extract,
         ..RealtimeSettings::default()
     };
     let glass = scene.objects.iter().any(|o| o.material.is_delta());
     let (bias, mean, transfers) = if scene.all_diffuse() {
-        let (_, predicted) = predicted_sh_error(scene, REALTIME_SH_ORDER);
+        let predicted = match &extract {
+            Some(x) => predicted_lit_error(scene, REALTIME_SH_ORDER, x)?,
+            None => predicted_sh_error(scene, REALTIME_SH_ORDER).1,
+        };
         let transfers = case_transfers(ts, REALTIME_SH_ORDER, rays)?;
         (
             predicted + PRT_BIAS_MARGIN,
@@ -362,7 +394,8 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 }
                 RendererKind::Realtime => {
                     let g = gpu.as_ref().expect("GPU opened above");
-                    let (r, b, m) = render_realtime_case(g, &ts, s.prt_rays, s.specular)?;
+                    let (r, b, m) =
+                        render_realtime_case(g, &ts, s.prt_rays, s.specular, s.extract_lights)?;
                     (Some(r), Some((b, m)))
                 }
                 RendererKind::Prt => match render_prt_case(&ts, s.prt_order, s.prt_rays, s.seed)? {

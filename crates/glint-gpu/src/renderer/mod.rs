@@ -10,6 +10,7 @@
 
 mod passes;
 mod pipelines;
+mod shadows;
 mod targets;
 mod uploads;
 
@@ -17,7 +18,9 @@ pub use uploads::read_texture;
 pub(crate) use uploads::upload_rgba32;
 
 use crate::environment::BakedEnvironment;
-use crate::uniforms::{far_plane, globals, object_block, world_sh, Globals, ObjectU, View};
+use crate::uniforms::{
+    far_plane, globals, object_block, scene_bounds, world_sh, Globals, ObjectU, View,
+};
 use crate::{Error, Gpu, Result};
 use glint_core::sh::ShCoeffs;
 use glint_scene::prt::Transfer;
@@ -34,6 +37,9 @@ pub const HDR_MAX: f32 = 65000.0;
 pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Format of the shadow maps (depth as f16 + remainder; renderable on every backend).
+const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 /// How an object is drawn.
 enum Draw {
@@ -82,6 +88,10 @@ pub struct Renderer {
     prt_order: usize,
     /// Far clipping distance covering every object.
     far: f32,
+    /// Bounding sphere of every object (what the shadow maps cover).
+    bounds: [f32; 4],
+    /// Shadow maps of the distant lights.
+    shadows: shadows::ShadowMaps,
     targets: Option<Targets>,
     /// Environment data the uniforms are filled from.
     env: BakedEnvironment,
@@ -115,6 +125,12 @@ impl Renderer {
         let env_group = env_bind_group(&device, &queue, &pipelines.env_layout, &globals_buf, &env);
         let objects_buf = objects_buffer(&device, objects.len());
         let dummy_group = object_group(&device, &pipelines.object_layout, &objects_buf, 0, None);
+        let shadows = shadows::ShadowMaps::new(
+            &device,
+            &pipelines.shadow_layout,
+            &pipelines.shadow_globals_layout,
+            0,
+        );
         let mut r = Renderer {
             device,
             queue,
@@ -128,6 +144,8 @@ impl Renderer {
             object_blocks: vec![],
             prt_order: 0,
             far: far_plane(objects, camera),
+            bounds: scene_bounds(objects),
+            shadows,
             targets: None,
             env,
             sh_cache: None,
@@ -145,6 +163,7 @@ impl Renderer {
         transfers: &[Option<Transfer>],
     ) -> Result<()> {
         self.prt_order = transfer_order(objects, transfers)?;
+        self.bounds = scene_bounds(objects);
         let device = &self.device;
         if self.objects_buf.size() < objects_buffer_size(objects.len()) {
             self.objects_buf = objects_buffer(device, objects.len());
@@ -276,7 +295,7 @@ impl Renderer {
             self.sh_cache = Some((deg, world_sh(&self.env, deg)));
         }
         let sh = &self.sh_cache.as_ref().expect("cached above").1;
-        let mut g = globals(view, &self.env, sh, self.prt_order, self.far);
+        let mut g = globals(view, &self.env, sh, self.prt_order, self.far, self.bounds);
         g.msaa_samples = self.pipelines.msaa;
         g
     }

@@ -1,4 +1,4 @@
-//! The two passes of a frame: the HDR pass (sky, then every object with its pipeline and
+//! The passes of a frame: the shadow passes (renderer/shadows.rs), the HDR pass (sky, then every object with its pipeline and
 //! bind group; resolved when multisampled) and the output pass (exposure, tone mapping,
 //! sRGB by the target format) into the caller's view or the offscreen sRGB target.
 
@@ -22,6 +22,7 @@ impl Renderer {
         self.queue
             .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&g));
         self.last_globals = Some(g);
+        self.shadow_passes(encoder, &g);
         self.hdr_pass(encoder);
         let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
         self.queue.write_buffer(
@@ -68,6 +69,7 @@ impl Renderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.env_group, &[]);
+        pass.set_bind_group(2, &self.shadows.group, &[]);
         pass.set_pipeline(self.pipelines.scene(super::PipeKind::Sky));
         pass.set_bind_group(1, &self.dummy_group, &[]);
         pass.draw(0..3, 0..1);

@@ -3,7 +3,7 @@
 //! `SHADE_KIND` override, so each fragment shader holds only its material's code — and the
 //! output pass, one per output format.
 
-use super::DEPTH_FORMAT;
+use super::{DEPTH_FORMAT, SHADOW_FORMAT};
 use crate::uniforms::{material_kind_of, wgsl_constants};
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
@@ -16,6 +16,10 @@ pub(super) enum PipeKind {
     Mesh(u32),
     /// Ray-cast sphere impostors of material kind k.
     Sphere(u32),
+    /// Meshes into a shadow map.
+    ShadowMesh,
+    /// Sphere impostors into a shadow map.
+    ShadowSphere,
 }
 
 impl PipeKind {
@@ -93,7 +97,12 @@ pub(super) struct Pipelines {
     pub object_layout: wgpu::BindGroupLayout,
     /// The output pass: its uniform and the resolved HDR image.
     pub post_layout: wgpu::BindGroupLayout,
+    /// Group 2: the shadow maps.
+    pub shadow_layout: wgpu::BindGroupLayout,
+    /// Group 0 of the shadow passes: the light's globals only.
+    pub shadow_globals_layout: wgpu::BindGroupLayout,
     layout: wgpu::PipelineLayout,
+    shadow_pipeline_layout: wgpu::PipelineLayout,
     scene: HashMap<PipeKind, wgpu::RenderPipeline>,
     post: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
 }
@@ -158,11 +167,30 @@ impl Pipelines {
                 tex_entry(1, wgpu::TextureViewDimension::D2),
             ],
         });
+        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow maps"),
+            entries: &[tex_entry(0, wgpu::TextureViewDimension::D2Array)],
+        });
+        let shadow_globals_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("shadow globals"),
+                entries: &[uniform_entry(0)],
+            });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("render"),
-            bind_group_layouts: &[Some(&env_layout), Some(&object_layout)],
+            bind_group_layouts: &[
+                Some(&env_layout),
+                Some(&object_layout),
+                Some(&shadow_layout),
+            ],
             immediate_size: 0,
         });
+        let shadow_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow"),
+                bind_group_layouts: &[Some(&shadow_globals_layout), Some(&object_layout)],
+                immediate_size: 0,
+            });
         let mut p = Pipelines {
             device: device.clone(),
             msaa,
@@ -173,7 +201,10 @@ impl Pipelines {
             env_layout,
             object_layout,
             post_layout,
+            shadow_layout,
+            shadow_globals_layout,
             layout,
+            shadow_pipeline_layout,
             scene: HashMap::new(),
             post: HashMap::new(),
         };
@@ -212,7 +243,26 @@ impl Pipelines {
     }
 
     fn create_scene_pipeline(&self, kind: PipeKind) -> wgpu::RenderPipeline {
+        let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
         let (label, vs, fs, cull, write, compare, shade_kind) = match kind {
+            PipeKind::ShadowMesh => (
+                "shadow mesh",
+                "vs_mesh",
+                "fs_shadow_mesh",
+                None,
+                true,
+                wgpu::CompareFunction::Less,
+                255,
+            ),
+            PipeKind::ShadowSphere => (
+                "shadow sphere",
+                "vs_sphere",
+                "fs_shadow_sphere",
+                Some(wgpu::Face::Front),
+                true,
+                wgpu::CompareFunction::Less,
+                255,
+            ),
             PipeKind::Sky => (
                 "sky",
                 "vs_sky",
@@ -251,8 +301,13 @@ impl Pipelines {
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
         })];
         let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
-            PipeKind::Mesh(_) => &vlayout,
+            PipeKind::Mesh(_) | PipeKind::ShadowMesh => &vlayout,
             _ => &[],
+        };
+        let (msaa, format, layout) = if shadow {
+            (1, SHADOW_FORMAT, &self.shadow_pipeline_layout)
+        } else {
+            (self.msaa, self.hdr_format, &self.layout)
         };
         let constants = [("SHADE_KIND", shade_kind as f64)];
         let options = wgpu::PipelineCompilationOptions {
@@ -262,7 +317,7 @@ impl Pipelines {
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
-                layout: Some(&self.layout),
+                layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module: &self.module,
                     entry_point: Some(vs),
@@ -281,9 +336,9 @@ impl Pipelines {
                     bias: Default::default(),
                 }),
                 multisample: wgpu::MultisampleState {
-                    count: self.msaa,
+                    count: msaa,
                     mask: !0,
-                    alpha_to_coverage_enabled: self.msaa > 1
+                    alpha_to_coverage_enabled: msaa > 1
                         && self.coverage == SphereCoverage::AlphaToCoverage
                         && matches!(kind, PipeKind::Sphere(_)),
                 },
@@ -292,7 +347,7 @@ impl Pipelines {
                     entry_point: Some(fs),
                     compilation_options: options,
                     targets: &[Some(wgpu::ColorTargetState {
-                        format: self.hdr_format,
+                        format,
                         blend: None,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],

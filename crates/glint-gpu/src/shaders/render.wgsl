@@ -21,6 +21,22 @@ struct Light {
     intensity: vec4f,
 }
 
+// A disc light at infinity and its shadow map's orthographic frame (glint_gpu::uniforms::DistantU).
+struct DistantLight {
+    // xyz: unit direction towards the light (world), w: cos σ
+    direction: vec4f,
+    // rgb: mean radiance over the disc, w: sin²σ
+    radiance: vec4f,
+    // xyz: shadow frame origin, w: half width (world units)
+    shadow_origin: vec4f,
+    // xyz: right, w: depth range
+    shadow_right: vec4f,
+    // xyz: up, w: shadow map layer (−1: none)
+    shadow_up: vec4f,
+    // x: tan σ, y: shadow texel size (world units), z: map edge (texels)
+    shadow_params: vec4f,
+}
+
 struct Globals {
     cam: Camera,
     env_rot0: vec4f,
@@ -48,8 +64,9 @@ struct Globals {
     tonemap: f32,
     // 0: split sum; K > 0: filtered importance sampling with K samples
     specular_samples: u32,
-    pad: f32,
+    distant_count: u32,
     lights: array<Light, MAX_LIGHTS>,
+    distant: array<DistantLight, MAX_DISTANT_LIGHTS>,
     // K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π
     sh_irr: array<vec4f, MAX_SH_COEFFS>,
     // L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis)
@@ -83,6 +100,8 @@ struct Object {
 @group(0) @binding(3) var sky: texture_2d<f32>;
 @group(1) @binding(0) var<uniform> obj: Object;
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
+// Shadow maps of the distant lights: depth in [0, 1] as hi (f16) + lo, one layer each.
+@group(2) @binding(0) var shadow_maps: texture_2d_array<f32>;
 
 // Material kind this pipeline is specialised for (a MATERIAL_* code), or 255: read it
 // from the object block. The renderer creates one pipeline
@@ -462,6 +481,133 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
     return color;
 }
 
+// ---- distant (extracted) lights ------------------------------------------------------
+
+// ∫ max(0, n·ω) dω over a cap of sin²σ = s2 whose axis makes cosine ct with n
+// (glint_core::lights::cap_clamped_cosine).
+fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
+    let s2 = max(s2_in, 1e-12);
+    let ct = clamp(ct_in, -1.0, 1.0);
+    if ct * ct > s2 {
+        return PI * s2 * max(ct, 0.0);
+    }
+    let st = sqrt(max(1.0 - ct * ct, 0.0));
+    let x = sqrt(max(1.0 / s2 - 1.0, 0.0));
+    let y = clamp(-x * ct / max(st, 1e-6), -1.0, 1.0);
+    let sty = st * sqrt(max(1.0 - y * y, 0.0));
+    return max((ct * acos(y) - x * sty) * s2 + atan(sty / max(x, 1e-6)), 0.0);
+}
+
+// The direction of the disc (axis c, cos σ, sin σ) closest to r: Karis 2013's
+// representative point for a disc at infinity.
+fn disc_representative(r: vec3f, c: vec3f, cos_s: f32, sin_s: f32) -> vec3f {
+    let cr = dot(r, c);
+    if cr >= cos_s {
+        return r;
+    }
+    let t = r - cr * c;
+    let tl = sqrt(dot(t, t));
+    if tl < 1e-6 {
+        return c;
+    }
+    return c * cos_s + (t / tl) * sin_s;
+}
+
+// Point k of n on the unit disc (Vogel's spiral).
+fn vogel(k: u32, n: u32) -> vec2f {
+    let r = sqrt((f32(k) + 0.5) / f32(n));
+    let a = f32(k) * 2.3999632;
+    return vec2f(r * cos(a), r * sin(a));
+}
+
+const SHADOW_BLOCKER_SAMPLES: u32 = 16u;
+const SHADOW_FILTER_SAMPLES: u32 = 32u;
+const SHADOW_MAX_RADIUS: f32 = 64.0;
+
+fn shadow_depth(layer: i32, x: f32, y: f32, size: i32) -> f32 {
+    let t = textureLoad(shadow_maps, vec2i(clamp(i32(floor(x)), 0, size - 1), clamp(i32(floor(y)), 0, size - 1)), layer, 0);
+    return t.x + t.y;
+}
+
+// Fraction of distant light i's disc visible from p (normal n): PCSS — a blocker search
+// over the region whose blockers could shade p, then percentage-closer filtering over
+// the penumbra that the mean blocker depth and the disc's angular radius imply.
+fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
+    let dl = g.distant[i];
+    let layer = i32(dl.shadow_up.w);
+    let texel = dl.shadow_params.y;
+    let size = dl.shadow_params.z;
+    let q = p + n * (1.5 * texel);
+    let rel = q - dl.shadow_origin.xyz;
+    let hw = dl.shadow_origin.w;
+    let range = dl.shadow_right.w;
+    let u = (dot(rel, dl.shadow_right.xyz) / hw * 0.5 + 0.5) * size;
+    let v = (0.5 - dot(rel, dl.shadow_up.xyz) / hw * 0.5) * size;
+    let z = dot(rel, -dl.direction.xyz) / range;
+    if u < 0.0 || v < 0.0 || u >= size || v >= size || z >= 1.0 {
+        return 1.0;
+    }
+    let bias = 2.0 * texel / range;
+    let tan_s = dl.shadow_params.x;
+    let isize = i32(size);
+    let search = clamp(z * range * tan_s / texel, 1.0, SHADOW_MAX_RADIUS);
+    var blockers = 0.0;
+    var depth_sum = 0.0;
+    for (var k = 0u; k < SHADOW_BLOCKER_SAMPLES; k = k + 1u) {
+        let o = vogel(k, SHADOW_BLOCKER_SAMPLES) * search;
+        let dz = shadow_depth(layer, u + o.x, v + o.y, isize);
+        if dz < z - bias {
+            blockers = blockers + 1.0;
+            depth_sum = depth_sum + dz;
+        }
+    }
+    if blockers == 0.0 {
+        return 1.0;
+    }
+    let zb = depth_sum / blockers;
+    let radius = clamp((z - zb) * range * tan_s / texel, 1.0, SHADOW_MAX_RADIUS);
+    var lit = 0.0;
+    for (var k = 0u; k < SHADOW_FILTER_SAMPLES; k = k + 1u) {
+        let o = vogel(k, SHADOW_FILTER_SAMPLES) * radius;
+        if shadow_depth(layer, u + o.x, v + o.y, isize) >= z - bias {
+            lit = lit + 1.0;
+        }
+    }
+    return lit / f32(SHADOW_FILTER_SAMPLES);
+}
+
+// Radiance from distant light i leaving p towards v: the Lambert part from the exact cap
+// integral, the specular part from the representative point with the lobe widened by
+// the disc and renormalised (Karis 2013), both times the shadow visibility.
+fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, n_v: f32, kd: vec3f, ks: f32, m: f32, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+    let dl = g.distant[i];
+    let c = dl.direction.xyz;
+    let s2 = dl.radiance.w;
+    var vis = 1.0;
+    if (g.flags & FLAG_SHADOWS) != 0u && dl.shadow_up.w >= 0.0 {
+        vis = shadow_visibility(p, n, i);
+    }
+    if vis <= 0.0 {
+        return vec3f(0.0);
+    }
+    var col = kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(n, c), s2);
+    if ks > 0.0 {
+        let sin_s = sqrt(s2);
+        let l = disc_representative(reflect_f(d, n), c, dl.direction.w, sin_s);
+        let n_l = dot(n, l);
+        if n_l > 0.0 {
+            let h = normalize_f(l + v);
+            let n_h = dot(n, h);
+            let v_h = max(dot(v, h), 1e-6);
+            let m_wide = min(m + 0.5 * sin_s, 1.0);
+            let norm = (m / m_wide) * (m / m_wide);
+            let brdf = distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m) * norm;
+            col = col + ks * ms * schlick(f0, v_h) * (brdf * n_l * PI * s2) * dl.radiance.xyz;
+        }
+    }
+    return vis * col;
+}
+
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i when obj.has_prt = 1.
 fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
@@ -510,6 +656,8 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
     let m = obj.m;
     let f0 = obj.f0.xyz;
     var color = kd * g.ambient.xyz;
+    // Multiple-scattering compensation factor of the specular terms.
+    var ms = vec3f(1.0);
     if (g.flags & FLAG_DIFFUSE) != 0u {
         if obj.has_prt == 1u {
             color = color + kd / PI * max(e_prt, vec3f(0.0));
@@ -528,9 +676,20 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
             spec = fis_specular(n, v, n_v, m, model, f0, i32(obj.layer_base));
         }
         if (g.flags & FLAG_MULTISCATTER) != 0u {
-            spec = spec * (vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0));
+            ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
         }
-        color = color + ks * spec;
+        color = color + ks * (spec * ms);
+    }
+    var kd_l = vec3f(0.0);
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        kd_l = kd;
+    }
+    var ks_l = 0.0;
+    if (g.flags & FLAG_SPECULAR) != 0u {
+        ks_l = ks;
+    }
+    for (var i = 0u; i < g.distant_count; i = i + 1u) {
+        color = color + distant_light(i, p, n, d, v, n_v, kd_l, ks_l, m, f0, model, ms);
     }
     for (var i = 0u; i < g.light_count; i = i + 1u) {
         let lp = g.lights[i].position.xyz - p;
@@ -613,6 +772,37 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
         n = -n;
     }
     return vec4f(min(shade(in.world, n, d, in.e_prt), vec3f(HDR_MAX)), 1.0);
+}
+
+// ---- shadow passes (the globals' camera is the light's orthographic frame) -----------
+
+// Depth in [0, 1] as an f16 part and the remainder (an Rgba16Float target renders on
+// every backend; the two parts keep ~22 bits).
+fn pack_depth(z: f32) -> vec4f {
+    let hi = quantizeToF16(z);
+    return vec4f(hi, z - hi, 0.0, 1.0);
+}
+
+@fragment
+fn fs_shadow_mesh(in: MeshOut) -> @location(0) vec4f {
+    return pack_depth(in.pos.z);
+}
+
+struct ShadowFrag {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs_shadow_sphere(in: SphereOut) -> ShadowFrag {
+    let ray = camera_ray(in.pos.x, in.pos.y);
+    let t = hit_sphere(ray);
+    if t <= 0.0 {
+        discard;
+    }
+    let clip = project(ray.o + t * ray.d);
+    let z = clip.z / clip.w;
+    return ShadowFrag(pack_depth(z), z);
 }
 
 // ---- analytic spheres (ray-cast impostors on their bounding box) ---------------------

@@ -14,6 +14,7 @@ use glint_core::brdf::Distribution;
 use glint_core::encode::ktx2::TexelFormat;
 use glint_core::ibl::bundle::{BakeBackend, BundleSettings, WriteSettings};
 use glint_core::ibl::target::Target;
+use glint_core::lights::{ExtractSettings, LightCount};
 use glint_gpu::bake::GpuBakeBackend;
 use glint_gpu::Gpu;
 use std::path::PathBuf;
@@ -101,6 +102,14 @@ pub struct BakeArgs {
     /// adapter, Mesa's software Vulkan included).
     #[arg(long)]
     pub gpu: bool,
+    /// Extract concentrated lights (`auto` or a count 1..=8) before baking: the bundle
+    /// holds the residual map, lights.json the lights (direction, solid angle, shape,
+    /// radiance; docs/cli.md).
+    #[arg(long, value_name = "auto|K")]
+    pub extract_lights: Option<String>,
+    /// Light detection threshold, × the map's mean luminance.
+    #[arg(long, default_value_t = glint_core::lights::AUTO_THRESHOLD)]
+    pub light_threshold: f64,
     /// Print a JSON summary (one entry per map) on stdout.
     #[arg(long)]
     pub json: bool,
@@ -146,6 +155,13 @@ fn settings(args: &BakeArgs) -> Result<BakeSettings> {
         write,
         layout: args.layout.map(Into::into),
         rows: args.latlong_rows.into(),
+        extract: match &args.extract_lights {
+            Some(s) => Some(ExtractSettings {
+                count: LightCount::parse(s)?,
+                threshold: args.light_threshold,
+            }),
+            None => None,
+        },
     })
 }
 

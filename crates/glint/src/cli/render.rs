@@ -39,6 +39,10 @@ pub struct SceneArgs {
     /// Image size WxH (default: 1280x720 for built-in scenes, the case's size otherwise).
     #[arg(long)]
     pub size: Option<String>,
+    /// Add a shadow-catching ground plane under the objects (12×12 units, diffuse, of
+    /// this albedo; default 0.5).
+    #[arg(long, value_name = "ALBEDO", num_args = 0..=1, default_missing_value = "0.5")]
+    pub ground: Option<f64>,
     /// SH order of the diffuse lighting (0..=8).
     #[arg(long, default_value_t = 2)]
     pub sh_order: usize,
@@ -87,6 +91,16 @@ pub struct SceneArgs {
     /// Black background instead of the environment.
     #[arg(long)]
     pub no_skybox: bool,
+    /// Extract the map's concentrated lights (sun, lamps) as analytic disc lights with
+    /// shadows: `auto` or a count 1..=8 (docs/realtime.md, "Extracted lights").
+    #[arg(long, value_name = "auto|K")]
+    pub extract_lights: Option<String>,
+    /// Light detection threshold of --extract-lights, × the map's mean luminance.
+    #[arg(long, default_value_t = glint_core::lights::AUTO_THRESHOLD)]
+    pub light_threshold: f64,
+    /// No shadow maps for the extracted lights.
+    #[arg(long)]
+    pub no_shadows: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
@@ -104,6 +118,7 @@ impl SceneArgs {
             latlong_rows: "centre".into(),
             env_rotation: None,
             size: None,
+            ground: None,
             sh_order: 2,
             cube_size: 256,
             samples: 256,
@@ -119,6 +134,9 @@ impl SceneArgs {
             fis_samples: 16,
             no_diffuse: false,
             no_skybox: false,
+            extract_lights: None,
+            light_threshold: glint_core::lights::AUTO_THRESHOLD,
+            no_shadows: false,
             all_models: false,
         }
     }
@@ -155,6 +173,7 @@ impl SceneArgs {
             rows,
             rotation_deg: self.env_rotation,
             size: self.size.as_deref().map(parse_size).transpose()?,
+            ground: self.ground,
         };
         let prt = match (&self.prt_file, self.prt) {
             (Some(f), _) => PrtSource::File(f.clone()),
@@ -181,6 +200,14 @@ impl SceneArgs {
             diffuse: !self.no_diffuse,
             skybox: !self.no_skybox,
             all_models: self.all_models,
+            extract_lights: match &self.extract_lights {
+                Some(s) => Some(glint_core::lights::ExtractSettings {
+                    count: glint_core::lights::LightCount::parse(s)?,
+                    threshold: self.light_threshold,
+                }),
+                None => None,
+            },
+            shadows: !self.no_shadows,
         };
         Ok((request, settings))
     }
@@ -266,6 +293,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 "width": w, "height": h,
                 "adapter": adapter, "backend": backend,
                 "bake_ms": bake_ms, "prt_ms": prt_ms, "frame_ms": frame_ms,
+                "extracted_lights": p.extraction.as_ref().map(|(l, _)| {
+                    l.iter().map(|l| glint_core::lights::LightEntry::from(&l.rotated_y(p.view.env_rotation_deg))).collect::<Vec<_>>()
+                }),
             }))?
         );
     } else if !a.quiet {

@@ -26,6 +26,9 @@ pub struct TraceArgs {
     /// otherwise).
     #[arg(long)]
     pub size: Option<String>,
+    /// Add a ground plane under the objects (as `glint render --ground`).
+    #[arg(long, value_name = "ALBEDO", num_args = 0..=1, default_missing_value = "0.5")]
+    pub ground: Option<f64>,
     /// A cases.json ...
     #[arg(long, requires = "case")]
     pub cases: Option<PathBuf>,
@@ -61,6 +64,7 @@ fn load(a: &TraceArgs) -> Result<Scene> {
     let mut request = SceneRequest::new(source);
     request.environment = a.env.clone();
     request.size = a.size.as_deref().map(parse_size).transpose()?;
+    request.ground = a.ground;
     Ok(glint_scene::load(&request)?)
 }
 

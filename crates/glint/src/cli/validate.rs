@@ -61,6 +61,10 @@ pub struct ValidateArgs {
     #[arg(long, default_value_t = 32)]
     pub fis_samples: u32,
     /// No progress display.
+    /// Real-time renderer: extract the maps' concentrated lights (`auto` or a count) as
+    /// analytic disc lights with shadow maps.
+    #[arg(long, value_name = "auto|K")]
+    pub extract_lights: Option<String>,
     #[arg(short, long)]
     pub quiet: bool,
 }
@@ -113,6 +117,13 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
     s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
+    s.extract_lights = match &a.extract_lights {
+        Some(x) => Some(glint_core::lights::ExtractSettings {
+            count: glint_core::lights::LightCount::parse(x)?,
+            ..Default::default()
+        }),
+        None => None,
+    };
     let bars = Bars {
         quiet: a.quiet,
         table: !a.json,

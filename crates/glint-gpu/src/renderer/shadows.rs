@@ -1,0 +1,191 @@
+//! Shadow maps of the distant lights: one orthographic depth map per shadowed light
+//! (an array layer of an Rgba16Float texture holding depth as f16 + remainder, which
+//! every backend renders to and reads with textureLoad), rendered before the HDR pass
+//! with the light's globals ([`crate::uniforms::shadow_globals`]) and read by
+//! render.wgsl's `shadow_visibility` (PCSS). docs/realtime.md, "Shadows".
+
+use super::uploads::{uniform_buffer, GpuMesh};
+use super::{Draw, PipeKind, Renderer, DEPTH_FORMAT, SHADOW_FORMAT};
+use crate::uniforms::{shadow_globals, Globals, MAX_SHADOWED_LIGHTS, SHADOW_MAP_SIZE};
+
+/// The shadow maps and what their passes bind.
+pub(super) struct ShadowMaps {
+    /// Layers with a map (0 for the placeholder bound when no light casts shadows).
+    pub layers: u32,
+    color: wgpu::Texture,
+    depth: Option<wgpu::Texture>,
+    /// Group 2 of the HDR pass.
+    pub group: wgpu::BindGroup,
+    /// Per layer: the light's globals and group 0 of its pass.
+    lights: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
+}
+
+impl ShadowMaps {
+    /// Maps for `layers` lights (0: a 1×1 placeholder). At least two array layers are
+    /// made: wgpu's OpenGL backend makes one-layer textures plain 2D textures.
+    pub fn new(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        globals_layout: &wgpu::BindGroupLayout,
+        layers: u32,
+    ) -> ShadowMaps {
+        let size = if layers == 0 { 1 } else { SHADOW_MAP_SIZE };
+        let extent = |l: u32| wgpu::Extent3d {
+            width: size,
+            height: size,
+            depth_or_array_layers: l,
+        };
+        let color = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow maps"),
+            size: extent(layers.max(2)),
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: SHADOW_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let depth = (layers > 0).then(|| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow depth"),
+                size: extent(1),
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: DEPTH_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+        });
+        let view = color.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow maps"),
+            layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&view),
+            }],
+        });
+        let lights = (0..layers)
+            .map(|_| {
+                let buf = uniform_buffer(device, "shadow globals", size_of::<Globals>() as u64);
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("shadow globals"),
+                    layout: globals_layout,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: buf.as_entire_binding(),
+                    }],
+                });
+                (buf, group)
+            })
+            .collect();
+        ShadowMaps {
+            layers,
+            color,
+            depth,
+            group,
+            lights,
+        }
+    }
+}
+
+/// Distant lights of `g` that get a shadow map.
+pub(super) fn shadowed_lights(g: &Globals) -> u32 {
+    if g.flags & crate::uniforms::FLAG_SHADOWS == 0 {
+        return 0;
+    }
+    (g.distant_count as usize).min(MAX_SHADOWED_LIGHTS) as u32
+}
+
+impl Renderer {
+    /// Records one shadow pass per shadowed distant light of `g` (maps made or grown on
+    /// first need).
+    pub(super) fn shadow_passes(&mut self, encoder: &mut wgpu::CommandEncoder, g: &Globals) {
+        let n = shadowed_lights(g);
+        if n == 0 {
+            return;
+        }
+        if self.shadows.layers < n {
+            self.shadows = ShadowMaps::new(
+                &self.device,
+                &self.pipelines.shadow_layout,
+                &self.pipelines.shadow_globals_layout,
+                n,
+            );
+        }
+        self.pipelines.ensure(PipeKind::ShadowMesh);
+        self.pipelines.ensure(PipeKind::ShadowSphere);
+        let depth_view = self
+            .shadows
+            .depth
+            .as_ref()
+            .expect("maps with layers have a depth buffer")
+            .create_view(&Default::default());
+        for i in 0..n as usize {
+            let (buf, group) = &self.shadows.lights[i];
+            self.queue
+                .write_buffer(buf, 0, bytemuck::bytes_of(&shadow_globals(g, i)));
+            let layer = self
+                .shadows
+                .color
+                .create_view(&wgpu::TextureViewDescriptor {
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: i as u32,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                });
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &layer,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: 1.0,
+                            g: 0.0,
+                            b: 0.0,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, group, &[]);
+            for item in &self.items {
+                pass.set_bind_group(1, &item.group, &[]);
+                match &item.draw {
+                    Draw::Mesh(GpuMesh {
+                        vertices,
+                        indices,
+                        count,
+                    }) => {
+                        pass.set_pipeline(self.pipelines.scene(PipeKind::ShadowMesh));
+                        pass.set_vertex_buffer(0, vertices.slice(..));
+                        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                        pass.draw_indexed(0..*count, 0, 0..1);
+                    }
+                    Draw::Sphere => {
+                        pass.set_pipeline(self.pipelines.scene(PipeKind::ShadowSphere));
+                        pass.draw(0..36, 0..1);
+                    }
+                }
+            }
+        }
+    }
+}
