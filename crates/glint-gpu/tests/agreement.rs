@@ -88,6 +88,21 @@ fn check(
             position: glam::DVec3::new(2.0, 3.0, 3.0),
             intensity: [20.0, 18.0, 15.0],
         }];
+        // Extracted-style disc lights: a small sun and a wide one straddling the
+        // horizon of many normals (the shadow maps are not ported: shadows off).
+        view.distant_lights = vec![
+            glint_core::lights::DistantLight {
+                direction: [0.4, 0.8, 0.45],
+                angular_radius: 0.01,
+                radiance: [9000.0, 8500.0, 8000.0],
+            },
+            glint_core::lights::DistantLight {
+                direction: [-0.7, 0.1, 0.7],
+                angular_radius: 0.35,
+                radiance: [3.0, 3.5, 4.0],
+            },
+        ];
+        view.shadows = false;
     }
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
@@ -118,7 +133,7 @@ fn perspective_rotated_lit_spheres_agree() {
         true,
         4,
         0,
-        "perspective, rotated 70°, point light, SH order 4 (recurrence)",
+        "perspective, rotated 70°, point light and disc lights, SH order 4 (recurrence)",
     );
 }
 

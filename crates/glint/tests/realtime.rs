@@ -401,3 +401,109 @@ fn metal_spheres_stay_within_their_measured_accuracy() {
         );
     }
 }
+
+/// Runs `glint validate --renderer realtime` on `cases` with light extraction on or off;
+/// returns (name, block L1, mean relative error) per case.
+fn validate_rows(cases: &Path, extract: bool, only: Option<&str>) -> Vec<(String, f64, f64)> {
+    let mut args = vec![
+        "validate",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--renderer",
+        "realtime",
+        "--prt-rays",
+        "256",
+        "--json",
+        "-q",
+    ];
+    if extract {
+        args.extend(["--extract-lights", "auto"]);
+    }
+    if let Some(o) = only {
+        args.extend(["--only", o]);
+    }
+    let out = glint(&args);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    v["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["name"].as_str().unwrap().to_string(),
+                r["block_l1"].as_f64().unwrap(),
+                r["mean_rel_err"].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// Issue "The sun and lamps as real lights": with extraction the shared diffuse spheres
+/// are within 2% mean relative error on object pixels (SH alone: s2 10%, s9 4.6%).
+#[test]
+fn extracted_lights_bring_the_shared_diffuse_spheres_within_two_percent() {
+    let Some(cases) = shared_file("references/cases.json") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    for (name, _, mean) in validate_rows(&cases, true, Some("diffuse_sphere")) {
+        assert!(
+            mean <= 0.02,
+            "{name}: mean relative error {:.2}%",
+            100.0 * mean
+        );
+    }
+}
+
+/// The ground-plane references of docs/validation.md ("Extracted lights and shadows"):
+/// a diffuse teapot and three spheres on a ground under a sunny map and a lamp-lit
+/// interior, direct light only. With extraction and shadow maps every case is within the
+/// goal of 5% block L1 (object and ground pixels, shadows included; measured worst 4.3%,
+/// reference noise ≤ 0.5%); extraction does better than SH + PRT alone on every case.
+#[test]
+fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
+    if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/ground/cases.json");
+    let with = validate_rows(&cases, true, None);
+    let without = validate_rows(&cases, false, None);
+    assert_eq!(with.len(), 4);
+    for ((name, l1, _), (_, l1_sh, _)) in with.iter().zip(&without) {
+        assert!(*l1 <= 0.05, "{name}: block L1 {:.2}% > 5%", 100.0 * l1);
+        assert!(
+            l1 < l1_sh,
+            "{name}: extraction {:.2}% vs SH + PRT {:.2}%",
+            100.0 * l1,
+            100.0 * l1_sh
+        );
+    }
+}
+
+/// The metal-sphere references with the map's lights extracted (analytic discs with the
+/// full BRDF): measured worst 5.2% block L1 over all 36 cases (mean 2.5%; without
+/// extraction 15.6% / 4.9%); guarded at 6.5% (reference block noise ≤ 1%).
+#[test]
+fn metal_spheres_with_extracted_lights_are_within_six_and_a_half_percent() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/metal/cases.json");
+    let rows = validate_rows(&cases, true, None);
+    assert_eq!(rows.len(), 36);
+    for (name, l1, _) in rows {
+        assert!(l1 <= 0.065, "{name}: block L1 {:.2}% > 6.5%", 100.0 * l1);
+    }
+}

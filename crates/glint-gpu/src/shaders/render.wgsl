@@ -549,6 +549,11 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
     }
     let bias = 2.0 * texel / range;
     let tan_s = dl.shadow_params.x;
+    // Receiver-plane depth gradient per texel (the tangent plane at p in the light's
+    // frame), so wide kernels on a curved receiver do not find the receiver itself.
+    let n_f = min(dot(n, -dl.direction.xyz), -0.1);
+    let gx = -dot(n, dl.shadow_right.xyz) * texel / (n_f * range);
+    let gy = dot(n, dl.shadow_up.xyz) * texel / (n_f * range);
     let isize = i32(size);
     let search = clamp(z * range * tan_s / texel, 1.0, SHADOW_MAX_RADIUS);
     var blockers = 0.0;
@@ -556,7 +561,7 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
     for (var k = 0u; k < SHADOW_BLOCKER_SAMPLES; k = k + 1u) {
         let o = vogel(k, SHADOW_BLOCKER_SAMPLES) * search;
         let dz = shadow_depth(layer, u + o.x, v + o.y, isize);
-        if dz < z - bias {
+        if dz < z + gx * o.x + gy * o.y - bias {
             blockers = blockers + 1.0;
             depth_sum = depth_sum + dz;
         }
@@ -569,7 +574,7 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
     var lit = 0.0;
     for (var k = 0u; k < SHADOW_FILTER_SAMPLES; k = k + 1u) {
         let o = vogel(k, SHADOW_FILTER_SAMPLES) * radius;
-        if shadow_depth(layer, u + o.x, v + o.y, isize) >= z - bias {
+        if shadow_depth(layer, u + o.x, v + o.y, isize) >= z + gx * o.x + gy * o.y - bias {
             lit = lit + 1.0;
         }
     }
