@@ -54,7 +54,7 @@ pub struct LightU {
 }
 
 /// `DistantLight` of the shader: a disc light at infinity (glint-core's
-/// [`DistantLight`](glint_core::lights::DistantLight), world frame) and its shadow map's
+/// [`DistantLight`], world frame) and its shadow map's
 /// orthographic frame.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]

@@ -52,7 +52,7 @@ impl Ground {
 
     /// Checks the values (finite height, positive size, albedo in [0, 1]).
     pub fn check(&self) -> Result<()> {
-        if !self.height.is_finite() || !(self.size > 0.0 && self.size.is_finite()) {
+        if !(self.height.is_finite() && self.size > 0.0 && self.size.is_finite()) {
             return Err(Error::Invalid(format!(
                 "ground: height must be finite and size positive, got height {} size {}",
                 self.height, self.size
