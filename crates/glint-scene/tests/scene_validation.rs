@@ -171,3 +171,43 @@ fn fuzz_crashers_are_clean_errors() {
     let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
     assert!(err.contains("declares") && err.contains("oom.glb"), "{err}");
 }
+
+#[test]
+fn ground_entries_make_a_grid_under_the_objects_or_name_the_bad_field() {
+    let s = load(&with(|v| v["ground"] = json!(true))).unwrap();
+    let g = s.ground.expect("a ground");
+    assert_eq!(s.objects.len(), 2, "the ground is the last object");
+    assert!(
+        (g.height + 1.0).abs() < 1e-12,
+        "under the unit sphere at the origin"
+    );
+    let glint_scene::Shape::Mesh { mesh } = &s.objects[1].shape else {
+        panic!("the ground is a mesh")
+    };
+    let n = glint_scene::ground::GROUND_GRID;
+    assert_eq!(mesh.positions.len(), (n + 1) * (n + 1));
+    assert_eq!(mesh.indices.len(), 2 * n * n);
+    // Every triangle faces +Y (counter-clockwise seen from above).
+    for t in &mesh.indices {
+        let [a, b, c] = t.map(|i| glam::Vec3::from(mesh.positions[i as usize]));
+        assert!((b - a).cross(c - a).y > 0.0);
+    }
+    let s = load(&with(|v| {
+        v["ground"] = json!({"height": -2.0, "size": 4.0, "albedo": 0.3})
+    }))
+    .unwrap();
+    assert_eq!(s.ground.unwrap().albedo, [0.3; 3]);
+    assert!(load(&with(|v| v["ground"] = json!(false)))
+        .unwrap()
+        .ground
+        .is_none());
+    for (bad, field) in [
+        (json!({"albedo": 2.0}), "albedo"),
+        (json!({"size": -1.0}), "size"),
+        (json!({"albedo": "grey"}), "albedo"),
+        (json!(3), "ground"),
+    ] {
+        let e = load(&with(|v| v["ground"] = bad.clone())).unwrap_err();
+        assert!(e.contains(field) && e.contains("scene.json"), "{e}");
+    }
+}

@@ -24,10 +24,14 @@ use crate::{Error, Result};
 pub enum PrtSource {
     /// None: SH irradiance (unshadowed).
     None,
-    /// Shadowed transfer baked for every mesh with a diffuse part, `rays` per vertex.
+    /// Shadowed transfer baked for every mesh with a diffuse part, `rays` per vertex, with
+    /// every object of the scene as an occluder.
     Bake {
         /// Rays per vertex.
         rays: u32,
+        /// A folder caching the bakes (one .prt file per mesh, scene geometry and
+        /// settings; [`prt_cache_dir`]); None bakes every time.
+        cache: Option<PathBuf>,
     },
     /// A .prt file (from `glint prt`) for the first mesh.
     File(PathBuf),
@@ -242,6 +246,54 @@ fn has_diffuse(m: &Material) -> bool {
     }
 }
 
+/// The folder PRT bakes are cached in: `$GLINT_CACHE_DIR/prt`, else
+/// `$XDG_CACHE_HOME/glint/prt`, else `$HOME/.cache/glint/prt`; None without any of them.
+pub fn prt_cache_dir() -> Option<PathBuf> {
+    let base = std::env::var_os("GLINT_CACHE_DIR")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("XDG_CACHE_HOME").map(|d| PathBuf::from(d).join("glint")))
+        .or_else(|| std::env::var_os("HOME").map(|d| PathBuf::from(d).join(".cache/glint")))?;
+    Some(base.join("prt"))
+}
+
+/// FNV-1a (64 bit) of `bytes`, continuing from `seed`.
+fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
+    let mut h = seed;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    h
+}
+
+/// A hash of every object's geometry (what a shadowed transfer depends on besides its
+/// settings): positions, normals and triangles of meshes, centres and radii of spheres.
+fn geometry_key(scene: &Scene) -> u64 {
+    let mut h = 0xcbf29ce484222325u64;
+    for o in &scene.objects {
+        match &o.shape {
+            Shape::Sphere(s) => {
+                for v in [s.center[0], s.center[1], s.center[2], s.radius] {
+                    h = fnv1a(h, &v.to_le_bytes());
+                }
+            }
+            Shape::Mesh { mesh } => {
+                for p in mesh.positions.iter().chain(&mesh.normals) {
+                    for c in p {
+                        h = fnv1a(h, &c.to_le_bytes());
+                    }
+                }
+                for t in &mesh.indices {
+                    for c in t {
+                        h = fnv1a(h, &c.to_le_bytes());
+                    }
+                }
+            }
+        }
+    }
+    h
+}
+
 /// Per object: its transfer from `source` (shadowed, order clamped to 1..=5 of the
 /// lighting's).
 fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<Option<Transfer>>> {
@@ -259,27 +311,65 @@ fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<O
             })?;
             transfers[i] = Some(tr);
         }
-        PrtSource::Bake { rays } => {
+        PrtSource::Bake { rays, cache } => {
             let params = PrtParams {
-                order: sh_order.clamp(1, 5),
+                order: sh_order.clamp(2, 5),
                 rays: (*rays).max(1),
                 bounces: 0,
                 mode: Mode::Shadowed,
                 albedo: 0.0,
             };
-            // Every object shadows every mesh (a ground under a teapot).
-            let ts = glint_trace::scene::TraceScene::new(scene)?;
-            let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
-            for (i, o) in scene.objects.iter().enumerate() {
-                if let (Shape::Mesh { mesh }, true) = (&o.shape, has_diffuse(&o.material)) {
+            let wanted: Vec<usize> = (0..scene.objects.len())
+                .filter(|&i| {
+                    let o = &scene.objects[i];
+                    matches!(o.shape, Shape::Mesh { .. }) && has_diffuse(&o.material)
+                })
+                .collect();
+            let geometry = geometry_key(scene);
+            let cached = |i: usize| {
+                cache.as_ref().map(|d| {
+                    d.join(format!(
+                        "{:016x}.prt",
+                        fnv1a(
+                            geometry,
+                            format!("{i} {} {} shadowed", params.order, params.rays).as_bytes()
+                        )
+                    ))
+                })
+            };
+            let mut missing = vec![];
+            for &i in &wanted {
+                let hit = cached(i)
+                    .and_then(|f| std::fs::read(&f).ok().map(|b| (f, b)))
+                    .and_then(|(f, b)| glint_scene::prt::decode(&f, &b).ok());
+                match hit {
+                    Some(t) if t.order == params.order => transfers[i] = Some(t),
+                    _ => missing.push(i),
+                }
+            }
+            if !missing.is_empty() {
+                // Every object shadows every mesh (a ground under a teapot).
+                let ts = glint_trace::scene::TraceScene::new(scene)?;
+                let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
+                for i in missing {
+                    let Shape::Mesh { mesh } = &scene.objects[i].shape else {
+                        continue;
+                    };
                     let bvh = ts.bvh(i).expect("meshes have a BVH");
-                    transfers[i] = Some(glint_trace::prt::bake_in_scene(
-                        mesh,
-                        bvh,
-                        params,
-                        &others,
-                        &|_| {},
-                    )?);
+                    let t = glint_trace::prt::bake_in_scene(mesh, bvh, params, &others, &|_| {})?;
+                    if let Some(f) = cached(i) {
+                        // A cache that cannot be written is no error: the bake is in hand.
+                        let _ = std::fs::create_dir_all(f.parent().unwrap_or(&f))
+                            .map_err(|e| e.to_string())
+                            .and_then(|_| {
+                                glint_core::encode::write_atomic(
+                                    &f,
+                                    &glint_scene::prt::encode(&t, &params),
+                                )
+                                .map_err(|e| e.to_string())
+                            });
+                    }
+                    transfers[i] = Some(t);
                 }
             }
         }

@@ -372,3 +372,114 @@ fn bench_sh_json_has_the_documented_fields() {
         assert!(c["project_ms"].as_f64().unwrap() > 0.0);
     }
 }
+
+/// `glint sh --extract-lights`: the lights (world frame, after --rotate-y) and the
+/// residual's coefficients; with --report the error with extraction is the lower one on
+/// a lamp-lit map, and the energy of residual + lights is the map's (its L00 falls by
+/// the lights' irradiance / (2√π)); --target-error picks the smallest order that meets it.
+#[test]
+fn sh_extract_lights_reports_lights_and_the_residual() {
+    let Some(map) = shared_file("data/hdr/royal_esplanade_1k.hdr") else {
+        return;
+    };
+    let m = map.to_str().unwrap();
+    let plain = json(&glint(&["sh", m, "--report", "-q"]));
+    let ex = json(&glint(&[
+        "sh",
+        m,
+        "--report",
+        "--extract-lights",
+        "auto",
+        "-q",
+    ]));
+    let lights = ex["lights"].as_array().expect("lights listed");
+    assert!(!lights.is_empty() && lights.len() <= 8);
+    for l in lights {
+        let d: Vec<f64> = l["direction"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert!((d.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-9);
+        assert_eq!(l["shape"], "disc");
+        let e = l["irradiance"][1].as_f64().unwrap();
+        let r = l["radiance"][1].as_f64().unwrap() * l["solid_angle_sr"].as_f64().unwrap();
+        assert!((e - r).abs() <= 1e-9 * e.abs().max(1.0));
+    }
+    let with = ex["report"]["mean_rel_error"].as_f64().unwrap();
+    let without = ex["report_without_extraction"]["mean_rel_error"]
+        .as_f64()
+        .unwrap();
+    assert_eq!(without, plain["report"]["mean_rel_error"].as_f64().unwrap());
+    assert!(with < 0.5 * without, "with {with} vs without {without}");
+    // Energy: L00 · 2√π is the map's ∫ L dω; the lights carry the difference.
+    let k = 2.0 * std::f64::consts::PI.sqrt();
+    for c in 0..3 {
+        let p0 = plain["coefficients"][0][c].as_f64().unwrap() * k;
+        let p1 = ex["coefficients"][0][c].as_f64().unwrap() * k;
+        let pl: f64 = lights
+            .iter()
+            .map(|l| l["irradiance"][c].as_f64().unwrap())
+            .sum();
+        assert!(
+            ((p1 + pl) - p0).abs() <= 0.005 * p0,
+            "channel {c}: {p1} + {pl} vs {p0}"
+        );
+    }
+    // A rotation turns the lights with the coefficients.
+    let rot = json(&glint(&[
+        "sh",
+        m,
+        "--extract-lights",
+        "auto",
+        "--rotate-y",
+        "90",
+        "-q",
+    ]));
+    let (a, b) = (&lights[0]["direction"], &rot["lights"][0]["direction"]);
+    let (x, z) = (a[0].as_f64().unwrap(), a[2].as_f64().unwrap());
+    assert!((b[0].as_f64().unwrap() - z).abs() < 1e-9 && (b[2].as_f64().unwrap() + x).abs() < 1e-9);
+    // --target-error: 2% is met at order 2 only with extraction on this map.
+    let t = json(&glint(&["sh", m, "--target-error", "2%", "-q"]));
+    assert_eq!(t["chosen"]["extract_lights"], true);
+    assert_eq!(t["chosen"]["met"], true);
+    assert!(t["chosen"]["order"].as_u64().unwrap() <= 2);
+    assert!(t["report"]["mean_rel_error"].as_f64().unwrap() <= 0.02);
+    for bad in [["--extract-lights", "nine"], ["--target-error", "-1"]] {
+        let o = glint(&["sh", m, bad[0], bad[1], "-q"]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+    }
+}
+
+/// `glint bake --extract-lights` writes lights.json beside the bundle (the bundle's SH is
+/// the residual's).
+#[test]
+fn bake_extract_lights_writes_lights_json() {
+    let Some(map) = shared_file("data/hdr/royal_esplanade_1k.hdr") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b");
+    let o = glint(&[
+        "bake",
+        map.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "16",
+        "--samples",
+        "16",
+        "--lut-size",
+        "16",
+        "--extract-lights",
+        "2",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let l: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("lights.json")).unwrap()).unwrap();
+    assert_eq!(l["lights"].as_array().unwrap().len(), 2);
+    assert_eq!(l["count"], "2");
+    assert!(l["extracted_fraction"].as_f64().unwrap() > 0.3);
+}

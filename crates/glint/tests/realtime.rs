@@ -507,3 +507,58 @@ fn metal_spheres_with_extracted_lights_are_within_six_and_a_half_percent() {
         assert!(l1 <= 0.065, "{name}: block L1 {:.2}% > 6.5%", 100.0 * l1);
     }
 }
+
+/// Shadowed PRT is the default for meshes; its bake is cached per scene geometry and
+/// settings (the second render reads it and writes the same image), and `--no-prt`
+/// turns it off (a different image: the ground darkens under the mesh only with PRT).
+#[test]
+fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
+    let Some(mesh) = shared_file("data/mesh/icosphere_subdiv3.obj") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let cache = dir.path().join("cache");
+    let render = |name: &str, extra: &[&str]| -> (Vec<u8>, f64) {
+        let out = dir.path().join(name);
+        let mut args = vec![
+            "render",
+            "--scene",
+            mesh.to_str().unwrap(),
+            "--ground",
+            "--size",
+            "64x48",
+            "--cube-size",
+            "16",
+            "--samples",
+            "16",
+            "--prt-rays",
+            "64",
+            "--json",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = Command::new(env!("CARGO_BIN_EXE_glint"))
+            .args(&args)
+            .env("GLINT_CACHE_DIR", &cache)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (std::fs::read(&out).unwrap(), v["prt_ms"].as_f64().unwrap())
+    };
+    let (first, _) = render("a.png", &[]);
+    let files: Vec<_> = std::fs::read_dir(cache.join("prt")).unwrap().collect();
+    assert_eq!(
+        files.len(),
+        2,
+        "one cached transfer per diffuse mesh (sphere, ground)"
+    );
+    let (second, _) = render("b.png", &[]);
+    assert_eq!(first, second, "the cached transfer renders the same image");
+    let (plain, _) = render("c.png", &["--no-prt"]);
+    assert_ne!(first, plain, "--no-prt renders SH irradiance instead");
+}

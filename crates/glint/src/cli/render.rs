@@ -52,10 +52,14 @@ pub struct SceneArgs {
     /// Importance samples per prefiltered texel.
     #[arg(long, default_value_t = 256)]
     pub samples: u32,
-    /// PRT: bake shadowed transfer for every mesh with a diffuse part (the paper's
-    /// per-vertex dot product, shadows included).
-    #[arg(long)]
+    /// PRT: shadowed transfer for every mesh with a diffuse part (the paper's per-vertex
+    /// dot product, shadows included; every object occludes). The default; baked once per
+    /// scene geometry and settings and cached (GLINT_CACHE_DIR, else ~/.cache/glint).
+    #[arg(long, conflicts_with = "no_prt")]
     pub prt: bool,
+    /// SH irradiance for meshes instead of the shadowed PRT transfer.
+    #[arg(long)]
+    pub no_prt: bool,
     /// PRT transfer file (from `glint prt`) for the first mesh instead of baking.
     #[arg(long)]
     pub prt_file: Option<PathBuf>,
@@ -123,6 +127,7 @@ impl SceneArgs {
             cube_size: 256,
             samples: 256,
             prt: false,
+            no_prt: false,
             prt_file: None,
             prt_rays: 256,
             gpu_bake: false,
@@ -175,12 +180,13 @@ impl SceneArgs {
             size: self.size.as_deref().map(parse_size).transpose()?,
             ground: self.ground,
         };
-        let prt = match (&self.prt_file, self.prt) {
+        let prt = match (&self.prt_file, self.no_prt) {
             (Some(f), _) => PrtSource::File(f.clone()),
-            (None, true) => PrtSource::Bake {
+            (None, false) => PrtSource::Bake {
                 rays: self.prt_rays,
+                cache: glint::realtime::prt_cache_dir(),
             },
-            (None, false) => PrtSource::None,
+            (None, true) => PrtSource::None,
         };
         let settings = RealtimeSettings {
             sh_order: self.sh_order,

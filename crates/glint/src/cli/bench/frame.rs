@@ -64,6 +64,13 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         eprintln!("preparing {scene} (environment and PRT bake)…");
     }
     let p = glint::realtime::prepare(&request, &settings, Some(&gpu))?;
+    // The map's extracted lights for the light modes (their cost does not depend on
+    // whether the baked environment is the residual).
+    let lights = glint_core::lights::extract_lights(
+        &p.scene.environment.map,
+        &glint_core::lights::ExtractSettings::default(),
+    )?
+    .lights;
     let mut cases = vec![];
     let mut sky_only = vec![];
     for (w, h) in [(1280usize, 720usize), (1920, 1080)] {
@@ -85,10 +92,17 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
             &p.transfers,
             4,
         )?;
-        for mode in ["sh", "prt", "prt+fis16"] {
+        for mode in ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"] {
             view.prt = mode != "sh";
             // The specular term by filtered importance sampling, 16 samples (--specular fis).
             view.specular_samples = if mode == "prt+fis16" { 16 } else { 0 };
+            // Extracted disc lights, without and with their shadow passes and PCSS.
+            view.distant_lights = if mode.starts_with("prt+lights") {
+                lights.clone()
+            } else {
+                vec![]
+            };
+            view.shadows = mode == "prt+lights+shadows";
             let ms = time_frames(&gpu, &mut r, &view, frames)?;
             cases.push(FrameCase {
                 scene: scene.clone(),

@@ -172,7 +172,39 @@ impl Running {
         });
         if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
             let mut a = self.args.clone();
-            a.prt = true;
+            a.no_prt = false;
+            return Some(a);
+        }
+        // The map's extracted lights (docs/realtime.md): on/off, shadows, the list.
+        if let Some((lights, fraction)) = &self.prepared.extraction {
+            let v = &mut self.prepared.view;
+            let mut on = !v.distant_lights.is_empty();
+            let label = format!(
+                "extracted lights ({}, {:.0}% of the map's power)",
+                lights.len(),
+                100.0 * fraction
+            );
+            if ui.checkbox(&mut on, label).changed() {
+                v.distant_lights = if on { lights.clone() } else { vec![] };
+            }
+            ui.add_enabled_ui(on, |ui| ui.checkbox(&mut v.shadows, "shadow maps (PCSS)"));
+            for (i, l) in lights.iter().enumerate() {
+                let w = l.rotated_y(v.env_rotation_deg);
+                let d = w.direction;
+                let e = w.irradiance();
+                ui.label(format!(
+                    "#{i}: elevation {:.1}°, azimuth {:.1}°, radius {:.2}°, E = ({:.3}, {:.3}, {:.3})",
+                    d[1].clamp(-1.0, 1.0).asin().to_degrees(),
+                    d[0].atan2(-d[2]).to_degrees(),
+                    l.angular_radius.to_degrees(),
+                    e[0],
+                    e[1],
+                    e[2]
+                ));
+            }
+        } else if self.pending.is_none() && ui.button("extract lights (sun, lamps)").clicked() {
+            let mut a = self.args.clone();
+            a.extract_lights = Some("auto".into());
             return Some(a);
         }
         None
