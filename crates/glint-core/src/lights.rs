@@ -142,6 +142,15 @@ pub enum LightCount {
 }
 
 impl LightCount {
+    /// Parses `off` (None), `auto` or a count: the command lines' `--extract-lights`.
+    pub fn parse_option(s: &str) -> Result<Option<LightCount>> {
+        if s == "off" {
+            Ok(None)
+        } else {
+            LightCount::parse(s).map(Some)
+        }
+    }
+
     /// Parses `auto` or a count.
     pub fn parse(s: &str) -> Result<LightCount> {
         if s == "auto" {

@@ -100,7 +100,8 @@ pub struct ValidateSettings {
 }
 
 impl ValidateSettings {
-    /// The defaults of `glint validate` for `cases`: the path tracer at 256 spp.
+    /// The defaults of `glint validate` for `cases`: the path tracer at 256 spp; the
+    /// real-time renderer with the maps' lights extracted automatically.
     pub fn new(cases: PathBuf) -> ValidateSettings {
         ValidateSettings {
             cases,
@@ -113,7 +114,7 @@ impl ValidateSettings {
             prt_order: 5,
             prt_rays: 512,
             specular: VALIDATE_SPECULAR,
-            extract_lights: None,
+            extract_lights: Some(glint_core::lights::ExtractSettings::default()),
         }
     }
 }

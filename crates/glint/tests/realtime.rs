@@ -416,9 +416,7 @@ fn validate_rows(cases: &Path, extract: bool, only: Option<&str>) -> Vec<(String
         "--json",
         "-q",
     ];
-    if extract {
-        args.extend(["--extract-lights", "auto"]);
-    }
+    args.extend(["--extract-lights", if extract { "auto" } else { "off" }]);
     if let Some(o) = only {
         args.extend(["--only", o]);
     }

@@ -95,10 +95,11 @@ pub struct SceneArgs {
     /// Black background instead of the environment.
     #[arg(long)]
     pub no_skybox: bool,
-    /// Extract the map's concentrated lights (sun, lamps) as analytic disc lights with
-    /// shadows: `auto` or a count 1..=8 (docs/realtime.md, "Extracted lights").
-    #[arg(long, value_name = "auto|K")]
-    pub extract_lights: Option<String>,
+    /// The map's concentrated lights (sun, lamps) as analytic disc lights with shadows:
+    /// `auto` (found by the documented threshold), a count 1..=8, or `off` (everything
+    /// stays in the SH and the prefiltered cube) (docs/realtime.md, "Extracted lights").
+    #[arg(long, value_name = "auto|K|off", default_value = "auto")]
+    pub extract_lights: String,
     /// Light detection threshold of --extract-lights, × the map's mean luminance.
     #[arg(long, default_value_t = glint_core::lights::AUTO_THRESHOLD)]
     pub light_threshold: f64,
@@ -139,7 +140,7 @@ impl SceneArgs {
             fis_samples: 16,
             no_diffuse: false,
             no_skybox: false,
-            extract_lights: None,
+            extract_lights: "auto".into(),
             light_threshold: glint_core::lights::AUTO_THRESHOLD,
             no_shadows: false,
             all_models: false,
@@ -206,13 +207,11 @@ impl SceneArgs {
             diffuse: !self.no_diffuse,
             skybox: !self.no_skybox,
             all_models: self.all_models,
-            extract_lights: match &self.extract_lights {
-                Some(s) => Some(glint_core::lights::ExtractSettings {
-                    count: glint_core::lights::LightCount::parse(s)?,
+            extract_lights: glint_core::lights::LightCount::parse_option(&self.extract_lights)?
+                .map(|count| glint_core::lights::ExtractSettings {
+                    count,
                     threshold: self.light_threshold,
                 }),
-                None => None,
-            },
             shadows: !self.no_shadows,
         };
         Ok((request, settings))

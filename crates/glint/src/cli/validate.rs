@@ -61,10 +61,10 @@ pub struct ValidateArgs {
     #[arg(long, default_value_t = 32)]
     pub fis_samples: u32,
     /// No progress display.
-    /// Real-time renderer: extract the maps' concentrated lights (`auto` or a count) as
-    /// analytic disc lights with shadow maps.
-    #[arg(long, value_name = "auto|K")]
-    pub extract_lights: Option<String>,
+    /// Real-time renderer: the maps' concentrated lights as analytic disc lights with
+    /// shadow maps: `auto`, a count, or `off`.
+    #[arg(long, value_name = "auto|K|off", default_value = "auto")]
+    pub extract_lights: String,
     #[arg(short, long)]
     pub quiet: bool,
 }
@@ -117,13 +117,13 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
     s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
-    s.extract_lights = match &a.extract_lights {
-        Some(x) => Some(glint_core::lights::ExtractSettings {
-            count: glint_core::lights::LightCount::parse(x)?,
-            ..Default::default()
-        }),
-        None => None,
-    };
+    s.extract_lights =
+        glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
+            glint_core::lights::ExtractSettings {
+                count,
+                ..Default::default()
+            }
+        });
     let bars = Bars {
         quiet: a.quiet,
         table: !a.json,

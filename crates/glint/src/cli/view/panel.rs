@@ -202,9 +202,12 @@ impl Running {
                     e[2]
                 ));
             }
-        } else if self.pending.is_none() && ui.button("extract lights (sun, lamps)").clicked() {
+        } else if self.args.extract_lights == "off"
+            && self.pending.is_none()
+            && ui.button("extract lights (sun, lamps)").clicked()
+        {
             let mut a = self.args.clone();
-            a.extract_lights = Some("auto".into());
+            a.extract_lights = "auto".into();
             return Some(a);
         }
         None
