@@ -133,12 +133,12 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
     } else {
         println!("adapter: {} ({})", out.adapter, out.backend);
         println!(
-            "{:<14} {:<9} {:>10} {:>10} {:>8} {:>8}",
+            "{:<14} {:<19} {:>10} {:>10} {:>8} {:>8}",
             "scene", "mode", "size", "frame ms", "FPS", "÷ sky"
         );
         for c in &out.cases {
             println!(
-                "{:<14} {:<9} {:>10} {:>10.2} {:>8.1} {:>8.2}",
+                "{:<14} {:<19} {:>10} {:>10.2} {:>8.1} {:>8.2}",
                 c.scene,
                 c.mode,
                 format!("{}x{}", c.width, c.height),
