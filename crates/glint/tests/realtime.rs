@@ -292,11 +292,12 @@ fn bench_frame_reports_frame_times() {
     assert!(v["adapter"].as_str().is_some_and(|s| !s.is_empty()));
     assert!(v["backend"].as_str().is_some());
     let cases = v["cases"].as_array().unwrap();
-    assert_eq!(cases.len(), 6);
+    let modes = ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"];
+    assert_eq!(cases.len(), 2 * modes.len());
     for c in cases {
         let ms = c["frame_ms"].as_f64().unwrap();
         assert!(ms > 0.0 && (c["fps"].as_f64().unwrap() * ms - 1000.0).abs() < 1e-6);
-        assert!(["sh", "prt", "prt+fis16"].contains(&c["mode"].as_str().unwrap()));
+        assert!(modes.contains(&c["mode"].as_str().unwrap()));
         assert!([720, 1080].contains(&c["height"].as_u64().unwrap()));
     }
 }
