@@ -424,13 +424,22 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
     let mut lights = vec![];
     let mut removed = 0;
     let out = &mut residual.images_mut()[0];
+    let budget = match settings.count {
+        LightCount::Auto => MAX_LIGHTS,
+        LightCount::Count(c) => c.min(MAX_LIGHTS),
+    };
     for &i in &keep {
+        let remaining = budget - lights.len();
+        if remaining == 0 {
+            break;
+        }
         let (core, mut halo) = core_and_halo(&grid, &lum, &label, i as u32, &regions[i]);
-        // A halo wider than MAX_HALO_RADIUS (a glowing horizon, not a sun's aureole)
-        // stays in the map, and the core's fill comes from it.
+        // A halo wider than MAX_HALO_RADIUS (a glowing horizon, not a sun's aureole), or
+        // one the light budget has no room for, stays in the map, and the core's fill
+        // comes from it.
         let halo_radius = Moments::of(halo.iter().map(|&k| (grid.dirs[k], lum[k] * omega(k))))
             .map_or(0.0, |m| (2.0 * (0.5 * (m.l1 + m.l2)).sqrt()).atan());
-        if halo_radius > MAX_HALO_RADIUS {
+        if halo_radius > MAX_HALO_RADIUS || remaining < 2 {
             for &k in &halo {
                 label[k] = u32::MAX;
             }
@@ -441,19 +450,19 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
         texels.sort_unstable();
         let ring = ring_of(&grid, &label, &texels);
         fill_region(img, out, &grid, &texels, &ring);
-        removed += texels.len();
-        let mut discs = discs_of(img, out, &grid, &core, true);
-        discs.extend(discs_of(img, out, &grid, &halo, false));
-        for disc in discs {
-            if lights.len() < MAX_LIGHTS {
-                lights.push(disc);
-            } else {
-                // The light budget is spent: the texels go back into the map.
-                for &k in &texels {
-                    out.pixels[k] = img.pixels[k];
-                }
+        let core_pieces = remaining - usize::from(!halo.is_empty());
+        let mut discs = discs_of(img, out, &grid, &core, core_pieces);
+        discs.extend(discs_of(img, out, &grid, &halo, 1));
+        if discs.is_empty() {
+            // Nothing above the fill: the texels go back into the map.
+            for &k in &texels {
+                out.pixels[k] = img.pixels[k];
             }
+            continue;
         }
+        debug_assert!(discs.len() <= remaining);
+        removed += texels.len();
+        lights.extend(discs);
     }
     lights.sort_by(|a, b| luminance(b.irradiance()).total_cmp(&luminance(a.irradiance())));
     let residual_power = power_of(&residual.images()[0], &grid);
@@ -608,7 +617,7 @@ fn discs_of(
     out: &crate::RgbImage,
     grid: &Grid,
     texels: &[usize],
-    may_split: bool,
+    max_pieces: usize,
 ) -> Vec<DistantLight> {
     let excess: Vec<([f64; 3], f64, [f64; 3])> = texels
         .iter()
@@ -622,8 +631,9 @@ fn discs_of(
     let Some(m) = Moments::of(excess.iter().map(|(d, w, _)| (*d, *w))) else {
         return vec![];
     };
-    let pieces = if may_split && m.l1 > ELONGATION_SPLIT * m.l2.max(1e-300) {
-        ((m.l1 / m.l2.max(1e-300)).sqrt().round() as usize).clamp(2, MAX_DISCS_PER_REGION)
+    let most = max_pieces.clamp(1, MAX_DISCS_PER_REGION);
+    let pieces = if most > 1 && m.l1 > ELONGATION_SPLIT * m.l2.max(1e-300) {
+        ((m.l1 / m.l2.max(1e-300)).sqrt().round() as usize).clamp(2, most)
     } else {
         1
     };

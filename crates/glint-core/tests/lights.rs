@@ -361,3 +361,52 @@ fn sun_with_a_glow_becomes_a_core_and_a_halo() {
         "sun + glow {total} vs {truth}"
     );
 }
+
+/// More sources than the light budget (12 lamps, each a core in a glow: two discs each):
+/// the lights stay within the budget (8, or the count asked for) and the energy identity
+/// holds — a source that does not fit stays in the map whole (regression: the fuzzer
+/// found residual + lights 10% above the original when a region's discs overflowed).
+#[test]
+fn more_sources_than_the_budget_keep_the_energy_identity() {
+    let mut lamps = vec![];
+    for i in 0..12 {
+        let (el, az) = (10.0 + 6.0 * (i % 3) as f64, 30.0 * i as f64);
+        lamps.push(DistantLight {
+            direction: dir(el, az),
+            angular_radius: 2.5f64.to_radians(),
+            radiance: [400.0; 3],
+        });
+        lamps.push(DistantLight {
+            direction: dir(el, az),
+            angular_radius: 0.8f64.to_radians(),
+            radiance: [30000.0 + 1000.0 * i as f64; 3],
+        });
+    }
+    // Later discs overwrite earlier ones: each lamp is its glow with a hot core.
+    let map = map_with(&lamps);
+    for count in [
+        LightCount::Auto,
+        LightCount::Count(1),
+        LightCount::Count(3),
+        LightCount::Count(8),
+    ] {
+        let e = extract_lights(
+            &map,
+            &ExtractSettings {
+                count,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let most = match count {
+            LightCount::Auto => glint_core::lights::MAX_LIGHTS,
+            LightCount::Count(c) => c,
+        };
+        assert!(
+            !e.lights.is_empty() && e.lights.len() <= most,
+            "{count:?}: {} lights",
+            e.lights.len()
+        );
+        check_energy(&e);
+    }
+}
