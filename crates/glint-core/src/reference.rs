@@ -346,18 +346,7 @@ pub fn relative_errors_luminance(
     normals: &[[f64; 3]],
     brute_lum: &[f64],
 ) -> Vec<f64> {
-    assert_eq!(sh_irradiance.kind, Kind::Irradiance);
-    let k = sh::basis::normalisation(sh_irradiance.order);
-    let mut scratch = vec![0.0; sh_irradiance.coeffs.len()];
-    normals
-        .iter()
-        .zip(brute_lum)
-        .filter(|(_, &yb)| yb > 0.0)
-        .map(|(n, &yb)| {
-            let ys = luminance(sh_irradiance.eval_with(&k, *n, &mut scratch));
-            (ys - yb).abs() / yb
-        })
-        .collect()
+    relative_errors_luminance_lit(sh_irradiance, &[], normals, brute_lum)
 }
 
 /// Relative luminance errors of SH irradiance plus the analytic irradiance of `lights`

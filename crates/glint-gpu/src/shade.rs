@@ -741,6 +741,25 @@ mod tests {
     }
 
     #[test]
+    fn cap_clamped_cosine_port_matches_glint_core() {
+        // The f32 port (and so render.wgsl, tied to it by the agreement test) against
+        // glint-core's f64 integral, across and around the horizon.
+        for sigma_deg in [0.2f64, 2.0, 10.0, 30.0, 57.0] {
+            let sigma = sigma_deg.to_radians();
+            for k in 0..=200 {
+                let ct = -1.0 + 2.0 * k as f64 / 200.0;
+                let want = glint_core::lights::cap_clamped_cosine(ct, sigma);
+                let got = super::cap_clamped_cosine(ct as f32, sigma.sin().powi(2) as f32) as f64;
+                let scale = std::f64::consts::PI * sigma.sin().powi(2);
+                assert!(
+                    (got - want).abs() <= 2e-3 * scale,
+                    "σ {sigma_deg}°, cos θ {ct}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn atan2_precise_matches_f64() {
         let mut worst = 0.0f64;
         for i in 0..20000 {

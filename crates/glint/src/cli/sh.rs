@@ -248,6 +248,20 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
         .as_ref()
         .map(|(e, _)| rotate(sh::project(&e.residual, proj_order)));
 
+    // The output: order `o` of the residual's SH (with lights) or of the map's, windowed.
+    let pick = |o: usize, use_lights: bool| {
+        let source = if use_lights {
+            full_residual.as_ref().expect("projected when extracting")
+        } else {
+            full.as_ref()
+                .expect("projected without extraction or for a report")
+        };
+        sh::window::apply(&source.truncated(o), window).coeffs
+    };
+    let uses_lights = |c: &Option<Choice>| {
+        c.as_ref()
+            .map_or(extraction.is_some(), |c| c.extract_lights)
+    };
     let mut per_order = vec![];
     let mut report_without = None;
     let mut chosen = None;
@@ -322,36 +336,18 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
                 met,
             });
         }
-        let use_lights = chosen
-            .as_ref()
-            .map_or(extraction.is_some(), |c| c.extract_lights);
-        let source = if use_lights {
-            full_residual.as_ref().expect("residual")
+        if uses_lights(&chosen) {
+            report_without = Some(plain(&pick(order, false)));
+            Some(lit(&pick(order, true)))
         } else {
-            full
-        };
-        let windowed = sh::window::apply(&source.truncated(order), window).coeffs;
-        if use_lights {
-            report_without = Some(plain(
-                &sh::window::apply(&full.truncated(order), window).coeffs,
-            ));
-            Some(lit(&windowed))
-        } else {
-            Some(plain(&windowed))
+            Some(plain(&pick(order, false)))
         }
     } else {
         pb.finish_and_clear();
         None
     };
-    let use_lights = chosen
-        .as_ref()
-        .map_or(extraction.is_some(), |c| c.extract_lights);
-    let source = if use_lights {
-        full_residual.as_ref().expect("residual")
-    } else {
-        full.as_ref().expect("original")
-    };
-    let radiance = sh::window::apply(&source.truncated(order), window).coeffs;
+    let use_lights = uses_lights(&chosen);
+    let radiance = pick(order, use_lights);
     let out = if args.irradiance {
         radiance.to_irradiance()
     } else {

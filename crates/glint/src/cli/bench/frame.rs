@@ -64,13 +64,13 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         eprintln!("preparing {scene} (environment and PRT bake)…");
     }
     let p = glint::realtime::prepare(&request, &settings, Some(&gpu))?;
-    // The map's extracted lights for the light modes (their cost does not depend on
-    // whether the baked environment is the residual).
-    let lights = glint_core::lights::extract_lights(
-        &p.scene.environment.map,
-        &glint_core::lights::ExtractSettings::default(),
-    )?
-    .lights;
+    // The map's extracted lights for the light modes (prepared with the default
+    // `--extract-lights auto`).
+    let lights = p
+        .extraction
+        .as_ref()
+        .map(|(l, _)| l.clone())
+        .unwrap_or_default();
     let mut cases = vec![];
     let mut sky_only = vec![];
     for (w, h) in [(1280usize, 720usize), (1920, 1080)] {
