@@ -7,7 +7,8 @@
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
-use glint_core::lights::{extract_lights, DistantLight, ExtractSettings};
+use glint_core::envmap::EnvMap;
+use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, Extraction};
 use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::{View, MAX_LIGHTS, MAX_SH_ORDER};
@@ -222,7 +223,7 @@ fn check(s: &RealtimeSettings) -> Result<()> {
 }
 
 /// The microfacet models the scene's materials use (both with `all_models`).
-fn models(scene: &Scene, all_models: bool) -> Vec<Distribution> {
+pub(crate) fn models(scene: &Scene, all_models: bool) -> Vec<Distribution> {
     let mut models: Vec<Distribution> = scene
         .objects
         .iter()
@@ -377,6 +378,122 @@ fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<O
     Ok(transfers)
 }
 
+/// The environment half of a prepared scene: the lights extracted from the map (if
+/// extraction is on) and the bake of what remains. It depends only on the map, the
+/// microfacet models in use and the settings, so scenes sharing those share it
+/// ([`EnvironmentCache`]).
+#[derive(Clone)]
+pub struct PreparedEnvironment {
+    /// The baked environment (the residual's SH and cubes; the sky keeps the lights).
+    pub environment: BakedEnvironment,
+    /// The extraction (lights in the map frame and the residual map), if on.
+    pub extraction: Option<Extraction>,
+    /// Wall-clock milliseconds of the extraction and bake.
+    pub bake_ms: f64,
+}
+
+/// Extracts the map's lights (if `settings` ask for it) and bakes the environment (CPU, or
+/// GPU with `gpu_bake`) for `models`.
+pub fn prepare_environment(
+    map: &EnvMap,
+    models: &[Distribution],
+    settings: &RealtimeSettings,
+    gpu: Option<&Gpu>,
+) -> Result<PreparedEnvironment> {
+    check(settings)?;
+    let opts = env_options(settings);
+    let t = Instant::now();
+    let extraction = match &settings.extract_lights {
+        Some(x) => Some(extract_lights(map, x)?),
+        None => None,
+    };
+    let baked = extraction.as_ref().map_or(map, |e| &e.residual);
+    let mut environment = match (settings.gpu_bake, gpu) {
+        (true, Some(g)) => glint_gpu::bake::bake_environment(g, baked, models, opts)?,
+        (true, None) => return Err(Error::Invalid("--gpu-bake needs a GPU".into())),
+        _ => BakedEnvironment::bake(baked, models, opts)?,
+    };
+    if extraction.is_some() {
+        // What is seen directly and through glass keeps the lights.
+        let sky = glint_gpu::environment::lat_long(map, opts.max_sky_width)?;
+        environment.latlong = sky.images()[0].clone();
+        environment.rows = sky.rows();
+    }
+    Ok(PreparedEnvironment {
+        environment,
+        extraction,
+        bake_ms: t.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+fn env_options(settings: &RealtimeSettings) -> EnvOptions {
+    EnvOptions {
+        cube_size: settings.cube_size,
+        samples: settings.samples,
+        sh_order: settings.sh_order,
+        ..EnvOptions::default()
+    }
+}
+
+/// Prepared environments of recent maps, keyed by the map's contents, the models and the
+/// settings that shape the bake; `glint validate` shares one across its cases, most of
+/// which reuse a map. Holds at most [`EnvironmentCache::CAPACITY`] entries (the oldest
+/// goes first).
+#[derive(Default)]
+pub struct EnvironmentCache {
+    entries: Vec<(u64, PreparedEnvironment)>,
+}
+
+impl EnvironmentCache {
+    /// Most entries kept (a 256² cube chain per model is about 8 MB).
+    pub const CAPACITY: usize = 4;
+
+    /// The prepared environment for `map`, `models` and `settings`: from the cache, or
+    /// made by [`prepare_environment`] and remembered.
+    pub fn get(
+        &mut self,
+        map: &EnvMap,
+        models: &[Distribution],
+        settings: &RealtimeSettings,
+        gpu: Option<&Gpu>,
+    ) -> Result<PreparedEnvironment> {
+        let t = Instant::now();
+        let key = environment_key(map, models, settings);
+        if let Some((_, e)) = self.entries.iter().find(|(k, _)| *k == key) {
+            return Ok(PreparedEnvironment {
+                bake_ms: t.elapsed().as_secs_f64() * 1e3,
+                ..e.clone()
+            });
+        }
+        let e = prepare_environment(map, models, settings, gpu)?;
+        if self.entries.len() == Self::CAPACITY {
+            self.entries.remove(0);
+        }
+        self.entries.push((key, e.clone()));
+        Ok(e)
+    }
+}
+
+fn environment_key(map: &EnvMap, models: &[Distribution], s: &RealtimeSettings) -> u64 {
+    let mut k = fnv1a(
+        0xcbf2_9ce4_8422_2325,
+        format!("{:?}{:?}", map.layout(), map.rows()).as_bytes(),
+    );
+    for image in map.images() {
+        k = fnv1a(k, &(image.width as u64).to_le_bytes());
+        k = fnv1a(k, &(image.height as u64).to_le_bytes());
+        // Word-wise FNV-1a over the texels' bits (a byte-wise pass costs 4× as much).
+        for &c in image.as_flat() {
+            k = (k ^ c.to_bits() as u64).wrapping_mul(0x100000001b3);
+        }
+    }
+    let settings = format!(
+        "{models:?}|{}|{}|{}|{}|{:?}",
+        s.cube_size, s.samples, s.sh_order, s.gpu_bake, s.extract_lights
+    );
+    fnv1a(k, settings.as_bytes())
+}
+
 /// Prepares a loaded scene: bakes the environment (CPU, or GPU with `gpu_bake`) and the
 /// transfers, and fills the view from the settings.
 pub fn prepare_scene(
@@ -384,34 +501,24 @@ pub fn prepare_scene(
     settings: &RealtimeSettings,
     gpu: Option<&Gpu>,
 ) -> Result<Prepared> {
+    prepare_scene_cached(scene, settings, gpu, &mut EnvironmentCache::default())
+}
+
+/// [`prepare_scene`] taking the environment from `cache` when an earlier scene had the
+/// same map, models and settings.
+pub fn prepare_scene_cached(
+    scene: Scene,
+    settings: &RealtimeSettings,
+    gpu: Option<&Gpu>,
+    cache: &mut EnvironmentCache,
+) -> Result<Prepared> {
     check(settings)?;
-    let opts = EnvOptions {
-        cube_size: settings.cube_size,
-        samples: settings.samples,
-        sh_order: settings.sh_order,
-        ..EnvOptions::default()
-    };
     let models = models(&scene, settings.all_models);
-    let t = Instant::now();
-    let extraction = match &settings.extract_lights {
-        Some(x) => Some(extract_lights(&scene.environment.map, x)?),
-        None => None,
-    };
-    let map = extraction
-        .as_ref()
-        .map_or(&scene.environment.map, |e| &e.residual);
-    let mut environment = match (settings.gpu_bake, gpu) {
-        (true, Some(g)) => glint_gpu::bake::bake_environment(g, map, &models, opts)?,
-        (true, None) => return Err(Error::Invalid("--gpu-bake needs a GPU".into())),
-        _ => BakedEnvironment::bake(map, &models, opts)?,
-    };
-    if extraction.is_some() {
-        // What is seen directly and through glass keeps the lights.
-        let sky = glint_gpu::environment::lat_long(&scene.environment.map, opts.max_sky_width)?;
-        environment.latlong = sky.images()[0].clone();
-        environment.rows = sky.rows();
-    }
-    let bake_ms = t.elapsed().as_secs_f64() * 1e3;
+    let PreparedEnvironment {
+        environment,
+        extraction,
+        bake_ms,
+    } = cache.get(&scene.environment.map, &models, settings, gpu)?;
     let t = Instant::now();
     let transfers = transfers(&scene, &settings.prt, settings.sh_order)?;
     let prt_ms = t.elapsed().as_secs_f64() * 1e3;

@@ -2,7 +2,7 @@
 //! the PRT renderer and/or the real-time renderer, and compared with the case's reference
 //! EXR over the object pixels, with each renderer's tolerances (docs/validation.md).
 
-use crate::realtime::{prepare_scene, RealtimeSettings};
+use crate::realtime::{prepare_scene_cached, EnvironmentCache, RealtimeSettings};
 use crate::{Error, Result};
 use glint_core::brdf::Material;
 use glint_core::sh::ShCoeffs;
@@ -186,16 +186,16 @@ fn predicted_sh_error(scene: &Scene, order: usize) -> (ShCoeffs, f64) {
 fn predicted_lit_error(
     scene: &Scene,
     order: usize,
-    x: &glint_core::lights::ExtractSettings,
-) -> Result<f64> {
+    extraction: &glint_core::lights::Extraction,
+) -> f64 {
     use glint_core::reference;
     let env = &scene.environment.map;
-    let e = glint_core::lights::extract_lights(env, x)?;
-    let sh = glint_core::sh::project(&e.residual, order).to_irradiance();
+    let sh = glint_core::sh::project(&extraction.residual, order).to_irradiance();
     let normals = glint_core::sphere::fibonacci_sphere(reference::REPORT_NORMALS);
     let brute = reference::irradiance_luminance_brute_force(&reference::texels(env), &normals);
-    let errors = reference::relative_errors_luminance_lit(&sh, &e.lights, &normals, &brute);
-    Ok(reference::summarise(&errors, normals.len()).mean_rel_error)
+    let errors =
+        reference::relative_errors_luminance_lit(&sh, &extraction.lights, &normals, &brute);
+    reference::summarise(&errors, normals.len()).mean_rel_error
 }
 
 /// PRT transfers for the diffuse meshes of a case, in the mode its max_depth asks for
@@ -263,29 +263,30 @@ fn render_prt_case(
 }
 
 /// Renders a case with the real-time GPU renderer; returns the image and its tolerances
-/// (max |bias|, max mean relative error).
+/// (max |bias|, max mean relative error). Cases sharing a map share its bake (`cache`).
 fn render_realtime_case(
     gpu: &glint_gpu::Gpu,
     ts: &TraceScene,
-    rays: u32,
-    specular: crate::realtime::SpecularMode,
-    extract: Option<glint_core::lights::ExtractSettings>,
+    s: &ValidateSettings,
+    cache: &mut EnvironmentCache,
 ) -> Result<(Rendered, f64, f64)> {
     let scene = ts.scene;
     let settings = RealtimeSettings {
         sh_order: REALTIME_SH_ORDER,
         samples: REALTIME_SAMPLES,
-        specular_mode: specular,
-        extract_lights: extract,
+        specular_mode: s.specular,
+        extract_lights: s.extract_lights,
         ..RealtimeSettings::default()
     };
+    let models = crate::realtime::models(scene, settings.all_models);
+    let env = cache.get(&scene.environment.map, &models, &settings, Some(gpu))?;
     let glass = scene.objects.iter().any(|o| o.material.is_delta());
     let (bias, mean, transfers) = if scene.all_diffuse() {
-        let predicted = match &extract {
-            Some(x) => predicted_lit_error(scene, REALTIME_SH_ORDER, x)?,
+        let predicted = match &env.extraction {
+            Some(x) => predicted_lit_error(scene, REALTIME_SH_ORDER, x),
             None => predicted_sh_error(scene, REALTIME_SH_ORDER).1,
         };
-        let transfers = case_transfers(ts, REALTIME_SH_ORDER, rays)?;
+        let transfers = case_transfers(ts, REALTIME_SH_ORDER, s.prt_rays)?;
         (
             predicted + PRT_BIAS_MARGIN,
             predicted + PRT_MEAN_MARGIN,
@@ -296,7 +297,7 @@ fn render_realtime_case(
     } else {
         (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
     };
-    let mut p = prepare_scene(scene.clone(), &settings, Some(gpu))?;
+    let mut p = prepare_scene_cached(scene.clone(), &settings, Some(gpu), cache)?;
     // Like for like: the references' BSDFs scatter once (Mitsuba's cooktorrance plugin,
     // glint's path tracer), so the multiple-scattering compensation (exact in the
     // furnace test, glint-gpu) is left out here; it adds up to +20% at m = 0.8.
@@ -360,6 +361,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
             .map(|o| n.contains(o.as_str()))
             .unwrap_or(true)
     });
+    let mut env_cache = EnvironmentCache::default();
     for name in selected {
         let scene = glint_scene::file::load_case(&s.cases, name)?;
         let Some(refp) = scene.reference.clone() else {
@@ -395,8 +397,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 }
                 RendererKind::Realtime => {
                     let g = gpu.as_ref().expect("GPU opened above");
-                    let (r, b, m) =
-                        render_realtime_case(g, &ts, s.prt_rays, s.specular, s.extract_lights)?;
+                    let (r, b, m) = render_realtime_case(g, &ts, s, &mut env_cache)?;
                     (Some(r), Some((b, m)))
                 }
                 RendererKind::Prt => match render_prt_case(&ts, s.prt_order, s.prt_rays, s.seed)? {

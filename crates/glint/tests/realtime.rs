@@ -266,6 +266,23 @@ fn validate_realtime_passes_every_shared_case() {
     assert!(rows
         .iter()
         .all(|r| r["pass"] == true && r["renderer"] == "realtime"));
+    // Issue "The sun and lamps as real lights": with extraction (validate's default) the
+    // shared diffuse spheres are within 2% mean relative error on object pixels (SH
+    // alone: s2 10%, s9 4.6%).
+    let diffuse: Vec<_> = rows
+        .iter()
+        .filter(|r| r["name"].as_str().unwrap().contains("diffuse_sphere"))
+        .collect();
+    assert!(!diffuse.is_empty());
+    for r in diffuse {
+        let mean = r["mean_rel_err"].as_f64().unwrap();
+        assert!(
+            mean <= 0.02,
+            "{}: mean relative error {:.2}%",
+            r["name"],
+            100.0 * mean
+        );
+    }
 }
 
 #[test]
@@ -282,6 +299,10 @@ fn bench_frame_reports_frame_times() {
         "3",
         "--scene",
         "paper-glass",
+        "--sizes",
+        "320x180,160x90",
+        "--msaa",
+        "1,4",
     ]);
     assert!(
         out.status.success(),
@@ -293,12 +314,13 @@ fn bench_frame_reports_frame_times() {
     assert!(v["backend"].as_str().is_some());
     let cases = v["cases"].as_array().unwrap();
     let modes = ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"];
-    assert_eq!(cases.len(), 2 * modes.len());
+    assert_eq!(cases.len(), 2 * 2 * modes.len());
     for c in cases {
         let ms = c["frame_ms"].as_f64().unwrap();
         assert!(ms > 0.0 && (c["fps"].as_f64().unwrap() * ms - 1000.0).abs() < 1e-6);
         assert!(modes.contains(&c["mode"].as_str().unwrap()));
-        assert!([720, 1080].contains(&c["height"].as_u64().unwrap()));
+        assert!([180, 90].contains(&c["height"].as_u64().unwrap()));
+        assert!([1, 4].contains(&c["msaa"].as_u64().unwrap()));
     }
 }
 
@@ -358,54 +380,9 @@ fn bake_gpu_writes_a_bundle_like_the_cpu() {
     }
 }
 
-/// The metal-sphere references of docs/validation.md ("Specular accuracy"): the real-time
-/// renderer's default validation mode (FIS, 32 samples) stays within the measured block
-/// L1 plus the references' block noise: royal_esplanade (small lamps; measured worst
-/// 15.6%, reference noise ≤ 2.7%) ≤ 18.5%, the sun maps (worst 5.2%, noise ≤ 1%) ≤ 6.5%.
-/// These guard against regressions; the issue's goals (≤ 5%) are not met yet.
-#[test]
-fn metal_spheres_stay_within_their_measured_accuracy() {
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
-        return;
-    }
-    let cases = repo_dir().join("tests/references/metal/cases.json");
-    let out = glint(&[
-        "validate",
-        "--cases",
-        cases.to_str().unwrap(),
-        "--renderer",
-        "realtime",
-        "--json",
-        "-q",
-    ]);
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout)
-        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
-    let rows = v["cases"].as_array().unwrap();
-    assert_eq!(rows.len(), 36);
-    for r in rows {
-        let name = r["name"].as_str().unwrap();
-        let l1 = r["block_l1"].as_f64().unwrap();
-        let bound = if name.contains("royal_esplanade") {
-            0.185
-        } else {
-            0.065
-        };
-        assert!(
-            l1 <= bound,
-            "{name}: block L1 {:.1}% > {:.1}%",
-            l1 * 100.0,
-            bound * 100.0
-        );
-    }
-}
-
 /// Runs `glint validate --renderer realtime` on `cases` with light extraction on or off;
-/// returns (name, block L1, mean relative error) per case.
-fn validate_rows(cases: &Path, extract: bool, only: Option<&str>) -> Vec<(String, f64, f64)> {
+/// returns (name, block L1) per case.
+fn validate_rows(cases: &Path, extract: bool) -> Vec<(String, f64)> {
     let mut args = vec![
         "validate",
         "--cases",
@@ -418,9 +395,6 @@ fn validate_rows(cases: &Path, extract: bool, only: Option<&str>) -> Vec<(String
         "-q",
     ];
     args.extend(["--extract-lights", if extract { "auto" } else { "off" }]);
-    if let Some(o) = only {
-        args.extend(["--only", o]);
-    }
     let out = glint(&args);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
@@ -432,30 +406,9 @@ fn validate_rows(cases: &Path, extract: bool, only: Option<&str>) -> Vec<(String
             (
                 r["name"].as_str().unwrap().to_string(),
                 r["block_l1"].as_f64().unwrap(),
-                r["mean_rel_err"].as_f64().unwrap(),
             )
         })
         .collect()
-}
-
-/// Issue "The sun and lamps as real lights": with extraction the shared diffuse spheres
-/// are within 2% mean relative error on object pixels (SH alone: s2 10%, s9 4.6%).
-#[test]
-fn extracted_lights_bring_the_shared_diffuse_spheres_within_two_percent() {
-    let Some(cases) = shared_file("references/cases.json") else {
-        return;
-    };
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    for (name, _, mean) in validate_rows(&cases, true, Some("diffuse_sphere")) {
-        assert!(
-            mean <= 0.02,
-            "{name}: mean relative error {:.2}%",
-            100.0 * mean
-        );
-    }
 }
 
 /// The ground-plane references of docs/validation.md ("Extracted lights and shadows"):
@@ -473,10 +426,10 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
         return;
     }
     let cases = repo_dir().join("tests/references/ground/cases.json");
-    let with = validate_rows(&cases, true, None);
-    let without = validate_rows(&cases, false, None);
+    let with = validate_rows(&cases, true);
+    let without = validate_rows(&cases, false);
     assert_eq!(with.len(), 4);
-    for ((name, l1, _), (_, l1_sh, _)) in with.iter().zip(&without) {
+    for ((name, l1), (_, l1_sh)) in with.iter().zip(&without) {
         assert!(*l1 <= 0.05, "{name}: block L1 {:.2}% > 5%", 100.0 * l1);
         assert!(
             l1 < l1_sh,
@@ -487,7 +440,8 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
     }
 }
 
-/// The metal-sphere references with the map's lights extracted (analytic discs with the
+/// The metal-sphere references of docs/validation.md ("Specular accuracy") in validate's
+/// default mode (FIS, 32 samples, the map's lights extracted as analytic discs with the
 /// full BRDF): measured worst 5.2% block L1 over all 36 cases (mean 2.5%; without
 /// extraction 15.6% / 4.9%); guarded at 6.5% (reference block noise ≤ 1%).
 #[test]
@@ -500,9 +454,9 @@ fn metal_spheres_with_extracted_lights_are_within_six_and_a_half_percent() {
         return;
     }
     let cases = repo_dir().join("tests/references/metal/cases.json");
-    let rows = validate_rows(&cases, true, None);
+    let rows = validate_rows(&cases, true);
     assert_eq!(rows.len(), 36);
-    for (name, l1, _) in rows {
+    for (name, l1) in rows {
         assert!(l1 <= 0.065, "{name}: block L1 {:.2}% > 6.5%", 100.0 * l1);
     }
 }

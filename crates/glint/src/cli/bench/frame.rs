@@ -11,6 +11,7 @@ struct FrameCase {
     mode: &'static str,
     width: usize,
     height: usize,
+    msaa: u32,
     frame_ms: f64,
     fps: f64,
     /// frame_ms over the sky-only frame of the same size, measured in the same run.
@@ -21,6 +22,7 @@ struct FrameCase {
 struct SkyCase {
     width: usize,
     height: usize,
+    msaa: u32,
     frame_ms: f64,
 }
 
@@ -33,6 +35,9 @@ struct FrameBench {
     /// Baseline: the environment alone (skybox pass + output pass), same sizes.
     sky_only: Vec<SkyCase>,
 }
+
+/// The timed modes: SH or PRT diffuse, FIS specular, extracted lights, their shadows.
+const MODES: [&str; 5] = ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"];
 
 /// Median time of `frames` frames, each submitted and waited for (GPU completion).
 fn time_frames(
@@ -53,8 +58,32 @@ fn time_frames(
     Ok(median(ms))
 }
 
-pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
+/// Parses `--sizes` (comma-separated WxH) and `--msaa` (comma-separated 1 or 4).
+fn parse_lists(sizes: &str, msaa: &str) -> Result<(Vec<(usize, usize)>, Vec<u32>)> {
+    let sizes = sizes
+        .split(',')
+        .map(|s| glint_scene::source::parse_size(s.trim()))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    let msaa = msaa
+        .split(',')
+        .map(|m| match m.trim() {
+            "1" => Ok(1),
+            "4" => Ok(4),
+            other => Err(anyhow::anyhow!("--msaa: '{other}' is not 1 or 4")),
+        })
+        .collect::<Result<Vec<u32>>>()?;
+    Ok((sizes, msaa))
+}
+
+pub fn bench_frame(
+    json: bool,
+    frames: usize,
+    scene: String,
+    sizes: &str,
+    msaa: &str,
+) -> Result<()> {
     use glint_gpu::renderer::Renderer;
+    let (sizes, msaa_counts) = parse_lists(sizes, msaa)?;
     let gpu = glint_gpu::Gpu::new()?;
     let (adapter, backend) = gpu.describe();
     let mut args = crate::cli::render::SceneArgs::new(scene.clone());
@@ -73,51 +102,57 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
         .unwrap_or_default();
     let mut cases = vec![];
     let mut sky_only = vec![];
-    for (w, h) in [(1280usize, 720usize), (1920, 1080)] {
-        let camera = glint_scene::source::resized(&p.scene.camera, w, h);
-        let mut view = p.view.clone();
-        view.camera = camera;
-        let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], 4)?;
-        let sky_ms = time_frames(&gpu, &mut sky, &view, frames)?;
-        sky_only.push(SkyCase {
-            width: w,
-            height: h,
-            frame_ms: sky_ms,
-        });
-        let mut r = Renderer::new(
-            &gpu,
-            &p.scene.objects,
-            &camera,
-            p.environment.clone(),
-            &p.transfers,
-            4,
-        )?;
-        for mode in ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"] {
-            view.prt = mode != "sh";
-            // The specular term by filtered importance sampling, 16 samples (--specular fis).
-            view.specular_samples = if mode == "prt+fis16" { 16 } else { 0 };
-            // Extracted disc lights, without and with their shadow passes and PCSS.
-            view.distant_lights = if mode.starts_with("prt+lights") {
-                lights.clone()
-            } else {
-                vec![]
-            };
-            view.shadows = mode == "prt+lights+shadows";
-            let ms = time_frames(&gpu, &mut r, &view, frames)?;
-            cases.push(FrameCase {
-                scene: scene.clone(),
-                mode,
+    for (w, h) in sizes {
+        for &msaa in &msaa_counts {
+            let camera = glint_scene::source::resized(&p.scene.camera, w, h);
+            let mut view = p.view.clone();
+            view.camera = camera;
+            view.msaa = msaa;
+            let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], msaa)?;
+            let sky_ms = time_frames(&gpu, &mut sky, &view, frames)?;
+            sky_only.push(SkyCase {
                 width: w,
                 height: h,
-                frame_ms: ms,
-                fps: 1000.0 / ms,
-                ratio_to_sky: ms / sky_ms,
+                msaa,
+                frame_ms: sky_ms,
             });
-            if !json {
-                eprintln!(
-                    "{scene} {mode} {w}x{h}: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms)",
-                    1000.0 / ms
-                );
+            let mut r = Renderer::new(
+                &gpu,
+                &p.scene.objects,
+                &camera,
+                p.environment.clone(),
+                &p.transfers,
+                msaa,
+            )?;
+            for mode in MODES {
+                view.prt = mode != "sh";
+                // The specular term by filtered importance sampling, 16 samples
+                // (--specular fis).
+                view.specular_samples = if mode == "prt+fis16" { 16 } else { 0 };
+                // Extracted disc lights, without and with their shadow passes and PCSS.
+                view.distant_lights = if mode.starts_with("prt+lights") {
+                    lights.clone()
+                } else {
+                    vec![]
+                };
+                view.shadows = mode == "prt+lights+shadows";
+                let ms = time_frames(&gpu, &mut r, &view, frames)?;
+                cases.push(FrameCase {
+                    scene: scene.clone(),
+                    mode,
+                    width: w,
+                    height: h,
+                    msaa,
+                    frame_ms: ms,
+                    fps: 1000.0 / ms,
+                    ratio_to_sky: ms / sky_ms,
+                });
+                if !json {
+                    eprintln!(
+                        "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms)",
+                        1000.0 / ms
+                    );
+                }
             }
         }
     }
@@ -133,15 +168,16 @@ pub fn bench_frame(json: bool, frames: usize, scene: String) -> Result<()> {
     } else {
         println!("adapter: {} ({})", out.adapter, out.backend);
         println!(
-            "{:<14} {:<19} {:>10} {:>10} {:>8} {:>8}",
-            "scene", "mode", "size", "frame ms", "FPS", "÷ sky"
+            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8}",
+            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky"
         );
         for c in &out.cases {
             println!(
-                "{:<14} {:<19} {:>10} {:>10.2} {:>8.1} {:>8.2}",
+                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2}",
                 c.scene,
                 c.mode,
                 format!("{}x{}", c.width, c.height),
+                format!("{}x", c.msaa),
                 c.frame_ms,
                 c.fps,
                 c.ratio_to_sky

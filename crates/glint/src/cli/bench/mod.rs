@@ -63,7 +63,8 @@ pub enum BenchWhat {
         spp: u32,
     },
     /// Real-time frames of a scene (default `paper`) at 1280×720 and 1920×1080, SH and PRT
-    /// diffuse, 4× MSAA, on the adapter found: median of submitted-and-completed frames.
+    /// diffuse, 1× and 4× MSAA, on the adapter found: median of submitted-and-completed
+    /// frames.
     Frame {
         /// Print JSON.
         #[arg(long)]
@@ -74,6 +75,12 @@ pub enum BenchWhat {
         /// Built-in scene or scene file.
         #[arg(long, default_value = "paper")]
         scene: String,
+        /// Frame sizes, comma-separated WxH.
+        #[arg(long, default_value = "1280x720,1920x1080")]
+        sizes: String,
+        /// MSAA sample counts, comma-separated (1 or 4 each).
+        #[arg(long, default_value = "1,4")]
+        msaa: String,
     },
 }
 
@@ -130,6 +137,8 @@ pub fn run(args: BenchArgs) -> Result<()> {
             json,
             frames,
             scene,
-        } => frame::bench_frame(json, frames.max(3), scene),
+            sizes,
+            msaa,
+        } => frame::bench_frame(json, frames.max(3), scene, &sizes, &msaa),
     }
 }
