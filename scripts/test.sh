@@ -4,6 +4,9 @@
 # included), runs the examples, and checks that a headless build links no window crate.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Each step prints the seconds since the start, so a slow CI run shows where time went.
+step() { echo "== test.sh: $1 (at ${SECONDS} s)" >&2; }
+step "packages"
 source scripts/packages.sh
 
 # node and npm for the engine tests (three.js, ktx-parse run in node:
@@ -16,8 +19,10 @@ if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm
 fi
+step "npm"
 npm ci --prefix tests/engines --no-audit --no-fund --loglevel=error
 
+step "fmt, clippy"
 if cargo fmt --version >/dev/null 2>&1 && cargo clippy --version >/dev/null 2>&1; then
   cargo fmt --all --check
   cargo clippy --workspace --all-targets --locked -- -D warnings
@@ -26,18 +31,22 @@ else
 fi
 # Every public item is documented (missing_docs in every library crate) and the docs'
 # links resolve.
+step "doc"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
 # Tests that read ../shared, or need a GPU adapter or xvfb-run, skip with a message when
 # those are absent, except under CI=true, where they fail.
+step "tests"
 cargo test --release --workspace --locked "$@"
 # The GPU tests again on wgpu's OpenGL backend (Mesa llvmpipe GL): the agreement test,
 # coverage fallback, error capture, GPU bake (the CLI's OpenGL render is in
 # crates/glint/tests/realtime.rs).
+step "glint-gpu tests on OpenGL"
 WGPU_BACKEND=gl cargo test --release -p glint-gpu --locked "$@"
 
 # Bevy's own KTX2 loader on --target bevy bundles (tests/bevy: outside the workspace, its
 # Bevy build is long): cube views, filterable formats, the mip chains bake.json lists.
+step "Bevy's loader"
 bevy_out=target/bevy-check
 rm -rf "$bevy_out"
 for format in rgba16f rgb9e5; do
@@ -48,6 +57,7 @@ cargo run --locked --manifest-path tests/bevy/Cargo.toml -- \
   "$bevy_out/rgba16f" "$bevy_out/rgb9e5"
 
 # The examples of the front door (docs in crates/glint/examples/).
+step "examples"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 cargo run --release --locked -q -p glint --example sh_lighting
@@ -59,8 +69,10 @@ else
   echo "skipping the render_realtime example: no GPU adapter"
 fi
 
+step "headless dependency check"
 # A headless build (no `viewer` feature) must not link winit or egui.
 if cargo tree --locked -p glint --no-default-features -e normal | grep -E ' (winit|egui)' ; then
   echo "error: glint without the viewer feature still depends on a window crate" >&2
   exit 1
 fi
+step "done"
