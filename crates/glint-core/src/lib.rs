@@ -40,6 +40,7 @@ pub mod error;
 pub mod ibl;
 pub mod image;
 pub mod lights;
+pub mod limits;
 pub mod reference;
 pub mod sh;
 pub mod sphere;

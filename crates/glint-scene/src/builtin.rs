@@ -115,10 +115,11 @@ pub fn builtin_scene(
             )))
         }
     };
-    if width == 0 || height == 0 || width > 16384 || height > 16384 {
-        return Err(Error::Invalid(
-            "image width and height must be in 1..=16384".into(),
-        ));
+    let max = glint_core::limits::current().max_image_side as usize;
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(Error::Invalid(format!(
+            "image width and height must be in 1..={max} (--max-image-side raises it)"
+        )));
     }
     let camera = Camera::look_at(
         origin,

@@ -26,8 +26,9 @@ fn num(v: &Value, key: &str, ctx: &str) -> Result<f64> {
         .ok_or_else(|| Error::Invalid(format!("{ctx}: field \"{key}\" must be a number")))
 }
 
-/// Largest `spp` a scene file may ask for.
-pub const MAX_SPP: u32 = 1 << 20;
+/// Largest `spp` a scene file may ask for by default (`--max-spp` raises it;
+/// [`glint_core::limits`]).
+pub const MAX_SPP: u32 = glint_core::limits::Limits::DEFAULT.max_spp as u32;
 /// Largest `max_depth` a scene file may ask for.
 pub const MAX_DEPTH: u32 = 1024;
 
@@ -152,9 +153,10 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
     let cctx = format!("{ctx}.camera");
     let width = num(c, "width", &ctx)? as usize;
     let height = num(c, "height", &ctx)? as usize;
-    if width == 0 || height == 0 || width > 16384 || height > 16384 {
+    let max_side = glint_core::limits::current().max_image_side as usize;
+    if width == 0 || height == 0 || width > max_side || height > max_side {
         return Err(Error::Invalid(format!(
-            "{ctx}: width and height must be in 1..=16384"
+            "{ctx}: width and height must be in 1..={max_side} (--max-image-side raises it)"
         )));
     }
     let kind = match field(cam, "type", &cctx)?.as_str().unwrap_or("") {
@@ -180,7 +182,8 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
     )
     .map_err(|e| Error::Invalid(format!("{cctx}: {e}")))?;
     let max_depth = count(c, "max_depth", 16, MAX_DEPTH, &ctx)?;
-    let spp = count(c, "spp", 64, MAX_SPP, &ctx)?;
+    let max_spp = glint_core::limits::current().max_spp.min(u32::MAX as u64) as u32;
+    let spp = count(c, "spp", 64, max_spp, &ctx)?;
     let reference = c
         .get("reference")
         .and_then(|v| v.as_str())

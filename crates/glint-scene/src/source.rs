@@ -11,8 +11,9 @@ use crate::{Error, Result};
 use glint_core::envmap::LatLongRows;
 use std::path::{Path, PathBuf};
 
-/// Largest image side [`load`] accepts for a requested size.
-pub const MAX_IMAGE_SIDE: usize = 8192;
+/// Largest image side [`parse_size`] accepts by default (`--max-image-side` raises it;
+/// [`glint_core::limits`]).
+pub const MAX_IMAGE_SIDE: usize = glint_core::limits::Limits::DEFAULT.max_image_side as usize;
 
 /// Image size of built-in and mesh scenes when none is requested.
 pub const DEFAULT_SIZE: (usize, usize) = (1280, 720);
@@ -110,7 +111,8 @@ impl SceneRequest {
     }
 }
 
-/// Parses an image size "WxH" (sides in 1..=[`MAX_IMAGE_SIDE`]).
+/// Parses an image size "WxH" (sides in 1..= the image-side limit in force, by default
+/// [`MAX_IMAGE_SIDE`]).
 pub fn parse_size(s: &str) -> Result<(usize, usize)> {
     let (w, h) = s
         .split_once(['x', 'X'])
@@ -123,9 +125,10 @@ pub fn parse_size(s: &str) -> Result<(usize, usize)> {
         .trim()
         .parse()
         .map_err(|_| Error::Invalid(format!("--size: bad height '{h}'")))?;
-    if w == 0 || h == 0 || w > MAX_IMAGE_SIDE || h > MAX_IMAGE_SIDE {
+    let max = glint_core::limits::current().max_image_side as usize;
+    if w == 0 || h == 0 || w > max || h > max {
         return Err(Error::Invalid(format!(
-            "--size {s}: width and height must be in 1..={MAX_IMAGE_SIDE}"
+            "--size {s}: width and height must be in 1..={max} (--max-image-side raises it)"
         )));
     }
     Ok((w, h))

@@ -4,6 +4,7 @@
 //! previous bundle of the same name intact. A batch bakes the maps one after the other
 //! (each stage uses every core), reports each map's failure without stopping the rest.
 
+use crate::core::encode::temporaries::Temporary;
 use crate::core::encode::write_atomic;
 use crate::core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use crate::core::ibl::bundle::{
@@ -180,7 +181,8 @@ pub fn bake_batch(
 /// Runs `write` on a fresh temporary folder beside `dir` (`.NAME.tmp-PID`; those left by
 /// killed bakes of the same folder are removed first), then puts it in `dir`'s place (an
 /// existing `dir` is moved aside first and removed after). On any error the temporary
-/// folder is removed and `dir` is left as it was.
+/// folder is removed and `dir` is left as it was; an interrupt (Ctrl-C) removes it too
+/// (`glint_core::encode::temporaries`).
 pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Result<T>) -> Result<T> {
     let parent = match dir.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -208,26 +210,37 @@ pub fn write_folder_atomically<T>(dir: &Path, write: impl FnOnce(&Path) -> Resul
         }
     }
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    let guard = Temporary::new(&tmp);
     std::fs::create_dir(&tmp).map_err(cannot)?;
     let result = write(&tmp).and_then(|v| {
-        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-        let had = dir.exists();
-        if had {
-            std::fs::rename(dir, &old).map_err(|e| Error::io(dir, e))?;
-        }
-        if let Err(e) = std::fs::rename(&tmp, dir) {
+        // Under the registry's lock: an interrupt waits until `dir` is whole again.
+        guard.commit(|tmp| {
+            let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+            let had = dir.exists();
             if had {
-                let _ = std::fs::rename(&old, dir);
+                std::fs::rename(dir, &old).map_err(|e| Error::io(dir, e))?;
             }
-            return Err(Error::io(dir, e));
-        }
-        if had {
-            let _ = std::fs::remove_dir_all(&old);
-        }
-        Ok(v)
+            if let Err(e) = std::fs::rename(tmp, dir) {
+                if had {
+                    let _ = std::fs::rename(&old, dir);
+                }
+                return Err(Error::io(dir, e));
+            }
+            if had {
+                let _ = std::fs::remove_dir_all(&old);
+            }
+            Ok(v)
+        })
     });
-    if result.is_err() {
+    result.map_err(|e| {
         let _ = std::fs::remove_dir_all(&tmp);
-    }
-    result
+        // Name the file as the user knows it, not its temporary folder.
+        match e {
+            Error::Io { path, source } => match path.strip_prefix(&tmp) {
+                Ok(rel) => Error::io(&dir.join(rel), source),
+                Err(_) => Error::Io { path, source },
+            },
+            e => e,
+        }
+    })
 }

@@ -1,8 +1,8 @@
 //! glint: physically based image-based lighting from HDR environment maps.
 //!
 //! Every subcommand prints one line `error: <file>: <fault>` and exits with status 2 on
-//! bad input and 1 on a runtime failure (a GPU error); outputs are written atomically
-//! (temp file, then rename).
+//! bad input and 1 on a runtime failure (a GPU error, a full disk, an I/O error); outputs
+//! are written atomically (temp file, then rename).
 
 mod cli;
 
@@ -20,6 +20,38 @@ prefiltered reflections and reference renders from HDR environment maps"
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    limits: LimitArgs,
+}
+
+/// Resource limits on sizes that come from input (docs/robustness.md); each may be
+/// raised up to glint_core::limits::Limits::CEILING.
+#[derive(clap::Args)]
+struct LimitArgs {
+    /// Largest width or height of a decoded map, texels [default: 32768].
+    #[arg(long, global = true, value_name = "N")]
+    max_side: Option<u64>,
+    /// Largest texel count of a decoded map or converted output [default: 134217728 = 2^27].
+    #[arg(long, global = true, value_name = "N")]
+    max_texels: Option<u64>,
+    /// Largest width or height of a rendered image (--size, scene files) [default: 16384].
+    #[arg(long, global = true, value_name = "N")]
+    max_image_side: Option<u64>,
+    /// Largest spp a scene file may ask for [default: 1048576 = 2^20].
+    #[arg(long, global = true, value_name = "N")]
+    max_spp: Option<u64>,
+}
+
+impl LimitArgs {
+    fn apply(&self) -> glint_core::Result<()> {
+        let d = glint_core::limits::Limits::DEFAULT;
+        glint_core::limits::set(glint_core::limits::Limits {
+            max_side: self.max_side.unwrap_or(d.max_side),
+            max_texels: self.max_texels.unwrap_or(d.max_texels),
+            max_image_side: self.max_image_side.unwrap_or(d.max_image_side),
+            max_spp: self.max_spp.unwrap_or(d.max_spp),
+        })
+    }
 }
 
 #[derive(Subcommand)]
@@ -49,6 +81,17 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = cli.limits.apply() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    // Ctrl-C: remove the temporary files and folders of writes in flight (outputs already
+    // in place stay as they were), then exit with 130 as a shell does for SIGINT.
+    let _ = ctrlc::set_handler(|| {
+        let _held = glint_core::encode::temporaries::remove_all();
+        eprintln!("error: interrupted; no output was written or replaced");
+        std::process::exit(130);
+    });
     let result = match cli.command {
         Command::Sh(a) => sh::run(a),
         Command::Bake(a) => bake::run(a),
@@ -65,11 +108,39 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            let runtime = e
-                .chain()
-                .any(|c| matches!(c.downcast_ref(), Some(glint_core::Error::Gpu(_))));
-            ExitCode::from(if runtime { 1 } else { 2 })
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::from(if is_runtime_failure(&e) { 1 } else { 2 })
         }
     }
+}
+
+/// The error and its causes on one line, each cause once (glint's errors already quote
+/// their I/O cause, which the chain lists again).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !line.ends_with(&text) {
+            if !line.is_empty() {
+                line.push_str(": ");
+            }
+            line.push_str(&text);
+        }
+    }
+    line
+}
+
+/// A runtime failure (exit 1) rather than bad input (exit 2): a GPU error, or a write the
+/// system could not complete (disk full, quota, I/O error).
+fn is_runtime_failure(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        if matches!(c.downcast_ref(), Some(glint_core::Error::Gpu(_))) {
+            return true;
+        }
+        c.downcast_ref::<std::io::Error>().is_some_and(|io| {
+            io.kind() == std::io::ErrorKind::StorageFull
+                || io.kind() == std::io::ErrorKind::QuotaExceeded
+                || io.raw_os_error() == Some(5) // EIO
+        })
+    })
 }

@@ -311,6 +311,39 @@ fn bundle_baked_once() -> (
     (dir, map, out, before)
 }
 
+/// Ctrl-C (SIGINT) during a bake: exit status 130, one line, the previous bundle
+/// byte-identical and nothing else beside it (no temporary folder: the handler removes
+/// those of writes in flight).
+#[test]
+fn ctrl_c_during_a_bake_exits_130_and_leaves_the_previous_bundle() {
+    let (dir, map, out, before) = bundle_baked_once();
+    for wait_ms in [300u64, 1500] {
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_glint"))
+            .args(["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()])
+            .args(["--size", "512", "--samples", "4096", "-q"])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(wait_ms));
+        let sent = std::process::Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let done = child.wait_with_output().unwrap();
+        assert_eq!(done.status.code(), Some(130), "after {wait_ms} ms");
+        let err = String::from_utf8_lossy(&done.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with("error: interrupted"), "{err}");
+        assert_eq!(std::fs::read(out.join("specular.ktx2")).unwrap(), before);
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, vec!["bundle".to_string()], "{names:?}");
+    }
+}
+
 #[test]
 fn a_failed_bake_leaves_the_previous_bundle_intact() {
     let (dir, map, out, before) = bundle_baked_once();

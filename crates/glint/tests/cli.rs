@@ -483,3 +483,115 @@ fn bake_extract_lights_writes_lights_json() {
     assert_eq!(l["count"], "2");
     assert!(l["extracted_fraction"].as_f64().unwrap() > 0.3);
 }
+
+/// The resource limits (docs/robustness.md, "Limits"): checked before allocating, each
+/// named in its error with the flag that raises it; the flags lower and raise them, and
+/// refuse values beyond what the code is built for.
+#[test]
+fn limits_are_checked_before_allocating_and_flags_move_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let map = bundled_map();
+    let map = map.to_str().unwrap();
+    // Decoded maps: --max-side lowered refuses the 1024×512 map, naming both flags.
+    expect_failure(
+        &["sh", map, "--max-side", "512"],
+        "venice_sunset_1k.hdr",
+        "--max-side and --max-texels raise it",
+    );
+    expect_failure(
+        &["sh", map, "--max-texels", "100000"],
+        "venice_sunset_1k.hdr",
+        "exceeds the limit",
+    );
+    // A 40000×2 PFM (a side beyond the default 32768): refused by default; with the side
+    // raised it decodes and fails later, on its aspect ratio.
+    let mut pfm = b"PF\n40000 2\n-1.0\n".to_vec();
+    pfm.extend(std::iter::repeat_n(0u8, 40000 * 2 * 12));
+    let wide = write(d, "wide.pfm", &pfm);
+    let wide = wide.to_str().unwrap();
+    expect_failure(&["sh", wide], "wide.pfm", "exceeds the limit");
+    expect_failure(&["sh", wide, "--max-side", "40000"], "wide.pfm", "aspect");
+    // Converted outputs count texels: 6 faces of 8192² exceed 2²⁷.
+    let o = glint(&[
+        "convert",
+        map,
+        d.join("big.exr").to_str().unwrap(),
+        "--layout",
+        "cross-horizontal",
+        "--size",
+        "8192",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--max-texels raises it"), "{err}");
+    assert!(!d.join("big.exr").exists());
+    // Render and trace sizes.
+    let o = glint(&[
+        "trace",
+        "paper-glass",
+        "--size",
+        "20000x8",
+        "--spp",
+        "1",
+        "-q",
+        "-o",
+        d.join("wide.exr").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--max-image-side raises it"), "{err}");
+    let o = glint(&[
+        "trace",
+        "paper-glass",
+        "--size",
+        "20000x8",
+        "--spp",
+        "1",
+        "--max-image-side",
+        "20000",
+        "-q",
+        "-o",
+        d.join("wide.exr").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Scene-file spp.
+    let scene = serde_json::json!({
+        "name": "t", "env": map, "object": {"type": "sphere", "center": [0, 0, 0], "radius": 1},
+        "material": {"type": "diffuse", "albedo": [0.8, 0.8, 0.8]},
+        "camera": {"type": "orthographic", "origin": [0, 0, 4], "target": [0, 0, 0], "up": [0, 1, 0], "half_width": 1.1},
+        "width": 2, "height": 2, "spp": 2_000_000
+    });
+    let scene_path = write(d, "scene.json", &serde_json::to_vec(&scene).unwrap());
+    let trace = |extra: &[&str]| {
+        let mut args = vec![
+            "trace",
+            scene_path.to_str().unwrap(),
+            "--spp",
+            "1",
+            "-q",
+            "-o",
+        ];
+        let out = d.join("s.exr");
+        let out = out.to_str().unwrap().to_string();
+        args.push(&out);
+        args.extend(extra);
+        glint(&args)
+    };
+    let o = trace(&[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("spp") && err.contains("1048576"), "{err}");
+    assert!(trace(&["--max-spp", "2000000"]).status.success());
+    // Beyond the ceiling, and zero.
+    for (flag, v) in [
+        ("--max-texels", "0"),
+        ("--max-side", "70000"),
+        ("--max-spp", "99999999999"),
+    ] {
+        let o = glint(&["sh", map, flag, v]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(flag) && err.contains("out of range"), "{err}");
+    }
+}

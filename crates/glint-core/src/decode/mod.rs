@@ -2,8 +2,8 @@
 //!
 //! The format is chosen by the file's magic bytes, not its extension:
 //! Radiance RGBE (`#?`), OpenEXR (`76 2f 31 01`), PFM (`PF`/`Pf`), PNG and JPEG (sRGB,
-//! converted to linear). Every decoder checks the declared size against [`MAX_SIDE`] and
-//! [`MAX_TEXELS`] before allocating, and every decoded image is sanitised: NaN, infinite
+//! converted to linear). Every decoder checks the declared size against the limits in force
+//! ([`crate::limits`]; by default [`MAX_SIDE`] and [`MAX_TEXELS`]) before allocating, and every decoded image is sanitised: NaN, infinite
 //! and negative channels become 0 and are counted in [`Decoded::invalid_texels`].
 
 mod exr;
@@ -14,10 +14,11 @@ mod pfm;
 use crate::{Error, Result, RgbImage};
 use std::path::Path;
 
-/// Largest accepted width or height, in texels.
-pub const MAX_SIDE: u64 = 32768;
-/// Largest accepted texel count (16384×8192 = 2²⁷, 1.5 GiB as f32 RGB).
-pub const MAX_TEXELS: u64 = 1 << 27;
+/// Largest accepted width or height by default, in texels (`--max-side` raises it).
+pub const MAX_SIDE: u64 = crate::limits::Limits::DEFAULT.max_side;
+/// Largest accepted texel count by default (16384×8192 = 2²⁷, 1.5 GiB as f32 RGB;
+/// `--max-texels` raises it).
+pub const MAX_TEXELS: u64 = crate::limits::Limits::DEFAULT.max_texels;
 
 /// A decoded image and how many of its texels were invalid (replaced by 0).
 #[derive(Clone, Debug)]
@@ -36,12 +37,16 @@ pub(crate) fn check_size(path: &Path, width: u64, height: u64) -> Result<()> {
             format!("image has zero size ({width}x{height})"),
         ));
     }
-    if width > MAX_SIDE || height > MAX_SIDE || width * height > MAX_TEXELS {
+    let l = crate::limits::current();
+    if width > l.max_side || height > l.max_side || width * height > l.max_texels {
         return Err(Error::TooLarge {
             path: path.to_path_buf(),
             width,
             height,
-            limit: format!("at most {MAX_SIDE} per side and {MAX_TEXELS} texels"),
+            limit: format!(
+                "at most {} per side and {} texels; --max-side and --max-texels raise it",
+                l.max_side, l.max_texels
+            ),
         });
     }
     Ok(())

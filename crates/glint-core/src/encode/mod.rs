@@ -8,6 +8,7 @@ mod exr;
 mod hdr;
 pub mod ktx2;
 mod pfm;
+pub mod temporaries;
 
 use crate::{Error, Result, RgbImage};
 use std::io::Write;
@@ -29,11 +30,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     tmp_name.push(name);
     tmp_name.push(format!(".{}.tmp", std::process::id()));
     let tmp = dir.join(tmp_name);
+    let guard = temporaries::Temporary::new(&tmp);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        guard.commit(|tmp| std::fs::rename(tmp, path))
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);

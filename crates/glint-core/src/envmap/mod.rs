@@ -450,10 +450,23 @@ impl EnvMap {
     /// (a box filter on the sphere).
     pub fn convert(&self, layout: Layout, size: usize, rows: LatLongRows) -> Result<EnvMap> {
         use rayon::prelude::*;
-        if size == 0 || size as u64 > decode::MAX_SIDE {
+        let limits = crate::limits::current();
+        if size == 0 || size as u64 > limits.max_side {
             return Err(Error::Invalid(format!(
-                "output size {size} out of range 1..={}",
-                decode::MAX_SIDE
+                "output size {size} out of range 1..={} (--max-side raises it)",
+                limits.max_side
+            )));
+        }
+        let s = size as u64;
+        let texels = match layout {
+            Layout::LatLong => s * (s / 2).max(1),
+            Layout::AngularProbe => s * s,
+            _ => 6 * s * s,
+        };
+        if texels > limits.max_texels {
+            return Err(Error::Invalid(format!(
+                "output size {size}: {texels} texels exceed the limit of {} (--max-texels raises it)",
+                limits.max_texels
             )));
         }
         let blank = |w: usize, h: usize| RgbImage::new(w, h);

@@ -115,6 +115,13 @@ impl Renderer {
         if msaa != 1 && msaa != 4 {
             return Err(Error::Invalid(format!("MSAA must be 1 or 4, not {msaa}")));
         }
+        let max = gpu.device.limits().max_texture_dimension_2d as usize;
+        if camera.width > max || camera.height > max {
+            return Err(Error::Invalid(format!(
+                "a {}x{} image is larger than this GPU's largest texture ({max} per side)",
+                camera.width, camera.height
+            )));
+        }
         let device = gpu.device.clone();
         let queue = gpu.queue.clone();
         let hdr_format = hdr_format(gpu, msaa);

@@ -58,21 +58,23 @@ fn time_frames(
     Ok(median(ms))
 }
 
-/// Parses `--sizes` (comma-separated WxH) and `--msaa` (comma-separated 1 or 4).
-fn parse_lists(sizes: &str, msaa: &str) -> Result<(Vec<(usize, usize)>, Vec<u32>)> {
-    let sizes = sizes
+/// Parses `--sizes`: comma-separated WxH.
+fn parse_sizes(sizes: &str) -> Result<Vec<(usize, usize)>> {
+    Ok(sizes
         .split(',')
         .map(|s| glint_scene::source::parse_size(s.trim()))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    let msaa = msaa
-        .split(',')
+        .collect::<std::result::Result<Vec<_>, _>>()?)
+}
+
+/// Parses `--msaa`: comma-separated sample counts, 1 or 4 each.
+fn parse_msaa(msaa: &str) -> Result<Vec<u32>> {
+    msaa.split(',')
         .map(|m| match m.trim() {
             "1" => Ok(1),
             "4" => Ok(4),
             other => Err(anyhow::anyhow!("--msaa: '{other}' is not 1 or 4")),
         })
-        .collect::<Result<Vec<u32>>>()?;
-    Ok((sizes, msaa))
+        .collect()
 }
 
 pub fn bench_frame(
@@ -83,7 +85,7 @@ pub fn bench_frame(
     msaa: &str,
 ) -> Result<()> {
     use glint_gpu::renderer::Renderer;
-    let (sizes, msaa_counts) = parse_lists(sizes, msaa)?;
+    let (sizes, msaa_counts) = (parse_sizes(sizes)?, parse_msaa(msaa)?);
     let gpu = glint_gpu::Gpu::new()?;
     let (adapter, backend) = gpu.describe();
     let mut args = crate::cli::render::SceneArgs::new(scene.clone());
