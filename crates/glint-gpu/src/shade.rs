@@ -633,6 +633,48 @@ pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
     }
 }
 
+/// render.wgsl's `transfer_specular_visibility` (glint_core::brdf::occlusion in f32):
+/// the visible share of the specular lobe around `r` from a shadowed transfer `t`.
+pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: f32) -> f32 {
+    let y = sh_unnormalised(r, order);
+    let k = glint_core::sh::basis::normalisation(5);
+    let x = n.dot(r);
+    let (mut occluded, mut open) = (0.0f32, 0.0f32);
+    let (mut p_prev, mut p) = (1.0f32, x);
+    for l in 0..=order {
+        let lf = l as f32;
+        let g_l = (-lf * (lf + 1.0) * m * m).exp();
+        let mut band = 0.0f32;
+        for i in (l * l)..((l + 1) * (l + 1)) {
+            let i = i as usize;
+            band += t[i] * k[i] as f32 * y[i];
+        }
+        occluded += g_l * band;
+        let p_l = match l {
+            0 => 1.0,
+            1 => x,
+            _ => {
+                let next = ((2.0 * lf - 1.0) * x * p - (lf - 1.0) * p_prev) / lf;
+                p_prev = p;
+                p = next;
+                p
+            }
+        };
+        let a_l = match l {
+            0 => PI,
+            1 => 2.0 * PI / 3.0,
+            2 => PI / 4.0,
+            4 => -PI / 24.0,
+            _ => 0.0,
+        };
+        open += g_l * a_l * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
+    }
+    if open <= 1e-4 {
+        return 1.0;
+    }
+    (occluded / open).clamp(0.0, 1.0)
+}
+
 /// render.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).
 pub fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
     let s2 = s2_in.max(1e-12);
@@ -736,6 +778,50 @@ mod tests {
                     (got - want).abs() < 1e-5,
                     "L = {levels}, r = {r}: {got} vs {want}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn transfer_specular_visibility_port_matches_glint_core() {
+        // A wall at x > 0.3 over a point with normal +Y (the transfer by quadrature), and
+        // the analytic unoccluded transfer, at orders 2..=5 and several roughnesses.
+        use glam::DVec3;
+        use glint_core::sh::basis;
+        let dirs = glint_core::sphere::fibonacci_sphere(20_000);
+        for order in 2..=5usize {
+            let nc = basis::num_coeffs(order);
+            let mut t = vec![0.0f64; nc];
+            for d in &dirs {
+                if d[1] > 0.0 && d[0] <= 0.3 {
+                    for (ti, y) in t.iter_mut().zip(basis::eval(order, *d)) {
+                        *ti += 4.0 * std::f64::consts::PI / dirs.len() as f64 * d[1] * y;
+                    }
+                }
+            }
+            let t32: Vec<f32> = t.iter().map(|&v| v as f32).collect();
+            for m in [0.02f64, 0.1, 0.5] {
+                for th in [-1.0f64, 0.0, 0.7, 1.3] {
+                    let r = DVec3::new(th.sin(), th.cos(), 0.0);
+                    let want = glint_core::brdf::occlusion::transfer_specular_visibility(
+                        &t,
+                        order,
+                        DVec3::Y,
+                        r,
+                        m,
+                    );
+                    let got = super::transfer_specular_visibility(
+                        &t32,
+                        order as u32,
+                        Vec3::Y,
+                        r.as_vec3(),
+                        m as f32,
+                    ) as f64;
+                    assert!(
+                        (got - want).abs() <= 1e-4,
+                        "order {order} m {m} θ {th}: {got} vs {want}"
+                    );
+                }
             }
         }
     }

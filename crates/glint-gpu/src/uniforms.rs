@@ -195,6 +195,8 @@ pub const FLAG_SKYBOX: u32 = 4;
 pub const FLAG_MULTISCATTER: u32 = 8;
 /// Flag bit: distant lights are shadowed by their shadow maps.
 pub const FLAG_SHADOWS: u32 = 16;
+/// Flag bit: specular occlusion of meshes from their PRT visibility (docs/realtime.md).
+pub const FLAG_SPECULAR_OCCLUSION: u32 = 32;
 
 /// WGSL declarations of the constants above (and of the array bounds), prepended to
 /// shaders/render.wgsl so that Rust and WGSL share one definition.
@@ -212,12 +214,22 @@ pub fn wgsl_constants() -> String {
         ("FLAG_SKYBOX", FLAG_SKYBOX),
         ("FLAG_MULTISCATTER", FLAG_MULTISCATTER),
         ("FLAG_SHADOWS", FLAG_SHADOWS),
+        ("FLAG_SPECULAR_OCCLUSION", FLAG_SPECULAR_OCCLUSION),
     ] {
         s += &format!("const {name}: u32 = {v}u;\n");
     }
     s += &format!("const MAX_LIGHTS: u32 = {MAX_LIGHTS}u;\nconst MAX_SH_COEFFS: u32 = {NC}u;\n");
     s += &format!("const MAX_DISTANT_LIGHTS: u32 = {MAX_DISTANT_LIGHTS}u;\n");
     s += &format!("const HDR_MAX: f32 = {:?};\n", crate::renderer::HDR_MAX);
+    // K_lm of the PRT orders (≤ 5): Y_i = K_i P̄_i (glint_core::sh::basis).
+    let k = glint_core::sh::basis::normalisation(5);
+    let list: Vec<String> = k.iter().map(|v| format!("{:?}", *v as f32)).collect();
+    s += &format!(
+        "const PRT_SH_K: array<f32, {}> = array<f32, {}>({});\n",
+        k.len(),
+        k.len(),
+        list.join(", ")
+    );
     s
 }
 
@@ -253,6 +265,11 @@ pub struct View {
     pub distant_lights: Vec<DistantLight>,
     /// Shadow maps for the distant lights.
     pub shadows: bool,
+    /// Specular occlusion of meshes that carry a PRT transfer: the environment's
+    /// specular term times the visible share of the lobe, the occluded share lit by one
+    /// more bounce off the object (docs/realtime.md, "Specular occlusion"). Off by
+    /// default: measured against full-interreflection references it does not help.
+    pub specular_occlusion: bool,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
     /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
@@ -284,6 +301,7 @@ impl View {
             lights: vec![],
             distant_lights: vec![],
             shadows: true,
+            specular_occlusion: false,
             msaa: 4,
             specular_samples: 0,
         }
@@ -354,6 +372,7 @@ pub fn globals(
         (view.skybox, FLAG_SKYBOX),
         (view.multiscatter, FLAG_MULTISCATTER),
         (view.shadows, FLAG_SHADOWS),
+        (view.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
     ] {
         if on {
             flags |= bit;

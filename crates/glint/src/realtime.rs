@@ -73,6 +73,9 @@ pub struct RealtimeSettings {
     pub extract_lights: Option<ExtractSettings>,
     /// Shadow maps for the extracted lights.
     pub shadows: bool,
+    /// Specular occlusion of meshes from their PRT visibility (docs/realtime.md,
+    /// "Specular occlusion"; off by default); glossy meshes then get a transfer too.
+    pub specular_occlusion: bool,
 }
 
 impl Default for RealtimeSettings {
@@ -93,6 +96,7 @@ impl Default for RealtimeSettings {
             all_models: false,
             extract_lights: None,
             shadows: true,
+            specular_occlusion: false,
         }
     }
 }
@@ -297,7 +301,12 @@ fn geometry_key(scene: &Scene) -> u64 {
 
 /// Per object: its transfer from `source` (shadowed, order clamped to 1..=5 of the
 /// lighting's).
-fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<Option<Transfer>>> {
+fn transfers(
+    scene: &Scene,
+    source: &PrtSource,
+    sh_order: usize,
+    specular_occlusion: bool,
+) -> Result<Vec<Option<Transfer>>> {
     let mut transfers: Vec<Option<Transfer>> = vec![None; scene.objects.len()];
     match source {
         PrtSource::None => {}
@@ -323,7 +332,11 @@ fn transfers(scene: &Scene, source: &PrtSource, sh_order: usize) -> Result<Vec<O
             let wanted: Vec<usize> = (0..scene.objects.len())
                 .filter(|&i| {
                     let o = &scene.objects[i];
-                    matches!(o.shape, Shape::Mesh { .. }) && has_diffuse(&o.material)
+                    // Diffuse parts read the transfer; specular parts, with specular
+                    // occlusion on, its visibility. Glass reads neither.
+                    matches!(o.shape, Shape::Mesh { .. })
+                        && (has_diffuse(&o.material)
+                            || (specular_occlusion && !o.material.is_delta()))
                 })
                 .collect();
             let geometry = geometry_key(scene);
@@ -520,7 +533,12 @@ pub fn prepare_scene_cached(
         bake_ms,
     } = cache.get(&scene.environment.map, &models, settings, gpu)?;
     let t = Instant::now();
-    let transfers = transfers(&scene, &settings.prt, settings.sh_order)?;
+    let transfers = transfers(
+        &scene,
+        &settings.prt,
+        settings.sh_order,
+        settings.specular_occlusion,
+    )?;
     let prt_ms = t.elapsed().as_secs_f64() * 1e3;
     let mut view = View::new(scene.camera);
     view.env_rotation_deg = scene.environment.rotation_deg;
@@ -532,6 +550,7 @@ pub fn prepare_scene_cached(
     view.skybox = settings.skybox;
     view.lights = settings.lights.clone();
     view.shadows = settings.shadows;
+    view.specular_occlusion = settings.specular_occlusion;
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)

@@ -97,6 +97,8 @@ pub struct ValidateSettings {
     pub specular: crate::realtime::SpecularMode,
     /// Light extraction for the real-time renderer (docs/realtime.md).
     pub extract_lights: Option<glint_core::lights::ExtractSettings>,
+    /// Specular occlusion of meshes in the real-time renderer (docs/realtime.md).
+    pub specular_occlusion: bool,
 }
 
 impl ValidateSettings {
@@ -115,6 +117,7 @@ impl ValidateSettings {
             prt_rays: 512,
             specular: VALIDATE_SPECULAR,
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
+            specular_occlusion: false,
         }
     }
 }
@@ -276,6 +279,18 @@ fn render_realtime_case(
         samples: REALTIME_SAMPLES,
         specular_mode: s.specular,
         extract_lights: s.extract_lights,
+        specular_occlusion: s.specular_occlusion,
+        // Meshes with a diffuse part carry a shadowed transfer, glossy ones too with
+        // specular occlusion (all-diffuse scenes get theirs below, in the case's own PRT
+        // mode).
+        prt: if scene.all_diffuse() {
+            crate::realtime::PrtSource::None
+        } else {
+            crate::realtime::PrtSource::Bake {
+                rays: s.prt_rays,
+                cache: None,
+            }
+        },
         ..RealtimeSettings::default()
     };
     let models = crate::realtime::models(scene, settings.all_models);
@@ -302,6 +317,7 @@ fn render_realtime_case(
     // glint's path tracer), so the multiple-scattering compensation (exact in the
     // furnace test, glint-gpu) is left out here; it adds up to +20% at m = 0.8.
     p.view.multiscatter = false;
+    p.view.specular_occlusion = s.specular_occlusion;
     if let Some(t) = transfers {
         p.transfers = t;
     }

@@ -515,3 +515,74 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
     let (plain, _) = render("c.png", &["--no-prt"]);
     assert_ne!(first, plain, "--no-prt renders SH irradiance instead");
 }
+
+/// The teapot references of docs/validation.md ("Polished teapots and specular
+/// occlusion"): validate's defaults stay within the measured block L1 plus the
+/// references' block noise (venice ≤ 0.1%, royal_esplanade 2.4%): polished silver under
+/// venice_sunset 3.96% ≤ 4.5%, under royal_esplanade 34.8% ≤ 37.5% (the issue's goal of
+/// 8% is not met), the glossy red teapot 2.78% ≤ 3.3%. With `--specular-occlusion`
+/// (measured 4.09% on the polished venice case) ≤ 4.6%.
+#[test]
+fn teapot_references_stay_within_their_measured_accuracy() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    if shared_file("data/mesh/teapot_newell.obj").is_none() {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/teapot/cases.json");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "validate",
+            "--cases",
+            cases.to_str().unwrap(),
+            "--renderer",
+            "realtime",
+            "--prt-rays",
+            "256",
+            "--json",
+            "-q",
+        ];
+        args.extend(extra);
+        let out = glint(&args);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+        v["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                (
+                    r["name"].as_str().unwrap().to_string(),
+                    r["block_l1"].as_f64().unwrap(),
+                )
+            })
+            .collect::<Vec<_>>()
+    };
+    let rows = run(&[]);
+    assert_eq!(rows.len(), 3);
+    for (name, l1) in rows {
+        let bound = if name.starts_with("polished_teapot_royal") {
+            0.375
+        } else if name.starts_with("polished_teapot_venice") {
+            0.045
+        } else {
+            0.033
+        };
+        assert!(
+            l1 <= bound,
+            "{name}: block L1 {:.2}% > {:.1}%",
+            100.0 * l1,
+            100.0 * bound
+        );
+    }
+    let rows = run(&["--specular-occlusion", "--only", "polished_teapot_venice"]);
+    assert_eq!(rows.len(), 1);
+    assert!(
+        rows[0].1 <= 0.046,
+        "{}: {:.2}%",
+        rows[0].0,
+        100.0 * rows[0].1
+    );
+}

@@ -7,6 +7,7 @@
 
 pub mod material;
 pub mod microfacet;
+pub mod occlusion;
 pub mod sampling;
 pub mod sequence;
 pub mod shading;

@@ -613,9 +613,63 @@ fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, n_v: f32, kd: v
     return vis * col;
 }
 
+// ---- specular occlusion (glint_core::brdf::occlusion; docs/realtime.md) -------------
+
+// The visible share of the specular lobe around r at a mesh vertex with shadowed transfer
+// T_i = ∫ V max(n·ω, 0) Y_i dω (order `order`, at `t0` in `transfer`): T and the
+// unoccluded transfer A_l Y_i(n), each low-passed by the lobe (a Gaussian of variance
+// 2m² per axis: band factor exp(−l(l+1)m²)), are read at r and divided.
+fn transfer_specular_visibility(t0: u32, order: u32, n: vec3f, r: vec3f, m: f32) -> f32 {
+    var y: array<f32, 81>;
+    sh_unnormalised(r, order, &y);
+    let x = dot(n, r);
+    var occluded = 0.0;
+    var open = 0.0;
+    var p_prev = 1.0;
+    var p = x;
+    for (var l = 0u; l <= order; l = l + 1u) {
+        let lf = f32(l);
+        let g_l = exp(-lf * (lf + 1.0) * m * m);
+        var band = 0.0;
+        for (var i = l * l; i < (l + 1u) * (l + 1u); i = i + 1u) {
+            band = band + transfer[t0 + i] * PRT_SH_K[i] * y[i];
+        }
+        occluded = occluded + g_l * band;
+        // Σ_m A_l Y_lm(n) Y_lm(r) = A_l (2l+1)/(4π) P_l(n·r); A_0 = π, A_1 = 2π/3,
+        // A_2 = π/4, A_3 = A_5 = 0, A_4 = −π/24.
+        var a_l = 0.0;
+        var p_l = 1.0;
+        if l == 0u {
+            a_l = PI;
+        } else {
+            if l == 1u {
+                p_l = x;
+            } else {
+                let next = ((2.0 * lf - 1.0) * x * p - (lf - 1.0) * p_prev) / lf;
+                p_prev = p;
+                p = next;
+                p_l = p;
+            }
+            if l == 1u {
+                a_l = 2.0 * PI / 3.0;
+            } else if l == 2u {
+                a_l = PI / 4.0;
+            } else if l == 4u {
+                a_l = -PI / 24.0;
+            }
+        }
+        open = open + g_l * a_l * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
+    }
+    if open <= 1e-4 {
+        return 1.0;
+    }
+    return clamp(occluded / open, 0.0, 1.0);
+}
+
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
-// PRT diffuse Σ T_i L_i when obj.has_prt = 1.
-fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
+// PRT diffuse Σ T_i L_i and `spec_vis` the visible share of the specular lobe
+// (transfer_specular_visibility) when obj.has_prt = 1.
+fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32) -> vec3f {
     var kind = obj.material;
     if SHADE_KIND != 255u {
         kind = SHADE_KIND;
@@ -683,6 +737,12 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f) -> vec3f {
         if (g.flags & FLAG_MULTISCATTER) != 0u {
             ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
         }
+        if obj.has_prt == 1u && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
+            // The occluded share sees the object itself, taken as lit by the
+            // environment and reflecting it with its own albedo (one more bounce).
+            let rho = min(ks * f0 + kd, vec3f(1.0));
+            spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+        }
         color = color + ks * (spec * ms);
     }
     var kd_l = vec3f(0.0);
@@ -746,19 +806,31 @@ struct MeshOut {
     @location(0) world: vec3f,
     @location(1) normal: vec3f,
     @location(2) e_prt: vec3f,
+    @location(3) spec_vis: f32,
 }
 
 @vertex
 fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(vertex_index) vi: u32) -> MeshOut {
     var e = vec3f(0.0);
+    var spec_vis = 1.0;
     if obj.has_prt == 1u {
         let order = g.prt_order;
         let nc = (order + 1u) * (order + 1u);
         for (var i = 0u; i < nc; i = i + 1u) {
             e = e + transfer[vi * nc + i] * g.sh_rad[i].xyz;
         }
+        if (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u && obj.ks > 0.0 {
+            // Per vertex, for the side the transfer was baked for (a vertex seen from
+            // behind keeps 1).
+            let d = view_dir_to(position);
+            let nn = normalize_f(normal);
+            if dot(nn, d) < 0.0 {
+                let r = dominant_direction(nn, reflect_f(d, nn), obj.m);
+                spec_vis = transfer_specular_visibility(vi * nc, order, nn, r, obj.m);
+            }
+        }
     }
-    return MeshOut(project(position), position, normal, e);
+    return MeshOut(project(position), position, normal, e, spec_vis);
 }
 
 fn view_dir_to(p: vec3f) -> vec3f {
@@ -772,11 +844,14 @@ fn view_dir_to(p: vec3f) -> vec3f {
 fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
     let d = view_dir_to(in.world);
     var n = normalize_f(in.normal);
-    // Two-sided: the shading normal faces the viewer.
+    var spec_vis = in.spec_vis;
+    // Two-sided: the shading normal faces the viewer. The transfer was baked for the
+    // vertex normal's side; seen from the other side it says nothing.
     if dot(n, d) > 0.0 {
         n = -n;
+        spec_vis = 1.0;
     }
-    return vec4f(min(shade(in.world, n, d, in.e_prt), vec3f(HDR_MAX)), 1.0);
+    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis), vec3f(HDR_MAX)), 1.0);
 }
 
 // ---- shadow passes (the globals' camera is the light's orthographic frame) -----------
@@ -903,7 +978,7 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
     let p = ray.o + t * ray.d;
     let n = normalize_f(p - obj.sphere.xyz);
     let clip = project(p);
-    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
 }
 
 struct SphereFrag {

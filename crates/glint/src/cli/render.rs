@@ -106,6 +106,10 @@ pub struct SceneArgs {
     /// No shadow maps for the extracted lights.
     #[arg(long)]
     pub no_shadows: bool,
+    /// Specular occlusion of meshes from their PRT visibility, the occluded share lit by
+    /// one more bounce (docs/realtime.md, "Specular occlusion"; off by default).
+    #[arg(long)]
+    pub specular_occlusion: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
@@ -143,6 +147,7 @@ impl SceneArgs {
             extract_lights: "auto".into(),
             light_threshold: glint_core::lights::AUTO_THRESHOLD,
             no_shadows: false,
+            specular_occlusion: false,
             all_models: false,
         }
     }
@@ -213,6 +218,7 @@ impl SceneArgs {
                     threshold: self.light_threshold,
                 }),
             shadows: !self.no_shadows,
+            specular_occlusion: self.specular_occlusion,
         };
         Ok((request, settings))
     }

@@ -60,11 +60,15 @@ pub struct ValidateArgs {
     /// BRDF samples per pixel of --specular fis (1..=256).
     #[arg(long, default_value_t = 32)]
     pub fis_samples: u32,
-    /// No progress display.
     /// Real-time renderer: the maps' concentrated lights as analytic disc lights with
     /// shadow maps: `auto`, a count, or `off`.
     #[arg(long, value_name = "auto|K|off", default_value = "auto")]
     pub extract_lights: String,
+    /// Real-time renderer: specular occlusion of meshes (docs/realtime.md; off by
+    /// default).
+    #[arg(long)]
+    pub specular_occlusion: bool,
+    /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
 }
@@ -117,6 +121,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
     s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
+    s.specular_occlusion = a.specular_occlusion;
     s.extract_lights =
         glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
             glint_core::lights::ExtractSettings {
