@@ -2,26 +2,11 @@
 //! analytic values and a brute-force quadrature.
 
 use glam::DVec3;
-use glint_core::brdf::occlusion::{clamped_cosine_band, transfer_specular_visibility};
+use glint_core::brdf::occlusion::transfer_specular_visibility;
 use glint_core::sh::basis;
+use glint_core::sh::irradiance::cosine_lobe;
 use glint_core::sphere::fibonacci_sphere;
 use std::f64::consts::PI;
-
-#[test]
-fn clamped_cosine_bands_are_the_known_values() {
-    let want = [
-        PI,
-        2.0 * PI / 3.0,
-        PI / 4.0,
-        0.0,
-        -PI / 24.0,
-        0.0,
-        PI / 64.0,
-    ];
-    for (l, w) in want.iter().enumerate() {
-        assert!((clamped_cosine_band(l) - w).abs() < 1e-12, "A_{l}");
-    }
-}
 
 /// The transfer of a point with normal `n` and visibility `v`, by quadrature.
 fn transfer(order: usize, n: DVec3, v: impl Fn(DVec3) -> bool, dirs: &[DVec3]) -> Vec<f64> {
@@ -50,7 +35,7 @@ fn unoccluded_points_keep_the_whole_lobe_and_occluders_remove_their_share() {
     // horizon and every roughness.
     let y = basis::eval(order, n.to_array());
     let open: Vec<f64> = (0..basis::num_coeffs(order))
-        .map(|i| clamped_cosine_band((i as f64).sqrt() as usize) * y[i])
+        .map(|i| cosine_lobe((i as f64).sqrt() as usize) * y[i])
         .collect();
     for &m in &[0.02, 0.1, 0.5] {
         for &th in &[0.0f64, 0.5, 1.0, 1.4] {

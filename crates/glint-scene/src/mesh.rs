@@ -116,17 +116,45 @@ fn check_glb_header(path: &Path) -> Result<()> {
     let size = f.metadata().map_err(|e| Error::io(path, e))?.len();
     let mut head = [0u8; 12];
     let n = f.read(&mut head).map_err(|e| Error::io(path, e))?;
-    if n >= 4 && &head[..4] == b"glTF" {
-        if n < 12 {
-            return Err(Error::decode(path, "GLB header truncated"));
+    if n < 4 || &head[..4] != b"glTF" {
+        return Ok(());
+    }
+    if n < 12 {
+        return Err(Error::decode(path, "GLB header truncated"));
+    }
+    let declared = u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as u64;
+    if declared > size {
+        return Err(Error::decode(
+            path,
+            format!("GLB header declares {declared} bytes but the file has {size}"),
+        ));
+    }
+    // The chunks (8-byte header, then the data) must tile the declared length: a length
+    // below the header made the gltf crate allocate 4 GB (found by fuzzing).
+    if declared < 20 {
+        return Err(Error::decode(
+            path,
+            format!("GLB header declares {declared} bytes, less than a header and one chunk"),
+        ));
+    }
+    let mut bytes = vec![0u8; declared as usize - 12];
+    f.read_exact(&mut bytes).map_err(|e| Error::io(path, e))?;
+    let mut at = 0usize;
+    while at < bytes.len() {
+        if bytes.len() - at < 8 {
+            return Err(Error::decode(path, "GLB chunk header truncated"));
         }
-        let declared = u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as u64;
-        if declared > size {
+        let len = u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes")) as usize;
+        if len > bytes.len() - at - 8 {
             return Err(Error::decode(
                 path,
-                format!("GLB header declares {declared} bytes but the file has {size}"),
+                format!(
+                    "GLB chunk at byte {} declares {len} bytes past the file's declared end",
+                    at + 12
+                ),
             ));
         }
+        at += 8 + len;
     }
     Ok(())
 }

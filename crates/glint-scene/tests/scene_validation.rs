@@ -170,6 +170,20 @@ fn fuzz_crashers_are_clean_errors() {
     .unwrap();
     let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
     assert!(err.contains("declares") && err.contains("oom.glb"), "{err}");
+    // gltf: a GLB whose header declares a length of 0 (below its own 12 bytes) and a
+    // 3.9 GB JSON chunk; the gltf crate allocated 2³² − 12 bytes (2026-12-17 run).
+    let glb = dir.path().join("zero.glb");
+    std::fs::write(&glb, include_bytes!("data/glb_length_zero.glb")).unwrap();
+    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
+    assert!(
+        err.contains("declares") && err.contains("zero.glb"),
+        "{err}"
+    );
+    // A well-formed GLB (the fuzz seed: a quad with normals and u16 indices) still loads.
+    let glb = dir.path().join("quad.glb");
+    std::fs::write(&glb, include_bytes!("../../../fuzz/seeds/gltf/quad.glb")).unwrap();
+    let m = glint_scene::mesh::load_mesh(&glb).unwrap();
+    assert_eq!((m.positions.len(), m.indices.len()), (4, 2));
 }
 
 #[test]

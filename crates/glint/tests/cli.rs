@@ -527,33 +527,26 @@ fn limits_are_checked_before_allocating_and_flags_move_them() {
     assert!(err.contains("--max-texels raises it"), "{err}");
     assert!(!d.join("big.exr").exists());
     // Render and trace sizes.
-    let o = glint(&[
-        "trace",
-        "paper-glass",
-        "--size",
-        "20000x8",
-        "--spp",
-        "1",
-        "-q",
-        "-o",
-        d.join("wide.exr").to_str().unwrap(),
-    ]);
+    let wide = |extra: &[&str]| {
+        let out = d.join("wide.exr");
+        let mut args = vec![
+            "trace",
+            "paper-glass",
+            "--size",
+            "20000x8",
+            "--spp",
+            "1",
+            "-q",
+        ];
+        args.extend(extra);
+        args.extend(["-o", out.to_str().unwrap()]);
+        glint(&args)
+    };
+    let o = wide(&[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("--max-image-side raises it"), "{err}");
-    let o = glint(&[
-        "trace",
-        "paper-glass",
-        "--size",
-        "20000x8",
-        "--spp",
-        "1",
-        "--max-image-side",
-        "20000",
-        "-q",
-        "-o",
-        d.join("wide.exr").to_str().unwrap(),
-    ]);
+    let o = wide(&["--max-image-side", "20000"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // Scene-file spp.
     let scene = serde_json::json!({

@@ -380,9 +380,9 @@ fn bake_gpu_writes_a_bundle_like_the_cpu() {
     }
 }
 
-/// Runs `glint validate --renderer realtime` on `cases` with light extraction on or off;
-/// returns (name, block L1) per case.
-fn validate_rows(cases: &Path, extract: bool) -> Vec<(String, f64)> {
+/// Runs `glint validate --renderer realtime --prt-rays 256` on `cases` with `extra`
+/// flags; returns (name, block L1) per case.
+fn validate_rows(cases: &Path, extra: &[&str]) -> Vec<(String, f64)> {
     let mut args = vec![
         "validate",
         "--cases",
@@ -394,7 +394,7 @@ fn validate_rows(cases: &Path, extract: bool) -> Vec<(String, f64)> {
         "--json",
         "-q",
     ];
-    args.extend(["--extract-lights", if extract { "auto" } else { "off" }]);
+    args.extend(extra);
     let out = glint(&args);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
@@ -426,8 +426,8 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
         return;
     }
     let cases = repo_dir().join("tests/references/ground/cases.json");
-    let with = validate_rows(&cases, true);
-    let without = validate_rows(&cases, false);
+    let with = validate_rows(&cases, &["--extract-lights", "auto"]);
+    let without = validate_rows(&cases, &["--extract-lights", "off"]);
     assert_eq!(with.len(), 4);
     for ((name, l1), (_, l1_sh)) in with.iter().zip(&without) {
         assert!(*l1 <= 0.05, "{name}: block L1 {:.2}% > 5%", 100.0 * l1);
@@ -454,7 +454,7 @@ fn metal_spheres_with_extracted_lights_are_within_six_and_a_half_percent() {
         return;
     }
     let cases = repo_dir().join("tests/references/metal/cases.json");
-    let rows = validate_rows(&cases, true);
+    let rows = validate_rows(&cases, &["--extract-lights", "auto"]);
     assert_eq!(rows.len(), 36);
     for (name, l1) in rows {
         assert!(l1 <= 0.065, "{name}: block L1 {:.2}% > 6.5%", 100.0 * l1);
@@ -532,35 +532,7 @@ fn teapot_references_stay_within_their_measured_accuracy() {
         return;
     }
     let cases = repo_dir().join("tests/references/teapot/cases.json");
-    let run = |extra: &[&str]| {
-        let mut args = vec![
-            "validate",
-            "--cases",
-            cases.to_str().unwrap(),
-            "--renderer",
-            "realtime",
-            "--prt-rays",
-            "256",
-            "--json",
-            "-q",
-        ];
-        args.extend(extra);
-        let out = glint(&args);
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
-            .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
-        v["cases"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|r| {
-                (
-                    r["name"].as_str().unwrap().to_string(),
-                    r["block_l1"].as_f64().unwrap(),
-                )
-            })
-            .collect::<Vec<_>>()
-    };
-    let rows = run(&[]);
+    let rows = validate_rows(&cases, &[]);
     assert_eq!(rows.len(), 3);
     for (name, l1) in rows {
         let bound = if name.starts_with("polished_teapot_royal") {
@@ -577,7 +549,10 @@ fn teapot_references_stay_within_their_measured_accuracy() {
             100.0 * bound
         );
     }
-    let rows = run(&["--specular-occlusion", "--only", "polished_teapot_venice"]);
+    let rows = validate_rows(
+        &cases,
+        &["--specular-occlusion", "--only", "polished_teapot_venice"],
+    );
     assert_eq!(rows.len(), 1);
     assert!(
         rows[0].1 <= 0.046,

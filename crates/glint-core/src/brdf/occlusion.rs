@@ -4,32 +4,16 @@
 //!
 //! A shadowed transfer holds T_i = ∫ V(ω) max(n·ω, 0) Y_i(ω) dω. Read at the lobe's
 //! direction r after both are low-passed by the lobe, T over the unoccluded transfer
-//! T⁰_i = A_l Y_i(n) (A_l of the clamped cosine) is the visible share of the lobe; the
+//! T⁰_i = A_l Y_i(n) (A_l of the clamped cosine, `sh::irradiance::cosine_lobe`) is the visible share of the lobe; the
 //! cosine and the horizon, which the BRDF's own terms already account for, cancel in the
 //! ratio. The lobe is a Gaussian of variance 2m² per axis (Beckmann m, small-slope
 //! limit: the half vector's slopes have variance m²/2, and reflection doubles angles),
 //! whose SH band factor is exp(−l(l+1)m²).
 
 use crate::sh::basis;
+use crate::sh::irradiance::cosine_lobe;
 use glam::DVec3;
 use std::f64::consts::PI;
-
-/// A_l: the SH band coefficients of max(cos θ, 0) (Ramamoorthi & Hanrahan 2001):
-/// π, 2π/3, then 2π (−1)^(l/2−1) l! / ((l+2)(l−1) 2^l ((l/2)!)²) for even l, 0 for odd
-/// l > 1.
-pub fn clamped_cosine_band(l: usize) -> f64 {
-    match l {
-        0 => PI,
-        1 => 2.0 * PI / 3.0,
-        l if l % 2 == 1 => 0.0,
-        l => {
-            let fact = |k: usize| (1..=k).map(|x| x as f64).product::<f64>();
-            let sign = if (l / 2 - 1) % 2 == 0 { 1.0 } else { -1.0 };
-            2.0 * PI * sign * fact(l)
-                / ((l + 2) as f64 * (l - 1) as f64 * 2f64.powi(l as i32) * fact(l / 2).powi(2))
-        }
-    }
-}
 
 /// The visible share (0..=1) of the specular lobe around unit `r` (Beckmann `m`) at a
 /// point with unit normal `n` and shadowed transfer `t` of SH order `order`
@@ -43,7 +27,7 @@ pub fn transfer_specular_visibility(t: &[f64], order: usize, n: DVec3, r: DVec3,
         let g = (-((l * (l + 1)) as f64) * m * m).exp();
         let band: f64 = (l * l..(l + 1) * (l + 1)).map(|i| t[i] * y[i]).sum();
         occluded += g * band;
-        open += g * clamped_cosine_band(l) * (2 * l + 1) as f64 / (4.0 * PI) * legendre(l, x);
+        open += g * cosine_lobe(l) * (2 * l + 1) as f64 / (4.0 * PI) * legendre(l, x);
     }
     if open <= 1e-4 {
         return 1.0;
