@@ -182,6 +182,24 @@ fn render_rejects_bad_input_without_writing() {
         assert!(err.contains(needle), "{args:?}: {err}");
         assert!(!out_png.exists(), "{args:?} left an output file");
     }
+    // A size within --max-image-side but beyond the GPU's largest texture (16384 at most,
+    // as glint asks for): an input error naming the device's limit.
+    if have_gpu(dir.path()) {
+        let args = [
+            "render",
+            "--max-image-side",
+            "20000",
+            "--size",
+            "17000x8",
+            "-o",
+            o,
+        ];
+        let out = glint(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("largest texture"), "{err}");
+        assert!(!out_png.exists());
+    }
 }
 
 #[test]
