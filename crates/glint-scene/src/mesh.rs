@@ -107,54 +107,78 @@ impl Mesh {
     }
 }
 
-/// A binary glTF (GLB) header declares the file's length, and the gltf crate allocates
-/// that much before reading: refuse a length beyond the file's size (found by fuzzing: a
-/// 17-byte file declaring 4 GB).
-fn check_glb_header(path: &Path) -> Result<()> {
-    use std::io::Read;
-    let mut f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let size = f.metadata().map_err(|e| Error::io(path, e))?.len();
-    let mut head = [0u8; 12];
-    let n = f.read(&mut head).map_err(|e| Error::io(path, e))?;
-    if n < 4 || &head[..4] != b"glTF" {
-        return Ok(());
-    }
-    if n < 12 {
-        return Err(Error::decode(path, "GLB header truncated"));
-    }
-    let declared = u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as u64;
-    if declared > size {
-        return Err(Error::decode(
-            path,
-            format!("GLB header declares {declared} bytes but the file has {size}"),
-        ));
-    }
-    // The chunks (8-byte header, then the data) must tile the declared length: a length
-    // below the header made the gltf crate allocate 4 GB (found by fuzzing).
-    if declared < 20 {
-        return Err(Error::decode(
-            path,
-            format!("GLB header declares {declared} bytes, less than a header and one chunk"),
-        ));
-    }
-    let mut bytes = vec![0u8; declared as usize - 12];
-    f.read_exact(&mut bytes).map_err(|e| Error::io(path, e))?;
-    let mut at = 0usize;
-    while at < bytes.len() {
-        if bytes.len() - at < 8 {
-            return Err(Error::decode(path, "GLB chunk header truncated"));
+/// Checks what the gltf crate (1.4) trusts without checking, before it sees the file
+/// (each found by fuzzing): a GLB's declared length must fit the file and hold its
+/// header and chunks (a length below the header made it allocate 4 GB), and every
+/// primitive's POSITION must name an accessor that exists (its validation indexes the
+/// accessor list unchecked and panics).
+fn check_gltf_structure(path: &Path) -> Result<()> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let json: &[u8] = if bytes.len() >= 4 && &bytes[..4] == b"glTF" {
+        if bytes.len() < 12 {
+            return Err(Error::decode(path, "GLB header truncated"));
         }
-        let len = u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes")) as usize;
-        if len > bytes.len() - at - 8 {
+        let size = bytes.len() as u64;
+        let declared = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes")) as u64;
+        if declared > size {
             return Err(Error::decode(
                 path,
-                format!(
-                    "GLB chunk at byte {} declares {len} bytes past the file's declared end",
-                    at + 12
-                ),
+                format!("GLB header declares {declared} bytes but the file has {size}"),
             ));
         }
-        at += 8 + len;
+        if declared < 20 {
+            return Err(Error::decode(
+                path,
+                format!("GLB header declares {declared} bytes, less than a header and one chunk"),
+            ));
+        }
+        let body = &bytes[12..declared as usize];
+        let mut at = 0usize;
+        let mut first = None;
+        while at < body.len() {
+            if body.len() - at < 8 {
+                return Err(Error::decode(path, "GLB chunk header truncated"));
+            }
+            let len = u32::from_le_bytes(body[at..at + 4].try_into().expect("4 bytes")) as usize;
+            if len > body.len() - at - 8 {
+                return Err(Error::decode(
+                    path,
+                    format!(
+                        "GLB chunk at byte {} declares {len} bytes past the file's declared end",
+                        at + 12
+                    ),
+                ));
+            }
+            first.get_or_insert(&body[at + 8..at + 8 + len]);
+            at += 8 + len;
+        }
+        first.unwrap_or(&[])
+    } else {
+        &bytes
+    };
+    // JSON the gltf crate cannot parse gets its own error from it.
+    let Ok(doc) = serde_json::from_slice::<serde_json::Value>(json) else {
+        return Ok(());
+    };
+    let accessors = doc["accessors"].as_array().map_or(0, |a| a.len()) as u64;
+    for (mi, mesh) in doc["meshes"].as_array().into_iter().flatten().enumerate() {
+        for (pi, prim) in mesh["primitives"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .enumerate()
+        {
+            if let Some(i) = prim["attributes"]["POSITION"].as_u64() {
+                if i >= accessors {
+                    return Err(Error::decode(
+                        path,
+                        format!(
+                            "meshes[{mi}].primitives[{pi}].attributes.POSITION names accessor {i}, but there are {accessors}"
+                        ),
+                    ));
+                }
+            }
+        }
     }
     Ok(())
 }
@@ -269,7 +293,7 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
 /// world matrix (normals by the inverse transpose), into one mesh. Primitives without
 /// normals get angle-weighted ones; non-triangle primitives are skipped.
 pub fn load_gltf(path: &Path) -> Result<Mesh> {
-    check_glb_header(path)?;
+    check_gltf_structure(path)?;
     let (doc, buffers, _) =
         gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
     let mut mesh = Mesh::default();

@@ -179,6 +179,15 @@ fn fuzz_crashers_are_clean_errors() {
         err.contains("declares") && err.contains("zero.glb"),
         "{err}"
     );
+    // gltf: a primitive whose POSITION names accessor 1 of 1; the gltf crate's
+    // validation indexed the accessor list unchecked and panicked (2026-12-17 run).
+    let glb = dir.path().join("position.glb");
+    std::fs::write(&glb, include_bytes!("data/glb_position_out_of_range.glb")).unwrap();
+    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
+    assert!(
+        err.contains("POSITION") && err.contains("position.glb"),
+        "{err}"
+    );
     // A well-formed GLB (the fuzz seed: a quad with normals and u16 indices) still loads.
     let glb = dir.path().join("quad.glb");
     std::fs::write(&glb, include_bytes!("../../../fuzz/seeds/gltf/quad.glb")).unwrap();
