@@ -298,13 +298,21 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
         gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
     let mut mesh = Mesh::default();
     let mut missing_normals = false;
+    /// Deepest node hierarchy followed (a node graph with a cycle would recurse forever).
+    const MAX_DEPTH: usize = 256;
     fn visit(
         node: gltf::Node,
         parent: glam::Mat4,
         buffers: &[gltf::buffer::Data],
         mesh: &mut Mesh,
         missing: &mut bool,
-    ) {
+        depth: usize,
+    ) -> std::result::Result<(), String> {
+        if depth > MAX_DEPTH {
+            return Err(format!(
+                "node hierarchy deeper than {MAX_DEPTH} levels (a cycle?)"
+            ));
+        }
         let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
         if let Some(m) = node.mesh() {
             let nmat = glam::Mat3::from_mat4(world).inverse().transpose();
@@ -323,9 +331,14 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
                     mesh.positions
                         .push(world.transform_point3(glam::Vec3::from(*p)).to_array());
                 }
-                match reader.read_normals() {
-                    Some(ns) => {
-                        for n in ns {
+                // Normals count as missing unless there is one per position.
+                let normals: Vec<[f32; 3]> = reader
+                    .read_normals()
+                    .map(|n| n.collect())
+                    .unwrap_or_default();
+                match normals.len() == count {
+                    true => {
+                        for n in normals {
                             mesh.normals.push(
                                 (nmat * glam::Vec3::from(n))
                                     .normalize_or(glam::Vec3::Y)
@@ -333,7 +346,7 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
                             );
                         }
                     }
-                    None => {
+                    false => {
                         *missing = true;
                         mesh.normals
                             .extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
@@ -355,8 +368,9 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
             }
         }
         for c in node.children() {
-            visit(c, world, buffers, mesh, missing);
+            visit(c, world, buffers, mesh, missing, depth + 1)?;
         }
+        Ok(())
     }
     let scene = doc.default_scene().or_else(|| doc.scenes().next());
     match scene {
@@ -368,7 +382,9 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
                     &buffers,
                     &mut mesh,
                     &mut missing_normals,
-                );
+                    0,
+                )
+                .map_err(|e| Error::decode(path, e))?;
             }
         }
         None => {
@@ -379,7 +395,9 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
                     &buffers,
                     &mut mesh,
                     &mut missing_normals,
-                );
+                    0,
+                )
+                .map_err(|e| Error::decode(path, e))?;
             }
         }
     }

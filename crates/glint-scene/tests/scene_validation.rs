@@ -188,6 +188,13 @@ fn fuzz_crashers_are_clean_errors() {
         err.contains("POSITION") && err.contains("position.glb"),
         "{err}"
     );
+    // gltf: a NORMAL accessor shorter than POSITION gave a mesh with fewer normals than
+    // positions; such normals now count as missing and are computed (2026-12-17 run).
+    let glb = dir.path().join("normals.glb");
+    std::fs::write(&glb, include_bytes!("data/glb_short_normals.glb")).unwrap();
+    if let Ok(m) = glint_scene::mesh::load_mesh(&glb) {
+        assert_eq!(m.positions.len(), m.normals.len());
+    }
     // A well-formed GLB (the fuzz seed: a quad with normals and u16 indices) still loads.
     let glb = dir.path().join("quad.glb");
     std::fs::write(&glb, include_bytes!("../../../fuzz/seeds/gltf/quad.glb")).unwrap();
