@@ -156,9 +156,14 @@ fn check_gltf_structure(path: &Path) -> Result<()> {
     } else {
         &bytes
     };
-    // JSON the gltf crate cannot parse gets its own error from it.
-    let Ok(doc) = serde_json::from_slice::<serde_json::Value>(json) else {
-        return Ok(());
+    // JSON the gltf crate cannot parse gets its own error from it. It reads strings with
+    // invalid UTF-8 in keys it ignores, so the check reads them lossily.
+    let doc = match serde_json::from_slice::<serde_json::Value>(json) {
+        Ok(d) => d,
+        Err(_) => match serde_json::from_str(&String::from_utf8_lossy(json)) {
+            Ok(d) => d,
+            Err(_) => return Ok(()),
+        },
     };
     let accessors = doc["accessors"].as_array().map_or(0, |a| a.len()) as u64;
     for (mi, mesh) in doc["meshes"].as_array().into_iter().flatten().enumerate() {

@@ -188,6 +188,19 @@ fn fuzz_crashers_are_clean_errors() {
         err.contains("POSITION") && err.contains("position.glb"),
         "{err}"
     );
+    // The same with no accessor list at all and invalid UTF-8 in a key the gltf crate
+    // ignores (so a strict JSON parse of the check failed and let it through).
+    let glb = dir.path().join("utf8.glb");
+    std::fs::write(
+        &glb,
+        include_bytes!("data/glb_invalid_utf8_no_accessors.glb"),
+    )
+    .unwrap();
+    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
+    assert!(
+        err.contains("POSITION") && err.contains("utf8.glb"),
+        "{err}"
+    );
     // gltf: a NORMAL accessor shorter than POSITION gave a mesh with fewer normals than
     // positions; such normals now count as missing and are computed (2026-12-17 run).
     let glb = dir.path().join("normals.glb");
