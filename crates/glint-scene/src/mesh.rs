@@ -110,8 +110,9 @@ impl Mesh {
 /// Checks what the gltf crate (1.4) trusts without checking, before it sees the file
 /// (each found by fuzzing): a GLB's declared length must fit the file and hold its
 /// header and chunks (a length below the header made it allocate 4 GB), and every
-/// primitive's POSITION must name an accessor that exists (its validation indexes the
-/// accessor list unchecked and panics).
+/// primitive's POSITION and NORMAL must name an existing VEC3 float accessor and its
+/// indices an unsigned SCALAR one (its validation and readers index and match on them
+/// unchecked and panic).
 fn check_gltf_structure(path: &Path) -> Result<()> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let json: &[u8] = if bytes.len() >= 4 && &bytes[..4] == b"glTF" {
@@ -165,7 +166,38 @@ fn check_gltf_structure(path: &Path) -> Result<()> {
             Err(_) => return Ok(()),
         },
     };
-    let accessors = doc["accessors"].as_array().map_or(0, |a| a.len()) as u64;
+    // The accessors glint reads, as the spec requires them (the crate's readers assume
+    // it: a float index accessor hit its `unreachable!`).
+    let accessors = doc["accessors"].as_array().cloned().unwrap_or_default();
+    let check = |what: String, index: &serde_json::Value, types: &[&str], components: &[u64]| {
+        let Some(i) = index.as_u64() else {
+            return Err(Error::decode(
+                path,
+                format!("{what} is not an accessor index"),
+            ));
+        };
+        let Some(a) = accessors.get(i as usize) else {
+            return Err(Error::decode(
+                path,
+                format!(
+                    "{what} names accessor {i}, but there are {}",
+                    accessors.len()
+                ),
+            ));
+        };
+        let ty = a["type"].as_str().unwrap_or("");
+        let component = a["componentType"].as_u64().unwrap_or(0);
+        if !types.contains(&ty) || !components.contains(&component) {
+            return Err(Error::decode(
+                path,
+                format!(
+                    "{what}: accessor {i} is {ty} of component type {component}, not {} of {components:?}",
+                    types.join("/")
+                ),
+            ));
+        }
+        Ok(())
+    };
     for (mi, mesh) in doc["meshes"].as_array().into_iter().flatten().enumerate() {
         for (pi, prim) in mesh["primitives"]
             .as_array()
@@ -173,15 +205,16 @@ fn check_gltf_structure(path: &Path) -> Result<()> {
             .flatten()
             .enumerate()
         {
-            if let Some(i) = prim["attributes"]["POSITION"].as_u64() {
-                if i >= accessors {
-                    return Err(Error::decode(
-                        path,
-                        format!(
-                            "meshes[{mi}].primitives[{pi}].attributes.POSITION names accessor {i}, but there are {accessors}"
-                        ),
-                    ));
+            let at = format!("meshes[{mi}].primitives[{pi}]");
+            for name in ["POSITION", "NORMAL"] {
+                let index = &prim["attributes"][name];
+                if !index.is_null() {
+                    check(format!("{at}.attributes.{name}"), index, &["VEC3"], &[5126])?;
                 }
+            }
+            if !prim["indices"].is_null() {
+                let what = format!("{at}.indices");
+                check(what, &prim["indices"], &["SCALAR"], &[5121, 5123, 5125])?;
             }
         }
     }

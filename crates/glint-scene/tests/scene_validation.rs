@@ -201,6 +201,14 @@ fn fuzz_crashers_are_clean_errors() {
         err.contains("POSITION") && err.contains("utf8.glb"),
         "{err}"
     );
+    // An indices accessor of floats: the crate's reader hit `unreachable!`.
+    let glb = dir.path().join("indices.glb");
+    std::fs::write(&glb, include_bytes!("data/glb_float_indices.glb")).unwrap();
+    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
+    assert!(
+        err.contains("indices") && err.contains("indices.glb"),
+        "{err}"
+    );
     // gltf: a NORMAL accessor shorter than POSITION gave a mesh with fewer normals than
     // positions; such normals now count as missing and are computed (2026-12-17 run).
     let glb = dir.path().join("normals.glb");
