@@ -144,6 +144,7 @@ fn scene_of(name: String, environment: Environment, objects: Vec<Object>, camera
         spp: 64,
         reference: None,
         ground: None,
+        warnings: vec![],
     }
 }
 

@@ -197,6 +197,7 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         spp,
         reference,
         ground: None,
+        warnings: unknown_fields(c, &ctx),
     };
     if let Some(v) = c.get("ground") {
         if let Some(g) = Ground::from_value(v, &scene, &ctx)? {
@@ -204,6 +205,66 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         }
     }
     Ok(scene)
+}
+
+/// The fields a case may have: what `scene_from_value` reads, and the metadata the
+/// shared references carry; any field whose name starts with `_` is metadata too
+/// (docs/scene-format.md).
+const CASE_FIELDS: &[&str] = &[
+    "name",
+    "env",
+    "env_latlong_rows",
+    "env_rotation_deg",
+    "object",
+    "objects",
+    "material",
+    "camera",
+    "width",
+    "height",
+    "max_depth",
+    "spp",
+    "reference",
+    "ground",
+    "channels",
+    "render_seconds",
+    "note",
+    "description",
+];
+const OBJECT_FIELDS: &[&str] = &["type", "center", "radius", "path", "material"];
+const CAMERA_FIELDS: &[&str] = &["type", "origin", "target", "up", "fov_deg", "half_width"];
+const MATERIAL_FIELDS: &[&str] = &["type", "albedo", "m", "f0", "kd", "ks", "ior", "model"];
+const GROUND_FIELDS: &[&str] = &["height", "size", "albedo"];
+
+/// One warning per field of the case `c` that glint does not read (a typo such as
+/// "materail" would otherwise be ignored silently).
+fn unknown_fields(c: &Value, ctx: &str) -> Vec<String> {
+    let mut out = vec![];
+    let mut check = |v: &Value, known: &[&str], at: &str| {
+        if let Some(map) = v.as_object() {
+            for k in map.keys() {
+                if !known.contains(&k.as_str()) && !k.starts_with('_') {
+                    out.push(format!(
+                        "{ctx}{at}: unknown field \"{k}\" (ignored; known: {})",
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+    };
+    check(c, CASE_FIELDS, "");
+    check(&c["camera"], CAMERA_FIELDS, ".camera");
+    check(&c["material"], MATERIAL_FIELDS, ".material");
+    check(&c["object"], OBJECT_FIELDS, ".object");
+    check(&c["ground"], GROUND_FIELDS, ".ground");
+    for (i, o) in c["objects"].as_array().into_iter().flatten().enumerate() {
+        check(o, OBJECT_FIELDS, &format!(".objects[{i}]"));
+        check(
+            &o["material"],
+            MATERIAL_FIELDS,
+            &format!(".objects[{i}].material"),
+        );
+    }
+    out
 }
 
 fn read_json(path: &Path) -> Result<Value> {

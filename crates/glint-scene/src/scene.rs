@@ -96,6 +96,9 @@ pub struct Scene {
     pub reference: Option<PathBuf>,
     /// The ground plane, when there is one (it is also the last of `objects`).
     pub ground: Option<crate::ground::Ground>,
+    /// Problems that did not stop loading, one line each naming the file and field
+    /// (unknown fields of a scene file, which are ignored); the CLI prints them.
+    pub warnings: Vec<String>,
 }
 
 impl Scene {

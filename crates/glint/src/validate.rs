@@ -152,6 +152,8 @@ pub struct Report {
     pub rows: Vec<CaseResult>,
     /// What was left out, and why.
     pub skipped: Vec<String>,
+    /// Problems in the cases that did not stop them (unknown fields, ignored).
+    pub warnings: Vec<String>,
 }
 
 impl Report {
@@ -380,6 +382,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
     let mut env_cache = EnvironmentCache::default();
     for name in selected {
         let scene = glint_scene::file::load_case(&s.cases, name)?;
+        report.warnings.extend(scene.warnings.iter().cloned());
         let Some(refp) = scene.reference.clone() else {
             return Err(Error::Invalid(format!(
                 "{}: case {name} names no reference",

@@ -588,3 +588,31 @@ fn limits_are_checked_before_allocating_and_flags_move_them() {
         assert!(err.contains(flag) && err.contains("out of range"), "{err}");
     }
 }
+
+/// Non-manifold meshes (an edge shared by three triangles, a vertex joining two
+/// surfaces) and open meshes are valid input: nothing in glint assumes a closed
+/// 2-manifold; `glint prt` bakes them and writes a readable file.
+#[test]
+fn non_manifold_meshes_are_baked() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = write(
+        dir.path(),
+        "fan.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\nv 2 2 2\nv 2 3 2\n\
+          f 1 2 3\nf 1 2 4\nf 1 2 5\nf 5 6 7\n",
+    );
+    let out = dir.path().join("fan.prt");
+    let o = glint(&[
+        "prt",
+        obj.to_str().unwrap(),
+        "--rays",
+        "16",
+        "-q",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = glint_scene::prt::decode(&out, &std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(t.vertices, 7);
+    assert!(t.data.iter().all(|v| v.is_finite()));
+}

@@ -144,6 +144,19 @@ fn scene_errors_name_the_file_and_field() {
         ])
     };
     assert!(run(&base).status.success());
+    // Unknown fields (typos) are ignored with a warning naming the file and field;
+    // fields starting with "_" are metadata.
+    let mut typo = base.clone();
+    typo["materail"] = 1.into();
+    typo["_made_by"] = "a script".into();
+    typo["camera"]["fov"] = 40.into();
+    let o = run(&typo);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    let warnings: Vec<&str> = e.lines().filter(|l| l.starts_with("warning: ")).collect();
+    assert_eq!(warnings.len(), 2, "{e}");
+    assert!(warnings[0].contains("scene.json") && warnings[0].contains("\"materail\""));
+    assert!(warnings[1].contains("camera") && warnings[1].contains("\"fov\""));
     let mut bad = base.clone();
     bad["material"] = serde_json::json!({"type": "velvet"});
     let o = run(&bad);

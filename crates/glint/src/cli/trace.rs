@@ -65,7 +65,11 @@ fn load(a: &TraceArgs) -> Result<Scene> {
     request.environment = a.env.clone();
     request.size = a.size.as_deref().map(parse_size).transpose()?;
     request.ground = a.ground;
-    Ok(glint_scene::load(&request)?)
+    let scene = glint_scene::load(&request)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(scene)
 }
 
 fn settings(

@@ -135,6 +135,9 @@ pub fn run(a: ValidateArgs) -> Result<()> {
         bar: Mutex::new(ProgressBar::hidden()),
     };
     let report = validate(&s, &bars)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
     if !report.skipped.is_empty() && !a.quiet {
         eprintln!("skipped: {}", report.skipped.join(", "));
     }

@@ -103,7 +103,11 @@ impl Running {
 /// Loads and prepares the scene `args` describe (environment baked on the CPU).
 pub(super) fn prepare(args: &SceneArgs) -> Result<Prepared> {
     let (request, settings) = args.settings()?;
-    Ok(glint::realtime::prepare(&request, &settings, None)?)
+    let p = glint::realtime::prepare(&request, &settings, None)?;
+    for w in &p.scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(p)
 }
 
 /// `args` under another map. Built-in and mesh scenes keep their scene; a scene file names
