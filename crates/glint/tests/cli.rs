@@ -616,3 +616,94 @@ fn non_manifold_meshes_are_baked() {
     assert_eq!(t.vertices, 7);
     assert!(t.data.iter().all(|v| v.is_finite()));
 }
+
+/// Outputs that cannot be written (a folder below a regular file): one line naming the
+/// file, exit 2, nothing written, for every command that writes a file.
+#[test]
+fn unwritable_outputs_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write(dir.path(), "file", b"");
+    let map = bundled_map();
+    let map = map.to_str().unwrap();
+    let at = |name: &str| file.join(name).to_str().unwrap().to_string();
+    let (sh, conv, prt, trace, render) = (
+        at("sh.json"),
+        at("c.exr"),
+        at("t.prt"),
+        at("t.exr"),
+        at("r.png"),
+    );
+    let mut runs: Vec<Vec<&str>> = vec![
+        vec!["sh", map, "-q", "-o", &sh],
+        vec![
+            "convert",
+            map,
+            &conv,
+            "--layout",
+            "cross-horizontal",
+            "--size",
+            "16",
+        ],
+        vec![
+            "prt",
+            "teapot",
+            "--teapot-tess",
+            "2",
+            "--rays",
+            "4",
+            "-q",
+            "-o",
+            &prt,
+        ],
+        vec![
+            "trace",
+            "paper-glass",
+            "--size",
+            "8x8",
+            "--spp",
+            "1",
+            "-q",
+            "-o",
+            &trace,
+        ],
+    ];
+    let probe = dir.path().join("probe.png");
+    let gpu = glint(&[
+        "render",
+        "--size",
+        "8x8",
+        "--cube-size",
+        "4",
+        "--samples",
+        "1",
+        "-q",
+        "-o",
+        probe.to_str().unwrap(),
+    ]);
+    if gpu.status.success() {
+        runs.push(vec![
+            "render",
+            "--size",
+            "8x8",
+            "--cube-size",
+            "4",
+            "--samples",
+            "1",
+            "-q",
+            "-o",
+            &render,
+        ]);
+    }
+    for args in runs {
+        let o = glint(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
+        assert_eq!(lines.len(), 1, "{args:?}: {err}");
+        assert!(
+            lines[0].contains("Not a directory") && lines[0].contains("file/"),
+            "{err}"
+        );
+    }
+    assert_eq!(std::fs::read(&file).unwrap(), b"");
+}
