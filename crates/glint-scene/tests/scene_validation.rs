@@ -158,59 +158,53 @@ fn bad_scenes_are_one_line_errors_naming_file_and_field() {
 #[test]
 fn fuzz_crashers_are_clean_errors() {
     let dir = tempfile::tempdir().unwrap();
-    // gltf: a 17-byte GLB whose header declares 4 GB (the gltf crate allocated it).
-    let glb = dir.path().join("oom.glb");
-    std::fs::write(
-        &glb,
-        [
-            0x67, 0x6c, 0x54, 0x46, 0x02, 0x00, 0x00, 0x00, 0x31, 0x65, 0x00, 0xfe, 0xff, 0x31,
-            0x34, 0x31, 0xc2,
-        ],
-    )
-    .unwrap();
-    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
-    assert!(err.contains("declares") && err.contains("oom.glb"), "{err}");
-    // gltf: a GLB whose header declares a length of 0 (below its own 12 bytes) and a
-    // 3.9 GB JSON chunk; the gltf crate allocated 2³² − 12 bytes (2026-12-17 run).
-    let glb = dir.path().join("zero.glb");
-    std::fs::write(&glb, include_bytes!("data/glb_length_zero.glb")).unwrap();
-    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
-    assert!(
-        err.contains("declares") && err.contains("zero.glb"),
-        "{err}"
-    );
-    // gltf: a primitive whose POSITION names accessor 1 of 1; the gltf crate's
-    // validation indexed the accessor list unchecked and panicked (2026-12-17 run).
-    let glb = dir.path().join("position.glb");
-    std::fs::write(&glb, include_bytes!("data/glb_position_out_of_range.glb")).unwrap();
-    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
-    assert!(
-        err.contains("POSITION") && err.contains("position.glb"),
-        "{err}"
-    );
-    // The same with no accessor list at all and invalid UTF-8 in a key the gltf crate
-    // ignores (so a strict JSON parse of the check failed and let it through).
-    let glb = dir.path().join("utf8.glb");
-    std::fs::write(
-        &glb,
-        include_bytes!("data/glb_invalid_utf8_no_accessors.glb"),
-    )
-    .unwrap();
-    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
-    assert!(
-        err.contains("POSITION") && err.contains("utf8.glb"),
-        "{err}"
-    );
-    // An indices accessor of floats: the crate's reader hit `unreachable!`.
-    let glb = dir.path().join("indices.glb");
-    std::fs::write(&glb, include_bytes!("data/glb_float_indices.glb")).unwrap();
-    let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
-    assert!(
-        err.contains("indices") && err.contains("indices.glb"),
-        "{err}"
-    );
-    // gltf: a NORMAL accessor shorter than POSITION gave a mesh with fewer normals than
-    // positions; such normals now count as missing and are computed (2026-12-17 run).
+    // (file name, bytes, what the one-line error must say). glTF crashers of the fuzz
+    // runs (docs/robustness.md), each once a crash of the gltf crate.
+    let refused: [(&str, &[u8], &str); 5] = [
+        // A 17-byte GLB whose header declares 4 GB (the crate allocated it; 2026-12-15).
+        (
+            "oom.glb",
+            &[
+                0x67, 0x6c, 0x54, 0x46, 0x02, 0x00, 0x00, 0x00, 0x31, 0x65, 0x00, 0xfe, 0xff, 0x31,
+                0x34, 0x31, 0xc2,
+            ],
+            "declares",
+        ),
+        // A declared length of 0, below the header's own 12 bytes, and a 3.9 GB JSON
+        // chunk: the crate allocated 2³² − 12 bytes.
+        (
+            "zero.glb",
+            include_bytes!("data/glb_length_zero.glb"),
+            "declares",
+        ),
+        // POSITION names accessor 1 of 1: the crate's validation indexed unchecked.
+        (
+            "position.glb",
+            include_bytes!("data/glb_position_out_of_range.glb"),
+            "POSITION",
+        ),
+        // The same with no accessor list and invalid UTF-8 in a key the crate ignores
+        // (a strict JSON parse of the check had let it through).
+        (
+            "utf8.glb",
+            include_bytes!("data/glb_invalid_utf8_no_accessors.glb"),
+            "POSITION",
+        ),
+        // An indices accessor of floats: the crate's reader hit `unreachable!`.
+        (
+            "indices.glb",
+            include_bytes!("data/glb_float_indices.glb"),
+            "indices",
+        ),
+    ];
+    for (name, bytes, fault) in refused {
+        let glb = dir.path().join(name);
+        std::fs::write(&glb, bytes).unwrap();
+        let err = glint_scene::mesh::load_mesh(&glb).unwrap_err().to_string();
+        assert!(err.contains(fault) && err.contains(name), "{err}");
+    }
+    // A NORMAL accessor shorter than POSITION gave a mesh with fewer normals than
+    // positions; such normals now count as missing and are computed.
     let glb = dir.path().join("normals.glb");
     std::fs::write(&glb, include_bytes!("data/glb_short_normals.glb")).unwrap();
     if let Ok(m) = glint_scene::mesh::load_mesh(&glb) {

@@ -667,32 +667,8 @@ fn unwritable_outputs_are_one_line_errors() {
             &trace,
         ],
     ];
-    let probe = dir.path().join("probe.png");
-    let gpu = glint(&[
-        "render",
-        "--size",
-        "8x8",
-        "--cube-size",
-        "4",
-        "--samples",
-        "1",
-        "-q",
-        "-o",
-        probe.to_str().unwrap(),
-    ]);
-    if gpu.status.success() {
-        runs.push(vec![
-            "render",
-            "--size",
-            "8x8",
-            "--cube-size",
-            "4",
-            "--samples",
-            "1",
-            "-q",
-            "-o",
-            &render,
-        ]);
+    if common::renders(dir.path()) {
+        runs.push(common::tiny_render_args(&render));
     }
     for args in runs {
         let o = glint(&args);

@@ -4,7 +4,6 @@
 //! output byte-identical with nothing written beside it.
 
 mod common;
-use common::glint;
 
 use glint_core::testing::repo_dir;
 use std::process::Command;
@@ -36,18 +35,6 @@ fn a_full_disk_is_a_one_line_runtime_error_and_the_previous_output_stays() {
     let bin = env!("CARGO_BIN_EXE_glint");
     let map = repo_dir().join("assets/venice_sunset_1k.hdr");
     let map = map.to_str().unwrap();
-    let gpu_probe = glint(&[
-        "render",
-        "--size",
-        "8x8",
-        "--cube-size",
-        "4",
-        "--samples",
-        "1",
-        "-q",
-        "-o",
-        dir.path().join("probe.png").to_str().unwrap(),
-    ]);
     // (name, output under the disk, arguments with OUT for the output path)
     let mut cases: Vec<(&str, &str, String)> = vec![
         ("sh", "sh.json", format!("sh {map} --order 8 -q -o OUT")),
@@ -72,7 +59,7 @@ fn a_full_disk_is_a_one_line_runtime_error_and_the_previous_output_stays() {
             "trace paper-glass --size 32x32 --spp 1 -q -o OUT".into(),
         ),
     ];
-    if gpu_probe.status.success() {
+    if common::renders(dir.path()) {
         cases.push((
             "render",
             "render.png",
