@@ -636,8 +636,11 @@ pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
 /// render.wgsl's `transfer_specular_visibility` (glint_core::brdf::occlusion in f32):
 /// the visible share of the specular lobe around `r` from a shadowed transfer `t`.
 pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: f32) -> f32 {
+    // K_lm and A_l of the PRT orders, as wgsl_constants writes them for the shader.
+    static K: std::sync::LazyLock<Vec<f64>> =
+        std::sync::LazyLock::new(|| glint_core::sh::basis::normalisation(5));
     let y = sh_unnormalised(r, order);
-    let k = glint_core::sh::basis::normalisation(5);
+    let k = &*K;
     let x = n.dot(r);
     let (mut occluded, mut open) = (0.0f32, 0.0f32);
     let (mut p_prev, mut p) = (1.0f32, x);
@@ -660,13 +663,7 @@ pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: 
                 p
             }
         };
-        let a_l = match l {
-            0 => PI,
-            1 => 2.0 * PI / 3.0,
-            2 => PI / 4.0,
-            4 => -PI / 24.0,
-            _ => 0.0,
-        };
+        let a_l = glint_core::sh::irradiance::cosine_lobe(l as usize) as f32;
         open += g_l * a_l * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
     }
     if open <= 1e-4 {

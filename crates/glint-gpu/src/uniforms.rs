@@ -230,6 +230,14 @@ pub fn wgsl_constants() -> String {
         k.len(),
         list.join(", ")
     );
+    // A_l of the clamped cosine for the PRT orders (glint_core::sh::irradiance).
+    let a: Vec<String> = (0..=5)
+        .map(|l| format!("{:?}", glint_core::sh::irradiance::cosine_lobe(l) as f32))
+        .collect();
+    s += &format!(
+        "const PRT_COSINE_LOBE: array<f32, 6> = array<f32, 6>({});\n",
+        a.join(", ")
+    );
     s
 }
 

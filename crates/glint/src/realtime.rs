@@ -514,24 +514,24 @@ pub fn prepare_scene(
     settings: &RealtimeSettings,
     gpu: Option<&Gpu>,
 ) -> Result<Prepared> {
-    prepare_scene_cached(scene, settings, gpu, &mut EnvironmentCache::default())
+    let models = models(&scene, settings.all_models);
+    let env = prepare_environment(&scene.environment.map, &models, settings, gpu)?;
+    prepare_scene_with(scene, settings, env)
 }
 
-/// [`prepare_scene`] taking the environment from `cache` when an earlier scene had the
-/// same map, models and settings.
-pub fn prepare_scene_cached(
+/// [`prepare_scene`] with the environment already prepared (by [`prepare_environment`]
+/// or from an [`EnvironmentCache`]) for this scene's map, models and `settings`.
+pub fn prepare_scene_with(
     scene: Scene,
     settings: &RealtimeSettings,
-    gpu: Option<&Gpu>,
-    cache: &mut EnvironmentCache,
+    env: PreparedEnvironment,
 ) -> Result<Prepared> {
     check(settings)?;
-    let models = models(&scene, settings.all_models);
     let PreparedEnvironment {
         environment,
         extraction,
         bake_ms,
-    } = cache.get(&scene.environment.map, &models, settings, gpu)?;
+    } = env;
     let t = Instant::now();
     let transfers = transfers(
         &scene,

@@ -2,7 +2,7 @@
 //! the PRT renderer and/or the real-time renderer, and compared with the case's reference
 //! EXR over the object pixels, with each renderer's tolerances (docs/validation.md).
 
-use crate::realtime::{prepare_scene_cached, EnvironmentCache, RealtimeSettings};
+use crate::realtime::{prepare_scene_with, EnvironmentCache, RealtimeSettings};
 use crate::{Error, Result};
 use glint_core::brdf::Material;
 use glint_core::sh::ShCoeffs;
@@ -314,7 +314,7 @@ fn render_realtime_case(
     } else {
         (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
     };
-    let mut p = prepare_scene_cached(scene.clone(), &settings, Some(gpu), cache)?;
+    let mut p = prepare_scene_with(scene.clone(), &settings, env)?;
     // Like for like: the references' BSDFs scatter once (Mitsuba's cooktorrance plugin,
     // glint's path tracer), so the multiple-scattering compensation (exact in the
     // furnace test, glint-gpu) is left out here; it adds up to +20% at m = 0.8.

@@ -635,30 +635,17 @@ fn transfer_specular_visibility(t0: u32, order: u32, n: vec3f, r: vec3f, m: f32)
             band = band + transfer[t0 + i] * PRT_SH_K[i] * y[i];
         }
         occluded = occluded + g_l * band;
-        // Σ_m A_l Y_lm(n) Y_lm(r) = A_l (2l+1)/(4π) P_l(n·r); A_0 = π, A_1 = 2π/3,
-        // A_2 = π/4, A_3 = A_5 = 0, A_4 = −π/24.
-        var a_l = 0.0;
+        // Σ_m A_l Y_lm(n) Y_lm(r) = A_l (2l+1)/(4π) P_l(n·r).
         var p_l = 1.0;
-        if l == 0u {
-            a_l = PI;
-        } else {
-            if l == 1u {
-                p_l = x;
-            } else {
-                let next = ((2.0 * lf - 1.0) * x * p - (lf - 1.0) * p_prev) / lf;
-                p_prev = p;
-                p = next;
-                p_l = p;
-            }
-            if l == 1u {
-                a_l = 2.0 * PI / 3.0;
-            } else if l == 2u {
-                a_l = PI / 4.0;
-            } else if l == 4u {
-                a_l = -PI / 24.0;
-            }
+        if l == 1u {
+            p_l = x;
+        } else if l > 1u {
+            let next = ((2.0 * lf - 1.0) * x * p - (lf - 1.0) * p_prev) / lf;
+            p_prev = p;
+            p = next;
+            p_l = p;
         }
-        open = open + g_l * a_l * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
+        open = open + g_l * PRT_COSINE_LOBE[l] * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
     }
     if open <= 1e-4 {
         return 1.0;
