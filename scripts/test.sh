@@ -49,12 +49,12 @@ WGPU_BACKEND=gl cargo test --release -p glint-gpu --locked "$@"
 step "Bevy's loader"
 bevy_out=target/bevy-check
 rm -rf "$bevy_out"
-for format in rgba16f rgb9e5; do
+for format in rgba16f rgb9e5 r11g11b10f; do
   target/release/glint bake assets/venice_sunset_1k.hdr -o "$bevy_out/$format" \
     --target bevy --format "$format" --size 64 --samples 64 -q
 done
 cargo run --locked --manifest-path tests/bevy/Cargo.toml -- \
-  "$bevy_out/rgba16f" "$bevy_out/rgb9e5"
+  "$bevy_out/rgba16f" "$bevy_out/rgb9e5" "$bevy_out/r11g11b10f"
 
 # The examples of the front door (docs in crates/glint/examples/).
 step "examples"

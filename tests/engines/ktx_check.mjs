@@ -32,8 +32,9 @@ for (const s of spec) {
     const dfd = c.dataFormatDescriptor[0];
     expect('colorModel', dfd.colorModel, KHR_DF_MODEL_RGBSDA);
     expect('transferFunction', dfd.transferFunction, KHR_DF_TRANSFER_LINEAR);
-    // R, G, B, A; for E5B9G9R9 each of R, G, B as mantissa and shared exponent (KDFS 5.6).
-    expect("DFD samples", dfd.samples.length, s.vk_format === 123 ? 6 : 4);
+    // R, G, B, A; for E5B9G9R9 each of R, G, B as mantissa and shared exponent (KDFS 5.6);
+    // B10G11R11 packs R, G, B (no alpha).
+    expect("DFD samples", dfd.samples.length, s.vk_format === 123 ? 6 : s.vk_format === 122 ? 3 : 4);
     const kv = c.keyValue;
     expect('KTXorientation', kv.KTXorientation, 'rd');
     if (typeof kv.KTXwriter !== 'string' || !kv.KTXwriter.startsWith('glint')) problems.push(`KTXwriter ${kv.KTXwriter}`);

@@ -38,6 +38,66 @@ fn decode_texel(format: TexelFormat, b: &[u8]) -> [f32; 3] {
             [f(0), f(1), f(2)]
         }
         TexelFormat::Rgb9e5 => unpack_rgb9e5(u32::from_le_bytes(b[..4].try_into().unwrap())),
+        TexelFormat::R11g11b10f => {
+            let v = u32::from_le_bytes(b[..4].try_into().unwrap());
+            [
+                ufloat_value(v & 0x7ff, 6),
+                ufloat_value((v >> 11) & 0x7ff, 6),
+                ufloat_value(v >> 22, 5),
+            ]
+        }
+    }
+}
+
+/// The value of an unsigned float code with a 5-bit exponent (bias 15) and `m` mantissa
+/// bits (OpenGL 4.6 §2.3.4.3/4), written out here independently of the encoder.
+fn ufloat_value(code: u32, m: u32) -> f32 {
+    let (e, f) = (
+        (code >> m) as i32,
+        (code & ((1 << m) - 1)) as f64 / (1 << m) as f64,
+    );
+    (if e == 0 {
+        f * 2f64.powi(-14)
+    } else {
+        (1.0 + f) * 2f64.powi(e - 15)
+    }) as f32
+}
+
+#[test]
+fn r11g11b10f_rounds_to_the_nearest_code() {
+    use glint_core::encode::ktx2::pack_r11g11b10f;
+    // Against the nearest of every finite code (exhaustive search), for values spread
+    // over the whole range, denormals and the clamp included.
+    let mut x = 0x1234_5678u32;
+    let mut values = vec![
+        0.0f32, 1e-9, 6.1e-5, 3.0e-6, 1.0, 0.5, 65024.0, 64512.0, 1e6,
+    ];
+    for _ in 0..4000 {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        let t = (x % 1_000_000) as f64 / 1_000_000.0;
+        values.push((2f64.powi(-20) * (2f64.powi(38)).powf(t)) as f32);
+    }
+    for &v in &values {
+        let packed = pack_r11g11b10f([v, v, v]);
+        for (c, shift, m) in [(0, 0, 6), (1, 11, 6), (2, 22, 5)] {
+            let mask = if m == 6 { 0x7ff } else { 0x3ff };
+            let got = ufloat_value((packed >> shift) & mask, m);
+            let best = (0..(31u32 << m))
+                .map(|code| ufloat_value(code, m))
+                .min_by(|a, b| {
+                    ((*a as f64 - v as f64).abs())
+                        .partial_cmp(&(*b as f64 - v as f64).abs())
+                        .unwrap()
+                })
+                .unwrap();
+            assert!(
+                ((got as f64 - v as f64).abs() - (best as f64 - v as f64).abs()).abs()
+                    <= 1e-12 * v as f64,
+                "channel {c}: {v} packed to {got}, nearest code {best}"
+            );
+        }
     }
 }
 
@@ -48,6 +108,7 @@ fn cube_with_mips_round_trips_through_the_ktx2_crate() {
         TexelFormat::Rgba16f,
         TexelFormat::Rgba32f,
         TexelFormat::Rgb9e5,
+        TexelFormat::R11g11b10f,
     ] {
         let bytes = encode_ktx2(&Ktx2Texture {
             format,
@@ -87,6 +148,19 @@ fn cube_with_mips_round_trips_through_the_ktx2_crate() {
                     (samples[1].bit_offset, samples[1].bit_length.get()),
                     (27, 5)
                 );
+            }
+            TexelFormat::R11g11b10f => {
+                let layout: Vec<_> = samples
+                    .iter()
+                    .map(|s| (s.bit_offset, s.bit_length.get(), s.channel_type))
+                    .collect();
+                assert_eq!(layout, [(0, 11, 0), (11, 11, 1), (22, 10, 2)]);
+                assert!(samples.iter().all(|s| s
+                    .channel_type_qualifiers
+                    .contains(ktx2::ChannelTypeQualifiers::FLOAT)
+                    && !s
+                        .channel_type_qualifiers
+                        .contains(ktx2::ChannelTypeQualifiers::SIGNED)));
             }
             _ => {
                 assert_eq!(samples.len(), 4);
@@ -134,6 +208,10 @@ fn cube_with_mips_round_trips_through_the_ktx2_crate() {
                             TexelFormat::Rgba32f => 0.0,
                             TexelFormat::Rgba16f => want[c].abs() * 4.9e-4,
                             TexelFormat::Rgb9e5 => want[0].max(want[1]).max(want[2]) / 511.0,
+                            // Half a mantissa step: 2⁻⁷ (R, G), 2⁻⁶ (B), relative.
+                            TexelFormat::R11g11b10f => {
+                                want[c].abs() * if c == 2 { 2f32.powi(-6) } else { 2f32.powi(-7) }
+                            }
                         };
                         assert!(
                             (got[c] - want[c]).abs() <= tol,

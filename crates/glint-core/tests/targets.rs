@@ -27,7 +27,11 @@ fn bundled() -> EnvMap {
 
 #[test]
 fn ladders_invert_exactly() {
-    for ladder in [RoughnessLadder::Linear, RoughnessLadder::PerceptualLinear] {
+    for ladder in [
+        RoughnessLadder::Linear,
+        RoughnessLadder::PerceptualLinear,
+        RoughnessLadder::FilamentQuadratic,
+    ] {
         for levels in [1, 2, 6, 9] {
             for k in 0..levels {
                 let a = ladder.roughness(k, levels);
@@ -43,6 +47,11 @@ fn ladders_invert_exactly() {
     let l = RoughnessLadder::PerceptualLinear;
     assert_eq!(l.level(0.25, 9), 4.0);
     assert_eq!(l.roughness(4, 9), 0.25);
+    // Filament (cmgen's default 5 levels): level 2 holds r = 1 − √½, read back at 4·r(2−r).
+    let f = RoughnessLadder::FilamentQuadratic;
+    let r = 1.0 - 0.5f64.sqrt();
+    assert!((f.roughness(2, 5) - r * r).abs() < 1e-15);
+    assert!((f.level(r * r, 5) - 4.0 * r * (2.0 - r)).abs() < 1e-12);
 }
 
 #[test]
@@ -94,13 +103,36 @@ fn bake(env: &EnvMap, target: Target) -> glint_core::ibl::bundle::Bundle {
 ///   textureSampleLevel(specular_environment_map, sampler, dir, radiance_level)
 /// on the cube as written (z-mirrored). The Khronos viewer (ibl.glsl getIBLRadianceGGX):
 ///   lod = roughness * float(u_MipCount - 1); textureLod(u_GGXEnvSampler, reflection, lod)
-/// on the cube as written (world frame, u_EnvRotation = identity).
+/// on the cube as written (world frame, u_EnvRotation = identity). Filament 1.53
+/// (light_indirect.fs `prefilteredRadiance`, ColorPassDescriptorSet.cpp):
+///   iblRoughnessOneLevel = float(ibl.getLevelCount() - 1)
+///   lod = frameUniforms.iblRoughnessOneLevel * perceptualRoughness * (2.0 - perceptualRoughness)
+///   textureLod(light_iblSpecular, r, lod)
+/// on the cube as written (world frame).
 fn engine_lookup(target: Target, written: &CubeMips, r: [f64; 3], perceptual: f64) -> [f32; 3] {
     let smallest = (written.levels.len() - 1) as f64;
     match target {
         Target::Bevy => written.sample([r[0], r[1], -r[2]], perceptual * smallest),
         Target::Khronos => written.sample(r, perceptual * smallest),
+        Target::Filament => {
+            let one_level = smallest;
+            written.sample(r, one_level * perceptual * (2.0 - perceptual))
+        }
         _ => unreachable!(),
+    }
+}
+
+/// The perceptual roughness the engine's material has when its lookup reads level `k` of
+/// `levels`: k/(L−1) for Bevy and Khronos; for Filament the root of r(2−r) = k/(L−1),
+/// cmgen's `lodToPerceptualRoughness` (a = 2, b = −1: (√(a² + 4b·lod) − a)/(2b)).
+fn perceptual_at_level(target: Target, k: usize, levels: usize) -> f64 {
+    let lod = k as f64 / (levels - 1) as f64;
+    match target {
+        Target::Filament => {
+            let (a, b) = (2.0f64, -1.0f64);
+            (((a * a + 4.0 * b * lod).sqrt() - a) / (2.0 * b)).clamp(0.0, 1.0)
+        }
+        _ => lod,
     }
 }
 
@@ -115,7 +147,7 @@ fn engine_lookups_of_the_baked_cube_match_brute_force_ggx() {
         [0.9, -0.2, 0.39],
         [-0.3, -0.9, -0.3],
     ];
-    for target in [Target::Bevy, Target::Khronos] {
+    for target in [Target::Bevy, Target::Khronos, Target::Filament] {
         let b = bake(&env, target);
         let written = match target {
             Target::Bevy => CubeMips {
@@ -125,9 +157,9 @@ fn engine_lookups_of_the_baked_cube_match_brute_force_ggx() {
         };
         let levels = written.levels.len();
         let mut worst = 0.0f64;
-        // Every level above the mirror one, at its own perceptual roughness k/(L−1).
+        // Every level above the mirror one, at the perceptual roughness the engine reads it for.
         for k in 1..levels {
-            let perceptual = k as f64 / (levels - 1) as f64;
+            let perceptual = perceptual_at_level(target, k, levels);
             for d in dirs {
                 let n = glam::DVec3::from(d).normalize().to_array();
                 let got = engine_lookup(target, &written, n, perceptual);
@@ -175,4 +207,19 @@ fn engine_targets_refuse_what_the_engine_cannot_read() {
     assert!(Target::Glint
         .check(Distribution::Beckmann, TexelFormat::Rgba32f)
         .is_ok());
+    // Filament: GGX only; its KTX1 reader maps no RGB9_E5 pixel type, and filament.js
+    // warns about RGB16F IBLs.
+    assert!(Target::Filament
+        .check(Distribution::Beckmann, TexelFormat::R11g11b10f)
+        .is_err());
+    assert!(Target::Filament
+        .check(Distribution::Ggx, TexelFormat::Rgb9e5)
+        .is_err());
+    assert!(Target::Filament
+        .check(Distribution::Ggx, TexelFormat::Rgba16f)
+        .is_err());
+    for f in [TexelFormat::R11g11b10f, TexelFormat::Rgba32f] {
+        assert!(Target::Filament.check(Distribution::Ggx, f).is_ok());
+    }
+    assert_eq!(Target::Filament.default_format(), TexelFormat::R11g11b10f);
 }

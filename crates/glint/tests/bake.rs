@@ -371,6 +371,10 @@ fn engine_targets_write_their_files_and_refuse_what_the_engine_cannot_read() {
             "khronos",
             vec!["ggx.ktx2", "lambertian.ktx2", "ggx_lut.ktx2", "bake.json"],
         ),
+        (
+            "filament",
+            vec!["ibl.ktx", "skybox.ktx", "sh.txt", "bake.json"],
+        ),
         ("three", vec!["lightprobe.json", "bake.json"]),
     ] {
         let out = dir.path().join(target);
@@ -395,7 +399,10 @@ fn engine_targets_write_their_files_and_refuse_what_the_engine_cannot_read() {
         let bake: serde_json::Value =
             serde_json::from_slice(&std::fs::read(out.join("bake.json")).unwrap()).unwrap();
         assert_eq!(bake["target"], target);
-        if target != "three" {
+        if target == "filament" {
+            assert_eq!(bake["roughness_ladder"], "filament-quadratic");
+            assert_eq!(bake["parameters"]["format"], "r11g11b10f");
+        } else if target != "three" {
             assert_eq!(bake["roughness_ladder"], "perceptual-linear");
             assert_eq!(bake["parameters"]["model"], "ggx");
             // 16² level 0 down to the 16² last level: one level; the ladder is then [0].
@@ -409,6 +416,11 @@ fn engine_targets_write_their_files_and_refuse_what_the_engine_cannot_read() {
         ),
         (vec!["--target", "bevy", "--model", "beckmann"], "GGX"),
         (vec!["--target", "khronos", "--model", "beckmann"], "GGX"),
+        (vec!["--target", "filament", "--model", "beckmann"], "GGX"),
+        (
+            vec!["--target", "filament", "--format", "rgb9e5"],
+            "toPixelDataType",
+        ),
     ] {
         let out = dir.path().join("refused");
         let mut a = vec!["bake", map.to_str().unwrap(), "-o", out.to_str().unwrap()];

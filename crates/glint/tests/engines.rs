@@ -1,7 +1,9 @@
 //! glint's engine exports checked with the engines' own code, in node: three.js (its
 //! HDRLoader/EXRLoader decode the map, SphericalHarmonics3 projects it in three.js's frame
 //! and evaluates glint's `--format three` coefficients; ObjectLoader loads the
-//! `--target three` LightProbe) and ktx-parse (every KTX2 file of every target).
+//! `--target three` LightProbe), ktx-parse (every KTX2 file of every target) and Filament's
+//! WebAssembly build (its KTX1 reader, createIblFromKtx1 and SH light estimate on the
+//! `--target filament` files).
 //! Needs node and tests/engines/node_modules (scripts/test.sh installs both); skips with a
 //! message without them, except under CI=true, where it fails.
 
@@ -19,7 +21,8 @@ fn engines_dir() -> PathBuf {
 fn node_ready() -> bool {
     let node = Command::new("node").arg("--version").output();
     let modules = engines_dir().join("node_modules/three").is_dir()
-        && engines_dir().join("node_modules/ktx-parse").is_dir();
+        && engines_dir().join("node_modules/ktx-parse").is_dir()
+        && engines_dir().join("node_modules/filament").is_dir();
     if node.is_ok_and(|o| o.status.success()) && modules {
         return true;
     }
@@ -48,6 +51,10 @@ fn node(script: &str, args: &[&Path]) -> (bool, String) {
 }
 
 fn bake(map: &Path, dir: &Path, target: &str, format: &str) {
+    bake_sized(map, dir, target, format, "32");
+}
+
+fn bake_sized(map: &Path, dir: &Path, target: &str, format: &str, size: &str) {
     let out = glint(&[
         "bake",
         map.to_str().unwrap(),
@@ -58,7 +65,7 @@ fn bake(map: &Path, dir: &Path, target: &str, format: &str) {
         "--format",
         format,
         "--size",
-        "32",
+        size,
         "--samples",
         "32",
         "--lut-size",
@@ -89,7 +96,7 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
     let targets: [(&str, &[&str], Files); 3] = [
         (
             "glint",
-            &["rgba16f", "rgb9e5", "rgba32f"],
+            &["rgba16f", "rgb9e5", "rgba32f", "r11g11b10f"],
             &[
                 ("specular.ktx2", 6, 4),
                 ("irradiance.ktx2", 6, 1),
@@ -98,12 +105,12 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
         ),
         (
             "bevy",
-            &["rgba16f", "rgb9e5"],
+            &["rgba16f", "rgb9e5", "r11g11b10f"],
             &[("specular.ktx2", 6, 2), ("diffuse.ktx2", 6, 1)],
         ),
         (
             "khronos",
-            &["rgba16f", "rgb9e5", "rgba32f"],
+            &["rgba16f", "rgb9e5", "rgba32f", "r11g11b10f"],
             &[
                 ("ggx.ktx2", 6, 2),
                 ("lambertian.ktx2", 6, 1),
@@ -121,6 +128,7 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
                     ("ggx_lut.ktx2", _) => 97,
                     (_, "rgba16f") => 97,
                     (_, "rgb9e5") => 123,
+                    (_, "r11g11b10f") => 122,
                     _ => 109,
                 };
                 let width = match *file {
@@ -180,4 +188,123 @@ fn three_js_exports_agree_with_three_js_own_projection() {
         eprintln!("{text}");
         assert!(ok, "three.js disagrees for {}:\n{text}", map.display());
     }
+}
+
+/// glint's lat-long direction of (u, v) (docs/conventions.md), written out here.
+fn latlong_direction(u: f64, v: f64) -> [f64; 3] {
+    let (phi, theta) = (2.0 * std::f64::consts::PI * u, std::f64::consts::PI * v);
+    [
+        phi.sin() * theta.sin(),
+        theta.cos(),
+        -phi.cos() * theta.sin(),
+    ]
+}
+
+#[test]
+fn filament_target_passes_filaments_own_loader_and_light_estimate() {
+    if !node_ready() {
+        return;
+    }
+    use std::f64::consts::PI;
+    // A black 512×256 map with one disc of radiance 1000 and radius 2°, centred on a
+    // texel centre.
+    let (w, h) = (512usize, 256usize);
+    let (i0, j0) = (153usize, 89usize);
+    let (u0, v0) = ((i0 as f64 + 0.5) / w as f64, (j0 as f64 + 0.5) / h as f64);
+    let centre = latlong_direction(u0, v0);
+    let radiance = 1000.0;
+    let cos_radius = 2f64.to_radians().cos();
+    let mut img = glint_core::RgbImage::new(w, h);
+    // The order-2 SH irradiance at the normal facing the disc, Σ L ΔΩ Σ_l A_l (2l+1)/(4π)
+    // P_l(cos γ): what Filament's getColorEstimate reconstructs (π Σ Ld_i Le_i). ΔΩ of a
+    // lat-long texel is (2π/W)(cos θ_j − cos θ_j+1).
+    let mut sh_irradiance = 0.0;
+    for j in 0..h {
+        let d_omega = 2.0 * PI / w as f64
+            * ((PI * j as f64 / h as f64).cos() - (PI * (j + 1) as f64 / h as f64).cos());
+        for i in 0..w {
+            let d = latlong_direction((i as f64 + 0.5) / w as f64, (j as f64 + 0.5) / h as f64);
+            let t = d[0] * centre[0] + d[1] * centre[1] + d[2] * centre[2];
+            if t >= cos_radius {
+                img.pixels[j * w + i] = [radiance as f32; 3];
+                let p2 = 0.5 * (3.0 * t * t - 1.0);
+                let lobe = (PI + (2.0 * PI / 3.0) * 3.0 * t + (PI / 4.0) * 5.0 * p2) / (4.0 * PI);
+                sh_irradiance += radiance * d_omega * lobe;
+            }
+        }
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let map = tmp.path().join("disc.pfm");
+    std::fs::write(&map, glint_core::encode::encode_pfm(&img)).unwrap();
+    let reference = tmp.path().join("glint");
+    bake_sized(&map, &reference, "glint", "rgba32f", "64");
+    let mut bundles = vec![];
+    for format in ["r11g11b10f", "rgba32f"] {
+        let dir = tmp.path().join(format!("filament-{format}"));
+        bake_sized(&map, &dir, "filament", format, "64");
+        // 64² down to Filament's 16² last level: 3 levels.
+        bundles.push(serde_json::json!({ "dir": dir, "format": format, "size": 64, "levels": 3 }));
+    }
+    // `glint sh --format filament` writes the same coefficients as the bundle's sh.txt,
+    // which Filament's code reads below.
+    let sh_out = glint(&["sh", map.to_str().unwrap(), "--format", "filament", "-q"]);
+    assert!(sh_out.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&sh_out.stdout),
+        std::fs::read_to_string(tmp.path().join("filament-rgba32f/sh.txt")).unwrap()
+    );
+    // The default format is cmgen's.
+    let default_dir = tmp.path().join("filament-default");
+    let out = glint(&[
+        "bake",
+        map.to_str().unwrap(),
+        "-o",
+        default_dir.to_str().unwrap(),
+        "--target",
+        "filament",
+        "--size",
+        "16",
+        "--samples",
+        "8",
+        "-q",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bake_json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(default_dir.join("bake.json")).unwrap()).unwrap();
+    assert_eq!(bake_json["parameters"]["format"], "r11g11b10f");
+    assert_eq!(bake_json["roughness_ladder"], "filament-quadratic");
+    // rgb9e5 has no pixel type in Filament's KTX1 reader: refused, nothing written.
+    let refused = tmp.path().join("refused");
+    let out = glint(&[
+        "bake",
+        map.to_str().unwrap(),
+        "-o",
+        refused.to_str().unwrap(),
+        "--target",
+        "filament",
+        "--format",
+        "rgb9e5",
+        "-q",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("toPixelDataType"));
+    assert!(!refused.exists());
+    let spec = serde_json::json!({
+        "map": { "u": u0, "v": v0, "sh_irradiance": sh_irradiance },
+        "reference": reference,
+        "bundles": bundles,
+    });
+    let spec_path = tmp.path().join("filament.json");
+    std::fs::write(&spec_path, serde_json::to_vec(&spec).unwrap()).unwrap();
+    let (ok, text) = node("filament_check.mjs", &[&spec_path]);
+    eprintln!("{text}");
+    assert!(
+        ok,
+        "Filament's code disagrees with glint's filament bundle:\n{text}"
+    );
+    assert_eq!(text.matches("\"ok\":true").count(), 2);
 }

@@ -25,15 +25,28 @@ pub enum TexelFormat {
     Rgba32f,
     /// VK_FORMAT_E5B9G9R9_UFLOAT_PACK32 (shared exponent, no alpha).
     Rgb9e5,
+    /// VK_FORMAT_B10G11R11_UFLOAT_PACK32 (GL_R11F_G11F_B10F): unsigned 11-, 11- and
+    /// 10-bit floats (5-bit exponents, 6/6/5-bit mantissas), no alpha; what Filament's
+    /// cmgen writes.
+    R11g11b10f,
 }
 
 impl TexelFormat {
-    /// Parses `rgba16f`, `rgba32f`, `rgb9e5`.
+    /// Every format, in a fixed order.
+    pub const ALL: [TexelFormat; 4] = [
+        TexelFormat::Rgba16f,
+        TexelFormat::Rgb9e5,
+        TexelFormat::Rgba32f,
+        TexelFormat::R11g11b10f,
+    ];
+
+    /// Parses `rgba16f`, `rgba32f`, `rgb9e5`, `r11g11b10f`.
     pub fn parse(s: &str) -> Option<Self> {
         match s {
             "rgba16f" => Some(TexelFormat::Rgba16f),
             "rgba32f" => Some(TexelFormat::Rgba32f),
             "rgb9e5" => Some(TexelFormat::Rgb9e5),
+            "r11g11b10f" => Some(TexelFormat::R11g11b10f),
             _ => None,
         }
     }
@@ -43,6 +56,7 @@ impl TexelFormat {
             TexelFormat::Rgba16f => "rgba16f",
             TexelFormat::Rgba32f => "rgba32f",
             TexelFormat::Rgb9e5 => "rgb9e5",
+            TexelFormat::R11g11b10f => "r11g11b10f",
         }
     }
     /// VkFormat value.
@@ -51,6 +65,7 @@ impl TexelFormat {
             TexelFormat::Rgba16f => 97,
             TexelFormat::Rgba32f => 109,
             TexelFormat::Rgb9e5 => 123,
+            TexelFormat::R11g11b10f => 122,
         }
     }
     /// Bytes per texel.
@@ -58,13 +73,13 @@ impl TexelFormat {
         match self {
             TexelFormat::Rgba16f => 8,
             TexelFormat::Rgba32f => 16,
-            TexelFormat::Rgb9e5 => 4,
+            TexelFormat::Rgb9e5 | TexelFormat::R11g11b10f => 4,
         }
     }
     fn type_size(self) -> u32 {
         match self {
             TexelFormat::Rgba16f => 2,
-            TexelFormat::Rgba32f | TexelFormat::Rgb9e5 => 4,
+            TexelFormat::Rgba32f | TexelFormat::Rgb9e5 | TexelFormat::R11g11b10f => 4,
         }
     }
 
@@ -82,6 +97,7 @@ impl TexelFormat {
                 }
             }
             TexelFormat::Rgb9e5 => out.extend_from_slice(&pack_rgb9e5(p).to_le_bytes()),
+            TexelFormat::R11g11b10f => out.extend_from_slice(&pack_r11g11b10f(p).to_le_bytes()),
         }
     }
 }
@@ -121,6 +137,63 @@ pub fn unpack_rgb9e5(v: u32) -> [f32; 3] {
         (v & 511) as f32 * s,
         ((v >> 9) & 511) as f32 * s,
         ((v >> 18) & 511) as f32 * s,
+    ]
+}
+
+/// Packs a non-negative value into an unsigned float with a 5-bit exponent (bias 15) and
+/// `mbits` mantissa bits, rounding to nearest even; values above the largest finite one
+/// (65024 for 6 bits, 64512 for 5) clamp to it, NaN and negatives give 0.
+fn pack_ufloat(v: f32, mbits: u32) -> u32 {
+    let max_finite = (30 << mbits) | ((1 << mbits) - 1);
+    if v.is_nan() || v <= 0.0 {
+        return 0;
+    }
+    if v.is_infinite() {
+        return max_finite;
+    }
+    let bits = v.to_bits();
+    let exp = ((bits >> 23) & 0xff) as i32 - 127 + 15;
+    let packed = if exp <= 0 {
+        // Denormal: v / 2^(1-15-mbits), rounded; 2^mbits carries into the smallest normal.
+        (v as f64 * 2f64.powi(14 + mbits as i32)).round_ties_even() as u32
+    } else {
+        let shift = 23 - mbits;
+        let mantissa = bits & 0x7f_ffff;
+        let mut m = mantissa >> shift;
+        let rem = mantissa & ((1 << shift) - 1);
+        let half = 1 << (shift - 1);
+        if rem > half || (rem == half && m & 1 == 1) {
+            m += 1; // a carry out of the mantissa moves into the exponent
+        }
+        ((exp as u32) << mbits) + m
+    };
+    packed.min(max_finite)
+}
+
+fn unpack_ufloat(v: u32, mbits: u32) -> f32 {
+    let e = (v >> mbits) as i32;
+    let m = (v & ((1 << mbits) - 1)) as f32;
+    let scale = (1u32 << mbits) as f32;
+    match e {
+        0 => m / scale * 2f32.powi(-14),
+        31 if m == 0.0 => f32::INFINITY,
+        31 => f32::NAN,
+        _ => (1.0 + m / scale) * 2f32.powi(e - 15),
+    }
+}
+
+/// Packs RGB into B10G11R11 (R in bits 0–10, G in 11–21, B in 22–31; each rounded to
+/// nearest, clamped to 0..=65024 for R, G and 64512 for B).
+pub fn pack_r11g11b10f(p: [f32; 3]) -> u32 {
+    pack_ufloat(p[0], 6) | (pack_ufloat(p[1], 6) << 11) | (pack_ufloat(p[2], 5) << 22)
+}
+
+/// Unpacks B10G11R11.
+pub fn unpack_r11g11b10f(v: u32) -> [f32; 3] {
+    [
+        unpack_ufloat(v & 0x7ff, 6),
+        unpack_ufloat((v >> 11) & 0x7ff, 6),
+        unpack_ufloat(v >> 22, 5),
     ]
 }
 
@@ -174,6 +247,14 @@ pub fn data_format_descriptor(format: TexelFormat) -> Vec<u8> {
         TexelFormat::Rgb9e5 => (0..3u8)
             .flat_map(|c| [(9 * c as u16, 8, c, 0, 8448), (27, 4, c | E, 15, 31)])
             .collect(),
+        // Packed unsigned floats, as KTX-Software's createDFDPacked writes them (suffix
+        // UFLOAT: the float qualifier, lower 0.0, upper 1.0): R 11 bits at 0, G 11 at 11,
+        // B 10 at 22.
+        TexelFormat::R11g11b10f => vec![
+            (0, 10, F, 0, one),
+            (11, 10, 1 | F, 0, one),
+            (22, 9, 2 | F, 0, one),
+        ],
     };
     let block_size = 24 + 16 * samples.len();
     let mut d = Vec::with_capacity(4 + block_size);

@@ -6,6 +6,7 @@
 
 mod exr;
 mod hdr;
+pub mod ktx1;
 pub mod ktx2;
 mod pfm;
 pub mod temporaries;

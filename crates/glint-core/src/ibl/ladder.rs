@@ -29,6 +29,11 @@ pub enum RoughnessLadder {
     /// `radiance_level = perceptual_roughness * (levels − 1)`) and the Khronos glTF Sample
     /// Viewer (ibl.glsl `getIBLRadianceGGX`, `lod = roughness * (u_MipCount − 1)`) read.
     PerceptualLinear,
+    /// Filament's: level k of L holds perceptual roughness r = 1 − √(1 − k/(L−1)), GGX
+    /// α = r² (cmgen.cpp `lodToPerceptualRoughness`), and the runtime reads level
+    /// (L−1)·r·(2 − r) (light_indirect.fs `perceptualRoughnessToLod`, with
+    /// `iblRoughnessOneLevel` = levels − 1), its exact inverse.
+    FilamentQuadratic,
 }
 
 impl RoughnessLadder {
@@ -41,6 +46,7 @@ impl RoughnessLadder {
         match self {
             RoughnessLadder::Linear => t,
             RoughnessLadder::PerceptualLinear => t * t,
+            RoughnessLadder::FilamentQuadratic => (1.0 - (1.0 - t).max(0.0).sqrt()).powi(2),
             RoughnessLadder::TexelMatched if k == 0 => 0.0,
             RoughnessLadder::TexelMatched => (k as f64 - (levels - 1) as f64).exp2(),
         }
@@ -56,6 +62,10 @@ impl RoughnessLadder {
         let t = match self {
             RoughnessLadder::Linear => alpha,
             RoughnessLadder::PerceptualLinear => alpha.max(0.0).sqrt(),
+            RoughnessLadder::FilamentQuadratic => {
+                let r = alpha.max(0.0).sqrt().min(1.0);
+                r * (2.0 - r)
+            }
             RoughnessLadder::TexelMatched => {
                 let alpha_1 = (1.0 - last).exp2();
                 let level = if alpha <= alpha_1 {
@@ -74,6 +84,7 @@ impl RoughnessLadder {
         match self {
             RoughnessLadder::Linear => "linear",
             RoughnessLadder::PerceptualLinear => "perceptual-linear",
+            RoughnessLadder::FilamentQuadratic => "filament-quadratic",
             RoughnessLadder::TexelMatched => "texel-matched",
         }
     }
@@ -85,6 +96,10 @@ impl RoughnessLadder {
             RoughnessLadder::PerceptualLinear => {
                 "level k of L: perceptual roughness r = k/(L-1), GGX alpha = r^2; \
 read at level r*(L-1)"
+            }
+            RoughnessLadder::FilamentQuadratic => {
+                "level k of L: perceptual roughness r = 1 - sqrt(1 - k/(L-1)), GGX alpha = r^2; \
+read at level (L-1)*r*(2-r)"
             }
             RoughnessLadder::TexelMatched => {
                 "level 0: mirror; level k >= 1 of L: r = 2^(k-(L-1)) (Beckmann m or GGX alpha; \

@@ -24,6 +24,8 @@ pub enum FormatArg {
     Rgba16f,
     Rgb9e5,
     Rgba32f,
+    /// Unsigned 11/11/10-bit floats (4 bytes; what Filament's cmgen writes).
+    R11g11b10f,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -34,6 +36,8 @@ pub enum TargetArg {
     Bevy,
     /// Khronos glTF Sample Viewer: ggx.ktx2, lambertian.ktx2, ggx_lut.ktx2.
     Khronos,
+    /// Filament: ibl.ktx (with its SH), skybox.ktx, sh.txt (cmgen's files, KTX 1.1).
+    Filament,
     /// three.js: lightprobe.json (LightProbe in three.js's frame).
     Three,
 }
@@ -44,6 +48,7 @@ impl From<TargetArg> for Target {
             TargetArg::Glint => Target::Glint,
             TargetArg::Bevy => Target::Bevy,
             TargetArg::Khronos => Target::Khronos,
+            TargetArg::Filament => Target::Filament,
             TargetArg::Three => Target::Three,
         }
     }
@@ -79,9 +84,10 @@ pub struct BakeArgs {
     /// DFG table size (N×N).
     #[arg(long, default_value_t = 128)]
     pub lut_size: usize,
-    /// Texel format of the cube maps.
-    #[arg(long, value_enum, default_value = "rgba16f")]
-    pub format: FormatArg,
+    /// Texel format of the cube maps (default: r11g11b10f for filament, rgba16f for the
+    /// others).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
     /// Microfacet model of the specular lobe and the DFG table (default: beckmann for
     /// glint, ggx for the engines, which read GGX only).
     #[arg(long, value_enum)]
@@ -130,6 +136,7 @@ fn texel_format(f: FormatArg) -> TexelFormat {
         FormatArg::Rgba16f => TexelFormat::Rgba16f,
         FormatArg::Rgb9e5 => TexelFormat::Rgb9e5,
         FormatArg::Rgba32f => TexelFormat::Rgba32f,
+        FormatArg::R11g11b10f => TexelFormat::R11g11b10f,
     }
 }
 
@@ -146,7 +153,10 @@ fn settings(args: &BakeArgs) -> Result<BakeSettings> {
     };
     bundle.check()?;
     let write = WriteSettings {
-        format: texel_format(args.format),
+        format: args
+            .format
+            .map(texel_format)
+            .unwrap_or(target.default_format()),
         previews: args.previews,
     };
     target.check_format(write.format)?;

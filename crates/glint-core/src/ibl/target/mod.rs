@@ -9,9 +9,11 @@
 //! | glint | model of the bake, [`RoughnessLadder::TexelMatched`] | irradiance E | world | dfg.ktx2/.exr, sh.json |
 //! | bevy | GGX, [`RoughnessLadder::PerceptualLinear`] | E/π | z mirrored (Bevy negates z) | — |
 //! | khronos | GGX, perceptual-linear | E/π (Lambertian cube) | world | GGX LUT |
+//! | filament | GGX, [`RoughnessLadder::FilamentQuadratic`] (KTX 1.1) | pre-scaled SH (E/π) | world | skybox, sh.txt |
 //! | three | — | — | — | LightProbe JSON in three.js's frame |
 
 mod bevy;
+mod filament;
 mod glint;
 mod khronos;
 mod three;
@@ -33,13 +35,21 @@ pub enum Target {
     Bevy,
     /// The Khronos glTF Sample Viewer (GGX and Lambertian cubes, GGX LUT).
     Khronos,
+    /// Filament: cmgen's deploy files (ibl.ktx with the SH, skybox.ktx, sh.txt; KTX 1.1).
+    Filament,
     /// three.js: a `LightProbe` (order-2 SH) in three.js's frame.
     Three,
 }
 
 impl Target {
     /// Every target, in a fixed order.
-    pub const ALL: [Target; 4] = [Target::Glint, Target::Bevy, Target::Khronos, Target::Three];
+    pub const ALL: [Target; 5] = [
+        Target::Glint,
+        Target::Bevy,
+        Target::Khronos,
+        Target::Filament,
+        Target::Three,
+    ];
 
     /// The name `--target` takes.
     pub fn name(self) -> &'static str {
@@ -47,6 +57,7 @@ impl Target {
             Target::Glint => "glint",
             Target::Bevy => "bevy",
             Target::Khronos => "khronos",
+            Target::Filament => "filament",
             Target::Three => "three",
         }
     }
@@ -62,6 +73,9 @@ impl Target {
             Target::Glint => "glint",
             Target::Bevy => "Bevy 0.20 (bevy_pbr light_probe/environment_map.wesl)",
             Target::Khronos => "Khronos glTF Sample Viewer (source/Renderer/shaders/ibl.glsl)",
+            Target::Filament => {
+                "Filament 1.53 (cmgen iblRoughnessPrefilter, light_indirect.fs perceptualRoughnessToLod)"
+            }
             Target::Three => "three.js r187 (LightProbe, SphericalHarmonics3, equirectUv)",
         }
     }
@@ -71,6 +85,7 @@ impl Target {
         match self {
             Target::Glint | Target::Three => RoughnessLadder::TexelMatched,
             Target::Bevy | Target::Khronos => RoughnessLadder::PerceptualLinear,
+            Target::Filament => RoughnessLadder::FilamentQuadratic,
         }
     }
 
@@ -80,11 +95,21 @@ impl Target {
     /// perceptual ladder the rough levels of a full chain land on 4×4 … 1×1 faces, whose
     /// bilinear reconstruction of the lobe alone is off by 3% (measured at α = 0.51 on
     /// 4×4), while with 16×16 last faces the engines' lookups match the brute-force
-    /// convolution within 2% (measured worst 1.8%, at α = 1; tests/targets.rs).
+    /// convolution within 2% (measured worst 1.8%, at α = 1; tests/targets.rs). Filament's
+    /// cmgen stops at 16×16 too (`IBL_DEFAULT_MIN_LOD_SIZE`).
     pub fn min_face(self, size: usize) -> usize {
         match self {
             Target::Glint | Target::Three => size.min(TEXEL_MATCHED_LAST_FACE),
-            Target::Bevy | Target::Khronos => size.min(16),
+            Target::Bevy | Target::Khronos | Target::Filament => size.min(16),
+        }
+    }
+
+    /// The texel format when none is asked for: R11F_G11F_B10F for Filament (what cmgen
+    /// writes), rgba16f for the others.
+    pub fn default_format(self) -> TexelFormat {
+        match self {
+            Target::Filament => TexelFormat::R11g11b10f,
+            _ => TexelFormat::Rgba16f,
         }
     }
 
@@ -92,7 +117,7 @@ impl Target {
     pub fn default_model(self) -> Distribution {
         match self {
             Target::Glint | Target::Three => Distribution::Beckmann,
-            Target::Bevy | Target::Khronos => Distribution::Ggx,
+            Target::Bevy | Target::Khronos | Target::Filament => Distribution::Ggx,
         }
     }
 
@@ -109,7 +134,7 @@ impl Target {
 
     /// Checks that the engine reads prefiltered cubes of `model`.
     pub fn check_model(self, model: Distribution) -> Result<()> {
-        let engine_model = matches!(self, Target::Bevy | Target::Khronos);
+        let engine_model = matches!(self, Target::Bevy | Target::Khronos | Target::Filament);
         if engine_model && model != Distribution::Ggx {
             return Err(Error::Invalid(format!(
                 "--target {} reads GGX prefiltered cubes: use --model ggx (or leave it out)",
@@ -127,6 +152,17 @@ impl Target {
 float32-filterable device feature; use --format rgba16f or rgb9e5"
                     .into(),
             ));
+        }
+        if self == Target::Filament && !crate::encode::ktx1::filament_ibl_format(format) {
+            let why = if crate::encode::ktx1::gl_header(format).is_none() {
+                "Filament's KTX1 reader has no pixel type for it (ktxreader toPixelDataType)"
+            } else {
+                "filament.js createIblFromKtx1 expects R11F_G11F_B10F or RGB32F"
+            };
+            return Err(Error::Invalid(format!(
+                "--target filament --format {}: {why}; use --format r11g11b10f (cmgen's) or rgba32f",
+                format.name()
+            )));
         }
         Ok(())
     }
@@ -176,6 +212,7 @@ pub(super) fn write(
         Target::Glint => glint::write(dir, bundle, source, out, started),
         Target::Bevy => bevy::write(dir, bundle, source, out, started),
         Target::Khronos => khronos::write(dir, bundle, source, out, started),
+        Target::Filament => filament::write(dir, bundle, source, out, started),
         Target::Three => three::write(dir, bundle, source, started),
     }
 }
