@@ -6,7 +6,7 @@
 use glint_core::brdf::Distribution;
 use glint_core::envmap::{cube, EnvMap, LatLongRows, LoadOptions};
 use glint_core::ibl::bundle::{bake_bundle, BundleSettings};
-use glint_core::ibl::cubemap::mirror_z;
+use glint_core::ibl::cubemap::{mirror_z, turn_about_y};
 use glint_core::ibl::prefilter::prefiltered_reference;
 use glint_core::ibl::target::Target;
 use glint_core::ibl::{CubeMips, RoughnessLadder};
@@ -84,6 +84,40 @@ fn mirror_z_is_the_cube_of_the_mirrored_directions() {
     }
 }
 
+#[test]
+fn turn_about_y_is_the_cube_of_the_turned_directions() {
+    // A cube whose texels hold their own direction: turned q times, it must hold at each
+    // texel centre d the direction R_y(−90°·q)·d, R_y(−90°)·(x, y, z) = (−z, y, x).
+    let s = 8;
+    let faces: Vec<glint_core::RgbImage> = (0..6)
+        .map(|f| {
+            let mut img = glint_core::RgbImage::new(s, s);
+            for (i, p) in img.pixels.iter_mut().enumerate() {
+                let d = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
+                *p = d.map(|c| c as f32);
+            }
+            img
+        })
+        .collect();
+    for q in [1, 2, 3, 4, -1] {
+        let turned = turn_about_y(&faces, q);
+        for (f, face) in turned.iter().enumerate() {
+            for (i, p) in face.pixels.iter().enumerate() {
+                let mut want = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
+                for _ in 0..(q as i32).rem_euclid(4) {
+                    want = [-want[2], want[1], want[0]];
+                }
+                for c in 0..3 {
+                    assert!(
+                        (p[c] as f64 - want[c]).abs() < 1e-6,
+                        "q {q} face {f} texel {i}: {p:?} vs {want:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// The GGX bake for `target` at 128² (four levels down to the targets' 16² last face).
 fn bake(env: &EnvMap, target: Target) -> glint_core::ibl::bundle::Bundle {
     let settings = BundleSettings {
@@ -103,7 +137,8 @@ fn bake(env: &EnvMap, target: Target) -> glint_core::ibl::bundle::Bundle {
 ///   textureSampleLevel(specular_environment_map, sampler, dir, radiance_level)
 /// on the cube as written (z-mirrored). The Khronos viewer (ibl.glsl getIBLRadianceGGX):
 ///   lod = roughness * float(u_MipCount - 1); textureLod(u_GGXEnvSampler, reflection, lod)
-/// on the cube as written (world frame, u_EnvRotation = identity). Filament 1.53
+/// on the cube as written, with u_EnvRotation = rotateY(90°) (gltf-viewer's default
+/// `environmentRotation: 90.0`; gl-matrix's rotateY: (x, y, z) → (z, y, −x)). Filament 1.53
 /// (light_indirect.fs `prefilteredRadiance`, ColorPassDescriptorSet.cpp):
 ///   iblRoughnessOneLevel = float(ibl.getLevelCount() - 1)
 ///   lod = frameUniforms.iblRoughnessOneLevel * perceptualRoughness * (2.0 - perceptualRoughness)
@@ -113,7 +148,7 @@ fn engine_lookup(target: Target, written: &CubeMips, r: [f64; 3], perceptual: f6
     let smallest = (written.levels.len() - 1) as f64;
     match target {
         Target::Bevy => written.sample([r[0], r[1], -r[2]], perceptual * smallest),
-        Target::Khronos => written.sample(r, perceptual * smallest),
+        Target::Khronos => written.sample([r[2], r[1], -r[0]], perceptual * smallest),
         Target::Filament => {
             let one_level = smallest;
             written.sample(r, one_level * perceptual * (2.0 - perceptual))
@@ -152,6 +187,14 @@ fn engine_lookups_of_the_baked_cube_match_brute_force_ggx() {
         let written = match target {
             Target::Bevy => CubeMips {
                 levels: b.specular.levels.iter().map(|l| mirror_z(l)).collect(),
+            },
+            Target::Khronos => CubeMips {
+                levels: b
+                    .specular
+                    .levels
+                    .iter()
+                    .map(|l| turn_about_y(l, 1))
+                    .collect(),
             },
             _ => b.specular.clone(),
         };

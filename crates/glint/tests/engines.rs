@@ -3,7 +3,8 @@
 //! and evaluates glint's `--format three` coefficients; ObjectLoader loads the
 //! `--target three` LightProbe), ktx-parse (every KTX2 file of every target) and Filament's
 //! WebAssembly build (its KTX1 reader, createIblFromKtx1 and SH light estimate on the
-//! `--target filament` files).
+//! `--target filament` files), and the Khronos glTF Sample Viewer (its KtxDecoder through
+//! libktx, its default environment rotation, on the `--target khronos` files).
 //! Needs node and tests/engines/node_modules (scripts/test.sh installs both); skips with a
 //! message without them, except under CI=true, where it fails.
 
@@ -22,7 +23,10 @@ fn node_ready() -> bool {
     let node = Command::new("node").arg("--version").output();
     let modules = engines_dir().join("node_modules/three").is_dir()
         && engines_dir().join("node_modules/ktx-parse").is_dir()
-        && engines_dir().join("node_modules/filament").is_dir();
+        && engines_dir().join("node_modules/filament").is_dir()
+        && engines_dir()
+            .join("node_modules/@khronosgroup/gltf-viewer")
+            .is_dir();
     if node.is_ok_and(|o| o.status.success()) && modules {
         return true;
     }
@@ -200,11 +204,16 @@ fn latlong_direction(u: f64, v: f64) -> [f64; 3] {
     ]
 }
 
-#[test]
-fn filament_target_passes_filaments_own_loader_and_light_estimate() {
-    if !node_ready() {
-        return;
-    }
+/// The disc test map: where it is and its analytic order-2 SH irradiance.
+struct DiscMap {
+    u: f64,
+    v: f64,
+    sh_irradiance: f64,
+}
+
+/// Writes a black 512×256 PFM holding one disc of radiance 1000 and radius 2°, centred on
+/// a texel centre, to `path`.
+fn disc_map(path: &Path) -> DiscMap {
     use std::f64::consts::PI;
     // A black 512×256 map with one disc of radiance 1000 and radius 2°, centred on a
     // texel centre.
@@ -233,9 +242,23 @@ fn filament_target_passes_filaments_own_loader_and_light_estimate() {
             }
         }
     }
+    std::fs::write(path, glint_core::encode::encode_pfm(&img)).unwrap();
+    DiscMap {
+        u: u0,
+        v: v0,
+        sh_irradiance,
+    }
+}
+
+#[test]
+fn filament_target_passes_filaments_own_loader_and_light_estimate() {
+    if !node_ready() {
+        return;
+    }
     let tmp = tempfile::tempdir().unwrap();
     let map = tmp.path().join("disc.pfm");
-    std::fs::write(&map, glint_core::encode::encode_pfm(&img)).unwrap();
+    let disc = disc_map(&map);
+    let (u0, v0, sh_irradiance) = (disc.u, disc.v, disc.sh_irradiance);
     let reference = tmp.path().join("glint");
     bake_sized(&map, &reference, "glint", "rgba32f", "64");
     let mut bundles = vec![];
@@ -307,4 +330,57 @@ fn filament_target_passes_filaments_own_loader_and_light_estimate() {
         "Filament's code disagrees with glint's filament bundle:\n{text}"
     );
     assert_eq!(text.matches("\"ok\":true").count(), 2);
+}
+
+#[test]
+fn khronos_target_loads_in_the_sample_viewer_in_its_frame() {
+    if !node_ready() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let map = tmp.path().join("disc.pfm");
+    let disc = disc_map(&map);
+    let mut bundles = vec![];
+    for format in ["rgba16f", "rgb9e5", "rgba32f", "r11g11b10f"] {
+        let dir = tmp.path().join(format!("khronos-{format}"));
+        let out = glint(&[
+            "bake",
+            map.to_str().unwrap(),
+            "-o",
+            dir.to_str().unwrap(),
+            "--target",
+            "khronos",
+            "--format",
+            format,
+            "--size",
+            "64",
+            "--samples",
+            "32",
+            "--lut-size",
+            "16",
+            "--irradiance-size",
+            "32",
+            "-q",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        // 64² down to the 16² last level: 3 levels.
+        bundles.push(serde_json::json!({
+            "dir": dir, "format": format, "size": 64, "levels": 3, "irradiance_size": 32,
+            "lut_size": 16,
+        }));
+    }
+    let spec = serde_json::json!({ "map": { "u": disc.u, "v": disc.v }, "bundles": bundles });
+    let spec_path = tmp.path().join("khronos.json");
+    std::fs::write(&spec_path, serde_json::to_vec(&spec).unwrap()).unwrap();
+    let (ok, text) = node("khronos_check.mjs", &[&spec_path]);
+    eprintln!("{text}");
+    assert!(
+        ok,
+        "the Sample Viewer's code disagrees with glint's khronos bundle:\n{text}"
+    );
+    assert_eq!(text.matches("\"ok\":true").count(), 4);
 }

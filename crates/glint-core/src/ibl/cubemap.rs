@@ -105,6 +105,37 @@ fn downsample(img: &RgbImage, weights: &[f64]) -> RgbImage {
     out
 }
 
+/// The faces of C′, the cube C turned by `quarter_turns` × 90° about +Y (right-handed:
+/// R_y(90°)·(x, y, z) = (z, y, −x)): C′(R_y(90°·q)·d) = C(d), i.e. C′ at d reads C at
+/// R_y(−90°·q)·d. A texel permutation, exact at every texel centre (each rotated centre
+/// lands on a centre). The Khronos glTF Sample Viewer reads its cubes at
+/// R_y(90°)·direction by default (its `environmentRotation` = 90), so its cubes are
+/// glint's turned once.
+pub fn turn_about_y(faces: &[RgbImage], quarter_turns: i32) -> Vec<RgbImage> {
+    let q = quarter_turns.rem_euclid(4);
+    let back = |d: [f64; 3]| {
+        // R_y(−90°)·(x, y, z) = (−z, y, x), applied q times.
+        let mut v = d;
+        for _ in 0..q {
+            v = [-v[2], v[1], v[0]];
+        }
+        v
+    };
+    let s = faces[0].width;
+    (0..6)
+        .map(|f| {
+            let mut out = RgbImage::new(s, s);
+            for (i, p) in out.pixels.iter_mut().enumerate() {
+                let d = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
+                let (sf, x, y) = cube::texel_of(s, back(d));
+                let (xi, yi) = (x.floor() as usize, y.floor() as usize);
+                *p = faces[sf].pixels[yi.min(s - 1) * s + xi.min(s - 1)];
+            }
+            out
+        })
+        .collect()
+}
+
 /// The faces of the cube C′(x, y, z) = C(x, y, −z), from the faces of C (OpenGL/KTX
 /// orientation). A texel permutation, exact at every texel centre: ±X and ±Y keep their
 /// face, flipped left–right (±X) or top–bottom (±Y); +Z and −Z swap, flipped left–right.

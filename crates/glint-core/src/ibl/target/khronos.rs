@@ -6,8 +6,14 @@
 //!   ([`crate::ibl::RoughnessLadder::PerceptualLinear`]).
 //! - `getSpecularSample` / `getDiffuseLight`: `textureLod(u_GGXEnvSampler,
 //!   u_EnvRotation * reflection, lod)`: the cubes are indexed by the world direction
-//!   (glTF's frame is glint's: right-handed, +Y up) rotated by the viewer's environment
-//!   rotation; written in the world frame, OpenGL/KTX face orientation.
+//!   (glTF's frame is glint's: right-handed, +Y up) turned by the viewer's
+//!   `u_EnvRotation`, which is `rotateY(environmentRotation)` with the default
+//!   `environmentRotation: 90.0` ("the front face of the environment is +Z"). The viewer's
+//!   own cubes (`panoramaToCubeMap`, u = ½ + atan2(z, x)/2π) hold glint's lat-long
+//!   direction R_y(−90°)·c at cube direction c, so that at the default rotation a world
+//!   direction sees the map as glint does. ggx.ktx2 and lambertian.ktx2 are written the
+//!   same way ([`crate::ibl::cubemap::turn_about_y`], one quarter turn): they replace the
+//!   viewer's cubes with no change to its settings. OpenGL/KTX face orientation.
 //! - `getIBLRadianceLambertian`: `(FmsEms + k_D) * irradiance` with k_D the diffuse
 //!   colour: lambertian.ktx2 holds E/π.
 //! - `f_ab = texture(u_GGXLUT, vec2(NdotV, roughness)).rg`: ggx_lut.ktx2, R = scale,
@@ -20,6 +26,7 @@ use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
 use crate::ibl::bundle::{
     finish_bundle, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings, DFG_SAMPLES,
 };
+use crate::ibl::cubemap::turn_about_y;
 use crate::ibl::dfg::dfg_grid;
 use crate::{Result, RgbImage};
 use std::path::Path;
@@ -51,12 +58,22 @@ pub(super) fn write(
 ) -> Result<Vec<&'static str>> {
     let t = Instant::now();
     let ladder = bundle.settings.target.ladder();
-    let lambertian = vec![scaled(&bundle.irradiance, std::f32::consts::FRAC_1_PI)];
+    // The viewer's cube frame: one quarter turn about +Y (module doc).
+    let ggx: Vec<Vec<RgbImage>> = bundle
+        .specular
+        .levels
+        .iter()
+        .map(|l| turn_about_y(l, 1))
+        .collect();
+    let lambertian = vec![turn_about_y(
+        &scaled(&bundle.irradiance, std::f32::consts::FRAC_1_PI),
+        1,
+    )];
     let lut = khronos_lut(bundle.settings.lut_size, DFG_SAMPLES);
     let tag = |content| target_metadata(Target::Khronos, content, None);
     let ggx_meta = target_metadata(
         Target::Khronos,
-        "GGX prefiltered radiance, world frame",
+        "GGX prefiltered radiance, in the viewer's cube frame (read at rotateY(90 deg) * direction)",
         Some(ladder),
     );
     let files = vec![
@@ -64,7 +81,7 @@ pub(super) fn write(
             "ggx.ktx2",
             encode_ktx2(&Ktx2Texture {
                 format: out.format,
-                levels: &bundle.specular.levels,
+                levels: &ggx,
                 metadata: ggx_meta,
             })?,
         ),
@@ -73,7 +90,9 @@ pub(super) fn write(
             encode_ktx2(&Ktx2Texture {
                 format: out.format,
                 levels: &lambertian,
-                metadata: tag("E/pi (Lambertian radiance for albedo 1), world frame"),
+                metadata: tag(
+                    "E/pi (Lambertian radiance for albedo 1), in the viewer's cube frame",
+                ),
             })?,
         ),
         (

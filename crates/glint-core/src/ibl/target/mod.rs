@@ -8,7 +8,7 @@
 //! |---|---|---|---|---|
 //! | glint | model of the bake, [`RoughnessLadder::TexelMatched`] | irradiance E | world | dfg.ktx2/.exr, sh.json |
 //! | bevy | GGX, [`RoughnessLadder::PerceptualLinear`] | E/π | z mirrored (Bevy negates z) | — |
-//! | khronos | GGX, perceptual-linear | E/π (Lambertian cube) | world | GGX LUT |
+//! | khronos | GGX, perceptual-linear | E/π (Lambertian cube) | the viewer's (world turned 90° about +Y, its default `environmentRotation`) | GGX LUT |
 //! | filament | GGX, [`RoughnessLadder::FilamentQuadratic`] (KTX 1.1) | pre-scaled SH (E/π) | world | skybox, sh.txt |
 //! | three | — | — | — | LightProbe JSON in three.js's frame |
 
