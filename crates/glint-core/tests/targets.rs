@@ -104,7 +104,7 @@ fn turn_about_y_is_the_cube_of_the_turned_directions() {
         for (f, face) in turned.iter().enumerate() {
             for (i, p) in face.pixels.iter().enumerate() {
                 let mut want = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
-                for _ in 0..(q as i32).rem_euclid(4) {
+                for _ in 0..q.rem_euclid(4) {
                     want = [-want[2], want[1], want[0]];
                 }
                 for c in 0..3 {
