@@ -35,6 +35,7 @@
 #![warn(missing_docs)]
 
 pub mod bake;
+pub mod baseline;
 pub mod context;
 pub mod environment;
 pub mod renderer;

@@ -1,4 +1,5 @@
-//! `glint bench frame`: the real-time frame against a sky-only frame of the same size.
+//! `glint bench frame`: the real-time frame against a trivial full-screen pass and a
+//! sky-only frame of the same size and sample count, measured in the same run.
 
 use super::median;
 use anyhow::Result;
@@ -16,10 +17,20 @@ struct FrameCase {
     fps: f64,
     /// frame_ms over the sky-only frame of the same size, measured in the same run.
     ratio_to_sky: f64,
+    /// frame_ms over the trivial full-screen pass of the same size and samples, same run.
+    ratio_to_trivial: f64,
 }
 
 #[derive(Serialize)]
 struct SkyCase {
+    width: usize,
+    height: usize,
+    msaa: u32,
+    frame_ms: f64,
+}
+
+#[derive(Serialize)]
+struct TrivialCase {
     width: usize,
     height: usize,
     msaa: u32,
@@ -34,6 +45,9 @@ struct FrameBench {
     cases: Vec<FrameCase>,
     /// Baseline: the environment alone (skybox pass + output pass), same sizes.
     sky_only: Vec<SkyCase>,
+    /// Baseline: one full-screen triangle of constant colour into an rgba16f target of
+    /// the same size and samples (glint_gpu::baseline), submitted and waited for.
+    trivial: Vec<TrivialCase>,
 }
 
 /// The timed modes: SH or PRT diffuse, FIS specular, extracted lights, their shadows.
@@ -104,8 +118,26 @@ pub fn bench_frame(
         .unwrap_or_default();
     let mut cases = vec![];
     let mut sky_only = vec![];
+    let mut trivial = vec![];
     for (w, h) in sizes {
         for &msaa in &msaa_counts {
+            let pass = glint_gpu::baseline::TrivialPass::new(&gpu, w as u32, h as u32, msaa)?;
+            for _ in 0..3 {
+                pass.render(&gpu)?;
+            }
+            let mut times = Vec::with_capacity(frames);
+            for _ in 0..frames {
+                let t = Instant::now();
+                pass.render(&gpu)?;
+                times.push(t.elapsed().as_secs_f64() * 1e3);
+            }
+            let trivial_ms = median(times);
+            trivial.push(TrivialCase {
+                width: w,
+                height: h,
+                msaa,
+                frame_ms: trivial_ms,
+            });
             let camera = glint_scene::source::resized(&p.scene.camera, w, h);
             let mut view = p.view.clone();
             view.camera = camera;
@@ -148,10 +180,11 @@ pub fn bench_frame(
                     frame_ms: ms,
                     fps: 1000.0 / ms,
                     ratio_to_sky: ms / sky_ms,
+                    ratio_to_trivial: ms / trivial_ms,
                 });
                 if !json {
                     eprintln!(
-                        "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms)",
+                        "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms, trivial pass {trivial_ms:.2} ms)",
                         1000.0 / ms
                     );
                 }
@@ -164,25 +197,33 @@ pub fn bench_frame(
         frames,
         cases,
         sky_only,
+        trivial,
     };
     if json {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!("adapter: {} ({})", out.adapter, out.backend);
         println!(
-            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8}",
-            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky"
+            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8} {:>10}",
+            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky", "÷ trivial"
         );
         for c in &out.cases {
             println!(
-                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2}",
+                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2} {:>10.2}",
                 c.scene,
                 c.mode,
                 format!("{}x{}", c.width, c.height),
                 format!("{}x", c.msaa),
                 c.frame_ms,
                 c.fps,
-                c.ratio_to_sky
+                c.ratio_to_sky,
+                c.ratio_to_trivial
+            );
+        }
+        for t in &out.trivial {
+            println!(
+                "trivial full-screen pass {}x{} {}x: {:.2} ms",
+                t.width, t.height, t.msaa, t.frame_ms
             );
         }
     }
