@@ -267,14 +267,15 @@ fn render_prt_case(
     )
 }
 
-/// Renders a case with the real-time GPU renderer; returns the image and its tolerances
-/// (max |bias|, max mean relative error). Cases sharing a map share its bake (`cache`).
-fn render_realtime_case(
+/// Prepares a case for the real-time GPU renderer as validation renders it; returns the
+/// prepared scene and its tolerances (max |bias|, max mean relative error). Cases sharing
+/// a map share its bake (`cache`).
+pub(crate) fn prepare_realtime_case(
     gpu: &glint_gpu::Gpu,
     ts: &TraceScene,
     s: &ValidateSettings,
     cache: &mut EnvironmentCache,
-) -> Result<(Rendered, f64, f64)> {
+) -> Result<(crate::realtime::Prepared, f64, f64)> {
     let scene = ts.scene;
     let settings = RealtimeSettings {
         sh_order: REALTIME_SH_ORDER,
@@ -323,20 +324,33 @@ fn render_realtime_case(
     if let Some(t) = transfers {
         p.transfers = t;
     }
+    Ok((p, bias, mean))
+}
+
+/// A real-time image as a [`Rendered`] (no standard errors, no normals).
+pub(crate) fn rendered_from_rgb(w: usize, h: usize, rgb: Vec<[f32; 3]>) -> Rendered {
+    Rendered {
+        width: w,
+        height: h,
+        rgb,
+        se: vec![[0.0; 3]; w * h],
+        normal: vec![[0.0; 3]; w * h],
+        samples: (w * h) as u64,
+    }
+}
+
+/// Renders a case with the real-time GPU renderer; returns the image and its tolerances
+/// (max |bias|, max mean relative error). Cases sharing a map share its bake (`cache`).
+fn render_realtime_case(
+    gpu: &glint_gpu::Gpu,
+    ts: &TraceScene,
+    s: &ValidateSettings,
+    cache: &mut EnvironmentCache,
+) -> Result<(Rendered, f64, f64)> {
+    let (p, bias, mean) = prepare_realtime_case(gpu, ts, s, cache)?;
     let (w, h) = (p.scene.camera.width, p.scene.camera.height);
     let rgb = p.render_linear(gpu)?;
-    Ok((
-        Rendered {
-            width: w,
-            height: h,
-            rgb,
-            se: vec![[0.0; 3]; w * h],
-            normal: vec![[0.0; 3]; w * h],
-            samples: (w * h) as u64,
-        },
-        bias,
-        mean,
-    ))
+    Ok((rendered_from_rgb(w, h, rgb), bias, mean))
 }
 
 fn render_path(path: &Option<PathBuf>, name: &str) -> PathBuf {

@@ -343,6 +343,105 @@ fn bench_frame_reports_frame_times() {
 }
 
 #[test]
+fn bench_paper_measures_the_papers_claims_and_writes_its_document() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let Some(cases) = glint_core::testing::shared_file("references/cases.json") else {
+        return;
+    };
+    let doc = dir.path().join("paper-reproduction.md");
+    let out = glint(&[
+        "bench",
+        "paper",
+        "--json",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--only",
+        "s9",
+        "--probe-size",
+        "64",
+        "--pixels",
+        "8",
+        "--spp-limit",
+        "4",
+        "--repeats",
+        "1",
+        "--doc",
+        doc.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Part 1: the probe (texels inside its disc, about π/4 of 64²) and the lat-long map
+    // of as many texels; operations = texels × 9.
+    let proj = v["sh_projection"].as_array().unwrap();
+    assert_eq!(proj.len(), 2);
+    for p in proj {
+        let texels = p["texels"].as_u64().unwrap();
+        assert_eq!(p["operations"].as_u64().unwrap(), texels * 9);
+        assert!(p["ms"].as_f64().unwrap() > 0.0);
+    }
+    // Texels with any part inside the disc count: π/4 of the square plus at most the rim,
+    // π·64 texels of 64².
+    let disc = proj[0]["texels"].as_f64().unwrap() / (64.0 * 64.0);
+    let rim = std::f64::consts::PI * 64.0 / (64.0 * 64.0);
+    assert!(
+        disc > std::f64::consts::FRAC_PI_4 && disc < std::f64::consts::FRAC_PI_4 + rim,
+        "{disc}"
+    );
+    // Part 2: the brute force sums every texel of the probe; the SH error is small.
+    let e = &v["eq8"];
+    assert_eq!(e["texels"], proj[0]["texels"]);
+    assert_eq!(e["pixels"].as_u64(), Some(8));
+    let ratio = e["ratio"].as_f64().unwrap();
+    let per_pixel = e["brute_force_ms_per_pixel"].as_f64().unwrap() * 1e6
+        / e["sh_ns_per_pixel"].as_f64().unwrap();
+    assert!((ratio / per_pixel - 1.0).abs() < 1e-9 && ratio > 1.0);
+    assert!(e["sh_mean_rel_error"].as_f64().unwrap() < 0.05);
+    // Part 3: one case, the tracer doubling its spp from 1 up to the limit or a match.
+    let c = &v["cases"].as_array().unwrap()[0];
+    assert!(c["case"].as_str().unwrap().starts_with("s9"));
+    assert!(c["realtime_block_l1"].as_f64().unwrap() > 0.0);
+    assert!(c["realtime_frame_ms"].as_f64().unwrap() > 0.0);
+    let steps = c["trace"].as_array().unwrap();
+    for (k, st) in steps.iter().enumerate() {
+        assert_eq!(st["spp"].as_u64(), Some(1 << k));
+    }
+    let last = steps.last().unwrap();
+    match c["matched_spp"].as_u64() {
+        Some(spp) => {
+            assert_eq!(Some(spp), last["spp"].as_u64());
+            assert!(last["block_l1"].as_f64() <= c["realtime_block_l1"].as_f64());
+        }
+        None => assert_eq!(last["spp"].as_u64(), Some(4)),
+    }
+    // The document: the three tables, the case's row and its side-by-side image.
+    let text = std::fs::read_to_string(&doc).unwrap();
+    for heading in [
+        "## 1. SH projection",
+        "## 2. Eq. 8",
+        "## 3. The real-time renderer",
+    ] {
+        assert!(text.contains(heading), "{heading}");
+    }
+    assert!(text.contains("| s9_diffuse_sphere_royal_esplanade_rot90 |"));
+    let png = dir
+        .path()
+        .join("images/paper/s9_diffuse_sphere_royal_esplanade_rot90.png");
+    let img = image::open(&png).unwrap();
+    let (w, h) = (
+        c["width"].as_u64().unwrap() as u32,
+        c["height"].as_u64().unwrap() as u32,
+    );
+    assert_eq!((img.width(), img.height()), (5 * w, h));
+}
+
+#[test]
 fn bake_gpu_writes_a_bundle_like_the_cpu() {
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {

@@ -3,6 +3,7 @@
 
 mod bake;
 mod frame;
+mod paper;
 mod prt;
 mod sh;
 mod trace;
@@ -82,6 +83,39 @@ pub enum BenchWhat {
         #[arg(long, default_value = "1,4")]
         msaa: String,
     },
+    /// The paper's cost claims measured: the SH projection of a 2048×2048 map, eq. 8 per
+    /// pixel against the SH dot product, and the path tracer's time to the real-time
+    /// renderer's error on reference cases (docs/paper-reproduction.md is its --doc).
+    Paper {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// cases.json with references (default ../shared/references/cases.json).
+        #[arg(long)]
+        cases: Option<std::path::PathBuf>,
+        /// Cases to time against the path tracer (names containing these, comma-separated).
+        #[arg(long, default_value = "s3,s5,s6")]
+        only: String,
+        /// Side of the square (angular probe) map of parts 1 and 2.
+        #[arg(long, default_value_t = 2048)]
+        probe_size: usize,
+        /// Pixels (normals) of the eq. 8 comparison.
+        #[arg(long, default_value_t = 256)]
+        pixels: usize,
+        /// Highest spp the path tracer tries.
+        #[arg(long, default_value_t = 4096)]
+        spp_limit: u32,
+        /// Timed repetitions (medians reported).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        /// Write this Markdown report (docs/paper-reproduction.md) and its images in
+        /// images/paper/ beside it.
+        #[arg(long)]
+        doc: Option<std::path::PathBuf>,
+        /// No progress on stderr.
+        #[arg(short, long)]
+        quiet: bool,
+    },
 }
 
 /// The median of `v` (total order).
@@ -140,5 +174,26 @@ pub fn run(args: BenchArgs) -> Result<()> {
             sizes,
             msaa,
         } => frame::bench_frame(json, frames.max(3), scene, &sizes, &msaa),
+        BenchWhat::Paper {
+            json,
+            cases,
+            only,
+            probe_size,
+            pixels,
+            spp_limit,
+            repeats,
+            doc,
+            quiet,
+        } => paper::bench_paper(paper::PaperArgs {
+            json,
+            cases,
+            only,
+            probe_size,
+            pixels,
+            max_spp: spp_limit,
+            repeats,
+            doc,
+            quiet,
+        }),
     }
 }
