@@ -401,13 +401,7 @@ fn write_side_by_side(
     [reference, realtime, traced]: [&Channels; 3],
     mask: &[bool],
 ) -> Result<()> {
-    let rgb = |c: &Channels| {
-        c.triplets(["R", "G", "B"])
-            .unwrap_or_default()
-            .iter()
-            .map(|p| p.map(|v| v as f32))
-            .collect::<Vec<[f32; 3]>>()
-    };
+    let rgb = |c: &Channels| c.triplets(["R", "G", "B"]).unwrap_or_default();
     let panels: Vec<Vec<u8>> = vec![
         tonemap_srgb8(&rgb(reference), 1.0),
         tonemap_srgb8(&rgb(realtime), 1.0),
