@@ -466,8 +466,9 @@ operations\", SH shading far cheaper than the brute-force sum of their eq. 8, an
 |---|---|---|---|---|\n\
 {rows}\n\
 The paper counts 2048² × 9 = 37.7 M; a probe's disc holds π/4 of the square's texels. The \
-probe is projected texel by texel with each texel's exact solid angle; the lat-long map of \
-about as many texels by glint's separable fast path (per-row Fourier moments).\n\n\
+probe is projected texel by texel, and most of its time is the exact solid angle of every \
+texel (adaptive quadrature), computed afresh on each projection; the lat-long map of about \
+as many texels goes through glint's separable fast path (per-row Fourier moments).\n\n\
 ## 2. Eq. 8 per pixel against the SH dot product\n\
 | texels per pixel | pixels | brute force per pixel | SH per pixel | ratio | SH error (mean, luminance) |\n\
 |---|---|---|---|---|---|\n\
@@ -481,7 +482,7 @@ The real-time renderer as `glint validate --renderer realtime` renders each refe
 (its most accurate settings); its error is the block L1 against the Mitsuba reference \
 (docs/validation.md). The path tracer renders the same case at 1, 2, 4, … spp until its \
 block L1 is at most that. The speed-up is the path tracer's time to that error over one \
-real-time frame.\n\n\
+real-time frame (below 1: the path tracer got there first).\n\n\
 | case | size | real-time block L1 | frame | path tracer: spp to match | its time | speed-up |\n\
 |---|---|---|---|---|---|---|\n",
         e.texels, e.pixels, e.brute_force_ms_per_pixel, e.sh_ns_per_pixel, e.ratio,
@@ -490,7 +491,15 @@ real-time frame.\n\n\
     for c in &r.cases {
         let last = c.trace.last();
         let (spp, secs, speed) = match (c.matched_spp, c.matched_seconds, c.speedup) {
-            (Some(n), Some(t), Some(x)) => (n.to_string(), format!("{t:.2} s"), format!("{x:.0}×")),
+            (Some(n), Some(t), Some(x)) => (
+                n.to_string(),
+                format!("{t:.2} s"),
+                if x >= 10.0 {
+                    format!("{x:.0}×")
+                } else {
+                    format!("{x:.2}×")
+                },
+            ),
             _ => (
                 format!("not by {}", last.map(|l| l.spp).unwrap_or(0)),
                 format!("> {:.2} s", last.map(|l| l.seconds).unwrap_or(0.0)),
@@ -511,6 +520,17 @@ real-time frame.\n\n\
     }
     if let Some(adapter) = r.cases.first().map(|c| &c.adapter) {
         m.push_str(&format!("\nReal-time frames on {adapter}.\n"));
+        if adapter.contains("llvmpipe") {
+            m.push_str(
+                "That is Mesa's software rasterizer: the real-time frames ran on the same CPU \
+cores as the path tracer, so these speed-ups compare two CPU renderers and say nothing of \
+a GPU, where the paper measured its frames (a GeForce GT430) — run this where a GPU is \
+present for the figure the paper's \"≈1187× faster\" stands for. The error and spp \
+columns hold on any adapter (the images are the same): they say how many samples per \
+pixel the path tracer needs to be as close to the reference as the real-time image, and \
+the teapot's self-reflections are where the real-time image is furthest off.\n",
+            );
+        }
     }
     m.push_str("\nThe path tracer's sweep (spp: seconds, block L1):\n\n");
     for c in &r.cases {
