@@ -373,6 +373,51 @@ fn bench_sh_json_has_the_documented_fields() {
     }
 }
 
+/// `glint bench ladders`: every peer's chain (its ladder, its last face) and the error of
+/// its lookup against the brute-force GGX convolution, per roughness.
+#[test]
+fn bench_ladders_measures_every_peer() {
+    let out = glint(&[
+        "bench",
+        "ladders",
+        "--json",
+        "--size",
+        "32",
+        "--samples",
+        "64",
+    ]);
+    let v = json(&out);
+    let roughness = v["roughness"].as_array().unwrap().len();
+    assert_eq!(roughness, 20);
+    let peers = v["peers"].as_array().unwrap();
+    // 32² level 0: Bevy/Khronos and Filament stop at 16² (2 levels), three.js at 8² (3),
+    // glint's texel-matched ladder at 4² (4), the linear one at 1² (6).
+    let want = [
+        ("bevy / khronos", "perceptual-linear", 2),
+        ("filament", "filament-quadratic", 2),
+        ("three.js", "filament-quadratic", 3),
+        ("glint texel-matched", "texel-matched", 4),
+        ("glint linear", "linear", 6),
+    ];
+    assert_eq!(peers.len(), want.len());
+    for (p, (name, ladder, levels)) in peers.iter().zip(want) {
+        assert_eq!(p["peer"], name);
+        assert_eq!(p["ladder"], ladder);
+        assert_eq!(p["levels"].as_u64(), Some(levels));
+        let (mean, max) = (
+            p["mean_rel_error"].as_f64().unwrap(),
+            p["max_rel_error"].as_f64().unwrap(),
+        );
+        assert!(
+            mean > 0.0 && mean <= max && max.is_finite(),
+            "{name}: {mean} {max}"
+        );
+        assert_eq!(p["by_roughness"].as_array().unwrap().len(), roughness);
+    }
+    let bad = glint(&["bench", "ladders", "--size", "48"]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
 /// `glint sh --extract-lights`: the lights (world frame, after --rotate-y) and the
 /// residual's coefficients; with --report the error with extraction is the lower one on
 /// a lamp-lit map, and the energy of residual + lights is the map's (its L00 falls by

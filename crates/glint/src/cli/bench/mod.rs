@@ -3,6 +3,7 @@
 
 mod bake;
 mod frame;
+mod ladders;
 mod paper;
 mod prt;
 mod sh;
@@ -82,6 +83,23 @@ pub enum BenchWhat {
         /// MSAA sample counts, comma-separated (1 or 4 each).
         #[arg(long, default_value = "1,4")]
         msaa: String,
+    },
+    /// Each engine's roughness ladder and lookup (Bevy/Khronos, Filament, three.js, glint),
+    /// baked by glint's prefilter and read by the engine's lookup, against the brute-force
+    /// GGX convolution at perceptual roughness 0.05 … 1.
+    Ladders {
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Face size of level 0.
+        #[arg(long, default_value_t = 256)]
+        size: usize,
+        /// Importance samples per texel.
+        #[arg(long, default_value_t = 1024)]
+        samples: u32,
+        /// Map (default: the bundled venice_sunset_1k.hdr).
+        #[arg(long)]
+        map: Option<std::path::PathBuf>,
     },
     /// The paper's cost claims measured: the SH projection of a 2048×2048 map, eq. 8 per
     /// pixel against the SH dot product, and the path tracer's time to the real-time
@@ -174,6 +192,12 @@ pub fn run(args: BenchArgs) -> Result<()> {
             sizes,
             msaa,
         } => frame::bench_frame(json, frames.max(3), scene, &sizes, &msaa),
+        BenchWhat::Ladders {
+            json,
+            size,
+            samples,
+            map,
+        } => ladders::bench_ladders(json, size, samples, map),
         BenchWhat::Paper {
             json,
             cases,
