@@ -7,6 +7,7 @@
 use crate::environment::BakedEnvironment;
 use crate::uniforms::{
     material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
+    FLAG_SPECULAR_OCCLUSION,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -388,6 +389,81 @@ impl Shader<'_> {
 
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
+        self.shade_surface(obj, p, n, d, Vec3::ZERO, 1.0)
+    }
+
+    /// render.wgsl's `view_dir_to`: the view direction towards `p`.
+    pub fn view_dir_to(&self, p: Vec3) -> Vec3 {
+        let c = &self.g.cam;
+        if c.params[0] < 0.5 {
+            return v3(c.forward);
+        }
+        normalize(p - v3(c.origin))
+    }
+
+    /// render.wgsl's `vs_mesh` per vertex: the PRT diffuse `e_prt` (the vertex's transfer
+    /// `t` dotted with the lighting) and the specular visibility, for a vertex at
+    /// `position` with `normal`.
+    pub fn mesh_vertex(
+        &self,
+        obj: &ObjectU,
+        position: Vec3,
+        normal: Vec3,
+        t: &[f32],
+    ) -> (Vec3, f32) {
+        let g = self.g;
+        let (mut e, mut spec_vis) = (Vec3::ZERO, 1.0);
+        if obj.has_prt == 1 {
+            let order = g.prt_order;
+            let nc = ((order + 1) * (order + 1)) as usize;
+            for (i, ti) in t.iter().enumerate().take(nc) {
+                e += *ti * v3(g.sh_rad[i]);
+            }
+            if g.flags & FLAG_SPECULAR_OCCLUSION != 0 && obj.ks > 0.0 {
+                let d = self.view_dir_to(position);
+                let nn = normalize(normal);
+                if nn.dot(d) < 0.0 {
+                    let r = dominant_direction(nn, reflect(d, nn), obj.m);
+                    spec_vis = transfer_specular_visibility(t, order, nn, r, obj.m);
+                }
+            }
+        }
+        (e, spec_vis)
+    }
+
+    /// render.wgsl's `fs_mesh` for interpolated `world`, `normal`, `e_prt`, `spec_vis`:
+    /// two-sided, the shading normal facing the viewer.
+    pub fn mesh_fragment(
+        &self,
+        obj: &ObjectU,
+        world: Vec3,
+        normal: Vec3,
+        e_prt: Vec3,
+        spec_vis: f32,
+    ) -> Vec3 {
+        let d = self.view_dir_to(world);
+        let mut n = normalize(normal);
+        let mut spec_vis = spec_vis;
+        if n.dot(d) > 0.0 {
+            n = -n;
+            spec_vis = 1.0;
+        }
+        self.shade_surface(obj, world, n, d, e_prt, spec_vis)
+            .min(Vec3::splat(crate::renderer::HDR_MAX))
+    }
+
+    /// render.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `e_prt` and
+    /// `spec_vis` are the interpolated PRT diffuse and specular visibility of a mesh with a
+    /// transfer (`has_prt`), unused otherwise.
+    pub fn shade_surface(
+        &self,
+        obj: &ObjectU,
+        p: Vec3,
+        n: Vec3,
+        d: Vec3,
+        e_prt: Vec3,
+        spec_vis: f32,
+    ) -> Vec3 {
         let kind = obj.material;
         let model = obj.model;
         if kind == material_kind::DIELECTRIC {
@@ -406,7 +482,11 @@ impl Shader<'_> {
         let mut color = kd * v3(g.ambient);
         let mut ms = Vec3::ONE;
         if g.flags & FLAG_DIFFUSE != 0 {
-            color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
+            if obj.has_prt == 1 {
+                color += kd / PI * e_prt.max(Vec3::ZERO);
+            } else {
+                color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
+            }
         }
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let ab = self.dfg(n_v, m, model);
@@ -420,6 +500,14 @@ impl Shader<'_> {
             if g.flags & FLAG_MULTISCATTER != 0 {
                 ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
             }
+            let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
+                // The occluded share sees the object itself, lit by the environment and
+                // reflecting it with its own albedo.
+                let rho = (ks * f0 + kd).min(Vec3::ONE);
+                spec * (spec_vis + (1.0 - spec_vis) * rho)
+            } else {
+                spec
+            };
             color += ks * (spec * ms);
         }
         let kd_l = if g.flags & FLAG_DIFFUSE != 0 {

@@ -10,7 +10,9 @@
 
 mod common;
 use common::*;
+use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::shading::PointLight;
+use glint_core::brdf::Material;
 use glint_core::envmap::LatLongRows;
 use glint_gpu::renderer::Renderer;
 use glint_gpu::shade::{Shader, Textures};
@@ -282,5 +284,119 @@ fn output_pass_matches_the_tone_curves() {
         }
         eprintln!("{tonemap:?}: worst difference {worst:.2} code values");
         assert!(worst <= 1.0 + 1e-3, "{tonemap:?}: {worst} code values");
+    }
+}
+
+/// A mesh with a PRT transfer and specular occlusion (render.wgsl `vs_mesh` and
+/// `fs_mesh`): a planar quad tilted towards the orthographic camera, every vertex with the
+/// same normal and transfer, so that the rasterizer's interpolation is exact and the
+/// port shades each pixel from the plane hit (shade.rs `mesh_vertex`, `mesh_fragment`).
+/// Pixels within two of the quad's edges are left out (coverage at the edges is the
+/// rasterizer's); the rest must agree like the spheres. Seen from the front (the transfer
+/// side: PRT diffuse and the occluded specular share) and from behind (two-sided: the
+/// flipped normal, visibility 1). A point light near the quad makes every pixel differ.
+#[test]
+fn prt_mesh_with_specular_occlusion_agrees() {
+    use glint_scene::mesh::Mesh;
+    use glint_scene::prt::{Mode, Transfer};
+    use glint_scene::scene::{Object, Shape};
+    use std::sync::Arc;
+    let Some(gpu) = gpu() else { return };
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    // The quad's frame: normal n, in-plane axes a and b.
+    let n = glam::Vec3::new(0.3, 0.45, 0.84).normalize();
+    let a = n.cross(glam::Vec3::Y).normalize();
+    let b = n.cross(a);
+    let corner = |s: f32, t: f32| (0.9 * s * a + 0.9 * t * b).to_array();
+    // A transfer of a partly occluded vertex: visibility-weighted cosine, order 2.
+    let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
+    for (label, normal_sign) in [("front", 1.0f32), ("behind", -1.0)] {
+        let normal = (normal_sign * n).to_array();
+        let mesh = Mesh {
+            positions: vec![
+                corner(-1.0, -1.0),
+                corner(1.0, -1.0),
+                corner(1.0, 1.0),
+                corner(-1.0, 1.0),
+            ],
+            normals: vec![normal; 4],
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+        };
+        let objects = vec![Object {
+            shape: Shape::Mesh {
+                mesh: Arc::new(mesh),
+            },
+            material: Material::Paper {
+                kd: [0.5, 0.35, 0.2],
+                ks: 0.6,
+                m: 0.25,
+                f0: [0.9, 0.7, 0.5],
+                model: Distribution::Beckmann,
+            },
+        }];
+        let transfers = vec![Some(Transfer {
+            order: 2,
+            mode: Mode::Shadowed,
+            vertices: 4,
+            data: t.repeat(4),
+        })];
+        let camera = ortho(96, 96);
+        let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
+        let mut view = View::new(camera);
+        view.prt = true;
+        view.specular_occlusion = true;
+        view.env_rotation_deg = 30.0;
+        view.ambient = [0.05, 0.05, 0.05];
+        // A point light close to the quad, so that every pixel's shading differs.
+        view.lights = vec![PointLight {
+            position: (0.8 * n + 0.3 * a).as_dvec3(),
+            intensity: [2.0, 1.8, 1.5],
+        }];
+        let gpu_img = r.render_linear(&gpu, &view).unwrap();
+        let g = r.last_globals.unwrap();
+        let tex = Textures::new(r.environment());
+        let shader = Shader { g: &g, tex: &tex };
+        let obj = &r.object_blocks()[0];
+        assert_eq!(obj.has_prt, 1);
+        let (e_prt, spec_vis) =
+            shader.mesh_vertex(obj, glam::Vec3::ZERO, glam::Vec3::from(normal), &t);
+        if label == "front" {
+            assert!(
+                spec_vis > 0.05 && spec_vis < 0.95,
+                "the occlusion is exercised: {spec_vis}"
+            );
+        }
+        let (w, h) = (96usize, 96usize);
+        let pixel = 2.4 / w as f32; // orthographic half width 1.2
+        let (mut compared, mut bad, mut worst) = (0, 0, 0.0f64);
+        let tol = tolerance(&r, &gpu, false);
+        for y in 0..h {
+            for x in 0..w {
+                let ray = shader.camera_ray(x as f32 + 0.5, y as f32 + 0.5);
+                let s = -ray.o.dot(n) / ray.d.dot(n);
+                let p = ray.o + s * ray.d;
+                let (u, v) = (p.dot(a) / 0.9, p.dot(b) / 0.9);
+                // Two pixels (screen space) inside every edge.
+                let margin = 2.0 * pixel / 0.9 / n.dot(-ray.d).max(0.1);
+                if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin {
+                    continue;
+                }
+                let want = shader.mesh_fragment(obj, p, glam::Vec3::from(normal), e_prt, spec_vis);
+                let got = gpu_img[y * w + x];
+                compared += 1;
+                for c in 0..3 {
+                    let (g, c) = (got[c] as f64, want[c] as f64);
+                    let rel = (g - c).abs() / c.abs().max(1e-3);
+                    worst = f64::max(worst, rel);
+                    if rel > tol {
+                        bad += 1;
+                    }
+                }
+            }
+        }
+        eprintln!("PRT mesh ({label}): {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
+        assert!(compared > 2000, "{label}: {compared} pixels compared");
+        assert_eq!(bad, 0, "{label}: GPU and CPU mesh shading differ");
     }
 }
