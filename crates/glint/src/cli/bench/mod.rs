@@ -61,8 +61,17 @@ pub enum BenchWhat {
         /// cases.json (default ../shared/references/cases.json).
         #[arg(long)]
         cases: Option<std::path::PathBuf>,
-        #[arg(long, default_value_t = 64)]
-        spp: u32,
+        /// Samples per pixel (with --peer: 1024 unless given).
+        #[arg(long)]
+        spp: Option<u32>,
+        /// Also render a rough metal sphere and the teapot with Mitsuba 3 at the same spp
+        /// and report the efficiency ratio (relative variance × render time).
+        #[arg(long)]
+        peer: bool,
+        /// Python with Mitsuba 3 for --peer (default: $GLINT_MITSUBA_PYTHON, else
+        /// target/mitsuba-venv, made when missing).
+        #[arg(long)]
+        python: Option<std::path::PathBuf>,
     },
     /// Real-time frames of a scene (default `paper`) at 1280×720 and 1920×1080, SH and PRT
     /// diffuse, 1× and 4× MSAA, on the adapter found: median of submitted-and-completed
@@ -184,7 +193,16 @@ pub fn run(args: BenchArgs) -> Result<()> {
             peer,
         } => bake::bench_bake(json, reps.max(1), input, peer),
         BenchWhat::Prt { json } => prt::bench_prt(json),
-        BenchWhat::Trace { json, cases, spp } => trace::bench_trace(json, cases, spp),
+        BenchWhat::Trace {
+            json,
+            spp,
+            peer: true,
+            python,
+            ..
+        } => trace::bench_trace_peer(json, spp.unwrap_or(1024), python),
+        BenchWhat::Trace {
+            json, cases, spp, ..
+        } => trace::bench_trace(json, cases, spp.unwrap_or(64)),
         BenchWhat::Frame {
             json,
             frames,
