@@ -1,7 +1,8 @@
 //! The environment map as the scene's only emitter: lookup with the case's rotation about
 //! +Y, and importance sampling from a piecewise-constant distribution over the lat-long
 //! texel cells (weight = luminance · exact cell solid angle, so the sin θ factor is
-//! included), sampled uniformly in (cos θ, φ) within the cell.
+//! included): the cell is drawn from an alias table (Walker; Vose's construction) in O(1),
+//! then uniformly in (cos θ, φ) within the cell.
 //!
 //! Radiance seen in world direction w is map(R_y(deg)⁻¹ w) (cases.json conventions),
 //! interpolated bilinearly between texel centres with the map's row placement.
@@ -21,12 +22,37 @@ pub struct EnvLight {
     w: usize,
     h: usize,
     rows: LatLongRows,
-    /// Cumulative row weights (h + 1 entries, normalised).
-    row_cdf: Vec<f64>,
-    /// Per row: cumulative column weights (w + 1 entries, normalised).
-    col_cdf: Vec<Vec<f64>>,
+    /// Alias table over the cells (row-major): cell i is kept with probability
+    /// `keep[i]`, else replaced by `alias[i]`.
+    keep: Vec<f64>,
+    alias: Vec<u32>,
+    /// Per row: cos θ at the band's two edges, and the solid angle of one of its cells.
+    band_cos: Vec<(f64, f64)>,
+    row_omega: Vec<f64>,
     /// Probability of each cell.
     cell_p: Vec<f64>,
+}
+
+/// Vose's alias table for the probabilities `p` (summing to 1): (keep, alias).
+fn alias_table(p: &[f64]) -> (Vec<f64>, Vec<u32>) {
+    let n = p.len();
+    let mut keep: Vec<f64> = p.iter().map(|v| v * n as f64).collect();
+    let mut alias: Vec<u32> = (0..n as u32).collect();
+    let (mut small, mut large): (Vec<usize>, Vec<usize>) = (0..n).partition(|&i| keep[i] < 1.0);
+    while let (Some(&s), Some(&l)) = (small.last(), large.last()) {
+        small.pop();
+        alias[s] = l as u32;
+        keep[l] -= 1.0 - keep[s];
+        if keep[l] < 1.0 {
+            large.pop();
+            small.push(l);
+        }
+    }
+    // What is left is 1 up to rounding.
+    for i in small.into_iter().chain(large) {
+        keep[i] = 1.0;
+    }
+    (keep, alias)
 }
 
 fn mat_vec(m: &[[f64; 3]; 3], v: DVec3) -> DVec3 {
@@ -85,27 +111,27 @@ impl EnvLight {
             }
         }
         let total: f64 = cell_w.iter().sum();
-        let mut row_cdf = vec![0.0; h + 1];
-        let mut col_cdf = Vec::with_capacity(h);
-        for y in 0..h {
-            let row = &cell_w[y * w..(y + 1) * w];
-            let rs: f64 = row.iter().sum();
-            row_cdf[y + 1] = row_cdf[y] + rs / total;
-            let mut c = vec![0.0; w + 1];
-            for x in 0..w {
-                c[x + 1] = c[x] + row[x] / rs.max(1e-300);
-            }
-            col_cdf.push(c);
-        }
-        let cell_p = cell_w.iter().map(|v| v / total).collect();
+        let cell_p: Vec<f64> = cell_w.iter().map(|v| v / total).collect();
+        let (keep, alias) = alias_table(&cell_p);
+        let band_cos = (0..h)
+            .map(|y| {
+                let (t0, t1) = latlong::row_band(rows, h, y);
+                (t0.cos(), t1.cos())
+            })
+            .collect();
+        let row_omega = (0..h)
+            .map(|y| latlong::texel_solid_angle(rows, w, h, y))
+            .collect();
         Ok(EnvLight {
             env,
             rot: rotation_y(rotation_deg),
             w,
             h,
             rows,
-            row_cdf,
-            col_cdf,
+            keep,
+            alias,
+            band_cos,
+            row_omega,
             cell_p,
         })
     }
@@ -146,44 +172,119 @@ impl EnvLight {
     pub fn pdf(&self, dir: DVec3) -> f64 {
         let m = mat_t_vec(&self.rot, dir);
         let (x, y) = self.cell_of(m);
-        self.cell_p[y * self.w + x] / latlong::texel_solid_angle(self.rows, self.w, self.h, y)
+        self.cell_p[y * self.w + x] / self.row_omega[y]
     }
 
     /// A direction from the emitter's distribution: (world direction, radiance, pdf).
     pub fn sample(&self, u: [f64; 2]) -> (DVec3, [f64; 3], f64) {
-        let y = find(&self.row_cdf, u[0]);
-        let ur = (u[0] - self.row_cdf[y]) / (self.row_cdf[y + 1] - self.row_cdf[y]).max(1e-300);
-        let cc = &self.col_cdf[y];
-        let x = find(cc, u[1]);
-        let uc = (u[1] - cc[x]) / (cc[x + 1] - cc[x]).max(1e-300);
-        let (t0, t1) = latlong::row_band(self.rows, self.h, y);
-        let cos = t0.cos() + ur.clamp(0.0, 1.0) * (t1.cos() - t0.cos());
+        // The cell from the alias table with u[0]; the fraction left over places the
+        // point in cos θ within the cell, u[1] in φ.
+        let n = self.keep.len();
+        let scaled = u[0].clamp(0.0, 1.0) * n as f64;
+        let i = (scaled as usize).min(n - 1);
+        let frac = (scaled - i as f64).clamp(0.0, 1.0);
+        let keep = self.keep[i];
+        let (cell, ur) = if frac < keep {
+            (i, frac / keep)
+        } else {
+            (
+                self.alias[i] as usize,
+                (frac - keep) / (1.0 - keep).max(1e-300),
+            )
+        };
+        let (x, y) = (cell % self.w, cell / self.w);
+        let uc = u[1];
+        let (c0, c1) = self.band_cos[y];
+        let cos = c0 + ur.clamp(0.0, 1.0) * (c1 - c0);
         let sin = (1.0 - cos * cos).max(0.0).sqrt();
         let phi = 2.0 * PI * (x as f64 + uc.clamp(0.0, 1.0)) / self.w as f64;
         let m = DVec3::new(phi.sin() * sin, cos, -phi.cos() * sin);
         let dir = mat_vec(&self.rot, m);
-        let pdf =
-            self.cell_p[y * self.w + x] / latlong::texel_solid_angle(self.rows, self.w, self.h, y);
+        let pdf = self.cell_p[cell] / self.row_omega[y];
         (dir, self.eval(dir), pdf)
     }
 }
 
-/// Index i with cdf[i] ≤ u < cdf[i+1] (cdf ascending from 0 to 1).
-fn find(cdf: &[f64], u: f64) -> usize {
-    let n = cdf.len() - 1;
-    let mut lo = 0;
-    let mut hi = n;
-    while lo + 1 < hi {
-        let mid = (lo + hi) / 2;
-        if cdf[mid] <= u {
-            lo = mid;
-        } else {
-            hi = mid;
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glint_core::RgbImage;
+
+    /// A small map with a bright spot and a gradient.
+    fn light(rows: LatLongRows) -> EnvLight {
+        let (w, h) = (32, 16);
+        let mut img = RgbImage::new(w, h);
+        for (i, p) in img.pixels.iter_mut().enumerate() {
+            let (x, y) = (i % w, i / w);
+            let v = 0.2 + y as f32 * 0.05 + if (x, y) == (9, 5) { 500.0 } else { 0.0 };
+            *p = [v, v * 0.8, v * 0.5];
+        }
+        let env = EnvMap::from_image(
+            std::path::Path::new("t.pfm"),
+            img,
+            Some(Layout::LatLong),
+            rows,
+        )
+        .unwrap();
+        EnvLight::new(&Environment {
+            map: env,
+            path: "t.pfm".into(),
+            rotation_deg: 30.0,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn alias_table_keeps_every_probability() {
+        let p = [0.5, 0.0, 0.125, 0.25, 0.125];
+        let (keep, alias) = alias_table(&p);
+        let n = p.len() as f64;
+        let mut got = [0.0; 5];
+        for i in 0..p.len() {
+            got[i] += keep[i] / n;
+            got[alias[i] as usize] += (1.0 - keep[i]) / n;
+        }
+        for i in 0..p.len() {
+            assert!((got[i] - p[i]).abs() < 1e-15, "{i}: {} vs {}", got[i], p[i]);
         }
     }
-    // Skip empty cells.
-    while lo + 1 < n && cdf[lo + 1] <= cdf[lo] {
-        lo += 1;
+
+    /// Sampled directions land in the cells with the cells' probabilities (a χ² bound at
+    /// 400k samples), and the pdf returned with each sample is `pdf` of its direction.
+    #[test]
+    fn samples_follow_the_cell_distribution_and_report_their_pdf() {
+        for rows in [LatLongRows::Centre, LatLongRows::Poles] {
+            let l = light(rows);
+            let n = 400_000usize;
+            let mut counts = vec![0usize; l.cell_p.len()];
+            let mut s = 0x2545_f491_4f6c_dd1du64;
+            let mut next = || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            for _ in 0..n {
+                let (dir, _, pdf) = l.sample([next(), next()]);
+                let (x, y) = l.cell_of(mat_t_vec(&l.rot, dir));
+                counts[y * l.w + x] += 1;
+                assert!(
+                    (pdf / l.pdf(dir) - 1.0).abs() < 1e-9,
+                    "{pdf} vs {}",
+                    l.pdf(dir)
+                );
+            }
+            // Pearson's χ² over the cells: mean (cells − 1), sd √(2·(cells − 1)).
+            let chi2: f64 = counts
+                .iter()
+                .zip(&l.cell_p)
+                .map(|(&c, &p)| (c as f64 - n as f64 * p).powi(2) / (n as f64 * p))
+                .sum();
+            let dof = (l.cell_p.len() - 1) as f64;
+            assert!(
+                chi2 < dof + 6.0 * (2.0 * dof).sqrt(),
+                "{rows:?}: χ² {chi2} for {dof} dof"
+            );
+        }
     }
-    lo
 }
