@@ -201,7 +201,17 @@ impl EnvLight {
         let m = DVec3::new(phi.sin() * sin, cos, -phi.cos() * sin);
         let dir = mat_vec(&self.rot, m);
         let pdf = self.cell_p[cell] / self.row_omega[y];
-        (dir, self.eval(dir), pdf)
+        // The radiance at the point drawn, from its map coordinates (column x + uc, and
+        // θ = acos(cos θ)) without the round trip through the world direction
+        // (latlong::texel_of's coordinates, bilinear between texel centres).
+        let theta = cos.clamp(-1.0, 1.0).acos();
+        let col = x as f64 + uc.clamp(0.0, 1.0) - 0.5;
+        let row = match self.rows {
+            LatLongRows::Centre => theta / PI * self.h as f64 - 0.5,
+            LatLongRows::Poles => theta / PI * (self.h.max(2) - 1) as f64,
+        };
+        let radiance = glint_core::envmap::bilinear(&self.env.images()[0], col, row, true);
+        (dir, radiance.map(|v| v as f64), pdf)
     }
 }
 
@@ -265,7 +275,7 @@ mod tests {
                 (s >> 11) as f64 / (1u64 << 53) as f64
             };
             for _ in 0..n {
-                let (dir, _, pdf) = l.sample([next(), next()]);
+                let (dir, radiance, pdf) = l.sample([next(), next()]);
                 let (x, y) = l.cell_of(mat_t_vec(&l.rot, dir));
                 counts[y * l.w + x] += 1;
                 assert!(
