@@ -194,6 +194,9 @@ impl Renderer {
             };
             let pipe = PipeKind::of(o);
             self.pipelines.ensure(pipe);
+            if matches!(pipe, PipeKind::Mesh(_)) {
+                self.pipelines.ensure(PipeKind::MeshDepth);
+            }
             self.items.push(Item {
                 draw,
                 group,

@@ -73,6 +73,21 @@ impl Renderer {
         pass.set_pipeline(self.pipelines.scene(super::PipeKind::Sky));
         pass.set_bind_group(1, &self.dummy_group, &[]);
         pass.draw(0..3, 0..1);
+        // The meshes' depth pre-pass (PipeKind::MeshDepth), then every object.
+        for item in &self.items {
+            if let Draw::Mesh(GpuMesh {
+                vertices,
+                indices,
+                count,
+            }) = &item.draw
+            {
+                pass.set_bind_group(1, &item.group, &[]);
+                pass.set_pipeline(self.pipelines.scene(super::PipeKind::MeshDepth));
+                pass.set_vertex_buffer(0, vertices.slice(..));
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*count, 0, 0..1);
+            }
+        }
         for item in &self.items {
             pass.set_bind_group(1, &item.group, &[]);
             pass.set_pipeline(self.pipelines.scene(item.pipe));

@@ -20,6 +20,11 @@ pub(super) enum PipeKind {
     ShadowMesh,
     /// Sphere impostors into a shadow map.
     ShadowSphere,
+    /// The depth pre-pass of the meshes: depth only, so that the mesh pass that follows
+    /// shades each covered sample once (compare LessEqual, no depth write) instead of
+    /// once per overlapping triangle (llvmpipe shades before it tests when the triangles
+    /// come back to front).
+    MeshDepth,
 }
 
 impl PipeKind {
@@ -272,13 +277,23 @@ impl Pipelines {
                 wgpu::CompareFunction::Always,
                 255,
             ),
+            PipeKind::MeshDepth => (
+                "mesh depth",
+                "vs_mesh_depth",
+                "fs_depth_only",
+                None,
+                true,
+                wgpu::CompareFunction::Less,
+                255,
+            ),
+            // After the depth pre-pass: every sample whose depth the pre-pass wrote.
             PipeKind::Mesh(k) => (
                 "mesh",
                 "vs_mesh",
                 "fs_mesh",
                 None,
-                true,
-                wgpu::CompareFunction::Less,
+                false,
+                wgpu::CompareFunction::LessEqual,
                 k,
             ),
             // Back faces of the bounding box: each covered pixel runs the ray cast once.
@@ -301,7 +316,7 @@ impl Pipelines {
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
         })];
         let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
-            PipeKind::Mesh(_) | PipeKind::ShadowMesh => &vlayout,
+            PipeKind::Mesh(_) | PipeKind::ShadowMesh | PipeKind::MeshDepth => &vlayout,
             _ => &[],
         };
         let (msaa, format, layout) = if shadow {
@@ -349,7 +364,11 @@ impl Pipelines {
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
                         blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
+                        write_mask: if kind == PipeKind::MeshDepth {
+                            wgpu::ColorWrites::empty()
+                        } else {
+                            wgpu::ColorWrites::ALL
+                        },
                     })],
                 }),
                 multiview_mask: None,

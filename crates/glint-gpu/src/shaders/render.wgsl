@@ -788,8 +788,10 @@ fn fs_sky(in: SkyOut) -> @location(0) vec4f {
 
 // ---- meshes -------------------------------------------------------------------------
 
+// `@invariant`: the depth pre-pass (vs_mesh_depth) and the mesh pass compute the same
+// clip position, bit for bit, so LessEqual accepts exactly the samples the pre-pass kept.
 struct MeshOut {
-    @builtin(position) pos: vec4f,
+    @builtin(position) @invariant pos: vec4f,
     @location(0) world: vec3f,
     @location(1) normal: vec3f,
     @location(2) e_prt: vec3f,
@@ -818,6 +820,21 @@ fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(ve
         }
     }
     return MeshOut(project(position), position, normal, e, spec_vis);
+}
+
+struct DepthOut {
+    @builtin(position) @invariant pos: vec4f,
+}
+
+// The meshes' depth pre-pass: the position alone.
+@vertex
+fn vs_mesh_depth(@location(0) position: vec3f) -> DepthOut {
+    return DepthOut(project(position));
+}
+
+@fragment
+fn fs_depth_only() -> @location(0) vec4f {
+    return vec4f(0.0);
 }
 
 fn view_dir_to(p: vec3f) -> vec3f {
