@@ -260,7 +260,8 @@ mod tests {
     }
 
     /// Sampled directions land in the cells with the cells' probabilities (a χ² bound at
-    /// 400k samples), and the pdf returned with each sample is `pdf` of its direction.
+    /// 400k samples), and the pdf and radiance returned with each sample are `pdf` and
+    /// `eval` of its direction.
     #[test]
     fn samples_follow_the_cell_distribution_and_report_their_pdf() {
         for rows in [LatLongRows::Centre, LatLongRows::Poles] {
@@ -283,6 +284,14 @@ mod tests {
                     "{pdf} vs {}",
                     l.pdf(dir)
                 );
+                // The radiance returned is the map's in that direction.
+                let want = l.eval(dir);
+                for c in 0..3 {
+                    assert!(
+                        (radiance[c] - want[c]).abs() <= 1e-4 * want[c].abs().max(1.0),
+                        "{radiance:?} vs {want:?}"
+                    );
+                }
             }
             // Pearson's χ² over the cells: mean (cells − 1), sd √(2·(cells − 1)).
             let chi2: f64 = counts
