@@ -54,25 +54,34 @@ fn ladders_invert_exactly() {
     assert!((f.level(r * r, 5) - 4.0 * r * (2.0 - r)).abs() < 1e-12);
 }
 
+/// A cube of `s`² faces whose texels hold their own direction.
+fn direction_cube(s: usize) -> Vec<glint_core::RgbImage> {
+    (0..6)
+        .map(|f| {
+            let mut img = glint_core::RgbImage::new(s, s);
+            for (i, p) in img.pixels.iter_mut().enumerate() {
+                *p = texel_direction(f, s, i).map(|c| c as f32);
+            }
+            img
+        })
+        .collect()
+}
+
+/// The direction of texel `i` (row-major) of face `f`.
+fn texel_direction(f: usize, s: usize, i: usize) -> [f64; 3] {
+    cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5)
+}
+
 #[test]
 fn mirror_z_is_the_cube_of_the_mirrored_directions() {
     // A cube whose texels hold their own direction: the mirrored cube must hold, at each
     // texel centre d, the direction (d.x, d.y, −d.z).
     let s = 8;
-    let faces: Vec<glint_core::RgbImage> = (0..6)
-        .map(|f| {
-            let mut img = glint_core::RgbImage::new(s, s);
-            for (i, p) in img.pixels.iter_mut().enumerate() {
-                let d = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
-                *p = d.map(|c| c as f32);
-            }
-            img
-        })
-        .collect();
+    let faces = direction_cube(s);
     let m = mirror_z(&faces);
     for (f, face) in m.iter().enumerate() {
         for (i, p) in face.pixels.iter().enumerate() {
-            let d = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
+            let d = texel_direction(f, s, i);
             let want = [d[0], d[1], -d[2]];
             for c in 0..3 {
                 assert!(
@@ -89,21 +98,12 @@ fn turn_about_y_is_the_cube_of_the_turned_directions() {
     // A cube whose texels hold their own direction: turned q times, it must hold at each
     // texel centre d the direction R_y(−90°·q)·d, R_y(−90°)·(x, y, z) = (−z, y, x).
     let s = 8;
-    let faces: Vec<glint_core::RgbImage> = (0..6)
-        .map(|f| {
-            let mut img = glint_core::RgbImage::new(s, s);
-            for (i, p) in img.pixels.iter_mut().enumerate() {
-                let d = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
-                *p = d.map(|c| c as f32);
-            }
-            img
-        })
-        .collect();
+    let faces = direction_cube(s);
     for q in [1, 2, 3, 4, -1] {
         let turned = turn_about_y(&faces, q);
         for (f, face) in turned.iter().enumerate() {
             for (i, p) in face.pixels.iter().enumerate() {
-                let mut want = cube::direction(f, s, (i % s) as f64 + 0.5, (i / s) as f64 + 0.5);
+                let mut want = texel_direction(f, s, i);
                 for _ in 0..q.rem_euclid(4) {
                     want = [-want[2], want[1], want[0]];
                 }

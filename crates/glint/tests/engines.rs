@@ -54,30 +54,43 @@ fn node(script: &str, args: &[&Path]) -> (bool, String) {
     (out.status.success(), text)
 }
 
-fn bake(map: &Path, dir: &Path, target: &str, format: &str) {
-    bake_sized(map, dir, target, format, "32");
-}
-
-fn bake_sized(map: &Path, dir: &Path, target: &str, format: &str, size: &str) {
-    let out = glint(&[
+/// `glint bake MAP -o DIR --target TARGET ARGS… -q`.
+fn bake_with(map: &Path, dir: &Path, target: &str, args: &[&str]) -> std::process::Output {
+    let mut a = vec![
         "bake",
         map.to_str().unwrap(),
         "-o",
         dir.to_str().unwrap(),
         "--target",
         target,
-        "--format",
-        format,
-        "--size",
-        size,
-        "--samples",
-        "32",
-        "--lut-size",
-        "16",
-        "--irradiance-size",
-        "8",
         "-q",
-    ]);
+    ];
+    a.extend(args);
+    glint(&a)
+}
+
+fn bake(map: &Path, dir: &Path, target: &str, format: &str) {
+    bake_sized(map, dir, target, format, "32");
+}
+
+fn bake_sized(map: &Path, dir: &Path, target: &str, format: &str, size: &str) {
+    let out = bake_with(
+        map,
+        dir,
+        target,
+        &[
+            "--format",
+            format,
+            "--size",
+            size,
+            "--samples",
+            "32",
+            "--lut-size",
+            "16",
+            "--irradiance-size",
+            "8",
+        ],
+    );
     assert!(
         out.status.success(),
         "bake --target {target}: {}",
@@ -278,19 +291,12 @@ fn filament_target_passes_filaments_own_loader_and_light_estimate() {
     );
     // The default format is cmgen's.
     let default_dir = tmp.path().join("filament-default");
-    let out = glint(&[
-        "bake",
-        map.to_str().unwrap(),
-        "-o",
-        default_dir.to_str().unwrap(),
-        "--target",
+    let out = bake_with(
+        &map,
+        &default_dir,
         "filament",
-        "--size",
-        "16",
-        "--samples",
-        "8",
-        "-q",
-    ]);
+        &["--size", "16", "--samples", "8"],
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -300,22 +306,21 @@ fn filament_target_passes_filaments_own_loader_and_light_estimate() {
         serde_json::from_slice(&std::fs::read(default_dir.join("bake.json")).unwrap()).unwrap();
     assert_eq!(bake_json["parameters"]["format"], "r11g11b10f");
     assert_eq!(bake_json["roughness_ladder"], "filament-quadratic");
-    // rgb9e5 has no pixel type in Filament's KTX1 reader: refused, nothing written.
-    let refused = tmp.path().join("refused");
-    let out = glint(&[
-        "bake",
-        map.to_str().unwrap(),
-        "-o",
-        refused.to_str().unwrap(),
-        "--target",
-        "filament",
-        "--format",
-        "rgb9e5",
-        "-q",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("toPixelDataType"));
-    assert!(!refused.exists());
+    // rgb9e5 has no pixel type in Filament's KTX1 reader, and filament.js warns about
+    // RGB16F IBLs: both refused, nothing written.
+    for (format, why) in [
+        ("rgb9e5", "toPixelDataType"),
+        ("rgba16f", "createIblFromKtx1"),
+    ] {
+        let refused = tmp.path().join(format!("refused-{format}"));
+        let out = bake_with(&map, &refused, "filament", &["--format", format]);
+        assert_eq!(out.status.code(), Some(2), "{format}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(why),
+            "{format}"
+        );
+        assert!(!refused.exists());
+    }
     let spec = serde_json::json!({
         "map": { "u": u0, "v": v0, "sh_irradiance": sh_irradiance },
         "reference": reference,
@@ -343,25 +348,23 @@ fn khronos_target_loads_in_the_sample_viewer_in_its_frame() {
     let mut bundles = vec![];
     for format in ["rgba16f", "rgb9e5", "rgba32f", "r11g11b10f"] {
         let dir = tmp.path().join(format!("khronos-{format}"));
-        let out = glint(&[
-            "bake",
-            map.to_str().unwrap(),
-            "-o",
-            dir.to_str().unwrap(),
-            "--target",
+        let out = bake_with(
+            &map,
+            &dir,
             "khronos",
-            "--format",
-            format,
-            "--size",
-            "64",
-            "--samples",
-            "32",
-            "--lut-size",
-            "16",
-            "--irradiance-size",
-            "32",
-            "-q",
-        ]);
+            &[
+                "--format",
+                format,
+                "--size",
+                "64",
+                "--samples",
+                "32",
+                "--lut-size",
+                "16",
+                "--irradiance-size",
+                "32",
+            ],
+        );
         assert!(
             out.status.success(),
             "{}",

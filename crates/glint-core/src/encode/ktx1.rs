@@ -105,18 +105,7 @@ pub fn encode_ktx1_cube(
             )));
         }
     }
-    let mut kvd = Vec::new();
-    for (k, v) in metadata {
-        let mut entry = k.as_bytes().to_vec();
-        entry.push(0);
-        entry.extend_from_slice(v.as_bytes());
-        entry.push(0);
-        kvd.extend_from_slice(&(entry.len() as u32).to_le_bytes());
-        kvd.extend_from_slice(&entry);
-        while kvd.len() % 4 != 0 {
-            kvd.push(0);
-        }
-    }
+    let kvd = super::ktx2::key_value_data(metadata);
     let mut out = Vec::new();
     out.extend_from_slice(&IDENTIFIER);
     for v in [

@@ -276,6 +276,24 @@ pub fn data_format_descriptor(format: TexelFormat) -> Vec<u8> {
     d
 }
 
+/// Key/value data as KTX 1.1 and 2.0 both store it: per pair a u32 byte count, the key,
+/// NUL, the value, NUL, padded to 4 bytes.
+pub(crate) fn key_value_data(pairs: &[(String, String)]) -> Vec<u8> {
+    let mut kvd = Vec::new();
+    for (k, v) in pairs {
+        let mut entry = k.as_bytes().to_vec();
+        entry.push(0);
+        entry.extend_from_slice(v.as_bytes());
+        entry.push(0);
+        kvd.extend_from_slice(&(entry.len() as u32).to_le_bytes());
+        kvd.extend_from_slice(&entry);
+        while kvd.len() % 4 != 0 {
+            kvd.push(0);
+        }
+    }
+    kvd
+}
+
 /// Serialises `tex` to KTX2 bytes.
 pub fn encode_ktx2(tex: &Ktx2Texture) -> Result<Vec<u8>> {
     let levels = tex.levels;
@@ -296,20 +314,9 @@ pub fn encode_ktx2(tex: &Ktx2Texture) -> Result<Vec<u8>> {
         }
     }
     let dfd = data_format_descriptor(tex.format);
-    let mut kvd = Vec::new();
     let mut meta = tex.metadata.clone();
     meta.sort_by(|a, b| a.0.cmp(&b.0)); // the specification requires sorted keys
-    for (k, v) in &meta {
-        let mut entry = k.as_bytes().to_vec();
-        entry.push(0);
-        entry.extend_from_slice(v.as_bytes());
-        entry.push(0);
-        kvd.extend_from_slice(&(entry.len() as u32).to_le_bytes());
-        kvd.extend_from_slice(&entry);
-        while kvd.len() % 4 != 0 {
-            kvd.push(0);
-        }
-    }
+    let kvd = key_value_data(&meta);
     let n_levels = levels.len();
     let header_len = 12 + 9 * 4 + 4 * 4 + 2 * 8;
     let level_index_len = n_levels * 24;
