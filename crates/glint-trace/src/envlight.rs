@@ -206,10 +206,7 @@ impl EnvLight {
         // (latlong::texel_of's coordinates, bilinear between texel centres).
         let theta = cos.clamp(-1.0, 1.0).acos();
         let col = x as f64 + uc.clamp(0.0, 1.0) - 0.5;
-        let row = match self.rows {
-            LatLongRows::Centre => theta / PI * self.h as f64 - 0.5,
-            LatLongRows::Poles => theta / PI * (self.h.max(2) - 1) as f64,
-        };
+        let row = latlong::row_of_theta(self.rows, self.h, theta);
         let radiance = glint_core::envmap::bilinear(&self.env.images()[0], col, row, true);
         (dir, radiance.map(|v| v as f64), pdf)
     }

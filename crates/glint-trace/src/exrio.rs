@@ -33,6 +33,41 @@ impl Channels {
     }
 }
 
+/// The channels of a render, as [`write_rendered`] stores them.
+fn rendered_channels(r: &Rendered) -> Vec<(&'static str, Vec<f32>)> {
+    let n = r.width * r.height;
+    let chans: [(&str, &Vec<[f32; 3]>, usize); 9] = [
+        ("R", &r.rgb, 0),
+        ("G", &r.rgb, 1),
+        ("B", &r.rgb, 2),
+        ("SE.R", &r.se, 0),
+        ("SE.G", &r.se, 1),
+        ("SE.B", &r.se, 2),
+        ("N.X", &r.normal, 0),
+        ("N.Y", &r.normal, 1),
+        ("N.Z", &r.normal, 2),
+    ];
+    chans
+        .into_iter()
+        .map(|(name, src, k)| (name, (0..n).map(|i| src[i][k]).collect()))
+        .collect()
+}
+
+impl Channels {
+    /// The channels of a render, in memory: what [`read_channels`] returns for the file
+    /// [`write_rendered`] writes (float32, lossless).
+    pub fn from_rendered(r: &Rendered) -> Channels {
+        Channels {
+            width: r.width,
+            height: r.height,
+            data: rendered_channels(r)
+                .into_iter()
+                .map(|(name, v)| (name.to_string(), v))
+                .collect(),
+        }
+    }
+}
+
 /// Reads every channel of the first layer.
 pub fn read_channels(path: &Path) -> Result<Channels> {
     let img = read()
@@ -61,21 +96,8 @@ pub fn read_channels(path: &Path) -> Result<Channels> {
 
 /// Writes a render with the reference channel names, atomically.
 pub fn write_rendered(path: &Path, r: &Rendered) -> Result<()> {
-    let n = r.width * r.height;
     let mut list = smallvec::SmallVec::<[AnyChannel<FlatSamples>; 4]>::new();
-    let chans: [(&str, &Vec<[f32; 3]>, usize); 9] = [
-        ("R", &r.rgb, 0),
-        ("G", &r.rgb, 1),
-        ("B", &r.rgb, 2),
-        ("SE.R", &r.se, 0),
-        ("SE.G", &r.se, 1),
-        ("SE.B", &r.se, 2),
-        ("N.X", &r.normal, 0),
-        ("N.Y", &r.normal, 1),
-        ("N.Z", &r.normal, 2),
-    ];
-    for (name, src, k) in chans {
-        let v: Vec<f32> = (0..n).map(|i| src[i][k]).collect();
+    for (name, v) in rendered_channels(r) {
         list.push(AnyChannel::new(name, FlatSamples::F32(v)));
     }
     let layer = Layer::new(

@@ -23,7 +23,7 @@ use glint_core::encode::{encode_png_rgb8, tonemap_srgb8, write_atomic};
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use glint_core::reference;
 use glint_trace::compare::{compare, mask_from_normals, relative_error_map, Stats};
-use glint_trace::exrio::{read_channels, write_rendered, Channels};
+use glint_trace::exrio::{read_channels, Channels};
 use glint_trace::integrator::{default_passes, render, Rendered, Settings};
 use glint_trace::scene::TraceScene;
 use serde::Serialize;
@@ -136,9 +136,16 @@ pub struct PaperReport {
     pub cases: Vec<TimeToError>,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// The median of `v` (total order; the mean of the middle two for an even count), as
+/// every `glint bench` reports its timings.
+pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 /// Milliseconds of `f`, median of `repeats`.
@@ -267,15 +274,7 @@ pub fn reproduce(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<PaperReport>
 
 /// Statistics of `img` against `reference` over `mask`, and `img` as channels.
 fn stats(img: &Rendered, reference: &Channels, mask: &[bool]) -> Result<(Stats, Channels)> {
-    let tmp = std::env::temp_dir().join(format!(
-        "glint-paper-{}-{:x}.exr",
-        std::process::id(),
-        img.rgb.len() ^ (img.samples as usize)
-    ));
-    write_rendered(&tmp, img)?;
-    let ours = read_channels(&tmp);
-    let _ = std::fs::remove_file(&tmp);
-    let ours = ours?;
+    let ours = Channels::from_rendered(img);
     Ok((compare(&ours, reference, Some(mask))?, ours))
 }
 

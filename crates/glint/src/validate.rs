@@ -9,7 +9,7 @@ use glint_core::sh::ShCoeffs;
 use glint_scene::prt::{Mode, PrtParams, Transfer};
 use glint_scene::{Scene, Shape};
 use glint_trace::compare::{compare, mask_from_normals};
-use glint_trace::exrio::{read_channels, write_rendered};
+use glint_trace::exrio::{read_channels, write_rendered, Channels};
 use glint_trace::integrator::{default_passes, render, Rendered, Settings};
 use glint_trace::scene::TraceScene;
 use serde::Serialize;
@@ -353,18 +353,6 @@ fn render_realtime_case(
     Ok((rendered_from_rgb(w, h, rgb), bias, mean))
 }
 
-fn render_path(path: &Option<PathBuf>, name: &str) -> PathBuf {
-    match path {
-        Some(d) => {
-            let _ = std::fs::create_dir_all(d);
-            d.join(format!("{name}.exr"))
-        }
-        None => {
-            std::env::temp_dir().join(format!("glint-validate-{}-{name}.exr", std::process::id()))
-        }
-    }
-}
-
 /// Renders every selected case with every selected renderer and compares it with its
 /// reference.
 pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
@@ -444,12 +432,11 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                     .push(format!("{name} ({}: not a diffuse scene)", renderer.name()));
                 continue;
             };
-            let tmp = render_path(&s.keep, &format!("{name}_{}", renderer.name()));
-            write_rendered(&tmp, &img)?;
-            let ours = read_channels(&tmp)?;
-            if s.keep.is_none() {
-                let _ = std::fs::remove_file(&tmp);
+            if let Some(dir) = &s.keep {
+                let _ = std::fs::create_dir_all(dir);
+                write_rendered(&dir.join(format!("{name}_{}.exr", renderer.name())), &img)?;
             }
+            let ours = Channels::from_rendered(&img);
             let st = compare(&ours, &reference, Some(&mask))?;
             let pass = match tolerance {
                 None => {

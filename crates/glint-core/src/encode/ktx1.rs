@@ -78,7 +78,8 @@ fn encode_texel(format: TexelFormat, p: [f32; 3], out: &mut Vec<u8>) {
 }
 
 /// Serialises a cube map (`levels[k][face]`, level k of size s/2^k) to KTX 1.1 bytes with
-/// `metadata` as key/value pairs (values NUL-terminated UTF-8). Three channels are
+/// `metadata` as key/value pairs (values NUL-terminated UTF-8; `KTXorientation` =
+/// `S=r,T=d` added unless given). Three channels are
 /// written (RGB formats: RGB16F, RGB32F, R11F_G11F_B10F).
 pub fn encode_ktx1_cube(
     format: TexelFormat,
@@ -105,7 +106,12 @@ pub fn encode_ktx1_cube(
             )));
         }
     }
-    let kvd = super::ktx2::key_value_data(metadata);
+    let mut pairs = metadata.to_vec();
+    if !pairs.iter().any(|(k, _)| k == "KTXorientation") {
+        // KTX 1.1's syntax for what this writer stores: rows top to bottom.
+        pairs.insert(0, ("KTXorientation".into(), "S=r,T=d".into()));
+    }
+    let kvd = super::ktx2::key_value_data(&pairs);
     let mut out = Vec::new();
     out.extend_from_slice(&IDENTIFIER);
     for v in [

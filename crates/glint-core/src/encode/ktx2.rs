@@ -203,7 +203,8 @@ pub struct Ktx2Texture<'a> {
     pub format: TexelFormat,
     /// `levels[k][face]`; 1 face for 2D, 6 for cube maps.
     pub levels: &'a [Vec<RgbImage>],
-    /// Key/value pairs (values written as NUL-terminated UTF-8).
+    /// Key/value pairs (values written as NUL-terminated UTF-8); `KTXorientation` = `rd`
+    /// is added unless given.
     pub metadata: Vec<(String, String)>,
 }
 
@@ -315,6 +316,10 @@ pub fn encode_ktx2(tex: &Ktx2Texture) -> Result<Vec<u8>> {
     }
     let dfd = data_format_descriptor(tex.format);
     let mut meta = tex.metadata.clone();
+    if !meta.iter().any(|(k, _)| k == "KTXorientation") {
+        // What this writer stores: rows top to bottom, columns left to right.
+        meta.push(("KTXorientation".into(), "rd".into()));
+    }
     meta.sort_by(|a, b| a.0.cmp(&b.0)); // the specification requires sorted keys
     let kvd = key_value_data(&meta);
     let n_levels = levels.len();

@@ -100,9 +100,15 @@ pub fn texel_of(rows: LatLongRows, w: usize, h: usize, d: [f64; 3]) -> (f64, f64
         phi += 2.0 * PI;
     }
     let col = phi / (2.0 * PI) * w as f64 - 0.5;
-    let row = match rows {
+    (col, row_of_theta(rows, h, theta))
+}
+
+/// The continuous row coordinate of polar angle `theta` (texel centres at integers): the
+/// row part of [`texel_of`].
+#[inline]
+pub fn row_of_theta(rows: LatLongRows, h: usize, theta: f64) -> f64 {
+    match rows {
         LatLongRows::Centre => theta / PI * h as f64 - 0.5,
         LatLongRows::Poles => theta / PI * (h.max(2) - 1) as f64,
-    };
-    (col, row)
+    }
 }

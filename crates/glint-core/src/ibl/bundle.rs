@@ -331,14 +331,13 @@ pub(super) fn dfg_image(dfg: &DfgTable) -> RgbImage {
     }
 }
 
+/// The key/value pairs of a bundle's KTX file: the writer, then `extra` (the container's
+/// writer adds its orientation).
 pub(super) fn metadata(extra: Vec<(String, String)>) -> Vec<(String, String)> {
-    let mut m = vec![
-        (
-            "KTXwriter".to_string(),
-            format!("glint {}", env!("CARGO_PKG_VERSION")),
-        ),
-        ("KTXorientation".to_string(), "rd".to_string()),
-    ];
+    let mut m = vec![(
+        "KTXwriter".to_string(),
+        format!("glint {}", env!("CARGO_PKG_VERSION")),
+    )];
     m.extend(extra);
     m
 }

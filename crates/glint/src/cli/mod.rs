@@ -13,3 +13,10 @@ pub mod trace;
 pub mod validate;
 #[cfg(feature = "viewer")]
 pub mod view;
+
+/// Prints each of a scene's or report's warnings (unknown fields, …) on stderr.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}

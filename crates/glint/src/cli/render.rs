@@ -264,9 +264,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let (request, settings) = a.scene.settings()?;
     let gpu = Gpu::new()?;
     let mut p = prepare(&request, &settings, Some(&gpu))?;
-    for w in &p.scene.warnings {
-        eprintln!("warning: {w}");
-    }
+    crate::cli::print_warnings(&p.scene.warnings);
     p.view.exposure_ev = a.exposure;
     p.view.tonemap = tonemap;
     let (w, h) = (p.scene.camera.width, p.scene.camera.height);

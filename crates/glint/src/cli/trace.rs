@@ -66,9 +66,7 @@ fn load(a: &TraceArgs) -> Result<Scene> {
     request.size = a.size.as_deref().map(parse_size).transpose()?;
     request.ground = a.ground;
     let scene = glint_scene::load(&request)?;
-    for w in &scene.warnings {
-        eprintln!("warning: {w}");
-    }
+    crate::cli::print_warnings(&scene.warnings);
     Ok(scene)
 }
 

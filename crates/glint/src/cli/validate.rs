@@ -135,9 +135,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
         bar: Mutex::new(ProgressBar::hidden()),
     };
     let report = validate(&s, &bars)?;
-    for w in &report.warnings {
-        eprintln!("warning: {w}");
-    }
+    crate::cli::print_warnings(&report.warnings);
     if !report.skipped.is_empty() && !a.quiet {
         eprintln!("skipped: {}", report.skipped.join(", "));
     }

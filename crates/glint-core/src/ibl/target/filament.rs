@@ -41,16 +41,6 @@ pub fn sh_metadata(bundle: &Bundle) -> String {
         .collect()
 }
 
-/// The KTX2-style metadata of [`target_metadata`] with KTX 1.1's orientation syntax.
-fn ktx1_metadata(m: Vec<(String, String)>) -> Vec<(String, String)> {
-    m.into_iter()
-        .map(|(k, v)| match k.as_str() {
-            "KTXorientation" => (k, "S=r,T=d".to_string()),
-            _ => (k, v),
-        })
-        .collect()
-}
-
 pub(super) fn write(
     dir: &Path,
     bundle: &mut Bundle,
@@ -60,17 +50,13 @@ pub(super) fn write(
 ) -> Result<Vec<&'static str>> {
     let t = Instant::now();
     let ladder = bundle.settings.target.ladder();
-    let mut ibl_meta = ktx1_metadata(target_metadata(
+    let mut ibl_meta = target_metadata(
         Target::Filament,
         "GGX prefiltered radiance, world frame; sh: pre-scaled SH (E/pi)",
         Some(ladder),
-    ));
+    );
     ibl_meta.push(("sh".into(), sh_metadata(bundle)));
-    let sky_meta = ktx1_metadata(target_metadata(
-        Target::Filament,
-        "radiance (skybox), world frame",
-        None,
-    ));
+    let sky_meta = target_metadata(Target::Filament, "radiance (skybox), world frame", None);
     let files = vec![
         (
             "ibl.ktx",

@@ -180,7 +180,7 @@ pub(super) fn scaled(faces: &[RgbImage], scale: f32) -> Vec<RgbImage> {
         .collect()
 }
 
-/// The KTX2 metadata of a target's file: writer and orientation, `glint.target`,
+/// The KTX metadata of a target's file: the writer, `glint.target`,
 /// `glint.content` and, for the specular cube, `glint.roughness_mapping`.
 pub(super) fn target_metadata(
     target: Target,

@@ -53,20 +53,16 @@ struct FrameBench {
 /// The timed modes: SH or PRT diffuse, FIS specular, extracted lights, their shadows.
 const MODES: [&str; 5] = ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"];
 
-/// Median time of `frames` frames, each submitted and waited for (GPU completion).
-fn time_frames(
-    gpu: &glint_gpu::Gpu,
-    r: &mut glint_gpu::renderer::Renderer,
-    view: &glint_gpu::uniforms::View,
-    frames: usize,
-) -> anyhow::Result<f64> {
+/// Median milliseconds of `frames` calls of `frame` (each submits and waits for the GPU),
+/// after three untimed ones.
+fn time_frames(frames: usize, mut frame: impl FnMut() -> glint_core::Result<()>) -> Result<f64> {
     for _ in 0..3 {
-        r.render(gpu, view)?;
+        frame()?;
     }
     let mut ms = Vec::with_capacity(frames);
     for _ in 0..frames {
         let t = Instant::now();
-        r.render(gpu, view)?;
+        frame()?;
         ms.push(t.elapsed().as_secs_f64() * 1e3);
     }
     Ok(median(ms))
@@ -122,16 +118,7 @@ pub fn bench_frame(
     for (w, h) in sizes {
         for &msaa in &msaa_counts {
             let pass = glint_gpu::baseline::TrivialPass::new(&gpu, w as u32, h as u32, msaa)?;
-            for _ in 0..3 {
-                pass.render(&gpu)?;
-            }
-            let mut times = Vec::with_capacity(frames);
-            for _ in 0..frames {
-                let t = Instant::now();
-                pass.render(&gpu)?;
-                times.push(t.elapsed().as_secs_f64() * 1e3);
-            }
-            let trivial_ms = median(times);
+            let trivial_ms = time_frames(frames, || pass.render(&gpu))?;
             trivial.push(TrivialCase {
                 width: w,
                 height: h,
@@ -143,7 +130,7 @@ pub fn bench_frame(
             view.camera = camera;
             view.msaa = msaa;
             let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], msaa)?;
-            let sky_ms = time_frames(&gpu, &mut sky, &view, frames)?;
+            let sky_ms = time_frames(frames, || sky.render(&gpu, &view))?;
             sky_only.push(SkyCase {
                 width: w,
                 height: h,
@@ -170,7 +157,7 @@ pub fn bench_frame(
                     vec![]
                 };
                 view.shadows = mode == "prt+lights+shadows";
-                let ms = time_frames(&gpu, &mut r, &view, frames)?;
+                let ms = time_frames(frames, || r.render(&gpu, &view))?;
                 cases.push(FrameCase {
                     scene: scene.clone(),
                     mode,

@@ -145,16 +145,7 @@ pub enum BenchWhat {
     },
 }
 
-/// The median of `v` (total order).
-pub(crate) fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+pub(crate) use glint::paper::median;
 
 /// A deterministic synthetic HDR map: smooth sky gradient plus a bright "sun" and noise.
 pub(crate) fn synthetic_map(w: usize, h: usize) -> RgbImage {

@@ -1,6 +1,7 @@
 //! `glint bench trace`: path-traced samples per second.
 
 use anyhow::Result;
+use glint_core::reference::luminance;
 use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
@@ -107,18 +108,16 @@ pub struct PeerBench {
     pub cases: Vec<PeerCase>,
 }
 
-const LUMA: [f64; 3] = [0.2126, 0.7152, 0.0722];
-
 /// Mean over `mask` of (Σ w_c SE_c / Y_ref)², the SEs of the channels adding linearly
 /// (they are correlated; glint_trace::compare does the same).
 fn relative_variance(se: &[[f32; 3]], reference: &[[f32; 3]], mask: &[bool]) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for ((s, r), m) in se.iter().zip(reference).zip(mask) {
-        let y: f64 = (0..3).map(|c| LUMA[c] * r[c] as f64).sum();
+        let y = luminance(r.map(|v| v as f64));
         if !*m || y <= 0.0 {
             continue;
         }
-        let e: f64 = (0..3).map(|c| LUMA[c] * s[c] as f64).sum();
+        let e = luminance(s.map(|v| v as f64));
         sum += (e / y).powi(2);
         n += 1;
     }

@@ -104,9 +104,7 @@ impl Running {
 pub(super) fn prepare(args: &SceneArgs) -> Result<Prepared> {
     let (request, settings) = args.settings()?;
     let p = glint::realtime::prepare(&request, &settings, None)?;
-    for w in &p.scene.warnings {
-        eprintln!("warning: {w}");
-    }
+    crate::cli::print_warnings(&p.scene.warnings);
     Ok(p)
 }
 
