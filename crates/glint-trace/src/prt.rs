@@ -127,25 +127,31 @@ fn bake_impl(
                 let frame = Frame::from_normal(nrm);
                 let origin = Vec3A::from(mesh.positions[v]) + Vec3A::from(nrm.as_vec3()) * eps;
                 let w = std::f64::consts::PI / p.rays as f64;
-                for r in 0..p.rays {
-                    let d = frame.to_world(cosine_hemisphere(sobol_owen(r, v as u32)).dir);
-                    let ray = Ray {
+                let dirs: Vec<glam::DVec3> = (0..p.rays)
+                    .map(|r| frame.to_world(cosine_hemisphere(sobol_owen(r, v as u32)).dir))
+                    .collect();
+                let rays: Vec<Ray> = dirs
+                    .iter()
+                    .map(|d| Ray {
                         origin,
                         dir: Vec3A::from(d.as_vec3()),
                         t_max: f32::INFINITY,
-                    };
-                    let blocked = if p.mode == Mode::Interreflected {
-                        match bvh.closest(&ray) {
-                            Some(h) => {
-                                rec.hits.push((h.tri, h.b1, h.b2));
-                                true
-                            }
-                            None => false,
+                    })
+                    .collect();
+                let mut blocked = vec![false; rays.len()];
+                if p.mode == Mode::Interreflected {
+                    for (b, ray) in blocked.iter_mut().zip(&rays) {
+                        if let Some(h) = bvh.closest(ray) {
+                            rec.hits.push((h.tri, h.b1, h.b2));
+                            *b = true;
                         }
-                    } else {
-                        bvh.any_hit(&ray)
-                    } || others.is_some_and(|f| f(origin.as_dvec3(), d));
-                    if !blocked {
+                    }
+                } else {
+                    // Shadow rays interleaved (Bvh::any_hit_stream): same answers, faster.
+                    bvh.any_hit_stream(&rays, &mut blocked);
+                }
+                for (d, b) in dirs.iter().zip(&blocked) {
+                    if !(*b || others.is_some_and(|f| f(origin.as_dvec3(), *d))) {
                         basis::eval_with(p.order, &k, d.to_array(), &mut y);
                         for i in 0..n {
                             t[i] += w * y[i];

@@ -4,7 +4,7 @@ use glam::Vec3A;
 use glint_core::testing::shared_file;
 use glint_scene::mesh::{load_obj, Mesh};
 use glint_scene::teapot::{teapot, PAPER_TESSELLATION, PAPER_VERTICES};
-use glint_trace::bvh::{closest_brute_force, Bvh, Ray};
+use glint_trace::bvh::{closest_brute_force, surface_shadow_rays, Bvh, Kernel, Ray, TriHit};
 use glint_trace::rng::Pcg32;
 use std::collections::HashMap;
 
@@ -140,6 +140,135 @@ fn bvh_closest_hits_equal_brute_force() {
         assert_eq!(bvh.any_hit(&ray), b.is_some());
     }
     assert!(hits > 1000);
+}
+
+/// Rays of every kind a renderer shoots: random through the object, from its surface
+/// (shadow and PRT rays), along the axes (zero direction components) and from inside.
+fn mixed_rays(m: &Mesh, r: &mut Pcg32) -> Vec<Ray> {
+    let mut rays = surface_shadow_rays(m, 16, 7);
+    for _ in 0..4000 {
+        let origin = random_unit(r) * 3.0;
+        let target = random_unit(r) * 0.6;
+        rays.push(Ray {
+            origin,
+            dir: (target - origin).normalize(),
+            t_max: f32::INFINITY,
+        });
+    }
+    for k in 0..600 {
+        let mut d = [0.0f32; 3];
+        d[k % 3] = if k % 2 == 0 { 1.0 } else { -1.0 };
+        rays.push(Ray {
+            origin: random_unit(r) * 0.5,
+            dir: Vec3A::from(d),
+            t_max: f32::INFINITY,
+        });
+    }
+    rays
+}
+
+fn same_hit(a: Option<TriHit>, b: Option<TriHit>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => {
+            a.tri == b.tri
+                && a.t.to_bits() == b.t.to_bits()
+                && a.b1.to_bits() == b.b1.to_bits()
+                && a.b2.to_bits() == b.b2.to_bits()
+        }
+        (None, None) => true,
+        _ => false,
+    }
+}
+
+#[test]
+fn every_kernel_gives_the_same_hits_bit_for_bit() {
+    let m = teapot(16);
+    let mut r = Pcg32::new(5, 9);
+    let rays = mixed_rays(&m, &mut r);
+    let kernels: Vec<Bvh> = Kernel::ALL
+        .into_iter()
+        .filter_map(|k| Bvh::build(&m).with_kernel(k))
+        .collect();
+    assert!(kernels.iter().any(|b| b.kernel() == Kernel::Scalar));
+    let reference = &kernels[kernels.len() - 1];
+    let mut hits = 0;
+    for ray in &rays {
+        let c = reference.closest(ray);
+        hits += c.is_some() as usize;
+        for b in &kernels {
+            assert!(same_hit(b.closest(ray), c), "{:?} closest on {ray:?}", b.kernel());
+            assert_eq!(b.any_hit(ray), c.is_some(), "{:?} any hit on {ray:?}", b.kernel());
+        }
+    }
+    assert!(hits > rays.len() / 4, "{hits} hits of {}", rays.len());
+}
+
+#[test]
+fn every_kernel_equals_brute_force_within_a_segment() {
+    let m = teapot(6);
+    let mut r = Pcg32::new(8, 2);
+    let rays = mixed_rays(&m, &mut r);
+    for k in Kernel::ALL {
+        let Some(bvh) = Bvh::build(&m).with_kernel(k) else {
+            continue;
+        };
+        for ray in rays.iter().step_by(3) {
+            let full = closest_brute_force(&m, ray);
+            assert!(same_hit(bvh.closest(ray), full), "{k:?} on {ray:?}");
+            // Segments ending just before and just after the first hit.
+            if let Some(h) = full {
+                for t_max in [h.t * 0.999, h.t * 1.001] {
+                    let seg = Ray { t_max, ..*ray };
+                    let b = closest_brute_force(&m, &seg);
+                    assert!(same_hit(bvh.closest(&seg), b), "{k:?} on {seg:?}");
+                    assert_eq!(bvh.any_hit(&seg), b.is_some(), "{k:?} on {seg:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn empty_and_single_triangle_meshes() {
+    let ray = Ray {
+        origin: Vec3A::new(0.2, 0.2, 1.0),
+        dir: Vec3A::new(0.0, 0.0, -1.0),
+        t_max: f32::INFINITY,
+    };
+    let empty = Mesh {
+        positions: vec![],
+        normals: vec![],
+        indices: vec![],
+    };
+    let one = Mesh {
+        positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        normals: vec![[0.0, 0.0, 1.0]; 3],
+        indices: vec![[0, 1, 2]],
+    };
+    for k in Kernel::ALL {
+        let Some(bvh) = Bvh::build(&empty).with_kernel(k) else {
+            continue;
+        };
+        assert!(bvh.closest(&ray).is_none() && !bvh.any_hit(&ray));
+        let bvh = Bvh::build(&one).with_kernel(k).unwrap();
+        let h = bvh.closest(&ray).expect("the triangle is hit");
+        assert_eq!((h.tri, h.t), (0, 1.0));
+        assert!((h.b1 - 0.2).abs() < 1e-6 && (h.b2 - 0.2).abs() < 1e-6);
+        assert!(bvh.any_hit(&ray));
+        assert!(!bvh.any_hit(&Ray { t_max: 0.5, ..ray }));
+    }
+}
+
+#[test]
+fn the_wide_tree_is_full_and_shallow() {
+    // The SAH-optimal collapse fills nodes: the paper teapot's 87320 triangles in blocks
+    // of 4 need at least 87320/4 leaves, and 8-wide nodes over them at least 1/7 as many.
+    let m = teapot(PAPER_TESSELLATION);
+    let bvh = Bvh::build(&m);
+    let blocks = bvh.block_count();
+    assert!(blocks >= m.triangle_count() / 4 && blocks < m.triangle_count() / 3 + 1, "{blocks}");
+    assert!(bvh.node_count() < blocks / 4, "{} nodes", bvh.node_count());
+    assert!(bvh.depth() <= 10, "depth {}", bvh.depth());
 }
 
 #[test]

@@ -25,20 +25,51 @@ pub fn hammersley(i: u32, n: u32) -> [f64; 2] {
     ]
 }
 
-/// Second Sobol dimension (generator matrix from the polynomial x + 1).
+/// Second Sobol dimension (generator matrix from the polynomial x + 1): the XOR of the
+/// matrix columns of `i`'s set bits, a byte at a time from [`SOBOL_DIM1_BYTES`].
 #[inline]
-fn sobol_dim1(mut i: u32) -> u32 {
-    let mut v = 1u32 << 31;
-    let mut r = 0;
-    while i != 0 {
-        if i & 1 != 0 {
-            r ^= v;
-        }
-        i >>= 1;
-        v ^= v >> 1;
-    }
-    r
+fn sobol_dim1(i: u32) -> u32 {
+    let t = &SOBOL_DIM1_BYTES;
+    t[0][(i & 0xff) as usize]
+        ^ t[1][((i >> 8) & 0xff) as usize]
+        ^ t[2][((i >> 16) & 0xff) as usize]
+        ^ t[3][(i >> 24) as usize]
 }
+
+/// The second dimension's generator matrix column of bit k (v₀ = 2³¹, vₖ₊₁ = vₖ ⊕ vₖ/2).
+const fn sobol_dim1_column(k: u32) -> u32 {
+    let mut v = 1u32 << 31;
+    let mut j = 0;
+    while j < k {
+        v ^= v >> 1;
+        j += 1;
+    }
+    v
+}
+
+/// `SOBOL_DIM1_BYTES[b][x]`: XOR of the columns of the set bits of byte value `x` at
+/// byte `b` of the index.
+static SOBOL_DIM1_BYTES: [[u32; 256]; 4] = {
+    let mut t = [[0u32; 256]; 4];
+    let mut b = 0;
+    while b < 4 {
+        let mut x = 0;
+        while x < 256 {
+            let mut r = 0;
+            let mut bit = 0;
+            while bit < 8 {
+                if x & (1 << bit) != 0 {
+                    r ^= sobol_dim1_column(8 * b as u32 + bit);
+                }
+                bit += 1;
+            }
+            t[b][x] = r;
+            x += 1;
+        }
+        b += 1;
+    }
+    t
+};
 
 /// Laine–Karras style hash permutation used by Burley's scramble.
 #[inline]
@@ -78,4 +109,40 @@ pub fn sobol_owen(i: u32, seed: u32) -> [f64; 2] {
     );
     let y = owen_scramble(sobol_dim1(index), hash_u32(seed.wrapping_add(0x02e5_be93)));
     [to_unit(x), to_unit(y)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The generator matrix applied bit by bit, the textbook way.
+    fn sobol_dim1_bitwise(mut i: u32) -> u32 {
+        let mut v = 1u32 << 31;
+        let mut r = 0;
+        while i != 0 {
+            if i & 1 != 0 {
+                r ^= v;
+            }
+            i >>= 1;
+            v ^= v >> 1;
+        }
+        r
+    }
+
+    #[test]
+    fn byte_tables_equal_the_bitwise_generator() {
+        let mut x = 0x1234_5678u32;
+        for i in (0..70_000u32).chain([u32::MAX, 1 << 31, 0x8000_0001]) {
+            assert_eq!(sobol_dim1(i), sobol_dim1_bitwise(i), "index {i}");
+            x = hash_u32(x);
+            assert_eq!(sobol_dim1(x), sobol_dim1_bitwise(x), "index {x}");
+        }
+    }
+
+    #[test]
+    fn first_points_are_the_sobol_sequence() {
+        // Unscrambled (0,2)-sequence: dimension 1 of 0..4 is 0, 1/2, 3/4, 1/4.
+        let d1: Vec<f64> = (0..4).map(|i| to_unit(sobol_dim1(i))).collect();
+        assert_eq!(d1, [0.0, 0.5, 0.75, 0.25]);
+    }
 }

@@ -1,4 +1,5 @@
-//! `glint bench prt`: BVH build, shadow rays per second, the shadowed PRT bake.
+//! `glint bench prt`: BVH build, shadow rays per second with every traversal kernel the
+//! CPU has (the scalar kernel is the baseline in the same run), the shadowed PRT bake.
 
 use super::median;
 use anyhow::Result;
@@ -7,11 +8,26 @@ use std::hint::black_box;
 use std::time::Instant;
 
 #[derive(Serialize)]
+pub struct KernelRate {
+    pub kernel: &'static str,
+    pub shadow_rays_per_s: f64,
+    /// This kernel's rate over the scalar kernel's, measured alternately in this run.
+    pub ratio_to_scalar: f64,
+}
+
+#[derive(Serialize)]
 pub struct PrtBench {
     pub vertices: usize,
     pub triangles: usize,
+    pub threads: usize,
     pub bvh_build_ms: f64,
+    pub bvh_nodes: usize,
+    pub bvh_blocks: usize,
+    pub bvh_depth: usize,
+    /// The kernel `Bvh::build` picks, and its rate.
+    pub kernel: &'static str,
     pub shadow_rays_per_s: f64,
+    pub kernels: Vec<KernelRate>,
     pub prt_bake_s: f64,
     pub order: usize,
     pub rays_per_vertex: u32,
@@ -20,25 +36,43 @@ pub struct PrtBench {
 /// Incoherent shadow rays from every vertex of the paper teapot along cosine-distributed
 /// directions, the BVH build, and the full shadowed order-2 bake with 1024 rays per vertex.
 pub fn bench_prt(json: bool) -> Result<()> {
-    use glint_trace::bvh::Bvh;
+    use glint_trace::bvh::{Bvh, Kernel};
     use glint_trace::prt::{bake, Mode, PrtParams};
     let mesh = glint_scene::teapot::teapot(glint_scene::teapot::PAPER_TESSELLATION);
     let mut builds = vec![];
-    let mut bvh = None;
     for _ in 0..5 {
         let t = Instant::now();
-        bvh = Some(Bvh::build(&mesh));
+        black_box(Bvh::build(&mesh));
         builds.push(t.elapsed().as_secs_f64() * 1e3);
     }
-    let bvh = bvh.unwrap();
     let rays = glint_trace::bvh::surface_shadow_rays(&mesh, 64, 1);
-    black_box(bvh.any_hit_batch(&rays));
-    let mut rates = vec![];
-    for _ in 0..5 {
-        let t = Instant::now();
-        black_box(bvh.any_hit_batch(black_box(&rays)));
-        rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
+    let trees: Vec<Bvh> = Kernel::ALL
+        .into_iter()
+        .filter_map(|k| Bvh::build(&mesh).with_kernel(k))
+        .collect();
+    // Rounds alternate between the kernels so that the machine's drift hits all alike.
+    let mut rates = vec![vec![]; trees.len()];
+    for round in 0..6 {
+        for (i, bvh) in trees.iter().enumerate() {
+            let t = Instant::now();
+            black_box(bvh.any_hit_batch(black_box(&rays)));
+            if round > 0 {
+                rates[i].push(rays.len() as f64 / t.elapsed().as_secs_f64());
+            }
+        }
     }
+    let rates: Vec<f64> = rates.into_iter().map(median).collect();
+    let scalar = rates[trees.len() - 1];
+    let kernels: Vec<KernelRate> = trees
+        .iter()
+        .zip(&rates)
+        .map(|(b, &r)| KernelRate {
+            kernel: b.kernel().name(),
+            shadow_rays_per_s: r,
+            ratio_to_scalar: r / scalar,
+        })
+        .collect();
+    let bvh = &trees[0];
     let params = PrtParams {
         order: 2,
         rays: 1024,
@@ -47,13 +81,19 @@ pub fn bench_prt(json: bool) -> Result<()> {
         albedo: 0.8,
     };
     let t = Instant::now();
-    black_box(bake(&mesh, &bvh, params, &|_| {})?);
+    black_box(bake(&mesh, bvh, params, &|_| {})?);
     let bake_s = t.elapsed().as_secs_f64();
     let out = PrtBench {
         vertices: mesh.positions.len(),
         triangles: mesh.indices.len(),
+        threads: rayon::current_num_threads(),
         bvh_build_ms: median(builds),
-        shadow_rays_per_s: median(rates),
+        bvh_nodes: bvh.node_count(),
+        bvh_blocks: bvh.block_count(),
+        bvh_depth: bvh.depth(),
+        kernel: bvh.kernel().name(),
+        shadow_rays_per_s: rates[0],
+        kernels,
         prt_bake_s: bake_s,
         order: 2,
         rays_per_vertex: 1024,
@@ -62,13 +102,21 @@ pub fn bench_prt(json: bool) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
-            "teapot {} vertices, {} triangles: BVH build {:.1} ms, {:.2} M shadow rays/s ({} threads), shadowed PRT order 2 × 1024 rays: {:.2} s",
-            out.vertices,
-            out.triangles,
-            out.bvh_build_ms,
-            out.shadow_rays_per_s / 1e6,
-            rayon::current_num_threads(),
-            out.prt_bake_s
+            "teapot {} vertices, {} triangles: BVH build {:.1} ms ({} 8-wide nodes, {} blocks of 4 triangles, depth {})",
+            out.vertices, out.triangles, out.bvh_build_ms, out.bvh_nodes, out.bvh_blocks, out.bvh_depth
+        );
+        for k in &out.kernels {
+            println!(
+                "  {:>6}: {:.2} M shadow rays/s ({} threads), {:.2}× scalar",
+                k.kernel,
+                k.shadow_rays_per_s / 1e6,
+                out.threads,
+                k.ratio_to_scalar
+            );
+        }
+        println!(
+            "shadowed PRT order 2 × 1024 rays per vertex ({}): {:.2} s",
+            out.kernel, out.prt_bake_s
         );
     }
     Ok(())
