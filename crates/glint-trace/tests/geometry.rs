@@ -196,11 +196,30 @@ fn every_kernel_gives_the_same_hits_bit_for_bit() {
         let c = reference.closest(ray);
         hits += c.is_some() as usize;
         for b in &kernels {
-            assert!(same_hit(b.closest(ray), c), "{:?} closest on {ray:?}", b.kernel());
-            assert_eq!(b.any_hit(ray), c.is_some(), "{:?} any hit on {ray:?}", b.kernel());
+            assert!(
+                same_hit(b.closest(ray), c),
+                "{:?} closest on {ray:?}",
+                b.kernel()
+            );
+            assert_eq!(
+                b.any_hit(ray),
+                c.is_some(),
+                "{:?} any hit on {ray:?}",
+                b.kernel()
+            );
         }
     }
     assert!(hits > rays.len() / 4, "{hits} hits of {}", rays.len());
+    // The interleaved stream and the parallel batch answer as one call per ray does.
+    let single: Vec<bool> = rays.iter().map(|r| reference.any_hit(r)).collect();
+    for b in &kernels {
+        for len in [0, 1, 3, 5, 1000, rays.len()] {
+            let mut out = vec![true; len];
+            b.any_hit_stream(&rays[..len], &mut out);
+            assert_eq!(out, single[..len], "{:?} stream of {len}", b.kernel());
+        }
+        assert_eq!(b.any_hit_batch(&rays), single, "{:?} batch", b.kernel());
+    }
 }
 
 #[test]
@@ -266,7 +285,10 @@ fn the_wide_tree_is_full_and_shallow() {
     let m = teapot(PAPER_TESSELLATION);
     let bvh = Bvh::build(&m);
     let blocks = bvh.block_count();
-    assert!(blocks >= m.triangle_count() / 4 && blocks < m.triangle_count() / 3 + 1, "{blocks}");
+    assert!(
+        blocks >= m.triangle_count() / 4 && blocks < m.triangle_count() / 3 + 1,
+        "{blocks}"
+    );
     assert!(bvh.node_count() < blocks / 4, "{} nodes", bvh.node_count());
     assert!(bvh.depth() <= 10, "depth {}", bvh.depth());
 }

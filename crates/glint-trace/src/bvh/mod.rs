@@ -294,4 +294,3 @@ pub fn closest_brute_force(mesh: &Mesh, ray: &Ray) -> Option<TriHit> {
     }
     best
 }
-

@@ -114,7 +114,12 @@ fn block_scalar(b: &TriBlock, p: &Pre, t_max: f32) -> BlockHits {
 /// Pushes the children of `child` whose bit is set in `mask`, in ascending lane order;
 /// returns the new stack size.
 #[inline(always)]
-fn push_scalar(stack: &mut [MaybeUninit<u32>], mut sp: usize, child: &[u32; 8], mut mask: u32) -> usize {
+fn push_scalar(
+    stack: &mut [MaybeUninit<u32>],
+    mut sp: usize,
+    child: &[u32; 8],
+    mut mask: u32,
+) -> usize {
     while mask != 0 {
         stack[sp].write(child[mask.trailing_zeros() as usize]);
         sp += 1;
@@ -417,10 +422,14 @@ mod x86 {
                         _mm_set1_ps(p.inv[a]),
                     )
                 };
-                let tmin =
-                    _mm_max_ps(_mm_max_ps(tn(0), tn(1)), _mm_max_ps(tn(2), _mm_setzero_ps()));
-                let tmax =
-                    _mm_min_ps(_mm_min_ps(tf(0), tf(1)), _mm_min_ps(tf(2), _mm_set1_ps(t_max)));
+                let tmin = _mm_max_ps(
+                    _mm_max_ps(tn(0), tn(1)),
+                    _mm_max_ps(tn(2), _mm_setzero_ps()),
+                );
+                let tmax = _mm_min_ps(
+                    _mm_min_ps(tf(0), tf(1)),
+                    _mm_min_ps(tf(2), _mm_set1_ps(t_max)),
+                );
                 let hit = _mm_cmple_ps(tmin, _mm_mul_ps(tmax, _mm_set1_ps(SLAB_MARGIN)));
                 _mm_storeu_ps(dist.as_mut_ptr().add(4 * half), tmin);
                 mask |= (_mm_movemask_ps(hit) as u32) << (4 * half);
@@ -457,10 +466,8 @@ mod x86 {
                 _mm256_min_ps(tf(0), tf(1)),
                 _mm256_min_ps(tf(2), _mm256_set1_ps(t_max)),
             );
-            let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(
-                tmin,
-                _mm256_mul_ps(tmax, _mm256_set1_ps(SLAB_MARGIN)),
-            );
+            let hit =
+                _mm256_cmp_ps::<_CMP_LE_OQ>(tmin, _mm256_mul_ps(tmax, _mm256_set1_ps(SLAB_MARGIN)));
             _mm256_storeu_ps(dist.as_mut_ptr(), tmin);
             _mm256_movemask_ps(hit) as u32
         }

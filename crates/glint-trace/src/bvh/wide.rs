@@ -102,7 +102,11 @@ struct Plan {
 impl Plan {
     fn new(bin: &BinaryTree) -> Plan {
         // An empty mesh has a root with no triangles and no children: nothing to plan.
-        let n = if bin.order.is_empty() { 0 } else { bin.nodes.len() };
+        let n = if bin.order.is_empty() {
+            0
+        } else {
+            bin.nodes.len()
+        };
         let mut plan = Plan {
             one: vec![(0.0, As::Leaf); n],
             dist: vec![[(0.0, 0); 8]; n],
