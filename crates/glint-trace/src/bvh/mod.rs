@@ -1,10 +1,10 @@
 //! Bounding volume hierarchy over a mesh's triangles.
 //!
-//! - **Build** ([`build`]): binned SAH (16 bins per axis) into a binary tree, then
-//!   collapsed into an 8-wide tree ([`wide`]): each node holds the boxes of up to 8
+//! - **Build** (`build.rs`): binned SAH (16 bins per axis) into a binary tree, then
+//!   collapsed into an 8-wide tree (`wide.rs`): each node holds the boxes of up to 8
 //!   children as structure-of-arrays rows, leaves hold their triangles in blocks of 4,
 //!   also as structure-of-arrays, copied in traversal order.
-//! - **Traversal** ([`traverse`]): one ray against the 8 boxes of a node at once (AVX2, or
+//! - **Traversal** (`traverse.rs`): one ray against the 8 boxes of a node at once (AVX2, or
 //!   two 4-wide halves with SSE2, or a portable scalar loop), then against 4 triangles at
 //!   once; closest hit visits children nearest first and skips those beyond the current
 //!   hit, any hit stops at the first hit.
