@@ -7,7 +7,7 @@
 use crate::environment::BakedEnvironment;
 use crate::uniforms::{
     material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
-    FLAG_SPECULAR_OCCLUSION,
+    FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX, FOOTPRINT_VARIANCE,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -389,7 +389,7 @@ impl Shader<'_> {
 
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
-        self.shade_surface(obj, p, n, d, Vec3::ZERO, 1.0)
+        self.shade_surface(obj, p, n, d, Vec3::ZERO, 1.0, 0.0)
     }
 
     /// render.wgsl's `view_dir_to`: the view direction towards `p`.
@@ -433,6 +433,11 @@ impl Shader<'_> {
 
     /// render.wgsl's `fs_mesh` for interpolated `world`, `normal`, `e_prt`, `spec_vis`:
     /// two-sided, the shading normal facing the viewer.
+    ///
+    /// `dndx` and `dndy` are WGSL's `dpdxFine`/`dpdyFine` of the normalized interpolated
+    /// normal: its value at the odd pixel of the 2×2 quad's row (column) minus the even
+    /// one's, both from this pixel's triangle.
+    #[allow(clippy::too_many_arguments)]
     pub fn mesh_fragment(
         &self,
         obj: &ObjectU,
@@ -440,21 +445,30 @@ impl Shader<'_> {
         normal: Vec3,
         e_prt: Vec3,
         spec_vis: f32,
+        dndx: Vec3,
+        dndy: Vec3,
     ) -> Vec3 {
         let d = self.view_dir_to(world);
         let mut n = normalize(normal);
+        let footprint = if self.g.flags & FLAG_SPECULAR_AA != 0 {
+            ((dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE).min(FOOTPRINT_MAX)
+        } else {
+            0.0
+        };
         let mut spec_vis = spec_vis;
         if n.dot(d) > 0.0 {
             n = -n;
             spec_vis = 1.0;
         }
-        self.shade_surface(obj, world, n, d, e_prt, spec_vis)
+        self.shade_surface(obj, world, n, d, e_prt, spec_vis, footprint)
             .min(Vec3::splat(crate::renderer::HDR_MAX))
     }
 
     /// render.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `e_prt` and
     /// `spec_vis` are the interpolated PRT diffuse and specular visibility of a mesh with a
-    /// transfer (`has_prt`), unused otherwise.
+    /// transfer (`has_prt`), unused otherwise; `footprint` the m² the pixel's spread of
+    /// normals adds to the lobe (0 for spheres).
+    #[allow(clippy::too_many_arguments)]
     pub fn shade_surface(
         &self,
         obj: &ObjectU,
@@ -463,6 +477,7 @@ impl Shader<'_> {
         d: Vec3,
         e_prt: Vec3,
         spec_vis: f32,
+        footprint: f32,
     ) -> Vec3 {
         let kind = obj.material;
         let model = obj.model;
@@ -476,7 +491,7 @@ impl Shader<'_> {
             material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
             _ => (v3(obj.kd), obj.ks),
         };
-        let m = obj.m;
+        let m = (obj.m * obj.m + footprint).sqrt();
         let f0 = v3(obj.f0);
         let g = self.g;
         let mut color = kd * v3(g.ambient);

@@ -197,6 +197,17 @@ pub const FLAG_MULTISCATTER: u32 = 8;
 pub const FLAG_SHADOWS: u32 = 16;
 /// Flag bit: specular occlusion of meshes from their PRT visibility (docs/realtime.md).
 pub const FLAG_SPECULAR_OCCLUSION: u32 = 32;
+/// Flag bit: specular antialiasing of meshes by their pixel footprint (docs/realtime.md).
+pub const FLAG_SPECULAR_AA: u32 = 64;
+
+/// Variance of a one-pixel box filter per unit of screen-space change: a pixel of a mesh
+/// whose unit normal changes by ∂n/∂x, ∂n/∂y per pixel spreads its normals' slopes with
+/// total variance (|∂n/∂x|² + |∂n/∂y|²)/12, which adds to the lobe's m² (the Beckmann
+/// slope variance per axis is m²/2; docs/realtime.md, "Specular antialiasing").
+pub const FOOTPRINT_VARIANCE: f32 = 1.0 / 12.0;
+/// Largest m² the footprint adds (Kaplanyan et al. 2016's κ), so that creases and
+/// silhouettes do not turn mirrors matte.
+pub const FOOTPRINT_MAX: f32 = 0.18;
 
 /// WGSL declarations of the constants above (and of the array bounds), prepended to
 /// shaders/render.wgsl so that Rust and WGSL share one definition.
@@ -215,12 +226,15 @@ pub fn wgsl_constants() -> String {
         ("FLAG_MULTISCATTER", FLAG_MULTISCATTER),
         ("FLAG_SHADOWS", FLAG_SHADOWS),
         ("FLAG_SPECULAR_OCCLUSION", FLAG_SPECULAR_OCCLUSION),
+        ("FLAG_SPECULAR_AA", FLAG_SPECULAR_AA),
     ] {
         s += &format!("const {name}: u32 = {v}u;\n");
     }
     s += &format!("const MAX_LIGHTS: u32 = {MAX_LIGHTS}u;\nconst MAX_SH_COEFFS: u32 = {NC}u;\n");
     s += &format!("const MAX_DISTANT_LIGHTS: u32 = {MAX_DISTANT_LIGHTS}u;\n");
     s += &format!("const HDR_MAX: f32 = {:?};\n", crate::renderer::HDR_MAX);
+    s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
+    s += &format!("const FOOTPRINT_MAX: f32 = {FOOTPRINT_MAX:?};\n");
     // K_lm of the PRT orders (≤ 5): Y_i = K_i P̄_i (glint_core::sh::basis).
     let k = glint_core::sh::basis::normalisation(5);
     let list: Vec<String> = k.iter().map(|v| format!("{:?}", *v as f32)).collect();
@@ -278,6 +292,11 @@ pub struct View {
     /// more bounce off the object (docs/realtime.md, "Specular occlusion"). Off by
     /// default: measured against full-interreflection references it does not help.
     pub specular_occlusion: bool,
+    /// Specular antialiasing of meshes: each pixel's lobe widened by the spread of the
+    /// mesh's normals over the pixel ([`FOOTPRINT_VARIANCE`]), so that a curved mirror
+    /// shows the pixel's average reflection rather than a point sample of it. On by
+    /// default.
+    pub specular_aa: bool,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
     /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
@@ -310,6 +329,7 @@ impl View {
             distant_lights: vec![],
             shadows: true,
             specular_occlusion: false,
+            specular_aa: true,
             msaa: 4,
             specular_samples: 0,
         }
@@ -381,6 +401,7 @@ pub fn globals(
         (view.multiscatter, FLAG_MULTISCATTER),
         (view.shadows, FLAG_SHADOWS),
         (view.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
+        (view.specular_aa, FLAG_SPECULAR_AA),
     ] {
         if on {
             flags |= bit;

@@ -287,16 +287,21 @@ fn output_pass_matches_the_tone_curves() {
     }
 }
 
-/// A mesh with a PRT transfer and specular occlusion (render.wgsl `vs_mesh` and
-/// `fs_mesh`): a planar quad tilted towards the orthographic camera, every vertex with the
-/// same normal and transfer, so that the rasterizer's interpolation is exact and the
-/// port shades each pixel from the plane hit (shade.rs `mesh_vertex`, `mesh_fragment`).
-/// Pixels within two of the quad's edges are left out (coverage at the edges is the
-/// rasterizer's); the rest must agree like the spheres. Seen from the front (the transfer
-/// side: PRT diffuse and the occluded specular share) and from behind (two-sided: the
-/// flipped normal, visibility 1). A point light near the quad makes every pixel differ.
+/// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render.wgsl
+/// `vs_mesh` and `fs_mesh`): a planar quad tilted towards the orthographic camera whose
+/// corner normals lean outwards (a dome's), so that the interpolated normal changes from
+/// pixel to pixel and the footprint widens the lobe. The port interpolates the corners'
+/// normals and vertex outputs with the pixel's barycentrics in its triangle (linear under
+/// an orthographic camera) and takes `dpdxFine`/`dpdyFine` as the differences of the
+/// normalized normal across the 2×2 quad, extrapolated in the same triangle as the
+/// rasterizer's helper pixels are. Pixels within two of the quad's edges or of its
+/// diagonal are left out (coverage there is the rasterizer's); the rest must agree like
+/// the spheres. Seen from the front (the transfer side: PRT diffuse and the occluded
+/// specular share) and from behind (two-sided: the flipped normal, visibility 1). A
+/// point light near the quad makes every pixel differ.
 #[test]
 fn prt_mesh_with_specular_occlusion_agrees() {
+    use glam::Vec3;
     use glint_scene::mesh::Mesh;
     use glint_scene::prt::{Mode, Transfer};
     use glint_scene::scene::{Object, Shape};
@@ -305,23 +310,23 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     let map = bundled_env(LatLongRows::Poles);
     let env = small_env_order(&map, 2);
     // The quad's frame: normal n, in-plane axes a and b.
-    let n = glam::Vec3::new(0.3, 0.45, 0.84).normalize();
-    let a = n.cross(glam::Vec3::Y).normalize();
+    let n = Vec3::new(0.3, 0.45, 0.84).normalize();
+    let a = n.cross(Vec3::Y).normalize();
     let b = n.cross(a);
-    let corner = |s: f32, t: f32| (0.9 * s * a + 0.9 * t * b).to_array();
+    let uv = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let corner = |(s, t): (f32, f32)| 0.9 * s * a + 0.9 * t * b;
+    let tris = [[0usize, 1, 2], [0, 2, 3]];
     // A transfer of a partly occluded vertex: visibility-weighted cosine, order 2.
     let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
     for (label, normal_sign) in [("front", 1.0f32), ("behind", -1.0)] {
-        let normal = (normal_sign * n).to_array();
+        let normals: Vec<Vec3> = uv
+            .iter()
+            .map(|&(s, t)| (normal_sign * (n + 0.6 * (s * a + t * b))).normalize())
+            .collect();
         let mesh = Mesh {
-            positions: vec![
-                corner(-1.0, -1.0),
-                corner(1.0, -1.0),
-                corner(1.0, 1.0),
-                corner(-1.0, 1.0),
-            ],
-            normals: vec![normal; 4],
-            indices: vec![[0, 1, 2], [0, 2, 3]],
+            positions: uv.iter().map(|&c| corner(c).to_array()).collect(),
+            normals: normals.iter().map(|v| v.to_array()).collect(),
+            indices: tris.iter().map(|t| t.map(|i| i as u32)).collect(),
         };
         let objects = vec![Object {
             shape: Shape::Mesh {
@@ -330,7 +335,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             material: Material::Paper {
                 kd: [0.5, 0.35, 0.2],
                 ks: 0.6,
-                m: 0.25,
+                m: 0.08,
                 f0: [0.9, 0.7, 0.5],
                 model: Distribution::Beckmann,
             },
@@ -341,7 +346,8 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             vertices: 4,
             data: t.repeat(4),
         })];
-        let camera = ortho(96, 96);
+        let (w, h) = (48usize, 48usize);
+        let camera = ortho(w, h);
         let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
         let mut view = View::new(camera);
         view.prt = true;
@@ -359,30 +365,61 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let shader = Shader { g: &g, tex: &tex };
         let obj = &r.object_blocks()[0];
         assert_eq!(obj.has_prt, 1);
-        let (e_prt, spec_vis) =
-            shader.mesh_vertex(obj, glam::Vec3::ZERO, glam::Vec3::from(normal), &t);
+        let vertex: Vec<(Vec3, f32)> = (0..4)
+            .map(|i| shader.mesh_vertex(obj, corner(uv[i]), normals[i], &t))
+            .collect();
         if label == "front" {
             assert!(
-                spec_vis > 0.05 && spec_vis < 0.95,
-                "the occlusion is exercised: {spec_vis}"
+                vertex.iter().all(|v| v.1 > 0.05 && v.1 < 0.95),
+                "the occlusion is exercised: {vertex:?}"
             );
         }
-        let (w, h) = (96usize, 96usize);
+        // The plane hit of pixel (x, y) in quad coordinates.
+        let hit = |x: f32, y: f32| {
+            let ray = shader.camera_ray(x + 0.5, y + 0.5);
+            let s = -ray.o.dot(n) / ray.d.dot(n);
+            let p = ray.o + s * ray.d;
+            (p, p.dot(a) / 0.9, p.dot(b) / 0.9)
+        };
+        // Barycentrics of (u, v) in triangle `tri` (extrapolated outside it).
+        let bary = |tri: &[usize; 3], u: f32, v: f32| {
+            let [p0, p1, p2] = tri.map(|i| uv[i]);
+            let det = (p1.0 - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (p1.1 - p0.1);
+            let w1 = ((u - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (v - p0.1)) / det;
+            let w2 = ((p1.0 - p0.0) * (v - p0.1) - (u - p0.0) * (p1.1 - p0.1)) / det;
+            [1.0 - w1 - w2, w1, w2]
+        };
+        let lerp_normal = |tri: &[usize; 3], u: f32, v: f32| {
+            let w = bary(tri, u, v);
+            (0..3).map(|k| w[k] * normals[tri[k]]).sum::<Vec3>()
+        };
+        let unit = |v: Vec3| v / v.length();
         let pixel = 2.4 / w as f32; // orthographic half width 1.2
-        let (mut compared, mut bad, mut worst) = (0, 0, 0.0f64);
+        let (mut compared, mut bad, mut worst, mut widened) = (0, 0, 0.0f64, 0.0f64);
         let tol = tolerance(&r, &gpu, false);
         for y in 0..h {
             for x in 0..w {
-                let ray = shader.camera_ray(x as f32 + 0.5, y as f32 + 0.5);
-                let s = -ray.o.dot(n) / ray.d.dot(n);
-                let p = ray.o + s * ray.d;
-                let (u, v) = (p.dot(a) / 0.9, p.dot(b) / 0.9);
-                // Two pixels (screen space) inside every edge.
-                let margin = 2.0 * pixel / 0.9 / n.dot(-ray.d).max(0.1);
-                if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin {
+                let (p, u, v) = hit(x as f32, y as f32);
+                // Two pixels (screen space) inside every edge and off the diagonal.
+                let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
+                if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin || (u - v).abs() < margin {
                     continue;
                 }
-                let want = shader.mesh_fragment(obj, p, glam::Vec3::from(normal), e_prt, spec_vis);
+                let tri = if v <= u { &tris[0] } else { &tris[1] };
+                let wts = bary(tri, u, v);
+                let normal = lerp_normal(tri, u, v);
+                let e_prt = (0..3).map(|k| wts[k] * vertex[tri[k]].0).sum::<Vec3>();
+                let spec_vis: f32 = (0..3).map(|k| wts[k] * vertex[tri[k]].1).sum();
+                let at = |px: usize, py: usize| {
+                    let (_, u, v) = hit(px as f32, py as f32);
+                    unit(lerp_normal(tri, u, v))
+                };
+                let dndx = at(x | 1, y) - at(x & !1, y);
+                let dndy = at(x, y | 1) - at(x, y & !1);
+                let want = shader.mesh_fragment(obj, p, normal, e_prt, spec_vis, dndx, dndy);
+                let flat =
+                    shader.mesh_fragment(obj, p, normal, e_prt, spec_vis, Vec3::ZERO, Vec3::ZERO);
+                widened = widened.max(((want - flat).length() / flat.length()) as f64);
                 let got = gpu_img[y * w + x];
                 compared += 1;
                 for c in 0..3 {
@@ -395,8 +432,12 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 }
             }
         }
+        assert!(
+            widened > 10.0 * tol,
+            "{label}: the footprint changes the shading by {widened:.2e} only"
+        );
         eprintln!("PRT mesh ({label}): {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
-        assert!(compared > 2000, "{label}: {compared} pixels compared");
+        assert!(compared > 600, "{label}: {compared} pixels compared");
         assert_eq!(bad, 0, "{label}: GPU and CPU mesh shading differ");
     }
 }

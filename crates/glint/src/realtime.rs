@@ -76,6 +76,9 @@ pub struct RealtimeSettings {
     /// Specular occlusion of meshes from their PRT visibility (docs/realtime.md,
     /// "Specular occlusion"; off by default); glossy meshes then get a transfer too.
     pub specular_occlusion: bool,
+    /// Specular antialiasing of meshes by each pixel's spread of normals (docs/realtime.md,
+    /// "Specular antialiasing"; on by default).
+    pub specular_aa: bool,
 }
 
 impl Default for RealtimeSettings {
@@ -97,6 +100,7 @@ impl Default for RealtimeSettings {
             extract_lights: None,
             shadows: true,
             specular_occlusion: false,
+            specular_aa: true,
         }
     }
 }
@@ -551,6 +555,7 @@ pub fn prepare_scene_with(
     view.lights = settings.lights.clone();
     view.shadows = settings.shadows;
     view.specular_occlusion = settings.specular_occlusion;
+    view.specular_aa = settings.specular_aa;
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)

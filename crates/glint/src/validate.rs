@@ -99,6 +99,8 @@ pub struct ValidateSettings {
     pub extract_lights: Option<glint_core::lights::ExtractSettings>,
     /// Specular occlusion of meshes in the real-time renderer (docs/realtime.md).
     pub specular_occlusion: bool,
+    /// Specular antialiasing of meshes in the real-time renderer (docs/realtime.md).
+    pub specular_aa: bool,
 }
 
 impl ValidateSettings {
@@ -118,6 +120,7 @@ impl ValidateSettings {
             specular: VALIDATE_SPECULAR,
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
             specular_occlusion: false,
+            specular_aa: true,
         }
     }
 }
@@ -283,6 +286,7 @@ pub(crate) fn prepare_realtime_case(
         specular_mode: s.specular,
         extract_lights: s.extract_lights,
         specular_occlusion: s.specular_occlusion,
+        specular_aa: s.specular_aa,
         // Meshes with a diffuse part carry a shadowed transfer, glossy ones too with
         // specular occlusion (all-diffuse scenes get theirs below, in the case's own PRT
         // mode).

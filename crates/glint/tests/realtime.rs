@@ -653,7 +653,7 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     assert_eq!(rows.len(), 3);
     for (name, l1) in rows {
         let bound = if name.starts_with("polished_teapot_royal") {
-            0.375
+            0.255
         } else if name.starts_with("polished_teapot_venice") {
             0.045
         } else {

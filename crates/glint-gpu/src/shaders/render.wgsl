@@ -655,8 +655,9 @@ fn transfer_specular_visibility(t0: u32, order: u32, n: vec3f, r: vec3f, m: f32)
 
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i and `spec_vis` the visible share of the specular lobe
-// (transfer_specular_visibility) when obj.has_prt = 1.
-fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32) -> vec3f {
+// (transfer_specular_visibility) when obj.has_prt = 1; `footprint` the m² the pixel's
+// spread of normals adds to the lobe (specular antialiasing of meshes; 0 for spheres).
+fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, footprint: f32) -> vec3f {
     var kind = obj.material;
     if SHADE_KIND != 255u {
         kind = SHADE_KIND;
@@ -699,7 +700,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32) -> vec3f 
         kd = obj.kd.xyz;
         ks = obj.ks;
     }
-    let m = obj.m;
+    let m = sqrt(obj.m * obj.m + footprint);
     let f0 = obj.f0.xyz;
     var color = kd * g.ambient.xyz;
     // Multiple-scattering compensation factor of the specular terms.
@@ -848,6 +849,14 @@ fn view_dir_to(p: vec3f) -> vec3f {
 fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
     let d = view_dir_to(in.world);
     var n = normalize_f(in.normal);
+    // Specular antialiasing: the pixel's spread of normals, from the 2×2 quad's
+    // differences (taken in uniform control flow), widens the lobe (FOOTPRINT_VARIANCE).
+    let dndx = dpdxFine(n);
+    let dndy = dpdyFine(n);
+    var footprint = 0.0;
+    if (g.flags & FLAG_SPECULAR_AA) != 0u {
+        footprint = min((dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE, FOOTPRINT_MAX);
+    }
     var spec_vis = in.spec_vis;
     // Two-sided: the shading normal faces the viewer. The transfer was baked for the
     // vertex normal's side; seen from the other side it says nothing.
@@ -855,7 +864,7 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
         n = -n;
         spec_vis = 1.0;
     }
-    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis), vec3f(HDR_MAX)), 1.0);
+    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis, footprint), vec3f(HDR_MAX)), 1.0);
 }
 
 // ---- shadow passes (the globals' camera is the light's orthographic frame) -----------
@@ -982,7 +991,9 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
     let p = ray.o + t * ray.d;
     let n = normalize_f(p - obj.sphere.xyz);
     let clip = project(p);
-    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    // No specular antialiasing for spheres: measured on the 36 metal spheres it makes the
+    // near-mirror ones under small lamps worse (docs/realtime.md).
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, 0.0), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
 }
 
 struct SphereFrag {

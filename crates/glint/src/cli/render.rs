@@ -110,6 +110,10 @@ pub struct SceneArgs {
     /// one more bounce (docs/realtime.md, "Specular occlusion"; off by default).
     #[arg(long)]
     pub specular_occlusion: bool,
+    /// No specular antialiasing of meshes (each pixel's lobe widened by the spread of the
+    /// mesh's normals over it; docs/realtime.md, "Specular antialiasing").
+    #[arg(long)]
+    pub no_specular_aa: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
@@ -148,6 +152,7 @@ impl SceneArgs {
             light_threshold: glint_core::lights::AUTO_THRESHOLD,
             no_shadows: false,
             specular_occlusion: false,
+            no_specular_aa: false,
             all_models: false,
         }
     }
@@ -219,6 +224,7 @@ impl SceneArgs {
                 }),
             shadows: !self.no_shadows,
             specular_occlusion: self.specular_occlusion,
+            specular_aa: !self.no_specular_aa,
         };
         Ok((request, settings))
     }

@@ -68,6 +68,10 @@ pub struct ValidateArgs {
     /// default).
     #[arg(long)]
     pub specular_occlusion: bool,
+    /// Real-time renderer: no specular antialiasing of meshes (docs/realtime.md; on by
+    /// default).
+    #[arg(long)]
+    pub no_specular_aa: bool,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -122,6 +126,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_rays = a.prt_rays;
     s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
     s.specular_occlusion = a.specular_occlusion;
+    s.specular_aa = !a.no_specular_aa;
     s.extract_lights =
         glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
             glint_core::lights::ExtractSettings {
