@@ -311,3 +311,37 @@ fn low_discrepancy_sequences_are_deterministic_and_stratified() {
         );
     }
 }
+
+#[test]
+fn f32_sin_cos_and_cosine_directions_match_f64() {
+    use glint_core::brdf::sampling::{cosine_hemisphere_f32, sin_cos_2pi};
+    use glint_core::brdf::sequence::sobol_owen_bits;
+    let mut worst = 0.0f64;
+    for k in (0..(1u32 << 20)).chain([u32::MAX, (1 << 29) - 1, 1 << 29, 3 << 30]) {
+        let bits = k.wrapping_mul(4096).wrapping_add(k >> 8);
+        let (s, c) = sin_cos_2pi(bits);
+        let phi = 2.0 * PI * bits as f64 / 4_294_967_296.0;
+        worst = worst
+            .max((s as f64 - phi.sin()).abs())
+            .max((c as f64 - phi.cos()).abs());
+    }
+    assert!(worst < 2.5e-7, "sin/cos error {worst:e}");
+    // The f32 sampler gives the f64 one's directions to f32 precision.
+    for seed in [0u32, 7, 43956] {
+        for i in 0..4096 {
+            let bits = sobol_owen_bits(i, seed);
+            let want = cosine_hemisphere(sobol_owen(i, seed)).dir;
+            let got = cosine_hemisphere_f32(bits);
+            let err = (DVec3::new(got[0] as f64, got[1] as f64, got[2] as f64) - want).length();
+            // u₀ cut to 24 bits (δ < 2⁻²⁴) moves r = √u₀ by < δ/(2√u₀) and z = √(1−u₀) by
+            // < δ/(2√(1−u₀)) (at most √δ = 2⁻¹² at either end); the rest is f32 rounding
+            // and the sine's 2.5e-7.
+            let d = 2f64.powi(-24);
+            let (r2, z2) = ((1.0 - want.z * want.z).max(d), (want.z * want.z).max(d));
+            let bound = d / (2.0 * r2.sqrt()) + d / (2.0 * z2.sqrt()) + 1e-6;
+            assert!(err < bound, "seed {seed}, i {i}: {err:e} > {bound:e}");
+            let l = (got[0] * got[0] + got[1] * got[1] + got[2] * got[2]).sqrt();
+            assert!((l - 1.0).abs() < 1e-6, "unit length {l}");
+        }
+    }
+}

@@ -5,7 +5,8 @@
 //!
 //! - unshadowed: T_lm = ∫ max(0, n·ω) Y_lm(ω) dω = A_l Y_lm(n) (analytic);
 //! - shadowed: T_lm = ∫ V(ω) max(0, n·ω) Y_lm(ω) dω, estimated with R cosine-distributed
-//!   directions from an Owen-scrambled Sobol sequence (seeded by the vertex index):
+//!   directions (in f32, the rays' precision) from an Owen-scrambled Sobol sequence
+//!   (seeded by the vertex index):
 //!   T_lm ≈ (π/R) Σ_k V(ω_k) Y_lm(ω_k), the paper's G(ω) = V(ω)(N·ω);
 //! - interreflected: B further bounces of diffuse light between surfaces, each bounce
 //!   T^b(x) = (ρ/R) Σ_{k blocked} T^{b−1}(y_k), with y_k the first hit of ray k and
@@ -17,8 +18,8 @@
 use crate::bvh::{Bvh, Ray};
 use crate::{Error, Result};
 use glam::Vec3A;
-use glint_core::brdf::sampling::cosine_hemisphere;
-use glint_core::brdf::sequence::sobol_owen;
+use glint_core::brdf::sampling::cosine_hemisphere_f32;
+use glint_core::brdf::sequence::SobolOwen;
 use glint_core::brdf::Frame;
 use glint_core::sh::{basis, cosine_lobe};
 use glint_scene::mesh::Mesh;
@@ -127,15 +128,21 @@ fn bake_impl(
                 let frame = Frame::from_normal(nrm);
                 let origin = Vec3A::from(mesh.positions[v]) + Vec3A::from(nrm.as_vec3()) * eps;
                 let w = std::f64::consts::PI / p.rays as f64;
-                let dirs: Vec<glam::DVec3> = (0..p.rays)
-                    .map(|r| frame.to_world(cosine_hemisphere(sobol_owen(r, v as u32)).dir))
-                    .collect();
-                let rays: Vec<Ray> = dirs
-                    .iter()
-                    .map(|d| Ray {
-                        origin,
-                        dir: Vec3A::from(d.as_vec3()),
-                        t_max: f32::INFINITY,
+                // Directions in f32, the rays' precision (sampling::cosine_hemisphere_f32).
+                let (ft, fb, fn_) = (
+                    Vec3A::from(frame.t.as_vec3()),
+                    Vec3A::from(frame.b.as_vec3()),
+                    Vec3A::from(frame.n.as_vec3()),
+                );
+                let sequence = SobolOwen::new(v as u32);
+                let rays: Vec<Ray> = (0..p.rays)
+                    .map(|r| {
+                        let [x, y, z] = cosine_hemisphere_f32(sequence.bits(r));
+                        Ray {
+                            origin,
+                            dir: ft * x + fb * y + fn_ * z,
+                            t_max: f32::INFINITY,
+                        }
                     })
                     .collect();
                 let mut blocked = vec![false; rays.len()];
@@ -150,8 +157,9 @@ fn bake_impl(
                     // Shadow rays interleaved (Bvh::any_hit_stream): same answers, faster.
                     bvh.any_hit_stream(&rays, &mut blocked);
                 }
-                for (d, b) in dirs.iter().zip(&blocked) {
-                    if !(*b || others.is_some_and(|f| f(origin.as_dvec3(), *d))) {
+                for (ray, b) in rays.iter().zip(&blocked) {
+                    let d = ray.dir.as_dvec3();
+                    if !(*b || others.is_some_and(|f| f(origin.as_dvec3(), d))) {
                         basis::eval_with(p.order, &k, d.to_array(), &mut y);
                         for i in 0..n {
                             t[i] += w * y[i];

@@ -102,13 +102,44 @@ pub fn hash_u32(mut x: u32) -> u32 {
 /// The i-th point of the Owen-scrambled 2D Sobol sequence for `seed`.
 #[inline]
 pub fn sobol_owen(i: u32, seed: u32) -> [f64; 2] {
-    let index = owen_scramble(i, hash_u32(seed ^ 0xa511_e9b3));
-    let x = owen_scramble(
-        index.reverse_bits(),
-        hash_u32(seed.wrapping_add(0x68bc_21eb)),
-    );
-    let y = owen_scramble(sobol_dim1(index), hash_u32(seed.wrapping_add(0x02e5_be93)));
+    let [x, y] = sobol_owen_bits(i, seed);
     [to_unit(x), to_unit(y)]
+}
+
+/// [`sobol_owen`] as 32-bit fixed-point fractions (the point is bits / 2³²).
+#[inline]
+pub fn sobol_owen_bits(i: u32, seed: u32) -> [u32; 2] {
+    SobolOwen::new(seed).bits(i)
+}
+
+/// The Owen-scrambled Sobol sequence of one seed, its three scramble seeds hashed once
+/// (for loops over many points of one sequence).
+#[derive(Clone, Copy, Debug)]
+pub struct SobolOwen {
+    index: u32,
+    x: u32,
+    y: u32,
+}
+
+impl SobolOwen {
+    /// The sequence of `seed`.
+    #[inline]
+    pub fn new(seed: u32) -> SobolOwen {
+        SobolOwen {
+            index: hash_u32(seed ^ 0xa511_e9b3),
+            x: hash_u32(seed.wrapping_add(0x68bc_21eb)),
+            y: hash_u32(seed.wrapping_add(0x02e5_be93)),
+        }
+    }
+
+    /// Point `i` as 32-bit fixed-point fractions ([`sobol_owen_bits`]).
+    #[inline]
+    pub fn bits(&self, i: u32) -> [u32; 2] {
+        let index = owen_scramble(i, self.index);
+        let x = owen_scramble(index.reverse_bits(), self.x);
+        let y = owen_scramble(sobol_dim1(index), self.y);
+        [x, y]
+    }
 }
 
 #[cfg(test)]
