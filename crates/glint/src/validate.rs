@@ -44,8 +44,9 @@ pub const REALTIME_GLASS_MEAN: f64 = 0.05;
 /// SH order of the real-time renderer's diffuse lighting and transfer in validation.
 pub const REALTIME_SH_ORDER: usize = 4;
 /// The real-time renderer's specular mode in validation: filtered importance sampling
-/// with 32 samples, its most accurate mode (docs/validation.md, "Specular accuracy").
-pub const VALIDATE_SPECULAR: crate::realtime::SpecularMode = crate::realtime::SpecularMode::Fis(32);
+/// with 64 samples, its most accurate mode (docs/validation.md, "Specular accuracy": every
+/// metal sphere within 5% there, two at 5.2% with 32).
+pub const VALIDATE_SPECULAR: crate::realtime::SpecularMode = crate::realtime::SpecularMode::Fis(64);
 /// Importance samples per prefiltered texel of the real-time renderer in validation.
 pub const REALTIME_SAMPLES: u32 = 512;
 

@@ -331,7 +331,14 @@ fn bench_frame_reports_frame_times() {
     assert!(v["adapter"].as_str().is_some_and(|s| !s.is_empty()));
     assert!(v["backend"].as_str().is_some());
     let cases = v["cases"].as_array().unwrap();
-    let modes = ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"];
+    let modes = [
+        "sh",
+        "prt",
+        "prt+fis16",
+        "prt+fis64",
+        "prt+lights",
+        "prt+lights+shadows",
+    ];
     assert_eq!(cases.len(), 2 * 2 * modes.len());
     for c in cases {
         let ms = c["frame_ms"].as_f64().unwrap();
@@ -558,11 +565,12 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
 }
 
 /// The metal-sphere references of docs/validation.md ("Specular accuracy") in validate's
-/// default mode (FIS, 32 samples, the map's lights extracted as analytic discs with the
-/// full BRDF): measured worst 5.2% block L1 over all 36 cases (mean 2.5%; without
-/// extraction 15.6% / 4.9%); guarded at 6.5% (reference block noise ≤ 1%).
+/// default mode (FIS, 64 samples, the map's lights extracted as analytic discs with the
+/// full BRDF): measured worst 4.66% block L1 over all 36 cases (mean 2.08%; 5.24% / 2.5%
+/// with 32 samples; without extraction 15.6% / 4.9%), held to the goal of 5%
+/// (the renders are deterministic; the reference block noise is ≤ 2.7%, in the figure).
 #[test]
-fn metal_spheres_with_extracted_lights_are_within_six_and_a_half_percent() {
+fn metal_spheres_with_extracted_lights_are_within_five_percent() {
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;
@@ -574,7 +582,7 @@ fn metal_spheres_with_extracted_lights_are_within_six_and_a_half_percent() {
     let rows = validate_rows(&cases, &["--extract-lights", "auto"]);
     assert_eq!(rows.len(), 36);
     for (name, l1) in rows {
-        assert!(l1 <= 0.065, "{name}: block L1 {:.2}% > 6.5%", 100.0 * l1);
+        assert!(l1 <= 0.05, "{name}: block L1 {:.2}% > 5%", 100.0 * l1);
     }
 }
 

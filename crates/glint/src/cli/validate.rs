@@ -58,7 +58,7 @@ pub struct ValidateArgs {
     #[arg(long, default_value = "fis")]
     pub specular: String,
     /// BRDF samples per pixel of --specular fis (1..=256).
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = 64)]
     pub fis_samples: u32,
     /// Real-time renderer: the maps' concentrated lights as analytic disc lights with
     /// shadow maps: `auto`, a count, or `off`.

@@ -51,7 +51,14 @@ struct FrameBench {
 }
 
 /// The timed modes: SH or PRT diffuse, FIS specular, extracted lights, their shadows.
-const MODES: [&str; 5] = ["sh", "prt", "prt+fis16", "prt+lights", "prt+lights+shadows"];
+const MODES: [&str; 6] = [
+    "sh",
+    "prt",
+    "prt+fis16",
+    "prt+fis64",
+    "prt+lights",
+    "prt+lights+shadows",
+];
 
 /// Median milliseconds of `frames` calls of `frame` (each submits and waits for the GPU),
 /// after three untimed ones.
@@ -148,8 +155,12 @@ pub fn bench_frame(
             for mode in MODES {
                 view.prt = mode != "sh";
                 // The specular term by filtered importance sampling, 16 samples
-                // (--specular fis).
-                view.specular_samples = if mode == "prt+fis16" { 16 } else { 0 };
+                // (--specular fis) and 64 (validate's).
+                view.specular_samples = match mode {
+                    "prt+fis16" => 16,
+                    "prt+fis64" => 64,
+                    _ => 0,
+                };
                 // Extracted disc lights, without and with their shadow passes and PCSS.
                 view.distant_lights = if mode.starts_with("prt+lights") {
                     lights.clone()
