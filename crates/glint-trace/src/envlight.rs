@@ -22,15 +22,24 @@ pub struct EnvLight {
     w: usize,
     h: usize,
     rows: LatLongRows,
-    /// Alias table over the cells (row-major): cell i is kept with probability
-    /// `keep[i]`, else replaced by `alias[i]`.
-    keep: Vec<f64>,
-    alias: Vec<u32>,
-    /// Per row: cos θ at the band's two edges, and the solid angle of one of its cells.
+    /// Per cell (row-major), everything a sample reads in one place (one cache line
+    /// instead of three arrays): its alias-table entry and its pdf.
+    cells: Vec<Cell>,
+    /// Per row: cos θ at the band's two edges.
     band_cos: Vec<(f64, f64)>,
-    row_omega: Vec<f64>,
-    /// Probability of each cell.
+    /// Probability of each cell (tests).
+    #[cfg(test)]
     cell_p: Vec<f64>,
+}
+
+/// One cell of the distribution: drawn with probability `keep` when its slot of the alias
+/// table is chosen, else replaced by `alias`; `pdf` is its probability over its solid
+/// angle (the density per steradian of directions inside it).
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    keep: f64,
+    pdf: f64,
+    alias: u32,
 }
 
 /// Vose's alias table for the probabilities `p` (summing to 1): (keep, alias).
@@ -119,8 +128,15 @@ impl EnvLight {
                 (t0.cos(), t1.cos())
             })
             .collect();
-        let row_omega = (0..h)
+        let row_omega: Vec<f64> = (0..h)
             .map(|y| latlong::texel_solid_angle(rows, w, h, y))
+            .collect();
+        let cells = (0..w * h)
+            .map(|i| Cell {
+                keep: keep[i],
+                pdf: cell_p[i] / row_omega[i / w],
+                alias: alias[i],
+            })
             .collect();
         Ok(EnvLight {
             env,
@@ -128,10 +144,9 @@ impl EnvLight {
             w,
             h,
             rows,
-            keep,
-            alias,
+            cells,
             band_cos,
-            row_omega,
+            #[cfg(test)]
             cell_p,
         })
     }
@@ -148,16 +163,46 @@ impl EnvLight {
 
     /// Radiance arriving from world direction `dir` (unit).
     pub fn eval(&self, dir: DVec3) -> [f64; 3] {
-        let m = mat_t_vec(&self.rot, dir);
-        self.env.radiance(m.to_array()).map(|v| v as f64)
+        let (theta, phi) = self.angles(dir);
+        self.radiance_at(theta, phi)
     }
 
-    fn cell_of(&self, m: DVec3) -> (usize, usize) {
+    /// [`EnvLight::eval`] and [`EnvLight::pdf`] of one direction, its map angles computed
+    /// once (a BSDF-sampled ray that escapes needs both).
+    pub fn eval_and_pdf(&self, dir: DVec3) -> ([f64; 3], f64) {
+        let (theta, phi) = self.angles(dir);
+        let (x, y) = self.cell_at(theta, phi);
+        (self.radiance_at(theta, phi), self.cells[y * self.w + x].pdf)
+    }
+
+    /// Polar angle θ from +Y and azimuth φ ∈ [0, 2π) of world direction `dir` in the
+    /// map's frame, after the normalisation `EnvMap::radiance` applies
+    /// (docs/conventions.md, lat-long maps).
+    fn angles(&self, dir: DVec3) -> (f64, f64) {
+        let m = mat_t_vec(&self.rot, dir);
+        let m = m / (m.x * m.x + m.y * m.y + m.z * m.z).sqrt();
         let theta = m.y.clamp(-1.0, 1.0).acos();
         let mut phi = m.x.atan2(-m.z);
         if phi < 0.0 {
             phi += 2.0 * PI;
         }
+        (theta, phi)
+    }
+
+    /// The map's radiance at (θ, φ): `EnvMap::radiance`'s bilinear lookup.
+    fn radiance_at(&self, theta: f64, phi: f64) -> [f64; 3] {
+        let col = phi / (2.0 * PI) * self.w as f64 - 0.5;
+        let row = latlong::row_of_theta(self.rows, self.h, theta);
+        glint_core::envmap::bilinear(&self.env.images()[0], col, row, true).map(|v| v as f64)
+    }
+
+    #[cfg(test)]
+    fn cell_of(&self, m: DVec3) -> (usize, usize) {
+        let (theta, phi) = self.angles(mat_vec(&self.rot, m));
+        self.cell_at(theta, phi)
+    }
+
+    fn cell_at(&self, theta: f64, phi: f64) -> (usize, usize) {
         let x = ((phi / (2.0 * PI) * self.w as f64) as usize).min(self.w - 1);
         let y = match self.rows {
             LatLongRows::Centre => ((theta / PI * self.h as f64) as usize).min(self.h - 1),
@@ -170,25 +215,26 @@ impl EnvLight {
 
     /// Pdf (per solid angle) of [`EnvLight::sample`] producing world direction `dir`.
     pub fn pdf(&self, dir: DVec3) -> f64 {
-        let m = mat_t_vec(&self.rot, dir);
-        let (x, y) = self.cell_of(m);
-        self.cell_p[y * self.w + x] / self.row_omega[y]
+        let (theta, phi) = self.angles(dir);
+        let (x, y) = self.cell_at(theta, phi);
+        self.cells[y * self.w + x].pdf
     }
 
     /// A direction from the emitter's distribution: (world direction, radiance, pdf).
     pub fn sample(&self, u: [f64; 2]) -> (DVec3, [f64; 3], f64) {
         // The cell from the alias table with u[0]; the fraction left over places the
         // point in cos θ within the cell, u[1] in φ.
-        let n = self.keep.len();
+        let n = self.cells.len();
         let scaled = u[0].clamp(0.0, 1.0) * n as f64;
         let i = (scaled as usize).min(n - 1);
         let frac = (scaled - i as f64).clamp(0.0, 1.0);
-        let keep = self.keep[i];
+        let slot = self.cells[i];
+        let keep = slot.keep;
         let (cell, ur) = if frac < keep {
             (i, frac / keep)
         } else {
             (
-                self.alias[i] as usize,
+                slot.alias as usize,
                 (frac - keep) / (1.0 - keep).max(1e-300),
             )
         };
@@ -200,7 +246,11 @@ impl EnvLight {
         let phi = 2.0 * PI * (x as f64 + uc.clamp(0.0, 1.0)) / self.w as f64;
         let m = DVec3::new(phi.sin() * sin, cos, -phi.cos() * sin);
         let dir = mat_vec(&self.rot, m);
-        let pdf = self.cell_p[cell] / self.row_omega[y];
+        let pdf = if cell == i {
+            slot.pdf
+        } else {
+            self.cells[cell].pdf
+        };
         // The radiance at the point drawn, from its map coordinates (column x + uc, and
         // θ = acos(cos θ)) without the round trip through the world direction
         // (latlong::texel_of's coordinates, bilinear between texel centres).

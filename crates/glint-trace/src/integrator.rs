@@ -212,11 +212,11 @@ fn trace_path(
     loop {
         let hit: Option<Hit> = scene.intersect(o, d);
         let Some(h) = hit else {
-            let le = scene.env.eval(d);
-            let w = if prev_delta {
-                1.0
+            let (le, w) = if prev_delta {
+                (scene.env.eval(d), 1.0)
             } else {
-                mis(prev_pdf, scene.env.pdf(d))
+                let (le, pdf) = scene.env.eval_and_pdf(d);
+                (le, mis(prev_pdf, pdf))
             };
             for c in 0..3 {
                 l[c] += beta[c] * le[c] * w;

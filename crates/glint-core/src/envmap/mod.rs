@@ -538,12 +538,29 @@ impl EnvMap {
 /// Bilinear interpolation at continuous texel coordinates (centres at integers).
 pub fn bilinear(img: &RgbImage, x: f64, y: f64, wrap_x: bool) -> [f32; 3] {
     let (w, h) = (img.width as i64, img.height as i64);
-    let x0 = x.floor();
-    let y0 = y.floor();
-    let fx = (x - x0) as f32;
-    let fy = (y - y0) as f32;
-    let (x0, y0) = (x0 as i64, y0 as i64);
-    let cx = |x: i64| if wrap_x { x.rem_euclid(w) } else { x.clamp(0, w - 1) } as usize;
+    // floor by truncation (x86-64's baseline has no rounding instruction: `f64::floor`
+    // would be a libm call), the same value for every finite x.
+    let floor = |v: f64| {
+        let t = v as i64;
+        t - (v < t as f64) as i64
+    };
+    let (x0, y0) = (floor(x), floor(y));
+    let fx = (x - x0 as f64) as f32;
+    let fy = (y - y0 as f64) as f32;
+    // Wrapping without a division where the column is at most one width out.
+    let cx = |x: i64| {
+        if !wrap_x {
+            x.clamp(0, w - 1) as usize
+        } else if (0..w).contains(&x) {
+            x as usize
+        } else if (-w..0).contains(&x) {
+            (x + w) as usize
+        } else if (w..2 * w).contains(&x) {
+            (x - w) as usize
+        } else {
+            x.rem_euclid(w) as usize
+        }
+    };
     let cy = |y: i64| y.clamp(0, h - 1) as usize;
     let (xa, xb, ya, yb) = (cx(x0), cx(x0 + 1), cy(y0), cy(y0 + 1));
     let p00 = img.get(xa, ya);
