@@ -220,6 +220,26 @@ impl EnvLight {
         self.cells[y * self.w + x].pdf
     }
 
+    /// Asks the cache for what [`EnvLight::sample`] of `u` reads first: its alias-table
+    /// slot and the texels of the slot's own cell.
+    #[inline]
+    pub fn prefetch(&self, u: [f64; 2]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            let n = self.cells.len();
+            let i = ((u[0].clamp(0.0, 1.0) * n as f64) as usize).min(n - 1);
+            let img = &self.env.images()[0];
+            // SAFETY: prefetching never faults; both addresses are in bounds anyway.
+            unsafe {
+                _mm_prefetch::<_MM_HINT_T0>(self.cells.as_ptr().add(i).cast());
+                _mm_prefetch::<_MM_HINT_T0>(img.pixels.as_ptr().add(i).cast());
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = u;
+    }
+
     /// A direction from the emitter's distribution: (world direction, radiance, pdf).
     pub fn sample(&self, u: [f64; 2]) -> (DVec3, [f64; 3], f64) {
         // The cell from the alias table with u[0]; the fraction left over places the

@@ -210,6 +210,10 @@ fn trace_path(
     let mut prev_delta = true; // the camera ray counts as "delta": no MIS on env hits
     let mut depth = 0u32; // index of the current path vertex (0 = first surface)
     loop {
+        // The next-event sample's numbers are drawn before the intersection so that its
+        // table entry and texels load while the ray is traced (EnvLight::prefetch).
+        let u_light = rng.next_2d();
+        scene.env.prefetch(u_light);
         let hit: Option<Hit> = scene.intersect(o, d);
         let Some(h) = hit else {
             let (le, w) = if prev_delta {
@@ -242,7 +246,7 @@ fn trace_path(
         let wo = frame.to_local(wo_world);
         // Next-event estimation of the environment.
         if !is_glass && wo.z > 0.0 {
-            let (wi_w, le, pdf_e) = scene.env.sample(rng.next_2d());
+            let (wi_w, le, pdf_e) = scene.env.sample(u_light);
             let wi = frame.to_local(wi_w);
             if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) > 0.0 {
                 let f = obj.material.eval(wo, wi);
