@@ -141,6 +141,7 @@ impl Running {
         ui.checkbox(&mut v.specular, "specular");
         ui.checkbox(&mut v.skybox, "skybox");
         ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
+        ui.checkbox(&mut v.specular_aa, "specular antialiasing (meshes)");
         let mut fis = v.specular_samples > 0;
         ui.checkbox(&mut fis, "specular by FIS (else split sum)");
         if fis {
