@@ -397,11 +397,11 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let pixel = 2.4 / w as f32; // orthographic half width 1.2
         let (mut compared, mut bad, mut worst, mut widened) = (0, 0, 0.0f64, 0.0f64);
         let tol = tolerance(&r, &gpu, false);
+        // Two pixels (screen space) inside every edge and off the diagonal, in quad units.
+        let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
         for y in 0..h {
             for x in 0..w {
                 let (p, u, v) = hit(x as f32, y as f32);
-                // Two pixels (screen space) inside every edge and off the diagonal.
-                let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
                 if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin || (u - v).abs() < margin {
                     continue;
                 }

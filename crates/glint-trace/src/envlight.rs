@@ -191,7 +191,12 @@ impl EnvLight {
 
     /// The map's radiance at (θ, φ): `EnvMap::radiance`'s bilinear lookup.
     fn radiance_at(&self, theta: f64, phi: f64) -> [f64; 3] {
-        let col = phi / (2.0 * PI) * self.w as f64 - 0.5;
+        self.radiance_at_column(phi / (2.0 * PI) * self.w as f64 - 0.5, theta)
+    }
+
+    /// The map's radiance at continuous column `col` (texel centres at integers, as
+    /// latlong::texel_of gives) and polar angle θ, bilinear between texel centres.
+    fn radiance_at_column(&self, col: f64, theta: f64) -> [f64; 3] {
         let row = latlong::row_of_theta(self.rows, self.h, theta);
         glint_core::envmap::bilinear(&self.env.images()[0], col, row, true).map(|v| v as f64)
     }
@@ -248,7 +253,7 @@ impl EnvLight {
         let scaled = u[0].clamp(0.0, 1.0) * n as f64;
         let i = (scaled as usize).min(n - 1);
         let frac = (scaled - i as f64).clamp(0.0, 1.0);
-        let slot = self.cells[i];
+        let slot = &self.cells[i];
         let keep = slot.keep;
         let (cell, ur) = if frac < keep {
             (i, frac / keep)
@@ -266,19 +271,12 @@ impl EnvLight {
         let phi = 2.0 * PI * (x as f64 + uc.clamp(0.0, 1.0)) / self.w as f64;
         let m = DVec3::new(phi.sin() * sin, cos, -phi.cos() * sin);
         let dir = mat_vec(&self.rot, m);
-        let pdf = if cell == i {
-            slot.pdf
-        } else {
-            self.cells[cell].pdf
-        };
+        let pdf = self.cells[cell].pdf;
         // The radiance at the point drawn, from its map coordinates (column x + uc, and
-        // θ = acos(cos θ)) without the round trip through the world direction
-        // (latlong::texel_of's coordinates, bilinear between texel centres).
+        // θ = acos(cos θ)) without the round trip through the world direction.
         let theta = cos.clamp(-1.0, 1.0).acos();
-        let col = x as f64 + uc.clamp(0.0, 1.0) - 0.5;
-        let row = latlong::row_of_theta(self.rows, self.h, theta);
-        let radiance = glint_core::envmap::bilinear(&self.env.images()[0], col, row, true);
-        (dir, radiance.map(|v| v as f64), pdf)
+        let radiance = self.radiance_at_column(x as f64 + uc.clamp(0.0, 1.0) - 0.5, theta);
+        (dir, radiance, pdf)
     }
 }
 

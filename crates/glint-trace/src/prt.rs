@@ -109,15 +109,16 @@ fn bake_impl(
         hits: Vec<(u32, f32, f32)>, // (triangle, b1, b2) of blocked rays
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
+    // Each worker's rays, their answers and the SH values, reused from vertex to vertex.
+    let scratch = || (Vec::<Ray>::new(), Vec::<bool>::new(), vec![0.0f64; n]);
     let results: Vec<(Vec<f64>, VertexRays)> = vertices
         .par_iter()
-        .map(|&v| {
+        .map_init(scratch, |(rays, blocked, y), &v| {
             let nrm = Vec3A::from(mesh.normals[v]).as_dvec3();
             let mut t = vec![0.0f64; n];
             let mut rec = VertexRays { hits: vec![] };
-            let mut y = vec![0.0; n];
             if p.mode == Mode::Unshadowed {
-                basis::eval_with(p.order, &k, nrm.to_array(), &mut y);
+                basis::eval_with(p.order, &k, nrm.to_array(), y);
                 for l in 0..=p.order {
                     for m in 0..(2 * l + 1) {
                         let i = l * l + m;
@@ -135,19 +136,19 @@ fn bake_impl(
                     Vec3A::from(frame.n.as_vec3()),
                 );
                 let sequence = SobolOwen::new(v as u32);
-                let rays: Vec<Ray> = (0..p.rays)
-                    .map(|r| {
-                        let [x, y, z] = cosine_hemisphere_f32(sequence.bits(r));
-                        Ray {
-                            origin,
-                            dir: ft * x + fb * y + fn_ * z,
-                            t_max: f32::INFINITY,
-                        }
-                    })
-                    .collect();
-                let mut blocked = vec![false; rays.len()];
+                rays.clear();
+                rays.extend((0..p.rays).map(|r| {
+                    let [x, y, z] = cosine_hemisphere_f32(sequence.bits(r));
+                    Ray {
+                        origin,
+                        dir: ft * x + fb * y + fn_ * z,
+                        t_max: f32::INFINITY,
+                    }
+                }));
+                blocked.clear();
+                blocked.resize(rays.len(), false);
                 if p.mode == Mode::Interreflected {
-                    for (b, ray) in blocked.iter_mut().zip(&rays) {
+                    for (b, ray) in blocked.iter_mut().zip(rays.iter()) {
                         if let Some(h) = bvh.closest(ray) {
                             rec.hits.push((h.tri, h.b1, h.b2));
                             *b = true;
@@ -155,12 +156,12 @@ fn bake_impl(
                     }
                 } else {
                     // Shadow rays interleaved (Bvh::any_hit_stream): same answers, faster.
-                    bvh.any_hit_stream(&rays, &mut blocked);
+                    bvh.any_hit_stream(rays, blocked);
                 }
-                for (ray, b) in rays.iter().zip(&blocked) {
+                for (ray, b) in rays.iter().zip(blocked.iter()) {
                     let d = ray.dir.as_dvec3();
                     if !(*b || others.is_some_and(|f| f(origin.as_dvec3(), d))) {
-                        basis::eval_with(p.order, &k, d.to_array(), &mut y);
+                        basis::eval_with(p.order, &k, d.to_array(), y);
                         for i in 0..n {
                             t[i] += w * y[i];
                         }
