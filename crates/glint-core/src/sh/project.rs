@@ -93,19 +93,23 @@ const FLUSH: usize = 32;
 /// flushed to f64 after each block.
 /// `tc` and `ts` are caller-owned scratch of `mc.len()` lane arrays (reused across rows).
 fn row_moments(
-    row: &[f32],
+    data: &[f32],
+    row_len: usize,
     tables: &ColumnTables,
     mc: &mut [[f64; 3]],
     ms: &mut [[f64; 3]],
     tc: &mut [[f64; LANES]],
     ts: &mut [[f64; LANES]],
 ) {
+    let row = &data[..row_len];
     let h = mc.len();
     let block = LANES * FLUSH;
     let full = row.len() / block * block;
     tc.fill([0f64; LANES]);
     ts.fill([0f64; LANES]);
     for start in (0..full).step_by(block) {
+        // The next block (of this row or the next) is fetched while this one is summed.
+        prefetch_block(data, start + PREFETCH_AHEAD * block, block);
         let r = &row[start..start + block];
         let a0 = lanes::sum(r);
         add_lanes(&mut tc[0], &a0);
@@ -135,6 +139,32 @@ fn row_moments(
             fold_channels(&ts[m])
         };
     }
+}
+
+/// Blocks ahead of the one being summed that [`row_moments`] asks the cache for.
+const PREFETCH_AHEAD: usize = 4;
+
+/// Asks the cache for data[from..from + len] (one request per 64-byte line; nothing past
+/// the slice's end).
+#[inline(always)]
+fn prefetch_block(data: &[f32], from: usize, len: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let end = (from + len).min(data.len());
+        let mut i = from;
+        while i < end {
+            // SAFETY: i < data.len(); prefetching has no architectural effect.
+            unsafe {
+                std::arch::x86_64::_mm_prefetch(
+                    data.as_ptr().add(i) as *const i8,
+                    std::arch::x86_64::_MM_HINT_T0,
+                );
+            }
+            i += 16;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (data, from, len);
 }
 
 /// Σ row[k] split by channel (the k = 0 moment), same lanes and flushing.
@@ -540,7 +570,8 @@ impl LatLongPlan {
                 let mut ts = vec![[0f64; LANES]; hh];
                 for j in t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(hgt) {
                     row_moments(
-                        &flat[3 * w * j..3 * w * (j + 1)],
+                        &flat[3 * w * j..],
+                        3 * w,
                         &self.tables,
                         &mut mc,
                         &mut ms,
