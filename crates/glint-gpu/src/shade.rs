@@ -7,7 +7,8 @@
 use crate::environment::BakedEnvironment;
 use crate::uniforms::{
     material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
-    FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX, FOOTPRINT_VARIANCE,
+    FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX, FOOTPRINT_VARIANCE, SELF_LOBE_MIN,
+    SELF_MEAN_BOUND,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -99,6 +100,35 @@ pub struct Ray {
     pub o: Vec3,
     /// Direction (unit for perspective rays).
     pub d: Vec3,
+}
+
+/// The PRT terms render.wgsl's `vs_mesh` passes to the fragment (interpolated there).
+#[derive(Clone, Copy, Debug)]
+pub struct MeshVertex {
+    /// The PRT diffuse Σ T_i L_i.
+    pub e_prt: Vec3,
+    /// The visible share of the specular lobe.
+    pub spec_vis: f32,
+    /// The lobe's mean radiance from the object itself (its self radiance).
+    pub self_lit: Vec3,
+}
+
+impl MeshVertex {
+    /// No PRT terms: nothing occluded.
+    pub const NONE: MeshVertex = MeshVertex {
+        e_prt: Vec3::ZERO,
+        spec_vis: 1.0,
+        self_lit: Vec3::ZERO,
+    };
+
+    /// The barycentric blend w₀a + w₁b + w₂c (what the rasteriser interpolates).
+    pub fn blend(v: [MeshVertex; 3], w: [f32; 3]) -> MeshVertex {
+        MeshVertex {
+            e_prt: v[0].e_prt * w[0] + v[1].e_prt * w[1] + v[2].e_prt * w[2],
+            spec_vis: v[0].spec_vis * w[0] + v[1].spec_vis * w[1] + v[2].spec_vis * w[2],
+            self_lit: v[0].self_lit * w[0] + v[1].self_lit * w[1] + v[2].self_lit * w[2],
+        }
+    }
 }
 
 /// The shading context: uniforms and textures.
@@ -389,7 +419,7 @@ impl Shader<'_> {
 
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
-        self.shade_surface(obj, p, n, d, Vec3::ZERO, 1.0, 0.0)
+        self.shade_surface(obj, p, n, d, MeshVertex::NONE, 0.0)
     }
 
     /// render.wgsl's `view_dir_to`: the view direction towards `p`.
@@ -402,33 +432,40 @@ impl Shader<'_> {
     }
 
     /// render.wgsl's `vs_mesh` per vertex: the PRT diffuse `e_prt` (the vertex's transfer
-    /// `t` dotted with the lighting) and the specular visibility, for a vertex at
-    /// `position` with `normal`.
+    /// `t` dotted with the lighting), the specular visibility and the lobe's radiance from
+    /// the object itself (from the vertex's self radiance `s`, where the object has one
+    /// bound: `obj.self_offset` > 0), for a vertex at `position` with `normal`.
     pub fn mesh_vertex(
         &self,
         obj: &ObjectU,
         position: Vec3,
         normal: Vec3,
         t: &[f32],
-    ) -> (Vec3, f32) {
+        s: Option<&[f32]>,
+    ) -> MeshVertex {
         let g = self.g;
-        let (mut e, mut spec_vis) = (Vec3::ZERO, 1.0);
+        let mut out = MeshVertex {
+            e_prt: Vec3::ZERO,
+            spec_vis: 1.0,
+            self_lit: Vec3::ZERO,
+        };
         if obj.has_prt == 1 {
             let order = g.prt_order;
             let nc = ((order + 1) * (order + 1)) as usize;
             for (i, ti) in t.iter().enumerate().take(nc) {
-                e += *ti * v3(g.sh_rad[i]);
+                out.e_prt += *ti * v3(g.sh_rad[i]);
             }
             if g.flags & FLAG_SPECULAR_OCCLUSION != 0 && obj.ks > 0.0 {
                 let d = self.view_dir_to(position);
                 let nn = normalize(normal);
                 if nn.dot(d) < 0.0 {
                     let r = dominant_direction(nn, reflect(d, nn), obj.m);
-                    spec_vis = transfer_specular_visibility(t, order, nn, r, obj.m);
+                    let s = s.filter(|_| obj.self_offset > 0);
+                    (out.spec_vis, out.self_lit) = transfer_specular(t, s, order, nn, r, obj.m);
                 }
             }
         }
-        (e, spec_vis)
+        out
     }
 
     /// render.wgsl's `fs_mesh` for interpolated `world`, `normal`, `e_prt`, `spec_vis`:
@@ -443,8 +480,7 @@ impl Shader<'_> {
         obj: &ObjectU,
         world: Vec3,
         normal: Vec3,
-        e_prt: Vec3,
-        spec_vis: f32,
+        vertex: MeshVertex,
         dndx: Vec3,
         dndy: Vec3,
     ) -> Vec3 {
@@ -455,30 +491,34 @@ impl Shader<'_> {
         } else {
             0.0
         };
-        let mut spec_vis = spec_vis;
+        let mut v = vertex;
         if n.dot(d) > 0.0 {
             n = -n;
-            spec_vis = 1.0;
+            v.spec_vis = 1.0;
+            v.self_lit = Vec3::ZERO;
         }
-        self.shade_surface(obj, world, n, d, e_prt, spec_vis, footprint)
+        self.shade_surface(obj, world, n, d, v, footprint)
             .min(Vec3::splat(crate::renderer::HDR_MAX))
     }
 
-    /// render.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `e_prt` and
-    /// `spec_vis` are the interpolated PRT diffuse and specular visibility of a mesh with a
-    /// transfer (`has_prt`), unused otherwise; `footprint` the m² the pixel's spread of
-    /// normals adds to the lobe (0 for spheres).
-    #[allow(clippy::too_many_arguments)]
+    /// render.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `vertex`
+    /// holds the interpolated PRT terms of a mesh with a transfer (`has_prt`), unused
+    /// otherwise; `footprint` the m² the pixel's spread of normals adds to the lobe (0 for
+    /// spheres).
     pub fn shade_surface(
         &self,
         obj: &ObjectU,
         p: Vec3,
         n: Vec3,
         d: Vec3,
-        e_prt: Vec3,
-        spec_vis: f32,
+        vertex: MeshVertex,
         footprint: f32,
     ) -> Vec3 {
+        let MeshVertex {
+            e_prt,
+            spec_vis,
+            self_lit,
+        } = vertex;
         let kind = obj.material;
         let model = obj.model;
         if kind == material_kind::DIELECTRIC {
@@ -516,10 +556,15 @@ impl Shader<'_> {
                 ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
             }
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
-                // The occluded share sees the object itself, lit by the environment and
-                // reflecting it with its own albedo.
-                let rho = (ks * f0 + kd).min(Vec3::ONE);
-                spec * (spec_vis + (1.0 - spec_vis) * rho)
+                if obj.self_offset > 0 {
+                    // The occluded share sees the object itself: its baked radiance.
+                    spec * spec_vis + self_lit * (f0 * ab.x + Vec3::splat(ab.y))
+                } else {
+                    // Without it, the object lit by the environment and reflecting it
+                    // with its own albedo.
+                    let rho = (ks * f0 + kd).min(Vec3::ONE);
+                    spec * (spec_vis + (1.0 - spec_vis) * rho)
+                }
             } else {
                 spec
             };
@@ -736,26 +781,47 @@ pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
     }
 }
 
-/// render.wgsl's `transfer_specular_visibility` (glint_core::brdf::occlusion in f32):
-/// the visible share of the specular lobe around `r` from a shadowed transfer `t`.
+/// render.wgsl's `transfer_specular_visibility`: the visible share of the specular lobe
+/// around `r` from a shadowed transfer `t` (glint_core::brdf::occlusion in f32).
 pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: f32) -> f32 {
+    transfer_specular(t, None, order, n, r, m).0
+}
+
+/// render.wgsl's `transfer_specular`: the visible share of the specular lobe around `r`
+/// from a shadowed transfer `t`, and with the vertex's self radiance `s` (3 floats per
+/// coefficient) the radiance its occluded share receives from the object itself (zero
+/// without; [`SELF_LOBE_MIN`], [`SELF_MEAN_BOUND`]).
+pub fn transfer_specular(
+    t: &[f32],
+    s: Option<&[f32]>,
+    order: u32,
+    n: Vec3,
+    r: Vec3,
+    m: f32,
+) -> (f32, Vec3) {
     // K_lm and A_l of the PRT orders, as wgsl_constants writes them for the shader.
     static K: std::sync::LazyLock<Vec<f64>> =
         std::sync::LazyLock::new(|| glint_core::sh::basis::normalisation(5));
     let y = sh_unnormalised(r, order);
     let k = &*K;
     let x = n.dot(r);
-    let (mut occluded, mut open) = (0.0f32, 0.0f32);
+    let (mut occluded, mut open, mut self_lit) = (0.0f32, 0.0f32, Vec3::ZERO);
     let (mut p_prev, mut p) = (1.0f32, x);
     for l in 0..=order {
         let lf = l as f32;
         let g_l = (-lf * (lf + 1.0) * m * m).exp();
         let mut band = 0.0f32;
+        let mut band_self = Vec3::ZERO;
         for i in (l * l)..((l + 1) * (l + 1)) {
             let i = i as usize;
-            band += t[i] * k[i] as f32 * y[i];
+            let yk = k[i] as f32 * y[i];
+            band += t[i] * yk;
+            if let Some(s) = s {
+                band_self += Vec3::new(s[3 * i], s[3 * i + 1], s[3 * i + 2]) * yk;
+            }
         }
         occluded += g_l * band;
+        self_lit += g_l * band_self;
         let p_l = match l {
             0 => 1.0,
             1 => x,
@@ -770,9 +836,24 @@ pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: 
         open += g_l * a_l * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
     }
     if open <= 1e-4 {
-        return 1.0;
+        return (1.0, Vec3::ZERO);
     }
-    (occluded / open).clamp(0.0, 1.0)
+    let vis = (occluded / open).clamp(0.0, 1.0);
+    let mut mean_self = Vec3::ZERO;
+    if let Some(s) = s {
+        let a0 = glint_core::sh::irradiance::cosine_lobe(0) as f32;
+        let occ0 = a0 * k[0] as f32 - t[0];
+        if occ0 > 1e-3 {
+            mean_self = (Vec3::new(s[0], s[1], s[2]) / occ0).max(Vec3::ZERO);
+        }
+        let occ_lobe = open - occluded;
+        if occ_lobe > SELF_LOBE_MIN * open {
+            mean_self = (self_lit / occ_lobe)
+                .max(Vec3::ZERO)
+                .min(SELF_MEAN_BOUND * mean_self);
+        }
+    }
+    (vis, (1.0 - vis) * mean_self)
 }
 
 /// render.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).

@@ -153,8 +153,13 @@ pub struct ObjectU {
     pub layer_base: f32,
     /// Bounding sphere: centre xyz, radius w (the sphere itself for spheres).
     pub sphere: [f32; 4],
+    /// Where the object's self radiance starts in its transfer buffer (floats), 0 when
+    /// none is bound (glint_scene::prt::SelfRadiance; docs/realtime.md).
+    pub self_offset: u32,
+    /// Padding.
+    pub pad0: [u32; 3],
     /// Padding to 256 bytes.
-    pub pad: [[f32; 4]; 11],
+    pub pad: [[f32; 4]; 10],
 }
 
 /// Material kind codes of [`ObjectU::material`] and of the shader's `SHADE_KIND`, defined
@@ -209,6 +214,17 @@ pub const FOOTPRINT_VARIANCE: f32 = 1.0 / 12.0;
 /// silhouettes do not turn mirrors matte.
 pub const FOOTPRINT_MAX: f32 = 0.18;
 
+/// Self radiance (docs/realtime.md): the smallest occluded share of the specular lobe whose
+/// mean self radiance is read from the low-passed SH ratio; below it the vertex's mean
+/// over all its occluded directions stands in.
+pub const SELF_LOBE_MIN: f32 = 0.05;
+
+/// Self radiance: the lobe's mean self radiance is at most this many times the vertex's
+/// mean over all its occluded directions (an order-2 ratio over a small occluded part is
+/// unreliable; measured on the polished teapots: 1 gives 22.3%, 2 20.4%, 4 21.7%, no bound
+/// 22.8% block L1 under royal_esplanade, venice_sunset 3.39%, 2.82%, 2.82%, 2.82%).
+pub const SELF_MEAN_BOUND: f32 = 2.0;
+
 /// WGSL declarations of the constants above (and of the array bounds), prepended to
 /// shaders/render.wgsl so that Rust and WGSL share one definition.
 pub fn wgsl_constants() -> String {
@@ -235,6 +251,8 @@ pub fn wgsl_constants() -> String {
     s += &format!("const HDR_MAX: f32 = {:?};\n", crate::renderer::HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
     s += &format!("const FOOTPRINT_MAX: f32 = {FOOTPRINT_MAX:?};\n");
+    s += &format!("const SELF_LOBE_MIN: f32 = {SELF_LOBE_MIN:?};\n");
+    s += &format!("const SELF_MEAN_BOUND: f32 = {SELF_MEAN_BOUND:?};\n");
     // K_lm of the PRT orders (≤ 5): Y_i = K_i P̄_i (glint_core::sh::basis).
     let k = glint_core::sh::basis::normalisation(5);
     let list: Vec<String> = k.iter().map(|v| format!("{:?}", *v as f32)).collect();
@@ -289,8 +307,10 @@ pub struct View {
     pub shadows: bool,
     /// Specular occlusion of meshes that carry a PRT transfer: the environment's
     /// specular term times the visible share of the lobe, the occluded share lit by one
-    /// more bounce off the object (docs/realtime.md, "Specular occlusion"). Off by
-    /// default: measured against full-interreflection references it does not help.
+    /// more bounce off the object: its self radiance where one is bound
+    /// ([`crate::renderer::Renderer::set_self_radiance`]), else its albedo times the
+    /// environment (docs/realtime.md, "Specular occlusion"). Off in a new view; glint's
+    /// real-time preparation turns it on.
     pub specular_occlusion: bool,
     /// Specular antialiasing of meshes: each pixel's lobe widened by the spread of the
     /// mesh's normals over the pixel ([`FOOTPRINT_VARIANCE`]), so that a curved mirror

@@ -15,7 +15,7 @@ use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
 use glint_core::envmap::LatLongRows;
 use glint_gpu::renderer::Renderer;
-use glint_gpu::shade::{Shader, Textures};
+use glint_gpu::shade::{MeshVertex, Shader, Textures};
 use glint_gpu::uniforms::View;
 
 /// Per-pixel tolerance. 1e-3 relative for f32 arithmetic on both sides (module doc);
@@ -318,7 +318,15 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     let tris = [[0usize, 1, 2], [0, 2, 3]];
     // A transfer of a partly occluded vertex: visibility-weighted cosine, order 2.
     let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
-    for (label, normal_sign) in [("front", 1.0f32), ("behind", -1.0)] {
+    // A self radiance for each vertex: 9 coefficients × RGB, positive at the lobe.
+    let self_rad: Vec<f32> = (0..27)
+        .map(|i| 0.15 + 0.1 * (i as f32 * 0.71).sin())
+        .collect();
+    for (label, normal_sign, with_self) in [
+        ("front", 1.0f32, false),
+        ("front, self radiance", 1.0, true),
+        ("behind", -1.0, true),
+    ] {
         let normals: Vec<Vec3> = uv
             .iter()
             .map(|&(s, t)| (normal_sign * (n + 0.6 * (s * a + t * b))).normalize())
@@ -349,6 +357,14 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let (w, h) = (48usize, 48usize);
         let camera = ortho(w, h);
         let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
+        if with_self {
+            r.set_self_radiance(&[Some(glint_scene::prt::SelfRadiance {
+                order: 2,
+                vertices: 4,
+                data: self_rad.repeat(4),
+            })])
+            .unwrap();
+        }
         let mut view = View::new(camera);
         view.prt = true;
         view.specular_occlusion = true;
@@ -365,13 +381,21 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let shader = Shader { g: &g, tex: &tex };
         let obj = &r.object_blocks()[0];
         assert_eq!(obj.has_prt, 1);
-        let vertex: Vec<(Vec3, f32)> = (0..4)
-            .map(|i| shader.mesh_vertex(obj, corner(uv[i]), normals[i], &t))
+        assert_eq!(obj.self_offset > 0, with_self);
+        let vertex: Vec<MeshVertex> = (0..4)
+            .map(|i| shader.mesh_vertex(obj, corner(uv[i]), normals[i], &t, Some(&self_rad)))
             .collect();
-        if label == "front" {
+        if normal_sign > 0.0 {
             assert!(
-                vertex.iter().all(|v| v.1 > 0.05 && v.1 < 0.95),
+                vertex
+                    .iter()
+                    .all(|v| v.spec_vis > 0.05 && v.spec_vis < 0.95),
                 "the occlusion is exercised: {vertex:?}"
+            );
+            assert_eq!(
+                vertex.iter().any(|v| v.self_lit.min_element() > 0.01),
+                with_self,
+                "the self radiance is read only where bound: {vertex:?}"
             );
         }
         // The plane hit of pixel (x, y) in quad coordinates.
@@ -396,6 +420,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let unit = |v: Vec3| v / v.length();
         let pixel = 2.4 / w as f32; // orthographic half width 1.2
         let (mut compared, mut bad, mut worst, mut widened) = (0, 0, 0.0f64, 0.0f64);
+        let mut self_share = 0.0f64;
         let tol = tolerance(&r, &gpu, false);
         // Two pixels (screen space) inside every edge and off the diagonal, in quad units.
         let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
@@ -408,18 +433,22 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 let tri = if v <= u { &tris[0] } else { &tris[1] };
                 let wts = bary(tri, u, v);
                 let normal = lerp_normal(tri, u, v);
-                let e_prt = (0..3).map(|k| wts[k] * vertex[tri[k]].0).sum::<Vec3>();
-                let spec_vis: f32 = (0..3).map(|k| wts[k] * vertex[tri[k]].1).sum();
+                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), wts);
                 let at = |px: usize, py: usize| {
                     let (_, u, v) = hit(px as f32, py as f32);
                     unit(lerp_normal(tri, u, v))
                 };
                 let dndx = at(x | 1, y) - at(x & !1, y);
                 let dndy = at(x, y | 1) - at(x, y & !1);
-                let want = shader.mesh_fragment(obj, p, normal, e_prt, spec_vis, dndx, dndy);
-                let flat =
-                    shader.mesh_fragment(obj, p, normal, e_prt, spec_vis, Vec3::ZERO, Vec3::ZERO);
+                let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy);
+                let flat = shader.mesh_fragment(obj, p, normal, interp, Vec3::ZERO, Vec3::ZERO);
                 widened = widened.max(((want - flat).length() / flat.length()) as f64);
+                let unlit = MeshVertex {
+                    self_lit: Vec3::ZERO,
+                    ..interp
+                };
+                let without = shader.mesh_fragment(obj, p, normal, unlit, dndx, dndy);
+                self_share = self_share.max(((want - without).length() / want.length()) as f64);
                 let got = gpu_img[y * w + x];
                 compared += 1;
                 for c in 0..3 {
@@ -436,6 +465,12 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             widened > 10.0 * tol,
             "{label}: the footprint changes the shading by {widened:.2e} only"
         );
+        if with_self && normal_sign > 0.0 {
+            assert!(
+                self_share > 10.0 * tol,
+                "{label}: the self radiance changes the shading by {self_share:.2e} only"
+            );
+        }
         eprintln!("PRT mesh ({label}): {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
         assert!(compared > 600, "{label}: {compared} pixels compared");
         assert_eq!(bad, 0, "{label}: GPU and CPU mesh shading differ");

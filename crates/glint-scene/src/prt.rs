@@ -66,6 +66,25 @@ impl Transfer {
     }
 }
 
+/// Per-vertex SH projection of the radiance a mesh sends to itself: at vertex x with
+/// normal n, S_lm(x) = ∫ L_self(x, ω) max(n·ω, 0) Y_lm(ω) dω, where L_self(x, ω) is the
+/// radiance leaving the mesh's first hit along ω back towards x, and zero along the
+/// directions that escape to the environment. World frame, the environment map's
+/// radiance units, the SH basis of docs/conventions.md; `data[(v·n + i)·3 + c]` for
+/// coefficient i (n = (order+1)²) and channel c. It depends on the environment, its
+/// rotation and the material (unlike [`Transfer`]); the real-time renderer reads it for
+/// the specular lobe's occluded share (docs/realtime.md). Baked by glint-trace's
+/// `prt::bake_self_radiance`.
+#[derive(Clone, Debug)]
+pub struct SelfRadiance {
+    /// SH order.
+    pub order: usize,
+    /// Number of vertices.
+    pub vertices: usize,
+    /// Coefficients, vertex-major, then coefficient, then channel.
+    pub data: Vec<f32>,
+}
+
 /// File magic of .prt files.
 pub const MAGIC: &[u8; 8] = b"GLINTPRT";
 /// Format version.

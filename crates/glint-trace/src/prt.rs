@@ -23,7 +23,7 @@ use glint_core::brdf::sequence::SobolOwen;
 use glint_core::brdf::Frame;
 use glint_core::sh::{basis, cosine_lobe};
 use glint_scene::mesh::Mesh;
-pub use glint_scene::prt::{Mode, PrtParams, Transfer};
+pub use glint_scene::prt::{Mode, PrtParams, SelfRadiance, Transfer};
 use rayon::prelude::*;
 
 /// Bakes transfer vectors for every vertex of `mesh` (with its BVH).
@@ -95,15 +95,7 @@ fn bake_impl(
         vertices
     };
     let nv = vertices.len();
-    let size = {
-        let (mut lo, mut hi) = (Vec3A::splat(f32::INFINITY), Vec3A::splat(f32::NEG_INFINITY));
-        for q in &mesh.positions {
-            lo = lo.min(Vec3A::from(*q));
-            hi = hi.max(Vec3A::from(*q));
-        }
-        (hi - lo).max_element().max(1e-6)
-    };
-    let eps = 1e-4 * size;
+    let eps = ray_offset(mesh);
     // Direct (shadowed or not) transfer, and for interreflection the hit records.
     struct VertexRays {
         hits: Vec<(u32, f32, f32)>, // (triangle, b1, b2) of blocked rays
@@ -126,25 +118,8 @@ fn bake_impl(
                     }
                 }
             } else {
-                let frame = Frame::from_normal(nrm);
-                let origin = Vec3A::from(mesh.positions[v]) + Vec3A::from(nrm.as_vec3()) * eps;
+                let origin = vertex_rays(mesh, v, eps, p.rays, rays);
                 let w = std::f64::consts::PI / p.rays as f64;
-                // Directions in f32, the rays' precision (sampling::cosine_hemisphere_f32).
-                let (ft, fb, fn_) = (
-                    Vec3A::from(frame.t.as_vec3()),
-                    Vec3A::from(frame.b.as_vec3()),
-                    Vec3A::from(frame.n.as_vec3()),
-                );
-                let sequence = SobolOwen::new(v as u32);
-                rays.clear();
-                rays.extend((0..p.rays).map(|r| {
-                    let [x, y, z] = cosine_hemisphere_f32(sequence.bits(r));
-                    Ray {
-                        origin,
-                        dir: ft * x + fb * y + fn_ * z,
-                        t_max: f32::INFINITY,
-                    }
-                }));
                 blocked.clear();
                 blocked.resize(rays.len(), false);
                 if p.mode == Mode::Interreflected {
@@ -207,5 +182,97 @@ fn bake_impl(
         mode: p.mode,
         vertices: nv,
         data: total.iter().map(|v| *v as f32).collect(),
+    })
+}
+
+/// The ray origin offset along the normal: 10⁻⁴ of the mesh's largest extent.
+fn ray_offset(mesh: &Mesh) -> f32 {
+    let (mut lo, mut hi) = (Vec3A::splat(f32::INFINITY), Vec3A::splat(f32::NEG_INFINITY));
+    for q in &mesh.positions {
+        lo = lo.min(Vec3A::from(*q));
+        hi = hi.max(Vec3A::from(*q));
+    }
+    1e-4 * (hi - lo).max_element().max(1e-6)
+}
+
+/// Fills `rays` with vertex `v`'s `count` cosine-distributed rays (its own Owen-scrambled
+/// Sobol sequence, directions in f32) from its position offset by `eps` along the vertex
+/// normal; returns the origin.
+fn vertex_rays(mesh: &Mesh, v: usize, eps: f32, count: u32, rays: &mut Vec<Ray>) -> Vec3A {
+    let nrm = Vec3A::from(mesh.normals[v]).as_dvec3();
+    let frame = Frame::from_normal(nrm);
+    let origin = Vec3A::from(mesh.positions[v]) + Vec3A::from(nrm.as_vec3()) * eps;
+    let (ft, fb, fn_) = (
+        Vec3A::from(frame.t.as_vec3()),
+        Vec3A::from(frame.b.as_vec3()),
+        Vec3A::from(frame.n.as_vec3()),
+    );
+    let sequence = SobolOwen::new(v as u32);
+    rays.clear();
+    rays.extend((0..count).map(|r| {
+        let [x, y, z] = cosine_hemisphere_f32(sequence.bits(r));
+        Ray {
+            origin,
+            dir: ft * x + fb * y + fn_ * z,
+            t_max: f32::INFINITY,
+        }
+    }));
+    origin
+}
+
+/// The radiance leaving a mesh point back along a ray: `(triangle, b1, b2, direction)` of
+/// the ray's first hit (barycentrics of corners 1 and 2; the ray's unit direction, so the
+/// radiance wanted travels along −direction) → linear RGB.
+pub type Outgoing<'a> = &'a (dyn Fn(u32, f32, f32, Vec3A) -> [f32; 3] + Sync);
+
+/// Bakes [`SelfRadiance`] of `mesh` at `order` (0..=5): per vertex, the same `rays`
+/// cosine-distributed rays as the shadowed transfer ([`bake`]); each that hits the mesh
+/// adds `outgoing` at its first hit, S_lm ≈ (π/R) Σ_{k hits} L_k Y_lm(ω_k), so that
+/// S = Σ_lm over directions the shadowed transfer leaves out. Deterministic.
+pub fn bake_self_radiance(
+    mesh: &Mesh,
+    bvh: &Bvh,
+    order: usize,
+    rays: u32,
+    outgoing: Outgoing<'_>,
+) -> Result<SelfRadiance> {
+    if order > 5 {
+        return Err(Error::Invalid(format!(
+            "self-radiance order {order} out of range 0..=5"
+        )));
+    }
+    if rays == 0 {
+        return Err(Error::Invalid(
+            "the self-radiance bake needs at least 1 ray per vertex".into(),
+        ));
+    }
+    let n = basis::num_coeffs(order);
+    let k = basis::normalisation(order);
+    let eps = ray_offset(mesh);
+    let w = std::f64::consts::PI / rays as f64;
+    let scratch = || (Vec::<Ray>::new(), vec![0.0f64; n]);
+    let per_vertex: Vec<Vec<f32>> = (0..mesh.positions.len())
+        .into_par_iter()
+        .map_init(scratch, |(buf, y), v| {
+            vertex_rays(mesh, v, eps, rays, buf);
+            let mut acc = vec![[0.0f64; 3]; n];
+            for ray in buf.iter() {
+                if let Some(h) = bvh.closest(ray) {
+                    let l = outgoing(h.tri, h.b1, h.b2, ray.dir);
+                    basis::eval_with(order, &k, ray.dir.as_dvec3().to_array(), y);
+                    for (a, yi) in acc.iter_mut().zip(y.iter()) {
+                        for c in 0..3 {
+                            a[c] += w * yi * l[c] as f64;
+                        }
+                    }
+                }
+            }
+            acc.iter().flat_map(|a| a.map(|x| x as f32)).collect()
+        })
+        .collect();
+    Ok(SelfRadiance {
+        order,
+        vertices: mesh.positions.len(),
+        data: per_vertex.concat(),
     })
 }

@@ -194,3 +194,90 @@ fn prt_file_round_trips_and_rejects_garbage() {
     // Deterministic.
     assert_eq!(bake(&mesh, &bvh, pp, &|_| {}).unwrap().data, t.data);
 }
+
+/// A 0.2-wide floor quad (normal +Y at y = 0) under, optionally, a closed 10-wide box
+/// around it.
+fn floor_in_box(with_box: bool) -> glint_scene::mesh::Mesh {
+    let mut positions = vec![
+        [-0.1f32, 0.0, -0.1],
+        [0.1, 0.0, -0.1],
+        [0.1, 0.0, 0.1],
+        [-0.1, 0.0, 0.1],
+    ];
+    let mut normals = vec![[0.0f32, 1.0, 0.0]; 4];
+    let mut indices = vec![[0u32, 2, 1], [0, 3, 2]];
+    if with_box {
+        let b = 5.0f32;
+        for i in 0..8 {
+            let c = [
+                if i & 1 == 0 { -b } else { b },
+                if i & 2 == 0 { -b } else { b },
+                if i & 4 == 0 { -b } else { b },
+            ];
+            positions.push(c);
+            let l = (3.0f32).sqrt();
+            normals.push([-c[0].signum() / l, -c[1].signum() / l, -c[2].signum() / l]);
+        }
+        // The 12 triangles of the box's faces (corners 4 + bit pattern).
+        for f in [
+            [0u32, 1, 3, 2],
+            [4, 6, 7, 5],
+            [0, 4, 5, 1],
+            [2, 3, 7, 6],
+            [0, 2, 6, 4],
+            [1, 5, 7, 3],
+        ] {
+            let q = f.map(|k| k + 4);
+            indices.push([q[0], q[1], q[2]]);
+            indices.push([q[0], q[2], q[3]]);
+        }
+    }
+    glint_scene::mesh::Mesh {
+        positions,
+        normals,
+        indices,
+    }
+}
+
+#[test]
+fn self_radiance_of_an_enclosed_floor_is_the_cosine_projection_of_what_it_sees() {
+    use glint_trace::prt::bake_self_radiance;
+    let mesh = floor_in_box(true);
+    let bvh = Bvh::build(&mesh);
+    let rgb = [1.0f32, 2.0, 3.0];
+    let s = bake_self_radiance(&mesh, &bvh, 2, 512, &|_, _, _, _| rgb).unwrap();
+    assert_eq!((s.order, s.vertices, s.data.len()), (2, 12, 12 * 9 * 3));
+    // Every ray from the floor hits the box, which sends back a constant radiance: S_lm =
+    // L ∫_{n·ω>0} (n·ω) Y_lm(ω) dω with n = +Y: π Y_00 for l = 0 (exactly, every sample
+    // weighs the same), 0.488603 · 2π/3 for Y_1,−1 = 0.488603 y, 0.315392 · (−π/4) for
+    // Y_20 = 0.315392 (3z² − 1), 0 for the odd-in-x or odd-in-z ones.
+    let want = [
+        (0usize, std::f64::consts::PI * 0.282_094_8, 1e-5),
+        (1, 0.488_603 * 2.0 * std::f64::consts::PI / 3.0, 0.01),
+        (2, 0.0, 0.01),
+        (3, 0.0, 0.01),
+        (6, 0.315_392 * -std::f64::consts::FRAC_PI_4, 0.01),
+    ];
+    for v in 0..4 {
+        for &(i, value, tol) in &want {
+            for c in 0..3 {
+                let got = s.data[(v * 9 + i) * 3 + c] as f64;
+                let expect = value * rgb[c] as f64;
+                assert!(
+                    (got - expect).abs() <= tol * rgb[c] as f64,
+                    "vertex {v} coefficient {i} channel {c}: {got} vs {expect}"
+                );
+            }
+        }
+    }
+    // Without the box every ray escapes: nothing comes back.
+    let open = floor_in_box(false);
+    let s = bake_self_radiance(&open, &Bvh::build(&open), 2, 64, &|_, _, _, _| rgb).unwrap();
+    assert!(s.data.iter().all(|&x| x == 0.0));
+    // The same bits again (deterministic), and bad parameters are errors.
+    let again = bake_self_radiance(&mesh, &bvh, 2, 512, &|_, _, _, _| rgb).unwrap();
+    let first = bake_self_radiance(&mesh, &bvh, 2, 512, &|_, _, _, _| rgb).unwrap();
+    assert_eq!(again.data, first.data);
+    assert!(bake_self_radiance(&mesh, &bvh, 6, 64, &|_, _, _, _| rgb).is_err());
+    assert!(bake_self_radiance(&mesh, &bvh, 2, 0, &|_, _, _, _| rgb).is_err());
+}

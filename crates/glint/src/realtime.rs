@@ -13,7 +13,7 @@ use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::{View, MAX_LIGHTS, MAX_SH_ORDER};
 use glint_gpu::Gpu;
-use glint_scene::prt::{Mode, PrtParams, Transfer};
+use glint_scene::prt::{Mode, PrtParams, SelfRadiance, Transfer};
 use glint_scene::{Scene, SceneRequest, Shape};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -73,8 +73,9 @@ pub struct RealtimeSettings {
     pub extract_lights: Option<ExtractSettings>,
     /// Shadow maps for the extracted lights.
     pub shadows: bool,
-    /// Specular occlusion of meshes from their PRT visibility (docs/realtime.md,
-    /// "Specular occlusion"; off by default); glossy meshes then get a transfer too.
+    /// Specular occlusion of meshes from their PRT visibility, the occluded share lit by
+    /// the mesh's own baked radiance where the transfer is baked (docs/realtime.md,
+    /// "Specular occlusion"; on by default); glossy meshes then get a transfer too.
     pub specular_occlusion: bool,
     /// Specular antialiasing of meshes by each pixel's spread of normals (docs/realtime.md,
     /// "Specular antialiasing"; on by default).
@@ -99,7 +100,7 @@ impl Default for RealtimeSettings {
             all_models: false,
             extract_lights: None,
             shadows: true,
-            specular_occlusion: false,
+            specular_occlusion: true,
             specular_aa: true,
         }
     }
@@ -161,19 +162,35 @@ pub struct Prepared {
     /// The lights extracted from the map (map frame; also in `view.distant_lights`) and
     /// the share of the map's power they carry.
     pub extraction: Option<(Vec<DistantLight>, f64)>,
+    /// Rays per vertex of the meshes' self radiance, baked for the view when a renderer
+    /// is made ([`self_radiances`]); None: not baked (the occluded share of the specular
+    /// lobe then takes the one-bounce albedo fill, docs/realtime.md).
+    pub self_radiance_rays: Option<u32>,
 }
 
 impl Prepared {
-    /// A renderer for this scene (it owns a copy of the baked environment).
+    /// A renderer for this scene (it owns a copy of the baked environment), with the
+    /// meshes' self radiance baked for the current view where `self_radiance_rays` asks.
     pub fn renderer(&self, gpu: &Gpu) -> Result<Renderer> {
-        Renderer::new(
+        let mut r = Renderer::new(
             gpu,
             &self.scene.objects,
             &self.scene.camera,
             self.environment.clone(),
             &self.transfers,
             self.view.msaa,
-        )
+        )?;
+        if let Some(rays) = self.self_radiance_rays {
+            let s = self_radiances(
+                &self.scene,
+                &self.transfers,
+                &self.environment,
+                &self.view,
+                rays,
+            )?;
+            r.set_self_radiance(&s)?;
+        }
+        Ok(r)
     }
 
     /// Renders one frame and reads back its linear radiance (row-major, top row first);
@@ -184,8 +201,19 @@ impl Prepared {
             view,
             environment,
             transfers,
+            self_radiance_rays,
             ..
         } = self;
+        let self_radiance = match self_radiance_rays {
+            Some(rays) => Some(self_radiances(
+                &scene,
+                &transfers,
+                &environment,
+                &view,
+                rays,
+            )?),
+            None => None,
+        };
         let mut r = Renderer::new(
             gpu,
             &scene.objects,
@@ -194,6 +222,9 @@ impl Prepared {
             &transfers,
             view.msaa,
         )?;
+        if let Some(s) = self_radiance {
+            r.set_self_radiance(&s)?;
+        }
         r.render_linear(gpu, &view)
     }
 }
@@ -563,6 +594,10 @@ pub fn prepare_scene_with(
     if let Some((lights, _)) = &extraction {
         view.distant_lights = lights.clone();
     }
+    let self_radiance_rays = match &settings.prt {
+        PrtSource::Bake { rays, .. } if settings.specular_occlusion => Some((*rays).max(1)),
+        _ => None,
+    };
     Ok(Prepared {
         scene,
         view,
@@ -571,5 +606,86 @@ pub fn prepare_scene_with(
         bake_ms,
         prt_ms,
         extraction,
+        self_radiance_rays,
     })
+}
+
+/// Per object: the self radiance of each glossy mesh with a transfer (None for the rest),
+/// `rays` per vertex (glint_trace::prt::bake_self_radiance): the radiance each first hit
+/// sends back is the real-time shading at that hit for `view` (glint_gpu::shade, the
+/// port of the shader), with the split-sum lookup and without occlusion there (one
+/// bounce), its diffuse part from the hit's interpolated PRT transfer.
+pub fn self_radiances(
+    scene: &Scene,
+    transfers: &[Option<Transfer>],
+    environment: &BakedEnvironment,
+    view: &View,
+    rays: u32,
+) -> Result<Vec<Option<SelfRadiance>>> {
+    use glam::Vec3;
+    use glint_gpu::shade::{MeshVertex, Shader, Textures};
+    use glint_gpu::uniforms::{globals, object_block, scene_bounds, world_sh};
+    let mut out: Vec<Option<SelfRadiance>> = vec![None; scene.objects.len()];
+    let mut second = view.clone();
+    second.specular_samples = 0;
+    second.specular_occlusion = false;
+    let mut textures = None;
+    for (i, o) in scene.objects.iter().enumerate() {
+        let (Shape::Mesh { mesh }, Some(Some(t))) = (&o.shape, transfers.get(i)) else {
+            continue;
+        };
+        if o.material.is_delta() || matches!(o.material, Material::Diffuse { .. }) {
+            continue;
+        }
+        let tex = textures.get_or_insert_with(|| Textures::new(environment));
+        let sh = world_sh(environment, second.env_rotation_deg);
+        let g = globals(
+            &second,
+            environment,
+            &sh,
+            t.order,
+            1.0,
+            scene_bounds(&scene.objects),
+        );
+        let shader = Shader { g: &g, tex };
+        let obj = object_block(o, environment, true);
+        let vertex: Vec<MeshVertex> = (0..mesh.positions.len())
+            .map(|v| {
+                shader.mesh_vertex(
+                    &obj,
+                    Vec3::from(mesh.positions[v]),
+                    Vec3::from(mesh.normals[v]),
+                    t.vertex(v),
+                    None,
+                )
+            })
+            .collect();
+        let outgoing = |tri: u32, b1: f32, b2: f32, dir: glam::Vec3A| {
+            let corners = mesh.indices[tri as usize].map(|k| k as usize);
+            let w = [1.0 - b1 - b2, b1, b2];
+            let at = |f: &dyn Fn(usize) -> Vec3| {
+                f(corners[0]) * w[0] + f(corners[1]) * w[1] + f(corners[2]) * w[2]
+            };
+            let p = at(&|k| Vec3::from(mesh.positions[k]));
+            let mut n = at(&|k| Vec3::from(mesh.normals[k])).normalize_or_zero();
+            let d = Vec3::from(dir);
+            // Two-sided, as fs_mesh: the normal faces where the ray came from.
+            if n.dot(d) > 0.0 {
+                n = -n;
+            }
+            let v = MeshVertex::blend(corners.map(|k| vertex[k]), w);
+            let c = shader
+                .shade_surface(&obj, p, n, d, v, 0.0)
+                .min(Vec3::splat(glint_gpu::renderer::HDR_MAX));
+            c.to_array()
+        };
+        out[i] = Some(glint_trace::prt::bake_self_radiance(
+            mesh,
+            &glint_trace::bvh::Bvh::build(mesh),
+            t.order,
+            rays,
+            &outgoing,
+        )?);
+    }
+    Ok(out)
 }

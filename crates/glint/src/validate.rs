@@ -120,7 +120,7 @@ impl ValidateSettings {
             prt_rays: 512,
             specular: VALIDATE_SPECULAR,
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
-            specular_occlusion: false,
+            specular_occlusion: true,
             specular_aa: true,
         }
     }

@@ -581,7 +581,7 @@ fn metal_spheres_with_extracted_lights_are_within_five_percent() {
     let cases = repo_dir().join("tests/references/metal/cases.json");
     let rows = validate_rows(&cases, &["--extract-lights", "auto"]);
     assert_eq!(rows.len(), 36);
-    for (name, l1) in rows {
+    for (name, l1) in rows.iter().cloned() {
         assert!(l1 <= 0.05, "{name}: block L1 {:.2}% > 5%", 100.0 * l1);
     }
 }
@@ -642,11 +642,12 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 }
 
 /// The teapot references of docs/validation.md ("Polished teapots and specular
-/// occlusion"): validate's defaults stay within the measured block L1 plus the
-/// references' block noise (venice ≤ 0.1%, royal_esplanade 2.4%): polished silver under
-/// venice_sunset 3.96% ≤ 4.5%, under royal_esplanade 34.8% ≤ 37.5% (the issue's goal of
-/// 8% is not met), the glossy red teapot 2.78% ≤ 3.3%. With `--specular-occlusion`
-/// (measured 4.09% on the polished venice case) ≤ 4.6%.
+/// occlusion"): validate's defaults (specular occlusion with the mesh's self radiance)
+/// stay within the measured block L1 plus the references' block noise (venice ≤ 0.1%,
+/// royal_esplanade 2.4%) and a margin: polished silver under venice_sunset 2.82% ≤ 3.3%,
+/// under royal_esplanade 20.4% ≤ 23% (the issue's goal of 8% is not met), the glossy red
+/// teapot 3.42% ≤ 3.9%. Without the occlusion the polished venice case measured 3.77%:
+/// the occlusion must keep at least half of that 0.95-point gain.
 #[test]
 fn teapot_references_stay_within_their_measured_accuracy() {
     let dir = tempfile::tempdir().unwrap();
@@ -659,13 +660,13 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     let cases = repo_dir().join("tests/references/teapot/cases.json");
     let rows = validate_rows(&cases, &[]);
     assert_eq!(rows.len(), 3);
-    for (name, l1) in rows {
+    for (name, l1) in rows.iter().cloned() {
         let bound = if name.starts_with("polished_teapot_royal") {
-            0.255
+            0.23
         } else if name.starts_with("polished_teapot_venice") {
-            0.045
-        } else {
             0.033
+        } else {
+            0.039
         };
         assert!(
             l1 <= bound,
@@ -674,15 +675,25 @@ fn teapot_references_stay_within_their_measured_accuracy() {
             100.0 * bound
         );
     }
+    let occluded = rows
+        .iter()
+        .find(|(n, _)| n.starts_with("polished_teapot_venice"))
+        .expect("the venice case")
+        .1;
     let rows = validate_rows(
         &cases,
-        &["--specular-occlusion", "--only", "polished_teapot_venice"],
+        &[
+            "--no-specular-occlusion",
+            "--only",
+            "polished_teapot_venice",
+        ],
     );
     assert_eq!(rows.len(), 1);
     assert!(
-        rows[0].1 <= 0.046,
-        "{}: {:.2}%",
+        rows[0].1 - occluded >= 0.0047,
+        "{}: {:.2}% without specular occlusion, {:.2}% with it",
         rows[0].0,
-        100.0 * rows[0].1
+        100.0 * rows[0].1,
+        100.0 * occluded
     );
 }

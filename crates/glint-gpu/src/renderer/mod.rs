@@ -23,7 +23,7 @@ use crate::uniforms::{
 };
 use crate::{Error, Gpu, Result};
 use glint_core::sh::ShCoeffs;
-use glint_scene::prt::Transfer;
+use glint_scene::prt::{SelfRadiance, Transfer};
 use glint_scene::scene::{Object, Shape};
 pub use pipelines::SphereCoverage;
 use pipelines::{PipeKind, Pipelines};
@@ -57,6 +57,8 @@ struct Item {
     pipe: PipeKind,
     /// Whether a PRT transfer is bound.
     has_transfer: bool,
+    /// The bound transfer's coefficients (kept to rebind them with a self radiance).
+    transfer: Option<Vec<f32>>,
 }
 
 /// Where the output pass draws: a view of `format`, the image's top-left corner at
@@ -186,7 +188,7 @@ impl Renderer {
                 &self.pipelines.object_layout,
                 &self.objects_buf,
                 i,
-                tr,
+                tr.map(|t| &t.data[..]),
             );
             let draw = match &o.shape {
                 Shape::Sphere(_) => Draw::Sphere,
@@ -202,6 +204,7 @@ impl Renderer {
                 group,
                 pipe,
                 has_transfer: tr.is_some(),
+                transfer: tr.map(|t| t.data.clone()),
             });
         }
         self.write_objects();
@@ -218,9 +221,60 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
+            let self_offset = block.self_offset;
             *block = object_block(o, &self.env, block.has_prt == 1);
+            block.self_offset = self_offset;
         }
         self.write_objects();
+    }
+
+    /// Binds each mesh's self radiance (glint_scene::prt::SelfRadiance, baked for this
+    /// environment, rotation and material) after its transfer, or unbinds it where
+    /// `per_object[i]` is None; the specular lobe's occluded share then reads it
+    /// (docs/realtime.md). A self radiance needs the object's transfer, at its order.
+    pub fn set_self_radiance(&mut self, per_object: &[Option<SelfRadiance>]) -> Result<()> {
+        for (i, item) in self.items.iter().enumerate() {
+            let s = per_object.get(i).and_then(|s| s.as_ref());
+            let Some(s) = s else { continue };
+            let Some(t) = &item.transfer else {
+                return Err(Error::Invalid(format!(
+                    "object {i}: a self radiance needs the object's PRT transfer"
+                )));
+            };
+            let n = (self.prt_order + 1) * (self.prt_order + 1);
+            if s.order != self.prt_order || s.data.len() != t.len() * 3 || t.len() != s.vertices * n
+            {
+                return Err(Error::Invalid(format!(
+                    "object {i}: self radiance of order {} for {} vertices does not match its transfer",
+                    s.order, s.vertices
+                )));
+            }
+        }
+        let device = &self.device;
+        for (i, (item, block)) in self
+            .items
+            .iter_mut()
+            .zip(&mut self.object_blocks)
+            .enumerate()
+        {
+            let Some(t) = &item.transfer else { continue };
+            let s = per_object.get(i).and_then(|s| s.as_ref());
+            let data: Vec<f32> = match s {
+                Some(s) => t.iter().chain(&s.data).copied().collect(),
+                None => t.clone(),
+            };
+            // The transfer is never empty (≥ 1 vertex × 9 coefficients): offset 0 is "none".
+            block.self_offset = if s.is_some() { t.len() as u32 } else { 0 };
+            item.group = object_group(
+                device,
+                &self.pipelines.object_layout,
+                &self.objects_buf,
+                i,
+                Some(&data),
+            );
+        }
+        self.write_objects();
+        Ok(())
     }
 
     /// Format of the HDR target (what `render_linear` reads back).

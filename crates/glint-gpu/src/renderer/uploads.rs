@@ -5,7 +5,6 @@
 use crate::environment::BakedEnvironment;
 use crate::{Gpu, Result};
 use glint_scene::mesh::Mesh;
-use glint_scene::prt::Transfer;
 use wgpu::util::DeviceExt;
 
 /// Bytes of one object's uniform block in the objects buffer (the dynamic-offset
@@ -205,19 +204,20 @@ pub(super) fn env_bind_group(
     })
 }
 
-/// Group 1 of object slot `slot`: its block of `objects_buf` and its transfer (or a
+/// Group 1 of object slot `slot`: its block of `objects_buf` and its transfer, followed by
+/// its self radiance where one is bound (or a
 /// 16-byte dummy storage buffer).
 pub(super) fn object_group(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     objects_buf: &wgpu::Buffer,
     slot: usize,
-    transfer: Option<&Transfer>,
+    transfer: Option<&[f32]>,
 ) -> wgpu::BindGroup {
     let tbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("transfer"),
         contents: match transfer {
-            Some(t) => bytemuck::cast_slice(&t.data),
+            Some(t) => bytemuck::cast_slice(t),
             None => bytemuck::cast_slice(&[0f32; 4]),
         },
         usage: wgpu::BufferUsages::STORAGE,

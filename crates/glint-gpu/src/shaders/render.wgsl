@@ -92,6 +92,8 @@ struct Object {
     layer_base: f32,
     // centre, radius (the bounding sphere for meshes)
     sphere: vec4f,
+    // where the self radiance starts in `transfer` (floats); 0: none bound
+    self_offset: u32,
 }
 
 @group(0) @binding(0) var<uniform> g: Globals;
@@ -619,22 +621,37 @@ fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, n_v: f32, kd: v
 // T_i = ∫ V max(n·ω, 0) Y_i dω (order `order`, at `t0` in `transfer`): T and the
 // unoccluded transfer A_l Y_i(n), each low-passed by the lobe (a Gaussian of variance
 // 2m² per axis: band factor exp(−l(l+1)m²)), are read at r and divided.
-fn transfer_specular_visibility(t0: u32, order: u32, n: vec3f, r: vec3f, m: f32) -> f32 {
+// With the vertex's self radiance S_i = ∫ (1 − V) L_self max(n·ω, 0) Y_i dω at `s0`
+// (s0 > 0), also the radiance the occluded share of the lobe receives from the object
+// itself: (1 − visible share) × the mean of L_self over the lobe's occluded part (S and
+// the occluded weight, both low-passed and read at r, divided), bounded by SELF_MEAN_BOUND
+// × its mean over all of the vertex's occluded directions (S_00 over the occluded
+// Y_00 weight), which alone stands where the lobe's occluded part is below SELF_LOBE_MIN
+// of the lobe. Returns (visible share, that radiance).
+fn transfer_specular(t0: u32, s0: u32, order: u32, n: vec3f, r: vec3f, m: f32) -> vec4f {
     var y: array<f32, 81>;
     sh_unnormalised(r, order, &y);
     let x = dot(n, r);
     var occluded = 0.0;
     var open = 0.0;
+    var self_lit = vec3f(0.0);
     var p_prev = 1.0;
     var p = x;
     for (var l = 0u; l <= order; l = l + 1u) {
         let lf = f32(l);
         let g_l = exp(-lf * (lf + 1.0) * m * m);
         var band = 0.0;
+        var band_self = vec3f(0.0);
         for (var i = l * l; i < (l + 1u) * (l + 1u); i = i + 1u) {
-            band = band + transfer[t0 + i] * PRT_SH_K[i] * y[i];
+            let yk = PRT_SH_K[i] * y[i];
+            band = band + transfer[t0 + i] * yk;
+            if s0 > 0u {
+                let s = s0 + 3u * i;
+                band_self = band_self + vec3f(transfer[s], transfer[s + 1u], transfer[s + 2u]) * yk;
+            }
         }
         occluded = occluded + g_l * band;
+        self_lit = self_lit + g_l * band_self;
         // Σ_m A_l Y_lm(n) Y_lm(r) = A_l (2l+1)/(4π) P_l(n·r).
         var p_l = 1.0;
         if l == 1u {
@@ -648,16 +665,29 @@ fn transfer_specular_visibility(t0: u32, order: u32, n: vec3f, r: vec3f, m: f32)
         open = open + g_l * PRT_COSINE_LOBE[l] * (2.0 * lf + 1.0) / (4.0 * PI) * p_l;
     }
     if open <= 1e-4 {
-        return 1.0;
+        return vec4f(1.0, 0.0, 0.0, 0.0);
     }
-    return clamp(occluded / open, 0.0, 1.0);
+    let vis = clamp(occluded / open, 0.0, 1.0);
+    var mean_self = vec3f(0.0);
+    if s0 > 0u {
+        let occ0 = PRT_COSINE_LOBE[0] * PRT_SH_K[0] - transfer[t0];
+        if occ0 > 1e-3 {
+            mean_self = max(vec3f(transfer[s0], transfer[s0 + 1u], transfer[s0 + 2u]) / occ0, vec3f(0.0));
+        }
+        let occ_lobe = open - occluded;
+        if occ_lobe > SELF_LOBE_MIN * open {
+            mean_self = min(max(self_lit / occ_lobe, vec3f(0.0)), SELF_MEAN_BOUND * mean_self);
+        }
+    }
+    return vec4f(vis, (1.0 - vis) * mean_self);
 }
 
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
-// PRT diffuse Σ T_i L_i and `spec_vis` the visible share of the specular lobe
-// (transfer_specular_visibility) when obj.has_prt = 1; `footprint` the m² the pixel's
-// spread of normals adds to the lobe (specular antialiasing of meshes; 0 for spheres).
-fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, footprint: f32) -> vec3f {
+// PRT diffuse Σ T_i L_i, `spec_vis` the visible share of the specular lobe and `self_lit`
+// the lobe's mean radiance from the object itself (transfer_specular) when obj.has_prt =
+// 1; `footprint` the m² the pixel's spread of normals adds to the lobe (specular
+// antialiasing of meshes; 0 for spheres).
+fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, footprint: f32) -> vec3f {
     var kind = obj.material;
     if SHADE_KIND != 255u {
         kind = SHADE_KIND;
@@ -726,10 +756,15 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, footprint
             ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
         }
         if obj.has_prt == 1u && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
-            // The occluded share sees the object itself, taken as lit by the
-            // environment and reflecting it with its own albedo (one more bounce).
-            let rho = min(ks * f0 + kd, vec3f(1.0));
-            spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+            if obj.self_offset > 0u {
+                // The occluded share sees the object itself: its baked radiance.
+                spec = spec * spec_vis + self_lit * (f0 * ab.x + vec3f(ab.y));
+            } else {
+                // Without it, the object is taken as lit by the environment and
+                // reflecting it with its own albedo (one more bounce).
+                let rho = min(ks * f0 + kd, vec3f(1.0));
+                spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+            }
         }
         color = color + ks * (spec * ms);
     }
@@ -797,12 +832,14 @@ struct MeshOut {
     @location(1) normal: vec3f,
     @location(2) e_prt: vec3f,
     @location(3) spec_vis: f32,
+    @location(4) self_lit: vec3f,
 }
 
 @vertex
 fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(vertex_index) vi: u32) -> MeshOut {
     var e = vec3f(0.0);
     var spec_vis = 1.0;
+    var self_lit = vec3f(0.0);
     if obj.has_prt == 1u {
         let order = g.prt_order;
         let nc = (order + 1u) * (order + 1u);
@@ -816,11 +853,17 @@ fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(ve
             let nn = normalize_f(normal);
             if dot(nn, d) < 0.0 {
                 let r = dominant_direction(nn, reflect_f(d, nn), obj.m);
-                spec_vis = transfer_specular_visibility(vi * nc, order, nn, r, obj.m);
+                var s0 = 0u;
+                if obj.self_offset > 0u {
+                    s0 = obj.self_offset + vi * nc * 3u;
+                }
+                let st = transfer_specular(vi * nc, s0, order, nn, r, obj.m);
+                spec_vis = st.x;
+                self_lit = st.yzw;
             }
         }
     }
-    return MeshOut(project(position), position, normal, e, spec_vis);
+    return MeshOut(project(position), position, normal, e, spec_vis, self_lit);
 }
 
 struct DepthOut {
@@ -858,13 +901,15 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
         footprint = min((dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE, FOOTPRINT_MAX);
     }
     var spec_vis = in.spec_vis;
+    var self_lit = in.self_lit;
     // Two-sided: the shading normal faces the viewer. The transfer was baked for the
     // vertex normal's side; seen from the other side it says nothing.
     if dot(n, d) > 0.0 {
         n = -n;
         spec_vis = 1.0;
+        self_lit = vec3f(0.0);
     }
-    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis, footprint), vec3f(HDR_MAX)), 1.0);
+    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis, self_lit, footprint), vec3f(HDR_MAX)), 1.0);
 }
 
 // ---- shadow passes (the globals' camera is the light's orthographic frame) -----------
@@ -993,7 +1038,7 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
     let clip = project(p);
     // No specular antialiasing for spheres: measured on the 36 metal spheres it makes the
     // near-mirror ones under small lamps worse (docs/realtime.md).
-    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, 0.0), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), 0.0), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
 }
 
 struct SphereFrag {

@@ -106,10 +106,11 @@ pub struct SceneArgs {
     /// No shadow maps for the extracted lights.
     #[arg(long)]
     pub no_shadows: bool,
-    /// Specular occlusion of meshes from their PRT visibility, the occluded share lit by
-    /// one more bounce (docs/realtime.md, "Specular occlusion"; off by default).
+    /// No specular occlusion of meshes (on by default: the specular lobe's share that
+    /// the mesh's PRT visibility finds occluded takes the mesh's own baked radiance;
+    /// docs/realtime.md, "Specular occlusion").
     #[arg(long)]
-    pub specular_occlusion: bool,
+    pub no_specular_occlusion: bool,
     /// No specular antialiasing of meshes (each pixel's lobe widened by the spread of the
     /// mesh's normals over it; docs/realtime.md, "Specular antialiasing").
     #[arg(long)]
@@ -151,7 +152,7 @@ impl SceneArgs {
             extract_lights: "auto".into(),
             light_threshold: glint_core::lights::AUTO_THRESHOLD,
             no_shadows: false,
-            specular_occlusion: false,
+            no_specular_occlusion: false,
             no_specular_aa: false,
             all_models: false,
         }
@@ -223,7 +224,7 @@ impl SceneArgs {
                     threshold: self.light_threshold,
                 }),
             shadows: !self.no_shadows,
-            specular_occlusion: self.specular_occlusion,
+            specular_occlusion: !self.no_specular_occlusion,
             specular_aa: !self.no_specular_aa,
         };
         Ok((request, settings))

@@ -64,10 +64,10 @@ pub struct ValidateArgs {
     /// shadow maps: `auto`, a count, or `off`.
     #[arg(long, value_name = "auto|K|off", default_value = "auto")]
     pub extract_lights: String,
-    /// Real-time renderer: specular occlusion of meshes (docs/realtime.md; off by
+    /// Real-time renderer: no specular occlusion of meshes (docs/realtime.md; on by
     /// default).
     #[arg(long)]
-    pub specular_occlusion: bool,
+    pub no_specular_occlusion: bool,
     /// Real-time renderer: no specular antialiasing of meshes (docs/realtime.md; on by
     /// default).
     #[arg(long)]
@@ -125,7 +125,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
     s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
-    s.specular_occlusion = a.specular_occlusion;
+    s.specular_occlusion = !a.no_specular_occlusion;
     s.specular_aa = !a.no_specular_aa;
     s.extract_lights =
         glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {

@@ -103,8 +103,12 @@ impl Running {
 /// Loads and prepares the scene `args` describe (environment baked on the CPU).
 pub(super) fn prepare(args: &SceneArgs) -> Result<Prepared> {
     let (request, settings) = args.settings()?;
-    let p = glint::realtime::prepare(&request, &settings, None)?;
+    let mut p = glint::realtime::prepare(&request, &settings, None)?;
     crate::cli::print_warnings(&p.scene.warnings);
+    // The self radiance holds for one rotation, set of lights and materials, all of which
+    // the panel changes: the viewer's specular occlusion takes the albedo fill instead
+    // (docs/realtime.md).
+    p.self_radiance_rays = None;
     Ok(p)
 }
 
