@@ -781,8 +781,9 @@ pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
     }
 }
 
-/// render.wgsl's `transfer_specular_visibility`: the visible share of the specular lobe
-/// around `r` from a shadowed transfer `t` (glint_core::brdf::occlusion in f32).
+/// The visible share of the specular lobe around `r` from a shadowed transfer `t`
+/// (glint_core::brdf::occlusion in f32; the first half of render.wgsl's
+/// `transfer_specular`).
 pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: f32) -> f32 {
     transfer_specular(t, None, order, n, r, m).0
 }
