@@ -41,6 +41,7 @@ fn benches(c: &mut Criterion) {
                 PrefilterParams {
                     size: 64,
                     samples: 256,
+                    error_target: 0.0,
                     distribution: Distribution::Beckmann,
                     ladder: Default::default(),
                     min_face: 1,

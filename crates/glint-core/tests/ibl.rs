@@ -122,59 +122,105 @@ fn white_furnace_with_compensation_reflects_all_energy() {
     assert_eq!(fresnel_schlick([0.04; 3], 0.0)[0], 1.0);
 }
 
+/// Per level with a lobe (1..): mean and max relative luminance error of the prefiltered
+/// cube against the brute-force convolution, at 120 texel centres per level.
+fn prefilter_errors(env: &EnvMap, cube: &CubeMips, rough: &[f64]) -> Vec<(f64, f64)> {
+    let tex = texels(env);
+    (1..rough.len())
+        .map(|level| {
+            let r = rough[level];
+            let faces = &cube.levels[level];
+            let s = faces[0].width;
+            let total = 6 * s * s;
+            let stride = (total / 120).max(1);
+            let mut errs = vec![];
+            for t in (0..total).step_by(stride) {
+                let (f, x, y) = (t / (s * s), t % s, (t / s) % s);
+                let d = glint_core::envmap::cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
+                let got = faces[f].get(x, y).map(|v| v as f64);
+                let want = prefiltered_reference(env, &tex, d, r, Distribution::Beckmann);
+                let (g, w) = (luminance(got), luminance(want));
+                errs.push((g - w).abs() / w);
+            }
+            let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+            (mean, errs.iter().cloned().fold(0.0, f64::max))
+        })
+        .collect()
+}
+
 #[test]
 fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
+    use glint_core::ibl::bundle::DEFAULT_SAMPLE_ERROR;
+    use glint_core::ibl::prefilter::prefilter_counted;
     let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else {
         return;
     };
     let env = EnvMap::load(&p, LoadOptions::default()).unwrap().env;
-    let t0 = Instant::now();
     let source = CubeMips::from_env(&env, 256).unwrap();
-    let (cube, rough) = prefilter(
-        &source,
-        PrefilterParams {
-            size: 128,
-            samples: 1024,
-            distribution: Distribution::Beckmann,
-            ladder: Default::default(),
-            min_face: 1,
-        },
-    )
-    .unwrap();
+    let ladder_params = |ladder, min_face, error_target: f64| PrefilterParams {
+        size: 128,
+        samples: 1024,
+        error_target,
+        distribution: Distribution::Beckmann,
+        ladder,
+        min_face,
+    };
+    let params = |e| ladder_params(Default::default(), 1, e);
+    let t0 = Instant::now();
+    let (cube, rough) = prefilter(&source, params(0.0)).unwrap();
     eprintln!(
         "prefilter 128² (+source 256²): {:.2} s",
         t0.elapsed().as_secs_f64()
     );
-    let tex = texels(&env);
-    // At the texels' own directions (what the bake computes); every level with a lobe.
-    for level in 1..rough.len() {
-        let r = rough[level];
-        let faces = &cube.levels[level];
-        let s = faces[0].width;
-        let total = 6 * s * s;
-        let stride = (total / 120).max(1);
-        let mut errs = vec![];
-        for t in (0..total).step_by(stride) {
-            let (f, x, y) = (t / (s * s), t % s, (t / s) % s);
-            let d = glint_core::envmap::cube::direction(f, s, x as f64 + 0.5, y as f64 + 0.5);
-            let got = faces[f].get(x, y).map(|v| v as f64);
-            let want = prefiltered_reference(&env, &tex, d, r, Distribution::Beckmann);
-            let (g, w) = (luminance(got), luminance(want));
-            errs.push((g - w).abs() / w);
-        }
-        let mean = errs.iter().sum::<f64>() / errs.len() as f64;
-        let max = errs.iter().cloned().fold(0.0, f64::max);
+    let fixed = prefilter_errors(&env, &cube, &rough);
+    for (k, (mean, max)) in fixed.iter().enumerate() {
+        let level = k + 1;
         eprintln!(
-            "level {level} ({s}², m = {r:.3}): mean rel err {:.3}%, max {:.3}% over {} texels",
+            "level {level} (m = {:.3}), 1024 samples: mean rel err {:.3}%, max {:.3}%",
+            rough[level],
             100.0 * mean,
-            100.0 * max,
-            errs.len()
+            100.0 * max
         );
         assert!(
-            mean <= 0.02 && max <= 0.10,
-            "level {level} m={r}: mean {mean}, max {max}"
+            *mean <= 0.02 && *max <= 0.10,
+            "level {level}: mean {mean}, max {max}"
         );
     }
+    // With the error target (on glint's texel-matched ladder, whose fine levels hold
+    // narrow lobes), each level takes the fewest samples whose estimated mean error is
+    // within it: the narrow lobes fewer than the cap, every level at most the cap; each
+    // level's mean error then stays within the fixed count's plus 3 × the target (an
+    // estimate of the error, not a bound), its max within the same 10%.
+    use glint_core::ibl::ladder::RoughnessLadder;
+    let matched = |e| ladder_params(RoughnessLadder::TexelMatched, 4, e);
+    let (cube, rough) = prefilter(&source, matched(0.0)).unwrap();
+    let fixed = prefilter_errors(&env, &cube, &rough);
+    let (cube, rough, counts) = prefilter_counted(&source, matched(DEFAULT_SAMPLE_ERROR)).unwrap();
+    eprintln!("samples per level with error target {DEFAULT_SAMPLE_ERROR}: {counts:?}");
+    assert_eq!(counts[0], 0);
+    assert!(counts[1..].iter().all(|&n| (32..=1024).contains(&n)));
+    assert!(
+        counts[1] < 1024,
+        "the narrowest lobe takes fewer samples: {counts:?}"
+    );
+    let adaptive = prefilter_errors(&env, &cube, &rough);
+    for (k, ((mean, max), (fixed_mean, _))) in adaptive.iter().zip(&fixed).enumerate() {
+        let level = k + 1;
+        eprintln!(
+            "level {level}, {} samples: mean rel err {:.3}%, max {:.3}%",
+            counts[level],
+            100.0 * mean,
+            100.0 * max
+        );
+        assert!(
+            *mean <= fixed_mean + 3.0 * DEFAULT_SAMPLE_ERROR && *max <= 0.10,
+            "level {level} with {} samples: mean {mean} (fixed {fixed_mean}), max {max}",
+            counts[level]
+        );
+    }
+    // An invalid target is an error, not a panic.
+    assert!(prefilter(&source, params(f64::NAN)).is_err());
+    assert!(prefilter(&source, params(-1.0)).is_err());
 }
 
 #[test]

@@ -118,11 +118,13 @@ fn turn_about_y_is_the_cube_of_the_turned_directions() {
     }
 }
 
-/// The GGX bake for `target` at 128² (four levels down to the targets' 16² last face).
+/// The GGX bake for `target` at 128² (four levels down to the targets' 16² last face),
+/// with `glint bake`'s sample counts (at most 1024, chosen per level for its error target).
 fn bake(env: &EnvMap, target: Target) -> glint_core::ibl::bundle::Bundle {
     let settings = BundleSettings {
         size: 128,
         samples: 1024,
+        sample_error: glint_core::ibl::bundle::DEFAULT_SAMPLE_ERROR,
         lut_size: 16,
         model: Distribution::Ggx,
         irradiance_size: 8,

@@ -16,7 +16,9 @@ use crate::{Error, Gpu, Result};
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{latlong, EnvMap};
 use glint_core::ibl::cubemap::CubeMips;
-use glint_core::ibl::prefilter::{level_samples, mirror_level, PrefilterParams};
+use glint_core::ibl::prefilter::{
+    level_sample_counts, level_samples, mirror_level, PrefilterParams,
+};
 use glint_core::sh::{basis, Kind, ShCoeffs};
 use glint_core::RgbImage;
 use wgpu::util::DeviceExt;
@@ -209,6 +211,7 @@ impl GpuBaker {
             ..Default::default()
         });
         let levels = params.levels();
+        let counts = level_sample_counts(source, params);
         let mut out = Vec::with_capacity(levels);
         for k in 0..levels {
             let s = (params.size >> k).max(1);
@@ -216,7 +219,7 @@ impl GpuBaker {
                 out.push(mirror_level(source, s));
                 continue;
             }
-            let samples = level_samples(k, levels, params, source);
+            let samples = level_samples(k, levels, params, source, counts[k]);
             let wsum: f32 = samples.iter().map(|s| s.1).sum();
             let lobe: Vec<f32> = samples
                 .iter()

@@ -104,6 +104,8 @@ impl BakedEnvironment {
             let params = PrefilterParams {
                 size: opts.cube_size,
                 samples: opts.samples,
+                // A fixed count: the real-time tolerances were measured with it.
+                error_target: 0.0,
                 distribution,
                 ladder: RoughnessLadder::TexelMatched,
                 min_face: TEXEL_MATCHED_LAST_FACE.min(opts.cube_size),

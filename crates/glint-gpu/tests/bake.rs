@@ -63,12 +63,20 @@ fn gpu_prefilter_equals_cpu() {
     let baker = GpuBaker::new(&gpu).unwrap();
     let env = bundled_env(LatLongRows::Centre);
     let source = CubeMips::from_env(&env, 64).unwrap();
-    for dist in [Distribution::Beckmann, Distribution::Ggx] {
+    // Fixed counts on the linear ladder, and counts from an error target on the
+    // texel-matched one (the GPU takes the same per-level counts).
+    use glint_core::ibl::ladder::RoughnessLadder;
+    for (dist, error_target, ladder) in [
+        (Distribution::Beckmann, 0.0, RoughnessLadder::Linear),
+        (Distribution::Ggx, 0.0, RoughnessLadder::Linear),
+        (Distribution::Beckmann, 0.002, RoughnessLadder::TexelMatched),
+    ] {
         let params = PrefilterParams {
             size: 32,
             samples: 128,
+            error_target,
             distribution: dist,
-            ladder: Default::default(),
+            ladder,
             min_face: 1,
         };
         let (cpu, _) = prefilter(&source, params).unwrap();

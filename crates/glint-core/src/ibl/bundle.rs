@@ -14,7 +14,7 @@ use crate::encode::write_atomic;
 use crate::envmap::{EnvMap, Layout};
 use crate::ibl::dfg::{dfg_table, DfgTable};
 use crate::ibl::irradiance::irradiance_cube_from_sh;
-use crate::ibl::prefilter::{prefilter, PrefilterParams};
+use crate::ibl::prefilter::{level_sample_counts, prefilter_counted, PrefilterParams};
 use crate::ibl::target::Target;
 use crate::ibl::CubeMips;
 use crate::reference::{self, ErrorReport};
@@ -35,13 +35,21 @@ pub const DFG_LAYOUT: &str =
     "R = A (F0 scale), G = B (F0 bias), B = E_ss (single-scatter albedo, F = 1); \
 texel (i, j): N.V = i/(N-1), roughness = j/(N-1), row 0 at the top";
 
+/// `glint bake`'s error target for the specular sample counts (`--sample-error`): each
+/// level takes the fewest samples whose estimated mean relative error is within it
+/// (docs/benchmarks.md, "IBL bake", measures what it gives against brute force).
+pub const DEFAULT_SAMPLE_ERROR: f64 = 0.001;
+
 /// What to bake (the defaults are `glint bake`'s).
 #[derive(Clone, Copy, Debug)]
 pub struct BundleSettings {
     /// Face size of the specular cube's level 0 (a power of two, ≤ 4096).
     pub size: usize,
-    /// Importance samples per specular texel.
+    /// Importance samples per specular texel: the most a level takes.
     pub samples: u32,
+    /// The estimated mean relative error each specular level's sample count is chosen for
+    /// (glint_core::ibl::prefilter::level_sample_counts); 0: `samples` at every level.
+    pub sample_error: f64,
     /// DFG table size (N×N, 2..=4096).
     pub lut_size: usize,
     /// Microfacet model of the specular lobe and the DFG table.
@@ -57,6 +65,7 @@ impl Default for BundleSettings {
         BundleSettings {
             size: 256,
             samples: 1024,
+            sample_error: DEFAULT_SAMPLE_ERROR,
             lut_size: 128,
             model: Distribution::Beckmann,
             irradiance_size: 32,
@@ -83,6 +92,12 @@ impl BundleSettings {
         }
         if self.samples == 0 || self.samples > 1 << 20 {
             return bad(format!("--samples {} must be in 1..=1048576", self.samples));
+        }
+        if !(0.0..=1.0).contains(&self.sample_error) {
+            return bad(format!(
+                "--sample-error {} must be in 0..=1 (0: every level takes --samples)",
+                self.sample_error
+            ));
         }
         if self.lut_size < 2 || self.lut_size > 4096 {
             return bad(format!("--lut-size {} must be in 2..=4096", self.lut_size));
@@ -139,6 +154,8 @@ pub struct Bundle {
     pub specular: CubeMips,
     /// Roughness of each specular level.
     pub roughness: Vec<f64>,
+    /// Importance samples each specular level took (0 for the mirror level).
+    pub samples_per_level: Vec<u32>,
     /// The DFG table.
     pub dfg: DfgTable,
     /// Stage timings.
@@ -185,21 +202,22 @@ pub fn bake_bundle(
     let params = PrefilterParams {
         size: settings.size,
         samples: settings.samples,
+        error_target: settings.sample_error,
         distribution: settings.model,
         ladder: settings.target.ladder(),
         min_face: settings.target.min_face(settings.size),
     };
-    let (specular, roughness) = match backend {
-        _ if !settings.target.needs_specular() => (CubeMips { levels: vec![] }, vec![]),
+    let (specular, roughness, samples_per_level) = match backend {
+        _ if !settings.target.needs_specular() => (CubeMips { levels: vec![] }, vec![], vec![]),
         Some(b) => {
             let cube = b.prefilter(&source, params)?;
             let levels = cube.levels.len();
             let r = (0..levels)
                 .map(|k| params.ladder.roughness(k, levels))
                 .collect();
-            (cube, r)
+            (cube, r, level_sample_counts(&source, params))
         }
-        None => prefilter(&source, params)?,
+        None => prefilter_counted(&source, params)?,
     };
     let specular_ms = ms(t);
     stage("DFG table");
@@ -213,6 +231,7 @@ pub fn bake_bundle(
         irradiance,
         specular,
         roughness,
+        samples_per_level,
         dfg,
         timings: Timings {
             sh_ms,
@@ -256,7 +275,7 @@ pub(super) struct BakeJson<'a> {
     pub target: &'static str,
     pub engine: &'static str,
     pub input: &'a str,
-    pub parameters: Parameters,
+    pub parameters: Parameters<'a>,
     pub specular_levels: usize,
     pub roughness_per_mip: &'a [f64],
     pub roughness_ladder: &'static str,
@@ -273,9 +292,11 @@ pub(super) struct BakeJson<'a> {
 
 /// bake.json's `parameters`.
 #[derive(Serialize)]
-pub(super) struct Parameters {
+pub(super) struct Parameters<'a> {
     pub size: usize,
     pub samples: u32,
+    pub sample_error: f64,
+    pub samples_per_level: &'a [u32],
     pub lut_size: usize,
     pub format: &'static str,
     pub model: &'static str,
@@ -302,6 +323,8 @@ impl<'a> BakeJson<'a> {
             parameters: Parameters {
                 size: bundle.settings.size,
                 samples: bundle.settings.samples,
+                sample_error: bundle.settings.sample_error,
+                samples_per_level: &bundle.samples_per_level,
                 lut_size: bundle.settings.lut_size,
                 format,
                 model: bundle.settings.model.name(),

@@ -29,8 +29,12 @@ use rayon::prelude::*;
 pub struct PrefilterParams {
     /// Edge of level 0 (a power of two ≥ 1).
     pub size: usize,
-    /// Importance samples per texel.
+    /// Importance samples per texel: the count at every level, or with `error_target`
+    /// the most a level may take.
     pub samples: u32,
+    /// The estimated mean relative error (luminance) each level's sample count is chosen
+    /// for ([`level_sample_counts`]); 0: `samples` at every level.
+    pub error_target: f64,
     /// Lobe model.
     pub distribution: Distribution,
     /// Roughness of each level.
@@ -312,12 +316,14 @@ pub fn mirror_level(source: &CubeMips, s: usize) -> Vec<RgbImage> {
 
 /// The lobe samples of level `k` of a `levels`-level chain in the inner-loop form the CPU
 /// prefilter uses (for GPU ports): local direction (n = +Z), weight (n·l), source level
-/// ⌊lod⌋ and the blend towards the next level. Empty for level 0 (the mirror level).
+/// ⌊lod⌋ and the blend towards the next level, `count` of them (the level's entry of
+/// [`level_sample_counts`]). Empty for level 0 (the mirror level).
 pub fn level_samples(
     k: usize,
     levels: usize,
     params: PrefilterParams,
     source: &CubeMips,
+    count: u32,
 ) -> Vec<([f32; 3], f32, usize, f32)> {
     if k == 0 {
         return vec![];
@@ -326,7 +332,7 @@ pub fn level_samples(
     let src_levels = source.levels.len();
     let samples = lobe_samples(
         r,
-        params.samples,
+        count.max(1),
         params.distribution,
         source.size(),
         src_levels,
@@ -337,9 +343,87 @@ pub fn level_samples(
         .collect()
 }
 
+/// The smallest sample count a level takes under an error target.
+pub const MIN_LEVEL_SAMPLES: u32 = 32;
+
+/// Probe directions of [`level_sample_counts`]: the centres of a 4×4 grid on each face.
+fn probe_directions() -> Vec<[f64; 3]> {
+    (0..6)
+        .flat_map(|f| {
+            (0..16).map(move |i| cube::direction(f, 4, (i % 4) as f64 + 0.5, (i / 4) as f64 + 0.5))
+        })
+        .collect()
+}
+
+/// Importance samples for each level of the chain (0 for the mirror level 0). With
+/// `params.error_target` > 0, each level takes the fewest of 32, 64, 128, … (at most
+/// `params.samples`) whose estimated error is within the target: the error of N samples is
+/// estimated on 96 probe directions (a 4×4 grid per face) as the mean relative luminance
+/// difference between the estimates from N and from 2N samples (two independent
+/// Hammersley sets; the 2N estimate is the more accurate). Narrow lobes, which each
+/// sample's filtered lookup already averages over the source texels they cover, need far
+/// fewer samples than wide ones. Deterministic.
+pub fn level_sample_counts(source: &CubeMips, params: PrefilterParams) -> Vec<u32> {
+    let levels = params.levels();
+    let cap = params.samples.max(1);
+    if params.error_target <= 0.0 || cap <= MIN_LEVEL_SAMPLES {
+        return (0..levels).map(|k| if k == 0 { 0 } else { cap }).collect();
+    }
+    let fast_src = FastCube::new(source);
+    let probes = probe_directions();
+    let (src_size, src_levels) = (source.size(), source.levels.len());
+    let luminance =
+        |c: [f32; 3]| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64;
+    let estimate = |r: f64, n: u32| -> Vec<f64> {
+        let fast = fast_samples(
+            &lobe_samples(r, n, params.distribution, src_size, src_levels),
+            src_levels,
+        );
+        let wsum: f32 = fast.iter().map(|s| s.weight).sum();
+        let q = quads(&fast);
+        probes
+            .par_iter()
+            .map(|&d| luminance(prefilter_texel4(&fast_src, &q, d)) / wsum.max(1e-30) as f64)
+            .collect()
+    };
+    (0..levels)
+        .map(|k| {
+            if k == 0 {
+                return 0;
+            }
+            let r = params.ladder.roughness(k, levels);
+            let mut n = MIN_LEVEL_SAMPLES;
+            let mut cur = estimate(r, n);
+            while n < cap {
+                let next = estimate(r, (2 * n).min(cap));
+                let err: f64 = cur
+                    .iter()
+                    .zip(&next)
+                    .map(|(a, b)| if *b > 0.0 { (a - b).abs() / b } else { 0.0 })
+                    .sum::<f64>()
+                    / probes.len() as f64;
+                if err <= params.error_target {
+                    return n;
+                }
+                n = (2 * n).min(cap);
+                cur = next;
+            }
+            cap
+        })
+        .collect()
+}
+
 /// The prefiltered specular cube of `source` (a cube with mips of the environment) and the
 /// roughness of each level.
 pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips, Vec<f64>)> {
+    prefilter_counted(source, params).map(|(c, r, _)| (c, r))
+}
+
+/// [`prefilter`], also returning the samples each level took ([`level_sample_counts`]).
+pub fn prefilter_counted(
+    source: &CubeMips,
+    params: PrefilterParams,
+) -> Result<(CubeMips, Vec<f64>, Vec<u32>)> {
     if params.size == 0 || !params.size.is_power_of_two() {
         return Err(Error::Invalid(format!(
             "cube size {} must be a power of two ≥ 1",
@@ -349,9 +433,16 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
     if params.samples == 0 {
         return Err(Error::Invalid("samples must be at least 1".into()));
     }
+    if !params.error_target.is_finite() || params.error_target < 0.0 {
+        return Err(Error::Invalid(format!(
+            "sample error target {} must be a finite number ≥ 0",
+            params.error_target
+        )));
+    }
     let levels = params.levels();
     let src_size = source.size();
     let src_levels = source.levels.len();
+    let counts = level_sample_counts(source, params);
     let fast_src = FastCube::new(source);
     let mut out = Vec::with_capacity(levels);
     let mut roughness = Vec::with_capacity(levels);
@@ -363,7 +454,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
             out.push(mirror_level(source, s));
             continue;
         }
-        let samples = lobe_samples(r, params.samples, params.distribution, src_size, src_levels);
+        let samples = lobe_samples(r, counts[k], params.distribution, src_size, src_levels);
         let fast = fast_samples(&samples, src_levels);
         let wsum: f32 = fast.iter().map(|s| s.weight).sum();
         let quads = quads(&fast);
@@ -386,7 +477,7 @@ pub fn prefilter(source: &CubeMips, params: PrefilterParams) -> Result<(CubeMips
             .collect();
         out.push(faces);
     }
-    Ok((CubeMips { levels: out }, roughness))
+    Ok((CubeMips { levels: out }, roughness, counts))
 }
 
 /// Brute-force P(n, r) in f64 over every texel of the source map (the definition in the

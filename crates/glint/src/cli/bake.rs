@@ -78,9 +78,15 @@ pub struct BakeArgs {
     /// Face size of the specular cube's level 0 (a power of two).
     #[arg(long, default_value_t = 256)]
     pub size: usize,
-    /// Importance samples per specular texel.
+    /// Importance samples per specular texel: the most a level takes (every level with
+    /// --sample-error 0).
     #[arg(long, default_value_t = 1024)]
     pub samples: u32,
+    /// Each specular level takes the fewest samples (32, 64, …, --samples) whose
+    /// estimated mean relative error is within this; 0: --samples at every level
+    /// (docs/cli.md).
+    #[arg(long, default_value_t = glint_core::ibl::bundle::DEFAULT_SAMPLE_ERROR)]
+    pub sample_error: f64,
     /// DFG table size (N×N).
     #[arg(long, default_value_t = 128)]
     pub lut_size: usize,
@@ -146,6 +152,7 @@ fn settings(args: &BakeArgs) -> Result<BakeSettings> {
     let bundle = BundleSettings {
         size: args.size,
         samples: args.samples,
+        sample_error: args.sample_error,
         lut_size: args.lut_size,
         model: args.model.map(model).unwrap_or(target.default_model()),
         irradiance_size: args.irradiance_size,

@@ -12,6 +12,9 @@ pub struct BakeBench {
     pub input: String,
     pub size: usize,
     pub samples: u32,
+    /// The error target of the specular sample counts, and the samples each level took.
+    pub sample_error: f64,
+    pub samples_per_level: Vec<u32>,
     pub lut_size: usize,
     pub reps: usize,
     /// Median wall time of each stage, ms.
@@ -111,10 +114,14 @@ pub fn bench_bake(
     reps: usize,
     input: Option<std::path::PathBuf>,
     peer: bool,
+    sample_error: f64,
 ) -> Result<()> {
     use glint_core::ibl::bundle::{bake_bundle, Bundle, BundleSettings};
     let input = input.unwrap_or_else(glint_scene::builtin::default_environment_path);
-    let args = BundleSettings::default();
+    let args = BundleSettings {
+        sample_error,
+        ..BundleSettings::default()
+    };
     let env = EnvMap::load(&input, Default::default())?.env;
     let mut runs = vec![];
     let mut peer_ms = vec![];
@@ -196,6 +203,8 @@ pub fn bench_bake(
         input: input.display().to_string(),
         size: args.size,
         samples: args.samples,
+        sample_error,
+        samples_per_level: last.samples_per_level.clone(),
         lut_size: args.lut_size,
         reps,
         sh_ms: med(&|b, _| b.timings.sh_ms),
@@ -211,8 +220,8 @@ pub fn bench_bake(
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
-            "bake of {} to a {}² cube, {} samples, {}² DFG (median of {reps})",
-            out.input, out.size, out.samples, out.lut_size
+            "bake of {} to a {}² cube, at most {} samples (error target {}: {:?} per level), {}² DFG (median of {reps})",
+            out.input, out.size, out.samples, out.sample_error, out.samples_per_level, out.lut_size
         );
         println!("  SH {:.1} ms, SH report {:.1} ms, irradiance {:.1} ms, specular {:.1} ms, DFG {:.1} ms; total {:.1} ms",
             out.sh_ms, out.report_ms, out.irradiance_ms, out.specular_ms, out.dfg_ms, out.total_ms);

@@ -143,6 +143,7 @@ pub fn bench_ladders(
         let params = PrefilterParams {
             size,
             samples,
+            error_target: 0.0,
             distribution: Distribution::Ggx,
             ladder: p.ladder,
             min_face: p.min_face.min(size),

@@ -47,6 +47,10 @@ pub enum BenchWhat {
         /// Also run `forge-ibl-bake` (if installed) with the same parameters.
         #[arg(long)]
         peer: bool,
+        /// The error target of glint's specular sample counts (as `glint bake
+        /// --sample-error`; 0: 1024 samples at every level).
+        #[arg(long, default_value_t = glint_core::ibl::bundle::DEFAULT_SAMPLE_ERROR)]
+        sample_error: f64,
     },
     /// BVH build time, shadow rays per second and the shadowed PRT bake (order 2, 1024
     /// rays per vertex) on the paper teapot.
@@ -182,7 +186,8 @@ pub fn run(args: BenchArgs) -> Result<()> {
             reps,
             input,
             peer,
-        } => bake::bench_bake(json, reps.max(1), input, peer),
+            sample_error,
+        } => bake::bench_bake(json, reps.max(1), input, peer, sample_error),
         BenchWhat::Prt { json } => prt::bench_prt(json),
         BenchWhat::Trace {
             json,
