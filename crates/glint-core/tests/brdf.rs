@@ -345,3 +345,29 @@ fn f32_sin_cos_and_cosine_directions_match_f64() {
         }
     }
 }
+
+#[test]
+fn batched_f32_cosine_directions_are_the_single_ones() {
+    use glint_core::brdf::sampling::{cosine_hemisphere_f32, cosine_hemisphere_f32_batch};
+    use glint_core::brdf::sequence::SobolOwen;
+    // Lengths around the block size, a start off zero and one near the index's wrap.
+    for (seed, first, n) in [
+        (0u32, 0u32, 1024usize),
+        (7, 5, 1),
+        (43956, 63, 130),
+        (9, u32::MAX - 40, 100),
+    ] {
+        let s = SobolOwen::new(seed);
+        let (mut x, mut y, mut z) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+        cosine_hemisphere_f32_batch(&s, first, &mut x, &mut y, &mut z);
+        for i in 0..n {
+            let want = cosine_hemisphere_f32(s.bits(first.wrapping_add(i as u32)));
+            assert_eq!(
+                [x[i].to_bits(), y[i].to_bits(), z[i].to_bits()],
+                want.map(f32::to_bits),
+                "seed {seed}, point {}",
+                first.wrapping_add(i as u32)
+            );
+        }
+    }
+}

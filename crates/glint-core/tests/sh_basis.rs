@@ -272,3 +272,33 @@ fn rotation_identity_and_inverse_are_exact() {
     assert!((v[2] + 1.0).abs() < 1e-15 && v[0].abs() < 1e-15);
     let _ = index(1, 0);
 }
+
+#[test]
+fn order_2_fast_path_gives_the_recurrence_bits() {
+    use glint_core::sh::basis::{eval_with, normalisation};
+    // Order 3 takes the general recurrence; its first 9 values are the order-2 ones,
+    // computed by the same operations, so the unrolled order-2 path must equal them bit
+    // for bit.
+    let (k2, k3) = (normalisation(2), normalisation(3));
+    let (mut a, mut b) = ([0.0; 9], [0.0; 16]);
+    let mut s = 0x1234_5678u64;
+    for _ in 0..20_000 {
+        let mut r = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let v = [r(), r(), r()];
+        let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if l < 1e-3 {
+            continue;
+        }
+        let d = [v[0] / l, v[1] / l, v[2] / l];
+        eval_with(2, &k2, d, &mut a);
+        eval_with(3, &k3, d, &mut b);
+        for i in 0..9 {
+            assert_eq!(a[i].to_bits(), b[i].to_bits(), "coefficient {i} at {d:?}");
+        }
+    }
+}

@@ -18,7 +18,7 @@
 use crate::bvh::{Bvh, Ray};
 use crate::{Error, Result};
 use glam::Vec3A;
-use glint_core::brdf::sampling::cosine_hemisphere_f32;
+use glint_core::brdf::sampling::cosine_hemisphere_f32_batch;
 use glint_core::brdf::sequence::SobolOwen;
 use glint_core::brdf::Frame;
 use glint_core::sh::{basis, cosine_lobe};
@@ -102,10 +102,10 @@ fn bake_impl(
     }
     let done = std::sync::atomic::AtomicUsize::new(0);
     // Each worker's rays, their answers and the SH values, reused from vertex to vertex.
-    let scratch = || (Vec::<Ray>::new(), Vec::<bool>::new(), vec![0.0f64; n]);
+    let scratch = || (RayScratch::default(), Vec::<bool>::new(), vec![0.0f64; n]);
     let results: Vec<(Vec<f64>, VertexRays)> = vertices
         .par_iter()
-        .map_init(scratch, |(rays, blocked, y), &v| {
+        .map_init(scratch, |(scratch, blocked, y), &v| {
             let nrm = Vec3A::from(mesh.normals[v]).as_dvec3();
             let mut t = vec![0.0f64; n];
             let mut rec = VertexRays { hits: vec![] };
@@ -118,7 +118,8 @@ fn bake_impl(
                     }
                 }
             } else {
-                let origin = vertex_rays(mesh, v, eps, p.rays, rays);
+                let origin = vertex_rays(mesh, v, eps, p.rays, scratch);
+                let rays = &scratch.rays;
                 let w = std::f64::consts::PI / p.rays as f64;
                 blocked.clear();
                 blocked.resize(rays.len(), false);
@@ -195,10 +196,17 @@ fn ray_offset(mesh: &Mesh) -> f32 {
     1e-4 * (hi - lo).max_element().max(1e-6)
 }
 
-/// Fills `rays` with vertex `v`'s `count` cosine-distributed rays (its own Owen-scrambled
-/// Sobol sequence, directions in f32) from its position offset by `eps` along the vertex
-/// normal; returns the origin.
-fn vertex_rays(mesh: &Mesh, v: usize, eps: f32, count: u32, rays: &mut Vec<Ray>) -> Vec3A {
+/// A worker's buffers for [`vertex_rays`]: the rays and their local directions.
+#[derive(Default)]
+struct RayScratch {
+    rays: Vec<Ray>,
+    local: [Vec<f32>; 3],
+}
+
+/// Fills `s.rays` with vertex `v`'s `count` cosine-distributed rays (its own
+/// Owen-scrambled Sobol sequence, directions in f32) from its position offset by `eps`
+/// along the vertex normal; returns the origin.
+fn vertex_rays(mesh: &Mesh, v: usize, eps: f32, count: u32, s: &mut RayScratch) -> Vec3A {
     let nrm = Vec3A::from(mesh.normals[v]).as_dvec3();
     let frame = Frame::from_normal(nrm);
     let origin = Vec3A::from(mesh.positions[v]) + Vec3A::from(nrm.as_vec3()) * eps;
@@ -208,14 +216,17 @@ fn vertex_rays(mesh: &Mesh, v: usize, eps: f32, count: u32, rays: &mut Vec<Ray>)
         Vec3A::from(frame.n.as_vec3()),
     );
     let sequence = SobolOwen::new(v as u32);
-    rays.clear();
-    rays.extend((0..count).map(|r| {
-        let [x, y, z] = cosine_hemisphere_f32(sequence.bits(r));
-        Ray {
-            origin,
-            dir: ft * x + fb * y + fn_ * z,
-            t_max: f32::INFINITY,
-        }
+    let n = count as usize;
+    for l in &mut s.local {
+        l.resize(n, 0.0);
+    }
+    let [xs, ys, zs] = &mut s.local;
+    cosine_hemisphere_f32_batch(&sequence, 0, xs, ys, zs);
+    s.rays.clear();
+    s.rays.extend((0..n).map(|r| Ray {
+        origin,
+        dir: ft * xs[r] + fb * ys[r] + fn_ * zs[r],
+        t_max: f32::INFINITY,
     }));
     origin
 }
@@ -250,11 +261,12 @@ pub fn bake_self_radiance(
     let k = basis::normalisation(order);
     let eps = ray_offset(mesh);
     let w = std::f64::consts::PI / rays as f64;
-    let scratch = || (Vec::<Ray>::new(), vec![0.0f64; n]);
+    let scratch = || (RayScratch::default(), vec![0.0f64; n]);
     let per_vertex: Vec<Vec<f32>> = (0..mesh.positions.len())
         .into_par_iter()
         .map_init(scratch, |(buf, y), v| {
             vertex_rays(mesh, v, eps, rays, buf);
+            let buf = &buf.rays;
             let mut acc = vec![[0.0f64; 3]; n];
             for ray in buf.iter() {
                 if let Some(h) = bvh.closest(ray) {

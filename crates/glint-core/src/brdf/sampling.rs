@@ -32,9 +32,11 @@ pub fn cosine_hemisphere(u: [f64; 2]) -> Sample {
 /// (tested over 2²⁰ u).
 #[inline(always)]
 pub fn sin_cos_2pi(bits: u32) -> (f32, f32) {
-    // 4u in 2.30 fixed point, rounded to the nearest quadrant.
-    let q = (bits as u64 + (1 << 29)) >> 30;
-    let rem = (bits as i64 - ((q as i64) << 30)) as f32 * (1.0 / 1_073_741_824.0);
+    // 4u in 2.30 fixed point, rounded to the nearest quadrant (mod 4: the wrap of the
+    // 32-bit sum takes q = 4 to 0), and the remainder 4u − q in [−½, ½) as a 2.30
+    // fixed-point i32 (exact in 32 bits; 32-bit lanes vectorise).
+    let q = bits.wrapping_add(1 << 29) >> 30;
+    let rem = (bits.wrapping_sub(q << 30) as i32) as f32 * (1.0 / 1_073_741_824.0);
     let t = rem * std::f32::consts::FRAC_PI_2;
     let t2 = t * t;
     let s = t
@@ -58,6 +60,66 @@ pub fn cosine_hemisphere_f32(bits: [u32; 2]) -> [f32; 3] {
     let r = u0.sqrt();
     let (s, c) = sin_cos_2pi(bits[1]);
     [r * c, r * s, (1.0 - u0).max(0.0).sqrt()]
+}
+
+/// [`cosine_hemisphere_f32`] of points `first`, `first` + 1, … of `sequence`, one per
+/// entry of `x`, `y`, `z` (equal lengths): the same bits as one call per point, in
+/// blocks whose loops the compiler vectorises (with AVX2 where the CPU has it).
+pub fn cosine_hemisphere_f32_batch(
+    sequence: &super::sequence::SobolOwen,
+    first: u32,
+    x: &mut [f32],
+    y: &mut [f32],
+    z: &mut [f32],
+) {
+    assert!(x.len() == y.len() && y.len() == z.len());
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked above).
+        return unsafe { cosine_batch_avx2(sequence, first, x, y, z) };
+    }
+    cosine_batch(sequence, first, x, y, z)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn cosine_batch_avx2(
+    sequence: &super::sequence::SobolOwen,
+    first: u32,
+    x: &mut [f32],
+    y: &mut [f32],
+    z: &mut [f32],
+) {
+    cosine_batch(sequence, first, x, y, z)
+}
+
+/// The loops of [`cosine_hemisphere_f32_batch`]: the Sobol bits of a block, then its
+/// directions, each a straight-line loop over arrays.
+#[inline(always)]
+fn cosine_batch(
+    sequence: &super::sequence::SobolOwen,
+    first: u32,
+    x: &mut [f32],
+    y: &mut [f32],
+    z: &mut [f32],
+) {
+    const BLOCK: usize = 64;
+    let (mut b0, mut b1) = ([0u32; BLOCK], [0u32; BLOCK]);
+    for (k, ((xs, ys), zs)) in x
+        .chunks_mut(BLOCK)
+        .zip(y.chunks_mut(BLOCK))
+        .zip(z.chunks_mut(BLOCK))
+        .enumerate()
+    {
+        let base = first.wrapping_add((k * BLOCK) as u32);
+        let n = xs.len();
+        for j in 0..n {
+            [b0[j], b1[j]] = sequence.bits(base.wrapping_add(j as u32));
+        }
+        for j in 0..n {
+            [xs[j], ys[j], zs[j]] = cosine_hemisphere_f32([b0[j], b1[j]]);
+        }
+    }
 }
 
 /// Pdf of [`cosine_hemisphere`].

@@ -27,7 +27,7 @@ pub fn hammersley(i: u32, n: u32) -> [f64; 2] {
 
 /// Second Sobol dimension (generator matrix from the polynomial x + 1): the XOR of the
 /// matrix columns of `i`'s set bits, a byte at a time from [`SOBOL_DIM1_BYTES`].
-#[inline]
+#[cfg(test)]
 fn sobol_dim1(i: u32) -> u32 {
     let t = &SOBOL_DIM1_BYTES;
     t[0][(i & 0xff) as usize]
@@ -36,7 +36,22 @@ fn sobol_dim1(i: u32) -> u32 {
         ^ t[3][(i >> 24) as usize]
 }
 
+/// The second Sobol dimension with its bits reversed, in five shift–mask–XOR steps: the
+/// generator matrix is Pascal's triangle mod 2, whose column j has bit 31 − m set exactly
+/// when m ⊆ j as bit sets (Lucas), so bit m of the reversed result is the XOR of the bits
+/// j ⊇ m of `i` — the superset transform over the five index bits.
+#[inline(always)]
+fn sobol_dim1_reversed(mut i: u32) -> u32 {
+    i ^= (i >> 1) & 0x5555_5555;
+    i ^= (i >> 2) & 0x3333_3333;
+    i ^= (i >> 4) & 0x0f0f_0f0f;
+    i ^= (i >> 8) & 0x00ff_00ff;
+    i ^= (i >> 16) & 0x0000_ffff;
+    i
+}
+
 /// The second dimension's generator matrix column of bit k (v₀ = 2³¹, vₖ₊₁ = vₖ ⊕ vₖ/2).
+#[cfg(test)]
 const fn sobol_dim1_column(k: u32) -> u32 {
     let mut v = 1u32 << 31;
     let mut j = 0;
@@ -49,6 +64,7 @@ const fn sobol_dim1_column(k: u32) -> u32 {
 
 /// `SOBOL_DIM1_BYTES[b][x]`: XOR of the columns of the set bits of byte value `x` at
 /// byte `b` of the index.
+#[cfg(test)]
 static SOBOL_DIM1_BYTES: [[u32; 256]; 4] = {
     let mut t = [[0u32; 256]; 4];
     let mut b = 0;
@@ -133,11 +149,16 @@ impl SobolOwen {
     }
 
     /// Point `i` as 32-bit fixed-point fractions ([`sobol_owen_bits`]).
+    ///
+    /// With a = LK(rev i) the scrambled index is rev a, and the pair reduces to
+    /// x = rev LK(rev a, s_x) and y = rev LK(rev sobol₁(rev a), s_y) = rev LK(zeta(rev a),
+    /// s_y) (rev rev = id; [`sobol_dim1_reversed`]): four bit reversals instead of seven,
+    /// the same bits.
     #[inline]
     pub fn bits(&self, i: u32) -> [u32; 2] {
-        let index = owen_scramble(i, self.index);
-        let x = owen_scramble(index.reverse_bits(), self.x);
-        let y = owen_scramble(sobol_dim1(index), self.y);
+        let index = laine_karras(i.reverse_bits(), self.index).reverse_bits();
+        let x = laine_karras(index, self.x).reverse_bits();
+        let y = laine_karras(sobol_dim1_reversed(index), self.y).reverse_bits();
         [x, y]
     }
 }
@@ -167,6 +188,48 @@ mod tests {
             assert_eq!(sobol_dim1(i), sobol_dim1_bitwise(i), "index {i}");
             x = hash_u32(x);
             assert_eq!(sobol_dim1(x), sobol_dim1_bitwise(x), "index {x}");
+        }
+    }
+
+    #[test]
+    fn the_superset_transform_is_the_reversed_generator() {
+        let mut x = 0x9e37_79b9u32;
+        for i in (0..70_000u32).chain([u32::MAX, 1 << 31, 0x8000_0001]) {
+            assert_eq!(
+                sobol_dim1_reversed(i).reverse_bits(),
+                sobol_dim1_bitwise(i),
+                "index {i}"
+            );
+            x = hash_u32(x);
+            assert_eq!(
+                sobol_dim1_reversed(x).reverse_bits(),
+                sobol_dim1_bitwise(x),
+                "index {x}"
+            );
+        }
+    }
+
+    #[test]
+    fn points_are_the_scrambles_of_the_textbook_formula() {
+        // Owen-scrambled index, then each dimension scrambled on its own (Burley 2020).
+        let textbook = |i: u32, seed: u32| {
+            let index = owen_scramble(i, hash_u32(seed ^ 0xa511_e9b3));
+            [
+                owen_scramble(
+                    index.reverse_bits(),
+                    hash_u32(seed.wrapping_add(0x68bc_21eb)),
+                ),
+                owen_scramble(
+                    sobol_dim1_bitwise(index),
+                    hash_u32(seed.wrapping_add(0x02e5_be93)),
+                ),
+            ]
+        };
+        for seed in [0u32, 1, 7, 43_956, 0xdead_beef] {
+            let s = SobolOwen::new(seed);
+            for i in (0..5000u32).chain([u32::MAX, 1 << 31]) {
+                assert_eq!(s.bits(i), textbook(i, seed), "seed {seed} point {i}");
+            }
         }
     }
 

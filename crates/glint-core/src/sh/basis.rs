@@ -51,6 +51,9 @@ pub fn normalisation(order: usize) -> Vec<f64> {
 /// Evaluates every basis function of bands 0..=order at unit direction `d` into `out`
 /// (length ≥ (order+1)²), using precomputed [`normalisation`] constants `k`.
 pub fn eval_with(order: usize, k: &[f64], d: [f64; 3], out: &mut [f64]) {
+    if order == 2 {
+        return eval_with_order2(k, d, out);
+    }
     let [x, y, z] = d;
     // Q_l^m(z) = P_l^m(z) / sin^m θ by the standard recurrence in l, for each m.
     // (x + iy)^m = sin^m θ · e^{imφ} supplies the rest.
@@ -85,6 +88,32 @@ pub fn eval_with(order: usize, k: &[f64], d: [f64; 3], out: &mut [f64]) {
             }
         }
     }
+}
+
+/// [`eval_with`] at order 2 (the paper's 9 coefficients, the PRT bake's inner loop): the
+/// recurrence's operations written out, in its order, so the values are the same bits.
+#[inline]
+fn eval_with_order2(k: &[f64], d: [f64; 3], out: &mut [f64]) {
+    let [x, y, z] = d;
+    let out = &mut out[..9];
+    out[0] = k[0] * 1.0;
+    // m = 0: Q_1 = z, Q_2 = (3z·z − 1)/2.
+    let q1 = z * 1.0 * 1.0;
+    out[2] = k[2] * q1;
+    out[6] = k[6] * ((3.0 * z * q1 - 1.0 * 1.0) / 2.0);
+    // m = 1: (x + iy)¹, Q_1^1 = 1, Q_2^1 = 3z.
+    let (c1, s1) = (1.0 * x - 0.0 * y, 0.0 * x + 1.0 * y);
+    let kk = k[3] * 1.0;
+    out[3] = kk * c1;
+    out[1] = kk * s1;
+    let kk = k[7] * (z * 3.0 * 1.0);
+    out[7] = kk * c1;
+    out[5] = kk * s1;
+    // m = 2: (x + iy)², Q_2^2 = 3.
+    let (c2, s2) = (c1 * x - s1 * y, s1 * x + c1 * y);
+    let kk = k[8] * (1.0 * 3.0);
+    out[8] = kk * c2;
+    out[4] = kk * s2;
 }
 
 /// Evaluates bands 0..=order at unit direction `d` (allocates the constants; use
