@@ -103,12 +103,13 @@ impl Running {
 /// Loads and prepares the scene `args` describe (environment baked on the CPU).
 pub(super) fn prepare(args: &SceneArgs) -> Result<Prepared> {
     let (request, settings) = args.settings()?;
-    let mut p = glint::realtime::prepare(&request, &settings, None)?;
-    crate::cli::print_warnings(&p.scene.warnings);
+    let mut settings = settings;
     // The self radiance holds for one rotation, set of lights and materials, all of which
-    // the panel changes: the viewer's specular occlusion takes the albedo fill instead
-    // (docs/realtime.md).
-    p.self_radiance_rays = None;
+    // the panel changes, and the occlusion without it (the albedo fill) measured worse
+    // than none: the viewer draws without specular occlusion (docs/realtime.md).
+    settings.specular_occlusion = false;
+    let p = glint::realtime::prepare(&request, &settings, None)?;
+    crate::cli::print_warnings(&p.scene.warnings);
     Ok(p)
 }
 
