@@ -180,7 +180,10 @@ impl Prepared {
             &self.transfers,
             self.view.msaa,
         )?;
-        if let Some(rays) = self.self_radiance_rays {
+        if let Some(rays) = self
+            .self_radiance_rays
+            .filter(|_| self.view.specular_occlusion)
+        {
             let s = self_radiances(
                 &self.scene,
                 &self.transfers,
@@ -204,7 +207,7 @@ impl Prepared {
             self_radiance_rays,
             ..
         } = self;
-        let self_radiance = match self_radiance_rays {
+        let self_radiance = match self_radiance_rays.filter(|_| view.specular_occlusion) {
             Some(rays) => Some(self_radiances(
                 &scene,
                 &transfers,
@@ -634,7 +637,9 @@ pub fn self_radiances(
         let (Shape::Mesh { mesh }, Some(Some(t))) = (&o.shape, transfers.get(i)) else {
             continue;
         };
-        if o.material.is_delta() || matches!(o.material, Material::Diffuse { .. }) {
+        let obj = object_block(o, environment, true);
+        // Glass reads no transfer; a surface without a specular part no lobe.
+        if o.material.is_delta() || obj.ks <= 0.0 {
             continue;
         }
         let tex = textures.get_or_insert_with(|| Textures::new(environment));
@@ -648,7 +653,6 @@ pub fn self_radiances(
             scene_bounds(&scene.objects),
         );
         let shader = Shader { g: &g, tex };
-        let obj = object_block(o, environment, true);
         let vertex: Vec<MeshVertex> = (0..mesh.positions.len())
             .map(|v| {
                 shader.mesh_vertex(
@@ -668,6 +672,10 @@ pub fn self_radiances(
             };
             let p = at(&|k| Vec3::from(mesh.positions[k]));
             let mut n = at(&|k| Vec3::from(mesh.normals[k])).normalize_or_zero();
+            if n == Vec3::ZERO {
+                // Normals that cancel: no direction to shade with.
+                return [0.0; 3];
+            }
             let d = Vec3::from(dir);
             // Two-sided, as fs_mesh: the normal faces where the ray came from.
             if n.dot(d) > 0.0 {
@@ -677,7 +685,11 @@ pub fn self_radiances(
             let c = shader
                 .shade_surface(&obj, p, n, d, v, 0.0)
                 .min(Vec3::splat(glint_gpu::renderer::HDR_MAX));
-            c.to_array()
+            if c.is_finite() {
+                c.to_array()
+            } else {
+                [0.0; 3]
+            }
         };
         out[i] = Some(glint_trace::prt::bake_self_radiance(
             mesh,

@@ -152,7 +152,7 @@ impl SobolOwen {
     ///
     /// With a = LK(rev i) the scrambled index is rev a, and the pair reduces to
     /// x = rev LK(rev a, s_x) and y = rev LK(rev sobol₁(rev a), s_y) = rev LK(zeta(rev a),
-    /// s_y) (rev rev = id; [`sobol_dim1_reversed`]): four bit reversals instead of seven,
+    /// s_y) (rev rev = id; `sobol_dim1_reversed`): four bit reversals instead of seven,
     /// the same bits.
     #[inline]
     pub fn bits(&self, i: u32) -> [u32; 2] {
