@@ -178,12 +178,24 @@ impl GpuBaker {
         Ok(sh)
     }
 
-    /// The prefiltered specular cube of `source` (levels ≥ 1 on the GPU).
+    /// The prefiltered specular cube of `source` (levels ≥ 1 on the GPU), each level with
+    /// the samples glint-core's `level_sample_counts` gives it.
     pub fn prefilter(
         &self,
         gpu: &Gpu,
         source: &CubeMips,
         params: PrefilterParams,
+    ) -> Result<CubeMips> {
+        self.prefilter_counted(gpu, source, params, &level_sample_counts(source, params))
+    }
+
+    /// [`GpuBaker::prefilter`] with level k taking `counts[k]` samples.
+    pub fn prefilter_counted(
+        &self,
+        gpu: &Gpu,
+        source: &CubeMips,
+        params: PrefilterParams,
+        counts: &[u32],
     ) -> Result<CubeMips> {
         if params.size == 0 || !params.size.is_power_of_two() || params.samples == 0 {
             return Err(Error::Invalid(
@@ -211,7 +223,12 @@ impl GpuBaker {
             ..Default::default()
         });
         let levels = params.levels();
-        let counts = level_sample_counts(source, params);
+        if counts.len() < levels {
+            return Err(Error::Invalid(format!(
+                "prefilter: {} sample counts for {levels} levels",
+                counts.len()
+            )));
+        }
         let mut out = Vec::with_capacity(levels);
         for k in 0..levels {
             let s = (params.size >> k).max(1);
@@ -340,7 +357,13 @@ impl glint_core::ibl::bundle::BakeBackend for GpuBakeBackend<'_> {
         self.baker.project_sh(self.gpu, env, order)
     }
 
-    fn prefilter(&self, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips> {
-        self.baker.prefilter(self.gpu, source, params)
+    fn prefilter(
+        &self,
+        source: &CubeMips,
+        params: PrefilterParams,
+        counts: &[u32],
+    ) -> Result<CubeMips> {
+        self.baker
+            .prefilter_counted(self.gpu, source, params, counts)
     }
 }

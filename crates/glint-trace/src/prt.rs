@@ -238,8 +238,8 @@ pub type Outgoing<'a> = &'a (dyn Fn(u32, f32, f32, Vec3A) -> [f32; 3] + Sync);
 
 /// Bakes [`SelfRadiance`] of `mesh` at `order` (0..=5): per vertex, the same `rays`
 /// cosine-distributed rays as the shadowed transfer ([`bake`]); each that hits the mesh
-/// adds `outgoing` at its first hit, S_lm ≈ (π/R) Σ_{k hits} L_k Y_lm(ω_k), so that
-/// S = Σ_lm over directions the shadowed transfer leaves out. Deterministic.
+/// adds `outgoing` at its first hit, S_lm ≈ (π/R) Σ_{k hits} L_k Y_lm(ω_k): the
+/// projection over exactly the directions the shadowed transfer leaves out. Deterministic.
 pub fn bake_self_radiance(
     mesh: &Mesh,
     bvh: &Bvh,

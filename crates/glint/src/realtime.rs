@@ -180,43 +180,38 @@ impl Prepared {
             &self.transfers,
             self.view.msaa,
         )?;
-        if let Some(rays) = self
-            .self_radiance_rays
-            .filter(|_| self.view.specular_occlusion)
-        {
-            let s = self_radiances(
-                &self.scene,
-                &self.transfers,
-                &self.environment,
-                &self.view,
-                rays,
-            )?;
+        if let Some(s) = self.self_radiance()? {
             r.set_self_radiance(&s)?;
         }
         Ok(r)
     }
 
+    /// The meshes' self radiance for the current view ([`self_radiances`]), where
+    /// `self_radiance_rays` asks for it and the view has specular occlusion on.
+    pub fn self_radiance(&self) -> Result<Option<Vec<Option<SelfRadiance>>>> {
+        match self.self_radiance_rays {
+            Some(rays) if self.view.specular_occlusion => Ok(Some(self_radiances(
+                &self.scene,
+                &self.transfers,
+                &self.environment,
+                &self.view,
+                rays,
+            )?)),
+            _ => Ok(None),
+        }
+    }
+
     /// Renders one frame and reads back its linear radiance (row-major, top row first);
     /// the baked environment moves into the renderer instead of being copied.
     pub fn render_linear(self, gpu: &Gpu) -> Result<Vec<[f32; 3]>> {
+        let self_radiance = self.self_radiance()?;
         let Prepared {
             scene,
             view,
             environment,
             transfers,
-            self_radiance_rays,
             ..
         } = self;
-        let self_radiance = match self_radiance_rays.filter(|_| view.specular_occlusion) {
-            Some(rays) => Some(self_radiances(
-                &scene,
-                &transfers,
-                &environment,
-                &view,
-                rays,
-            )?),
-            None => None,
-        };
         let mut r = Renderer::new(
             gpu,
             &scene.objects,

@@ -25,17 +25,6 @@ pub fn hammersley(i: u32, n: u32) -> [f64; 2] {
     ]
 }
 
-/// Second Sobol dimension (generator matrix from the polynomial x + 1): the XOR of the
-/// matrix columns of `i`'s set bits, a byte at a time from [`SOBOL_DIM1_BYTES`].
-#[cfg(test)]
-fn sobol_dim1(i: u32) -> u32 {
-    let t = &SOBOL_DIM1_BYTES;
-    t[0][(i & 0xff) as usize]
-        ^ t[1][((i >> 8) & 0xff) as usize]
-        ^ t[2][((i >> 16) & 0xff) as usize]
-        ^ t[3][(i >> 24) as usize]
-}
-
 /// The second Sobol dimension with its bits reversed, in five shift–mask–XOR steps: the
 /// generator matrix is Pascal's triangle mod 2, whose column j has bit 31 − m set exactly
 /// when m ⊆ j as bit sets (Lucas), so bit m of the reversed result is the XOR of the bits
@@ -49,43 +38,6 @@ fn sobol_dim1_reversed(mut i: u32) -> u32 {
     i ^= (i >> 16) & 0x0000_ffff;
     i
 }
-
-/// The second dimension's generator matrix column of bit k (v₀ = 2³¹, vₖ₊₁ = vₖ ⊕ vₖ/2).
-#[cfg(test)]
-const fn sobol_dim1_column(k: u32) -> u32 {
-    let mut v = 1u32 << 31;
-    let mut j = 0;
-    while j < k {
-        v ^= v >> 1;
-        j += 1;
-    }
-    v
-}
-
-/// `SOBOL_DIM1_BYTES[b][x]`: XOR of the columns of the set bits of byte value `x` at
-/// byte `b` of the index.
-#[cfg(test)]
-static SOBOL_DIM1_BYTES: [[u32; 256]; 4] = {
-    let mut t = [[0u32; 256]; 4];
-    let mut b = 0;
-    while b < 4 {
-        let mut x = 0;
-        while x < 256 {
-            let mut r = 0;
-            let mut bit = 0;
-            while bit < 8 {
-                if x & (1 << bit) != 0 {
-                    r ^= sobol_dim1_column(8 * b as u32 + bit);
-                }
-                bit += 1;
-            }
-            t[b][x] = r;
-            x += 1;
-        }
-        b += 1;
-    }
-    t
-};
 
 /// Laine–Karras style hash permutation used by Burley's scramble.
 #[inline]
@@ -181,31 +133,18 @@ mod tests {
         r
     }
 
+    /// The second Sobol dimension (generator matrix from the polynomial x + 1).
+    fn sobol_dim1(i: u32) -> u32 {
+        sobol_dim1_reversed(i).reverse_bits()
+    }
+
     #[test]
-    fn byte_tables_equal_the_bitwise_generator() {
+    fn the_superset_transform_is_the_bitwise_generator() {
         let mut x = 0x1234_5678u32;
         for i in (0..70_000u32).chain([u32::MAX, 1 << 31, 0x8000_0001]) {
             assert_eq!(sobol_dim1(i), sobol_dim1_bitwise(i), "index {i}");
             x = hash_u32(x);
             assert_eq!(sobol_dim1(x), sobol_dim1_bitwise(x), "index {x}");
-        }
-    }
-
-    #[test]
-    fn the_superset_transform_is_the_reversed_generator() {
-        let mut x = 0x9e37_79b9u32;
-        for i in (0..70_000u32).chain([u32::MAX, 1 << 31, 0x8000_0001]) {
-            assert_eq!(
-                sobol_dim1_reversed(i).reverse_bits(),
-                sobol_dim1_bitwise(i),
-                "index {i}"
-            );
-            x = hash_u32(x);
-            assert_eq!(
-                sobol_dim1_reversed(x).reverse_bits(),
-                sobol_dim1_bitwise(x),
-                "index {x}"
-            );
         }
     }
 

@@ -113,8 +113,14 @@ pub trait BakeBackend {
     /// SH radiance coefficients of `env` to `order`.
     fn project_sh(&self, env: &EnvMap, order: usize) -> Result<ShCoeffs>;
     /// The prefiltered specular cube of `source` (roughness per level by
-    /// `params.ladder`).
-    fn prefilter(&self, source: &CubeMips, params: PrefilterParams) -> Result<CubeMips>;
+    /// `params.ladder`), level k with `counts[k]` samples
+    /// ([`crate::ibl::prefilter::level_sample_counts`]).
+    fn prefilter(
+        &self,
+        source: &CubeMips,
+        params: PrefilterParams,
+        counts: &[u32],
+    ) -> Result<CubeMips>;
 }
 
 /// Wall-clock milliseconds of each stage (bake.json's `timings`).
@@ -210,12 +216,13 @@ pub fn bake_bundle(
     let (specular, roughness, samples_per_level) = match backend {
         _ if !settings.target.needs_specular() => (CubeMips { levels: vec![] }, vec![], vec![]),
         Some(b) => {
-            let cube = b.prefilter(&source, params)?;
+            let counts = level_sample_counts(&source, params);
+            let cube = b.prefilter(&source, params, &counts)?;
             let levels = cube.levels.len();
             let r = (0..levels)
                 .map(|k| params.ladder.roughness(k, levels))
                 .collect();
-            (cube, r, level_sample_counts(&source, params))
+            (cube, r, counts)
         }
         None => prefilter_counted(&source, params)?,
     };

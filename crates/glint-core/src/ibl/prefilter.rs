@@ -372,8 +372,7 @@ pub fn level_sample_counts(source: &CubeMips, params: PrefilterParams) -> Vec<u3
     let fast_src = FastCube::new(source);
     let probes = probe_directions();
     let (src_size, src_levels) = (source.size(), source.levels.len());
-    let luminance =
-        |c: [f32; 3]| 0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64;
+    let luminance = |c: [f32; 3]| crate::reference::luminance(c.map(f64::from));
     let estimate = |r: f64, n: u32| -> Vec<f64> {
         let fast = fast_samples(
             &lobe_samples(r, n, params.distribution, src_size, src_levels),

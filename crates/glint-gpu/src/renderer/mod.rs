@@ -259,6 +259,10 @@ impl Renderer {
         {
             let Some(t) = &item.transfer else { continue };
             let s = per_object.get(i).and_then(|s| s.as_ref());
+            if s.is_none() && block.self_offset == 0 {
+                // Nothing bound before or now: the group stays.
+                continue;
+            }
             let data: Vec<f32> = match s {
                 Some(s) => t.iter().chain(&s.data).copied().collect(),
                 None => t.clone(),
