@@ -156,8 +156,11 @@ pub struct ObjectU {
     /// Where the object's self radiance starts in its transfer buffer (floats), 0 when
     /// none is bound (glint_scene::prt::SelfRadiance; docs/realtime.md).
     pub self_offset: u32,
+    /// The mesh's first triangle in the renderer's occlusion-culling numbering
+    /// (renderer/culling.rs); 0 for spheres.
+    pub triangle_base: u32,
     /// Padding.
-    pub pad0: [u32; 3],
+    pub pad0: [u32; 2],
     /// Padding to 256 bytes.
     pub pad: [[f32; 4]; 10],
 }

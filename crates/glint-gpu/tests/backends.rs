@@ -82,3 +82,70 @@ fn wgpu_errors_are_results_not_panics() {
         assert!(e.to_string().starts_with("GPU error:"), "{e}");
     }
 }
+
+/// The teapot scaled into a sphere of radius `r` around `c`.
+fn teapot_at(c: [f32; 3], r: f32) -> glint_scene::scene::Object {
+    let mut mesh = glint_scene::teapot::teapot(6);
+    let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+    for p in &mesh.positions {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let mid = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+    let half = (0..3).map(|k| 0.5 * (hi[k] - lo[k])).fold(0.0f32, f32::max);
+    for p in &mut mesh.positions {
+        *p = [0, 1, 2].map(|k| c[k] + (p[k] - mid[k]) * r / half);
+    }
+    glint_scene::scene::Object {
+        shape: glint_scene::scene::Shape::Mesh {
+            mesh: std::sync::Arc::new(mesh),
+        },
+        material: glint_scene::builtin::teapot_material(),
+    }
+}
+
+/// Occlusion culling (renderer/culling.rs) leaves the image as it is, bit for bit: two
+/// teapots, one behind the other, and a glass sphere in front of both, at 4× MSAA, with
+/// the split sum and with an extracted-light-free FIS frame.
+#[test]
+fn occlusion_culling_keeps_the_image() {
+    let Some(gpu) = gpu() else { return };
+    let map = bundled_env(glint_core::envmap::LatLongRows::Centre);
+    let camera = perspective(160, 120);
+    let mut objects = vec![
+        teapot_at([0.0, 0.0, 0.0], 0.8),
+        teapot_at([0.5, 0.3, -1.0], 0.9),
+    ];
+    objects.push(four_spheres().pop().unwrap());
+    let mut r = Renderer::new(&gpu, &objects, &camera, small_env(&map), &[], 4).unwrap();
+    if r.set_occlusion_culling(true).is_err() {
+        let info = gpu.adapter.get_info();
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true")
+                || info.device_type != wgpu::DeviceType::Cpu
+                || info.backend == wgpu::Backend::Gl,
+            "occlusion culling is unavailable on the CPU adapter"
+        );
+        eprintln!("skipping: no occlusion culling on this adapter");
+        return;
+    }
+    for samples in [0u32, 4] {
+        let mut view = View::new(camera);
+        view.msaa = 4;
+        view.specular_samples = samples;
+        r.set_occlusion_culling(true).unwrap();
+        let culled = r.render_linear(&gpu, &view).unwrap();
+        r.set_occlusion_culling(false).unwrap();
+        let full = r.render_linear(&gpu, &view).unwrap();
+        let mesh_pixels = full.iter().filter(|p| p.iter().any(|&c| c > 0.0)).count();
+        let differ = culled.iter().zip(&full).filter(|(a, b)| a != b).count();
+        eprintln!(
+            "{samples} FIS samples: {differ} of {} pixels differ",
+            full.len()
+        );
+        assert!(mesh_pixels > 0);
+        assert_eq!(differ, 0, "culling changed {differ} pixels");
+    }
+}

@@ -5,7 +5,11 @@
 //! golden` and say why in the commit.
 //!
 //! The real-time render depends on the adapter; its hash is compared only on the adapter
-//! it was recorded on (named in the file), and skipped with a message elsewhere.
+//! it was recorded on (named in the file), and skipped with a message elsewhere. One
+//! adapter name may carry several hashes, one per driver build that renders the same
+//! frame differently: Debian's Mesa 22.3.6-1+deb12u1 and +deb12u2 both call themselves
+//! "llvmpipe (LLVM 15.0.6, 256 bits)" and differ in the last bits (the same glint build gave
+//! both). Re-recording keeps only the hash of the adapter at hand.
 
 mod common;
 use common::glint;
@@ -148,27 +152,39 @@ fn realtime_output(dir: &Path) -> Option<(String, String)> {
 #[test]
 fn outputs_are_byte_identical_to_the_recorded_ones() {
     let dir = tempfile::tempdir().unwrap();
-    let mut got = cpu_outputs(dir.path());
+    let got = cpu_outputs(dir.path());
     let realtime = realtime_output(dir.path());
+    let text = std::fs::read_to_string(record_file()).expect("tests/golden/outputs.sha256");
+    let mut want: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let (hash, name) = line.split_once("  ").expect("'<sha256>  <name>' lines");
+        want.entry(name.to_string())
+            .or_default()
+            .push(hash.to_string());
+    }
     if std::env::var("GLINT_GOLDEN_RECORD").as_deref() == Ok("1") {
-        if let Some((hash, adapter)) = &realtime {
-            got.insert(format!("realtime.exr@{adapter}"), hash.clone());
+        let mut lines: Vec<(String, String)> =
+            got.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        // The other adapters' real-time hashes stay; this adapter's is replaced.
+        let this = realtime.as_ref().map(|(_, a)| format!("realtime.exr@{a}"));
+        for (name, hashes) in &want {
+            if name.starts_with("realtime.exr@") && Some(name) != this.as_ref() {
+                lines.extend(hashes.iter().map(|h| (name.clone(), h.clone())));
+            }
         }
-        let text: String = got.iter().map(|(k, v)| format!("{v}  {k}\n")).collect();
+        if let Some((hash, adapter)) = &realtime {
+            lines.push((format!("realtime.exr@{adapter}"), hash.clone()));
+        }
+        lines.sort();
+        let text: String = lines.iter().map(|(k, v)| format!("{v}  {k}\n")).collect();
         std::fs::write(record_file(), text).unwrap();
         eprintln!("recorded {}", record_file().display());
         return;
     }
-    let text = std::fs::read_to_string(record_file()).expect("tests/golden/outputs.sha256");
-    let mut want = BTreeMap::new();
-    for line in text.lines().filter(|l| !l.trim().is_empty()) {
-        let (hash, name) = line.split_once("  ").expect("'<sha256>  <name>' lines");
-        want.insert(name.to_string(), hash.to_string());
-    }
     for (name, hash) in &got {
         assert_eq!(
-            want.get(name),
-            Some(hash),
+            want.get(name).map(|h| &h[..]),
+            Some(std::slice::from_ref(hash)),
             "{name} differs from the recorded output"
         );
     }
@@ -179,7 +195,10 @@ fn outputs_are_byte_identical_to_the_recorded_ones() {
     if let Some((hash, adapter)) = realtime {
         let key = format!("realtime.exr@{adapter}");
         match want.get(&key) {
-            Some(w) => assert_eq!(w, &hash, "{key} differs from the recorded output"),
+            Some(w) => assert!(
+                w.contains(&hash),
+                "{key} differs from the recorded output: {hash}, recorded {w:?}"
+            ),
             None => eprintln!(
                 "skipping the real-time hash: recorded on {recorded:?}, this adapter is {adapter}"
             ),

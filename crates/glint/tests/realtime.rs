@@ -334,6 +334,7 @@ fn bench_frame_reports_frame_times() {
     let modes = [
         "sh",
         "prt",
+        "prt-nocull",
         "prt+fis16",
         "prt+fis64",
         "prt+lights",
@@ -346,6 +347,8 @@ fn bench_frame_reports_frame_times() {
         assert!(modes.contains(&c["mode"].as_str().unwrap()));
         assert!([180, 90].contains(&c["height"].as_u64().unwrap()));
         assert!([1, 4].contains(&c["msaa"].as_u64().unwrap()));
+        let culled = c["occlusion_culling"].as_bool().unwrap();
+        assert!(!culled || (c["msaa"] == 4 && c["mode"] != "prt-nocull"));
     }
 }
 

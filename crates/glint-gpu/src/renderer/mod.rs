@@ -8,6 +8,7 @@
 //! image size), `uploads` (textures, buffers, bind groups, readback), `passes` (the
 //! frame's two passes).
 
+mod culling;
 mod passes;
 mod pipelines;
 mod shadows;
@@ -22,6 +23,7 @@ use crate::uniforms::{
     far_plane, globals, object_block, scene_bounds, world_sh, Globals, ObjectU, View,
 };
 use crate::{Error, Gpu, Result};
+use culling::Culling;
 use glint_core::sh::ShCoeffs;
 use glint_scene::prt::{SelfRadiance, Transfer};
 use glint_scene::scene::{Object, Shape};
@@ -101,6 +103,11 @@ pub struct Renderer {
     sh_cache: Option<(f64, ShCoeffs)>,
     /// The last globals uploaded.
     pub last_globals: Option<Globals>,
+    /// Occlusion culling of mesh triangles (renderer/culling.rs), where the adapter
+    /// supports it at this sample count.
+    culling: Option<Culling>,
+    /// Whether frames use it (by default on CPU adapters).
+    culling_on: bool,
 }
 
 impl Renderer {
@@ -140,7 +147,12 @@ impl Renderer {
             &pipelines.shadow_globals_layout,
             0,
         );
+        let culling = Culling::supported(gpu, msaa).then(|| Culling::new(&device, msaa));
+        let culling_on =
+            culling.is_some() && gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let mut r = Renderer {
+            culling,
+            culling_on,
             device,
             queue,
             pipelines,
@@ -207,7 +219,43 @@ impl Renderer {
                 transfer: tr.map(|t| t.data.clone()),
             });
         }
+        if let Some(culling) = &mut self.culling {
+            let meshes: Vec<_> = objects
+                .iter()
+                .zip(&self.items)
+                .map(|(o, item)| match (&o.shape, &item.draw) {
+                    (Shape::Mesh { mesh, .. }, Draw::Mesh(gpu_mesh)) => Some((&**mesh, gpu_mesh)),
+                    _ => None,
+                })
+                .collect();
+            if let Some(bases) = culling.set_meshes(&meshes) {
+                for (block, base) in self.object_blocks.iter_mut().zip(bases) {
+                    block.triangle_base = base;
+                }
+                self.pipelines.ensure(PipeKind::MeshVisibility);
+            }
+        }
         self.write_objects();
+        Ok(())
+    }
+
+    /// Whether frames cull the mesh triangles that hold no sample after the depth
+    /// pre-pass (renderer/culling.rs; on by default on CPU adapters, where it makes
+    /// multisampled frames several times faster, and off elsewhere).
+    pub fn occlusion_culling(&self) -> bool {
+        self.culling_on && self.culling.as_ref().is_some_and(Culling::ready)
+    }
+
+    /// Turns occlusion culling on or off; on needs 4× MSAA, compute shaders and a
+    /// multisampled R32Uint target on the adapter.
+    pub fn set_occlusion_culling(&mut self, on: bool) -> Result<()> {
+        if on && !self.culling.as_ref().is_some_and(Culling::ready) {
+            return Err(Error::Invalid(
+                "occlusion culling needs 4x MSAA, compute shaders and a multisampled R32Uint target"
+                    .into(),
+            ));
+        }
+        self.culling_on = on;
         Ok(())
     }
 
@@ -221,9 +269,10 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
-            let self_offset = block.self_offset;
+            let (self_offset, triangle_base) = (block.self_offset, block.triangle_base);
             *block = object_block(o, &self.env, block.has_prt == 1);
             block.self_offset = self_offset;
+            block.triangle_base = triangle_base;
         }
         self.write_objects();
     }

@@ -2,6 +2,7 @@
 //! bind group; resolved when multisampled) and the output pass (exposure, tone mapping,
 //! sRGB by the target format) into the caller's view or the offscreen sRGB target.
 
+use super::pipelines::FrameFeatures;
 use super::uploads::GpuMesh;
 use super::{Draw, Output, Renderer, LDR_FORMAT};
 use crate::uniforms::View;
@@ -23,7 +24,20 @@ impl Renderer {
             .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&g));
         self.last_globals = Some(g);
         self.shadow_passes(encoder, &g);
-        self.hdr_pass(encoder);
+        let culled = self.occlusion_culling();
+        if culled {
+            self.visibility_pass(encoder, w, h);
+        }
+        // Each object's pipeline specialised for what this frame uses.
+        let features: Vec<FrameFeatures> = self
+            .object_blocks
+            .iter()
+            .map(|b| FrameFeatures::of(&g, b.has_prt == 1))
+            .collect();
+        for (item, f) in self.items.iter().zip(&features) {
+            self.pipelines.ensure_for(item.pipe, *f);
+        }
+        self.hdr_pass(encoder, culled, &features);
         let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
         self.queue.write_buffer(
             &self.post_buf,
@@ -33,7 +47,61 @@ impl Renderer {
         self.output_pass(encoder, output, offset, [w, h]);
     }
 
-    fn hdr_pass(&self, encoder: &mut wgpu::CommandEncoder) {
+    /// The depth pre-pass with occlusion culling (renderer/culling.rs): depth and each
+    /// sample's nearest mesh triangle, then the marking and compaction passes.
+    fn visibility_pass(&mut self, encoder: &mut wgpu::CommandEncoder, width: u32, height: u32) {
+        let culling = self.culling.as_mut().expect("culling is on");
+        culling.ensure_target(width, height);
+        let culling = self.culling.as_ref().expect("culling is on");
+        let t = self.targets.as_ref().expect("targets made by encode");
+        let depth_view = t.depth.create_view(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("visibility"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: culling.target_view().expect("made above"),
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(super::culling::Culling::clear_color()),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.env_group, &[]);
+            pass.set_bind_group(2, &self.shadows.group, &[]);
+            pass.set_pipeline(self.pipelines.scene(super::PipeKind::MeshVisibility));
+            for (i, item) in self.items.iter().enumerate() {
+                if let Some((positions, vertices)) = culling.positions(i) {
+                    pass.set_bind_group(1, &item.group, &[]);
+                    pass.set_vertex_buffer(0, positions.slice(..));
+                    pass.draw(0..vertices, 0..1);
+                }
+            }
+        }
+        culling.encode(encoder);
+    }
+
+    /// The HDR pass; `culled`: after [`Renderer::visibility_pass`], which wrote the
+    /// depth, so the meshes draw their culled indices without a pre-pass of their own.
+    /// `features[i]`: what item i's pipeline is specialised for.
+    fn hdr_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        culled: bool,
+        features: &[FrameFeatures],
+    ) {
         let t = self.targets.as_ref().expect("targets made by encode");
         let hdr_view = t.hdr.create_view(&Default::default());
         let msaa_view = t
@@ -59,7 +127,11 @@ impl Renderer {
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &depth_view,
                 depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
+                    load: if culled {
+                        wgpu::LoadOp::Load
+                    } else {
+                        wgpu::LoadOp::Clear(1.0)
+                    },
                     store: wgpu::StoreOp::Discard,
                 }),
                 stencil_ops: None,
@@ -73,8 +145,9 @@ impl Renderer {
         pass.set_pipeline(self.pipelines.scene(super::PipeKind::Sky));
         pass.set_bind_group(1, &self.dummy_group, &[]);
         pass.draw(0..3, 0..1);
-        // The meshes' depth pre-pass (PipeKind::MeshDepth), then every object.
-        for item in &self.items {
+        // The meshes' depth pre-pass (PipeKind::MeshDepth; done by the visibility pass
+        // when culled), then every object.
+        for item in self.items.iter().filter(|_| !culled) {
             if let Draw::Mesh(GpuMesh {
                 vertices,
                 indices,
@@ -88,15 +161,22 @@ impl Renderer {
                 pass.draw_indexed(0..*count, 0, 0..1);
             }
         }
-        for item in &self.items {
+        let culled_indices = |i| {
+            self.culling
+                .as_ref()
+                .filter(|_| culled)
+                .and_then(|c| c.indices(i))
+        };
+        for (i, (item, f)) in self.items.iter().zip(features).enumerate() {
             pass.set_bind_group(1, &item.group, &[]);
-            pass.set_pipeline(self.pipelines.scene(item.pipe));
+            pass.set_pipeline(self.pipelines.scene_for(item.pipe, *f));
             match &item.draw {
                 Draw::Mesh(GpuMesh {
                     vertices,
                     indices,
                     count,
                 }) => {
+                    let indices = culled_indices(i).unwrap_or(indices);
                     pass.set_vertex_buffer(0, vertices.slice(..));
                     pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..*count, 0, 0..1);

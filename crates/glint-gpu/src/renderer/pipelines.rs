@@ -4,7 +4,7 @@
 //! output pass, one per output format.
 
 use super::{DEPTH_FORMAT, SHADOW_FORMAT};
-use crate::uniforms::{material_kind_of, wgsl_constants};
+use crate::uniforms::{material_kind_of, wgsl_constants, Globals};
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
 
@@ -25,6 +25,9 @@ pub(super) enum PipeKind {
     /// once per overlapping triangle (llvmpipe shades before it tests when the triangles
     /// come back to front).
     MeshDepth,
+    /// The depth pre-pass with occlusion culling: depth, and each sample's nearest
+    /// triangle into an R32Uint target (renderer/culling.rs).
+    MeshVisibility,
 }
 
 impl PipeKind {
@@ -35,6 +38,60 @@ impl PipeKind {
             Shape::Sphere(_) => PipeKind::Sphere(kind),
             Shape::Mesh { .. } => PipeKind::Mesh(kind),
         }
+    }
+}
+
+/// What a frame uses of the shading, for the mesh and sphere pipelines: render.wgsl's
+/// feature overrides (`FIS_SPECULAR`, `DISTANT_LIGHTS`, `POINT_LIGHTS`,
+/// `IRRADIANCE_ORDER_2`, `PRT_STATE`). A pipeline specialised for a frame's features
+/// holds only the code that frame runs: llvmpipe executes both sides of a branch on a
+/// uniform and every loop body at least once, so the code compiled out is time saved.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub(super) struct FrameFeatures {
+    /// Specular by run-time importance sampling (`specular_samples` > 0).
+    pub fis_specular: bool,
+    /// Extracted distant lights.
+    pub distant_lights: bool,
+    /// Point lights.
+    pub point_lights: bool,
+    /// The irradiance SH is of order 2.
+    pub irradiance_order_2: bool,
+    /// Whether the object's PRT transfer is on; None: read from its block.
+    pub prt: Option<bool>,
+}
+
+impl FrameFeatures {
+    /// Every decision left to the uniforms (the pipelines that do not shade).
+    pub const GENERIC: FrameFeatures = FrameFeatures {
+        fis_specular: true,
+        distant_lights: true,
+        point_lights: true,
+        irradiance_order_2: false,
+        prt: None,
+    };
+
+    /// The features of a frame with globals `g`, for an object whose transfer is on
+    /// (`has_prt`) or not.
+    pub fn of(g: &Globals, has_prt: bool) -> FrameFeatures {
+        FrameFeatures {
+            fis_specular: g.specular_samples > 0,
+            distant_lights: g.distant_count > 0,
+            point_lights: g.light_count > 0,
+            irradiance_order_2: g.sh_order == 2,
+            prt: Some(has_prt),
+        }
+    }
+
+    /// The override constants.
+    fn constants(&self) -> [(&'static str, f64); 5] {
+        let b = |x: bool| if x { 1.0 } else { 0.0 };
+        [
+            ("FIS_SPECULAR", b(self.fis_specular)),
+            ("DISTANT_LIGHTS", b(self.distant_lights)),
+            ("POINT_LIGHTS", b(self.point_lights)),
+            ("IRRADIANCE_ORDER_2", b(self.irradiance_order_2)),
+            ("PRT_STATE", self.prt.map_or(2.0, b)),
+        ]
     }
 }
 
@@ -108,7 +165,7 @@ pub(super) struct Pipelines {
     pub shadow_globals_layout: wgpu::BindGroupLayout,
     layout: wgpu::PipelineLayout,
     shadow_pipeline_layout: wgpu::PipelineLayout,
-    scene: HashMap<PipeKind, wgpu::RenderPipeline>,
+    scene: HashMap<(PipeKind, FrameFeatures), wgpu::RenderPipeline>,
     post: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
 }
 
@@ -217,11 +274,25 @@ impl Pipelines {
         p
     }
 
-    /// Creates the pipeline of `kind` if it does not exist yet.
+    /// Creates the generic pipeline of `kind` if it does not exist yet.
     pub fn ensure(&mut self, kind: PipeKind) {
-        if !self.scene.contains_key(&kind) {
-            let pipe = self.create_scene_pipeline(kind);
-            self.scene.insert(kind, pipe);
+        self.ensure_for(kind, FrameFeatures::GENERIC);
+    }
+
+    /// Creates the pipeline of `kind` specialised for `features` (only meshes and
+    /// spheres shade; the others take the generic one) if it does not exist yet.
+    pub fn ensure_for(&mut self, kind: PipeKind, features: FrameFeatures) {
+        let key = Self::key(kind, features);
+        if !self.scene.contains_key(&key) {
+            let pipe = self.create_scene_pipeline(kind, key.1);
+            self.scene.insert(key, pipe);
+        }
+    }
+
+    fn key(kind: PipeKind, features: FrameFeatures) -> (PipeKind, FrameFeatures) {
+        match kind {
+            PipeKind::Mesh(_) | PipeKind::Sphere(_) => (kind, features),
+            _ => (kind, FrameFeatures::GENERIC),
         }
     }
 
@@ -229,13 +300,19 @@ impl Pipelines {
     pub fn set_coverage(&mut self, coverage: SphereCoverage) {
         if coverage != self.coverage {
             self.coverage = coverage;
-            self.scene.retain(|k, _| !matches!(k, PipeKind::Sphere(_)));
+            self.scene
+                .retain(|k, _| !matches!(k.0, PipeKind::Sphere(_)));
         }
     }
 
-    /// The pipeline of `kind` (created by [`Pipelines::ensure`]).
+    /// The generic pipeline of `kind` (created by [`Pipelines::ensure`]).
     pub fn scene(&self, kind: PipeKind) -> &wgpu::RenderPipeline {
-        &self.scene[&kind]
+        self.scene_for(kind, FrameFeatures::GENERIC)
+    }
+
+    /// The pipeline of `kind` for `features` (created by [`Pipelines::ensure_for`]).
+    pub fn scene_for(&self, kind: PipeKind, features: FrameFeatures) -> &wgpu::RenderPipeline {
+        &self.scene[&Self::key(kind, features)]
     }
 
     /// The output-pass pipeline drawing into `format`, created on first use.
@@ -247,7 +324,11 @@ impl Pipelines {
         &self.post[&format]
     }
 
-    fn create_scene_pipeline(&self, kind: PipeKind) -> wgpu::RenderPipeline {
+    fn create_scene_pipeline(
+        &self,
+        kind: PipeKind,
+        features: FrameFeatures,
+    ) -> wgpu::RenderPipeline {
         let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
         let (label, vs, fs, cull, write, compare, shade_kind) = match kind {
             PipeKind::ShadowMesh => (
@@ -286,6 +367,17 @@ impl Pipelines {
                 wgpu::CompareFunction::Less,
                 255,
             ),
+            PipeKind::MeshVisibility => (
+                "mesh visibility",
+                "vs_mesh_visibility",
+                "fs_mesh_visibility",
+                None,
+                true,
+                // LessEqual: of triangles at the same depth the last drawn keeps the
+                // sample, as it does in the mesh pass (LessEqual) without culling.
+                wgpu::CompareFunction::LessEqual,
+                255,
+            ),
             // After the depth pre-pass: every sample whose depth the pre-pass wrote.
             PipeKind::Mesh(k) => (
                 "mesh",
@@ -315,16 +407,26 @@ impl Pipelines {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
         })];
+        // The visibility pre-pass reads unindexed positions (culling::CulledMesh).
+        let positions = [Some(wgpu::VertexBufferLayout {
+            array_stride: 12,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+        })];
         let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
             PipeKind::Mesh(_) | PipeKind::ShadowMesh | PipeKind::MeshDepth => &vlayout,
+            PipeKind::MeshVisibility => &positions,
             _ => &[],
         };
         let (msaa, format, layout) = if shadow {
             (1, SHADOW_FORMAT, &self.shadow_pipeline_layout)
+        } else if kind == PipeKind::MeshVisibility {
+            (self.msaa, super::culling::TRIANGLE_ID_FORMAT, &self.layout)
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
-        let constants = [("SHADE_KIND", shade_kind as f64)];
+        let [c0, c1, c2, c3, c4] = features.constants();
+        let constants = [("SHADE_KIND", shade_kind as f64), c0, c1, c2, c3, c4];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,
             zero_initialize_workgroup_memory: true,

@@ -36,7 +36,8 @@ impl GpuMesh {
             indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("indices"),
                 contents: bytemuck::cast_slice(&mesh.indices),
-                usage: wgpu::BufferUsages::INDEX,
+                // Storage: the occlusion culling's compaction reads it (renderer/culling.rs).
+                usage: wgpu::BufferUsages::INDEX | wgpu::BufferUsages::STORAGE,
             }),
             count: 3 * mesh.indices.len() as u32,
         }

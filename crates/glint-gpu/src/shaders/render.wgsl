@@ -94,6 +94,8 @@ struct Object {
     sphere: vec4f,
     // where the self radiance starts in `transfer` (floats); 0: none bound
     self_offset: u32,
+    // the mesh's first triangle in the occlusion-culling numbering (renderer/culling.rs)
+    triangle_base: u32,
 }
 
 @group(0) @binding(0) var<uniform> g: Globals;
@@ -109,6 +111,28 @@ struct Object {
 // from the object block. The renderer creates one pipeline
 // per kind in use, so each fragment shader holds only its material's code.
 override SHADE_KIND: u32 = 255u;
+
+// Frame features the mesh and sphere pipelines are specialised for
+// (renderer/pipelines.rs, FrameFeatures): false where the frame has none of them, so their
+// code is compiled out (llvmpipe runs both sides of a branch on a uniform and every loop
+// body at least once). The defaults leave every decision to the uniforms.
+// Specular by run-time importance sampling (g.specular_samples > 0).
+override FIS_SPECULAR: bool = true;
+// Extracted distant lights (g.distant_count > 0).
+override DISTANT_LIGHTS: bool = true;
+// Point lights (g.light_count > 0).
+override POINT_LIGHTS: bool = true;
+// Irradiance SH of order 2 (the unrolled sum only).
+override IRRADIANCE_ORDER_2: bool = false;
+// 0: the object has no PRT transfer on, 1: it has, 2: read obj.has_prt.
+override PRT_STATE: u32 = 2u;
+
+fn object_has_prt() -> bool {
+    if PRT_STATE == 2u {
+        return obj.has_prt == 1u;
+    }
+    return PRT_STATE == 1u;
+}
 
 // reflect, refract and normalize written out, in the same operation order as shade.rs
 // (the built-ins may be evaluated differently, and glass magnifies any difference).
@@ -334,7 +358,7 @@ fn dfg(mu: f32, r: f32, model: u32) -> vec3f {
 
 // Σ_lm c_lm P̄_lm(d): the SH sum with the normalisation folded into c.
 fn sh_sum_irr(d: vec3f, order: u32) -> vec3f {
-    if order == 2u {
+    if IRRADIANCE_ORDER_2 || order == 2u {
         // The same sum unrolled for the paper's 9 coefficients (P̄ of the recurrence).
         let c = g.sh_irr;
         return c[0].xyz + c[1].xyz * d.y + c[2].xyz * d.z + c[3].xyz * d.x
@@ -736,7 +760,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     // Multiple-scattering compensation factor of the specular terms.
     var ms = vec3f(1.0);
     if (g.flags & FLAG_DIFFUSE) != 0u {
-        if obj.has_prt == 1u {
+        if object_has_prt() {
             color = color + kd / PI * max(e_prt, vec3f(0.0));
         } else {
             color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
@@ -745,7 +769,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
         let ab = dfg(n_v, m, model);
         var spec = vec3f(0.0);
-        if g.specular_samples == 0u {
+        if !FIS_SPECULAR || g.specular_samples == 0u {
             let r = dominant_direction(n, reflect_f(d, n), m);
             let pre = prefiltered(r, m, i32(obj.layer_base));
             spec = pre * (f0 * ab.x + vec3f(ab.y));
@@ -755,7 +779,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         if (g.flags & FLAG_MULTISCATTER) != 0u {
             ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
         }
-        if obj.has_prt == 1u && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
+        if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             if obj.self_offset > 0u {
                 // The occluded share sees the object itself: its baked radiance.
                 spec = spec * spec_vis + self_lit * (f0 * ab.x + vec3f(ab.y));
@@ -776,8 +800,13 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     if (g.flags & FLAG_SPECULAR) != 0u {
         ks_l = ks;
     }
-    for (var i = 0u; i < g.distant_count; i = i + 1u) {
-        color = color + distant_light(i, p, n, d, v, n_v, kd_l, ks_l, m, f0, model, ms);
+    if DISTANT_LIGHTS {
+        for (var i = 0u; i < g.distant_count; i = i + 1u) {
+            color = color + distant_light(i, p, n, d, v, n_v, kd_l, ks_l, m, f0, model, ms);
+        }
+    }
+    if !POINT_LIGHTS {
+        return color;
     }
     for (var i = 0u; i < g.light_count; i = i + 1u) {
         let lp = g.lights[i].position.xyz - p;
@@ -879,6 +908,24 @@ fn vs_mesh_depth(@location(0) position: vec3f) -> DepthOut {
 @fragment
 fn fs_depth_only() -> @location(0) vec4f {
     return vec4f(0.0);
+}
+
+struct VisibilityOut {
+    @builtin(position) @invariant pos: vec4f,
+    @location(0) @interpolate(flat) triangle: u32,
+}
+
+// The depth pre-pass with occlusion culling (renderer/culling.rs): the mesh drawn
+// unindexed, three vertices per triangle, each sample keeping the number of the nearest
+// triangle that covers it.
+@vertex
+fn vs_mesh_visibility(@location(0) position: vec3f, @builtin(vertex_index) vi: u32) -> VisibilityOut {
+    return VisibilityOut(project(position), obj.triangle_base + vi / 3u);
+}
+
+@fragment
+fn fs_mesh_visibility(in: VisibilityOut) -> @location(0) u32 {
+    return in.triangle;
 }
 
 fn view_dir_to(p: vec3f) -> vec3f {

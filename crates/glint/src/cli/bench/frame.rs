@@ -13,6 +13,8 @@ struct FrameCase {
     width: usize,
     height: usize,
     msaa: u32,
+    /// Whether the renderer culled hidden mesh triangles (glint-gpu renderer/culling.rs).
+    occlusion_culling: bool,
     frame_ms: f64,
     fps: f64,
     /// frame_ms over the sky-only frame of the same size, measured in the same run.
@@ -50,10 +52,12 @@ struct FrameBench {
     trivial: Vec<TrivialCase>,
 }
 
-/// The timed modes: SH or PRT diffuse, FIS specular, extracted lights, their shadows.
-const MODES: [&str; 6] = [
+/// The timed modes: SH or PRT diffuse, the same without occlusion culling, FIS specular,
+/// extracted lights, their shadows.
+const MODES: [&str; 7] = [
     "sh",
     "prt",
+    "prt-nocull",
     "prt+fis16",
     "prt+fis64",
     "prt+lights",
@@ -84,6 +88,22 @@ fn parse_sizes(sizes: &str) -> Result<Vec<(usize, usize)>> {
 }
 
 /// Parses `--msaa`: comma-separated sample counts, 1 or 4 each.
+fn parse_modes(modes: Option<&str>) -> Result<Vec<&'static str>> {
+    let Some(modes) = modes else {
+        return Ok(MODES.to_vec());
+    };
+    modes
+        .split(',')
+        .map(|m| {
+            MODES
+                .iter()
+                .copied()
+                .find(|&known| known == m.trim())
+                .ok_or_else(|| anyhow::anyhow!("unknown mode {m:?} (known: {})", MODES.join(", ")))
+        })
+        .collect()
+}
+
 fn parse_msaa(msaa: &str) -> Result<Vec<u32>> {
     msaa.split(',')
         .map(|m| match m.trim() {
@@ -100,9 +120,11 @@ pub fn bench_frame(
     scene: String,
     sizes: &str,
     msaa: &str,
+    modes: Option<&str>,
 ) -> Result<()> {
     use glint_gpu::renderer::Renderer;
     let (sizes, msaa_counts) = (parse_sizes(sizes)?, parse_msaa(msaa)?);
+    let modes = parse_modes(modes)?;
     let gpu = glint_gpu::Gpu::new()?;
     let (adapter, backend) = gpu.describe();
     let mut args = crate::cli::render::SceneArgs::new(scene.clone());
@@ -152,7 +174,10 @@ pub fn bench_frame(
                 &p.transfers,
                 msaa,
             )?;
-            for mode in MODES {
+            // The adapter's default (on for CPU adapters at 4× MSAA); off for prt-nocull.
+            let culling = r.occlusion_culling();
+            for &mode in &modes {
+                r.set_occlusion_culling(culling && mode != "prt-nocull")?;
                 view.prt = mode != "sh";
                 // The specular term by filtered importance sampling, 16 samples
                 // (--specular fis) and 64 (validate's).
@@ -175,6 +200,7 @@ pub fn bench_frame(
                     width: w,
                     height: h,
                     msaa,
+                    occlusion_culling: r.occlusion_culling(),
                     frame_ms: ms,
                     fps: 1000.0 / ms,
                     ratio_to_sky: ms / sky_ms,

@@ -96,6 +96,10 @@ pub enum BenchWhat {
         /// MSAA sample counts, comma-separated (1 or 4 each).
         #[arg(long, default_value = "1,4")]
         msaa: String,
+        /// Modes to time, comma-separated (default: all of sh, prt, prt-nocull, prt+fis16,
+        /// prt+fis64, prt+lights, prt+lights+shadows).
+        #[arg(long)]
+        modes: Option<String>,
     },
     /// Each engine's roughness ladder and lookup (Bevy/Khronos, Filament, three.js, glint),
     /// baked by glint's prefilter and read by the engine's lookup, against the brute-force
@@ -205,7 +209,8 @@ pub fn run(args: BenchArgs) -> Result<()> {
             scene,
             sizes,
             msaa,
-        } => frame::bench_frame(json, frames.max(3), scene, &sizes, &msaa),
+            modes,
+        } => frame::bench_frame(json, frames.max(3), scene, &sizes, &msaa, modes.as_deref()),
         BenchWhat::Ladders {
             json,
             size,
