@@ -44,7 +44,7 @@ impl Renderer {
             0,
             bytemuck::cast_slice(&[g.exposure, g.tonemap, offset[0] as f32, offset[1] as f32]),
         );
-        self.output_pass(encoder, output, offset, [w, h]);
+        self.output_pass(encoder, output, offset, [w, h], g.tonemap as u32);
     }
 
     /// The depth pre-pass with occlusion culling (renderer/culling.rs): depth and each
@@ -193,13 +193,14 @@ impl Renderer {
         output: Option<Output<'_>>,
         offset: [u32; 2],
         [w, h]: [u32; 2],
+        tonemap: u32,
     ) {
         let t = self.targets.as_ref().expect("targets made by encode");
         let (out_view, format) = match output {
             Some(o) => (o.view.clone(), o.format),
             None => (t.ldr.create_view(&Default::default()), LDR_FORMAT),
         };
-        let pipe = self.pipelines.post(format);
+        let pipe = self.pipelines.post(format, tonemap);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("post"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {

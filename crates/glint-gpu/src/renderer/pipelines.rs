@@ -166,7 +166,7 @@ pub(super) struct Pipelines {
     layout: wgpu::PipelineLayout,
     shadow_pipeline_layout: wgpu::PipelineLayout,
     scene: HashMap<(PipeKind, FrameFeatures), wgpu::RenderPipeline>,
-    post: HashMap<wgpu::TextureFormat, wgpu::RenderPipeline>,
+    post: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
 }
 
 impl Pipelines {
@@ -315,13 +315,15 @@ impl Pipelines {
         &self.scene[&Self::key(kind, features)]
     }
 
-    /// The output-pass pipeline drawing into `format`, created on first use.
-    pub fn post(&mut self, format: wgpu::TextureFormat) -> &wgpu::RenderPipeline {
-        if !self.post.contains_key(&format) {
-            let pipe = self.create_post_pipeline(format);
-            self.post.insert(format, pipe);
+    /// The output-pass pipeline drawing into `format` with tone mapper `tonemap` (the
+    /// globals' code), created on first use.
+    pub fn post(&mut self, format: wgpu::TextureFormat, tonemap: u32) -> &wgpu::RenderPipeline {
+        let key = (format, tonemap);
+        if !self.post.contains_key(&key) {
+            let pipe = self.create_post_pipeline(format, tonemap);
+            self.post.insert(key, pipe);
         }
-        &self.post[&format]
+        &self.post[&key]
     }
 
     fn create_scene_pipeline(
@@ -478,7 +480,12 @@ impl Pipelines {
             })
     }
 
-    fn create_post_pipeline(&self, format: wgpu::TextureFormat) -> wgpu::RenderPipeline {
+    fn create_post_pipeline(
+        &self,
+        format: wgpu::TextureFormat,
+        tonemap: u32,
+    ) -> wgpu::RenderPipeline {
+        let constants = [("TONEMAP", f64::from(tonemap))];
         let layout = self
             .device
             .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -502,7 +509,10 @@ impl Pipelines {
                 fragment: Some(wgpu::FragmentState {
                     module: &self.post_module,
                     entry_point: Some("fs_post"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        zero_initialize_workgroup_memory: true,
+                    },
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
                         blend: None,

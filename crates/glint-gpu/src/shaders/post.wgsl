@@ -45,13 +45,26 @@ fn pbr_neutral(color_in: vec3f) -> vec3f {
     return mix(color, vec3f(new_peak), gg);
 }
 
+// The tone mapper this pipeline is made for (post.y's code), or 255: read post.y. A
+// pipeline per mapper holds one mapper's code (llvmpipe runs both sides of a branch on a
+// uniform).
+override TONEMAP: u32 = 255u;
+
+fn tonemapper() -> f32 {
+    if TONEMAP == 255u {
+        return post.y;
+    }
+    return f32(TONEMAP);
+}
+
 @fragment
 fn fs_post(in: PostIn) -> @location(0) vec4f {
     let c = max(textureLoad(hdr, vec2i(in.pos.xy - post.zw), 0).xyz * post.x, vec3f(0.0));
     var o = c;
-    if post.y == 1.0 {
+    let mapper = tonemapper();
+    if mapper == 1.0 {
         o = aces(c);
-    } else if post.y == 2.0 {
+    } else if mapper == 2.0 {
         o = pbr_neutral(c);
     }
     return vec4f(clamp(o, vec3f(0.0), vec3f(1.0)), 1.0);

@@ -200,7 +200,11 @@ fn to_map(w: vec3f) -> vec3f {
 fn sky_texel(x: i32, y: i32) -> vec3f {
     let w = i32(g.latlong_width);
     let h = i32(g.latlong_height);
-    let xx = ((x % w) + w) % w;
+    // Callers pass x in [−1, w] (a bilinear pair around φ ∈ [0, 2π]): one period of
+    // wrap by selects, not integer division (scalarised on CPU drivers); the clamp only
+    // guards against non-finite directions.
+    var xx = select(x, x + w, x < 0);
+    xx = clamp(select(xx, xx - w, xx >= w), 0, w - 1);
     let yy = clamp(y, 0, h - 1);
     return textureLoad(sky, vec2i(xx, yy), 0).xyz;
 }
@@ -209,37 +213,26 @@ fn sky_texel(x: i32, y: i32) -> vec3f {
 // then the Taylor series to a^15 (truncation ≤ tan(π/8)^17/17 ≈ 2e-8 rad). GPU atan2 and
 // acos are allowed errors of many ulp; this one is the same on the GPU and in shade.rs.
 fn atan_unit(x: f32) -> f32 {
-    var a = x;
-    var off = 0.0;
-    if x > 0.41421356 {
-        a = (x - 1.0) / (x + 1.0);
-        off = PI * 0.25;
-    }
+    // Written without branches (selects): the same values, one evaluation on drivers that
+    // run both sides of a branch (llvmpipe).
+    let reduce = x > 0.41421356;
+    let a = select(x, (x - 1.0) / (x + 1.0), reduce);
+    let off = select(0.0, PI * 0.25, reduce);
     let a2 = a * a;
     let p = ((((((((-1.0 / 15.0) * a2 + 1.0 / 13.0) * a2 - 1.0 / 11.0) * a2 + 1.0 / 9.0) * a2 - 1.0 / 7.0) * a2 + 1.0 / 5.0) * a2 - 1.0 / 3.0) * a2 + 1.0);
     return off + a * p;
 }
 
-// atan2(y, x) in (−π, π] from atan_unit.
+// atan2 from atan_unit of min(|x|, |y|) / max(|x|, |y|), one evaluation (selects).
 fn atan2_precise(y: f32, x: f32) -> f32 {
     let ax = abs(x);
     let ay = abs(y);
-    if ax == 0.0 && ay == 0.0 {
-        return 0.0;
-    }
-    var r: f32;
-    if ay <= ax {
-        r = atan_unit(ay / ax);
-    } else {
-        r = PI * 0.5 - atan_unit(ax / ay);
-    }
-    if x < 0.0 {
-        r = PI - r;
-    }
-    if y < 0.0 {
-        r = -r;
-    }
-    return r;
+    let steep = ay > ax;
+    let t = atan_unit(select(ay / ax, ax / ay, steep));
+    var r = select(t, PI * 0.5 - t, steep);
+    r = select(r, PI - r, x < 0.0);
+    r = select(r, -r, y < 0.0);
+    return select(r, 0.0, ax == 0.0 && ay == 0.0);
 }
 
 // The full-resolution lat-long map, bilinear between texel centres (periodic in u,
