@@ -75,10 +75,7 @@ impl Gpu {
         };
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("glint"),
-            // Adapter-specific format features where offered: the occlusion culling's
-            // multisampled R32Uint target (renderer/culling.rs) needs them.
-            required_features: adapter.features()
-                & wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES,
+            required_features: wgpu::Features::empty(),
             required_limits: limits,
             ..Default::default()
         }))

@@ -8,7 +8,7 @@
 //! mesh shading about 5.7× dearer than at 1×.
 //!
 //! How: the depth pre-pass draws each mesh unindexed and writes, per sample, the number
-//! of the nearest triangle covering it into an R32Uint target of the frame's samples
+//! of the nearest triangle covering it into a target of the frame's samples
 //! ([`TRIANGLE_ID_FORMAT`]; each mesh numbers its triangles from its object block's
 //! `triangle_base`). A compute pass marks every triangle that holds at least one sample,
 //! and a second one writes each mesh's culled index buffer: a marked triangle keeps its
@@ -22,11 +22,14 @@ use super::uploads::GpuMesh;
 use glint_scene::mesh::Mesh;
 use wgpu::util::DeviceExt;
 
-/// Format of the pre-pass's per-sample triangle numbers.
-pub(super) const TRIANGLE_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
+/// Format of the pre-pass's per-sample triangle numbers: triangle + 1 in the four bytes
+/// of an Rgba8Unorm texel (WGSL pack4x8unorm / unpack4x8unorm, exact), 0 where no
+/// triangle covers the sample. Rgba8Unorm is multisampled on every backend (WebGPU
+/// guarantees it; R32Uint needs adapter-specific format features).
+pub(super) const TRIANGLE_ID_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-/// What a sample without a mesh triangle holds.
-const NO_TRIANGLE: u32 = u32::MAX;
+/// Triangle numbers are below this (the encoding's triangle + 1 fits in 32 bits).
+const MAX_TRIANGLES: u64 = u32::MAX as u64;
 
 /// Threads per workgroup of the marking pass (8 × 8 pixels) and of the compaction (64
 /// triangles).
@@ -36,7 +39,7 @@ const COMPACT_GROUP: u32 = 64;
 /// Marks the triangles that hold a sample. `SAMPLES` is the frame's sample count.
 const MARK_SHADER: &str = "
 override SAMPLES: u32 = 4u;
-@group(0) @binding(0) var triangle_ids: texture_multisampled_2d<u32>;
+@group(0) @binding(0) var triangle_ids: texture_multisampled_2d<f32>;
 @group(0) @binding(1) var<storage, read_write> visible: array<atomic<u32>>;
 
 @compute @workgroup_size(8, 8)
@@ -47,9 +50,10 @@ fn mark(@builtin(global_invocation_id) id: vec3u) {
     }
     let n = arrayLength(&visible);
     for (var s = 0u; s < SAMPLES; s = s + 1u) {
-        let t = textureLoad(triangle_ids, vec2i(id.xy), i32(s)).x;
-        if t < n {
-            atomicStore(&visible[t], 1u);
+        // triangle + 1, 0 for none (render.wgsl fs_mesh_visibility)
+        let t1 = pack4x8unorm(textureLoad(triangle_ids, vec2i(id.xy), i32(s)));
+        if t1 > 0u && t1 - 1u < n {
+            atomicStore(&visible[t1 - 1u], 1u);
         }
     }
 }
@@ -143,28 +147,19 @@ fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
 }
 
 impl Culling {
-    /// Whether `gpu` can cull at `msaa` samples: multisampled frames, compute shaders,
-    /// and an R32Uint target of that many samples it can also read (beyond WebGPU's
-    /// guarantees: the device must have the adapter-specific format features).
-    /// Not on wgpu's OpenGL backend: there the culled frame lost visible triangles
-    /// (measured on llvmpipe's OpenGL, cause not found yet), so it keeps the pre-pass.
+    /// Whether `gpu` can cull at `msaa` samples: multisampled frames and compute shaders,
+    /// not on wgpu's OpenGL backend: there (llvmpipe's OpenGL, wgpu 30) the visibility
+    /// pre-pass leaves the depth and the triangle numbers as if it drew nothing, with the
+    /// uint and the byte-encoded target alike (cause not found), so the frame keeps the
+    /// plain pre-pass.
     pub fn supported(gpu: &crate::Gpu, msaa: u32) -> bool {
-        let adapter = &gpu.adapter;
-        let features = adapter.get_texture_format_features(TRIANGLE_ID_FORMAT);
         msaa > 1
-            && adapter.get_info().backend != wgpu::Backend::Gl
+            && gpu.adapter.get_info().backend != wgpu::Backend::Gl
             && gpu
-                .device
-                .features()
-                .contains(wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES)
-            && adapter
+                .adapter
                 .get_downlevel_capabilities()
                 .flags
                 .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
-            && features.flags.sample_count_supported(msaa)
-            && features.allowed_usages.contains(
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            )
     }
 
     /// The pipelines, for frames of `msaa` samples.
@@ -176,7 +171,7 @@ impl Culling {
                     binding: 0,
                     visibility: wgpu::ShaderStages::COMPUTE,
                     ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Uint,
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
                         view_dimension: wgpu::TextureViewDimension::D2,
                         multisampled: true,
                     },
@@ -268,8 +263,7 @@ impl Culling {
             .unwrap_or(0);
         self.meshes.clear();
         self.ready = false;
-        if total >= u64::from(NO_TRIANGLE) || 4 * total > binding_max || 12 * largest > binding_max
-        {
+        if total >= MAX_TRIANGLES || 4 * total > binding_max || 12 * largest > binding_max {
             return None;
         }
         self.visible = marks_buffer(device, total as usize);
@@ -406,14 +400,9 @@ impl Culling {
         self.target.as_ref().map(|t| &t.view)
     }
 
-    /// The clear colour of the triangle-number target.
+    /// The clear colour of the triangle-number target (no triangle).
     pub fn clear_color() -> wgpu::Color {
-        wgpu::Color {
-            r: f64::from(NO_TRIANGLE),
-            g: 0.0,
-            b: 0.0,
-            a: 0.0,
-        }
+        wgpu::Color::TRANSPARENT
     }
 
     /// Item `i`'s unindexed positions and their vertex count (None for spheres).

@@ -247,11 +247,11 @@ impl Renderer {
     }
 
     /// Turns occlusion culling on or off; on needs 4× MSAA, compute shaders and a
-    /// multisampled R32Uint target on the adapter.
+    /// backend other than wgpu's OpenGL.
     pub fn set_occlusion_culling(&mut self, on: bool) -> Result<()> {
         if on && !self.culling.as_ref().is_some_and(Culling::ready) {
             return Err(Error::Invalid(
-                "occlusion culling needs 4x MSAA, compute shaders and a multisampled R32Uint target"
+                "occlusion culling needs 4x MSAA, compute shaders and a backend other than OpenGL"
                     .into(),
             ));
         }

@@ -26,7 +26,7 @@ pub(super) enum PipeKind {
     /// come back to front).
     MeshDepth,
     /// The depth pre-pass with occlusion culling: depth, and each sample's nearest
-    /// triangle into an R32Uint target (renderer/culling.rs).
+    /// triangle into an Rgba8Unorm target (renderer/culling.rs).
     MeshVisibility,
 }
 

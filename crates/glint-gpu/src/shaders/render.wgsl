@@ -916,9 +916,10 @@ fn vs_mesh_visibility(@location(0) position: vec3f, @builtin(vertex_index) vi: u
     return VisibilityOut(project(position), obj.triangle_base + vi / 3u);
 }
 
+// triangle + 1 in the target's four bytes (renderer/culling.rs TRIANGLE_ID_FORMAT).
 @fragment
-fn fs_mesh_visibility(in: VisibilityOut) -> @location(0) u32 {
-    return in.triangle;
+fn fs_mesh_visibility(in: VisibilityOut) -> @location(0) vec4f {
+    return unpack4x8unorm(in.triangle + 1u);
 }
 
 fn view_dir_to(p: vec3f) -> vec3f {
