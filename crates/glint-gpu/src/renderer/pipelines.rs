@@ -43,7 +43,7 @@ impl PipeKind {
 
 /// What a frame uses of the shading, for the mesh and sphere pipelines: render.wgsl's
 /// feature overrides (`FIS_SPECULAR`, `DISTANT_LIGHTS`, `POINT_LIGHTS`,
-/// `IRRADIANCE_ORDER_2`, `PRT_STATE`). A pipeline specialised for a frame's features
+/// `IRRADIANCE_ORDER_2`, `PRT_STATE`, `MODEL`). A pipeline specialised for a frame's features
 /// holds only the code that frame runs: llvmpipe executes both sides of a branch on a
 /// uniform and every loop body at least once, so the code compiled out is time saved.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
@@ -58,6 +58,8 @@ pub(super) struct FrameFeatures {
     pub irradiance_order_2: bool,
     /// Whether the object's PRT transfer is on; None: read from its block.
     pub prt: Option<bool>,
+    /// The object's microfacet model code (`ObjectU::model`); None: read from its block.
+    pub model: Option<u32>,
 }
 
 impl FrameFeatures {
@@ -68,22 +70,24 @@ impl FrameFeatures {
         point_lights: true,
         irradiance_order_2: false,
         prt: None,
+        model: None,
     };
 
     /// The features of a frame with globals `g`, for an object whose transfer is on
-    /// (`has_prt`) or not.
-    pub fn of(g: &Globals, has_prt: bool) -> FrameFeatures {
+    /// (`has_prt`) or not, of microfacet model code `model`.
+    pub fn of(g: &Globals, has_prt: bool, model: u32) -> FrameFeatures {
         FrameFeatures {
             fis_specular: g.specular_samples > 0,
             distant_lights: g.distant_count > 0,
             point_lights: g.light_count > 0,
             irradiance_order_2: g.sh_order == 2,
             prt: Some(has_prt),
+            model: Some(model),
         }
     }
 
     /// The override constants.
-    fn constants(&self) -> [(&'static str, f64); 5] {
+    fn constants(&self) -> [(&'static str, f64); 6] {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         [
             ("FIS_SPECULAR", b(self.fis_specular)),
@@ -91,6 +95,7 @@ impl FrameFeatures {
             ("POINT_LIGHTS", b(self.point_lights)),
             ("IRRADIANCE_ORDER_2", b(self.irradiance_order_2)),
             ("PRT_STATE", self.prt.map_or(2.0, b)),
+            ("MODEL", self.model.map_or(255.0, f64::from)),
         ]
     }
 }
@@ -427,8 +432,8 @@ impl Pipelines {
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
-        let [c0, c1, c2, c3, c4] = features.constants();
-        let constants = [("SHADE_KIND", shade_kind as f64), c0, c1, c2, c3, c4];
+        let [c0, c1, c2, c3, c4, c5] = features.constants();
+        let constants = [("SHADE_KIND", shade_kind as f64), c0, c1, c2, c3, c4, c5];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,
             zero_initialize_workgroup_memory: true,

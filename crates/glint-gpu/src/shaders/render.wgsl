@@ -126,6 +126,15 @@ override POINT_LIGHTS: bool = true;
 override IRRADIANCE_ORDER_2: bool = false;
 // 0: the object has no PRT transfer on, 1: it has, 2: read obj.has_prt.
 override PRT_STATE: u32 = 2u;
+// The object's microfacet model (0 Beckmann, 1 GGX), or 255: read obj.model.
+override MODEL: u32 = 255u;
+
+fn object_model() -> u32 {
+    if MODEL == 255u {
+        return obj.model;
+    }
+    return MODEL;
+}
 
 fn object_has_prt() -> bool {
     if PRT_STATE == 2u {
@@ -267,16 +276,17 @@ fn env_radiance(world_dir: vec3f) -> vec3f {
 // Texel (i, j) of `face` at `level` (faces of size n); a texel outside the face is taken
 // from the face its centre's direction falls on (seamless filtering across edges).
 fn cube_texel(face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> vec3f {
-    if i >= 0 && i < n && j >= 0 && j < n {
-        return textureLoad(spec_cube, vec2i(i, j), base + face, level).xyz;
-    }
+    // The texel is chosen by selects and loaded once: drivers that run both sides of a
+    // branch (llvmpipe) would otherwise load twice.
+    let inside = i >= 0 && i < n && j >= 0 && j < n;
     let nf = f32(n);
     let a = 2.0 * (f32(i) + 0.5) / nf - 1.0;
     let b = 2.0 * (f32(j) + 0.5) / nf - 1.0;
     let q = face_st(face_point(u32(face), a, b));
-    let ii = clamp(i32(floor(q.s * nf)), 0, n - 1);
-    let jj = clamp(i32(floor(q.t * nf)), 0, n - 1);
-    return textureLoad(spec_cube, vec2i(ii, jj), base + q.face, level).xyz;
+    let ii = select(clamp(i32(floor(q.s * nf)), 0, n - 1), i, inside);
+    let jj = select(clamp(i32(floor(q.t * nf)), 0, n - 1), j, inside);
+    let ff = select(q.face, face, inside);
+    return textureLoad(spec_cube, vec2i(ii, jj), base + ff, level).xyz;
 }
 
 fn cube_bilinear(d: vec3f, level: i32, base: i32) -> vec3f {
@@ -709,7 +719,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     if SHADE_KIND != 255u {
         kind = SHADE_KIND;
     }
-    let model = obj.model;
+    let model = object_model();
     if kind == MATERIAL_DIELECTRIC {
         if obj.shape == SHAPE_SPHERE {
             return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.ior);
