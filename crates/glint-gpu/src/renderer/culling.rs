@@ -338,12 +338,13 @@ impl Culling {
         }
         // The marks buffer changed: the marking pass's group is made again.
         self.target = None;
-        self.ready = true;
+        // Nothing to cull without a mesh (the passes would only cost).
+        self.ready = total > 0;
         Some(bases)
     }
 
-    /// Whether the meshes' culling data is made (it is not where they exceed the
-    /// device's limits).
+    /// Whether the meshes' culling data is made (it is not without meshes, or where they
+    /// exceed the device's limits).
     pub fn ready(&self) -> bool {
         self.ready
     }

@@ -246,12 +246,12 @@ impl Renderer {
         self.culling_on && self.culling.as_ref().is_some_and(Culling::ready)
     }
 
-    /// Turns occlusion culling on or off; on needs 4× MSAA, compute shaders and a
-    /// backend other than wgpu's OpenGL.
+    /// Turns occlusion culling on or off; on needs 4× MSAA, compute shaders, a backend
+    /// other than wgpu's OpenGL, and a mesh among the objects.
     pub fn set_occlusion_culling(&mut self, on: bool) -> Result<()> {
         if on && !self.culling.as_ref().is_some_and(Culling::ready) {
             return Err(Error::Invalid(
-                "occlusion culling needs 4x MSAA, compute shaders and a backend other than OpenGL"
+                "occlusion culling needs 4x MSAA, compute shaders, a backend other than OpenGL and a mesh"
                     .into(),
             ));
         }
