@@ -148,10 +148,12 @@ fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
 
 impl Culling {
     /// Whether `gpu` can cull at `msaa` samples: multisampled frames and compute shaders,
-    /// not on wgpu's OpenGL backend: there (llvmpipe's OpenGL, wgpu 30) the visibility
-    /// pre-pass leaves the depth and the triangle numbers as if it drew nothing, with the
-    /// uint and the byte-encoded target alike (cause not found), so the frame keeps the
-    /// plain pre-pass.
+    /// not on wgpu's OpenGL backend. There (llvmpipe's OpenGL, wgpu 30) the visibility
+    /// pre-pass leaves depth and triangle numbers as if it drew nothing, with an R32Uint
+    /// and with this byte-encoded target alike: its framebuffer pairs a multisampled
+    /// texture (the triangle numbers, read by the compute pass) with the multisampled
+    /// depth renderbuffer, and giving the depth a texture too made every frame black.
+    /// So GL frames keep the plain pre-pass.
     pub fn supported(gpu: &crate::Gpu, msaa: u32) -> bool {
         msaa > 1
             && gpu.adapter.get_info().backend != wgpu::Backend::Gl
