@@ -125,6 +125,34 @@ pub struct Globals {
     pub sh_irr: [[f32; 4]; NC],
     /// L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis).
     pub sh_rad: [[f32; 4]; NC],
+    /// Row of each prefiltered level's origin in the cube atlas ([`cube_atlas_rows`];
+    /// level k at [k / 4][k % 4]).
+    pub spec_level_y: [[u32; 4]; 4],
+}
+
+/// Most prefiltered levels the cube atlas holds (a 16384² level 0 has 15).
+pub const MAX_SPECULAR_LEVELS: usize = 16;
+
+/// The prefiltered cube's atlas (one texture level per face, what the renderer binds):
+/// level 0 of edge n at (0, 0), each level k ≥ 1 of edge max(1, n >> k) at column n and
+/// row Σ_{1 ≤ j < k} max(1, n >> j), so the atlas is (n + max(1, n >> 1)) × n texels.
+/// One level, not a mip chain, because wgpu's OpenGL backend on llvmpipe reads a
+/// `textureLoad` whose mip level differs between neighbouring pixels as zero for some of
+/// them (glint-gpu `renderer::uploads` tests), which FIS and specular antialiasing do.
+/// Returns each level's row.
+pub fn cube_atlas_rows(n: usize, levels: usize) -> Vec<u32> {
+    let mut rows = vec![0u32; levels];
+    let mut y = 0u32;
+    for (k, row) in rows.iter_mut().enumerate().skip(1) {
+        *row = y;
+        y += (n >> k).max(1) as u32;
+    }
+    rows
+}
+
+/// Width of the cube atlas of level-0 edge `n` ([`cube_atlas_rows`]).
+pub fn cube_atlas_width(n: usize) -> usize {
+    n + (n >> 1).max(1)
 }
 
 /// `Object` of the shader, padded to the 256-byte dynamic-offset alignment.
@@ -408,6 +436,13 @@ pub fn globals(
     g.sh_order = order as u32;
     g.specular_levels = env.levels() as u32;
     g.cube_size = env.cube_size() as u32;
+    for (k, y) in cube_atlas_rows(env.cube_size(), env.levels())
+        .into_iter()
+        .enumerate()
+        .take(MAX_SPECULAR_LEVELS)
+    {
+        g.spec_level_y[k / 4][k % 4] = y;
+    }
     g.light_count = nl as u32;
     g.dfg_size = env.dfg[0].size as u32;
     g.latlong_width = env.latlong.width as u32;

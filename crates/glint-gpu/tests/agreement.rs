@@ -140,18 +140,12 @@ fn perspective_rotated_lit_spheres_agree() {
 }
 
 /// The FIS specular path (`View::specular_samples` > 0). Exact on Vulkan (measured worst
-/// 8e-7). Known open problem: on wgpu's OpenGL backend (llvmpipe GL) the GGX sphere of
-/// these scenes comes out up to 15% darker than the Rust port, although GL and Vulkan
-/// renders of the paper scene and of a lone GGX sphere agree within 0.4%; skipped there
-/// with this message until it is understood (docs/realtime.md).
+/// 8e-7); on wgpu's OpenGL backend within the f16 target's ulp since the prefiltered cube
+/// is an atlas of one texture level (it was up to 15% darker on the GGX sphere while the
+/// cube was a mip chain: llvmpipe's OpenGL reads a `textureLoad` whose level differs
+/// between neighbouring pixels as zero for some of them; docs/realtime.md).
 #[test]
 fn filtered_importance_sampling_agrees() {
-    if let Some(gpu) = gpu() {
-        if gpu.adapter.get_info().backend == wgpu::Backend::Gl {
-            eprintln!("skipping on OpenGL: known FIS difference on the GGX sphere (see doc)");
-            return;
-        }
-    }
     check(
         ortho(160, 160),
         0.0,

@@ -131,6 +131,15 @@ impl Renderer {
                 camera.width, camera.height
             )));
         }
+        let atlas_width = crate::uniforms::cube_atlas_width(env.cube_size());
+        if env.levels() > crate::uniforms::MAX_SPECULAR_LEVELS || atlas_width > max {
+            return Err(Error::Invalid(format!(
+                "a prefiltered cube of {}² with {} levels does not fit this GPU's textures ({max} per side, {} levels at most)",
+                env.cube_size(),
+                env.levels(),
+                crate::uniforms::MAX_SPECULAR_LEVELS
+            )));
+        }
         let device = gpu.device.clone();
         let queue = gpu.queue.clone();
         let hdr_format = hdr_format(gpu, msaa);

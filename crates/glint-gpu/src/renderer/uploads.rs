@@ -135,17 +135,41 @@ pub(super) fn env_bind_group(
     globals_buf: &wgpu::Buffer,
     env: &BakedEnvironment,
 ) -> wgpu::BindGroup {
-    let n = env.cube_size() as u32;
-    let layers = 6 * env.specular.len() as u32;
-    let levels: Vec<Vec<&[[f32; 3]]>> = (0..env.levels())
-        .map(|k| {
-            env.specular
-                .iter()
-                .flat_map(|(_, c)| c.levels[k].iter().map(|f| f.pixels.as_slice()))
-                .collect()
+    // Each face's levels in one atlas (uniforms::cube_atlas_rows), one layer per face.
+    let n = env.cube_size();
+    let (width, rows) = (
+        crate::uniforms::cube_atlas_width(n),
+        crate::uniforms::cube_atlas_rows(n, env.levels()),
+    );
+    let atlases: Vec<Vec<[f32; 3]>> = env
+        .specular
+        .iter()
+        .flat_map(|(_, c)| (0..6).map(move |f| (c, f)))
+        .map(|(c, f)| {
+            let mut atlas = vec![[0.0f32; 3]; width * n];
+            for (k, level) in c.levels.iter().enumerate() {
+                let (size, x0, y0) = (
+                    (n >> k).max(1),
+                    if k == 0 { 0 } else { n },
+                    rows[k] as usize,
+                );
+                for (j, row) in level[f].pixels.chunks_exact(size).enumerate() {
+                    let at = (y0 + j) * width + x0;
+                    atlas[at..at + size].copy_from_slice(row);
+                }
+            }
+            atlas
         })
         .collect();
-    let cube = upload_rgba32(device, queue, "prefiltered cube", (n, n), layers, &levels);
+    let layers = atlases.len() as u32;
+    let cube = upload_rgba32(
+        device,
+        queue,
+        "prefiltered cube atlas",
+        (width as u32, n as u32),
+        layers,
+        &[atlases.iter().map(|a| a.as_slice()).collect()],
+    );
     let dfg_px: Vec<Vec<[f32; 3]>> = env
         .dfg
         .iter()
@@ -279,4 +303,131 @@ pub fn read_texture(gpu: &Gpu, tex: &wgpu::Texture, bpp: u32) -> Result<Vec<u8>>
         out.extend_from_slice(&data[y * padded as usize..y * padded as usize + row as usize]);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::upload_rgba32;
+
+    /// Every texel of every layer and mip level of an uploaded array texture (12 layers, an
+    /// incomplete mip chain) reads back through `textureLoad` as it was written, with the
+    /// level differing between neighbouring invocations. Not on wgpu's OpenGL backend,
+    /// where llvmpipe reads some of those lanes as zero (measured with this test): that is
+    /// why the renderer's prefiltered cube, read at a level per pixel and per FIS sample,
+    /// is an atlas of one level (uniforms::cube_atlas_rows), and the GPU bake, whose level
+    /// is the same for every texel of a dispatch, keeps its mip chain.
+    #[test]
+    fn array_textures_with_mips_load_what_was_uploaded() {
+        let Ok(gpu) = crate::Gpu::new() else {
+            eprintln!("skipping: no adapter");
+            return;
+        };
+        if gpu.adapter.get_info().backend == wgpu::Backend::Gl {
+            eprintln!("skipping on OpenGL: per-lane mip levels read as zero there (see the doc)");
+            return;
+        }
+        let (size, layers, levels) = (16u32, 12u32, 3usize);
+        let value =
+            |layer: u32, level: usize, i: u32| [layer as f32, level as f32, i as f32 + 0.25];
+        let data: Vec<Vec<Vec<[f32; 3]>>> = (0..levels)
+            .map(|k| {
+                let n = (size >> k).max(1);
+                (0..layers)
+                    .map(|l| (0..n * n).map(|i| value(l, k, i)).collect())
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<Vec<&[[f32; 3]]>> = data
+            .iter()
+            .map(|lv| lv.iter().map(|v| v.as_slice()).collect())
+            .collect();
+        let tex = upload_rgba32(&gpu.device, &gpu.queue, "test", (size, size), layers, &refs);
+        let total: u32 = (0..levels)
+            .map(|k| (size >> k).max(1).pow(2) * layers)
+            .sum();
+        let out = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: None,
+            size: 16 * total as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let module = gpu.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: None,
+            source: wgpu::ShaderSource::Wgsl(
+                format!(
+                    "@group(0) @binding(0) var t: texture_2d_array<f32>;
+                     @group(0) @binding(1) var<storage, read_write> o: array<vec4f>;
+                     // Invocation k reads level k mod {levels}: neighbouring lanes of one
+                     // SIMD group read different levels.
+                     @compute @workgroup_size(64) fn main(@builtin(global_invocation_id) id: vec3u) {{
+                         let k = id.x;
+                         if k >= {total}u {{ return; }}
+                         let lv = k % {levels}u;
+                         let n = max(1u, {size}u >> lv);
+                         let j = (k / {levels}u) % (n * n * {layers}u);
+                         let l = j / (n * n);
+                         let i = j % (n * n);
+                         o[k] = textureLoad(t, vec2i(i32(i % n), i32(i / n)), i32(l), i32(lv));
+                     }}"
+                )
+                .into(),
+            ),
+        });
+        let pipe = gpu
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: None,
+                layout: None,
+                module: &module,
+                entry_point: None,
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        let view = tex.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipe.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: out.as_entire_binding(),
+                },
+            ],
+        });
+        let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: None,
+            size: out.size(),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut enc = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipe);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups(total.div_ceil(64), 1, 1);
+        }
+        enc.copy_buffer_to_buffer(&out, 0, &staging, 0, out.size());
+        gpu.queue.submit([enc.finish()]);
+        let bytes = gpu.map_read(&staging).unwrap();
+        let got: &[[f32; 4]] = bytemuck::cast_slice(&bytes);
+        let mut wrong = vec![];
+        for (k, read) in got.iter().enumerate().take(total as usize) {
+            let lv = k % levels;
+            let n = (size >> lv).max(1) as usize;
+            let j = (k / levels) % (n * n * layers as usize);
+            let (l, i) = (j / (n * n), j % (n * n));
+            if read[..3] != data[lv][l][i][..] && wrong.len() < 8 {
+                wrong.push((lv, l, i, *read));
+            }
+        }
+        assert!(wrong.is_empty(), "(level, layer, texel, read): {wrong:?}");
+    }
 }

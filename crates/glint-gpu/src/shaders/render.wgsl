@@ -71,6 +71,8 @@ struct Globals {
     sh_irr: array<vec4f, MAX_SH_COEFFS>,
     // L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis)
     sh_rad: array<vec4f, MAX_SH_COEFFS>,
+    // row of each prefiltered level in the cube atlas (glint_gpu::uniforms::cube_atlas_rows)
+    spec_level_y: array<vec4<u32>, 4>,
 }
 
 struct Object {
@@ -286,7 +288,10 @@ fn cube_texel(face: i32, i: i32, j: i32, n: i32, level: i32, base: i32) -> vec3f
     let ii = select(clamp(i32(floor(q.s * nf)), 0, n - 1), i, inside);
     let jj = select(clamp(i32(floor(q.t * nf)), 0, n - 1), j, inside);
     let ff = select(q.face, face, inside);
-    return textureLoad(spec_cube, vec2i(ii, jj), base + ff, level).xyz;
+    // The level's place in the face's atlas (one texture level; uniforms::cube_atlas_rows).
+    let ox = select(i32(g.cube_size), 0, level == 0);
+    let oy = i32(g.spec_level_y[level / 4][level % 4]);
+    return textureLoad(spec_cube, vec2i(ox + ii, oy + jj), base + ff, 0).xyz;
 }
 
 fn cube_bilinear(d: vec3f, level: i32, base: i32) -> vec3f {
