@@ -111,6 +111,23 @@ fn row_moments(
         // The next block (of this row or the next) is fetched while this one is summed.
         prefetch_block(data, start + PREFETCH_AHEAD * block, block);
         let r = &row[start..start + block];
+        if h == 3 {
+            let span = start..start + block;
+            let tables = [
+                &tables.cos[1][span.clone()],
+                &tables.sin[1][span.clone()],
+                &tables.cos[2][span.clone()],
+                &tables.sin[2][span],
+            ];
+            if let Some([a0, c1, s1, c2, s2]) = lanes::moments_order2(r, tables) {
+                add_lanes(&mut tc[0], &a0);
+                add_lanes(&mut tc[1], &c1);
+                add_lanes(&mut ts[1], &s1);
+                add_lanes(&mut tc[2], &c2);
+                add_lanes(&mut ts[2], &s2);
+                continue;
+            }
+        }
         let a0 = lanes::sum(r);
         add_lanes(&mut tc[0], &a0);
         for m in 1..h {
@@ -268,10 +285,51 @@ mod lanes {
         }
     }
 
+    /// The five per-lane sums of order 2 in one pass over `r`: Σ r and Σ r·t for the
+    /// tables cos φ, sin φ, cos 2φ, sin 2φ (`t[0..4]`). Each lane adds the same products
+    /// in the same order as [`sum`] and [`dot_pair`] do, so the bits are theirs; one pass
+    /// reads `r` once instead of three times and keeps 15 independent sums in flight. AVX
+    /// only (None without it: the caller takes the separate passes).
+    #[inline]
+    pub fn moments_order2(r: &[f32], t: [&[f32]; 4]) -> Option<[[f32; LANES]; 5]> {
+        assert!(r.len() % LANES == 0 && t.iter().all(|t| t.len() == r.len()));
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: the CPU has AVX (checked above); lengths checked by the assert.
+                return Some(unsafe { x86::moments_order2_avx(r, t) });
+            }
+        }
+        None
+    }
+
     #[cfg(target_arch = "x86_64")]
     mod x86 {
         use super::LANES;
         use std::arch::x86_64::*;
+
+        #[target_feature(enable = "avx")]
+        pub unsafe fn moments_order2_avx(r: &[f32], t: [&[f32]; 4]) -> [[f32; LANES]; 5] {
+            let mut acc = [[_mm256_setzero_ps(); LANES / 8]; 5];
+            for i in 0..r.len() / LANES {
+                for g in 0..LANES / 8 {
+                    let o = i * LANES + 8 * g;
+                    let x = _mm256_loadu_ps(r.as_ptr().add(o));
+                    acc[0][g] = _mm256_add_ps(acc[0][g], x);
+                    for m in 0..4 {
+                        let tm = _mm256_loadu_ps(t[m].as_ptr().add(o));
+                        acc[m + 1][g] = _mm256_add_ps(acc[m + 1][g], _mm256_mul_ps(x, tm));
+                    }
+                }
+            }
+            let mut out = [[0f32; LANES]; 5];
+            for m in 0..5 {
+                for g in 0..LANES / 8 {
+                    _mm256_storeu_ps(out[m].as_mut_ptr().add(8 * g), acc[m][g]);
+                }
+            }
+            out
+        }
 
         #[target_feature(enable = "avx")]
         pub unsafe fn dot_pair_avx(
@@ -386,6 +444,14 @@ mod lanes {
                 if std::arch::is_x86_feature_detected!("avx") {
                     assert_eq!(x86::dot_pair_avx(&r, &c, &s), (pc, ps));
                     assert_eq!(x86::sum_avx(&r), p);
+                    // The fused order-2 pass: each of its sums is the separate pass's.
+                    let c2: Vec<f32> = c.iter().map(|v| v * 0.5 + 0.1).collect();
+                    let s2: Vec<f32> = s.iter().map(|v| v * 0.25 - 0.2).collect();
+                    let (pc2, ps2) = x86::dot_pair_sse2(&r, &c2, &s2);
+                    assert_eq!(
+                        x86::moments_order2_avx(&r, [&c, &s, &c2, &s2]),
+                        [p, pc, ps, pc2, ps2]
+                    );
                 }
             }
         }
