@@ -4,9 +4,10 @@
 //! format). Headless rendering reads either image back; the viewer draws the output pass
 //! into its window surface. Shaders: shaders/render.wgsl, shaders/post.wgsl.
 //!
-//! Modules: `pipelines` (shaders, layouts, pipelines), `targets` (render targets per
-//! image size), `uploads` (textures, buffers, bind groups, readback), `passes` (the
-//! frame's two passes).
+//! Modules: `pipelines` (shaders, layouts, pipelines per frame features), `targets`
+//! (render targets per image size), `uploads` (textures, buffers, bind groups, readback),
+//! `passes` (the frame's passes), `shadows` (the distant lights' shadow maps), `culling`
+//! (occlusion culling of mesh triangles at 4× MSAA).
 
 mod culling;
 mod passes;

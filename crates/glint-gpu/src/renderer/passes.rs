@@ -1,6 +1,8 @@
-//! The passes of a frame: the shadow passes (renderer/shadows.rs), the HDR pass (sky, then every object with its pipeline and
-//! bind group; resolved when multisampled) and the output pass (exposure, tone mapping,
-//! sRGB by the target format) into the caller's view or the offscreen sRGB target.
+//! The passes of a frame: the shadow passes (renderer/shadows.rs), the visibility pre-pass
+//! and its compute passes when culling (renderer/culling.rs), the HDR pass (sky, then
+//! every object with its pipeline for the frame's features and its bind group; resolved
+//! when multisampled) and the output pass (exposure, tone mapping, sRGB by the target
+//! format) into the caller's view or the offscreen sRGB target.
 
 use super::pipelines::FrameFeatures;
 use super::uploads::GpuMesh;
