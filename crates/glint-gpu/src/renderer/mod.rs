@@ -62,6 +62,8 @@ struct Item {
     has_transfer: bool,
     /// The bound transfer's coefficients (kept to rebind them with a self radiance).
     transfer: Option<Vec<f32>>,
+    /// The mesh itself (kept to make the occlusion culling's data when it is turned on).
+    mesh: Option<std::sync::Arc<glint_scene::mesh::Mesh>>,
 }
 
 /// Where the output pass draws: a view of `format`, the image's top-left corner at
@@ -104,9 +106,11 @@ pub struct Renderer {
     sh_cache: Option<(f64, ShCoeffs)>,
     /// The last globals uploaded.
     pub last_globals: Option<Globals>,
-    /// Occlusion culling of mesh triangles (renderer/culling.rs), where the adapter
-    /// supports it at this sample count.
+    /// Occlusion culling of mesh triangles (renderer/culling.rs): its pipelines and the
+    /// meshes' data, made when culling is on (not at all where it stays off).
     culling: Option<Culling>,
+    /// Whether the adapter supports culling at this sample count.
+    culling_supported: bool,
     /// Whether frames use it (by default on CPU adapters).
     culling_on: bool,
 }
@@ -157,11 +161,12 @@ impl Renderer {
             &pipelines.shadow_globals_layout,
             0,
         );
-        let culling = Culling::supported(gpu, msaa).then(|| Culling::new(&device, msaa));
+        let culling_supported = Culling::supported(gpu, msaa);
         let culling_on =
-            culling.is_some() && gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+            culling_supported && gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let mut r = Renderer {
-            culling,
+            culling: None,
+            culling_supported,
             culling_on,
             device,
             queue,
@@ -227,26 +232,45 @@ impl Renderer {
                 pipe,
                 has_transfer: tr.is_some(),
                 transfer: tr.map(|t| t.data.clone()),
+                mesh: match &o.shape {
+                    Shape::Mesh { mesh, .. } => Some(mesh.clone()),
+                    Shape::Sphere(_) => None,
+                },
             });
         }
-        if let Some(culling) = &mut self.culling {
-            let meshes: Vec<_> = objects
-                .iter()
-                .zip(&self.items)
-                .map(|(o, item)| match (&o.shape, &item.draw) {
-                    (Shape::Mesh { mesh, .. }, Draw::Mesh(gpu_mesh)) => Some((&**mesh, gpu_mesh)),
-                    _ => None,
-                })
-                .collect();
-            if let Some(bases) = culling.set_meshes(&meshes) {
-                for (block, base) in self.object_blocks.iter_mut().zip(bases) {
-                    block.triangle_base = base;
-                }
-                self.pipelines.ensure(PipeKind::MeshVisibility);
-            }
+        // The culling's data follows the objects; where culling is off it is made when
+        // it is turned on.
+        if self.culling_on {
+            self.make_culling();
+        } else {
+            self.culling = None;
         }
         self.write_objects();
         Ok(())
+    }
+
+    /// Makes the culling pipelines (once) and the current meshes' culling data, and sets
+    /// each object block's `triangle_base` (the caller writes the blocks).
+    fn make_culling(&mut self) {
+        let device = &self.device;
+        let msaa = self.pipelines.msaa;
+        let culling = self
+            .culling
+            .get_or_insert_with(|| Culling::new(device, msaa));
+        let meshes: Vec<_> = self
+            .items
+            .iter()
+            .map(|item| match (&item.mesh, &item.draw) {
+                (Some(mesh), Draw::Mesh(gpu_mesh)) => Some((&**mesh, gpu_mesh)),
+                _ => None,
+            })
+            .collect();
+        if let Some(bases) = culling.set_meshes(&meshes) {
+            for (block, base) in self.object_blocks.iter_mut().zip(bases) {
+                block.triangle_base = base;
+            }
+            self.pipelines.ensure(PipeKind::MeshVisibility);
+        }
     }
 
     /// Whether frames cull the mesh triangles that hold no sample after the depth
@@ -259,6 +283,10 @@ impl Renderer {
     /// Turns occlusion culling on or off; on needs 4× MSAA, compute shaders, a backend
     /// other than wgpu's OpenGL, and a mesh among the objects.
     pub fn set_occlusion_culling(&mut self, on: bool) -> Result<()> {
+        if on && self.culling_supported && self.culling.is_none() {
+            self.make_culling();
+            self.write_objects();
+        }
         if on && !self.culling.as_ref().is_some_and(Culling::ready) {
             return Err(Error::Invalid(
                 "occlusion culling needs 4x MSAA, compute shaders, a backend other than OpenGL and a mesh"
