@@ -38,6 +38,7 @@ pub mod bake;
 pub mod baseline;
 pub mod context;
 pub mod environment;
+pub mod mesh_bvh;
 pub mod renderer;
 pub mod shade;
 pub mod uniforms;

@@ -5,10 +5,12 @@
 //! GPU upload ([`Textures`]). One sample per pixel at the pixel centre (the MSAA = 1 path).
 
 use crate::environment::BakedEnvironment;
+use crate::mesh_bvh::Bvh;
 use crate::uniforms::{
-    material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_SKYBOX, FLAG_SPECULAR,
-    FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX, FOOTPRINT_VARIANCE, SELF_LOBE_MIN,
-    SELF_MEAN_BOUND,
+    material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_REFLECTION_RAYS,
+    FLAG_SKYBOX, FLAG_SPECULAR, FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX,
+    FOOTPRINT_TAPS, FOOTPRINT_VARIANCE, SELF_LOBE_MIN, SELF_MEAN_BOUND, SELF_RAY_GATE,
+    SELF_RAY_MAX_M, SELF_RAY_OFFSET,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -263,30 +265,43 @@ impl Shader<'_> {
         mix(a, self.cube_bilinear(d, l0 as i32 + 1, base), t)
     }
 
-    /// `fis_specular`: filtered importance sampling of the specular BRDF.
+    /// `fis_specular`: filtered importance sampling of the specular BRDF, the samples
+    /// drawn from the lobe of roughness `m` at the footprint's normals where `fp.sampled`,
+    /// each read at the level of its density under the lobe of roughness `m_wide`.
     #[allow(clippy::too_many_arguments)]
     pub fn fis_specular(
         &self,
         n: Vec3,
         v: Vec3,
-        n_v: f32,
         m: f32,
+        m_wide: f32,
+        fp: &Footprint,
         model: u32,
         f0: Vec3,
         base: i32,
     ) -> Vec3 {
-        let up = if n.z.abs() > 0.999 {
-            Vec3::new(1.0, 0.0, 0.0)
-        } else {
-            Vec3::new(0.0, 0.0, 1.0)
-        };
-        let t = normalize(up.cross(n));
-        let b = n.cross(t);
         let k = self.g.specular_samples;
         let kf = k as f32;
         let m2 = m * m;
         let mut acc = Vec3::ZERO;
         for i in 0..k {
+            let ni = if fp.sampled {
+                let o = [
+                    radical_inverse_base(i, 3) - 0.5,
+                    radical_inverse_base(i, 5) - 0.5,
+                ];
+                fp.normal_at(n, o)
+            } else {
+                n
+            };
+            let n_v = ni.dot(v).clamp(1e-4, 1.0);
+            let up = if ni.z.abs() > 0.999 {
+                Vec3::new(1.0, 0.0, 0.0)
+            } else {
+                Vec3::new(0.0, 0.0, 1.0)
+            };
+            let t = normalize(up.cross(ni));
+            let b = ni.cross(t);
             let u1 = (i as f32 + 0.5) / kf;
             let u2 = i.reverse_bits() as f32 * 2.328_306_4e-10; // `radical_inverse`
             let tan2 = if model == 0 {
@@ -297,12 +312,13 @@ impl Shader<'_> {
             let cos_t = 1.0 / (1.0 + tan2).sqrt();
             let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
             let phi = 2.0 * PI * u2;
-            let h = t * (sin_t * phi.cos()) + b * (sin_t * phi.sin()) + n * cos_t;
+            let h = t * (sin_t * phi.cos()) + b * (sin_t * phi.sin()) + ni * cos_t;
             let v_h = v.dot(h);
             let l = (2.0 * v_h) * h - v;
-            let n_l = n.dot(l);
+            let n_l = ni.dot(l);
             if v_h > 0.0 && n_l > 0.0 {
-                let pdf = distribution(model, cos_t, m) * cos_t / (4.0 * v_h);
+                let c_w = n.dot(h).clamp(1e-4, 1.0);
+                let pdf = distribution(model, c_w, m_wide) * c_w / (4.0 * v_h);
                 let a_s = (1.0 / (kf * pdf * 4.0 * PI)).sqrt().clamp(0.0, 1.0);
                 let w = 4.0 * visibility(model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
                 acc += self.prefiltered(l, a_s, base) * schlick(f0, v_h) * w;
@@ -387,10 +403,10 @@ impl Shader<'_> {
         n: Vec3,
         d: Vec3,
         v: Vec3,
-        n_v: f32,
         kd: Vec3,
         ks: f32,
-        m: f32,
+        m_part: f32,
+        fp: &Footprint,
         f0: Vec3,
         model: u32,
         ms: Vec3,
@@ -401,25 +417,33 @@ impl Shader<'_> {
         let mut col = kd / PI * v3(dl.radiance) * cap_clamped_cosine(n.dot(c), s2);
         if ks > 0.0 {
             let sin_s = s2.sqrt();
-            let l = disc_representative(reflect(d, n), c, dl.direction[3], sin_s);
-            let n_l = n.dot(l);
-            if n_l > 0.0 {
-                let h = normalize(l + v);
-                let n_h = n.dot(h);
-                let v_h = v.dot(h).max(1e-6);
-                let m_wide = (m + 0.5 * sin_s).min(1.0);
-                let norm = (m / m_wide) * (m / m_wide);
-                let brdf =
-                    distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m) * norm;
-                col += ks * ms * schlick(f0, v_h) * (brdf * n_l * PI * s2) * v3(dl.radiance);
+            let m_wide = (m_part + 0.5 * sin_s).min(1.0);
+            let norm = (m_part / m_wide) * (m_part / m_wide);
+            let mut spec = Vec3::ZERO;
+            let taps = fp.taps();
+            for j in 0..taps {
+                let nj = fp.tap_normal(n, j);
+                let l = disc_representative(reflect(d, nj), c, dl.direction[3], sin_s);
+                let n_l = nj.dot(l);
+                if n_l > 0.0 {
+                    let n_v = nj.dot(v).clamp(1e-4, 1.0);
+                    let h = normalize(l + v);
+                    let n_h = nj.dot(h);
+                    let v_h = v.dot(h).max(1e-6);
+                    let brdf = distribution(model, n_h, m_part)
+                        * visibility(model, n_h, n_v, n_l, v_h, m_part)
+                        * norm;
+                    spec += schlick(f0, v_h) * (brdf * n_l);
+                }
             }
+            col += ks * ms * spec * (PI * s2 / taps as f32) * v3(dl.radiance);
         }
         col
     }
 
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
-        self.shade_surface(obj, p, n, d, MeshVertex::NONE, 0.0)
+        self.shade_surface(obj, p, n, d, MeshVertex::NONE, &Footprint::NONE, None)
     }
 
     /// render.wgsl's `view_dir_to`: the view direction towards `p`.
@@ -473,7 +497,9 @@ impl Shader<'_> {
     ///
     /// `dndx` and `dndy` are WGSL's `dpdxFine`/`dpdyFine` of the normalized interpolated
     /// normal: its value at the odd pixel of the 2×2 quad's row (column) minus the even
-    /// one's, both from this pixel's triangle.
+    /// one's, both from this pixel's triangle; `ng` the triangle's geometric normal (either
+    /// side); `rays` the object's transfer and packed BVH where its reflection rays are
+    /// traced (`ObjectU::rays_offset` > 0).
     #[allow(clippy::too_many_arguments)]
     pub fn mesh_fragment(
         &self,
@@ -483,28 +509,52 @@ impl Shader<'_> {
         vertex: MeshVertex,
         dndx: Vec3,
         dndy: Vec3,
+        ng: Vec3,
+        rays: Option<&ObjectRays>,
     ) -> Vec3 {
         let d = self.view_dir_to(world);
         let mut n = normalize(normal);
-        let footprint = if self.g.flags & FLAG_SPECULAR_AA != 0 {
-            ((dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE).min(FOOTPRINT_MAX)
-        } else {
-            0.0
+        let mut ng = normalize(ng);
+        if ng.dot(d) > 0.0 {
+            ng = -ng;
+        }
+        let mut fp = Footprint {
+            ng,
+            ..Footprint::NONE
         };
+        if self.g.flags & FLAG_SPECULAR_AA != 0 {
+            let spread = (dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE;
+            let m2 = spread.min(FOOTPRINT_MAX);
+            let scale = if spread > FOOTPRINT_MAX {
+                (FOOTPRINT_MAX / spread).sqrt()
+            } else {
+                1.0
+            };
+            fp = Footprint {
+                dndx: dndx * scale,
+                dndy: dndy * scale,
+                m2,
+                sampled: true,
+                ng,
+            };
+        }
         let mut v = vertex;
         if n.dot(d) > 0.0 {
             n = -n;
+            fp.dndx = -fp.dndx;
+            fp.dndy = -fp.dndy;
             v.spec_vis = 1.0;
             v.self_lit = Vec3::ZERO;
         }
-        self.shade_surface(obj, world, n, d, v, footprint)
+        self.shade_surface(obj, world, n, d, v, &fp, rays)
             .min(Vec3::splat(crate::renderer::HDR_MAX))
     }
 
     /// render.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `vertex`
     /// holds the interpolated PRT terms of a mesh with a transfer (`has_prt`), unused
-    /// otherwise; `footprint` the m² the pixel's spread of normals adds to the lobe (0 for
-    /// spheres).
+    /// otherwise; `fp` the pixel's footprint of normals ([`Footprint::NONE`] for spheres);
+    /// `rays` the object's data for its reflection rays (meshes with a bound BVH).
+    #[allow(clippy::too_many_arguments)]
     pub fn shade_surface(
         &self,
         obj: &ObjectU,
@@ -512,7 +562,8 @@ impl Shader<'_> {
         n: Vec3,
         d: Vec3,
         vertex: MeshVertex,
-        footprint: f32,
+        fp: &Footprint,
+        rays: Option<&ObjectRays>,
     ) -> Vec3 {
         let MeshVertex {
             e_prt,
@@ -531,7 +582,15 @@ impl Shader<'_> {
             material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
             _ => (v3(obj.kd), obj.ks),
         };
-        let m = (obj.m * obj.m + footprint).sqrt();
+        let m = (obj.m * obj.m + fp.m2).sqrt();
+        let (m_fis, m_part) = if fp.sampled {
+            (
+                obj.m,
+                (obj.m * obj.m + fp.m2 / FOOTPRINT_TAPS.len() as f32).sqrt(),
+            )
+        } else {
+            (m, m)
+        };
         let f0 = v3(obj.f0);
         let g = self.g;
         let mut color = kd * v3(g.ambient);
@@ -550,13 +609,35 @@ impl Shader<'_> {
                 let pre = self.prefiltered(r, m, obj.layer_base as i32);
                 pre * (f0 * ab.x + Vec3::splat(ab.y))
             } else {
-                self.fis_specular(n, v, n_v, m, model, f0, obj.layer_base as i32)
+                self.fis_specular(n, v, m_fis, m, fp, model, f0, obj.layer_base as i32)
             };
             if g.flags & FLAG_MULTISCATTER != 0 {
                 ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
             }
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
-                if obj.self_offset > 0 {
+                let rays_on = g.flags & FLAG_REFLECTION_RAYS != 0
+                    && g.specular_samples > 0
+                    && obj.rays_offset > 0
+                    && obj.m <= SELF_RAY_MAX_M;
+                if let Some(rays) = rays.filter(|_| rays_on && spec_vis < SELF_RAY_GATE) {
+                    // Reflection rays against the mesh itself, one per footprint tap.
+                    let taps = fp.taps();
+                    let mut hits = 0.0f32;
+                    let mut lit = Vec3::ZERO;
+                    let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere[3]);
+                    for j in 0..taps {
+                        let nj = fp.tap_normal(n, j);
+                        let r = dominant_direction(nj, reflect(d, nj), m_part);
+                        if r.dot(fp.ng) > 0.0 {
+                            if let Some(h) = rays.bvh.trace(o, r, 0.0) {
+                                hits += 1.0;
+                                lit += self.self_hit_radiance(obj, rays, h, r);
+                            }
+                        }
+                    }
+                    let tf = taps as f32;
+                    spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + Vec3::splat(ab.y))
+                } else if obj.self_offset > 0 {
                     // The occluded share sees the object itself: its baked radiance.
                     spec * spec_vis + self_lit * (f0 * ab.x + Vec3::splat(ab.y))
                 } else {
@@ -581,8 +662,27 @@ impl Shader<'_> {
             0.0
         };
         for i in 0..g.distant_count as usize {
-            color += self.distant_light(i, n, d, v, n_v, kd_l, ks_l, m, f0, model, ms);
+            color += self.distant_light(i, n, d, v, kd_l, ks_l, m_part, fp, f0, model, ms);
         }
+        color + self.point_lights(p, n, v, kd, ks, m_part, fp, f0, model)
+    }
+
+    /// render.wgsl's `point_lights`.
+    #[allow(clippy::too_many_arguments)]
+    fn point_lights(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+        kd: Vec3,
+        ks: f32,
+        m_part: f32,
+        fp: &Footprint,
+        f0: Vec3,
+        model: u32,
+    ) -> Vec3 {
+        let g = self.g;
+        let mut color = Vec3::ZERO;
         for i in 0..g.light_count as usize {
             let lp = v3(g.lights[i].position) - p;
             let r2 = lp.dot(lp);
@@ -594,18 +694,105 @@ impl Shader<'_> {
             if n_l <= 0.0 {
                 continue;
             }
-            let h = normalize(l + v);
-            let n_h = n.dot(h);
-            let v_h = v.dot(h).max(1e-6);
             let mut f = kd / PI;
             if ks > 0.0 {
-                f += ks
-                    * schlick(f0, v_h)
-                    * (distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m));
+                let taps = fp.taps();
+                let mut spec = Vec3::ZERO;
+                for j in 0..taps {
+                    let nj = fp.tap_normal(n, j);
+                    let nj_l = nj.dot(l);
+                    if nj_l > 0.0 {
+                        let nj_v = nj.dot(v).clamp(1e-4, 1.0);
+                        let h = normalize(l + v);
+                        let n_h = nj.dot(h);
+                        let v_h = v.dot(h).max(1e-6);
+                        spec += schlick(f0, v_h)
+                            * (distribution(model, n_h, m_part)
+                                * visibility(model, n_h, nj_v, nj_l, v_h, m_part)
+                                * (nj_l / n_l));
+                    }
+                }
+                f += ks * spec / taps as f32;
             }
             color += f * n_l * v3(g.lights[i].intensity) / r2;
         }
         color
+    }
+
+    /// render.wgsl's `self_hit_radiance`: the radiance the object's mesh sends from
+    /// `hit` (of [`Bvh::trace`]) back along −d.
+    pub fn self_hit_radiance(
+        &self,
+        obj: &ObjectU,
+        rays: &ObjectRays,
+        hit: (f32, f32, f32, u32),
+        d: Vec3,
+    ) -> Vec3 {
+        let g = self.g;
+        let (_, b1, b2, tri) = hit;
+        let [i0, i1, i2] = rays.bvh.triangle(tri);
+        let (p0, n0) = rays.bvh.vertex(i0);
+        let (p1, n1) = rays.bvh.vertex(i1);
+        let (p2, n2) = rays.bvh.vertex(i2);
+        let b0 = 1.0 - b1 - b2;
+        let p = b0 * p0 + b1 * p1 + b2 * p2;
+        let mut n = normalize(b0 * n0 + b1 * n1 + b2 * n2);
+        if n.dot(d) > 0.0 {
+            n = -n;
+        }
+        let nc = ((g.prt_order + 1) * (g.prt_order + 1)) as usize;
+        let t = rays.transfer;
+        let mut e = Vec3::ZERO;
+        for i in 0..nc {
+            let ti = b0 * t[i0 as usize * nc + i]
+                + b1 * t[i1 as usize * nc + i]
+                + b2 * t[i2 as usize * nc + i];
+            e += ti * v3(g.sh_rad[i]);
+        }
+        let v = -d;
+        let n_v = n.dot(v).clamp(1e-4, 1.0);
+        let (kd, ks) = match obj.material {
+            material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
+            material_kind::DIFFUSE => (v3(obj.kd), 0.0),
+            _ => (v3(obj.kd), obj.ks),
+        };
+        let model = obj.model;
+        let m = obj.m;
+        let f0 = v3(obj.f0);
+        let mut color = kd * v3(g.ambient);
+        let mut ms = Vec3::ONE;
+        if g.flags & FLAG_DIFFUSE != 0 {
+            color += kd / PI * e.max(Vec3::ZERO);
+        }
+        if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
+            let ab = self.dfg(n_v, m, model);
+            if g.flags & FLAG_MULTISCATTER != 0 {
+                ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
+            }
+            let r = dominant_direction(n, reflect(d, n), m);
+            color += ks
+                * (self.prefiltered(r, m, obj.layer_base as i32)
+                    * (f0 * ab.x + Vec3::splat(ab.y))
+                    * ms);
+        }
+        let kd_l = if g.flags & FLAG_DIFFUSE != 0 {
+            kd
+        } else {
+            Vec3::ZERO
+        };
+        let ks_l = if g.flags & FLAG_SPECULAR != 0 {
+            ks
+        } else {
+            0.0
+        };
+        let fp = Footprint {
+            ng: n,
+            ..Footprint::NONE
+        };
+        for i in 0..g.distant_count as usize {
+            color += self.distant_light(i, n, d, v, kd_l, ks_l, m, &fp, f0, model, ms);
+        }
+        color + self.point_lights(p, n, v, kd, ks, m, &fp, f0, model)
     }
 
     /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).
@@ -652,6 +839,83 @@ impl Shader<'_> {
             })
             .collect()
     }
+}
+
+/// render.wgsl's `Footprint`: a mesh pixel's spread of normals (specular antialiasing,
+/// docs/realtime.md): the normal's screen-space derivatives (scaled so that their spread
+/// stays within FOOTPRINT_MAX), the m² they add to the lobe, and whether the specular
+/// terms sample the footprint's normals.
+#[derive(Clone, Copy, Debug)]
+pub struct Footprint {
+    /// ∂n/∂x per pixel, scaled.
+    pub dndx: Vec3,
+    /// ∂n/∂y per pixel, scaled.
+    pub dndy: Vec3,
+    /// The m² the footprint adds.
+    pub m2: f32,
+    /// The specular terms sample the footprint (meshes with FLAG_SPECULAR_AA).
+    pub sampled: bool,
+    /// The triangle's geometric normal, unit, facing the viewer (where reflection rays
+    /// start from; zero for spheres, which trace none).
+    pub ng: Vec3,
+}
+
+impl Footprint {
+    /// No footprint: spheres, and meshes without specular antialiasing.
+    pub const NONE: Footprint = Footprint {
+        dndx: Vec3::ZERO,
+        dndy: Vec3::ZERO,
+        m2: 0.0,
+        sampled: false,
+        ng: Vec3::ZERO,
+    };
+
+    /// `footprint_normal`: the normal at offset `o` (pixels) from the centre, whose normal
+    /// is `n`.
+    pub fn normal_at(&self, n: Vec3, o: [f32; 2]) -> Vec3 {
+        normalize(n + o[0] * self.dndx + o[1] * self.dndy)
+    }
+
+    /// How many taps the split sum and the lights take: FOOTPRINT_TAPS where sampled.
+    fn taps(&self) -> usize {
+        if self.sampled {
+            FOOTPRINT_TAPS.len()
+        } else {
+            1
+        }
+    }
+
+    /// The normal of tap `j` (`n` itself without sampling).
+    fn tap_normal(&self, n: Vec3, j: usize) -> Vec3 {
+        if self.sampled {
+            self.normal_at(n, FOOTPRINT_TAPS[j])
+        } else {
+            n
+        }
+    }
+}
+
+/// What render.wgsl's reflection rays read from an object's storage buffer: the
+/// per-vertex transfer (coefficients of the renderer's PRT order) and the packed BVH.
+pub struct ObjectRays<'a> {
+    /// The transfer, vertex-major.
+    pub transfer: &'a [f32],
+    /// The mesh's packed BVH.
+    pub bvh: &'a Bvh,
+}
+
+/// `radical_inverse_base`: the radical inverse of `i` in `base`.
+pub fn radical_inverse_base(i: u32, base: u32) -> f32 {
+    let mut i = i;
+    let mut f = 1.0f32;
+    let mut r = 0.0f32;
+    let inv = 1.0 / base as f32;
+    while i > 0 {
+        f *= inv;
+        r += f * (i % base) as f32;
+        i /= base;
+    }
+    r
 }
 
 /// `dominant_direction`: the lobe's dominant direction for the prefiltered lookup

@@ -187,8 +187,12 @@ pub struct ObjectU {
     /// The mesh's first triangle in the renderer's occlusion-culling numbering
     /// (renderer/culling.rs); 0 for spheres.
     pub triangle_base: u32,
+    /// Where the mesh's packed BVH ([`crate::mesh_bvh`]) starts in its transfer buffer
+    /// (floats), 0 when none is bound: the specular occlusion then traces reflection rays
+    /// against the mesh (docs/realtime.md, "Ray-traced self reflections").
+    pub rays_offset: u32,
     /// Padding.
-    pub pad0: [u32; 2],
+    pub pad0: u32,
     /// Padding to 256 bytes.
     pub pad: [[f32; 4]; 10],
 }
@@ -235,6 +239,9 @@ pub const FLAG_SHADOWS: u32 = 16;
 pub const FLAG_SPECULAR_OCCLUSION: u32 = 32;
 /// Flag bit: specular antialiasing of meshes by their pixel footprint (docs/realtime.md).
 pub const FLAG_SPECULAR_AA: u32 = 64;
+/// Flag bit: the specular occlusion of polished meshes traces reflection rays against the
+/// mesh (docs/realtime.md, "Ray-traced self reflections").
+pub const FLAG_REFLECTION_RAYS: u32 = 128;
 
 /// Variance of a one-pixel box filter per unit of screen-space change: a pixel of a mesh
 /// whose unit normal changes by ∂n/∂x, ∂n/∂y per pixel spreads its normals' slopes with
@@ -244,6 +251,16 @@ pub const FOOTPRINT_VARIANCE: f32 = 1.0 / 12.0;
 /// Largest m² the footprint adds (Kaplanyan et al. 2016's κ), so that creases and
 /// silhouettes do not turn mirrors matte.
 pub const FOOTPRINT_MAX: f32 = 0.18;
+/// The sub-pixel offsets (pixels from the centre) at which the split sum and each light's
+/// specular sample a mesh pixel's footprint of normals: the rotated 2×2 grid. Each tap
+/// stands for a quarter of the pixel, whose spread (the footprint's m² / 4) widens its
+/// lobe (docs/realtime.md, "Specular antialiasing").
+pub const FOOTPRINT_TAPS: [[f32; 2]; 4] = [
+    [-0.125, -0.375],
+    [0.375, -0.125],
+    [0.125, 0.375],
+    [-0.375, 0.125],
+];
 
 /// Self radiance (docs/realtime.md): the smallest occluded share of the specular lobe whose
 /// mean self radiance is read from the low-passed SH ratio; below it the vertex's mean
@@ -255,6 +272,18 @@ pub const SELF_LOBE_MIN: f32 = 0.05;
 /// unreliable; measured on the polished teapots: 1 gives 22.3%, 2 20.4%, 4 21.7%, no bound
 /// 22.8% block L1 under royal_esplanade, venice_sunset 3.39%, 2.82%, 2.82%, 2.82%).
 pub const SELF_MEAN_BOUND: f32 = 2.0;
+
+/// Ray-traced self reflections: the roughest lobe (m) whose occlusion is traced with a ray
+/// per footprint tap; rougher lobes keep the SH occlusion and self radiance.
+pub const SELF_RAY_MAX_M: f32 = 0.15;
+/// Ray-traced self reflections: rays are traced only where the SH visible share of the lobe
+/// (the vertex's, interpolated) is below this; above it the lobe is taken as open
+/// (measured on the polished and red teapots: 0.5, 0.8, 0.9, 0.95, 0.99 and no gate give
+/// the same block L1 within 0.3 points, and no gate costs the most).
+pub const SELF_RAY_GATE: f32 = 0.9;
+/// Ray-traced self reflections: rays start this far (× the object's bounding radius) off
+/// the triangle, along its geometric normal.
+pub const SELF_RAY_OFFSET: f32 = 1e-4;
 
 /// WGSL declarations of the constants above (and of the array bounds), prepended to
 /// shaders/render.wgsl so that Rust and WGSL share one definition.
@@ -274,6 +303,7 @@ pub fn wgsl_constants() -> String {
         ("FLAG_SHADOWS", FLAG_SHADOWS),
         ("FLAG_SPECULAR_OCCLUSION", FLAG_SPECULAR_OCCLUSION),
         ("FLAG_SPECULAR_AA", FLAG_SPECULAR_AA),
+        ("FLAG_REFLECTION_RAYS", FLAG_REFLECTION_RAYS),
     ] {
         s += &format!("const {name}: u32 = {v}u;\n");
     }
@@ -282,8 +312,25 @@ pub fn wgsl_constants() -> String {
     s += &format!("const HDR_MAX: f32 = {:?};\n", crate::renderer::HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
     s += &format!("const FOOTPRINT_MAX: f32 = {FOOTPRINT_MAX:?};\n");
+    let taps: Vec<String> = FOOTPRINT_TAPS
+        .iter()
+        .map(|[x, y]| format!("vec2f({x:?}, {y:?})"))
+        .collect();
+    s += &format!(
+        "const FOOTPRINT_TAP_COUNT: u32 = {}u;\nconst FOOTPRINT_TAPS = array<vec2f, {}>({});\n",
+        taps.len(),
+        taps.len(),
+        taps.join(", ")
+    );
     s += &format!("const SELF_LOBE_MIN: f32 = {SELF_LOBE_MIN:?};\n");
     s += &format!("const SELF_MEAN_BOUND: f32 = {SELF_MEAN_BOUND:?};\n");
+    s += &format!("const SELF_RAY_MAX_M: f32 = {SELF_RAY_MAX_M:?};\n");
+    s += &format!("const SELF_RAY_OFFSET: f32 = {SELF_RAY_OFFSET:?};\n");
+    s += &format!("const SELF_RAY_GATE: f32 = {SELF_RAY_GATE:?};\n");
+    s += &format!(
+        "const SELF_RAY_STACK: u32 = {}u;\n",
+        crate::mesh_bvh::STACK_SIZE
+    );
     // K_lm of the PRT orders (≤ 5): Y_i = K_i P̄_i (glint_core::sh::basis).
     let k = glint_core::sh::basis::normalisation(5);
     let list: Vec<String> = k.iter().map(|v| format!("{:?}", *v as f32)).collect();
@@ -348,6 +395,12 @@ pub struct View {
     /// shows the pixel's average reflection rather than a point sample of it. On by
     /// default.
     pub specular_aa: bool,
+    /// With specular occlusion and FIS (`specular_samples` > 0), polished meshes (m ≤
+    /// [`SELF_RAY_MAX_M`]) trace a reflection ray per footprint tap against their own
+    /// mesh; the share that hits sees the mesh's radiance at the hit (docs/realtime.md,
+    /// "Ray-traced self reflections"). Off, and with the split sum: the SH occlusion and
+    /// self radiance for every lobe. On by default.
+    pub reflection_rays: bool,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
     /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
@@ -381,6 +434,7 @@ impl View {
             shadows: true,
             specular_occlusion: false,
             specular_aa: true,
+            reflection_rays: true,
             msaa: 4,
             specular_samples: 0,
         }
@@ -460,6 +514,7 @@ pub fn globals(
         (view.shadows, FLAG_SHADOWS),
         (view.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
         (view.specular_aa, FLAG_SPECULAR_AA),
+        (view.reflection_rays, FLAG_REFLECTION_RAYS),
     ] {
         if on {
             flags |= bit;

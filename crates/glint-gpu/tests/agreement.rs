@@ -316,14 +316,15 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     let self_rad: Vec<f32> = (0..27)
         .map(|i| 0.15 + 0.1 * (i as f32 * 0.71).sin())
         .collect();
-    for (label, normal_sign, with_self) in [
-        ("front", 1.0f32, false),
-        ("front, self radiance", 1.0, true),
-        ("behind", -1.0, true),
+    for (label, normal_sign, with_self, fis) in [
+        ("front", 1.0f32, false, 0u32),
+        ("front, self radiance", 1.0, true, 0),
+        ("behind", -1.0, true, 0),
+        ("front, self radiance, FIS 16, disc lights", 1.0, true, 16),
     ] {
         let normals: Vec<Vec3> = uv
             .iter()
-            .map(|&(s, t)| (normal_sign * (n + 0.6 * (s * a + t * b))).normalize())
+            .map(|&(s, t)| (normal_sign * (n + 0.9 * (s * a + t * b))).normalize())
             .collect();
         let mesh = Mesh {
             positions: uv.iter().map(|&c| corner(c).to_array()).collect(),
@@ -337,7 +338,9 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             material: Material::Paper {
                 kd: [0.5, 0.35, 0.2],
                 ks: 0.6,
-                m: 0.08,
+                // Above SELF_RAY_MAX_M: the SH occlusion (the planar quad would see none
+                // of its own reflection rays hit; prt_mesh_reflection_rays_agree).
+                m: 0.16,
                 f0: [0.9, 0.7, 0.5],
                 model: Distribution::Beckmann,
             },
@@ -369,6 +372,17 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             position: (0.8 * n + 0.3 * a).as_dvec3(),
             intensity: [2.0, 1.8, 1.5],
         }];
+        // FIS and disc lights: the footprint's normals are sampled by the FIS samples
+        // and by each light's taps.
+        view.specular_samples = fis;
+        if fis > 0 {
+            view.distant_lights = vec![glint_core::lights::DistantLight {
+                direction: (n + 0.2 * b).normalize().as_dvec3().to_array(),
+                angular_radius: 0.02,
+                radiance: [400.0, 380.0, 350.0],
+            }];
+            view.shadows = false;
+        }
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
@@ -434,14 +448,15 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 };
                 let dndx = at(x | 1, y) - at(x & !1, y);
                 let dndy = at(x, y | 1) - at(x, y & !1);
-                let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy);
-                let flat = shader.mesh_fragment(obj, p, normal, interp, Vec3::ZERO, Vec3::ZERO);
+                let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, n, None);
+                let flat =
+                    shader.mesh_fragment(obj, p, normal, interp, Vec3::ZERO, Vec3::ZERO, n, None);
                 widened = widened.max(((want - flat).length() / flat.length()) as f64);
                 let unlit = MeshVertex {
                     self_lit: Vec3::ZERO,
                     ..interp
                 };
-                let without = shader.mesh_fragment(obj, p, normal, unlit, dndx, dndy);
+                let without = shader.mesh_fragment(obj, p, normal, unlit, dndx, dndy, n, None);
                 self_share = self_share.max(((want - without).length() / want.length()) as f64);
                 let got = gpu_img[y * w + x];
                 compared += 1;
@@ -456,7 +471,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             }
         }
         assert!(
-            widened > 10.0 * tol,
+            widened > 5.0 * tol,
             "{label}: the footprint changes the shading by {widened:.2e} only"
         );
         if with_self && normal_sign > 0.0 {
@@ -469,4 +484,183 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         assert!(compared > 600, "{label}: {compared} pixels compared");
         assert_eq!(bad, 0, "{label}: GPU and CPU mesh shading differ");
     }
+}
+
+/// Ray-traced self reflections (render.wgsl `trace_mesh`, `self_hit_radiance`; the port's
+/// `mesh_bvh::Bvh::trace` and `Shader::self_hit_radiance`): a polished (m = 0.06 ≤
+/// SELF_RAY_MAX_M) V of two quads at 90° opening towards the orthographic camera, so that
+/// a reflection off one face hits the other; vertex normals lean outwards so that the
+/// footprint's taps differ, FIS and a disc light on, the transfer of a partly occluded
+/// vertex. The port finds each pixel's triangle with the same BVH and interpolates the
+/// vertex normals and outputs (linear under an orthographic camera), `dpdxFine`/`dpdyFine`
+/// as in `prt_mesh_with_specular_occlusion_agrees`; pixels within two of a triangle edge
+/// are left out. GPU and port must agree like the spheres, and the rays must change the
+/// shading (against the port without them).
+#[test]
+fn prt_mesh_reflection_rays_agree() {
+    use glam::Vec3;
+    use glint_gpu::mesh_bvh::Bvh;
+    use glint_gpu::shade::ObjectRays;
+    use glint_scene::mesh::Mesh;
+    use glint_scene::prt::{Mode, Transfer};
+    use glint_scene::scene::{Object, Shape};
+    use std::sync::Arc;
+    let Some(gpu) = gpu() else { return };
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    // The V: faces x = −z (left) and x = z (right) for z in [0, 1], y in [−0.9, 0.9].
+    let positions: Vec<Vec3> = [
+        (-1.0, -0.9, 1.0),
+        (0.0, -0.9, 0.0),
+        (0.0, 0.9, 0.0),
+        (-1.0, 0.9, 1.0),
+        (1.0, -0.9, 1.0),
+        (1.0, 0.9, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Vec3::new(x, y, z))
+    .collect();
+    let face_l = Vec3::new(1.0, 0.0, 1.0).normalize();
+    let face_r = Vec3::new(-1.0, 0.0, 1.0).normalize();
+    let normals: Vec<Vec3> = [
+        (face_l, -1.0f32),
+        ((face_l + face_r).normalize(), -1.0),
+        ((face_l + face_r).normalize(), 1.0),
+        (face_l, 1.0),
+        (face_r, -1.0),
+        (face_r, 1.0),
+    ]
+    .iter()
+    .map(|&(f, s)| (f + 0.25 * s * Vec3::Y).normalize())
+    .collect();
+    let tris = [[0u32, 1, 2], [0, 2, 3], [1, 4, 5], [1, 5, 2]];
+    let mesh = Mesh {
+        positions: positions.iter().map(|v| v.to_array()).collect(),
+        normals: normals.iter().map(|v| v.to_array()).collect(),
+        indices: tris.to_vec(),
+    };
+    let objects = vec![Object {
+        shape: Shape::Mesh {
+            mesh: Arc::new(mesh.clone()),
+        },
+        material: Material::Paper {
+            kd: [0.5, 0.35, 0.2],
+            ks: 0.8,
+            m: 0.06,
+            f0: [0.9, 0.7, 0.5],
+            model: Distribution::Beckmann,
+        },
+    }];
+    let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
+    let transfer = t.repeat(positions.len());
+    let transfers = vec![Some(Transfer {
+        order: 2,
+        mode: Mode::Shadowed,
+        vertices: positions.len(),
+        data: transfer.clone(),
+    })];
+    let (w, h) = (64usize, 64usize);
+    let camera = ortho(w, h);
+    let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 1).unwrap();
+    let mut view = View::new(camera);
+    view.prt = true;
+    view.specular_occlusion = true;
+    view.env_rotation_deg = 30.0;
+    view.ambient = [0.05, 0.05, 0.05];
+    view.specular_samples = 16;
+    view.distant_lights = vec![glint_core::lights::DistantLight {
+        direction: [0.3, 0.8, 0.52],
+        angular_radius: 0.05,
+        radiance: [300.0, 280.0, 250.0],
+    }];
+    view.shadows = false;
+    let gpu_img = r.render_linear(&gpu, &view).unwrap();
+    let g = r.last_globals.unwrap();
+    let tex = Textures::new(r.environment());
+    let shader = Shader { g: &g, tex: &tex };
+    let obj = &r.object_blocks()[0];
+    assert!(obj.rays_offset > 0, "the renderer binds the mesh's BVH");
+    let bvh = Bvh::build(&mesh);
+    let rays = ObjectRays {
+        transfer: &transfer,
+        bvh: &bvh,
+    };
+    let vertex: Vec<MeshVertex> = (0..positions.len())
+        .map(|i| shader.mesh_vertex(obj, positions[i], normals[i], &t, None))
+        .collect();
+    // The camera ray of pixel (x, y) against the mesh: (triangle index, barycentrics).
+    let pick = |x: f32, y: f32| {
+        let ray = shader.camera_ray(x + 0.5, y + 0.5);
+        bvh.trace(ray.o, ray.d, 0.0).map(|(_, b1, b2, k)| {
+            let tri = bvh.triangle(k);
+            let index = tris.iter().position(|t| *t == tri).unwrap();
+            (index, [1.0 - b1 - b2, b1, b2])
+        })
+    };
+    // Barycentrics of the camera ray of pixel (x, y) in triangle `k`'s plane (extrapolated).
+    let bary_in = |k: usize, x: f32, y: f32| {
+        let [a, b, c] = tris[k].map(|i| positions[i as usize]);
+        let ray = shader.camera_ray(x + 0.5, y + 0.5);
+        let nrm = (b - a).cross(c - a);
+        let s = (a - ray.o).dot(nrm) / ray.d.dot(nrm);
+        let p = ray.o + s * ray.d;
+        let area = nrm.dot(nrm);
+        let w1 = (p - a).cross(c - a).dot(nrm) / area;
+        let w2 = (b - a).cross(p - a).dot(nrm) / area;
+        (p, [1.0 - w1 - w2, w1, w2])
+    };
+    let normal_in = |k: usize, wts: [f32; 3]| {
+        (0..3)
+            .map(|j| wts[j] * normals[tris[k][j] as usize])
+            .sum::<Vec3>()
+    };
+    let unit = |v: Vec3| v / v.length();
+    let tol = tolerance(&r, &gpu, false);
+    let (mut compared, mut bad, mut worst, mut ray_share) = (0, 0, 0.0f64, 0.0f64);
+    for y in 2..h - 2 {
+        for x in 2..w - 2 {
+            let Some((k, _)) = pick(x as f32, y as f32) else {
+                continue;
+            };
+            // Two pixels inside the triangle's edges.
+            let inside = (-2i32..=2).all(|dy| {
+                (-2i32..=2).all(|dx| {
+                    pick((x as i32 + dx) as f32, (y as i32 + dy) as f32).map(|h| h.0) == Some(k)
+                })
+            });
+            if !inside {
+                continue;
+            }
+            let (p, wts) = bary_in(k, x as f32, y as f32);
+            let normal = normal_in(k, wts);
+            let interp = MeshVertex::blend(tris[k].map(|i| vertex[i as usize]), wts);
+            let at = |px: usize, py: usize| unit(normal_in(k, bary_in(k, px as f32, py as f32).1));
+            let dndx = at(x | 1, y) - at(x & !1, y);
+            let dndy = at(x, y | 1) - at(x, y & !1);
+            let [a, b, c] = tris[k].map(|i| positions[i as usize]);
+            let ng = (b - a).cross(c - a);
+            let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, ng, Some(&rays));
+            let without = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, ng, None);
+            ray_share = ray_share.max(((want - without).length() / want.length()) as f64);
+            let got = gpu_img[y * w + x];
+            compared += 1;
+            for ch in 0..3 {
+                let (g, c) = (got[ch] as f64, want[ch] as f64);
+                let rel = (g - c).abs() / c.abs().max(1e-3);
+                worst = worst.max(rel);
+                if rel > tol {
+                    bad += 1;
+                }
+            }
+        }
+    }
+    eprintln!(
+        "reflection rays: {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}; the rays change the shading by up to {ray_share:.2}"
+    );
+    assert!(compared > 800, "{compared} pixels compared");
+    assert!(
+        ray_share > 0.05,
+        "the rays change the shading by {ray_share:.3} only"
+    );
+    assert_eq!(bad, 0, "GPU and CPU shading with reflection rays differ");
 }

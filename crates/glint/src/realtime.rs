@@ -80,6 +80,9 @@ pub struct RealtimeSettings {
     /// Specular antialiasing of meshes by each pixel's spread of normals (docs/realtime.md,
     /// "Specular antialiasing"; on by default).
     pub specular_aa: bool,
+    /// With specular occlusion, reflection rays against the mesh itself for polished
+    /// meshes (docs/realtime.md, "Ray-traced self reflections"; on by default).
+    pub reflection_rays: bool,
 }
 
 impl Default for RealtimeSettings {
@@ -102,6 +105,7 @@ impl Default for RealtimeSettings {
             shadows: true,
             specular_occlusion: true,
             specular_aa: true,
+            reflection_rays: true,
         }
     }
 }
@@ -585,6 +589,7 @@ pub fn prepare_scene_with(
     view.shadows = settings.shadows;
     view.specular_occlusion = settings.specular_occlusion;
     view.specular_aa = settings.specular_aa;
+    view.reflection_rays = settings.reflection_rays;
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)
@@ -608,7 +613,8 @@ pub fn prepare_scene_with(
     })
 }
 
-/// Per object: the self radiance of each glossy mesh with a transfer (None for the rest),
+/// Per object: the self radiance of each glossy mesh with a transfer (None for the rest,
+/// and for the polished meshes whose occlusion traces reflection rays instead),
 /// `rays` per vertex (glint_trace::prt::bake_self_radiance): the radiance each first hit
 /// sends back is the real-time shading at that hit for `view` (glint_gpu::shade, the
 /// port of the shader), with the split-sum lookup and without occlusion there (one
@@ -633,8 +639,14 @@ pub fn self_radiances(
             continue;
         };
         let obj = object_block(o, environment, true);
-        // Glass reads no transfer; a surface without a specular part no lobe.
-        if o.material.is_delta() || obj.ks <= 0.0 {
+        // Glass reads no transfer; a surface without a specular part no lobe; a polished
+        // one whose occlusion traces reflection rays against its mesh no self radiance.
+        if o.material.is_delta()
+            || obj.ks <= 0.0
+            || (view.reflection_rays
+                && view.specular_samples > 0
+                && obj.m <= glint_gpu::uniforms::SELF_RAY_MAX_M)
+        {
             continue;
         }
         let tex = textures.get_or_insert_with(|| Textures::new(environment));
@@ -678,7 +690,7 @@ pub fn self_radiances(
             }
             let v = MeshVertex::blend(corners.map(|k| vertex[k]), w);
             let c = shader
-                .shade_surface(&obj, p, n, d, v, 0.0)
+                .shade_surface(&obj, p, n, d, v, &glint_gpu::shade::Footprint::NONE, None)
                 .min(Vec3::splat(glint_gpu::renderer::HDR_MAX));
             if c.is_finite() {
                 c.to_array()

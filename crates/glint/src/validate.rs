@@ -102,6 +102,9 @@ pub struct ValidateSettings {
     pub specular_occlusion: bool,
     /// Specular antialiasing of meshes in the real-time renderer (docs/realtime.md).
     pub specular_aa: bool,
+    /// Reflection rays against the mesh itself in the real-time renderer's specular
+    /// occlusion (docs/realtime.md).
+    pub reflection_rays: bool,
 }
 
 impl ValidateSettings {
@@ -122,6 +125,7 @@ impl ValidateSettings {
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
             specular_occlusion: true,
             specular_aa: true,
+            reflection_rays: true,
         }
     }
 }
@@ -288,6 +292,7 @@ pub(crate) fn prepare_realtime_case(
         extract_lights: s.extract_lights,
         specular_occlusion: s.specular_occlusion,
         specular_aa: s.specular_aa,
+        reflection_rays: s.reflection_rays,
         // Meshes with a diffuse part carry a shadowed transfer, glossy ones too with
         // specular occlusion (all-diffuse scenes get theirs below, in the case's own PRT
         // mode).

@@ -4,12 +4,12 @@
 //! deliberate: re-record with `GLINT_GOLDEN_RECORD=1 cargo test --release -p glint --test
 //! golden` and say why in the commit.
 //!
-//! The real-time render depends on the adapter; its hash is compared only on the adapter
-//! it was recorded on (named in the file), and skipped with a message elsewhere. One
-//! adapter name may carry several hashes, one per driver build that renders the same
-//! frame differently: Debian's Mesa 22.3.6-1+deb12u1 and +deb12u2 both call themselves
-//! "llvmpipe (LLVM 15.0.6, 256 bits)" and differ in the last bits (the same glint build gave
-//! both). Re-recording keeps only the hash of the adapter at hand.
+//! The real-time render depends on the adapter and its driver build; its hash is compared
+//! only on the adapter it was recorded on (named in the file with the installed Debian
+//! build of mesa-vulkan-drivers, where dpkg knows one: Mesa 22.3.6-1+deb12u1 and +deb12u2
+//! both call themselves "llvmpipe (LLVM 15.0.6, 256 bits)" and differ in the last bits),
+//! and skipped with a message elsewhere. One key may carry several hashes. Re-recording
+//! keeps only the hash of the adapter at hand.
 
 mod common;
 use common::glint;
@@ -141,12 +141,26 @@ fn realtime_output(dir: &Path) -> Option<(String, String)> {
         return None;
     }
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let adapter = format!(
+    let mut adapter = format!(
         "{} ({})",
         j["adapter"].as_str().unwrap_or("?"),
         j["backend"].as_str().unwrap_or("?")
     );
+    if let Some(build) = mesa_build() {
+        adapter += &format!(" mesa {build}");
+    }
     Some((hash_file(Path::new(&out_path)), adapter))
+}
+
+/// The installed Debian build of Mesa's Vulkan drivers (`dpkg-query`), where there is
+/// one: builds that name their adapter alike render differently in the last bits.
+fn mesa_build() -> Option<String> {
+    let out = std::process::Command::new("dpkg-query")
+        .args(["-W", "-f", "${Version}", "mesa-vulkan-drivers"])
+        .output()
+        .ok()?;
+    let v = String::from_utf8(out.stdout).ok()?;
+    (out.status.success() && !v.trim().is_empty()).then(|| v.trim().to_string())
 }
 
 #[test]

@@ -337,6 +337,7 @@ fn bench_frame_reports_frame_times() {
         "prt-nocull",
         "prt+fis16",
         "prt+fis64",
+        "prt+fis64-norays",
         "prt+lights",
         "prt+lights+shadows",
     ];
@@ -647,9 +648,11 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// The teapot references of docs/validation.md ("Polished teapots and specular
 /// occlusion"): validate's defaults (specular occlusion with the mesh's self radiance)
 /// stay within the measured block L1 plus the references' block noise (venice ≤ 0.1%,
-/// royal_esplanade 2.4%) and a margin: polished silver under venice_sunset 2.82% ≤ 3.3%,
-/// under royal_esplanade 20.4% ≤ 23% (the issue's goal of 8% is not met), the glossy red
-/// teapot 3.42% ≤ 3.9%. Without the occlusion the polished venice case measured 3.77%:
+/// royal_esplanade 2.4%) and a margin: polished silver under venice_sunset 1.95% ≤ 2.4%,
+/// under royal_esplanade 16.2% ≤ 19% (the issue's goal of 8% is not met), the glossy red
+/// teapot 3.04% ≤ 3.5% (the footprint sampled by FIS and the lights, reflection rays
+/// against the mesh, 2026-12-18). Without the rays the royal_esplanade teapot measured
+/// 18.8%: they must keep at least 1.5 points of that gain. Without the occlusion the polished venice case measured 3.77%:
 /// the occlusion must keep at least half of that 0.95-point gain.
 #[test]
 fn teapot_references_stay_within_their_measured_accuracy() {
@@ -665,11 +668,11 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     assert_eq!(rows.len(), 3);
     for (name, l1) in rows.iter().cloned() {
         let bound = if name.starts_with("polished_teapot_royal") {
-            0.23
+            0.19
         } else if name.starts_with("polished_teapot_venice") {
-            0.033
+            0.024
         } else {
-            0.039
+            0.035
         };
         assert!(
             l1 <= bound,
@@ -683,6 +686,23 @@ fn teapot_references_stay_within_their_measured_accuracy() {
         .find(|(n, _)| n.starts_with("polished_teapot_venice"))
         .expect("the venice case")
         .1;
+    let traced = rows
+        .iter()
+        .find(|(n, _)| n.starts_with("polished_teapot_royal"))
+        .expect("the royal_esplanade case")
+        .1;
+    let untraced = validate_rows(
+        &cases,
+        &["--no-reflection-rays", "--only", "polished_teapot_royal"],
+    );
+    assert_eq!(untraced.len(), 1);
+    assert!(
+        untraced[0].1 - traced >= 0.015,
+        "{}: {:.2}% without reflection rays, {:.2}% with them",
+        untraced[0].0,
+        100.0 * untraced[0].1,
+        100.0 * traced
+    );
     let rows = validate_rows(
         &cases,
         &[

@@ -64,6 +64,37 @@ struct Item {
     transfer: Option<Vec<f32>>,
     /// The mesh itself (kept to make the occlusion culling's data when it is turned on).
     mesh: Option<std::sync::Arc<glint_scene::mesh::Mesh>>,
+    /// The mesh's packed BVH (crate::mesh_bvh) for the specular occlusion's reflection
+    /// rays, bound after the transfer (and the self radiance): meshes with a transfer.
+    rays: Option<Vec<f32>>,
+}
+
+/// An object's storage data: its transfer, then its self radiance and its packed BVH
+/// where present, with their offsets (floats; 0: absent).
+fn object_data(
+    transfer: &[f32],
+    self_radiance: Option<&[f32]>,
+    rays: Option<&[f32]>,
+) -> (Vec<f32>, u32, u32) {
+    let mut data = transfer.to_vec();
+    // The transfer is never empty (≥ 1 vertex × 9 coefficients): offset 0 is "none".
+    let self_offset = match self_radiance {
+        Some(s) => {
+            let at = data.len() as u32;
+            data.extend_from_slice(s);
+            at
+        }
+        None => 0,
+    };
+    let rays_offset = match rays {
+        Some(r) => {
+            let at = data.len() as u32;
+            data.extend_from_slice(r);
+            at
+        }
+        None => 0,
+    };
+    (data, self_offset, rays_offset)
 }
 
 /// Where the output pass draws: a view of `format`, the image's top-left corner at
@@ -208,14 +239,24 @@ impl Renderer {
         self.object_blocks.clear();
         for (i, o) in objects.iter().enumerate() {
             let tr = transfers.get(i).and_then(|t| t.as_ref());
-            self.object_blocks
-                .push(object_block(o, &self.env, tr.is_some()));
+            let mut block = object_block(o, &self.env, tr.is_some());
+            let rays = match (&o.shape, tr) {
+                (Shape::Mesh { mesh, .. }, Some(_)) => {
+                    Some(crate::mesh_bvh::Bvh::build(mesh).words)
+                }
+                _ => None,
+            };
+            let data = tr.map(|t| object_data(&t.data, None, rays.as_deref()));
+            if let Some((_, _, rays_offset)) = &data {
+                block.rays_offset = *rays_offset;
+            }
+            self.object_blocks.push(block);
             let group = object_group(
                 device,
                 &self.pipelines.object_layout,
                 &self.objects_buf,
                 i,
-                tr.map(|t| &t.data[..]),
+                data.as_ref().map(|d| &d.0[..]),
             );
             let draw = match &o.shape {
                 Shape::Sphere(_) => Draw::Sphere,
@@ -236,6 +277,7 @@ impl Renderer {
                     Shape::Mesh { mesh, .. } => Some(mesh.clone()),
                     Shape::Sphere(_) => None,
                 },
+                rays,
             });
         }
         // The culling's data follows the objects; where culling is off it is made when
@@ -307,10 +349,12 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
-            let (self_offset, triangle_base) = (block.self_offset, block.triangle_base);
+            let (self_offset, triangle_base, rays_offset) =
+                (block.self_offset, block.triangle_base, block.rays_offset);
             *block = object_block(o, &self.env, block.has_prt == 1);
             block.self_offset = self_offset;
             block.triangle_base = triangle_base;
+            block.rays_offset = rays_offset;
         }
         self.write_objects();
     }
@@ -350,12 +394,10 @@ impl Renderer {
                 // Nothing bound before or now: the group stays.
                 continue;
             }
-            let data: Vec<f32> = match s {
-                Some(s) => t.iter().chain(&s.data).copied().collect(),
-                None => t.clone(),
-            };
-            // The transfer is never empty (≥ 1 vertex × 9 coefficients): offset 0 is "none".
-            block.self_offset = if s.is_some() { t.len() as u32 } else { 0 };
+            let (data, self_offset, rays_offset) =
+                object_data(t, s.map(|s| &s.data[..]), item.rays.as_deref());
+            block.self_offset = self_offset;
+            block.rays_offset = rays_offset;
             item.group = object_group(
                 device,
                 &self.pipelines.object_layout,

@@ -34,7 +34,7 @@ impl Renderer {
         let features: Vec<FrameFeatures> = self
             .object_blocks
             .iter()
-            .map(|b| FrameFeatures::of(&g, b.has_prt == 1, b.model))
+            .map(|b| FrameFeatures::of(&g, b))
             .collect();
         for (item, f) in self.items.iter().zip(&features) {
             self.pipelines.ensure_for(item.pipe, *f);

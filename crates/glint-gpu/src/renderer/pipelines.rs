@@ -4,7 +4,10 @@
 //! output pass, one per output format.
 
 use super::{DEPTH_FORMAT, SHADOW_FORMAT};
-use crate::uniforms::{material_kind_of, wgsl_constants, Globals};
+use crate::uniforms::{
+    material_kind_of, wgsl_constants, Globals, ObjectU, FLAG_REFLECTION_RAYS,
+    FLAG_SPECULAR_OCCLUSION, SELF_RAY_MAX_M,
+};
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
 
@@ -60,6 +63,11 @@ pub(super) struct FrameFeatures {
     pub prt: Option<bool>,
     /// The object's microfacet model code (`ObjectU::model`); None: read from its block.
     pub model: Option<u32>,
+    /// Whether the object's specular occlusion traces reflection rays against its mesh
+    /// (`ObjectU::rays_offset` > 0, PRT, specular occlusion, reflection rays and FIS on,
+    /// m ≤ SELF_RAY_MAX_M);
+    /// None: read from its block.
+    pub self_rays: Option<bool>,
 }
 
 impl FrameFeatures {
@@ -71,11 +79,13 @@ impl FrameFeatures {
         irradiance_order_2: false,
         prt: None,
         model: None,
+        self_rays: None,
     };
 
-    /// The features of a frame with globals `g`, for an object whose transfer is on
-    /// (`has_prt`) or not, of microfacet model code `model`.
-    pub fn of(g: &Globals, has_prt: bool, model: u32) -> FrameFeatures {
+    /// The features of a frame with globals `g` for the object of block `b`.
+    pub fn of(g: &Globals, b: &ObjectU) -> FrameFeatures {
+        let has_prt = b.has_prt == 1;
+        let model = b.model;
         FrameFeatures {
             fis_specular: g.specular_samples > 0,
             distant_lights: g.distant_count > 0,
@@ -83,11 +93,19 @@ impl FrameFeatures {
             irradiance_order_2: g.sh_order == 2,
             prt: Some(has_prt),
             model: Some(model),
+            self_rays: Some(
+                has_prt
+                    && g.flags & FLAG_SPECULAR_OCCLUSION != 0
+                    && g.flags & FLAG_REFLECTION_RAYS != 0
+                    && g.specular_samples > 0
+                    && b.rays_offset > 0
+                    && b.m <= SELF_RAY_MAX_M,
+            ),
         }
     }
 
     /// The override constants.
-    fn constants(&self) -> [(&'static str, f64); 6] {
+    fn constants(&self) -> [(&'static str, f64); 7] {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         [
             ("FIS_SPECULAR", b(self.fis_specular)),
@@ -96,6 +114,7 @@ impl FrameFeatures {
             ("IRRADIANCE_ORDER_2", b(self.irradiance_order_2)),
             ("PRT_STATE", self.prt.map_or(2.0, b)),
             ("MODEL", self.model.map_or(255.0, f64::from)),
+            ("SELF_RAYS", self.self_rays.map_or(2.0, b)),
         ]
     }
 }
@@ -432,8 +451,17 @@ impl Pipelines {
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
-        let [c0, c1, c2, c3, c4, c5] = features.constants();
-        let constants = [("SHADE_KIND", shade_kind as f64), c0, c1, c2, c3, c4, c5];
+        let [c0, c1, c2, c3, c4, c5, c6] = features.constants();
+        let constants = [
+            ("SHADE_KIND", shade_kind as f64),
+            c0,
+            c1,
+            c2,
+            c3,
+            c4,
+            c5,
+            c6,
+        ];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,
             zero_initialize_workgroup_memory: true,

@@ -98,6 +98,8 @@ struct Object {
     self_offset: u32,
     // the mesh's first triangle in the occlusion-culling numbering (renderer/culling.rs)
     triangle_base: u32,
+    // where the mesh's packed BVH starts in `transfer` (floats; mesh_bvh.rs); 0: none
+    rays_offset: u32,
 }
 
 @group(0) @binding(0) var<uniform> g: Globals;
@@ -130,6 +132,8 @@ override IRRADIANCE_ORDER_2: bool = false;
 override PRT_STATE: u32 = 2u;
 // The object's microfacet model (0 Beckmann, 1 GGX), or 255: read obj.model.
 override MODEL: u32 = 255u;
+// 0: the object traces no reflection rays against its mesh, 1: it does, 2: read its block.
+override SELF_RAYS: u32 = 2u;
 
 fn object_model() -> u32 {
     if MODEL == 255u {
@@ -428,6 +432,27 @@ fn radical_inverse(i: u32) -> f32 {
     return f32(b) * 2.3283064365386963e-10;
 }
 
+// Radical inverse of i in `base` (3 and 5: the pixel offsets of FIS samples).
+fn radical_inverse_base(i_in: u32, base: u32) -> f32 {
+    var i = i_in;
+    var f = 1.0;
+    var r = 0.0;
+    let inv = 1.0 / f32(base);
+    while i > 0u {
+        f = f * inv;
+        r = r + f * f32(i % base);
+        i = i / base;
+    }
+    return r;
+}
+
+// The normal at offset o (pixels, in [−½, ½]²) from the pixel centre, whose normal is n
+// and whose screen-space normal derivatives are dndx, dndy (specular antialiasing by
+// sampling the pixel's box footprint; docs/realtime.md).
+fn footprint_normal(n: vec3f, dndx: vec3f, dndy: vec3f, o: vec2f) -> vec3f {
+    return normalize_f(n + o.x * dndx + o.y * dndy);
+}
+
 // Filtered importance sampling of the specular BRDF over the prefiltered chain (Colbert &
 // Křivánek 2007, GPU Gems 3 ch. 20): K half vectors h ~ D(h)(n·h) (Hammersley), l the
 // reflection of v about h, each read from the prefiltered level whose lobe covers the
@@ -435,18 +460,26 @@ fn radical_inverse(i: u32) -> f32 {
 // a has solid angle ≈ 4π a², so a_s = √(Ω_s/4π). The estimator F D V (n·l)/pdf =
 // 4 F V (v·h)(n·l)/(n·h) keeps the true lobe's shape at grazing angles (off-specular,
 // stretched, masked), which the split sum's n = v = r lobe does not.
-fn fis_specular(n: vec3f, v: vec3f, n_v: f32, m: f32, model: u32, f0: vec3f, base: i32) -> vec3f {
-    var up = vec3f(0.0, 0.0, 1.0);
-    if abs(n.z) > 0.999 {
-        up = vec3f(1.0, 0.0, 0.0);
-    }
-    let t = normalize_f(cross(up, n));
-    let b = cross(n, t);
+fn fis_specular(n: vec3f, v: vec3f, m: f32, m_wide: f32, fp: Footprint, model: u32, f0: vec3f, base: i32) -> vec3f {
     let k = g.specular_samples;
     let kf = f32(k);
     let m2 = m * m;
     var acc = vec3f(0.0);
     for (var i = 0u; i < k; i = i + 1u) {
+        // The sample's normal: with the footprint sampled, the pixel's normal at a point
+        // of its box footprint (offsets: the radical inverses in bases 3 and 5).
+        var ni = n;
+        if fp.sampled {
+            let o = vec2f(radical_inverse_base(i, 3u), radical_inverse_base(i, 5u)) - 0.5;
+            ni = footprint_normal(n, fp.dndx, fp.dndy, o);
+        }
+        let n_v = clamp(dot(ni, v), 1e-4, 1.0);
+        var up = vec3f(0.0, 0.0, 1.0);
+        if abs(ni.z) > 0.999 {
+            up = vec3f(1.0, 0.0, 0.0);
+        }
+        let t = normalize_f(cross(up, ni));
+        let b = cross(ni, t);
         let u1 = (f32(i) + 0.5) / kf;
         let u2 = radical_inverse(i);
         var tan2 = 0.0;
@@ -458,13 +491,15 @@ fn fis_specular(n: vec3f, v: vec3f, n_v: f32, m: f32, model: u32, f0: vec3f, bas
         let cos_t = 1.0 / sqrt(1.0 + tan2);
         let sin_t = sqrt(max(0.0, 1.0 - cos_t * cos_t));
         let phi = 2.0 * PI * u2;
-        let h = t * (sin_t * cos(phi)) + b * (sin_t * sin(phi)) + n * cos_t;
+        let h = t * (sin_t * cos(phi)) + b * (sin_t * sin(phi)) + ni * cos_t;
         let v_h = dot(v, h);
         let l = (2.0 * v_h) * h - v;
-        let n_l = dot(n, l);
+        let n_l = dot(ni, l);
         // Samples behind the surface or on the half vector's back side add nothing.
         if v_h > 0.0 && n_l > 0.0 {
-            let pdf = distribution(model, cos_t, m) * cos_t / (4.0 * v_h);
+            // The samples' density over directions: the lobe widened by the footprint.
+            let c_w = clamp(dot(n, h), 1e-4, 1.0);
+            let pdf = distribution(model, c_w, m_wide) * c_w / (4.0 * v_h);
             let a_s = clamp(sqrt(1.0 / (kf * pdf * 4.0 * PI)), 0.0, 1.0);
             let w = 4.0 * visibility(model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
             acc = acc + prefiltered(l, a_s, base) * schlick(f0, v_h) * w;
@@ -617,8 +652,11 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
 
 // Radiance from distant light i leaving p towards v: the Lambert part from the exact cap
 // integral, the specular part from the representative point with the lobe widened by
-// the disc and renormalised (Karis 2013), both times the shadow visibility.
-fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, n_v: f32, kd: vec3f, ks: f32, m: f32, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+// the disc and renormalised (Karis 2013), both times the shadow visibility. With the
+// pixel's footprint sampled (`fp.sampled`), the specular part is the mean over
+// FOOTPRINT_TAPS of the normals there, each lobe widened by its quarter of the
+// footprint (m_part).
+fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
     let dl = g.distant[i];
     let c = dl.direction.xyz;
     let s2 = dl.radiance.w;
@@ -632,19 +670,45 @@ fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, n_v: f32, kd: v
     var col = kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(n, c), s2);
     if ks > 0.0 {
         let sin_s = sqrt(s2);
-        let l = disc_representative(reflect_f(d, n), c, dl.direction.w, sin_s);
-        let n_l = dot(n, l);
-        if n_l > 0.0 {
-            let h = normalize_f(l + v);
-            let n_h = dot(n, h);
-            let v_h = max(dot(v, h), 1e-6);
-            let m_wide = min(m + 0.5 * sin_s, 1.0);
-            let norm = (m / m_wide) * (m / m_wide);
-            let brdf = distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m) * norm;
-            col = col + ks * ms * schlick(f0, v_h) * (brdf * n_l * PI * s2) * dl.radiance.xyz;
+        let m_wide = min(m_part + 0.5 * sin_s, 1.0);
+        let norm = (m_part / m_wide) * (m_part / m_wide);
+        var spec = vec3f(0.0);
+        var taps = 1u;
+        if fp.sampled {
+            taps = FOOTPRINT_TAP_COUNT;
         }
+        for (var j = 0u; j < taps; j = j + 1u) {
+            var nj = n;
+            if fp.sampled {
+                nj = footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
+            }
+            let l = disc_representative(reflect_f(d, nj), c, dl.direction.w, sin_s);
+            let n_l = dot(nj, l);
+            if n_l > 0.0 {
+                let n_v = clamp(dot(nj, v), 1e-4, 1.0);
+                let h = normalize_f(l + v);
+                let n_h = dot(nj, h);
+                let v_h = max(dot(v, h), 1e-6);
+                let brdf = distribution(model, n_h, m_part) * visibility(model, n_h, n_v, n_l, v_h, m_part) * norm;
+                spec = spec + schlick(f0, v_h) * (brdf * n_l);
+            }
+        }
+        col = col + ks * ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;
     }
     return vis * col;
+}
+
+// A pixel's spread of normals (specular antialiasing, docs/realtime.md): the normal's
+// screen-space derivatives and the m² they add to the lobe; `sampled`: the specular terms
+// sample the footprint's normals (meshes) instead of only widening the lobe.
+struct Footprint {
+    dndx: vec3f,
+    dndy: vec3f,
+    m2: f32,
+    sampled: bool,
+    // The triangle's geometric normal, facing the viewer (meshes; the shading normal for
+    // spheres): where reflection rays start from.
+    ng: vec3f,
 }
 
 // ---- specular occlusion (glint_core::brdf::occlusion; docs/realtime.md) -------------
@@ -714,12 +778,182 @@ fn transfer_specular(t0: u32, s0: u32, order: u32, n: vec3f, r: vec3f, m: f32) -
     return vec4f(vis, (1.0 - vis) * mean_self);
 }
 
+// ---- reflection rays against the object's own mesh (mesh_bvh.rs; docs/realtime.md) ----
+
+// Whether this object's specular occlusion traces rays against its mesh: the view asks
+// for them, the specular term is FIS (the quality mode), a packed BVH is bound and the
+// lobe is narrow enough for a few rays (SELF_RAY_MAX_M).
+fn self_rays_on() -> bool {
+    if SELF_RAYS == 2u {
+        return (g.flags & FLAG_REFLECTION_RAYS) != 0u && g.specular_samples > 0u && obj.rays_offset > 0u && obj.m <= SELF_RAY_MAX_M;
+    }
+    return SELF_RAYS == 1u;
+}
+
+fn transfer_word(i: u32) -> u32 {
+    return bitcast<u32>(transfer[i]);
+}
+
+fn transfer_vec3(i: u32) -> vec3f {
+    return vec3f(transfer[i], transfer[i + 1u], transfer[i + 2u]);
+}
+
+// 1/x, with |x| < 1e-20 taken as ±1e20 (mesh_bvh::safe_inv).
+fn safe_inv(x: f32) -> f32 {
+    if abs(x) < 1e-20 {
+        return select(1e20, -1e20, x < 0.0);
+    }
+    return 1.0 / x;
+}
+
+// A hit of a ray against the mesh: distance t (< 0: none), the barycentrics of the
+// triangle's vertices 1 and 2, the triangle (BVH order).
+struct MeshHit {
+    t: f32,
+    b1: f32,
+    b2: f32,
+    tri: u32,
+}
+
+// The nearest hit of o + t d, t > 0, against the object's mesh (mesh_bvh::Bvh::trace).
+fn trace_mesh(o: vec3f, d: vec3f) -> MeshHit {
+    let base = obj.rays_offset;
+    let tri_start = base + transfer_word(base + 1u);
+    let vert_start = base + transfer_word(base + 2u);
+    let inv = vec3f(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));
+    var stack: array<u32, SELF_RAY_STACK>;
+    stack[0] = 0u;
+    var sp = 1u;
+    var best_t = 3.4e38;
+    var best = MeshHit(-1.0, 0.0, 0.0, 0u);
+    while sp > 0u {
+        sp = sp - 1u;
+        let k = base + 4u + 8u * stack[sp];
+        let t0 = (transfer_vec3(k) - o) * inv;
+        let t1 = (transfer_vec3(k + 4u) - o) * inv;
+        let lo = min(t0, t1);
+        let hi = max(t0, t1);
+        let near = max(max(max(lo.x, lo.y), lo.z), 0.0);
+        let far = min(min(min(hi.x, hi.y), hi.z), best_t);
+        if near > far {
+            continue;
+        }
+        let a = transfer_word(k + 3u);
+        let count = transfer_word(k + 7u);
+        if count == 0u {
+            stack[sp] = a + 1u;
+            stack[sp + 1u] = a;
+            sp = sp + 2u;
+            continue;
+        }
+        for (var tri = a; tri < a + count; tri = tri + 1u) {
+            let ti = tri_start + 3u * tri;
+            let p0 = transfer_vec3(vert_start + 6u * transfer_word(ti));
+            let p1 = transfer_vec3(vert_start + 6u * transfer_word(ti + 1u));
+            let p2 = transfer_vec3(vert_start + 6u * transfer_word(ti + 2u));
+            // Möller–Trumbore (mesh_bvh::hit_triangle).
+            let e1 = p1 - p0;
+            let e2 = p2 - p0;
+            let pv = cross(d, e2);
+            let det = dot(e1, pv);
+            if abs(det) < 1e-12 {
+                continue;
+            }
+            let inv_det = 1.0 / det;
+            let tv = o - p0;
+            let b1 = dot(tv, pv) * inv_det;
+            if b1 < 0.0 || b1 > 1.0 {
+                continue;
+            }
+            let qv = cross(tv, e1);
+            let b2 = dot(d, qv) * inv_det;
+            if b2 < 0.0 || b1 + b2 > 1.0 {
+                continue;
+            }
+            let t = dot(e2, qv) * inv_det;
+            if t > 0.0 && t < best_t {
+                best_t = t;
+                best = MeshHit(t, b1, b2, tri);
+            }
+        }
+    }
+    return best;
+}
+
+// The radiance the mesh sends from hit h back along −d: the real-time shading at the hit
+// with its interpolated normal (facing the ray) and PRT diffuse, the split sum and the
+// lights, without occlusion (one bounce, as the self radiance's bake).
+fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
+    let base = obj.rays_offset;
+    let ti = base + transfer_word(base + 1u) + 3u * h.tri;
+    let vert_start = base + transfer_word(base + 2u);
+    let i0 = transfer_word(ti);
+    let i1 = transfer_word(ti + 1u);
+    let i2 = transfer_word(ti + 2u);
+    let b0 = 1.0 - h.b1 - h.b2;
+    let p = b0 * transfer_vec3(vert_start + 6u * i0) + h.b1 * transfer_vec3(vert_start + 6u * i1) + h.b2 * transfer_vec3(vert_start + 6u * i2);
+    var n = normalize_f(b0 * transfer_vec3(vert_start + 6u * i0 + 3u) + h.b1 * transfer_vec3(vert_start + 6u * i1 + 3u) + h.b2 * transfer_vec3(vert_start + 6u * i2 + 3u));
+    if dot(n, d) > 0.0 {
+        n = -n;
+    }
+    let nc = (g.prt_order + 1u) * (g.prt_order + 1u);
+    var e = vec3f(0.0);
+    for (var i = 0u; i < nc; i = i + 1u) {
+        let t = b0 * transfer[i0 * nc + i] + h.b1 * transfer[i1 * nc + i] + h.b2 * transfer[i2 * nc + i];
+        e = e + t * g.sh_rad[i].xyz;
+    }
+    let v = -d;
+    let n_v = clamp(dot(n, v), 1e-4, 1.0);
+    var kd = obj.kd.xyz;
+    var ks = obj.ks;
+    if obj.material == MATERIAL_COOK_TORRANCE {
+        kd = vec3f(0.0);
+        ks = 1.0;
+    } else if obj.material == MATERIAL_DIFFUSE {
+        ks = 0.0;
+    }
+    let model = object_model();
+    let m = obj.m;
+    let f0 = obj.f0.xyz;
+    var color = kd * g.ambient.xyz;
+    var ms = vec3f(1.0);
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        color = color + kd / PI * max(e, vec3f(0.0));
+    }
+    if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
+        let ab = dfg(n_v, m, model);
+        if (g.flags & FLAG_MULTISCATTER) != 0u {
+            ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
+        }
+        let r = dominant_direction(n, reflect_f(d, n), m);
+        color = color + ks * (prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y)) * ms);
+    }
+    var kd_l = vec3f(0.0);
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        kd_l = kd;
+    }
+    var ks_l = 0.0;
+    if (g.flags & FLAG_SPECULAR) != 0u {
+        ks_l = ks;
+    }
+    let fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
+    if DISTANT_LIGHTS {
+        for (var i = 0u; i < g.distant_count; i = i + 1u) {
+            color = color + distant_light(i, p, n, d, v, kd_l, ks_l, m, fp, f0, model, ms);
+        }
+    }
+    if POINT_LIGHTS {
+        color = color + point_lights(p, n, v, kd, ks, m, fp, f0, model);
+    }
+    return color;
+}
+
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i, `spec_vis` the visible share of the specular lobe and `self_lit`
 // the lobe's mean radiance from the object itself (transfer_specular) when obj.has_prt =
 // 1; `footprint` the m² the pixel's spread of normals adds to the lobe (specular
 // antialiasing of meshes; 0 for spheres).
-fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, footprint: f32) -> vec3f {
+fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, fp: Footprint) -> vec3f {
     var kind = obj.material;
     if SHADE_KIND != 255u {
         kind = SHADE_KIND;
@@ -762,7 +996,16 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         kd = obj.kd.xyz;
         ks = obj.ks;
     }
-    let m = sqrt(obj.m * obj.m + footprint);
+    // The lobe widened by the whole footprint (split sum, DFG, the lights without
+    // sampling); with the footprint sampled, FIS samples the unwidened lobe at the
+    // footprint's normals and each light's specular its quarters of it.
+    let m = sqrt(obj.m * obj.m + fp.m2);
+    var m_fis = m;
+    var m_part = m;
+    if fp.sampled {
+        m_fis = obj.m;
+        m_part = sqrt(obj.m * obj.m + fp.m2 / f32(FOOTPRINT_TAP_COUNT));
+    }
     let f0 = obj.f0.xyz;
     var color = kd * g.ambient.xyz;
     // Multiple-scattering compensation factor of the specular terms.
@@ -778,17 +1021,47 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         let ab = dfg(n_v, m, model);
         var spec = vec3f(0.0);
         if !FIS_SPECULAR || g.specular_samples == 0u {
+            // The split sum: one lookup with the lobe widened by the whole footprint.
             let r = dominant_direction(n, reflect_f(d, n), m);
             let pre = prefiltered(r, m, i32(obj.layer_base));
             spec = pre * (f0 * ab.x + vec3f(ab.y));
         } else {
-            spec = fis_specular(n, v, n_v, m, model, f0, i32(obj.layer_base));
+            spec = fis_specular(n, v, m_fis, m, fp, model, f0, i32(obj.layer_base));
         }
         if (g.flags & FLAG_MULTISCATTER) != 0u {
             ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
         }
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
-            if obj.self_offset > 0u {
+            if self_rays_on() && spec_vis < SELF_RAY_GATE {
+                // Reflection rays against the mesh itself, one per footprint tap, where
+                // the SH visibility finds the lobe partly occluded: the share that hits
+                // sees the hit's radiance.
+                var taps = 1u;
+                if fp.sampled {
+                    taps = FOOTPRINT_TAP_COUNT;
+                }
+                var hits = 0.0;
+                var lit = vec3f(0.0);
+                let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
+                for (var j = 0u; j < taps; j = j + 1u) {
+                    var nj = n;
+                    if fp.sampled {
+                        nj = footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
+                    }
+                    let r = dominant_direction(nj, reflect_f(d, nj), m_part);
+                    // A direction behind the triangle's plane keeps the environment (as
+                    // the SH occlusion does).
+                    if dot(r, fp.ng) > 0.0 {
+                        let h = trace_mesh(o, r);
+                        if h.t > 0.0 {
+                            hits = hits + 1.0;
+                            lit = lit + self_hit_radiance(h, r);
+                        }
+                    }
+                }
+                let tf = f32(taps);
+                spec = spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + vec3f(ab.y));
+            } else if obj.self_offset > 0u {
                 // The occluded share sees the object itself: its baked radiance.
                 spec = spec * spec_vis + self_lit * (f0 * ab.x + vec3f(ab.y));
             } else {
@@ -810,12 +1083,19 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     }
     if DISTANT_LIGHTS {
         for (var i = 0u; i < g.distant_count; i = i + 1u) {
-            color = color + distant_light(i, p, n, d, v, n_v, kd_l, ks_l, m, f0, model, ms);
+            color = color + distant_light(i, p, n, d, v, kd_l, ks_l, m_part, fp, f0, model, ms);
         }
     }
     if !POINT_LIGHTS {
         return color;
     }
+    return color + point_lights(p, n, v, kd, ks, m_part, fp, f0, model);
+}
+
+// The point lights' radiance leaving p (normal n) towards v: Lambert with kd, the
+// specular part with roughness m_part averaged over the footprint's taps (fp.sampled).
+fn point_lights(p: vec3f, n: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32) -> vec3f {
+    var color = vec3f(0.0);
     for (var i = 0u; i < g.light_count; i = i + 1u) {
         let lp = g.lights[i].position.xyz - p;
         let r2 = dot(lp, lp);
@@ -827,12 +1107,28 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         if n_l <= 0.0 {
             continue;
         }
-        let h = normalize_f(l + v);
-        let n_h = dot(n, h);
-        let v_h = max(dot(v, h), 1e-6);
         var f = kd / PI;
         if ks > 0.0 {
-            f = f + ks * schlick(f0, v_h) * (distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m));
+            var taps = 1u;
+            if fp.sampled {
+                taps = FOOTPRINT_TAP_COUNT;
+            }
+            var spec = vec3f(0.0);
+            for (var j = 0u; j < taps; j = j + 1u) {
+                var nj = n;
+                if fp.sampled {
+                    nj = footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
+                }
+                let nj_l = dot(nj, l);
+                if nj_l > 0.0 {
+                    let nj_v = clamp(dot(nj, v), 1e-4, 1.0);
+                    let h = normalize_f(l + v);
+                    let n_h = dot(nj, h);
+                    let v_h = max(dot(v, h), 1e-6);
+                    spec = spec + schlick(f0, v_h) * (distribution(model, n_h, m_part) * visibility(model, n_h, nj_v, nj_l, v_h, m_part) * (nj_l / n_l));
+                }
+            }
+            f = f + ks * spec / f32(taps);
         }
         color = color + f * n_l * g.lights[i].intensity.xyz / r2;
     }
@@ -949,12 +1245,24 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
     let d = view_dir_to(in.world);
     var n = normalize_f(in.normal);
     // Specular antialiasing: the pixel's spread of normals, from the 2×2 quad's
-    // differences (taken in uniform control flow), widens the lobe (FOOTPRINT_VARIANCE).
+    // differences (taken in uniform control flow): the m² it adds to the lobe
+    // (FOOTPRINT_VARIANCE, at most FOOTPRINT_MAX, the derivatives scaled to match), and
+    // the specular terms sample it.
     let dndx = dpdxFine(n);
     let dndy = dpdyFine(n);
-    var footprint = 0.0;
+    var ng = normalize_f(cross(dpdxFine(in.world), dpdyFine(in.world)));
+    if dot(ng, d) > 0.0 {
+        ng = -ng;
+    }
+    var fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, ng);
     if (g.flags & FLAG_SPECULAR_AA) != 0u {
-        footprint = min((dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE, FOOTPRINT_MAX);
+        let spread = (dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE;
+        let m2 = min(spread, FOOTPRINT_MAX);
+        var scale = 1.0;
+        if spread > FOOTPRINT_MAX {
+            scale = sqrt(FOOTPRINT_MAX / spread);
+        }
+        fp = Footprint(dndx * scale, dndy * scale, m2, true, ng);
     }
     var spec_vis = in.spec_vis;
     var self_lit = in.self_lit;
@@ -962,10 +1270,12 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
     // vertex normal's side; seen from the other side it says nothing.
     if dot(n, d) > 0.0 {
         n = -n;
+        fp.dndx = -fp.dndx;
+        fp.dndy = -fp.dndy;
         spec_vis = 1.0;
         self_lit = vec3f(0.0);
     }
-    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis, self_lit, footprint), vec3f(HDR_MAX)), 1.0);
+    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis, self_lit, fp), vec3f(HDR_MAX)), 1.0);
 }
 
 // ---- shadow passes (the globals' camera is the light's orthographic frame) -----------
@@ -1094,7 +1404,7 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
     let clip = project(p);
     // No specular antialiasing for spheres: measured on the 36 metal spheres it makes the
     // near-mirror ones under small lamps worse (docs/realtime.md).
-    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), 0.0), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
 }
 
 struct SphereFrag {

@@ -115,6 +115,11 @@ pub struct SceneArgs {
     /// mesh's normals over it; docs/realtime.md, "Specular antialiasing").
     #[arg(long)]
     pub no_specular_aa: bool,
+    /// No reflection rays against the mesh itself in the specular occlusion of polished
+    /// meshes (the SH occlusion and self radiance instead; docs/realtime.md, "Ray-traced
+    /// self reflections").
+    #[arg(long)]
+    pub no_reflection_rays: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
@@ -154,6 +159,7 @@ impl SceneArgs {
             no_shadows: false,
             no_specular_occlusion: false,
             no_specular_aa: false,
+            no_reflection_rays: false,
             all_models: false,
         }
     }
@@ -226,6 +232,7 @@ impl SceneArgs {
             shadows: !self.no_shadows,
             specular_occlusion: !self.no_specular_occlusion,
             specular_aa: !self.no_specular_aa,
+            reflection_rays: !self.no_reflection_rays,
         };
         Ok((request, settings))
     }

@@ -72,6 +72,10 @@ pub struct ValidateArgs {
     /// default).
     #[arg(long)]
     pub no_specular_aa: bool,
+    /// Real-time renderer: no reflection rays against the mesh itself (docs/realtime.md;
+    /// on by default).
+    #[arg(long)]
+    pub no_reflection_rays: bool,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -127,6 +131,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
     s.specular_occlusion = !a.no_specular_occlusion;
     s.specular_aa = !a.no_specular_aa;
+    s.reflection_rays = !a.no_reflection_rays;
     s.extract_lights =
         glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
             glint_core::lights::ExtractSettings {

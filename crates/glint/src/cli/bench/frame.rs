@@ -52,14 +52,15 @@ struct FrameBench {
     trivial: Vec<TrivialCase>,
 }
 
-/// The timed modes: SH or PRT diffuse, the same without occlusion culling, FIS specular,
-/// extracted lights, their shadows.
-const MODES: [&str; 7] = [
+/// The timed modes: SH or PRT diffuse, the same without occlusion culling, FIS specular
+/// (with 64 samples also without its reflection rays), extracted lights, their shadows.
+const MODES: [&str; 8] = [
     "sh",
     "prt",
     "prt-nocull",
     "prt+fis16",
     "prt+fis64",
+    "prt+fis64-norays",
     "prt+lights",
     "prt+lights+shadows",
 ];
@@ -179,11 +180,14 @@ pub fn bench_frame(
             for &mode in &modes {
                 r.set_occlusion_culling(culling && mode != "prt-nocull")?;
                 view.prt = mode != "sh";
+                // The specular occlusion's reflection rays against the mesh with FIS (the
+                // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
+                view.reflection_rays = p.view.reflection_rays && mode != "prt+fis64-norays";
                 // The specular term by filtered importance sampling, 16 samples
                 // (--specular fis) and 64 (validate's).
                 view.specular_samples = match mode {
                     "prt+fis16" => 16,
-                    "prt+fis64" => 64,
+                    "prt+fis64" | "prt+fis64-norays" => 64,
                     _ => 0,
                 };
                 // Extracted disc lights, without and with their shadow passes and PCSS.

@@ -1,0 +1,397 @@
+//! A mesh's bounding-volume hierarchy packed for render.wgsl's reflection rays against the
+//! mesh itself (docs/realtime.md, "Ray-traced self reflections"): a binary BVH (binned
+//! SAH over triangle centroids, [`SAH_BINS`] bins per axis, at most [`LEAF_MAX`]
+//! triangles per leaf, at most [`MAX_DEPTH`] levels so that the shader's traversal stack
+//! of [`STACK_SIZE`] entries cannot overflow), with the triangles' vertex indices and the
+//! vertices' positions and normals, all as f32 words (u32 fields bit-cast) appended to the
+//! object's transfer buffer at `ObjectU::rays_offset`.
+//!
+//! Layout, word offsets from the block's start:
+//! - `[0]` node count, `[1]` where the triangle list starts, `[2]` where the vertices
+//!   start, `[3]` triangle count (u32);
+//! - nodes from word 4, [`NODE_WORDS`] each: min x y z, `a`, max x y z, `count` — `count`
+//!   0: an inner node whose children are nodes `a` and `a + 1`; otherwise a leaf holding
+//!   triangles `a .. a + count` of the list;
+//! - the triangle list: three vertex indices (u32) per triangle, in BVH order;
+//! - the vertices: position x y z, normal x y z, in the mesh's object frame (= world).
+//!
+//! [`Bvh::trace`] is the traversal of render.wgsl's `trace_mesh`, operation for operation
+//! (the port in `shade.rs` calls it).
+
+use glam::Vec3;
+use glint_scene::mesh::Mesh;
+
+/// SAH bins per axis.
+pub const SAH_BINS: usize = 12;
+/// Most triangles in a leaf.
+pub const LEAF_MAX: usize = 4;
+/// Deepest level of a node (the root is level 0): a node at this level is a leaf.
+pub const MAX_DEPTH: usize = 30;
+/// Entries of the shader's traversal stack (≥ MAX_DEPTH + 1: each level pushes one
+/// sibling).
+pub const STACK_SIZE: usize = 32;
+/// Words per node.
+pub const NODE_WORDS: usize = 8;
+/// Words of the block's header.
+pub const HEADER_WORDS: usize = 4;
+
+/// A packed BVH (module docs).
+#[derive(Clone, Debug)]
+pub struct Bvh {
+    /// The words, as appended to the transfer buffer.
+    pub words: Vec<f32>,
+}
+
+#[derive(Clone, Copy)]
+struct Node {
+    lo: Vec3,
+    hi: Vec3,
+    a: u32,
+    count: u32,
+}
+
+fn bounds_of(tris: &[[Vec3; 3]], ids: &[u32]) -> (Vec3, Vec3) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for &t in ids {
+        for p in tris[t as usize] {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    (lo, hi)
+}
+
+fn area(lo: Vec3, hi: Vec3) -> f32 {
+    let e = (hi - lo).max(Vec3::ZERO);
+    e.x * e.y + e.y * e.z + e.z * e.x
+}
+
+/// The SAH's best split of `ids` (axis, centroid position; the cost of a split is
+/// 1 + Σ n_side × area_side / area_node), None where every centroid is in one bin.
+fn sah_split(
+    tris: &[[Vec3; 3]],
+    cent: &[Vec3],
+    ids: &[u32],
+    node_area: f32,
+) -> Option<(usize, f32)> {
+    let (mut clo, mut chi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for &t in ids {
+        clo = clo.min(cent[t as usize]);
+        chi = chi.max(cent[t as usize]);
+    }
+    let mut best: Option<(f32, usize, f32)> = None;
+    for axis in 0..3 {
+        let (a0, a1) = (clo[axis], chi[axis]);
+        if a1 <= a0 {
+            continue;
+        }
+        let scale = SAH_BINS as f32 / (a1 - a0);
+        let bin_of = |c: f32| (((c - a0) * scale) as usize).min(SAH_BINS - 1);
+        let mut count = [0usize; SAH_BINS];
+        let mut lo = [Vec3::splat(f32::INFINITY); SAH_BINS];
+        let mut hi = [Vec3::splat(f32::NEG_INFINITY); SAH_BINS];
+        for &t in ids {
+            let b = bin_of(cent[t as usize][axis]);
+            count[b] += 1;
+            for p in tris[t as usize] {
+                lo[b] = lo[b].min(p);
+                hi[b] = hi[b].max(p);
+            }
+        }
+        // Costs of splitting after bin k: sweep from the left and from the right.
+        let mut left_cost = [0.0f32; SAH_BINS];
+        let (mut l, mut h, mut n) = (
+            Vec3::splat(f32::INFINITY),
+            Vec3::splat(f32::NEG_INFINITY),
+            0,
+        );
+        for k in 0..SAH_BINS - 1 {
+            l = l.min(lo[k]);
+            h = h.max(hi[k]);
+            n += count[k];
+            left_cost[k] = if n > 0 { n as f32 * area(l, h) } else { 0.0 };
+        }
+        let (mut l, mut h, mut n) = (
+            Vec3::splat(f32::INFINITY),
+            Vec3::splat(f32::NEG_INFINITY),
+            0,
+        );
+        for k in (1..SAH_BINS).rev() {
+            l = l.min(lo[k]);
+            h = h.max(hi[k]);
+            n += count[k];
+            let right = if n > 0 { n as f32 * area(l, h) } else { 0.0 };
+            let left_n: usize = count[..k].iter().sum();
+            if left_n == 0 || n == 0 {
+                continue;
+            }
+            let cost = 1.0 + (left_cost[k - 1] + right) / node_area.max(f32::MIN_POSITIVE);
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, axis, a0 + k as f32 / scale));
+            }
+        }
+    }
+    best.map(|(_, axis, pos)| (axis, pos))
+}
+
+impl Bvh {
+    /// Builds the packed BVH of `mesh` (deterministic: the same mesh gives the same
+    /// words). Degenerate triangles stay in the list (they are never hit).
+    pub fn build(mesh: &Mesh) -> Bvh {
+        let v = |i: u32| Vec3::from(mesh.positions[i as usize]);
+        let tris: Vec<[Vec3; 3]> = mesh.indices.iter().map(|t| t.map(v)).collect();
+        let cent: Vec<Vec3> = tris.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
+        let mut ids: Vec<u32> = (0..tris.len() as u32).collect();
+        let mut nodes: Vec<Node> = Vec::with_capacity(2 * tris.len().max(1));
+        let (lo, hi) = bounds_of(&tris, &ids);
+        nodes.push(Node {
+            lo,
+            hi,
+            a: 0,
+            count: 0,
+        });
+        // (node, first, end, depth)
+        let mut todo = vec![(0usize, 0usize, ids.len(), 0usize)];
+        while let Some((k, first, end, depth)) = todo.pop() {
+            let n = end - first;
+            let split = if n <= LEAF_MAX || depth >= MAX_DEPTH {
+                None
+            } else {
+                let (lo, hi) = (nodes[k].lo, nodes[k].hi);
+                sah_split(&tris, &cent, &ids[first..end], area(lo, hi))
+            };
+            let mid = match split {
+                Some((axis, pos)) => {
+                    let part = &mut ids[first..end];
+                    let mut i = 0;
+                    for j in 0..part.len() {
+                        if cent[part[j] as usize][axis] < pos {
+                            part.swap(i, j);
+                            i += 1;
+                        }
+                    }
+                    first + i
+                }
+                // All centroids in one place but too many for a leaf: halve by count.
+                None if n > LEAF_MAX && depth < MAX_DEPTH => first + n / 2,
+                None => {
+                    nodes[k].a = first as u32;
+                    nodes[k].count = n as u32;
+                    continue;
+                }
+            };
+            let mid = if mid == first || mid == end {
+                first + n / 2
+            } else {
+                mid
+            };
+            let left = nodes.len();
+            for (a, b) in [(first, mid), (mid, end)] {
+                let (lo, hi) = bounds_of(&tris, &ids[a..b]);
+                nodes.push(Node {
+                    lo,
+                    hi,
+                    a: 0,
+                    count: 0,
+                });
+            }
+            nodes[k].a = left as u32;
+            todo.push((left + 1, mid, end, depth + 1));
+            todo.push((left, first, mid, depth + 1));
+        }
+        let bits = |x: u32| f32::from_bits(x);
+        let tri_start = HEADER_WORDS + NODE_WORDS * nodes.len();
+        let vert_start = tri_start + 3 * ids.len();
+        let mut words = Vec::with_capacity(vert_start + 6 * mesh.positions.len());
+        words.extend([
+            bits(nodes.len() as u32),
+            bits(tri_start as u32),
+            bits(vert_start as u32),
+            bits(ids.len() as u32),
+        ]);
+        for nd in &nodes {
+            words.extend([nd.lo.x, nd.lo.y, nd.lo.z, bits(nd.a)]);
+            words.extend([nd.hi.x, nd.hi.y, nd.hi.z, bits(nd.count)]);
+        }
+        for &t in &ids {
+            words.extend(mesh.indices[t as usize].map(bits));
+        }
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            words.extend(p.iter().chain(n.iter()).copied());
+        }
+        Bvh { words }
+    }
+
+    fn u(&self, i: usize) -> u32 {
+        self.words[i].to_bits()
+    }
+
+    fn v3(&self, i: usize) -> Vec3 {
+        Vec3::new(self.words[i], self.words[i + 1], self.words[i + 2])
+    }
+
+    /// The three vertex indices of triangle `k` (BVH order).
+    pub fn triangle(&self, k: u32) -> [u32; 3] {
+        let t = self.u(1) as usize + 3 * k as usize;
+        [self.u(t), self.u(t + 1), self.u(t + 2)]
+    }
+
+    /// Position and normal of vertex `i`.
+    pub fn vertex(&self, i: u32) -> (Vec3, Vec3) {
+        let at = self.u(2) as usize + 6 * i as usize;
+        (self.v3(at), self.v3(at + 3))
+    }
+
+    /// render.wgsl's `trace_mesh`: the nearest hit of o + t d, t > `t_min`: (t, b1, b2,
+    /// triangle) with barycentrics b1, b2 of vertices 1 and 2, or None.
+    pub fn trace(&self, o: Vec3, d: Vec3, t_min: f32) -> Option<(f32, f32, f32, u32)> {
+        let inv = Vec3::new(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));
+        let mut stack = [0u32; STACK_SIZE];
+        let mut sp = 1usize;
+        let mut best_t = f32::INFINITY;
+        let mut best: Option<(f32, f32, f32, u32)> = None;
+        while sp > 0 {
+            sp -= 1;
+            let k = HEADER_WORDS + NODE_WORDS * stack[sp] as usize;
+            let t0 = (self.v3(k) - o) * inv;
+            let t1 = (self.v3(k + 4) - o) * inv;
+            let near = t0.min(t1).max_element().max(t_min);
+            let far = t0.max(t1).min_element().min(best_t);
+            if near > far {
+                continue;
+            }
+            let a = self.u(k + 3);
+            let count = self.u(k + 7);
+            if count == 0 {
+                stack[sp] = a + 1;
+                stack[sp + 1] = a;
+                sp += 2;
+                continue;
+            }
+            for tri in a..a + count {
+                let [i0, i1, i2] = self.triangle(tri);
+                let (p0, _) = self.vertex(i0);
+                let (p1, _) = self.vertex(i1);
+                let (p2, _) = self.vertex(i2);
+                if let Some((t, b1, b2)) = hit_triangle(o, d, p0, p1, p2) {
+                    if t > t_min && t < best_t {
+                        best_t = t;
+                        best = Some((t, b1, b2, tri));
+                    }
+                }
+            }
+        }
+        best
+    }
+}
+
+/// 1/x, with ±0 taken as a tiny number of the same sign (the slab test's infinities).
+pub fn safe_inv(x: f32) -> f32 {
+    if x.abs() < 1e-20 {
+        if x < 0.0 {
+            -1e20
+        } else {
+            1e20
+        }
+    } else {
+        1.0 / x
+    }
+}
+
+/// Möller–Trumbore: (t, b1, b2) of the ray o + t d against triangle p0 p1 p2 (either
+/// side), None when it misses or is parallel.
+pub fn hit_triangle(o: Vec3, d: Vec3, p0: Vec3, p1: Vec3, p2: Vec3) -> Option<(f32, f32, f32)> {
+    let e1 = p1 - p0;
+    let e2 = p2 - p0;
+    let pv = d.cross(e2);
+    let det = e1.dot(pv);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let tv = o - p0;
+    let b1 = tv.dot(pv) * inv_det;
+    if !(0.0..=1.0).contains(&b1) {
+        return None;
+    }
+    let qv = tv.cross(e1);
+    let b2 = d.dot(qv) * inv_det;
+    if b2 < 0.0 || b1 + b2 > 1.0 {
+        return None;
+    }
+    Some((e2.dot(qv) * inv_det, b1, b2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(mesh: &Mesh, o: Vec3, d: Vec3, t_min: f32) -> Option<f32> {
+        let v = |i: u32| Vec3::from(mesh.positions[i as usize]);
+        mesh.indices
+            .iter()
+            .filter_map(|t| hit_triangle(o, d, v(t[0]), v(t[1]), v(t[2])))
+            .map(|h| h.0)
+            .filter(|&t| t > t_min)
+            .min_by(f32::total_cmp)
+    }
+
+    /// A closed grid sphere: the BVH's nearest hit is brute force's for random rays from
+    /// inside and outside, and the structure respects its bounds.
+    #[test]
+    fn nearest_hit_matches_brute_force() {
+        let (nu, nv) = (24usize, 12usize);
+        let mut positions = Vec::new();
+        for j in 0..=nv {
+            for i in 0..nu {
+                let th = std::f32::consts::PI * j as f32 / nv as f32;
+                let ph = 2.0 * std::f32::consts::PI * i as f32 / nu as f32;
+                positions.push([th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()]);
+            }
+        }
+        let mut indices = Vec::new();
+        for j in 0..nv {
+            for i in 0..nu {
+                let a = (j * nu + i) as u32;
+                let b = (j * nu + (i + 1) % nu) as u32;
+                indices.push([a, a + nu as u32, b]);
+                indices.push([b, a + nu as u32, b + nu as u32]);
+            }
+        }
+        let mesh = Mesh {
+            normals: positions.clone(),
+            positions,
+            indices,
+        };
+        let bvh = Bvh::build(&mesh);
+        assert_eq!(bvh.words, Bvh::build(&mesh).words, "deterministic");
+        let nodes = bvh.u(0) as usize;
+        assert!(nodes > 1 && nodes < 2 * mesh.indices.len());
+        let mut state = 12345u32;
+        let mut rnd = || {
+            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
+            (state >> 8) as f32 / (1u32 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut hits = 0;
+        for k in 0..2000 {
+            let scale = if k % 2 == 0 { 0.5 } else { 2.5 };
+            let o = Vec3::new(rnd(), rnd(), rnd()) * scale;
+            let d = Vec3::new(rnd(), rnd(), rnd()).normalize();
+            let got = bvh.trace(o, d, 1e-4).map(|h| h.0);
+            let want = brute(&mesh, o, d, 1e-4);
+            match (got, want) {
+                (Some(g), Some(w)) => {
+                    assert!(
+                        (g - w).abs() <= 1e-5 * w.max(1.0),
+                        "ray {k}: {g} against {w}"
+                    );
+                    hits += 1;
+                }
+                (None, None) => {}
+                _ => panic!("ray {k}: {got:?} against {want:?}"),
+            }
+        }
+        assert!(hits > 1000, "{hits} hits");
+    }
+}
