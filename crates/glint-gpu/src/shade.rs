@@ -651,6 +651,28 @@ impl Shader<'_> {
             };
             color += ks * (spec * ms);
         }
+        self.add_lights(color, p, n, d, kd, ks, m_part, fp, f0, model, ms)
+    }
+
+    /// render.wgsl's `add_lights`: `color` plus each distant light (its Lambert and
+    /// specular parts as the diffuse and specular flags allow), then the point lights.
+    #[allow(clippy::too_many_arguments)]
+    fn add_lights(
+        &self,
+        color: Vec3,
+        p: Vec3,
+        n: Vec3,
+        d: Vec3,
+        kd: Vec3,
+        ks: f32,
+        m_part: f32,
+        fp: &Footprint,
+        f0: Vec3,
+        model: u32,
+        ms: Vec3,
+    ) -> Vec3 {
+        let g = self.g;
+        let v = -d;
         let kd_l = if g.flags & FLAG_DIFFUSE != 0 {
             kd
         } else {
@@ -661,6 +683,7 @@ impl Shader<'_> {
         } else {
             0.0
         };
+        let mut color = color;
         for i in 0..g.distant_count as usize {
             color += self.distant_light(i, n, d, v, kd_l, ks_l, m_part, fp, f0, model, ms);
         }
@@ -775,24 +798,11 @@ impl Shader<'_> {
                     * (f0 * ab.x + Vec3::splat(ab.y))
                     * ms);
         }
-        let kd_l = if g.flags & FLAG_DIFFUSE != 0 {
-            kd
-        } else {
-            Vec3::ZERO
-        };
-        let ks_l = if g.flags & FLAG_SPECULAR != 0 {
-            ks
-        } else {
-            0.0
-        };
         let fp = Footprint {
             ng: n,
             ..Footprint::NONE
         };
-        for i in 0..g.distant_count as usize {
-            color += self.distant_light(i, n, d, v, kd_l, ks_l, m, &fp, f0, model, ms);
-        }
-        color + self.point_lights(p, n, v, kd, ks, m, &fp, f0, model)
+        self.add_lights(color, p, n, d, kd, ks, m, &fp, f0, model, ms)
     }
 
     /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).

@@ -453,6 +453,14 @@ fn footprint_normal(n: vec3f, dndx: vec3f, dndy: vec3f, o: vec2f) -> vec3f {
     return normalize_f(n + o.x * dndx + o.y * dndy);
 }
 
+// The normal of footprint tap j (FOOTPRINT_TAPS) where the footprint is sampled, else n.
+fn tap_normal(n: vec3f, fp: Footprint, j: u32) -> vec3f {
+    if fp.sampled {
+        return footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
+    }
+    return n;
+}
+
 // Filtered importance sampling of the specular BRDF over the prefiltered chain (Colbert &
 // Křivánek 2007, GPU Gems 3 ch. 20): K half vectors h ~ D(h)(n·h) (Hammersley), l the
 // reflection of v about h, each read from the prefiltered level whose lobe covers the
@@ -678,10 +686,7 @@ fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: 
             taps = FOOTPRINT_TAP_COUNT;
         }
         for (var j = 0u; j < taps; j = j + 1u) {
-            var nj = n;
-            if fp.sampled {
-                nj = footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
-            }
+            let nj = tap_normal(n, fp, j);
             let l = disc_representative(reflect_f(d, nj), c, dl.direction.w, sin_s);
             let n_l = dot(nj, l);
             if n_l > 0.0 {
@@ -928,31 +933,15 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
         let r = dominant_direction(n, reflect_f(d, n), m);
         color = color + ks * (prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y)) * ms);
     }
-    var kd_l = vec3f(0.0);
-    if (g.flags & FLAG_DIFFUSE) != 0u {
-        kd_l = kd;
-    }
-    var ks_l = 0.0;
-    if (g.flags & FLAG_SPECULAR) != 0u {
-        ks_l = ks;
-    }
     let fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
-    if DISTANT_LIGHTS {
-        for (var i = 0u; i < g.distant_count; i = i + 1u) {
-            color = color + distant_light(i, p, n, d, v, kd_l, ks_l, m, fp, f0, model, ms);
-        }
-    }
-    if POINT_LIGHTS {
-        color = color + point_lights(p, n, v, kd, ks, m, fp, f0, model);
-    }
-    return color;
+    return add_lights(color, p, n, d, v, kd, ks, m, fp, f0, model, ms);
 }
 
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i, `spec_vis` the visible share of the specular lobe and `self_lit`
 // the lobe's mean radiance from the object itself (transfer_specular) when obj.has_prt =
-// 1; `footprint` the m² the pixel's spread of normals adds to the lobe (specular
-// antialiasing of meshes; 0 for spheres).
+// 1; `fp` the pixel's footprint of normals (specular antialiasing of meshes; none for
+// spheres).
 fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, fp: Footprint) -> vec3f {
     var kind = obj.material;
     if SHADE_KIND != 255u {
@@ -1044,10 +1033,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
                 var lit = vec3f(0.0);
                 let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
                 for (var j = 0u; j < taps; j = j + 1u) {
-                    var nj = n;
-                    if fp.sampled {
-                        nj = footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
-                    }
+                    let nj = tap_normal(n, fp, j);
                     let r = dominant_direction(nj, reflect_f(d, nj), m_part);
                     // A direction behind the triangle's plane keeps the environment (as
                     // the SH occlusion does).
@@ -1073,6 +1059,14 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         }
         color = color + ks * (spec * ms);
     }
+    return add_lights(color, p, n, d, v, kd, ks, m_part, fp, f0, model, ms);
+}
+
+// `color` plus the lights' radiance leaving p (normal n) towards v = −d: each extracted
+// (distant) light's Lambert and specular parts as the diffuse and specular flags allow,
+// then the point lights (`point_lights`).
+fn add_lights(color_in: vec3f, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+    var color = color_in;
     var kd_l = vec3f(0.0);
     if (g.flags & FLAG_DIFFUSE) != 0u {
         kd_l = kd;
@@ -1115,10 +1109,7 @@ fn point_lights(p: vec3f, n: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, f
             }
             var spec = vec3f(0.0);
             for (var j = 0u; j < taps; j = j + 1u) {
-                var nj = n;
-                if fp.sampled {
-                    nj = footprint_normal(n, fp.dndx, fp.dndy, FOOTPRINT_TAPS[j]);
-                }
+                let nj = tap_normal(n, fp, j);
                 let nj_l = dot(nj, l);
                 if nj_l > 0.0 {
                     let nj_v = clamp(dot(nj, v), 1e-4, 1.0);
