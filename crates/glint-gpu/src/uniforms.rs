@@ -251,9 +251,9 @@ pub const FOOTPRINT_VARIANCE: f32 = 1.0 / 12.0;
 /// Largest m² the footprint adds (Kaplanyan et al. 2016's κ), so that creases and
 /// silhouettes do not turn mirrors matte.
 pub const FOOTPRINT_MAX: f32 = 0.18;
-/// The sub-pixel offsets (pixels from the centre) at which the split sum and each light's
-/// specular sample a mesh pixel's footprint of normals: the rotated 2×2 grid. Each tap
-/// stands for a quarter of the pixel, whose spread (the footprint's m² / 4) widens its
+/// The sub-pixel offsets (pixels from the centre) at which each light's specular and the
+/// reflection rays sample a mesh pixel's footprint of normals: the rotated 2×2 grid. Each
+/// tap stands for a quarter of the pixel, whose spread (the footprint's m² / 4) widens its
 /// lobe (docs/realtime.md, "Specular antialiasing").
 pub const FOOTPRINT_TAPS: [[f32; 2]; 4] = [
     [-0.125, -0.375],

@@ -467,7 +467,10 @@ fn tap_normal(n: vec3f, fp: Footprint, j: u32) -> vec3f {
 // sample's solid angle Ω_s = 1/(K pdf(l)), pdf(l) = D (n·h)/(4 v·h): a lobe of roughness
 // a has solid angle ≈ 4π a², so a_s = √(Ω_s/4π). The estimator F D V (n·l)/pdf =
 // 4 F V (v·h)(n·l)/(n·h) keeps the true lobe's shape at grazing angles (off-specular,
-// stretched, masked), which the split sum's n = v = r lobe does not.
+// stretched, masked), which the split sum's n = v = r lobe does not. With the footprint
+// sampled (fp.sampled), sample i's lobe (roughness m) is around the pixel's normal at
+// offset (radical inverses of i in bases 3 and 5) − ½, and its density for the level is
+// that of the lobe widened by the footprint (m_wide).
 fn fis_specular(n: vec3f, v: vec3f, m: f32, m_wide: f32, fp: Footprint, model: u32, f0: vec3f, base: i32) -> vec3f {
     let k = g.specular_samples;
     let kf = f32(k);
