@@ -7,10 +7,10 @@
 use crate::environment::BakedEnvironment;
 use crate::mesh_bvh::Bvh;
 use crate::uniforms::{
-    material_kind, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER, FLAG_REFLECTION_RAYS,
-    FLAG_SKYBOX, FLAG_SPECULAR, FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX,
-    FOOTPRINT_TAPS, FOOTPRINT_VARIANCE, SELF_LOBE_MIN, SELF_MEAN_BOUND, SELF_RAY_GATE,
-    SELF_RAY_MAX_M, SELF_RAY_OFFSET,
+    material_kind, reflection_rays_traced, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER,
+    FLAG_REFLECTION_RAYS, FLAG_SKYBOX, FLAG_SPECULAR, FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION,
+    FOOTPRINT_MAX, FOOTPRINT_TAPS, FOOTPRINT_VARIANCE, SELF_LOBE_MIN, SELF_MEAN_BOUND,
+    SELF_RAY_GATE, SELF_RAY_OFFSET,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -577,11 +577,7 @@ impl Shader<'_> {
         }
         let v = -d;
         let n_v = n.dot(v).clamp(1e-4, 1.0);
-        let (kd, ks) = match kind {
-            material_kind::DIFFUSE => (v3(obj.kd), 0.0),
-            material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
-            _ => (v3(obj.kd), obj.ks),
-        };
+        let (kd, ks) = material_weights(obj, kind);
         let m = (obj.m * obj.m + fp.m2).sqrt();
         let (m_fis, m_part) = if fp.sampled {
             (
@@ -612,13 +608,15 @@ impl Shader<'_> {
                 self.fis_specular(n, v, m_fis, m, fp, model, f0, obj.layer_base as i32)
             };
             if g.flags & FLAG_MULTISCATTER != 0 {
-                ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
+                ms = multiscatter(f0, ab);
             }
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
-                let rays_on = g.flags & FLAG_REFLECTION_RAYS != 0
-                    && g.specular_samples > 0
-                    && obj.rays_offset > 0
-                    && obj.m <= SELF_RAY_MAX_M;
+                let rays_on = obj.rays_offset > 0
+                    && reflection_rays_traced(
+                        g.flags & FLAG_REFLECTION_RAYS != 0,
+                        g.specular_samples,
+                        obj.m,
+                    );
                 if let Some(rays) = rays.filter(|_| rays_on && spec_vis < SELF_RAY_GATE) {
                     // Reflection rays against the mesh itself, one per footprint tap.
                     let taps = fp.taps();
@@ -774,11 +772,7 @@ impl Shader<'_> {
         }
         let v = -d;
         let n_v = n.dot(v).clamp(1e-4, 1.0);
-        let (kd, ks) = match obj.material {
-            material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
-            material_kind::DIFFUSE => (v3(obj.kd), 0.0),
-            _ => (v3(obj.kd), obj.ks),
-        };
+        let (kd, ks) = material_weights(obj, obj.material);
         let model = obj.model;
         let m = obj.m;
         let f0 = v3(obj.f0);
@@ -790,7 +784,7 @@ impl Shader<'_> {
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let ab = self.dfg(n_v, m, model);
             if g.flags & FLAG_MULTISCATTER != 0 {
-                ms = Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0);
+                ms = multiscatter(f0, ab);
             }
             let r = dominant_direction(n, reflect(d, n), m);
             color += ks
@@ -912,6 +906,21 @@ pub struct ObjectRays<'a> {
     pub transfer: &'a [f32],
     /// The mesh's packed BVH.
     pub bvh: &'a Bvh,
+}
+
+/// render.wgsl's `material_weights`: the diffuse albedo and specular weight of `obj` as
+/// a material of `kind` (not glass).
+fn material_weights(obj: &ObjectU, kind: u32) -> (Vec3, f32) {
+    match kind {
+        material_kind::DIFFUSE => (v3(obj.kd), 0.0),
+        material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
+        _ => (v3(obj.kd), obj.ks),
+    }
+}
+
+/// render.wgsl's `multiscatter`: the compensation factor of the specular terms.
+fn multiscatter(f0: Vec3, ab: Vec3) -> Vec3 {
+    Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0)
 }
 
 /// `radical_inverse_base`: the radical inverse of `i` in `base`.

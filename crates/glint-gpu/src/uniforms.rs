@@ -276,6 +276,15 @@ pub const SELF_MEAN_BOUND: f32 = 2.0;
 /// Ray-traced self reflections: the roughest lobe (m) whose occlusion is traced with a ray
 /// per footprint tap; rougher lobes keep the SH occlusion and self radiance.
 pub const SELF_RAY_MAX_M: f32 = 0.15;
+/// Whether a frame traces reflection rays against the mesh of an object of roughness `m`
+/// (render.wgsl `self_rays_on`, less the object's bound BVH; it also needs the object's
+/// PRT transfer on and specular occlusion): the view asks for them (`requested`,
+/// [`FLAG_REFLECTION_RAYS`]), the specular term is FIS (`specular_samples` > 0) and
+/// m ≤ [`SELF_RAY_MAX_M`].
+pub fn reflection_rays_traced(requested: bool, specular_samples: u32, m: f32) -> bool {
+    requested && specular_samples > 0 && m <= SELF_RAY_MAX_M
+}
+
 /// Ray-traced self reflections: rays are traced only where the SH visible share of the lobe
 /// (the vertex's, interpolated) is below this; above it the lobe is taken as open
 /// (measured on the polished and red teapots: 0.5, 0.8, 0.9, 0.95, 0.99 and no gate give

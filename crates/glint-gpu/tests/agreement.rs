@@ -35,6 +35,21 @@ fn tolerance(r: &Renderer, gpu: &glint_gpu::Gpu, glass: bool) -> f64 {
     }
 }
 
+/// The channels of a GPU pixel `got` whose difference from the port's `want`, relative
+/// to |want| (at least 1e-3), exceeds `tol`; `worst` keeps the largest relative difference.
+fn channels_beyond(got: [f32; 3], want: [f32; 3], tol: f64, worst: &mut f64) -> usize {
+    let mut bad = 0;
+    for c in 0..3 {
+        let (g, w) = (got[c] as f64, want[c] as f64);
+        let rel = (g - w).abs() / w.abs().max(1e-3);
+        *worst = worst.max(rel);
+        if rel > tol {
+            bad += 1;
+        }
+    }
+    bad
+}
+
 /// Compares the renders; returns the channels beyond their pixel's tolerance.
 fn compare(
     name: &str,
@@ -52,14 +67,7 @@ fn compare(
         let glass = id
             .is_some_and(|k| blocks[k].material == glint_gpu::uniforms::material_kind::DIELECTRIC);
         let tol = tolerance(r, gpu, glass);
-        for c in 0..3 {
-            let (a, b) = (a[c] as f64, b[c] as f64);
-            let rel = (a - b).abs() / b.abs().max(1e-3);
-            if rel > tol {
-                bad += 1;
-            }
-            worst[glass as usize] = worst[glass as usize].max(rel);
-        }
+        bad += channels_beyond(*a, *b, tol, &mut worst[glass as usize]);
     }
     eprintln!(
         "{name}: worst relative difference {:.3e} (glass {:.3e}), {bad} channels beyond tolerance",
@@ -460,14 +468,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 self_share = self_share.max(((want - without).length() / want.length()) as f64);
                 let got = gpu_img[y * w + x];
                 compared += 1;
-                for c in 0..3 {
-                    let (g, c) = (got[c] as f64, want[c] as f64);
-                    let rel = (g - c).abs() / c.abs().max(1e-3);
-                    worst = f64::max(worst, rel);
-                    if rel > tol {
-                        bad += 1;
-                    }
-                }
+                bad += channels_beyond(got, want.to_array(), tol, &mut worst);
             }
         }
         assert!(
@@ -644,14 +645,7 @@ fn prt_mesh_reflection_rays_agree() {
             ray_share = ray_share.max(((want - without).length() / want.length()) as f64);
             let got = gpu_img[y * w + x];
             compared += 1;
-            for ch in 0..3 {
-                let (g, c) = (got[ch] as f64, want[ch] as f64);
-                let rel = (g - c).abs() / c.abs().max(1e-3);
-                worst = worst.max(rel);
-                if rel > tol {
-                    bad += 1;
-                }
-            }
+            bad += channels_beyond(got, want.to_array(), tol, &mut worst);
         }
     }
     eprintln!(

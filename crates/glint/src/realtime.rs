@@ -643,9 +643,11 @@ pub fn self_radiances(
         // one whose occlusion traces reflection rays against its mesh no self radiance.
         if o.material.is_delta()
             || obj.ks <= 0.0
-            || (view.reflection_rays
-                && view.specular_samples > 0
-                && obj.m <= glint_gpu::uniforms::SELF_RAY_MAX_M)
+            || glint_gpu::uniforms::reflection_rays_traced(
+                view.reflection_rays,
+                view.specular_samples,
+                obj.m,
+            )
         {
             continue;
         }

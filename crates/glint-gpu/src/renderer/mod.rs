@@ -21,7 +21,8 @@ pub(crate) use uploads::upload_rgba32;
 
 use crate::environment::BakedEnvironment;
 use crate::uniforms::{
-    far_plane, globals, object_block, scene_bounds, world_sh, Globals, ObjectU, View,
+    far_plane, globals, material_kind, object_block, reflection_rays_traced, scene_bounds,
+    world_sh, Globals, ObjectU, View, FLAG_REFLECTION_RAYS, FLAG_SPECULAR_OCCLUSION,
 };
 use crate::{Error, Gpu, Result};
 use culling::Culling;
@@ -64,8 +65,11 @@ struct Item {
     transfer: Option<Vec<f32>>,
     /// The mesh itself (kept to make the occlusion culling's data when it is turned on).
     mesh: Option<std::sync::Arc<glint_scene::mesh::Mesh>>,
+    /// The bound self radiance's coefficients (kept to rebind them with a BVH).
+    self_radiance: Option<Vec<f32>>,
     /// The mesh's packed BVH (crate::mesh_bvh) for the specular occlusion's reflection
-    /// rays, bound after the transfer (and the self radiance): meshes with a transfer.
+    /// rays, bound after the transfer and the self radiance; made by the first frame that
+    /// traces rays for this object (`ensure_rays`).
     rays: Option<Vec<f32>>,
 }
 
@@ -239,24 +243,14 @@ impl Renderer {
         self.object_blocks.clear();
         for (i, o) in objects.iter().enumerate() {
             let tr = transfers.get(i).and_then(|t| t.as_ref());
-            let mut block = object_block(o, &self.env, tr.is_some());
-            let rays = match (&o.shape, tr) {
-                (Shape::Mesh { mesh, .. }, Some(_)) => {
-                    Some(crate::mesh_bvh::Bvh::build(mesh).words)
-                }
-                _ => None,
-            };
-            let data = tr.map(|t| object_data(&t.data, None, rays.as_deref()));
-            if let Some((_, _, rays_offset)) = &data {
-                block.rays_offset = *rays_offset;
-            }
-            self.object_blocks.push(block);
+            self.object_blocks
+                .push(object_block(o, &self.env, tr.is_some()));
             let group = object_group(
                 device,
                 &self.pipelines.object_layout,
                 &self.objects_buf,
                 i,
-                data.as_ref().map(|d| &d.0[..]),
+                tr.map(|t| &t.data[..]),
             );
             let draw = match &o.shape {
                 Shape::Sphere(_) => Draw::Sphere,
@@ -277,7 +271,8 @@ impl Renderer {
                     Shape::Mesh { mesh, .. } => Some(mesh.clone()),
                     Shape::Sphere(_) => None,
                 },
-                rays,
+                self_radiance: None,
+                rays: None,
             });
         }
         // The culling's data follows the objects; where culling is off it is made when
@@ -381,33 +376,73 @@ impl Renderer {
                 )));
             }
         }
-        let device = &self.device;
-        for (i, (item, block)) in self
-            .items
-            .iter_mut()
-            .zip(&mut self.object_blocks)
-            .enumerate()
-        {
-            let Some(t) = &item.transfer else { continue };
+        for i in 0..self.items.len() {
+            let item = &mut self.items[i];
+            if item.transfer.is_none() {
+                continue;
+            }
             let s = per_object.get(i).and_then(|s| s.as_ref());
-            if s.is_none() && block.self_offset == 0 {
+            if s.is_none() && item.self_radiance.is_none() {
                 // Nothing bound before or now: the group stays.
                 continue;
             }
-            let (data, self_offset, rays_offset) =
-                object_data(t, s.map(|s| &s.data[..]), item.rays.as_deref());
-            block.self_offset = self_offset;
-            block.rays_offset = rays_offset;
-            item.group = object_group(
-                device,
-                &self.pipelines.object_layout,
-                &self.objects_buf,
-                i,
-                Some(&data),
-            );
+            item.self_radiance = s.map(|s| s.data.clone());
+            self.bind_object_data(i);
         }
         self.write_objects();
         Ok(())
+    }
+
+    /// Rebinds object `i`'s storage data (its transfer, self radiance and BVH, as its item
+    /// holds them) and sets its block's offsets (the caller writes the blocks).
+    fn bind_object_data(&mut self, i: usize) {
+        let item = &mut self.items[i];
+        let Some(t) = &item.transfer else { return };
+        let (data, self_offset, rays_offset) =
+            object_data(t, item.self_radiance.as_deref(), item.rays.as_deref());
+        let block = &mut self.object_blocks[i];
+        block.self_offset = self_offset;
+        block.rays_offset = rays_offset;
+        item.group = object_group(
+            &self.device,
+            &self.pipelines.object_layout,
+            &self.objects_buf,
+            i,
+            Some(&data),
+        );
+    }
+
+    /// Makes and binds the packed BVH of each mesh whose specular occlusion traces
+    /// reflection rays in a frame with globals `g`, once: the BVH takes tens of
+    /// milliseconds and megabytes on large meshes (61 ms, 3.8 MB for the paper scene's
+    /// 87k-triangle teapot), so a renderer whose frames trace none never makes one.
+    fn ensure_rays(&mut self, g: &Globals) {
+        if g.flags & FLAG_SPECULAR_OCCLUSION == 0 {
+            return;
+        }
+        let mut made = false;
+        for i in 0..self.items.len() {
+            let b = &self.object_blocks[i];
+            let glossy = b.material == material_kind::COOK_TORRANCE
+                || (b.material == material_kind::PAPER && b.ks > 0.0);
+            let wanted = glossy
+                && b.has_prt == 1
+                && reflection_rays_traced(
+                    g.flags & FLAG_REFLECTION_RAYS != 0,
+                    g.specular_samples,
+                    b.m,
+                );
+            let item = &mut self.items[i];
+            let Some(mesh) = item.mesh.as_ref().filter(|_| wanted && item.rays.is_none()) else {
+                continue;
+            };
+            item.rays = Some(crate::mesh_bvh::Bvh::build(mesh).words);
+            self.bind_object_data(i);
+            made = true;
+        }
+        if made {
+            self.write_objects();
+        }
     }
 
     /// Format of the HDR target (what `render_linear` reads back).

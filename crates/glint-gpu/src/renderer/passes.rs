@@ -22,6 +22,7 @@ impl Renderer {
         self.ensure_targets(w, h);
         self.sync_prt(view.prt);
         let g = self.globals_for(view);
+        self.ensure_rays(&g);
         self.queue
             .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&g));
         self.last_globals = Some(g);

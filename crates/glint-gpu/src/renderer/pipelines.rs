@@ -5,8 +5,8 @@
 
 use super::{DEPTH_FORMAT, SHADOW_FORMAT};
 use crate::uniforms::{
-    material_kind_of, wgsl_constants, Globals, ObjectU, FLAG_REFLECTION_RAYS,
-    FLAG_SPECULAR_OCCLUSION, SELF_RAY_MAX_M,
+    material_kind_of, reflection_rays_traced, wgsl_constants, Globals, ObjectU,
+    FLAG_REFLECTION_RAYS, FLAG_SPECULAR_OCCLUSION,
 };
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
@@ -96,10 +96,12 @@ impl FrameFeatures {
             self_rays: Some(
                 has_prt
                     && g.flags & FLAG_SPECULAR_OCCLUSION != 0
-                    && g.flags & FLAG_REFLECTION_RAYS != 0
-                    && g.specular_samples > 0
                     && b.rays_offset > 0
-                    && b.m <= SELF_RAY_MAX_M,
+                    && reflection_rays_traced(
+                        g.flags & FLAG_REFLECTION_RAYS != 0,
+                        g.specular_samples,
+                        b.m,
+                    ),
             ),
         }
     }

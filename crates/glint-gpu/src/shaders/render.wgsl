@@ -142,6 +142,31 @@ fn object_model() -> u32 {
     return MODEL;
 }
 
+// The object's material kind (MATERIAL_*): the pipeline's SHADE_KIND, or its block's.
+fn object_kind() -> u32 {
+    if SHADE_KIND != 255u {
+        return SHADE_KIND;
+    }
+    return obj.material;
+}
+
+// The diffuse albedo (xyz) and specular weight (w) of a material of `kind` (not glass).
+fn material_weights(kind: u32) -> vec4f {
+    if kind == MATERIAL_DIFFUSE {
+        return vec4f(obj.kd.xyz, 0.0);
+    }
+    if kind == MATERIAL_COOK_TORRANCE {
+        return vec4f(0.0, 0.0, 0.0, 1.0);
+    }
+    return vec4f(obj.kd.xyz, obj.ks);
+}
+
+// The multiple-scattering compensation factor of the specular terms for F0 = f0 and the
+// DFG lookup ab (its z: the single-scattering energy E_ss).
+fn multiscatter(f0: vec3f, ab: vec3f) -> vec3f {
+    return vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
+}
+
 fn object_has_prt() -> bool {
     if PRT_STATE == 2u {
         return obj.has_prt == 1u;
@@ -453,6 +478,15 @@ fn footprint_normal(n: vec3f, dndx: vec3f, dndy: vec3f, o: vec2f) -> vec3f {
     return normalize_f(n + o.x * dndx + o.y * dndy);
 }
 
+// How many footprint taps the lights and the reflection rays take: FOOTPRINT_TAP_COUNT
+// where the footprint is sampled, else one (at n).
+fn tap_count(fp: Footprint) -> u32 {
+    if fp.sampled {
+        return FOOTPRINT_TAP_COUNT;
+    }
+    return 1u;
+}
+
 // The normal of footprint tap j (FOOTPRINT_TAPS) where the footprint is sampled, else n.
 fn tap_normal(n: vec3f, fp: Footprint, j: u32) -> vec3f {
     if fp.sampled {
@@ -684,10 +718,7 @@ fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: 
         let m_wide = min(m_part + 0.5 * sin_s, 1.0);
         let norm = (m_part / m_wide) * (m_part / m_wide);
         var spec = vec3f(0.0);
-        var taps = 1u;
-        if fp.sampled {
-            taps = FOOTPRINT_TAP_COUNT;
-        }
+        let taps = tap_count(fp);
         for (var j = 0u; j < taps; j = j + 1u) {
             let nj = tap_normal(n, fp, j);
             let l = disc_representative(reflect_f(d, nj), c, dl.direction.w, sin_s);
@@ -912,14 +943,9 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
     }
     let v = -d;
     let n_v = clamp(dot(n, v), 1e-4, 1.0);
-    var kd = obj.kd.xyz;
-    var ks = obj.ks;
-    if obj.material == MATERIAL_COOK_TORRANCE {
-        kd = vec3f(0.0);
-        ks = 1.0;
-    } else if obj.material == MATERIAL_DIFFUSE {
-        ks = 0.0;
-    }
+    let weights = material_weights(object_kind());
+    let kd = weights.xyz;
+    let ks = weights.w;
     let model = object_model();
     let m = obj.m;
     let f0 = obj.f0.xyz;
@@ -931,7 +957,7 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
         let ab = dfg(n_v, m, model);
         if (g.flags & FLAG_MULTISCATTER) != 0u {
-            ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
+            ms = multiscatter(f0, ab);
         }
         let r = dominant_direction(n, reflect_f(d, n), m);
         color = color + ks * (prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y)) * ms);
@@ -946,10 +972,7 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
 // 1; `fp` the pixel's footprint of normals (specular antialiasing of meshes; none for
 // spheres).
 fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, fp: Footprint) -> vec3f {
-    var kind = obj.material;
-    if SHADE_KIND != 255u {
-        kind = SHADE_KIND;
-    }
+    let kind = object_kind();
     let model = object_model();
     if kind == MATERIAL_DIELECTRIC {
         if obj.shape == SHAPE_SPHERE {
@@ -978,16 +1001,9 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     let n = n_in;
     let v = -d;
     let n_v = clamp(dot(n, v), 1e-4, 1.0);
-    var kd = vec3f(0.0);
-    var ks = 0.0;
-    if kind == MATERIAL_DIFFUSE {
-        kd = obj.kd.xyz;
-    } else if kind == MATERIAL_COOK_TORRANCE {
-        ks = 1.0;
-    } else {
-        kd = obj.kd.xyz;
-        ks = obj.ks;
-    }
+    let weights = material_weights(kind);
+    let kd = weights.xyz;
+    let ks = weights.w;
     // The lobe widened by the whole footprint (split sum, DFG, the lights without
     // sampling); with the footprint sampled, FIS samples the unwidened lobe at the
     // footprint's normals and each light's specular its quarters of it.
@@ -1021,17 +1037,14 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
             spec = fis_specular(n, v, m_fis, m, fp, model, f0, i32(obj.layer_base));
         }
         if (g.flags & FLAG_MULTISCATTER) != 0u {
-            ms = vec3f(1.0) + f0 * (1.0 / max(ab.z, 1e-4) - 1.0);
+            ms = multiscatter(f0, ab);
         }
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             if self_rays_on() && spec_vis < SELF_RAY_GATE {
                 // Reflection rays against the mesh itself, one per footprint tap, where
                 // the SH visibility finds the lobe partly occluded: the share that hits
                 // sees the hit's radiance.
-                var taps = 1u;
-                if fp.sampled {
-                    taps = FOOTPRINT_TAP_COUNT;
-                }
+                let taps = tap_count(fp);
                 var hits = 0.0;
                 var lit = vec3f(0.0);
                 let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
@@ -1106,10 +1119,7 @@ fn point_lights(p: vec3f, n: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, f
         }
         var f = kd / PI;
         if ks > 0.0 {
-            var taps = 1u;
-            if fp.sampled {
-                taps = FOOTPRINT_TAP_COUNT;
-            }
+            let taps = tap_count(fp);
             var spec = vec3f(0.0);
             for (var j = 0u; j < taps; j = j + 1u) {
                 let nj = tap_normal(n, fp, j);
