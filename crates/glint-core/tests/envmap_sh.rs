@@ -163,8 +163,15 @@ fn lcg_map(w: usize, h: usize, seed: u64) -> RgbImage {
 
 #[test]
 fn latlong_fast_path_equals_direct_projection() {
-    for rows in [LatLongRows::Centre, LatLongRows::Poles] {
-        let env = EnvMap::latlong(lcg_map(203, 101, 5), rows);
+    // An odd width (no column pairing) and an even one whose half rows hold two full
+    // blocks of 256 texels and a tail of 3 (columns paired half a turn apart).
+    for (rows, w, h) in [
+        (LatLongRows::Centre, 203, 101),
+        (LatLongRows::Poles, 203, 101),
+        (LatLongRows::Centre, 1030, 37),
+        (LatLongRows::Poles, 1030, 37),
+    ] {
+        let env = EnvMap::latlong(lcg_map(w, h, 5), rows);
         for order in [0, 1, 2, 5, 8] {
             let fast = project(&env, order);
             let direct = project_direct(&env, order);
@@ -174,7 +181,7 @@ fn latlong_fast_path_equals_direct_projection() {
                     // f32 moment lanes against f64 per-texel sums: ~1e-6 relative.
                     assert!(
                         (a[ch] - b[ch]).abs() < 2e-6 * scale,
-                        "order {order}: {} vs {}",
+                        "{w}×{h} order {order}: {} vs {}",
                         a[ch],
                         b[ch]
                     );

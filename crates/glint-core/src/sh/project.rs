@@ -8,11 +8,13 @@
 //! laid out so the compiler vectorises it), and combine them with the Fourier
 //! coefficients of Y_lm on that row (an exact DFT of 2·order+2 samples). This is the same
 //! sum as the direct one, in (2·order+1)·3 multiply-adds per texel instead of
-//! (order+1)²·3. Other layouts evaluate the basis per texel.
+//! (order+1)²·3; pairing each column with the one half a turn away (φ + π, where every
+//! harmonic is the same up to its sign) halves that again on even widths. Other layouts
+//! evaluate the basis per texel.
 //!
 //! Determinism: each row's contribution is computed alone (f32 lanes flushed to f64 every
-//! 256 texels — `FLUSH` chunks of 8 — then f64), rows are summed in row order; the result
-//! has the same bits for any thread count.
+//! 256 texel pairs — `FLUSH` chunks of 8 — then f64), rows are summed in row order; the
+//! result has the same bits for any thread count.
 
 use super::basis;
 use super::{Kind, ShCoeffs};
@@ -87,39 +89,55 @@ const LANES: usize = 24;
 const FLUSH: usize = 32;
 
 /// The Fourier moments of one row: mc[k] = Σ_i L_i cos(kφ_i), ms[k] = Σ_i L_i sin(kφ_i)
-/// for k = 0..=order, per channel. The row is walked once, block by block (FLUSH chunks of
-/// LANES floats, 3 KiB): every moment of a block is taken while the block is in L1,
-/// so the arithmetic overlaps the streaming of the row from memory. f32 lane sums are
-/// flushed to f64 after each block.
-/// `tc` and `ts` are caller-owned scratch of `mc.len()` lane arrays (reused across rows).
+/// for k = 0..=order, per channel.
+///
+/// When the row's width W is even (`tables.paired`), column i is paired with column
+/// i + W/2, at φ_i + π: cos k(φ + π) = (−1)^k cos kφ and likewise for sin, so with
+/// p_i = L_i + L_{i+W/2} and q_i = L_i − L_{i+W/2} the even moments are Σ_{i<W/2} p_i·t_k(φ_i)
+/// and the odd ones Σ_{i<W/2} q_i·t_k(φ_i): half the multiplies and adds over tables half as
+/// long. An odd width pairs each column with zero (p = q = L, the same bits as no pairing).
+///
+/// The half row is walked once, block by block (FLUSH chunks of LANES floats of each half,
+/// 6 KiB): every moment of a block is taken while the block is in L1, so the arithmetic
+/// overlaps the streaming of the row from memory. f32 lane sums are flushed to f64 after
+/// each block. `tc` and `ts` are caller-owned scratch of `mc.len()` lane arrays (reused
+/// across rows), like `pq`.
 fn row_moments(
     data: &[f32],
     row_len: usize,
     tables: &ColumnTables,
     mc: &mut [[f64; 3]],
     ms: &mut [[f64; 3]],
-    tc: &mut [[f64; LANES]],
-    ts: &mut [[f64; LANES]],
+    scratch: &mut RowScratch,
 ) {
+    let RowScratch { tc, ts, p, q } = scratch;
     let row = &data[..row_len];
+    let (first, second) = if tables.paired {
+        row.split_at(row_len / 2)
+    } else {
+        (row, &[][..])
+    };
     let h = mc.len();
     let block = LANES * FLUSH;
-    let full = row.len() / block * block;
+    let full = first.len() / block * block;
     tc.fill([0f64; LANES]);
     ts.fill([0f64; LANES]);
     for start in (0..full).step_by(block) {
-        // The next block (of this row or the next) is fetched while this one is summed.
-        prefetch_block(data, start + PREFETCH_AHEAD * block, block);
-        let r = &row[start..start + block];
+        let a = &first[start..start + block];
+        let b = if tables.paired {
+            &second[start..start + block]
+        } else {
+            &ZERO_BLOCK[..]
+        };
+        let span = start..start + block;
         if h == 3 {
-            let span = start..start + block;
-            let tables = [
+            let t = [
                 &tables.cos[1][span.clone()],
                 &tables.sin[1][span.clone()],
                 &tables.cos[2][span.clone()],
-                &tables.sin[2][span],
+                &tables.sin[2][span.clone()],
             ];
-            if let Some([a0, c1, s1, c2, s2]) = lanes::moments_order2(r, tables) {
+            if let Some([a0, c1, s1, c2, s2]) = lanes::moments_order2(a, b, t) {
                 add_lanes(&mut tc[0], &a0);
                 add_lanes(&mut tc[1], &c1);
                 add_lanes(&mut ts[1], &s1);
@@ -128,22 +146,30 @@ fn row_moments(
                 continue;
             }
         }
-        let a0 = lanes::sum(r);
-        add_lanes(&mut tc[0], &a0);
+        let (even, odd): (&[f32], &[f32]) = if tables.paired {
+            lanes::sum_and_difference(a, b, p, q);
+            (&p[..], &q[..])
+        } else {
+            (a, a)
+        };
+        add_lanes(&mut tc[0], &lanes::sum(even));
         for m in 1..h {
+            let src = if m % 2 == 0 { even } else { odd };
             let (ac, as_) = lanes::dot_pair(
-                r,
-                &tables.cos[m][start..start + block],
-                &tables.sin[m][start..start + block],
+                src,
+                &tables.cos[m][span.clone()],
+                &tables.sin[m][span.clone()],
             );
             add_lanes(&mut tc[m], &ac);
             add_lanes(&mut ts[m], &as_);
         }
     }
-    for (k, i) in (full..row.len()).enumerate() {
-        let v = row[i] as f64;
-        tc[0][k % LANES] += v;
+    for (k, i) in (full..first.len()).enumerate() {
+        let b = second.get(i).map_or(0.0, |v| *v as f64);
+        let (even, odd) = (first[i] as f64 + b, first[i] as f64 - b);
+        tc[0][k % LANES] += even;
         for m in 1..h {
+            let v = if m % 2 == 0 { even } else { odd };
             tc[m][k % LANES] += v * tables.cos[m][i] as f64;
             ts[m][k % LANES] += v * tables.sin[m][i] as f64;
         }
@@ -158,31 +184,28 @@ fn row_moments(
     }
 }
 
-/// Blocks ahead of the one being summed that [`row_moments`] asks the cache for.
-const PREFETCH_AHEAD: usize = 4;
+/// Per-task scratch of [`row_moments`]: f64 lane sums per moment (cos and sin), and one
+/// block of p and q.
+struct RowScratch {
+    tc: Vec<[f64; LANES]>,
+    ts: Vec<[f64; LANES]>,
+    p: Vec<f32>,
+    q: Vec<f32>,
+}
 
-/// Asks the cache for data[from..from + len] (one request per 64-byte line; nothing past
-/// the slice's end).
-#[inline(always)]
-fn prefetch_block(data: &[f32], from: usize, len: usize) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        let end = (from + len).min(data.len());
-        let mut i = from;
-        while i < end {
-            // SAFETY: i < data.len(); prefetching has no architectural effect.
-            unsafe {
-                std::arch::x86_64::_mm_prefetch(
-                    data.as_ptr().add(i) as *const i8,
-                    std::arch::x86_64::_MM_HINT_T0,
-                );
-            }
-            i += 16;
+impl RowScratch {
+    fn new(moments: usize) -> Self {
+        RowScratch {
+            tc: vec![[0f64; LANES]; moments],
+            ts: vec![[0f64; LANES]; moments],
+            p: vec![0f32; LANES * FLUSH],
+            q: vec![0f32; LANES * FLUSH],
         }
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (data, from, len);
 }
+
+/// The partner block of an unpaired (odd-width) row: L − 0 and L + 0 are L.
+static ZERO_BLOCK: [f32; LANES * FLUSH] = [0.0; LANES * FLUSH];
 
 /// Σ row[k] split by channel (the k = 0 moment), same lanes and flushing.
 #[inline]
@@ -285,21 +308,33 @@ mod lanes {
         }
     }
 
-    /// The five per-lane sums of order 2 in one pass over `r`: Σ r and Σ r·t for the
-    /// tables cos φ, sin φ, cos 2φ, sin 2φ (`t[0..4]`). Each lane adds the same products
-    /// in the same order as [`sum`] and [`dot_pair`] do, so the bits are theirs; one pass
-    /// reads `r` once instead of three times and keeps 15 independent sums in flight. AVX
-    /// only (None without it: the caller takes the separate passes).
+    /// p = a + b and q = a − b, element by element (exact IEEE operations: the same bits
+    /// however the compiler vectorises them).
     #[inline]
-    pub fn moments_order2(r: &[f32], t: [&[f32]; 4]) -> Option<[[f32; LANES]; 5]> {
-        assert!(r.len() % LANES == 0 && t.iter().all(|t| t.len() == r.len()));
+    pub fn sum_and_difference(a: &[f32], b: &[f32], p: &mut [f32], q: &mut [f32]) {
+        for (((a, b), p), q) in a.iter().zip(b).zip(p.iter_mut()).zip(q.iter_mut()) {
+            *p = a + b;
+            *q = a - b;
+        }
+    }
+
+    /// The five per-lane sums of order 2 of a paired half row in one pass: with p = a + b
+    /// and q = a − b, Σ p, Σ q·cos φ, Σ q·sin φ, Σ p·cos 2φ, Σ p·sin 2φ (tables `t[0..4]`).
+    /// Each lane adds the same products in the same order as [`sum_and_difference`]
+    /// followed by [`sum`] and [`dot_pair`] do, so the bits are theirs; one pass reads the
+    /// block once and keeps 15 independent sums in flight. AVX only (None without it: the
+    /// caller takes the separate passes).
+    #[inline]
+    pub fn moments_order2(a: &[f32], b: &[f32], t: [&[f32]; 4]) -> Option<[[f32; LANES]; 5]> {
+        assert!(a.len() % LANES == 0 && b.len() == a.len() && t.iter().all(|t| t.len() == a.len()));
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx") {
                 // SAFETY: the CPU has AVX (checked above); lengths checked by the assert.
-                return Some(unsafe { x86::moments_order2_avx(r, t) });
+                return Some(unsafe { x86::moments_order2_avx(a, b, t) });
             }
         }
+        let _ = t;
         None
     }
 
@@ -309,16 +344,24 @@ mod lanes {
         use std::arch::x86_64::*;
 
         #[target_feature(enable = "avx")]
-        pub unsafe fn moments_order2_avx(r: &[f32], t: [&[f32]; 4]) -> [[f32; LANES]; 5] {
+        pub unsafe fn moments_order2_avx(
+            a: &[f32],
+            b: &[f32],
+            t: [&[f32]; 4],
+        ) -> [[f32; LANES]; 5] {
             let mut acc = [[_mm256_setzero_ps(); LANES / 8]; 5];
-            for i in 0..r.len() / LANES {
+            for i in 0..a.len() / LANES {
                 for g in 0..LANES / 8 {
                     let o = i * LANES + 8 * g;
-                    let x = _mm256_loadu_ps(r.as_ptr().add(o));
-                    acc[0][g] = _mm256_add_ps(acc[0][g], x);
+                    let x = _mm256_loadu_ps(a.as_ptr().add(o));
+                    let y = _mm256_loadu_ps(b.as_ptr().add(o));
+                    let p = _mm256_add_ps(x, y);
+                    let q = _mm256_sub_ps(x, y);
+                    acc[0][g] = _mm256_add_ps(acc[0][g], p);
                     for m in 0..4 {
                         let tm = _mm256_loadu_ps(t[m].as_ptr().add(o));
-                        acc[m + 1][g] = _mm256_add_ps(acc[m + 1][g], _mm256_mul_ps(x, tm));
+                        let src = if m < 2 { q } else { p };
+                        acc[m + 1][g] = _mm256_add_ps(acc[m + 1][g], _mm256_mul_ps(src, tm));
                     }
                 }
             }
@@ -444,13 +487,18 @@ mod lanes {
                 if std::arch::is_x86_feature_detected!("avx") {
                     assert_eq!(x86::dot_pair_avx(&r, &c, &s), (pc, ps));
                     assert_eq!(x86::sum_avx(&r), p);
-                    // The fused order-2 pass: each of its sums is the separate pass's.
+                    // The fused order-2 pass over a pair of half rows: each of its sums
+                    // is the separate passes' over p = a + b and q = a − b.
+                    let b: Vec<f32> = r.iter().rev().map(|v| v * 0.7 - 1.0).collect();
+                    let (mut pv, mut qv) = (vec![0f32; n], vec![0f32; n]);
+                    sum_and_difference(&r, &b, &mut pv, &mut qv);
                     let c2: Vec<f32> = c.iter().map(|v| v * 0.5 + 0.1).collect();
                     let s2: Vec<f32> = s.iter().map(|v| v * 0.25 - 0.2).collect();
-                    let (pc2, ps2) = x86::dot_pair_sse2(&r, &c2, &s2);
+                    let (qc, qs) = x86::dot_pair_sse2(&qv, &c, &s);
+                    let (pc2, ps2) = x86::dot_pair_sse2(&pv, &c2, &s2);
                     assert_eq!(
-                        x86::moments_order2_avx(&r, [&c, &s, &c2, &s2]),
-                        [p, pc, ps, pc2, ps2]
+                        x86::moments_order2_avx(&r, &b, [&c, &s, &c2, &s2]),
+                        [x86::sum_sse2(&pv), qc, qs, pc2, ps2]
                     );
                 }
             }
@@ -459,22 +507,26 @@ mod lanes {
 }
 
 /// Column tables for the lat-long fast path: for k = 0..=order, cos(kφ_i) and (k ≥ 1)
-/// sin(kφ_i), each value repeated for the three channels.
+/// sin(kφ_i), each value repeated for the three channels, for the columns of the first
+/// half row when the width is even (`paired`: see [`row_moments`]), else for every column.
 struct ColumnTables {
+    paired: bool,
     cos: Vec<Vec<f32>>,
     sin: Vec<Vec<f32>>,
 }
 
 fn column_tables(w: usize, order: usize) -> ColumnTables {
+    let paired = w % 2 == 0;
+    let cols = if paired { w / 2 } else { w };
     // cos φ_i, sin φ_i once; higher harmonics by the f64 angle-addition recurrence
     // (rounding error ~k·1e-16, far below the f32 the tables are stored in).
-    let base: Vec<(f64, f64)> = (0..w)
+    let base: Vec<(f64, f64)> = (0..cols)
         .map(|i| {
             let (s, c) = latlong::column_phi(w, i as f64).sin_cos();
             (c, s)
         })
         .collect();
-    let mut cur: Vec<(f64, f64)> = vec![(1.0, 0.0); w];
+    let mut cur: Vec<(f64, f64)> = vec![(1.0, 0.0); cols];
     let mut cos = Vec::with_capacity(order + 1);
     let mut sin = Vec::with_capacity(order + 1);
     for k in 0..=order {
@@ -483,8 +535,8 @@ fn column_tables(w: usize, order: usize) -> ColumnTables {
                 *c = (c.0 * b.0 - c.1 * b.1, c.1 * b.0 + c.0 * b.1);
             }
         }
-        let mut cv = Vec::with_capacity(3 * w);
-        let mut sv = Vec::with_capacity(3 * w);
+        let mut cv = Vec::with_capacity(3 * cols);
+        let mut sv = Vec::with_capacity(3 * cols);
         for &(c, s) in &cur {
             cv.extend_from_slice(&[c as f32; 3]);
             sv.extend_from_slice(&[s as f32; 3]);
@@ -492,7 +544,7 @@ fn column_tables(w: usize, order: usize) -> ColumnTables {
         cos.push(cv);
         sin.push(sv);
     }
-    ColumnTables { cos, sin }
+    ColumnTables { paired, cos, sin }
 }
 
 /// The P = 2·order+2 equally spaced sample angles φ_p = 2πp/P of the per-row DFT, with
@@ -632,8 +684,7 @@ impl LatLongPlan {
                 let mut acc = vec![[0f64; 3]; n];
                 let mut mc = vec![[0f64; 3]; hh];
                 let mut ms = vec![[0f64; 3]; hh];
-                let mut tc = vec![[0f64; LANES]; hh];
-                let mut ts = vec![[0f64; LANES]; hh];
+                let mut scratch = RowScratch::new(hh);
                 for j in t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(hgt) {
                     row_moments(
                         &flat[3 * w * j..],
@@ -641,8 +692,7 @@ impl LatLongPlan {
                         &self.tables,
                         &mut mc,
                         &mut ms,
-                        &mut tc,
-                        &mut ts,
+                        &mut scratch,
                     );
                     let base = j * n * hh;
                     for (q, aq) in acc.iter_mut().enumerate() {
