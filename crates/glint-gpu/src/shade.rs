@@ -629,7 +629,7 @@ impl Shader<'_> {
                         if r.dot(fp.ng) > 0.0 {
                             if let Some(h) = rays.bvh.trace(o, r, 0.0) {
                                 hits += 1.0;
-                                lit += self.self_hit_radiance(obj, rays, h, r);
+                                lit += self.self_hit_radiance(obj, rays, h, r, m_part);
                             }
                         }
                     }
@@ -741,16 +741,19 @@ impl Shader<'_> {
     }
 
     /// render.wgsl's `self_hit_radiance`: the radiance the object's mesh sends from
-    /// `hit` (of [`Bvh::trace`]) back along −d.
+    /// `hit` (of [`Bvh::trace`]) back along −d, seen through a ray lobe of roughness
+    /// `m_ray` (the hit's lobe widened by it, docs/realtime.md "Ray-traced self
+    /// reflections").
     pub fn self_hit_radiance(
         &self,
         obj: &ObjectU,
         rays: &ObjectRays,
         hit: (f32, f32, f32, u32),
         d: Vec3,
+        m_ray: f32,
     ) -> Vec3 {
         let g = self.g;
-        let (_, b1, b2, tri) = hit;
+        let (t_hit, b1, b2, tri) = hit;
         let [i0, i1, i2] = rays.bvh.triangle(tri);
         let (p0, n0) = rays.bvh.vertex(i0);
         let (p1, n1) = rays.bvh.vertex(i1);
@@ -758,9 +761,16 @@ impl Shader<'_> {
         let b0 = 1.0 - b1 - b2;
         let p = b0 * p0 + b1 * p1 + b2 * p2;
         let mut n = normalize(b0 * n0 + b1 * n1 + b2 * n2);
+        let mut kappa = (edge_curvature(p0, p1, n0, n1)
+            + edge_curvature(p1, p2, n1, n2)
+            + edge_curvature(p2, p0, n2, n0))
+            / 3.0;
         if n.dot(d) > 0.0 {
             n = -n;
+            kappa = -kappa;
         }
+        let spread = m_ray * (1.0 + 2.0 * kappa * t_hit).abs();
+        let m = (obj.m * obj.m + spread * spread).sqrt();
         let nc = ((g.prt_order + 1) * (g.prt_order + 1)) as usize;
         let t = rays.transfer;
         let mut e = Vec3::ZERO;
@@ -774,7 +784,6 @@ impl Shader<'_> {
         let n_v = n.dot(v).clamp(1e-4, 1.0);
         let (kd, ks) = material_weights(obj, obj.material);
         let model = obj.model;
-        let m = obj.m;
         let f0 = v3(obj.f0);
         let mut color = kd * v3(g.ambient);
         let mut ms = Vec3::ONE;
@@ -782,7 +791,7 @@ impl Shader<'_> {
             color += kd / PI * e.max(Vec3::ZERO);
         }
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
-            let ab = self.dfg(n_v, m, model);
+            let ab = self.dfg(n_v, obj.m, model);
             if g.flags & FLAG_MULTISCATTER != 0 {
                 ms = multiscatter(f0, ab);
             }
@@ -916,6 +925,17 @@ fn material_weights(obj: &ObjectU, kind: u32) -> (Vec3, f32) {
         material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
         _ => (v3(obj.kd), obj.ks),
     }
+}
+
+/// render.wgsl's `edge_curvature`: the signed curvature along the edge a → b with vertex
+/// normals na, nb, dot(Δn, Δp)/|Δp|² (1/R on a sphere of radius R seen from outside).
+fn edge_curvature(a: Vec3, b: Vec3, na: Vec3, nb: Vec3) -> f32 {
+    let e = b - a;
+    let l2 = e.dot(e);
+    if l2 <= 0.0 {
+        return 0.0;
+    }
+    (nb - na).dot(e) / l2
 }
 
 /// render.wgsl's `multiscatter`: the compensation factor of the specular terms.

@@ -509,20 +509,22 @@ fn prt_mesh_reflection_rays_agree() {
     let Some(gpu) = gpu() else { return };
     let map = bundled_env(LatLongRows::Poles);
     let env = small_env_order(&map, 2);
-    // The V: faces x = −z (left) and x = z (right) for z in [0, 1], y in [−0.9, 0.9].
+    // The V: faces x = −z/2 (left) and x = z/2 (right) for z in [0, 2], y in [−0.9, 0.9],
+    // 53° apart, so the view's reflection off one face runs into the other.
     let positions: Vec<Vec3> = [
-        (-1.0, -0.9, 1.0),
+        (-1.0, -0.9, 2.0),
         (0.0, -0.9, 0.0),
         (0.0, 0.9, 0.0),
-        (-1.0, 0.9, 1.0),
-        (1.0, -0.9, 1.0),
-        (1.0, 0.9, 1.0),
+        (-1.0, 0.9, 2.0),
+        (1.0, -0.9, 2.0),
+        (1.0, 0.9, 2.0),
     ]
     .iter()
     .map(|&(x, y, z)| Vec3::new(x, y, z))
     .collect();
-    let face_l = Vec3::new(1.0, 0.0, 1.0).normalize();
-    let face_r = Vec3::new(-1.0, 0.0, 1.0).normalize();
+    let face_l = Vec3::new(1.0, 0.0, 0.5).normalize();
+    let face_r = Vec3::new(-1.0, 0.0, 0.5).normalize();
+    // Vertex normals bent along y, so that the hit triangles are curved (κ ≠ 0).
     let normals: Vec<Vec3> = [
         (face_l, -1.0f32),
         ((face_l + face_r).normalize(), -1.0),
@@ -618,6 +620,7 @@ fn prt_mesh_reflection_rays_agree() {
     let unit = |v: Vec3| v / v.length();
     let tol = tolerance(&r, &gpu, false);
     let (mut compared, mut bad, mut worst, mut ray_share) = (0, 0, 0.0f64, 0.0f64);
+    let mut mirror_hits = 0usize;
     for y in 2..h - 2 {
         for x in 2..w - 2 {
             let Some((k, _)) = pick(x as f32, y as f32) else {
@@ -644,14 +647,22 @@ fn prt_mesh_reflection_rays_agree() {
             let without = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, ng, None);
             ray_share = ray_share.max(((want - without).length() / want.length()) as f64);
             let got = gpu_img[y * w + x];
+            let ray = shader.camera_ray(x as f32 + 0.5, y as f32 + 0.5);
+            let n = unit(normal);
+            let r = ray.d - 2.0 * ray.d.dot(n) * n;
+            mirror_hits += usize::from(bvh.trace(p + 1e-3 * r, r, 0.0).is_some());
             compared += 1;
             bad += channels_beyond(got, want.to_array(), tol, &mut worst);
         }
     }
     eprintln!(
-        "reflection rays: {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}; the rays change the shading by up to {ray_share:.2}"
+        "reflection rays: {compared} pixels ({mirror_hits} whose mirror direction hits the mesh), worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}; the rays change the shading by up to {ray_share:.2}"
     );
     assert!(compared > 800, "{compared} pixels compared");
+    assert!(
+        mirror_hits > compared / 4,
+        "only {mirror_hits} of {compared} pixels reflect the mesh"
+    );
     assert!(
         ray_share > 0.05,
         "the rays change the shading by {ray_share:.3} only"

@@ -648,12 +648,13 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// The teapot references of docs/validation.md ("Polished teapots and specular
 /// occlusion"): validate's defaults (specular occlusion with the mesh's self radiance)
 /// stay within the measured block L1 plus the references' block noise (venice ≤ 0.1%,
-/// royal_esplanade 2.4%) and a margin: polished silver under venice_sunset 1.95% ≤ 2.4%,
-/// under royal_esplanade 16.2% ≤ 19% (the issue's goal of 8% is not met), the glossy red
-/// teapot 3.04% ≤ 3.5% (the footprint sampled by FIS and the lights, reflection rays
-/// against the mesh, 2026-12-18). Without the rays the royal_esplanade teapot measured
-/// 18.8%: they must keep at least 1.5 points of that gain. Without the occlusion the polished venice case measured 3.77%:
-/// the occlusion must keep at least half of that 0.95-point gain.
+/// royal_esplanade 2.4%) and a margin: polished silver under venice_sunset 2.02% ≤ 2.4%,
+/// under royal_esplanade 12.8% ≤ 15% (the issue's goal of 8% is not met), the glossy red
+/// teapot 3.03% ≤ 3.5% (the footprint sampled by FIS and the lights, reflection rays
+/// against the mesh with the hit's lobe widened by the ray's, 2026-12-21). Without the
+/// rays the royal_esplanade teapot measured 18.8%: they must keep at least 4 of those 6
+/// points. Without the occlusion the polished venice case measured 3.77%: the occlusion
+/// must keep at least half of that 1.75-point gain.
 #[test]
 fn teapot_references_stay_within_their_measured_accuracy() {
     let dir = tempfile::tempdir().unwrap();
@@ -668,7 +669,7 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     assert_eq!(rows.len(), 3);
     for (name, l1) in rows.iter().cloned() {
         let bound = if name.starts_with("polished_teapot_royal") {
-            0.19
+            0.15
         } else if name.starts_with("polished_teapot_venice") {
             0.024
         } else {
@@ -697,7 +698,7 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     );
     assert_eq!(untraced.len(), 1);
     assert!(
-        untraced[0].1 - traced >= 0.015,
+        untraced[0].1 - traced >= 0.04,
         "{}: {:.2}% without reflection rays, {:.2}% with them",
         untraced[0].0,
         100.0 * untraced[0].1,
@@ -713,7 +714,7 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     );
     assert_eq!(rows.len(), 1);
     assert!(
-        rows[0].1 - occluded >= 0.0047,
+        rows[0].1 - occluded >= 0.0087,
         "{}: {:.2}% without specular occlusion, {:.2}% with it",
         rows[0].0,
         100.0 * rows[0].1,

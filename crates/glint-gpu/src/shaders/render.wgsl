@@ -922,7 +922,18 @@ fn trace_mesh(o: vec3f, d: vec3f) -> MeshHit {
 // The radiance the mesh sends from hit h back along −d: the real-time shading at the hit
 // with its interpolated normal (facing the ray) and PRT diffuse, the split sum and the
 // lights, without occlusion (one bounce, as the self radiance's bake).
-fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
+// Signed curvature along the edge a → b with vertex normals na, nb: dot(Δn, Δp)/|Δp|²
+// (1/R on a sphere of radius R seen from outside; 0 on a degenerate edge).
+fn edge_curvature(a: vec3f, b: vec3f, na: vec3f, nb: vec3f) -> f32 {
+    let e = b - a;
+    let l2 = dot(e, e);
+    if l2 <= 0.0 {
+        return 0.0;
+    }
+    return dot(nb - na, e) / l2;
+}
+
+fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
     let base = obj.rays_offset;
     let ti = base + transfer_word(base + 1u) + 3u * h.tri;
     let vert_start = base + transfer_word(base + 2u);
@@ -930,11 +941,26 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
     let i1 = transfer_word(ti + 1u);
     let i2 = transfer_word(ti + 2u);
     let b0 = 1.0 - h.b1 - h.b2;
-    let p = b0 * transfer_vec3(vert_start + 6u * i0) + h.b1 * transfer_vec3(vert_start + 6u * i1) + h.b2 * transfer_vec3(vert_start + 6u * i2);
-    var n = normalize_f(b0 * transfer_vec3(vert_start + 6u * i0 + 3u) + h.b1 * transfer_vec3(vert_start + 6u * i1 + 3u) + h.b2 * transfer_vec3(vert_start + 6u * i2 + 3u));
+    let q0 = transfer_vec3(vert_start + 6u * i0);
+    let q1 = transfer_vec3(vert_start + 6u * i1);
+    let q2 = transfer_vec3(vert_start + 6u * i2);
+    let n0 = transfer_vec3(vert_start + 6u * i0 + 3u);
+    let n1 = transfer_vec3(vert_start + 6u * i1 + 3u);
+    let n2 = transfer_vec3(vert_start + 6u * i2 + 3u);
+    let p = b0 * q0 + h.b1 * q1 + h.b2 * q2;
+    var n = normalize_f(b0 * n0 + h.b1 * n1 + h.b2 * n2);
+    // The hit is seen through the ray's lobe (roughness m_ray): a spread δ of ray
+    // directions reaching a surface of curvature κ at distance t leaves it spread by
+    // δ·|1 + 2κt| (a convex mirror adds 2κ per unit of footprint), so the hit's lobe is
+    // widened by m_ray·|1 + 2κt|. κ: the triangle's mean signed curvature along its edges
+    // (> 0 convex, as seen from the side the ray arrives on).
+    var kappa = (edge_curvature(q0, q1, n0, n1) + edge_curvature(q1, q2, n1, n2) + edge_curvature(q2, q0, n2, n0)) / 3.0;
     if dot(n, d) > 0.0 {
         n = -n;
+        kappa = -kappa;
     }
+    let spread = m_ray * abs(1.0 + 2.0 * kappa * h.t);
+    let m = sqrt(obj.m * obj.m + spread * spread);
     let nc = (g.prt_order + 1u) * (g.prt_order + 1u);
     var e = vec3f(0.0);
     for (var i = 0u; i < nc; i = i + 1u) {
@@ -947,7 +973,6 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
     let kd = weights.xyz;
     let ks = weights.w;
     let model = object_model();
-    let m = obj.m;
     let f0 = obj.f0.xyz;
     var color = kd * g.ambient.xyz;
     var ms = vec3f(1.0);
@@ -955,7 +980,7 @@ fn self_hit_radiance(h: MeshHit, d: vec3f) -> vec3f {
         color = color + kd / PI * max(e, vec3f(0.0));
     }
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
-        let ab = dfg(n_v, m, model);
+        let ab = dfg(n_v, obj.m, model);
         if (g.flags & FLAG_MULTISCATTER) != 0u {
             ms = multiscatter(f0, ab);
         }
@@ -1057,7 +1082,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
                         let h = trace_mesh(o, r);
                         if h.t > 0.0 {
                             hits = hits + 1.0;
-                            lit = lit + self_hit_radiance(h, r);
+                            lit = lit + self_hit_radiance(h, r, m_part);
                         }
                     }
                 }
