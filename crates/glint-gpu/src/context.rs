@@ -112,6 +112,15 @@ impl Gpu {
         }
     }
 
+    /// Whether the adapter can shade per sample (wgpu's `MULTISAMPLED_SHADING`: sample
+    /// interpolation in shaders), which [`crate::uniforms::View::sample_shading`] needs.
+    pub fn sample_shading_supported(&self) -> bool {
+        self.adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::MULTISAMPLED_SHADING)
+    }
+
     /// Adapter name and backend, for reports.
     pub fn describe(&self) -> (String, String) {
         let info = self.adapter.get_info();

@@ -242,6 +242,9 @@ pub const FLAG_SPECULAR_AA: u32 = 64;
 /// Flag bit: the specular occlusion of polished meshes traces reflection rays against the
 /// mesh (docs/realtime.md, "Ray-traced self reflections").
 pub const FLAG_REFLECTION_RAYS: u32 = 128;
+/// Flag bit: meshes are shaded once per MSAA sample, not per pixel (set only with MSAA;
+/// docs/realtime.md, "Per-sample shading").
+pub const FLAG_SAMPLE_SHADING: u32 = 256;
 
 /// Variance of a one-pixel box filter per unit of screen-space change: a pixel of a mesh
 /// whose unit normal changes by ∂n/∂x, ∂n/∂y per pixel spreads its normals' slopes with
@@ -313,6 +316,7 @@ pub fn wgsl_constants() -> String {
         ("FLAG_SPECULAR_OCCLUSION", FLAG_SPECULAR_OCCLUSION),
         ("FLAG_SPECULAR_AA", FLAG_SPECULAR_AA),
         ("FLAG_REFLECTION_RAYS", FLAG_REFLECTION_RAYS),
+        ("FLAG_SAMPLE_SHADING", FLAG_SAMPLE_SHADING),
     ] {
         s += &format!("const {name}: u32 = {v}u;\n");
     }
@@ -410,6 +414,12 @@ pub struct View {
     /// "Ray-traced self reflections"). Off, and with the split sum: the SH occlusion and
     /// self radiance for every lobe. On by default.
     pub reflection_rays: bool,
+    /// Meshes shaded once per MSAA sample (at 4× MSAA, four shading samples per pixel,
+    /// each with a quarter of the pixel's footprint) instead of once per pixel: the
+    /// quality mode for polished meshes (docs/realtime.md, "Per-sample shading"). Needs
+    /// the adapter's `MULTISAMPLED_SHADING` ([`crate::Gpu::sample_shading_supported`]);
+    /// without it, or at 1× MSAA, meshes are shaded per pixel. Off by default.
+    pub sample_shading: bool,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
     /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
@@ -444,6 +454,7 @@ impl View {
             specular_occlusion: false,
             specular_aa: true,
             reflection_rays: true,
+            sample_shading: false,
             msaa: 4,
             specular_samples: 0,
         }
@@ -524,6 +535,7 @@ pub fn globals(
         (view.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
         (view.specular_aa, FLAG_SPECULAR_AA),
         (view.reflection_rays, FLAG_REFLECTION_RAYS),
+        (view.sample_shading, FLAG_SAMPLE_SHADING),
     ] {
         if on {
             flags |= bit;

@@ -83,6 +83,9 @@ pub struct RealtimeSettings {
     /// With specular occlusion, reflection rays against the mesh itself for polished
     /// meshes (docs/realtime.md, "Ray-traced self reflections"; on by default).
     pub reflection_rays: bool,
+    /// Meshes shaded once per MSAA sample instead of once per pixel (docs/realtime.md,
+    /// "Per-sample shading"; off by default).
+    pub sample_shading: bool,
 }
 
 impl Default for RealtimeSettings {
@@ -106,6 +109,7 @@ impl Default for RealtimeSettings {
             specular_occlusion: true,
             specular_aa: true,
             reflection_rays: true,
+            sample_shading: false,
         }
     }
 }
@@ -149,6 +153,18 @@ impl SpecularMode {
     }
 }
 
+/// Per-sample shading asked for at 4× MSAA where the adapter cannot do it: an error (at
+/// 1× MSAA a pixel is its one sample, and the request changes nothing).
+fn check_sample_shading(view: &View, gpu: &Gpu) -> Result<()> {
+    if view.sample_shading && view.msaa > 1 && !gpu.sample_shading_supported() {
+        let (name, backend) = gpu.describe();
+        return Err(Error::Invalid(format!(
+            "--sample-shading: {name} ({backend}) cannot shade per sample (wgpu's MULTISAMPLED_SHADING)"
+        )));
+    }
+    Ok(())
+}
+
 /// Everything needed to draw frames of a scene.
 pub struct Prepared {
     /// The scene.
@@ -176,6 +192,7 @@ impl Prepared {
     /// A renderer for this scene (it owns a copy of the baked environment), with the
     /// meshes' self radiance baked for the current view where `self_radiance_rays` asks.
     pub fn renderer(&self, gpu: &Gpu) -> Result<Renderer> {
+        check_sample_shading(&self.view, gpu)?;
         let mut r = Renderer::new(
             gpu,
             &self.scene.objects,
@@ -208,6 +225,7 @@ impl Prepared {
     /// Renders one frame and reads back its linear radiance (row-major, top row first);
     /// the baked environment moves into the renderer instead of being copied.
     pub fn render_linear(self, gpu: &Gpu) -> Result<Vec<[f32; 3]>> {
+        check_sample_shading(&self.view, gpu)?;
         let self_radiance = self.self_radiance()?;
         let Prepared {
             scene,
@@ -590,6 +608,7 @@ pub fn prepare_scene_with(
     view.specular_occlusion = settings.specular_occlusion;
     view.specular_aa = settings.specular_aa;
     view.reflection_rays = settings.reflection_rays;
+    view.sample_shading = settings.sample_shading;
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)

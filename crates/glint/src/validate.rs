@@ -105,6 +105,8 @@ pub struct ValidateSettings {
     /// Reflection rays against the mesh itself in the real-time renderer's specular
     /// occlusion (docs/realtime.md).
     pub reflection_rays: bool,
+    /// Meshes shaded per MSAA sample in the real-time renderer (docs/realtime.md).
+    pub sample_shading: bool,
 }
 
 impl ValidateSettings {
@@ -126,6 +128,7 @@ impl ValidateSettings {
             specular_occlusion: true,
             specular_aa: true,
             reflection_rays: true,
+            sample_shading: false,
         }
     }
 }
@@ -293,6 +296,7 @@ pub(crate) fn prepare_realtime_case(
         specular_occlusion: s.specular_occlusion,
         specular_aa: s.specular_aa,
         reflection_rays: s.reflection_rays,
+        sample_shading: s.sample_shading,
         // Meshes with a diffuse part carry a shadowed transfer, glossy ones too with
         // specular occlusion (all-diffuse scenes get theirs below, in the case's own PRT
         // mode).

@@ -653,8 +653,10 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// teapot 3.03% ≤ 3.5% (the footprint sampled by FIS and the lights, reflection rays
 /// against the mesh with the hit's lobe widened by the ray's, 2026-12-21). Without the
 /// rays the royal_esplanade teapot measured 18.8%: they must keep at least 4 of those 6
-/// points. Without the occlusion the polished venice case measured 3.77%: the occlusion
-/// must keep at least half of that 1.75-point gain.
+/// points. Shaded per sample (`--sample-shading`) the royal_esplanade teapot measured
+/// 9.38%: ≤ 10.5% and at least 2 points below the default. Without the occlusion the
+/// polished venice case measured 3.77%: the occlusion must keep at least half of that
+/// 1.75-point gain.
 #[test]
 fn teapot_references_stay_within_their_measured_accuracy() {
     let dir = tempfile::tempdir().unwrap();
@@ -692,6 +694,19 @@ fn teapot_references_stay_within_their_measured_accuracy() {
         .find(|(n, _)| n.starts_with("polished_teapot_royal"))
         .expect("the royal_esplanade case")
         .1;
+    // Per-sample shading (4 shading samples per pixel at 4× MSAA) measured 9.38% there.
+    let per_sample = validate_rows(
+        &cases,
+        &["--sample-shading", "--only", "polished_teapot_royal"],
+    );
+    assert_eq!(per_sample.len(), 1);
+    assert!(
+        per_sample[0].1 <= 0.105 && traced - per_sample[0].1 >= 0.02,
+        "{}: {:.2}% shaded per sample, {:.2}% per pixel",
+        per_sample[0].0,
+        100.0 * per_sample[0].1,
+        100.0 * traced
+    );
     let untraced = validate_rows(
         &cases,
         &["--no-reflection-rays", "--only", "polished_teapot_royal"],

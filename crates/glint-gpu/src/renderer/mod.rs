@@ -22,7 +22,8 @@ pub(crate) use uploads::upload_rgba32;
 use crate::environment::BakedEnvironment;
 use crate::uniforms::{
     far_plane, globals, material_kind, object_block, reflection_rays_traced, scene_bounds,
-    world_sh, Globals, ObjectU, View, FLAG_REFLECTION_RAYS, FLAG_SPECULAR_OCCLUSION,
+    world_sh, Globals, ObjectU, View, FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING,
+    FLAG_SPECULAR_OCCLUSION,
 };
 use crate::{Error, Gpu, Result};
 use culling::Culling;
@@ -148,6 +149,8 @@ pub struct Renderer {
     culling_supported: bool,
     /// Whether frames use it (by default on CPU adapters).
     culling_on: bool,
+    /// Whether the adapter shades per sample ([`Gpu::sample_shading_supported`]).
+    sample_shading_supported: bool,
 }
 
 impl Renderer {
@@ -203,6 +206,7 @@ impl Renderer {
             culling: None,
             culling_supported,
             culling_on,
+            sample_shading_supported: gpu.sample_shading_supported(),
             device,
             queue,
             pipelines,
@@ -529,6 +533,10 @@ impl Renderer {
         let sh = &self.sh_cache.as_ref().expect("cached above").1;
         let mut g = globals(view, &self.env, sh, self.prt_order, self.far, self.bounds);
         g.msaa_samples = self.pipelines.msaa;
+        if self.pipelines.msaa == 1 || !self.sample_shading_supported {
+            // One sample per pixel is the pixel; without the capability, per pixel.
+            g.flags &= !FLAG_SAMPLE_SHADING;
+        }
         g
     }
 

@@ -6,7 +6,7 @@
 use super::{DEPTH_FORMAT, SHADOW_FORMAT};
 use crate::uniforms::{
     material_kind_of, reflection_rays_traced, wgsl_constants, Globals, ObjectU,
-    FLAG_REFLECTION_RAYS, FLAG_SPECULAR_OCCLUSION,
+    FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION, SHAPE_MESH,
 };
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
@@ -68,6 +68,9 @@ pub(super) struct FrameFeatures {
     /// m ≤ SELF_RAY_MAX_M);
     /// None: read from its block.
     pub self_rays: Option<bool>,
+    /// Meshes shaded per sample (`FLAG_SAMPLE_SHADING`): the mesh pipeline's entry points
+    /// `vs_mesh_per_sample` and `fs_mesh_per_sample`.
+    pub per_sample: bool,
 }
 
 impl FrameFeatures {
@@ -80,6 +83,7 @@ impl FrameFeatures {
         prt: None,
         model: None,
         self_rays: None,
+        per_sample: false,
     };
 
     /// The features of a frame with globals `g` for the object of block `b`.
@@ -103,6 +107,7 @@ impl FrameFeatures {
                         b.m,
                     ),
             ),
+            per_sample: g.flags & FLAG_SAMPLE_SHADING != 0 && b.shape == SHAPE_MESH,
         }
     }
 
@@ -407,6 +412,15 @@ impl Pipelines {
                 255,
             ),
             // After the depth pre-pass: every sample whose depth the pre-pass wrote.
+            PipeKind::Mesh(k) if features.per_sample => (
+                "mesh per sample",
+                "vs_mesh_per_sample",
+                "fs_mesh_per_sample",
+                None,
+                false,
+                wgpu::CompareFunction::LessEqual,
+                k,
+            ),
             PipeKind::Mesh(k) => (
                 "mesh",
                 "vs_mesh",

@@ -1199,6 +1199,33 @@ struct MeshOut {
 
 @vertex
 fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(vertex_index) vi: u32) -> MeshOut {
+    return mesh_vertex(position, normal, vi);
+}
+
+// The mesh pass shaded per sample (View::sample_shading at 4× MSAA; docs/realtime.md,
+// "Per-sample shading"): the normal and the transfer's outputs interpolated at each
+// sample, the position and a copy of the normal at the pixel's centre. The position
+// stays the centre's: the view direction hardly changes within a pixel, and positions
+// interpolated at the samples start reflection rays off the surface (llvmpipe: the
+// polished teapot's highlights came out 10% dark), while the footprint's derivatives
+// need the centre's values (a pixel's step whatever the sample pattern).
+struct MeshSampleOut {
+    @builtin(position) @invariant pos: vec4f,
+    @location(0) world: vec3f,
+    @location(1) @interpolate(perspective, sample) normal: vec3f,
+    @location(2) @interpolate(perspective, sample) e_prt: vec3f,
+    @location(3) @interpolate(perspective, sample) spec_vis: f32,
+    @location(4) @interpolate(perspective, sample) self_lit: vec3f,
+    @location(5) normal_centre: vec3f,
+}
+
+@vertex
+fn vs_mesh_per_sample(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(vertex_index) vi: u32) -> MeshSampleOut {
+    let o = mesh_vertex(position, normal, vi);
+    return MeshSampleOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, o.normal);
+}
+
+fn mesh_vertex(position: vec3f, normal: vec3f, vi: u32) -> MeshOut {
     var e = vec3f(0.0);
     var spec_vis = 1.0;
     var self_lit = vec3f(0.0);
@@ -1271,15 +1298,31 @@ fn view_dir_to(p: vec3f) -> vec3f {
 
 @fragment
 fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
-    let d = view_dir_to(in.world);
-    var n = normalize_f(in.normal);
+    return mesh_fragment(in.world, in.normal, in.e_prt, in.spec_vis, in.self_lit, in.normal, 1.0);
+}
+
+// Per sample: each of the pixel's g.msaa_samples samples covers that share of it, so the
+// footprint's extent per axis is 1/√samples of the pixel's.
+@fragment
+fn fs_mesh_per_sample(in: MeshSampleOut) -> @location(0) vec4f {
+    let extent = inverseSqrt(f32(max(g.msaa_samples, 1u)));
+    return mesh_fragment(in.world, in.normal, in.e_prt, in.spec_vis, in.self_lit, in.normal_centre, extent);
+}
+
+// A mesh fragment at `world` (the pixel centre's) with the interpolated vertex outputs;
+// the footprint's derivatives are taken of `normal_d` (the pixel centre's normal),
+// `extent` is the shading sample's footprint per axis in pixels (1: the pixel).
+fn mesh_fragment(world: vec3f, normal: vec3f, e_prt: vec3f, spec_vis_in: f32, self_lit_in: vec3f, normal_d: vec3f, extent: f32) -> vec4f {
+    let d = view_dir_to(world);
+    var n = normalize_f(normal);
     // Specular antialiasing: the pixel's spread of normals, from the 2×2 quad's
     // differences (taken in uniform control flow): the m² it adds to the lobe
     // (FOOTPRINT_VARIANCE, at most FOOTPRINT_MAX, the derivatives scaled to match), and
     // the specular terms sample it.
-    let dndx = dpdxFine(n);
-    let dndy = dpdyFine(n);
-    var ng = normalize_f(cross(dpdxFine(in.world), dpdyFine(in.world)));
+    let nd = normalize_f(normal_d);
+    let dndx = dpdxFine(nd) * extent;
+    let dndy = dpdyFine(nd) * extent;
+    var ng = normalize_f(cross(dpdxFine(world), dpdyFine(world)));
     if dot(ng, d) > 0.0 {
         ng = -ng;
     }
@@ -1293,8 +1336,8 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
         }
         fp = Footprint(dndx * scale, dndy * scale, m2, true, ng);
     }
-    var spec_vis = in.spec_vis;
-    var self_lit = in.self_lit;
+    var spec_vis = spec_vis_in;
+    var self_lit = self_lit_in;
     // Two-sided: the shading normal faces the viewer. The transfer was baked for the
     // vertex normal's side; seen from the other side it says nothing.
     if dot(n, d) > 0.0 {
@@ -1304,7 +1347,7 @@ fn fs_mesh(in: MeshOut) -> @location(0) vec4f {
         spec_vis = 1.0;
         self_lit = vec3f(0.0);
     }
-    return vec4f(min(shade(in.world, n, d, in.e_prt, spec_vis, self_lit, fp), vec3f(HDR_MAX)), 1.0);
+    return vec4f(min(shade(world, n, d, e_prt, spec_vis, self_lit, fp), vec3f(HDR_MAX)), 1.0);
 }
 
 // ---- shadow passes (the globals' camera is the light's orthographic frame) -----------

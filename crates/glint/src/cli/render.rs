@@ -120,6 +120,11 @@ pub struct SceneArgs {
     /// self reflections").
     #[arg(long)]
     pub no_reflection_rays: bool,
+    /// Meshes shaded once per MSAA sample, not once per pixel (4 shading samples per pixel
+    /// at the default 4× MSAA, about 4× the mesh pass; docs/realtime.md, "Per-sample
+    /// shading").
+    #[arg(long)]
+    pub sample_shading: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
@@ -160,6 +165,7 @@ impl SceneArgs {
             no_specular_occlusion: false,
             no_specular_aa: false,
             no_reflection_rays: false,
+            sample_shading: false,
             all_models: false,
         }
     }
@@ -233,6 +239,7 @@ impl SceneArgs {
             specular_occlusion: !self.no_specular_occlusion,
             specular_aa: !self.no_specular_aa,
             reflection_rays: !self.no_reflection_rays,
+            sample_shading: self.sample_shading,
         };
         Ok((request, settings))
     }

@@ -76,6 +76,10 @@ pub struct ValidateArgs {
     /// on by default).
     #[arg(long)]
     pub no_reflection_rays: bool,
+    /// Real-time renderer: meshes shaded once per MSAA sample, not once per pixel (the
+    /// quality mode; docs/realtime.md, "Per-sample shading").
+    #[arg(long)]
+    pub sample_shading: bool,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -132,6 +136,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.specular_occlusion = !a.no_specular_occlusion;
     s.specular_aa = !a.no_specular_aa;
     s.reflection_rays = !a.no_reflection_rays;
+    s.sample_shading = a.sample_shading;
     s.extract_lights =
         glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
             glint_core::lights::ExtractSettings {
