@@ -242,8 +242,9 @@ pub const FLAG_SPECULAR_AA: u32 = 64;
 /// Flag bit: the specular occlusion of polished meshes traces reflection rays against the
 /// mesh (docs/realtime.md, "Ray-traced self reflections").
 pub const FLAG_REFLECTION_RAYS: u32 = 128;
-/// Flag bit: meshes are shaded once per MSAA sample, not per pixel (set only with MSAA;
-/// docs/realtime.md, "Per-sample shading").
+/// Flag bit: meshes are shaded once per MSAA sample, not per pixel (the renderer clears it
+/// at 1× MSAA and where the adapter cannot shade per sample; docs/realtime.md,
+/// "Per-sample shading").
 pub const FLAG_SAMPLE_SHADING: u32 = 256;
 
 /// Variance of a one-pixel box filter per unit of screen-space change: a pixel of a mesh

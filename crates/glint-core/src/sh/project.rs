@@ -100,20 +100,17 @@ const FLUSH: usize = 32;
 /// The half row is walked once, block by block (FLUSH chunks of LANES floats of each half,
 /// 6 KiB): every moment of a block is taken while the block is in L1, so the arithmetic
 /// overlaps the streaming of the row from memory. f32 lane sums are flushed to f64 after
-/// each block. `tc` and `ts` are caller-owned scratch of `mc.len()` lane arrays (reused
-/// across rows), like `pq`.
+/// each block. `scratch` is caller-owned (reused across rows).
 fn row_moments(
-    data: &[f32],
-    row_len: usize,
+    row: &[f32],
     tables: &ColumnTables,
     mc: &mut [[f64; 3]],
     ms: &mut [[f64; 3]],
     scratch: &mut RowScratch,
 ) {
     let RowScratch { tc, ts, p, q } = scratch;
-    let row = &data[..row_len];
     let (first, second) = if tables.paired {
-        row.split_at(row_len / 2)
+        row.split_at(row.len() / 2)
     } else {
         (row, &[][..])
     };
@@ -687,8 +684,7 @@ impl LatLongPlan {
                 let mut scratch = RowScratch::new(hh);
                 for j in t * ROWS_PER_TASK..((t + 1) * ROWS_PER_TASK).min(hgt) {
                     row_moments(
-                        &flat[3 * w * j..],
-                        3 * w,
+                        &flat[3 * w * j..3 * w * (j + 1)],
                         &self.tables,
                         &mut mc,
                         &mut ms,

@@ -919,9 +919,6 @@ fn trace_mesh(o: vec3f, d: vec3f) -> MeshHit {
     return best;
 }
 
-// The radiance the mesh sends from hit h back along −d: the real-time shading at the hit
-// with its interpolated normal (facing the ray) and PRT diffuse, the split sum and the
-// lights, without occlusion (one bounce, as the self radiance's bake).
 // Signed curvature along the edge a → b with vertex normals na, nb: dot(Δn, Δp)/|Δp|²
 // (1/R on a sphere of radius R seen from outside; 0 on a degenerate edge).
 fn edge_curvature(a: vec3f, b: vec3f, na: vec3f, nb: vec3f) -> f32 {
@@ -933,6 +930,10 @@ fn edge_curvature(a: vec3f, b: vec3f, na: vec3f, nb: vec3f) -> f32 {
     return dot(nb - na, e) / l2;
 }
 
+// The radiance the mesh sends from hit h back along −d, seen through a ray lobe of
+// roughness m_ray: the real-time shading at the hit with its interpolated normal (facing
+// the ray) and PRT diffuse, the split sum and the lights, without occlusion (one bounce,
+// as the self radiance's bake).
 fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
     let base = obj.rays_offset;
     let ti = base + transfer_word(base + 1u) + 3u * h.tri;

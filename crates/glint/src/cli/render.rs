@@ -121,8 +121,8 @@ pub struct SceneArgs {
     #[arg(long)]
     pub no_reflection_rays: bool,
     /// Meshes shaded once per MSAA sample, not once per pixel (4 shading samples per pixel
-    /// at the default 4× MSAA, about 4× the mesh pass; docs/realtime.md, "Per-sample
-    /// shading").
+    /// at the default 4× MSAA, 4–7× the mesh pass on llvmpipe; docs/realtime.md,
+    /// "Per-sample shading").
     #[arg(long)]
     pub sample_shading: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
