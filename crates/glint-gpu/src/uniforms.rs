@@ -421,6 +421,12 @@ pub struct View {
     /// the adapter's `MULTISAMPLED_SHADING` ([`crate::Gpu::sample_shading_supported`]);
     /// without it, or at 1× MSAA, meshes are shaded per pixel. Off by default.
     pub sample_shading: bool,
+    /// Supersampling: the frame is rendered at `supersample` × the camera's width and
+    /// height (the camera's field of view unchanged) and each output pixel is the mean
+    /// of its `supersample`² rendered pixels' linear radiance, before exposure and tone
+    /// mapping (docs/realtime.md, "Supersampling"). 1 (the default) to
+    /// [`MAX_SUPERSAMPLE`].
+    pub supersample: u32,
     /// MSAA samples: 1 or 4.
     pub msaa: u32,
     /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
@@ -429,6 +435,9 @@ pub struct View {
     /// [`MAX_SPECULAR_SAMPLES`].
     pub specular_samples: u32,
 }
+
+/// Largest [`View::supersample`].
+pub const MAX_SUPERSAMPLE: u32 = 4;
 
 /// Largest [`View::specular_samples`].
 pub const MAX_SPECULAR_SAMPLES: u32 = 256;
@@ -456,9 +465,27 @@ impl View {
             specular_aa: true,
             reflection_rays: true,
             sample_shading: false,
+            supersample: 1,
             msaa: 4,
             specular_samples: 0,
         }
+    }
+}
+
+impl View {
+    /// [`View::supersample`] clamped to 1..=[`MAX_SUPERSAMPLE`].
+    pub fn supersample_factor(&self) -> u32 {
+        self.supersample.clamp(1, MAX_SUPERSAMPLE)
+    }
+
+    /// The camera the frame is rendered with: the view's, its width and height times
+    /// [`View::supersample_factor`].
+    pub fn rendered_camera(&self) -> Camera {
+        let k = self.supersample_factor() as usize;
+        let mut c = self.camera;
+        c.width *= k;
+        c.height *= k;
+        c
     }
 }
 
@@ -499,7 +526,7 @@ pub fn globals(
     bounds: [f32; 4],
 ) -> Globals {
     let mut g = Globals::zeroed();
-    g.cam = camera_block(&view.camera, far);
+    g.cam = camera_block(&view.rendered_camera(), far);
     let r = rotation_y(view.env_rotation_deg);
     // M = R⁻¹ = Rᵀ: row i of M is column i of R.
     for i in 0..3 {

@@ -289,6 +289,56 @@ fn output_pass_matches_the_tone_curves() {
     }
 }
 
+/// Supersampling (View::supersample): a 2× supersampled 48² frame is the 96² frame of the
+/// same camera with each 2×2 block averaged, in the linear readback (the means taken
+/// here in f64; the f32 results may differ by their last bit) and in the tone-mapped
+/// output, whose pass (post.wgsl `fs_post`) averages the rendered texels itself (±1
+/// code value of the CPU curve applied to the linear means, as
+/// `output_pass_matches_the_tone_curves`).
+#[test]
+fn supersampling_averages_the_rendered_pixels() {
+    let Some(gpu) = gpu() else { return };
+    let env = small_env(&bundled_env(LatLongRows::Centre));
+    let objects = four_spheres();
+    let (w, k) = (48usize, 2usize);
+    let large = ortho(w * k, w * k);
+    let small = ortho(w, w);
+    let mut r = Renderer::new(&gpu, &objects, &large, env, &[], 1).unwrap();
+    let full = r.render_linear(&gpu, &View::new(large)).unwrap();
+    let mut view = View::new(small);
+    view.supersample = k as u32;
+    let linear = r.render_linear(&gpu, &view).unwrap();
+    let ldr = r.render_srgb8(&gpu, &view).unwrap();
+    assert_eq!(linear.len(), w * w);
+    assert_eq!(ldr.len(), 3 * w * w);
+    let (mut worst, mut worst_ldr) = (0.0f64, 0.0f32);
+    for y in 0..w {
+        for x in 0..w {
+            let mut mean = [0f64; 3];
+            for (dy, dx) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+                let p = full[(k * y + dy) * k * w + k * x + dx];
+                for c in 0..3 {
+                    mean[c] += p[c] as f64 / 4.0;
+                }
+            }
+            let got = linear[y * w + x];
+            for c in 0..3 {
+                let d = (got[c] as f64 - mean[c]).abs() / mean[c].abs().max(1e-3);
+                worst = worst.max(d);
+                let t = aces(mean[c].max(0.0) as f32);
+                worst_ldr = worst_ldr.max((srgb8(t) - ldr[3 * (y * w + x) + c] as f32).abs());
+            }
+        }
+    }
+    eprintln!("supersampled: worst {worst:.2e} relative, {worst_ldr:.2} code values");
+    assert!(worst <= 1e-6, "linear readback: {worst:.2e} relative");
+    assert!(worst_ldr <= 1.0 + 1e-3, "tone-mapped output: {worst_ldr} code values");
+    // The supersampled frame differs from the plain one (at the spheres' edges).
+    let plain = r.render_linear(&gpu, &View::new(small)).unwrap();
+    let differ = plain.iter().zip(&linear).filter(|(a, b)| a != b).count();
+    assert!(differ > w, "{differ} pixels differ from the frame without supersampling");
+}
+
 /// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render.wgsl
 /// `vs_mesh` and `fs_mesh`): a planar quad tilted towards the orthographic camera whose
 /// corner normals lean outwards (a dome's), so that the interpolated normal changes from

@@ -86,6 +86,10 @@ pub struct RealtimeSettings {
     /// Meshes shaded once per MSAA sample instead of once per pixel (docs/realtime.md,
     /// "Per-sample shading"; off by default).
     pub sample_shading: bool,
+    /// Supersampling factor (1..=4): frames rendered at this many times the camera's
+    /// width and height and box-filtered down (docs/realtime.md, "Supersampling"; 1 by
+    /// default).
+    pub supersample: u32,
 }
 
 impl Default for RealtimeSettings {
@@ -110,6 +114,7 @@ impl Default for RealtimeSettings {
             specular_aa: true,
             reflection_rays: true,
             sample_shading: false,
+            supersample: 1,
         }
     }
 }
@@ -274,6 +279,13 @@ fn check(s: &RealtimeSettings) -> Result<()> {
     }
     if s.samples == 0 {
         return Err(Error::Invalid("--samples must be at least 1".into()));
+    }
+    if !(1..=glint_gpu::uniforms::MAX_SUPERSAMPLE).contains(&s.supersample) {
+        return Err(Error::Invalid(format!(
+            "--supersample {} must be in 1..={}",
+            s.supersample,
+            glint_gpu::uniforms::MAX_SUPERSAMPLE
+        )));
     }
     if s.lights.len() > MAX_LIGHTS {
         return Err(Error::Invalid(format!("at most {MAX_LIGHTS} point lights")));
@@ -609,6 +621,7 @@ pub fn prepare_scene_with(
     view.specular_aa = settings.specular_aa;
     view.reflection_rays = settings.reflection_rays;
     view.sample_shading = settings.sample_shading;
+    view.supersample = settings.supersample;
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)

@@ -107,6 +107,8 @@ pub struct ValidateSettings {
     pub reflection_rays: bool,
     /// Meshes shaded per MSAA sample in the real-time renderer (docs/realtime.md).
     pub sample_shading: bool,
+    /// The real-time renderer's supersampling factor, 1..=4 (docs/realtime.md).
+    pub supersample: u32,
 }
 
 impl ValidateSettings {
@@ -129,6 +131,7 @@ impl ValidateSettings {
             specular_aa: true,
             reflection_rays: true,
             sample_shading: false,
+            supersample: 1,
         }
     }
 }
@@ -297,6 +300,7 @@ pub(crate) fn prepare_realtime_case(
         specular_aa: s.specular_aa,
         reflection_rays: s.reflection_rays,
         sample_shading: s.sample_shading,
+        supersample: s.supersample,
         // Meshes with a diffuse part carry a shadowed transfer, glossy ones too with
         // specular occlusion (all-diffuse scenes get theirs below, in the case's own PRT
         // mode).

@@ -175,6 +175,8 @@ fn render_rejects_bad_input_without_writing() {
             ".png or .exr",
         ),
         (vec!["render", "--light", "1,2,3", "-o", o], "--light"),
+        (vec!["render", "--supersample", "0", "-o", o], "--supersample"),
+        (vec!["render", "--supersample", "5", "-o", o], "--supersample"),
     ] {
         let out = glint(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -198,6 +200,19 @@ fn render_rejects_bad_input_without_writing() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(err.contains("largest texture"), "{err}");
+        assert!(!out_png.exists());
+        // Within the limit, but not once supersampled.
+        let args = ["render", "--size", "8192x8", "--supersample", "3", "-o", o];
+        let out = glint(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("supersampled 3×") && err.contains("largest texture"),
+            "{err}"
+        );
+        // (Mesa's device-select layer may add its XDG_RUNTIME_DIR warning.)
+        let lines = err.lines().filter(|l| !l.contains("XDG_RUNTIME_DIR"));
+        assert_eq!(lines.count(), 1, "{err}");
         assert!(!out_png.exists());
     }
 }
@@ -653,8 +668,10 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// teapot 3.03% ≤ 3.5% (the footprint sampled by FIS and the lights, reflection rays
 /// against the mesh with the hit's lobe widened by the ray's, 2026-12-21). Without the
 /// rays the royal_esplanade teapot measured 18.8%: they must keep at least 4 of those 6
-/// points. Shaded per sample (`--sample-shading`) the royal_esplanade teapot measured
-/// 9.38%: ≤ 10.5% and at least 2 points below the default. Without the occlusion the
+/// points. In the quality mode, shaded per sample and supersampled 2× (`--sample-shading
+/// --supersample 2`: 16 shading samples per pixel), the royal_esplanade teapot measured
+/// 6.71%: it must meet the goal of ≤ 8% and stay at least 4 points below the
+/// default. Without the occlusion the
 /// polished venice case measured 3.77%: the occlusion must keep at least half of that
 /// 1.75-point gain.
 #[test]
@@ -694,17 +711,24 @@ fn teapot_references_stay_within_their_measured_accuracy() {
         .find(|(n, _)| n.starts_with("polished_teapot_royal"))
         .expect("the royal_esplanade case")
         .1;
-    // Per-sample shading (4 shading samples per pixel at 4× MSAA) measured 9.38% there.
-    let per_sample = validate_rows(
+    // The quality mode: 4 shading samples per rendered pixel (4× MSAA), 2×2 rendered
+    // pixels per output pixel; measured 6.71% there.
+    let quality = validate_rows(
         &cases,
-        &["--sample-shading", "--only", "polished_teapot_royal"],
+        &[
+            "--sample-shading",
+            "--supersample",
+            "2",
+            "--only",
+            "polished_teapot_royal",
+        ],
     );
-    assert_eq!(per_sample.len(), 1);
+    assert_eq!(quality.len(), 1);
     assert!(
-        per_sample[0].1 <= 0.105 && traced - per_sample[0].1 >= 0.02,
-        "{}: {:.2}% shaded per sample, {:.2}% per pixel",
-        per_sample[0].0,
-        100.0 * per_sample[0].1,
+        quality[0].1 <= 0.08 && traced - quality[0].1 >= 0.04,
+        "{}: {:.2}% shaded per sample and supersampled 2×, {:.2}% by default",
+        quality[0].0,
+        100.0 * quality[0].1,
         100.0 * traced
     );
     let untraced = validate_rows(

@@ -189,7 +189,7 @@ impl Renderer {
         let coverage = SphereCoverage::for_backend(gpu.adapter.get_info().backend);
         let pipelines = Pipelines::new(&device, msaa, hdr_format, coverage);
         let globals_buf = uniform_buffer(&device, "globals", size_of::<Globals>() as u64);
-        let post_buf = uniform_buffer(&device, "post", 16);
+        let post_buf = uniform_buffer(&device, "post", 32);
         let env_group = env_bind_group(&device, &queue, &pipelines.env_layout, &globals_buf, &env);
         let objects_buf = objects_buffer(&device, objects.len());
         let dummy_group = object_group(&device, &pipelines.object_layout, &objects_buf, 0, None);
@@ -505,11 +505,12 @@ impl Renderer {
         &self.env
     }
 
-    fn ensure_targets(&mut self, width: u32, height: u32) {
+    /// Targets for a `width` × `height` output rendered at `scale` × that size.
+    fn ensure_targets(&mut self, width: u32, height: u32, scale: u32) {
         if self
             .targets
             .as_ref()
-            .is_some_and(|t| t.width == width && t.height == height)
+            .is_some_and(|t| t.width == width && t.height == height && t.scale == scale)
         {
             return;
         }
@@ -517,6 +518,7 @@ impl Renderer {
             &self.device,
             width,
             height,
+            scale,
             self.pipelines.msaa,
             self.pipelines.hdr_format,
             &self.pipelines.post_layout,
@@ -542,6 +544,16 @@ impl Renderer {
 
     /// Renders one frame offscreen and waits for the GPU to finish it.
     pub fn render(&mut self, gpu: &Gpu, view: &View) -> Result<()> {
+        let c = view.rendered_camera();
+        let max = self.device.limits().max_texture_dimension_2d as usize;
+        if c.width > max || c.height > max {
+            return Err(Error::Invalid(format!(
+                "a {}x{} image supersampled {}× is larger than this GPU's largest texture ({max} per side)",
+                view.camera.width,
+                view.camera.height,
+                view.supersample_factor()
+            )));
+        }
         let mut enc = self.device.create_command_encoder(&Default::default());
         self.encode(&mut enc, view, None);
         gpu.queue.submit([enc.finish()]);
@@ -550,11 +562,12 @@ impl Renderer {
     }
 
     /// Renders `view` and reads back the linear HDR image (before exposure and tone
-    /// mapping), row-major RGB.
+    /// mapping), row-major RGB; supersampled, each pixel the mean of its rendered
+    /// pixels ([`box_downsample`]).
     pub fn render_linear(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<[f32; 3]>> {
         self.render(gpu, view)?;
         let t = self.targets.as_ref().expect("targets made by render");
-        Ok(
+        let rendered: Vec<[f32; 3]> =
             if self.pipelines.hdr_format == wgpu::TextureFormat::Rgba32Float {
                 let bytes = read_texture(gpu, &t.hdr, 16)?;
                 bytemuck::pod_collect_to_vec::<u8, f32>(&bytes)
@@ -567,8 +580,12 @@ impl Renderer {
                     .chunks_exact(4)
                     .map(|p| [0, 1, 2].map(|c| half::f16::from_bits(p[c]).to_f32()))
                     .collect()
-            },
-        )
+            };
+        Ok(box_downsample(
+            &rendered,
+            (t.width * t.scale) as usize,
+            t.scale as usize,
+        ))
     }
 
     /// Renders `view` and reads back the tone-mapped 8-bit sRGB image, row-major RGB.
@@ -581,6 +598,34 @@ impl Renderer {
             .flat_map(|p| [p[0], p[1], p[2]])
             .collect())
     }
+}
+
+/// Each `k` × `k` block of a row-major image `width` pixels wide (its height a multiple
+/// of `k`) averaged to one pixel: the sum in f64, row by row, then divided by k². The
+/// output pass (post.wgsl `fs_post`) averages the same texels for its tone-mapped
+/// output.
+pub fn box_downsample(image: &[[f32; 3]], width: usize, k: usize) -> Vec<[f32; 3]> {
+    if k <= 1 {
+        return image.to_vec();
+    }
+    let (ow, oh) = (width / k, image.len() / width / k);
+    let inv = 1.0 / (k * k) as f64;
+    let mut out = Vec::with_capacity(ow * oh);
+    for y in 0..oh {
+        for x in 0..ow {
+            let mut s = [0f64; 3];
+            for j in 0..k {
+                let row = &image[(y * k + j) * width + x * k..][..k];
+                for p in row {
+                    for c in 0..3 {
+                        s[c] += p[c] as f64;
+                    }
+                }
+            }
+            out.push(s.map(|v| (v * inv) as f32));
+        }
+    }
+    out
 }
 
 /// The HDR target's format: Rgba32Float at 1× MSAA for exact comparisons where the

@@ -18,8 +18,11 @@ impl Renderer {
         view: &View,
         output: Option<Output<'_>>,
     ) {
+        // Output size, and the rendered size (View::supersample times it).
         let (w, h) = (view.camera.width as u32, view.camera.height as u32);
-        self.ensure_targets(w, h);
+        let k = view.supersample_factor();
+        let (rw, rh) = (w * k, h * k);
+        self.ensure_targets(w, h, k);
         self.sync_prt(view.prt);
         let g = self.globals_for(view);
         self.ensure_rays(&g);
@@ -29,7 +32,7 @@ impl Renderer {
         self.shadow_passes(encoder, &g);
         let culled = self.occlusion_culling();
         if culled {
-            self.visibility_pass(encoder, w, h);
+            self.visibility_pass(encoder, rw, rh);
         }
         // Each object's pipeline specialised for what this frame uses.
         let features: Vec<FrameFeatures> = self
@@ -45,7 +48,16 @@ impl Renderer {
         self.queue.write_buffer(
             &self.post_buf,
             0,
-            bytemuck::cast_slice(&[g.exposure, g.tonemap, offset[0] as f32, offset[1] as f32]),
+            bytemuck::cast_slice(&[
+                g.exposure,
+                g.tonemap,
+                offset[0] as f32,
+                offset[1] as f32,
+                k as f32,
+                0.0,
+                0.0,
+                0.0,
+            ]),
         );
         self.output_pass(encoder, output, offset, [w, h], g.tonemap as u32);
     }

@@ -10,8 +10,13 @@ fn vs_post(@builtin(vertex_index) vi: u32) -> PostIn {
 }
 
 
-// x: exposure scale, y: tone mapper, zw: the viewport's top-left corner (pixels)
-@group(0) @binding(0) var<uniform> post: vec4f;
+// params.x: exposure scale, y: tone mapper, zw: the viewport's top-left corner (pixels);
+// scale.x: the supersampling factor k (hdr is k × the output's size).
+struct Post {
+    params: vec4f,
+    scale: vec4f,
+}
+@group(0) @binding(0) var<uniform> post: Post;
 @group(0) @binding(1) var hdr: texture_2d<f32>;
 
 fn aces(x: vec3f) -> vec3f {
@@ -45,21 +50,31 @@ fn pbr_neutral(color_in: vec3f) -> vec3f {
     return mix(color, vec3f(new_peak), gg);
 }
 
-// The tone mapper this pipeline is made for (post.y's code), or 255: read post.y. A
+// The tone mapper this pipeline is made for (post.params.y's code), or 255: read it. A
 // pipeline per mapper holds one mapper's code (llvmpipe runs both sides of a branch on a
 // uniform).
 override TONEMAP: u32 = 255u;
 
 fn tonemapper() -> f32 {
     if TONEMAP == 255u {
-        return post.y;
+        return post.params.y;
     }
     return f32(TONEMAP);
 }
 
 @fragment
 fn fs_post(in: PostIn) -> @location(0) vec4f {
-    let c = max(textureLoad(hdr, vec2i(in.pos.xy - post.zw), 0).xyz * post.x, vec3f(0.0));
+    // The mean of the output pixel's k × k rendered pixels (linear radiance, before
+    // exposure and tone mapping; renderer::box_downsample does the same for readback).
+    let k = i32(post.scale.x);
+    let corner = vec2i(in.pos.xy - post.params.zw) * k;
+    var sum = vec3f(0.0);
+    for (var j = 0; j < k; j = j + 1) {
+        for (var i = 0; i < k; i = i + 1) {
+            sum = sum + textureLoad(hdr, corner + vec2i(i, j), 0).xyz;
+        }
+    }
+    let c = max(sum / f32(k * k) * post.params.x, vec3f(0.0));
     var o = c;
     let mapper = tonemapper();
     if mapper == 1.0 {

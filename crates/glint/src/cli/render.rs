@@ -125,6 +125,11 @@ pub struct SceneArgs {
     /// "Per-sample shading").
     #[arg(long)]
     pub sample_shading: bool,
+    /// Frames rendered at K × the image size per axis and box-filtered down, before
+    /// exposure and tone mapping (1..=4; K² times the frame's cost; docs/realtime.md,
+    /// "Supersampling").
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub supersample: u32,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
@@ -166,6 +171,7 @@ impl SceneArgs {
             no_specular_aa: false,
             no_reflection_rays: false,
             sample_shading: false,
+            supersample: 1,
             all_models: false,
         }
     }
@@ -240,6 +246,7 @@ impl SceneArgs {
             specular_aa: !self.no_specular_aa,
             reflection_rays: !self.no_reflection_rays,
             sample_shading: self.sample_shading,
+            supersample: self.supersample,
         };
         Ok((request, settings))
     }

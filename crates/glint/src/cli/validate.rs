@@ -80,6 +80,10 @@ pub struct ValidateArgs {
     /// quality mode; docs/realtime.md, "Per-sample shading").
     #[arg(long)]
     pub sample_shading: bool,
+    /// Real-time renderer: each case rendered at K × its size per axis and box-filtered
+    /// down (1..=4; K² times the frame's cost; docs/realtime.md, "Supersampling").
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub supersample: u32,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -137,6 +141,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.specular_aa = !a.no_specular_aa;
     s.reflection_rays = !a.no_reflection_rays;
     s.sample_shading = a.sample_shading;
+    s.supersample = a.supersample;
     s.extract_lights =
         glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
             glint_core::lights::ExtractSettings {
