@@ -332,11 +332,17 @@ fn supersampling_averages_the_rendered_pixels() {
     }
     eprintln!("supersampled: worst {worst:.2e} relative, {worst_ldr:.2} code values");
     assert!(worst <= 1e-6, "linear readback: {worst:.2e} relative");
-    assert!(worst_ldr <= 1.0 + 1e-3, "tone-mapped output: {worst_ldr} code values");
+    assert!(
+        worst_ldr <= 1.0 + 1e-3,
+        "tone-mapped output: {worst_ldr} code values"
+    );
     // The supersampled frame differs from the plain one (at the spheres' edges).
     let plain = r.render_linear(&gpu, &View::new(small)).unwrap();
     let differ = plain.iter().zip(&linear).filter(|(a, b)| a != b).count();
-    assert!(differ > w, "{differ} pixels differ from the frame without supersampling");
+    assert!(
+        differ > w,
+        "{differ} pixels differ from the frame without supersampling"
+    );
 }
 
 /// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render.wgsl

@@ -175,8 +175,14 @@ fn render_rejects_bad_input_without_writing() {
             ".png or .exr",
         ),
         (vec!["render", "--light", "1,2,3", "-o", o], "--light"),
-        (vec!["render", "--supersample", "0", "-o", o], "--supersample"),
-        (vec!["render", "--supersample", "5", "-o", o], "--supersample"),
+        (
+            vec!["render", "--supersample", "0", "-o", o],
+            "--supersample",
+        ),
+        (
+            vec!["render", "--supersample", "5", "-o", o],
+            "--supersample",
+        ),
     ] {
         let out = glint(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

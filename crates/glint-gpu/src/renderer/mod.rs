@@ -516,8 +516,7 @@ impl Renderer {
         }
         self.targets = Some(Targets::new(
             &self.device,
-            width,
-            height,
+            [width, height],
             scale,
             self.pipelines.msaa,
             self.pipelines.hdr_format,

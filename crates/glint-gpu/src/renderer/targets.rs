@@ -26,8 +26,7 @@ impl Targets {
     /// Creates the targets of a `width` × `height` image rendered at `scale` × that size.
     pub fn new(
         device: &wgpu::Device,
-        width: u32,
-        height: u32,
+        [width, height]: [u32; 2],
         scale: u32,
         msaa: u32,
         hdr_format: wgpu::TextureFormat,

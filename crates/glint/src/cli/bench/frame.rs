@@ -65,6 +65,11 @@ const MODES: [&str; 8] = [
     "prt+lights+shadows",
 ];
 
+/// Modes timed only when `--modes` names them (seconds per frame on software adapters):
+/// the FIS 64 frame with meshes shaded per sample (`--sample-shading`), and the quality
+/// mode, per sample and supersampled 2× (`--sample-shading --supersample 2`).
+const OPT_IN_MODES: [&str; 2] = ["prt+fis64+per-sample", "prt+fis64+quality"];
+
 /// Median milliseconds of `frames` calls of `frame` (each submits and waits for the GPU),
 /// after three untimed ones.
 fn time_frames(frames: usize, mut frame: impl FnMut() -> glint_core::Result<()>) -> Result<f64> {
@@ -88,7 +93,7 @@ fn parse_sizes(sizes: &str) -> Result<Vec<(usize, usize)>> {
         .collect::<std::result::Result<Vec<_>, _>>()?)
 }
 
-/// Parses `--msaa`: comma-separated sample counts, 1 or 4 each.
+/// Parses `--modes`: comma-separated names of [`MODES`] and [`OPT_IN_MODES`].
 fn parse_modes(modes: Option<&str>) -> Result<Vec<&'static str>> {
     let Some(modes) = modes else {
         return Ok(MODES.to_vec());
@@ -98,9 +103,16 @@ fn parse_modes(modes: Option<&str>) -> Result<Vec<&'static str>> {
         .map(|m| {
             MODES
                 .iter()
+                .chain(&OPT_IN_MODES)
                 .copied()
                 .find(|&known| known == m.trim())
-                .ok_or_else(|| anyhow::anyhow!("unknown mode {m:?} (known: {})", MODES.join(", ")))
+                .ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "unknown mode {m:?} (known: {}, {})",
+                        MODES.join(", "),
+                        OPT_IN_MODES.join(", ")
+                    )
+                })
         })
         .collect()
 }
@@ -183,11 +195,18 @@ pub fn bench_frame(
                 // The specular occlusion's reflection rays against the mesh with FIS (the
                 // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
                 view.reflection_rays = p.view.reflection_rays && mode != "prt+fis64-norays";
+                // Meshes shaded per MSAA sample, and supersampled 2× in the quality mode.
+                view.sample_shading = mode.starts_with("prt+fis64+");
+                if view.sample_shading && msaa > 1 && !gpu.sample_shading_supported() {
+                    anyhow::bail!("mode {mode}: this adapter cannot shade per sample");
+                }
+                view.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
                 // The specular term by filtered importance sampling, 16 samples
                 // (--specular fis) and 64 (validate's).
                 view.specular_samples = match mode {
                     "prt+fis16" => 16,
                     "prt+fis64" | "prt+fis64-norays" => 64,
+                    "prt+fis64+per-sample" | "prt+fis64+quality" => 64,
                     _ => 0,
                 };
                 // Extracted disc lights, without and with their shadow passes and PCSS.

@@ -97,7 +97,8 @@ pub enum BenchWhat {
         #[arg(long, default_value = "1,4")]
         msaa: String,
         /// Modes to time, comma-separated (default: all of sh, prt, prt-nocull, prt+fis16,
-        /// prt+fis64, prt+lights, prt+lights+shadows).
+        /// prt+fis64, prt+fis64-norays, prt+lights, prt+lights+shadows; named only:
+        /// prt+fis64+per-sample, prt+fis64+quality).
         #[arg(long)]
         modes: Option<String>,
     },
