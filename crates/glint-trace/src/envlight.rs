@@ -34,11 +34,15 @@ pub struct EnvLight {
 
 /// One cell of the distribution: drawn with probability `keep` when its slot of the alias
 /// table is chosen, else replaced by `alias`; `pdf` is its probability over its solid
-/// angle (the density per steradian of directions inside it).
+/// angle (the density per steradian of directions inside it). Single precision, 12 bytes:
+/// the cells of a 1k map (6 MB) and its texels (6 MB) then fit a 16 MB L3 together,
+/// where f64 cells (24 bytes) made each draw miss it; `sample`, `pdf` and `eval_and_pdf`
+/// read the same rounded pdf, so the estimator stays consistent (the rounding moves each
+/// cell's probability by ≤ 6e-8 relative).
 #[derive(Clone, Copy, Debug)]
 struct Cell {
-    keep: f64,
-    pdf: f64,
+    keep: f32,
+    pdf: f32,
     alias: u32,
 }
 
@@ -133,8 +137,8 @@ impl EnvLight {
             .collect();
         let cells = (0..w * h)
             .map(|i| Cell {
-                keep: keep[i],
-                pdf: cell_p[i] / row_omega[i / w],
+                keep: keep[i] as f32,
+                pdf: (cell_p[i] / row_omega[i / w]) as f32,
                 alias: alias[i],
             })
             .collect();
@@ -172,7 +176,10 @@ impl EnvLight {
     pub fn eval_and_pdf(&self, dir: DVec3) -> ([f64; 3], f64) {
         let (theta, phi) = self.angles(dir);
         let (x, y) = self.cell_at(theta, phi);
-        (self.radiance_at(theta, phi), self.cells[y * self.w + x].pdf)
+        (
+            self.radiance_at(theta, phi),
+            self.cells[y * self.w + x].pdf as f64,
+        )
     }
 
     /// Polar angle θ from +Y and azimuth φ ∈ [0, 2π) of world direction `dir` in the
@@ -222,7 +229,7 @@ impl EnvLight {
     pub fn pdf(&self, dir: DVec3) -> f64 {
         let (theta, phi) = self.angles(dir);
         let (x, y) = self.cell_at(theta, phi);
-        self.cells[y * self.w + x].pdf
+        self.cells[y * self.w + x].pdf as f64
     }
 
     /// Asks the cache for what [`EnvLight::sample`] of `u` reads first: its alias-table
@@ -254,7 +261,7 @@ impl EnvLight {
         let i = (scaled as usize).min(n - 1);
         let frac = (scaled - i as f64).clamp(0.0, 1.0);
         let slot = &self.cells[i];
-        let keep = slot.keep;
+        let keep = slot.keep as f64;
         let (cell, ur) = if frac < keep {
             (i, frac / keep)
         } else {
@@ -271,7 +278,7 @@ impl EnvLight {
         let phi = 2.0 * PI * (x as f64 + uc.clamp(0.0, 1.0)) / self.w as f64;
         let m = DVec3::new(phi.sin() * sin, cos, -phi.cos() * sin);
         let dir = mat_vec(&self.rot, m);
-        let pdf = self.cells[cell].pdf;
+        let pdf = self.cells[cell].pdf as f64;
         // The radiance at the point drawn, from its map coordinates (column x + uc, and
         // θ = acos(cos θ)) without the round trip through the world direction.
         let theta = cos.clamp(-1.0, 1.0).acos();
