@@ -32,6 +32,14 @@ pub struct EnvLight {
     cell_p: Vec<f64>,
 }
 
+/// A world direction's polar angle θ from +Y and azimuth φ ∈ [0, 2π) in the map's frame
+/// ([`EnvLight::locate`]).
+#[derive(Clone, Copy, Debug)]
+pub struct MapPoint {
+    theta: f64,
+    phi: f64,
+}
+
 /// One cell of the distribution: drawn with probability `keep` when its slot of the alias
 /// table is chosen, else replaced by `alias`; `pdf` is its probability over its solid
 /// angle (the density per steradian of directions inside it). Single precision, 12 bytes:
@@ -174,10 +182,45 @@ impl EnvLight {
     /// [`EnvLight::eval`] and [`EnvLight::pdf`] of one direction, its map angles computed
     /// once (a BSDF-sampled ray that escapes needs both).
     pub fn eval_and_pdf(&self, dir: DVec3) -> ([f64; 3], f64) {
+        self.eval_and_pdf_at(self.locate(dir))
+    }
+
+    /// Where world direction `dir` (unit) falls on the map, for [`EnvLight::eval_at`] and
+    /// [`EnvLight::eval_and_pdf_at`]; asks the cache for the cell and the texels those
+    /// read, so that other work runs while they load.
+    pub fn locate(&self, dir: DVec3) -> MapPoint {
         let (theta, phi) = self.angles(dir);
-        let (x, y) = self.cell_at(theta, phi);
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+            let (x, y) = self.cell_at(theta, phi);
+            let col = phi / (2.0 * PI) * self.w as f64 - 0.5;
+            let row = latlong::row_of_theta(self.rows, self.h, theta);
+            let img = &self.env.images()[0];
+            // The bilinear lookup's two rows (clamped like it), at its left column.
+            let cx = (col.max(0.0) as usize).min(self.w - 1);
+            let r0 = (row.max(0.0) as usize).min(self.h - 1);
+            let r1 = (r0 + 1).min(self.h - 1);
+            // SAFETY: prefetching never faults; every address is in bounds anyway.
+            unsafe {
+                _mm_prefetch::<_MM_HINT_T0>(self.cells.as_ptr().add(y * self.w + x).cast());
+                _mm_prefetch::<_MM_HINT_T0>(img.pixels.as_ptr().add(r0 * self.w + cx).cast());
+                _mm_prefetch::<_MM_HINT_T0>(img.pixels.as_ptr().add(r1 * self.w + cx).cast());
+            }
+        }
+        MapPoint { theta, phi }
+    }
+
+    /// [`EnvLight::eval`] at a located direction.
+    pub fn eval_at(&self, p: MapPoint) -> [f64; 3] {
+        self.radiance_at(p.theta, p.phi)
+    }
+
+    /// [`EnvLight::eval_and_pdf`] at a located direction.
+    pub fn eval_and_pdf_at(&self, p: MapPoint) -> ([f64; 3], f64) {
+        let (x, y) = self.cell_at(p.theta, p.phi);
         (
-            self.radiance_at(theta, phi),
+            self.radiance_at(p.theta, p.phi),
             self.cells[y * self.w + x].pdf as f64,
         )
     }

@@ -198,7 +198,7 @@ fn offset(p: DVec3, n: DVec3, dir: DVec3) -> DVec3 {
 /// One camera path; returns (radiance, first-hit shading normal or zero).
 fn trace_path(
     scene: &TraceScene,
-    mut o: DVec3,
+    o: DVec3,
     mut d: DVec3,
     max_depth: u32,
     rng: &mut Pcg32,
@@ -209,17 +209,21 @@ fn trace_path(
     let mut prev_pdf = 0.0;
     let mut prev_delta = true; // the camera ray counts as "delta": no MIS on env hits
     let mut depth = 0u32; // index of the current path vertex (0 = first surface)
+                          // The camera ray's intersection; later each vertex traces its continuation ray before
+                          // its next-event estimate (below).
+    let mut hit: Option<Hit> = scene.intersect(o, d);
+    let mut escape = None;
     loop {
-        // The next-event sample's numbers are drawn before the intersection so that its
-        // table entry and texels load while the ray is traced (EnvLight::prefetch).
+        // The next-event sample's numbers are drawn first so that its table entry and
+        // texels load while the vertex is set up (EnvLight::prefetch).
         let u_light = rng.next_2d();
         scene.env.prefetch(u_light);
-        let hit: Option<Hit> = scene.intersect(o, d);
         let Some(h) = hit else {
+            let at = escape.unwrap_or_else(|| scene.env.locate(d));
             let (le, w) = if prev_delta {
-                (scene.env.eval(d), 1.0)
+                (scene.env.eval_at(at), 1.0)
             } else {
-                let (le, pdf) = scene.env.eval_and_pdf(d);
+                let (le, pdf) = scene.env.eval_and_pdf_at(at);
                 (le, mis(prev_pdf, pdf))
             };
             for c in 0..3 {
@@ -244,6 +248,27 @@ fn trace_path(
         }
         let frame = Frame::from_normal(ns);
         let wo = frame.to_local(wo_world);
+        // The continuation by sampling the BSDF, and its ray traced, before the
+        // next-event estimate: where the ray escapes, the map's texels it reads load
+        // while the estimate runs (EnvLight::locate). The random numbers are drawn in
+        // the same order as without the reordering (the estimate draws none).
+        let entering = wo_world.dot(h.n_geo) > 0.0;
+        let s = if is_glass {
+            let f = Frame::from_normal(h.n_geo);
+            let wo_g = f.to_local(wo_world);
+            sample_bsdf(&obj.material, wo_g, entering, rng).map(|s| (s, f))
+        } else {
+            sample_bsdf(&obj.material, wo, true, rng).map(|s| (s, frame))
+        };
+        let next = s.as_ref().and_then(|(s, f)| {
+            let wi_w = f.to_world(s.wi);
+            if !is_glass && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) <= 0.0 {
+                return None; // shading-normal sample that leaves through the geometry
+            }
+            let next_hit = scene.intersect(offset(h.p, h.n_geo, wi_w), wi_w);
+            let at = next_hit.is_none().then(|| scene.env.locate(wi_w));
+            Some((wi_w, next_hit, at))
+        });
         // Next-event estimation of the environment.
         if !is_glass && wo.z > 0.0 {
             let (wi_w, le, pdf_e) = scene.env.sample(u_light);
@@ -258,27 +283,18 @@ fn trace_path(
                 }
             }
         }
-        // Continue the path by sampling the BSDF.
-        let entering = wo_world.dot(h.n_geo) > 0.0;
-        let s = if is_glass {
-            let f = Frame::from_normal(h.n_geo);
-            let wo_g = f.to_local(wo_world);
-            sample_bsdf(&obj.material, wo_g, entering, rng).map(|s| (s, f))
-        } else {
-            sample_bsdf(&obj.material, wo, true, rng).map(|s| (s, frame))
+        // Continue the path.
+        let (Some((s, _)), Some((wi_w, next_hit, at))) = (s, next) else {
+            break;
         };
-        let Some((s, f)) = s else { break };
-        let wi_w = f.to_world(s.wi);
-        if !is_glass && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) <= 0.0 {
-            break; // shading-normal sample that leaves through the geometry
-        }
         for c in 0..3 {
             beta[c] *= s.weight[c];
         }
         prev_pdf = s.pdf;
         prev_delta = s.delta;
-        o = offset(h.p, h.n_geo, wi_w);
         d = wi_w;
+        hit = next_hit;
+        escape = at;
         depth += 1;
         if depth >= 5 {
             let q = beta[0].max(beta[1]).max(beta[2]).min(0.95);
