@@ -18,8 +18,22 @@ impl Renderer {
         view: &View,
         output: Option<Output<'_>>,
     ) {
-        // Output size, and the rendered size (View::supersample times it).
+        // Output size, and the rendered size (View::supersample times it), the factor
+        // lowered where the rendered size would exceed the largest texture (`render`
+        // reports that as an error; a window drawn through `encode` gets the largest
+        // factor that fits).
         let (w, h) = (view.camera.width as u32, view.camera.height as u32);
+        let fit = (self.device.limits().max_texture_dimension_2d / w.max(h).max(1)).max(1);
+        let fitted;
+        let view = if view.supersample_factor() > fit {
+            fitted = View {
+                supersample: fit,
+                ..view.clone()
+            };
+            &fitted
+        } else {
+            view
+        };
         let k = view.supersample_factor();
         let (rw, rh) = (w * k, h * k);
         self.ensure_targets(w, h, k);

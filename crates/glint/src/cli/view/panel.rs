@@ -151,6 +151,13 @@ impl Running {
         } else {
             v.specular_samples = 0;
         }
+        // The quality mode for stills (docs/realtime.md, "Per-sample shading",
+        // "Supersampling"); the renderer shades per pixel where the adapter cannot.
+        ui.checkbox(&mut v.sample_shading, "meshes shaded per MSAA sample");
+        ui.add(
+            egui::Slider::new(&mut v.supersample, 1..=glint_gpu::uniforms::MAX_SUPERSAMPLE)
+                .text("supersample (K² cost)"),
+        );
         ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
         v.ambient = [v.ambient[0]; 3];
     }
