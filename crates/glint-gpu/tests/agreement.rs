@@ -543,6 +543,182 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     }
 }
 
+/// Per-sample shading (View::sample_shading; render.wgsl `vs_mesh_per_sample`,
+/// `fs_mesh_per_sample`) at 4× MSAA: the dome-normal quad of
+/// `prt_mesh_with_specular_occlusion_agrees` with its self radiance, FIS 16 and a disc
+/// light. The port shades each of the pixel's four samples (the standard 4× positions,
+/// which llvmpipe uses on Vulkan and OpenGL alike) with the normal and vertex outputs
+/// interpolated at the sample, the position at the pixel's centre, and the centre
+/// normal's differences scaled by 1/√4 as the footprint, and averages them like the
+/// resolve. Pixels within two of the quad's edges or of its diagonal are left out. The
+/// tolerance is the f16 one of `tolerance` (a multisampled target is Rgba16Float); and
+/// per-sample shading must differ from per-pixel shading there.
+#[test]
+fn per_sample_mesh_shading_agrees() {
+    use glam::Vec3;
+    use glint_scene::mesh::Mesh;
+    use glint_scene::prt::{Mode, Transfer};
+    use glint_scene::scene::{Object, Shape};
+    use std::sync::Arc;
+    let Some(gpu) = gpu() else { return };
+    if !gpu.sample_shading_supported() {
+        eprintln!("skipped: the adapter cannot shade per sample");
+        return;
+    }
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    let n = Vec3::new(0.3, 0.45, 0.84).normalize();
+    let a = n.cross(Vec3::Y).normalize();
+    let b = n.cross(a);
+    let uv = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let corner = |(s, t): (f32, f32)| 0.9 * s * a + 0.9 * t * b;
+    let tris = [[0usize, 1, 2], [0, 2, 3]];
+    let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
+    let self_rad: Vec<f32> = (0..27)
+        .map(|i| 0.15 + 0.1 * (i as f32 * 0.71).sin())
+        .collect();
+    // Normals that lean out more steeply than the other test's, so that a pixel's
+    // samples shade visibly differently.
+    let normals: Vec<Vec3> = uv
+        .iter()
+        .map(|&(s, t)| (n + 1.6 * (s * a + t * b)).normalize())
+        .collect();
+    let mesh = Mesh {
+        positions: uv.iter().map(|&c| corner(c).to_array()).collect(),
+        normals: normals.iter().map(|v| v.to_array()).collect(),
+        indices: tris.iter().map(|t| t.map(|i| i as u32)).collect(),
+    };
+    let objects = vec![Object {
+        shape: Shape::Mesh {
+            mesh: Arc::new(mesh),
+        },
+        material: Material::Paper {
+            kd: [0.5, 0.35, 0.2],
+            ks: 0.6,
+            m: 0.16,
+            f0: [0.9, 0.7, 0.5],
+            model: Distribution::Beckmann,
+        },
+    }];
+    let transfers = vec![Some(Transfer {
+        order: 2,
+        mode: Mode::Shadowed,
+        vertices: 4,
+        data: t.repeat(4),
+    })];
+    let (w, h) = (40usize, 40usize);
+    let camera = ortho(w, h);
+    let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 4).unwrap();
+    r.set_self_radiance(&[Some(glint_scene::prt::SelfRadiance {
+        order: 2,
+        vertices: 4,
+        data: self_rad.repeat(4),
+    })])
+    .unwrap();
+    let mut view = View::new(camera);
+    view.msaa = 4;
+    view.sample_shading = true;
+    view.prt = true;
+    view.specular_occlusion = true;
+    view.env_rotation_deg = 30.0;
+    view.ambient = [0.05, 0.05, 0.05];
+    view.lights = vec![PointLight {
+        position: (0.8 * n + 0.3 * a).as_dvec3(),
+        intensity: [2.0, 1.8, 1.5],
+    }];
+    view.specular_samples = 16;
+    view.distant_lights = vec![glint_core::lights::DistantLight {
+        direction: (n + 0.2 * b).normalize().as_dvec3().to_array(),
+        angular_radius: 0.02,
+        radiance: [400.0, 380.0, 350.0],
+    }];
+    view.shadows = false;
+    let gpu_img = r.render_linear(&gpu, &view).unwrap();
+    let g = r.last_globals.unwrap();
+    assert_ne!(g.flags & glint_gpu::uniforms::FLAG_SAMPLE_SHADING, 0);
+    let tex = Textures::new(r.environment());
+    let shader = Shader { g: &g, tex: &tex };
+    let obj = &r.object_blocks()[0];
+    let vertex: Vec<MeshVertex> = (0..4)
+        .map(|i| shader.mesh_vertex(obj, corner(uv[i]), normals[i], &t, Some(&self_rad)))
+        .collect();
+    // The plane hit at pixel coordinates (x, y) (pixel centres at +0.5), in quad units.
+    let hit = |x: f32, y: f32| {
+        let ray = shader.camera_ray(x, y);
+        let s = -ray.o.dot(n) / ray.d.dot(n);
+        let p = ray.o + s * ray.d;
+        (p, p.dot(a) / 0.9, p.dot(b) / 0.9)
+    };
+    let bary = |tri: &[usize; 3], u: f32, v: f32| {
+        let [p0, p1, p2] = tri.map(|i| uv[i]);
+        let det = (p1.0 - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (p1.1 - p0.1);
+        let w1 = ((u - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (v - p0.1)) / det;
+        let w2 = ((p1.0 - p0.0) * (v - p0.1) - (u - p0.0) * (p1.1 - p0.1)) / det;
+        [1.0 - w1 - w2, w1, w2]
+    };
+    let lerp_normal = |tri: &[usize; 3], u: f32, v: f32| {
+        let w = bary(tri, u, v);
+        (0..3).map(|k| w[k] * normals[tri[k]]).sum::<Vec3>()
+    };
+    let unit = |v: Vec3| v / v.length();
+    // The standard 4× sample positions, from the pixel's top-left corner.
+    let samples = [
+        (0.375f32, 0.125f32),
+        (0.875, 0.375),
+        (0.125, 0.625),
+        (0.625, 0.875),
+    ];
+    let pixel = 2.4 / w as f32;
+    let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
+    let tol = tolerance(&r, &gpu, false);
+    let (mut compared, mut bad, mut worst, mut per_sample_gain) = (0, 0, 0.0f64, 0.0f64);
+    for y in 0..h {
+        for x in 0..w {
+            let (xf, yf) = (x as f32, y as f32);
+            let (p, u, v) = hit(xf + 0.5, yf + 0.5);
+            if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin || (u - v).abs() < margin {
+                continue;
+            }
+            let tri = if v <= u { &tris[0] } else { &tris[1] };
+            let at = |px: usize, py: usize| {
+                let (_, u, v) = hit(px as f32 + 0.5, py as f32 + 0.5);
+                unit(lerp_normal(tri, u, v))
+            };
+            let dndx = (at(x | 1, y) - at(x & !1, y)) * 0.5;
+            let dndy = (at(x, y | 1) - at(x, y & !1)) * 0.5;
+            let mut mean = Vec3::ZERO;
+            for &(sx, sy) in &samples {
+                let (_, su, sv) = hit(xf + sx, yf + sy);
+                let normal = lerp_normal(tri, su, sv);
+                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), bary(tri, su, sv));
+                mean += shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, n, None) / 4.0;
+            }
+            let centre = MeshVertex::blend(tri.map(|k| vertex[k]), bary(tri, u, v));
+            let per_pixel = shader.mesh_fragment(
+                obj,
+                p,
+                lerp_normal(tri, u, v),
+                centre,
+                dndx * 2.0,
+                dndy * 2.0,
+                n,
+                None,
+            );
+            per_sample_gain =
+                per_sample_gain.max(((mean - per_pixel).length() / mean.length()) as f64);
+            compared += 1;
+            bad += channels_beyond(gpu_img[y * w + x], mean.to_array(), tol, &mut worst);
+        }
+    }
+    eprintln!("per-sample mesh shading: {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}; per pixel differs by up to {per_sample_gain:.2e}");
+    assert!(compared > 300, "{compared} pixels compared");
+    assert!(
+        per_sample_gain > 5.0 * tol,
+        "per-sample shading differs from per-pixel by {per_sample_gain:.2e} only"
+    );
+    assert_eq!(bad, 0, "GPU and CPU per-sample mesh shading differ");
+}
+
 /// Ray-traced self reflections (render.wgsl `trace_mesh`, `self_hit_radiance`; the port's
 /// `mesh_bvh::Bvh::trace` and `Shader::self_hit_radiance`): a polished (m = 0.06 ≤
 /// SELF_RAY_MAX_M) V of two quads at 90° opening towards the orthographic camera, so that
