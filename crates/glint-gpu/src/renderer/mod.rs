@@ -580,11 +580,11 @@ impl Renderer {
                     .map(|p| [0, 1, 2].map(|c| half::f16::from_bits(p[c]).to_f32()))
                     .collect()
             };
-        Ok(box_downsample(
-            &rendered,
-            (t.width * t.scale) as usize,
-            t.scale as usize,
-        ))
+        Ok(if t.scale > 1 {
+            box_downsample(&rendered, (t.width * t.scale) as usize, t.scale as usize)
+        } else {
+            rendered
+        })
     }
 
     /// Renders `view` and reads back the tone-mapped 8-bit sRGB image, row-major RGB.
