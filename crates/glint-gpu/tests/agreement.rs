@@ -345,6 +345,160 @@ fn supersampling_averages_the_rendered_pixels() {
     );
 }
 
+/// The tilted planar quad of the mesh agreement tests, in its frame (normal n, in-plane axes
+/// a and b), half width 0.9: corner normals n + lean·(s a + t b) (a dome's, leaning
+/// outwards), times `sign` (−1: seen from behind); a paper material; per vertex the
+/// shadowed order-2 transfer of a partly occluded vertex and a self radiance.
+struct DomeQuad {
+    n: glam::Vec3,
+    a: glam::Vec3,
+    b: glam::Vec3,
+    normals: Vec<glam::Vec3>,
+}
+
+/// The quad's corners in (a, b) units and its two triangles.
+const QUAD_UV: [(f32, f32); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+const QUAD_TRIS: [[usize; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+/// A transfer of a partly occluded vertex: visibility-weighted cosine, order 2.
+const QUAD_TRANSFER: [f32; 9] = [0.62, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
+
+impl DomeQuad {
+    fn new(sign: f32, lean: f32) -> DomeQuad {
+        use glam::Vec3;
+        let n = Vec3::new(0.3, 0.45, 0.84).normalize();
+        let a = n.cross(Vec3::Y).normalize();
+        let b = n.cross(a);
+        let normals = QUAD_UV
+            .iter()
+            .map(|&(s, t)| (sign * (n + lean * (s * a + t * b))).normalize())
+            .collect();
+        DomeQuad { n, a, b, normals }
+    }
+
+    fn corner(&self, i: usize) -> glam::Vec3 {
+        let (s, t) = QUAD_UV[i];
+        0.9 * s * self.a + 0.9 * t * self.b
+    }
+
+    fn objects(&self) -> Vec<glint_scene::scene::Object> {
+        use glint_scene::scene::{Object, Shape};
+        let mesh = glint_scene::mesh::Mesh {
+            positions: (0..4).map(|i| self.corner(i).to_array()).collect(),
+            normals: self.normals.iter().map(|v| v.to_array()).collect(),
+            indices: QUAD_TRIS.iter().map(|t| t.map(|i| i as u32)).collect(),
+        };
+        vec![Object {
+            shape: Shape::Mesh {
+                mesh: std::sync::Arc::new(mesh),
+            },
+            material: Material::Paper {
+                kd: [0.5, 0.35, 0.2],
+                ks: 0.6,
+                // Above SELF_RAY_MAX_M: the SH occlusion (the planar quad would see none
+                // of its own reflection rays hit; prt_mesh_reflection_rays_agree).
+                m: 0.16,
+                f0: [0.9, 0.7, 0.5],
+                model: Distribution::Beckmann,
+            },
+        }]
+    }
+
+    fn transfers() -> Vec<Option<glint_scene::prt::Transfer>> {
+        vec![Some(glint_scene::prt::Transfer {
+            order: 2,
+            mode: glint_scene::prt::Mode::Shadowed,
+            vertices: 4,
+            data: QUAD_TRANSFER.repeat(4),
+        })]
+    }
+
+    /// A self radiance for each vertex: 9 coefficients × RGB, positive at the lobe.
+    fn self_radiance() -> Vec<f32> {
+        (0..27)
+            .map(|i| 0.15 + 0.1 * (i as f32 * 0.71).sin())
+            .collect()
+    }
+
+    fn bind_self_radiance(r: &mut Renderer) {
+        r.set_self_radiance(&[Some(glint_scene::prt::SelfRadiance {
+            order: 2,
+            vertices: 4,
+            data: DomeQuad::self_radiance().repeat(4),
+        })])
+        .unwrap();
+    }
+
+    /// The tests' view: PRT, specular occlusion, a rotated map, ambient, a point light
+    /// close to the quad (so that every pixel's shading differs), and with FIS (`fis`
+    /// samples) a disc light, so that the footprint's normals are sampled by the FIS
+    /// samples and by the light's taps.
+    fn view(&self, camera: glint_scene::camera::Camera, fis: u32) -> View {
+        let mut view = View::new(camera);
+        view.prt = true;
+        view.specular_occlusion = true;
+        view.env_rotation_deg = 30.0;
+        view.ambient = [0.05, 0.05, 0.05];
+        view.lights = vec![PointLight {
+            position: (0.8 * self.n + 0.3 * self.a).as_dvec3(),
+            intensity: [2.0, 1.8, 1.5],
+        }];
+        view.specular_samples = fis;
+        if fis > 0 {
+            view.distant_lights = vec![glint_core::lights::DistantLight {
+                direction: (self.n + 0.2 * self.b).normalize().as_dvec3().to_array(),
+                angular_radius: 0.02,
+                radiance: [400.0, 380.0, 350.0],
+            }];
+            view.shadows = false;
+        }
+        view
+    }
+
+    /// The plane hit of the camera ray through pixel coordinates (x, y) (pixel centres at
+    /// +0.5), and its (a, b) coordinates in corner units.
+    fn hit(&self, shader: &Shader, x: f32, y: f32) -> (glam::Vec3, f32, f32) {
+        let ray = shader.camera_ray(x, y);
+        let s = -ray.o.dot(self.n) / ray.d.dot(self.n);
+        let p = ray.o + s * ray.d;
+        (p, p.dot(self.a) / 0.9, p.dot(self.b) / 0.9)
+    }
+
+    /// Barycentrics of (u, v) in triangle `tri` (extrapolated outside it).
+    fn bary(tri: &[usize; 3], u: f32, v: f32) -> [f32; 3] {
+        let [p0, p1, p2] = tri.map(|i| QUAD_UV[i]);
+        let det = (p1.0 - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (p1.1 - p0.1);
+        let w1 = ((u - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (v - p0.1)) / det;
+        let w2 = ((p1.0 - p0.0) * (v - p0.1) - (u - p0.0) * (p1.1 - p0.1)) / det;
+        [1.0 - w1 - w2, w1, w2]
+    }
+
+    /// The interpolated (unnormalized) vertex normal at (u, v) of triangle `tri`.
+    fn lerp_normal(&self, tri: &[usize; 3], u: f32, v: f32) -> glam::Vec3 {
+        let w = DomeQuad::bary(tri, u, v);
+        (0..3).map(|k| w[k] * self.normals[tri[k]]).sum()
+    }
+
+    /// The triangle of (u, v).
+    fn triangle(u: f32, v: f32) -> &'static [usize; 3] {
+        if v <= u {
+            &QUAD_TRIS[0]
+        } else {
+            &QUAD_TRIS[1]
+        }
+    }
+
+    /// Two pixels (screen space) in (a, b) units, for an image `w` pixels wide: pixels
+    /// closer than that to an edge or to the diagonal are the rasterizer's.
+    fn margin(&self, shader: &Shader, w: usize) -> f32 {
+        let pixel = 2.4 / w as f32; // orthographic half width 1.2
+        2.0 * pixel / 0.9 / self.n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1)
+    }
+
+    fn inside(&self, u: f32, v: f32, margin: f32) -> bool {
+        u.abs() <= 1.0 - margin && v.abs() <= 1.0 - margin && (u - v).abs() >= margin
+    }
+}
+
 /// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render.wgsl
 /// `vs_mesh` and `fs_mesh`): a planar quad tilted towards the orthographic camera whose
 /// corner normals lean outwards (a dome's), so that the interpolated normal changes from
@@ -360,93 +514,27 @@ fn supersampling_averages_the_rendered_pixels() {
 #[test]
 fn prt_mesh_with_specular_occlusion_agrees() {
     use glam::Vec3;
-    use glint_scene::mesh::Mesh;
-    use glint_scene::prt::{Mode, Transfer};
-    use glint_scene::scene::{Object, Shape};
-    use std::sync::Arc;
     let Some(gpu) = gpu() else { return };
     let map = bundled_env(LatLongRows::Poles);
     let env = small_env_order(&map, 2);
-    // The quad's frame: normal n, in-plane axes a and b.
-    let n = Vec3::new(0.3, 0.45, 0.84).normalize();
-    let a = n.cross(Vec3::Y).normalize();
-    let b = n.cross(a);
-    let uv = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-    let corner = |(s, t): (f32, f32)| 0.9 * s * a + 0.9 * t * b;
-    let tris = [[0usize, 1, 2], [0, 2, 3]];
-    // A transfer of a partly occluded vertex: visibility-weighted cosine, order 2.
-    let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
-    // A self radiance for each vertex: 9 coefficients × RGB, positive at the lobe.
-    let self_rad: Vec<f32> = (0..27)
-        .map(|i| 0.15 + 0.1 * (i as f32 * 0.71).sin())
-        .collect();
+    let t = QUAD_TRANSFER;
+    let self_rad = DomeQuad::self_radiance();
     for (label, normal_sign, with_self, fis) in [
         ("front", 1.0f32, false, 0u32),
         ("front, self radiance", 1.0, true, 0),
         ("behind", -1.0, true, 0),
         ("front, self radiance, FIS 16, disc lights", 1.0, true, 16),
     ] {
-        let normals: Vec<Vec3> = uv
-            .iter()
-            .map(|&(s, t)| (normal_sign * (n + 0.9 * (s * a + t * b))).normalize())
-            .collect();
-        let mesh = Mesh {
-            positions: uv.iter().map(|&c| corner(c).to_array()).collect(),
-            normals: normals.iter().map(|v| v.to_array()).collect(),
-            indices: tris.iter().map(|t| t.map(|i| i as u32)).collect(),
-        };
-        let objects = vec![Object {
-            shape: Shape::Mesh {
-                mesh: Arc::new(mesh),
-            },
-            material: Material::Paper {
-                kd: [0.5, 0.35, 0.2],
-                ks: 0.6,
-                // Above SELF_RAY_MAX_M: the SH occlusion (the planar quad would see none
-                // of its own reflection rays hit; prt_mesh_reflection_rays_agree).
-                m: 0.16,
-                f0: [0.9, 0.7, 0.5],
-                model: Distribution::Beckmann,
-            },
-        }];
-        let transfers = vec![Some(Transfer {
-            order: 2,
-            mode: Mode::Shadowed,
-            vertices: 4,
-            data: t.repeat(4),
-        })];
+        let quad = DomeQuad::new(normal_sign, 0.9);
         let (w, h) = (48usize, 48usize);
         let camera = ortho(w, h);
+        let objects = quad.objects();
+        let transfers = DomeQuad::transfers();
         let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
         if with_self {
-            r.set_self_radiance(&[Some(glint_scene::prt::SelfRadiance {
-                order: 2,
-                vertices: 4,
-                data: self_rad.repeat(4),
-            })])
-            .unwrap();
+            DomeQuad::bind_self_radiance(&mut r);
         }
-        let mut view = View::new(camera);
-        view.prt = true;
-        view.specular_occlusion = true;
-        view.env_rotation_deg = 30.0;
-        view.ambient = [0.05, 0.05, 0.05];
-        // A point light close to the quad, so that every pixel's shading differs.
-        view.lights = vec![PointLight {
-            position: (0.8 * n + 0.3 * a).as_dvec3(),
-            intensity: [2.0, 1.8, 1.5],
-        }];
-        // FIS and disc lights: the footprint's normals are sampled by the FIS samples
-        // and by each light's taps.
-        view.specular_samples = fis;
-        if fis > 0 {
-            view.distant_lights = vec![glint_core::lights::DistantLight {
-                direction: (n + 0.2 * b).normalize().as_dvec3().to_array(),
-                angular_radius: 0.02,
-                radiance: [400.0, 380.0, 350.0],
-            }];
-            view.shadows = false;
-        }
+        let view = quad.view(camera, fis);
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
@@ -455,7 +543,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         assert_eq!(obj.has_prt, 1);
         assert_eq!(obj.self_offset > 0, with_self);
         let vertex: Vec<MeshVertex> = (0..4)
-            .map(|i| shader.mesh_vertex(obj, corner(uv[i]), normals[i], &t, Some(&self_rad)))
+            .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &t, Some(&self_rad)))
             .collect();
         if normal_sign > 0.0 {
             assert!(
@@ -470,48 +558,28 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 "the self radiance is read only where bound: {vertex:?}"
             );
         }
-        // The plane hit of pixel (x, y) in quad coordinates.
-        let hit = |x: f32, y: f32| {
-            let ray = shader.camera_ray(x + 0.5, y + 0.5);
-            let s = -ray.o.dot(n) / ray.d.dot(n);
-            let p = ray.o + s * ray.d;
-            (p, p.dot(a) / 0.9, p.dot(b) / 0.9)
-        };
-        // Barycentrics of (u, v) in triangle `tri` (extrapolated outside it).
-        let bary = |tri: &[usize; 3], u: f32, v: f32| {
-            let [p0, p1, p2] = tri.map(|i| uv[i]);
-            let det = (p1.0 - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (p1.1 - p0.1);
-            let w1 = ((u - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (v - p0.1)) / det;
-            let w2 = ((p1.0 - p0.0) * (v - p0.1) - (u - p0.0) * (p1.1 - p0.1)) / det;
-            [1.0 - w1 - w2, w1, w2]
-        };
-        let lerp_normal = |tri: &[usize; 3], u: f32, v: f32| {
-            let w = bary(tri, u, v);
-            (0..3).map(|k| w[k] * normals[tri[k]]).sum::<Vec3>()
-        };
         let unit = |v: Vec3| v / v.length();
-        let pixel = 2.4 / w as f32; // orthographic half width 1.2
         let (mut compared, mut bad, mut worst, mut widened) = (0, 0, 0.0f64, 0.0f64);
         let mut self_share = 0.0f64;
         let tol = tolerance(&r, &gpu, false);
-        // Two pixels (screen space) inside every edge and off the diagonal, in quad units.
-        let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
+        let margin = quad.margin(&shader, w);
         for y in 0..h {
             for x in 0..w {
-                let (p, u, v) = hit(x as f32, y as f32);
-                if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin || (u - v).abs() < margin {
+                let (p, u, v) = quad.hit(&shader, x as f32 + 0.5, y as f32 + 0.5);
+                if !quad.inside(u, v, margin) {
                     continue;
                 }
-                let tri = if v <= u { &tris[0] } else { &tris[1] };
-                let wts = bary(tri, u, v);
-                let normal = lerp_normal(tri, u, v);
+                let tri = DomeQuad::triangle(u, v);
+                let wts = DomeQuad::bary(tri, u, v);
+                let normal = quad.lerp_normal(tri, u, v);
                 let interp = MeshVertex::blend(tri.map(|k| vertex[k]), wts);
                 let at = |px: usize, py: usize| {
-                    let (_, u, v) = hit(px as f32, py as f32);
-                    unit(lerp_normal(tri, u, v))
+                    let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
+                    unit(quad.lerp_normal(tri, u, v))
                 };
                 let dndx = at(x | 1, y) - at(x & !1, y);
                 let dndy = at(x, y | 1) - at(x, y & !1);
+                let n = quad.n;
                 let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, n, None);
                 let flat =
                     shader.mesh_fragment(obj, p, normal, interp, Vec3::ZERO, Vec3::ZERO, n, None);
@@ -556,10 +624,6 @@ fn prt_mesh_with_specular_occlusion_agrees() {
 #[test]
 fn per_sample_mesh_shading_agrees() {
     use glam::Vec3;
-    use glint_scene::mesh::Mesh;
-    use glint_scene::prt::{Mode, Transfer};
-    use glint_scene::scene::{Object, Shape};
-    use std::sync::Arc;
     let Some(gpu) = gpu() else { return };
     if !gpu.sample_shading_supported() {
         eprintln!("skipped: the adapter cannot shade per sample");
@@ -567,72 +631,19 @@ fn per_sample_mesh_shading_agrees() {
     }
     let map = bundled_env(LatLongRows::Poles);
     let env = small_env_order(&map, 2);
-    let n = Vec3::new(0.3, 0.45, 0.84).normalize();
-    let a = n.cross(Vec3::Y).normalize();
-    let b = n.cross(a);
-    let uv = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-    let corner = |(s, t): (f32, f32)| 0.9 * s * a + 0.9 * t * b;
-    let tris = [[0usize, 1, 2], [0, 2, 3]];
-    let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
-    let self_rad: Vec<f32> = (0..27)
-        .map(|i| 0.15 + 0.1 * (i as f32 * 0.71).sin())
-        .collect();
+    let self_rad = DomeQuad::self_radiance();
     // Normals that lean out more steeply than the other test's, so that a pixel's
     // samples shade visibly differently.
-    let normals: Vec<Vec3> = uv
-        .iter()
-        .map(|&(s, t)| (n + 1.6 * (s * a + t * b)).normalize())
-        .collect();
-    let mesh = Mesh {
-        positions: uv.iter().map(|&c| corner(c).to_array()).collect(),
-        normals: normals.iter().map(|v| v.to_array()).collect(),
-        indices: tris.iter().map(|t| t.map(|i| i as u32)).collect(),
-    };
-    let objects = vec![Object {
-        shape: Shape::Mesh {
-            mesh: Arc::new(mesh),
-        },
-        material: Material::Paper {
-            kd: [0.5, 0.35, 0.2],
-            ks: 0.6,
-            m: 0.16,
-            f0: [0.9, 0.7, 0.5],
-            model: Distribution::Beckmann,
-        },
-    }];
-    let transfers = vec![Some(Transfer {
-        order: 2,
-        mode: Mode::Shadowed,
-        vertices: 4,
-        data: t.repeat(4),
-    })];
+    let quad = DomeQuad::new(1.0, 1.6);
     let (w, h) = (40usize, 40usize);
     let camera = ortho(w, h);
+    let objects = quad.objects();
+    let transfers = DomeQuad::transfers();
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 4).unwrap();
-    r.set_self_radiance(&[Some(glint_scene::prt::SelfRadiance {
-        order: 2,
-        vertices: 4,
-        data: self_rad.repeat(4),
-    })])
-    .unwrap();
-    let mut view = View::new(camera);
+    DomeQuad::bind_self_radiance(&mut r);
+    let mut view = quad.view(camera, 16);
     view.msaa = 4;
     view.sample_shading = true;
-    view.prt = true;
-    view.specular_occlusion = true;
-    view.env_rotation_deg = 30.0;
-    view.ambient = [0.05, 0.05, 0.05];
-    view.lights = vec![PointLight {
-        position: (0.8 * n + 0.3 * a).as_dvec3(),
-        intensity: [2.0, 1.8, 1.5],
-    }];
-    view.specular_samples = 16;
-    view.distant_lights = vec![glint_core::lights::DistantLight {
-        direction: (n + 0.2 * b).normalize().as_dvec3().to_array(),
-        angular_radius: 0.02,
-        radiance: [400.0, 380.0, 350.0],
-    }];
-    view.shadows = false;
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     assert_ne!(g.flags & glint_gpu::uniforms::FLAG_SAMPLE_SHADING, 0);
@@ -640,26 +651,16 @@ fn per_sample_mesh_shading_agrees() {
     let shader = Shader { g: &g, tex: &tex };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)
-        .map(|i| shader.mesh_vertex(obj, corner(uv[i]), normals[i], &t, Some(&self_rad)))
+        .map(|i| {
+            shader.mesh_vertex(
+                obj,
+                quad.corner(i),
+                quad.normals[i],
+                &QUAD_TRANSFER,
+                Some(&self_rad),
+            )
+        })
         .collect();
-    // The plane hit at pixel coordinates (x, y) (pixel centres at +0.5), in quad units.
-    let hit = |x: f32, y: f32| {
-        let ray = shader.camera_ray(x, y);
-        let s = -ray.o.dot(n) / ray.d.dot(n);
-        let p = ray.o + s * ray.d;
-        (p, p.dot(a) / 0.9, p.dot(b) / 0.9)
-    };
-    let bary = |tri: &[usize; 3], u: f32, v: f32| {
-        let [p0, p1, p2] = tri.map(|i| uv[i]);
-        let det = (p1.0 - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (p1.1 - p0.1);
-        let w1 = ((u - p0.0) * (p2.1 - p0.1) - (p2.0 - p0.0) * (v - p0.1)) / det;
-        let w2 = ((p1.0 - p0.0) * (v - p0.1) - (u - p0.0) * (p1.1 - p0.1)) / det;
-        [1.0 - w1 - w2, w1, w2]
-    };
-    let lerp_normal = |tri: &[usize; 3], u: f32, v: f32| {
-        let w = bary(tri, u, v);
-        (0..3).map(|k| w[k] * normals[tri[k]]).sum::<Vec3>()
-    };
     let unit = |v: Vec3| v / v.length();
     // The standard 4× sample positions, from the pixel's top-left corner.
     let samples = [
@@ -668,42 +669,35 @@ fn per_sample_mesh_shading_agrees() {
         (0.125, 0.625),
         (0.625, 0.875),
     ];
-    let pixel = 2.4 / w as f32;
-    let margin = 2.0 * pixel / 0.9 / n.dot(-shader.camera_ray(0.5, 0.5).d).max(0.1);
+    let margin = quad.margin(&shader, w);
     let tol = tolerance(&r, &gpu, false);
     let (mut compared, mut bad, mut worst, mut per_sample_gain) = (0, 0, 0.0f64, 0.0f64);
+    let n = quad.n;
     for y in 0..h {
         for x in 0..w {
             let (xf, yf) = (x as f32, y as f32);
-            let (p, u, v) = hit(xf + 0.5, yf + 0.5);
-            if u.abs() > 1.0 - margin || v.abs() > 1.0 - margin || (u - v).abs() < margin {
+            let (p, u, v) = quad.hit(&shader, xf + 0.5, yf + 0.5);
+            if !quad.inside(u, v, margin) {
                 continue;
             }
-            let tri = if v <= u { &tris[0] } else { &tris[1] };
+            let tri = DomeQuad::triangle(u, v);
             let at = |px: usize, py: usize| {
-                let (_, u, v) = hit(px as f32 + 0.5, py as f32 + 0.5);
-                unit(lerp_normal(tri, u, v))
+                let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
+                unit(quad.lerp_normal(tri, u, v))
             };
             let dndx = (at(x | 1, y) - at(x & !1, y)) * 0.5;
             let dndy = (at(x, y | 1) - at(x, y & !1)) * 0.5;
             let mut mean = Vec3::ZERO;
             for &(sx, sy) in &samples {
-                let (_, su, sv) = hit(xf + sx, yf + sy);
-                let normal = lerp_normal(tri, su, sv);
-                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), bary(tri, su, sv));
+                let (_, su, sv) = quad.hit(&shader, xf + sx, yf + sy);
+                let normal = quad.lerp_normal(tri, su, sv);
+                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, su, sv));
                 mean += shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, n, None) / 4.0;
             }
-            let centre = MeshVertex::blend(tri.map(|k| vertex[k]), bary(tri, u, v));
-            let per_pixel = shader.mesh_fragment(
-                obj,
-                p,
-                lerp_normal(tri, u, v),
-                centre,
-                dndx * 2.0,
-                dndy * 2.0,
-                n,
-                None,
-            );
+            let centre = MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, u, v));
+            let normal = quad.lerp_normal(tri, u, v);
+            let (dx, dy) = (dndx * 2.0, dndy * 2.0);
+            let per_pixel = shader.mesh_fragment(obj, p, normal, centre, dx, dy, n, None);
             per_sample_gain =
                 per_sample_gain.max(((mean - per_pixel).length() / mean.length()) as f64);
             compared += 1;
