@@ -194,7 +194,7 @@ impl EnvLight {
         {
             use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
             let (x, y) = self.cell_at(theta, phi);
-            let col = phi / (2.0 * PI) * self.w as f64 - 0.5;
+            let col = self.column_of_phi(phi);
             let row = latlong::row_of_theta(self.rows, self.h, theta);
             let img = &self.env.images()[0];
             // The bilinear lookup's two rows (clamped like it), at its left column.
@@ -241,7 +241,12 @@ impl EnvLight {
 
     /// The map's radiance at (θ, φ): `EnvMap::radiance`'s bilinear lookup.
     fn radiance_at(&self, theta: f64, phi: f64) -> [f64; 3] {
-        self.radiance_at_column(phi / (2.0 * PI) * self.w as f64 - 0.5, theta)
+        self.radiance_at_column(self.column_of_phi(phi), theta)
+    }
+
+    /// The continuous column of azimuth φ (texel centres at integers).
+    fn column_of_phi(&self, phi: f64) -> f64 {
+        phi / (2.0 * PI) * self.w as f64 - 0.5
     }
 
     /// The map's radiance at continuous column `col` (texel centres at integers, as

@@ -209,8 +209,9 @@ fn trace_path(
     let mut prev_pdf = 0.0;
     let mut prev_delta = true; // the camera ray counts as "delta": no MIS on env hits
     let mut depth = 0u32; // index of the current path vertex (0 = first surface)
-                          // The camera ray's intersection; later each vertex traces its continuation ray before
-                          // its next-event estimate (below).
+
+    // The camera ray's intersection; later each vertex traces its continuation ray
+    // before its next-event estimate (below).
     let mut hit: Option<Hit> = scene.intersect(o, d);
     let mut escape = None;
     loop {

@@ -160,7 +160,7 @@ impl SpecularMode {
 
 /// Per-sample shading asked for at 4× MSAA where the adapter cannot do it: an error (at
 /// 1× MSAA a pixel is its one sample, and the request changes nothing).
-fn check_sample_shading(view: &View, gpu: &Gpu) -> Result<()> {
+pub fn check_sample_shading(view: &View, gpu: &Gpu) -> Result<()> {
     if view.sample_shading && view.msaa > 1 && !gpu.sample_shading_supported() {
         let (name, backend) = gpu.describe();
         return Err(Error::Invalid(format!(

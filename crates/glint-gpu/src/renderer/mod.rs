@@ -541,16 +541,22 @@ impl Renderer {
         g
     }
 
+    /// The largest supersampling factor whose rendered size for `view`'s camera fits the
+    /// adapter's largest texture (at least 1).
+    pub(super) fn supersample_limit(&self, view: &View) -> u32 {
+        let side = view.camera.width.max(view.camera.height).max(1) as u32;
+        (self.device.limits().max_texture_dimension_2d / side).max(1)
+    }
+
     /// Renders one frame offscreen and waits for the GPU to finish it.
     pub fn render(&mut self, gpu: &Gpu, view: &View) -> Result<()> {
-        let c = view.rendered_camera();
-        let max = self.device.limits().max_texture_dimension_2d as usize;
-        if c.width > max || c.height > max {
+        if view.supersample_factor() > self.supersample_limit(view) {
             return Err(Error::Invalid(format!(
-                "a {}x{} image supersampled {}× is larger than this GPU's largest texture ({max} per side)",
+                "a {}x{} image supersampled {}× is larger than this GPU's largest texture ({} per side)",
                 view.camera.width,
                 view.camera.height,
-                view.supersample_factor()
+                view.supersample_factor(),
+                self.device.limits().max_texture_dimension_2d
             )));
         }
         let mut enc = self.device.create_command_encoder(&Default::default());
@@ -580,11 +586,11 @@ impl Renderer {
                     .map(|p| [0, 1, 2].map(|c| half::f16::from_bits(p[c]).to_f32()))
                     .collect()
             };
-        Ok(if t.scale > 1 {
-            box_downsample(&rendered, (t.width * t.scale) as usize, t.scale as usize)
-        } else {
-            rendered
-        })
+        Ok(box_downsample(
+            rendered,
+            (t.width * t.scale) as usize,
+            t.scale as usize,
+        ))
     }
 
     /// Renders `view` and reads back the tone-mapped 8-bit sRGB image, row-major RGB.
@@ -600,12 +606,12 @@ impl Renderer {
 }
 
 /// Each `k` × `k` block of a row-major image `width` pixels wide (its height a multiple
-/// of `k`) averaged to one pixel: the sum in f64, row by row, then divided by k². The
-/// output pass (post.wgsl `fs_post`) averages the same texels for its tone-mapped
-/// output.
-pub fn box_downsample(image: &[[f32; 3]], width: usize, k: usize) -> Vec<[f32; 3]> {
+/// of `k`) averaged to one pixel: the sum in f64, row by row, then divided by k²; the
+/// image itself for k ≤ 1. The output pass (post.wgsl `fs_post`) averages the same
+/// texels for its tone-mapped output.
+pub fn box_downsample(image: Vec<[f32; 3]>, width: usize, k: usize) -> Vec<[f32; 3]> {
     if k <= 1 {
-        return image.to_vec();
+        return image;
     }
     let (ow, oh) = (width / k, image.len() / width / k);
     let inv = 1.0 / (k * k) as f64;

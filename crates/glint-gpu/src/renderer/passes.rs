@@ -23,7 +23,7 @@ impl Renderer {
         // reports that as an error; a window drawn through `encode` gets the largest
         // factor that fits).
         let (w, h) = (view.camera.width as u32, view.camera.height as u32);
-        let fit = (self.device.limits().max_texture_dimension_2d / w.max(h).max(1)).max(1);
+        let fit = self.supersample_limit(view);
         let fitted;
         let view = if view.supersample_factor() > fit {
             fitted = View {

@@ -197,16 +197,13 @@ pub fn bench_frame(
                 view.reflection_rays = p.view.reflection_rays && mode != "prt+fis64-norays";
                 // Meshes shaded per MSAA sample, and supersampled 2× in the quality mode.
                 view.sample_shading = mode.starts_with("prt+fis64+");
-                if view.sample_shading && msaa > 1 && !gpu.sample_shading_supported() {
-                    anyhow::bail!("mode {mode}: this adapter cannot shade per sample");
-                }
+                glint::realtime::check_sample_shading(&view, &gpu)?;
                 view.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
                 // The specular term by filtered importance sampling, 16 samples
                 // (--specular fis) and 64 (validate's).
                 view.specular_samples = match mode {
                     "prt+fis16" => 16,
-                    "prt+fis64" | "prt+fis64-norays" => 64,
-                    "prt+fis64+per-sample" | "prt+fis64+quality" => 64,
+                    m if m.starts_with("prt+fis64") => 64,
                     _ => 0,
                 };
                 // Extracted disc lights, without and with their shadow passes and PCSS.
