@@ -13,9 +13,11 @@
 //!   T^{b−1}(y_k) interpolated from its triangle's vertices; T = Σ_b T^b.
 //!
 //! Ray origins are offset along the geometric normal by 10⁻⁴ of the mesh size (no
-//! self-shadow acne). Deterministic: the same mesh and parameters give the same bits.
+//! self-shadow acne). The shadowed bake traces each vertex's rays from its hemisphere cut
+//! ([`crate::bvh::HemisphereCut`]), which gives the same answers as the whole tree.
+//! Deterministic: the same mesh and parameters give the same bits.
 
-use crate::bvh::{Bvh, Ray};
+use crate::bvh::{Bvh, HemisphereCut, Ray};
 use crate::{Error, Result};
 use glam::Vec3A;
 use glint_core::brdf::sampling::cosine_hemisphere_f32_batch;
@@ -25,6 +27,10 @@ use glint_core::sh::{basis, cosine_lobe};
 use glint_scene::mesh::Mesh;
 pub use glint_scene::prt::{Mode, PrtParams, SelfRadiance, Transfer};
 use rayon::prelude::*;
+
+/// Fewest rays per vertex for which the shadowed bake traces from a hemisphere cut
+/// (measured: a cut costs about 1 µs, 64 rays trace 1.3× faster from it).
+const CUT_MIN_RAYS: usize = 32;
 
 /// Bakes transfer vectors for every vertex of `mesh` (with its BVH).
 pub fn bake(
@@ -131,8 +137,16 @@ fn bake_impl(
                         }
                     }
                 } else {
-                    // Shadow rays interleaved (Bvh::any_hit_stream): same answers, faster.
-                    bvh.any_hit_stream(rays, blocked);
+                    // Shadow rays interleaved (Bvh::any_hit_stream); with enough rays
+                    // to pay for it (a cut costs about 7 rays' traversal), from the part
+                    // of the tree in view of the vertex's hemisphere
+                    // (Bvh::any_hit_stream_cut). Same answers either way.
+                    if rays.len() >= CUT_MIN_RAYS {
+                        bvh.hemisphere_cut(origin, scratch.normal, &mut scratch.cut);
+                        bvh.any_hit_stream_cut(&scratch.cut, rays, blocked);
+                    } else {
+                        bvh.any_hit_stream(rays, blocked);
+                    }
                 }
                 for (ray, b) in rays.iter().zip(blocked.iter()) {
                     let d = ray.dir.as_dvec3();
@@ -201,6 +215,9 @@ fn ray_offset(mesh: &Mesh) -> f32 {
 struct RayScratch {
     rays: Vec<Ray>,
     local: [Vec<f32>; 3],
+    /// The normal of the rays' frame (f32, as the directions were built).
+    normal: Vec3A,
+    cut: HemisphereCut,
 }
 
 /// Fills `s.rays` with vertex `v`'s `count` cosine-distributed rays (its own
@@ -215,6 +232,7 @@ fn vertex_rays(mesh: &Mesh, v: usize, eps: f32, count: u32, s: &mut RayScratch) 
         Vec3A::from(frame.b.as_vec3()),
         Vec3A::from(frame.n.as_vec3()),
     );
+    s.normal = fn_;
     let sequence = SobolOwen::new(v as u32);
     let n = count as usize;
     for l in &mut s.local {

@@ -409,3 +409,84 @@ fn gltf_primitives_are_loaded_with_their_node_transforms() {
         .to_string();
     assert!(e.contains("no triangle"), "{e}");
 }
+
+/// Rays from each vertex of a mesh with concave parts (handle, spout, lid) into its
+/// hemisphere, traced from the vertex's hemisphere cut, answer as the whole tree does, on
+/// every kernel; so do rays the cut must not take (another origin, directions on or below
+/// the plane, short segments). The cut is used at most vertices and the rays hit often
+/// enough that a wrong cut would show.
+#[test]
+fn hemisphere_cuts_answer_as_the_whole_tree() {
+    use glint_core::brdf::{sampling::cosine_hemisphere, Frame};
+    use glint_trace::bvh::HemisphereCut;
+    let m = teapot(12);
+    let mut r = Pcg32::new(21, 5);
+    let eps = 3e-4;
+    let kernels: Vec<Bvh> = Kernel::ALL
+        .into_iter()
+        .filter_map(|k| Bvh::build(&m).with_kernel(k))
+        .collect();
+    let (mut used, mut entries, mut blocked, mut total) = (0usize, 0usize, 0usize, 0usize);
+    let mut cut = HemisphereCut::default();
+    for v in (0..m.positions.len()).step_by(5) {
+        let n = Vec3A::from(m.normals[v]);
+        let o = Vec3A::from(m.positions[v]) + n * eps;
+        let f = Frame::from_normal(n.as_dvec3());
+        let mut rays: Vec<Ray> = (0..48)
+            .map(|_| Ray {
+                origin: o,
+                dir: f
+                    .to_world(cosine_hemisphere(r.next_2d()).dir)
+                    .as_vec3()
+                    .into(),
+                t_max: f32::INFINITY,
+            })
+            .collect();
+        // Rays the cut does not apply to, and segments.
+        let t = Vec3A::from(f.t.as_vec3());
+        rays.push(Ray {
+            origin: o,
+            dir: t,
+            t_max: f32::INFINITY,
+        });
+        rays.push(Ray {
+            origin: o,
+            dir: -n + t * 0.3,
+            t_max: f32::INFINITY,
+        });
+        rays.push(Ray {
+            origin: o + t * 1e-3,
+            dir: n,
+            t_max: f32::INFINITY,
+        });
+        for k in 0..4 {
+            rays.push(Ray {
+                t_max: 0.05 * (k + 1) as f32,
+                ..rays[k]
+            });
+        }
+        for (i, b) in kernels.iter().enumerate() {
+            b.hemisphere_cut(o, n, &mut cut);
+            let single: Vec<bool> = rays.iter().map(|ray| b.any_hit(ray)).collect();
+            let mut out = vec![false; rays.len()];
+            b.any_hit_stream_cut(&cut, &rays, &mut out);
+            assert_eq!(out, single, "{:?} at vertex {v}", b.kernel());
+            if i == 0 {
+                used += (cut.entries() > 0) as usize;
+                entries += cut.entries();
+                blocked += single.iter().filter(|&&h| h).count();
+                total += rays.len();
+            }
+        }
+    }
+    let vertices = m.positions.len().div_ceil(5);
+    assert!(
+        used * 10 >= vertices * 7,
+        "cut used at {used} of {vertices} vertices"
+    );
+    assert!(blocked * 10 > total, "{blocked} of {total} rays blocked");
+    eprintln!(
+        "cut used at {used} of {vertices} vertices, {:.1} entries on average; {blocked} of {total} rays blocked",
+        entries as f64 / used.max(1) as f64
+    );
+}

@@ -15,8 +15,11 @@
 //! same hits, bit for bit (tested); [`Kernel::best`] picks the fastest the CPU has.
 
 mod build;
+mod cut;
 mod traverse;
 mod wide;
+
+pub use cut::HemisphereCut;
 
 use glam::Vec3A;
 use glint_scene::mesh::Mesh;
@@ -101,6 +104,8 @@ pub struct Bvh {
     block_ids: Vec<[u32; 4]>,
     /// Depth of the 8-wide tree (the root alone is 1).
     depth: usize,
+    /// Largest side of the mesh's bounding box (0 for an empty mesh).
+    extent: f32,
     kernel: Kernel,
 }
 
@@ -189,11 +194,13 @@ impl Bvh {
     pub fn build(mesh: &Mesh) -> Bvh {
         let binary = build::BinaryTree::build(mesh);
         let (nodes, blocks, block_ids, depth) = wide::collapse(&binary, mesh);
+        let root = binary.nodes[0].bounds;
         Bvh {
             nodes,
             blocks,
             block_ids,
             depth,
+            extent: (root.max - root.min).max_element().max(0.0),
             kernel: Kernel::best(),
         }
     }

@@ -8,13 +8,15 @@
 //! operations in the same order as the scalar one (no fused multiply–add), so they agree
 //! bit for bit and visit nodes in the same order.
 
+use super::cut::{self, HemisphereCut};
 use super::wide::{leaf_blocks, Node8, TriBlock, LEAF};
 use super::{intersect_tri, Bvh, Kernel, Ray, RayPre, TriHit};
 use std::mem::MaybeUninit;
 
 /// Traversal stack entries: ≤ 7 per level below the root, and the collapsed tree is at
-/// most as deep as the binary one (≤ 40 SAH levels + 31 median levels).
-const STACK: usize = 512;
+/// most as deep as the binary one (≤ 40 SAH levels + 31 median levels); a hemisphere
+/// cut's entries come on top.
+const STACK: usize = 512 + cut::MAX_ENTRIES;
 /// Rays a stream traversal keeps in flight.
 const STREAM_LANES: usize = 4;
 /// Relative margin on the slab test's far distance (2 ulps).
@@ -137,7 +139,7 @@ macro_rules! traversals {
         /// memory latency of one ray's step overlaps the work of the others. A finished
         /// ray's lane takes the next ray. Each ray's own steps are those of `$any`.
         $(#[$attr])*
-        fn $stream(bvh: &Bvh, rays: &[Ray], out: &mut [bool]) {
+        fn $stream(bvh: &Bvh, cut: Option<&HemisphereCut>, rays: &[Ray], out: &mut [bool]) {
             struct Lane {
                 pre: Pre,
                 t_max: f32,
@@ -157,20 +159,39 @@ macro_rules! traversals {
                 stack: [MaybeUninit::uninit(); STACK + 8],
             });
             let mut next = 0;
-            let start = |lane: &mut Lane, next: &mut usize| {
-                if *next < rays.len() {
-                    lane.pre = Pre::new(&rays[*next]);
-                    lane.t_max = rays[*next].t_max;
+            let mut dist = [0f32; 8];
+            // Starts the next ray that needs any traversal on `lane`: from the root, or
+            // from the cut's entries that its slab tests hit (a ray hitting none of them
+            // hits nothing and is answered at once).
+            let mut start = |lane: &mut Lane, next: &mut usize, out: &mut [bool]| {
+                while *next < rays.len() {
+                    let ray = &rays[*next];
+                    lane.pre = Pre::new(ray);
+                    lane.t_max = ray.t_max;
                     lane.ray = *next;
-                    lane.stack[0].write(0);
-                    lane.sp = 1;
                     *next += 1;
-                } else {
-                    lane.ray = usize::MAX;
+                    match cut {
+                        Some(c) if c.applies(ray) => {
+                            lane.sp = 0;
+                            for node in &c.nodes {
+                                let mask = $node(node, &lane.pre, lane.t_max, &mut dist);
+                                lane.sp = $push(&mut lane.stack, lane.sp, &node.child, mask);
+                            }
+                        }
+                        _ => {
+                            lane.stack[0].write(0);
+                            lane.sp = 1;
+                        }
+                    }
+                    if lane.sp > 0 {
+                        return;
+                    }
+                    out[lane.ray] = false;
                 }
+                lane.ray = usize::MAX;
             };
             for lane in &mut lanes {
-                start(lane, &mut next);
+                start(lane, &mut next, out);
             }
             let mut dist = [0f32; 8];
             loop {
@@ -199,7 +220,7 @@ macro_rules! traversals {
                     }
                     if hit || lane.sp == 0 {
                         out[lane.ray] = hit;
-                        start(lane, &mut next);
+                        start(lane, &mut next, out);
                     }
                 }
                 if !busy {
@@ -520,12 +541,18 @@ mod x86 {
         }
     }
 
-    pub(super) fn any_hit_stream(k: Kernel, bvh: &Bvh, rays: &[Ray], out: &mut [bool]) -> bool {
+    pub(super) fn any_hit_stream(
+        k: Kernel,
+        bvh: &Bvh,
+        cut: Option<&HemisphereCut>,
+        rays: &[Ray],
+        out: &mut [bool],
+    ) -> bool {
         match k {
             // SAFETY: as above.
-            Kernel::Avx2 => unsafe { any_hit_stream_avx(bvh, rays, out) },
+            Kernel::Avx2 => unsafe { any_hit_stream_avx(bvh, cut, rays, out) },
             // SAFETY: SSE2 is part of x86-64.
-            Kernel::Sse2 => unsafe { any_hit_stream_sse2(bvh, rays, out) },
+            Kernel::Sse2 => unsafe { any_hit_stream_sse2(bvh, cut, rays, out) },
             Kernel::Scalar => return false,
         }
         true
@@ -554,12 +581,22 @@ pub(super) fn any_hit(bvh: &Bvh, ray: &Ray) -> bool {
 
 /// Any hit of each of `rays` into `out` (same length), rays interleaved.
 pub(super) fn any_hit_stream(bvh: &Bvh, rays: &[Ray], out: &mut [bool]) {
+    any_hit_stream_cut(bvh, None, rays, out)
+}
+
+/// [`any_hit_stream`], the rays that `cut` applies to starting from it.
+pub(super) fn any_hit_stream_cut(
+    bvh: &Bvh,
+    cut: Option<&HemisphereCut>,
+    rays: &[Ray],
+    out: &mut [bool],
+) {
     assert_eq!(rays.len(), out.len());
     #[cfg(target_arch = "x86_64")]
-    if x86::any_hit_stream(bvh.kernel, bvh, rays, out) {
+    if x86::any_hit_stream(bvh.kernel, bvh, cut, rays, out) {
         return;
     }
-    any_hit_stream_scalar(bvh, rays, out)
+    any_hit_stream_scalar(bvh, cut, rays, out)
 }
 
 /// Closest hit of `ray` with the tree's kernel.

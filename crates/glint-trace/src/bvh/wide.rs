@@ -39,7 +39,7 @@ pub(super) struct Node8 {
 }
 
 impl Node8 {
-    fn empty() -> Node8 {
+    pub(super) fn empty() -> Node8 {
         let mut bounds = [[f32::INFINITY; 8]; 6];
         for row in &mut bounds[3..] {
             *row = [f32::NEG_INFINITY; 8];

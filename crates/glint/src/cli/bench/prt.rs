@@ -28,6 +28,13 @@ pub struct PrtBench {
     pub kernel: &'static str,
     pub shadow_rays_per_s: f64,
     pub kernels: Vec<KernelRate>,
+    /// The same rays traced as PRT traces them: each vertex's rays from its hemisphere
+    /// cut (`Bvh::hemisphere_cut`, built in the timed loop), with `kernel`.
+    pub cut_shadow_rays_per_s: f64,
+    /// `cut_shadow_rays_per_s` over `shadow_rays_per_s`, measured alternately in this run.
+    pub cut_ratio: f64,
+    /// Mean number of subtrees and leaves per vertex's cut.
+    pub cut_mean_entries: f64,
     pub prt_bake_s: f64,
     pub order: usize,
     pub rays_per_vertex: u32,
@@ -36,8 +43,9 @@ pub struct PrtBench {
 /// Incoherent shadow rays from every vertex of the paper teapot along cosine-distributed
 /// directions, the BVH build, and the full shadowed order-2 bake with 1024 rays per vertex.
 pub fn bench_prt(json: bool) -> Result<()> {
-    use glint_trace::bvh::{Bvh, Kernel};
+    use glint_trace::bvh::{Bvh, HemisphereCut, Kernel};
     use glint_trace::prt::{bake, Mode, PrtParams};
+    use rayon::prelude::*;
     let mesh = glint_scene::teapot::teapot(glint_scene::teapot::PAPER_TESSELLATION);
     let mut builds = vec![];
     for _ in 0..5 {
@@ -45,7 +53,8 @@ pub fn bench_prt(json: bool) -> Result<()> {
         black_box(Bvh::build(&mesh));
         builds.push(t.elapsed().as_secs_f64() * 1e3);
     }
-    let rays = glint_trace::bvh::surface_shadow_rays(&mesh, 64, 1);
+    const PER_VERTEX: usize = 64;
+    let rays = glint_trace::bvh::surface_shadow_rays(&mesh, PER_VERTEX as u32, 1);
     let trees: Vec<Bvh> = Kernel::ALL
         .into_iter()
         .filter_map(|k| Bvh::build(&mesh).with_kernel(k))
@@ -73,6 +82,38 @@ pub fn bench_prt(json: bool) -> Result<()> {
         })
         .collect();
     let bvh = &trees[0];
+    // The same rays from each vertex's hemisphere cut, alternating with the whole tree.
+    let normals: Vec<glam::Vec3A> = mesh.normals.iter().map(|&n| n.into()).collect();
+    let from_cuts = || {
+        let mut out = vec![false; rays.len()];
+        let entries: usize = out
+            .par_chunks_mut(PER_VERTEX)
+            .zip(rays.par_chunks(PER_VERTEX))
+            .zip(normals.par_iter())
+            .map_init(HemisphereCut::default, |cut, ((o, r), &n)| {
+                bvh.hemisphere_cut(r[0].origin, n, cut);
+                bvh.any_hit_stream_cut(cut, r, o);
+                cut.entries()
+            })
+            .sum();
+        (out, entries)
+    };
+    let whole = bvh.any_hit_batch(&rays);
+    let (cut_answers, entries) = from_cuts();
+    anyhow::ensure!(
+        cut_answers == whole,
+        "hemisphere cuts changed shadow-ray answers"
+    );
+    let (mut whole_rates, mut cut_rates) = (vec![], vec![]);
+    for _ in 0..5 {
+        let t = Instant::now();
+        black_box(bvh.any_hit_batch(black_box(&rays)));
+        whole_rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        black_box(from_cuts());
+        cut_rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
+    }
+    let (whole_rate, cut_rate) = (median(whole_rates), median(cut_rates));
     let params = PrtParams {
         order: 2,
         rays: 1024,
@@ -94,6 +135,9 @@ pub fn bench_prt(json: bool) -> Result<()> {
         kernel: bvh.kernel().name(),
         shadow_rays_per_s: rates[0],
         kernels,
+        cut_shadow_rays_per_s: cut_rate,
+        cut_ratio: cut_rate / whole_rate,
+        cut_mean_entries: entries as f64 / normals.len() as f64,
         prt_bake_s: bake_s,
         order: 2,
         rays_per_vertex: 1024,
@@ -114,6 +158,13 @@ pub fn bench_prt(json: bool) -> Result<()> {
                 k.ratio_to_scalar
             );
         }
+        println!(
+            "  {:>6}: {:.2} M shadow rays/s from each vertex's hemisphere cut ({:.1} entries on average), {:.2}× the whole tree",
+            out.kernel,
+            out.cut_shadow_rays_per_s / 1e6,
+            out.cut_mean_entries,
+            out.cut_ratio
+        );
         println!(
             "shadowed PRT order 2 × 1024 rays per vertex ({}): {:.2} s",
             out.kernel, out.prt_bake_s
