@@ -11,6 +11,7 @@
 //! are two-sided: the shading normal is flipped towards the viewer when it faces away.
 //! Deterministic per seed: every (pixel, pass) has its own PCG32 stream.
 
+use crate::envlight::EnvTable;
 use crate::rng::{mix64, Pcg32};
 use crate::scene::{Hit, TraceScene};
 use glam::DVec3;
@@ -208,6 +209,7 @@ fn trace_path(
     let mut first_normal = DVec3::ZERO;
     let mut prev_pdf = 0.0;
     let mut prev_delta = true; // the camera ray counts as "delta": no MIS on env hits
+    let mut prev_table = EnvTable::Plain;
     let mut depth = 0u32; // index of the current path vertex (0 = first surface)
 
     // The camera ray's intersection; later each vertex traces its continuation ray
@@ -218,13 +220,18 @@ fn trace_path(
         // The next-event sample's numbers are drawn first so that its table entry and
         // texels load while the vertex is set up (EnvLight::prefetch).
         let u_light = rng.next_2d();
-        scene.env.prefetch(u_light);
+        // The emitter's table this vertex samples (EnvTable::for_material).
+        let table = hit.as_ref().map_or(EnvTable::Plain, |h| {
+            EnvTable::for_material(&scene.scene.objects[h.object].material)
+        });
+        scene.env.prefetch(u_light, table);
         let Some(h) = hit else {
-            let at = escape.unwrap_or_else(|| scene.env.locate(d));
+            let at = escape.unwrap_or_else(|| scene.env.locate(d, prev_table));
             let (le, w) = if prev_delta {
                 (scene.env.eval_at(at), 1.0)
             } else {
-                let (le, pdf) = scene.env.eval_and_pdf_at(at);
+                // MIS against the emitter's table of the vertex the ray left.
+                let (le, pdf) = scene.env.eval_and_pdf_at(at, prev_table);
                 (le, mis(prev_pdf, pdf))
             };
             for c in 0..3 {
@@ -267,12 +274,12 @@ fn trace_path(
                 return None; // shading-normal sample that leaves through the geometry
             }
             let next_hit = scene.intersect(offset(h.p, h.n_geo, wi_w), wi_w);
-            let at = next_hit.is_none().then(|| scene.env.locate(wi_w));
+            let at = next_hit.is_none().then(|| scene.env.locate(wi_w, table));
             Some((wi_w, next_hit, at))
         });
         // Next-event estimation of the environment.
         if !is_glass && wo.z > 0.0 {
-            let (wi_w, le, pdf_e) = scene.env.sample(u_light);
+            let (wi_w, le, pdf_e) = scene.env.sample(u_light, table);
             let wi = frame.to_local(wi_w);
             if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) > 0.0 {
                 let f = obj.material.eval(wo, wi);
@@ -293,6 +300,7 @@ fn trace_path(
         }
         prev_pdf = s.pdf;
         prev_delta = s.delta;
+        prev_table = table;
         d = wi_w;
         hit = next_hit;
         escape = at;
