@@ -2,7 +2,9 @@
 //! +Y, and importance sampling from a piecewise-constant distribution over the lat-long
 //! texel cells (weight = luminance · exact cell solid angle, so the sin θ factor is
 //! included): the cell is drawn from an alias table (Walker; Vose's construction) in O(1),
-//! then uniformly in (cos θ, φ) within the cell.
+//! then uniformly in (cos θ, φ) within the cell. A second, MIS-compensated table
+//! ([`EnvTable::Compensated`]) serves vertices whose BSDF samples spread over the
+//! hemisphere.
 //!
 //! Radiance seen in world direction w is map(R_y(deg)⁻¹ w) (cases.json conventions),
 //! interpolated bilinearly between texel centres with the map's row placement.
