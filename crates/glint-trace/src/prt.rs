@@ -28,8 +28,8 @@ use glint_scene::mesh::Mesh;
 pub use glint_scene::prt::{Mode, PrtParams, SelfRadiance, Transfer};
 use rayon::prelude::*;
 
-/// Fewest rays per vertex for which the shadowed bake traces from a hemisphere cut
-/// (measured: a cut costs about 1 µs, 64 rays trace 1.3× faster from it).
+/// Fewest rays per vertex for which the bakes trace from a hemisphere cut (measured: a
+/// cut costs about 1 µs, 64 shadow rays trace 1.3× faster from it).
 const CUT_MIN_RAYS: usize = 32;
 
 /// Bakes transfer vectors for every vertex of `mesh` (with its BVH).
@@ -130,8 +130,16 @@ fn bake_impl(
                 blocked.clear();
                 blocked.resize(rays.len(), false);
                 if p.mode == Mode::Interreflected {
+                    let cut = (rays.len() >= CUT_MIN_RAYS).then(|| {
+                        bvh.hemisphere_cut(origin, scratch.normal, &mut scratch.cut);
+                        &scratch.cut
+                    });
                     for (b, ray) in blocked.iter_mut().zip(rays.iter()) {
-                        if let Some(h) = bvh.closest(ray) {
+                        let hit = match cut {
+                            Some(c) => bvh.closest_cut(c, ray),
+                            None => bvh.closest(ray),
+                        };
+                        if let Some(h) = hit {
                             rec.hits.push((h.tri, h.b1, h.b2));
                             *b = true;
                         }
@@ -283,11 +291,18 @@ pub fn bake_self_radiance(
     let per_vertex: Vec<Vec<f32>> = (0..mesh.positions.len())
         .into_par_iter()
         .map_init(scratch, |(buf, y), v| {
-            vertex_rays(mesh, v, eps, rays, buf);
-            let buf = &buf.rays;
+            let origin = vertex_rays(mesh, v, eps, rays, buf);
+            let cut = (buf.rays.len() >= CUT_MIN_RAYS).then(|| {
+                bvh.hemisphere_cut(origin, buf.normal, &mut buf.cut);
+                &buf.cut
+            });
             let mut acc = vec![[0.0f64; 3]; n];
-            for ray in buf.iter() {
-                if let Some(h) = bvh.closest(ray) {
+            for ray in buf.rays.iter() {
+                let hit = match cut {
+                    Some(c) => bvh.closest_cut(c, ray),
+                    None => bvh.closest(ray),
+                };
+                if let Some(h) = hit {
                     let l = outgoing(h.tri, h.b1, h.b2, ray.dir);
                     basis::eval_with(order, &k, ray.dir.as_dvec3().to_array(), y);
                     for (a, yi) in acc.iter_mut().zip(y.iter()) {

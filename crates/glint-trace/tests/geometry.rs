@@ -411,8 +411,8 @@ fn gltf_primitives_are_loaded_with_their_node_transforms() {
 }
 
 /// Rays from each vertex of a mesh with concave parts (handle, spout, lid) into its
-/// hemisphere, traced from the vertex's hemisphere cut, answer as the whole tree does, on
-/// every kernel; so do rays the cut must not take (another origin, directions on or below
+/// hemisphere, traced from the vertex's hemisphere cut, answer as the whole tree does
+/// (any hit, and the same closest hit bit for bit), on every kernel; so do rays the cut must not take (another origin, directions on or below
 /// the plane, short segments). The cut is used at most vertices and the rays hit often
 /// enough that a wrong cut would show.
 #[test]
@@ -471,6 +471,15 @@ fn hemisphere_cuts_answer_as_the_whole_tree() {
             let mut out = vec![false; rays.len()];
             b.any_hit_stream_cut(&cut, &rays, &mut out);
             assert_eq!(out, single, "{:?} at vertex {v}", b.kernel());
+            for ray in &rays {
+                let (from_cut, whole) = (b.closest_cut(&cut, ray), b.closest(ray));
+                assert_eq!(
+                    from_cut,
+                    whole,
+                    "{:?} closest at vertex {v}: {ray:?}",
+                    b.kernel()
+                );
+            }
             if i == 0 {
                 used += (cut.entries() > 0) as usize;
                 entries += cut.entries();

@@ -149,4 +149,12 @@ impl Bvh {
     pub fn any_hit_stream_cut(&self, cut: &HemisphereCut, rays: &[Ray], out: &mut [bool]) {
         super::traverse::any_hit_stream_cut(self, Some(cut), rays, out)
     }
+
+    /// [`Bvh::closest`] of a ray leaving the point of `cut`: from the cut's entries where
+    /// the ray starts exactly at its point and heads into its hemisphere, else from the
+    /// root. The same hit as [`Bvh::closest`] (which breaks ties of distance by the
+    /// triangle index, so the visiting order does not matter).
+    pub fn closest_cut(&self, cut: &HemisphereCut, ray: &Ray) -> Option<super::TriHit> {
+        super::traverse::closest(self, ray, Some(cut))
+    }
 }

@@ -233,9 +233,9 @@ impl Bvh {
         self.depth
     }
 
-    /// Closest hit along `ray`.
+    /// Closest hit along `ray` (of two at the same distance, the lower triangle index).
     pub fn closest(&self, ray: &Ray) -> Option<TriHit> {
-        traverse::closest(self, ray)
+        traverse::closest(self, ray, None)
     }
 
     /// True when anything intersects `ray` before `ray.t_max`.

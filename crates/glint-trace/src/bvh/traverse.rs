@@ -257,24 +257,68 @@ macro_rules! traversals {
         }
 
         $(#[$attr])*
-        fn $closest(bvh: &Bvh, p: &Pre, t_max: f32) -> Option<TriHit> {
+        fn $closest(
+            bvh: &Bvh,
+            p: &Pre,
+            t_max: f32,
+            cut: Option<&HemisphereCut>,
+        ) -> Option<TriHit> {
             let mut stack = [std::mem::MaybeUninit::<(u32, f32)>::uninit(); STACK];
             let mut sp = 0usize;
             let mut cur = 0u32;
             let mut dist = [0f32; 8];
+            // The closest hit so far bounds the boxes visited (`t_max`); the triangle
+            // test takes hits up to and including it (`t_test`), so that of two hits at
+            // the same distance the lower triangle index wins, whatever the visiting
+            // order (a cut visits in another order than the root does).
             let mut t_max = t_max;
-            let mut best: Option<(usize, usize, f32, f32)> = None; // (block, lane, b1, b2)
+            let mut t_test = t_max;
+            let mut best: Option<(usize, usize, f32, f32, u32)> = None; // block, lane, b1, b2, id
+            if let Some(c) = cut {
+                // Start from the cut's entries the ray hits, nearest on top.
+                let mut hit = [(0u32, 0f32); cut::MAX_ENTRIES];
+                let mut n = 0;
+                for node in &c.nodes {
+                    let mut mask = $node(node, p, t_max, &mut dist);
+                    while mask != 0 {
+                        let i = mask.trailing_zeros() as usize;
+                        let e = (node.child[i], dist[i]);
+                        let mut j = n;
+                        while j > 0 && hit[j - 1].1 < e.1 {
+                            hit[j] = hit[j - 1];
+                            j -= 1;
+                        }
+                        hit[j] = e;
+                        n += 1;
+                        mask &= mask - 1;
+                    }
+                }
+                if n == 0 {
+                    return None;
+                }
+                for (slot, e) in stack[..n - 1].iter_mut().zip(&hit) {
+                    slot.write(*e);
+                }
+                sp = n - 1;
+                cur = hit[n - 1].0;
+            }
             loop {
                 if cur & LEAF != 0 {
                     let (first, count) = leaf_blocks(cur);
                     for k in first..first + count {
-                        let h = $block(&bvh.blocks[k], p, t_max);
+                        let h = $block(&bvh.blocks[k], p, t_test);
                         let mut m = h.mask;
                         while m != 0 {
                             let l = m.trailing_zeros() as usize;
-                            if h.t[l] < t_max {
+                            let id = bvh.block_ids[k][l];
+                            let closer = match best {
+                                None => true,
+                                Some(b) => h.t[l] < t_max || (h.t[l] == t_max && id < b.4),
+                            };
+                            if closer {
                                 t_max = h.t[l];
-                                best = Some((k, l, h.b1[l], h.b2[l]));
+                                t_test = t_max.next_up();
+                                best = Some((k, l, h.b1[l], h.b2[l], id));
                             }
                             m &= m - 1;
                         }
@@ -309,9 +353,9 @@ macro_rules! traversals {
                 // Pop, skipping what lies beyond the closest hit so far.
                 loop {
                     if sp == 0 {
-                        return best.map(|(k, l, b1, b2)| TriHit {
+                        return best.map(|(_, _, b1, b2, id)| TriHit {
                             t: t_max,
-                            tri: bvh.block_ids[k][l],
+                            tri: id,
                             b1,
                             b2,
                         });
@@ -558,12 +602,18 @@ mod x86 {
         true
     }
 
-    pub(super) fn closest(k: Kernel, bvh: &Bvh, p: &Pre, t_max: f32) -> Option<Option<TriHit>> {
+    pub(super) fn closest(
+        k: Kernel,
+        bvh: &Bvh,
+        p: &Pre,
+        t_max: f32,
+        cut: Option<&HemisphereCut>,
+    ) -> Option<Option<TriHit>> {
         match k {
             // SAFETY: as above.
-            Kernel::Avx2 => Some(unsafe { closest_avx(bvh, p, t_max) }),
+            Kernel::Avx2 => Some(unsafe { closest_avx(bvh, p, t_max, cut) }),
             // SAFETY: SSE2 is part of x86-64.
-            Kernel::Sse2 => Some(unsafe { closest_sse2(bvh, p, t_max) }),
+            Kernel::Sse2 => Some(unsafe { closest_sse2(bvh, p, t_max, cut) }),
             Kernel::Scalar => None,
         }
     }
@@ -599,12 +649,14 @@ pub(super) fn any_hit_stream_cut(
     any_hit_stream_scalar(bvh, cut, rays, out)
 }
 
-/// Closest hit of `ray` with the tree's kernel.
-pub(super) fn closest(bvh: &Bvh, ray: &Ray) -> Option<TriHit> {
+/// Closest hit of `ray` with the tree's kernel: from `cut` where it applies to the ray,
+/// else from the root.
+pub(super) fn closest(bvh: &Bvh, ray: &Ray, cut: Option<&HemisphereCut>) -> Option<TriHit> {
     let p = Pre::new(ray);
+    let cut = cut.filter(|c| c.applies(ray));
     #[cfg(target_arch = "x86_64")]
-    if let Some(r) = x86::closest(bvh.kernel, bvh, &p, ray.t_max) {
+    if let Some(r) = x86::closest(bvh.kernel, bvh, &p, ray.t_max, cut) {
         return r;
     }
-    closest_scalar(bvh, &p, ray.t_max)
+    closest_scalar(bvh, &p, ray.t_max, cut)
 }
