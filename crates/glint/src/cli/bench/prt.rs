@@ -36,6 +36,9 @@ pub struct PrtBench {
     /// Mean number of subtrees and leaves per vertex's cut.
     pub cut_mean_entries: f64,
     pub prt_bake_s: f64,
+    /// The interreflected bake (2 bounces, albedo 0.8) with the same rays: closest hits
+    /// from each vertex's hemisphere cut.
+    pub prt_interreflected_bake_s: f64,
     pub order: usize,
     pub rays_per_vertex: u32,
 }
@@ -124,6 +127,14 @@ pub fn bench_prt(json: bool) -> Result<()> {
     let t = Instant::now();
     black_box(bake(&mesh, bvh, params, &|_| {})?);
     let bake_s = t.elapsed().as_secs_f64();
+    let interreflected = PrtParams {
+        mode: Mode::Interreflected,
+        bounces: 2,
+        ..params
+    };
+    let t = Instant::now();
+    black_box(bake(&mesh, bvh, interreflected, &|_| {})?);
+    let interreflected_s = t.elapsed().as_secs_f64();
     let out = PrtBench {
         vertices: mesh.positions.len(),
         triangles: mesh.indices.len(),
@@ -139,6 +150,7 @@ pub fn bench_prt(json: bool) -> Result<()> {
         cut_ratio: cut_rate / whole_rate,
         cut_mean_entries: entries as f64 / normals.len() as f64,
         prt_bake_s: bake_s,
+        prt_interreflected_bake_s: interreflected_s,
         order: 2,
         rays_per_vertex: 1024,
     };
@@ -166,8 +178,8 @@ pub fn bench_prt(json: bool) -> Result<()> {
             out.cut_ratio
         );
         println!(
-            "shadowed PRT order 2 × 1024 rays per vertex ({}): {:.2} s",
-            out.kernel, out.prt_bake_s
+            "shadowed PRT order 2 × 1024 rays per vertex ({}): {:.2} s; interreflected (2 bounces): {:.2} s",
+            out.kernel, out.prt_bake_s, out.prt_interreflected_bake_s
         );
     }
     Ok(())
