@@ -13,7 +13,8 @@
 //!   T^{b−1}(y_k) interpolated from its triangle's vertices; T = Σ_b T^b.
 //!
 //! Ray origins are offset along the geometric normal by 10⁻⁴ of the mesh size (no
-//! self-shadow acne). The shadowed bake traces each vertex's rays from its hemisphere cut
+//! self-shadow acne). The bakes trace each vertex's rays (shadow rays, and the closest hits
+//! of interreflection and self-radiance) from its hemisphere cut
 //! ([`crate::bvh::HemisphereCut`]), which gives the same answers as the whole tree.
 //! Deterministic: the same mesh and parameters give the same bits.
 
