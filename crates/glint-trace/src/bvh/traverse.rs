@@ -130,6 +130,31 @@ fn push_scalar(
     sp
 }
 
+/// Inserts the children of `child` whose bit is set in `mask`, with their entry
+/// distances, into `hit[..n]` (kept sorted farthest first); returns the new length.
+#[inline(always)]
+fn insert_far_first(
+    hit: &mut [(u32, f32)],
+    mut n: usize,
+    child: &[u32; 8],
+    mut mask: u32,
+    dist: &[f32; 8],
+) -> usize {
+    while mask != 0 {
+        let i = mask.trailing_zeros() as usize;
+        let e = (child[i], dist[i]);
+        let mut j = n;
+        while j > 0 && hit[j - 1].1 < e.1 {
+            hit[j] = hit[j - 1];
+            j -= 1;
+        }
+        hit[j] = e;
+        n += 1;
+        mask &= mask - 1;
+    }
+    n
+}
+
 /// Defines `$any(bvh, pre, t_max) -> bool` and `$closest(bvh, pre, t_max) -> Option<TriHit>`
 /// over the box kernel `$node`, the triangle kernel `$block` and the stack push `$push`.
 macro_rules! traversals {
@@ -279,19 +304,8 @@ macro_rules! traversals {
                 let mut hit = [(0u32, 0f32); cut::MAX_ENTRIES];
                 let mut n = 0;
                 for node in &c.nodes {
-                    let mut mask = $node(node, p, t_max, &mut dist);
-                    while mask != 0 {
-                        let i = mask.trailing_zeros() as usize;
-                        let e = (node.child[i], dist[i]);
-                        let mut j = n;
-                        while j > 0 && hit[j - 1].1 < e.1 {
-                            hit[j] = hit[j - 1];
-                            j -= 1;
-                        }
-                        hit[j] = e;
-                        n += 1;
-                        mask &= mask - 1;
-                    }
+                    let mask = $node(node, p, t_max, &mut dist);
+                    n = insert_far_first(&mut hit, n, &node.child, mask, &dist);
                 }
                 if n == 0 {
                     return None;
@@ -325,23 +339,11 @@ macro_rules! traversals {
                     }
                 } else {
                     let node = &bvh.nodes[cur as usize];
-                    let mut mask = $node(node, p, t_max, &mut dist);
+                    let mask = $node(node, p, t_max, &mut dist);
                     if mask != 0 {
                         // Hit children sorted farthest first; the nearest is visited now.
                         let mut hit = [(0u32, 0f32); 8];
-                        let mut n = 0;
-                        while mask != 0 {
-                            let i = mask.trailing_zeros() as usize;
-                            let e = (node.child[i], dist[i]);
-                            let mut j = n;
-                            while j > 0 && hit[j - 1].1 < e.1 {
-                                hit[j] = hit[j - 1];
-                                j -= 1;
-                            }
-                            hit[j] = e;
-                            n += 1;
-                            mask &= mask - 1;
-                        }
+                        let n = insert_far_first(&mut hit, 0, &node.child, mask, &dist);
                         for (slot, e) in stack[sp..sp + n - 1].iter_mut().zip(&hit) {
                             slot.write(*e);
                         }
