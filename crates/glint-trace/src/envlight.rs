@@ -160,9 +160,11 @@ impl EnvLight {
         // bilinear function inside the cell never exceeds it), plus a floor so that every
         // cell can be sampled.
         let lum = |x: usize, y: usize| luminance(img.get(x, y).map(|v| v as f64));
+        let row_omega: Vec<f64> = (0..h)
+            .map(|y| latlong::texel_solid_angle(rows, w, h, y))
+            .collect();
         let mut cell_w = vec![0.0; w * h];
-        for y in 0..h {
-            let om = latlong::texel_solid_angle(rows, w, h, y);
+        for (y, &om) in row_omega.iter().enumerate() {
             for x in 0..w {
                 let mut m = lum(x, y);
                 m = m.max(lum((x + 1) % w, y)).max(lum((x + w - 1) % w, y));
@@ -175,18 +177,12 @@ impl EnvLight {
                 cell_w[y * w + x] = (m + floor) * om;
             }
         }
-        let row_omega: Vec<f64> = (0..h)
-            .map(|y| latlong::texel_solid_angle(rows, w, h, y))
-            .collect();
         let mean_density = cell_w.iter().sum::<f64>() / (row_omega.iter().sum::<f64>() * w as f64);
-        let mut compensated: Vec<f64> = cell_w
+        let compensated: Vec<f64> = cell_w
             .iter()
             .enumerate()
             .map(|(i, &v)| (v - mean_density * row_omega[i / w]).max(0.0))
             .collect();
-        if compensated.iter().sum::<f64>() <= 0.0 {
-            compensated = cell_w.clone(); // a constant map: nothing above its mean
-        }
         let table = |weights: &[f64]| {
             let total: f64 = weights.iter().sum();
             let cell_p: Vec<f64> = weights.iter().map(|v| v / total).collect();
@@ -201,7 +197,12 @@ impl EnvLight {
             (cells, cell_p)
         };
         let (plain, plain_p) = table(&cell_w);
-        let (comp, comp_p) = table(&compensated);
+        // A constant map has nothing above its mean: both tables are the plain one.
+        let (comp, comp_p) = if compensated.iter().sum::<f64>() > 0.0 {
+            table(&compensated)
+        } else {
+            (plain.clone(), plain_p.clone())
+        };
         #[cfg(not(test))]
         let _ = (plain_p, comp_p);
         let band_cos = (0..h)

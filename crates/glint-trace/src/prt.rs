@@ -126,36 +126,21 @@ fn bake_impl(
                 }
             } else {
                 let origin = vertex_rays(mesh, v, eps, p.rays, scratch);
-                let rays = &scratch.rays;
+                let (rays, cut) = scratch.cut_for(bvh, origin);
                 let w = std::f64::consts::PI / p.rays as f64;
                 blocked.clear();
                 blocked.resize(rays.len(), false);
                 if p.mode == Mode::Interreflected {
-                    let cut = (rays.len() >= CUT_MIN_RAYS).then(|| {
-                        bvh.hemisphere_cut(origin, scratch.normal, &mut scratch.cut);
-                        &scratch.cut
-                    });
                     for (b, ray) in blocked.iter_mut().zip(rays.iter()) {
-                        let hit = match cut {
-                            Some(c) => bvh.closest_cut(c, ray),
-                            None => bvh.closest(ray),
-                        };
-                        if let Some(h) = hit {
+                        if let Some(h) = bvh.closest_cut(cut, ray) {
                             rec.hits.push((h.tri, h.b1, h.b2));
                             *b = true;
                         }
                     }
                 } else {
-                    // Shadow rays interleaved (Bvh::any_hit_stream); with enough rays
-                    // to pay for it (a cut costs about 7 rays' traversal), from the part
-                    // of the tree in view of the vertex's hemisphere
-                    // (Bvh::any_hit_stream_cut). Same answers either way.
-                    if rays.len() >= CUT_MIN_RAYS {
-                        bvh.hemisphere_cut(origin, scratch.normal, &mut scratch.cut);
-                        bvh.any_hit_stream_cut(&scratch.cut, rays, blocked);
-                    } else {
-                        bvh.any_hit_stream(rays, blocked);
-                    }
+                    // Shadow rays interleaved, from the vertex's cut where it has one
+                    // (Bvh::any_hit_stream_cut): same answers as the whole tree.
+                    bvh.any_hit_stream_cut(cut, rays, blocked);
                 }
                 for (ray, b) in rays.iter().zip(blocked.iter()) {
                     let d = ray.dir.as_dvec3();
@@ -229,6 +214,20 @@ struct RayScratch {
     cut: HemisphereCut,
 }
 
+impl RayScratch {
+    /// The rays just made, which leave `origin`, and their hemisphere cut: built where
+    /// there are enough rays to pay for it (a cut costs about 7 rays' traversal), else
+    /// empty, so that every ray takes the whole tree. Same answers either way.
+    fn cut_for(&mut self, bvh: &Bvh, origin: Vec3A) -> (&[Ray], &HemisphereCut) {
+        if self.rays.len() >= CUT_MIN_RAYS {
+            bvh.hemisphere_cut(origin, self.normal, &mut self.cut);
+        } else {
+            self.cut.clear();
+        }
+        (&self.rays, &self.cut)
+    }
+}
+
 /// Fills `s.rays` with vertex `v`'s `count` cosine-distributed rays (its own
 /// Owen-scrambled Sobol sequence, directions in f32) from its position offset by `eps`
 /// along the vertex normal; returns the origin.
@@ -293,17 +292,10 @@ pub fn bake_self_radiance(
         .into_par_iter()
         .map_init(scratch, |(buf, y), v| {
             let origin = vertex_rays(mesh, v, eps, rays, buf);
-            let cut = (buf.rays.len() >= CUT_MIN_RAYS).then(|| {
-                bvh.hemisphere_cut(origin, buf.normal, &mut buf.cut);
-                &buf.cut
-            });
+            let (traced, cut) = buf.cut_for(bvh, origin);
             let mut acc = vec![[0.0f64; 3]; n];
-            for ray in buf.rays.iter() {
-                let hit = match cut {
-                    Some(c) => bvh.closest_cut(c, ray),
-                    None => bvh.closest(ray),
-                };
-                if let Some(h) = hit {
+            for ray in traced {
+                if let Some(h) = bvh.closest_cut(cut, ray) {
                     let l = outgoing(h.tri, h.b1, h.b2, ray.dir);
                     basis::eval_with(order, &k, ray.dir.as_dvec3().to_array(), y);
                     for (a, yi) in acc.iter_mut().zip(y.iter()) {

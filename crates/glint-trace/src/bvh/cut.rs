@@ -43,6 +43,13 @@ impl HemisphereCut {
         }
     }
 
+    /// Empties the cut: no ray applies to it, so every ray takes the whole tree.
+    pub fn clear(&mut self) {
+        self.nodes.clear();
+        self.entries = 0;
+        self.usable = false;
+    }
+
     /// Whether `ray` may start from the cut: it leaves exactly from the cut's point, into
     /// its hemisphere (d·n, in f64, above 10⁻⁹ |d|), and the cut is in use.
     #[inline]
@@ -77,18 +84,16 @@ impl Bvh {
     /// hemisphere around `normal` can reach (see the module notes); then
     /// [`Bvh::any_hit_stream_cut`] traces such rays from it.
     pub fn hemisphere_cut(&self, origin: Vec3A, normal: Vec3A, cut: &mut HemisphereCut) {
+        cut.clear();
         cut.origin = origin;
         cut.normal = normal.as_dvec3();
-        cut.nodes.clear();
-        cut.entries = 0;
-        cut.usable = cut.normal.length() > 0.5 && origin.is_finite();
-        if cut.usable {
+        if cut.normal.length() > 0.5 && origin.is_finite() {
             let margin = MARGIN * self.extent as f64;
-            cut.usable = self.cut_node(0, margin, cut);
-        }
-        if !cut.usable {
-            cut.nodes.clear();
-            cut.entries = 0;
+            if self.cut_node(0, margin, cut) {
+                cut.usable = true;
+            } else {
+                cut.clear();
+            }
         }
     }
 

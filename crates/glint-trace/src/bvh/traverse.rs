@@ -298,7 +298,7 @@ macro_rules! traversals {
             // order (a cut visits in another order than the root does).
             let mut t_max = t_max;
             let mut t_test = t_max;
-            let mut best: Option<(usize, usize, f32, f32, u32)> = None; // block, lane, b1, b2, id
+            let mut best: Option<(f32, f32, u32)> = None; // b1, b2, triangle
             if let Some(c) = cut {
                 // Start from the cut's entries the ray hits, nearest on top.
                 let mut hit = [(0u32, 0f32); cut::MAX_ENTRIES];
@@ -327,12 +327,12 @@ macro_rules! traversals {
                             let id = bvh.block_ids[k][l];
                             let closer = match best {
                                 None => true,
-                                Some(b) => h.t[l] < t_max || (h.t[l] == t_max && id < b.4),
+                                Some(b) => h.t[l] < t_max || (h.t[l] == t_max && id < b.2),
                             };
                             if closer {
                                 t_max = h.t[l];
                                 t_test = t_max.next_up();
-                                best = Some((k, l, h.b1[l], h.b2[l], id));
+                                best = Some((h.b1[l], h.b2[l], id));
                             }
                             m &= m - 1;
                         }
@@ -355,7 +355,7 @@ macro_rules! traversals {
                 // Pop, skipping what lies beyond the closest hit so far.
                 loop {
                     if sp == 0 {
-                        return best.map(|(_, _, b1, b2, id)| TriHit {
+                        return best.map(|(b1, b2, id)| TriHit {
                             t: t_max,
                             tri: id,
                             b1,
