@@ -371,6 +371,19 @@ fn bench_frame_reports_frame_times() {
         assert!([1, 4].contains(&c["msaa"].as_u64().unwrap()));
         let culled = c["occlusion_culling"].as_bool().unwrap();
         assert!(!culled || (c["msaa"] == 4 && c["mode"] != "prt-nocull"));
+        // The ratios are to the baselines timed in the same rounds as the case.
+        for (ratio, base) in [
+            ("ratio_to_sky", "sky_ms"),
+            ("ratio_to_trivial", "trivial_ms"),
+        ] {
+            let base = c[base].as_f64().unwrap();
+            assert!(base > 0.0);
+            assert!((c[ratio].as_f64().unwrap() * base - ms).abs() < 1e-9 * ms);
+        }
+    }
+    // One sky-only and one trivial baseline per size and sample count.
+    for list in ["sky_only", "trivial"] {
+        assert_eq!(v[list].as_array().unwrap().len(), 2 * 2, "{list}");
     }
 }
 

@@ -1,5 +1,5 @@
 //! `glint bench frame`: the real-time frame against a trivial full-screen pass and a
-//! sky-only frame of the same size and sample count, measured in the same run.
+//! sky-only frame of the same size and sample count, timed in the same rounds.
 
 use super::median;
 use anyhow::Result;
@@ -17,9 +17,14 @@ struct FrameCase {
     occlusion_culling: bool,
     frame_ms: f64,
     fps: f64,
-    /// frame_ms over the sky-only frame of the same size, measured in the same run.
+    /// The sky-only frame of the same size and samples, timed in the same rounds as this
+    /// case (each round: trivial pass, sky-only frame, this frame).
+    sky_ms: f64,
+    /// The trivial full-screen pass of the same size and samples, same rounds.
+    trivial_ms: f64,
+    /// frame_ms / sky_ms.
     ratio_to_sky: f64,
-    /// frame_ms over the trivial full-screen pass of the same size and samples, same run.
+    /// frame_ms / trivial_ms.
     ratio_to_trivial: f64,
 }
 
@@ -45,10 +50,12 @@ struct FrameBench {
     backend: String,
     frames: usize,
     cases: Vec<FrameCase>,
-    /// Baseline: the environment alone (skybox pass + output pass), same sizes.
+    /// Baseline: the environment alone (skybox pass + output pass), same sizes; the
+    /// median over the modes of each case's `sky_ms`.
     sky_only: Vec<SkyCase>,
     /// Baseline: one full-screen triangle of constant colour into an rgba16f target of
-    /// the same size and samples (glint_gpu::baseline), submitted and waited for.
+    /// the same size and samples (glint_gpu::baseline), submitted and waited for; the
+    /// median over the modes of each case's `trivial_ms`.
     trivial: Vec<TrivialCase>,
 }
 
@@ -70,19 +77,28 @@ const MODES: [&str; 8] = [
 /// mode, per sample and supersampled 2× (`--sample-shading --supersample 2`).
 const OPT_IN_MODES: [&str; 2] = ["prt+fis64+per-sample", "prt+fis64+quality"];
 
-/// Median milliseconds of `frames` calls of `frame` (each submits and waits for the GPU),
-/// after three untimed ones.
-fn time_frames(frames: usize, mut frame: impl FnMut() -> glint_core::Result<()>) -> Result<f64> {
+/// Median milliseconds of each of `runs` over `frames` rounds, after three untimed ones;
+/// each round calls every run once, in turn, so that a case and its baselines see the
+/// same state of a shared machine (whose speed moves by tens of percent between minutes).
+/// Each call submits and waits for the GPU.
+fn time_interleaved(
+    frames: usize,
+    runs: &mut [&mut dyn FnMut() -> glint_core::Result<()>],
+) -> Result<Vec<f64>> {
     for _ in 0..3 {
-        frame()?;
+        for run in runs.iter_mut() {
+            run()?;
+        }
     }
-    let mut ms = Vec::with_capacity(frames);
+    let mut ms = vec![Vec::with_capacity(frames); runs.len()];
     for _ in 0..frames {
-        let t = Instant::now();
-        frame()?;
-        ms.push(t.elapsed().as_secs_f64() * 1e3);
+        for (run, ms) in runs.iter_mut().zip(&mut ms) {
+            let t = Instant::now();
+            run()?;
+            ms.push(t.elapsed().as_secs_f64() * 1e3);
+        }
     }
-    Ok(median(ms))
+    Ok(ms.into_iter().map(median).collect())
 }
 
 /// Parses `--sizes`: comma-separated WxH.
@@ -160,25 +176,14 @@ pub fn bench_frame(
     for (w, h) in sizes {
         for &msaa in &msaa_counts {
             let pass = glint_gpu::baseline::TrivialPass::new(&gpu, w as u32, h as u32, msaa)?;
-            let trivial_ms = time_frames(frames, || pass.render(&gpu))?;
-            trivial.push(TrivialCase {
-                width: w,
-                height: h,
-                msaa,
-                frame_ms: trivial_ms,
-            });
             let camera = glint_scene::source::resized(&p.scene.camera, w, h);
             let mut view = p.view.clone();
             view.camera = camera;
             view.msaa = msaa;
+            // The sky-only frame keeps the prepared view whatever the mode changes.
+            let sky_view = view.clone();
             let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], msaa)?;
-            let sky_ms = time_frames(frames, || sky.render(&gpu, &view))?;
-            sky_only.push(SkyCase {
-                width: w,
-                height: h,
-                msaa,
-                frame_ms: sky_ms,
-            });
+            let (mut trivial_all, mut sky_all) = (vec![], vec![]);
             let mut r = Renderer::new(
                 &gpu,
                 &p.scene.objects,
@@ -213,7 +218,17 @@ pub fn bench_frame(
                     vec![]
                 };
                 view.shadows = mode == "prt+lights+shadows";
-                let ms = time_frames(frames, || r.render(&gpu, &view))?;
+                let times = time_interleaved(
+                    frames,
+                    &mut [
+                        &mut || pass.render(&gpu),
+                        &mut || sky.render(&gpu, &sky_view),
+                        &mut || r.render(&gpu, &view),
+                    ],
+                )?;
+                let (trivial_ms, sky_ms, ms) = (times[0], times[1], times[2]);
+                trivial_all.push(trivial_ms);
+                sky_all.push(sky_ms);
                 cases.push(FrameCase {
                     scene: scene.clone(),
                     mode,
@@ -223,6 +238,8 @@ pub fn bench_frame(
                     occlusion_culling: r.occlusion_culling(),
                     frame_ms: ms,
                     fps: 1000.0 / ms,
+                    sky_ms,
+                    trivial_ms,
                     ratio_to_sky: ms / sky_ms,
                     ratio_to_trivial: ms / trivial_ms,
                 });
@@ -233,6 +250,18 @@ pub fn bench_frame(
                     );
                 }
             }
+            trivial.push(TrivialCase {
+                width: w,
+                height: h,
+                msaa,
+                frame_ms: median(trivial_all),
+            });
+            sky_only.push(SkyCase {
+                width: w,
+                height: h,
+                msaa,
+                frame_ms: median(sky_all),
+            });
         }
     }
     let out = FrameBench {
