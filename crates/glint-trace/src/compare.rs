@@ -7,6 +7,8 @@
 //! - with SE channels in both: z = (Y_A − Y_B) / √(σ_A² + σ_B²) per pixel, σ = Σ w_c SE_c
 //!   (the channels' noise is correlated, so their SEs add linearly), and the mean and
 //!   standard deviation of z. z std ≈ 1 means the difference is noise,
+//! - with SE channels in both: the standard error of the bias, √Σ(σ_A² + σ_B²) / Σ Y_B
+//!   (the pixels' noise independent), what the bias estimate itself varies by,
 //! - block L1 = Σ_b |Ȳ_A,b − Ȳ_B,b| / Σ_b Ȳ_B,b over the 4×4-pixel blocks b holding masked
 //!   pixels, Ȳ the mean luminance of the block's masked pixels: the normalized L1 of block
 //!   means that docs/validation.md reports for specular accuracy (robust to per-pixel
@@ -39,6 +41,9 @@ pub struct Stats {
     pub z_mean: Option<f64>,
     /// Standard deviation of that z-score.
     pub z_std: Option<f64>,
+    /// Standard error of `bias` from both images' standard errors, where known (module
+    /// doc): √Σ(σ_A² + σ_B²) / Σ Y_B over the compared pixels.
+    pub bias_se: Option<f64>,
     /// Normalized L1 of 4×4 block means of luminance (module doc).
     pub block_l1: f64,
 }
@@ -109,6 +114,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
     let mut rel = vec![];
     let (mut sum_d, mut sum_b, mut sq, mut maxb) = (0.0, 0.0, 0.0, 0.0f64);
     let mut zs = vec![];
+    let mut var_d = 0.0;
     let mut count = 0;
     for i in 0..ca.len() {
         if let Some(m) = mask {
@@ -127,6 +133,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
         }
         if let (Some(sa), Some(sb)) = (&sa, &sb) {
             let s = lum(sa[i]).powi(2) + lum(sb[i]).powi(2);
+            var_d += s;
             if s > 0.0 {
                 zs.push((ya - yb) / s.sqrt());
             }
@@ -164,6 +171,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
         },
         z_mean,
         z_std,
+        bias_se: (sa.is_some() && sb.is_some() && sum_b > 0.0).then(|| var_d.sqrt() / sum_b),
         block_l1,
     })
 }
@@ -187,4 +195,88 @@ pub fn relative_error_map(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> 
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    /// A gray image (equal R, G, B, so luminance is the value) with gray SE channels.
+    fn gray(width: usize, height: usize, value: &[f32], se: &[f32]) -> Channels {
+        let mut data = HashMap::new();
+        for c in ["R", "G", "B"] {
+            data.insert(c.to_string(), value.to_vec());
+            data.insert(format!("SE.{c}"), se.to_vec());
+        }
+        Channels {
+            width,
+            height,
+            data,
+        }
+    }
+
+    /// Standard normal deviates (splitmix64 and Box–Muller), reproducible.
+    struct Normal(u64);
+    impl Normal {
+        fn uniform(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn next(&mut self) -> f64 {
+            let (u1, u2) = (self.uniform().max(1e-300), self.uniform());
+            (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+        }
+    }
+
+    #[test]
+    fn bias_se_is_the_root_sum_of_both_variances_over_the_reference_sum() {
+        let n = 100 * 50;
+        let (sa, sb) = (0.03f32, 0.04f32);
+        let a = gray(100, 50, &vec![2.1; n], &vec![sa; n]);
+        let b = gray(100, 50, &vec![2.0; n], &vec![sb; n]);
+        let st = compare(&a, &b, None).unwrap();
+        let expect =
+            (n as f64 * (f64::from(sa).powi(2) + f64::from(sb).powi(2))).sqrt() / (n as f64 * 2.0);
+        let got = st.bias_se.unwrap();
+        assert!((got - expect).abs() <= 1e-6 * expect, "{got} vs {expect}");
+        // Without SE channels in one image there is no SE.
+        let mut plain = gray(100, 50, &vec![2.0; n], &vec![sb; n]);
+        plain.data.retain(|k, _| !k.starts_with("SE."));
+        assert!(compare(&a, &plain, None).unwrap().bias_se.is_none());
+    }
+
+    #[test]
+    fn bias_se_predicts_how_much_the_bias_of_noisy_images_moves() {
+        // A reference of 1 everywhere and test images with independent Gaussian noise of
+        // a known σ per pixel, most pixels quiet and every 20th one 30× noisier (the
+        // heavy pixels of a lamp on a mirror): over many draws, the standard deviation
+        // of the bias estimate matches bias_se. The spread of a standard deviation
+        // estimated from K draws is 1/√(2K) ≈ 1.6% at K = 2000; the bound is 4 of those.
+        let (w, h) = (64, 32);
+        let n = w * h;
+        let sigma: Vec<f32> = (0..n)
+            .map(|i| if i % 20 == 0 { 0.6 } else { 0.02 })
+            .collect();
+        let b = gray(w, h, &vec![1.0; n], &vec![0.0; n]);
+        let mut rng = Normal(7);
+        let k = 2000;
+        let mut biases = Vec::with_capacity(k);
+        let mut se = 0.0;
+        for _ in 0..k {
+            let v: Vec<f32> = sigma.iter().map(|&s| 1.0 + s * rng.next() as f32).collect();
+            let st = compare(&gray(w, h, &v, &sigma), &b, None).unwrap();
+            biases.push(st.bias);
+            se = st.bias_se.unwrap();
+        }
+        let mean = biases.iter().sum::<f64>() / k as f64;
+        let sd = (biases.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1) as f64).sqrt();
+        assert!(
+            (sd / se - 1.0).abs() < 4.0 / (2.0 * k as f64).sqrt(),
+            "bias sd {sd} against bias_se {se}"
+        );
+    }
 }

@@ -16,10 +16,25 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Tolerances of the path tracer: |bias| ≤ 1% and z std ≤ 1.5.
+/// Tolerances of the path tracer: |bias| ≤ 1% + 3 SE(bias) and z std ≤ 1.5. SE(bias) is
+/// the bias estimate's own standard error from both images' per-pixel standard errors
+/// (glint_trace::compare, `bias_se`): far below 1% on most cases at 256 spp, but on a
+/// near-mirror under small bright lamps a few pixels carry most of the variance and the
+/// estimate moves by several percent between seeds (docs/validation.md).
 pub const TRACE_MAX_BIAS: f64 = 0.01;
+/// See [`TRACE_MAX_BIAS`]: how many standard errors of the bias estimate the tolerance
+/// adds (a true bias within 1% fails with probability ≈ 0.1% per side).
+pub const TRACE_BIAS_SE_FACTOR: f64 = 3.0;
 /// See [`TRACE_MAX_BIAS`].
 pub const TRACE_MAX_Z_STD: f64 = 1.5;
+
+/// Whether a path-traced image's comparison with its reference is within the tolerances
+/// of [`TRACE_MAX_BIAS`]; false where either image lacks standard errors.
+pub fn trace_passes(st: &glint_trace::compare::Stats) -> bool {
+    st.bias_se
+        .is_some_and(|se| st.bias.abs() <= TRACE_MAX_BIAS + TRACE_BIAS_SE_FACTOR * se)
+        && st.z_std.is_some_and(|z| z <= TRACE_MAX_Z_STD)
+}
 
 /// PRT renderer tolerances: the SH irradiance error that `glint sh --report` predicts for
 /// the case's map at the PRT order (mean over 2000 normals), plus margins for the
@@ -151,6 +166,8 @@ pub struct CaseResult {
     pub p95_rel_err: f64,
     /// Standard deviation of the z-scores (path tracer only).
     pub z_std: Option<f64>,
+    /// Standard error of `bias` from both images' standard errors (path tracer only).
+    pub bias_se: Option<f64>,
     /// Normalized L1 of 4×4 block means of luminance (glint_trace::compare).
     pub block_l1: f64,
     /// Within the renderer's tolerances.
@@ -457,10 +474,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
             let ours = Channels::from_rendered(&img);
             let st = compare(&ours, &reference, Some(&mask))?;
             let pass = match tolerance {
-                None => {
-                    st.bias.abs() <= TRACE_MAX_BIAS
-                        && st.z_std.map(|z| z <= TRACE_MAX_Z_STD).unwrap_or(false)
-                }
+                None => trace_passes(&st),
                 Some((bias, mean)) => st.bias.abs() <= bias && st.mean_rel_err <= mean,
             };
             report.rows.push(CaseResult {
@@ -475,6 +489,11 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 } else {
                     None
                 },
+                bias_se: if renderer == RendererKind::Trace {
+                    st.bias_se
+                } else {
+                    None
+                },
                 pass,
                 seconds: t.elapsed().as_secs_f64(),
             });
@@ -482,4 +501,40 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
         }
     }
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glint_trace::compare::Stats;
+
+    fn stats(bias: f64, bias_se: Option<f64>, z_std: Option<f64>) -> Stats {
+        Stats {
+            pixels: 40000,
+            bias,
+            mean_rel_err: 0.05,
+            p95_rel_err: 0.1,
+            rmse: 0.01,
+            psnr: 40.0,
+            z_mean: Some(0.0),
+            z_std,
+            bias_se,
+            block_l1: 0.01,
+        }
+    }
+
+    #[test]
+    fn the_trace_bias_tolerance_grows_with_the_bias_estimates_noise_only() {
+        // A quiet case (SE 0.05%): 1% + 0.15%.
+        assert!(trace_passes(&stats(0.0114, Some(0.0005), Some(1.0))));
+        assert!(!trace_passes(&stats(0.0116, Some(0.0005), Some(1.0))));
+        assert!(!trace_passes(&stats(-0.0116, Some(0.0005), Some(1.0))));
+        // A near-mirror under small lamps (SE 1.9%): 1% + 5.7%.
+        assert!(trace_passes(&stats(0.036, Some(0.019), Some(1.05))));
+        assert!(!trace_passes(&stats(-0.068, Some(0.019), Some(1.05))));
+        // The z-score test and the standard errors are still required.
+        assert!(!trace_passes(&stats(0.0, Some(0.0005), Some(1.6))));
+        assert!(!trace_passes(&stats(0.0, None, Some(1.0))));
+        assert!(!trace_passes(&stats(0.0, Some(0.0005), None)));
+    }
 }

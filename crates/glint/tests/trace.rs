@@ -42,12 +42,18 @@ fn validate_passes_every_shared_case() {
             "mean_rel_err",
             "p95_rel_err",
             "z_std",
+            "bias_se",
             "pass",
             "seconds",
         ] {
             assert!(r.get(k).is_some(), "missing {k}");
         }
         assert_eq!(r["pass"], true, "{r}");
+        // The shared cases are quiet at 256 spp: the bias tolerance (1% + 3 SE of the
+        // bias estimate) stays within 1.5% on every one (their SE: 0.006–0.13%).
+        if r["renderer"] == "trace" {
+            assert!(r["bias_se"].as_f64().unwrap() < 0.5 / 300.0, "{r}");
+        }
     }
     assert!(o.status.success());
 }

@@ -166,8 +166,16 @@ pub fn run(a: ValidateArgs) -> Result<()> {
         );
     } else {
         println!(
-            "{:<52} {:<8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
-            "case", "renderer", "bias", "mean rel", "p95 rel", "block L1", "z std", "seconds"
+            "{:<52} {:<8} {:>9} {:>8} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
+            "case",
+            "renderer",
+            "bias",
+            "bias SE",
+            "mean rel",
+            "p95 rel",
+            "block L1",
+            "z std",
+            "seconds"
         );
         for r in &report.rows {
             println!("{}", format_row(r));
@@ -186,10 +194,11 @@ pub fn run(a: ValidateArgs) -> Result<()> {
 /// One table row of `glint validate`.
 fn format_row(r: &CaseResult) -> String {
     format!(
-        "{:<52} {:<8} {:>+8.3}% {:>8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
+        "{:<52} {:<8} {:>+8.3}% {:>7.3}% {:>8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
         r.name,
         r.renderer,
         100.0 * r.bias,
+        100.0 * r.bias_se.unwrap_or(f64::NAN),
         100.0 * r.mean_rel_err,
         100.0 * r.p95_rel_err,
         100.0 * r.block_l1,
