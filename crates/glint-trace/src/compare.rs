@@ -7,8 +7,13 @@
 //! - with SE channels in both: z = (Y_A − Y_B) / √(σ_A² + σ_B²) per pixel, σ = Σ w_c SE_c
 //!   (the channels' noise is correlated, so their SEs add linearly), and the mean and
 //!   standard deviation of z. z std ≈ 1 means the difference is noise,
-//! - with SE channels in both: the standard error of the bias, √Σ(σ_A² + σ_B²) / Σ Y_B
-//!   (the pixels' noise independent), what the bias estimate itself varies by,
+//! - with SE channels in either: the standard error of the bias, √Σ(σ_A² + σ_B²) / Σ Y_B
+//!   (the pixels' noise independent; an image without SE channels taken as exact), what
+//!   the bias estimate itself varies by,
+//! - with SE channels in the reference: its noise floor, √(2/π) · mean σ_B / Y_B over
+//!   pixels with Y_B > 0, the mean relative error that the reference's own noise gives an
+//!   exact image (a Gaussian's mean absolute deviation is √(2/π) σ; to first order in
+//!   σ_B / Y_B),
 //! - block L1 = Σ_b |Ȳ_A,b − Ȳ_B,b| / Σ_b Ȳ_B,b over the 4×4-pixel blocks b holding masked
 //!   pixels, Ȳ the mean luminance of the block's masked pixels: the normalized L1 of block
 //!   means that docs/validation.md reports for specular accuracy (robust to per-pixel
@@ -41,9 +46,12 @@ pub struct Stats {
     pub z_mean: Option<f64>,
     /// Standard deviation of that z-score.
     pub z_std: Option<f64>,
-    /// Standard error of `bias` from both images' standard errors, where known (module
-    /// doc): √Σ(σ_A² + σ_B²) / Σ Y_B over the compared pixels.
+    /// Standard error of `bias` from the images' standard errors, where either has them
+    /// (module doc): √Σ(σ_A² + σ_B²) / Σ Y_B over the compared pixels.
     pub bias_se: Option<f64>,
+    /// The mean relative error that the reference's own noise alone gives an exact image,
+    /// where the reference has standard errors (module doc): √(2/π) · mean σ_B / Y_B.
+    pub ref_noise_rel: Option<f64>,
     /// Normalized L1 of 4×4 block means of luminance (module doc).
     pub block_l1: f64,
 }
@@ -114,7 +122,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
     let mut rel = vec![];
     let (mut sum_d, mut sum_b, mut sq, mut maxb) = (0.0, 0.0, 0.0, 0.0f64);
     let mut zs = vec![];
-    let mut var_d = 0.0;
+    let (mut var_d, mut noise_rel) = (0.0, 0.0);
     let mut count = 0;
     for i in 0..ca.len() {
         if let Some(m) = mask {
@@ -130,10 +138,14 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
         maxb = maxb.max(yb);
         if yb > 0.0 {
             rel.push((ya - yb).abs() / yb);
+            if let Some(sb) = &sb {
+                noise_rel += lum(sb[i]) / yb;
+            }
         }
-        if let (Some(sa), Some(sb)) = (&sa, &sb) {
-            let s = lum(sa[i]).powi(2) + lum(sb[i]).powi(2);
-            var_d += s;
+        let var = |se: &Option<Vec<[f32; 3]>>| se.as_ref().map_or(0.0, |s| lum(s[i]).powi(2));
+        var_d += var(&sa) + var(&sb);
+        if sa.is_some() && sb.is_some() {
+            let s = var(&sa) + var(&sb);
             if s > 0.0 {
                 zs.push((ya - yb) / s.sqrt());
             }
@@ -171,7 +183,10 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
         },
         z_mean,
         z_std,
-        bias_se: (sa.is_some() && sb.is_some() && sum_b > 0.0).then(|| var_d.sqrt() / sum_b),
+        bias_se: ((sa.is_some() || sb.is_some()) && sum_b > 0.0).then(|| var_d.sqrt() / sum_b),
+        ref_noise_rel: sb
+            .as_ref()
+            .map(|_| (2.0 / std::f64::consts::PI).sqrt() * noise_rel / rel.len().max(1) as f64),
         block_l1,
     })
 }
@@ -243,10 +258,57 @@ mod tests {
             (n as f64 * (f64::from(sa).powi(2) + f64::from(sb).powi(2))).sqrt() / (n as f64 * 2.0);
         let got = st.bias_se.unwrap();
         assert!((got - expect).abs() <= 1e-6 * expect, "{got} vs {expect}");
-        // Without SE channels in one image there is no SE.
-        let mut plain = gray(100, 50, &vec![2.0; n], &vec![sb; n]);
-        plain.data.retain(|k, _| !k.starts_with("SE."));
-        assert!(compare(&a, &plain, None).unwrap().bias_se.is_none());
+        // An image without SE channels counts as exact; with none in either, no SE.
+        let plain = |v: f32| {
+            let mut c = gray(100, 50, &vec![v; n], &vec![0.0; n]);
+            c.data.retain(|k, _| !k.starts_with("SE."));
+            c
+        };
+        let one = compare(&a, &plain(2.0), None).unwrap().bias_se.unwrap();
+        let expect_one = (n as f64).sqrt() * f64::from(sa) / (n as f64 * 2.0);
+        assert!(
+            (one - expect_one).abs() <= 1e-6 * expect_one,
+            "{one} vs {expect_one}"
+        );
+        assert!(compare(&plain(2.1), &plain(2.0), None)
+            .unwrap()
+            .bias_se
+            .is_none());
+        // The reference's noise floor: √(2/π) σ_B / Y_B.
+        let floor = st.ref_noise_rel.unwrap();
+        let expect_floor = (2.0 / std::f64::consts::PI).sqrt() * f64::from(sb) / 2.0;
+        assert!((floor - expect_floor).abs() <= 1e-6 * expect_floor);
+        assert!(compare(&a, &plain(2.0), None)
+            .unwrap()
+            .ref_noise_rel
+            .is_none());
+    }
+
+    #[test]
+    fn the_reference_noise_floor_is_the_error_an_exact_image_shows() {
+        // An exact image against references of known per-pixel noise (σ from 1% to 10%
+        // of the value): the mean relative error measured equals the floor predicted
+        // from the reference's SE channels, to the sampling error of a mean of 20000
+        // absolute deviations (0.5%) and the floor's second-order term (the noisy value
+        // divides: about (σ/Y)², under 1% here); the bound is 2%.
+        let (w, h) = (200, 100);
+        let n = w * h;
+        let truth: Vec<f32> = (0..n).map(|i| 0.5 + (i % 7) as f32).collect();
+        let sigma: Vec<f32> = (0..n)
+            .map(|i| truth[i] * (0.01 + 0.09 * ((i * 37) % 101) as f32 / 100.0))
+            .collect();
+        let mut rng = Normal(11);
+        let noisy: Vec<f32> = (0..n)
+            .map(|i| truth[i] + sigma[i] * rng.next() as f32)
+            .collect();
+        let exact = gray(w, h, &truth, &vec![0.0; n]);
+        let reference = gray(w, h, &noisy, &sigma);
+        let st = compare(&exact, &reference, None).unwrap();
+        let (measured, floor) = (st.mean_rel_err, st.ref_noise_rel.unwrap());
+        assert!(
+            (measured / floor - 1.0).abs() < 0.02,
+            "measured {measured} against the floor {floor}"
+        );
     }
 
     #[test]

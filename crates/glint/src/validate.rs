@@ -36,6 +36,18 @@ pub fn trace_passes(st: &glint_trace::compare::Stats) -> bool {
         && st.z_std.is_some_and(|z| z <= TRACE_MAX_Z_STD)
 }
 
+/// Whether a deterministic renderer's image (PRT, real-time) is within a tolerance of
+/// `bias` on |bias| and `mean` on the mean relative error, each widened by what the
+/// reference's own noise adds to it: 3 standard errors of the bias estimate
+/// ([`TRACE_BIAS_SE_FACTOR`]) and the reference's noise floor (the mean relative error
+/// an exact image shows against it; glint_trace::compare, `ref_noise_rel`). Both are
+/// small for most references (the floor 0.3–2% on the shared cases) and large only where
+/// the reference is noisy per pixel (royal_esplanade's lamps in a polished teapot: 6.6%).
+pub fn deterministic_passes(st: &glint_trace::compare::Stats, bias: f64, mean: f64) -> bool {
+    st.bias.abs() <= bias + TRACE_BIAS_SE_FACTOR * st.bias_se.unwrap_or(0.0)
+        && st.mean_rel_err <= mean + st.ref_noise_rel.unwrap_or(0.0)
+}
+
 /// PRT renderer tolerances: the SH irradiance error that `glint sh --report` predicts for
 /// the case's map at the PRT order (mean over 2000 normals), plus margins for the
 /// reference's noise, the transfer's Monte Carlo error and silhouette pixels:
@@ -166,8 +178,12 @@ pub struct CaseResult {
     pub p95_rel_err: f64,
     /// Standard deviation of the z-scores (path tracer only).
     pub z_std: Option<f64>,
-    /// Standard error of `bias` from both images' standard errors (path tracer only).
+    /// Standard error of `bias` from the images' standard errors (for deterministic
+    /// renderers the reference's alone).
     pub bias_se: Option<f64>,
+    /// The reference's noise floor: the mean relative error an exact image shows against
+    /// it (glint_trace::compare).
+    pub ref_noise_rel: Option<f64>,
     /// Normalized L1 of 4×4 block means of luminance (glint_trace::compare).
     pub block_l1: f64,
     /// Within the renderer's tolerances.
@@ -475,7 +491,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
             let st = compare(&ours, &reference, Some(&mask))?;
             let pass = match tolerance {
                 None => trace_passes(&st),
-                Some((bias, mean)) => st.bias.abs() <= bias && st.mean_rel_err <= mean,
+                Some((bias, mean)) => deterministic_passes(&st, bias, mean),
             };
             report.rows.push(CaseResult {
                 name: name.clone(),
@@ -489,11 +505,8 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 } else {
                     None
                 },
-                bias_se: if renderer == RendererKind::Trace {
-                    st.bias_se
-                } else {
-                    None
-                },
+                bias_se: st.bias_se,
+                ref_noise_rel: st.ref_noise_rel,
                 pass,
                 seconds: t.elapsed().as_secs_f64(),
             });
@@ -519,6 +532,7 @@ mod tests {
             z_mean: Some(0.0),
             z_std,
             bias_se,
+            ref_noise_rel: Some(0.01),
             block_l1: 0.01,
         }
     }
@@ -536,5 +550,47 @@ mod tests {
         assert!(!trace_passes(&stats(0.0, Some(0.0005), Some(1.6))));
         assert!(!trace_passes(&stats(0.0, None, Some(1.0))));
         assert!(!trace_passes(&stats(0.0, Some(0.0005), None)));
+    }
+
+    #[test]
+    fn deterministic_tolerances_grow_with_the_references_noise_only() {
+        // Glossy real-time tolerance 5% / 15%; the reference: bias SE 0.5%, floor 1%
+        // (mean_rel_err 5% in `stats`).
+        let st = |bias, mean, se, floor| Stats {
+            mean_rel_err: mean,
+            ref_noise_rel: floor,
+            ..stats(bias, se, None)
+        };
+        assert!(deterministic_passes(
+            &st(0.064, 0.159, Some(0.005), Some(0.01)),
+            0.05,
+            0.15
+        ));
+        assert!(!deterministic_passes(
+            &st(0.066, 0.10, Some(0.005), Some(0.01)),
+            0.05,
+            0.15
+        ));
+        assert!(!deterministic_passes(
+            &st(0.0, 0.161, Some(0.005), Some(0.01)),
+            0.05,
+            0.15
+        ));
+        // A reference without standard errors: the plain tolerances.
+        assert!(deterministic_passes(
+            &st(0.05, 0.15, None, None),
+            0.05,
+            0.15
+        ));
+        assert!(!deterministic_passes(
+            &st(0.051, 0.10, None, None),
+            0.05,
+            0.15
+        ));
+        assert!(!deterministic_passes(
+            &st(0.0, 0.151, None, None),
+            0.05,
+            0.15
+        ));
     }
 }

@@ -65,15 +65,20 @@ fn image_png(out: &mut Vec<u8>, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// A percentage, or "-" where unknown.
+fn percent(v: Option<f64>) -> String {
+    v.map(|v| format!("{:.3}%", 100.0 * v))
+        .unwrap_or("-".into())
+}
+
 fn print_stats(s: &Stats) {
     println!(
-        "pixels {}  bias {:+.3}% (SE {})  mean rel err {:.3}%  p95 {:.3}%  RMSE {:.4e}  PSNR {:.2} dB  z mean {}  z std {}",
+        "pixels {}  bias {:+.3}% (SE {})  mean rel err {:.3}% (reference noise {})  p95 {:.3}%  RMSE {:.4e}  PSNR {:.2} dB  z mean {}  z std {}",
         s.pixels,
         100.0 * s.bias,
-        s.bias_se
-            .map(|v| format!("{:.3}%", 100.0 * v))
-            .unwrap_or("-".into()),
+        percent(s.bias_se),
         100.0 * s.mean_rel_err,
+        percent(s.ref_noise_rel),
         100.0 * s.p95_rel_err,
         s.rmse,
         s.psnr,

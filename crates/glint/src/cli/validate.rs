@@ -166,12 +166,13 @@ pub fn run(a: ValidateArgs) -> Result<()> {
         );
     } else {
         println!(
-            "{:<52} {:<8} {:>9} {:>8} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
+            "{:<52} {:<8} {:>9} {:>8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
             "case",
             "renderer",
             "bias",
             "bias SE",
             "mean rel",
+            "ref noise",
             "p95 rel",
             "block L1",
             "z std",
@@ -191,18 +192,25 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     Ok(())
 }
 
+/// A percentage, or "-" where unknown.
+fn percent(v: Option<f64>) -> String {
+    v.map(|v| format!("{:.3}%", 100.0 * v))
+        .unwrap_or("-".into())
+}
+
 /// One table row of `glint validate`.
 fn format_row(r: &CaseResult) -> String {
     format!(
-        "{:<52} {:<8} {:>+8.3}% {:>7.3}% {:>8.3}% {:>8.3}% {:>8.3}% {:>7.3} {:>8.1}  {}",
+        "{:<52} {:<8} {:>+8.3}% {:>8} {:>8.3}% {:>9} {:>8.3}% {:>8.3}% {:>7} {:>8.1}  {}",
         r.name,
         r.renderer,
         100.0 * r.bias,
-        100.0 * r.bias_se.unwrap_or(f64::NAN),
+        percent(r.bias_se),
         100.0 * r.mean_rel_err,
+        percent(r.ref_noise_rel),
         100.0 * r.p95_rel_err,
         100.0 * r.block_l1,
-        r.z_std.unwrap_or(f64::NAN),
+        r.z_std.map(|v| format!("{v:.3}")).unwrap_or("-".into()),
         r.seconds,
         if r.pass { "pass" } else { "FAIL" }
     )
