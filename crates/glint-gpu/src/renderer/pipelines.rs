@@ -71,6 +71,9 @@ pub(super) struct FrameFeatures {
     /// Meshes shaded per sample (`FLAG_SAMPLE_SHADING`): the mesh pipeline's entry points
     /// `vs_mesh_per_sample` and `fs_mesh_per_sample`.
     pub per_sample: bool,
+    /// The order of the bound transfers (`Globals::prt_order`) where the object's PRT is
+    /// on; None: read from the globals.
+    pub prt_order: Option<u32>,
 }
 
 impl FrameFeatures {
@@ -84,6 +87,7 @@ impl FrameFeatures {
         model: None,
         self_rays: None,
         per_sample: false,
+        prt_order: None,
     };
 
     /// The features of a frame with globals `g` for the object of block `b`.
@@ -108,11 +112,12 @@ impl FrameFeatures {
                     ),
             ),
             per_sample: g.flags & FLAG_SAMPLE_SHADING != 0 && b.shape == SHAPE_MESH,
+            prt_order: has_prt.then_some(g.prt_order),
         }
     }
 
     /// The override constants.
-    fn constants(&self) -> [(&'static str, f64); 7] {
+    fn constants(&self) -> [(&'static str, f64); 8] {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         [
             ("FIS_SPECULAR", b(self.fis_specular)),
@@ -122,6 +127,7 @@ impl FrameFeatures {
             ("PRT_STATE", self.prt.map_or(2.0, b)),
             ("MODEL", self.model.map_or(255.0, f64::from)),
             ("SELF_RAYS", self.self_rays.map_or(2.0, b)),
+            ("PRT_ORDER", self.prt_order.map_or(255.0, f64::from)),
         ]
     }
 }
@@ -366,7 +372,7 @@ impl Pipelines {
         let (label, vs, fs, cull, write, compare, shade_kind) = match kind {
             PipeKind::ShadowMesh => (
                 "shadow mesh",
-                "vs_mesh",
+                "vs_shadow_mesh",
                 "fs_shadow_mesh",
                 None,
                 true,
@@ -467,7 +473,7 @@ impl Pipelines {
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
-        let [c0, c1, c2, c3, c4, c5, c6] = features.constants();
+        let [c0, c1, c2, c3, c4, c5, c6, c7] = features.constants();
         let constants = [
             ("SHADE_KIND", shade_kind as f64),
             c0,
@@ -477,6 +483,7 @@ impl Pipelines {
             c4,
             c5,
             c6,
+            c7,
         ];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,

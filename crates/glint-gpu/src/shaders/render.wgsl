@@ -134,6 +134,17 @@ override PRT_STATE: u32 = 2u;
 override MODEL: u32 = 255u;
 // 0: the object traces no reflection rays against its mesh, 1: it does, 2: read its block.
 override SELF_RAYS: u32 = 2u;
+// The order of the bound PRT transfers, or 255: read g.prt_order. A constant order lets
+// the compiler unroll the transfer loops and keep the SH basis of transfer_specular in
+// registers (llvmpipe: a local array indexed at run time is memory, per lane).
+override PRT_ORDER: u32 = 255u;
+
+fn prt_order() -> u32 {
+    if PRT_ORDER == 255u {
+        return g.prt_order;
+    }
+    return PRT_ORDER;
+}
 
 fn object_model() -> u32 {
     if MODEL == 255u {
@@ -764,6 +775,9 @@ struct Footprint {
 // Y_00 weight), which alone stands where the lobe's occluded part is below SELF_LOBE_MIN
 // of the lobe. Returns (visible share, that radiance).
 fn transfer_specular(t0: u32, s0: u32, order: u32, n: vec3f, r: vec3f, m: f32) -> vec4f {
+    if order == 2u {
+        return transfer_specular_order2(t0, s0, n, r, m);
+    }
     var y: array<f32, 81>;
     sh_unnormalised(r, order, &y);
     let x = dot(n, r);
@@ -808,6 +822,66 @@ fn transfer_specular(t0: u32, s0: u32, order: u32, n: vec3f, r: vec3f, m: f32) -
         let occ0 = PRT_COSINE_LOBE[0] * PRT_SH_K[0] - transfer[t0];
         if occ0 > 1e-3 {
             mean_self = max(vec3f(transfer[s0], transfer[s0 + 1u], transfer[s0 + 2u]) / occ0, vec3f(0.0));
+        }
+        let occ_lobe = open - occluded;
+        if occ_lobe > SELF_LOBE_MIN * open {
+            mean_self = min(max(self_lit / occ_lobe, vec3f(0.0)), SELF_MEAN_BOUND * mean_self);
+        }
+    }
+    return vec4f(vis, (1.0 - vis) * mean_self);
+}
+
+// transfer_specular at order 2 written out: the same operations in the same order, with
+// no local array (llvmpipe keeps an array indexed in a loop in memory, lane by lane).
+fn transfer_specular_order2(t0: u32, s0: u32, n: vec3f, r: vec3f, m: f32) -> vec4f {
+    // sh_unnormalised(r, 2), step by step.
+    let y0 = 1.0;
+    let y2 = r.z * 1.0 * 1.0;
+    let y6 = (3.0 * r.z * y2 - 1.0 * 1.0) / 2.0;
+    let c1 = 1.0 * r.x - 0.0 * r.y;
+    let s1 = 0.0 * r.x + 1.0 * r.y;
+    let y3 = 1.0 * c1;
+    let y1 = 1.0 * s1;
+    let p21 = r.z * 3.0 * 1.0;
+    let y7 = p21 * c1;
+    let y5 = p21 * s1;
+    let c2 = c1 * r.x - s1 * r.y;
+    let s2 = s1 * r.x + c1 * r.y;
+    let y8 = 3.0 * c2;
+    let y4 = 3.0 * s2;
+    let yk = array<f32, 9>(
+        PRT_SH_K[0] * y0, PRT_SH_K[1] * y1, PRT_SH_K[2] * y2, PRT_SH_K[3] * y3, PRT_SH_K[4] * y4,
+        PRT_SH_K[5] * y5, PRT_SH_K[6] * y6, PRT_SH_K[7] * y7, PRT_SH_K[8] * y8);
+    let x = dot(n, r);
+    let t = array<f32, 9>(
+        transfer[t0], transfer[t0 + 1u], transfer[t0 + 2u], transfer[t0 + 3u], transfer[t0 + 4u],
+        transfer[t0 + 5u], transfer[t0 + 6u], transfer[t0 + 7u], transfer[t0 + 8u]);
+    let band0 = 0.0 + t[0] * yk[0];
+    let band1 = ((0.0 + t[1] * yk[1]) + t[2] * yk[2]) + t[3] * yk[3];
+    let band2 = ((((0.0 + t[4] * yk[4]) + t[5] * yk[5]) + t[6] * yk[6]) + t[7] * yk[7]) + t[8] * yk[8];
+    let g0 = exp(-0.0 * (0.0 + 1.0) * m * m);
+    let g1 = exp(-1.0 * (1.0 + 1.0) * m * m);
+    let g2 = exp(-2.0 * (2.0 + 1.0) * m * m);
+    let occluded = ((0.0 + g0 * band0) + g1 * band1) + g2 * band2;
+    let p2 = ((2.0 * 2.0 - 1.0) * x * x - (2.0 - 1.0) * 1.0) / 2.0;
+    let open = ((0.0 + g0 * PRT_COSINE_LOBE[0] * (2.0 * 0.0 + 1.0) / (4.0 * PI) * 1.0)
+        + g1 * PRT_COSINE_LOBE[1] * (2.0 * 1.0 + 1.0) / (4.0 * PI) * x)
+        + g2 * PRT_COSINE_LOBE[2] * (2.0 * 2.0 + 1.0) / (4.0 * PI) * p2;
+    if open <= 1e-4 {
+        return vec4f(1.0, 0.0, 0.0, 0.0);
+    }
+    let vis = clamp(occluded / open, 0.0, 1.0);
+    var mean_self = vec3f(0.0);
+    if s0 > 0u {
+        var sb = array<vec3f, 3>(vec3f(0.0), vec3f(0.0), vec3f(0.0));
+        let sv0 = transfer_vec3(s0) * yk[0];
+        let self0 = vec3f(0.0) + sv0;
+        let self1 = ((vec3f(0.0) + transfer_vec3(s0 + 3u) * yk[1]) + transfer_vec3(s0 + 6u) * yk[2]) + transfer_vec3(s0 + 9u) * yk[3];
+        let self2 = ((((vec3f(0.0) + transfer_vec3(s0 + 12u) * yk[4]) + transfer_vec3(s0 + 15u) * yk[5]) + transfer_vec3(s0 + 18u) * yk[6]) + transfer_vec3(s0 + 21u) * yk[7]) + transfer_vec3(s0 + 24u) * yk[8];
+        let self_lit = ((vec3f(0.0) + g0 * self0) + g1 * self1) + g2 * self2;
+        let occ0 = PRT_COSINE_LOBE[0] * PRT_SH_K[0] - transfer[t0];
+        if occ0 > 1e-3 {
+            mean_self = max(transfer_vec3(s0) / occ0, vec3f(0.0));
         }
         let occ_lobe = open - occluded;
         if occ_lobe > SELF_LOBE_MIN * open {
@@ -962,7 +1036,7 @@ fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
     }
     let spread = m_ray * abs(1.0 + 2.0 * kappa * h.t);
     let m = sqrt(obj.m * obj.m + spread * spread);
-    let nc = (g.prt_order + 1u) * (g.prt_order + 1u);
+    let nc = (prt_order() + 1u) * (prt_order() + 1u);
     var e = vec3f(0.0);
     for (var i = 0u; i < nc; i = i + 1u) {
         let t = b0 * transfer[i0 * nc + i] + h.b1 * transfer[i1 * nc + i] + h.b2 * transfer[i2 * nc + i];
@@ -1230,8 +1304,8 @@ fn mesh_vertex(position: vec3f, normal: vec3f, vi: u32) -> MeshOut {
     var e = vec3f(0.0);
     var spec_vis = 1.0;
     var self_lit = vec3f(0.0);
-    if obj.has_prt == 1u {
-        let order = g.prt_order;
+    if object_has_prt() {
+        let order = prt_order();
         let nc = (order + 1u) * (order + 1u);
         for (var i = 0u; i < nc; i = i + 1u) {
             e = e + transfer[vi * nc + i] * g.sh_rad[i].xyz;
@@ -1358,6 +1432,13 @@ fn mesh_fragment(world: vec3f, normal: vec3f, e_prt: vec3f, spec_vis_in: f32, se
 fn pack_depth(z: f32) -> vec4f {
     let hi = quantizeToF16(z);
     return vec4f(hi, z - hi, 0.0, 1.0);
+}
+
+// The shadow passes' mesh vertex: the position alone, projected as mesh_vertex does (the
+// light's depth is all they write; the transfer and the specular occlusion are not run).
+@vertex
+fn vs_shadow_mesh(@location(0) position: vec3f, @location(1) normal: vec3f) -> MeshOut {
+    return MeshOut(project(position), position, normal, vec3f(0.0), 1.0, vec3f(0.0));
 }
 
 @fragment
