@@ -873,9 +873,7 @@ fn transfer_specular_order2(t0: u32, s0: u32, n: vec3f, r: vec3f, m: f32) -> vec
     let vis = clamp(occluded / open, 0.0, 1.0);
     var mean_self = vec3f(0.0);
     if s0 > 0u {
-        var sb = array<vec3f, 3>(vec3f(0.0), vec3f(0.0), vec3f(0.0));
-        let sv0 = transfer_vec3(s0) * yk[0];
-        let self0 = vec3f(0.0) + sv0;
+        let self0 = vec3f(0.0) + transfer_vec3(s0) * yk[0];
         let self1 = ((vec3f(0.0) + transfer_vec3(s0 + 3u) * yk[1]) + transfer_vec3(s0 + 6u) * yk[2]) + transfer_vec3(s0 + 9u) * yk[3];
         let self2 = ((((vec3f(0.0) + transfer_vec3(s0 + 12u) * yk[4]) + transfer_vec3(s0 + 15u) * yk[5]) + transfer_vec3(s0 + 18u) * yk[6]) + transfer_vec3(s0 + 21u) * yk[7]) + transfer_vec3(s0 + 24u) * yk[8];
         let self_lit = ((vec3f(0.0) + g0 * self0) + g1 * self1) + g2 * self2;
