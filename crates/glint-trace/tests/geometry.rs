@@ -412,9 +412,9 @@ fn gltf_primitives_are_loaded_with_their_node_transforms() {
 
 /// Rays from each vertex of a mesh with concave parts (handle, spout, lid) into its
 /// hemisphere, traced from the vertex's hemisphere cut, answer as the whole tree does
-/// (any hit, and the same closest hit bit for bit), on every kernel; so do rays the cut must not take (another origin, directions on or below
-/// the plane, short segments). The cut is used at most vertices and the rays hit often
-/// enough that a wrong cut would show.
+/// (any hit, and the same closest hit bit for bit), on every kernel; so do rays the cut
+/// must not take (another origin, directions on or below the plane, short segments). The
+/// cut is used at most vertices and the rays hit often enough that a wrong cut would show.
 #[test]
 fn hemisphere_cuts_answer_as_the_whole_tree() {
     use glint_core::brdf::{sampling::cosine_hemisphere, Frame};

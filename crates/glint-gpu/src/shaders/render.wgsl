@@ -1034,7 +1034,8 @@ fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
     }
     let spread = m_ray * abs(1.0 + 2.0 * kappa * h.t);
     let m = sqrt(obj.m * obj.m + spread * spread);
-    let nc = (prt_order() + 1u) * (prt_order() + 1u);
+    let order = prt_order();
+    let nc = (order + 1u) * (order + 1u);
     var e = vec3f(0.0);
     for (var i = 0u; i < nc; i = i + 1u) {
         let t = b0 * transfer[i0 * nc + i] + h.b1 * transfer[i1 * nc + i] + h.b2 * transfer[i2 * nc + i];
