@@ -43,7 +43,7 @@ fn benches(c: &mut Criterion) {
                     samples: 256,
                     error_target: 0.0,
                     distribution: Distribution::Beckmann,
-                    ladder: Default::default(),
+                    ladder: glint_core::ibl::ladder::RoughnessLadder::Linear,
                     min_face: 1,
                 },
             )

@@ -30,3 +30,16 @@ pub fn shared_file(rel: &str) -> Option<PathBuf> {
 pub fn repo_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
+
+/// The validation tier's switch: true (the caller returns at once, after a message on
+/// stderr) unless `GLINT_SLOW_TESTS=1`. Plain `cargo test` runs the fast tier (unit tests,
+/// small renders, the golden test, bad input); the validation tier (the Mitsuba reference
+/// sets, the engines' own loaders, the benches, the second GPU backend) runs with the
+/// switch, and scripts/test.sh (so CI) always sets it.
+pub fn skip_slow_tests() -> bool {
+    let run = std::env::var("GLINT_SLOW_TESTS").is_ok_and(|v| v == "1");
+    if !run {
+        eprintln!("skipping a validation-tier test (set GLINT_SLOW_TESTS=1 to run it)");
+    }
+    !run
+}

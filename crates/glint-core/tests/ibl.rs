@@ -7,7 +7,7 @@ use glint_core::brdf::microfacet::{fresnel_schlick, specular, Distribution};
 use glint_core::envmap::{EnvMap, LoadOptions};
 use glint_core::ibl::dfg::{dfg_table, multiscatter_factor};
 use glint_core::ibl::prefilter::{prefilter, prefiltered_reference, PrefilterParams};
-use glint_core::ibl::CubeMips;
+use glint_core::ibl::{CubeMips, RoughnessLadder};
 use glint_core::reference::{luminance, texels};
 use glint_core::testing::shared_file;
 use std::f64::consts::PI;
@@ -165,7 +165,7 @@ fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
         ladder,
         min_face,
     };
-    let params = |e| ladder_params(Default::default(), 1, e);
+    let params = |e| ladder_params(RoughnessLadder::Linear, 1, e);
     let t0 = Instant::now();
     let (cube, rough) = prefilter(&source, params(0.0)).unwrap();
     eprintln!(
@@ -191,7 +191,6 @@ fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
     // within it: the narrow lobes fewer than the cap, every level at most the cap; each
     // level's mean error then stays within the fixed count's plus 3 × the target (an
     // estimate of the error, not a bound), its max within the same 10%.
-    use glint_core::ibl::ladder::RoughnessLadder;
     let matched = |e| ladder_params(RoughnessLadder::TexelMatched, 4, e);
     let (cube, rough) = prefilter(&source, matched(0.0)).unwrap();
     let fixed = prefilter_errors(&env, &cube, &rough);

@@ -63,7 +63,7 @@ fn derived_layouts_match_the_latlong_read_with_rows_on_the_poles() {
             "{rel}: max |ΔL| = {worst:.5} = {:.4}% of L00",
             100.0 * worst / l00
         );
-        // LAYOUTS.md: resampling moved the SH by ≤ 0.25% of L00; 0.3% is the bound.
+        // LAYOUTS.md: resampling moved the SH by ≤ 0.25% of L00; the test holds it to 0.3%.
         assert!(
             worst < 0.003 * l00,
             "{rel}: max coefficient difference {worst} > 0.3% of L00 {l00}"

@@ -53,13 +53,7 @@ impl GpuBaker {
             .device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("bake.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(
-                    concat!(
-                        include_str!("shaders/common.wgsl"),
-                        include_str!("shaders/bake.wgsl")
-                    )
-                    .into(),
-                ),
+                source: wgpu::ShaderSource::Wgsl(crate::shaders::bake_source().into()),
             });
         let mk = |entry: &str| {
             gpu.device

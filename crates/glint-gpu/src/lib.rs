@@ -5,7 +5,7 @@
 //! and an [`environment::BakedEnvironment`] (lat-long map, SH, prefiltered cubes, DFG tables,
 //! baked on the CPU by glint-core or on the GPU by [`bake`]) become uniforms
 //! ([`uniforms`]) and GPU resources ([`renderer`]). [`shade`] is the same shading in Rust,
-//! kept in step with shaders/render.wgsl by the `cpu_gpu_agreement` test.
+//! kept in step with shaders/render/ by the `cpu_gpu_agreement` test.
 //! Conventions: docs/conventions.md; the model and its approximations: docs/realtime.md.
 //!
 //! # Quickstart
@@ -41,6 +41,7 @@ pub mod environment;
 pub mod mesh_bvh;
 pub mod renderer;
 pub mod shade;
+pub mod shaders;
 pub mod uniforms;
 
 pub use context::Gpu;

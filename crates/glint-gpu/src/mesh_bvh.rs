@@ -1,6 +1,6 @@
-//! A mesh's bounding-volume hierarchy packed for render.wgsl's reflection rays against the
-//! mesh itself (docs/realtime.md, "Ray-traced self reflections"): a binary BVH (binned
-//! SAH over triangle centroids, [`SAH_BINS`] bins per axis, at most [`LEAF_MAX`]
+//! A mesh's bounding-volume hierarchy packed for render/self_rays.wgsl's reflection rays against the
+//! mesh itself (docs/realtime.md, "Ray-traced self reflections"): the binary tree of
+//! glint-bvh (the builder the path tracer's BVH uses; [`PARAMS`]: at most [`LEAF_MAX`]
 //! triangles per leaf, at most [`MAX_DEPTH`] levels so that the shader's traversal stack
 //! of [`STACK_SIZE`] entries cannot overflow), with the triangles' vertex indices and the
 //! vertices' positions and normals, all as f32 words (u32 fields bit-cast) appended to the
@@ -15,15 +15,23 @@
 //! - the triangle list: three vertex indices (u32) per triangle, in BVH order;
 //! - the vertices: position x y z, normal x y z, in the mesh's object frame (= world).
 //!
-//! [`Bvh::trace`] is the traversal of render.wgsl's `trace_mesh`, operation for operation
+//! [`Bvh::trace`] is the traversal of render/self_rays.wgsl's `trace_mesh`, operation for operation
 //! (the port in `shade.rs` calls it).
 
 use glam::Vec3;
+use glint_bvh::{Aabb, BinaryTree, BuildParams};
 use glint_scene::mesh::Mesh;
 
-/// SAH bins per axis.
-pub const SAH_BINS: usize = 12;
-/// Most triangles in a leaf.
+/// The build (glint-bvh's binned SAH over the triangles' boxes): 12 bins per axis, at most
+/// [`LEAF_MAX`] triangles per leaf, leaves at level [`MAX_DEPTH`] whatever their size.
+pub const PARAMS: BuildParams = BuildParams {
+    bins: 12,
+    leaf_size: LEAF_MAX,
+    sah_leaf_size: LEAF_MAX,
+    median_depth: MAX_DEPTH,
+    max_depth: MAX_DEPTH,
+};
+/// Most triangles in a leaf (but at level [`MAX_DEPTH`]).
 pub const LEAF_MAX: usize = 4;
 /// Deepest level of a node (the root is level 0): a node at this level is a leaf.
 pub const MAX_DEPTH: usize = 30;
@@ -42,164 +50,53 @@ pub struct Bvh {
     pub words: Vec<f32>,
 }
 
+/// A packed node: `count` 0 is an inner node with children `a` and `a + 1`, otherwise a
+/// leaf of triangles `a .. a + count` of the list.
 #[derive(Clone, Copy)]
 struct Node {
-    lo: Vec3,
-    hi: Vec3,
+    bounds: Aabb,
     a: u32,
     count: u32,
 }
 
-fn bounds_of(tris: &[[Vec3; 3]], ids: &[u32]) -> (Vec3, Vec3) {
-    let mut lo = Vec3::splat(f32::INFINITY);
-    let mut hi = Vec3::splat(f32::NEG_INFINITY);
-    for &t in ids {
-        for p in tris[t as usize] {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
-    }
-    (lo, hi)
-}
-
-fn area(lo: Vec3, hi: Vec3) -> f32 {
-    let e = (hi - lo).max(Vec3::ZERO);
-    e.x * e.y + e.y * e.z + e.z * e.x
-}
-
-/// The SAH's best split of `ids` (axis, centroid position; the cost of a split is
-/// 1 + Σ n_side × area_side / area_node), None where every centroid is in one bin.
-fn sah_split(
-    tris: &[[Vec3; 3]],
-    cent: &[Vec3],
-    ids: &[u32],
-    node_area: f32,
-) -> Option<(usize, f32)> {
-    let (mut clo, mut chi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for &t in ids {
-        clo = clo.min(cent[t as usize]);
-        chi = chi.max(cent[t as usize]);
-    }
-    let mut best: Option<(f32, usize, f32)> = None;
-    for axis in 0..3 {
-        let (a0, a1) = (clo[axis], chi[axis]);
-        if a1 <= a0 {
+/// The nodes of `tree` with every inner node's children side by side, each pair placed
+/// when its parent is (children after their parents, left before right).
+fn pack_nodes(tree: &BinaryTree) -> Vec<Node> {
+    let empty = Node {
+        bounds: Aabb::empty(),
+        a: 0,
+        count: 0,
+    };
+    let mut nodes = vec![empty];
+    // (node of the tree, its packed slot)
+    let mut todo = vec![(0usize, 0usize)];
+    while let Some((t, k)) = todo.pop() {
+        let node = tree.nodes[t];
+        nodes[k].bounds = node.bounds;
+        if node.count > 0 || tree.order.is_empty() {
+            nodes[k].a = node.offset;
+            nodes[k].count = node.count;
             continue;
         }
-        let scale = SAH_BINS as f32 / (a1 - a0);
-        let bin_of = |c: f32| (((c - a0) * scale) as usize).min(SAH_BINS - 1);
-        let mut count = [0usize; SAH_BINS];
-        let mut lo = [Vec3::splat(f32::INFINITY); SAH_BINS];
-        let mut hi = [Vec3::splat(f32::NEG_INFINITY); SAH_BINS];
-        for &t in ids {
-            let b = bin_of(cent[t as usize][axis]);
-            count[b] += 1;
-            for p in tris[t as usize] {
-                lo[b] = lo[b].min(p);
-                hi[b] = hi[b].max(p);
-            }
-        }
-        // Costs of splitting after bin k: sweep from the left and from the right.
-        let mut left_cost = [0.0f32; SAH_BINS];
-        let (mut l, mut h, mut n) = (
-            Vec3::splat(f32::INFINITY),
-            Vec3::splat(f32::NEG_INFINITY),
-            0,
-        );
-        for k in 0..SAH_BINS - 1 {
-            l = l.min(lo[k]);
-            h = h.max(hi[k]);
-            n += count[k];
-            left_cost[k] = if n > 0 { n as f32 * area(l, h) } else { 0.0 };
-        }
-        let (mut l, mut h, mut n) = (
-            Vec3::splat(f32::INFINITY),
-            Vec3::splat(f32::NEG_INFINITY),
-            0,
-        );
-        for k in (1..SAH_BINS).rev() {
-            l = l.min(lo[k]);
-            h = h.max(hi[k]);
-            n += count[k];
-            let right = if n > 0 { n as f32 * area(l, h) } else { 0.0 };
-            let left_n: usize = count[..k].iter().sum();
-            if left_n == 0 || n == 0 {
-                continue;
-            }
-            let cost = 1.0 + (left_cost[k - 1] + right) / node_area.max(f32::MIN_POSITIVE);
-            if best.is_none_or(|(c, _, _)| cost < c) {
-                best = Some((cost, axis, a0 + k as f32 / scale));
-            }
-        }
+        let left = nodes.len();
+        nodes.extend([empty, empty]);
+        nodes[k].a = left as u32;
+        todo.push((node.offset as usize, left + 1));
+        todo.push((t + 1, left));
     }
-    best.map(|(_, axis, pos)| (axis, pos))
+    nodes
 }
 
 impl Bvh {
     /// Builds the packed BVH of `mesh` (deterministic: the same mesh gives the same
     /// words). Degenerate triangles stay in the list (they are never hit).
     pub fn build(mesh: &Mesh) -> Bvh {
-        let v = |i: u32| Vec3::from(mesh.positions[i as usize]);
-        let tris: Vec<[Vec3; 3]> = mesh.indices.iter().map(|t| t.map(v)).collect();
-        let cent: Vec<Vec3> = tris.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
-        let mut ids: Vec<u32> = (0..tris.len() as u32).collect();
-        let mut nodes: Vec<Node> = Vec::with_capacity(2 * tris.len().max(1));
-        let (lo, hi) = bounds_of(&tris, &ids);
-        nodes.push(Node {
-            lo,
-            hi,
-            a: 0,
-            count: 0,
-        });
-        // (node, first, end, depth)
-        let mut todo = vec![(0usize, 0usize, ids.len(), 0usize)];
-        while let Some((k, first, end, depth)) = todo.pop() {
-            let n = end - first;
-            let split = if n <= LEAF_MAX || depth >= MAX_DEPTH {
-                None
-            } else {
-                let (lo, hi) = (nodes[k].lo, nodes[k].hi);
-                sah_split(&tris, &cent, &ids[first..end], area(lo, hi))
-            };
-            let mid = match split {
-                Some((axis, pos)) => {
-                    let part = &mut ids[first..end];
-                    let mut i = 0;
-                    for j in 0..part.len() {
-                        if cent[part[j] as usize][axis] < pos {
-                            part.swap(i, j);
-                            i += 1;
-                        }
-                    }
-                    first + i
-                }
-                // All centroids in one place but too many for a leaf: halve by count.
-                None if n > LEAF_MAX && depth < MAX_DEPTH => first + n / 2,
-                None => {
-                    nodes[k].a = first as u32;
-                    nodes[k].count = n as u32;
-                    continue;
-                }
-            };
-            let mid = if mid == first || mid == end {
-                first + n / 2
-            } else {
-                mid
-            };
-            let left = nodes.len();
-            for (a, b) in [(first, mid), (mid, end)] {
-                let (lo, hi) = bounds_of(&tris, &ids[a..b]);
-                nodes.push(Node {
-                    lo,
-                    hi,
-                    a: 0,
-                    count: 0,
-                });
-            }
-            nodes[k].a = left as u32;
-            todo.push((left + 1, mid, end, depth + 1));
-            todo.push((left, first, mid, depth + 1));
-        }
+        let boxes: Vec<Aabb> = (0..mesh.triangle_count())
+            .map(|t| Aabb::of_points(mesh.triangle(t)))
+            .collect();
+        let tree = BinaryTree::build(&boxes, &PARAMS);
+        let nodes = pack_nodes(&tree);
+        let ids = &tree.order;
         let bits = |x: u32| f32::from_bits(x);
         let tri_start = HEADER_WORDS + NODE_WORDS * nodes.len();
         let vert_start = tri_start + 3 * ids.len();
@@ -211,10 +108,11 @@ impl Bvh {
             bits(ids.len() as u32),
         ]);
         for nd in &nodes {
-            words.extend([nd.lo.x, nd.lo.y, nd.lo.z, bits(nd.a)]);
-            words.extend([nd.hi.x, nd.hi.y, nd.hi.z, bits(nd.count)]);
+            let (lo, hi) = (nd.bounds.min, nd.bounds.max);
+            words.extend([lo.x, lo.y, lo.z, bits(nd.a)]);
+            words.extend([hi.x, hi.y, hi.z, bits(nd.count)]);
         }
-        for &t in &ids {
+        for &t in ids {
             words.extend(mesh.indices[t as usize].map(bits));
         }
         for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
@@ -243,7 +141,7 @@ impl Bvh {
         (self.v3(at), self.v3(at + 3))
     }
 
-    /// render.wgsl's `trace_mesh`: the nearest hit of o + t d, t > `t_min`: (t, b1, b2,
+    /// render/self_rays.wgsl's `trace_mesh`: the nearest hit of o + t d, t > `t_min`: (t, b1, b2,
     /// triangle) with barycentrics b1, b2 of vertices 1 and 2, or None.
     pub fn trace(&self, o: Vec3, d: Vec3, t_min: f32) -> Option<(f32, f32, f32, u32)> {
         let inv = Vec3::new(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));

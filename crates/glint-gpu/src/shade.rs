@@ -1,4 +1,4 @@
-//! The real-time shading of shaders/render.wgsl in Rust (f32, same operations in the same
+//! The real-time shading of shaders/render/ in Rust (f32, same operations in the same
 //! order), for scenes of analytic spheres: the reference the GPU render is tested against
 //! (`cpu_gpu_agreement`), so that the BRDF and SH code cannot drift between the two.
 //! It reads the same uniform blocks ([`crate::uniforms`]) and the same texel data as the
@@ -104,7 +104,7 @@ pub struct Ray {
     pub d: Vec3,
 }
 
-/// The PRT terms render.wgsl's `vs_mesh` passes to the fragment (interpolated there).
+/// The PRT terms render/mesh.wgsl's `vs_mesh` passes to the fragment (interpolated there).
 #[derive(Clone, Copy, Debug)]
 pub struct MeshVertex {
     /// The PRT diffuse Σ T_i L_i.
@@ -393,7 +393,7 @@ impl Shader<'_> {
         color
     }
 
-    /// render.wgsl's `distant_light` without the shadow lookup (the shadow maps are not
+    /// render/distant_lights.wgsl's `distant_light` without the shadow lookup (the shadow maps are not
     /// ported: the agreement test runs with FLAG_SHADOWS off, and the shadows are
     /// checked against the path tracer instead).
     #[allow(clippy::too_many_arguments)]
@@ -446,7 +446,7 @@ impl Shader<'_> {
         self.shade_surface(obj, p, n, d, MeshVertex::NONE, &Footprint::NONE, None)
     }
 
-    /// render.wgsl's `view_dir_to`: the view direction towards `p`.
+    /// render/mesh.wgsl's `view_dir_to`: the view direction towards `p`.
     pub fn view_dir_to(&self, p: Vec3) -> Vec3 {
         let c = &self.g.cam;
         if c.params[0] < 0.5 {
@@ -455,7 +455,7 @@ impl Shader<'_> {
         normalize(p - v3(c.origin))
     }
 
-    /// render.wgsl's `vs_mesh` per vertex: the PRT diffuse `e_prt` (the vertex's transfer
+    /// render/mesh.wgsl's `vs_mesh` per vertex: the PRT diffuse `e_prt` (the vertex's transfer
     /// `t` dotted with the lighting), the specular visibility and the lobe's radiance from
     /// the object itself (from the vertex's self radiance `s`, where the object has one
     /// bound: `obj.self_offset` > 0), for a vertex at `position` with `normal`.
@@ -492,7 +492,7 @@ impl Shader<'_> {
         out
     }
 
-    /// render.wgsl's `fs_mesh` for interpolated `world`, `normal`, `e_prt`, `spec_vis`:
+    /// render/mesh.wgsl's `fs_mesh` for interpolated `world`, `normal`, `e_prt`, `spec_vis`:
     /// two-sided, the shading normal facing the viewer.
     ///
     /// `dndx` and `dndy` are WGSL's `dpdxFine`/`dpdyFine` of the normalized interpolated
@@ -550,7 +550,7 @@ impl Shader<'_> {
             .min(Vec3::splat(crate::renderer::HDR_MAX))
     }
 
-    /// render.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `vertex`
+    /// render/shade.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `vertex`
     /// holds the interpolated PRT terms of a mesh with a transfer (`has_prt`), unused
     /// otherwise; `fp` the pixel's footprint of normals ([`Footprint::NONE`] for spheres);
     /// `rays` the object's data for its reflection rays (meshes with a bound BVH).
@@ -652,7 +652,7 @@ impl Shader<'_> {
         self.add_lights(color, p, n, d, kd, ks, m_part, fp, f0, model, ms)
     }
 
-    /// render.wgsl's `add_lights`: `color` plus each distant light (its Lambert and
+    /// render/shade.wgsl's `add_lights`: `color` plus each distant light (its Lambert and
     /// specular parts as the diffuse and specular flags allow), then the point lights.
     #[allow(clippy::too_many_arguments)]
     fn add_lights(
@@ -688,7 +688,7 @@ impl Shader<'_> {
         color + self.point_lights(p, n, v, kd, ks, m_part, fp, f0, model)
     }
 
-    /// render.wgsl's `point_lights`.
+    /// render/shade.wgsl's `point_lights`.
     #[allow(clippy::too_many_arguments)]
     fn point_lights(
         &self,
@@ -740,7 +740,7 @@ impl Shader<'_> {
         color
     }
 
-    /// render.wgsl's `self_hit_radiance`: the radiance the object's mesh sends from
+    /// render/self_rays.wgsl's `self_hit_radiance`: the radiance the object's mesh sends from
     /// `hit` (of [`Bvh::trace`]) back along −d, seen through a ray lobe of roughness
     /// `m_ray` (the hit's lobe widened by it, docs/realtime.md "Ray-traced self
     /// reflections").
@@ -854,7 +854,7 @@ impl Shader<'_> {
     }
 }
 
-/// render.wgsl's `Footprint`: a mesh pixel's spread of normals (specular antialiasing,
+/// render/distant_lights.wgsl's `Footprint`: a mesh pixel's spread of normals (specular antialiasing,
 /// docs/realtime.md): the normal's screen-space derivatives (scaled so that their spread
 /// stays within FOOTPRINT_MAX), the m² they add to the lobe, and whether the specular
 /// terms sample the footprint's normals.
@@ -908,7 +908,7 @@ impl Footprint {
     }
 }
 
-/// What render.wgsl's reflection rays read from an object's storage buffer: the
+/// What render/self_rays.wgsl's reflection rays read from an object's storage buffer: the
 /// per-vertex transfer (coefficients of the renderer's PRT order) and the packed BVH.
 pub struct ObjectRays<'a> {
     /// The transfer, vertex-major.
@@ -917,7 +917,7 @@ pub struct ObjectRays<'a> {
     pub bvh: &'a Bvh,
 }
 
-/// render.wgsl's `material_weights`: the diffuse albedo and specular weight of `obj` as
+/// render/scene.wgsl's `material_weights`: the diffuse albedo and specular weight of `obj` as
 /// a material of `kind` (not glass).
 fn material_weights(obj: &ObjectU, kind: u32) -> (Vec3, f32) {
     match kind {
@@ -927,7 +927,7 @@ fn material_weights(obj: &ObjectU, kind: u32) -> (Vec3, f32) {
     }
 }
 
-/// render.wgsl's `edge_curvature`: the signed curvature along the edge a → b with vertex
+/// render/self_rays.wgsl's `edge_curvature`: the signed curvature along the edge a → b with vertex
 /// normals na, nb, dot(Δn, Δp)/|Δp|² (1/R on a sphere of radius R seen from outside).
 fn edge_curvature(a: Vec3, b: Vec3, na: Vec3, nb: Vec3) -> f32 {
     let e = b - a;
@@ -938,7 +938,7 @@ fn edge_curvature(a: Vec3, b: Vec3, na: Vec3, nb: Vec3) -> f32 {
     (nb - na).dot(e) / l2
 }
 
-/// render.wgsl's `multiscatter`: the compensation factor of the specular terms.
+/// render/scene.wgsl's `multiscatter`: the compensation factor of the specular terms.
 fn multiscatter(f0: Vec3, ab: Vec3) -> Vec3 {
     Vec3::ONE + f0 * (1.0 / ab.z.max(1e-4) - 1.0)
 }
@@ -1085,13 +1085,13 @@ pub fn face_point(face: i32, a: f32, b: f32) -> Vec3 {
 }
 
 /// The visible share of the specular lobe around `r` from a shadowed transfer `t`
-/// (glint_core::brdf::occlusion in f32; the first half of render.wgsl's
+/// (glint_core::brdf::occlusion in f32; the first half of the render shaders'
 /// `transfer_specular`).
 pub fn transfer_specular_visibility(t: &[f32], order: u32, n: Vec3, r: Vec3, m: f32) -> f32 {
     transfer_specular(t, None, order, n, r, m).0
 }
 
-/// render.wgsl's `transfer_specular`: the visible share of the specular lobe around `r`
+/// render/occlusion.wgsl's `transfer_specular`: the visible share of the specular lobe around `r`
 /// from a shadowed transfer `t`, and with the vertex's self radiance `s` (3 floats per
 /// coefficient) the radiance its occluded share receives from the object itself (zero
 /// without; [`SELF_LOBE_MIN`], [`SELF_MEAN_BOUND`]).
@@ -1160,7 +1160,7 @@ pub fn transfer_specular(
     (vis, (1.0 - vis) * mean_self)
 }
 
-/// render.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).
+/// render/distant_lights.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).
 pub fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
     let s2 = s2_in.max(1e-12);
     let ct = ct_in.clamp(-1.0, 1.0);
@@ -1174,7 +1174,7 @@ pub fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
     ((ct * y.acos() - x * sty) * s2 + (sty / x.max(1e-6)).atan()).max(0.0)
 }
 
-/// render.wgsl's `disc_representative`.
+/// render/distant_lights.wgsl's `disc_representative`.
 pub fn disc_representative(r: Vec3, c: Vec3, cos_s: f32, sin_s: f32) -> Vec3 {
     let cr = r.dot(c);
     if cr >= cos_s {
@@ -1238,7 +1238,7 @@ pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
 mod tests {
     use super::*;
 
-    /// The lookup of render.wgsl / this port (f32) is the inverse glint-core's ladder
+    /// The lookup of the render shaders / this port (f32) is the inverse glint-core's ladder
     /// defines for the bake (`RoughnessLadder::TexelMatched::level`, f64).
     #[test]
     fn specular_lod_is_the_bake_ladders_inverse() {
@@ -1313,7 +1313,7 @@ mod tests {
 
     #[test]
     fn cap_clamped_cosine_port_matches_glint_core() {
-        // The f32 port (and so render.wgsl, tied to it by the agreement test) against
+        // The f32 port (and so the render shaders, tied to it by the agreement test) against
         // glint-core's f64 integral, across and around the horizon.
         for sigma_deg in [0.2f64, 2.0, 10.0, 30.0, 57.0] {
             let sigma = sigma_deg.to_radians();

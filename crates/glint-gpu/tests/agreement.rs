@@ -499,7 +499,7 @@ impl DomeQuad {
     }
 }
 
-/// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render.wgsl
+/// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render/mesh.wgsl
 /// `vs_mesh` and `fs_mesh`): a planar quad tilted towards the orthographic camera whose
 /// corner normals lean outwards (a dome's), so that the interpolated normal changes from
 /// pixel to pixel and the footprint widens the lobe. The port interpolates the corners'
@@ -611,7 +611,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     }
 }
 
-/// Per-sample shading (View::sample_shading; render.wgsl `vs_mesh_per_sample`,
+/// Per-sample shading (View::sample_shading; render/mesh.wgslNone `vs_mesh_per_sample`,
 /// `fs_mesh_per_sample`) at 4× MSAA: the dome-normal quad of
 /// `prt_mesh_with_specular_occlusion_agrees` with its self radiance, FIS 16 and a disc
 /// light. The port shades each of the pixel's four samples (the standard 4× positions,
@@ -713,7 +713,7 @@ fn per_sample_mesh_shading_agrees() {
     assert_eq!(bad, 0, "GPU and CPU per-sample mesh shading differ");
 }
 
-/// Ray-traced self reflections (render.wgsl `trace_mesh`, `self_hit_radiance`; the port's
+/// Ray-traced self reflections (render/self_rays.wgslNone `trace_mesh`, `self_hit_radiance`; the port's
 /// `mesh_bvh::Bvh::trace` and `Shader::self_hit_radiance`): a polished (m = 0.06 ≤
 /// SELF_RAY_MAX_M) V of two quads at 90° opening towards the orthographic camera, so that
 /// a reflection off one face hits the other; vertex normals lean outwards so that the

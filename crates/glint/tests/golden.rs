@@ -1,6 +1,6 @@
 //! Byte-identical outputs across refactors: a few commands' outputs hashed (SHA-256) and
 //! compared with the hashes recorded in tests/golden/outputs.sha256 before the crate
-//! layout changed (issue 9). A change of numbers is a change of behaviour and must be
+//! layout changed. A change of numbers is a change of behaviour and must be
 //! deliberate: re-record with `GLINT_GOLDEN_RECORD=1 cargo test --release -p glint --test
 //! golden` and say why in the commit.
 //!

@@ -605,7 +605,7 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
 /// The metal-sphere references of docs/validation.md ("Specular accuracy") in validate's
 /// default mode (FIS, 64 samples, the map's lights extracted as analytic discs with the
 /// full BRDF): measured worst 4.66% block L1 over all 36 cases (mean 2.08%; 5.24% / 2.5%
-/// with 32 samples; without extraction 15.6% / 4.9%), held to the issue's goal of 5%
+/// with 32 samples; without extraction 15.6% / 4.9%), held to the accuracy goal of 5%
 /// (the renders are deterministic; the reference block noise is ≤ 2.7%, in the figure).
 #[test]
 fn metal_spheres_with_extracted_lights_are_within_five_percent() {
@@ -683,13 +683,13 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// occlusion"): validate's defaults (specular occlusion with the mesh's self radiance)
 /// stay within the measured block L1 plus the references' block noise (venice ≤ 0.1%,
 /// royal_esplanade 2.4%) and a margin: polished silver under venice_sunset 2.02% ≤ 2.4%,
-/// under royal_esplanade 12.8% ≤ 15% (the issue's goal of 8% is not met), the glossy red
+/// under royal_esplanade 12.8% ≤ 15% (the goal of 8% is not met), the glossy red
 /// teapot 3.03% ≤ 3.5% (the footprint sampled by FIS and the lights, reflection rays
 /// against the mesh with the hit's lobe widened by the ray's, 2026-12-21). Without the
 /// rays the royal_esplanade teapot measured 18.8%: they must keep at least 4 of those 6
 /// points. In the quality mode, shaded per sample and supersampled 2× (`--sample-shading
 /// --supersample 2`: 16 shading samples per pixel), the royal_esplanade teapot measured
-/// 6.71%: it must meet the issue's goal of ≤ 8% and stay at least 4 points below the
+/// 6.71%: it must meet the goal of ≤ 8% and stay at least 4 points below the
 /// default. Without the occlusion the
 /// polished venice case measured 3.77%: the occlusion must keep at least half of that
 /// 1.75-point gain.

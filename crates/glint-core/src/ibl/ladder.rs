@@ -11,11 +11,12 @@
 pub const TEXEL_MATCHED_LAST_FACE: usize = 4;
 
 /// A roughness ladder of an L-level chain (level 0 is always the unfiltered mirror map).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// There is no default: a bake names the ladder its reader uses (`Target::ladder`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RoughnessLadder {
-    /// glint's own: level k holds roughness k/(L−1) (Beckmann m or GGX α); the renderer
-    /// reads level m·(L−1).
-    #[default]
+    /// Linear in roughness: level k holds roughness k/(L−1) (Beckmann m or GGX α); a
+    /// renderer reads level m·(L−1). No target bakes it; the tests and benches compare
+    /// the other ladders with it.
     Linear,
     /// glint's principled ladder (`--target glint` and the real-time renderer): the chain
     /// ends at 4×4 faces; level 0 is the mirror map and level k ≥ 1 of L holds roughness

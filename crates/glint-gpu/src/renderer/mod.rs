@@ -2,7 +2,7 @@
 //! with an Rgba16Float target, or 1× with Rgba32Float for exact comparisons where the adapter renders to it; Depth32Float),
 //! resolved, then an output pass (exposure, ACES / Khronos PBR Neutral, sRGB by the target
 //! format). Headless rendering reads either image back; the viewer draws the output pass
-//! into its window surface. Shaders: shaders/render.wgsl, shaders/post.wgsl.
+//! into its window surface. Shaders: shaders/render/, shaders/post.wgsl.
 //!
 //! Modules: `pipelines` (shaders, layouts, pipelines per frame features), `targets`
 //! (render targets per image size), `uploads` (textures, buffers, bind groups, readback),

@@ -210,7 +210,7 @@ impl Renderer {
                     pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..*count, 0, 0..1);
                 }
-                // The 12 triangles of the bounding cube (render.wgsl vs_sphere).
+                // The 12 triangles of the bounding cube (render/sphere.wgslNone vs_sphere).
                 Draw::Sphere => pass.draw(0..36, 0..1),
             }
         }

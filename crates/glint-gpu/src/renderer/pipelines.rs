@@ -1,12 +1,13 @@
 //! Shader modules, bind-group layouts and render pipelines of the renderer: the sky, one
-//! pipeline per (shape, material kind) in use — specialised through render.wgsl's
+//! pipeline per (shape, material kind) in use — specialised through the render shaders'
 //! `SHADE_KIND` override, so each fragment shader holds only its material's code — and the
 //! output pass, one per output format.
 
 use super::{DEPTH_FORMAT, SHADOW_FORMAT};
+use crate::shaders;
 use crate::uniforms::{
-    material_kind_of, reflection_rays_traced, wgsl_constants, Globals, ObjectU,
-    FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION, SHAPE_MESH,
+    material_kind_of, reflection_rays_traced, Globals, ObjectU, FLAG_REFLECTION_RAYS,
+    FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION, SHAPE_MESH,
 };
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
@@ -44,7 +45,7 @@ impl PipeKind {
     }
 }
 
-/// What a frame uses of the shading, for the mesh and sphere pipelines: render.wgsl's
+/// What a frame uses of the shading, for the mesh and sphere pipelines: the render shaders'
 /// feature overrides (`FIS_SPECULAR`, `DISTANT_LIGHTS`, `POINT_LIGHTS`,
 /// `IRRADIANCE_ORDER_2`, `PRT_STATE`, `MODEL`). A pipeline specialised for a frame's features
 /// holds only the code that frame runs: llvmpipe executes both sides of a branch on a
@@ -214,25 +215,13 @@ impl Pipelines {
         hdr_format: wgpu::TextureFormat,
         coverage: SphereCoverage,
     ) -> Pipelines {
-        let render_src = format!(
-            "{}{}{}",
-            wgsl_constants(),
-            include_str!("../shaders/common.wgsl"),
-            include_str!("../shaders/render.wgsl")
-        );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("render.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(render_src.into()),
+            label: Some("render"),
+            source: wgpu::ShaderSource::Wgsl(shaders::render_source().into()),
         });
         let post_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("post.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                concat!(
-                    include_str!("../shaders/common.wgsl"),
-                    include_str!("../shaders/post.wgsl")
-                )
-                .into(),
-            ),
+            source: wgpu::ShaderSource::Wgsl(shaders::post_source().into()),
         });
         let env_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("environment"),

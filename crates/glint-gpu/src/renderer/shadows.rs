@@ -2,7 +2,7 @@
 //! (an array layer of an Rgba16Float texture holding depth as f16 + remainder, which
 //! every backend renders to and reads with textureLoad), rendered before the HDR pass
 //! with the light's globals ([`crate::uniforms::shadow_globals`]) and read by
-//! render.wgsl's `shadow_visibility` (PCSS). docs/realtime.md, "Shadows".
+//! render/distant_lights.wgsl's `shadow_visibility` (PCSS). docs/realtime.md, "Shadows".
 
 use super::uploads::{uniform_buffer, GpuMesh};
 use super::{Draw, PipeKind, Renderer, DEPTH_FORMAT, SHADOW_FORMAT};

@@ -1,4 +1,4 @@
-// glint WGSL shared by render.wgsl, post.wgsl and bake.wgsl (prepended to each at load
+// glint WGSL shared by the render shaders (render/), post.wgsl and bake.wgsl (prepended to each at load
 // time; WGSL has no includes).
 
 const PI: f32 = 3.14159265358979;

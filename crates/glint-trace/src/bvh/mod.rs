@@ -192,7 +192,7 @@ fn intersect_tri(p: &RayPre, v: &[Vec3A; 3], t_max: f32) -> Option<(f32, f32, f3
 impl Bvh {
     /// Builds the BVH of `mesh`, traversed with [`Kernel::best`].
     pub fn build(mesh: &Mesh) -> Bvh {
-        let binary = build::BinaryTree::build(mesh);
+        let binary = build::binary_tree(mesh);
         let (nodes, blocks, block_ids, depth) = wide::collapse(&binary, mesh);
         let root = binary.nodes[0].bounds;
         Bvh {

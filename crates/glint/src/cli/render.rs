@@ -52,12 +52,10 @@ pub struct SceneArgs {
     /// Importance samples per prefiltered texel.
     #[arg(long, default_value_t = 256)]
     pub samples: u32,
-    /// PRT: shadowed transfer for every mesh with a diffuse part (the paper's per-vertex
-    /// dot product, shadows included; every object occludes). The default; baked once per
-    /// scene geometry and settings and cached (GLINT_CACHE_DIR, else ~/.cache/glint).
-    #[arg(long, conflicts_with = "no_prt")]
-    pub prt: bool,
-    /// SH irradiance for meshes instead of the shadowed PRT transfer.
+    /// SH irradiance for meshes instead of the shadowed PRT transfer. By default every mesh
+    /// with a diffuse part gets the shadowed PRT transfer (the paper's per-vertex dot
+    /// product, shadows included; every object occludes), baked once per scene geometry
+    /// and settings and cached (GLINT_CACHE_DIR, else ~/.cache/glint).
     #[arg(long)]
     pub no_prt: bool,
     /// PRT transfer file (from `glint prt`) for the first mesh instead of baking.
@@ -151,7 +149,6 @@ impl SceneArgs {
             sh_order: 2,
             cube_size: 256,
             samples: 256,
-            prt: false,
             no_prt: false,
             prt_file: None,
             prt_rays: 256,

@@ -156,8 +156,7 @@ pub fn bench_frame(
     let modes = parse_modes(modes)?;
     let gpu = glint_gpu::Gpu::new()?;
     let (adapter, backend) = gpu.describe();
-    let mut args = crate::cli::render::SceneArgs::new(scene.clone());
-    args.prt = true;
+    let args = crate::cli::render::SceneArgs::new(scene.clone());
     let (request, settings) = args.settings()?;
     if !json {
         eprintln!("preparing {scene} (environment and PRT bake)…");

@@ -1,0 +1,155 @@
+// render/distant_lights.wgsl — distant (extracted) lights: disc irradiance and specular, PCSS soft shadows from the shadow maps.
+// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+
+// ∫ max(0, n·ω) dω over a cap of sin²σ = s2 whose axis makes cosine ct with n
+// (glint_core::lights::cap_clamped_cosine).
+fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
+    let s2 = max(s2_in, 1e-12);
+    let ct = clamp(ct_in, -1.0, 1.0);
+    if ct * ct > s2 {
+        return PI * s2 * max(ct, 0.0);
+    }
+    let st = sqrt(max(1.0 - ct * ct, 0.0));
+    let x = sqrt(max(1.0 / s2 - 1.0, 0.0));
+    let y = clamp(-x * ct / max(st, 1e-6), -1.0, 1.0);
+    let sty = st * sqrt(max(1.0 - y * y, 0.0));
+    return max((ct * acos(y) - x * sty) * s2 + atan(sty / max(x, 1e-6)), 0.0);
+}
+
+// The direction of the disc (axis c, cos σ, sin σ) closest to r: Karis 2013's
+// representative point for a disc at infinity.
+fn disc_representative(r: vec3f, c: vec3f, cos_s: f32, sin_s: f32) -> vec3f {
+    let cr = dot(r, c);
+    if cr >= cos_s {
+        return r;
+    }
+    let t = r - cr * c;
+    let tl = sqrt(dot(t, t));
+    if tl < 1e-6 {
+        return c;
+    }
+    return c * cos_s + (t / tl) * sin_s;
+}
+
+// Point k of n on the unit disc (Vogel's spiral).
+fn vogel(k: u32, n: u32) -> vec2f {
+    let r = sqrt((f32(k) + 0.5) / f32(n));
+    let a = f32(k) * 2.3999632;
+    return vec2f(r * cos(a), r * sin(a));
+}
+
+const SHADOW_BLOCKER_SAMPLES: u32 = 16u;
+const SHADOW_FILTER_SAMPLES: u32 = 32u;
+const SHADOW_MAX_RADIUS: f32 = 64.0;
+
+fn shadow_depth(layer: i32, x: f32, y: f32, size: i32) -> f32 {
+    let t = textureLoad(shadow_maps, vec2i(clamp(i32(floor(x)), 0, size - 1), clamp(i32(floor(y)), 0, size - 1)), layer, 0);
+    return t.x + t.y;
+}
+
+// Fraction of distant light i's disc visible from p (normal n): PCSS — a blocker search
+// over the region whose blockers could shade p, then percentage-closer filtering over
+// the penumbra that the mean blocker depth and the disc's angular radius imply.
+fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
+    let dl = g.distant[i];
+    let layer = i32(dl.shadow_up.w);
+    let texel = dl.shadow_params.y;
+    let size = dl.shadow_params.z;
+    let q = p + n * (1.5 * texel);
+    let rel = q - dl.shadow_origin.xyz;
+    let hw = dl.shadow_origin.w;
+    let range = dl.shadow_right.w;
+    let u = (dot(rel, dl.shadow_right.xyz) / hw * 0.5 + 0.5) * size;
+    let v = (0.5 - dot(rel, dl.shadow_up.xyz) / hw * 0.5) * size;
+    let z = dot(rel, -dl.direction.xyz) / range;
+    if u < 0.0 || v < 0.0 || u >= size || v >= size || z >= 1.0 {
+        return 1.0;
+    }
+    let bias = 2.0 * texel / range;
+    let tan_s = dl.shadow_params.x;
+    // Receiver-plane depth gradient per texel (the tangent plane at p in the light's
+    // frame), so wide kernels on a curved receiver do not find the receiver itself.
+    let n_f = min(dot(n, -dl.direction.xyz), -0.1);
+    let gx = -dot(n, dl.shadow_right.xyz) * texel / (n_f * range);
+    let gy = dot(n, dl.shadow_up.xyz) * texel / (n_f * range);
+    let isize = i32(size);
+    let search = clamp(z * range * tan_s / texel, 1.0, SHADOW_MAX_RADIUS);
+    var blockers = 0.0;
+    var depth_sum = 0.0;
+    for (var k = 0u; k < SHADOW_BLOCKER_SAMPLES; k = k + 1u) {
+        let o = vogel(k, SHADOW_BLOCKER_SAMPLES) * search;
+        let dz = shadow_depth(layer, u + o.x, v + o.y, isize);
+        if dz < z + gx * o.x + gy * o.y - bias {
+            blockers = blockers + 1.0;
+            depth_sum = depth_sum + dz;
+        }
+    }
+    if blockers == 0.0 {
+        return 1.0;
+    }
+    let zb = depth_sum / blockers;
+    let radius = clamp((z - zb) * range * tan_s / texel, 1.0, SHADOW_MAX_RADIUS);
+    var lit = 0.0;
+    for (var k = 0u; k < SHADOW_FILTER_SAMPLES; k = k + 1u) {
+        let o = vogel(k, SHADOW_FILTER_SAMPLES) * radius;
+        if shadow_depth(layer, u + o.x, v + o.y, isize) >= z + gx * o.x + gy * o.y - bias {
+            lit = lit + 1.0;
+        }
+    }
+    return lit / f32(SHADOW_FILTER_SAMPLES);
+}
+
+// Radiance from distant light i leaving p towards v: the Lambert part from the exact cap
+// integral, the specular part from the representative point with the lobe widened by
+// the disc and renormalised (Karis 2013), both times the shadow visibility. With the
+// pixel's footprint sampled (`fp.sampled`), the specular part is the mean over
+// FOOTPRINT_TAPS of the normals there, each lobe widened by its quarter of the
+// footprint (m_part).
+fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+    let dl = g.distant[i];
+    let c = dl.direction.xyz;
+    let s2 = dl.radiance.w;
+    var vis = 1.0;
+    if (g.flags & FLAG_SHADOWS) != 0u && dl.shadow_up.w >= 0.0 {
+        vis = shadow_visibility(p, n, i);
+    }
+    if vis <= 0.0 {
+        return vec3f(0.0);
+    }
+    var col = kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(n, c), s2);
+    if ks > 0.0 {
+        let sin_s = sqrt(s2);
+        let m_wide = min(m_part + 0.5 * sin_s, 1.0);
+        let norm = (m_part / m_wide) * (m_part / m_wide);
+        var spec = vec3f(0.0);
+        let taps = tap_count(fp);
+        for (var j = 0u; j < taps; j = j + 1u) {
+            let nj = tap_normal(n, fp, j);
+            let l = disc_representative(reflect_f(d, nj), c, dl.direction.w, sin_s);
+            let n_l = dot(nj, l);
+            if n_l > 0.0 {
+                let n_v = clamp(dot(nj, v), 1e-4, 1.0);
+                let h = normalize_f(l + v);
+                let n_h = dot(nj, h);
+                let v_h = max(dot(v, h), 1e-6);
+                let brdf = distribution(model, n_h, m_part) * visibility(model, n_h, n_v, n_l, v_h, m_part) * norm;
+                spec = spec + schlick(f0, v_h) * (brdf * n_l);
+            }
+        }
+        col = col + ks * ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;
+    }
+    return vis * col;
+}
+
+// A pixel's spread of normals (specular antialiasing, docs/realtime.md): the normal's
+// screen-space derivatives and the m² they add to the lobe; `sampled`: the specular terms
+// sample the footprint's normals (meshes) instead of only widening the lobe.
+struct Footprint {
+    dndx: vec3f,
+    dndy: vec3f,
+    m2: f32,
+    sampled: bool,
+    // The triangle's geometric normal, facing the viewer (meshes; the shading normal for
+    // spheres): where reflection rays start from.
+    ng: vec3f,
+}

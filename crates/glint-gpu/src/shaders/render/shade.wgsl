@@ -1,0 +1,175 @@
+// render/shade.wgsl — the surface shading: ambient, diffuse (SH or PRT), split-sum or FIS specular, point and distant lights.
+// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+
+// Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
+// PRT diffuse Σ T_i L_i, `spec_vis` the visible share of the specular lobe and `self_lit`
+// the lobe's mean radiance from the object itself (transfer_specular) when obj.has_prt =
+// 1; `fp` the pixel's footprint of normals (specular antialiasing of meshes; none for
+// spheres).
+fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, fp: Footprint) -> vec3f {
+    let kind = object_kind();
+    let model = object_model();
+    if kind == MATERIAL_DIELECTRIC {
+        if obj.shape == SHAPE_SPHERE {
+            return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.ior);
+        }
+        // Mesh glass (approximation, docs/realtime.md): refraction at the surface, exit
+        // through the object's bounding sphere.
+        let n = n_in;
+        let cos_i = clamp(-dot(d, n), 0.0, 1.0);
+        let f = fresnel_dielectric(cos_i, obj.ior);
+        var color = f * env_radiance(reflect_f(d, n));
+        let t_dir = refract_f(d, n, 1.0 / obj.ior);
+        let c = obj.sphere.xyz;
+        let oc = p - c;
+        let b = dot(oc, t_dir);
+        let cc = dot(oc, oc) - obj.sphere.w * obj.sphere.w;
+        let t = -b + sqrt(max(b * b - cc, 0.0));
+        let q = p + t * t_dir;
+        let n_out = normalize_f(q - c);
+        let f2 = fresnel_dielectric(dot(t_dir, n_out), 1.0 / obj.ior);
+        if f2 < 1.0 {
+            color = color + (1.0 - f) * (1.0 - f2) * env_radiance(refract_f(t_dir, -n_out, obj.ior));
+        }
+        return color;
+    }
+    let n = n_in;
+    let v = -d;
+    let n_v = clamp(dot(n, v), 1e-4, 1.0);
+    let weights = material_weights(kind);
+    let kd = weights.xyz;
+    let ks = weights.w;
+    // The lobe widened by the whole footprint (split sum, DFG, the lights without
+    // sampling); with the footprint sampled, FIS samples the unwidened lobe at the
+    // footprint's normals and each light's specular its quarters of it.
+    let m = sqrt(obj.m * obj.m + fp.m2);
+    var m_fis = m;
+    var m_part = m;
+    if fp.sampled {
+        m_fis = obj.m;
+        m_part = sqrt(obj.m * obj.m + fp.m2 / f32(FOOTPRINT_TAP_COUNT));
+    }
+    let f0 = obj.f0.xyz;
+    var color = kd * g.ambient.xyz;
+    // Multiple-scattering compensation factor of the specular terms.
+    var ms = vec3f(1.0);
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        if object_has_prt() {
+            color = color + kd / PI * max(e_prt, vec3f(0.0));
+        } else {
+            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
+        }
+    }
+    if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
+        let ab = dfg(n_v, m, model);
+        var spec = vec3f(0.0);
+        if !FIS_SPECULAR || g.specular_samples == 0u {
+            // The split sum: one lookup with the lobe widened by the whole footprint.
+            let r = dominant_direction(n, reflect_f(d, n), m);
+            let pre = prefiltered(r, m, i32(obj.layer_base));
+            spec = pre * (f0 * ab.x + vec3f(ab.y));
+        } else {
+            spec = fis_specular(n, v, m_fis, m, fp, model, f0, i32(obj.layer_base));
+        }
+        if (g.flags & FLAG_MULTISCATTER) != 0u {
+            ms = multiscatter(f0, ab);
+        }
+        if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
+            if self_rays_on() && spec_vis < SELF_RAY_GATE {
+                // Reflection rays against the mesh itself, one per footprint tap, where
+                // the SH visibility finds the lobe partly occluded: the share that hits
+                // sees the hit's radiance.
+                let taps = tap_count(fp);
+                var hits = 0.0;
+                var lit = vec3f(0.0);
+                let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
+                for (var j = 0u; j < taps; j = j + 1u) {
+                    let nj = tap_normal(n, fp, j);
+                    let r = dominant_direction(nj, reflect_f(d, nj), m_part);
+                    // A direction behind the triangle's plane keeps the environment (as
+                    // the SH occlusion does).
+                    if dot(r, fp.ng) > 0.0 {
+                        let h = trace_mesh(o, r);
+                        if h.t > 0.0 {
+                            hits = hits + 1.0;
+                            lit = lit + self_hit_radiance(h, r, m_part);
+                        }
+                    }
+                }
+                let tf = f32(taps);
+                spec = spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + vec3f(ab.y));
+            } else if obj.self_offset > 0u {
+                // The occluded share sees the object itself: its baked radiance.
+                spec = spec * spec_vis + self_lit * (f0 * ab.x + vec3f(ab.y));
+            } else {
+                // Without it, the object is taken as lit by the environment and
+                // reflecting it with its own albedo (one more bounce).
+                let rho = min(ks * f0 + kd, vec3f(1.0));
+                spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+            }
+        }
+        color = color + ks * (spec * ms);
+    }
+    return add_lights(color, p, n, d, v, kd, ks, m_part, fp, f0, model, ms);
+}
+
+// `color` plus the lights' radiance leaving p (normal n) towards v = −d: each extracted
+// (distant) light's Lambert and specular parts as the diffuse and specular flags allow,
+// then the point lights (`point_lights`).
+fn add_lights(color_in: vec3f, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+    var color = color_in;
+    var kd_l = vec3f(0.0);
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        kd_l = kd;
+    }
+    var ks_l = 0.0;
+    if (g.flags & FLAG_SPECULAR) != 0u {
+        ks_l = ks;
+    }
+    if DISTANT_LIGHTS {
+        for (var i = 0u; i < g.distant_count; i = i + 1u) {
+            color = color + distant_light(i, p, n, d, v, kd_l, ks_l, m_part, fp, f0, model, ms);
+        }
+    }
+    if !POINT_LIGHTS {
+        return color;
+    }
+    return color + point_lights(p, n, v, kd, ks, m_part, fp, f0, model);
+}
+
+// The point lights' radiance leaving p (normal n) towards v: Lambert with kd, the
+// specular part with roughness m_part averaged over the footprint's taps (fp.sampled).
+fn point_lights(p: vec3f, n: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32) -> vec3f {
+    var color = vec3f(0.0);
+    for (var i = 0u; i < g.light_count; i = i + 1u) {
+        let lp = g.lights[i].position.xyz - p;
+        let r2 = dot(lp, lp);
+        if r2 <= 0.0 {
+            continue;
+        }
+        let l = lp / sqrt(r2);
+        let n_l = dot(n, l);
+        if n_l <= 0.0 {
+            continue;
+        }
+        var f = kd / PI;
+        if ks > 0.0 {
+            let taps = tap_count(fp);
+            var spec = vec3f(0.0);
+            for (var j = 0u; j < taps; j = j + 1u) {
+                let nj = tap_normal(n, fp, j);
+                let nj_l = dot(nj, l);
+                if nj_l > 0.0 {
+                    let nj_v = clamp(dot(nj, v), 1e-4, 1.0);
+                    let h = normalize_f(l + v);
+                    let n_h = dot(nj, h);
+                    let v_h = max(dot(v, h), 1e-6);
+                    spec = spec + schlick(f0, v_h) * (distribution(model, n_h, m_part) * visibility(model, n_h, nj_v, nj_l, v_h, m_part) * (nj_l / n_l));
+                }
+            }
+            f = f + ks * spec / f32(taps);
+        }
+        color = color + f * n_l * g.lights[i].intensity.xyz / r2;
+    }
+    return color;
+}

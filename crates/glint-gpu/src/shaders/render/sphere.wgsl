@@ -1,0 +1,129 @@
+// render/sphere.wgsl — analytic spheres (ray-cast impostors on their bounding box).
+// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+
+struct SphereOut {
+    @builtin(position) pos: vec4f,
+}
+
+@vertex
+fn vs_sphere(@builtin(vertex_index) vi: u32) -> SphereOut {
+    // 36 vertices of a cube around the sphere (12 triangles).
+    var corners = array<vec3f, 8>(
+        vec3f(-1.0, -1.0, -1.0), vec3f(1.0, -1.0, -1.0), vec3f(-1.0, 1.0, -1.0), vec3f(1.0, 1.0, -1.0),
+        vec3f(-1.0, -1.0, 1.0), vec3f(1.0, -1.0, 1.0), vec3f(-1.0, 1.0, 1.0), vec3f(1.0, 1.0, 1.0));
+    var idx = array<u32, 36>(
+        0u, 2u, 1u, 1u, 2u, 3u, 4u, 5u, 6u, 5u, 7u, 6u,
+        0u, 1u, 4u, 1u, 5u, 4u, 2u, 6u, 3u, 3u, 6u, 7u,
+        0u, 4u, 2u, 2u, 4u, 6u, 1u, 3u, 5u, 3u, 7u, 5u);
+    let p = obj.sphere.xyz + corners[idx[vi]] * (obj.sphere.w * 1.05);
+    return SphereOut(project(p));
+}
+
+// Nearest hit distance of the ray (unit direction) with the sphere, or −1. The
+// discriminant is r² − |oc − b d|² (no cancellation of b² against |oc|², Haines et al.,
+// Ray Tracing Gems ch. 7), and the far root from the product of the roots.
+fn hit_sphere(ray: Ray) -> f32 {
+    let oc = ray.o - obj.sphere.xyz;
+    let b = dot(oc, ray.d);
+    let r2 = obj.sphere.w * obj.sphere.w;
+    let f = oc - b * ray.d;
+    let disc = r2 - dot(f, f);
+    if disc < 0.0 {
+        return -1.0;
+    }
+    let c = dot(oc, oc) - r2;
+    var sb = 1.0;
+    if b < 0.0 {
+        sb = -1.0;
+    }
+    let q = -b - sb * sqrt(disc);
+    var t0 = c / q;
+    var t1 = q;
+    if t0 > t1 {
+        let tmp = t0;
+        t0 = t1;
+        t1 = tmp;
+    }
+    if t0 > 0.0 {
+        return t0;
+    }
+    if t1 > 0.0 {
+        return t1;
+    }
+    return -1.0;
+}
+
+// What a sphere impostor writes: colour, depth, and the MSAA samples its ray hits.
+struct SphereSample {
+    color: vec4f,
+    depth: f32,
+    mask: u32,
+}
+
+// Standard 4× sample positions (Vulkan / D3D), relative to the pixel's top-left corner.
+const SAMPLE_POS = array<vec2f, 4>(vec2f(0.375, 0.125), vec2f(0.875, 0.375), vec2f(0.125, 0.625), vec2f(0.625, 0.875));
+
+fn sphere_sample(pos: vec4f) -> SphereSample {
+    let corner = floor(pos.xy);
+    var ray = camera_ray(pos.x, pos.y);
+    var t = hit_sphere(ray);
+    var mask = 0xffffffffu;
+    if g.msaa_samples > 1u {
+        mask = 0u;
+        var first = -1;
+        for (var s = 0; s < 4; s = s + 1) {
+            let sp = corner + SAMPLE_POS[s];
+            if hit_sphere(camera_ray(sp.x, sp.y)) > 0.0 {
+                mask = mask | (1u << u32(s));
+                if first < 0 {
+                    first = s;
+                }
+            }
+        }
+        if t <= 0.0 && first >= 0 {
+            let sp = corner + SAMPLE_POS[first];
+            ray = camera_ray(sp.x, sp.y);
+            t = hit_sphere(ray);
+        }
+    }
+    if t <= 0.0 || mask == 0u {
+        discard;
+    }
+    let p = ray.o + t * ray.d;
+    let n = normalize_f(p - obj.sphere.xyz);
+    let clip = project(p);
+    // No specular antialiasing for spheres: measured on the 36 metal spheres it makes the
+    // near-mirror ones under small lamps worse (docs/realtime.md).
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+}
+
+struct SphereFrag {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+    @builtin(sample_mask) mask: u32,
+}
+
+// The sphere impostor with exact per-sample coverage (the sample-mask output).
+@fragment
+fn fs_sphere(in: SphereOut) -> SphereFrag {
+    let s = sphere_sample(in.pos);
+    return SphereFrag(s.color, s.depth, s.mask);
+}
+
+struct SphereCoverageFrag {
+    @location(0) color: vec4f,
+    @builtin(frag_depth) depth: f32,
+}
+
+// The sphere impostor for backends without a usable sample-mask output (wgpu's OpenGL
+// backend): alpha = covered samples / 4 with alpha-to-coverage, so the resolved pixel
+// weights the sphere by the same coverage (which samples is the driver's choice).
+@fragment
+fn fs_sphere_coverage(in: SphereOut) -> SphereCoverageFrag {
+    let s = sphere_sample(in.pos);
+    var alpha = 1.0;
+    if g.msaa_samples > 1u {
+        alpha = f32(countOneBits(s.mask & 15u)) / 4.0;
+    }
+    return SphereCoverageFrag(vec4f(s.color.rgb, alpha), s.depth);
+}
