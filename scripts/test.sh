@@ -36,6 +36,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked
 
 # Tests that read ../shared, or need a GPU adapter or xvfb-run, skip with a message when
 # those are absent, except under CI=true, where they fail.
+# Both tiers: the fast one (what plain `cargo test` runs) and the validation tier behind
+# GLINT_SLOW_TESTS=1 (glint_core::testing::skip_slow_tests).
+export GLINT_SLOW_TESTS=1
 step "tests"
 cargo test --release --workspace --locked "$@"
 # The GPU tests again on wgpu's OpenGL backend (Mesa llvmpipe GL): the agreement test,

@@ -150,6 +150,9 @@ fn prefilter_errors(env: &EnvMap, cube: &CubeMips, rough: &[f64]) -> Vec<(f64, f
 
 #[test]
 fn prefiltered_specular_matches_brute_force_on_a_sunny_map() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     use glint_core::ibl::bundle::DEFAULT_SAMPLE_ERROR;
     use glint_core::ibl::prefilter::prefilter_counted;
     let Some(p) = shared_file("data/hdr/venice_sunset_1k.hdr") else {

@@ -149,6 +149,9 @@ fn exr_and_pfm_copies_are_bit_identical_to_the_hdr() {
 /// the sunny maps' order-2 error is large (a fact of SH9, not hidden).
 #[test]
 fn sh_irradiance_against_brute_force_on_every_map() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let normals = fibonacci_sphere(REPORT_NORMALS);
     println!("map | order | mean rel err | max rel err | bound kappa_N*Phi/min E");
     for name in MAPS {

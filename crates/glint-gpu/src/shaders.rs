@@ -20,7 +20,7 @@ pub const RENDER_PARTS: [(&str, &str); 12] = [
     ),
     ("occlusion", include_str!("shaders/render/occlusion.wgsl")),
     ("self_rays", include_str!("shaders/render/self_rays.wgsl")),
-    ("shade", include_str!("shaders/render/shade.wgsl")),
+    ("surface", include_str!("shaders/render/surface.wgsl")),
     ("sky", include_str!("shaders/render/sky.wgsl")),
     ("mesh", include_str!("shaders/render/mesh.wgsl")),
     ("shadow", include_str!("shaders/render/shadow.wgsl")),

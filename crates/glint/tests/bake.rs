@@ -144,6 +144,9 @@ fn bake_writes_a_bundle_the_ktx2_crate_reads() {
 
 #[test]
 fn bake_runs_on_every_shared_map() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let Some(shared) = shared_dir() else {
         let _ = glint_core::testing::shared_file("data/hdr");
         return;

@@ -377,6 +377,9 @@ fn bench_sh_json_has_the_documented_fields() {
 /// its lookup against the brute-force GGX convolution, per roughness.
 #[test]
 fn bench_ladders_measures_every_peer() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let out = glint(&[
         "bench",
         "ladders",

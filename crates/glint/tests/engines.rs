@@ -100,6 +100,9 @@ fn bake_sized(map: &Path, dir: &Path, target: &str, format: &str, size: &str) {
 
 #[test]
 fn every_ktx2_file_of_every_target_passes_ktx_parse() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     if !node_ready() {
         return;
     }
@@ -174,6 +177,9 @@ fn every_ktx2_file_of_every_target_passes_ktx_parse() {
 
 #[test]
 fn three_js_exports_agree_with_three_js_own_projection() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     if !node_ready() {
         return;
     }
@@ -265,6 +271,9 @@ fn disc_map(path: &Path) -> DiscMap {
 
 #[test]
 fn filament_target_passes_filaments_own_loader_and_light_estimate() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     if !node_ready() {
         return;
     }
@@ -339,6 +348,9 @@ fn filament_target_passes_filaments_own_loader_and_light_estimate() {
 
 #[test]
 fn khronos_target_loads_in_the_sample_viewer_in_its_frame() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     if !node_ready() {
         return;
     }

@@ -1,5 +1,7 @@
 //! The real-time renderer end to end: `glint render`, `glint view` (under xvfb-run),
-//! `glint validate --renderer realtime`, `glint bench frame`, `glint bake --gpu`.
+//! `glint validate --renderer realtime` on the references of tests/references (the shared
+//! cases' real-time rows are checked by tests/trace.rs, which validates every renderer on
+//! them), `glint bench frame`, `glint bake --gpu`.
 //! They need a wgpu adapter (Mesa's software Vulkan in CI): without one they skip, except
 //! under CI=true, where they fail.
 
@@ -103,6 +105,9 @@ fn render_writes_the_default_paper_scene() {
 /// within 0.5%; measured 5e-6 and 5e-5).
 #[test]
 fn render_on_opengl_writes_the_image_vulkan_writes() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;
@@ -225,6 +230,9 @@ fn render_rejects_bad_input_without_writing() {
 
 #[test]
 fn viewer_draws_frames_under_xvfb_and_exits() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;
@@ -274,58 +282,10 @@ fn viewer_draws_frames_under_xvfb_and_exits() {
 }
 
 #[test]
-fn validate_realtime_passes_every_shared_case() {
-    let Some(cases) = shared_file("references/cases.json") else {
-        return;
-    };
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    let out = glint(&[
-        "validate",
-        "--cases",
-        cases.to_str().unwrap(),
-        "--renderer",
-        "realtime",
-        "--prt-rays",
-        "256",
-        "--json",
-        "-q",
-    ]);
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap_or_default();
-    assert!(
-        out.status.success(),
-        "validate failed: {}\n{}",
-        String::from_utf8_lossy(&out.stderr),
-        String::from_utf8_lossy(&out.stdout)
-    );
-    let rows = v["cases"].as_array().unwrap();
-    assert_eq!(rows.len(), 9, "every case rendered");
-    assert!(rows
-        .iter()
-        .all(|r| r["pass"] == true && r["renderer"] == "realtime"));
-    // Issue "The sun and lamps as real lights": with extraction (validate's default) the
-    // shared diffuse spheres are within 2% mean relative error on object pixels (SH
-    // alone: s2 10%, s9 4.6%).
-    let diffuse: Vec<_> = rows
-        .iter()
-        .filter(|r| r["name"].as_str().unwrap().contains("diffuse_sphere"))
-        .collect();
-    assert!(!diffuse.is_empty());
-    for r in diffuse {
-        let mean = r["mean_rel_err"].as_f64().unwrap();
-        assert!(
-            mean <= 0.02,
-            "{}: mean relative error {:.2}%",
-            r["name"],
-            100.0 * mean
-        );
-    }
-}
-
-#[test]
 fn bench_frame_reports_frame_times() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;
@@ -389,6 +349,9 @@ fn bench_frame_reports_frame_times() {
 
 #[test]
 fn bench_paper_measures_the_papers_claims_and_writes_its_document() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;
@@ -580,6 +543,9 @@ fn validate_rows(cases: &Path, extra: &[&str]) -> Vec<(String, f64)> {
 /// reference noise ≤ 0.5%); extraction does better than SH + PRT alone on every case.
 #[test]
 fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
         return;
     }
@@ -609,6 +575,9 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
 /// (the renders are deterministic; the reference block noise is ≤ 2.7%, in the figure).
 #[test]
 fn metal_spheres_with_extracted_lights_are_within_five_percent() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;
@@ -695,6 +664,9 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// 1.75-point gain.
 #[test]
 fn teapot_references_stay_within_their_measured_accuracy() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     if !have_gpu(dir.path()) {
         return;

@@ -9,6 +9,9 @@ use glint_core::testing::{shared_dir, shared_file};
 /// the diffuse ones with the PRT renderer, and all with the real-time one.
 #[test]
 fn validate_passes_every_shared_case() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
     let Some(cases) = shared_file("references/cases.json") else {
         return;
     };
@@ -30,10 +33,34 @@ fn validate_passes_every_shared_case() {
         5,
         "the five diffuse cases"
     );
-    // The real-time renderer joins where there is an adapter (tests/realtime.rs requires
-    // one under CI=true).
-    let realtime = rows.iter().filter(|r| r["renderer"] == "realtime").count();
-    assert!(realtime == 0 || realtime == 9, "{realtime} realtime rows");
+    // The real-time renderer joins where there is an adapter (under CI=true there must be
+    // one). With extraction (validate's default) its shared diffuse spheres are within 2%
+    // mean relative error on object pixels (SH alone: s2 10%, s9 4.6%).
+    let realtime: Vec<_> = rows
+        .iter()
+        .filter(|r| r["renderer"] == "realtime")
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let expected = if common::ci() || common::renders(dir.path()) {
+        9
+    } else {
+        0
+    };
+    assert_eq!(realtime.len(), expected, "realtime rows");
+    let diffuse: Vec<_> = realtime
+        .iter()
+        .filter(|r| r["name"].as_str().unwrap().contains("diffuse_sphere"))
+        .collect();
+    assert!(expected == 0 || !diffuse.is_empty());
+    for r in diffuse {
+        let mean = r["mean_rel_err"].as_f64().unwrap();
+        assert!(
+            mean <= 0.02,
+            "{}: mean relative error {:.2}%",
+            r["name"],
+            100.0 * mean
+        );
+    }
     for r in rows {
         for k in [
             "name",

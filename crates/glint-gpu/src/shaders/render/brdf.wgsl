@@ -1,5 +1,19 @@
-// render/brdf.wgsl — BRDF terms (glint_core::brdf::microfacet), the pixel's footprint of normals, filtered importance sampling of the specular lobe.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/brdf.wgsl — BRDF terms (glint_core::brdf::microfacet), the pixel's footprint of
+// normals, filtered importance sampling of the specular lobe. Rust port: shade/brdf.rs. Part
+// of the render module, assembled in order by shaders.rs.
+
+// A pixel's spread of normals (specular antialiasing, docs/realtime.md): the normal's
+// screen-space derivatives and the m² they add to the lobe; `sampled`: the specular terms
+// sample the footprint's normals (meshes) instead of only widening the lobe.
+struct Footprint {
+    dndx: vec3f,
+    dndy: vec3f,
+    m2: f32,
+    sampled: bool,
+    // The triangle's geometric normal, facing the viewer (meshes; the shading normal for
+    // spheres): where reflection rays start from.
+    ng: vec3f,
+}
 
 fn schlick(f0: vec3f, v_h: f32) -> vec3f {
     let fc = pow(1.0 - clamp(v_h, 0.0, 1.0), 5.0);

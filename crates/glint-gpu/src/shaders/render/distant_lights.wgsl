@@ -1,5 +1,6 @@
-// render/distant_lights.wgsl — distant (extracted) lights: disc irradiance and specular, PCSS soft shadows from the shadow maps.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/distant_lights.wgsl — distant (extracted) lights: disc irradiance and specular, PCSS
+// soft shadows from the shadow maps. Rust port: shade/distant_lights.rs. Part of the render
+// module, assembled in order by shaders.rs.
 
 // ∫ max(0, n·ω) dω over a cap of sin²σ = s2 whose axis makes cosine ct with n
 // (glint_core::lights::cap_clamped_cosine).
@@ -139,17 +140,4 @@ fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: 
         col = col + ks * ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;
     }
     return vis * col;
-}
-
-// A pixel's spread of normals (specular antialiasing, docs/realtime.md): the normal's
-// screen-space derivatives and the m² they add to the lobe; `sampled`: the specular terms
-// sample the footprint's normals (meshes) instead of only widening the lobe.
-struct Footprint {
-    dndx: vec3f,
-    dndy: vec3f,
-    m2: f32,
-    sampled: bool,
-    // The triangle's geometric normal, facing the viewer (meshes; the shading normal for
-    // spheres): where reflection rays start from.
-    ng: vec3f,
 }

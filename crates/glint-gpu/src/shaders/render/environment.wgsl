@@ -1,5 +1,6 @@
-// render/environment.wgsl — environment lookups: the lat-long sky, the prefiltered cube, the DFG table, SH irradiance.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/environment.wgsl — environment lookups: the lat-long sky, the prefiltered cube, the
+// DFG table, SH irradiance. Rust port: shade/environment.rs. Part of the render module,
+// assembled in order by shaders.rs.
 
 fn sky_texel(x: i32, y: i32) -> vec3f {
     let w = i32(g.latlong_width);

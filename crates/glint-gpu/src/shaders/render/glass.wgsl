@@ -1,5 +1,6 @@
-// render/glass.wgsl — smooth glass spheres: Fresnel reflection and the exact path through both interfaces.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/glass.wgsl — smooth glass spheres: Fresnel reflection and the exact path through both
+// interfaces. Rust port: shade/glass.rs. Part of the render module, assembled in order by
+// shaders.rs.
 
 // Smooth glass sphere (centre c, radius r) hit at p from direction d: Fresnel reflection
 // plus the exact refracted path through both interfaces; inside a sphere every internal

@@ -1,5 +1,6 @@
-// render/mesh.wgsl — the mesh passes: vertex transfer, depth pre-pass, visibility pre-pass, fragment shading.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/mesh.wgsl — the mesh passes: vertex transfer, depth pre-pass, visibility pre-pass,
+// fragment shading. Rust port: shade/mesh.rs. Part of the render module, assembled in order by
+// shaders.rs.
 
 // `@invariant`: the depth pre-pass (vs_mesh_depth) and the mesh pass compute the same
 // clip position, bit for bit, so LessEqual accepts exactly the samples the pre-pass kept.

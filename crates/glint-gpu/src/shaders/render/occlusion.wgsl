@@ -1,5 +1,6 @@
-// render/occlusion.wgsl — specular occlusion from the shadowed transfer (glint_core::brdf::occlusion; docs/realtime.md).
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/occlusion.wgsl — specular occlusion from the shadowed transfer
+// (glint_core::brdf::occlusion; docs/realtime.md). Rust port: shade/occlusion.rs. Part of the
+// render module, assembled in order by shaders.rs.
 
 // The visible share of the specular lobe around r at a mesh vertex with shadowed transfer
 // T_i = ∫ V max(n·ω, 0) Y_i dω (order `order`, at `t0` in `transfer`): T and the

@@ -1,8 +1,9 @@
 // render/scene.wgsl — the frame's uniform blocks and bindings, the pipeline-overridable
 // constants, the object's material helpers, the camera. The real-time shading module is
 // the files of render/ in the order of shaders.rs (RENDER_PARTS), after the generated
-// constants and common.wgsl. It mirrors crates/glint-gpu/src/shade.rs line for line; the
-// test `cpu_gpu_agreement` renders both and compares. Conventions (docs/conventions.md):
+// constants and common.wgsl. It mirrors crates/glint-gpu/src/shade/ (same file names) line
+// for line; the test `cpu_gpu_agreement` renders both and compares. Conventions
+// (docs/conventions.md):
 // world right-handed, +Y up; lat-long maps with d = (sin φ sin θ, cos θ, −cos φ sin θ);
 // cube faces in the OpenGL/KTX orientation; SH real, orthonormal, no Condon–Shortley phase,
 // index l² + l + m. Radiance is linear. The environment seen in world direction w is

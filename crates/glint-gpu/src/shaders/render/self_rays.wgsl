@@ -1,5 +1,6 @@
-// render/self_rays.wgsl — reflection rays against the object's own mesh (mesh_bvh.rs; docs/realtime.md).
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/self_rays.wgsl — reflection rays against the object's own mesh (mesh_bvh.rs;
+// docs/realtime.md). Rust port: shade/self_rays.rs. Part of the render module, assembled in
+// order by shaders.rs.
 
 // Whether this object's specular occlusion traces rays against its mesh: the view asks
 // for them, the specular term is FIS (the quality mode), a packed BVH is bound and the

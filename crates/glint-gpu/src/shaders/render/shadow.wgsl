@@ -1,5 +1,6 @@
-// render/shadow.wgsl — the shadow passes (the globals' camera is the light's orthographic frame).
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/shadow.wgsl — the shadow passes (the globals' camera is the light's orthographic
+// frame). No Rust port (the agreement test renders no shadow maps). Part of the render module,
+// assembled by shaders.rs.
 
 // Depth in [0, 1] as an f16 part and the remainder (an Rgba16Float target renders on
 // every backend; the two parts keep ~22 bits).

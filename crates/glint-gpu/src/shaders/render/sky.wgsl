@@ -1,5 +1,5 @@
-// render/sky.wgsl — the skybox pass.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/sky.wgsl — the skybox pass. Rust port: Shader::env_radiance (shade/environment.rs).
+// Part of the render module, assembled by shaders.rs.
 
 struct SkyOut {
     @builtin(position) pos: vec4f,

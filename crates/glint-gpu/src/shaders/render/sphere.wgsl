@@ -1,5 +1,5 @@
-// render/sphere.wgsl — analytic spheres (ray-cast impostors on their bounding box).
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/sphere.wgsl — analytic spheres (ray-cast impostors on their bounding box). Rust port:
+// shade/sphere.rs. Part of the render module, assembled in order by shaders.rs.
 
 struct SphereOut {
     @builtin(position) pos: vec4f,

@@ -1,5 +1,6 @@
-// render/shade.wgsl — the surface shading: ambient, diffuse (SH or PRT), split-sum or FIS specular, point and distant lights.
-// Rust port: shade.rs. Part of the render module, assembled in order by shaders.rs.
+// render/surface.wgsl — the surface shading: ambient, diffuse (SH or PRT), split-sum or FIS
+// specular, point and distant lights. Rust port: shade/surface.rs. Part of the render module,
+// assembled in order by shaders.rs.
 
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i, `spec_vis` the visible share of the specular lobe and `self_lit`

@@ -1,0 +1,81 @@
+//! render/distant_lights.wgsl in Rust — distant (extracted) lights: disc irradiance and specular.
+
+use super::*;
+
+impl Shader<'_> {
+    /// render/distant_lights.wgsl's `distant_light` without the shadow lookup (the shadow maps are not
+    /// ported: the agreement test runs with FLAG_SHADOWS off, and the shadows are
+    /// checked against the path tracer instead).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn distant_light(
+        &self,
+        i: usize,
+        n: Vec3,
+        d: Vec3,
+        v: Vec3,
+        kd: Vec3,
+        ks: f32,
+        m_part: f32,
+        fp: &Footprint,
+        f0: Vec3,
+        model: u32,
+        ms: Vec3,
+    ) -> Vec3 {
+        let dl = &self.g.distant[i];
+        let c = v3(dl.direction);
+        let s2 = dl.radiance[3];
+        let mut col = kd / PI * v3(dl.radiance) * cap_clamped_cosine(n.dot(c), s2);
+        if ks > 0.0 {
+            let sin_s = s2.sqrt();
+            let m_wide = (m_part + 0.5 * sin_s).min(1.0);
+            let norm = (m_part / m_wide) * (m_part / m_wide);
+            let mut spec = Vec3::ZERO;
+            let taps = fp.taps();
+            for j in 0..taps {
+                let nj = fp.tap_normal(n, j);
+                let l = disc_representative(reflect(d, nj), c, dl.direction[3], sin_s);
+                let n_l = nj.dot(l);
+                if n_l > 0.0 {
+                    let n_v = nj.dot(v).clamp(1e-4, 1.0);
+                    let h = normalize(l + v);
+                    let n_h = nj.dot(h);
+                    let v_h = v.dot(h).max(1e-6);
+                    let brdf = distribution(model, n_h, m_part)
+                        * visibility(model, n_h, n_v, n_l, v_h, m_part)
+                        * norm;
+                    spec += schlick(f0, v_h) * (brdf * n_l);
+                }
+            }
+            col += ks * ms * spec * (PI * s2 / taps as f32) * v3(dl.radiance);
+        }
+        col
+    }
+}
+
+/// render/distant_lights.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).
+pub fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
+    let s2 = s2_in.max(1e-12);
+    let ct = ct_in.clamp(-1.0, 1.0);
+    if ct * ct > s2 {
+        return PI * s2 * ct.max(0.0);
+    }
+    let st = (1.0 - ct * ct).max(0.0).sqrt();
+    let x = (1.0 / s2 - 1.0).max(0.0).sqrt();
+    let y = (-x * ct / st.max(1e-6)).clamp(-1.0, 1.0);
+    let sty = st * (1.0 - y * y).max(0.0).sqrt();
+    ((ct * y.acos() - x * sty) * s2 + (sty / x.max(1e-6)).atan()).max(0.0)
+}
+
+/// render/distant_lights.wgsl's `disc_representative`.
+pub fn disc_representative(r: Vec3, c: Vec3, cos_s: f32, sin_s: f32) -> Vec3 {
+    let cr = r.dot(c);
+    if cr >= cos_s {
+        return r;
+    }
+    let t = r - cr * c;
+    let tl = t.dot(t).sqrt();
+    if tl < 1e-6 {
+        return c;
+    }
+    c * cos_s + (t / tl) * sin_s
+}

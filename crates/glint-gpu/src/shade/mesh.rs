@@ -1,0 +1,109 @@
+//! render/mesh.wgsl in Rust — the mesh passes: vertex transfer and fragment shading.
+
+use super::*;
+
+impl Shader<'_> {
+    /// render/mesh.wgsl's `view_dir_to`: the view direction towards `p`.
+    pub fn view_dir_to(&self, p: Vec3) -> Vec3 {
+        let c = &self.g.cam;
+        if c.params[0] < 0.5 {
+            return v3(c.forward);
+        }
+        normalize(p - v3(c.origin))
+    }
+
+    /// render/mesh.wgsl's `vs_mesh` per vertex: the PRT diffuse `e_prt` (the vertex's transfer
+    /// `t` dotted with the lighting), the specular visibility and the lobe's radiance from
+    /// the object itself (from the vertex's self radiance `s`, where the object has one
+    /// bound: `obj.self_offset` > 0), for a vertex at `position` with `normal`.
+    pub fn mesh_vertex(
+        &self,
+        obj: &ObjectU,
+        position: Vec3,
+        normal: Vec3,
+        t: &[f32],
+        s: Option<&[f32]>,
+    ) -> MeshVertex {
+        let g = self.g;
+        let mut out = MeshVertex {
+            e_prt: Vec3::ZERO,
+            spec_vis: 1.0,
+            self_lit: Vec3::ZERO,
+        };
+        if obj.has_prt == 1 {
+            let order = g.prt_order;
+            let nc = ((order + 1) * (order + 1)) as usize;
+            for (i, ti) in t.iter().enumerate().take(nc) {
+                out.e_prt += *ti * v3(g.sh_rad[i]);
+            }
+            if g.flags & FLAG_SPECULAR_OCCLUSION != 0 && obj.ks > 0.0 {
+                let d = self.view_dir_to(position);
+                let nn = normalize(normal);
+                if nn.dot(d) < 0.0 {
+                    let r = dominant_direction(nn, reflect(d, nn), obj.m);
+                    let s = s.filter(|_| obj.self_offset > 0);
+                    (out.spec_vis, out.self_lit) = transfer_specular(t, s, order, nn, r, obj.m);
+                }
+            }
+        }
+        out
+    }
+
+    /// render/mesh.wgsl's `fs_mesh` for interpolated `world`, `normal`, `e_prt`, `spec_vis`:
+    /// two-sided, the shading normal facing the viewer.
+    ///
+    /// `dndx` and `dndy` are WGSL's `dpdxFine`/`dpdyFine` of the normalized interpolated
+    /// normal: its value at the odd pixel of the 2×2 quad's row (column) minus the even
+    /// one's, both from this pixel's triangle; `ng` the triangle's geometric normal (either
+    /// side); `rays` the object's transfer and packed BVH where its reflection rays are
+    /// traced (`ObjectU::rays_offset` > 0).
+    #[allow(clippy::too_many_arguments)]
+    pub fn mesh_fragment(
+        &self,
+        obj: &ObjectU,
+        world: Vec3,
+        normal: Vec3,
+        vertex: MeshVertex,
+        dndx: Vec3,
+        dndy: Vec3,
+        ng: Vec3,
+        rays: Option<&ObjectRays>,
+    ) -> Vec3 {
+        let d = self.view_dir_to(world);
+        let mut n = normalize(normal);
+        let mut ng = normalize(ng);
+        if ng.dot(d) > 0.0 {
+            ng = -ng;
+        }
+        let mut fp = Footprint {
+            ng,
+            ..Footprint::NONE
+        };
+        if self.g.flags & FLAG_SPECULAR_AA != 0 {
+            let spread = (dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE;
+            let m2 = spread.min(FOOTPRINT_MAX);
+            let scale = if spread > FOOTPRINT_MAX {
+                (FOOTPRINT_MAX / spread).sqrt()
+            } else {
+                1.0
+            };
+            fp = Footprint {
+                dndx: dndx * scale,
+                dndy: dndy * scale,
+                m2,
+                sampled: true,
+                ng,
+            };
+        }
+        let mut v = vertex;
+        if n.dot(d) > 0.0 {
+            n = -n;
+            fp.dndx = -fp.dndx;
+            fp.dndy = -fp.dndy;
+            v.spec_vis = 1.0;
+            v.self_lit = Vec3::ZERO;
+        }
+        self.shade_surface(obj, world, n, d, v, &fp, rays)
+            .min(Vec3::splat(crate::renderer::HDR_MAX))
+    }
+}

@@ -1,0 +1,85 @@
+//! render/sphere.wgsl in Rust — analytic spheres: the ray cast, their shading and the CPU render of sphere scenes.
+
+use super::*;
+
+impl Shader<'_> {
+    /// `shade` for spheres (no PRT; mesh glass is not ported).
+    pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
+        self.shade_surface(obj, p, n, d, MeshVertex::NONE, &Footprint::NONE, None)
+    }
+
+    /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).
+    pub(super) fn nearest_sphere(
+        &self,
+        objects: &[ObjectU],
+        i: usize,
+    ) -> (Ray, Option<(f32, usize)>) {
+        let w = self.g.cam.params[2] as usize;
+        let (x, y) = ((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
+        let ray = self.camera_ray(x, y);
+        let mut best: Option<(f32, usize)> = None;
+        for (k, o) in objects.iter().enumerate() {
+            let t = hit_sphere(o, ray);
+            if t > 0.0 && best.is_none_or(|(bt, _)| t < bt) {
+                best = Some((t, k));
+            }
+        }
+        (ray, best)
+    }
+
+    /// Per pixel centre, the index of the sphere seen there (None: the sky).
+    pub fn sphere_ids(&self, objects: &[ObjectU]) -> Vec<Option<usize>> {
+        let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
+        (0..w * h)
+            .map(|i| self.nearest_sphere(objects, i).1.map(|(_, k)| k))
+            .collect()
+    }
+
+    /// Renders spheres over the skybox, one ray per pixel centre. Returns row-major RGB.
+    pub fn render_spheres(&self, objects: &[ObjectU]) -> Vec<[f32; 3]> {
+        let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
+        (0..w * h)
+            .into_par_iter()
+            .map(|i| {
+                let (ray, best) = self.nearest_sphere(objects, i);
+                let best = best.map(|(t, k)| (t, &objects[k]));
+                let c = match best {
+                    Some((t, o)) => {
+                        let p = ray.o + t * ray.d;
+                        let n = normalize(p - v3(o.sphere));
+                        self.shade(o, p, n, ray.d)
+                    }
+                    None if self.g.flags & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
+                    None => Vec3::ZERO,
+                };
+                c.min(Vec3::splat(crate::renderer::HDR_MAX)).to_array()
+            })
+            .collect()
+    }
+}
+
+/// `hit_sphere`.
+pub fn hit_sphere(obj: &ObjectU, ray: Ray) -> f32 {
+    let oc = ray.o - v3(obj.sphere);
+    let b = oc.dot(ray.d);
+    let r2 = obj.sphere[3] * obj.sphere[3];
+    let f = oc - b * ray.d;
+    let disc = r2 - f.dot(f);
+    if disc < 0.0 {
+        return -1.0;
+    }
+    let c = oc.dot(oc) - r2;
+    let sb = if b < 0.0 { -1.0 } else { 1.0 };
+    let q = -b - sb * disc.sqrt();
+    let (mut t0, mut t1) = (c / q, q);
+    if t0 > t1 {
+        std::mem::swap(&mut t0, &mut t1);
+    }
+    if t0 > 0.0 {
+        return t0;
+    }
+    if t1 > 0.0 {
+        return t1;
+    }
+    -1.0
+}
