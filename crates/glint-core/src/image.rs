@@ -1,5 +1,14 @@
 //! A linear floating-point RGB image, row 0 at the top.
 
+/// Rec. 709 luminance weights.
+pub const LUMINANCE: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+/// Luminance of a linear Rec. 709 triplet.
+#[inline]
+pub fn luminance(c: [f64; 3]) -> f64 {
+    LUMINANCE[0] * c[0] + LUMINANCE[1] * c[1] + LUMINANCE[2] * c[2]
+}
+
 /// Linear RGB radiance in the file's units, row-major, row 0 = top row of the file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RgbImage {

@@ -28,7 +28,7 @@
 //! a window) becomes several discs along its long axis.
 
 use crate::envmap::{EnvMap, Layout};
-use crate::reference::luminance;
+use crate::image::luminance;
 use crate::{Error, Result};
 use serde::Serialize;
 
@@ -808,7 +808,7 @@ impl LightsJson {
     /// The document for `extraction`'s lights rotated about +Y by `rotation_deg`.
     pub fn new(extraction: &Extraction, settings: &ExtractSettings, rotation_deg: f64) -> Self {
         LightsJson {
-            frame: crate::sh::json::FRAME,
+            frame: crate::envmap::FRAME,
             units: "radiance in the map's linear units; irradiance = radiance x solid angle (the irradiance on a surface facing the light); the SH, irradiance and specular files of the bundle hold the residual map (the map with these lights removed)",
             count: match settings.count {
                 LightCount::Auto => "auto".into(),

@@ -7,6 +7,7 @@
 //! (Rec. 709 weights) so that the relative error is defined wherever any light arrives.
 
 use crate::envmap::EnvMap;
+use crate::image::{luminance, LUMINANCE};
 use crate::sh::{self, Kind, ShCoeffs};
 use crate::sphere::fibonacci_sphere;
 use rayon::prelude::*;
@@ -14,15 +15,6 @@ use serde::Serialize;
 
 /// Number of normals of the standard error report.
 pub const REPORT_NORMALS: usize = 2000;
-
-/// Rec. 709 luminance weights.
-pub const LUMINANCE: [f64; 3] = [0.2126, 0.7152, 0.0722];
-
-/// Luminance of a linear Rec. 709 triplet.
-#[inline]
-pub fn luminance(c: [f64; 3]) -> f64 {
-    LUMINANCE[0] * c[0] + LUMINANCE[1] * c[1] + LUMINANCE[2] * c[2]
-}
 
 /// Every texel with non-zero solid angle as (direction, radiance·ΔΩ), in structure-of-
 /// arrays form for a vectorisable inner loop.

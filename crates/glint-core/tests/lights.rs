@@ -3,10 +3,10 @@
 //! checked against a brute-force quadrature.
 
 use glint_core::envmap::{latlong, EnvMap, LatLongRows};
+use glint_core::image::luminance;
 use glint_core::lights::{
     cap_clamped_cosine, cap_solid_angle, extract_lights, DistantLight, ExtractSettings, LightCount,
 };
-use glint_core::reference::luminance;
 use glint_core::RgbImage;
 
 const W: usize = 1024;

@@ -2,8 +2,9 @@
 //! against the brute-force sum with a rigorous bound.
 
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
+use glint_core::image::luminance;
 use glint_core::reference::{
-    irradiance_brute_force_texels, luminance, radiant_integral, relative_errors, summarise, texels,
+    irradiance_brute_force_texels, radiant_integral, relative_errors, summarise, texels,
     truncation_bound, REPORT_NORMALS,
 };
 use glint_core::sh::project;

@@ -90,22 +90,12 @@ impl TrivialPass {
     pub fn render(&self, gpu: &Gpu) -> Result<()> {
         let mut enc = gpu.device.create_command_encoder(&Default::default());
         {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("trivial pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &self.target,
-                    depth_slice: None,
-                    resolve_target: self.resolve.as_ref(),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let color = crate::pass::ColorTarget {
+                view: &self.target,
+                resolve: self.resolve.as_ref(),
+                clear: wgpu::Color::BLACK,
+            };
+            let mut pass = crate::pass::begin(&mut enc, "trivial pass", color, None);
             pass.set_pipeline(&self.pipeline);
             pass.draw(0..3, 0..1);
         }

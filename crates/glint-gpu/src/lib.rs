@@ -39,6 +39,7 @@ pub mod baseline;
 pub mod context;
 pub mod environment;
 pub mod mesh_bvh;
+mod pass;
 pub mod renderer;
 pub mod shade;
 pub mod shaders;

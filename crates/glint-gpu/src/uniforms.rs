@@ -13,6 +13,10 @@ use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
 use glint_scene::camera::{Camera, Projection};
 use glint_scene::scene::{Object, Shape};
 
+/// Largest radiance written to the HDR target (the f16 maximum is 65504); generated into
+/// the WGSL prelude.
+pub const HDR_MAX: f32 = 65000.0;
+
 /// Highest SH order the shader's arrays hold.
 pub const MAX_SH_ORDER: usize = 8;
 /// Point lights the shader takes.
@@ -323,7 +327,7 @@ pub fn wgsl_constants() -> String {
     }
     s += &format!("const MAX_LIGHTS: u32 = {MAX_LIGHTS}u;\nconst MAX_SH_COEFFS: u32 = {NC}u;\n");
     s += &format!("const MAX_DISTANT_LIGHTS: u32 = {MAX_DISTANT_LIGHTS}u;\n");
-    s += &format!("const HDR_MAX: f32 = {:?};\n", crate::renderer::HDR_MAX);
+    s += &format!("const HDR_MAX: f32 = {:?};\n", HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
     s += &format!("const FOOTPRINT_MAX: f32 = {FOOTPRINT_MAX:?};\n");
     let taps: Vec<String> = FOOTPRINT_TAPS

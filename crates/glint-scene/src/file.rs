@@ -200,7 +200,7 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         warnings: unknown_fields(c, &ctx),
     };
     if let Some(v) = c.get("ground") {
-        if let Some(g) = Ground::from_value(v, &scene, &ctx)? {
+        if let Some(g) = Ground::from_value(v, &scene.objects, &ctx)? {
             scene.set_ground(g)?;
         }
     }

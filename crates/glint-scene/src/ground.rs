@@ -4,7 +4,7 @@
 //! real-time renderer still compare like for like. Scene files: docs/scene-format.md.
 
 use crate::mesh::Mesh;
-use crate::scene::{Object, Scene, Shape};
+use crate::object::{Object, Shape};
 use crate::{Error, Result};
 use glint_core::brdf::Material;
 use serde_json::Value;
@@ -29,11 +29,11 @@ pub struct Ground {
 }
 
 impl Ground {
-    /// A ground under every object of `scene` (at their lowest point), of the default
+    /// A ground under every one of `objects` (at their lowest point), of the default
     /// size and albedo.
-    pub fn under(scene: &Scene) -> Ground {
+    pub fn under(objects: &[Object]) -> Ground {
         let mut low = f64::INFINITY;
-        for o in &scene.objects {
+        for o in objects {
             match &o.shape {
                 Shape::Sphere(s) => low = low.min(s.center[1] - s.radius),
                 Shape::Mesh { mesh } => {
@@ -111,8 +111,8 @@ impl Ground {
 
     /// Reads a scene file's `"ground"` entry: `true` (a ground under the objects), or an
     /// object with optional `height`, `size` and `albedo` (a number or [r, g, b]).
-    pub fn from_value(v: &Value, scene: &Scene, ctx: &str) -> Result<Option<Ground>> {
-        let mut g = Ground::under(scene);
+    pub fn from_value(v: &Value, objects: &[Object], ctx: &str) -> Result<Option<Ground>> {
+        let mut g = Ground::under(objects);
         match v {
             Value::Bool(false) | Value::Null => return Ok(None),
             Value::Bool(true) => {}

@@ -29,6 +29,7 @@ pub mod camera;
 pub mod file;
 pub mod ground;
 pub mod mesh;
+pub mod object;
 pub mod prt;
 pub mod scene;
 pub mod source;

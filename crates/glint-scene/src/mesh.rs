@@ -334,111 +334,26 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
     check_gltf_structure(path)?;
     let (doc, buffers, _) =
         gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
-    let mut mesh = Mesh::default();
-    let mut missing_normals = false;
-    /// Deepest node hierarchy followed (a node graph with a cycle would recurse forever).
-    const MAX_DEPTH: usize = 256;
-    fn visit(
-        node: gltf::Node,
-        parent: glam::Mat4,
-        buffers: &[gltf::buffer::Data],
-        mesh: &mut Mesh,
-        missing: &mut bool,
-        depth: usize,
-    ) -> std::result::Result<(), String> {
-        if depth > MAX_DEPTH {
-            return Err(format!(
-                "node hierarchy deeper than {MAX_DEPTH} levels (a cycle?)"
-            ));
-        }
-        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
-        if let Some(m) = node.mesh() {
-            let nmat = glam::Mat3::from_mat4(world).inverse().transpose();
-            for prim in m.primitives() {
-                if prim.mode() != gltf::mesh::Mode::Triangles {
-                    continue;
-                }
-                let reader = prim.reader(|b| Some(&buffers[b.index()]));
-                let Some(pos) = reader.read_positions() else {
-                    continue;
-                };
-                let base = mesh.positions.len() as u32;
-                let pos: Vec<[f32; 3]> = pos.collect();
-                let count = pos.len();
-                for p in &pos {
-                    mesh.positions
-                        .push(world.transform_point3(glam::Vec3::from(*p)).to_array());
-                }
-                // Normals count as missing unless there is one per position.
-                let normals: Vec<[f32; 3]> = reader
-                    .read_normals()
-                    .map(|n| n.collect())
-                    .unwrap_or_default();
-                match normals.len() == count {
-                    true => {
-                        for n in normals {
-                            mesh.normals.push(
-                                (nmat * glam::Vec3::from(n))
-                                    .normalize_or(glam::Vec3::Y)
-                                    .to_array(),
-                            );
-                        }
-                    }
-                    false => {
-                        *missing = true;
-                        mesh.normals
-                            .extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
-                    }
-                }
-                let idx: Vec<u32> = match reader.read_indices() {
-                    Some(i) => i.into_u32().collect(),
-                    None => (0..count as u32).collect(),
-                };
-                let flip = world.determinant() < 0.0;
-                for t in idx.chunks_exact(3) {
-                    let t = if flip {
-                        [t[0], t[2], t[1]]
-                    } else {
-                        [t[0], t[1], t[2]]
-                    };
-                    mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
-                }
-            }
-        }
-        for c in node.children() {
-            visit(c, world, buffers, mesh, missing, depth + 1)?;
-        }
-        Ok(())
+    let mut gather = GltfGather {
+        buffers: &buffers,
+        mesh: Mesh::default(),
+        missing_normals: false,
+    };
+    // The default scene's root nodes, else the first scene's, else every node.
+    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+        Some(s) => s.nodes().collect(),
+        None => doc.nodes().collect(),
+    };
+    for n in roots {
+        gather
+            .visit(n, glam::Mat4::IDENTITY, 0)
+            .map_err(|e| Error::decode(path, e))?;
     }
-    let scene = doc.default_scene().or_else(|| doc.scenes().next());
-    match scene {
-        Some(s) => {
-            for n in s.nodes() {
-                visit(
-                    n,
-                    glam::Mat4::IDENTITY,
-                    &buffers,
-                    &mut mesh,
-                    &mut missing_normals,
-                    0,
-                )
-                .map_err(|e| Error::decode(path, e))?;
-            }
-        }
-        None => {
-            for n in doc.nodes() {
-                visit(
-                    n,
-                    glam::Mat4::IDENTITY,
-                    &buffers,
-                    &mut mesh,
-                    &mut missing_normals,
-                    0,
-                )
-                .map_err(|e| Error::decode(path, e))?;
-            }
-        }
-    }
+    let GltfGather {
+        mut mesh,
+        missing_normals,
+        ..
+    } = gather;
     if mesh.indices.is_empty() {
         return Err(Error::decode(path, "glTF file has no triangle primitives"));
     }
@@ -447,6 +362,96 @@ pub fn load_gltf(path: &Path) -> Result<Mesh> {
         mesh.normals = mesh.angle_weighted_normals();
     }
     Ok(mesh)
+}
+
+/// Deepest glTF node hierarchy followed (a node graph with a cycle would recurse forever).
+const GLTF_MAX_DEPTH: usize = 256;
+
+/// The triangles of a glTF node tree gathered into one world-space mesh.
+struct GltfGather<'a> {
+    buffers: &'a [gltf::buffer::Data],
+    mesh: Mesh,
+    /// A primitive had no normal per position (the mesh gets angle-weighted ones).
+    missing_normals: bool,
+}
+
+impl GltfGather<'_> {
+    /// Adds `node`'s primitives (under the parent's world matrix `parent`) and its
+    /// children's.
+    fn visit(
+        &mut self,
+        node: gltf::Node,
+        parent: glam::Mat4,
+        depth: usize,
+    ) -> std::result::Result<(), String> {
+        if depth > GLTF_MAX_DEPTH {
+            return Err(format!(
+                "node hierarchy deeper than {GLTF_MAX_DEPTH} levels (a cycle?)"
+            ));
+        }
+        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(m) = node.mesh() {
+            for prim in m.primitives() {
+                if prim.mode() == gltf::mesh::Mode::Triangles {
+                    self.add_primitive(&prim, world);
+                }
+            }
+        }
+        for c in node.children() {
+            self.visit(c, world, depth + 1)?;
+        }
+        Ok(())
+    }
+
+    /// Appends one triangle primitive, transformed by `world` (normals by its inverse
+    /// transpose; the winding flipped where `world` mirrors).
+    fn add_primitive(&mut self, prim: &gltf::Primitive, world: glam::Mat4) {
+        let buffers = self.buffers;
+        let reader = prim.reader(|b| Some(&buffers[b.index()]));
+        let Some(pos) = reader.read_positions() else {
+            return;
+        };
+        let mesh = &mut self.mesh;
+        let base = mesh.positions.len() as u32;
+        let pos: Vec<[f32; 3]> = pos.collect();
+        let count = pos.len();
+        for p in &pos {
+            mesh.positions
+                .push(world.transform_point3(glam::Vec3::from(*p)).to_array());
+        }
+        // Normals count as missing unless there is one per position.
+        let normals: Vec<[f32; 3]> = reader
+            .read_normals()
+            .map(|n| n.collect())
+            .unwrap_or_default();
+        if normals.len() == count {
+            let nmat = glam::Mat3::from_mat4(world).inverse().transpose();
+            for n in normals {
+                mesh.normals.push(
+                    (nmat * glam::Vec3::from(n))
+                        .normalize_or(glam::Vec3::Y)
+                        .to_array(),
+                );
+            }
+        } else {
+            self.missing_normals = true;
+            mesh.normals
+                .extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
+        }
+        let idx: Vec<u32> = match reader.read_indices() {
+            Some(i) => i.into_u32().collect(),
+            None => (0..count as u32).collect(),
+        };
+        let flip = world.determinant() < 0.0;
+        for t in idx.chunks_exact(3) {
+            let t = if flip {
+                [t[0], t[2], t[1]]
+            } else {
+                [t[0], t[1], t[2]]
+            };
+            mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
+        }
+    }
 }
 
 /// Loads a mesh by extension: .obj, .gltf or .glb.

@@ -4,33 +4,11 @@
 //! resources (glint-gpu) are built from it. Frames and units: docs/conventions.md.
 
 use crate::camera::Camera;
-use crate::mesh::{Mesh, Sphere};
+pub use crate::object::{Object, Shape};
 use crate::Result;
 use glint_core::brdf::Material;
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-
-/// A shape: an analytic sphere or a triangle mesh (shared, so scenes clone cheaply).
-#[derive(Clone, Debug)]
-pub enum Shape {
-    /// An analytic sphere.
-    Sphere(Sphere),
-    /// A triangle mesh.
-    Mesh {
-        /// The mesh, world space.
-        mesh: Arc<Mesh>,
-    },
-}
-
-/// A shape with its material. Mesh materials are two-sided.
-#[derive(Clone, Debug)]
-pub struct Object {
-    /// The geometry, in world space.
-    pub shape: Shape,
-    /// Its material (glint-core's four models).
-    pub material: Material,
-}
 
 /// Width of the lat-long map that maps in other layouts are resampled to.
 pub const LATLONG_RESAMPLE_WIDTH: usize = 2048;

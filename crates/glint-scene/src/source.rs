@@ -186,7 +186,7 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
     if let Some(albedo) = req.ground {
         let mut g = scene
             .ground
-            .unwrap_or_else(|| crate::ground::Ground::under(&scene));
+            .unwrap_or_else(|| crate::ground::Ground::under(&scene.objects));
         g.albedo = [albedo; 3];
         scene.set_ground(g)?;
     }

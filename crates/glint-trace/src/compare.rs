@@ -20,11 +20,11 @@
 //!   noise and to sub-pixel shifts of sharp highlights, sensitive to their energy and
 //!   spread).
 //!
-//! Y is Rec. 709 luminance (`glint_core::reference::luminance`).
+//! Y is Rec. 709 luminance (`glint_core::image::luminance`).
 
 use crate::exrio::Channels;
 use crate::{Error, Result};
-use glint_core::reference::luminance;
+use glint_core::image::luminance;
 use serde::Serialize;
 
 /// The statistics of a comparison.
@@ -208,6 +208,19 @@ pub fn relative_error_map(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> 
             } else {
                 0.0
             }
+        })
+        .collect()
+}
+
+/// Relative errors as 8-bit RGB heat-map pixels: 0 black → red → yellow → white at
+/// `full_scale` and above (`glint compare --heatmap`, the paper's side-by-side panels).
+pub fn heat_map_rgb8(errors: &[f32], full_scale: f32) -> Vec<u8> {
+    let c = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
+    errors
+        .iter()
+        .flat_map(|e| {
+            let t = (e / full_scale).clamp(0.0, 1.0) * 3.0;
+            [c(t), c(t - 1.0), c(t - 2.0)]
         })
         .collect()
 }

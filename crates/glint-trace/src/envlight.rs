@@ -11,7 +11,7 @@
 
 use glam::DVec3;
 use glint_core::envmap::{latlong, EnvMap, LatLongRows, Layout};
-use glint_core::reference::luminance;
+use glint_core::image::luminance;
 use glint_core::sh::rotate::rotation_y;
 use glint_scene::Environment;
 use std::f64::consts::PI;

@@ -20,7 +20,7 @@ use glint_core::brdf::sampling::{
     cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf,
 };
 use glint_core::brdf::{Frame, Material};
-use glint_core::reference::luminance;
+use glint_core::image::luminance;
 use glint_scene::scene::Shape;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};

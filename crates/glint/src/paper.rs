@@ -22,7 +22,7 @@ use crate::{Error, Result};
 use glint_core::encode::{encode_png_rgb8, tonemap_srgb8, write_atomic};
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use glint_core::reference;
-use glint_trace::compare::{compare, mask_from_normals, relative_error_map, Stats};
+use glint_trace::compare::{compare, heat_map_rgb8, mask_from_normals, relative_error_map, Stats};
 use glint_trace::exrio::{read_channels, Channels};
 use glint_trace::integrator::{default_passes, render, Rendered, Settings};
 use glint_trace::scene::TraceScene;
@@ -250,7 +250,10 @@ pub fn reproduce(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<PaperReport>
         .iter()
         .zip(&brute)
         .map(|(n, b)| {
-            let (e, b) = (reference::luminance(dot(*n)), reference::luminance(*b));
+            let (e, b) = (
+                glint_core::image::luminance(dot(*n)),
+                glint_core::image::luminance(*b),
+            );
             (e - b).abs() / b
         })
         .collect();
@@ -384,13 +387,6 @@ fn time_to_error(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<Vec<TimeToEr
     Ok(out)
 }
 
-/// Relative error 0 … 0.5 as black → red → yellow → white.
-fn heat(e: f32) -> [u8; 3] {
-    let t = (e / 0.5).clamp(0.0, 1.0) * 3.0;
-    let c = |x: f32| (x.clamp(0.0, 1.0) * 255.0).round() as u8;
-    [c(t), c(t - 1.0), c(t - 2.0)]
-}
-
 /// One PNG: reference | real time | path traced | real-time error | path-traced error
 /// (relative luminance error over the object's pixels, 0 black to ≥ 50% white).
 fn write_side_by_side(
@@ -405,14 +401,8 @@ fn write_side_by_side(
         tonemap_srgb8(&rgb(reference), 1.0),
         tonemap_srgb8(&rgb(realtime), 1.0),
         tonemap_srgb8(&rgb(traced), 1.0),
-        relative_error_map(realtime, reference, Some(mask))
-            .iter()
-            .flat_map(|e| heat(*e))
-            .collect(),
-        relative_error_map(traced, reference, Some(mask))
-            .iter()
-            .flat_map(|e| heat(*e))
-            .collect(),
+        heat_map_rgb8(&relative_error_map(realtime, reference, Some(mask)), 0.5),
+        heat_map_rgb8(&relative_error_map(traced, reference, Some(mask)), 0.5),
     ];
     let width = w * panels.len();
     let mut out = vec![0u8; width * h * 3];

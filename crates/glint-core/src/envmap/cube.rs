@@ -43,27 +43,57 @@ pub(crate) fn normalize(v: [f64; 3]) -> [f64; 3] {
     [v[0] / n, v[1] / n, v[2] / n]
 }
 
-/// Face and continuous texel coordinates (x, y) ∈ [0, S]² of direction `d` (major axis).
-#[inline]
-pub fn texel_of(size: usize, d: [f64; 3]) -> (usize, f64, f64) {
+/// A coordinate type of the major-axis rule (f64 for the bake, f32 for inner loops).
+pub trait FaceCoord: Copy + PartialOrd + std::ops::Neg<Output = Self> {
+    /// Zero.
+    const ZERO: Self;
+    /// |x|.
+    fn abs(self) -> Self;
+}
+
+impl FaceCoord for f64 {
+    const ZERO: f64 = 0.0;
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+}
+
+impl FaceCoord for f32 {
+    const ZERO: f32 = 0.0;
+    fn abs(self) -> f32 {
+        f32::abs(self)
+    }
+}
+
+/// The OpenGL major-axis rule, once for every precision: the face of `d`, its
+/// face-plane coordinates (sc, tc) before the division, and the major axis' |d| (ma):
+/// s = (sc/ma + 1)/2, t = (tc/ma + 1)/2.
+#[inline(always)]
+pub fn major_axis<T: FaceCoord>(d: [T; 3]) -> (usize, T, T, T) {
     let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
-    let (face, sc, tc, ma) = if ax >= ay && ax >= az {
-        if d[0] > 0.0 {
+    if ax >= ay && ax >= az {
+        if d[0] > T::ZERO {
             (0, -d[2], -d[1], ax)
         } else {
             (1, d[2], -d[1], ax)
         }
     } else if ay >= az {
-        if d[1] > 0.0 {
+        if d[1] > T::ZERO {
             (2, d[0], d[2], ay)
         } else {
             (3, d[0], -d[2], ay)
         }
-    } else if d[2] > 0.0 {
+    } else if d[2] > T::ZERO {
         (4, d[0], -d[1], az)
     } else {
         (5, -d[0], -d[1], az)
-    };
+    }
+}
+
+/// Face and continuous texel coordinates (x, y) ∈ [0, S]² of direction `d` (major axis).
+#[inline]
+pub fn texel_of(size: usize, d: [f64; 3]) -> (usize, f64, f64) {
+    let (face, sc, tc, ma) = major_axis(d);
     let s = (sc / ma + 1.0) * 0.5;
     let t = (tc / ma + 1.0) * 0.5;
     (face, s * size as f64, t * size as f64)
@@ -73,24 +103,7 @@ pub fn texel_of(size: usize, d: [f64; 3]) -> (usize, f64, f64) {
 /// by the same major-axis rule (tested against [`texel_of`]).
 #[inline(always)]
 pub fn face_st_f32(d: [f32; 3]) -> (usize, f32, f32) {
-    let (ax, ay, az) = (d[0].abs(), d[1].abs(), d[2].abs());
-    let (face, sc, tc, ma) = if ax >= ay && ax >= az {
-        if d[0] > 0.0 {
-            (0, -d[2], -d[1], ax)
-        } else {
-            (1, d[2], -d[1], ax)
-        }
-    } else if ay >= az {
-        if d[1] > 0.0 {
-            (2, d[0], d[2], ay)
-        } else {
-            (3, d[0], -d[2], ay)
-        }
-    } else if d[2] > 0.0 {
-        (4, d[0], -d[1], az)
-    } else {
-        (5, -d[0], -d[1], az)
-    };
+    let (face, sc, tc, ma) = major_axis(d);
     let inv = 0.5 / ma;
     (face, sc * inv + 0.5, tc * inv + 0.5)
 }

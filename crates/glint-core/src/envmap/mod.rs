@@ -16,6 +16,9 @@ use crate::decode::{self, Decoded};
 use crate::{Error, Result, RgbImage};
 use std::path::{Path, PathBuf};
 
+/// The world frame every direction is in (docs/conventions.md), as bundles and SH files name it.
+pub const FRAME: &str = "right-handed, +Y up";
+
 /// How an environment is laid out in its file(s).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Layout {

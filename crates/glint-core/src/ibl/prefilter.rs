@@ -372,7 +372,7 @@ pub fn level_sample_counts(source: &CubeMips, params: PrefilterParams) -> Vec<u3
     let fast_src = FastCube::new(source);
     let probes = probe_directions();
     let (src_size, src_levels) = (source.size(), source.levels.len());
-    let luminance = |c: [f32; 3]| crate::reference::luminance(c.map(f64::from));
+    let luminance = |c: [f32; 3]| crate::image::luminance(c.map(f64::from));
     let estimate = |r: f64, n: u32| -> Vec<f64> {
         let fast = fast_samples(
             &lobe_samples(r, n, params.distribution, src_size, src_levels),

@@ -6,8 +6,8 @@ use serde::Serialize;
 
 /// The basis string of the JSON output.
 pub const BASIS: &str = "real SH, no Condon-Shortley phase, index l*l+l+m";
-/// The frame string of the JSON output.
-pub const FRAME: &str = "right-handed, +Y up";
+/// The frame string of the JSON output (the world frame, [`crate::envmap::FRAME`]).
+pub use crate::envmap::FRAME;
 
 /// SH coefficients with where they came from.
 #[derive(Serialize)]

@@ -35,8 +35,7 @@ use pipelines::{PipeKind, Pipelines};
 use targets::Targets;
 use uploads::{env_bind_group, object_group, objects_buffer, uniform_buffer, GpuMesh};
 
-/// Largest radiance written to the HDR target (the f16 maximum is 65504).
-pub const HDR_MAX: f32 = 65000.0;
+pub use crate::uniforms::HDR_MAX;
 
 /// Format of the 8-bit offscreen output.
 pub const LDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;

@@ -7,6 +7,7 @@
 use super::pipelines::FrameFeatures;
 use super::uploads::GpuMesh;
 use super::{Draw, Output, Renderer, LDR_FORMAT};
+use crate::pass::{ColorTarget, DepthTarget};
 use crate::uniforms::View;
 
 impl Renderer {
@@ -85,29 +86,17 @@ impl Renderer {
         let t = self.targets.as_ref().expect("targets made by encode");
         let depth_view = t.depth.create_view(&Default::default());
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("visibility"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: culling.target_view().expect("made above"),
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(super::culling::Culling::clear_color()),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let color = ColorTarget {
+                view: culling.target_view().expect("made above"),
+                resolve: None,
+                clear: super::culling::Culling::clear_color(),
+            };
+            let depth = DepthTarget {
+                view: &depth_view,
+                load: false,
+                store: true,
+            };
+            let mut pass = crate::pass::begin(encoder, "visibility", color, Some(depth));
             pass.set_bind_group(0, &self.env_group, &[]);
             pass.set_bind_group(2, &self.shadows.group, &[]);
             pass.set_pipeline(self.pipelines.scene(super::PipeKind::MeshVisibility));
@@ -142,33 +131,17 @@ impl Renderer {
             Some(m) => (m, Some(&hdr_view)),
             None => (&hdr_view, None),
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("hdr"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: view_tex,
-                depth_slice: None,
-                resolve_target: resolve,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: if culled {
-                        wgpu::LoadOp::Load
-                    } else {
-                        wgpu::LoadOp::Clear(1.0)
-                    },
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let color = ColorTarget {
+            view: view_tex,
+            resolve,
+            clear: wgpu::Color::BLACK,
+        };
+        let depth = DepthTarget {
+            view: &depth_view,
+            load: culled,
+            store: false,
+        };
+        let mut pass = crate::pass::begin(encoder, "hdr", color, Some(depth));
         pass.set_bind_group(0, &self.env_group, &[]);
         pass.set_bind_group(2, &self.shadows.group, &[]);
         pass.set_pipeline(self.pipelines.scene(super::PipeKind::Sky));
@@ -230,22 +203,12 @@ impl Renderer {
             None => (t.ldr.create_view(&Default::default()), LDR_FORMAT),
         };
         let pipe = self.pipelines.post(format, tonemap);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("post"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &out_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let color = ColorTarget {
+            view: &out_view,
+            resolve: None,
+            clear: wgpu::Color::BLACK,
+        };
+        let mut pass = crate::pass::begin(encoder, "post", color, None);
         pass.set_pipeline(pipe);
         pass.set_bind_group(0, &t.post_group, &[]);
         pass.set_viewport(

@@ -6,6 +6,7 @@
 
 use super::uploads::{uniform_buffer, GpuMesh};
 use super::{Draw, PipeKind, Renderer, DEPTH_FORMAT, SHADOW_FORMAT};
+use crate::pass::{ColorTarget, DepthTarget};
 use crate::uniforms::{shadow_globals, Globals, MAX_SHADOWED_LIGHTS, SHADOW_MAP_SIZE};
 
 /// The shadow maps and what their passes bind.
@@ -138,34 +139,23 @@ impl Renderer {
                     array_layer_count: Some(1),
                     ..Default::default()
                 });
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &layer,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: 1.0,
-                            g: 0.0,
-                            b: 0.0,
-                            a: 1.0,
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            // The far plane everywhere nothing is drawn (packed depth 1 + 0).
+            let color = ColorTarget {
+                view: &layer,
+                resolve: None,
+                clear: wgpu::Color {
+                    r: 1.0,
+                    g: 0.0,
+                    b: 0.0,
+                    a: 1.0,
+                },
+            };
+            let depth = DepthTarget {
+                view: &depth_view,
+                load: false,
+                store: false,
+            };
+            let mut pass = crate::pass::begin(encoder, "shadow", color, Some(depth));
             pass.set_bind_group(0, group, &[]);
             for item in &self.items {
                 pass.set_bind_group(1, &item.group, &[]);

@@ -104,6 +104,6 @@ impl Shader<'_> {
             v.self_lit = Vec3::ZERO;
         }
         self.shade_surface(obj, world, n, d, v, &fp, rays)
-            .min(Vec3::splat(crate::renderer::HDR_MAX))
+            .min(Vec3::splat(crate::uniforms::HDR_MAX))
     }
 }

@@ -52,7 +52,7 @@ impl Shader<'_> {
                     None if self.g.flags & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
                     None => Vec3::ZERO,
                 };
-                c.min(Vec3::splat(crate::renderer::HDR_MAX)).to_array()
+                c.min(Vec3::splat(crate::uniforms::HDR_MAX)).to_array()
             })
             .collect()
     }

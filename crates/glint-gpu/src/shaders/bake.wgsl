@@ -20,8 +20,7 @@ struct ProjectParams {
 // [row · (order+1)² + index] = Σ_i L_ij Y(d_ij) ω_j
 @group(0) @binding(4) var<storage, read_write> moments: array<vec4f>;
 
-// P̄_lm(d) of one basis function (the recurrence of common.wgsl's sh_unnormalised, for
-// one (l, m) only).
+// P̄_lm(d) of one basis function: common.wgsl's recurrence steps, for one (l, m) only.
 fn sh_one(d: vec3f, l: u32, m_signed: i32) -> f32 {
     let m = u32(abs(m_signed));
     var cm = 1.0;
@@ -29,19 +28,18 @@ fn sh_one(d: vec3f, l: u32, m_signed: i32) -> f32 {
     var pmm = 1.0;
     for (var k = 1u; k <= m; k = k + 1u) {
         pmm = pmm * f32(2u * k - 1u);
-        let c = cm * d.x - sm * d.y;
-        let s = sm * d.x + cm * d.y;
-        cm = c;
-        sm = s;
+        let cs = sh_azimuth_next(vec2f(cm, sm), d);
+        cm = cs.x;
+        sm = cs.y;
     }
     var p_prev = 0.0;
     var p = pmm;
     for (var ll = m + 1u; ll <= l; ll = ll + 1u) {
         if ll == m + 1u {
             p_prev = p;
-            p = d.z * f32(2u * m + 1u) * pmm;
+            p = sh_legendre_first(m, d.z, pmm);
         } else {
-            let next = (f32(2u * ll - 1u) * d.z * p - f32(ll + m - 1u) * p_prev) / f32(ll - m);
+            let next = sh_legendre_next(ll, m, d.z, p, p_prev);
             p_prev = p;
             p = next;
         }

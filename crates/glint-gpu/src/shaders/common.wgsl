@@ -49,6 +49,22 @@ fn face_point(face: u32, a: f32, b: f32) -> vec3f {
     }
 }
 
+// The recurrence's steps (glint_core::sh::basis), shared by sh_unnormalised and bake.wgsl's
+// sh_one. The azimuth: (cos mφ, sin mφ) sin^m θ, as (c, s), to m + 1.
+fn sh_azimuth_next(cs: vec2f, d: vec3f) -> vec2f {
+    return vec2f(cs.x * d.x - cs.y * d.y, cs.y * d.x + cs.x * d.y);
+}
+
+// Q_{m+1}^m(z) from Q_m^m = pmm.
+fn sh_legendre_first(m: u32, z: f32, pmm: f32) -> f32 {
+    return z * f32(2u * m + 1u) * pmm;
+}
+
+// Q_l^m(z) from Q_{l−1}^m = p and Q_{l−2}^m = p_prev (l ≥ m + 2).
+fn sh_legendre_next(l: u32, m: u32, z: f32, p: f32, p_prev: f32) -> f32 {
+    return (f32(2u * l - 1u) * z * p - f32(l + m - 1u) * p_prev) / f32(l - m);
+}
+
 // The SH basis without its normalisation, P̄_lm(d) at index l² + l + m for bands
 // 0..=order (≤ 8): glint_core::sh::basis's recurrence — Q_l^m(z) in l for each m, and
 // Re/Im (x + iy)^m for the azimuth. Y_lm = K_lm P̄_lm with K_lm (√2 for m ≠ 0) supplied
@@ -61,19 +77,18 @@ fn sh_unnormalised(d: vec3f, order: u32, out: ptr<function, array<f32, 81>>) {
     for (var m = 0u; m <= order; m = m + 1u) {
         if m > 0u {
             pmm = pmm * f32(2u * m - 1u);
-            let c = cm * d.x - sm * d.y;
-            let s = sm * d.x + cm * d.y;
-            cm = c;
-            sm = s;
+            let cs = sh_azimuth_next(vec2f(cm, sm), d);
+            cm = cs.x;
+            sm = cs.y;
         }
         var p_prev = 0.0;
         var p = pmm;
         for (var l = m; l <= order; l = l + 1u) {
             if l == m + 1u {
                 p_prev = p;
-                p = d.z * f32(2u * m + 1u) * pmm;
+                p = sh_legendre_first(m, d.z, pmm);
             } else if l > m + 1u {
-                let next = (f32(2u * l - 1u) * d.z * p - f32(l + m - 1u) * p_prev) / f32(l - m);
+                let next = sh_legendre_next(l, m, d.z, p, p_prev);
                 p_prev = p;
                 p = next;
             }

@@ -243,6 +243,22 @@ impl Bvh {
         traverse::any_hit(self, ray)
     }
 
+    /// [`Bvh::any_hit_stream`] for rays leaving the point of `cut`: each ray that starts
+    /// exactly at the cut's point and heads into its hemisphere (d·n, in f64, above
+    /// 10⁻⁹ |d|) starts from the cut's entries instead of the root; the others take the
+    /// whole tree. Same answers as [`Bvh::any_hit`] for every ray.
+    pub fn any_hit_stream_cut(&self, cut: &HemisphereCut, rays: &[Ray], out: &mut [bool]) {
+        traverse::any_hit_stream_cut(self, Some(cut), rays, out)
+    }
+
+    /// [`Bvh::closest`] of a ray leaving the point of `cut`: from the cut's entries where
+    /// the ray starts exactly at its point and heads into its hemisphere, else from the
+    /// root. The same hit as [`Bvh::closest`] (which breaks ties of distance by the
+    /// triangle index, so the visiting order does not matter).
+    pub fn closest_cut(&self, cut: &HemisphereCut, ray: &Ray) -> Option<TriHit> {
+        traverse::closest(self, ray, Some(cut))
+    }
+
     /// [`Bvh::any_hit`] of every ray into `out` (same length): several rays traversed
     /// interleaved on this thread, so one ray's memory latency overlaps the others' work.
     /// Same answers as one call per ray.

@@ -1,6 +1,7 @@
 //! `glint compare`: two EXR images compared (bias, relative errors, RMSE, PSNR, z-scores),
 //! with an optional heat map of the relative error.
 
+use crate::cli::validate::percent;
 use anyhow::Result;
 use clap::Args;
 use glint_trace::compare::{compare, mask_from_normals, Stats};
@@ -38,17 +39,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     if let Some(h) = &a.heatmap {
         let err = glint_trace::compare::relative_error_map(&ia, &ib, mask.as_deref());
         let mut png = Vec::new();
-        let pixels: Vec<u8> = err
-            .iter()
-            .flat_map(|e| {
-                let t = (e / 0.1).clamp(0.0, 1.0);
-                // black → red → yellow → white
-                let r = (t * 3.0).min(1.0);
-                let g = (t * 3.0 - 1.0).clamp(0.0, 1.0);
-                let b = (t * 3.0 - 2.0).clamp(0.0, 1.0);
-                [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
-            })
-            .collect();
+        let pixels = glint_trace::compare::heat_map_rgb8(&err, 0.1);
         image_png(&mut png, ia.width as u32, ia.height as u32, &pixels)?;
         glint_core::encode::write_atomic(h, &png)?;
     }
@@ -63,12 +54,6 @@ pub fn run(a: CompareArgs) -> Result<()> {
 fn image_png(out: &mut Vec<u8>, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
     glint_core::encode::encode_png_rgb8(out, w, h, rgb)?;
     Ok(())
-}
-
-/// A percentage, or "-" where unknown.
-fn percent(v: Option<f64>) -> String {
-    v.map(|v| format!("{:.3}%", 100.0 * v))
-        .unwrap_or("-".into())
 }
 
 fn print_stats(s: &Stats) {

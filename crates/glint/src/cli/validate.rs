@@ -193,7 +193,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
 }
 
 /// A percentage, or "-" where unknown.
-fn percent(v: Option<f64>) -> String {
+pub(crate) fn percent(v: Option<f64>) -> String {
     v.map(|v| format!("{:.3}%", 100.0 * v))
         .unwrap_or("-".into())
 }

@@ -65,8 +65,8 @@ fn accuracy_of(
             let want = prefiltered_reference(env, &tex, to_env_frame(d), roughness(k), dist);
             let got = faces[f].get(x, y).map(|v| v as f64);
             let (g, w) = (
-                glint_core::reference::luminance(got),
-                glint_core::reference::luminance(want),
+                glint_core::image::luminance(got),
+                glint_core::image::luminance(want),
             );
             if w > 0.0 {
                 errs.push((g - w).abs() / w);

@@ -18,7 +18,8 @@ use glint_core::brdf::Distribution;
 use glint_core::envmap::{EnvMap, LatLongRows, LoadOptions};
 use glint_core::ibl::prefilter::{prefilter, prefiltered_reference, PrefilterParams};
 use glint_core::ibl::{CubeMips, RoughnessLadder};
-use glint_core::reference::{luminance, texels};
+use glint_core::image::luminance;
+use glint_core::reference::texels;
 use serde::Serialize;
 use std::time::Instant;
 

@@ -1,7 +1,7 @@
 //! `glint bench trace`: path-traced samples per second.
 
 use anyhow::Result;
-use glint_core::reference::luminance;
+use glint_core::image::luminance;
 use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
