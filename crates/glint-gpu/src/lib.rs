@@ -4,7 +4,8 @@
 //! Data flow: a [`glint_scene::Scene`] (built-in, scene file or cases.json case)
 //! and an [`environment::BakedEnvironment`] (lat-long map, SH, prefiltered cubes, DFG tables,
 //! baked on the CPU by glint-core or on the GPU by [`bake`]) become uniforms
-//! ([`uniforms`]) and GPU resources ([`renderer`]). [`shade`] is the same shading in Rust,
+//! ([`uniforms`], from a [`Frame`]: camera, lights and [`FrameSettings`]) and GPU
+//! resources ([`renderer`]). [`shade`] is the same shading in Rust,
 //! kept in step with shaders/render/ by the `cpu_gpu_agreement` test.
 //! Conventions: docs/conventions.md; the model and its approximations: docs/realtime.md.
 //!
@@ -12,7 +13,7 @@
 //! ```
 //! use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 //! use glint_gpu::renderer::Renderer;
-//! use glint_gpu::uniforms::View;
+//! use glint_gpu::{Frame, FrameSettings};
 //! use glint_scene::{SceneRequest, SceneSource};
 //!
 //! // Any wgpu adapter (Mesa's software Vulkan included).
@@ -27,7 +28,8 @@
 //! let opts = EnvOptions { cube_size: 16, samples: 16, ..EnvOptions::default() };
 //! let env = BakedEnvironment::bake(&scene.environment.map, &[], opts)?;
 //! let mut renderer = Renderer::new(&gpu, &scene.objects, &scene.camera, env, &[], 1)?;
-//! let srgb = renderer.render_srgb8(&gpu, &View::new(scene.camera))?;
+//! let frame = Frame::new(scene.camera, FrameSettings::interactive());
+//! let srgb = renderer.render_srgb8(&gpu, &frame)?;
 //! assert_eq!(srgb.len(), 64 * 36 * 3);
 //! # Ok::<(), glint_gpu::Error>(())
 //! ```
@@ -38,6 +40,7 @@ pub mod bake;
 pub mod baseline;
 pub mod context;
 pub mod environment;
+pub mod frame;
 pub mod mesh_bvh;
 mod pass;
 pub mod renderer;
@@ -46,45 +49,5 @@ pub mod shaders;
 pub mod uniforms;
 
 pub use context::Gpu;
+pub use frame::{Frame, FrameSettings, Specular, Tonemap};
 pub use glint_core::{Error, Result};
-
-/// Tone mapper of the 8-bit output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Tonemap {
-    /// Clamp only.
-    None,
-    /// ACES filmic (Narkowicz 2015 fit).
-    #[default]
-    Aces,
-    /// Khronos PBR Neutral.
-    Neutral,
-}
-
-impl Tonemap {
-    /// Parses `none`, `aces` or `neutral` (also `pbr-neutral`).
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "none" => Some(Tonemap::None),
-            "aces" => Some(Tonemap::Aces),
-            "neutral" | "pbr-neutral" | "khronos" => Some(Tonemap::Neutral),
-            _ => None,
-        }
-    }
-
-    /// The name `parse` accepts.
-    pub fn name(self) -> &'static str {
-        match self {
-            Tonemap::None => "none",
-            Tonemap::Aces => "aces",
-            Tonemap::Neutral => "neutral",
-        }
-    }
-
-    pub(crate) fn code(self) -> f32 {
-        match self {
-            Tonemap::None => 0.0,
-            Tonemap::Aces => 1.0,
-            Tonemap::Neutral => 2.0,
-        }
-    }
-}

@@ -3,9 +3,8 @@
 //! ([`crate::shade`]) reads the same structs, so both see identical inputs.
 
 use crate::environment::{model_index, BakedEnvironment};
-use crate::Tonemap;
+use crate::frame::{Frame, Specular, MAX_SPECULAR_SAMPLES};
 use bytemuck::{Pod, Zeroable};
-use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
 use glint_core::lights::DistantLight;
 use glint_core::sh::rotate::{rotate, rotation_y};
@@ -35,7 +34,7 @@ const NC: usize = (MAX_SH_ORDER + 1) * (MAX_SH_ORDER + 1);
 pub struct CameraU {
     /// Camera position (xyz), world units.
     pub origin: [f32; 4],
-    /// View direction (xyz, unit).
+    /// Frame direction (xyz, unit).
     pub forward: [f32; 4],
     /// Right vector (xyz, unit).
     pub right: [f32; 4],
@@ -117,7 +116,7 @@ pub struct Globals {
     /// Tone mapper code ([`crate::Tonemap`]: 0 none, 1 ACES, 2 Khronos PBR Neutral).
     pub tonemap: f32,
     /// Specular mode: 0 the split sum, K > 0 filtered importance sampling of the BRDF
-    /// with K samples over the prefiltered chain ([`View::specular_samples`]).
+    /// with K samples over the prefiltered chain ([`Frame::specular_samples`]).
     pub specular_samples: u32,
     /// Distant lights in `distant`.
     pub distant_count: u32,
@@ -285,7 +284,7 @@ pub const SELF_MEAN_BOUND: f32 = 2.0;
 /// per footprint tap; rougher lobes keep the SH occlusion and self radiance.
 pub const SELF_RAY_MAX_M: f32 = 0.15;
 /// Whether a frame traces reflection rays against the mesh of an object of roughness `m`
-/// (render/self_rays.wgslNone `self_rays_on`, less the object's bound BVH; it also needs the object's
+/// (render/self_rays.wgsl `self_rays_on`, less the object's bound BVH; it also needs the object's
 /// PRT transfer on and specular occlusion): the view asks for them (`requested`,
 /// [`FLAG_REFLECTION_RAYS`]), the specular term is FIS (`specular_samples` > 0) and
 /// m ≤ [`SELF_RAY_MAX_M`].
@@ -369,130 +368,6 @@ pub fn wgsl_constants() -> String {
     s
 }
 
-/// Run-time view settings (what the viewer's panel changes).
-#[derive(Clone, Debug)]
-pub struct View {
-    /// The camera.
-    pub camera: Camera,
-    /// Environment rotation about +Y (world = R_y · map), degrees.
-    pub env_rotation_deg: f64,
-    /// Exposure in stops (scale 2^EV) of both outputs.
-    pub exposure_ev: f32,
-    /// Tone mapper of the 8-bit output.
-    pub tonemap: Tonemap,
-    /// The diffuse (SH or PRT) term.
-    pub diffuse: bool,
-    /// The specular term.
-    pub specular: bool,
-    /// The environment as background.
-    pub skybox: bool,
-    /// The multiple-scattering compensation of the specular term.
-    pub multiscatter: bool,
-    /// Use PRT transfer where an object has it (else SH irradiance).
-    pub prt: bool,
-    /// Internal bounces followed in glass spheres.
-    pub glass_bounces: u32,
-    /// Ambient radiance I_a of the paper's ambient term.
-    pub ambient: [f32; 3],
-    /// Point lights (at most MAX_LIGHTS are used).
-    pub lights: Vec<PointLight>,
-    /// Distant disc lights extracted from the map, in the map's frame (rotated with the
-    /// environment; at most [`MAX_DISTANT_LIGHTS`]).
-    pub distant_lights: Vec<DistantLight>,
-    /// Shadow maps for the distant lights.
-    pub shadows: bool,
-    /// Specular occlusion of meshes that carry a PRT transfer: the environment's
-    /// specular term times the visible share of the lobe, the occluded share lit by one
-    /// more bounce off the object: its self radiance where one is bound
-    /// ([`crate::renderer::Renderer::set_self_radiance`]), else its albedo times the
-    /// environment (docs/realtime.md, "Specular occlusion"). Off in a new view; glint's
-    /// real-time preparation turns it on.
-    pub specular_occlusion: bool,
-    /// Specular antialiasing of meshes: each pixel's lobe widened by the spread of the
-    /// mesh's normals over the pixel ([`FOOTPRINT_VARIANCE`]), so that a curved mirror
-    /// shows the pixel's average reflection rather than a point sample of it. On by
-    /// default.
-    pub specular_aa: bool,
-    /// With specular occlusion and FIS (`specular_samples` > 0), polished meshes (m ≤
-    /// [`SELF_RAY_MAX_M`]) trace a reflection ray per footprint tap against their own
-    /// mesh; the share that hits sees the mesh's radiance at the hit (docs/realtime.md,
-    /// "Ray-traced self reflections"). Off, and with the split sum: the SH occlusion and
-    /// self radiance for every lobe. On by default.
-    pub reflection_rays: bool,
-    /// Meshes shaded once per MSAA sample (at 4× MSAA, four shading samples per pixel,
-    /// each with a quarter of the pixel's footprint) instead of once per pixel: the
-    /// quality mode for polished meshes (docs/realtime.md, "Per-sample shading"). Needs
-    /// the adapter's `MULTISAMPLED_SHADING` ([`crate::Gpu::sample_shading_supported`]);
-    /// without it, or at 1× MSAA, meshes are shaded per pixel. Off by default.
-    pub sample_shading: bool,
-    /// Supersampling: the frame is rendered at `supersample` × the camera's width and
-    /// height (the camera's field of view unchanged) and each output pixel is the mean
-    /// of its `supersample`² rendered pixels' linear radiance, before exposure and tone
-    /// mapping (docs/realtime.md, "Supersampling"). 1 (the default) to
-    /// [`MAX_SUPERSAMPLE`].
-    pub supersample: u32,
-    /// MSAA samples: 1 or 4.
-    pub msaa: u32,
-    /// Specular term: 0 for the split sum (one prefiltered lookup in the dominant
-    /// direction), K > 0 for filtered importance sampling (K BRDF samples, each read from
-    /// the prefiltered level matching its solid angle; docs/realtime.md). At most
-    /// [`MAX_SPECULAR_SAMPLES`].
-    pub specular_samples: u32,
-}
-
-/// Largest [`View::supersample`].
-pub const MAX_SUPERSAMPLE: u32 = 4;
-
-/// Largest [`View::specular_samples`].
-pub const MAX_SPECULAR_SAMPLES: u32 = 256;
-
-impl View {
-    /// Defaults for `camera`: SH diffuse, specular, skybox, compensation on, no ambient,
-    /// no point lights, ACES, 4× MSAA.
-    pub fn new(camera: Camera) -> View {
-        View {
-            camera,
-            env_rotation_deg: 0.0,
-            exposure_ev: 0.0,
-            tonemap: Tonemap::Aces,
-            diffuse: true,
-            specular: true,
-            skybox: true,
-            multiscatter: true,
-            prt: true,
-            glass_bounces: 4,
-            ambient: [0.0; 3],
-            lights: vec![],
-            distant_lights: vec![],
-            shadows: true,
-            specular_occlusion: false,
-            specular_aa: true,
-            reflection_rays: true,
-            sample_shading: false,
-            supersample: 1,
-            msaa: 4,
-            specular_samples: 0,
-        }
-    }
-}
-
-impl View {
-    /// [`View::supersample`] clamped to 1..=[`MAX_SUPERSAMPLE`].
-    pub fn supersample_factor(&self) -> u32 {
-        self.supersample.clamp(1, MAX_SUPERSAMPLE)
-    }
-
-    /// The camera the frame is rendered with: the view's, its width and height times
-    /// [`View::supersample_factor`].
-    pub fn rendered_camera(&self) -> Camera {
-        let k = self.supersample_factor() as usize;
-        let mut c = self.camera;
-        c.width *= k;
-        c.height *= k;
-        c
-    }
-}
-
 fn v4(v: glam::DVec3, w: f32) -> [f32; 4] {
     [v.x as f32, v.y as f32, v.z as f32, w]
 }
@@ -522,7 +397,7 @@ pub fn world_sh(env: &BakedEnvironment, deg: f64) -> ShCoeffs {
 /// independent of the map size); `prt_order` the order of the bound transfers; `bounds`
 /// the scene's bounding sphere (centre, radius), which the shadow maps cover.
 pub fn globals(
-    view: &View,
+    view: &Frame,
     env: &BakedEnvironment,
     sh_world: &ShCoeffs,
     prt_order: usize,
@@ -558,28 +433,29 @@ pub fn globals(
         glint_core::envmap::LatLongRows::Poles => 1,
     };
     let mut flags = 0;
+    let f = &view.settings;
     for (on, bit) in [
-        (view.diffuse, FLAG_DIFFUSE),
-        (view.specular, FLAG_SPECULAR),
-        (view.skybox, FLAG_SKYBOX),
-        (view.multiscatter, FLAG_MULTISCATTER),
-        (view.shadows, FLAG_SHADOWS),
-        (view.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
-        (view.specular_aa, FLAG_SPECULAR_AA),
-        (view.reflection_rays, FLAG_REFLECTION_RAYS),
-        (view.sample_shading, FLAG_SAMPLE_SHADING),
+        (f.diffuse, FLAG_DIFFUSE),
+        (f.specular != Specular::Off, FLAG_SPECULAR),
+        (f.skybox, FLAG_SKYBOX),
+        (f.multiscatter, FLAG_MULTISCATTER),
+        (f.shadows, FLAG_SHADOWS),
+        (f.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
+        (f.specular_aa, FLAG_SPECULAR_AA),
+        (f.reflection_rays, FLAG_REFLECTION_RAYS),
+        (f.sample_shading, FLAG_SAMPLE_SHADING),
     ] {
         if on {
             flags |= bit;
         }
     }
     g.flags = flags;
-    g.msaa_samples = view.msaa;
-    g.glass_bounces = view.glass_bounces;
+    g.msaa_samples = f.msaa;
+    g.glass_bounces = f.glass_bounces;
     g.prt_order = prt_order as u32;
-    g.specular_samples = view.specular_samples.min(MAX_SPECULAR_SAMPLES);
-    g.exposure = 2f32.powf(view.exposure_ev);
-    g.tonemap = view.tonemap.code();
+    g.specular_samples = f.specular.fis_samples().min(MAX_SPECULAR_SAMPLES);
+    g.exposure = 2f32.powf(f.exposure_ev);
+    g.tonemap = f.tonemap.code();
     for (i, l) in view.lights.iter().take(nl).enumerate() {
         g.lights[i] = LightU {
             position: v4(l.position, 1.0),

@@ -16,7 +16,7 @@ use glint_core::brdf::Material;
 use glint_core::envmap::LatLongRows;
 use glint_gpu::renderer::Renderer;
 use glint_gpu::shade::{MeshVertex, Shader, Textures};
-use glint_gpu::uniforms::View;
+use glint_gpu::{Frame, FrameSettings, Specular};
 
 /// Per-pixel tolerance. 1e-3 relative for f32 arithmetic on both sides (module doc);
 /// plus one f16 ulp (2⁻¹⁰ relative; measured worst 9.7e-4) where the adapter cannot
@@ -89,10 +89,10 @@ fn check(
     let env = small_env_order(&map, sh_order);
     let objects = four_spheres();
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
-    let mut view = View::new(camera);
+    let mut view = frame_of(camera);
     view.env_rotation_deg = rotation;
     view.ambient = [0.05, 0.05, 0.05];
-    view.specular_samples = specular_samples;
+    view.settings.specular = Specular::from_samples(specular_samples);
     if lights {
         view.lights = vec![PointLight {
             position: glam::DVec3::new(2.0, 3.0, 3.0),
@@ -112,7 +112,7 @@ fn check(
                 radiance: [3.0, 3.5, 4.0],
             },
         ];
-        view.shadows = false;
+        view.settings.shadows = false;
     }
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
@@ -147,7 +147,7 @@ fn perspective_rotated_lit_spheres_agree() {
     );
 }
 
-/// The FIS specular path (`View::specular_samples` > 0). Exact on Vulkan (measured worst
+/// The FIS specular path (`Frame::specular_samples` > 0). Exact on Vulkan (measured worst
 /// 8e-7); on wgpu's OpenGL backend within the f16 target's ulp since the prefiltered cube
 /// is an atlas of one texture level (it was up to 15% darker on the GGX sphere while the
 /// cube was a mip chain: llvmpipe's OpenGL reads a `textureLoad` whose level differs
@@ -205,7 +205,7 @@ fn shared_sphere_cases_agree() {
         n += 1;
         let env = small_env(&scene.environment.map);
         let mut r = Renderer::new(&gpu, &scene.objects, &scene.camera, env, &[], 1).unwrap();
-        let mut view = View::new(scene.camera);
+        let mut view = frame_of(scene.camera);
         view.env_rotation_deg = scene.environment.rotation_deg;
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
@@ -265,9 +265,9 @@ fn output_pass_matches_the_tone_curves() {
         (glint_gpu::Tonemap::Neutral, 0.5),
         (glint_gpu::Tonemap::None, -1.0),
     ] {
-        let mut view = View::new(camera);
-        view.tonemap = tonemap;
-        view.exposure_ev = ev;
+        let mut view = frame_of(camera);
+        view.settings.tonemap = tonemap;
+        view.settings.exposure_ev = ev;
         let linear = r.render_linear(&gpu, &view).unwrap();
         let ldr = r.render_srgb8(&gpu, &view).unwrap();
         let scale = 2f32.powf(ev);
@@ -289,7 +289,7 @@ fn output_pass_matches_the_tone_curves() {
     }
 }
 
-/// Supersampling (View::supersample): a 2× supersampled 48² frame is the 96² frame of the
+/// Supersampling (Frame::supersample): a 2× supersampled 48² frame is the 96² frame of the
 /// same camera with each 2×2 block averaged, in the linear readback (the means taken
 /// here in f64; the f32 results may differ by their last bit) and in the tone-mapped
 /// output, whose pass (post.wgsl `fs_post`) averages the rendered texels itself (±1
@@ -304,9 +304,9 @@ fn supersampling_averages_the_rendered_pixels() {
     let large = ortho(w * k, w * k);
     let small = ortho(w, w);
     let mut r = Renderer::new(&gpu, &objects, &large, env, &[], 1).unwrap();
-    let full = r.render_linear(&gpu, &View::new(large)).unwrap();
-    let mut view = View::new(small);
-    view.supersample = k as u32;
+    let full = r.render_linear(&gpu, &frame_of(large)).unwrap();
+    let mut view = frame_of(small);
+    view.settings.supersample = k as u32;
     let linear = r.render_linear(&gpu, &view).unwrap();
     let ldr = r.render_srgb8(&gpu, &view).unwrap();
     assert_eq!(linear.len(), w * w);
@@ -337,7 +337,7 @@ fn supersampling_averages_the_rendered_pixels() {
         "tone-mapped output: {worst_ldr} code values"
     );
     // The supersampled frame differs from the plain one (at the spheres' edges).
-    let plain = r.render_linear(&gpu, &View::new(small)).unwrap();
+    let plain = r.render_linear(&gpu, &frame_of(small)).unwrap();
     let differ = plain.iter().zip(&linear).filter(|(a, b)| a != b).count();
     assert!(
         differ > w,
@@ -432,24 +432,24 @@ impl DomeQuad {
     /// close to the quad (so that every pixel's shading differs), and with FIS (`fis`
     /// samples) a disc light, so that the footprint's normals are sampled by the FIS
     /// samples and by the light's taps.
-    fn view(&self, camera: glint_scene::camera::Camera, fis: u32) -> View {
-        let mut view = View::new(camera);
-        view.prt = true;
-        view.specular_occlusion = true;
+    fn view(&self, camera: glint_scene::camera::Camera, fis: u32) -> Frame {
+        let mut view = frame_of(camera);
+        view.settings.prt = true;
+        view.settings.specular_occlusion = true;
         view.env_rotation_deg = 30.0;
         view.ambient = [0.05, 0.05, 0.05];
         view.lights = vec![PointLight {
             position: (0.8 * self.n + 0.3 * self.a).as_dvec3(),
             intensity: [2.0, 1.8, 1.5],
         }];
-        view.specular_samples = fis;
+        view.settings.specular = Specular::from_samples(fis);
         if fis > 0 {
             view.distant_lights = vec![glint_core::lights::DistantLight {
                 direction: (self.n + 0.2 * self.b).normalize().as_dvec3().to_array(),
                 angular_radius: 0.02,
                 radiance: [400.0, 380.0, 350.0],
             }];
-            view.shadows = false;
+            view.settings.shadows = false;
         }
         view
     }
@@ -611,7 +611,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     }
 }
 
-/// Per-sample shading (View::sample_shading; render/mesh.wgslNone `vs_mesh_per_sample`,
+/// Per-sample shading (Frame::sample_shading; render/mesh.wgsl `vs_mesh_per_sample`,
 /// `fs_mesh_per_sample`) at 4× MSAA: the dome-normal quad of
 /// `prt_mesh_with_specular_occlusion_agrees` with its self radiance, FIS 16 and a disc
 /// light. The port shades each of the pixel's four samples (the standard 4× positions,
@@ -642,8 +642,8 @@ fn per_sample_mesh_shading_agrees() {
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 4).unwrap();
     DomeQuad::bind_self_radiance(&mut r);
     let mut view = quad.view(camera, 16);
-    view.msaa = 4;
-    view.sample_shading = true;
+    view.settings.msaa = 4;
+    view.settings.sample_shading = true;
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     assert_ne!(g.flags & glint_gpu::uniforms::FLAG_SAMPLE_SHADING, 0);
@@ -713,7 +713,7 @@ fn per_sample_mesh_shading_agrees() {
     assert_eq!(bad, 0, "GPU and CPU per-sample mesh shading differ");
 }
 
-/// Ray-traced self reflections (render/self_rays.wgslNone `trace_mesh`, `self_hit_radiance`; the port's
+/// Ray-traced self reflections (render/self_rays.wgsl `trace_mesh`, `self_hit_radiance`; the port's
 /// `mesh_bvh::Bvh::trace` and `Shader::self_hit_radiance`): a polished (m = 0.06 ≤
 /// SELF_RAY_MAX_M) V of two quads at 90° opening towards the orthographic camera, so that
 /// a reflection off one face hits the other; vertex normals lean outwards so that the
@@ -791,18 +791,18 @@ fn prt_mesh_reflection_rays_agree() {
     let (w, h) = (64usize, 64usize);
     let camera = ortho(w, h);
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 1).unwrap();
-    let mut view = View::new(camera);
-    view.prt = true;
-    view.specular_occlusion = true;
+    let mut view = frame_of(camera);
+    view.settings.prt = true;
+    view.settings.specular_occlusion = true;
     view.env_rotation_deg = 30.0;
     view.ambient = [0.05, 0.05, 0.05];
-    view.specular_samples = 16;
+    view.settings.specular = Specular::from_samples(16);
     view.distant_lights = vec![glint_core::lights::DistantLight {
         direction: [0.3, 0.8, 0.52],
         angular_radius: 0.05,
         radiance: [300.0, 280.0, 250.0],
     }];
-    view.shadows = false;
+    view.settings.shadows = false;
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
@@ -894,4 +894,16 @@ fn prt_mesh_reflection_rays_agree() {
         "the rays change the shading by {ray_share:.3} only"
     );
     assert_eq!(bad, 0, "GPU and CPU shading with reflection rays differ");
+}
+
+/// A frame of `camera` with the interactive settings but no specular occlusion (what a
+/// renderer draws without glint's preparation).
+fn frame_of(camera: glint_scene::camera::Camera) -> Frame {
+    Frame::new(
+        camera,
+        FrameSettings {
+            specular_occlusion: false,
+            ..FrameSettings::interactive()
+        },
+    )
 }

@@ -7,7 +7,7 @@
 mod common;
 use common::*;
 use glint_gpu::renderer::{Renderer, SphereCoverage};
-use glint_gpu::uniforms::View;
+use glint_gpu::{Frame, FrameSettings, Specular};
 
 #[test]
 fn alpha_to_coverage_resolves_like_the_sample_mask() {
@@ -20,7 +20,7 @@ fn alpha_to_coverage_resolves_like_the_sample_mask() {
     let camera = perspective(160, 120);
     let objects = four_spheres();
     let mut r = Renderer::new(&gpu, &objects, &camera, small_env(&map), &[], 4).unwrap();
-    let view = View::new(camera);
+    let view = frame_of(camera);
     let mask = r.render_linear(&gpu, &view).unwrap();
     r.set_sphere_coverage(&gpu, SphereCoverage::AlphaToCoverage)
         .unwrap();
@@ -71,7 +71,7 @@ fn wgpu_errors_are_results_not_panics() {
     let camera = perspective(32, 24);
     let map = bundled_env(glint_core::envmap::LatLongRows::Centre);
     let mut r = Renderer::new(&gpu, &four_spheres(), &camera, small_env(&map), &[], 1).unwrap();
-    r.render_srgb8(&gpu, &View::new(camera)).unwrap();
+    r.render_srgb8(&gpu, &frame_of(camera)).unwrap();
     // Where the sample mask cannot be compiled (OpenGL), forcing it is an error too.
     if gpu.adapter.get_info().backend == wgpu::Backend::Gl {
         let mut r4 =
@@ -132,9 +132,9 @@ fn occlusion_culling_keeps_the_image() {
         return;
     }
     for samples in [0u32, 4] {
-        let mut view = View::new(camera);
-        view.msaa = 4;
-        view.specular_samples = samples;
+        let mut view = frame_of(camera);
+        view.settings.msaa = 4;
+        view.settings.specular = Specular::from_samples(samples);
         r.set_occlusion_culling(true).unwrap();
         let culled = r.render_linear(&gpu, &view).unwrap();
         r.set_occlusion_culling(false).unwrap();
@@ -148,4 +148,16 @@ fn occlusion_culling_keeps_the_image() {
         assert!(mesh_pixels > 0);
         assert_eq!(differ, 0, "culling changed {differ} pixels");
     }
+}
+
+/// A frame of `camera` with the interactive settings but no specular occlusion (what a
+/// renderer draws without glint's preparation).
+fn frame_of(camera: glint_scene::camera::Camera) -> Frame {
+    Frame::new(
+        camera,
+        FrameSettings {
+            specular_occlusion: false,
+            ..FrameSettings::interactive()
+        },
+    )
 }

@@ -10,8 +10,9 @@ use glint_core::brdf::Material;
 use glint_core::envmap::EnvMap;
 use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, Extraction};
 use glint_gpu::environment::{BakedEnvironment, EnvOptions};
+use glint_gpu::frame::{Frame, FrameSettings, SettingError, Specular};
 use glint_gpu::renderer::Renderer;
-use glint_gpu::uniforms::{View, MAX_LIGHTS, MAX_SH_ORDER};
+use glint_gpu::uniforms::{MAX_LIGHTS, MAX_SH_ORDER};
 use glint_gpu::Gpu;
 use glint_scene::prt::{Mode, PrtParams, SelfRadiance, Transfer};
 use glint_scene::{Scene, SceneRequest, Shape};
@@ -38,7 +39,8 @@ pub enum PrtSource {
     File(PathBuf),
 }
 
-/// How to prepare a scene for the real-time renderer (the defaults are `glint render`'s).
+/// How to prepare a scene for the real-time renderer: the bakes (environment, PRT), the
+/// lights, and what its frames draw ([`FrameSettings`]).
 #[derive(Clone, Debug)]
 pub struct RealtimeSettings {
     /// SH order of the diffuse lighting, 0..=8.
@@ -55,45 +57,22 @@ pub struct RealtimeSettings {
     pub lights: Vec<PointLight>,
     /// Ambient radiance of the paper's ambient term.
     pub ambient: f32,
-    /// MSAA samples, 1 or 4.
-    pub msaa: u32,
-    /// Draw the specular term.
-    pub specular: bool,
-    /// How the specular term is evaluated.
-    pub specular_mode: SpecularMode,
-    /// Draw the diffuse (SH or PRT) term.
-    pub diffuse: bool,
-    /// Draw the environment behind the objects.
-    pub skybox: bool,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     pub all_models: bool,
     /// Extract the map's concentrated lights as analytic disc lights (the SH, PRT and
     /// specular prefilter then use the residual map; the sky and glass see the original).
     pub extract_lights: Option<ExtractSettings>,
-    /// Shadow maps for the extracted lights.
-    pub shadows: bool,
-    /// Specular occlusion of meshes from their PRT visibility, the occluded share lit by
-    /// the mesh's own baked radiance where the transfer is baked (docs/realtime.md,
-    /// "Specular occlusion"; on by default); glossy meshes then get a transfer too.
-    pub specular_occlusion: bool,
-    /// Specular antialiasing of meshes by each pixel's spread of normals (docs/realtime.md,
-    /// "Specular antialiasing"; on by default).
-    pub specular_aa: bool,
-    /// With specular occlusion, reflection rays against the mesh itself for polished
-    /// meshes (docs/realtime.md, "Ray-traced self reflections"; on by default).
-    pub reflection_rays: bool,
-    /// Meshes shaded once per MSAA sample instead of once per pixel (docs/realtime.md,
-    /// "Per-sample shading"; off by default).
-    pub sample_shading: bool,
-    /// Supersampling factor (1..=4): frames rendered at this many times the camera's
-    /// width and height and box-filtered down (docs/realtime.md, "Supersampling"; 1 by
-    /// default).
-    pub supersample: u32,
+    /// What the frames draw. With `specular_occlusion`, glossy meshes get a transfer too
+    /// and the occluded share is lit by the mesh's own baked radiance where the transfer
+    /// is baked (docs/realtime.md, "Specular occlusion").
+    pub frame: FrameSettings,
 }
 
-impl Default for RealtimeSettings {
-    fn default() -> Self {
+impl RealtimeSettings {
+    /// The bakes of `glint render` (SH order 2, 256² cube of 256 samples per texel), no
+    /// PRT, no lights, no extraction, with `frame`.
+    pub fn with_frame(frame: FrameSettings) -> RealtimeSettings {
         RealtimeSettings {
             sh_order: 2,
             cube_size: 256,
@@ -102,69 +81,56 @@ impl Default for RealtimeSettings {
             gpu_bake: false,
             lights: vec![],
             ambient: 0.0,
-            msaa: 4,
-            specular: true,
-            specular_mode: SpecularMode::default(),
-            diffuse: true,
-            skybox: true,
             all_models: false,
             extract_lights: None,
-            shadows: true,
-            specular_occlusion: true,
-            specular_aa: true,
-            reflection_rays: true,
-            sample_shading: false,
-            supersample: 1,
-        }
-    }
-}
-
-/// How the real-time renderer evaluates the specular term (docs/realtime.md).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum SpecularMode {
-    /// The split sum: one prefiltered lookup in the lobe's dominant direction times the
-    /// DFG term.
-    #[default]
-    SplitSum,
-    /// Filtered importance sampling of the BRDF with this many samples over the
-    /// prefiltered chain (1..=256).
-    Fis(u32),
-}
-
-impl SpecularMode {
-    /// The view's `specular_samples`: 0 for the split sum.
-    pub fn samples(self) -> u32 {
-        match self {
-            SpecularMode::SplitSum => 0,
-            SpecularMode::Fis(k) => k,
+            frame,
         }
     }
 
-    /// Parses `split-sum` or `fis` (with `samples` samples).
-    pub fn parse(s: &str, samples: u32) -> Result<SpecularMode> {
-        match s {
-            "split-sum" => Ok(SpecularMode::SplitSum),
-            "fis" if (1..=glint_gpu::uniforms::MAX_SPECULAR_SAMPLES).contains(&samples) => {
-                Ok(SpecularMode::Fis(samples))
-            }
-            "fis" => Err(Error::Invalid(format!(
-                "--fis-samples {samples} must be in 1..={}",
-                glint_gpu::uniforms::MAX_SPECULAR_SAMPLES
-            ))),
-            _ => Err(Error::Invalid(format!(
-                "--specular '{s}': split-sum or fis"
-            ))),
+    /// Checks the ranges (the frame's with [`FrameSettings::check`]); errors name the
+    /// field.
+    pub fn check(&self) -> std::result::Result<(), SettingError> {
+        let err = |field, message: String| Err(SettingError { field, message });
+        if self.sh_order > MAX_SH_ORDER {
+            return err(
+                "sh_order",
+                format!("{} is not in 0..={MAX_SH_ORDER}", self.sh_order),
+            );
         }
+        if !self.cube_size.is_power_of_two() || !(4..=2048).contains(&self.cube_size) {
+            return err(
+                "cube_size",
+                format!("{} is not a power of two in 4..=2048", self.cube_size),
+            );
+        }
+        if self.samples == 0 {
+            return err("samples", "must be at least 1".into());
+        }
+        if self.lights.len() > MAX_LIGHTS {
+            return err(
+                "lights",
+                format!("{} point lights; at most {MAX_LIGHTS}", self.lights.len()),
+            );
+        }
+        self.frame.check()
+    }
+}
+
+impl Default for RealtimeSettings {
+    /// [`RealtimeSettings::with_frame`] of [`FrameSettings::interactive`].
+    fn default() -> Self {
+        RealtimeSettings::with_frame(FrameSettings::interactive())
     }
 }
 
 /// Per-sample shading asked for at 4× MSAA where the adapter cannot do it: an error (at
 /// 1× MSAA a pixel is its one sample, and the request changes nothing).
-pub fn check_sample_shading(view: &View, gpu: &Gpu) -> Result<()> {
-    if view.sample_shading && view.msaa > 1 && !gpu.sample_shading_supported() {
+pub fn check_sample_shading(frame: &Frame, gpu: &Gpu) -> Result<()> {
+    let f = &frame.settings;
+    if f.sample_shading && f.msaa > 1 && !gpu.sample_shading_supported() {
         let (name, backend) = gpu.describe();
         return Err(Error::Invalid(format!(
-            "--sample-shading: {name} ({backend}) cannot shade per sample (wgpu's MULTISAMPLED_SHADING)"
+            "sample shading: {name} ({backend}) cannot shade per sample (wgpu's MULTISAMPLED_SHADING)"
         )));
     }
     Ok(())
@@ -175,7 +141,7 @@ pub struct Prepared {
     /// The scene.
     pub scene: Scene,
     /// Run-time settings (camera, rotation, terms, lights).
-    pub view: View,
+    pub view: Frame,
     /// The baked environment.
     pub environment: BakedEnvironment,
     /// Per object: its PRT transfer, if any.
@@ -204,7 +170,7 @@ impl Prepared {
             &self.scene.camera,
             self.environment.clone(),
             &self.transfers,
-            self.view.msaa,
+            self.view.settings.msaa,
         )?;
         if let Some(s) = self.self_radiance()? {
             r.set_self_radiance(&s)?;
@@ -216,7 +182,7 @@ impl Prepared {
     /// `self_radiance_rays` asks for it and the view has specular occlusion on.
     pub fn self_radiance(&self) -> Result<Option<Vec<Option<SelfRadiance>>>> {
         match self.self_radiance_rays {
-            Some(rays) if self.view.specular_occlusion => Ok(Some(self_radiances(
+            Some(rays) if self.view.settings.specular_occlusion => Ok(Some(self_radiances(
                 &self.scene,
                 &self.transfers,
                 &self.environment,
@@ -245,7 +211,7 @@ impl Prepared {
             &scene.camera,
             environment,
             &transfers,
-            view.msaa,
+            view.settings.msaa,
         )?;
         if let Some(s) = self_radiance {
             r.set_self_radiance(&s)?;
@@ -264,33 +230,10 @@ pub fn prepare(
     prepare_scene(glint_scene::load(request)?, settings, gpu)
 }
 
+/// [`RealtimeSettings::check`] as a library error (naming the settings' fields).
 fn check(s: &RealtimeSettings) -> Result<()> {
-    if s.sh_order > MAX_SH_ORDER {
-        return Err(Error::Invalid(format!(
-            "--sh-order {} is out of range 0..=8",
-            s.sh_order
-        )));
-    }
-    if !s.cube_size.is_power_of_two() || !(4..=2048).contains(&s.cube_size) {
-        return Err(Error::Invalid(format!(
-            "--cube-size {} must be a power of two in 4..=2048",
-            s.cube_size
-        )));
-    }
-    if s.samples == 0 {
-        return Err(Error::Invalid("--samples must be at least 1".into()));
-    }
-    if !(1..=glint_gpu::uniforms::MAX_SUPERSAMPLE).contains(&s.supersample) {
-        return Err(Error::Invalid(format!(
-            "--supersample {} must be in 1..={}",
-            s.supersample,
-            glint_gpu::uniforms::MAX_SUPERSAMPLE
-        )));
-    }
-    if s.lights.len() > MAX_LIGHTS {
-        return Err(Error::Invalid(format!("at most {MAX_LIGHTS} point lights")));
-    }
-    Ok(())
+    s.check()
+        .map_err(|e| Error::Invalid(format!("real-time settings: {e}")))
 }
 
 /// The microfacet models the scene's materials use (both with `all_models`).
@@ -604,24 +547,13 @@ pub fn prepare_scene_with(
         &scene,
         &settings.prt,
         settings.sh_order,
-        settings.specular_occlusion,
+        settings.frame.specular_occlusion,
     )?;
     let prt_ms = t.elapsed().as_secs_f64() * 1e3;
-    let mut view = View::new(scene.camera);
+    let mut view = Frame::new(scene.camera, settings.frame.clone());
     view.env_rotation_deg = scene.environment.rotation_deg;
     view.ambient = [settings.ambient; 3];
-    view.msaa = settings.msaa;
-    view.specular = settings.specular;
-    view.specular_samples = settings.specular_mode.samples();
-    view.diffuse = settings.diffuse;
-    view.skybox = settings.skybox;
     view.lights = settings.lights.clone();
-    view.shadows = settings.shadows;
-    view.specular_occlusion = settings.specular_occlusion;
-    view.specular_aa = settings.specular_aa;
-    view.reflection_rays = settings.reflection_rays;
-    view.sample_shading = settings.sample_shading;
-    view.supersample = settings.supersample;
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)
@@ -630,7 +562,7 @@ pub fn prepare_scene_with(
         view.distant_lights = lights.clone();
     }
     let self_radiance_rays = match &settings.prt {
-        PrtSource::Bake { rays, .. } if settings.specular_occlusion => Some((*rays).max(1)),
+        PrtSource::Bake { rays, .. } if settings.frame.specular_occlusion => Some((*rays).max(1)),
         _ => None,
     };
     Ok(Prepared {
@@ -655,7 +587,7 @@ pub fn self_radiances(
     scene: &Scene,
     transfers: &[Option<Transfer>],
     environment: &BakedEnvironment,
-    view: &View,
+    view: &Frame,
     rays: u32,
 ) -> Result<Vec<Option<SelfRadiance>>> {
     use glam::Vec3;
@@ -663,8 +595,8 @@ pub fn self_radiances(
     use glint_gpu::uniforms::{globals, object_block, scene_bounds, world_sh};
     let mut out: Vec<Option<SelfRadiance>> = vec![None; scene.objects.len()];
     let mut second = view.clone();
-    second.specular_samples = 0;
-    second.specular_occlusion = false;
+    second.settings.specular = Specular::from_samples(0);
+    second.settings.specular_occlusion = false;
     let mut textures = None;
     for (i, o) in scene.objects.iter().enumerate() {
         let (Shape::Mesh { mesh }, Some(Some(t))) = (&o.shape, transfers.get(i)) else {
@@ -676,8 +608,8 @@ pub fn self_radiances(
         if o.material.is_delta()
             || obj.ks <= 0.0
             || glint_gpu::uniforms::reflection_rays_traced(
-                view.reflection_rays,
-                view.specular_samples,
+                view.settings.reflection_rays,
+                view.settings.specular.fis_samples(),
                 obj.m,
             )
         {

@@ -70,10 +70,6 @@ pub const REALTIME_GLASS_BIAS: f64 = 0.02;
 pub const REALTIME_GLASS_MEAN: f64 = 0.05;
 /// SH order of the real-time renderer's diffuse lighting and transfer in validation.
 pub const REALTIME_SH_ORDER: usize = 4;
-/// The real-time renderer's specular mode in validation: filtered importance sampling
-/// with 64 samples, its most accurate mode (docs/validation.md, "Specular accuracy": every
-/// metal sphere within 5% there, two at 5.2% with 32).
-pub const VALIDATE_SPECULAR: crate::realtime::SpecularMode = crate::realtime::SpecularMode::Fis(64);
 /// Importance samples per prefiltered texel of the real-time renderer in validation.
 pub const REALTIME_SAMPLES: u32 = 512;
 
@@ -121,21 +117,14 @@ pub struct ValidateSettings {
     pub prt_order: usize,
     /// Rays per vertex of the PRT bakes.
     pub prt_rays: u32,
-    /// Specular mode of the real-time renderer.
-    pub specular: crate::realtime::SpecularMode,
     /// Light extraction for the real-time renderer (docs/realtime.md).
     pub extract_lights: Option<glint_core::lights::ExtractSettings>,
-    /// Specular occlusion of meshes in the real-time renderer (docs/realtime.md).
-    pub specular_occlusion: bool,
-    /// Specular antialiasing of meshes in the real-time renderer (docs/realtime.md).
-    pub specular_aa: bool,
-    /// Reflection rays against the mesh itself in the real-time renderer's specular
-    /// occlusion (docs/realtime.md).
-    pub reflection_rays: bool,
-    /// Meshes shaded per MSAA sample in the real-time renderer (docs/realtime.md).
-    pub sample_shading: bool,
-    /// The real-time renderer's supersampling factor, 1..=4 (docs/realtime.md).
-    pub supersample: u32,
+    /// What the real-time renderer's frames draw: by default
+    /// [`glint_gpu::FrameSettings::validate`] — FIS with 64 samples, its most accurate
+    /// specular mode at one shading sample per pixel (docs/validation.md, "Specular
+    /// accuracy": every metal sphere within 5% there, two at 5.2% with 32). The
+    /// multiple-scattering compensation is left out whatever this says (like for like).
+    pub frame: glint_gpu::FrameSettings,
 }
 
 impl ValidateSettings {
@@ -152,13 +141,8 @@ impl ValidateSettings {
             keep: None,
             prt_order: 5,
             prt_rays: 512,
-            specular: VALIDATE_SPECULAR,
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
-            specular_occlusion: true,
-            specular_aa: true,
-            reflection_rays: true,
-            sample_shading: false,
-            supersample: 1,
+            frame: glint_gpu::FrameSettings::validate(),
         }
     }
 }
@@ -327,13 +311,8 @@ pub(crate) fn prepare_realtime_case(
     let settings = RealtimeSettings {
         sh_order: REALTIME_SH_ORDER,
         samples: REALTIME_SAMPLES,
-        specular_mode: s.specular,
         extract_lights: s.extract_lights,
-        specular_occlusion: s.specular_occlusion,
-        specular_aa: s.specular_aa,
-        reflection_rays: s.reflection_rays,
-        sample_shading: s.sample_shading,
-        supersample: s.supersample,
+        frame: s.frame.clone(),
         // Meshes with a diffuse part carry a shadowed transfer, glossy ones too with
         // specular occlusion (all-diffuse scenes get theirs below, in the case's own PRT
         // mode).
@@ -370,8 +349,7 @@ pub(crate) fn prepare_realtime_case(
     // Like for like: the references' BSDFs scatter once (Mitsuba's cooktorrance plugin,
     // glint's path tracer), so the multiple-scattering compensation (exact in the
     // furnace test, glint-gpu) is left out here; it adds up to +20% at m = 0.8.
-    p.view.multiscatter = false;
-    p.view.specular_occlusion = s.specular_occlusion;
+    p.view.settings.multiscatter = false;
     if let Some(t) = transfers {
         p.transfers = t;
     }

@@ -50,7 +50,7 @@ fn mark(@builtin(global_invocation_id) id: vec3u) {
     }
     let n = arrayLength(&visible);
     for (var s = 0u; s < SAMPLES; s = s + 1u) {
-        // triangle + 1, 0 for none (render/mesh.wgslNone fs_mesh_visibility)
+        // triangle + 1, 0 for none (render/mesh.wgsl fs_mesh_visibility)
         let t1 = pack4x8unorm(textureLoad(triangle_ids, vec2i(id.xy), i32(s)));
         if t1 > 0u && t1 - 1u < n {
             atomicStore(&visible[t1 - 1u], 1u);

@@ -20,10 +20,10 @@ pub use uploads::read_texture;
 pub(crate) use uploads::upload_rgba32;
 
 use crate::environment::BakedEnvironment;
+use crate::frame::Frame;
 use crate::uniforms::{
     far_plane, globals, material_kind, object_block, reflection_rays_traced, scene_bounds,
-    world_sh, Globals, ObjectU, View, FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING,
-    FLAG_SPECULAR_OCCLUSION,
+    world_sh, Globals, ObjectU, FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION,
 };
 use crate::{Error, Gpu, Result};
 use culling::Culling;
@@ -525,7 +525,7 @@ impl Renderer {
     }
 
     /// The uniforms for `view` (SH rotated on the CPU, cached per rotation).
-    pub fn globals_for(&mut self, view: &View) -> Globals {
+    pub fn globals_for(&mut self, view: &Frame) -> Globals {
         let deg = view.env_rotation_deg;
         if self.sh_cache.as_ref().is_none_or(|(d, _)| *d != deg) {
             self.sh_cache = Some((deg, world_sh(&self.env, deg)));
@@ -542,19 +542,19 @@ impl Renderer {
 
     /// The largest supersampling factor whose rendered size for `view`'s camera fits the
     /// adapter's largest texture (at least 1).
-    pub(super) fn supersample_limit(&self, view: &View) -> u32 {
+    pub(super) fn supersample_limit(&self, view: &Frame) -> u32 {
         let side = view.camera.width.max(view.camera.height).max(1) as u32;
         (self.device.limits().max_texture_dimension_2d / side).max(1)
     }
 
     /// Renders one frame offscreen and waits for the GPU to finish it.
-    pub fn render(&mut self, gpu: &Gpu, view: &View) -> Result<()> {
-        if view.supersample_factor() > self.supersample_limit(view) {
+    pub fn render(&mut self, gpu: &Gpu, view: &Frame) -> Result<()> {
+        if view.settings.supersample_factor() > self.supersample_limit(view) {
             return Err(Error::Invalid(format!(
                 "a {}x{} image supersampled {}× is larger than this GPU's largest texture ({} per side)",
                 view.camera.width,
                 view.camera.height,
-                view.supersample_factor(),
+                view.settings.supersample_factor(),
                 self.device.limits().max_texture_dimension_2d
             )));
         }
@@ -568,7 +568,7 @@ impl Renderer {
     /// Renders `view` and reads back the linear HDR image (before exposure and tone
     /// mapping), row-major RGB; supersampled, each pixel the mean of its rendered
     /// pixels ([`box_downsample`]).
-    pub fn render_linear(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<[f32; 3]>> {
+    pub fn render_linear(&mut self, gpu: &Gpu, view: &Frame) -> Result<Vec<[f32; 3]>> {
         self.render(gpu, view)?;
         let t = self.targets.as_ref().expect("targets made by render");
         let rendered: Vec<[f32; 3]> =
@@ -593,7 +593,7 @@ impl Renderer {
     }
 
     /// Renders `view` and reads back the tone-mapped 8-bit sRGB image, row-major RGB.
-    pub fn render_srgb8(&mut self, gpu: &Gpu, view: &View) -> Result<Vec<u8>> {
+    pub fn render_srgb8(&mut self, gpu: &Gpu, view: &Frame) -> Result<Vec<u8>> {
         self.render(gpu, view)?;
         let t = self.targets.as_ref().expect("targets made by render");
         let bytes = read_texture(gpu, &t.ldr, 4)?;

@@ -7,8 +7,8 @@
 use super::pipelines::FrameFeatures;
 use super::uploads::GpuMesh;
 use super::{Draw, Output, Renderer, LDR_FORMAT};
+use crate::frame::Frame;
 use crate::pass::{ColorTarget, DepthTarget};
-use crate::uniforms::View;
 
 impl Renderer {
     /// Records the HDR pass and the output pass into `encoder`; the output goes to
@@ -16,29 +16,28 @@ impl Renderer {
     pub fn encode(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
-        view: &View,
+        view: &Frame,
         output: Option<Output<'_>>,
     ) {
-        // Output size, and the rendered size (View::supersample times it), the factor
+        // Output size, and the rendered size (FrameSettings::supersample times it), the factor
         // lowered where the rendered size would exceed the largest texture (`render`
         // reports that as an error; a window drawn through `encode` gets the largest
         // factor that fits).
         let (w, h) = (view.camera.width as u32, view.camera.height as u32);
         let fit = self.supersample_limit(view);
         let fitted;
-        let view = if view.supersample_factor() > fit {
-            fitted = View {
-                supersample: fit,
-                ..view.clone()
-            };
+        let view = if view.settings.supersample_factor() > fit {
+            let mut f = view.clone();
+            f.settings.supersample = fit;
+            fitted = f;
             &fitted
         } else {
             view
         };
-        let k = view.supersample_factor();
+        let k = view.settings.supersample_factor();
         let (rw, rh) = (w * k, h * k);
         self.ensure_targets(w, h, k);
-        self.sync_prt(view.prt);
+        self.sync_prt(view.settings.prt);
         let g = self.globals_for(view);
         self.ensure_rays(&g);
         self.queue
@@ -183,7 +182,7 @@ impl Renderer {
                     pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..*count, 0, 0..1);
                 }
-                // The 12 triangles of the bounding cube (render/sphere.wgslNone vs_sphere).
+                // The 12 triangles of the bounding cube (render/sphere.wgsl vs_sphere).
                 Draw::Sphere => pass.draw(0..36, 0..1),
             }
         }

@@ -1,6 +1,7 @@
 //! The `glint` commands: one module per subcommand; each parses its arguments, calls one
 //! library entry point and prints.
 
+pub mod args;
 pub mod bake;
 pub mod bench;
 pub mod compare;

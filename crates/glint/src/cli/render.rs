@@ -3,13 +3,13 @@
 //! map (default: the bundled assets/venice_sunset_1k.hdr), to PNG (exposure, tone mapping,
 //! sRGB) or EXR (linear radiance × 2^EV, no tone mapping).
 
+use crate::cli::args::{flag_error, parse_extract_lights, parse_size, FrameArgs, Preset};
 use anyhow::{anyhow, bail, Result};
 use clap::Args;
 use glint::realtime::{prepare, PrtSource, RealtimeSettings};
 use glint_core::brdf::shading::PointLight;
 use glint_core::envmap::LatLongRows;
-use glint_gpu::{Gpu, Tonemap};
-use glint_scene::source::parse_size;
+use glint_gpu::Gpu;
 use glint_scene::{SceneRequest, SceneSource};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -73,26 +73,6 @@ pub struct SceneArgs {
     /// Ambient radiance of the paper's ambient term.
     #[arg(long, default_value_t = 0.0)]
     pub ambient: f32,
-    /// MSAA samples (1 or 4).
-    #[arg(long, default_value_t = 4)]
-    pub msaa: u32,
-    /// Leave out the specular term.
-    #[arg(long)]
-    pub no_specular: bool,
-    /// Specular term: split-sum (one prefiltered lookup in the dominant direction) or fis
-    /// (filtered importance sampling of the BRDF over the prefiltered chain; slower, exact
-    /// lobe shape at grazing angles).
-    #[arg(long, default_value = "split-sum")]
-    pub specular: String,
-    /// BRDF samples per pixel of --specular fis (1..=256).
-    #[arg(long, default_value_t = 16)]
-    pub fis_samples: u32,
-    /// Leave out the diffuse (SH or PRT) term.
-    #[arg(long)]
-    pub no_diffuse: bool,
-    /// Black background instead of the environment.
-    #[arg(long)]
-    pub no_skybox: bool,
     /// The map's concentrated lights (sun, lamps) as analytic disc lights with shadows:
     /// `auto` (found by the documented threshold), a count 1..=8, or `off` (everything
     /// stays in the SH and the prefiltered cube) (docs/realtime.md, "Extracted lights").
@@ -101,76 +81,29 @@ pub struct SceneArgs {
     /// Light detection threshold of --extract-lights, × the map's mean luminance.
     #[arg(long, default_value_t = glint_core::lights::AUTO_THRESHOLD)]
     pub light_threshold: f64,
-    /// No shadow maps for the extracted lights.
-    #[arg(long)]
-    pub no_shadows: bool,
-    /// No specular occlusion of meshes (on by default: the specular lobe's share that
-    /// the mesh's PRT visibility finds occluded takes the mesh's own baked radiance;
-    /// docs/realtime.md, "Specular occlusion").
-    #[arg(long)]
-    pub no_specular_occlusion: bool,
-    /// No specular antialiasing of meshes (each pixel's lobe widened by the spread of the
-    /// mesh's normals over it; docs/realtime.md, "Specular antialiasing").
-    #[arg(long)]
-    pub no_specular_aa: bool,
-    /// No reflection rays against the mesh itself in the specular occlusion of polished
-    /// meshes (the SH occlusion and self radiance instead; docs/realtime.md, "Ray-traced
-    /// self reflections").
-    #[arg(long)]
-    pub no_reflection_rays: bool,
-    /// Meshes shaded once per MSAA sample, not once per pixel (4 shading samples per pixel
-    /// at the default 4× MSAA, 4–7× the mesh pass on llvmpipe; docs/realtime.md,
-    /// "Per-sample shading").
-    #[arg(long)]
-    pub sample_shading: bool,
-    /// Frames rendered at K × the image size per axis and box-filtered down, before
-    /// exposure and tone mapping (1..=4; K² times the frame's cost; docs/realtime.md,
-    /// "Supersampling").
-    #[arg(long, value_name = "K", default_value_t = 1)]
-    pub supersample: u32,
+    /// What the frames draw.
+    #[command(flatten)]
+    pub frame: FrameArgs,
     /// Prefilter for both microfacet models whatever the materials use (the viewer, where
     /// the model can be switched at run time).
     #[arg(skip)]
     pub all_models: bool,
 }
 
+/// SceneArgs alone, to parse a command line's defaults.
+#[derive(clap::Parser)]
+struct SceneOnly {
+    #[command(flatten)]
+    scene: SceneArgs,
+}
+
 impl SceneArgs {
-    /// The defaults of `glint render` for `scene`.
+    /// The defaults of `glint render` for `scene` (the flags' own defaults, parsed).
     pub fn new(scene: String) -> SceneArgs {
-        SceneArgs {
-            scene,
-            cases: None,
-            case: None,
-            env: None,
-            latlong_rows: "centre".into(),
-            env_rotation: None,
-            size: None,
-            ground: None,
-            sh_order: 2,
-            cube_size: 256,
-            samples: 256,
-            no_prt: false,
-            prt_file: None,
-            prt_rays: 256,
-            gpu_bake: false,
-            lights: vec![],
-            ambient: 0.0,
-            msaa: 4,
-            no_specular: false,
-            specular: "split-sum".into(),
-            fis_samples: 16,
-            no_diffuse: false,
-            no_skybox: false,
-            extract_lights: "auto".into(),
-            light_threshold: glint_core::lights::AUTO_THRESHOLD,
-            no_shadows: false,
-            no_specular_occlusion: false,
-            no_specular_aa: false,
-            no_reflection_rays: false,
-            sample_shading: false,
-            supersample: 1,
-            all_models: false,
-        }
+        use clap::Parser;
+        let mut a = SceneOnly::parse_from(["glint"]).scene;
+        a.scene = scene;
+        a
     }
 }
 
@@ -227,24 +160,16 @@ impl SceneArgs {
                 .map(|s| parse_light(s))
                 .collect::<Result<_>>()?,
             ambient: self.ambient,
-            msaa: self.msaa,
-            specular: !self.no_specular,
-            specular_mode: glint::realtime::SpecularMode::parse(&self.specular, self.fis_samples)?,
-            diffuse: !self.no_diffuse,
-            skybox: !self.no_skybox,
             all_models: self.all_models,
-            extract_lights: glint_core::lights::LightCount::parse_option(&self.extract_lights)?
-                .map(|count| glint_core::lights::ExtractSettings {
+            extract_lights: parse_extract_lights(&self.extract_lights)?.map(|count| {
+                glint_core::lights::ExtractSettings {
                     count,
                     threshold: self.light_threshold,
-                }),
-            shadows: !self.no_shadows,
-            specular_occlusion: !self.no_specular_occlusion,
-            specular_aa: !self.no_specular_aa,
-            reflection_rays: !self.no_reflection_rays,
-            sample_shading: self.sample_shading,
-            supersample: self.supersample,
+                }
+            }),
+            frame: self.frame.settings(Preset::Interactive),
         };
+        settings.check().map_err(flag_error)?;
         Ok((request, settings))
     }
 }
@@ -254,12 +179,6 @@ impl SceneArgs {
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Exposure in stops (scale 2^EV).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub exposure: f32,
-    /// Tone mapper of PNG output: aces, neutral (Khronos PBR Neutral) or none.
-    #[arg(long, default_value = "aces")]
-    pub tonemap: String,
     /// Output: .png (tone-mapped sRGB) or .exr (linear).
     #[arg(short, long, default_value = "glint.png")]
     pub output: PathBuf,
@@ -271,12 +190,6 @@ pub struct RenderArgs {
 }
 
 pub fn run(a: RenderArgs) -> Result<()> {
-    let tonemap = Tonemap::parse(&a.tonemap).ok_or_else(|| {
-        anyhow!(
-            "--tonemap must be aces, neutral or none, not '{}'",
-            a.tonemap
-        )
-    })?;
     let ext = a
         .output
         .extension()
@@ -288,10 +201,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     let (request, settings) = a.scene.settings()?;
     let gpu = Gpu::new()?;
-    let mut p = prepare(&request, &settings, Some(&gpu))?;
+    let p = prepare(&request, &settings, Some(&gpu))?;
     crate::cli::print_warnings(&p.scene.warnings);
-    p.view.exposure_ev = a.exposure;
-    p.view.tonemap = tonemap;
     let (w, h) = (p.scene.camera.width, p.scene.camera.height);
     let (bake_ms, prt_ms) = (p.bake_ms, p.prt_ms);
     let mut r = p.renderer(&gpu)?;
@@ -306,7 +217,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         glint_core::encode::encode_png_rgb8(&mut png, w as u32, h as u32, &rgb)?;
         (png, frame_ms)
     } else {
-        let scale = 2f32.powf(a.exposure);
+        let scale = 2f32.powf(p.view.settings.exposure_ev);
         let linear = r.render_linear(&gpu, &p.view)?;
         let frame_ms = t.elapsed().as_secs_f64() * 1e3;
         let img = glint_core::RgbImage {
@@ -343,25 +254,4 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct Wrap {
-        #[command(flatten)]
-        a: SceneArgs,
-    }
-
-    #[test]
-    fn scene_args_new_matches_the_command_line_defaults() {
-        let w = Wrap::try_parse_from(["glint"]).unwrap();
-        assert_eq!(
-            format!("{:?}", w.a),
-            format!("{:?}", SceneArgs::new("paper".into()))
-        );
-    }
 }

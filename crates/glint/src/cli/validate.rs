@@ -1,6 +1,7 @@
 //! `glint validate`: every case of a cases.json rendered and compared with its reference
 //! (the library's `glint::validate`), printed as a table or JSON.
 
+use crate::cli::args::{flag_error, parse_extract_lights, FrameArgs, Preset};
 use crate::cli::progress;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -54,36 +55,13 @@ pub struct ValidateArgs {
     /// Rays per vertex of the PRT renderer's bakes.
     #[arg(long, default_value_t = 512)]
     pub prt_rays: u32,
-    /// Specular term of the real-time renderer: split-sum or fis.
-    #[arg(long, default_value = "fis")]
-    pub specular: String,
-    /// BRDF samples per pixel of --specular fis (1..=256).
-    #[arg(long, default_value_t = 64)]
-    pub fis_samples: u32,
     /// Real-time renderer: the maps' concentrated lights as analytic disc lights with
     /// shadow maps: `auto`, a count, or `off`.
     #[arg(long, value_name = "auto|K|off", default_value = "auto")]
     pub extract_lights: String,
-    /// Real-time renderer: no specular occlusion of meshes (docs/realtime.md; on by
-    /// default).
-    #[arg(long)]
-    pub no_specular_occlusion: bool,
-    /// Real-time renderer: no specular antialiasing of meshes (docs/realtime.md; on by
-    /// default).
-    #[arg(long)]
-    pub no_specular_aa: bool,
-    /// Real-time renderer: no reflection rays against the mesh itself (docs/realtime.md;
-    /// on by default).
-    #[arg(long)]
-    pub no_reflection_rays: bool,
-    /// Real-time renderer: meshes shaded once per MSAA sample, not once per pixel (the
-    /// quality mode; docs/realtime.md, "Per-sample shading").
-    #[arg(long)]
-    pub sample_shading: bool,
-    /// Real-time renderer: each case rendered at K × its size per axis and box-filtered
-    /// down (1..=4; K² times the frame's cost; docs/realtime.md, "Supersampling").
-    #[arg(long, value_name = "K", default_value_t = 1)]
-    pub supersample: u32,
+    /// What the real-time renderer's frames draw (default preset: validate).
+    #[command(flatten)]
+    pub frame: FrameArgs,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -136,18 +114,12 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.keep = a.keep.clone();
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
-    s.specular = glint::realtime::SpecularMode::parse(&a.specular, a.fis_samples)?;
-    s.specular_occlusion = !a.no_specular_occlusion;
-    s.specular_aa = !a.no_specular_aa;
-    s.reflection_rays = !a.no_reflection_rays;
-    s.sample_shading = a.sample_shading;
-    s.supersample = a.supersample;
+    s.frame = a.frame.settings(Preset::Validate);
+    s.frame.check().map_err(flag_error)?;
     s.extract_lights =
-        glint_core::lights::LightCount::parse_option(&a.extract_lights)?.map(|count| {
-            glint_core::lights::ExtractSettings {
-                count,
-                ..Default::default()
-            }
+        parse_extract_lights(&a.extract_lights)?.map(|count| glint_core::lights::ExtractSettings {
+            count,
+            ..Default::default()
         });
     let bars = Bars {
         quiet: a.quiet,

@@ -18,7 +18,7 @@ fn vs_mesh(@location(0) position: vec3f, @location(1) normal: vec3f, @builtin(ve
     return mesh_vertex(position, normal, vi);
 }
 
-// The mesh pass shaded per sample (View::sample_shading at 4× MSAA; docs/realtime.md,
+// The mesh pass shaded per sample (Frame::sample_shading at 4× MSAA; docs/realtime.md,
 // "Per-sample shading"): the normal and the transfer's outputs interpolated at each
 // sample, the position and a copy of the normal at the pixel's centre. The position
 // stays the centre's: the view direction hardly changes within a pixel, and positions

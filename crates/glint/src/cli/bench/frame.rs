@@ -178,7 +178,7 @@ pub fn bench_frame(
             let camera = glint_scene::source::resized(&p.scene.camera, w, h);
             let mut view = p.view.clone();
             view.camera = camera;
-            view.msaa = msaa;
+            view.settings.msaa = msaa;
             // The sky-only frame keeps the prepared view whatever the mode changes.
             let sky_view = view.clone();
             let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], msaa)?;
@@ -195,28 +195,29 @@ pub fn bench_frame(
             let culling = r.occlusion_culling();
             for &mode in &modes {
                 r.set_occlusion_culling(culling && mode != "prt-nocull")?;
-                view.prt = mode != "sh";
+                view.settings.prt = mode != "sh";
                 // The specular occlusion's reflection rays against the mesh with FIS (the
                 // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
-                view.reflection_rays = p.view.reflection_rays && mode != "prt+fis64-norays";
+                view.settings.reflection_rays =
+                    p.view.settings.reflection_rays && mode != "prt+fis64-norays";
                 // Meshes shaded per MSAA sample, and supersampled 2× in the quality mode.
-                view.sample_shading = mode.starts_with("prt+fis64+");
+                view.settings.sample_shading = mode.starts_with("prt+fis64+");
                 glint::realtime::check_sample_shading(&view, &gpu)?;
-                view.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
+                view.settings.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
                 // The specular term by filtered importance sampling, 16 samples
                 // (--specular fis) and 64 (validate's).
-                view.specular_samples = match mode {
+                view.settings.specular = glint_gpu::Specular::from_samples(match mode {
                     "prt+fis16" => 16,
                     m if m.starts_with("prt+fis64") => 64,
                     _ => 0,
-                };
+                });
                 // Extracted disc lights, without and with their shadow passes and PCSS.
                 view.distant_lights = if mode.starts_with("prt+lights") {
                     lights.clone()
                 } else {
                     vec![]
                 };
-                view.shadows = mode == "prt+lights+shadows";
+                view.settings.shadows = mode == "prt+lights+shadows";
                 let times = time_interleaved(
                     frames,
                     &mut [

@@ -63,11 +63,11 @@ impl Running {
                 }
                 self.prepared = l.prepared;
                 // Keep the user's view settings across reloads.
-                self.prepared.view.exposure_ev = keep.exposure_ev;
-                self.prepared.view.tonemap = keep.tonemap;
-                self.prepared.view.specular = keep.specular;
-                self.prepared.view.skybox = keep.skybox;
-                self.prepared.view.diffuse = keep.diffuse;
+                self.prepared.view.settings.exposure_ev = keep.settings.exposure_ev;
+                self.prepared.view.settings.tonemap = keep.settings.tonemap;
+                self.prepared.view.settings.specular = keep.settings.specular;
+                self.prepared.view.settings.skybox = keep.settings.skybox;
+                self.prepared.view.settings.diffuse = keep.settings.diffuse;
                 self.message = l.label;
             }
             Err(e) => self.message = format!("error: {e}"),
@@ -107,7 +107,7 @@ pub(super) fn prepare(args: &SceneArgs) -> Result<Prepared> {
     // The self radiance holds for one rotation, set of lights and materials, all of which
     // the panel changes, and the occlusion without it (the albedo fill) measured worse
     // than none: the viewer draws without specular occlusion (docs/realtime.md).
-    settings.specular_occlusion = false;
+    settings.frame.specular_occlusion = false;
     let p = glint::realtime::prepare(&request, &settings, None)?;
     crate::cli::print_warnings(&p.scene.warnings);
     Ok(p)

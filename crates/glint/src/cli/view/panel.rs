@@ -6,7 +6,7 @@ use super::Running;
 use crate::cli::render::SceneArgs;
 use glint_core::brdf::microfacet::Distribution;
 use glint_core::brdf::Material;
-use glint_gpu::Tonemap;
+use glint_gpu::{Specular, Tonemap};
 use std::path::PathBuf;
 
 /// Metal presets (F0, linear sRGB; Hoffman, "Physics and math of shading", 2013).
@@ -129,34 +129,61 @@ impl Running {
     fn view_ui(&mut self, ui: &mut egui::Ui) {
         let v = &mut self.prepared.view;
         ui.add(egui::Slider::new(&mut v.env_rotation_deg, -180.0..=180.0).text("env rotation °"));
-        ui.add(egui::Slider::new(&mut v.exposure_ev, -6.0..=6.0).text("exposure EV"));
+        ui.add(egui::Slider::new(&mut v.settings.exposure_ev, -6.0..=6.0).text("exposure EV"));
         egui::ComboBox::from_id_salt("tonemap")
-            .selected_text(v.tonemap.name())
+            .selected_text(v.settings.tonemap.name())
             .show_ui(ui, |ui| {
                 for t in [Tonemap::Aces, Tonemap::Neutral, Tonemap::None] {
-                    ui.selectable_value(&mut v.tonemap, t, t.name());
+                    ui.selectable_value(&mut v.settings.tonemap, t, t.name());
                 }
             });
-        ui.checkbox(&mut v.diffuse, "diffuse");
-        ui.checkbox(&mut v.specular, "specular");
-        ui.checkbox(&mut v.skybox, "skybox");
-        ui.checkbox(&mut v.multiscatter, "multiple-scattering compensation");
-        ui.checkbox(&mut v.specular_aa, "specular antialiasing (meshes)");
-        let mut fis = v.specular_samples > 0;
-        ui.checkbox(&mut fis, "specular by FIS (else split sum)");
-        if fis {
-            let mut k = v.specular_samples.max(1);
-            ui.add(egui::Slider::new(&mut k, 1..=64).text("FIS samples"));
-            v.specular_samples = k;
-        } else {
-            v.specular_samples = 0;
-        }
+        ui.checkbox(&mut v.settings.diffuse, "diffuse");
+        ui.checkbox(&mut v.settings.skybox, "skybox");
+        ui.checkbox(
+            &mut v.settings.multiscatter,
+            "multiple-scattering compensation",
+        );
+        ui.checkbox(
+            &mut v.settings.specular_aa,
+            "specular antialiasing (meshes)",
+        );
+        let names = ["off", "split sum", "FIS"];
+        let mut mode = match v.settings.specular {
+            Specular::Off => 0,
+            Specular::SplitSum => 1,
+            Specular::Fis(_) => 2,
+        };
+        egui::ComboBox::from_id_salt("specular")
+            .selected_text(format!("specular: {}", names[mode]))
+            .show_ui(ui, |ui| {
+                for (k, name) in names.iter().enumerate() {
+                    ui.selectable_value(&mut mode, k, *name);
+                }
+            });
+        v.settings.specular = match mode {
+            0 => Specular::Off,
+            1 => Specular::SplitSum,
+            _ => {
+                let mut k = match v.settings.specular {
+                    Specular::Fis(k) => k,
+                    _ => crate::cli::args::DEFAULT_FIS_SAMPLES,
+                };
+                ui.add(egui::Slider::new(&mut k, 1..=64).text("FIS samples"));
+                Specular::Fis(k)
+            }
+        };
         // The quality mode for stills (docs/realtime.md, "Per-sample shading",
         // "Supersampling"); the renderer shades per pixel where the adapter cannot.
-        ui.checkbox(&mut v.sample_shading, "meshes shaded per MSAA sample");
+        ui.checkbox(
+            &mut v.settings.sample_shading,
+            "meshes shaded per MSAA sample",
+        );
         ui.add(
-            egui::Slider::new(&mut v.supersample, 1..=glint_gpu::uniforms::MAX_SUPERSAMPLE)
-                .text("supersample (K² cost)"),
+            egui::Slider::new(
+                &mut v.settings.supersample,
+                1..=glint_gpu::frame::MAX_SUPERSAMPLE,
+            )
+            .text("supersample (K² cost)"),
         );
         ui.add(egui::Slider::new(&mut v.ambient[0], 0.0..=2.0).text("ambient I_a"));
         v.ambient = [v.ambient[0]; 3];
@@ -176,7 +203,7 @@ impl Running {
         let has_prt = self.prepared.transfers.iter().any(|t| t.is_some());
         let v = &mut self.prepared.view;
         ui.add_enabled_ui(has_prt, |ui| {
-            ui.checkbox(&mut v.prt, "PRT shadows (else SH)")
+            ui.checkbox(&mut v.settings.prt, "PRT shadows (else SH)")
         });
         if !has_prt && self.pending.is_none() && ui.button("bake PRT shadows").clicked() {
             let mut a = self.args.clone();
@@ -195,7 +222,9 @@ impl Running {
             if ui.checkbox(&mut on, label).changed() {
                 v.distant_lights = if on { lights.clone() } else { vec![] };
             }
-            ui.add_enabled_ui(on, |ui| ui.checkbox(&mut v.shadows, "shadow maps (PCSS)"));
+            ui.add_enabled_ui(on, |ui| {
+                ui.checkbox(&mut v.settings.shadows, "shadow maps (PCSS)")
+            });
             for (i, l) in lights.iter().enumerate() {
                 let w = l.rotated_y(v.env_rotation_deg);
                 let d = w.direction;
