@@ -47,6 +47,17 @@ pub enum Error {
     /// An argument is out of its valid range.
     #[error("{0}")]
     Invalid(String),
+    /// A settings field is out of its valid range: the field's name (in the settings
+    /// struct that holds it) and what is wrong. A front end that set the field from
+    /// elsewhere names that instead (the CLI: the flag, `--` + the field with `-` for `_`,
+    /// where no other flag sets it).
+    #[error("{field}: {message}")]
+    Setting {
+        /// The field.
+        field: &'static str,
+        /// What is wrong, with the value.
+        message: String,
+    },
     /// The GPU (wgpu) failed at run time: a validation error, out of memory, a lost
     /// device. A runtime failure, not bad input (the CLI exits with status 1).
     #[error("GPU error: {0}")]
@@ -57,6 +68,14 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// A [`Error::Setting`] of `field`.
+    pub fn setting(field: &'static str, message: impl Into<String>) -> Error {
+        Error::Setting {
+            field,
+            message: message.into(),
+        }
+    }
+
     /// A decode error for `path`.
     pub fn decode(path: &Path, msg: impl Into<String>) -> Self {
         Error::Decode {

@@ -141,30 +141,6 @@ pub enum LightCount {
     Count(usize),
 }
 
-impl LightCount {
-    /// Parses `off` (None), `auto` or a count: the command lines' `--extract-lights`.
-    pub fn parse_option(s: &str) -> Result<Option<LightCount>> {
-        if s == "off" {
-            Ok(None)
-        } else {
-            LightCount::parse(s).map(Some)
-        }
-    }
-
-    /// Parses `auto` or a count.
-    pub fn parse(s: &str) -> Result<LightCount> {
-        if s == "auto" {
-            return Ok(LightCount::Auto);
-        }
-        match s.parse::<usize>() {
-            Ok(n) if (1..=MAX_LIGHTS).contains(&n) => Ok(LightCount::Count(n)),
-            _ => Err(Error::Invalid(format!(
-                "extract-lights: expected auto or a count 1..={MAX_LIGHTS}, got {s:?}"
-            ))),
-        }
-    }
-}
-
 /// Settings of [`extract_lights`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExtractSettings {

@@ -299,9 +299,6 @@ fn cap_integral_matches_quadrature() {
 
 #[test]
 fn bad_settings_are_errors() {
-    assert!(LightCount::parse("0").is_err());
-    assert!(LightCount::parse("nine").is_err());
-    assert_eq!(LightCount::parse("auto").unwrap(), LightCount::Auto);
     let map = map_with(&[]);
     let s = ExtractSettings {
         threshold: 0.5,

@@ -113,7 +113,7 @@ impl Gpu {
     }
 
     /// Whether the adapter can shade per sample (wgpu's `MULTISAMPLED_SHADING`: sample
-    /// interpolation in shaders), which [`crate::uniforms::Frame::sample_shading`] needs.
+    /// interpolation in shaders), which [`crate::frame::FrameSettings::sample_shading`] needs.
     pub fn sample_shading_supported(&self) -> bool {
         self.adapter
             .get_downlevel_capabilities()

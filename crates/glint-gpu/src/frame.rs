@@ -82,24 +82,6 @@ impl Specular {
     }
 }
 
-/// A setting out of its range: the field's name and what was wrong (a caller that took
-/// the value from elsewhere, such as a command-line flag, names that instead).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SettingError {
-    /// The [`FrameSettings`] field.
-    pub field: &'static str,
-    /// What is wrong, with the value.
-    pub message: String,
-}
-
-impl std::fmt::Display for SettingError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.field, self.message)
-    }
-}
-
-impl std::error::Error for SettingError {}
-
 /// What a frame draws, apart from the camera and the lights (module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameSettings {
@@ -202,8 +184,8 @@ impl FrameSettings {
 
     /// Checks the ranges: MSAA 1 or 4, supersampling 1..=[`MAX_SUPERSAMPLE`], FIS samples
     /// 1..=[`MAX_SPECULAR_SAMPLES`], a finite exposure, glass bounces ≤ 64.
-    pub fn check(&self) -> Result<(), SettingError> {
-        let err = |field, message: String| Err(SettingError { field, message });
+    pub fn check(&self) -> glint_core::Result<()> {
+        let err = |field, message: String| Err(glint_core::Error::setting(field, message));
         if !matches!(self.msaa, 1 | 4) {
             return err("msaa", format!("{} samples; 1 or 4", self.msaa));
         }

@@ -116,7 +116,7 @@ pub struct Globals {
     /// Tone mapper code ([`crate::Tonemap`]: 0 none, 1 ACES, 2 Khronos PBR Neutral).
     pub tonemap: f32,
     /// Specular mode: 0 the split sum, K > 0 filtered importance sampling of the BRDF
-    /// with K samples over the prefiltered chain ([`Frame::specular_samples`]).
+    /// with K samples over the prefiltered chain ([`crate::frame::Specular::Fis`]).
     pub specular_samples: u32,
     /// Distant lights in `distant`.
     pub distant_count: u32,

@@ -11,7 +11,7 @@ use crate::{Error, Result};
 use glint_core::envmap::LatLongRows;
 use std::path::{Path, PathBuf};
 
-/// Largest image side [`parse_size`] accepts by default (`--max-image-side` raises it;
+/// Largest image side of a render by default (`--max-image-side` raises it;
 /// [`glint_core::limits`]).
 pub const MAX_IMAGE_SIDE: usize = glint_core::limits::Limits::DEFAULT.max_image_side as usize;
 
@@ -109,29 +109,6 @@ impl SceneRequest {
             ground: None,
         }
     }
-}
-
-/// Parses an image size "WxH" (sides in 1..= the image-side limit in force, by default
-/// [`MAX_IMAGE_SIDE`]).
-pub fn parse_size(s: &str) -> Result<(usize, usize)> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| Error::Invalid(format!("--size must be WxH, e.g. 1280x720, not '{s}'")))?;
-    let w: usize = w
-        .trim()
-        .parse()
-        .map_err(|_| Error::Invalid(format!("--size: bad width '{w}'")))?;
-    let h: usize = h
-        .trim()
-        .parse()
-        .map_err(|_| Error::Invalid(format!("--size: bad height '{h}'")))?;
-    let max = glint_core::limits::current().max_image_side as usize;
-    if w == 0 || h == 0 || w > max || h > max {
-        return Err(Error::Invalid(format!(
-            "--size {s}: width and height must be in 1..={max} (--max-image-side raises it)"
-        )));
-    }
-    Ok((w, h))
 }
 
 /// A copy of `camera` rendering `width`×`height` pixels.

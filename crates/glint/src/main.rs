@@ -29,16 +29,16 @@ struct Cli {
 #[derive(clap::Args)]
 struct LimitArgs {
     /// Largest width or height of a decoded map, texels [default: 32768].
-    #[arg(long, global = true, value_name = "N")]
+    #[arg(long, global = true, value_name = "N", help_heading = "Limits")]
     max_side: Option<u64>,
     /// Largest texel count of a decoded map or converted output [default: 134217728 = 2^27].
-    #[arg(long, global = true, value_name = "N")]
+    #[arg(long, global = true, value_name = "N", help_heading = "Limits")]
     max_texels: Option<u64>,
     /// Largest width or height of a rendered image (--size, scene files) [default: 16384].
-    #[arg(long, global = true, value_name = "N")]
+    #[arg(long, global = true, value_name = "N", help_heading = "Limits")]
     max_image_side: Option<u64>,
     /// Largest spp a scene file may ask for [default: 1048576 = 2^20].
-    #[arg(long, global = true, value_name = "N")]
+    #[arg(long, global = true, value_name = "N", help_heading = "Limits")]
     max_spp: Option<u64>,
 }
 
@@ -119,7 +119,13 @@ fn main() -> ExitCode {
 fn one_line(e: &anyhow::Error) -> String {
     let mut line = String::new();
     for cause in e.chain() {
-        let text = cause.to_string();
+        // A library's settings field, named by the flag that set it.
+        let text = match cause.downcast_ref() {
+            Some(glint_core::Error::Setting { field, message }) => {
+                format!("{}: {message}", cli::args::flag_of(field))
+            }
+            _ => cause.to_string(),
+        };
         if !line.ends_with(&text) {
             if !line.is_empty() {
                 line.push_str(": ");

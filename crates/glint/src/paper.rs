@@ -164,22 +164,22 @@ fn time_ms(repeats: usize, mut f: impl FnMut()) -> f64 {
 /// Runs the three parts; `stage` is told what is running.
 pub fn reproduce(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<PaperReport> {
     if s.probe_size < 16 || s.probe_size > 8192 {
-        return Err(Error::Invalid(format!(
-            "--probe-size {} must be in 16..=8192",
-            s.probe_size
-        )));
+        return Err(Error::setting(
+            "probe_size",
+            format!("{} must be in 16..=8192", s.probe_size),
+        ));
     }
     if s.pixels == 0 || s.pixels > 1 << 16 {
-        return Err(Error::Invalid(format!(
-            "--pixels {} must be in 1..=65536",
-            s.pixels
-        )));
+        return Err(Error::setting(
+            "pixels",
+            format!("{} must be in 1..=65536", s.pixels),
+        ));
     }
     if s.max_spp == 0 || s.max_spp > 1 << 16 {
-        return Err(Error::Invalid(format!(
-            "--spp-limit {} must be in 1..=65536",
-            s.max_spp
-        )));
+        return Err(Error::setting(
+            "max_spp",
+            format!("{} must be in 1..=65536", s.max_spp),
+        ));
     }
     stage("SH projection of the square map");
     let loaded = EnvMap::load(

@@ -10,7 +10,7 @@ use glint_core::brdf::Material;
 use glint_core::envmap::EnvMap;
 use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, Extraction};
 use glint_gpu::environment::{BakedEnvironment, EnvOptions};
-use glint_gpu::frame::{Frame, FrameSettings, SettingError, Specular};
+use glint_gpu::frame::{Frame, FrameSettings, Specular};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::{MAX_LIGHTS, MAX_SH_ORDER};
 use glint_gpu::Gpu;
@@ -89,8 +89,8 @@ impl RealtimeSettings {
 
     /// Checks the ranges (the frame's with [`FrameSettings::check`]); errors name the
     /// field.
-    pub fn check(&self) -> std::result::Result<(), SettingError> {
-        let err = |field, message: String| Err(SettingError { field, message });
+    pub fn check(&self) -> Result<()> {
+        let err = |field, message: String| Err(Error::setting(field, message));
         if self.sh_order > MAX_SH_ORDER {
             return err(
                 "sh_order",
@@ -230,10 +230,9 @@ pub fn prepare(
     prepare_scene(glint_scene::load(request)?, settings, gpu)
 }
 
-/// [`RealtimeSettings::check`] as a library error (naming the settings' fields).
+/// [`RealtimeSettings::check`].
 fn check(s: &RealtimeSettings) -> Result<()> {
     s.check()
-        .map_err(|e| Error::Invalid(format!("real-time settings: {e}")))
 }
 
 /// The microfacet models the scene's materials use (both with `all_models`).
@@ -433,7 +432,7 @@ pub fn prepare_environment(
     let baked = extraction.as_ref().map_or(map, |e| &e.residual);
     let mut environment = match (settings.gpu_bake, gpu) {
         (true, Some(g)) => glint_gpu::bake::bake_environment(g, baked, models, opts)?,
-        (true, None) => return Err(Error::Invalid("--gpu-bake needs a GPU".into())),
+        (true, None) => return Err(Error::setting("gpu_bake", "needs a GPU")),
         _ => BakedEnvironment::bake(baked, models, opts)?,
     };
     if extraction.is_some() {

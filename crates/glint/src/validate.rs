@@ -279,9 +279,10 @@ fn render_prt_case(
     seed: u64,
 ) -> Result<Option<(Rendered, f64)>> {
     if !(2..=5).contains(&order) {
-        return Err(Error::Invalid(format!(
-            "--prt-order {order} is out of range 2..=5"
-        )));
+        return Err(Error::setting(
+            "prt_order",
+            format!("{order} is out of range 2..=5"),
+        ));
     }
     if !ts.scene.all_diffuse() {
         return Ok(None);
@@ -386,7 +387,7 @@ fn render_realtime_case(
 /// reference.
 pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
     if s.spp == 0 {
-        return Err(Error::Invalid("--spp must be at least 1".into()));
+        return Err(Error::setting("spp", "must be at least 1"));
     }
     let names = glint_scene::file::case_names(&s.cases)?;
     let mut report = Report::default();

@@ -77,30 +77,39 @@ impl Default for BundleSettings {
 impl BundleSettings {
     /// Checks every size and count against its documented range.
     pub fn check(&self) -> Result<()> {
-        let bad = |m: String| Err(Error::Invalid(m));
+        let bad = |field, m: String| Err(Error::setting(field, m));
         if self.size == 0 || !self.size.is_power_of_two() || self.size > 4096 {
-            return bad(format!(
-                "--size {} must be a power of two in 1..=4096 (zero-size cubes are invalid)",
-                self.size
-            ));
+            return bad(
+                "size",
+                format!(
+                    "{} must be a power of two in 1..=4096 (zero-size cubes are invalid)",
+                    self.size
+                ),
+            );
         }
         if self.irradiance_size == 0 || self.irradiance_size > 1024 {
-            return bad(format!(
-                "--irradiance-size {} must be in 1..=1024",
-                self.irradiance_size
-            ));
+            return bad(
+                "irradiance_size",
+                format!("{} must be in 1..=1024", self.irradiance_size),
+            );
         }
         if self.samples == 0 || self.samples > 1 << 20 {
-            return bad(format!("--samples {} must be in 1..=1048576", self.samples));
+            return bad(
+                "samples",
+                format!("{} must be in 1..=1048576", self.samples),
+            );
         }
         if !(0.0..=1.0).contains(&self.sample_error) {
-            return bad(format!(
-                "--sample-error {} must be in 0..=1 (0: every level takes --samples)",
-                self.sample_error
-            ));
+            return bad(
+                "sample_error",
+                format!(
+                    "{} must be in 0..=1 (0: every level takes the full sample count)",
+                    self.sample_error
+                ),
+            );
         }
         if self.lut_size < 2 || self.lut_size > 4096 {
-            return bad(format!("--lut-size {} must be in 2..=4096", self.lut_size));
+            return bad("lut_size", format!("{} must be in 2..=4096", self.lut_size));
         }
         // The model must be one the target's engine reads (the format is checked when
         // writing).

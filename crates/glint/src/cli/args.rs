@@ -6,7 +6,7 @@
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
 use glint_core::lights::{LightCount, MAX_LIGHTS};
-use glint_gpu::frame::{FrameSettings, SettingError, Specular, Tonemap};
+use glint_gpu::frame::{FrameSettings, Specular, Tonemap};
 
 /// A named [`FrameSettings`] preset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -170,24 +170,16 @@ impl FrameArgs {
     }
 }
 
-/// The flag that sets a settings field (`RealtimeSettings`, `FrameSettings`).
-fn flag_of(field: &str) -> &'static str {
+/// The flag that sets a settings field of the libraries (`glint_core::Error::Setting`):
+/// `--` and the field with `-` for `_`, but for the fields set by a flag of another name.
+pub fn flag_of(field: &str) -> String {
     match field {
-        "sh_order" => "--sh-order",
-        "cube_size" => "--cube-size",
-        "samples" => "--samples",
-        "lights" => "--light",
-        "msaa" => "--msaa",
-        "supersample" => "--supersample",
-        "specular" => "--fis-samples",
-        "exposure_ev" => "--exposure",
-        _ => "a setting",
+        "lights" => "--light".into(),
+        "specular" => "--fis-samples".into(),
+        "exposure_ev" => "--exposure".into(),
+        "max_spp" => "--spp-limit".into(),
+        _ => format!("--{}", field.replace('_', "-")),
     }
-}
-
-/// A settings error as the command line's error, naming the flag.
-pub fn flag_error(e: SettingError) -> anyhow::Error {
-    anyhow!("{}: {}", flag_of(e.field), e.message)
 }
 
 /// `--size WxH`: sides in 1..= the image-side limit in force (`--max-image-side`).
@@ -214,9 +206,16 @@ pub fn parse_size(s: &str) -> Result<(usize, usize)> {
 pub fn parse_extract_lights(s: &str) -> Result<Option<LightCount>> {
     match s {
         "off" => Ok(None),
-        "auto" => Ok(Some(LightCount::Auto)),
+        _ => parse_light_count(s).map(Some),
+    }
+}
+
+/// `--extract-lights auto|K` (commands where leaving the flag out means off).
+pub fn parse_light_count(s: &str) -> Result<LightCount> {
+    match s {
+        "auto" => Ok(LightCount::Auto),
         _ => match s.parse::<usize>() {
-            Ok(n) if (1..=MAX_LIGHTS).contains(&n) => Ok(Some(LightCount::Count(n))),
+            Ok(n) if (1..=MAX_LIGHTS).contains(&n) => Ok(LightCount::Count(n)),
             _ => Err(anyhow!(
                 "--extract-lights: expected auto, off or a count 1..={MAX_LIGHTS}, got {s:?}"
             )),

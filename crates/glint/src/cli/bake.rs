@@ -14,7 +14,7 @@ use glint_core::brdf::Distribution;
 use glint_core::encode::ktx2::TexelFormat;
 use glint_core::ibl::bundle::{BakeBackend, BundleSettings, WriteSettings};
 use glint_core::ibl::target::Target;
-use glint_core::lights::{ExtractSettings, LightCount};
+use glint_core::lights::ExtractSettings;
 use glint_gpu::bake::GpuBakeBackend;
 use glint_gpu::Gpu;
 use std::path::PathBuf;
@@ -174,7 +174,7 @@ fn settings(args: &BakeArgs) -> Result<BakeSettings> {
         rows: args.latlong_rows.into(),
         extract: match &args.extract_lights {
             Some(s) => Some(ExtractSettings {
-                count: LightCount::parse(s)?,
+                count: crate::cli::args::parse_light_count(s)?,
                 threshold: args.light_threshold,
             }),
             None => None,

@@ -3,7 +3,7 @@
 //! map (default: the bundled assets/venice_sunset_1k.hdr), to PNG (exposure, tone mapping,
 //! sRGB) or EXR (linear radiance × 2^EV, no tone mapping).
 
-use crate::cli::args::{flag_error, parse_extract_lights, parse_size, FrameArgs, Preset};
+use crate::cli::args::{parse_extract_lights, parse_size, FrameArgs, Preset};
 use anyhow::{anyhow, bail, Result};
 use clap::Args;
 use glint::realtime::{prepare, PrtSource, RealtimeSettings};
@@ -169,7 +169,7 @@ impl SceneArgs {
             }),
             frame: self.frame.settings(Preset::Interactive),
         };
-        settings.check().map_err(flag_error)?;
+        settings.check()?;
         Ok((request, settings))
     }
 }

@@ -187,7 +187,7 @@ pub fn compute(args: &ShArgs) -> Result<ShResult> {
     let report_asked = args.report || target.is_some();
     // Lights: asked for, or considered by --target-error (automatic detection).
     let extract = match (&args.extract_lights, target) {
-        (Some(s), _) => Some(LightCount::parse(s)?),
+        (Some(s), _) => Some(crate::cli::args::parse_light_count(s)?),
         (None, Some(_)) => Some(LightCount::Auto),
         (None, None) => None,
     };

@@ -1,10 +1,10 @@
 //! `glint trace`: the reference path tracer on a built-in scene, a mesh, a scene file or a
 //! case of a cases.json, to EXR (with standard error and normals) or PNG.
 
+use crate::cli::args::parse_size;
 use crate::cli::progress;
 use anyhow::{bail, Result};
 use clap::Args;
-use glint_scene::source::parse_size;
 use glint_scene::{Scene, SceneRequest, SceneSource};
 use glint_trace::exrio::write_rendered;
 use glint_trace::integrator::{default_passes, render, Settings};

@@ -1,7 +1,7 @@
 //! `glint validate`: every case of a cases.json rendered and compared with its reference
 //! (the library's `glint::validate`), printed as a table or JSON.
 
-use crate::cli::args::{flag_error, parse_extract_lights, FrameArgs, Preset};
+use crate::cli::args::{parse_extract_lights, FrameArgs, Preset};
 use crate::cli::progress;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -115,7 +115,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
     s.frame = a.frame.settings(Preset::Validate);
-    s.frame.check().map_err(flag_error)?;
+    s.frame.check()?;
     s.extract_lights =
         parse_extract_lights(&a.extract_lights)?.map(|count| glint_core::lights::ExtractSettings {
             count,

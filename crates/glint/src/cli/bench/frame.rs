@@ -103,10 +103,10 @@ fn time_interleaved(
 
 /// Parses `--sizes`: comma-separated WxH.
 fn parse_sizes(sizes: &str) -> Result<Vec<(usize, usize)>> {
-    Ok(sizes
+    sizes
         .split(',')
-        .map(|s| glint_scene::source::parse_size(s.trim()))
-        .collect::<std::result::Result<Vec<_>, _>>()?)
+        .map(|s| crate::cli::args::parse_size(s.trim()))
+        .collect()
 }
 
 /// Parses `--modes`: comma-separated names of [`MODES`] and [`OPT_IN_MODES`].
