@@ -50,28 +50,6 @@ impl SceneSource {
         }
     }
 
-    /// The source the commands' arguments name: `--cases FILE --case NAME` (both or
-    /// neither), else a scene name as [`SceneSource::from_name`] reads it.
-    pub fn from_args(
-        name: Option<&str>,
-        cases: Option<&Path>,
-        case: Option<&str>,
-    ) -> Result<SceneSource> {
-        match (cases, case, name) {
-            (Some(cases), Some(case), _) => Ok(SceneSource::Case {
-                cases: cases.to_path_buf(),
-                name: case.to_string(),
-            }),
-            (Some(_), None, _) | (None, Some(_), _) => {
-                Err(Error::Invalid("--cases and --case go together".into()))
-            }
-            (None, None, Some(name)) => Ok(SceneSource::from_name(name)),
-            (None, None, None) => Err(Error::Invalid(
-                "give a scene file, or --cases FILE --case NAME".into(),
-            )),
-        }
-    }
-
     /// True for scenes that take their map from the request (built-in scenes and meshes).
     pub fn takes_environment(&self) -> bool {
         matches!(self, SceneSource::Builtin(_) | SceneSource::MeshFile(_))

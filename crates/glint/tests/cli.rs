@@ -579,6 +579,7 @@ fn limits_are_checked_before_allocating_and_flags_move_them() {
         let out = d.join("wide.exr");
         let mut args = vec![
             "trace",
+            "--scene",
             "paper-glass",
             "--size",
             "20000x8",
@@ -607,6 +608,7 @@ fn limits_are_checked_before_allocating_and_flags_move_them() {
     let trace = |extra: &[&str]| {
         let mut args = vec![
             "trace",
+            "--scene",
             scene_path.to_str().unwrap(),
             "--spp",
             "1",
@@ -705,6 +707,7 @@ fn unwritable_outputs_are_one_line_errors() {
         ],
         vec![
             "trace",
+            "--scene",
             "paper-glass",
             "--size",
             "8x8",

@@ -56,7 +56,7 @@ fn a_full_disk_is_a_one_line_runtime_error_and_the_previous_output_stays() {
         (
             "trace",
             "trace.exr",
-            "trace paper-glass --size 32x32 --spp 1 -q -o OUT".into(),
+            "trace --scene paper-glass --size 32x32 --spp 1 -q -o OUT".into(),
         ),
     ];
     if common::renders(dir.path()) {

@@ -79,6 +79,7 @@ fn cpu_outputs(dir: &Path) -> BTreeMap<String, String> {
     }
     run_ok(&[
         "trace",
+        "--scene",
         "paper",
         "--env",
         &map,

@@ -170,6 +170,7 @@ fn scene_errors_name_the_file_and_field() {
         std::fs::write(&p, serde_json::to_vec(v).unwrap()).unwrap();
         glint(&[
             "trace",
+            "--scene",
             p.to_str().unwrap(),
             "-o",
             out.to_str().unwrap(),

@@ -5,8 +5,11 @@
 
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
+use glint_core::envmap::LatLongRows;
 use glint_core::lights::{LightCount, MAX_LIGHTS};
 use glint_gpu::frame::{FrameSettings, Specular, Tonemap};
+use glint_scene::{SceneRequest, SceneSource};
+use std::path::PathBuf;
 
 /// A named [`FrameSettings`] preset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -179,6 +182,68 @@ pub fn flag_of(field: &str) -> String {
         "exposure_ev" => "--exposure".into(),
         "max_spp" => "--spp-limit".into(),
         _ => format!("--{}", field.replace('_', "-")),
+    }
+}
+
+/// How every command names a scene (render, view, trace, bench frame): `--scene` (a
+/// built-in scene, a mesh or a scene file) or `--cases FILE --case NAME`, the map of
+/// built-in scenes and meshes, its rotation, the image size and an optional ground.
+#[derive(Args, Clone, Debug)]
+pub struct SceneSourceArgs {
+    /// Built-in scene (paper, paper-teapot, paper-glass), a mesh (.obj, .gltf, .glb) or a
+    /// scene JSON file (one case of a cases.json).
+    #[arg(long, default_value = "paper")]
+    pub scene: String,
+    /// A cases.json (with --case): that case with its camera, instead of --scene.
+    #[arg(long, requires = "case")]
+    pub cases: Option<PathBuf>,
+    /// Case name in --cases.
+    #[arg(long, requires = "cases")]
+    pub case: Option<String>,
+    /// Environment map for built-in scenes and meshes (default: the bundled
+    /// venice_sunset_1k.hdr).
+    #[arg(long)]
+    pub env: Option<PathBuf>,
+    /// Lat-long row placement of --env: centre or poles.
+    #[arg(long, default_value = "centre")]
+    pub latlong_rows: String,
+    /// Environment rotation about +Y in degrees (default: the scene's).
+    #[arg(long)]
+    pub env_rotation: Option<f64>,
+    /// Image size WxH (default: 1280x720 for built-in scenes and meshes, the scene's own
+    /// otherwise).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Add a shadow-catching ground plane under the objects (12×12 units, diffuse, of
+    /// this albedo; default 0.5).
+    #[arg(long, value_name = "ALBEDO", num_args = 0..=1, default_missing_value = "0.5")]
+    pub ground: Option<f64>,
+}
+
+impl SceneSourceArgs {
+    /// The scene these arguments name.
+    pub fn source(&self) -> SceneSource {
+        match (&self.cases, &self.case) {
+            (Some(cases), Some(case)) => SceneSource::Case {
+                cases: cases.clone(),
+                name: case.clone(),
+            },
+            _ => SceneSource::from_name(&self.scene),
+        }
+    }
+
+    /// The request: the scene and its adjustments.
+    pub fn request(&self) -> Result<SceneRequest> {
+        let rows = LatLongRows::parse(&self.latlong_rows)
+            .ok_or_else(|| anyhow!("--latlong-rows must be centre or poles"))?;
+        Ok(SceneRequest {
+            source: self.source(),
+            environment: self.env.clone(),
+            rows,
+            rotation_deg: self.env_rotation,
+            size: self.size.as_deref().map(parse_size).transpose()?,
+            ground: self.ground,
+        })
     }
 }
 

@@ -3,46 +3,22 @@
 //! map (default: the bundled assets/venice_sunset_1k.hdr), to PNG (exposure, tone mapping,
 //! sRGB) or EXR (linear radiance × 2^EV, no tone mapping).
 
-use crate::cli::args::{parse_extract_lights, parse_size, FrameArgs, Preset};
+use crate::cli::args::{parse_extract_lights, FrameArgs, Preset, SceneSourceArgs};
 use anyhow::{anyhow, bail, Result};
 use clap::Args;
 use glint::realtime::{prepare, PrtSource, RealtimeSettings};
 use glint_core::brdf::shading::PointLight;
-use glint_core::envmap::LatLongRows;
 use glint_gpu::Gpu;
-use glint_scene::{SceneRequest, SceneSource};
+use glint_scene::SceneRequest;
 use std::path::PathBuf;
 use std::time::Instant;
 
 /// Scene and environment options shared by `render`, `view` and `bench frame`.
 #[derive(Args, Clone, Debug)]
 pub struct SceneArgs {
-    /// Built-in scene (paper, paper-teapot, paper-glass), a mesh (.obj, .gltf, .glb) or a
-    /// scene JSON file.
-    #[arg(long, default_value = "paper")]
-    pub scene: String,
-    /// A cases.json (with --case): render that case with its camera.
-    #[arg(long)]
-    pub cases: Option<PathBuf>,
-    /// Case name in --cases.
-    #[arg(long)]
-    pub case: Option<String>,
-    /// Environment map for built-in scenes (default: the bundled venice_sunset_1k.hdr).
-    #[arg(long)]
-    pub env: Option<PathBuf>,
-    /// Lat-long row placement of --env: centre or poles.
-    #[arg(long, default_value = "centre")]
-    pub latlong_rows: String,
-    /// Environment rotation about +Y in degrees (default: the scene's).
-    #[arg(long)]
-    pub env_rotation: Option<f64>,
-    /// Image size WxH (default: 1280x720 for built-in scenes, the case's size otherwise).
-    #[arg(long)]
-    pub size: Option<String>,
-    /// Add a shadow-catching ground plane under the objects (12×12 units, diffuse, of
-    /// this albedo; default 0.5).
-    #[arg(long, value_name = "ALBEDO", num_args = 0..=1, default_missing_value = "0.5")]
-    pub ground: Option<f64>,
+    /// The scene, its environment and image size.
+    #[command(flatten)]
+    pub source: SceneSourceArgs,
     /// SH order of the diffuse lighting (0..=8).
     #[arg(long, default_value_t = 2)]
     pub sh_order: usize,
@@ -102,7 +78,7 @@ impl SceneArgs {
     pub fn new(scene: String) -> SceneArgs {
         use clap::Parser;
         let mut a = SceneOnly::parse_from(["glint"]).scene;
-        a.scene = scene;
+        a.source.scene = scene;
         a
     }
 }
@@ -125,21 +101,7 @@ fn parse_light(s: &str) -> Result<PointLight> {
 impl SceneArgs {
     /// The scene request and the real-time settings these arguments describe.
     pub fn settings(&self) -> Result<(SceneRequest, RealtimeSettings)> {
-        let source = SceneSource::from_args(
-            Some(&self.scene),
-            self.cases.as_deref(),
-            self.case.as_deref(),
-        )?;
-        let rows = LatLongRows::parse(&self.latlong_rows)
-            .ok_or_else(|| anyhow!("--latlong-rows must be centre or poles"))?;
-        let request = SceneRequest {
-            source,
-            environment: self.env.clone(),
-            rows,
-            rotation_deg: self.env_rotation,
-            size: self.size.as_deref().map(parse_size).transpose()?,
-            ground: self.ground,
-        };
+        let request = self.source.request()?;
         let prt = match (&self.prt_file, self.no_prt) {
             (Some(f), _) => PrtSource::File(f.clone()),
             (None, false) => PrtSource::Bake {

@@ -1,11 +1,11 @@
 //! `glint trace`: the reference path tracer on a built-in scene, a mesh, a scene file or a
 //! case of a cases.json, to EXR (with standard error and normals) or PNG.
 
-use crate::cli::args::parse_size;
+use crate::cli::args::SceneSourceArgs;
 use crate::cli::progress;
 use anyhow::{bail, Result};
 use clap::Args;
-use glint_scene::{Scene, SceneRequest, SceneSource};
+use glint_scene::Scene;
 use glint_trace::exrio::write_rendered;
 use glint_trace::integrator::{default_passes, render, Settings};
 use glint_trace::scene::TraceScene;
@@ -15,26 +15,9 @@ use std::time::Instant;
 /// Arguments of `glint trace`.
 #[derive(Args)]
 pub struct TraceArgs {
-    /// A scene JSON (same shape as one case of a cases.json), a built-in scene name
-    /// (paper, paper-teapot, paper-glass) or a mesh (.obj, .gltf, .glb); the last two under
-    /// --env (default the bundled map).
-    pub scene: Option<PathBuf>,
-    /// Environment map of a built-in scene.
-    #[arg(long)]
-    pub env: Option<PathBuf>,
-    /// Image size WxH (default: 1280x720 for built-in scenes and meshes, the scene's own
-    /// otherwise).
-    #[arg(long)]
-    pub size: Option<String>,
-    /// Add a ground plane under the objects (as `glint render --ground`).
-    #[arg(long, value_name = "ALBEDO", num_args = 0..=1, default_missing_value = "0.5")]
-    pub ground: Option<f64>,
-    /// A cases.json ...
-    #[arg(long, requires = "case")]
-    pub cases: Option<PathBuf>,
-    /// ... and the name of one of its cases.
-    #[arg(long, requires = "cases")]
-    pub case: Option<String>,
+    /// The scene, its environment and image size.
+    #[command(flatten)]
+    pub source: SceneSourceArgs,
     /// Samples per pixel (default: the scene's spp).
     #[arg(long)]
     pub spp: Option<u32>,
@@ -59,13 +42,7 @@ pub struct TraceArgs {
 }
 
 fn load(a: &TraceArgs) -> Result<Scene> {
-    let name = a.scene.as_ref().map(|s| s.to_string_lossy());
-    let source = SceneSource::from_args(name.as_deref(), a.cases.as_deref(), a.case.as_deref())?;
-    let mut request = SceneRequest::new(source);
-    request.environment = a.env.clone();
-    request.size = a.size.as_deref().map(parse_size).transpose()?;
-    request.ground = a.ground;
-    let scene = glint_scene::load(&request)?;
+    let scene = glint_scene::load(&a.source.request()?)?;
     crate::cli::print_warnings(&scene.warnings);
     Ok(scene)
 }

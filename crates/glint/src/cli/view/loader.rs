@@ -85,8 +85,8 @@ impl Running {
             "hdr" | "exr" | "pfm" => {
                 args = with_env(args, path.clone());
             }
-            "json" => args.scene = path.to_string_lossy().into_owned(),
-            "obj" | "gltf" | "glb" => args.scene = path.to_string_lossy().into_owned(),
+            "json" => args.source.scene = path.to_string_lossy().into_owned(),
+            "obj" | "gltf" | "glb" => args.source.scene = path.to_string_lossy().into_owned(),
             _ => {
                 self.message = format!(
                     "{}: not a map (.hdr .exr .pfm) or mesh (.obj .gltf .glb)",
@@ -116,9 +116,9 @@ pub(super) fn prepare(args: &SceneArgs) -> Result<Prepared> {
 /// `args` under another map. Built-in and mesh scenes keep their scene; a scene file names
 /// its own map, so it gives way to the default built-in scene.
 pub(super) fn with_env(mut args: SceneArgs, map: PathBuf) -> SceneArgs {
-    args.env = Some(map);
-    if !glint_scene::SceneSource::from_name(&args.scene).takes_environment() {
-        args.scene = "paper".into();
+    args.source.env = Some(map);
+    if !glint_scene::SceneSource::from_name(&args.source.scene).takes_environment() {
+        args.source.scene = "paper".into();
     }
     args
 }
@@ -127,6 +127,7 @@ pub(super) fn with_env(mut args: SceneArgs, map: PathBuf) -> SceneArgs {
 /// ../shared/data/hdr when it exists, sorted, at most 200.
 pub(super) fn nearby_maps(a: &SceneArgs) -> Vec<PathBuf> {
     let current = a
+        .source
         .env
         .clone()
         .unwrap_or_else(glint_scene::builtin::default_environment_path);
@@ -148,7 +149,8 @@ pub(super) fn nearby_maps(a: &SceneArgs) -> Vec<PathBuf> {
 }
 
 pub(super) fn prepared_env_text(a: &SceneArgs) -> String {
-    a.env
+    a.source
+        .env
         .clone()
         .unwrap_or_else(glint_scene::builtin::default_environment_path)
         .display()

@@ -141,7 +141,7 @@ impl Running {
         };
         surface.configure(&gpu.device, &config);
         let mut scene_args = args.scene.clone();
-        scene_args.size = Some(format!("{w}x{h}"));
+        scene_args.source.size = Some(format!("{w}x{h}"));
         scene_args.all_models = true;
         let prepared = prepare(&scene_args)?;
         let renderer = prepared.renderer(&gpu)?;

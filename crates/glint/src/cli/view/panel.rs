@@ -75,7 +75,7 @@ impl Running {
     fn scene_ui(&mut self, ui: &mut egui::Ui) -> Option<SceneArgs> {
         let mut reload = None;
         ui.label("Scene");
-        let mut scene = self.args.scene.clone();
+        let mut scene = self.args.source.scene.clone();
         egui::ComboBox::from_id_salt("scene")
             .selected_text(&scene)
             .show_ui(ui, |ui| {
@@ -83,11 +83,11 @@ impl Running {
                     ui.selectable_value(&mut scene, s.to_string(), s);
                 }
             });
-        if scene != self.args.scene && self.pending.is_none() {
+        if scene != self.args.source.scene && self.pending.is_none() {
             let mut a = self.args.clone();
-            a.scene = scene.clone();
-            a.cases = None;
-            a.case = None;
+            a.source.scene = scene.clone();
+            a.source.cases = None;
+            a.source.case = None;
             reload = Some(a);
         }
         ui.label("Environment map");
