@@ -15,7 +15,7 @@ use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
 use glint_core::envmap::LatLongRows;
 use glint_gpu::renderer::Renderer;
-use glint_gpu::shade::{MeshVertex, Shader, Textures};
+use glint_gpu::shade::{MeshFragment, MeshVertex, Shader, Textures};
 use glint_gpu::{Frame, FrameSettings, Specular};
 
 /// Per-pixel tolerance. 1e-3 relative for f32 arithmetic on both sides (module doc);
@@ -580,15 +580,47 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 let dndx = at(x | 1, y) - at(x & !1, y);
                 let dndy = at(x, y | 1) - at(x, y & !1);
                 let n = quad.n;
-                let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, n, None);
-                let flat =
-                    shader.mesh_fragment(obj, p, normal, interp, Vec3::ZERO, Vec3::ZERO, n, None);
+                let want = shader.mesh_fragment(
+                    obj,
+                    &MeshFragment {
+                        world: p,
+                        normal,
+                        vertex: interp,
+                        dndx,
+                        dndy,
+                        ng: n,
+                    },
+                    None,
+                );
+                let flat = shader.mesh_fragment(
+                    obj,
+                    &MeshFragment {
+                        world: p,
+                        normal,
+                        vertex: interp,
+                        dndx: Vec3::ZERO,
+                        dndy: Vec3::ZERO,
+                        ng: n,
+                    },
+                    None,
+                );
                 widened = widened.max(((want - flat).length() / flat.length()) as f64);
                 let unlit = MeshVertex {
                     self_lit: Vec3::ZERO,
                     ..interp
                 };
-                let without = shader.mesh_fragment(obj, p, normal, unlit, dndx, dndy, n, None);
+                let without = shader.mesh_fragment(
+                    obj,
+                    &MeshFragment {
+                        world: p,
+                        normal,
+                        vertex: unlit,
+                        dndx,
+                        dndy,
+                        ng: n,
+                    },
+                    None,
+                );
                 self_share = self_share.max(((want - without).length() / want.length()) as f64);
                 let got = gpu_img[y * w + x];
                 compared += 1;
@@ -692,12 +724,34 @@ fn per_sample_mesh_shading_agrees() {
                 let (_, su, sv) = quad.hit(&shader, xf + sx, yf + sy);
                 let normal = quad.lerp_normal(tri, su, sv);
                 let interp = MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, su, sv));
-                mean += shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, n, None) / 4.0;
+                mean += shader.mesh_fragment(
+                    obj,
+                    &MeshFragment {
+                        world: p,
+                        normal,
+                        vertex: interp,
+                        dndx,
+                        dndy,
+                        ng: n,
+                    },
+                    None,
+                ) / 4.0;
             }
             let centre = MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, u, v));
             let normal = quad.lerp_normal(tri, u, v);
             let (dx, dy) = (dndx * 2.0, dndy * 2.0);
-            let per_pixel = shader.mesh_fragment(obj, p, normal, centre, dx, dy, n, None);
+            let per_pixel = shader.mesh_fragment(
+                obj,
+                &MeshFragment {
+                    world: p,
+                    normal,
+                    vertex: centre,
+                    dndx: dx,
+                    dndy: dy,
+                    ng: n,
+                },
+                None,
+            );
             per_sample_gain =
                 per_sample_gain.max(((mean - per_pixel).length() / mean.length()) as f64);
             compared += 1;
@@ -869,8 +923,30 @@ fn prt_mesh_reflection_rays_agree() {
             let dndy = at(x, y | 1) - at(x, y & !1);
             let [a, b, c] = tris[k].map(|i| positions[i as usize]);
             let ng = (b - a).cross(c - a);
-            let want = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, ng, Some(&rays));
-            let without = shader.mesh_fragment(obj, p, normal, interp, dndx, dndy, ng, None);
+            let want = shader.mesh_fragment(
+                obj,
+                &MeshFragment {
+                    world: p,
+                    normal,
+                    vertex: interp,
+                    dndx,
+                    dndy,
+                    ng,
+                },
+                Some(&rays),
+            );
+            let without = shader.mesh_fragment(
+                obj,
+                &MeshFragment {
+                    world: p,
+                    normal,
+                    vertex: interp,
+                    dndx,
+                    dndy,
+                    ng,
+                },
+                None,
+            );
             ray_share = ray_share.max(((want - without).length() / want.length()) as f64);
             let got = gpu_img[y * w + x];
             let ray = shader.camera_ray(x as f32 + 0.5, y as f32 + 0.5);

@@ -655,7 +655,13 @@ pub fn self_radiances(
             }
             let v = MeshVertex::blend(corners.map(|k| vertex[k]), w);
             let c = shader
-                .shade_surface(&obj, p, n, d, v, &glint_gpu::shade::Footprint::NONE, None)
+                .shade_surface(
+                    &obj,
+                    glint_gpu::shade::ViewHit { p, n, d },
+                    v,
+                    &glint_gpu::shade::Footprint::NONE,
+                    None,
+                )
                 .min(Vec3::splat(glint_gpu::renderer::HDR_MAX));
             if c.is_finite() {
                 c.to_array()

@@ -6,33 +6,22 @@ impl Shader<'_> {
     /// `fis_specular`: filtered importance sampling of the specular BRDF, the samples
     /// drawn from the lobe of roughness `m` at the footprint's normals where `fp.sampled`,
     /// each read at the level of its density under the lobe of roughness `m_wide`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn fis_specular(
-        &self,
-        n: Vec3,
-        v: Vec3,
-        m: f32,
-        m_wide: f32,
-        fp: &Footprint,
-        model: u32,
-        f0: Vec3,
-        base: i32,
-    ) -> Vec3 {
+    pub fn fis_specular(&self, s: &Surface, m: f32, m_wide: f32, base: i32) -> Vec3 {
         let k = self.g.specular_samples;
         let kf = k as f32;
         let m2 = m * m;
         let mut acc = Vec3::ZERO;
         for i in 0..k {
-            let ni = if fp.sampled {
+            let ni = if s.fp.sampled {
                 let o = [
                     radical_inverse_base(i, 3) - 0.5,
                     radical_inverse_base(i, 5) - 0.5,
                 ];
-                fp.normal_at(n, o)
+                s.fp.normal_at(s.n, o)
             } else {
-                n
+                s.n
             };
-            let n_v = ni.dot(v).clamp(1e-4, 1.0);
+            let n_v = ni.dot(s.v).clamp(1e-4, 1.0);
             let up = if ni.z.abs() > 0.999 {
                 Vec3::new(1.0, 0.0, 0.0)
             } else {
@@ -42,7 +31,7 @@ impl Shader<'_> {
             let b = ni.cross(t);
             let u1 = (i as f32 + 0.5) / kf;
             let u2 = i.reverse_bits() as f32 * 2.328_306_4e-10; // `radical_inverse`
-            let tan2 = if model == 0 {
+            let tan2 = if s.model == 0 {
                 -m2 * (1.0 - u1).ln()
             } else {
                 m2 * u1 / (1.0 - u1)
@@ -51,15 +40,15 @@ impl Shader<'_> {
             let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
             let phi = 2.0 * PI * u2;
             let h = t * (sin_t * phi.cos()) + b * (sin_t * phi.sin()) + ni * cos_t;
-            let v_h = v.dot(h);
-            let l = (2.0 * v_h) * h - v;
+            let v_h = s.v.dot(h);
+            let l = (2.0 * v_h) * h - s.v;
             let n_l = ni.dot(l);
             if v_h > 0.0 && n_l > 0.0 {
-                let c_w = n.dot(h).clamp(1e-4, 1.0);
-                let pdf = distribution(model, c_w, m_wide) * c_w / (4.0 * v_h);
+                let c_w = s.n.dot(h).clamp(1e-4, 1.0);
+                let pdf = distribution(s.model, c_w, m_wide) * c_w / (4.0 * v_h);
                 let a_s = (1.0 / (kf * pdf * 4.0 * PI)).sqrt().clamp(0.0, 1.0);
-                let w = 4.0 * visibility(model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
-                acc += self.prefiltered(l, a_s, base) * schlick(f0, v_h) * w;
+                let w = 4.0 * visibility(s.model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
+                acc += self.prefiltered(l, a_s, base) * schlick(s.f0, v_h) * w;
             }
         }
         acc / kf
@@ -83,6 +72,37 @@ pub struct Footprint {
     /// The triangle's geometric normal, unit, facing the viewer (where reflection rays
     /// start from; zero for spheres, which trace none).
     pub ng: Vec3,
+}
+
+/// render/brdf.wgsl's `Surface`: a shading point as the light and specular terms read it
+/// — position, unit normal facing the viewer, the view ray's direction `d` and `v = −d`,
+/// the material's diffuse albedo, specular weight, F0 and microfacet model, the lights'
+/// lobe roughness `m_part`, the multiple-scattering factor `ms` of the specular terms, and
+/// the pixel's footprint of normals.
+#[derive(Clone, Copy, Debug)]
+pub struct Surface {
+    /// Position, world space.
+    pub p: Vec3,
+    /// Unit shading normal, facing the viewer.
+    pub n: Vec3,
+    /// Direction of the view ray arriving at `p`.
+    pub d: Vec3,
+    /// −d.
+    pub v: Vec3,
+    /// Diffuse albedo.
+    pub kd: Vec3,
+    /// Specular weight.
+    pub ks: f32,
+    /// Fresnel reflectance at normal incidence.
+    pub f0: Vec3,
+    /// Microfacet model (0 Beckmann, 1 GGX).
+    pub model: u32,
+    /// Roughness of the lights' specular lobes (widened by the footprint's share).
+    pub m_part: f32,
+    /// Multiple-scattering factor of the specular terms.
+    pub ms: Vec3,
+    /// The pixel's footprint of normals.
+    pub fp: Footprint,
 }
 
 impl Footprint {

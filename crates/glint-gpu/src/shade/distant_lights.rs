@@ -6,47 +6,33 @@ impl Shader<'_> {
     /// render/distant_lights.wgsl's `distant_light` without the shadow lookup (the shadow maps are not
     /// ported: the agreement test runs with FLAG_SHADOWS off, and the shadows are
     /// checked against the path tracer instead).
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn distant_light(
-        &self,
-        i: usize,
-        n: Vec3,
-        d: Vec3,
-        v: Vec3,
-        kd: Vec3,
-        ks: f32,
-        m_part: f32,
-        fp: &Footprint,
-        f0: Vec3,
-        model: u32,
-        ms: Vec3,
-    ) -> Vec3 {
+    pub(super) fn distant_light(&self, i: usize, s: &Surface) -> Vec3 {
         let dl = &self.g.distant[i];
         let c = v3(dl.direction);
         let s2 = dl.radiance[3];
-        let mut col = kd / PI * v3(dl.radiance) * cap_clamped_cosine(n.dot(c), s2);
-        if ks > 0.0 {
+        let mut col = s.kd / PI * v3(dl.radiance) * cap_clamped_cosine(s.n.dot(c), s2);
+        if s.ks > 0.0 {
             let sin_s = s2.sqrt();
-            let m_wide = (m_part + 0.5 * sin_s).min(1.0);
-            let norm = (m_part / m_wide) * (m_part / m_wide);
+            let m_wide = (s.m_part + 0.5 * sin_s).min(1.0);
+            let norm = (s.m_part / m_wide) * (s.m_part / m_wide);
             let mut spec = Vec3::ZERO;
-            let taps = fp.taps();
+            let taps = s.fp.taps();
             for j in 0..taps {
-                let nj = fp.tap_normal(n, j);
-                let l = disc_representative(reflect(d, nj), c, dl.direction[3], sin_s);
+                let nj = s.fp.tap_normal(s.n, j);
+                let l = disc_representative(reflect(s.d, nj), c, dl.direction[3], sin_s);
                 let n_l = nj.dot(l);
                 if n_l > 0.0 {
-                    let n_v = nj.dot(v).clamp(1e-4, 1.0);
-                    let h = normalize(l + v);
+                    let n_v = nj.dot(s.v).clamp(1e-4, 1.0);
+                    let h = normalize(l + s.v);
                     let n_h = nj.dot(h);
-                    let v_h = v.dot(h).max(1e-6);
-                    let brdf = distribution(model, n_h, m_part)
-                        * visibility(model, n_h, n_v, n_l, v_h, m_part)
+                    let v_h = s.v.dot(h).max(1e-6);
+                    let brdf = distribution(s.model, n_h, s.m_part)
+                        * visibility(s.model, n_h, n_v, n_l, v_h, s.m_part)
                         * norm;
-                    spec += schlick(f0, v_h) * (brdf * n_l);
+                    spec += schlick(s.f0, v_h) * (brdf * n_l);
                 }
             }
-            col += ks * ms * spec * (PI * s2 / taps as f32) * v3(dl.radiance);
+            col += s.ks * s.ms * spec * (PI * s2 / taps as f32) * v3(dl.radiance);
         }
         col
     }

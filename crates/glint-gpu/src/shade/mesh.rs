@@ -2,6 +2,26 @@
 
 use super::*;
 
+/// What the rasteriser hands render/mesh.wgsl's `fs_mesh` for one pixel: the world
+/// position, the interpolated normal and PRT terms, the normal's screen-space differences
+/// (`dndx`, `dndy`: WGSL's `dpdxFine`/`dpdyFine` of the normalized interpolated normal) and
+/// the triangle's geometric normal `ng` (either side).
+#[derive(Clone, Copy, Debug)]
+pub struct MeshFragment {
+    /// World position.
+    pub world: Vec3,
+    /// Interpolated vertex normal (not normalized).
+    pub normal: Vec3,
+    /// Interpolated PRT terms.
+    pub vertex: MeshVertex,
+    /// ∂n/∂x per pixel.
+    pub dndx: Vec3,
+    /// ∂n/∂y per pixel.
+    pub dndy: Vec3,
+    /// The triangle's geometric normal.
+    pub ng: Vec3,
+}
+
 impl Shader<'_> {
     /// render/mesh.wgsl's `view_dir_to`: the view direction towards `p`.
     pub fn view_dir_to(&self, p: Vec3) -> Vec3 {
@@ -57,18 +77,20 @@ impl Shader<'_> {
     /// one's, both from this pixel's triangle; `ng` the triangle's geometric normal (either
     /// side); `rays` the object's transfer and packed BVH where its reflection rays are
     /// traced (`ObjectU::rays_offset` > 0).
-    #[allow(clippy::too_many_arguments)]
     pub fn mesh_fragment(
         &self,
         obj: &ObjectU,
-        world: Vec3,
-        normal: Vec3,
-        vertex: MeshVertex,
-        dndx: Vec3,
-        dndy: Vec3,
-        ng: Vec3,
+        frag: &MeshFragment,
         rays: Option<&ObjectRays>,
     ) -> Vec3 {
+        let MeshFragment {
+            world,
+            normal,
+            vertex,
+            dndx,
+            dndy,
+            ng,
+        } = *frag;
         let d = self.view_dir_to(world);
         let mut n = normalize(normal);
         let mut ng = normalize(ng);
@@ -103,7 +125,8 @@ impl Shader<'_> {
             v.spec_vis = 1.0;
             v.self_lit = Vec3::ZERO;
         }
-        self.shade_surface(obj, world, n, d, v, &fp, rays)
+        let at = ViewHit { p: world, n, d };
+        self.shade_surface(obj, at, v, &fp, rays)
             .min(Vec3::splat(crate::uniforms::HDR_MAX))
     }
 }

@@ -17,9 +17,11 @@ mod surface;
 pub use brdf::*;
 pub use distant_lights::*;
 pub use environment::*;
+pub use mesh::MeshFragment;
 pub use occlusion::*;
 pub use self_rays::*;
 pub use sphere::*;
+pub use surface::ViewHit;
 
 use crate::environment::BakedEnvironment;
 use crate::mesh_bvh::Bvh;

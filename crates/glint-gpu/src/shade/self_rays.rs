@@ -68,7 +68,22 @@ impl Shader<'_> {
             ng: n,
             ..Footprint::NONE
         };
-        self.add_lights(color, p, n, d, kd, ks, m, &fp, f0, model, ms)
+        self.add_lights(
+            color,
+            &Surface {
+                p,
+                n,
+                d,
+                v: -d,
+                kd,
+                ks,
+                f0,
+                model,
+                m_part: m,
+                ms,
+                fp,
+            },
+        )
     }
 }
 

@@ -5,7 +5,13 @@ use super::*;
 impl Shader<'_> {
     /// `shade` for spheres (no PRT; mesh glass is not ported).
     pub fn shade(&self, obj: &ObjectU, p: Vec3, n: Vec3, d: Vec3) -> Vec3 {
-        self.shade_surface(obj, p, n, d, MeshVertex::NONE, &Footprint::NONE, None)
+        self.shade_surface(
+            obj,
+            ViewHit { p, n, d },
+            MeshVertex::NONE,
+            &Footprint::NONE,
+            None,
+        )
     }
 
     /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).

@@ -2,22 +2,33 @@
 
 use super::*;
 
+/// Where the view ray meets a surface: point `p`, unit normal `n` facing the viewer, and
+/// the ray's direction `d` (render/surface.wgsl's `shade` takes them as its first three
+/// arguments).
+#[derive(Clone, Copy, Debug)]
+pub struct ViewHit {
+    /// The point, world space.
+    pub p: Vec3,
+    /// Unit shading normal, facing the viewer.
+    pub n: Vec3,
+    /// Direction of the view ray arriving at `p`.
+    pub d: Vec3,
+}
+
 impl Shader<'_> {
     /// render/surface.wgsl's `shade` for spheres and meshes (mesh glass is not ported): `vertex`
     /// holds the interpolated PRT terms of a mesh with a transfer (`has_prt`), unused
     /// otherwise; `fp` the pixel's footprint of normals ([`Footprint::NONE`] for spheres);
     /// `rays` the object's data for its reflection rays (meshes with a bound BVH).
-    #[allow(clippy::too_many_arguments)]
     pub fn shade_surface(
         &self,
         obj: &ObjectU,
-        p: Vec3,
-        n: Vec3,
-        d: Vec3,
+        at: ViewHit,
         vertex: MeshVertex,
         fp: &Footprint,
         rays: Option<&ObjectRays>,
     ) -> Vec3 {
+        let ViewHit { p, n, d } = at;
         let MeshVertex {
             e_prt,
             spec_vis,
@@ -58,7 +69,24 @@ impl Shader<'_> {
                 let pre = self.prefiltered(r, m, obj.layer_base as i32);
                 pre * (f0 * ab.x + Vec3::splat(ab.y))
             } else {
-                self.fis_specular(n, v, m_fis, m, fp, model, f0, obj.layer_base as i32)
+                self.fis_specular(
+                    &Surface {
+                        p,
+                        n,
+                        d,
+                        v,
+                        kd,
+                        ks,
+                        f0,
+                        model,
+                        m_part,
+                        ms,
+                        fp: *fp,
+                    },
+                    m_fis,
+                    m,
+                    obj.layer_base as i32,
+                )
             };
             if g.flags & FLAG_MULTISCATTER != 0 {
                 ms = multiscatter(f0, ab);
@@ -102,91 +130,77 @@ impl Shader<'_> {
             };
             color += ks * (spec * ms);
         }
-        self.add_lights(color, p, n, d, kd, ks, m_part, fp, f0, model, ms)
+        self.add_lights(
+            color,
+            &Surface {
+                p,
+                n,
+                d,
+                v: -d,
+                kd,
+                ks,
+                f0,
+                model,
+                m_part,
+                ms,
+                fp: *fp,
+            },
+        )
     }
 
     /// render/surface.wgsl's `add_lights`: `color` plus each distant light (its Lambert and
     /// specular parts as the diffuse and specular flags allow), then the point lights.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn add_lights(
-        &self,
-        color: Vec3,
-        p: Vec3,
-        n: Vec3,
-        d: Vec3,
-        kd: Vec3,
-        ks: f32,
-        m_part: f32,
-        fp: &Footprint,
-        f0: Vec3,
-        model: u32,
-        ms: Vec3,
-    ) -> Vec3 {
+    pub(super) fn add_lights(&self, color: Vec3, s: &Surface) -> Vec3 {
         let g = self.g;
-        let v = -d;
-        let kd_l = if g.flags & FLAG_DIFFUSE != 0 {
-            kd
-        } else {
-            Vec3::ZERO
-        };
-        let ks_l = if g.flags & FLAG_SPECULAR != 0 {
-            ks
-        } else {
-            0.0
-        };
+        // The distant lights' parts as the diffuse and specular flags allow.
+        let mut lit = *s;
+        if g.flags & FLAG_DIFFUSE == 0 {
+            lit.kd = Vec3::ZERO;
+        }
+        if g.flags & FLAG_SPECULAR == 0 {
+            lit.ks = 0.0;
+        }
         let mut color = color;
         for i in 0..g.distant_count as usize {
-            color += self.distant_light(i, n, d, v, kd_l, ks_l, m_part, fp, f0, model, ms);
+            color += self.distant_light(i, &lit);
         }
-        color + self.point_lights(p, n, v, kd, ks, m_part, fp, f0, model)
+        color + self.point_lights(s)
     }
 
     /// render/surface.wgsl's `point_lights`.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn point_lights(
-        &self,
-        p: Vec3,
-        n: Vec3,
-        v: Vec3,
-        kd: Vec3,
-        ks: f32,
-        m_part: f32,
-        fp: &Footprint,
-        f0: Vec3,
-        model: u32,
-    ) -> Vec3 {
+    pub(super) fn point_lights(&self, s: &Surface) -> Vec3 {
         let g = self.g;
         let mut color = Vec3::ZERO;
         for i in 0..g.light_count as usize {
-            let lp = v3(g.lights[i].position) - p;
+            let lp = v3(g.lights[i].position) - s.p;
             let r2 = lp.dot(lp);
             if r2 <= 0.0 {
                 continue;
             }
             let l = lp / r2.sqrt();
-            let n_l = n.dot(l);
+            let n_l = s.n.dot(l);
             if n_l <= 0.0 {
                 continue;
             }
-            let mut f = kd / PI;
-            if ks > 0.0 {
-                let taps = fp.taps();
+            let mut f = s.kd / PI;
+            if s.ks > 0.0 {
+                let taps = s.fp.taps();
                 let mut spec = Vec3::ZERO;
                 for j in 0..taps {
-                    let nj = fp.tap_normal(n, j);
+                    let nj = s.fp.tap_normal(s.n, j);
                     let nj_l = nj.dot(l);
                     if nj_l > 0.0 {
-                        let nj_v = nj.dot(v).clamp(1e-4, 1.0);
-                        let h = normalize(l + v);
+                        let nj_v = nj.dot(s.v).clamp(1e-4, 1.0);
+                        let h = normalize(l + s.v);
                         let n_h = nj.dot(h);
-                        let v_h = v.dot(h).max(1e-6);
-                        spec += schlick(f0, v_h)
-                            * (distribution(model, n_h, m_part)
-                                * visibility(model, n_h, nj_v, nj_l, v_h, m_part)
+                        let v_h = s.v.dot(h).max(1e-6);
+                        spec += schlick(s.f0, v_h)
+                            * (distribution(s.model, n_h, s.m_part)
+                                * visibility(s.model, n_h, nj_v, nj_l, v_h, s.m_part)
                                 * (nj_l / n_l));
                     }
                 }
-                f += ks * spec / taps as f32;
+                f += s.ks * spec / taps as f32;
             }
             color += f * n_l * v3(g.lights[i].intensity) / r2;
         }

@@ -15,6 +15,24 @@ struct Footprint {
     ng: vec3f,
 }
 
+// A shading point as the light and specular terms read it: position p, unit normal n
+// facing the viewer, the view ray's direction d and v = −d, the material's diffuse albedo
+// kd, specular weight ks, F0 and microfacet model, the lights' lobe roughness m_part, the
+// multiple-scattering factor ms of the specular terms, and the pixel's footprint.
+struct Surface {
+    p: vec3f,
+    n: vec3f,
+    d: vec3f,
+    v: vec3f,
+    kd: vec3f,
+    ks: f32,
+    f0: vec3f,
+    model: u32,
+    m_part: f32,
+    ms: vec3f,
+    fp: Footprint,
+}
+
 fn schlick(f0: vec3f, v_h: f32) -> vec3f {
     let fc = pow(1.0 - clamp(v_h, 0.0, 1.0), 5.0);
     return f0 + (vec3f(1.0) - f0) * fc;
@@ -106,7 +124,7 @@ fn tap_normal(n: vec3f, fp: Footprint, j: u32) -> vec3f {
 // sampled (fp.sampled), sample i's lobe (roughness m) is around the pixel's normal at
 // offset (radical inverses of i in bases 3 and 5) − ½, and its density for the level is
 // that of the lobe widened by the footprint (m_wide).
-fn fis_specular(n: vec3f, v: vec3f, m: f32, m_wide: f32, fp: Footprint, model: u32, f0: vec3f, base: i32) -> vec3f {
+fn fis_specular(s: Surface, m: f32, m_wide: f32, base: i32) -> vec3f {
     let k = g.specular_samples;
     let kf = f32(k);
     let m2 = m * m;
@@ -114,12 +132,12 @@ fn fis_specular(n: vec3f, v: vec3f, m: f32, m_wide: f32, fp: Footprint, model: u
     for (var i = 0u; i < k; i = i + 1u) {
         // The sample's normal: with the footprint sampled, the pixel's normal at a point
         // of its box footprint (offsets: the radical inverses in bases 3 and 5).
-        var ni = n;
-        if fp.sampled {
+        var ni = s.n;
+        if s.fp.sampled {
             let o = vec2f(radical_inverse_base(i, 3u), radical_inverse_base(i, 5u)) - 0.5;
-            ni = footprint_normal(n, fp.dndx, fp.dndy, o);
+            ni = footprint_normal(s.n, s.fp.dndx, s.fp.dndy, o);
         }
-        let n_v = clamp(dot(ni, v), 1e-4, 1.0);
+        let n_v = clamp(dot(ni, s.v), 1e-4, 1.0);
         var up = vec3f(0.0, 0.0, 1.0);
         if abs(ni.z) > 0.999 {
             up = vec3f(1.0, 0.0, 0.0);
@@ -129,7 +147,7 @@ fn fis_specular(n: vec3f, v: vec3f, m: f32, m_wide: f32, fp: Footprint, model: u
         let u1 = (f32(i) + 0.5) / kf;
         let u2 = radical_inverse(i);
         var tan2 = 0.0;
-        if model == 0u {
+        if s.model == 0u {
             tan2 = -m2 * log(1.0 - u1);
         } else {
             tan2 = m2 * u1 / (1.0 - u1);
@@ -138,17 +156,17 @@ fn fis_specular(n: vec3f, v: vec3f, m: f32, m_wide: f32, fp: Footprint, model: u
         let sin_t = sqrt(max(0.0, 1.0 - cos_t * cos_t));
         let phi = 2.0 * PI * u2;
         let h = t * (sin_t * cos(phi)) + b * (sin_t * sin(phi)) + ni * cos_t;
-        let v_h = dot(v, h);
-        let l = (2.0 * v_h) * h - v;
+        let v_h = dot(s.v, h);
+        let l = (2.0 * v_h) * h - s.v;
         let n_l = dot(ni, l);
         // Samples behind the surface or on the half vector's back side add nothing.
         if v_h > 0.0 && n_l > 0.0 {
             // The samples' density over directions: the lobe widened by the footprint.
-            let c_w = clamp(dot(n, h), 1e-4, 1.0);
-            let pdf = distribution(model, c_w, m_wide) * c_w / (4.0 * v_h);
+            let c_w = clamp(dot(s.n, h), 1e-4, 1.0);
+            let pdf = distribution(s.model, c_w, m_wide) * c_w / (4.0 * v_h);
             let a_s = clamp(sqrt(1.0 / (kf * pdf * 4.0 * PI)), 0.0, 1.0);
-            let w = 4.0 * visibility(model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
-            acc = acc + prefiltered(l, a_s, base) * schlick(f0, v_h) * w;
+            let w = 4.0 * visibility(s.model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
+            acc = acc + prefiltered(l, a_s, base) * schlick(s.f0, v_h) * w;
         }
     }
     return acc / kf;

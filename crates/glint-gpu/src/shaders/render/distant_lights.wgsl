@@ -106,38 +106,38 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
 // pixel's footprint sampled (`fp.sampled`), the specular part is the mean over
 // FOOTPRINT_TAPS of the normals there, each lobe widened by its quarter of the
 // footprint (m_part).
-fn distant_light(i: u32, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+fn distant_light(i: u32, s: Surface) -> vec3f {
     let dl = g.distant[i];
     let c = dl.direction.xyz;
     let s2 = dl.radiance.w;
     var vis = 1.0;
     if (g.flags & FLAG_SHADOWS) != 0u && dl.shadow_up.w >= 0.0 {
-        vis = shadow_visibility(p, n, i);
+        vis = shadow_visibility(s.p, s.n, i);
     }
     if vis <= 0.0 {
         return vec3f(0.0);
     }
-    var col = kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(n, c), s2);
-    if ks > 0.0 {
+    var col = s.kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(s.n, c), s2);
+    if s.ks > 0.0 {
         let sin_s = sqrt(s2);
-        let m_wide = min(m_part + 0.5 * sin_s, 1.0);
-        let norm = (m_part / m_wide) * (m_part / m_wide);
+        let m_wide = min(s.m_part + 0.5 * sin_s, 1.0);
+        let norm = (s.m_part / m_wide) * (s.m_part / m_wide);
         var spec = vec3f(0.0);
-        let taps = tap_count(fp);
+        let taps = tap_count(s.fp);
         for (var j = 0u; j < taps; j = j + 1u) {
-            let nj = tap_normal(n, fp, j);
-            let l = disc_representative(reflect_f(d, nj), c, dl.direction.w, sin_s);
+            let nj = tap_normal(s.n, s.fp, j);
+            let l = disc_representative(reflect_f(s.d, nj), c, dl.direction.w, sin_s);
             let n_l = dot(nj, l);
             if n_l > 0.0 {
-                let n_v = clamp(dot(nj, v), 1e-4, 1.0);
-                let h = normalize_f(l + v);
+                let n_v = clamp(dot(nj, s.v), 1e-4, 1.0);
+                let h = normalize_f(l + s.v);
                 let n_h = dot(nj, h);
-                let v_h = max(dot(v, h), 1e-6);
-                let brdf = distribution(model, n_h, m_part) * visibility(model, n_h, n_v, n_l, v_h, m_part) * norm;
-                spec = spec + schlick(f0, v_h) * (brdf * n_l);
+                let v_h = max(dot(s.v, h), 1e-6);
+                let brdf = distribution(s.model, n_h, s.m_part) * visibility(s.model, n_h, n_v, n_l, v_h, s.m_part) * norm;
+                spec = spec + schlick(s.f0, v_h) * (brdf * n_l);
             }
         }
-        col = col + ks * ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;
+        col = col + s.ks * s.ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;
     }
     return vis * col;
 }

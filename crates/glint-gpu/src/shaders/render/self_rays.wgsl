@@ -173,5 +173,5 @@ fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
         color = color + ks * (prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y)) * ms);
     }
     let fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
-    return add_lights(color, p, n, d, v, kd, ks, m, fp, f0, model, ms);
+    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m, ms, fp));
 }

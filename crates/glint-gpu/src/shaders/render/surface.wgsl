@@ -70,7 +70,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
             let pre = prefiltered(r, m, i32(obj.layer_base));
             spec = pre * (f0 * ab.x + vec3f(ab.y));
         } else {
-            spec = fis_specular(n, v, m_fis, m, fp, model, f0, i32(obj.layer_base));
+            spec = fis_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp), m_fis, m, i32(obj.layer_base));
         }
         if (g.flags & FLAG_MULTISCATTER) != 0u {
             ms = multiscatter(f0, ab);
@@ -111,64 +111,64 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         }
         color = color + ks * (spec * ms);
     }
-    return add_lights(color, p, n, d, v, kd, ks, m_part, fp, f0, model, ms);
+    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp));
 }
 
 // `color` plus the lights' radiance leaving p (normal n) towards v = −d: each extracted
 // (distant) light's Lambert and specular parts as the diffuse and specular flags allow,
 // then the point lights (`point_lights`).
-fn add_lights(color_in: vec3f, p: vec3f, n: vec3f, d: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32, ms: vec3f) -> vec3f {
+fn add_lights(color_in: vec3f, s: Surface) -> vec3f {
     var color = color_in;
-    var kd_l = vec3f(0.0);
-    if (g.flags & FLAG_DIFFUSE) != 0u {
-        kd_l = kd;
+    // The distant lights' parts as the diffuse and specular flags allow.
+    var lit = s;
+    if (g.flags & FLAG_DIFFUSE) == 0u {
+        lit.kd = vec3f(0.0);
     }
-    var ks_l = 0.0;
-    if (g.flags & FLAG_SPECULAR) != 0u {
-        ks_l = ks;
+    if (g.flags & FLAG_SPECULAR) == 0u {
+        lit.ks = 0.0;
     }
     if DISTANT_LIGHTS {
         for (var i = 0u; i < g.distant_count; i = i + 1u) {
-            color = color + distant_light(i, p, n, d, v, kd_l, ks_l, m_part, fp, f0, model, ms);
+            color = color + distant_light(i, lit);
         }
     }
     if !POINT_LIGHTS {
         return color;
     }
-    return color + point_lights(p, n, v, kd, ks, m_part, fp, f0, model);
+    return color + point_lights(s);
 }
 
 // The point lights' radiance leaving p (normal n) towards v: Lambert with kd, the
 // specular part with roughness m_part averaged over the footprint's taps (fp.sampled).
-fn point_lights(p: vec3f, n: vec3f, v: vec3f, kd: vec3f, ks: f32, m_part: f32, fp: Footprint, f0: vec3f, model: u32) -> vec3f {
+fn point_lights(s: Surface) -> vec3f {
     var color = vec3f(0.0);
     for (var i = 0u; i < g.light_count; i = i + 1u) {
-        let lp = g.lights[i].position.xyz - p;
+        let lp = g.lights[i].position.xyz - s.p;
         let r2 = dot(lp, lp);
         if r2 <= 0.0 {
             continue;
         }
         let l = lp / sqrt(r2);
-        let n_l = dot(n, l);
+        let n_l = dot(s.n, l);
         if n_l <= 0.0 {
             continue;
         }
-        var f = kd / PI;
-        if ks > 0.0 {
-            let taps = tap_count(fp);
+        var f = s.kd / PI;
+        if s.ks > 0.0 {
+            let taps = tap_count(s.fp);
             var spec = vec3f(0.0);
             for (var j = 0u; j < taps; j = j + 1u) {
-                let nj = tap_normal(n, fp, j);
+                let nj = tap_normal(s.n, s.fp, j);
                 let nj_l = dot(nj, l);
                 if nj_l > 0.0 {
-                    let nj_v = clamp(dot(nj, v), 1e-4, 1.0);
-                    let h = normalize_f(l + v);
+                    let nj_v = clamp(dot(nj, s.v), 1e-4, 1.0);
+                    let h = normalize_f(l + s.v);
                     let n_h = dot(nj, h);
-                    let v_h = max(dot(v, h), 1e-6);
-                    spec = spec + schlick(f0, v_h) * (distribution(model, n_h, m_part) * visibility(model, n_h, nj_v, nj_l, v_h, m_part) * (nj_l / n_l));
+                    let v_h = max(dot(s.v, h), 1e-6);
+                    spec = spec + schlick(s.f0, v_h) * (distribution(s.model, n_h, s.m_part) * visibility(s.model, n_h, nj_v, nj_l, v_h, s.m_part) * (nj_l / n_l));
                 }
             }
-            f = f + ks * spec / f32(taps);
+            f = f + s.ks * spec / f32(taps);
         }
         color = color + f * n_l * g.lights[i].intensity.xyz / r2;
     }
