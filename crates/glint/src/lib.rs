@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 pub mod bake;
+pub mod bench;
 pub mod paper;
 pub mod realtime;
 pub mod validate;

@@ -1,104 +1,68 @@
-//! `glint bench frame`: the real-time frame against a trivial full-screen pass and a
-//! sky-only frame of the same size and sample count, timed in the same rounds.
+//! `glint bench frame`'s flags parsed into [`glint::bench::frame::FrameParams`], and its
+//! report printed as JSON or text.
 
-use super::median;
 use anyhow::Result;
-use serde::Serialize;
-use std::time::Instant;
+use glint::bench::frame::*;
 
-#[derive(Serialize)]
-struct FrameCase {
+/// Runs `glint bench frame` on `scene` (as `glint render --scene` names it, with
+/// render's defaults).
+pub fn run(
+    json: bool,
+    frames: usize,
     scene: String,
-    mode: &'static str,
-    width: usize,
-    height: usize,
-    msaa: u32,
-    /// Whether the renderer culled hidden mesh triangles (glint-gpu renderer/culling.rs).
-    occlusion_culling: bool,
-    frame_ms: f64,
-    fps: f64,
-    /// The sky-only frame of the same size and samples, timed in the same rounds as this
-    /// case (each round: trivial pass, sky-only frame, this frame).
-    sky_ms: f64,
-    /// The trivial full-screen pass of the same size and samples, same rounds.
-    trivial_ms: f64,
-    /// frame_ms / sky_ms.
-    ratio_to_sky: f64,
-    /// frame_ms / trivial_ms.
-    ratio_to_trivial: f64,
+    sizes: &str,
+    msaa: &str,
+    modes: Option<&str>,
+) -> Result<()> {
+    let (request, settings) = crate::cli::render::SceneArgs::new(scene.clone()).settings()?;
+    let params = FrameParams {
+        scene,
+        request,
+        settings,
+        frames,
+        sizes: parse_sizes(sizes)?,
+        msaa: parse_msaa(msaa)?,
+        modes: parse_modes(modes)?,
+    };
+    let progress = |line: &str| {
+        if !json {
+            eprintln!("{line}");
+        }
+    };
+    print(&glint::bench::frame::run(&params, &progress)?, json)
 }
 
-#[derive(Serialize)]
-struct SkyCase {
-    width: usize,
-    height: usize,
-    msaa: u32,
-    frame_ms: f64,
-}
-
-#[derive(Serialize)]
-struct TrivialCase {
-    width: usize,
-    height: usize,
-    msaa: u32,
-    frame_ms: f64,
-}
-
-#[derive(Serialize)]
-struct FrameBench {
-    adapter: String,
-    backend: String,
-    frames: usize,
-    cases: Vec<FrameCase>,
-    /// Baseline: the environment alone (skybox pass + output pass), same sizes; the
-    /// median over the modes of each case's `sky_ms`.
-    sky_only: Vec<SkyCase>,
-    /// Baseline: one full-screen triangle of constant colour into an rgba16f target of
-    /// the same size and samples (glint_gpu::baseline), submitted and waited for; the
-    /// median over the modes of each case's `trivial_ms`.
-    trivial: Vec<TrivialCase>,
-}
-
-/// The timed modes: SH or PRT diffuse, the same without occlusion culling, FIS specular
-/// (with 64 samples also without its reflection rays), extracted lights, their shadows.
-const MODES: [&str; 8] = [
-    "sh",
-    "prt",
-    "prt-nocull",
-    "prt+fis16",
-    "prt+fis64",
-    "prt+fis64-norays",
-    "prt+lights",
-    "prt+lights+shadows",
-];
-
-/// Modes timed only when `--modes` names them (seconds per frame on software adapters):
-/// the FIS 64 frame with meshes shaded per sample (`--sample-shading`), and the quality
-/// mode, per sample and supersampled 2× (`--sample-shading --supersample 2`).
-const OPT_IN_MODES: [&str; 2] = ["prt+fis64+per-sample", "prt+fis64+quality"];
-
-/// Median milliseconds of each of `runs` over `frames` rounds, after three untimed ones;
-/// each round calls every run once, in turn, so that a case and its baselines see the
-/// same state of a shared machine (whose speed moves by tens of percent between minutes).
-/// Each call submits and waits for the GPU.
-fn time_interleaved(
-    frames: usize,
-    runs: &mut [&mut dyn FnMut() -> glint_core::Result<()>],
-) -> Result<Vec<f64>> {
-    for _ in 0..3 {
-        for run in runs.iter_mut() {
-            run()?;
+/// Prints `out` as JSON or as text.
+fn print(out: &FrameBench, json: bool) -> Result<()> {
+    if json {
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("adapter: {} ({})", out.adapter, out.backend);
+        println!(
+            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8} {:>10}",
+            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky", "÷ trivial"
+        );
+        for c in &out.cases {
+            println!(
+                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2} {:>10.2}",
+                c.scene,
+                c.mode,
+                format!("{}x{}", c.width, c.height),
+                format!("{}x", c.msaa),
+                c.frame_ms,
+                c.fps,
+                c.ratio_to_sky,
+                c.ratio_to_trivial
+            );
+        }
+        for t in &out.trivial {
+            println!(
+                "trivial full-screen pass {}x{} {}x: {:.2} ms",
+                t.width, t.height, t.msaa, t.frame_ms
+            );
         }
     }
-    let mut ms = vec![Vec::with_capacity(frames); runs.len()];
-    for _ in 0..frames {
-        for (run, ms) in runs.iter_mut().zip(&mut ms) {
-            let t = Instant::now();
-            run()?;
-            ms.push(t.elapsed().as_secs_f64() * 1e3);
-        }
-    }
-    Ok(ms.into_iter().map(median).collect())
+    Ok(())
 }
 
 /// Parses `--sizes`: comma-separated WxH.
@@ -141,164 +105,4 @@ fn parse_msaa(msaa: &str) -> Result<Vec<u32>> {
             other => Err(anyhow::anyhow!("--msaa: '{other}' is not 1 or 4")),
         })
         .collect()
-}
-
-pub fn bench_frame(
-    json: bool,
-    frames: usize,
-    scene: String,
-    sizes: &str,
-    msaa: &str,
-    modes: Option<&str>,
-) -> Result<()> {
-    use glint_gpu::renderer::Renderer;
-    let (sizes, msaa_counts) = (parse_sizes(sizes)?, parse_msaa(msaa)?);
-    let modes = parse_modes(modes)?;
-    let gpu = glint_gpu::Gpu::new()?;
-    let (adapter, backend) = gpu.describe();
-    let args = crate::cli::render::SceneArgs::new(scene.clone());
-    let (request, settings) = args.settings()?;
-    if !json {
-        eprintln!("preparing {scene} (environment and PRT bake)…");
-    }
-    let p = glint::realtime::prepare(&request, &settings, Some(&gpu))?;
-    // The map's extracted lights for the light modes (prepared with the default
-    // `--extract-lights auto`).
-    let lights = p
-        .extraction
-        .as_ref()
-        .map(|(l, _)| l.clone())
-        .unwrap_or_default();
-    let mut cases = vec![];
-    let mut sky_only = vec![];
-    let mut trivial = vec![];
-    for (w, h) in sizes {
-        for &msaa in &msaa_counts {
-            let pass = glint_gpu::baseline::TrivialPass::new(&gpu, w as u32, h as u32, msaa)?;
-            let camera = glint_scene::source::resized(&p.scene.camera, w, h);
-            let mut view = p.view.clone();
-            view.camera = camera;
-            view.settings.msaa = msaa;
-            // The sky-only frame keeps the prepared view whatever the mode changes.
-            let sky_view = view.clone();
-            let mut sky = Renderer::new(&gpu, &[], &camera, p.environment.clone(), &[], msaa)?;
-            let (mut trivial_all, mut sky_all) = (vec![], vec![]);
-            let mut r = Renderer::new(
-                &gpu,
-                &p.scene.objects,
-                &camera,
-                p.environment.clone(),
-                &p.transfers,
-                msaa,
-            )?;
-            // The adapter's default (on for CPU adapters at 4× MSAA); off for prt-nocull.
-            let culling = r.occlusion_culling();
-            for &mode in &modes {
-                r.set_occlusion_culling(culling && mode != "prt-nocull")?;
-                view.settings.prt = mode != "sh";
-                // The specular occlusion's reflection rays against the mesh with FIS (the
-                // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
-                view.settings.reflection_rays =
-                    p.view.settings.reflection_rays && mode != "prt+fis64-norays";
-                // Meshes shaded per MSAA sample, and supersampled 2× in the quality mode.
-                view.settings.sample_shading = mode.starts_with("prt+fis64+");
-                glint::realtime::check_sample_shading(&view, &gpu)?;
-                view.settings.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
-                // The specular term by filtered importance sampling, 16 samples
-                // (--specular fis) and 64 (validate's).
-                view.settings.specular = glint_gpu::Specular::from_samples(match mode {
-                    "prt+fis16" => 16,
-                    m if m.starts_with("prt+fis64") => 64,
-                    _ => 0,
-                });
-                // Extracted disc lights, without and with their shadow passes and PCSS.
-                view.distant_lights = if mode.starts_with("prt+lights") {
-                    lights.clone()
-                } else {
-                    vec![]
-                };
-                view.settings.shadows = mode == "prt+lights+shadows";
-                let times = time_interleaved(
-                    frames,
-                    &mut [
-                        &mut || pass.render(&gpu),
-                        &mut || sky.render(&gpu, &sky_view),
-                        &mut || r.render(&gpu, &view),
-                    ],
-                )?;
-                let (trivial_ms, sky_ms, ms) = (times[0], times[1], times[2]);
-                trivial_all.push(trivial_ms);
-                sky_all.push(sky_ms);
-                cases.push(FrameCase {
-                    scene: scene.clone(),
-                    mode,
-                    width: w,
-                    height: h,
-                    msaa,
-                    occlusion_culling: r.occlusion_culling(),
-                    frame_ms: ms,
-                    fps: 1000.0 / ms,
-                    sky_ms,
-                    trivial_ms,
-                    ratio_to_sky: ms / sky_ms,
-                    ratio_to_trivial: ms / trivial_ms,
-                });
-                if !json {
-                    eprintln!(
-                        "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms, trivial pass {trivial_ms:.2} ms)",
-                        1000.0 / ms
-                    );
-                }
-            }
-            trivial.push(TrivialCase {
-                width: w,
-                height: h,
-                msaa,
-                frame_ms: median(trivial_all),
-            });
-            sky_only.push(SkyCase {
-                width: w,
-                height: h,
-                msaa,
-                frame_ms: median(sky_all),
-            });
-        }
-    }
-    let out = FrameBench {
-        adapter,
-        backend,
-        frames,
-        cases,
-        sky_only,
-        trivial,
-    };
-    if json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
-    } else {
-        println!("adapter: {} ({})", out.adapter, out.backend);
-        println!(
-            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8} {:>10}",
-            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky", "÷ trivial"
-        );
-        for c in &out.cases {
-            println!(
-                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2} {:>10.2}",
-                c.scene,
-                c.mode,
-                format!("{}x{}", c.width, c.height),
-                format!("{}x", c.msaa),
-                c.frame_ms,
-                c.fps,
-                c.ratio_to_sky,
-                c.ratio_to_trivial
-            );
-        }
-        for t in &out.trivial {
-            println!(
-                "trivial full-screen pass {}x{} {}x: {:.2} ms",
-                t.width, t.height, t.msaa, t.frame_ms
-            );
-        }
-    }
-    Ok(())
 }

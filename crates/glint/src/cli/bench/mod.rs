@@ -11,7 +11,6 @@ mod trace;
 
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use glint_core::RgbImage;
 
 #[derive(Args)]
 pub struct BenchArgs {
@@ -154,56 +153,33 @@ pub enum BenchWhat {
     },
 }
 
-pub(crate) use glint::paper::median;
-
-/// A deterministic synthetic HDR map: smooth sky gradient plus a bright "sun" and noise.
-pub(crate) fn synthetic_map(w: usize, h: usize) -> RgbImage {
-    let mut img = RgbImage::new(w, h);
-    let mut s = 0x9e37_79b9_7f4a_7c15u64;
-    for y in 0..h {
-        for x in 0..w {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            let n = (s >> 40) as f32 / (1u64 << 24) as f32;
-            let sky = 1.0 - y as f32 / h as f32;
-            let sun =
-                if (x as i64 - (w / 3) as i64).abs() < 6 && (y as i64 - (h / 4) as i64).abs() < 6 {
-                    5e4
-                } else {
-                    0.0
-                };
-            *img.get_mut(x, y) = [
-                sky * 0.6 + 0.1 * n + sun,
-                sky * 0.8 + 0.1 * n + sun,
-                sky + 0.1 * n + sun,
-            ];
-        }
-    }
-    img
-}
-
 pub fn run(args: BenchArgs) -> Result<()> {
     match args.what {
-        BenchWhat::Sh { json, reps } => sh::bench_sh(json, reps.max(3)),
+        BenchWhat::Sh { json, reps } => sh::print(&glint::bench::sh::run(reps)?, json),
         BenchWhat::Bake {
             json,
             reps,
             input,
             peer,
             sample_error,
-        } => bake::bench_bake(json, reps.max(1), input, peer, sample_error),
-        BenchWhat::Prt { json } => prt::bench_prt(json),
+        } => bake::print(
+            &glint::bench::bake::run(reps.max(1), input, peer, sample_error)?,
+            json,
+        ),
+        BenchWhat::Prt { json } => prt::print(&glint::bench::prt::run()?, json),
         BenchWhat::Trace {
             json,
             spp,
             peer: true,
             python,
             ..
-        } => trace::bench_trace_peer(json, spp.unwrap_or(1024), python),
+        } => trace::print_peer(
+            &glint::bench::trace::run_peer(spp.unwrap_or(1024), python)?,
+            json,
+        ),
         BenchWhat::Trace {
             json, cases, spp, ..
-        } => trace::bench_trace(json, cases, spp.unwrap_or(64)),
+        } => trace::print(&glint::bench::trace::run(cases, spp.unwrap_or(64))?, json),
         BenchWhat::Frame {
             json,
             frames,
@@ -211,13 +187,13 @@ pub fn run(args: BenchArgs) -> Result<()> {
             sizes,
             msaa,
             modes,
-        } => frame::bench_frame(json, frames.max(3), scene, &sizes, &msaa, modes.as_deref()),
+        } => frame::run(json, frames.max(3), scene, &sizes, &msaa, modes.as_deref()),
         BenchWhat::Ladders {
             json,
             size,
             samples,
             map,
-        } => ladders::bench_ladders(json, size, samples, map),
+        } => ladders::print(&glint::bench::ladders::run(size, samples, map)?, json),
         BenchWhat::Paper {
             json,
             cases,
