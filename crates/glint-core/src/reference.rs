@@ -35,6 +35,18 @@ pub struct TexelSoa {
     pub omega: Vec<f64>,
 }
 
+impl TexelSoa {
+    /// Rotates every direction by the matrix `r` (rows), d ← r d.
+    pub fn rotate(&mut self, r: [[f64; 3]; 3]) {
+        for i in 0..self.x.len() {
+            let (x, y, z) = (self.x[i], self.y[i], self.z[i]);
+            self.x[i] = r[0][0] * x + r[0][1] * y + r[0][2] * z;
+            self.y[i] = r[1][0] * x + r[1][1] * y + r[1][2] * z;
+            self.z[i] = r[2][0] * x + r[2][1] * y + r[2][2] * z;
+        }
+    }
+}
+
 /// Collects the texels of `env`.
 pub fn texels(env: &EnvMap) -> TexelSoa {
     let mut t = TexelSoa {

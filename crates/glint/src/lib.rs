@@ -28,6 +28,7 @@ pub mod bake;
 pub mod bench;
 pub mod paper;
 pub mod realtime;
+pub mod sh;
 pub mod validate;
 
 pub use glint_core as core;

@@ -4,14 +4,11 @@
 use crate::cli::progress;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
+use glint::sh::{ShProgress, ShResult, ShSettings};
 use glint_core::encode::write_atomic;
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
-use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, LightCount, LightEntry};
-use glint_core::reference::{self, ErrorReport};
-use glint_core::sh::json::{Choice, ShJson, BASIS, FRAME};
-use glint_core::sh::{self, window::Window, ShCoeffs};
-use glint_core::sphere::fibonacci_sphere;
-use glint_scene::scene::LATLONG_RESAMPLE_WIDTH;
+use glint_core::sh::json::{BASIS, FRAME};
+use glint_core::sh::{self, window::Window};
 use std::path::PathBuf;
 
 /// Layout names on the command line.
@@ -149,16 +146,6 @@ pub fn load_input(
     Ok(loaded)
 }
 
-/// Everything `glint sh` computes, reusable by other commands (bake).
-pub struct ShResult {
-    pub json: ShJson,
-    pub radiance: ShCoeffs,
-    /// Error per order without extraction, and with it (when lights were extracted).
-    pub per_order: Vec<(usize, ErrorReport, Option<ErrorReport>)>,
-    /// The extracted lights (world frame).
-    pub lights: Vec<DistantLight>,
-}
-
 /// Parses `--target-error`: a fraction, or a percentage with a % suffix.
 fn parse_target(s: &str) -> Result<f64> {
     let (num, scale) = match s.strip_suffix('%') {
@@ -173,211 +160,48 @@ fn parse_target(s: &str) -> Result<f64> {
     }
 }
 
-/// The orders the report and `--target-error` consider.
-const REPORT_ORDERS: [usize; 9] = [0, 1, 2, 3, 4, 5, 6, 7, 8];
-
-pub fn compute(args: &ShArgs) -> Result<ShResult> {
-    if args.order > 8 {
-        bail!("--order {} is out of range 0..=8", args.order);
-    }
+/// Loads the input, parses the flags into glint::sh's settings and computes, with a
+/// spinner and the brute-force reference's progress bar on stderr.
+fn compute(args: &ShArgs) -> Result<ShResult> {
     let pb = progress::spinner(args.quiet);
     pb.set_message(format!("decoding {}", args.input.display()));
     let loaded = load_input(&args.input, args.layout, args.latlong_rows, &pb)?;
-    let target = args.target_error.as_deref().map(parse_target).transpose()?;
-    let report_asked = args.report || target.is_some();
-    // Lights: asked for, or considered by --target-error (automatic detection).
-    let extract = match (&args.extract_lights, target) {
-        (Some(s), _) => Some(crate::cli::args::parse_light_count(s)?),
-        (None, Some(_)) => Some(LightCount::Auto),
-        (None, None) => None,
+    let settings = ShSettings {
+        order: args.order,
+        report: args.report,
+        target_error: args.target_error.as_deref().map(parse_target).transpose()?,
+        extract: args
+            .extract_lights
+            .as_deref()
+            .map(crate::cli::args::parse_light_count)
+            .transpose()?,
+        light_threshold: args.light_threshold,
+        rotate_y: args.rotate_y,
+        window: match args.window {
+            WindowArg::None => Window::None,
+            WindowArg::Hann => Window::Hann,
+            WindowArg::Lanczos => Window::Lanczos,
+            WindowArg::Auto => Window::Auto,
+        },
+        irradiance: args.irradiance,
     };
-    let extraction = match extract {
-        Some(count) => {
-            pb.set_message("extracting lights");
-            let ll = if loaded.env.layout() == Layout::LatLong {
-                loaded.env.clone()
-            } else {
-                loaded
-                    .env
-                    .convert(Layout::LatLong, LATLONG_RESAMPLE_WIDTH, LatLongRows::Centre)?
-            };
-            let settings = ExtractSettings {
-                count,
-                threshold: args.light_threshold,
-            };
-            Some((extract_lights(&ll, &settings)?, settings))
-        }
-        None => None,
-    };
-    let lights: Vec<DistantLight> = extraction
-        .as_ref()
-        .map(|(e, _)| {
-            e.lights
-                .iter()
-                .map(|l| l.rotated_y(args.rotate_y))
-                .collect()
-        })
-        .unwrap_or_default();
-    pb.set_message("projecting onto SH");
-    let window = match args.window {
-        WindowArg::None => Window::None,
-        WindowArg::Hann => Window::Hann,
-        WindowArg::Lanczos => Window::Lanczos,
-        WindowArg::Auto => Window::Auto,
-    };
-    // Project to order 8 when a report is asked for (it lists every order); truncate after.
-    let proj_order = if report_asked {
-        8.max(args.order)
-    } else {
-        args.order
-    };
-    let rotate = |c: ShCoeffs| {
-        if args.rotate_y != 0.0 {
-            sh::rotate::rotate(&c, sh::rotate::rotation_y(args.rotate_y))
-        } else {
-            c
-        }
-    };
-    // The original map's SH (only needed without extraction, or for the comparison).
-    let full = if extraction.is_none() || report_asked {
-        Some(rotate(sh::project(&loaded.env, proj_order)))
-    } else {
-        None
-    };
-    let full_residual = extraction
-        .as_ref()
-        .map(|(e, _)| rotate(sh::project(&e.residual, proj_order)));
-
-    // The output: order `o` of the residual's SH (with lights) or of the map's, windowed.
-    let pick = |o: usize, use_lights: bool| {
-        let source = if use_lights {
-            full_residual.as_ref().expect("projected when extracting")
-        } else {
-            full.as_ref()
-                .expect("projected without extraction or for a report")
-        };
-        sh::window::apply(&source.truncated(o), window).coeffs
-    };
-    let uses_lights = |c: &Option<Choice>| {
-        c.as_ref()
-            .map_or(extraction.is_some(), |c| c.extract_lights)
-    };
-    let mut per_order = vec![];
-    let mut report_without = None;
-    let mut chosen = None;
-    let mut order = args.order;
-    let report = if report_asked {
-        pb.set_message("brute-force reference");
-        pb.finish_and_clear();
-        let normals = fibonacci_sphere(reference::REPORT_NORMALS);
-        let mut t = reference::texels(&loaded.env);
-        if args.rotate_y != 0.0 {
-            let r = sh::rotate::rotation_y(args.rotate_y);
-            for i in 0..t.x.len() {
-                let (x, y, z) = (t.x[i], t.y[i], t.z[i]);
-                t.x[i] = r[0][0] * x + r[0][1] * y + r[0][2] * z;
-                t.y[i] = r[1][0] * x + r[1][1] * y + r[1][2] * z;
-                t.z[i] = r[2][0] * x + r[2][1] * y + r[2][2] * z;
-            }
-        }
-        let bar = progress::bar(normals.len() as u64, "brute-force irradiance", args.quiet);
-        let mut brute = Vec::with_capacity(normals.len());
-        for chunk in normals.chunks(100) {
-            brute.extend(reference::irradiance_luminance_brute_force(&t, chunk));
-            bar.inc(chunk.len() as u64);
-        }
-        bar.finish_and_clear();
-        let full = full.as_ref().expect("projected for the report");
-        let plain = |c: &ShCoeffs| {
-            reference::summarise(
-                &reference::relative_errors_luminance(&c.to_irradiance(), &normals, &brute),
-                normals.len(),
-            )
-        };
-        let lit = |c: &ShCoeffs| {
-            reference::summarise(
-                &reference::relative_errors_luminance_lit(
-                    &c.to_irradiance(),
-                    &lights,
-                    &normals,
-                    &brute,
-                ),
-                normals.len(),
-            )
-        };
-        for o in REPORT_ORDERS {
-            let with = full_residual.as_ref().map(|r| lit(&r.truncated(o)));
-            per_order.push((o, plain(&full.truncated(o)), with));
-        }
-        if let Some(t) = target {
-            let pick = per_order.iter().find_map(|(o, without, with)| {
-                if without.mean_rel_error <= t {
-                    Some((*o, false, without.mean_rel_error))
-                } else {
-                    with.as_ref()
-                        .filter(|w| w.mean_rel_error <= t)
-                        .map(|w| (*o, true, w.mean_rel_error))
-                }
+    let bar = std::cell::RefCell::new(None::<indicatif::ProgressBar>);
+    let res = glint::sh::compute(&args.input, &loaded, &settings, &|p| match p {
+        ShProgress::Stage(stage) => pb.set_message(stage),
+        ShProgress::BruteForce { done, total } => {
+            let mut bar = bar.borrow_mut();
+            let bar = bar.get_or_insert_with(|| {
+                pb.finish_and_clear();
+                progress::bar(total as u64, "brute-force irradiance", args.quiet)
             });
-            let (o, ex, err, met) = match pick {
-                Some((o, ex, err)) => (o, ex, err, true),
-                None => {
-                    let (o, _, with) = per_order.last().expect("orders");
-                    let w = with.as_ref().expect("extraction runs with --target-error");
-                    (*o, true, w.mean_rel_error, false)
-                }
-            };
-            order = o;
-            chosen = Some(Choice {
-                target_error: t,
-                order: o,
-                extract_lights: ex,
-                mean_rel_error: err,
-                met,
-            });
+            bar.set_position(done as u64);
         }
-        if uses_lights(&chosen) {
-            report_without = Some(plain(&pick(order, false)));
-            Some(lit(&pick(order, true)))
-        } else {
-            Some(plain(&pick(order, false)))
-        }
-    } else {
-        pb.finish_and_clear();
-        None
-    };
-    let use_lights = uses_lights(&chosen);
-    let radiance = pick(order, use_lights);
-    let out = if args.irradiance {
-        radiance.to_irradiance()
-    } else {
-        radiance.clone()
-    };
-    let lights = if use_lights { lights } else { vec![] };
-    let img = &loaded;
-    let json = ShJson {
-        input: args.input.display().to_string(),
-        layout: img.env.layout().name(),
-        width: img.width,
-        height: img.height,
-        order,
-        basis: BASIS,
-        frame: FRAME,
-        kind: out.kind.name(),
-        window: window.name(),
-        coefficients: out.coeffs.clone(),
-        invalid_texels: img.invalid_texels,
-        report,
-        lights: use_lights.then(|| lights.iter().map(LightEntry::from).collect()),
-        report_without_extraction: report_without,
-        chosen,
-    };
-    Ok(ShResult {
-        json,
-        radiance,
-        per_order,
-        lights,
-    })
+    });
+    if let Some(b) = bar.borrow().as_ref() {
+        b.finish_and_clear();
+    }
+    pb.finish_and_clear();
+    Ok(res?)
 }
 
 fn coefficient_label(i: usize) -> String {
