@@ -5,7 +5,9 @@
 
 use crate::{Error, Result};
 use glint_core::envmap::{LatLongRows, Layout, Loaded};
-use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, LightCount, LightEntry};
+use glint_core::lights::{
+    extract_lights, DistantLight, ExtractSettings, Extraction, LightCount, LightEntry,
+};
 use glint_core::reference::{self, ErrorReport};
 use glint_core::sh::json::{Choice, ShJson, BASIS, FRAME};
 use glint_core::sh::{self, window::Window, ShCoeffs};
@@ -34,6 +36,27 @@ pub struct ShSettings {
     pub window: Window,
     /// Output irradiance coefficients (else radiance).
     pub irradiance: bool,
+}
+
+impl ShSettings {
+    /// Checks the order (0..=8) and the error target (a positive fraction).
+    pub fn check(&self) -> Result<()> {
+        if self.order > 8 {
+            return Err(Error::setting(
+                "order",
+                format!("{} is out of range 0..=8", self.order),
+            ));
+        }
+        if let Some(t) = self.target_error {
+            if !(t > 0.0 && t.is_finite()) {
+                return Err(Error::setting(
+                    "target_error",
+                    format!("{t} is not a positive fraction"),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// What [`compute`] is doing, for a progress display.
@@ -99,6 +122,140 @@ pub fn choose_order(
     }
 }
 
+/// The lights of `loaded` (resampled to lat-long where it is in another layout).
+fn extract_from(loaded: &Loaded, count: LightCount, threshold: f64) -> Result<Extraction> {
+    let ll = if loaded.env.layout() == Layout::LatLong {
+        loaded.env.clone()
+    } else {
+        loaded
+            .env
+            .convert(Layout::LatLong, LATLONG_RESAMPLE_WIDTH, LatLongRows::Centre)?
+    };
+    extract_lights(&ll, &ExtractSettings { count, threshold })
+}
+
+/// The brute-force luminance irradiance of `loaded` (rotated by `rotate_y` degrees about
+/// +Y) at the report's Fibonacci normals, and the normals.
+fn brute_force_reference(
+    loaded: &Loaded,
+    rotate_y: f64,
+    progress: &dyn Fn(ShProgress),
+) -> (Vec<[f64; 3]>, Vec<f64>) {
+    progress(ShProgress::Stage("brute-force reference"));
+    let normals = fibonacci_sphere(reference::REPORT_NORMALS);
+    let mut t = reference::texels(&loaded.env);
+    if rotate_y != 0.0 {
+        t.rotate(sh::rotate::rotation_y(rotate_y));
+    }
+    let mut brute = Vec::with_capacity(normals.len());
+    for chunk in normals.chunks(100) {
+        brute.extend(reference::irradiance_luminance_brute_force(&t, chunk));
+        progress(ShProgress::BruteForce {
+            done: brute.len(),
+            total: normals.len(),
+        });
+    }
+    (normals, brute)
+}
+
+/// `c` rotated by `deg` degrees about +Y.
+fn rotated(c: ShCoeffs, deg: f64) -> ShCoeffs {
+    if deg != 0.0 {
+        sh::rotate::rotate(&c, sh::rotate::rotation_y(deg))
+    } else {
+        c
+    }
+}
+
+/// The map's SH and its residual's after extraction, rotated, to the projection order.
+struct Projections {
+    full: Option<ShCoeffs>,
+    residual: Option<ShCoeffs>,
+    window: Window,
+}
+
+impl Projections {
+    /// The output: order `o` of the residual's SH (with lights) or of the map's, windowed.
+    fn pick(&self, o: usize, use_lights: bool) -> ShCoeffs {
+        let source = if use_lights {
+            self.residual.as_ref().expect("projected when extracting")
+        } else {
+            self.full
+                .as_ref()
+                .expect("projected without extraction or for a report")
+        };
+        sh::window::apply(&source.truncated(o), self.window).coeffs
+    }
+}
+
+/// The brute-force reference the report compares SH irradiance with.
+struct Reference<'a> {
+    normals: &'a [[f64; 3]],
+    brute: &'a [f64],
+    lights: &'a [DistantLight],
+}
+
+/// The report's parts: the errors per order, the order chosen for an error target, the
+/// chosen output's error (with the lights where it uses them) and, then, without them.
+#[derive(Default)]
+struct Report {
+    per_order: Vec<(usize, ErrorReport, Option<ErrorReport>)>,
+    chosen: Option<Choice>,
+    report: Option<ErrorReport>,
+    report_without: Option<ErrorReport>,
+}
+
+impl Reference<'_> {
+    /// Every order's errors, the choice for `target`, and the output's errors (at `order`
+    /// unless a target chooses another).
+    fn report(&self, p: &Projections, order: usize, target: Option<f64>) -> Report {
+        let full = p.full.as_ref().expect("projected for the report");
+        let per_order: Vec<_> = REPORT_ORDERS
+            .into_iter()
+            .map(|o| {
+                let with = p.residual.as_ref().map(|r| self.lit(&r.truncated(o)));
+                (o, self.plain(&full.truncated(o)), with)
+            })
+            .collect();
+        let chosen = target.map(|t| choose_order(&per_order, t));
+        let order = chosen.as_ref().map_or(order, |c| c.order);
+        let lights = chosen
+            .as_ref()
+            .map_or(p.residual.is_some(), |c| c.extract_lights);
+        let (report, report_without) = if lights {
+            (
+                self.lit(&p.pick(order, true)),
+                Some(self.plain(&p.pick(order, false))),
+            )
+        } else {
+            (self.plain(&p.pick(order, false)), None)
+        };
+        Report {
+            per_order,
+            chosen,
+            report: Some(report),
+            report_without,
+        }
+    }
+
+    /// The error of `c`'s irradiance alone.
+    fn plain(&self, c: &ShCoeffs) -> ErrorReport {
+        let e = reference::relative_errors_luminance(&c.to_irradiance(), self.normals, self.brute);
+        reference::summarise(&e, self.normals.len())
+    }
+
+    /// The error of `c`'s irradiance plus the extracted lights'.
+    fn lit(&self, c: &ShCoeffs) -> ErrorReport {
+        let e = reference::relative_errors_luminance_lit(
+            &c.to_irradiance(),
+            self.lights,
+            self.normals,
+            self.brute,
+        );
+        reference::summarise(&e, self.normals.len())
+    }
+}
+
 /// Computes `glint sh`'s output for `loaded` (read from `input`, the name the document
 /// records).
 pub fn compute(
@@ -107,49 +264,21 @@ pub fn compute(
     args: &ShSettings,
     progress: &dyn Fn(ShProgress),
 ) -> Result<ShResult> {
-    if args.order > 8 {
-        return Err(Error::setting(
-            "order",
-            format!("{} is out of range 0..=8", args.order),
-        ));
-    }
+    args.check()?;
     let target = args.target_error;
-    if let Some(t) = target {
-        if !(t > 0.0 && t.is_finite()) {
-            return Err(Error::setting(
-                "target_error",
-                format!("{t} is not a positive fraction"),
-            ));
-        }
-    }
     let report_asked = args.report || target.is_some();
     // Lights: asked for, or considered by the error target (automatic detection).
-    let extract = match (args.extract, target) {
-        (Some(c), _) => Some(c),
-        (None, Some(_)) => Some(LightCount::Auto),
-        (None, None) => None,
-    };
+    let extract = args.extract.or(target.map(|_| LightCount::Auto));
     let extraction = match extract {
         Some(count) => {
             progress(ShProgress::Stage("extracting lights"));
-            let ll = if loaded.env.layout() == Layout::LatLong {
-                loaded.env.clone()
-            } else {
-                loaded
-                    .env
-                    .convert(Layout::LatLong, LATLONG_RESAMPLE_WIDTH, LatLongRows::Centre)?
-            };
-            let settings = ExtractSettings {
-                count,
-                threshold: args.light_threshold,
-            };
-            Some((extract_lights(&ll, &settings)?, settings))
+            Some(extract_from(loaded, count, args.light_threshold)?)
         }
         None => None,
     };
     let lights: Vec<DistantLight> = extraction
         .as_ref()
-        .map(|(e, _)| {
+        .map(|e| {
             e.lights
                 .iter()
                 .map(|l| l.rotated_y(args.rotate_y))
@@ -164,113 +293,54 @@ pub fn compute(
     } else {
         args.order
     };
-    let rotate = |c: ShCoeffs| {
-        if args.rotate_y != 0.0 {
-            sh::rotate::rotate(&c, sh::rotate::rotation_y(args.rotate_y))
-        } else {
-            c
-        }
-    };
     // The original map's SH (only needed without extraction, or for the comparison).
-    let full = if extraction.is_none() || report_asked {
-        Some(rotate(sh::project(&loaded.env, proj_order)))
-    } else {
-        None
+    let projections = Projections {
+        full: (extraction.is_none() || report_asked)
+            .then(|| rotated(sh::project(&loaded.env, proj_order), args.rotate_y)),
+        residual: extraction
+            .as_ref()
+            .map(|e| rotated(sh::project(&e.residual, proj_order), args.rotate_y)),
+        window,
     };
-    let full_residual = extraction
+    let Report {
+        per_order,
+        chosen,
+        report,
+        report_without,
+    } = if report_asked {
+        let (normals, brute) = brute_force_reference(loaded, args.rotate_y, progress);
+        let r = Reference {
+            normals: &normals,
+            brute: &brute,
+            lights: &lights,
+        };
+        r.report(&projections, args.order, target)
+    } else {
+        Report::default()
+    };
+    let order = chosen.as_ref().map_or(args.order, |c| c.order);
+    let use_lights = chosen
         .as_ref()
-        .map(|(e, _)| rotate(sh::project(&e.residual, proj_order)));
-
-    // The output: order `o` of the residual's SH (with lights) or of the map's, windowed.
-    let pick = |o: usize, use_lights: bool| {
-        let source = if use_lights {
-            full_residual.as_ref().expect("projected when extracting")
-        } else {
-            full.as_ref()
-                .expect("projected without extraction or for a report")
-        };
-        sh::window::apply(&source.truncated(o), window).coeffs
-    };
-    let uses_lights = |c: &Option<Choice>| {
-        c.as_ref()
-            .map_or(extraction.is_some(), |c| c.extract_lights)
-    };
-    let mut per_order = vec![];
-    let mut report_without = None;
-    let mut chosen = None;
-    let mut order = args.order;
-    let report = if report_asked {
-        progress(ShProgress::Stage("brute-force reference"));
-        let normals = fibonacci_sphere(reference::REPORT_NORMALS);
-        let mut t = reference::texels(&loaded.env);
-        if args.rotate_y != 0.0 {
-            t.rotate(sh::rotate::rotation_y(args.rotate_y));
-        }
-        let mut brute = Vec::with_capacity(normals.len());
-        for chunk in normals.chunks(100) {
-            brute.extend(reference::irradiance_luminance_brute_force(&t, chunk));
-            progress(ShProgress::BruteForce {
-                done: brute.len(),
-                total: normals.len(),
-            });
-        }
-        let full = full.as_ref().expect("projected for the report");
-        let plain = |c: &ShCoeffs| {
-            reference::summarise(
-                &reference::relative_errors_luminance(&c.to_irradiance(), &normals, &brute),
-                normals.len(),
-            )
-        };
-        let lit = |c: &ShCoeffs| {
-            reference::summarise(
-                &reference::relative_errors_luminance_lit(
-                    &c.to_irradiance(),
-                    &lights,
-                    &normals,
-                    &brute,
-                ),
-                normals.len(),
-            )
-        };
-        for o in REPORT_ORDERS {
-            let with = full_residual.as_ref().map(|r| lit(&r.truncated(o)));
-            per_order.push((o, plain(&full.truncated(o)), with));
-        }
-        if let Some(t) = target {
-            let c = choose_order(&per_order, t);
-            order = c.order;
-            chosen = Some(c);
-        }
-        if uses_lights(&chosen) {
-            report_without = Some(plain(&pick(order, false)));
-            Some(lit(&pick(order, true)))
-        } else {
-            Some(plain(&pick(order, false)))
-        }
-    } else {
-        None
-    };
-    let use_lights = uses_lights(&chosen);
-    let radiance = pick(order, use_lights);
+        .map_or(extraction.is_some(), |c| c.extract_lights);
+    let radiance = projections.pick(order, use_lights);
     let out = if args.irradiance {
         radiance.to_irradiance()
     } else {
         radiance.clone()
     };
     let lights = if use_lights { lights } else { vec![] };
-    let img = loaded;
     let json = ShJson {
         input: input.display().to_string(),
-        layout: img.env.layout().name(),
-        width: img.width,
-        height: img.height,
+        layout: loaded.env.layout().name(),
+        width: loaded.width,
+        height: loaded.height,
         order,
         basis: BASIS,
         frame: FRAME,
         kind: out.kind.name(),
         window: window.name(),
-        coefficients: out.coeffs.clone(),
-        invalid_texels: img.invalid_texels,
+        coefficients: out.coeffs,
+        invalid_texels: loaded.invalid_texels,
         report,
         lights: use_lights.then(|| lights.iter().map(LightEntry::from).collect()),
         report_without_extraction: report_without,

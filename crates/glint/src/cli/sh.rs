@@ -204,6 +204,105 @@ fn compute(args: &ShArgs) -> Result<ShResult> {
     Ok(res?)
 }
 
+/// The `--format text` document: the coefficients, the extracted lights, the report.
+fn text_report(res: &ShResult) -> String {
+    let j = &res.json;
+    let mut s = format!(
+        "{}: {} {}x{}, order {} ({} coefficients), {} coefficients, window {}\n",
+        j.input,
+        j.layout,
+        j.width,
+        j.height,
+        j.order,
+        j.coefficients.len(),
+        j.kind,
+        j.window
+    );
+    s += &format!("basis: {BASIS}; frame: {FRAME}\n");
+    if j.invalid_texels > 0 {
+        s += &format!("invalid texels set to 0: {}\n", j.invalid_texels);
+    }
+    for (i, c) in j.coefficients.iter().enumerate() {
+        s += &format!(
+            "{:>6}  {:>14.6} {:>14.6} {:>14.6}\n",
+            coefficient_label(i),
+            c[0],
+            c[1],
+            c[2]
+        );
+    }
+    if !res.lights.is_empty() {
+        s += &format!(
+            "extracted lights (world frame; the coefficients above are the residual map's):\n {:>3}  {:>28}  {:>9}  {:>10}  {}\n",
+            "#", "direction", "radius°", "Ω (sr)", "irradiance = radiance × Ω (RGB)"
+        );
+        for (i, l) in res.lights.iter().enumerate() {
+            let d = l.direction;
+            let e = l.irradiance();
+            s += &format!(
+                " {i:>3}  ({:>7.4}, {:>7.4}, {:>7.4})  {:>9.3}  {:>10.3e}  {:.4} {:.4} {:.4}\n",
+                d[0],
+                d[1],
+                d[2],
+                l.angular_radius.to_degrees(),
+                l.solid_angle(),
+                e[0],
+                e[1],
+                e[2]
+            );
+        }
+    }
+    if let Some(r) = &j.report {
+        let with = res.per_order.iter().any(|(_, _, w)| w.is_some());
+        s += &format!(
+            "SH irradiance vs brute force over {} Fibonacci normals (luminance):\n order  mean rel err  max rel err{}\n",
+            r.normals,
+            if with { "   with lights: mean        max" } else { "" }
+        );
+        for (o, e, w) in &res.per_order {
+            s += &format!(
+                " {o:>5}  {:>11.4}%  {:>10.4}%",
+                100.0 * e.mean_rel_error,
+                100.0 * e.max_rel_error
+            );
+            if let Some(w) = w {
+                s += &format!(
+                    "  {:>18.4}%  {:>9.4}%",
+                    100.0 * w.mean_rel_error,
+                    100.0 * w.max_rel_error
+                );
+            }
+            s += "\n";
+        }
+        if let Some(c) = &j.chosen {
+            s += &format!(
+                " target {:.4}%: order {}{} ({:.4}%){}\n",
+                100.0 * c.target_error,
+                c.order,
+                if c.extract_lights {
+                    " with extracted lights"
+                } else {
+                    ""
+                },
+                100.0 * c.mean_rel_error,
+                if c.met {
+                    ""
+                } else {
+                    " — not met; the best candidate"
+                }
+            );
+        }
+        s += &format!(
+            " chosen (order {}, window {}): mean {:.4}%, max {:.4}%\n",
+            j.order,
+            j.window,
+            100.0 * r.mean_rel_error,
+            100.0 * r.max_rel_error
+        );
+    }
+    s
+}
+
 fn coefficient_label(i: usize) -> String {
     let l = (i as f64).sqrt() as usize;
     let m = i as i64 - (l * l + l) as i64;
@@ -228,96 +327,7 @@ pub fn run(args: ShArgs) -> Result<()> {
             serde_json::to_string(&v.to_vec())? + "\n"
         }
         FormatArg::Filament => sh::export::filament_text(&res.radiance),
-        FormatArg::Text => {
-            let j = &res.json;
-            let mut s = format!(
-                "{}: {} {}x{}, order {} ({} coefficients), {} coefficients, window {}\n",
-                j.input,
-                j.layout,
-                j.width,
-                j.height,
-                j.order,
-                j.coefficients.len(),
-                j.kind,
-                j.window
-            );
-            s += &format!("basis: {BASIS}; frame: {FRAME}\n");
-            if j.invalid_texels > 0 {
-                s += &format!("invalid texels set to 0: {}\n", j.invalid_texels);
-            }
-            for (i, c) in j.coefficients.iter().enumerate() {
-                s += &format!(
-                    "{:>6}  {:>14.6} {:>14.6} {:>14.6}\n",
-                    coefficient_label(i),
-                    c[0],
-                    c[1],
-                    c[2]
-                );
-            }
-            if !res.lights.is_empty() {
-                s += &format!(
-                    "extracted lights (world frame; the coefficients above are the residual map's):\n {:>3}  {:>28}  {:>9}  {:>10}  {}\n",
-                    "#", "direction", "radius°", "Ω (sr)", "irradiance = radiance × Ω (RGB)"
-                );
-                for (i, l) in res.lights.iter().enumerate() {
-                    let d = l.direction;
-                    let e = l.irradiance();
-                    s += &format!(
-                        " {i:>3}  ({:>7.4}, {:>7.4}, {:>7.4})  {:>9.3}  {:>10.3e}  {:.4} {:.4} {:.4}\n",
-                        d[0], d[1], d[2], l.angular_radius.to_degrees(), l.solid_angle(), e[0], e[1], e[2]
-                    );
-                }
-            }
-            if let Some(r) = &j.report {
-                let with = res.per_order.iter().any(|(_, _, w)| w.is_some());
-                s += &format!(
-                    "SH irradiance vs brute force over {} Fibonacci normals (luminance):\n order  mean rel err  max rel err{}\n",
-                    r.normals,
-                    if with { "   with lights: mean        max" } else { "" }
-                );
-                for (o, e, w) in &res.per_order {
-                    s += &format!(
-                        " {o:>5}  {:>11.4}%  {:>10.4}%",
-                        100.0 * e.mean_rel_error,
-                        100.0 * e.max_rel_error
-                    );
-                    if let Some(w) = w {
-                        s += &format!(
-                            "  {:>18.4}%  {:>9.4}%",
-                            100.0 * w.mean_rel_error,
-                            100.0 * w.max_rel_error
-                        );
-                    }
-                    s += "\n";
-                }
-                if let Some(c) = &j.chosen {
-                    s += &format!(
-                        " target {:.4}%: order {}{} ({:.4}%){}\n",
-                        100.0 * c.target_error,
-                        c.order,
-                        if c.extract_lights {
-                            " with extracted lights"
-                        } else {
-                            ""
-                        },
-                        100.0 * c.mean_rel_error,
-                        if c.met {
-                            ""
-                        } else {
-                            " — not met; the best candidate"
-                        }
-                    );
-                }
-                s += &format!(
-                    " chosen (order {}, window {}): mean {:.4}%, max {:.4}%\n",
-                    j.order,
-                    j.window,
-                    100.0 * r.mean_rel_error,
-                    100.0 * r.max_rel_error
-                );
-            }
-            s
-        }
+        FormatArg::Text => text_report(&res),
     };
     match &args.output {
         Some(p) => write_atomic(p, text.as_bytes()).with_context(|| "writing output")?,
