@@ -12,6 +12,17 @@ use crate::uniforms::{
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
 
+/// A pipeline's entry points, culling, depth test and `SHADE_KIND`.
+struct PipeStage {
+    label: &'static str,
+    vs: &'static str,
+    fs: &'static str,
+    cull: Option<wgpu::Face>,
+    write: bool,
+    compare: wgpu::CompareFunction,
+    shade_kind: u32,
+}
+
 /// What a pipeline draws.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub(super) enum PipeKind {
@@ -352,12 +363,8 @@ impl Pipelines {
         &self.post[&key]
     }
 
-    fn create_scene_pipeline(
-        &self,
-        kind: PipeKind,
-        features: FrameFeatures,
-    ) -> wgpu::RenderPipeline {
-        let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
+    /// The entry points, culling, depth test and material kind of `kind`'s pipeline.
+    fn stage(&self, kind: PipeKind, features: FrameFeatures) -> PipeStage {
         let (label, vs, fs, cull, write, compare, shade_kind) = match kind {
             PipeKind::ShadowMesh => (
                 "shadow mesh",
@@ -439,6 +446,32 @@ impl Pipelines {
                 k,
             ),
         };
+        PipeStage {
+            label,
+            vs,
+            fs,
+            cull,
+            write,
+            compare,
+            shade_kind,
+        }
+    }
+
+    fn create_scene_pipeline(
+        &self,
+        kind: PipeKind,
+        features: FrameFeatures,
+    ) -> wgpu::RenderPipeline {
+        let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
+        let PipeStage {
+            label,
+            vs,
+            fs,
+            cull,
+            write,
+            compare,
+            shade_kind,
+        } = self.stage(kind, features);
         let vlayout = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,

@@ -3,6 +3,35 @@
 use super::*;
 
 impl Shader<'_> {
+    /// render/self_rays.wgsl's `self_rays`: reflection rays against the mesh itself, one
+    /// per footprint tap from `p` (offset along the geometric normal), in the dominant
+    /// direction of lobe `m_part` about each tap's normal; the number that hit and the sum
+    /// of the radiance they bring back.
+    pub(super) fn self_rays(
+        &self,
+        obj: &ObjectU,
+        rays: &ObjectRays,
+        at: ViewHit,
+        fp: &Footprint,
+        m_part: f32,
+    ) -> (f32, Vec3) {
+        let ViewHit { p, n, d } = at;
+        let mut hits = 0.0f32;
+        let mut lit = Vec3::ZERO;
+        let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere[3]);
+        for j in 0..fp.taps() {
+            let nj = fp.tap_normal(n, j);
+            let r = dominant_direction(nj, reflect(d, nj), m_part);
+            if r.dot(fp.ng) > 0.0 {
+                if let Some(h) = rays.bvh.trace(o, r, 0.0) {
+                    hits += 1.0;
+                    lit += self.self_hit_radiance(obj, rays, h, r, m_part);
+                }
+            }
+        }
+        (hits, lit)
+    }
+
     /// render/self_rays.wgsl's `self_hit_radiance`: the radiance the object's mesh sends from
     /// `hit` (of [`Bvh::trace`]) back along −d, seen through a ray lobe of roughness
     /// `m_ray` (the hit's lobe widened by it, docs/realtime.md "Ray-traced self

@@ -55,6 +55,19 @@ impl Shader<'_> {
         let g = self.g;
         let mut color = kd * v3(g.ambient);
         let mut ms = Vec3::ONE;
+        let mut surface = Surface {
+            p,
+            n,
+            d,
+            v,
+            kd,
+            ks,
+            f0,
+            model,
+            m_part,
+            ms,
+            fp: *fp,
+        };
         if g.flags & FLAG_DIFFUSE != 0 {
             if obj.has_prt == 1 {
                 color += kd / PI * e_prt.max(Vec3::ZERO);
@@ -69,24 +82,7 @@ impl Shader<'_> {
                 let pre = self.prefiltered(r, m, obj.layer_base as i32);
                 pre * (f0 * ab.x + Vec3::splat(ab.y))
             } else {
-                self.fis_specular(
-                    &Surface {
-                        p,
-                        n,
-                        d,
-                        v,
-                        kd,
-                        ks,
-                        f0,
-                        model,
-                        m_part,
-                        ms,
-                        fp: *fp,
-                    },
-                    m_fis,
-                    m,
-                    obj.layer_base as i32,
-                )
+                self.fis_specular(&surface, m_fis, m, obj.layer_base as i32)
             };
             if g.flags & FLAG_MULTISCATTER != 0 {
                 ms = multiscatter(f0, ab);
@@ -99,22 +95,8 @@ impl Shader<'_> {
                         obj.m,
                     );
                 if let Some(rays) = rays.filter(|_| rays_on && spec_vis < SELF_RAY_GATE) {
-                    // Reflection rays against the mesh itself, one per footprint tap.
-                    let taps = fp.taps();
-                    let mut hits = 0.0f32;
-                    let mut lit = Vec3::ZERO;
-                    let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere[3]);
-                    for j in 0..taps {
-                        let nj = fp.tap_normal(n, j);
-                        let r = dominant_direction(nj, reflect(d, nj), m_part);
-                        if r.dot(fp.ng) > 0.0 {
-                            if let Some(h) = rays.bvh.trace(o, r, 0.0) {
-                                hits += 1.0;
-                                lit += self.self_hit_radiance(obj, rays, h, r, m_part);
-                            }
-                        }
-                    }
-                    let tf = taps as f32;
+                    let (hits, lit) = self.self_rays(obj, rays, at, fp, m_part);
+                    let tf = fp.taps() as f32;
                     spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + Vec3::splat(ab.y))
                 } else if obj.self_offset > 0 {
                     // The occluded share sees the object itself: its baked radiance.
@@ -130,22 +112,8 @@ impl Shader<'_> {
             };
             color += ks * (spec * ms);
         }
-        self.add_lights(
-            color,
-            &Surface {
-                p,
-                n,
-                d,
-                v: -d,
-                kd,
-                ks,
-                f0,
-                model,
-                m_part,
-                ms,
-                fp: *fp,
-            },
-        )
+        surface.ms = ms;
+        self.add_lights(color, &surface)
     }
 
     /// render/surface.wgsl's `add_lights`: `color` plus each distant light (its Lambert and

@@ -175,3 +175,27 @@ fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
     let fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
     return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m, ms, fp));
 }
+
+// Reflection rays against the mesh itself, one per footprint tap from p (offset along the
+// geometric normal), in the dominant direction of lobe m_part about each tap's normal: the
+// sum of the radiance they bring back (xyz) and the number that hit (w).
+fn self_rays(p: vec3f, n: vec3f, d: vec3f, fp: Footprint, m_part: f32) -> vec4f {
+    let taps = tap_count(fp);
+    var hits = 0.0;
+    var lit = vec3f(0.0);
+    let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
+    for (var j = 0u; j < taps; j = j + 1u) {
+        let nj = tap_normal(n, fp, j);
+        let r = dominant_direction(nj, reflect_f(d, nj), m_part);
+        // A direction behind the triangle's plane keeps the environment (as the SH
+        // occlusion does).
+        if dot(r, fp.ng) > 0.0 {
+            let h = trace_mesh(o, r);
+            if h.t > 0.0 {
+                hits = hits + 1.0;
+                lit = lit + self_hit_radiance(h, r, m_part);
+            }
+        }
+    }
+    return vec4f(lit, hits);
+}

@@ -80,25 +80,9 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
                 // Reflection rays against the mesh itself, one per footprint tap, where
                 // the SH visibility finds the lobe partly occluded: the share that hits
                 // sees the hit's radiance.
-                let taps = tap_count(fp);
-                var hits = 0.0;
-                var lit = vec3f(0.0);
-                let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
-                for (var j = 0u; j < taps; j = j + 1u) {
-                    let nj = tap_normal(n, fp, j);
-                    let r = dominant_direction(nj, reflect_f(d, nj), m_part);
-                    // A direction behind the triangle's plane keeps the environment (as
-                    // the SH occlusion does).
-                    if dot(r, fp.ng) > 0.0 {
-                        let h = trace_mesh(o, r);
-                        if h.t > 0.0 {
-                            hits = hits + 1.0;
-                            lit = lit + self_hit_radiance(h, r, m_part);
-                        }
-                    }
-                }
-                let tf = f32(taps);
-                spec = spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + vec3f(ab.y));
+                let traced = self_rays(p, n, d, fp, m_part);
+                let tf = f32(tap_count(fp));
+                spec = spec * (1.0 - traced.w / tf) + (traced.xyz / tf) * (f0 * ab.x + vec3f(ab.y));
             } else if obj.self_offset > 0u {
                 // The occluded share sees the object itself: its baked radiance.
                 spec = spec * spec_vis + self_lit * (f0 * ab.x + vec3f(ab.y));
