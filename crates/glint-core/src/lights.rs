@@ -278,49 +278,12 @@ struct Region {
     peak: usize,
 }
 
-/// Finds the map's concentrated sources, removes them, and returns them with the residual.
-/// The map must be lat-long (`Environment` maps always are; convert others first).
-pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extraction> {
-    if map.layout() != Layout::LatLong {
-        return Err(Error::Invalid(
-            "light extraction needs a lat-long map (convert the map first)".into(),
-        ));
-    }
-    if !(settings.threshold > 1.0 && settings.threshold.is_finite()) {
-        return Err(Error::Invalid(format!(
-            "light extraction threshold must be > 1 × the mean luminance, got {}",
-            settings.threshold
-        )));
-    }
-    let img = &map.images()[0];
-    let grid = Grid::new(map);
+/// Connected regions seeded above `high`, grown into texels above `low`, then by
+/// [`RIM_TEXELS`] rings (two regions can touch after growing their rims; the rim goes to
+/// the first); each texel's region number in the returned labels (`u32::MAX`: none).
+fn find_regions(grid: &Grid, lum: &[f64], high: f64, low: f64) -> (Vec<u32>, Vec<Region>) {
     let n = grid.w * grid.h;
-    let lum: Vec<f64> = img
-        .pixels
-        .iter()
-        .map(|p| luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
-        .collect();
     let omega = |k: usize| grid.omega_row[k / grid.w];
-    let mut total = 0.0;
-    for (k, &y) in lum.iter().enumerate() {
-        total += y * omega(k);
-    }
-    let original_power = power_of(img, &grid);
-    let mut residual = map.clone();
-    if total <= 0.0 {
-        return Ok(Extraction {
-            lights: vec![],
-            residual,
-            original_power,
-            residual_power: original_power,
-            removed_texels: 0,
-        });
-    }
-    let mean = total / (4.0 * std::f64::consts::PI);
-    let high = settings.threshold * mean;
-    let low = GROW_FRACTION * high;
-
-    // Connected regions seeded above `high`, grown into texels above `low`.
     let mut label = vec![u32::MAX; n];
     let mut regions: Vec<Region> = vec![];
     let mut nb = [0usize; 8];
@@ -373,6 +336,21 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
         r.texels.sort_unstable();
         r.power = r.texels.iter().map(|&k| lum[k] * omega(k)).sum();
     }
+    (label, regions)
+}
+
+/// The regions to extract, strongest first: at most [`MAX_REGION_SOLID_ANGLE`] each, and
+/// for [`LightCount::Auto`] at least [`AUTO_MIN_POWER_FRACTION`] of the map's power `total`
+/// with a peak of [`AUTO_MIN_PEAK`] × the `mean` luminance.
+fn select_regions(
+    grid: &Grid,
+    lum: &[f64],
+    regions: &[Region],
+    count: LightCount,
+    total: f64,
+    mean: f64,
+) -> Vec<usize> {
+    let omega = |k: usize| grid.omega_row[k / grid.w];
     let mut order: Vec<usize> = (0..regions.len())
         .filter(|&i| {
             let sa: f64 = regions[i].texels.iter().map(|&k| omega(k)).sum();
@@ -385,7 +363,7 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
             .total_cmp(&regions[a].power)
             .then(a.cmp(&b))
     });
-    let keep = match settings.count {
+    match count {
         LightCount::Auto => order
             .into_iter()
             .filter(|&i| {
@@ -395,8 +373,52 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
             .take(MAX_LIGHTS)
             .collect::<Vec<_>>(),
         LightCount::Count(c) => order.into_iter().take(c.min(MAX_LIGHTS)).collect(),
-    };
+    }
+}
 
+/// Finds the map's concentrated sources, removes them, and returns them with the residual.
+/// The map must be lat-long (`Environment` maps always are; convert others first).
+pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extraction> {
+    if map.layout() != Layout::LatLong {
+        return Err(Error::Invalid(
+            "light extraction needs a lat-long map (convert the map first)".into(),
+        ));
+    }
+    if !(settings.threshold > 1.0 && settings.threshold.is_finite()) {
+        return Err(Error::Invalid(format!(
+            "light extraction threshold must be > 1 × the mean luminance, got {}",
+            settings.threshold
+        )));
+    }
+    let img = &map.images()[0];
+    let grid = Grid::new(map);
+    let lum: Vec<f64> = img
+        .pixels
+        .iter()
+        .map(|p| luminance([p[0] as f64, p[1] as f64, p[2] as f64]))
+        .collect();
+    let omega = |k: usize| grid.omega_row[k / grid.w];
+    let mut total = 0.0;
+    for (k, &y) in lum.iter().enumerate() {
+        total += y * omega(k);
+    }
+    let original_power = power_of(img, &grid);
+    let mut residual = map.clone();
+    if total <= 0.0 {
+        return Ok(Extraction {
+            lights: vec![],
+            residual,
+            original_power,
+            residual_power: original_power,
+            removed_texels: 0,
+        });
+    }
+    let mean = total / (4.0 * std::f64::consts::PI);
+    let high = settings.threshold * mean;
+    let low = GROW_FRACTION * high;
+
+    let (mut label, regions) = find_regions(&grid, &lum, high, low);
+    let keep = select_regions(&grid, &lum, &regions, settings.count, total, mean);
     let mut lights = vec![];
     let mut removed = 0;
     let out = &mut residual.images_mut()[0];
