@@ -107,6 +107,49 @@ impl Mesh {
     }
 }
 
+/// A GLB's first chunk (its JSON), after checking that the declared length fits the file
+/// and holds the header and every chunk.
+fn glb_json_chunk<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a [u8]> {
+    if bytes.len() < 12 {
+        return Err(Error::decode(path, "GLB header truncated"));
+    }
+    let size = bytes.len() as u64;
+    let declared = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes")) as u64;
+    if declared > size {
+        return Err(Error::decode(
+            path,
+            format!("GLB header declares {declared} bytes but the file has {size}"),
+        ));
+    }
+    if declared < 20 {
+        return Err(Error::decode(
+            path,
+            format!("GLB header declares {declared} bytes, less than a header and one chunk"),
+        ));
+    }
+    let body = &bytes[12..declared as usize];
+    let mut at = 0usize;
+    let mut first = None;
+    while at < body.len() {
+        if body.len() - at < 8 {
+            return Err(Error::decode(path, "GLB chunk header truncated"));
+        }
+        let len = u32::from_le_bytes(body[at..at + 4].try_into().expect("4 bytes")) as usize;
+        if len > body.len() - at - 8 {
+            return Err(Error::decode(
+                path,
+                format!(
+                    "GLB chunk at byte {} declares {len} bytes past the file's declared end",
+                    at + 12
+                ),
+            ));
+        }
+        first.get_or_insert(&body[at + 8..at + 8 + len]);
+        at += 8 + len;
+    }
+    Ok(first.unwrap_or(&[]))
+}
+
 /// Checks what the gltf crate (1.4) trusts without checking, before it sees the file
 /// (each found by fuzzing): a GLB's declared length must fit the file and hold its
 /// header and chunks (a length below the header made it allocate 4 GB), and every
@@ -116,44 +159,7 @@ impl Mesh {
 fn check_gltf_structure(path: &Path) -> Result<()> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let json: &[u8] = if bytes.len() >= 4 && &bytes[..4] == b"glTF" {
-        if bytes.len() < 12 {
-            return Err(Error::decode(path, "GLB header truncated"));
-        }
-        let size = bytes.len() as u64;
-        let declared = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes")) as u64;
-        if declared > size {
-            return Err(Error::decode(
-                path,
-                format!("GLB header declares {declared} bytes but the file has {size}"),
-            ));
-        }
-        if declared < 20 {
-            return Err(Error::decode(
-                path,
-                format!("GLB header declares {declared} bytes, less than a header and one chunk"),
-            ));
-        }
-        let body = &bytes[12..declared as usize];
-        let mut at = 0usize;
-        let mut first = None;
-        while at < body.len() {
-            if body.len() - at < 8 {
-                return Err(Error::decode(path, "GLB chunk header truncated"));
-            }
-            let len = u32::from_le_bytes(body[at..at + 4].try_into().expect("4 bytes")) as usize;
-            if len > body.len() - at - 8 {
-                return Err(Error::decode(
-                    path,
-                    format!(
-                        "GLB chunk at byte {} declares {len} bytes past the file's declared end",
-                        at + 12
-                    ),
-                ));
-            }
-            first.get_or_insert(&body[at + 8..at + 8 + len]);
-            at += 8 + len;
-        }
-        first.unwrap_or(&[])
+        glb_json_chunk(path, &bytes)?
     } else {
         &bytes
     };
@@ -221,13 +227,9 @@ fn check_gltf_structure(path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Loads an OBJ file: every object, triangulated, with its `vn` normals when every vertex
-/// has one, else angle-weighted normals. Errors name the file and, where it can, the line.
-pub fn load_obj(path: &Path) -> Result<Mesh> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let name = path.display().to_string();
-    // Indices out of range and non-finite coordinates, found on the text with line numbers
-    // (tobj would otherwise panic or accept them).
+/// Indices out of range and non-finite coordinates, found on an OBJ's text with line
+/// numbers (tobj would otherwise panic or accept them).
+fn check_obj_text(path: &Path, text: &str) -> Result<()> {
     let nv = text
         .lines()
         .filter(|l| l.trim_start().starts_with("v "))
@@ -283,6 +285,15 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
             }
         }
     }
+    Ok(())
+}
+
+/// Loads an OBJ file: every object, triangulated, with its `vn` normals when every vertex
+/// has one, else angle-weighted normals. Errors name the file and, where it can, the line.
+pub fn load_obj(path: &Path) -> Result<Mesh> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let name = path.display().to_string();
+    check_obj_text(path, &text)?;
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,

@@ -43,7 +43,9 @@ fn parse_axis(path: &Path, sign_axis: &str, len: &str) -> Result<Axis> {
     })
 }
 
-pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
+/// Reads the header lines up to the blank line (magic, FORMAT); the offset of the
+/// resolution line.
+fn read_header(path: &Path, bytes: &[u8]) -> Result<usize> {
     // Header lines up to the blank line, then the resolution line.
     let mut pos = 0;
     let mut format_ok = true;
@@ -87,6 +89,12 @@ pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
         }
     }
     let _ = format_ok;
+    Ok(pos)
+}
+
+pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
+    // Header lines up to the blank line, then the resolution line.
+    let mut pos = read_header(path, bytes)?;
     let end = bytes[pos..]
         .iter()
         .position(|&b| b == b'\n')
