@@ -97,6 +97,74 @@ fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<O
     Ok(Object { shape, material })
 }
 
+/// A case's `"object"` (with its `"material"`) or `"objects"` (each with its own or the
+/// case's `"material"`).
+fn parse_objects(c: &Value, base: &Path, ctx: &str) -> Result<Vec<Object>> {
+    let mut objects = vec![];
+    match (c.get("object"), c.get("objects")) {
+        (Some(o), _) => objects.push(parse_object(
+            o,
+            field(c, "material", ctx)?,
+            base,
+            &format!("{ctx}.object"),
+        )?),
+        (None, Some(Value::Array(list))) => {
+            for (i, o) in list.iter().enumerate() {
+                let m = o
+                    .get("material")
+                    .or_else(|| c.get("material"))
+                    .ok_or_else(|| {
+                        Error::Invalid(format!("{ctx}.objects[{i}]: missing field \"material\""))
+                    })?;
+                objects.push(parse_object(o, m, base, &format!("{ctx}.objects[{i}]"))?);
+            }
+        }
+        _ => {
+            return Err(Error::Invalid(format!(
+                "{ctx}: needs \"object\" or \"objects\""
+            )))
+        }
+    }
+    Ok(objects)
+}
+
+/// A case's camera: `"camera"` (type, origin, target, up, and the type's field of view)
+/// and the image's `"width"` and `"height"` (within the image-side limit).
+fn parse_camera(c: &Value, ctx: &str) -> Result<Camera> {
+    let cam = field(c, "camera", ctx)?;
+    let cctx = format!("{ctx}.camera");
+    let width = num(c, "width", ctx)? as usize;
+    let height = num(c, "height", ctx)? as usize;
+    let max_side = glint_core::limits::current().max_image_side as usize;
+    if width == 0 || height == 0 || width > max_side || height > max_side {
+        return Err(Error::Invalid(format!(
+            "{ctx}: width and height must be in 1..={max_side} (--max-image-side raises it)"
+        )));
+    }
+    let kind = match field(cam, "type", &cctx)?.as_str().unwrap_or("") {
+        "orthographic" => Projection::Orthographic {
+            half_width: num(cam, "half_width", &cctx)?,
+        },
+        "perspective" => Projection::Perspective {
+            fov_deg: num(cam, "fov_deg", &cctx)?,
+        },
+        other => {
+            return Err(Error::Invalid(format!(
+                "{cctx}: unknown camera type '{other}' (orthographic, perspective)"
+            )))
+        }
+    };
+    Camera::checked_look_at(
+        vec3(cam, "origin", &cctx)?,
+        vec3(cam, "target", &cctx)?,
+        vec3(cam, "up", &cctx)?,
+        kind,
+        width,
+        height,
+    )
+    .map_err(|e| Error::Invalid(format!("{cctx}: {e}")))
+}
+
 /// Builds a scene from a case object; `file` is the JSON's path (for relative paths and
 /// messages).
 pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
@@ -124,63 +192,8 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         .and_then(|v| v.as_f64())
         .unwrap_or(0.0);
     let environment = Environment::load(&env_path, rows, rot)?;
-    let mut objects = vec![];
-    match (c.get("object"), c.get("objects")) {
-        (Some(o), _) => objects.push(parse_object(
-            o,
-            field(c, "material", &ctx)?,
-            base,
-            &format!("{ctx}.object"),
-        )?),
-        (None, Some(Value::Array(list))) => {
-            for (i, o) in list.iter().enumerate() {
-                let m = o
-                    .get("material")
-                    .or_else(|| c.get("material"))
-                    .ok_or_else(|| {
-                        Error::Invalid(format!("{ctx}.objects[{i}]: missing field \"material\""))
-                    })?;
-                objects.push(parse_object(o, m, base, &format!("{ctx}.objects[{i}]"))?);
-            }
-        }
-        _ => {
-            return Err(Error::Invalid(format!(
-                "{ctx}: needs \"object\" or \"objects\""
-            )))
-        }
-    }
-    let cam = field(c, "camera", &ctx)?;
-    let cctx = format!("{ctx}.camera");
-    let width = num(c, "width", &ctx)? as usize;
-    let height = num(c, "height", &ctx)? as usize;
-    let max_side = glint_core::limits::current().max_image_side as usize;
-    if width == 0 || height == 0 || width > max_side || height > max_side {
-        return Err(Error::Invalid(format!(
-            "{ctx}: width and height must be in 1..={max_side} (--max-image-side raises it)"
-        )));
-    }
-    let kind = match field(cam, "type", &cctx)?.as_str().unwrap_or("") {
-        "orthographic" => Projection::Orthographic {
-            half_width: num(cam, "half_width", &cctx)?,
-        },
-        "perspective" => Projection::Perspective {
-            fov_deg: num(cam, "fov_deg", &cctx)?,
-        },
-        other => {
-            return Err(Error::Invalid(format!(
-                "{cctx}: unknown camera type '{other}' (orthographic, perspective)"
-            )))
-        }
-    };
-    let camera = Camera::checked_look_at(
-        vec3(cam, "origin", &cctx)?,
-        vec3(cam, "target", &cctx)?,
-        vec3(cam, "up", &cctx)?,
-        kind,
-        width,
-        height,
-    )
-    .map_err(|e| Error::Invalid(format!("{cctx}: {e}")))?;
+    let objects = parse_objects(c, base, &ctx)?;
+    let camera = parse_camera(c, &ctx)?;
     let max_depth = count(c, "max_depth", 16, MAX_DEPTH, &ctx)?;
     let max_spp = glint_core::limits::current().max_spp.min(u32::MAX as u64) as u32;
     let spp = count(c, "spp", 64, max_spp, &ctx)?;
