@@ -64,35 +64,8 @@ pub fn teapot(n: usize) -> Mesh {
     let n = n.max(1);
     let (patches, cp) = parse();
     let mut positions: Vec<DVec3> = vec![];
-    let mut index_of: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
-    let tol = 1e-5;
-    let cell = |p: DVec3| {
-        (
-            (p.x / tol).floor() as i64,
-            (p.y / tol).floor() as i64,
-            (p.z / tol).floor() as i64,
-        )
-    };
-    let mut weld = |p: DVec3, positions: &mut Vec<DVec3>| -> u32 {
-        let (cx, cy, cz) = cell(p);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(list) = index_of.get(&(cx + dx, cy + dy, cz + dz)) {
-                        for &i in list {
-                            if positions[i as usize].distance(p) < tol {
-                                return i;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        let i = positions.len() as u32;
-        positions.push(p);
-        index_of.entry((cx, cy, cz)).or_default().push(i);
-        i
-    };
+    let mut welder = Welder::default();
+    let mut weld = |p: DVec3, positions: &mut Vec<DVec3>| welder.weld(p, positions);
     let mut tris: Vec<[u32; 3]> = vec![];
     for patch in &patches {
         let mut grid = vec![0u32; (n + 1) * (n + 1)];
@@ -145,12 +118,56 @@ pub fn teapot(n: usize) -> Mesh {
             *v = remap[*v as usize];
         }
     }
+    framed(used.iter().map(|&i| positions[i as usize]), tris)
+}
+
+/// Vertices within WELD_TOLERANCE of each other merged (a hash grid of that cell size).
+#[derive(Default)]
+struct Welder {
+    index_of: HashMap<(i64, i64, i64), Vec<u32>>,
+}
+
+/// Distance below which two patch vertices are one.
+const WELD_TOLERANCE: f64 = 1e-5;
+
+impl Welder {
+    /// The index of `p` in `positions`: an earlier vertex within the tolerance, else `p`
+    /// appended.
+    fn weld(&mut self, p: DVec3, positions: &mut Vec<DVec3>) -> u32 {
+        let tol = WELD_TOLERANCE;
+        let cell = |p: DVec3| {
+            (
+                (p.x / tol).floor() as i64,
+                (p.y / tol).floor() as i64,
+                (p.z / tol).floor() as i64,
+            )
+        };
+        let (cx, cy, cz) = cell(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(list) = self.index_of.get(&(cx + dx, cy + dy, cz + dz)) {
+                        for &i in list {
+                            if positions[i as usize].distance(p) < tol {
+                                return i;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let i = positions.len() as u32;
+        positions.push(p);
+        self.index_of.entry((cx, cy, cz)).or_default().push(i);
+        i
+    }
+}
+
+/// The mesh of `tris` over `points` (the patch data's frame) turned +Y up, its bounding
+/// box centred and its largest extent 2, with angle-weighted normals.
+fn framed(points: impl Iterator<Item = DVec3>, tris: Vec<[u32; 3]>) -> Mesh {
     // +Y up, centre the bounding box, largest extent 2.
-    let pts: Vec<DVec3> = used
-        .iter()
-        .map(|&i| positions[i as usize])
-        .map(|p| DVec3::new(p.x, p.z, -p.y))
-        .collect();
+    let pts: Vec<DVec3> = points.map(|p| DVec3::new(p.x, p.z, -p.y)).collect();
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for p in &pts {
         lo = lo.min(*p);
