@@ -115,6 +115,25 @@ fn read_ktx2_cube(path: &std::path::Path) -> Option<Vec<Vec<RgbImage>>> {
     Some(out)
 }
 
+/// One bake by forge-ibl-bake of `input` into `out` (the benchmark's cube, samples and
+/// LUT sizes); its wall milliseconds, None where it failed.
+fn run_peer(input: &std::path::Path, out: &std::path::Path) -> Result<Option<f64>> {
+    let t = Instant::now();
+    let st = std::process::Command::new("forge-ibl-bake")
+        .args(["--input", &input.to_string_lossy()])
+        .args(["--out", &out.to_string_lossy()])
+        .args([
+            "--specular-size",
+            "256",
+            "--samples",
+            "1024",
+            "--lut-size",
+            "128",
+        ])
+        .output()?;
+    Ok(st.status.success().then(|| t.elapsed().as_secs_f64() * 1e3))
+}
+
 /// Runs the benchmark: `reps` bakes of `input` (default: the bundled map) with
 /// `sample_error`, and the peer where `peer` asks and it is installed.
 pub fn run(
@@ -149,26 +168,7 @@ pub fn run(
         let total = t.elapsed().as_secs_f64() * 1e3;
         runs.push((b, total));
         if have_peer {
-            let t = Instant::now();
-            let st = std::process::Command::new("forge-ibl-bake")
-                .args([
-                    "--input",
-                    &input.to_string_lossy(),
-                    "--out",
-                    &peer_dir.to_string_lossy(),
-                ])
-                .args([
-                    "--specular-size",
-                    "256",
-                    "--samples",
-                    "1024",
-                    "--lut-size",
-                    "128",
-                ])
-                .output()?;
-            if st.status.success() {
-                peer_ms.push(t.elapsed().as_secs_f64() * 1e3);
-            }
+            peer_ms.extend(run_peer(&input, &peer_dir)?);
         }
     }
     let med =

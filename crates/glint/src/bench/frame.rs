@@ -130,6 +130,65 @@ pub struct FrameParams {
     pub modes: Vec<&'static str>,
 }
 
+impl FrameCase {
+    /// The case of `scene` in `mode` at `(width, height, msaa)` from its times
+    /// `[trivial_ms, sky_ms, frame_ms]`.
+    fn new(
+        scene: &str,
+        mode: &'static str,
+        (width, height, msaa): (usize, usize, u32),
+        occlusion_culling: bool,
+        [trivial_ms, sky_ms, ms]: [f64; 3],
+    ) -> FrameCase {
+        FrameCase {
+            scene: scene.to_string(),
+            mode,
+            width,
+            height,
+            msaa,
+            occlusion_culling,
+            frame_ms: ms,
+            fps: 1000.0 / ms,
+            sky_ms,
+            trivial_ms,
+            ratio_to_sky: ms / sky_ms,
+            ratio_to_trivial: ms / trivial_ms,
+        }
+    }
+}
+
+/// `frame` set up for `mode` (of [`MODES`] and [`OPT_IN_MODES`]) from the prepared frame
+/// `prepared`; `lights` are the map's extracted lights.
+fn apply_mode(
+    frame: &mut glint_gpu::Frame,
+    prepared: &glint_gpu::Frame,
+    mode: &str,
+    lights: &[glint_core::lights::DistantLight],
+) {
+    frame.settings.prt = mode != "sh";
+    // The specular occlusion's reflection rays against the mesh with FIS (the
+    // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
+    frame.settings.reflection_rays =
+        prepared.settings.reflection_rays && mode != "prt+fis64-norays";
+    // Meshes shaded per MSAA sample, and supersampled 2× in the quality mode.
+    frame.settings.sample_shading = mode.starts_with("prt+fis64+");
+    frame.settings.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
+    // The specular term by filtered importance sampling, 16 samples
+    // (--specular fis) and 64 (validate's).
+    frame.settings.specular = glint_gpu::Specular::from_samples(match mode {
+        "prt+fis16" => 16,
+        m if m.starts_with("prt+fis64") => 64,
+        _ => 0,
+    });
+    // Extracted disc lights, without and with their shadow passes and PCSS.
+    frame.distant_lights = if mode.starts_with("prt+lights") {
+        lights.to_vec()
+    } else {
+        vec![]
+    };
+    frame.settings.shadows = mode == "prt+lights+shadows";
+}
+
 /// Runs the benchmark; `progress` is told each case's time as it is measured.
 pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> {
     use glint_gpu::renderer::Renderer;
@@ -180,29 +239,8 @@ pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> 
             let culling = r.occlusion_culling();
             for &mode in modes {
                 r.set_occlusion_culling(culling && mode != "prt-nocull")?;
-                view.settings.prt = mode != "sh";
-                // The specular occlusion's reflection rays against the mesh with FIS (the
-                // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
-                view.settings.reflection_rays =
-                    p.view.settings.reflection_rays && mode != "prt+fis64-norays";
-                // Meshes shaded per MSAA sample, and supersampled 2× in the quality mode.
-                view.settings.sample_shading = mode.starts_with("prt+fis64+");
+                apply_mode(&mut view, &p.view, mode, &lights);
                 crate::realtime::check_sample_shading(&view, &gpu)?;
-                view.settings.supersample = if mode == "prt+fis64+quality" { 2 } else { 1 };
-                // The specular term by filtered importance sampling, 16 samples
-                // (--specular fis) and 64 (validate's).
-                view.settings.specular = glint_gpu::Specular::from_samples(match mode {
-                    "prt+fis16" => 16,
-                    m if m.starts_with("prt+fis64") => 64,
-                    _ => 0,
-                });
-                // Extracted disc lights, without and with their shadow passes and PCSS.
-                view.distant_lights = if mode.starts_with("prt+lights") {
-                    lights.clone()
-                } else {
-                    vec![]
-                };
-                view.settings.shadows = mode == "prt+lights+shadows";
                 let times = time_interleaved(
                     frames,
                     &mut [
@@ -214,20 +252,14 @@ pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> 
                 let (trivial_ms, sky_ms, ms) = (times[0], times[1], times[2]);
                 trivial_all.push(trivial_ms);
                 sky_all.push(sky_ms);
-                cases.push(FrameCase {
-                    scene: scene.clone(),
+                let culled = r.occlusion_culling();
+                cases.push(FrameCase::new(
+                    &scene,
                     mode,
-                    width: w,
-                    height: h,
-                    msaa,
-                    occlusion_culling: r.occlusion_culling(),
-                    frame_ms: ms,
-                    fps: 1000.0 / ms,
-                    sky_ms,
-                    trivial_ms,
-                    ratio_to_sky: ms / sky_ms,
-                    ratio_to_trivial: ms / trivial_ms,
-                });
+                    (w, h, msaa),
+                    culled,
+                    [trivial_ms, sky_ms, ms],
+                ));
                 progress(&format!(
                     "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms, trivial pass {trivial_ms:.2} ms)",
                     1000.0 / ms

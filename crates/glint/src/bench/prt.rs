@@ -47,31 +47,17 @@ pub struct PrtBench {
     pub rays_per_vertex: u32,
 }
 
-/// Runs the benchmark. Incoherent shadow rays from every vertex of the paper teapot along cosine-distributed
-/// directions, the BVH build, and the full shadowed order-2 bake with 1024 rays per vertex.
-pub fn run() -> Result<PrtBench> {
-    use glint_trace::bvh::{Bvh, HemisphereCut, Kernel};
-    use glint_trace::prt::{bake, Mode, PrtParams};
-    use rayon::prelude::*;
-    let mesh = glint_scene::teapot::teapot(glint_scene::teapot::PAPER_TESSELLATION);
-    let mut builds = vec![];
-    for _ in 0..5 {
-        let t = Instant::now();
-        black_box(Bvh::build(&mesh));
-        builds.push(t.elapsed().as_secs_f64() * 1e3);
-    }
-    const PER_VERTEX: usize = 64;
-    let rays = glint_trace::bvh::surface_shadow_rays(&mesh, PER_VERTEX as u32, 1);
-    let trees: Vec<Bvh> = Kernel::ALL
-        .into_iter()
-        .filter_map(|k| Bvh::build(&mesh).with_kernel(k))
-        .collect();
-    // Rounds alternate between the kernels so that the machine's drift hits all alike.
+/// Each kernel's shadow-ray rate (rounds alternate between the kernels so that the
+/// machine's drift hits all alike), and against the scalar kernel's (the last).
+fn kernel_rates(
+    trees: &[glint_trace::bvh::Bvh],
+    rays: &[glint_trace::bvh::Ray],
+) -> (Vec<f64>, Vec<KernelRate>) {
     let mut rates = vec![vec![]; trees.len()];
     for round in 0..6 {
         for (i, bvh) in trees.iter().enumerate() {
             let t = Instant::now();
-            black_box(bvh.any_hit_batch(black_box(&rays)));
+            black_box(bvh.any_hit_batch(black_box(rays)));
             if round > 0 {
                 rates[i].push(rays.len() as f64 / t.elapsed().as_secs_f64());
             }
@@ -88,14 +74,26 @@ pub fn run() -> Result<PrtBench> {
             ratio_to_scalar: r / scalar,
         })
         .collect();
-    let bvh = &trees[0];
+    (rates, kernels)
+}
+
+/// The whole tree's and the hemisphere cuts' shadow-ray rates (alternating), and the
+/// cuts' entries in all; `rays` are `per_vertex` per vertex of `mesh`, in vertex order.
+fn cut_rates(
+    bvh: &glint_trace::bvh::Bvh,
+    mesh: &glint_scene::mesh::Mesh,
+    rays: &[glint_trace::bvh::Ray],
+    per_vertex: usize,
+) -> Result<(f64, f64, usize)> {
+    use glint_trace::bvh::HemisphereCut;
+    use rayon::prelude::*;
     // The same rays from each vertex's hemisphere cut, alternating with the whole tree.
     let normals: Vec<glam::Vec3A> = mesh.normals.iter().map(|&n| n.into()).collect();
     let from_cuts = || {
         let mut out = vec![false; rays.len()];
         let entries: usize = out
-            .par_chunks_mut(PER_VERTEX)
-            .zip(rays.par_chunks(PER_VERTEX))
+            .par_chunks_mut(per_vertex)
+            .zip(rays.par_chunks(per_vertex))
             .zip(normals.par_iter())
             .map_init(HemisphereCut::default, |cut, ((o, r), &n)| {
                 bvh.hemisphere_cut(r[0].origin, n, cut);
@@ -105,7 +103,7 @@ pub fn run() -> Result<PrtBench> {
             .sum();
         (out, entries)
     };
-    let whole = bvh.any_hit_batch(&rays);
+    let whole = bvh.any_hit_batch(rays);
     let (cut_answers, entries) = from_cuts();
     anyhow::ensure!(
         cut_answers == whole,
@@ -114,13 +112,37 @@ pub fn run() -> Result<PrtBench> {
     let (mut whole_rates, mut cut_rates) = (vec![], vec![]);
     for _ in 0..5 {
         let t = Instant::now();
-        black_box(bvh.any_hit_batch(black_box(&rays)));
+        black_box(bvh.any_hit_batch(black_box(rays)));
         whole_rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
         let t = Instant::now();
         black_box(from_cuts());
         cut_rates.push(rays.len() as f64 / t.elapsed().as_secs_f64());
     }
-    let (whole_rate, cut_rate) = (median(whole_rates), median(cut_rates));
+    Ok((median(whole_rates), median(cut_rates), entries))
+}
+
+/// Runs the benchmark. Incoherent shadow rays from every vertex of the paper teapot along cosine-distributed
+/// directions, the BVH build, and the full shadowed order-2 bake with 1024 rays per vertex.
+pub fn run() -> Result<PrtBench> {
+    use glint_trace::bvh::{Bvh, Kernel};
+    use glint_trace::prt::{bake, Mode, PrtParams};
+    let mesh = glint_scene::teapot::teapot(glint_scene::teapot::PAPER_TESSELLATION);
+    let mut builds = vec![];
+    for _ in 0..5 {
+        let t = Instant::now();
+        black_box(Bvh::build(&mesh));
+        builds.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    const PER_VERTEX: usize = 64;
+    let rays = glint_trace::bvh::surface_shadow_rays(&mesh, PER_VERTEX as u32, 1);
+    let trees: Vec<Bvh> = Kernel::ALL
+        .into_iter()
+        .filter_map(|k| Bvh::build(&mesh).with_kernel(k))
+        .collect();
+    let (rates, kernels) = kernel_rates(&trees, &rays);
+    let bvh = &trees[0];
+    let (whole_rate, cut_rate, entries) = cut_rates(bvh, &mesh, &rays, PER_VERTEX)?;
+    let normals = &mesh.normals;
     let params = PrtParams {
         order: 2,
         rays: 1024,

@@ -166,6 +166,44 @@ fn mitsuba_python(python: Option<std::path::PathBuf>) -> Result<std::path::PathB
     Ok(py)
 }
 
+/// One Mitsuba render of case `name` of `file` at `spp` by render_case.py (`script`) into
+/// `exr`: the wall seconds, the rendering seconds it reports, and the image.
+fn run_mitsuba(
+    python: &std::path::Path,
+    script: &std::path::Path,
+    file: &std::path::Path,
+    name: &str,
+    spp: u32,
+    exr: &std::path::Path,
+) -> Result<(f64, f64, glint_trace::exrio::Channels)> {
+    let t = Instant::now();
+    let o = std::process::Command::new(python)
+        .arg(script)
+        .arg(file)
+        .arg(name)
+        .args(["--spp", &spp.to_string(), "-o"])
+        .arg(exr)
+        .output()?;
+    let secs = t.elapsed().as_secs_f64();
+    anyhow::ensure!(
+        o.status.success(),
+        "Mitsuba failed on {name}: {}",
+        String::from_utf8_lossy(&o.stderr)
+            .lines()
+            .last()
+            .unwrap_or("")
+    );
+    // render_case.py prints "NAME: N spp in T s -> OUT".
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let render = stdout
+        .split(" spp in ")
+        .nth(1)
+        .and_then(|r| r.split(" s").next())
+        .and_then(|t| t.trim().parse::<f64>().ok())
+        .unwrap_or(secs);
+    Ok((secs, render, glint_trace::exrio::read_channels(exr)?))
+}
+
 /// `glint bench trace --peer`: glint's path tracer against Mitsuba 3 (llvm_ad_rgb when it
 /// runs, as ../shared/tools/mitsuba/reference.py picks) on a rough metal sphere and the
 /// teapot, same spp, efficiency = relative variance × render time.
@@ -176,7 +214,6 @@ pub fn run_peer(spp: u32, python: Option<std::path::PathBuf>) -> Result<PeerBenc
         "--peer needs --spp 128 or more (standard errors from spp/64 passes)"
     );
     use glint_trace::integrator::{default_passes, render, Settings};
-    use std::process::Command;
     let python = mitsuba_python(python)?;
     let root = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let script = root.join("../shared/tools/mitsuba/render_case.py");
@@ -232,36 +269,8 @@ pub fn run_peer(spp: u32, python: Option<std::path::PathBuf>) -> Result<PeerBenc
             relative_variance: gv,
             efficiency: gv * secs,
         };
-        let run = |n: u32| -> Result<(f64, f64, glint_trace::exrio::Channels)> {
-            let exr = tmp.0.join(format!("{name}_{n}.exr"));
-            let t = Instant::now();
-            let o = Command::new(&python)
-                .arg(&script)
-                .arg(&file)
-                .arg(name)
-                .args(["--spp", &n.to_string(), "-o"])
-                .arg(&exr)
-                .output()?;
-            let secs = t.elapsed().as_secs_f64();
-            anyhow::ensure!(
-                o.status.success(),
-                "Mitsuba failed on {name}: {}",
-                String::from_utf8_lossy(&o.stderr)
-                    .lines()
-                    .last()
-                    .unwrap_or("")
-            );
-            // render_case.py prints "NAME: N spp in T s -> OUT".
-            let stdout = String::from_utf8_lossy(&o.stdout);
-            let render = stdout
-                .split(" spp in ")
-                .nth(1)
-                .and_then(|r| r.split(" s").next())
-                .and_then(|t| t.trim().parse::<f64>().ok())
-                .unwrap_or(secs);
-            Ok((secs, render, glint_trace::exrio::read_channels(&exr)?))
-        };
-        let (total, render_seconds, m) = run(spp)?;
+        let exr = tmp.0.join(format!("{name}_{spp}.exr"));
+        let (total, render_seconds, m) = run_mitsuba(&python, &script, &file, name, spp, &exr)?;
         let se = m.triplets(["SE.R", "SE.G", "SE.B"]).unwrap_or_default();
         let mv = relative_variance(&se, &ref_rgb, &mask);
         let mitsuba = PeerRun {
