@@ -161,6 +161,65 @@ fn time_ms(repeats: usize, mut f: impl FnMut()) -> f64 {
     )
 }
 
+/// Eq. 8 per pixel (the brute-force sum over the probe's texels `soa`) against the order-2
+/// SH dot product of `sh`'s irradiance, at `s.pixels` Fibonacci normals.
+fn eq8_cost(
+    s: &PaperSettings,
+    soa: &reference::TexelSoa,
+    sh: &glint_core::sh::ShCoeffs,
+) -> Eq8Cost {
+    let normals = glint_core::sphere::fibonacci_sphere(s.pixels);
+    let mut brute = vec![];
+    let brute_ms = time_ms(s.repeats.min(3), || {
+        brute = reference::irradiance_brute_force_texels(soa, &normals)
+    });
+    let irradiance = sh.to_irradiance();
+    // What a shader does per pixel: the 9 basis values of the normal, dotted with the 9
+    // RGB irradiance coefficients.
+    let c: [[f64; 3]; 9] = std::array::from_fn(|i| irradiance.coeffs[i]);
+    let dot = |n: [f64; 3]| {
+        let y = glint_core::sh::basis::eval_order2(n);
+        let mut e = [0.0; 3];
+        for i in 0..9 {
+            for ch in 0..3 {
+                e[ch] += c[i][ch] * y[i];
+            }
+        }
+        e
+    };
+    let reps = (2_000_000 / s.pixels).max(1);
+    let mut sink = 0.0;
+    let sh_ms = time_ms(s.repeats, || {
+        for _ in 0..reps {
+            for n in &normals {
+                sink += dot(std::hint::black_box(*n))[1];
+            }
+        }
+    });
+    std::hint::black_box(sink);
+    let sh_ns_per_pixel = sh_ms * 1e6 / (reps * s.pixels) as f64;
+    let errors: Vec<f64> = normals
+        .iter()
+        .zip(&brute)
+        .map(|(n, b)| {
+            let (e, b) = (
+                glint_core::image::luminance(dot(*n)),
+                glint_core::image::luminance(*b),
+            );
+            (e - b).abs() / b
+        })
+        .collect();
+    let brute_force_ms_per_pixel = brute_ms / s.pixels as f64;
+    Eq8Cost {
+        texels: soa.x.len(),
+        pixels: s.pixels,
+        brute_force_ms_per_pixel,
+        sh_ns_per_pixel,
+        ratio: brute_force_ms_per_pixel * 1e6 / sh_ns_per_pixel,
+        sh_mean_rel_error: errors.iter().sum::<f64>() / errors.len() as f64,
+    }
+}
+
 /// Runs the three parts; `stage` is told what is running.
 pub fn reproduce(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<PaperReport> {
     if s.probe_size < 16 || s.probe_size > 8192 {
@@ -216,56 +275,7 @@ pub fn reproduce(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<PaperReport>
     sh_projection.push(cost("lat-long", lw, lw * (lw / 2), ms));
 
     stage("eq. 8 per pixel against the SH dot product");
-    let normals = glint_core::sphere::fibonacci_sphere(s.pixels);
-    let mut brute = vec![];
-    let brute_ms = time_ms(s.repeats.min(3), || {
-        brute = reference::irradiance_brute_force_texels(&soa, &normals)
-    });
-    let irradiance = sh.to_irradiance();
-    // What a shader does per pixel: the 9 basis values of the normal, dotted with the 9
-    // RGB irradiance coefficients.
-    let c: [[f64; 3]; 9] = std::array::from_fn(|i| irradiance.coeffs[i]);
-    let dot = |n: [f64; 3]| {
-        let y = glint_core::sh::basis::eval_order2(n);
-        let mut e = [0.0; 3];
-        for i in 0..9 {
-            for ch in 0..3 {
-                e[ch] += c[i][ch] * y[i];
-            }
-        }
-        e
-    };
-    let reps = (2_000_000 / s.pixels).max(1);
-    let mut sink = 0.0;
-    let sh_ms = time_ms(s.repeats, || {
-        for _ in 0..reps {
-            for n in &normals {
-                sink += dot(std::hint::black_box(*n))[1];
-            }
-        }
-    });
-    std::hint::black_box(sink);
-    let sh_ns_per_pixel = sh_ms * 1e6 / (reps * s.pixels) as f64;
-    let errors: Vec<f64> = normals
-        .iter()
-        .zip(&brute)
-        .map(|(n, b)| {
-            let (e, b) = (
-                glint_core::image::luminance(dot(*n)),
-                glint_core::image::luminance(*b),
-            );
-            (e - b).abs() / b
-        })
-        .collect();
-    let brute_force_ms_per_pixel = brute_ms / s.pixels as f64;
-    let eq8 = Eq8Cost {
-        texels,
-        pixels: s.pixels,
-        brute_force_ms_per_pixel,
-        sh_ns_per_pixel,
-        ratio: brute_force_ms_per_pixel * 1e6 / sh_ns_per_pixel,
-        sh_mean_rel_error: errors.iter().sum::<f64>() / errors.len() as f64,
-    };
+    let eq8 = eq8_cost(s, &soa, &sh);
 
     let cases = time_to_error(s, stage)?;
     Ok(PaperReport {
@@ -279,6 +289,53 @@ pub fn reproduce(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<PaperReport>
 fn stats(img: &Rendered, reference: &Channels, mask: &[bool]) -> Result<(Stats, Channels)> {
     let ours = Channels::from_rendered(img);
     Ok((compare(&ours, reference, Some(mask))?, ours))
+}
+
+/// The path tracer's sweep: `scene` at 1, 2, 4, … ≤ `max_spp` spp until its block L1
+/// against `reference` is at most `target`; every step, the matching (spp, seconds), and the
+/// last image. `stage` is told each spp before it renders.
+#[allow(clippy::type_complexity)]
+fn trace_to_error(
+    ts: &TraceScene,
+    scene: &glint_scene::Scene,
+    max_spp: u32,
+    target: f64,
+    reference: &Channels,
+    mask: &[bool],
+    stage: &dyn Fn(u32),
+) -> Result<(Vec<TraceStep>, Option<(u32, f64)>, Option<Channels>)> {
+    let mut steps = vec![];
+    let mut matched = None;
+    let mut traced = None;
+    let mut spp = 1;
+    while spp <= max_spp {
+        stage(spp);
+        let t = Instant::now();
+        let img = render(
+            ts,
+            Settings {
+                spp,
+                max_depth: scene.max_depth.max(1),
+                seed: 1,
+                passes: default_passes(spp),
+            },
+            &|_| {},
+        );
+        let seconds = t.elapsed().as_secs_f64();
+        let (st, channels) = stats(&img, reference, mask)?;
+        steps.push(TraceStep {
+            spp,
+            seconds,
+            block_l1: st.block_l1,
+        });
+        traced = Some(channels);
+        if st.block_l1 <= target {
+            matched = Some((spp, seconds));
+            break;
+        }
+        spp *= 2;
+    }
+    Ok((steps, matched, traced))
 }
 
 fn time_to_error(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<Vec<TimeToError>> {
@@ -318,37 +375,15 @@ fn time_to_error(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<Vec<TimeToEr
         frame_err?;
         let realtime = rendered_from_rgb(w, h, r.render_linear(&gpu, &p.view)?);
         let (rt_stats, rt_channels) = stats(&realtime, &reference, &mask)?;
-        let mut steps = vec![];
-        let mut matched = None;
-        let mut traced = None;
-        let mut spp = 1;
-        while spp <= s.max_spp {
-            stage(&format!("{name}: path tracer at {spp} spp"));
-            let t = Instant::now();
-            let img = render(
-                &ts,
-                Settings {
-                    spp,
-                    max_depth: scene.max_depth.max(1),
-                    seed: 1,
-                    passes: default_passes(spp),
-                },
-                &|_| {},
-            );
-            let seconds = t.elapsed().as_secs_f64();
-            let (st, channels) = stats(&img, &reference, &mask)?;
-            steps.push(TraceStep {
-                spp,
-                seconds,
-                block_l1: st.block_l1,
-            });
-            traced = Some(channels);
-            if st.block_l1 <= rt_stats.block_l1 {
-                matched = Some((spp, seconds));
-                break;
-            }
-            spp *= 2;
-        }
+        let (steps, matched, traced) = trace_to_error(
+            &ts,
+            &scene,
+            s.max_spp,
+            rt_stats.block_l1,
+            &reference,
+            &mask,
+            &|spp| stage(&format!("{name}: path tracer at {spp} spp")),
+        )?;
         let image = match (&s.images, &traced) {
             (Some(dir), Some(pt)) => {
                 let file = format!("{name}.png");
@@ -421,6 +456,39 @@ fn write_side_by_side(
     write_atomic(path, &png)
 }
 
+/// One row of section 3's table: the case, its real-time error and frame, and the path
+/// tracer's spp, time and speed-up to that error.
+fn case_row(c: &TimeToError) -> String {
+    let last = c.trace.last();
+    let (spp, secs, speed) = match (c.matched_spp, c.matched_seconds, c.speedup) {
+        (Some(n), Some(t), Some(x)) => (
+            n.to_string(),
+            format!("{t:.2} s"),
+            if x >= 10.0 {
+                format!("{x:.0}×")
+            } else {
+                format!("{x:.2}×")
+            },
+        ),
+        _ => (
+            format!("not by {}", last.map(|l| l.spp).unwrap_or(0)),
+            format!("> {:.2} s", last.map(|l| l.seconds).unwrap_or(0.0)),
+            "—".to_string(),
+        ),
+    };
+    format!(
+        "| {} | {}×{} | {:.2}% | {:.1} ms | {} | {} | {} |\n",
+        c.case,
+        c.width,
+        c.height,
+        c.realtime_block_l1 * 100.0,
+        c.realtime_frame_ms,
+        spp,
+        secs,
+        speed
+    )
+}
+
 /// docs/paper-reproduction.md for `r`, with images under `images` (a path relative to the
 /// document) and the command that made it.
 pub fn markdown(r: &PaperReport, images: Option<&str>, command: &str) -> String {
@@ -478,34 +546,7 @@ real-time frame (below 1: the path tracer got there first).\n\n\
         e.sh_mean_rel_error * 100.0,
     ));
     for c in &r.cases {
-        let last = c.trace.last();
-        let (spp, secs, speed) = match (c.matched_spp, c.matched_seconds, c.speedup) {
-            (Some(n), Some(t), Some(x)) => (
-                n.to_string(),
-                format!("{t:.2} s"),
-                if x >= 10.0 {
-                    format!("{x:.0}×")
-                } else {
-                    format!("{x:.2}×")
-                },
-            ),
-            _ => (
-                format!("not by {}", last.map(|l| l.spp).unwrap_or(0)),
-                format!("> {:.2} s", last.map(|l| l.seconds).unwrap_or(0.0)),
-                "—".to_string(),
-            ),
-        };
-        m.push_str(&format!(
-            "| {} | {}×{} | {:.2}% | {:.1} ms | {} | {} | {} |\n",
-            c.case,
-            c.width,
-            c.height,
-            c.realtime_block_l1 * 100.0,
-            c.realtime_frame_ms,
-            spp,
-            secs,
-            speed
-        ));
+        m.push_str(&case_row(c));
     }
     if let Some(adapter) = r.cases.first().map(|c| &c.adapter) {
         m.push_str(&format!("\nReal-time frames on {adapter}.\n"));
