@@ -383,6 +383,67 @@ fn render_realtime_case(
     Ok((rendered_from_rgb(w, h, rgb), bias, mean))
 }
 
+/// The reference image of case `name` of `cases` at `path`, and its object mask (from its
+/// normal channels).
+fn read_reference(
+    cases: &std::path::Path,
+    name: &str,
+    path: Option<&std::path::Path>,
+) -> Result<(Channels, Vec<bool>)> {
+    let Some(refp) = path else {
+        return Err(Error::Invalid(format!(
+            "{}: case {name} names no reference",
+            cases.display()
+        )));
+    };
+    if !refp.is_file() {
+        return Err(Error::Invalid(format!(
+            "{}: case {name}: reference file {} is missing",
+            cases.display(),
+            refp.display()
+        )));
+    }
+    let reference = read_channels(refp)?;
+    let mask = mask_from_normals(&reference)
+        .ok_or_else(|| Error::decode(refp, "reference has no N channels"))?;
+    Ok((reference, mask))
+}
+
+impl CaseResult {
+    /// The row of case `name` rendered by `renderer` with statistics `st`: judged by the
+    /// path tracer's rule, or by the deterministic renderers' `tolerance` (max |bias|, max
+    /// mean relative error).
+    fn judged(
+        name: &str,
+        renderer: RendererKind,
+        st: &glint_trace::compare::Stats,
+        tolerance: Option<(f64, f64)>,
+        took: std::time::Duration,
+    ) -> CaseResult {
+        let pass = match tolerance {
+            None => trace_passes(st),
+            Some((bias, mean)) => deterministic_passes(st, bias, mean),
+        };
+        CaseResult {
+            name: name.to_string(),
+            renderer: renderer.name(),
+            bias: st.bias,
+            mean_rel_err: st.mean_rel_err,
+            p95_rel_err: st.p95_rel_err,
+            block_l1: st.block_l1,
+            z_std: if renderer == RendererKind::Trace {
+                st.z_std
+            } else {
+                None
+            },
+            bias_se: st.bias_se,
+            ref_noise_rel: st.ref_noise_rel,
+            pass,
+            seconds: took.as_secs_f64(),
+        }
+    }
+}
+
 /// Renders every selected case with every selected renderer and compares it with its
 /// reference.
 pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
@@ -415,22 +476,7 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
     for name in selected {
         let scene = glint_scene::file::load_case(&s.cases, name)?;
         report.warnings.extend(scene.warnings.iter().cloned());
-        let Some(refp) = scene.reference.clone() else {
-            return Err(Error::Invalid(format!(
-                "{}: case {name} names no reference",
-                s.cases.display()
-            )));
-        };
-        if !refp.is_file() {
-            return Err(Error::Invalid(format!(
-                "{}: case {name}: reference file {} is missing",
-                s.cases.display(),
-                refp.display()
-            )));
-        }
-        let reference = read_channels(&refp)?;
-        let mask = mask_from_normals(&reference)
-            .ok_or_else(|| Error::decode(&refp, "reference has no N channels"))?;
+        let (reference, mask) = read_reference(&s.cases, name, scene.reference.as_deref())?;
         let ts = TraceScene::new(&scene)?;
         for &renderer in &renderers {
             let t = Instant::now();
@@ -466,29 +512,9 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 let _ = std::fs::create_dir_all(dir);
                 write_rendered(&dir.join(format!("{name}_{}.exr", renderer.name())), &img)?;
             }
-            let ours = Channels::from_rendered(&img);
-            let st = compare(&ours, &reference, Some(&mask))?;
-            let pass = match tolerance {
-                None => trace_passes(&st),
-                Some((bias, mean)) => deterministic_passes(&st, bias, mean),
-            };
-            report.rows.push(CaseResult {
-                name: name.clone(),
-                renderer: renderer.name(),
-                bias: st.bias,
-                mean_rel_err: st.mean_rel_err,
-                p95_rel_err: st.p95_rel_err,
-                block_l1: st.block_l1,
-                z_std: if renderer == RendererKind::Trace {
-                    st.z_std
-                } else {
-                    None
-                },
-                bias_se: st.bias_se,
-                ref_noise_rel: st.ref_noise_rel,
-                pass,
-                seconds: t.elapsed().as_secs_f64(),
-            });
+            let st = compare(&Channels::from_rendered(&img), &reference, Some(&mask))?;
+            let row = CaseResult::judged(name, renderer, &st, tolerance, t.elapsed());
+            report.rows.push(row);
             observer.finished(report.rows.last().expect("pushed"));
         }
     }
