@@ -197,6 +197,112 @@ fn offset(p: DVec3, n: DVec3, dir: DVec3) -> DVec3 {
 }
 
 /// One camera path; returns (radiance, first-hit shading normal or zero).
+/// The environment's radiance where a ray escapes (at `at`, located in the emitter's
+/// table `prev_table` of the vertex it left) and its MIS weight against that vertex's
+/// BSDF sample (pdf `prev_pdf`; weight 1 after a delta lobe or the camera).
+#[inline]
+fn escaped_radiance(
+    scene: &TraceScene,
+    at: crate::envlight::MapPoint,
+    prev_delta: bool,
+    prev_pdf: f64,
+    prev_table: EnvTable,
+) -> ([f64; 3], f64) {
+    if prev_delta {
+        (scene.env.eval_at(at), 1.0)
+    } else {
+        // MIS against the emitter's table of the vertex the ray left.
+        let (le, pdf) = scene.env.eval_and_pdf_at(at, prev_table);
+        (le, mis(prev_pdf, pdf))
+    }
+}
+
+/// A path vertex as its next-event estimate reads it: the hit, the shading frame, the
+/// outgoing direction in it and in the world.
+struct Shading<'a> {
+    h: &'a Hit,
+    frame: Frame,
+    wo: DVec3,
+    wo_world: DVec3,
+}
+
+/// The next-event estimate of the environment at vertex `v` (an emitter sample drawn with
+/// `u_light` from `table`): the BSDF value, the radiance and the MIS-weighted cosine over
+/// the pdf, where the sample is above both normals and unoccluded.
+#[inline]
+fn next_event(
+    scene: &TraceScene,
+    material: &glint_core::brdf::Material,
+    v: &Shading,
+    u_light: [f64; 2],
+    table: EnvTable,
+) -> Option<([f64; 3], [f64; 3], f64)> {
+    let h = v.h;
+    let (wi_w, le, pdf_e) = scene.env.sample(u_light, table);
+    let wi = v.frame.to_local(wi_w);
+    if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) > 0.0 {
+        let f = material.eval(v.wo, wi);
+        if f.iter().any(|x| *x > 0.0) && !scene.occluded(offset(h.p, h.n_geo, wi_w), wi_w) {
+            let w = mis(pdf_e, bsdf_pdf(material, v.wo, wi)) * wi.z / pdf_e;
+            return Some((f, le, w));
+        }
+    }
+    None
+}
+
+/// A vertex's continuation: the BSDF sample (in the shading frame, glass in the geometric
+/// one) with its frame, and the continuation ray traced — its world direction, its hit,
+/// and where it escapes, its point of the emitter's `table` located ahead (the map's
+/// texels load while the next-event estimate runs). None where the sample fails or a
+/// shading-normal sample leaves through the geometry.
+#[allow(clippy::type_complexity)]
+#[inline]
+fn continuation(
+    scene: &TraceScene,
+    material: &Material,
+    v: &Shading,
+    table: EnvTable,
+    rng: &mut Pcg32,
+) -> (
+    Option<(BsdfSample, Frame)>,
+    Option<(DVec3, Option<Hit>, Option<crate::envlight::MapPoint>)>,
+) {
+    let h = v.h;
+    let is_glass = material.is_delta();
+    let entering = v.wo_world.dot(h.n_geo) > 0.0;
+    let s = if is_glass {
+        let f = Frame::from_normal(h.n_geo);
+        let wo_g = f.to_local(v.wo_world);
+        sample_bsdf(material, wo_g, entering, rng).map(|s| (s, f))
+    } else {
+        sample_bsdf(material, v.wo, true, rng).map(|s| (s, v.frame))
+    };
+    let next = s.as_ref().and_then(|(s, f)| {
+        let wi_w = f.to_world(s.wi);
+        if !is_glass && wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) <= 0.0 {
+            return None; // shading-normal sample that leaves through the geometry
+        }
+        let next_hit = scene.intersect(offset(h.p, h.n_geo, wi_w), wi_w);
+        let at = next_hit.is_none().then(|| scene.env.locate(wi_w, table));
+        Some((wi_w, next_hit, at))
+    });
+    (s, next)
+}
+
+/// Russian roulette past the fifth vertex: continues with probability q = max(β) (at
+/// most 0.95), dividing β by q; false where the path ends.
+#[inline]
+fn russian_roulette(beta: &mut [f64; 3], rng: &mut Pcg32) -> bool {
+    let q = beta[0].max(beta[1]).max(beta[2]).min(0.95);
+    if q <= 0.0 || rng.next_f64() >= q {
+        return false;
+    }
+    for b in beta.iter_mut() {
+        *b /= q;
+    }
+    true
+}
+
 fn trace_path(
     scene: &TraceScene,
     o: DVec3,
@@ -227,13 +333,7 @@ fn trace_path(
         scene.env.prefetch(u_light, table);
         let Some(h) = hit else {
             let at = escape.unwrap_or_else(|| scene.env.locate(d, prev_table));
-            let (le, w) = if prev_delta {
-                (scene.env.eval_at(at), 1.0)
-            } else {
-                // MIS against the emitter's table of the vertex the ray left.
-                let (le, pdf) = scene.env.eval_and_pdf_at(at, prev_table);
-                (le, mis(prev_pdf, pdf))
-            };
+            let (le, w) = escaped_radiance(scene, at, prev_delta, prev_pdf, prev_table);
             for c in 0..3 {
                 l[c] += beta[c] * le[c] * w;
             }
@@ -260,34 +360,18 @@ fn trace_path(
         // next-event estimate: where the ray escapes, the map's texels it reads load
         // while the estimate runs (EnvLight::locate). The random numbers are drawn in
         // the same order as without the reordering (the estimate draws none).
-        let entering = wo_world.dot(h.n_geo) > 0.0;
-        let s = if is_glass {
-            let f = Frame::from_normal(h.n_geo);
-            let wo_g = f.to_local(wo_world);
-            sample_bsdf(&obj.material, wo_g, entering, rng).map(|s| (s, f))
-        } else {
-            sample_bsdf(&obj.material, wo, true, rng).map(|s| (s, frame))
+        let shading = Shading {
+            h: &h,
+            frame,
+            wo,
+            wo_world,
         };
-        let next = s.as_ref().and_then(|(s, f)| {
-            let wi_w = f.to_world(s.wi);
-            if !is_glass && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) <= 0.0 {
-                return None; // shading-normal sample that leaves through the geometry
-            }
-            let next_hit = scene.intersect(offset(h.p, h.n_geo, wi_w), wi_w);
-            let at = next_hit.is_none().then(|| scene.env.locate(wi_w, table));
-            Some((wi_w, next_hit, at))
-        });
+        let (s, next) = continuation(scene, &obj.material, &shading, table, rng);
         // Next-event estimation of the environment.
         if !is_glass && wo.z > 0.0 {
-            let (wi_w, le, pdf_e) = scene.env.sample(u_light, table);
-            let wi = frame.to_local(wi_w);
-            if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * wo_world.dot(h.n_geo) > 0.0 {
-                let f = obj.material.eval(wo, wi);
-                if f.iter().any(|v| *v > 0.0) && !scene.occluded(offset(h.p, h.n_geo, wi_w), wi_w) {
-                    let w = mis(pdf_e, bsdf_pdf(&obj.material, wo, wi)) * wi.z / pdf_e;
-                    for c in 0..3 {
-                        l[c] += beta[c] * f[c] * le[c] * w;
-                    }
+            if let Some((f, le, w)) = next_event(scene, &obj.material, &shading, u_light, table) {
+                for c in 0..3 {
+                    l[c] += beta[c] * f[c] * le[c] * w;
                 }
             }
         }
@@ -305,14 +389,8 @@ fn trace_path(
         hit = next_hit;
         escape = at;
         depth += 1;
-        if depth >= 5 {
-            let q = beta[0].max(beta[1]).max(beta[2]).min(0.95);
-            if q <= 0.0 || rng.next_f64() >= q {
-                break;
-            }
-            for b in beta.iter_mut() {
-                *b /= q;
-            }
+        if depth >= 5 && !russian_roulette(&mut beta, rng) {
+            break;
         }
         if luminance(beta) == 0.0 {
             break;
