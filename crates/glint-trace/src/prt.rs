@@ -75,6 +75,48 @@ pub fn bake_vertices(
     bake_impl(mesh, bvh, p, vertices, None, progress)
 }
 
+/// The direct transfer's rays at one vertex: (triangle, b1, b2) of each blocked ray's
+/// closest hit (the interreflected bake's records).
+struct VertexRays {
+    hits: Vec<(u32, f32, f32)>,
+}
+
+/// Adds `p.bounces` bounces of interreflection to `total` (`n` coefficients per vertex):
+/// each bounce gathers the previous one's transfer at every vertex's blocked rays' hits
+/// (`hits`, per vertex), interpolated over the hit triangle, times albedo / rays.
+fn add_bounces(
+    mesh: &Mesh,
+    hits: &[&[(u32, f32, f32)]],
+    p: PrtParams,
+    n: usize,
+    total: &mut [f64],
+) {
+    let mut prev = total.to_vec();
+    for _ in 0..p.bounces {
+        let next: Vec<Vec<f64>> = hits
+            .par_iter()
+            .map(|vertex_hits| {
+                let mut acc = vec![0.0f64; n];
+                for &(tri, b1, b2) in *vertex_hits {
+                    let [a, b, c] = mesh.indices[tri as usize];
+                    let (wa, wb, wc) = ((1.0 - b1 - b2) as f64, b1 as f64, b2 as f64);
+                    for i in 0..n {
+                        acc[i] += wa * prev[a as usize * n + i]
+                            + wb * prev[b as usize * n + i]
+                            + wc * prev[c as usize * n + i];
+                    }
+                }
+                let s = p.albedo / p.rays as f64;
+                acc.iter().map(|x| x * s).collect()
+            })
+            .collect();
+        prev = next.into_iter().flatten().collect();
+        for (t, b) in total.iter_mut().zip(&prev) {
+            *t += b;
+        }
+    }
+}
+
 fn bake_impl(
     mesh: &Mesh,
     bvh: &Bvh,
@@ -103,10 +145,6 @@ fn bake_impl(
     };
     let nv = vertices.len();
     let eps = ray_offset(mesh);
-    // Direct (shadowed or not) transfer, and for interreflection the hit records.
-    struct VertexRays {
-        hits: Vec<(u32, f32, f32)>, // (triangle, b1, b2) of blocked rays
-    }
     let done = std::sync::atomic::AtomicUsize::new(0);
     // Each worker's rays, their answers and the SH values, reused from vertex to vertex.
     let scratch = || (RayScratch::default(), Vec::<bool>::new(), vec![0.0f64; n]);
@@ -161,30 +199,8 @@ fn bake_impl(
         .flat_map(|(t, _)| t.iter().copied())
         .collect();
     if p.mode == Mode::Interreflected {
-        let mut prev = total.clone();
-        for _ in 0..p.bounces {
-            let next: Vec<Vec<f64>> = results
-                .par_iter()
-                .map(|(_, rec)| {
-                    let mut acc = vec![0.0f64; n];
-                    for &(tri, b1, b2) in &rec.hits {
-                        let [a, b, c] = mesh.indices[tri as usize];
-                        let (wa, wb, wc) = ((1.0 - b1 - b2) as f64, b1 as f64, b2 as f64);
-                        for i in 0..n {
-                            acc[i] += wa * prev[a as usize * n + i]
-                                + wb * prev[b as usize * n + i]
-                                + wc * prev[c as usize * n + i];
-                        }
-                    }
-                    let s = p.albedo / p.rays as f64;
-                    acc.iter().map(|x| x * s).collect()
-                })
-                .collect();
-            prev = next.into_iter().flatten().collect();
-            for (t, b) in total.iter_mut().zip(&prev) {
-                *t += b;
-            }
-        }
+        let hits: Vec<&[(u32, f32, f32)]> = results.iter().map(|(_, r)| &r.hits[..]).collect();
+        add_bounces(mesh, &hits, p, n, &mut total);
     }
     Ok(Transfer {
         order: p.order,
