@@ -183,6 +183,95 @@ impl GpuBaker {
         self.prefilter_counted(gpu, source, params, &level_sample_counts(source, params))
     }
 
+    /// One prefiltered level of face size `s` from the source cube (`view`, of face size
+    /// and levels `src`) with the lobe `samples` (glint-core's `level_samples`): a compute
+    /// pass, read back.
+    fn prefilter_level(
+        &self,
+        gpu: &Gpu,
+        view: &wgpu::TextureView,
+        s: usize,
+        (src_size, src_levels): (u32, u32),
+        samples: &[([f32; 3], f32, usize, f32)],
+    ) -> Result<Vec<RgbImage>> {
+        let dev = &gpu.device;
+        let wsum: f32 = samples.iter().map(|s| s.1).sum();
+        let lobe: Vec<f32> = samples
+            .iter()
+            .flat_map(|(l, w, lv, fr)| [l[0], l[1], l[2], *w, *lv as f32, *fr, 0.0, 0.0])
+            .collect();
+        let lobe_buf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("lobe"),
+            contents: bytemuck::cast_slice(if lobe.is_empty() { &[0f32; 8] } else { &lobe }),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let mut p = [0u8; 32];
+        p[..16].copy_from_slice(bytemuck::cast_slice(&[
+            s as u32,
+            src_size,
+            src_levels,
+            samples.len() as u32,
+        ]));
+        p[16..].copy_from_slice(bytemuck::cast_slice(&[
+            if wsum > 0.0 { 1.0 / wsum } else { 0.0 },
+            0.0f32,
+            0.0,
+            0.0,
+        ]));
+        let pbuf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("prefilter params"),
+            contents: &p,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let outb = dev.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("prefiltered level"),
+            size: (6 * s * s * 16) as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let group = dev.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("prefilter"),
+            layout: &self.prefilter.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: pbuf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: lobe_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: outb.as_entire_binding(),
+                },
+            ],
+        });
+        let mut enc = dev.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.prefilter);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups((s as u32).div_ceil(8), (s as u32).div_ceil(8), 6);
+        }
+        gpu.queue.submit([enc.finish()]);
+        let data = read_back(gpu, &outb)?;
+        Ok((0..6)
+            .map(|f| {
+                let mut img = RgbImage::new(s, s);
+                for (i, px) in img.pixels.iter_mut().enumerate() {
+                    let o = (f * s * s + i) * 4;
+                    *px = [data[o], data[o + 1], data[o + 2]];
+                }
+                img
+            })
+            .collect())
+    }
+
     /// [`GpuBaker::prefilter`] with level k taking `counts[k]` samples.
     pub fn prefilter_counted(
         &self,
@@ -231,81 +320,7 @@ impl GpuBaker {
                 continue;
             }
             let samples = level_samples(k, levels, params, source, counts[k]);
-            let wsum: f32 = samples.iter().map(|s| s.1).sum();
-            let lobe: Vec<f32> = samples
-                .iter()
-                .flat_map(|(l, w, lv, fr)| [l[0], l[1], l[2], *w, *lv as f32, *fr, 0.0, 0.0])
-                .collect();
-            let lobe_buf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("lobe"),
-                contents: bytemuck::cast_slice(if lobe.is_empty() { &[0f32; 8] } else { &lobe }),
-                usage: wgpu::BufferUsages::STORAGE,
-            });
-            let mut p = [0u8; 32];
-            p[..16].copy_from_slice(bytemuck::cast_slice(&[
-                s as u32,
-                src_size,
-                src_levels,
-                samples.len() as u32,
-            ]));
-            p[16..].copy_from_slice(bytemuck::cast_slice(&[
-                if wsum > 0.0 { 1.0 / wsum } else { 0.0 },
-                0.0f32,
-                0.0,
-                0.0,
-            ]));
-            let pbuf = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("prefilter params"),
-                contents: &p,
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-            let outb = dev.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("prefiltered level"),
-                size: (6 * s * s * 16) as u64,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            });
-            let group = dev.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("prefilter"),
-                layout: &self.prefilter.get_bind_group_layout(0),
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: pbuf.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: lobe_buf.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: outb.as_entire_binding(),
-                    },
-                ],
-            });
-            let mut enc = dev.create_command_encoder(&Default::default());
-            {
-                let mut pass = enc.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&self.prefilter);
-                pass.set_bind_group(0, &group, &[]);
-                pass.dispatch_workgroups((s as u32).div_ceil(8), (s as u32).div_ceil(8), 6);
-            }
-            gpu.queue.submit([enc.finish()]);
-            let data = read_back(gpu, &outb)?;
-            let faces = (0..6)
-                .map(|f| {
-                    let mut img = RgbImage::new(s, s);
-                    for (i, px) in img.pixels.iter_mut().enumerate() {
-                        let o = (f * s * s + i) * 4;
-                        *px = [data[o], data[o + 1], data[o + 2]];
-                    }
-                    img
-                })
-                .collect();
+            let faces = self.prefilter_level(gpu, &view, s, (src_size, src_levels), &samples)?;
             out.push(faces);
         }
         Ok(CubeMips { levels: out })
