@@ -350,13 +350,7 @@ mod tests {
     fn trees_hold_every_primitive_once_within_their_bounds() {
         let b = boxes(3000, 7);
         for p in [
-            BuildParams {
-                bins: 16,
-                leaf_size: 1,
-                sah_leaf_size: 16,
-                median_depth: 40,
-                max_depth: usize::MAX,
-            },
+            CPU,
             BuildParams {
                 bins: 12,
                 leaf_size: 4,
@@ -380,6 +374,15 @@ mod tests {
         }
     }
 
+    /// glint-trace's parameters (split to single primitives, SAH leaves up to 16).
+    const CPU: BuildParams = BuildParams {
+        bins: 16,
+        leaf_size: 1,
+        sah_leaf_size: 16,
+        median_depth: 40,
+        max_depth: usize::MAX,
+    };
+
     /// Identical boxes (no SAH split exists) still split down to the leaf size by medians.
     #[test]
     fn degenerate_centres_split_by_median() {
@@ -390,13 +393,7 @@ mod tests {
             };
             100
         ];
-        let p = BuildParams {
-            bins: 16,
-            leaf_size: 1,
-            sah_leaf_size: 16,
-            median_depth: 40,
-            max_depth: usize::MAX,
-        };
+        let p = CPU;
         let t = BinaryTree::build(&b, &p);
         check(&t, &b, &p);
         assert_eq!(t.nodes.len(), 199, "a full binary tree of single leaves");
@@ -419,13 +416,7 @@ mod tests {
             })
             .collect();
         b.extend(far);
-        let p = BuildParams {
-            bins: 16,
-            leaf_size: 1,
-            sah_leaf_size: 16,
-            median_depth: 40,
-            max_depth: usize::MAX,
-        };
+        let p = CPU;
         let t = BinaryTree::build(&b, &p);
         let left = &t.nodes[1];
         let right = &t.nodes[t.nodes[0].offset as usize];

@@ -16,7 +16,7 @@ use glint_core::brdf::Material;
 use glint_core::envmap::LatLongRows;
 use glint_gpu::renderer::Renderer;
 use glint_gpu::shade::{MeshFragment, MeshVertex, Shader, Textures};
-use glint_gpu::{Frame, FrameSettings, Specular};
+use glint_gpu::{Frame, Specular};
 
 /// Per-pixel tolerance. 1e-3 relative for f32 arithmetic on both sides (module doc);
 /// plus one f16 ulp (2⁻¹⁰ relative; measured worst 9.7e-4) where the adapter cannot
@@ -970,16 +970,4 @@ fn prt_mesh_reflection_rays_agree() {
         "the rays change the shading by {ray_share:.3} only"
     );
     assert_eq!(bad, 0, "GPU and CPU shading with reflection rays differ");
-}
-
-/// A frame of `camera` with the interactive settings but no specular occlusion (what a
-/// renderer draws without glint's preparation).
-fn frame_of(camera: glint_scene::camera::Camera) -> Frame {
-    Frame::new(
-        camera,
-        FrameSettings {
-            specular_occlusion: false,
-            ..FrameSettings::interactive()
-        },
-    )
 }

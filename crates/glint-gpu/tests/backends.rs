@@ -7,7 +7,7 @@
 mod common;
 use common::*;
 use glint_gpu::renderer::{Renderer, SphereCoverage};
-use glint_gpu::{Frame, FrameSettings, Specular};
+use glint_gpu::Specular;
 
 #[test]
 fn alpha_to_coverage_resolves_like_the_sample_mask() {
@@ -148,16 +148,4 @@ fn occlusion_culling_keeps_the_image() {
         assert!(mesh_pixels > 0);
         assert_eq!(differ, 0, "culling changed {differ} pixels");
     }
-}
-
-/// A frame of `camera` with the interactive settings but no specular occlusion (what a
-/// renderer draws without glint's preparation).
-fn frame_of(camera: glint_scene::camera::Camera) -> Frame {
-    Frame::new(
-        camera,
-        FrameSettings {
-            specular_occlusion: false,
-            ..FrameSettings::interactive()
-        },
-    )
 }

@@ -13,7 +13,6 @@ use glint_core::brdf::microfacet::Distribution;
 use glint_core::envmap::{EnvMap, LatLongRows};
 use glint_gpu::environment::{BakedEnvironment, EnvOptions};
 use glint_gpu::renderer::Renderer;
-use glint_gpu::{Frame, FrameSettings};
 
 #[test]
 fn rotated_environment_equals_rebaked_rotated_map() {
@@ -72,16 +71,4 @@ fn rotated_environment_equals_rebaked_rotated_map() {
     let mean = glossy.0 / glossy.1 as f64;
     eprintln!("glossy quadrants: mean relative difference {mean:.2e}");
     assert!(mean < 0.02, "glossy mean difference {mean}");
-}
-
-/// A frame of `camera` with the interactive settings but no specular occlusion (what a
-/// renderer draws without glint's preparation).
-fn frame_of(camera: glint_scene::camera::Camera) -> Frame {
-    Frame::new(
-        camera,
-        FrameSettings {
-            specular_occlusion: false,
-            ..FrameSettings::interactive()
-        },
-    )
 }

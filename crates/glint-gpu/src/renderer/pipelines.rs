@@ -463,15 +463,10 @@ impl Pipelines {
         features: FrameFeatures,
     ) -> wgpu::RenderPipeline {
         let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
-        let PipeStage {
-            label,
-            vs,
-            fs,
-            cull,
-            write,
-            compare,
-            shade_kind,
-        } = self.stage(kind, features);
+        let st = self.stage(kind, features);
+        let (label, vs, fs, cull, write, compare) =
+            (st.label, st.vs, st.fs, st.cull, st.write, st.compare);
+        let shade_kind = st.shade_kind;
         let vlayout = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,

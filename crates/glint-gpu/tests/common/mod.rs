@@ -128,3 +128,15 @@ pub fn perspective(w: usize, h: usize) -> Camera {
         h,
     )
 }
+
+/// A frame of `camera` with the interactive settings but no specular occlusion (what a
+/// renderer draws without glint's preparation).
+pub fn frame_of(camera: glint_scene::camera::Camera) -> glint_gpu::Frame {
+    glint_gpu::Frame::new(
+        camera,
+        glint_gpu::FrameSettings {
+            specular_occlusion: false,
+            ..glint_gpu::FrameSettings::interactive()
+        },
+    )
+}

@@ -42,15 +42,8 @@ pub struct SkyCase {
     pub frame_ms: f64,
 }
 
-/// The trivial-pass baseline of one size and MSAA count.
-#[allow(missing_docs)]
-#[derive(Serialize)]
-pub struct TrivialCase {
-    pub width: usize,
-    pub height: usize,
-    pub msaa: u32,
-    pub frame_ms: f64,
-}
+/// The trivial-pass baseline of one size and MSAA count (the same fields).
+pub type TrivialCase = SkyCase;
 
 /// The report (fields: docs/cli.md, `glint bench frame --json`).
 #[allow(missing_docs)]
