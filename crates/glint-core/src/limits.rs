@@ -8,6 +8,24 @@
 
 use crate::{Error, Result};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
+
+/// How messages name a limit (a [`Limits`] field name such as `max_side`): the front end
+/// sets it once ([`set_naming`]; the CLI names its flag, `--max-side`), else the field.
+static NAMING: OnceLock<fn(&str) -> String> = OnceLock::new();
+
+/// Sets how messages name the limits (once per process; later calls change nothing).
+pub fn set_naming(naming: fn(&str) -> String) {
+    let _ = NAMING.set(naming);
+}
+
+/// The name of limit `field` ([`Limits`]' field name) as messages give it.
+pub fn name(field: &str) -> String {
+    match NAMING.get() {
+        Some(f) => f(field),
+        None => format!("the {field} limit"),
+    }
+}
 
 /// The limits in force.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,14 +63,15 @@ impl Limits {
     pub fn check(&self) -> Result<()> {
         let c = Limits::CEILING;
         for (name, v, max) in [
-            ("--max-side", self.max_side, c.max_side),
-            ("--max-texels", self.max_texels, c.max_texels),
-            ("--max-image-side", self.max_image_side, c.max_image_side),
-            ("--max-spp", self.max_spp, c.max_spp),
+            ("max_side", self.max_side, c.max_side),
+            ("max_texels", self.max_texels, c.max_texels),
+            ("max_image_side", self.max_image_side, c.max_image_side),
+            ("max_spp", self.max_spp, c.max_spp),
         ] {
             if !(1..=max).contains(&v) {
                 return Err(Error::Invalid(format!(
-                    "{name} {v} is out of range 1..={max}"
+                    "{} {v} is out of range 1..={max}",
+                    self::name(name)
                 )));
             }
         }

@@ -118,7 +118,8 @@ pub fn builtin_scene(
     let max = glint_core::limits::current().max_image_side as usize;
     if width == 0 || height == 0 || width > max || height > max {
         return Err(Error::Invalid(format!(
-            "image width and height must be in 1..={max} (--max-image-side raises it)"
+            "image width and height must be in 1..={max} ({} raises it)",
+            glint_core::limits::name("max_image_side")
         )));
     }
     let camera = Camera::look_at(

@@ -138,7 +138,8 @@ fn parse_camera(c: &Value, ctx: &str) -> Result<Camera> {
     let max_side = glint_core::limits::current().max_image_side as usize;
     if width == 0 || height == 0 || width > max_side || height > max_side {
         return Err(Error::Invalid(format!(
-            "{ctx}: width and height must be in 1..={max_side} (--max-image-side raises it)"
+            "{ctx}: width and height must be in 1..={max_side} ({} raises it)",
+            glint_core::limits::name("max_image_side")
         )));
     }
     let kind = match field(cam, "type", &cctx)?.as_str().unwrap_or("") {

@@ -107,10 +107,10 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
                 .clone()
                 .unwrap_or_else(default_environment_path);
             if !path.is_file() {
-                return Err(Error::Invalid(format!(
-                    "{}: environment map not found (give one with --env)",
-                    path.display()
-                )));
+                return Err(Error::setting(
+                    "env",
+                    format!("{}: environment map not found", path.display()),
+                ));
             }
             let environment = Environment::load(&path, req.rows, req.rotation_deg.unwrap_or(0.0))?;
             let (w, h) = req.size.unwrap_or(DEFAULT_SIZE);

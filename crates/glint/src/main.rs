@@ -81,6 +81,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    glint_core::limits::set_naming(|field| format!("--{}", field.replace('_', "-")));
     if let Err(e) = cli.limits.apply() {
         eprintln!("error: {e}");
         return ExitCode::from(2);

@@ -44,8 +44,11 @@ pub(crate) fn check_size(path: &Path, width: u64, height: u64) -> Result<()> {
             width,
             height,
             limit: format!(
-                "at most {} per side and {} texels; --max-side and --max-texels raise it",
-                l.max_side, l.max_texels
+                "at most {} per side and {} texels; {} and {} raise it",
+                l.max_side,
+                l.max_texels,
+                crate::limits::name("max_side"),
+                crate::limits::name("max_texels")
             ),
         });
     }

@@ -456,8 +456,9 @@ impl EnvMap {
         let limits = crate::limits::current();
         if size == 0 || size as u64 > limits.max_side {
             return Err(Error::Invalid(format!(
-                "output size {size} out of range 1..={} (--max-side raises it)",
-                limits.max_side
+                "output size {size} out of range 1..={} ({} raises it)",
+                limits.max_side,
+                crate::limits::name("max_side")
             )));
         }
         let s = size as u64;
@@ -468,8 +469,9 @@ impl EnvMap {
         };
         if texels > limits.max_texels {
             return Err(Error::Invalid(format!(
-                "output size {size}: {texels} texels exceed the limit of {} (--max-texels raises it)",
-                limits.max_texels
+                "output size {size}: {texels} texels exceed the limit of {} ({} raises it)",
+                limits.max_texels,
+                crate::limits::name("max_texels")
             )));
         }
         let blank = |w: usize, h: usize| RgbImage::new(w, h);

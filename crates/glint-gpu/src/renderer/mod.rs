@@ -10,9 +10,12 @@
 //! (occlusion culling of mesh triangles at 4× MSAA).
 
 mod culling;
+mod mesh;
 mod passes;
 mod pipelines;
 mod shadows;
+mod sky;
+mod sphere;
 mod targets;
 mod uploads;
 

@@ -5,7 +5,6 @@
 //! format) into the caller's view or the offscreen sRGB target.
 
 use super::pipelines::FrameFeatures;
-use super::uploads::GpuMesh;
 use super::{Draw, Output, Renderer, LDR_FORMAT};
 use crate::frame::Frame;
 use crate::pass::{ColorTarget, DepthTarget};
@@ -143,47 +142,18 @@ impl Renderer {
         let mut pass = crate::pass::begin(encoder, "hdr", color, Some(depth));
         pass.set_bind_group(0, &self.env_group, &[]);
         pass.set_bind_group(2, &self.shadows.group, &[]);
-        pass.set_pipeline(self.pipelines.scene(super::PipeKind::Sky));
-        pass.set_bind_group(1, &self.dummy_group, &[]);
-        pass.draw(0..3, 0..1);
-        // The meshes' depth pre-pass (PipeKind::MeshDepth; done by the visibility pass
-        // when culled), then every object.
-        for item in self.items.iter().filter(|_| !culled) {
-            if let Draw::Mesh(GpuMesh {
-                vertices,
-                indices,
-                count,
-            }) = &item.draw
-            {
-                pass.set_bind_group(1, &item.group, &[]);
-                pass.set_pipeline(self.pipelines.scene(super::PipeKind::MeshDepth));
-                pass.set_vertex_buffer(0, vertices.slice(..));
-                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..*count, 0, 0..1);
-            }
+        self.draw_sky(&mut pass);
+        // The meshes' depth pre-pass (done by the visibility pass when culled), then
+        // every object with its pipeline for the frame's features.
+        if !culled {
+            self.draw_mesh_depth(&mut pass);
         }
-        let culled_indices = |i| {
-            self.culling
-                .as_ref()
-                .filter(|_| culled)
-                .and_then(|c| c.indices(i))
-        };
         for (i, (item, f)) in self.items.iter().zip(features).enumerate() {
             pass.set_bind_group(1, &item.group, &[]);
             pass.set_pipeline(self.pipelines.scene_for(item.pipe, *f));
             match &item.draw {
-                Draw::Mesh(GpuMesh {
-                    vertices,
-                    indices,
-                    count,
-                }) => {
-                    let indices = culled_indices(i).unwrap_or(indices);
-                    pass.set_vertex_buffer(0, vertices.slice(..));
-                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..*count, 0, 0..1);
-                }
-                // The 12 triangles of the bounding cube (render/sphere.wgsl vs_sphere).
-                Draw::Sphere => pass.draw(0..36, 0..1),
+                Draw::Mesh(mesh) => self.draw_mesh(&mut pass, i, mesh, culled),
+                Draw::Sphere => super::sphere::draw(&mut pass),
             }
         }
     }

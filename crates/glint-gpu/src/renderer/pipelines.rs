@@ -12,15 +12,16 @@ use crate::uniforms::{
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
 
-/// A pipeline's entry points, culling, depth test and `SHADE_KIND`.
-struct PipeStage {
-    label: &'static str,
-    vs: &'static str,
-    fs: &'static str,
-    cull: Option<wgpu::Face>,
-    write: bool,
-    compare: wgpu::CompareFunction,
-    shade_kind: u32,
+/// A pipeline's entry points, culling, depth test and `SHADE_KIND` (255: none; the
+/// shaders' generic path).
+pub(super) struct PipeStage {
+    pub label: &'static str,
+    pub vs: &'static str,
+    pub fs: &'static str,
+    pub cull: Option<wgpu::Face>,
+    pub write: bool,
+    pub compare: wgpu::CompareFunction,
+    pub shade_kind: u32,
 }
 
 /// What a pipeline draws.
@@ -363,97 +364,16 @@ impl Pipelines {
         &self.post[&key]
     }
 
-    /// The entry points, culling, depth test and material kind of `kind`'s pipeline.
+    /// The entry points, culling, depth test and material kind of `kind`'s pipeline:
+    /// each pass's file says its own (sky.rs, mesh.rs, sphere.rs, shadows.rs).
     fn stage(&self, kind: PipeKind, features: FrameFeatures) -> PipeStage {
-        let (label, vs, fs, cull, write, compare, shade_kind) = match kind {
-            PipeKind::ShadowMesh => (
-                "shadow mesh",
-                "vs_shadow_mesh",
-                "fs_shadow_mesh",
-                None,
-                true,
-                wgpu::CompareFunction::Less,
-                255,
-            ),
-            PipeKind::ShadowSphere => (
-                "shadow sphere",
-                "vs_sphere",
-                "fs_shadow_sphere",
-                Some(wgpu::Face::Front),
-                true,
-                wgpu::CompareFunction::Less,
-                255,
-            ),
-            PipeKind::Sky => (
-                "sky",
-                "vs_sky",
-                "fs_sky",
-                None,
-                false,
-                wgpu::CompareFunction::Always,
-                255,
-            ),
-            PipeKind::MeshDepth => (
-                "mesh depth",
-                "vs_mesh_depth",
-                "fs_depth_only",
-                None,
-                true,
-                wgpu::CompareFunction::Less,
-                255,
-            ),
-            PipeKind::MeshVisibility => (
-                "mesh visibility",
-                "vs_mesh_visibility",
-                "fs_mesh_visibility",
-                None,
-                true,
-                // LessEqual: of triangles at the same depth the last drawn keeps the
-                // sample, as it does in the mesh pass (LessEqual) without culling.
-                wgpu::CompareFunction::LessEqual,
-                255,
-            ),
-            // After the depth pre-pass: every sample whose depth the pre-pass wrote.
-            PipeKind::Mesh(k) if features.per_sample => (
-                "mesh per sample",
-                "vs_mesh_per_sample",
-                "fs_mesh_per_sample",
-                None,
-                false,
-                wgpu::CompareFunction::LessEqual,
-                k,
-            ),
-            PipeKind::Mesh(k) => (
-                "mesh",
-                "vs_mesh",
-                "fs_mesh",
-                None,
-                false,
-                wgpu::CompareFunction::LessEqual,
-                k,
-            ),
-            // Back faces of the bounding box: each covered pixel runs the ray cast once.
-            PipeKind::Sphere(k) => (
-                "sphere",
-                "vs_sphere",
-                match self.coverage {
-                    SphereCoverage::SampleMask => "fs_sphere",
-                    SphereCoverage::AlphaToCoverage => "fs_sphere_coverage",
-                },
-                Some(wgpu::Face::Front),
-                true,
-                wgpu::CompareFunction::Less,
-                k,
-            ),
-        };
-        PipeStage {
-            label,
-            vs,
-            fs,
-            cull,
-            write,
-            compare,
-            shade_kind,
+        match kind {
+            PipeKind::Sky => super::sky::STAGE,
+            PipeKind::MeshDepth | PipeKind::MeshVisibility | PipeKind::Mesh(_) => {
+                super::mesh::stage(kind, features)
+            }
+            PipeKind::Sphere(k) => super::sphere::stage(k, self.coverage),
+            PipeKind::ShadowMesh | PipeKind::ShadowSphere => super::shadows::stage(kind),
         }
     }
 

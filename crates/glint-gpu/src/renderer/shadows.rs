@@ -4,6 +4,7 @@
 //! with the light's globals ([`crate::uniforms::shadow_globals`]) and read by
 //! render/distant_lights.wgsl's `shadow_visibility` (PCSS). docs/realtime.md, "Shadows".
 
+use super::pipelines::PipeStage;
 use super::uploads::{uniform_buffer, GpuMesh};
 use super::{Draw, PipeKind, Renderer, DEPTH_FORMAT, SHADOW_FORMAT};
 use crate::pass::{ColorTarget, DepthTarget};
@@ -100,6 +101,29 @@ pub(super) fn shadowed_lights(g: &Globals) -> u32 {
         return 0;
     }
     (g.distant_count as usize).min(MAX_SHADOWED_LIGHTS) as u32
+}
+
+/// The shadow passes' pipelines (depth into the light's orthographic frame).
+pub(super) fn stage(kind: PipeKind) -> PipeStage {
+    let (label, vs, fs, cull) = match kind {
+        PipeKind::ShadowMesh => ("shadow mesh", "vs_shadow_mesh", "fs_shadow_mesh", None),
+        PipeKind::ShadowSphere => (
+            "shadow sphere",
+            "vs_sphere",
+            "fs_shadow_sphere",
+            Some(wgpu::Face::Front),
+        ),
+        _ => unreachable!("not a shadow pass: {kind:?}"),
+    };
+    PipeStage {
+        label,
+        vs,
+        fs,
+        cull,
+        write: true,
+        compare: wgpu::CompareFunction::Less,
+        shade_kind: 255,
+    }
 }
 
 impl Renderer {

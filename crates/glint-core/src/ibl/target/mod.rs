@@ -136,10 +136,13 @@ impl Target {
     pub fn check_model(self, model: Distribution) -> Result<()> {
         let engine_model = matches!(self, Target::Bevy | Target::Khronos | Target::Filament);
         if engine_model && model != Distribution::Ggx {
-            return Err(Error::Invalid(format!(
-                "--target {} reads GGX prefiltered cubes: use --model ggx (or leave it out)",
-                self.name()
-            )));
+            return Err(Error::setting(
+                "model",
+                format!(
+                    "the {} target reads GGX prefiltered cubes: the model must be ggx",
+                    self.name()
+                ),
+            ));
         }
         Ok(())
     }
@@ -147,10 +150,10 @@ impl Target {
     /// Checks that the engine can sample textures of `format`.
     pub fn check_format(self, format: TexelFormat) -> Result<()> {
         if self == Target::Bevy && format == TexelFormat::Rgba32f {
-            return Err(Error::Invalid(
-                "--target bevy: Bevy cannot filter rgba32f textures without the \
-float32-filterable device feature; use --format rgba16f or rgb9e5"
-                    .into(),
+            return Err(Error::setting(
+                "format",
+                "Bevy cannot filter rgba32f textures without the float32-filterable device \
+feature; rgba16f or rgb9e5 for the bevy target",
             ));
         }
         if self == Target::Filament && !crate::encode::ktx1::filament_ibl_format(format) {
@@ -159,10 +162,13 @@ float32-filterable device feature; use --format rgba16f or rgb9e5"
             } else {
                 "filament.js createIblFromKtx1 expects R11F_G11F_B10F or RGB32F"
             };
-            return Err(Error::Invalid(format!(
-                "--target filament --format {}: {why}; use --format r11g11b10f (cmgen's) or rgba32f",
-                format.name()
-            )));
+            return Err(Error::setting(
+                "format",
+                format!(
+                    "{} for the filament target: {why}; r11g11b10f (cmgen's) or rgba32f",
+                    format.name()
+                ),
+            ));
         }
         Ok(())
     }

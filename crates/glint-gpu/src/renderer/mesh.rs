@@ -1,0 +1,99 @@
+//! The mesh passes: the depth pre-pass (or, with occlusion culling, the visibility
+//! pre-pass of renderer/culling.rs) and each mesh drawn with its pipeline for the frame's
+//! features, per pixel or per sample (render/mesh.wgsl).
+
+use super::pipelines::{FrameFeatures, PipeStage};
+use super::uploads::GpuMesh;
+use super::{Draw, PipeKind, Renderer};
+
+/// The pipelines of the mesh passes.
+pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
+    let stage = |label, vs, fs, write, compare, shade_kind| PipeStage {
+        label,
+        vs,
+        fs,
+        cull: None,
+        write,
+        compare,
+        shade_kind,
+    };
+    match kind {
+        PipeKind::MeshDepth => stage(
+            "mesh depth",
+            "vs_mesh_depth",
+            "fs_depth_only",
+            true,
+            wgpu::CompareFunction::Less,
+            255,
+        ),
+        // LessEqual: of triangles at the same depth the last drawn keeps the sample, as
+        // it does in the mesh pass (LessEqual) without culling.
+        PipeKind::MeshVisibility => stage(
+            "mesh visibility",
+            "vs_mesh_visibility",
+            "fs_mesh_visibility",
+            true,
+            wgpu::CompareFunction::LessEqual,
+            255,
+        ),
+        // After the depth pre-pass: every sample whose depth the pre-pass wrote.
+        PipeKind::Mesh(k) if features.per_sample => stage(
+            "mesh per sample",
+            "vs_mesh_per_sample",
+            "fs_mesh_per_sample",
+            false,
+            wgpu::CompareFunction::LessEqual,
+            k,
+        ),
+        PipeKind::Mesh(k) => stage(
+            "mesh",
+            "vs_mesh",
+            "fs_mesh",
+            false,
+            wgpu::CompareFunction::LessEqual,
+            k,
+        ),
+        _ => unreachable!("not a mesh pass: {kind:?}"),
+    }
+}
+
+impl Renderer {
+    /// The meshes' depth pre-pass in the HDR pass (PipeKind::MeshDepth), where the
+    /// visibility pass has not written the depth (no culling).
+    pub(super) fn draw_mesh_depth(&self, pass: &mut wgpu::RenderPass<'_>) {
+        for item in &self.items {
+            if let Draw::Mesh(GpuMesh {
+                vertices,
+                indices,
+                count,
+            }) = &item.draw
+            {
+                pass.set_bind_group(1, &item.group, &[]);
+                pass.set_pipeline(self.pipelines.scene(PipeKind::MeshDepth));
+                pass.set_vertex_buffer(0, vertices.slice(..));
+                pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..*count, 0, 0..1);
+            }
+        }
+    }
+
+    /// Draws mesh `i` (its pipeline and group bound), with the culling pass's compacted
+    /// index buffer where `culled`.
+    pub(super) fn draw_mesh(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        i: usize,
+        mesh: &GpuMesh,
+        culled: bool,
+    ) {
+        let culled_indices = self
+            .culling
+            .as_ref()
+            .filter(|_| culled)
+            .and_then(|c| c.indices(i));
+        let indices = culled_indices.unwrap_or(&mesh.indices);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.count, 0, 0..1);
+    }
+}
