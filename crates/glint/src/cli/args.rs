@@ -5,7 +5,6 @@
 
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
-use glint_core::envmap::LatLongRows;
 use glint_core::lights::{LightCount, MAX_LIGHTS};
 use glint_gpu::frame::{FrameSettings, Specular, Tonemap};
 use glint_scene::{SceneRequest, SceneSource};
@@ -205,8 +204,8 @@ pub struct SceneSourceArgs {
     #[arg(long)]
     pub env: Option<PathBuf>,
     /// Lat-long row placement of --env: centre or poles.
-    #[arg(long, default_value = "centre")]
-    pub latlong_rows: String,
+    #[arg(long, value_enum, default_value = "centre")]
+    pub latlong_rows: crate::cli::sh::RowsArg,
     /// Environment rotation about +Y in degrees (default: the scene's).
     #[arg(long)]
     pub env_rotation: Option<f64>,
@@ -234,12 +233,10 @@ impl SceneSourceArgs {
 
     /// The request: the scene and its adjustments.
     pub fn request(&self) -> Result<SceneRequest> {
-        let rows = LatLongRows::parse(&self.latlong_rows)
-            .ok_or_else(|| anyhow!("--latlong-rows must be centre or poles"))?;
         Ok(SceneRequest {
             source: self.source(),
             environment: self.env.clone(),
-            rows,
+            rows: self.latlong_rows.into(),
             rotation_deg: self.env_rotation,
             size: self.size.as_deref().map(parse_size).transpose()?,
             ground: self.ground,
