@@ -29,9 +29,6 @@ pub enum Tonemap {
 }
 
 impl Tonemap {
-    /// Every tone mapper.
-    pub const ALL: [Tonemap; 3] = [Tonemap::None, Tonemap::Aces, Tonemap::Neutral];
-
     /// Its name (the viewer's panel, JSON summaries).
     pub fn name(self) -> &'static str {
         match self {

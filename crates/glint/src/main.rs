@@ -81,7 +81,9 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    glint_core::limits::set_naming(|field| format!("--{}", field.replace('_', "-")));
+    // The limits are named by their own flags (`max_spp` is --max-spp here, while the
+    // paper bench's `max_spp` setting is --spp-limit: a separate namespace from flag_of's).
+    glint_core::limits::set_naming(|limit| format!("--{}", limit.replace('_', "-")));
     if let Err(e) = cli.limits.apply() {
         eprintln!("error: {e}");
         return ExitCode::from(2);

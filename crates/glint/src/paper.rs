@@ -22,8 +22,8 @@ use crate::{Error, Result};
 use glint_core::encode::{encode_png_rgb8, tonemap_srgb8, write_atomic};
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use glint_core::reference;
-use glint_trace::compare::{compare, heat_map_rgb8, mask_from_normals, relative_error_map, Stats};
-use glint_trace::exrio::{read_channels, Channels};
+use glint_trace::compare::{compare, heat_map_rgb8, relative_error_map, Stats};
+use glint_trace::exrio::Channels;
 use glint_trace::integrator::{default_passes, render, Rendered, Settings};
 use glint_trace::scene::TraceScene;
 use serde::Serialize;
@@ -350,15 +350,8 @@ fn time_to_error(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<Vec<TimeToEr
         }
         stage(&format!("{name}: real-time frame"));
         let scene = glint_scene::file::load_case(&s.cases, &name)?;
-        let refp = scene.reference.clone().ok_or_else(|| {
-            Error::Invalid(format!(
-                "{}: case {name} names no reference",
-                s.cases.display()
-            ))
-        })?;
-        let reference = read_channels(&refp)?;
-        let mask = mask_from_normals(&reference)
-            .ok_or_else(|| Error::decode(&refp, "reference has no N channels"))?;
+        let (reference, mask) =
+            crate::validate::read_reference(&s.cases, &name, scene.reference.as_deref())?;
         let ts = TraceScene::new(&scene)?;
         let (p, _, _) = prepare_realtime_case(&gpu, &ts, &vs, &mut cache)?;
         let (w, h) = (p.scene.camera.width, p.scene.camera.height);

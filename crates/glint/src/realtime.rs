@@ -226,13 +226,8 @@ pub fn prepare(
     settings: &RealtimeSettings,
     gpu: Option<&Gpu>,
 ) -> Result<Prepared> {
-    check(settings)?;
-    prepare_scene(glint_scene::load(request)?, settings, gpu)
-}
-
-/// [`RealtimeSettings::check`].
-fn check(s: &RealtimeSettings) -> Result<()> {
-    s.check()
+    settings.check()?;
+    prepare_checked(glint_scene::load(request)?, settings, gpu)
 }
 
 /// The microfacet models the scene's materials use (both with `all_models`).
@@ -422,7 +417,17 @@ pub fn prepare_environment(
     settings: &RealtimeSettings,
     gpu: Option<&Gpu>,
 ) -> Result<PreparedEnvironment> {
-    check(settings)?;
+    settings.check()?;
+    bake_environment(map, models, settings, gpu)
+}
+
+/// [`prepare_environment`] with `settings` checked.
+fn bake_environment(
+    map: &EnvMap,
+    models: &[Distribution],
+    settings: &RealtimeSettings,
+    gpu: Option<&Gpu>,
+) -> Result<PreparedEnvironment> {
     let opts = env_options(settings);
     let t = Instant::now();
     let extraction = match &settings.extract_lights {
@@ -523,9 +528,19 @@ pub fn prepare_scene(
     settings: &RealtimeSettings,
     gpu: Option<&Gpu>,
 ) -> Result<Prepared> {
+    settings.check()?;
+    prepare_checked(scene, settings, gpu)
+}
+
+/// [`prepare_scene`] with `settings` checked (once, by the public entry point).
+fn prepare_checked(
+    scene: Scene,
+    settings: &RealtimeSettings,
+    gpu: Option<&Gpu>,
+) -> Result<Prepared> {
     let models = models(&scene, settings.all_models);
-    let env = prepare_environment(&scene.environment.map, &models, settings, gpu)?;
-    prepare_scene_with(scene, settings, env)
+    let env = bake_environment(&scene.environment.map, &models, settings, gpu)?;
+    assemble(scene, settings, env)
 }
 
 /// [`prepare_scene`] with the environment already prepared (by [`prepare_environment`]
@@ -535,7 +550,17 @@ pub fn prepare_scene_with(
     settings: &RealtimeSettings,
     env: PreparedEnvironment,
 ) -> Result<Prepared> {
-    check(settings)?;
+    settings.check()?;
+    assemble(scene, settings, env)
+}
+
+/// [`prepare_scene_with`] with `settings` checked: the transfers baked or read and the
+/// frame filled.
+fn assemble(
+    scene: Scene,
+    settings: &RealtimeSettings,
+    env: PreparedEnvironment,
+) -> Result<Prepared> {
     let PreparedEnvironment {
         environment,
         extraction,

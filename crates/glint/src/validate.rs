@@ -385,7 +385,7 @@ fn render_realtime_case(
 
 /// The reference image of case `name` of `cases` at `path`, and its object mask (from its
 /// normal channels).
-fn read_reference(
+pub(crate) fn read_reference(
     cases: &std::path::Path,
     name: &str,
     path: Option<&std::path::Path>,

@@ -384,9 +384,6 @@ impl Pipelines {
     ) -> wgpu::RenderPipeline {
         let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
         let st = self.stage(kind, features);
-        let (label, vs, fs, cull, write, compare) =
-            (st.label, st.vs, st.fs, st.cull, st.write, st.compare);
-        let shade_kind = st.shade_kind;
         let vlayout = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -412,7 +409,7 @@ impl Pipelines {
         };
         let [c0, c1, c2, c3, c4, c5, c6, c7] = features.constants();
         let constants = [
-            ("SHADE_KIND", shade_kind as f64),
+            ("SHADE_KIND", st.shade_kind as f64),
             c0,
             c1,
             c2,
@@ -428,22 +425,22 @@ impl Pipelines {
         };
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
+                label: Some(st.label),
                 layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module: &self.module,
-                    entry_point: Some(vs),
+                    entry_point: Some(st.vs),
                     compilation_options: options.clone(),
                     buffers,
                 },
                 primitive: wgpu::PrimitiveState {
-                    cull_mode: cull,
+                    cull_mode: st.cull,
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(write),
-                    depth_compare: Some(compare),
+                    depth_write_enabled: Some(st.write),
+                    depth_compare: Some(st.compare),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -456,7 +453,7 @@ impl Pipelines {
                 },
                 fragment: Some(wgpu::FragmentState {
                     module: &self.module,
-                    entry_point: Some(fs),
+                    entry_point: Some(st.fs),
                     compilation_options: options,
                     targets: &[Some(wgpu::ColorTargetState {
                         format,

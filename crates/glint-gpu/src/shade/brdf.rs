@@ -74,6 +74,20 @@ pub struct Footprint {
     pub ng: Vec3,
 }
 
+/// render/brdf.wgsl's `microfacet_dv`: for light direction `l` at normal `n` seen from
+/// `v` (n·l = `n_l` > 0), v·h and D·V of roughness `m` (the lights' specular is
+/// F(v·h) D V n·l).
+pub fn microfacet_dv(model: u32, n: Vec3, l: Vec3, v: Vec3, n_l: f32, m: f32) -> (f32, f32) {
+    let n_v = n.dot(v).clamp(1e-4, 1.0);
+    let h = normalize(l + v);
+    let n_h = n.dot(h);
+    let v_h = v.dot(h).max(1e-6);
+    (
+        v_h,
+        distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m),
+    )
+}
+
 /// render/brdf.wgsl's `Surface`: a shading point as the light and specular terms read it
 /// — position, unit normal facing the viewer, the view ray's direction `d` and `v = −d`,
 /// the material's diffuse albedo, specular weight, F0 and microfacet model, the lights'

@@ -22,13 +22,8 @@ impl Shader<'_> {
                 let l = disc_representative(reflect(s.d, nj), c, dl.direction[3], sin_s);
                 let n_l = nj.dot(l);
                 if n_l > 0.0 {
-                    let n_v = nj.dot(s.v).clamp(1e-4, 1.0);
-                    let h = normalize(l + s.v);
-                    let n_h = nj.dot(h);
-                    let v_h = s.v.dot(h).max(1e-6);
-                    let brdf = distribution(s.model, n_h, s.m_part)
-                        * visibility(s.model, n_h, n_v, n_l, v_h, s.m_part)
-                        * norm;
+                    let (v_h, dv) = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part);
+                    let brdf = dv * norm;
                     spec += schlick(s.f0, v_h) * (brdf * n_l);
                 }
             }

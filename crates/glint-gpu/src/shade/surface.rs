@@ -158,14 +158,8 @@ impl Shader<'_> {
                     let nj = s.fp.tap_normal(s.n, j);
                     let nj_l = nj.dot(l);
                     if nj_l > 0.0 {
-                        let nj_v = nj.dot(s.v).clamp(1e-4, 1.0);
-                        let h = normalize(l + s.v);
-                        let n_h = nj.dot(h);
-                        let v_h = s.v.dot(h).max(1e-6);
-                        spec += schlick(s.f0, v_h)
-                            * (distribution(s.model, n_h, s.m_part)
-                                * visibility(s.model, n_h, nj_v, nj_l, v_h, s.m_part)
-                                * (nj_l / n_l));
+                        let (v_h, dv) = microfacet_dv(s.model, nj, l, s.v, nj_l, s.m_part);
+                        spec += schlick(s.f0, v_h) * (dv * (nj_l / n_l));
                     }
                 }
                 f += s.ks * spec / taps as f32;

@@ -33,6 +33,16 @@ struct Surface {
     fp: Footprint,
 }
 
+// The lights' microfacet lobe: for light direction l at normal n seen from v (n·l = n_l
+// > 0), v·h and D·V of roughness m (the specular is F(v·h) D V n·l).
+fn microfacet_dv(model: u32, n: vec3f, l: vec3f, v: vec3f, n_l: f32, m: f32) -> vec2f {
+    let n_v = clamp(dot(n, v), 1e-4, 1.0);
+    let h = normalize_f(l + v);
+    let n_h = dot(n, h);
+    let v_h = max(dot(v, h), 1e-6);
+    return vec2f(v_h, distribution(model, n_h, m) * visibility(model, n_h, n_v, n_l, v_h, m));
+}
+
 fn schlick(f0: vec3f, v_h: f32) -> vec3f {
     let fc = pow(1.0 - clamp(v_h, 0.0, 1.0), 5.0);
     return f0 + (vec3f(1.0) - f0) * fc;

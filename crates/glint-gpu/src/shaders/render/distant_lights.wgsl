@@ -129,12 +129,9 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
             let l = disc_representative(reflect_f(s.d, nj), c, dl.direction.w, sin_s);
             let n_l = dot(nj, l);
             if n_l > 0.0 {
-                let n_v = clamp(dot(nj, s.v), 1e-4, 1.0);
-                let h = normalize_f(l + s.v);
-                let n_h = dot(nj, h);
-                let v_h = max(dot(s.v, h), 1e-6);
-                let brdf = distribution(s.model, n_h, s.m_part) * visibility(s.model, n_h, n_v, n_l, v_h, s.m_part) * norm;
-                spec = spec + schlick(s.f0, v_h) * (brdf * n_l);
+                let dv = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part);
+                let brdf = dv.y * norm;
+                spec = spec + schlick(s.f0, dv.x) * (brdf * n_l);
             }
         }
         col = col + s.ks * s.ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;

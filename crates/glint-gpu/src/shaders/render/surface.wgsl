@@ -145,11 +145,8 @@ fn point_lights(s: Surface) -> vec3f {
                 let nj = tap_normal(s.n, s.fp, j);
                 let nj_l = dot(nj, l);
                 if nj_l > 0.0 {
-                    let nj_v = clamp(dot(nj, s.v), 1e-4, 1.0);
-                    let h = normalize_f(l + s.v);
-                    let n_h = dot(nj, h);
-                    let v_h = max(dot(s.v, h), 1e-6);
-                    spec = spec + schlick(s.f0, v_h) * (distribution(s.model, n_h, s.m_part) * visibility(s.model, n_h, nj_v, nj_l, v_h, s.m_part) * (nj_l / n_l));
+                    let dv = microfacet_dv(s.model, nj, l, s.v, nj_l, s.m_part);
+                    spec = spec + schlick(s.f0, dv.x) * (dv.y * (nj_l / n_l));
                 }
             }
             f = f + s.ks * spec / f32(taps);
