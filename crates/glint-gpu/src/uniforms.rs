@@ -5,7 +5,7 @@
 use crate::environment::{model_index, BakedEnvironment};
 use crate::frame::{Frame, Specular, MAX_SPECULAR_SAMPLES};
 use bytemuck::{Pod, Zeroable};
-use glint_core::brdf::Material;
+use glint_core::brdf::{gltf, Distribution, Material};
 use glint_core::lights::DistantLight;
 use glint_core::sh::rotate::{rotate, rotation_y};
 use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
@@ -220,6 +220,8 @@ pub fn material_kind_of(m: &Material) -> u32 {
         Material::CookTorrance { .. } => material_kind::COOK_TORRANCE,
         Material::Paper { .. } => material_kind::PAPER,
         Material::Dielectric { .. } => material_kind::DIELECTRIC,
+        // The paper's mix with the glTF terms (object_block).
+        Material::Gltf { .. } => material_kind::PAPER,
     }
 }
 
@@ -632,6 +634,20 @@ pub fn object_block(o: &Object, env: &BakedEnvironment, has_prt: bool) -> Object
             model,
         } => (Some(model), kd, f0, ks, m, 1.5),
         Material::Dielectric { ior } => (None, [0.0; 3], [0.0; 3], 0.0, 0.0, ior),
+        // kd/π + F·D·V with the glTF diffuse colour, F0 and α (GGX). The diffuse's
+        // (1 − F_dielectric) factor is the shader's (docs/realtime.md).
+        Material::Gltf {
+            base_color,
+            metallic,
+            roughness,
+        } => (
+            Some(Distribution::Ggx),
+            gltf::diffuse_color(base_color, metallic),
+            gltf::f0(base_color, metallic),
+            1.0,
+            gltf::alpha(roughness),
+            1.5,
+        ),
     };
     let model = model.unwrap_or_default();
     u.material = material_kind_of(&o.material);

@@ -66,6 +66,9 @@ impl EnvTable {
             Material::CookTorrance { m, .. } | Material::Paper { m, .. } => {
                 *m >= COMPENSATED_MIN_ROUGHNESS
             }
+            Material::Gltf { roughness, .. } => {
+                glint_core::brdf::gltf::alpha(*roughness) >= COMPENSATED_MIN_ROUGHNESS
+            }
             _ => false,
         };
         if broad {

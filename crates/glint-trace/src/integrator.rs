@@ -5,7 +5,8 @@
 //! standard error of each pixel from independent passes.
 //!
 //! Materials (glint-core `Material`): diffuse (cosine sampling), cooktorrance and paper
-//! (microfacet half-vector sampling, mixed with cosine sampling for paper), dielectric
+//! (microfacet half-vector sampling, mixed with cosine sampling for paper), gltf (GGX
+//! visible normals mixed with cosine sampling by the lobes' Fresnel weights), dielectric
 //! (smooth glass: Fresnel reflection or refraction chosen by the Fresnel reflectance,
 //! total internal reflection, radiance scaled by (η_i/η_t)² on refraction). Mesh materials
 //! are two-sided: the shading normal is flipped towards the viewer when it faces away.
@@ -19,7 +20,7 @@ use glint_core::brdf::microfacet::{fresnel_dielectric, fresnel_schlick};
 use glint_core::brdf::sampling::{
     cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf,
 };
-use glint_core::brdf::{Frame, Material};
+use glint_core::brdf::{gltf, Distribution, Frame, Material};
 use glint_core::image::luminance;
 use glint_scene::scene::Shape;
 use rayon::prelude::*;
@@ -99,6 +100,15 @@ fn bsdf_pdf(m: &Material, wo: DVec3, wi: DVec3) -> f64 {
                 + (1.0 - ps) * cosine_hemisphere_pdf(wi)
         }
         Material::Dielectric { .. } => 0.0,
+        Material::Gltf {
+            base_color,
+            metallic,
+            roughness,
+        } => {
+            let ps = gltf::specular_probability(base_color, metallic, wo.z);
+            ps * microfacet_reflection_pdf(Distribution::Ggx, wo, wi, gltf::alpha(roughness))
+                + (1.0 - ps) * cosine_hemisphere_pdf(wi)
+        }
     }
 }
 
@@ -160,6 +170,18 @@ fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Opti
                 } => {
                     if rng.next_f64() < paper_spec_prob(kd, ks, f0, wo.z) {
                         microfacet_reflection(model, wo, r, u).dir
+                    } else {
+                        cosine_hemisphere(u).dir
+                    }
+                }
+                Material::Gltf {
+                    base_color,
+                    metallic,
+                    roughness,
+                } => {
+                    if rng.next_f64() < gltf::specular_probability(base_color, metallic, wo.z) {
+                        microfacet_reflection(Distribution::Ggx, wo, gltf::alpha(roughness), u)
+                            .dir
                     } else {
                         cosine_hemisphere(u).dir
                     }

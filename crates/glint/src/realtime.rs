@@ -237,6 +237,7 @@ pub(crate) fn models(scene: &Scene, all_models: bool) -> Vec<Distribution> {
         .iter()
         .filter_map(|o| match o.material {
             Material::CookTorrance { model, .. } | Material::Paper { model, .. } => Some(model),
+            Material::Gltf { .. } => Some(Distribution::Ggx),
             _ => None,
         })
         .collect();
@@ -251,6 +252,11 @@ fn has_diffuse(m: &Material) -> bool {
     match m {
         Material::Diffuse { .. } => true,
         Material::Paper { kd, .. } => kd.iter().any(|&k| k > 0.0),
+        Material::Gltf {
+            base_color,
+            metallic,
+            ..
+        } => *metallic < 1.0 && base_color.iter().any(|&k| k > 0.0),
         _ => false,
     }
 }

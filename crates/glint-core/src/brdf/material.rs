@@ -1,4 +1,4 @@
-//! The four materials every renderer shares, with the meanings of
+//! The materials every renderer shares, with the meanings of
 //! ../shared/references/cases.json:
 //!
 //! | type | parameters | BRDF |
@@ -7,6 +7,7 @@
 //! | `cooktorrance` | m, f0 (RGB), model | F·D·G / (4 (n·l)(n·v)) |
 //! | `paper` | kd (RGB), ks, m, f0 (RGB), model | kd/π + ks·F·D·G / (4 (n·l)(n·v)) |
 //! | `dielectric` | ior | smooth glass: Fresnel reflection + refraction (delta) |
+//! | `gltf` | base_color (RGB), metallic, roughness | glTF 2.0 metallic-roughness (brdf/gltf.rs) |
 //!
 //! `model` is `beckmann` (default: Beckmann D, Cook–Torrance G, the paper and the
 //! references) or `ggx` (GGX D, height-correlated Smith G); m is the Beckmann RMS slope or
@@ -51,6 +52,17 @@ pub enum Material {
     Dielectric {
         /// Index of refraction (inside / outside).
         ior: f64,
+    },
+    /// glTF 2.0 `pbrMetallicRoughness` (the specification's Appendix B; brdf/gltf.rs):
+    /// GGX with α = roughness², height-correlated Smith, Schlick F with
+    /// F0 = mix(0.04, base_color, metallic), and the dielectric's diffuse.
+    Gltf {
+        /// Base colour, linear RGB in [0, 1].
+        base_color: [f64; 3],
+        /// Metalness in [0, 1].
+        metallic: f64,
+        /// Perceptual roughness in [0, 1] (α = roughness²).
+        roughness: f64,
     },
 }
 
@@ -148,9 +160,25 @@ impl Material {
                 }
                 Material::Dielectric { ior }
             }
+            "gltf" => {
+                let unit = |field: &str| -> Result<f64> {
+                    let x = number(v, field, ctx)?;
+                    if !(0.0..=1.0).contains(&x) {
+                        return Err(Error::Invalid(format!(
+                            "{ctx}: {field} = {x} is out of range [0, 1]"
+                        )));
+                    }
+                    Ok(x)
+                };
+                Material::Gltf {
+                    base_color: rgb(v, "base_color", ctx)?,
+                    metallic: unit("metallic")?,
+                    roughness: unit("roughness")?,
+                }
+            }
             other => {
                 return Err(Error::Invalid(format!(
-                "{ctx}: unknown material type '{other}' (diffuse, cooktorrance, paper, dielectric)"
+                "{ctx}: unknown material type '{other}' (diffuse, cooktorrance, paper, dielectric, gltf)"
             )))
             }
         })
@@ -185,6 +213,11 @@ impl Material {
                 ]
             }
             Material::Dielectric { .. } => [0.0; 3],
+            Material::Gltf {
+                base_color,
+                metallic,
+                roughness,
+            } => super::gltf::eval(base_color, metallic, roughness, wo, wi),
         }
     }
 }

@@ -1,10 +1,12 @@
-//! Reflectance models: microfacet terms, the four materials of cases.json, the paper's
+//! Reflectance models: microfacet terms, the materials of cases.json (the glTF
+//! metallic-roughness BRDF among them), the paper's
 //! point-light shading model, importance sampling and low-discrepancy sequences.
 //!
 //! Vectors are world-space `DVec3`; "local" vectors are in a shading frame with the normal
 //! along +Z. BRDF values are in 1/sr; radiance in the units of the environment map.
 //! docs/paper-corrections.md lists where the formulas differ from the paper's text.
 
+pub mod gltf;
 pub mod material;
 pub mod microfacet;
 pub mod occlusion;

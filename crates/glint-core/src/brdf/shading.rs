@@ -39,6 +39,11 @@ pub fn shade_point_lights(
     let kd = match *material {
         Material::Diffuse { albedo } => albedo,
         Material::Paper { kd, .. } => kd,
+        Material::Gltf {
+            base_color,
+            metallic,
+            ..
+        } => super::gltf::diffuse_color(base_color, metallic),
         _ => [0.0; 3],
     };
     let mut out = [kd[0] * ambient[0], kd[1] * ambient[1], kd[2] * ambient[2]];

@@ -308,6 +308,16 @@ fn material_ui(ui: &mut egui::Ui, m: &mut Material) -> bool {
             ui.label("glass");
             ui.add(egui::Slider::new(ior, 1.01..=2.5).text("IOR"));
         }
+        Material::Gltf {
+            base_color,
+            metallic,
+            roughness,
+        } => {
+            ui.label("glTF metallic-roughness (factors)");
+            color(ui, "base colour", base_color);
+            ui.add(egui::Slider::new(metallic, 0.0..=1.0).text("metallic"));
+            ui.add(egui::Slider::new(roughness, 0.0..=1.0).text("roughness"));
+        }
     }
     *m != before
 }
