@@ -499,3 +499,103 @@ pub fn render(scene: &TraceScene, s: Settings, progress: &(dyn Fn(usize) + Sync)
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// ∫ g(wi) dω over the upper hemisphere by a midpoint sum in (θ, φ).
+    fn hemisphere_sum(g: impl Fn(DVec3) -> [f64; 3]) -> [f64; 3] {
+        let (nt, np) = (768, 384);
+        let mut acc = [0.0; 3];
+        for i in 0..nt {
+            let t = (i as f64 + 0.5) / nt as f64 * 0.5 * PI;
+            for j in 0..np {
+                let p = (j as f64 + 0.5) / np as f64 * 2.0 * PI;
+                let wi = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
+                let v = g(wi);
+                let w = t.sin() * (0.5 * PI / nt as f64) * (2.0 * PI / np as f64);
+                for c in 0..3 {
+                    acc[c] += v[c] * w;
+                }
+            }
+        }
+        acc
+    }
+
+    fn gltf_materials() -> Vec<Material> {
+        [(0.0, 0.3), (1.0, 0.3), (0.5, 0.8), (0.2, 0.1)]
+            .into_iter()
+            .map(|(metallic, roughness)| Material::Gltf {
+                base_color: [0.9, 0.5, 0.2],
+                metallic,
+                roughness,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn gltf_sampling_pdf_integrates_to_its_hemisphere_share() {
+        // The pdf over the upper hemisphere: the cosine lobe's share integrates to its
+        // probability, the visible-normal lobe's to its probability times the fraction of
+        // its reflections that stay above the surface (counted over 10⁵ samples).
+        let wo = DVec3::new(0.4, 0.1, 0.9).normalize();
+        for m in gltf_materials() {
+            let Material::Gltf {
+                base_color,
+                metallic,
+                roughness,
+            } = m
+            else {
+                unreachable!()
+            };
+            let ps = gltf::specular_probability(base_color, metallic, wo.z);
+            let mut rng = Pcg32::new(3, 5);
+            let n = 100_000;
+            let above = (0..n)
+                .filter(|_| {
+                    let u = rng.next_2d();
+                    microfacet_reflection(Distribution::Ggx, wo, gltf::alpha(roughness), u)
+                        .dir
+                        .z
+                        > 0.0
+                })
+                .count() as f64
+                / n as f64;
+            let want = (1.0 - ps) + ps * above;
+            let total = hemisphere_sum(|wi| [bsdf_pdf(&m, wo, wi); 3])[0];
+            assert!((total - want).abs() < 5e-3, "{m:?}: {total} vs {want}");
+        }
+    }
+
+    #[test]
+    fn gltf_sample_weights_estimate_the_directional_albedo() {
+        // The mean of f·cos/pdf over the sampler's directions against the brute-force
+        // ∫ f cos dω; tolerance 4 standard errors of the estimate.
+        let wo = DVec3::new(0.5, -0.2, 0.8).normalize();
+        for m in gltf_materials() {
+            let want = hemisphere_sum(|wi| m.eval(wo, wi).map(|f| f * wi.z));
+            let mut rng = Pcg32::new(7, 11);
+            let n = 200_000;
+            let (mut sum, mut sum2) = ([0.0; 3], [0.0; 3]);
+            for _ in 0..n {
+                if let Some(s) = sample_bsdf(&m, wo, true, &mut rng) {
+                    for c in 0..3 {
+                        sum[c] += s.weight[c];
+                        sum2[c] += s.weight[c] * s.weight[c];
+                    }
+                }
+            }
+            for c in 0..3 {
+                let mean = sum[c] / n as f64;
+                let se = ((sum2[c] / n as f64 - mean * mean) / n as f64).sqrt();
+                assert!(
+                    (mean - want[c]).abs() < 4.0 * se + 1e-3 * want[c],
+                    "{m:?} channel {c}: {mean} ± {se} vs {}",
+                    want[c]
+                );
+            }
+        }
+    }
+}
