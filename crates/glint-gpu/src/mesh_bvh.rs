@@ -261,6 +261,7 @@ mod tests {
             normals: positions.clone(),
             positions,
             indices,
+            ..Default::default()
         };
         let bvh = Bvh::build(&mesh);
         assert_eq!(bvh.words, Bvh::build(&mesh).words, "deterministic");

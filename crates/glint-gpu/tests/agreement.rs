@@ -386,6 +386,7 @@ impl DomeQuad {
             positions: (0..4).map(|i| self.corner(i).to_array()).collect(),
             normals: self.normals.iter().map(|v| v.to_array()).collect(),
             indices: QUAD_TRIS.iter().map(|t| t.map(|i| i as u32)).collect(),
+            ..Default::default()
         };
         vec![Object {
             shape: Shape::Mesh {
@@ -400,6 +401,7 @@ impl DomeQuad {
                 f0: [0.9, 0.7, 0.5],
                 model: Distribution::Beckmann,
             },
+            gltf: None,
         }]
     }
 
@@ -821,6 +823,7 @@ fn prt_mesh_reflection_rays_agree() {
         positions: positions.iter().map(|v| v.to_array()).collect(),
         normals: normals.iter().map(|v| v.to_array()).collect(),
         indices: tris.to_vec(),
+        ..Default::default()
     };
     let objects = vec![Object {
         shape: Shape::Mesh {
@@ -833,6 +836,7 @@ fn prt_mesh_reflection_rays_agree() {
             f0: [0.9, 0.7, 0.5],
             model: Distribution::Beckmann,
         },
+        gltf: None,
     }];
     let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
     let transfer = t.repeat(positions.len());

@@ -103,6 +103,7 @@ fn teapot_at(c: [f32; 3], r: f32) -> glint_scene::scene::Object {
             mesh: std::sync::Arc::new(mesh),
         },
         material: glint_scene::builtin::teapot_material(),
+        gltf: None,
     }
 }
 

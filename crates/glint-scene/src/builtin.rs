@@ -52,22 +52,22 @@ fn teapot_object(offset: [f32; 3]) -> Object {
         p[1] += offset[1] + FLOOR as f32 - ymin;
         p[2] += offset[2];
     }
-    Object {
-        shape: Shape::Mesh {
+    Object::new(
+        Shape::Mesh {
             mesh: Arc::new(mesh),
         },
-        material: teapot_material(),
-    }
+        teapot_material(),
+    )
 }
 
 fn ball(x: f64, z: f64, radius: f64) -> Object {
-    Object {
-        shape: Shape::Sphere(Sphere {
+    Object::new(
+        Shape::Sphere(Sphere {
             center: [x, FLOOR + radius, z],
             radius,
         }),
-        material: glass_material(),
-    }
+        glass_material(),
+    )
 }
 
 /// True if `name` is a built-in scene.
@@ -167,49 +167,91 @@ pub fn is_environment_file(path: &Path) -> bool {
     matches!(extension(path).as_str(), "hdr" | "exr" | "pfm")
 }
 
-/// A scene of one mesh file under `environment`: the teapot's polished metal, and a
-/// perspective camera (40° horizontal) that frames the mesh's bounding sphere from +Z, a
-/// little above.
+/// A scene of one mesh file under `environment`. An OBJ gets the teapot's polished metal;
+/// a glTF/GLB keeps its materials (an object per material). The camera is the glTF's
+/// camera `camera` (by default its first, where it has one), else a perspective camera
+/// (40° horizontal) that frames the objects' bounding sphere from +Z, a little above.
 pub fn mesh_scene(
     path: &Path,
     environment: Environment,
     width: usize,
     height: usize,
+    camera: Option<usize>,
 ) -> Result<Scene> {
-    let mesh = load_mesh(path)?;
-    let n = mesh.positions.len().max(1) as f64;
-    let c = mesh.positions.iter().fold(DVec3::ZERO, |a, p| {
-        a + DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
-    }) / n;
-    let r = mesh
-        .positions
-        .iter()
-        .map(|p| (DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) - c).length())
-        .fold(1e-6, f64::max);
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "mesh".into());
+    let (objects, cameras, warnings) = if crate::gltf_asset::is_gltf(path) {
+        let asset =
+            crate::gltf_asset::load_gltf_asset(path, crate::gltf_asset::GltfContent::Everything)?;
+        let objects = asset
+            .parts
+            .into_iter()
+            .map(crate::gltf_asset::GltfPart::into_object)
+            .collect();
+        (objects, asset.cameras, asset.warnings)
+    } else {
+        let mesh = load_mesh(path)?;
+        let object = Object::new(
+            Shape::Mesh {
+                mesh: Arc::new(mesh),
+            },
+            teapot_material(),
+        );
+        (vec![object], Vec::new(), Vec::new())
+    };
+    let camera = match (camera, cameras.first()) {
+        (Some(n), _) => cameras
+            .get(n)
+            .ok_or_else(|| {
+                Error::setting(
+                    "camera",
+                    format!(
+                        "{}: camera {n} requested, but the scene instances {} camera(s)",
+                        path.display(),
+                        cameras.len()
+                    ),
+                )
+            })?
+            .camera(width, height),
+        (None, Some(c)) => c.camera(width, height),
+        (None, None) => framing(&objects, width, height),
+    };
+    let mut scene = scene_of(name, environment, objects, camera);
+    scene.warnings = warnings;
+    Ok(scene)
+}
+
+/// A perspective camera (40° horizontal) framing the bounding sphere of the objects'
+/// vertices (about their centroid) from +Z, a little above.
+pub fn framing(objects: &[Object], width: usize, height: usize) -> Camera {
+    let points = || {
+        objects.iter().flat_map(|o| match &o.shape {
+            Shape::Mesh { mesh } => mesh
+                .positions
+                .iter()
+                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+                .collect::<Vec<_>>(),
+            Shape::Sphere(s) => vec![DVec3::from_array(s.center)],
+        })
+    };
+    let n = points().count().max(1) as f64;
+    let c = points().fold(DVec3::ZERO, |a, p| a + p) / n;
+    let r = points().map(|p| (p - c).length()).fold(1e-6, f64::max);
     let aspect = height.max(1) as f64 / width.max(1) as f64;
     // The sphere fits the narrower of the two half-angles.
     let half = (20f64.to_radians().tan() * aspect.min(1.0)).atan();
     let distance = 1.1 * r / half.sin();
     let origin = c + distance * DVec3::new(0.0, 0.35, 1.0).normalize();
-    let camera = Camera::look_at(
+    Camera::look_at(
         origin,
         c,
         DVec3::Y,
         Projection::Perspective { fov_deg: 40.0 },
         width,
         height,
-    );
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "mesh".into());
-    let object = Object {
-        shape: Shape::Mesh {
-            mesh: Arc::new(mesh),
-        },
-        material: teapot_material(),
-    };
-    Ok(scene_of(name, environment, vec![object], camera))
+    )
 }
 
 /// The bundled map (assets/venice_sunset_1k.hdr): the working directory's copy, else the

@@ -4,6 +4,7 @@
 //! field.
 
 use crate::camera::{Camera, Projection};
+use crate::gltf_asset::{is_gltf, load_gltf_asset, GltfContent, GltfPart};
 use crate::ground::Ground;
 use crate::mesh::{load_mesh, Sphere};
 use crate::scene::{Environment, Object, Scene, Shape};
@@ -62,10 +63,29 @@ fn vec3(v: &Value, key: &str, ctx: &str) -> Result<DVec3> {
     Ok(DVec3::new(c[0], c[1], c[2]))
 }
 
-fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<Object> {
-    let material = Material::from_json(material, &format!("{ctx}.material"))?;
+/// The objects of one entry of `"object"`/`"objects"`: a sphere, or a mesh file. A glTF
+/// mesh without its own `"material"` keeps the file's materials (one object per material);
+/// with one, or any other mesh or sphere, takes `material` (the object's, else the case's).
+fn parse_object(
+    o: &Value,
+    material: Option<&Value>,
+    base: &Path,
+    ctx: &str,
+) -> Result<Vec<Object>> {
+    let own = o.get("material");
+    let material_of = || -> Result<Material> {
+        let (m, mctx) = match own {
+            Some(m) => (m, format!("{ctx}.material")),
+            None => (
+                material
+                    .ok_or_else(|| Error::Invalid(format!("{ctx}: missing field \"material\"")))?,
+                format!("{ctx}.material"),
+            ),
+        };
+        Material::from_json(m, &mctx)
+    };
     let ty = field(o, "type", ctx)?.as_str().unwrap_or("");
-    let shape = match ty {
+    match ty {
         "sphere" => {
             let radius = num(o, "radius", ctx)?;
             if !(radius > 0.0 && radius.is_finite()) {
@@ -73,50 +93,53 @@ fn parse_object(o: &Value, material: &Value, base: &Path, ctx: &str) -> Result<O
                     "{ctx}: sphere radius must be positive"
                 )));
             }
-            Shape::Sphere(Sphere {
+            let shape = Shape::Sphere(Sphere {
                 center: vec3(o, "center", ctx)?.to_array(),
                 radius,
-            })
+            });
+            Ok(vec![Object::new(shape, material_of()?)])
         }
         "mesh" => {
             let p = field(o, "path", ctx)?
                 .as_str()
                 .ok_or_else(|| Error::Invalid(format!("{ctx}: \"path\" must be a string")))?;
-            let mesh =
-                load_mesh(&base.join(p)).map_err(|e| Error::Invalid(format!("{ctx}.path: {e}")))?;
-            Shape::Mesh {
-                mesh: Arc::new(mesh),
+            let path = base.join(p);
+            if is_gltf(&path) && own.is_none() {
+                let asset = load_gltf_asset(&path, GltfContent::Everything)
+                    .map_err(|e| Error::Invalid(format!("{ctx}.path: {e}")))?;
+                return Ok(asset.parts.into_iter().map(GltfPart::into_object).collect());
             }
+            let mesh = load_mesh(&path).map_err(|e| Error::Invalid(format!("{ctx}.path: {e}")))?;
+            let shape = Shape::Mesh {
+                mesh: Arc::new(mesh),
+            };
+            Ok(vec![Object::new(shape, material_of()?)])
         }
-        other => {
-            return Err(Error::Invalid(format!(
-                "{ctx}: unknown object type '{other}' (sphere, mesh)"
-            )))
-        }
-    };
-    Ok(Object { shape, material })
+        other => Err(Error::Invalid(format!(
+            "{ctx}: unknown object type '{other}' (sphere, mesh)"
+        ))),
+    }
 }
 
 /// A case's `"object"` (with its `"material"`) or `"objects"` (each with its own or the
-/// case's `"material"`).
+/// case's `"material"`); glTF meshes without a `"material"` of their own keep the file's.
 fn parse_objects(c: &Value, base: &Path, ctx: &str) -> Result<Vec<Object>> {
     let mut objects = vec![];
     match (c.get("object"), c.get("objects")) {
-        (Some(o), _) => objects.push(parse_object(
+        (Some(o), _) => objects.extend(parse_object(
             o,
-            field(c, "material", ctx)?,
+            c.get("material"),
             base,
             &format!("{ctx}.object"),
         )?),
         (None, Some(Value::Array(list))) => {
             for (i, o) in list.iter().enumerate() {
-                let m = o
-                    .get("material")
-                    .or_else(|| c.get("material"))
-                    .ok_or_else(|| {
-                        Error::Invalid(format!("{ctx}.objects[{i}]: missing field \"material\""))
-                    })?;
-                objects.push(parse_object(o, m, base, &format!("{ctx}.objects[{i}]"))?);
+                objects.extend(parse_object(
+                    o,
+                    c.get("material"),
+                    base,
+                    &format!("{ctx}.objects[{i}]"),
+                )?);
             }
         }
         _ => {

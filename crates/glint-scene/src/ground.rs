@@ -94,19 +94,20 @@ impl Ground {
             normals: vec![[0.0, 1.0, 0.0]; positions.len()],
             positions,
             indices,
+            ..Mesh::default()
         }
     }
 
     /// The ground as a diffuse mesh object.
     pub fn object(&self) -> Object {
-        Object {
-            shape: Shape::Mesh {
+        Object::new(
+            Shape::Mesh {
                 mesh: Arc::new(self.mesh()),
             },
-            material: Material::Diffuse {
+            Material::Diffuse {
                 albedo: self.albedo,
             },
-        }
+        )
     }
 
     /// Reads a scene file's `"ground"` entry: `true` (a ground under the objects), or an

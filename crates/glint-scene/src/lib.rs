@@ -27,13 +27,16 @@
 pub mod builtin;
 pub mod camera;
 pub mod file;
+pub mod gltf_asset;
 pub mod ground;
+pub mod material;
 pub mod mesh;
 pub mod object;
 pub mod prt;
 pub mod scene;
 pub mod source;
 pub mod teapot;
+pub mod texture;
 
 pub use camera::{Camera, Projection};
 pub use glint_core::{Error, Result};

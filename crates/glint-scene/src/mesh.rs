@@ -18,6 +18,15 @@ pub struct Mesh {
     pub normals: Vec<[f32; 3]>,
     /// Triangles as vertex indices, counter-clockwise seen from outside.
     pub indices: Vec<[u32; 3]>,
+    /// Texture coordinates TEXCOORD_0, one per position, or empty.
+    pub uv0: Vec<[f32; 2]>,
+    /// Texture coordinates TEXCOORD_1, one per position, or empty.
+    pub uv1: Vec<[f32; 2]>,
+    /// Unit tangents (xyz, world space) with the bitangent's sign in w (glTF: B =
+    /// w·(N × T)), one per position, or empty.
+    pub tangents: Vec<[f32; 4]>,
+    /// Vertex colours COLOR_0 (linear RGBA), one per position, or empty.
+    pub colors: Vec<[f32; 4]>,
 }
 
 /// An analytic sphere.
@@ -44,6 +53,39 @@ impl Mesh {
             Vec3A::from(self.positions[b as usize]),
             Vec3A::from(self.positions[c as usize]),
         ]
+    }
+
+    /// Appends `other`'s triangles (its indices offset), keeping every per-vertex list
+    /// per vertex (absent attributes filled with the glTF defaults where the other mesh
+    /// has them).
+    pub fn append(&mut self, other: Mesh) {
+        let (n, m) = (self.positions.len(), other.positions.len());
+        fn join<T: Copy>(a: &mut Vec<T>, b: Vec<T>, n: usize, m: usize, default: T) {
+            if a.is_empty() && b.is_empty() {
+                return;
+            }
+            a.resize(n, default);
+            if b.is_empty() {
+                a.extend(std::iter::repeat_n(default, m));
+            } else {
+                a.extend(b);
+            }
+        }
+        join(&mut self.uv0, other.uv0, n, m, [0.0; 2]);
+        join(&mut self.uv1, other.uv1, n, m, [0.0; 2]);
+        join(
+            &mut self.tangents,
+            other.tangents,
+            n,
+            m,
+            [1.0, 0.0, 0.0, 1.0],
+        );
+        join(&mut self.colors, other.colors, n, m, [1.0; 4]);
+        self.positions.extend(other.positions);
+        self.normals.extend(other.normals);
+        let base = n as u32;
+        self.indices
+            .extend(other.indices.iter().map(|t| t.map(|i| i + base)));
     }
 
     /// Angle-weighted vertex normals (each face normal weighted by its corner angle).
@@ -105,126 +147,6 @@ impl Mesh {
         }
         Ok(())
     }
-}
-
-/// A GLB's first chunk (its JSON), after checking that the declared length fits the file
-/// and holds the header and every chunk.
-fn glb_json_chunk<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a [u8]> {
-    if bytes.len() < 12 {
-        return Err(Error::decode(path, "GLB header truncated"));
-    }
-    let size = bytes.len() as u64;
-    let declared = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes")) as u64;
-    if declared > size {
-        return Err(Error::decode(
-            path,
-            format!("GLB header declares {declared} bytes but the file has {size}"),
-        ));
-    }
-    if declared < 20 {
-        return Err(Error::decode(
-            path,
-            format!("GLB header declares {declared} bytes, less than a header and one chunk"),
-        ));
-    }
-    let body = &bytes[12..declared as usize];
-    let mut at = 0usize;
-    let mut first = None;
-    while at < body.len() {
-        if body.len() - at < 8 {
-            return Err(Error::decode(path, "GLB chunk header truncated"));
-        }
-        let len = u32::from_le_bytes(body[at..at + 4].try_into().expect("4 bytes")) as usize;
-        if len > body.len() - at - 8 {
-            return Err(Error::decode(
-                path,
-                format!(
-                    "GLB chunk at byte {} declares {len} bytes past the file's declared end",
-                    at + 12
-                ),
-            ));
-        }
-        first.get_or_insert(&body[at + 8..at + 8 + len]);
-        at += 8 + len;
-    }
-    Ok(first.unwrap_or(&[]))
-}
-
-/// Checks what the gltf crate (1.4) trusts without checking, before it sees the file
-/// (each found by fuzzing): a GLB's declared length must fit the file and hold its
-/// header and chunks (a length below the header made it allocate 4 GB), and every
-/// primitive's POSITION and NORMAL must name an existing VEC3 float accessor and its
-/// indices an unsigned SCALAR one (its validation and readers index and match on them
-/// unchecked and panic).
-fn check_gltf_structure(path: &Path) -> Result<()> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let json: &[u8] = if bytes.len() >= 4 && &bytes[..4] == b"glTF" {
-        glb_json_chunk(path, &bytes)?
-    } else {
-        &bytes
-    };
-    // JSON the gltf crate cannot parse gets its own error from it. It reads strings with
-    // invalid UTF-8 in keys it ignores, so the check reads them lossily.
-    let doc = match serde_json::from_slice::<serde_json::Value>(json) {
-        Ok(d) => d,
-        Err(_) => match serde_json::from_str(&String::from_utf8_lossy(json)) {
-            Ok(d) => d,
-            Err(_) => return Ok(()),
-        },
-    };
-    // The accessors glint reads, as the spec requires them (the crate's readers assume
-    // it: a float index accessor hit its `unreachable!`).
-    let accessors = doc["accessors"].as_array().cloned().unwrap_or_default();
-    let check = |what: String, index: &serde_json::Value, types: &[&str], components: &[u64]| {
-        let Some(i) = index.as_u64() else {
-            return Err(Error::decode(
-                path,
-                format!("{what} is not an accessor index"),
-            ));
-        };
-        let Some(a) = accessors.get(i as usize) else {
-            return Err(Error::decode(
-                path,
-                format!(
-                    "{what} names accessor {i}, but there are {}",
-                    accessors.len()
-                ),
-            ));
-        };
-        let ty = a["type"].as_str().unwrap_or("");
-        let component = a["componentType"].as_u64().unwrap_or(0);
-        if !types.contains(&ty) || !components.contains(&component) {
-            return Err(Error::decode(
-                path,
-                format!(
-                    "{what}: accessor {i} is {ty} of component type {component}, not {} of {components:?}",
-                    types.join("/")
-                ),
-            ));
-        }
-        Ok(())
-    };
-    for (mi, mesh) in doc["meshes"].as_array().into_iter().flatten().enumerate() {
-        for (pi, prim) in mesh["primitives"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .enumerate()
-        {
-            let at = format!("meshes[{mi}].primitives[{pi}]");
-            for name in ["POSITION", "NORMAL"] {
-                let index = &prim["attributes"][name];
-                if !index.is_null() {
-                    check(format!("{at}.attributes.{name}"), index, &["VEC3"], &[5126])?;
-                }
-            }
-            if !prim["indices"].is_null() {
-                let what = format!("{at}.indices");
-                check(what, &prim["indices"], &["SCALAR"], &[5121, 5123, 5125])?;
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Indices out of range and non-finite coordinates, found on an OBJ's text with line
@@ -338,131 +260,17 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     Ok(mesh)
 }
 
-/// Loads every triangle primitive of a glTF 2.0 / GLB file, each transformed by its node's
-/// world matrix (normals by the inverse transpose), into one mesh. Primitives without
-/// normals get angle-weighted ones; non-triangle primitives are skipped.
+/// Loads every triangle primitive of a glTF 2.0 / GLB file's default scene, each
+/// transformed by its node's world matrix, into one mesh (geometry only: materials and
+/// textures are not read; [`crate::gltf_asset`] reads them).
 pub fn load_gltf(path: &Path) -> Result<Mesh> {
-    check_gltf_structure(path)?;
-    let (doc, buffers, _) =
-        gltf::import(path).map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
-    let mut gather = GltfGather {
-        buffers: &buffers,
-        mesh: Mesh::default(),
-        missing_normals: false,
-    };
-    // The default scene's root nodes, else the first scene's, else every node.
-    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
-        Some(s) => s.nodes().collect(),
-        None => doc.nodes().collect(),
-    };
-    for n in roots {
-        gather
-            .visit(n, glam::Mat4::IDENTITY, 0)
-            .map_err(|e| Error::decode(path, e))?;
-    }
-    let GltfGather {
-        mut mesh,
-        missing_normals,
-        ..
-    } = gather;
-    if mesh.indices.is_empty() {
-        return Err(Error::decode(path, "glTF file has no triangle primitives"));
-    }
-    mesh.validate(&path.display().to_string())?;
-    if missing_normals {
-        mesh.normals = mesh.angle_weighted_normals();
+    let asset = crate::gltf_asset::load_gltf_asset(path, crate::gltf_asset::GltfContent::Geometry)?;
+    let mut parts = asset.parts.into_iter();
+    let mut mesh = parts.next().expect("an asset has a part").mesh;
+    for p in parts {
+        mesh.append(p.mesh);
     }
     Ok(mesh)
-}
-
-/// Deepest glTF node hierarchy followed (a node graph with a cycle would recurse forever).
-const GLTF_MAX_DEPTH: usize = 256;
-
-/// The triangles of a glTF node tree gathered into one world-space mesh.
-struct GltfGather<'a> {
-    buffers: &'a [gltf::buffer::Data],
-    mesh: Mesh,
-    /// A primitive had no normal per position (the mesh gets angle-weighted ones).
-    missing_normals: bool,
-}
-
-impl GltfGather<'_> {
-    /// Adds `node`'s primitives (under the parent's world matrix `parent`) and its
-    /// children's.
-    fn visit(
-        &mut self,
-        node: gltf::Node,
-        parent: glam::Mat4,
-        depth: usize,
-    ) -> std::result::Result<(), String> {
-        if depth > GLTF_MAX_DEPTH {
-            return Err(format!(
-                "node hierarchy deeper than {GLTF_MAX_DEPTH} levels (a cycle?)"
-            ));
-        }
-        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
-        if let Some(m) = node.mesh() {
-            for prim in m.primitives() {
-                if prim.mode() == gltf::mesh::Mode::Triangles {
-                    self.add_primitive(&prim, world);
-                }
-            }
-        }
-        for c in node.children() {
-            self.visit(c, world, depth + 1)?;
-        }
-        Ok(())
-    }
-
-    /// Appends one triangle primitive, transformed by `world` (normals by its inverse
-    /// transpose; the winding flipped where `world` mirrors).
-    fn add_primitive(&mut self, prim: &gltf::Primitive, world: glam::Mat4) {
-        let buffers = self.buffers;
-        let reader = prim.reader(|b| Some(&buffers[b.index()]));
-        let Some(pos) = reader.read_positions() else {
-            return;
-        };
-        let mesh = &mut self.mesh;
-        let base = mesh.positions.len() as u32;
-        let pos: Vec<[f32; 3]> = pos.collect();
-        let count = pos.len();
-        for p in &pos {
-            mesh.positions
-                .push(world.transform_point3(glam::Vec3::from(*p)).to_array());
-        }
-        // Normals count as missing unless there is one per position.
-        let normals: Vec<[f32; 3]> = reader
-            .read_normals()
-            .map(|n| n.collect())
-            .unwrap_or_default();
-        if normals.len() == count {
-            let nmat = glam::Mat3::from_mat4(world).inverse().transpose();
-            for n in normals {
-                mesh.normals.push(
-                    (nmat * glam::Vec3::from(n))
-                        .normalize_or(glam::Vec3::Y)
-                        .to_array(),
-                );
-            }
-        } else {
-            self.missing_normals = true;
-            mesh.normals
-                .extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
-        }
-        let idx: Vec<u32> = match reader.read_indices() {
-            Some(i) => i.into_u32().collect(),
-            None => (0..count as u32).collect(),
-        };
-        let flip = world.determinant() < 0.0;
-        for t in idx.chunks_exact(3) {
-            let t = if flip {
-                [t[0], t[2], t[1]]
-            } else {
-                [t[0], t[1], t[2]]
-            };
-            mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
-        }
-    }
 }
 
 /// Loads a mesh by extension: .obj, .gltf or .glb.

@@ -73,6 +73,9 @@ pub struct SceneRequest {
     /// Add a ground plane: under the objects at the defaults, with the given albedo
     /// (replaces a ground the scene has).
     pub ground: Option<f64>,
+    /// The glTF camera to render through (index among the cameras the scene's nodes
+    /// instance; glTF mesh files only). None: the file's first, else the framing.
+    pub camera: Option<usize>,
 }
 
 impl SceneRequest {
@@ -85,6 +88,7 @@ impl SceneRequest {
             rotation_deg: None,
             size: None,
             ground: None,
+            camera: None,
         }
     }
 }
@@ -100,6 +104,14 @@ pub fn resized(camera: &Camera, width: usize, height: usize) -> Camera {
 
 /// Loads the scene a request names and applies its adjustments.
 pub fn load(req: &SceneRequest) -> Result<Scene> {
+    if req.camera.is_some()
+        && !matches!(&req.source, SceneSource::MeshFile(p) if crate::gltf_asset::is_gltf(p))
+    {
+        return Err(Error::setting(
+            "camera",
+            "a camera is chosen only for a glTF/GLB scene (scene files and cases give theirs)",
+        ));
+    }
     let mut scene = match &req.source {
         SceneSource::Builtin(_) | SceneSource::MeshFile(_) => {
             let path = req
@@ -116,7 +128,7 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
             let (w, h) = req.size.unwrap_or(DEFAULT_SIZE);
             match &req.source {
                 SceneSource::Builtin(name) => builtin_scene(name, environment, w, h)?,
-                SceneSource::MeshFile(p) => mesh_scene(p, environment, w, h)?,
+                SceneSource::MeshFile(p) => mesh_scene(p, environment, w, h, req.camera)?,
                 _ => unreachable!("matched above"),
             }
         }

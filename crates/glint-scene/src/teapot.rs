@@ -182,6 +182,7 @@ fn framed(points: impl Iterator<Item = DVec3>, tris: Vec<[u32; 3]>) -> Mesh {
             .collect(),
         normals: vec![],
         indices: tris,
+        ..Mesh::default()
     };
     mesh.normals = mesh.angle_weighted_normals();
     mesh

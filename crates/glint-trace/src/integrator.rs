@@ -180,8 +180,7 @@ fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Opti
                     roughness,
                 } => {
                     if rng.next_f64() < gltf::specular_probability(base_color, metallic, wo.z) {
-                        microfacet_reflection(Distribution::Ggx, wo, gltf::alpha(roughness), u)
-                            .dir
+                        microfacet_reflection(Distribution::Ggx, wo, gltf::alpha(roughness), u).dir
                     } else {
                         cosine_hemisphere(u).dir
                     }

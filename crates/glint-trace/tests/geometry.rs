@@ -258,11 +258,13 @@ fn empty_and_single_triangle_meshes() {
         positions: vec![],
         normals: vec![],
         indices: vec![],
+        ..Default::default()
     };
     let one = Mesh {
         positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
         normals: vec![[0.0, 0.0, 1.0]; 3],
         indices: vec![[0, 1, 2]],
+        ..Default::default()
     };
     for k in Kernel::ALL {
         let Some(bvh) = Bvh::build(&empty).with_kernel(k) else {

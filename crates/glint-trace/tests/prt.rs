@@ -236,6 +236,7 @@ fn floor_in_box(with_box: bool) -> glint_scene::mesh::Mesh {
         positions,
         normals,
         indices,
+        ..Default::default()
     }
 }
 

@@ -54,7 +54,13 @@ pub fn eval(base: [f64; 3], metallic: f64, roughness: f64, wo: DVec3, wi: DVec3)
     if wo.z <= 0.0 || wi.z <= 0.0 {
         return [0.0; 3];
     }
-    let spec = specular(Distribution::Ggx, alpha(roughness), f0(base, metallic), wo, wi);
+    let spec = specular(
+        Distribution::Ggx,
+        alpha(roughness),
+        f0(base, metallic),
+        wo,
+        wi,
+    );
     let v_h = wo.dot((wo + wi).normalize());
     let kd = (1.0 - dielectric_fresnel(v_h)) * FRAC_1_PI;
     let diffuse = diffuse_color(base, metallic);

@@ -30,7 +30,7 @@ pub struct Decoded {
 }
 
 /// Refuses dimensions beyond the limits, before anything is allocated.
-pub(crate) fn check_size(path: &Path, width: u64, height: u64) -> Result<()> {
+pub fn check_size(path: &Path, width: u64, height: u64) -> Result<()> {
     if width == 0 || height == 0 {
         return Err(Error::decode(
             path,

@@ -70,6 +70,7 @@ pub fn sphere(c: [f64; 3], r: f64, material: Material) -> Object {
             radius: r,
         }),
         material,
+        gltf: None,
     }
 }
 

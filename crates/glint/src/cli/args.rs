@@ -217,6 +217,10 @@ pub struct SceneSourceArgs {
     /// this albedo; default 0.5).
     #[arg(long, value_name = "ALBEDO", num_args = 0..=1, default_missing_value = "0.5")]
     pub ground: Option<f64>,
+    /// Render through the glTF's camera N (0-based, among those its scene's nodes
+    /// instance; default: its first camera, else a framing of its bounds).
+    #[arg(long, value_name = "N")]
+    pub camera: Option<usize>,
 }
 
 impl SceneSourceArgs {
@@ -240,6 +244,7 @@ impl SceneSourceArgs {
             rotation_deg: self.env_rotation,
             size: self.size.as_deref().map(parse_size).transpose()?,
             ground: self.ground,
+            camera: self.camera,
         })
     }
 }
