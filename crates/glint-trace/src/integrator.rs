@@ -263,9 +263,12 @@ fn next_event(
     let wi = v.frame.to_local(wi_w);
     if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) > 0.0 {
         let f = material.eval(v.wo, wi);
-        if f.iter().any(|x| *x > 0.0) && !scene.occluded(offset(h.p, h.n_geo, wi_w), wi_w) {
-            let w = mis(pdf_e, bsdf_pdf(material, v.wo, wi)) * wi.z / pdf_e;
-            return Some((f, le, w));
+        if f.iter().any(|x| *x > 0.0) {
+            let seen = scene.transmittance(offset(h.p, h.n_geo, wi_w), wi_w);
+            if seen > 0.0 {
+                let w = seen * mis(pdf_e, bsdf_pdf(material, v.wo, wi)) * wi.z / pdf_e;
+                return Some((f, le, w));
+            }
         }
     }
     None
@@ -303,7 +306,7 @@ fn continuation(
         if !is_glass && wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) <= 0.0 {
             return None; // shading-normal sample that leaves through the geometry
         }
-        let next_hit = scene.intersect(offset(h.p, h.n_geo, wi_w), wi_w);
+        let next_hit = scene.intersect_covered(offset(h.p, h.n_geo, wi_w), wi_w, rng);
         let at = next_hit.is_none().then(|| scene.env.locate(wi_w, table));
         Some((wi_w, next_hit, at))
     });
@@ -341,7 +344,7 @@ fn trace_path(
 
     // The camera ray's intersection; later each vertex traces its continuation ray
     // before its next-event estimate (below).
-    let mut hit: Option<Hit> = scene.intersect(o, d);
+    let mut hit: Option<Hit> = scene.intersect_covered(o, d, rng);
     let mut escape = None;
     loop {
         // The next-event sample's numbers are drawn first so that its table entry and
@@ -363,14 +366,26 @@ fn trace_path(
         let obj = &scene.scene.objects[h.object];
         let two_sided = matches!(obj.shape, Shape::Mesh { .. });
         let wo_world = -d;
-        let is_glass = obj.material.is_delta();
+        // A glTF material's values at the hit (textures, normal map, emission).
+        let point = scene.gltf_at(&h);
+        let material = point
+            .as_ref()
+            .map_or_else(|| obj.material.clone(), |p| p.sample.bsdf.clone());
+        if let Some(p) = &point {
+            // Emission, found by the path (no next-event estimate of emitters).
+            for c in 0..3 {
+                l[c] += beta[c] * p.sample.emission[c] as f64;
+            }
+        }
+        let is_glass = material.is_delta();
         // Shading normal: flipped towards the viewer for two-sided (mesh) materials.
-        let mut ns = h.n_shade;
+        let n_shade = point.as_ref().map_or(h.n_shade, |p| p.n_shade);
+        let mut ns = n_shade;
         if two_sided && !is_glass && wo_world.dot(ns) < 0.0 {
             ns = -ns;
         }
         if depth == 0 {
-            first_normal = h.n_shade;
+            first_normal = n_shade;
         }
         if depth + 1 >= max_depth {
             break;
@@ -387,10 +402,10 @@ fn trace_path(
             wo,
             wo_world,
         };
-        let (s, next) = continuation(scene, &obj.material, &shading, table, rng);
+        let (s, next) = continuation(scene, &material, &shading, table, rng);
         // Next-event estimation of the environment.
         if !is_glass && wo.z > 0.0 {
-            if let Some((f, le, w)) = next_event(scene, &obj.material, &shading, u_light, table) {
+            if let Some((f, le, w)) = next_event(scene, &material, &shading, u_light, table) {
                 for c in 0..3 {
                     l[c] += beta[c] * f[c] * le[c] * w;
                 }

@@ -6,6 +6,7 @@ use crate::envlight::EnvLight;
 use crate::Result;
 use glam::{DVec3, Vec3A};
 use glint_scene::mesh::Sphere;
+use glint_scene::material::MaterialSample;
 use glint_scene::scene::{Scene, Shape};
 
 /// A scene with its acceleration structures and its sampled environment.
@@ -16,6 +17,8 @@ pub struct TraceScene<'a> {
     pub env: EnvLight,
     /// One BVH per mesh object (None for spheres), by object index.
     bvhs: Vec<Option<Bvh>>,
+    /// Some object has a glTF material whose coverage can be below one (MASK, BLEND).
+    has_alpha: bool,
 }
 
 /// A surface hit.
@@ -71,7 +74,93 @@ fn hit_sphere(s: &Sphere, o: DVec3, d: DVec3, t_max: f64) -> Option<f64> {
     }
 }
 
+/// What a glTF material is at a mesh hit ([`TraceScene::gltf_at`]).
+#[derive(Clone, Debug)]
+pub struct GltfPoint {
+    /// The material's values there (BRDF, coverage, emission, occlusion).
+    pub sample: MaterialSample,
+    /// The shading normal with the normal map applied (unit; the interpolated normal
+    /// where there is no map), oriented as the interpolated normal.
+    pub n_shade: DVec3,
+}
+
+/// Most surfaces of partial coverage one ray passes before it counts as stopped.
+const MAX_PASSED_SURFACES: usize = 64;
+
+/// A point just past the surface at `p` (normal `n`) along `d`.
+#[inline]
+fn past(p: DVec3, n: DVec3, d: DVec3) -> DVec3 {
+    let eps = 1e-5 * (1.0 + p.abs().max_element());
+    if d.dot(n) >= 0.0 {
+        p + n * eps
+    } else {
+        p - n * eps
+    }
+}
+
+/// Barycentric interpolation of a per-vertex attribute of triangle `tri`.
+#[inline]
+fn lerp3<const N: usize>(v: &[[f32; N]], tri: [u32; 3], b1: f32, b2: f32) -> [f32; N] {
+    let b0 = 1.0 - b1 - b2;
+    let (a, b, c) = (v[tri[0] as usize], v[tri[1] as usize], v[tri[2] as usize]);
+    std::array::from_fn(|k| a[k] * b0 + b[k] * b1 + c[k] * b2)
+}
+
 impl<'a> TraceScene<'a> {
+    /// The glTF material of the object hit at `h`, evaluated there: the texture
+    /// coordinates, vertex colour and tangent interpolated with the hit's barycentrics,
+    /// the textures read (bilinear on the top level, as texture.rs places texels), the
+    /// normal map applied in the frame (T orthogonalised against N, B = w·(N × T), N).
+    /// None for objects without a glTF material.
+    pub fn gltf_at(&self, h: &Hit) -> Option<GltfPoint> {
+        let obj = &self.scene.objects[h.object];
+        let gltf = obj.gltf.as_ref()?;
+        let Shape::Mesh { mesh } = &obj.shape else {
+            return None;
+        };
+        let tri = mesh.indices[h.tri as usize];
+        let (b1, b2) = (h.b1, h.b2);
+        let uv = [
+            if mesh.uv0.is_empty() {
+                [0.0; 2]
+            } else {
+                lerp3(&mesh.uv0, tri, b1, b2)
+            },
+            if mesh.uv1.is_empty() {
+                [0.0; 2]
+            } else {
+                lerp3(&mesh.uv1, tri, b1, b2)
+            },
+        ];
+        let color = if mesh.colors.is_empty() {
+            [1.0; 4]
+        } else {
+            lerp3(&mesh.colors, tri, b1, b2)
+        };
+        let sample = gltf.at(&uv, color);
+        let n = h.n_shade;
+        let n_shade = match (sample.normal_ts, mesh.tangents.is_empty()) {
+            (Some(ts), false) => {
+                let t4 = lerp3(&mesh.tangents, tri, b1, b2);
+                let w = if mesh.tangents[tri[0] as usize][3] < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                let t = DVec3::new(t4[0] as f64, t4[1] as f64, t4[2] as f64);
+                let t = (t - n * n.dot(t)).normalize_or_zero();
+                if t == DVec3::ZERO {
+                    n
+                } else {
+                    let b = w * n.cross(t);
+                    (t * ts[0] as f64 + b * ts[1] as f64 + n * ts[2] as f64).normalize_or(n)
+                }
+            }
+            _ => n,
+        };
+        Some(GltfPoint { sample, n_shade })
+    }
+
     /// The acceleration structures and the environment light of `scene`: one BVH per
     /// mesh, the environment's sampling distribution.
     pub fn new(scene: &'a Scene) -> Result<TraceScene<'a>> {
@@ -84,7 +173,17 @@ impl<'a> TraceScene<'a> {
                 Shape::Sphere(_) => None,
             })
             .collect();
-        Ok(TraceScene { scene, env, bvhs })
+        let has_alpha = scene.objects.iter().any(|o| {
+            o.gltf
+                .as_ref()
+                .is_some_and(|g| g.alpha_mode != glint_scene::material::AlphaMode::Opaque)
+        });
+        Ok(TraceScene {
+            scene,
+            env,
+            bvhs,
+            has_alpha,
+        })
     }
 
     /// The BVH of object `i`, when it is a mesh.
@@ -153,6 +252,63 @@ impl<'a> TraceScene<'a> {
             }
         }
         best
+    }
+
+    /// The coverage of the surface at `h`: its glTF material's alpha there (0 or 1 for
+    /// MASK), 1 for every other object.
+    pub fn coverage(&self, h: &Hit) -> f64 {
+        let obj = &self.scene.objects[h.object];
+        match &obj.gltf {
+            Some(g) if g.alpha_mode != glint_scene::material::AlphaMode::Opaque => {
+                self.gltf_at(h).map_or(1.0, |p| p.sample.alpha as f64)
+            }
+            _ => 1.0,
+        }
+    }
+
+    /// The closest surface along (o, d) that the ray does not pass: a surface of coverage
+    /// a stops it with probability a (stochastic transparency; MASK's 0 or 1 exactly), or
+    /// the ray continues from it. Draws from `rng` only at surfaces of partial coverage.
+    pub fn intersect_covered(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        rng: &mut crate::rng::Pcg32,
+    ) -> Option<Hit> {
+        let mut o = o;
+        for _ in 0..MAX_PASSED_SURFACES {
+            let h = self.intersect(o, d)?;
+            if !self.has_alpha {
+                return Some(h);
+            }
+            let a = self.coverage(&h);
+            if a >= 1.0 || (a > 0.0 && rng.next_f64() < a) {
+                return Some(h);
+            }
+            o = past(h.p, h.n_geo, d);
+        }
+        None
+    }
+
+    /// The fraction of light that reaches `o` from direction `d` (unit): 0 behind an
+    /// opaque surface, else the product of (1 − coverage) of the surfaces in between.
+    pub fn transmittance(&self, o: DVec3, d: DVec3) -> f64 {
+        if !self.has_alpha {
+            return if self.occluded(o, d) { 0.0 } else { 1.0 };
+        }
+        let mut o = o;
+        let mut t = 1.0;
+        for _ in 0..MAX_PASSED_SURFACES {
+            let Some(h) = self.intersect(o, d) else {
+                return t;
+            };
+            t *= 1.0 - self.coverage(&h);
+            if t <= 0.0 {
+                return 0.0;
+            }
+            o = past(h.p, h.n_geo, d);
+        }
+        0.0
     }
 
     /// True when the segment from `o` along unit `d` (to infinity) is blocked.
