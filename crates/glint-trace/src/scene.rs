@@ -5,8 +5,8 @@ use crate::bvh::{Bvh, Ray, TriHit};
 use crate::envlight::EnvLight;
 use crate::Result;
 use glam::{DVec3, Vec3A};
-use glint_scene::mesh::Sphere;
 use glint_scene::material::MaterialSample;
+use glint_scene::mesh::Sphere;
 use glint_scene::scene::{Scene, Shape};
 
 /// A scene with its acceleration structures and its sampled environment.
