@@ -6,7 +6,7 @@
 use crate::uniforms::wgsl_constants;
 
 /// The real-time shading module's files (`shaders/render/`), in the order they are joined.
-pub const RENDER_PARTS: [(&str, &str); 12] = [
+pub const RENDER_PARTS: [(&str, &str); 13] = [
     ("scene", include_str!("shaders/render/scene.wgsl")),
     (
         "environment",
@@ -23,6 +23,7 @@ pub const RENDER_PARTS: [(&str, &str); 12] = [
     ("surface", include_str!("shaders/render/surface.wgsl")),
     ("sky", include_str!("shaders/render/sky.wgsl")),
     ("mesh", include_str!("shaders/render/mesh.wgsl")),
+    ("gltf", include_str!("shaders/render/gltf.wgsl")),
     ("shadow", include_str!("shaders/render/shadow.wgsl")),
     ("sphere", include_str!("shaders/render/sphere.wgsl")),
 ];

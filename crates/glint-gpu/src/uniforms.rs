@@ -196,8 +196,18 @@ pub struct ObjectU {
     pub rays_offset: u32,
     /// Padding.
     pub pad0: u32,
+    /// glTF materials (render/gltf.wgsl): `baseColorFactor`, linear RGBA.
+    pub gltf_base: [f32; 4],
+    /// glTF: metallic factor, roughness factor, normal scale, occlusion strength.
+    pub gltf_factors: [f32; 4],
+    /// glTF: emissive factor (rgb), alpha cutoff (MASK; else 0).
+    pub gltf_emissive: [f32; 4],
+    /// glTF: alpha mode (0 OPAQUE, 1 MASK, 2 BLEND), the slots reading TEXCOORD_1 (bit
+    /// k for slot k: base colour, metallic-roughness, normal, occlusion, emissive),
+    /// whether a normal map is bound, whether the mesh has tangents.
+    pub gltf_mode: [u32; 4],
     /// Padding to 256 bytes.
-    pub pad: [[f32; 4]; 10],
+    pub pad: [[f32; 4]; 6],
 }
 
 /// Material kind codes of [`ObjectU::material`] and of the shader's `SHADE_KIND`, defined
@@ -340,6 +350,15 @@ pub fn wgsl_constants() -> String {
         taps.len(),
         taps.len(),
         taps.join(", ")
+    );
+    let share: Vec<String> = gltf::diffuse_share_table()
+        .iter()
+        .map(|v| format!("{v:?}"))
+        .collect();
+    s += &format!(
+        "const GLTF_DIFFUSE_SHARE = array<f32, {}>({});\n",
+        share.len(),
+        share.join(", ")
     );
     s += &format!("const SELF_LOBE_MIN: f32 = {SELF_LOBE_MIN:?};\n");
     s += &format!("const SELF_MEAN_BOUND: f32 = {SELF_MEAN_BOUND:?};\n");
@@ -664,7 +683,77 @@ pub fn object_block(o: &Object, env: &BakedEnvironment, has_prt: bool) -> Object
     u.ior = ior as f32;
     u.layer_base = env.layer_base(model) as f32;
     u.sphere = bounding_sphere(o);
+    gltf_fields(&mut u, o);
     u
+}
+
+/// The glTF fields of `u` ([`ObjectU::gltf_base`] …): the object's glTF material, else
+/// the factors of a `gltf` material, else the defaults.
+fn gltf_fields(u: &mut ObjectU, o: &Object) {
+    use glint_scene::material::AlphaMode;
+    let m = match (&o.gltf, &o.material) {
+        (Some(g), _) => (**g).clone(),
+        (
+            None,
+            Material::Gltf {
+                base_color,
+                metallic,
+                roughness,
+            },
+        ) => {
+            let mut g = glint_scene::material::GltfMaterial::default_material();
+            g.base_color_factor = [
+                base_color[0] as f32,
+                base_color[1] as f32,
+                base_color[2] as f32,
+                1.0,
+            ];
+            g.metallic_factor = *metallic as f32;
+            g.roughness_factor = *roughness as f32;
+            g
+        }
+        _ => glint_scene::material::GltfMaterial::default_material(),
+    };
+    u.gltf_base = m.base_color_factor;
+    u.gltf_factors = [
+        m.metallic_factor,
+        m.roughness_factor,
+        m.normal_scale,
+        m.occlusion_strength,
+    ];
+    let (mode, cutoff) = match m.alpha_mode {
+        AlphaMode::Opaque => (0, 0.0),
+        AlphaMode::Mask { cutoff } => (1, cutoff),
+        AlphaMode::Blend => (2, 0.0),
+    };
+    u.gltf_emissive = [
+        m.emissive_factor[0],
+        m.emissive_factor[1],
+        m.emissive_factor[2],
+        cutoff,
+    ];
+    let sets = [
+        &m.base_color_texture,
+        &m.metallic_roughness_texture,
+        &m.normal_texture,
+        &m.occlusion_texture,
+        &m.emissive_texture,
+    ]
+    .iter()
+    .enumerate()
+    .fold(0u32, |bits, (k, s)| {
+        bits | (s.as_ref().is_some_and(|s| s.tex_coord == 1) as u32) << k
+    });
+    let has_tangents = match &o.shape {
+        Shape::Mesh { mesh } => !mesh.tangents.is_empty(),
+        Shape::Sphere(_) => false,
+    };
+    u.gltf_mode = [
+        mode,
+        sets,
+        m.normal_texture.is_some() as u32,
+        has_tangents as u32,
+    ];
 }
 
 /// Depth range covering every object seen from `camera`.

@@ -106,6 +106,16 @@ fn srgb_table() -> &'static [f32; 256] {
     })
 }
 
+/// The sRGB transfer function of a linear value in [0, 1].
+fn encode_srgb(v: f32) -> f32 {
+    let v = v.clamp(0.0, 1.0) as f64;
+    (if v <= 0.0031308 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }) as f32
+}
+
 /// How the texels' codes map to values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Encoding {
@@ -180,6 +190,56 @@ impl Texture {
                 t[3] as f32 / 255.0,
             ],
         }
+    }
+
+    /// The mipmap chain below the top level, each level half the one above (rounded
+    /// down, at least 1) by a box filter over the 2×2 texels it covers (the last row or
+    /// column repeated on odd sides), averaged as values: sRGB colour decoded, averaged
+    /// and encoded again (rounded to nearest), data codes averaged. Levels from 1 down
+    /// to 1×1, RGBA8 each.
+    pub fn mip_chain(&self, encoding: Encoding) -> Vec<(usize, usize, Vec<u8>)> {
+        let mut out: Vec<(usize, usize, Vec<u8>)> = Vec::new();
+        let (mut w, mut h) = (self.width, self.height);
+        let mut above: Vec<[f32; 4]> = (0..w * h)
+            .map(|k| self.texel(k % w, k / w, encoding))
+            .collect();
+        while w > 1 || h > 1 {
+            let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+            let mut level = Vec::with_capacity(nw * nh);
+            for j in 0..nh {
+                for i in 0..nw {
+                    let mut acc = [0.0f32; 4];
+                    for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                        let x = (2 * i + di).min(w - 1);
+                        let y = (2 * j + dj).min(h - 1);
+                        let t = above[y * w + x];
+                        for c in 0..4 {
+                            acc[c] += 0.25 * t[c];
+                        }
+                    }
+                    level.push(acc);
+                }
+            }
+            let bytes = level
+                .iter()
+                .flat_map(|t| {
+                    let code = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+                    match encoding {
+                        Encoding::Srgb => [
+                            code(encode_srgb(t[0])),
+                            code(encode_srgb(t[1])),
+                            code(encode_srgb(t[2])),
+                            code(t[3]),
+                        ],
+                        Encoding::Linear => [code(t[0]), code(t[1]), code(t[2]), code(t[3])],
+                    }
+                })
+                .collect();
+            out.push((nw, nh, bytes));
+            above = level;
+            (w, h) = (nw, nh);
+        }
+        out
     }
 
     /// The texture at coordinate `uv` on its top level: the nearest texel where the
@@ -282,6 +342,36 @@ mod tests {
         // sRGB 188 is linear 0.5029; 128 is 0.2158; alpha stays linear.
         assert!((v[0] - 0.50289).abs() < 1e-4 && (v[1] - 0.21586).abs() < 1e-4);
         assert!((v[3] - 128.0 / 255.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn mips_average_values_down_to_one_texel() {
+        let t = two_by_two();
+        let chain = t.mip_chain(Encoding::Linear);
+        assert_eq!(chain.len(), 1);
+        let (w, h, px) = &chain[0];
+        assert_eq!((*w, *h), (1, 1));
+        // Red 2/4, green 2/4, blue 1/4 of 255, rounded.
+        assert_eq!(px, &vec![128, 128, 64, 255]);
+        // sRGB: black and white average to linear 0.5, code 188.
+        let bw = Texture {
+            width: 2,
+            height: 1,
+            rgba8: vec![0, 0, 0, 255, 255, 255, 255, 255],
+            sampler: Sampler::default(),
+            label: "test".into(),
+        };
+        assert_eq!(bw.mip_chain(Encoding::Srgb)[0].2[0], 188);
+        // A 5×3 texture: 2×1, then 1×1.
+        let odd = Texture {
+            width: 5,
+            height: 3,
+            rgba8: vec![7; 60],
+            sampler: Sampler::default(),
+            label: "test".into(),
+        };
+        let dims: Vec<_> = odd.mip_chain(Encoding::Linear).iter().map(|l| (l.0, l.1)).collect();
+        assert_eq!(dims, vec![(2, 1), (1, 1)]);
     }
 
     #[test]

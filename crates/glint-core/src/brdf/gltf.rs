@@ -83,6 +83,43 @@ pub fn specular_probability(base: [f64; 3], metallic: f64, cos_o: f64) -> f64 {
     (s / (s + d).max(1e-12)).clamp(0.05, 0.95)
 }
 
+/// The share of light the diffuse lobe keeps at view cosine `cos_v`:
+/// ∫ (1 − F_dielec(v·h)) cos θ_l/π dω_l over the hemisphere, h the half vector of v and l
+/// (independent of roughness). Real-time shading multiplies the diffuse colour by it
+/// where it cannot integrate the Fresnel per light direction (docs/realtime.md). By a
+/// midpoint sum in (θ_l, φ_l), 256 × 128, in double precision.
+pub fn diffuse_share(cos_v: f64) -> f64 {
+    use std::f64::consts::PI;
+    let c = cos_v.clamp(0.0, 1.0);
+    let v = DVec3::new((1.0 - c * c).sqrt(), 0.0, c);
+    let (nt, np) = (256, 128);
+    let mut acc = 0.0;
+    for i in 0..nt {
+        let t = (i as f64 + 0.5) / nt as f64 * 0.5 * PI;
+        for j in 0..np {
+            // φ over [0, π] twice (the integrand is even in φ).
+            let p = (j as f64 + 0.5) / np as f64 * PI;
+            let l = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
+            let h = (v + l).normalize_or_zero();
+            let w = t.cos() * t.sin() * (0.5 * PI / nt as f64) * (2.0 * PI / np as f64);
+            acc += (1.0 - dielectric_fresnel(v.dot(h))) * w;
+        }
+    }
+    acc * FRAC_1_PI
+}
+
+/// Entries of [`diffuse_share_table`]: n·v = k/(N − 1), k = 0 … N − 1.
+pub const DIFFUSE_SHARE_ENTRIES: usize = 33;
+
+/// [`diffuse_share`] at n·v = k/32, k = 0 … 32, computed once (the real-time shaders
+/// interpolate it linearly).
+pub fn diffuse_share_table() -> &'static [f32; DIFFUSE_SHARE_ENTRIES] {
+    static TABLE: std::sync::OnceLock<[f32; DIFFUSE_SHARE_ENTRIES]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|k| diffuse_share(k as f64 / (DIFFUSE_SHARE_ENTRIES - 1) as f64) as f32)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -189,6 +226,23 @@ mod tests {
             let want = 0.7 * d[c] + 0.3 * m[c];
             assert!((half[c] - want).abs() < 1e-12 * want.max(1.0), "{half:?}");
         }
+    }
+
+    #[test]
+    fn the_diffuse_share_is_the_diffuse_lobes_albedo_over_the_base_colour() {
+        // Against the BRDF itself: a metallic-0 material's albedo less its specular
+        // part, over base/π·π, at three view angles.
+        for c in [1.0f64, 0.6, 0.2] {
+            let wo = DVec3::new((1.0 - c * c).sqrt(), 0.0, c);
+            let base = [0.5, 0.5, 0.5];
+            let total = albedo(base, 0.0, 0.5, wo)[0];
+            let spec = albedo([0.0; 3], 0.0, 0.5, wo)[0];
+            let share = (total - spec) / 0.5;
+            assert!((share - diffuse_share(c)).abs() < 2e-3, "{c}: {share} vs {}", diffuse_share(c));
+        }
+        // At normal incidence nearly 1 − 0.04, at grazing view much less.
+        assert!(diffuse_share(1.0) > 0.9 && diffuse_share(1.0) < 0.96);
+        assert!(diffuse_share(0.0) < diffuse_share(1.0));
     }
 
     #[test]

@@ -53,6 +53,16 @@ pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
             wgpu::CompareFunction::LessEqual,
             k,
         ),
+        // glTF materials (per pixel also where the frame shades per sample): OPAQUE after
+        // the pre-pass, MASK writing the depth its fragments keep, BLEND without writes.
+        PipeKind::MeshGltf(mode) => stage(
+            "mesh gltf",
+            "vs_mesh_gltf",
+            "fs_mesh_gltf",
+            mode == 1,
+            wgpu::CompareFunction::LessEqual,
+            crate::uniforms::material_kind::PAPER,
+        ),
         _ => unreachable!("not a mesh pass: {kind:?}"),
     }
 }
@@ -61,7 +71,7 @@ impl Renderer {
     /// The meshes' depth pre-pass in the HDR pass (PipeKind::MeshDepth), where the
     /// visibility pass has not written the depth (no culling).
     pub(super) fn draw_mesh_depth(&self, pass: &mut wgpu::RenderPass<'_>) {
-        for item in &self.items {
+        for item in self.items.iter().filter(|i| !i.pipe.without_pre_pass()) {
             if let Draw::Mesh(GpuMesh {
                 vertices,
                 indices,
@@ -93,6 +103,10 @@ impl Renderer {
             .and_then(|c| c.indices(i));
         let indices = culled_indices.unwrap_or(&mesh.indices);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        if let Some(maps) = &self.items[i].maps {
+            pass.set_bind_group(3, &maps.group, &[]);
+            pass.set_vertex_buffer(1, maps.attributes.slice(..));
+        }
         pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..mesh.count, 0, 0..1);
     }

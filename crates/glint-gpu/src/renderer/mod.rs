@@ -10,6 +10,7 @@
 //! (occlusion culling of mesh triangles at 4× MSAA).
 
 mod culling;
+mod material_maps;
 mod mesh;
 mod passes;
 mod pipelines;
@@ -70,6 +71,8 @@ struct Item {
     mesh: Option<std::sync::Arc<glint_scene::mesh::Mesh>>,
     /// The bound self radiance's coefficients (kept to rebind them with a BVH).
     self_radiance: Option<Vec<f32>>,
+    /// The glTF material's textures and the mesh's attributes (glTF pipelines only).
+    maps: Option<material_maps::GpuMaterialMaps>,
     /// The mesh's packed BVH (crate::mesh_bvh) for the specular occlusion's reflection
     /// rays, bound after the transfer and the self radiance; made by the first frame that
     /// traces rays for this object (`ensure_rays`).
@@ -115,6 +118,8 @@ pub struct Output<'a> {
     pub offset: [u32; 2],
 }
 
+pub use material_maps::TextureTimes;
+
 /// A scene on the GPU.
 pub struct Renderer {
     device: wgpu::Device,
@@ -127,6 +132,9 @@ pub struct Renderer {
     /// Group 1 for the sky (which reads no object data).
     dummy_group: wgpu::BindGroup,
     items: Vec<Item>,
+    /// Time spent making and uploading the glTF materials' textures (mip levels on the
+    /// CPU, then the upload), summed over every `set_objects`.
+    texture_times: TextureTimes,
     /// The object blocks as uploaded, one per item.
     object_blocks: Vec<ObjectU>,
     /// SH order of the bound transfers (0 without).
@@ -218,6 +226,7 @@ impl Renderer {
             env_group,
             dummy_group,
             items: vec![],
+            texture_times: TextureTimes::default(),
             object_blocks: vec![],
             prt_order: 0,
             far: far_plane(objects, camera),
@@ -264,9 +273,23 @@ impl Renderer {
             };
             let pipe = PipeKind::of(o);
             self.pipelines.ensure(pipe);
-            if matches!(pipe, PipeKind::Mesh(_)) {
+            if matches!(pipe, PipeKind::Mesh(_) | PipeKind::MeshGltf(_)) {
                 self.pipelines.ensure(PipeKind::MeshDepth);
             }
+            let maps = match (&o.shape, pipe) {
+                (Shape::Mesh { mesh }, PipeKind::MeshGltf(_)) => {
+                    let default = glint_scene::material::GltfMaterial::default_material();
+                    Some(material_maps::upload(
+                        device,
+                        &self.queue,
+                        &self.pipelines.material_layout,
+                        o.gltf.as_deref().unwrap_or(&default),
+                        mesh,
+                        &mut self.texture_times,
+                    ))
+                }
+                _ => None,
+            };
             self.items.push(Item {
                 draw,
                 group,
@@ -278,6 +301,7 @@ impl Renderer {
                     Shape::Sphere(_) => None,
                 },
                 self_radiance: None,
+                maps,
                 rays: None,
             });
         }
@@ -304,7 +328,9 @@ impl Renderer {
             .items
             .iter()
             .map(|item| match (&item.mesh, &item.draw) {
-                (Some(mesh), Draw::Mesh(gpu_mesh)) => Some((&**mesh, gpu_mesh)),
+                (Some(mesh), Draw::Mesh(gpu_mesh)) if !item.pipe.without_pre_pass() => {
+                    Some((&**mesh, gpu_mesh))
+                }
                 _ => None,
             })
             .collect();
@@ -314,6 +340,12 @@ impl Renderer {
             }
             self.pipelines.ensure(PipeKind::MeshVisibility);
         }
+    }
+
+    /// Time spent on the glTF materials' textures so far: making their mip levels and
+    /// uploading them.
+    pub fn texture_times(&self) -> TextureTimes {
+        self.texture_times
     }
 
     /// Whether frames cull the mesh triangles that hold no sample after the depth
@@ -350,6 +382,20 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
+            if let (PipeKind::MeshGltf(_), None, Shape::Mesh { mesh }) =
+                (item.pipe, &item.maps, &o.shape)
+            {
+                let default = glint_scene::material::GltfMaterial::default_material();
+                item.maps = Some(material_maps::upload(
+                    &self.device,
+                    &self.queue,
+                    &self.pipelines.material_layout,
+                    o.gltf.as_deref().unwrap_or(&default),
+                    mesh,
+                    &mut self.texture_times,
+                ));
+                self.pipelines.ensure(PipeKind::MeshDepth);
+            }
             let (self_offset, triangle_base, rays_offset) =
                 (block.self_offset, block.triangle_base, block.rays_offset);
             *block = object_block(o, &self.env, block.has_prt == 1);

@@ -148,7 +148,8 @@ impl Renderer {
         if !culled {
             self.draw_mesh_depth(&mut pass);
         }
-        for (i, (item, f)) in self.items.iter().zip(features).enumerate() {
+        for i in self.draw_order() {
+            let (item, f) = (&self.items[i], &features[i]);
             pass.set_bind_group(1, &item.group, &[]);
             pass.set_pipeline(self.pipelines.scene_for(item.pipe, *f));
             match &item.draw {
@@ -156,6 +157,36 @@ impl Renderer {
                 Draw::Sphere => super::sphere::draw(&mut pass),
             }
         }
+    }
+
+    /// The order objects are drawn in: in scene order, the glTF MASK meshes after the
+    /// others, then the BLEND ones from the farthest bounding-sphere centre to the nearest
+    /// (each blended over what lies behind it).
+    fn draw_order(&self) -> Vec<usize> {
+        let eye = self
+            .last_globals
+            .as_ref()
+            .map_or(glam::Vec3::ZERO, |g| glam::Vec3::from_slice(&g.cam.origin[..3]));
+        let rank = |i: usize| match self.items[i].pipe {
+            super::PipeKind::MeshGltf(1) => 1,
+            super::PipeKind::MeshGltf(2) => 2,
+            _ => 0,
+        };
+        let mut order: Vec<usize> = (0..self.items.len()).collect();
+        let distance = |i: usize| {
+            let s = self.object_blocks[i].sphere;
+            (glam::Vec3::new(s[0], s[1], s[2]) - eye).length()
+        };
+        order.sort_by(|&a, &b| {
+            rank(a).cmp(&rank(b)).then_with(|| {
+                if rank(a) == 2 {
+                    distance(b).total_cmp(&distance(a))
+                } else {
+                    a.cmp(&b)
+                }
+            })
+        });
+        order
     }
 
     fn output_pass(

@@ -9,6 +9,8 @@ use crate::uniforms::{
     material_kind_of, reflection_rays_traced, Globals, ObjectU, FLAG_REFLECTION_RAYS,
     FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION, SHAPE_MESH,
 };
+use glint_core::brdf::Material;
+use glint_scene::material::AlphaMode;
 use glint_scene::scene::{Object, Shape};
 use std::collections::HashMap;
 
@@ -30,6 +32,10 @@ pub(super) enum PipeKind {
     Sky,
     /// Triangle meshes of material kind k.
     Mesh(u32),
+    /// Meshes of glTF metallic-roughness materials with their textures (render/gltf.wgsl),
+    /// by alpha mode: 0 OPAQUE (after the depth pre-pass), 1 MASK (cut-outs, writing their
+    /// own depth), 2 BLEND (blended over what is drawn, last, without depth writes).
+    MeshGltf(u32),
     /// Ray-cast sphere impostors of material kind k.
     Sphere(u32),
     /// Meshes into a shadow map.
@@ -47,13 +53,26 @@ pub(super) enum PipeKind {
 }
 
 impl PipeKind {
-    /// The pipeline that draws `o`.
+    /// The pipeline that draws `o`: meshes of glTF materials (with or without textures)
+    /// the glTF pipeline of their alpha mode.
     pub fn of(o: &Object) -> PipeKind {
         let kind = material_kind_of(&o.material);
+        let gltf = o.gltf.is_some() || matches!(o.material, Material::Gltf { .. });
         match o.shape {
             Shape::Sphere(_) => PipeKind::Sphere(kind),
+            Shape::Mesh { .. } if gltf => PipeKind::MeshGltf(match o.gltf.as_ref().map(|g| g.alpha_mode) {
+                Some(AlphaMode::Mask { .. }) => 1,
+                Some(AlphaMode::Blend) => 2,
+                _ => 0,
+            }),
             Shape::Mesh { .. } => PipeKind::Mesh(kind),
         }
+    }
+
+    /// True for meshes the depth pre-pass and occlusion culling leave out (glTF MASK and
+    /// BLEND: their coverage is known only to their own fragments).
+    pub fn without_pre_pass(self) -> bool {
+        matches!(self, PipeKind::MeshGltf(1 | 2))
     }
 }
 
@@ -211,6 +230,10 @@ pub(super) struct Pipelines {
     pub post_layout: wgpu::BindGroupLayout,
     /// Group 2: the shadow maps.
     pub shadow_layout: wgpu::BindGroupLayout,
+    /// Group 3 of the glTF mesh pipelines: the material's textures and samplers.
+    pub material_layout: wgpu::BindGroupLayout,
+    /// Groups 0–3 of the glTF mesh pipelines.
+    gltf_layout: wgpu::PipelineLayout,
     /// Group 0 of the shadow passes: the light's globals only.
     pub shadow_globals_layout: wgpu::BindGroupLayout,
     layout: wgpu::PipelineLayout,
@@ -285,6 +308,17 @@ impl Pipelines {
             ],
             immediate_size: 0,
         });
+        let material_layout = super::material_maps::layout(device);
+        let gltf_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("render gltf"),
+            bind_group_layouts: &[
+                Some(&env_layout),
+                Some(&object_layout),
+                Some(&shadow_layout),
+                Some(&material_layout),
+            ],
+            immediate_size: 0,
+        });
         let shadow_pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("shadow"),
@@ -302,6 +336,8 @@ impl Pipelines {
             object_layout,
             post_layout,
             shadow_layout,
+            material_layout,
+            gltf_layout,
             shadow_globals_layout,
             layout,
             shadow_pipeline_layout,
@@ -329,7 +365,7 @@ impl Pipelines {
 
     fn key(kind: PipeKind, features: FrameFeatures) -> (PipeKind, FrameFeatures) {
         match kind {
-            PipeKind::Mesh(_) | PipeKind::Sphere(_) => (kind, features),
+            PipeKind::Mesh(_) | PipeKind::MeshGltf(_) | PipeKind::Sphere(_) => (kind, features),
             _ => (kind, FrameFeatures::GENERIC),
         }
     }
@@ -369,7 +405,10 @@ impl Pipelines {
     fn stage(&self, kind: PipeKind, features: FrameFeatures) -> PipeStage {
         match kind {
             PipeKind::Sky => super::sky::STAGE,
-            PipeKind::MeshDepth | PipeKind::MeshVisibility | PipeKind::Mesh(_) => {
+            PipeKind::MeshDepth
+            | PipeKind::MeshVisibility
+            | PipeKind::Mesh(_)
+            | PipeKind::MeshGltf(_) => {
                 super::mesh::stage(kind, features)
             }
             PipeKind::Sphere(k) => super::sphere::stage(k, self.coverage),
@@ -395,7 +434,19 @@ impl Pipelines {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3],
         })];
+        // glTF meshes: their attributes in a second buffer (material_maps.rs).
+        let gltf_buffers = [
+            vlayout[0].clone(),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: super::material_maps::ATTRIBUTE_STRIDE,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![
+                    2 => Float32x2, 3 => Float32x2, 4 => Float32x4, 5 => Float32x4
+                ],
+            }),
+        ];
         let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
+            PipeKind::MeshGltf(_) => &gltf_buffers,
             PipeKind::Mesh(_) | PipeKind::ShadowMesh | PipeKind::MeshDepth => &vlayout,
             PipeKind::MeshVisibility => &positions,
             _ => &[],
@@ -404,6 +455,8 @@ impl Pipelines {
             (1, SHADOW_FORMAT, &self.shadow_pipeline_layout)
         } else if kind == PipeKind::MeshVisibility {
             (self.msaa, super::culling::TRIANGLE_ID_FORMAT, &self.layout)
+        } else if matches!(kind, PipeKind::MeshGltf(_)) {
+            (self.msaa, self.hdr_format, &self.gltf_layout)
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
@@ -457,7 +510,8 @@ impl Pipelines {
                     compilation_options: options,
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: None,
+                        blend: (kind == PipeKind::MeshGltf(2))
+                            .then_some(wgpu::BlendState::ALPHA_BLENDING),
                         write_mask: if kind == PipeKind::MeshDepth {
                             wgpu::ColorWrites::empty()
                         } else {

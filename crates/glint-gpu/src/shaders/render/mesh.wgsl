@@ -131,11 +131,28 @@ fn fs_mesh_per_sample(in: MeshSampleOut) -> @location(0) vec4f {
 fn mesh_fragment(world: vec3f, normal: vec3f, e_prt: vec3f, spec_vis_in: f32, self_lit_in: vec3f, normal_d: vec3f, extent: f32) -> vec4f {
     let d = view_dir_to(world);
     var n = normalize_f(normal);
-    // Specular antialiasing: the pixel's spread of normals, from the 2×2 quad's
-    // differences (taken in uniform control flow): the m² it adds to the lobe
-    // (FOOTPRINT_VARIANCE, at most FOOTPRINT_MAX, the derivatives scaled to match), and
-    // the specular terms sample it.
-    let nd = normalize_f(normal_d);
+    var fp = mesh_footprint(world, normalize_f(normal_d), extent, d);
+    var spec_vis = spec_vis_in;
+    var self_lit = self_lit_in;
+    // Two-sided: the shading normal faces the viewer. The transfer was baked for the
+    // vertex normal's side; seen from the other side it says nothing.
+    if dot(n, d) > 0.0 {
+        n = -n;
+        fp.dndx = -fp.dndx;
+        fp.dndy = -fp.dndy;
+        spec_vis = 1.0;
+        self_lit = vec3f(0.0);
+    }
+    return vec4f(min(shade(world, n, d, e_prt, spec_vis, self_lit, fp), vec3f(HDR_MAX)), 1.0);
+}
+
+// The footprint of a mesh fragment at `world` seen along d, from the derivatives of the
+// pixel centre's unit normal `nd` (taken in uniform control flow), `extent` the shading
+// sample's footprint per axis in pixels. Specular antialiasing: the pixel's spread of
+// normals from the 2×2 quad's differences — the m² it adds to the lobe
+// (FOOTPRINT_VARIANCE, at most FOOTPRINT_MAX, the derivatives scaled to match), which the
+// specular terms sample.
+fn mesh_footprint(world: vec3f, nd: vec3f, extent: f32, d: vec3f) -> Footprint {
     let dndx = dpdxFine(nd) * extent;
     let dndy = dpdyFine(nd) * extent;
     var ng = normalize_f(cross(dpdxFine(world), dpdyFine(world)));
@@ -152,16 +169,5 @@ fn mesh_fragment(world: vec3f, normal: vec3f, e_prt: vec3f, spec_vis_in: f32, se
         }
         fp = Footprint(dndx * scale, dndy * scale, m2, true, ng);
     }
-    var spec_vis = spec_vis_in;
-    var self_lit = self_lit_in;
-    // Two-sided: the shading normal faces the viewer. The transfer was baked for the
-    // vertex normal's side; seen from the other side it says nothing.
-    if dot(n, d) > 0.0 {
-        n = -n;
-        fp.dndx = -fp.dndx;
-        fp.dndy = -fp.dndy;
-        spec_vis = 1.0;
-        self_lit = vec3f(0.0);
-    }
-    return vec4f(min(shade(world, n, d, e_prt, spec_vis, self_lit, fp), vec3f(HDR_MAX)), 1.0);
+    return fp;
 }

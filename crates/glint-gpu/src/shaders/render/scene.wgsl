@@ -104,6 +104,15 @@ struct Object {
     triangle_base: u32,
     // where the mesh's packed BVH starts in `transfer` (floats; mesh_bvh.rs); 0: none
     rays_offset: u32,
+    pad0: u32,
+    // glTF materials (render/gltf.wgsl): baseColorFactor
+    gltf_base: vec4f,
+    // metallic, roughness, normal scale, occlusion strength
+    gltf_factors: vec4f,
+    // emissive rgb, alpha cutoff
+    gltf_emissive: vec4f,
+    // alpha mode, TEXCOORD_1 slot bits, normal map bound, mesh has tangents
+    gltf_mode: vec4u,
 }
 
 @group(0) @binding(0) var<uniform> g: Globals;

@@ -1,0 +1,180 @@
+// render/gltf.wgsl — glTF 2.0 metallic-roughness meshes: the material's textures read per
+// fragment (group 3, renderer/material_maps.rs), the normal map in the tangent frame,
+// MASK cut-outs and BLEND coverage, and the shading of the BRDF of glint-core's
+// brdf/gltf.rs with the same terms as surface.wgsl's `shade`. Rust port: shade/gltf.rs.
+// Part of the render module, assembled in order by shaders.rs.
+
+@group(3) @binding(0) var base_color_tex: texture_2d<f32>;
+@group(3) @binding(1) var metal_rough_tex: texture_2d<f32>;
+@group(3) @binding(2) var normal_tex: texture_2d<f32>;
+@group(3) @binding(3) var occlusion_tex: texture_2d<f32>;
+@group(3) @binding(4) var emissive_tex: texture_2d<f32>;
+@group(3) @binding(5) var base_color_smp: sampler;
+@group(3) @binding(6) var metal_rough_smp: sampler;
+@group(3) @binding(7) var normal_smp: sampler;
+@group(3) @binding(8) var occlusion_smp: sampler;
+@group(3) @binding(9) var emissive_smp: sampler;
+
+struct GltfOut {
+    @builtin(position) @invariant pos: vec4f,
+    @location(0) world: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) e_prt: vec3f,
+    @location(3) spec_vis: f32,
+    @location(4) self_lit: vec3f,
+    @location(5) uv0: vec2f,
+    @location(6) uv1: vec2f,
+    @location(7) tangent: vec4f,
+    @location(8) color: vec4f,
+}
+
+@vertex
+fn vs_mesh_gltf(
+    @location(0) position: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) uv0: vec2f,
+    @location(3) uv1: vec2f,
+    @location(4) tangent: vec4f,
+    @location(5) color: vec4f,
+    @builtin(vertex_index) vi: u32,
+) -> GltfOut {
+    let o = mesh_vertex(position, normal, vi);
+    return GltfOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, uv0, uv1, tangent, color);
+}
+
+// The texture coordinates slot k reads (bit k of gltf_mode.y: TEXCOORD_1).
+fn slot_uv(k: u32, uv0: vec2f, uv1: vec2f) -> vec2f {
+    if ((obj.gltf_mode.y >> k) & 1u) != 0u {
+        return uv1;
+    }
+    return uv0;
+}
+
+// The material at a fragment (shade/gltf.rs GltfShading).
+struct GltfShading {
+    // diffuse colour (1 − metallic)·base
+    kd: vec3f,
+    // mix(0.04, base, metallic)
+    f0: vec3f,
+    // GGX α = roughness²
+    m: f32,
+    // ambient occlusion in [0, 1]
+    occlusion: f32,
+    emission: vec3f,
+}
+
+// brdf/gltf.rs `diffuse_share` at n·v, interpolated in its table.
+fn gltf_diffuse_share(n_v: f32) -> f32 {
+    let x = clamp(n_v, 0.0, 1.0) * f32(32);
+    let i = min(u32(x), 31u);
+    let t = x - f32(i);
+    return GLTF_DIFFUSE_SHARE[i] + (GLTF_DIFFUSE_SHARE[i + 1u] - GLTF_DIFFUSE_SHARE[i]) * t;
+}
+
+// The glTF surface at p with shading normal n seen along d: `shade`'s terms with the
+// fragment's material — the diffuse (SH irradiance or PRT) with the dielectric's share of
+// it and the occlusion texture, the specular by the split sum or FIS with its
+// multiple-scattering compensation and specular occlusion, the lights, the emission.
+fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: GltfShading, fp: Footprint) -> vec3f {
+    let model = 1u;
+    let v = -d;
+    let n_v = clamp(dot(n, v), 1e-4, 1.0);
+    let kd = mat.kd * gltf_diffuse_share(n_v);
+    let m = sqrt(mat.m * mat.m + fp.m2);
+    var m_fis = m;
+    var m_part = m;
+    if fp.sampled {
+        m_fis = mat.m;
+        m_part = sqrt(mat.m * mat.m + fp.m2 / f32(FOOTPRINT_TAP_COUNT));
+    }
+    let f0 = mat.f0;
+    var color = kd * g.ambient.xyz;
+    var ms = vec3f(1.0);
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        if object_has_prt() {
+            color = color + kd / PI * max(e_prt, vec3f(0.0));
+        } else {
+            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
+        }
+    }
+    color = color * mat.occlusion;
+    if (g.flags & FLAG_SPECULAR) != 0u {
+        let ab = dfg(n_v, m, model);
+        var spec = vec3f(0.0);
+        if !FIS_SPECULAR || g.specular_samples == 0u {
+            let r = dominant_direction(n, reflect_f(d, n), m);
+            spec = prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y));
+        } else {
+            spec = fis_specular(Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp), m_fis, m, i32(obj.layer_base));
+        }
+        if (g.flags & FLAG_MULTISCATTER) != 0u {
+            ms = multiscatter(f0, ab);
+        }
+        if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
+            // The occluded share taken as lit by the environment and reflecting it with
+            // the material's albedo (surface.wgsl's third case).
+            let rho = min(f0 + kd, vec3f(1.0));
+            spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+        }
+        color = color + spec * ms * mat.occlusion;
+    }
+    color = color + mat.emission;
+    return add_lights(color, Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp));
+}
+
+@fragment
+fn fs_mesh_gltf(in: GltfOut) -> @location(0) vec4f {
+    // Every texture read first, in uniform control flow (implicit derivatives).
+    let bc = textureSample(base_color_tex, base_color_smp, slot_uv(0u, in.uv0, in.uv1));
+    let mr = textureSample(metal_rough_tex, metal_rough_smp, slot_uv(1u, in.uv0, in.uv1));
+    let nt = textureSample(normal_tex, normal_smp, slot_uv(2u, in.uv0, in.uv1));
+    let ao = textureSample(occlusion_tex, occlusion_smp, slot_uv(3u, in.uv0, in.uv1));
+    let em = textureSample(emissive_tex, emissive_smp, slot_uv(4u, in.uv0, in.uv1));
+    let d = view_dir_to(in.world);
+    let fp_in = mesh_footprint(in.world, normalize_f(in.normal), 1.0, d);
+    let base = obj.gltf_base * in.color * bc;
+    let metallic = clamp(obj.gltf_factors.x * mr.z, 0.0, 1.0);
+    let roughness = clamp(obj.gltf_factors.y * mr.y, 0.0, 1.0);
+    let occlusion = clamp(1.0 + obj.gltf_factors.w * (ao.x - 1.0), 0.0, 1.0);
+    let base_rgb = clamp(base.xyz, vec3f(0.0), vec3f(1.0));
+    let mat = GltfShading(
+        base_rgb * (1.0 - metallic),
+        vec3f(0.04) + (base_rgb - vec3f(0.04)) * metallic,
+        roughness * roughness,
+        occlusion,
+        obj.gltf_emissive.xyz * em.xyz,
+    );
+    var n = normalize_f(in.normal);
+    if obj.gltf_mode.z == 1u && obj.gltf_mode.w == 1u {
+        // The normal map in the frame (T orthogonalised against N, B = w·(N × T), N).
+        var t = in.tangent.xyz - n * dot(n, in.tangent.xyz);
+        let tl = dot(t, t);
+        if tl > 0.0 {
+            t = t / sqrt(tl);
+            var w = 1.0;
+            if in.tangent.w < 0.0 {
+                w = -1.0;
+            }
+            let b = w * cross(n, t);
+            let ts = vec3f((nt.xy * 2.0 - vec2f(1.0)) * obj.gltf_factors.z, nt.z * 2.0 - 1.0);
+            n = normalize_f(t * ts.x + b * ts.y + n * ts.z);
+        }
+    }
+    var fp = fp_in;
+    var spec_vis = in.spec_vis;
+    // Two-sided: the normal (mapped) reversed where the interpolated one faces away.
+    if dot(normalize_f(in.normal), d) > 0.0 {
+        n = -n;
+        fp.dndx = -fp.dndx;
+        fp.dndy = -fp.dndy;
+        spec_vis = 1.0;
+    }
+    var alpha = 1.0;
+    if obj.gltf_mode.x == 1u && base.w < obj.gltf_emissive.w {
+        discard;
+    }
+    if obj.gltf_mode.x == 2u {
+        alpha = clamp(base.w, 0.0, 1.0);
+    }
+    return vec4f(min(shade_gltf(in.world, n, d, in.e_prt, spec_vis, mat, fp), vec3f(HDR_MAX)), alpha);
+}
