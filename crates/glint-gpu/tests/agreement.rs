@@ -975,3 +975,157 @@ fn prt_mesh_reflection_rays_agree() {
     );
     assert_eq!(bad, 0, "GPU and CPU shading with reflection rays differ");
 }
+
+/// The dome quad with a glTF material bound through 1×1 textures (so every fragment
+/// reads known texels): base colour, metallic-roughness, a tilting normal map with
+/// tangents along the quad's `a` axis, occlusion and emission, each with a factor. The
+/// sRGB textures (base colour, emissive) are white: llvmpipe decodes sRGB texels with an
+/// approximation that differs from IEC 61966-2-1 by up to 4.3e-3 relative (measured with
+/// codes 200, 120, 60 and 90, 60, 200: the whole frame's difference, against 4e-5 with
+/// white), more than the shading's tolerance; the colour comes from the factors.
+fn gltf_dome(
+    quad: &DomeQuad,
+) -> (
+    Vec<glint_scene::scene::Object>,
+    glint_gpu::shade::GltfTexels,
+) {
+    use glint_scene::material::{GltfMaterial, TextureSlot};
+    use glint_scene::scene::{Object, Shape};
+    use glint_scene::texture::{Encoding, Texture};
+    use std::sync::Arc;
+    let slot = |rgba: [u8; 4]| {
+        Some(TextureSlot {
+            texture: Arc::new(Texture::solid(rgba)),
+            tex_coord: 0,
+        })
+    };
+    let mut m = GltfMaterial::default_material();
+    m.base_color_factor = [0.78, 0.47, 0.24, 1.0];
+    m.base_color_texture = slot([255, 255, 255, 255]);
+    m.metallic_factor = 0.6;
+    m.roughness_factor = 0.7;
+    m.metallic_roughness_texture = slot([0, 150, 120, 255]);
+    m.normal_texture = slot([160, 110, 230, 255]);
+    m.normal_scale = 0.8;
+    m.occlusion_texture = slot([210, 0, 0, 255]);
+    m.occlusion_strength = 0.7;
+    m.emissive_factor = [0.3, 0.2, 0.1];
+    m.emissive_texture = slot([255, 255, 255, 255]);
+    m.double_sided = true;
+    let texel = |s: &Option<TextureSlot>, e| {
+        glam::Vec4::from(s.as_ref().unwrap().texture.sample([0.5, 0.5], e))
+    };
+    let texels = glint_gpu::shade::GltfTexels {
+        base_color: texel(&m.base_color_texture, Encoding::Srgb),
+        metal_rough: texel(&m.metallic_roughness_texture, Encoding::Linear),
+        normal: texel(&m.normal_texture, Encoding::Linear),
+        occlusion: texel(&m.occlusion_texture, Encoding::Linear),
+        emissive: texel(&m.emissive_texture, Encoding::Srgb),
+    };
+    let base = quad.objects().remove(0);
+    let Shape::Mesh { mesh } = &base.shape else {
+        unreachable!()
+    };
+    let mut mesh = (**mesh).clone();
+    mesh.uv0 = vec![[0.5, 0.5]; 4];
+    mesh.tangents = vec![[quad.a.x, quad.a.y, quad.a.z, 1.0]; 4];
+    let m = Arc::new(m);
+    let object = Object {
+        shape: Shape::Mesh {
+            mesh: Arc::new(mesh),
+        },
+        material: m.factors(),
+        gltf: Some(m),
+    };
+    (vec![object], texels)
+}
+
+/// glTF fragments (render/gltf.wgsl `fs_mesh_gltf`, shade/gltf.rs): the dome quad of
+/// `prt_mesh_with_specular_occlusion_agrees` with a textured glTF material, PRT, specular
+/// occlusion, specular antialiasing, a point light and (with FIS) a disc light, seen from
+/// the front and from behind; the port gets the texels the 1×1 textures hold and the
+/// interpolated tangent. Same pixels and tolerance as the paper-material quad.
+#[test]
+fn gltf_mesh_fragments_agree() {
+    use glam::Vec3;
+    use glint_gpu::shade::GltfAttributes;
+    let Some(gpu) = gpu() else { return };
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    let t = QUAD_TRANSFER;
+    for (label, normal_sign, fis) in [
+        ("front", 1.0f32, 0u32),
+        ("behind", -1.0, 0),
+        ("front, FIS 16, disc lights", 1.0, 16),
+    ] {
+        let quad = DomeQuad::new(normal_sign, 0.9);
+        let (w, h) = (48usize, 48usize);
+        let camera = ortho(w, h);
+        let (objects, texels) = gltf_dome(&quad);
+        let transfers = DomeQuad::transfers();
+        let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
+        let view = quad.view(camera, fis);
+        let gpu_img = r.render_linear(&gpu, &view).unwrap();
+        let g = r.last_globals.unwrap();
+        let tex = Textures::new(r.environment());
+        let shader = Shader { g: &g, tex: &tex };
+        let obj = &r.object_blocks()[0];
+        assert_eq!((obj.has_prt, obj.gltf_mode[2], obj.gltf_mode[3]), (1, 1, 1));
+        let vertex: Vec<MeshVertex> = (0..4)
+            .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &t, None))
+            .collect();
+        let attributes = GltfAttributes {
+            tangent: quad.a.extend(1.0),
+            color: glam::Vec4::ONE,
+        };
+        let unit = |v: Vec3| v / v.length();
+        let (mut compared, mut bad, mut worst, mut mapped) = (0, 0, 0.0f64, 0.0f64);
+        let tol = tolerance(&r, &gpu, false);
+        let margin = quad.margin(&shader, w);
+        for y in 0..h {
+            for x in 0..w {
+                let (p, u, v) = quad.hit(&shader, x as f32 + 0.5, y as f32 + 0.5);
+                if !quad.inside(u, v, margin) {
+                    continue;
+                }
+                let tri = DomeQuad::triangle(u, v);
+                let wts = DomeQuad::bary(tri, u, v);
+                let normal = quad.lerp_normal(tri, u, v);
+                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), wts);
+                let at = |px: usize, py: usize| {
+                    let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
+                    unit(quad.lerp_normal(tri, u, v))
+                };
+                let frag = MeshFragment {
+                    world: p,
+                    normal,
+                    vertex: interp,
+                    dndx: at(x | 1, y) - at(x & !1, y),
+                    dndy: at(x, y | 1) - at(x, y & !1),
+                    ng: quad.n,
+                };
+                let want = shader
+                    .gltf_fragment(obj, &frag, &attributes, &texels)
+                    .expect("opaque");
+                let flat = glint_gpu::shade::GltfTexels {
+                    normal: glam::Vec4::new(0.5, 0.5, 1.0, 1.0),
+                    ..texels
+                };
+                let unmapped = shader
+                    .gltf_fragment(obj, &frag, &attributes, &flat)
+                    .unwrap();
+                mapped = mapped.max(((want - unmapped).length() / want.length()) as f64);
+                let got = gpu_img[y * w + x];
+                compared += 1;
+                bad += channels_beyond(got, want.truncate().to_array(), tol, &mut worst);
+            }
+        }
+        assert!(
+            mapped > 10.0 * tol,
+            "{label}: the normal map changes the shading by {mapped:.2e} only"
+        );
+        eprintln!("glTF mesh ({label}): {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
+        assert!(compared > 600, "{label}: {compared} pixels compared");
+        assert_eq!(bad, 0, "{label}: GPU and CPU glTF shading differ");
+    }
+}

@@ -370,7 +370,11 @@ mod tests {
             sampler: Sampler::default(),
             label: "test".into(),
         };
-        let dims: Vec<_> = odd.mip_chain(Encoding::Linear).iter().map(|l| (l.0, l.1)).collect();
+        let dims: Vec<_> = odd
+            .mip_chain(Encoding::Linear)
+            .iter()
+            .map(|l| (l.0, l.1))
+            .collect();
         assert_eq!(dims, vec![(2, 1), (1, 1)]);
     }
 

@@ -238,7 +238,11 @@ mod tests {
             let total = albedo(base, 0.0, 0.5, wo)[0];
             let spec = albedo([0.0; 3], 0.0, 0.5, wo)[0];
             let share = (total - spec) / 0.5;
-            assert!((share - diffuse_share(c)).abs() < 2e-3, "{c}: {share} vs {}", diffuse_share(c));
+            assert!(
+                (share - diffuse_share(c)).abs() < 2e-3,
+                "{c}: {share} vs {}",
+                diffuse_share(c)
+            );
         }
         // At normal incidence nearly 1 − 0.04, at grazing view much less.
         assert!(diffuse_share(1.0) > 0.9 && diffuse_share(1.0) < 0.96);

@@ -175,7 +175,11 @@ fn attributes(mesh: &Mesh) -> Vec<f32> {
     for i in 0..n {
         let uv0 = mesh.uv0.get(i).copied().unwrap_or([0.0; 2]);
         let uv1 = mesh.uv1.get(i).copied().unwrap_or([0.0; 2]);
-        let t = mesh.tangents.get(i).copied().unwrap_or([1.0, 0.0, 0.0, 1.0]);
+        let t = mesh
+            .tangents
+            .get(i)
+            .copied()
+            .unwrap_or([1.0, 0.0, 0.0, 1.0]);
         let c = mesh.colors.get(i).copied().unwrap_or([1.0; 4]);
         out.extend_from_slice(&uv0);
         out.extend_from_slice(&uv1);

@@ -163,10 +163,9 @@ impl Renderer {
     /// others, then the BLEND ones from the farthest bounding-sphere centre to the nearest
     /// (each blended over what lies behind it).
     fn draw_order(&self) -> Vec<usize> {
-        let eye = self
-            .last_globals
-            .as_ref()
-            .map_or(glam::Vec3::ZERO, |g| glam::Vec3::from_slice(&g.cam.origin[..3]));
+        let eye = self.last_globals.as_ref().map_or(glam::Vec3::ZERO, |g| {
+            glam::Vec3::from_slice(&g.cam.origin[..3])
+        });
         let rank = |i: usize| match self.items[i].pipe {
             super::PipeKind::MeshGltf(1) => 1,
             super::PipeKind::MeshGltf(2) => 2,

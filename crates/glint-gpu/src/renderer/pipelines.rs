@@ -60,11 +60,13 @@ impl PipeKind {
         let gltf = o.gltf.is_some() || matches!(o.material, Material::Gltf { .. });
         match o.shape {
             Shape::Sphere(_) => PipeKind::Sphere(kind),
-            Shape::Mesh { .. } if gltf => PipeKind::MeshGltf(match o.gltf.as_ref().map(|g| g.alpha_mode) {
-                Some(AlphaMode::Mask { .. }) => 1,
-                Some(AlphaMode::Blend) => 2,
-                _ => 0,
-            }),
+            Shape::Mesh { .. } if gltf => {
+                PipeKind::MeshGltf(match o.gltf.as_ref().map(|g| g.alpha_mode) {
+                    Some(AlphaMode::Mask { .. }) => 1,
+                    Some(AlphaMode::Blend) => 2,
+                    _ => 0,
+                })
+            }
             Shape::Mesh { .. } => PipeKind::Mesh(kind),
         }
     }
@@ -408,9 +410,7 @@ impl Pipelines {
             PipeKind::MeshDepth
             | PipeKind::MeshVisibility
             | PipeKind::Mesh(_)
-            | PipeKind::MeshGltf(_) => {
-                super::mesh::stage(kind, features)
-            }
+            | PipeKind::MeshGltf(_) => super::mesh::stage(kind, features),
             PipeKind::Sphere(k) => super::sphere::stage(k, self.coverage),
             PipeKind::ShadowMesh | PipeKind::ShadowSphere => super::shadows::stage(kind),
         }

@@ -87,13 +87,30 @@ impl Shader<'_> {
             world,
             normal,
             vertex,
-            dndx,
-            dndy,
-            ng,
+            ..
         } = *frag;
         let d = self.view_dir_to(world);
         let mut n = normalize(normal);
-        let mut ng = normalize(ng);
+        let mut fp = self.mesh_footprint(frag, d);
+        let mut v = vertex;
+        if n.dot(d) > 0.0 {
+            n = -n;
+            fp.dndx = -fp.dndx;
+            fp.dndy = -fp.dndy;
+            v.spec_vis = 1.0;
+            v.self_lit = Vec3::ZERO;
+        }
+        let at = ViewHit { p: world, n, d };
+        self.shade_surface(obj, at, v, &fp, rays)
+            .min(Vec3::splat(crate::uniforms::HDR_MAX))
+    }
+
+    /// render/mesh.wgsl's `mesh_footprint`: the fragment's footprint of normals seen
+    /// along `d` (the geometric normal turned towards the viewer; with specular
+    /// antialiasing, the normal's differences and the m² they add).
+    pub fn mesh_footprint(&self, frag: &MeshFragment, d: Vec3) -> Footprint {
+        let (dndx, dndy) = (frag.dndx, frag.dndy);
+        let mut ng = normalize(frag.ng);
         if ng.dot(d) > 0.0 {
             ng = -ng;
         }
@@ -117,16 +134,6 @@ impl Shader<'_> {
                 ng,
             };
         }
-        let mut v = vertex;
-        if n.dot(d) > 0.0 {
-            n = -n;
-            fp.dndx = -fp.dndx;
-            fp.dndy = -fp.dndy;
-            v.spec_vis = 1.0;
-            v.self_lit = Vec3::ZERO;
-        }
-        let at = ViewHit { p: world, n, d };
-        self.shade_surface(obj, at, v, &fp, rays)
-            .min(Vec3::splat(crate::uniforms::HDR_MAX))
+        fp
     }
 }
