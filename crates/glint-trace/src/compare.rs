@@ -20,6 +20,8 @@
 //!   noise and to sub-pixel shifts of sharp highlights, sensitive to their energy and
 //!   spread).
 //!
+//! - the Khronos Render Fidelity metric in dB (crate::fidelity) over the same pixels.
+//!
 //! Y is Rec. 709 luminance (`glint_core::image::luminance`).
 
 use crate::exrio::Channels;
@@ -54,6 +56,9 @@ pub struct Stats {
     pub ref_noise_rel: Option<f64>,
     /// Normalized L1 of 4×4 block means of luminance (module doc).
     pub block_l1: f64,
+    /// The Khronos Render Fidelity metric of the tone-mapped 8-bit images over the
+    /// compared pixels, dB (crate::fidelity; more negative is closer).
+    pub fidelity_db: f64,
 }
 
 /// Edge of the blocks of [`Stats::block_l1`], pixels.
@@ -188,6 +193,7 @@ pub fn compare(a: &Channels, b: &Channels, mask: Option<&[bool]>) -> Result<Stat
             .as_ref()
             .map(|_| (2.0 / std::f64::consts::PI).sqrt() * noise_rel / rel.len().max(1) as f64),
         block_l1,
+        fidelity_db: crate::fidelity::render_fidelity_db(&ca, &cb, mask),
     })
 }
 

@@ -28,6 +28,7 @@ pub mod bvh;
 pub mod compare;
 pub mod envlight;
 pub mod exrio;
+pub mod fidelity;
 pub mod integrator;
 pub mod prt;
 pub mod prt_render;

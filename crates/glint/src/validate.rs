@@ -170,6 +170,8 @@ pub struct CaseResult {
     pub ref_noise_rel: Option<f64>,
     /// Normalized L1 of 4×4 block means of luminance (glint_trace::compare).
     pub block_l1: f64,
+    /// The Khronos Render Fidelity metric, dB (glint_trace::fidelity).
+    pub fidelity_db: f64,
     /// Within the renderer's tolerances.
     pub pass: bool,
     /// Wall-clock seconds of the render.
@@ -431,6 +433,7 @@ impl CaseResult {
             mean_rel_err: st.mean_rel_err,
             p95_rel_err: st.p95_rel_err,
             block_l1: st.block_l1,
+            fidelity_db: st.fidelity_db,
             z_std: if renderer == RendererKind::Trace {
                 st.z_std
             } else {
@@ -539,6 +542,7 @@ mod tests {
             bias_se,
             ref_noise_rel: Some(0.01),
             block_l1: 0.01,
+            fidelity_db: -30.0,
         }
     }
 

@@ -58,7 +58,7 @@ fn image_png(out: &mut Vec<u8>, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
 
 fn print_stats(s: &Stats) {
     println!(
-        "pixels {}  bias {:+.3}% (SE {})  mean rel err {:.3}% (reference noise {})  p95 {:.3}%  RMSE {:.4e}  PSNR {:.2} dB  z mean {}  z std {}",
+        "pixels {}  bias {:+.3}% (SE {})  mean rel err {:.3}% (reference noise {})  p95 {:.3}%  RMSE {:.4e}  PSNR {:.2} dB  z mean {}  z std {}  block L1 {:.3}%  fidelity {:.2} dB",
         s.pixels,
         100.0 * s.bias,
         percent(s.bias_se),
@@ -68,6 +68,8 @@ fn print_stats(s: &Stats) {
         s.rmse,
         s.psnr,
         s.z_mean.map(|v| format!("{v:+.3}")).unwrap_or("-".into()),
-        s.z_std.map(|v| format!("{v:.3}")).unwrap_or("-".into())
+        s.z_std.map(|v| format!("{v:.3}")).unwrap_or("-".into()),
+        100.0 * s.block_l1,
+        s.fidelity_db
     );
 }

@@ -138,7 +138,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
         );
     } else {
         println!(
-            "{:<52} {:<8} {:>9} {:>8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
+            "{:<52} {:<8} {:>9} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7} {:>8}  result",
             "case",
             "renderer",
             "bias",
@@ -147,6 +147,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
             "ref noise",
             "p95 rel",
             "block L1",
+            "fidelity",
             "z std",
             "seconds"
         );
@@ -173,7 +174,7 @@ pub(crate) fn percent(v: Option<f64>) -> String {
 /// One table row of `glint validate`.
 fn format_row(r: &CaseResult) -> String {
     format!(
-        "{:<52} {:<8} {:>+8.3}% {:>8} {:>8.3}% {:>9} {:>8.3}% {:>8.3}% {:>7} {:>8.1}  {}",
+        "{:<52} {:<8} {:>+8.3}% {:>8} {:>8.3}% {:>9} {:>8.3}% {:>8.3}% {:>6.2} dB {:>7} {:>8.1}  {}",
         r.name,
         r.renderer,
         100.0 * r.bias,
@@ -182,6 +183,7 @@ fn format_row(r: &CaseResult) -> String {
         percent(r.ref_noise_rel),
         100.0 * r.p95_rel_err,
         100.0 * r.block_l1,
+        r.fidelity_db,
         r.z_std.map(|v| format!("{v:.3}")).unwrap_or("-".into()),
         r.seconds,
         if r.pass { "pass" } else { "FAIL" }
