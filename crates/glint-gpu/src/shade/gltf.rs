@@ -154,7 +154,12 @@ impl Shader<'_> {
         let factors = obj.gltf_factors;
         let metallic = (factors[0] * texels.metal_rough.z).clamp(0.0, 1.0);
         let roughness = (factors[1] * texels.metal_rough.y).clamp(0.0, 1.0);
-        let occlusion = (1.0 + factors[3] * (texels.occlusion.x - 1.0)).clamp(0.0, 1.0);
+        // The occlusion texture only without a PRT transfer (render/gltf.wgsl).
+        let occlusion = if obj.has_prt == 1 {
+            1.0
+        } else {
+            (1.0 + factors[3] * (texels.occlusion.x - 1.0)).clamp(0.0, 1.0)
+        };
         let base_rgb = base.truncate().clamp(Vec3::ZERO, Vec3::ONE);
         let mat = GltfShading {
             kd: base_rgb * (1.0 - metallic),

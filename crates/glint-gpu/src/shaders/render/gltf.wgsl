@@ -135,7 +135,14 @@ fn fs_mesh_gltf(in: GltfOut) -> @location(0) vec4f {
     let base = obj.gltf_base * in.color * bc;
     let metallic = clamp(obj.gltf_factors.x * mr.z, 0.0, 1.0);
     let roughness = clamp(obj.gltf_factors.y * mr.y, 0.0, 1.0);
-    let occlusion = clamp(1.0 + obj.gltf_factors.w * (ao.x - 1.0), 0.0, 1.0);
+    // The occlusion texture where the object has no PRT transfer: a transfer's
+    // visibility already holds the geometry's occlusion, which the texture bakes again
+    // (both together darkened the Flight Helmet by 11% against the path tracer, which,
+    // like Mitsuba, lets the geometry occlude; docs/realtime.md).
+    var occlusion = clamp(1.0 + obj.gltf_factors.w * (ao.x - 1.0), 0.0, 1.0);
+    if object_has_prt() {
+        occlusion = 1.0;
+    }
     let base_rgb = clamp(base.xyz, vec3f(0.0), vec3f(1.0));
     let mat = GltfShading(
         base_rgb * (1.0 - metallic),
