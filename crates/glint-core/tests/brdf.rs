@@ -243,10 +243,7 @@ fn paper_point_light_model_has_inverse_square_falloff_and_lambert_limit() {
     let white = Material::Diffuse { albedo: [1.0; 3] };
     let n = DVec3::Y;
     let v = DVec3::Y;
-    let light = |d: f64| PointLight {
-        position: DVec3::new(0.0, d, 0.0),
-        intensity: [10.0; 3],
-    };
+    let light = |d: f64| PointLight::new(DVec3::new(0.0, d, 0.0), [10.0; 3]);
     let a = shade_point_lights(&white, DVec3::ZERO, n, v, &[light(1.0)], [0.0; 3]);
     let b = shade_point_lights(&white, DVec3::ZERO, n, v, &[light(2.0)], [0.0; 3]);
     assert!((a[0] / b[0] - 4.0).abs() < 1e-12, "1/r²");

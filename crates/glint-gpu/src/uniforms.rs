@@ -54,6 +54,11 @@ pub struct LightU {
     pub position: [f32; 4],
     /// Radiant intensity (rgb), W/sr.
     pub intensity: [f32; 4],
+    /// The spot's unit direction (xyz) and the range (w; 0: unbounded).
+    pub spot: [f32; 4],
+    /// The cone falloff's scale and offset (PointLight::cone_scale_offset; 0, 1 for a
+    /// point light).
+    pub cone: [f32; 4],
 }
 
 /// `DistantLight` of the shader: a disc light at infinity (glint-core's
@@ -478,6 +483,8 @@ pub fn globals(
     g.exposure = 2f32.powf(f.exposure_ev);
     g.tonemap = f.tonemap.code();
     for (i, l) in view.lights.iter().take(nl).enumerate() {
+        let (scale, offset) = l.cone_scale_offset();
+        let dir = l.spot.map_or(glam::DVec3::ZERO, |s| s.direction);
         g.lights[i] = LightU {
             position: v4(l.position, 1.0),
             intensity: [
@@ -486,6 +493,8 @@ pub fn globals(
                 l.intensity[2] as f32,
                 0.0,
             ],
+            spot: v4(dir, l.range.unwrap_or(0.0) as f32),
+            cone: [scale as f32, offset as f32, 0.0, 0.0],
         };
     }
     let nd = view.distant_lights.len().min(MAX_DISTANT_LIGHTS);

@@ -94,10 +94,10 @@ fn check(
     view.ambient = [0.05, 0.05, 0.05];
     view.settings.specular = Specular::from_samples(specular_samples);
     if lights {
-        view.lights = vec![PointLight {
-            position: glam::DVec3::new(2.0, 3.0, 3.0),
-            intensity: [20.0, 18.0, 15.0],
-        }];
+        view.lights = vec![PointLight::new(
+            glam::DVec3::new(2.0, 3.0, 3.0),
+            [20.0, 18.0, 15.0],
+        )];
         // Extracted-style disc lights: a small sun and a wide one straddling the
         // horizon of many normals (the shadow maps are not ported: shadows off).
         view.distant_lights = vec![
@@ -440,9 +440,16 @@ impl DomeQuad {
         view.settings.specular_occlusion = true;
         view.env_rotation_deg = 30.0;
         view.ambient = [0.05, 0.05, 0.05];
+        // A spot (KHR_lights_punctual's cone and range) whose falloff crosses the quad.
+        let position = (0.8 * self.n + 0.3 * self.a).as_dvec3();
         view.lights = vec![PointLight {
-            position: (0.8 * self.n + 0.3 * self.a).as_dvec3(),
-            intensity: [2.0, 1.8, 1.5],
+            spot: Some(glint_core::brdf::shading::Spot {
+                direction: -(0.8 * self.n + 0.6 * self.a).normalize().as_dvec3(),
+                inner_cone: 0.2,
+                outer_cone: 0.9,
+            }),
+            range: Some(2.5),
+            ..PointLight::new(position, [2.0, 1.8, 1.5])
         }];
         view.settings.specular = Specular::from_samples(fis);
         if fis > 0 {

@@ -146,6 +146,7 @@ fn scene_of(name: String, environment: Environment, objects: Vec<Object>, camera
         reference: None,
         ground: None,
         warnings: vec![],
+        lights: vec![],
     }
 }
 
@@ -182,7 +183,7 @@ pub fn mesh_scene(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "mesh".into());
-    let (objects, cameras, warnings) = if crate::gltf_asset::is_gltf(path) {
+    let (objects, cameras, lights, warnings) = if crate::gltf_asset::is_gltf(path) {
         let asset =
             crate::gltf_asset::load_gltf_asset(path, crate::gltf_asset::GltfContent::Everything)?;
         let objects = asset
@@ -190,7 +191,7 @@ pub fn mesh_scene(
             .into_iter()
             .map(crate::gltf_asset::GltfPart::into_object)
             .collect();
-        (objects, asset.cameras, asset.warnings)
+        (objects, asset.cameras, asset.lights, asset.warnings)
     } else {
         let mesh = load_mesh(path)?;
         let object = Object::new(
@@ -199,7 +200,7 @@ pub fn mesh_scene(
             },
             teapot_material(),
         );
-        (vec![object], Vec::new(), Vec::new())
+        (vec![object], Vec::new(), Vec::new(), Vec::new())
     };
     let camera = match (camera, cameras.first()) {
         (Some(n), _) => cameras
@@ -220,6 +221,7 @@ pub fn mesh_scene(
     };
     let mut scene = scene_of(name, environment, objects, camera);
     scene.warnings = warnings;
+    scene.lights = lights;
     Ok(scene)
 }
 

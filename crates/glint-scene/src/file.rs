@@ -235,6 +235,7 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         reference,
         ground: None,
         warnings: unknown_fields(c, &ctx),
+        lights: vec![],
     };
     if let Some(v) = c.get("ground") {
         if let Some(g) = Ground::from_value(v, &scene.objects, &ctx)? {

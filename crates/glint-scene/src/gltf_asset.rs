@@ -15,6 +15,7 @@
 //! uses are a warning.
 
 use crate::camera::{Camera, Projection};
+use crate::light::{PunctualKind, PunctualLight};
 use crate::material::{AlphaMode, GltfMaterial, TextureSlot};
 use crate::mesh::Mesh;
 use crate::texture::{Sampler, Texture, Wrap};
@@ -25,7 +26,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Extensions glint reads (all others in `extensionsRequired` refuse the file).
-pub const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_materials_emissive_strength"];
+pub const SUPPORTED_EXTENSIONS: &[&str] =
+    &["KHR_materials_emissive_strength", "KHR_lights_punctual"];
 
 /// Deepest node hierarchy followed (a node graph with a cycle would recurse forever).
 const MAX_DEPTH: usize = 256;
@@ -123,6 +125,8 @@ pub struct GltfAsset {
     pub parts: Vec<GltfPart>,
     /// The cameras instanced by nodes of the scene, in node order.
     pub cameras: Vec<GltfCamera>,
+    /// The KHR_lights_punctual lights instanced by nodes of the scene, in node order.
+    pub lights: Vec<PunctualLight>,
     /// Problems that did not stop loading (extensions used but not read).
     pub warnings: Vec<String>,
 }
@@ -276,6 +280,53 @@ fn check_structure(path: &Path, bytes: &[u8]) -> Result<Vec<String>> {
                 let what = format!("{at}.indices");
                 check(what, &prim["indices"], &["SCALAR"], &[5121, 5123, 5125])?;
             }
+        }
+    }
+    let lights = doc["extensions"]["KHR_lights_punctual"]["lights"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    for (i, l) in lights.iter().enumerate() {
+        let at = format!("extensions.KHR_lights_punctual.lights[{i}]");
+        let ty = l["type"].as_str().unwrap_or("");
+        if !["point", "spot", "directional"].contains(&ty) {
+            return Err(fail(format!(
+                "{at}.type '{ty}' is not point, spot or directional"
+            )));
+        }
+        let intensity = l.get("intensity").map_or(Some(1.0), |v| v.as_f64());
+        if !intensity.is_some_and(|v| v >= 0.0 && v.is_finite()) {
+            return Err(fail(format!("{at}.intensity must be a number ≥ 0")));
+        }
+        if let Some(r) = l.get("range") {
+            if !r.as_f64().is_some_and(|r| r > 0.0 && r.is_finite()) {
+                return Err(fail(format!("{at}.range must be a number > 0")));
+            }
+        }
+        if ty == "spot" {
+            let s = &l["spot"];
+            let inner = s.get("innerConeAngle").map_or(Some(0.0), |v| v.as_f64());
+            let outer = s
+                .get("outerConeAngle")
+                .map_or(Some(std::f64::consts::FRAC_PI_4), |v| v.as_f64());
+            let ok = match (inner, outer) {
+                (Some(i), Some(o)) => i >= 0.0 && i < o && o <= std::f64::consts::FRAC_PI_2,
+                _ => false,
+            };
+            if !ok {
+                return Err(fail(format!(
+                    "{at}.spot: cone angles must satisfy 0 ≤ innerConeAngle < outerConeAngle ≤ π/2"
+                )));
+            }
+        }
+    }
+    for (i, n) in doc["nodes"].as_array().into_iter().flatten().enumerate() {
+        let l = &n["extensions"]["KHR_lights_punctual"]["light"];
+        if !l.is_null() && !l.as_u64().is_some_and(|l| (l as usize) < lights.len()) {
+            return Err(fail(format!(
+                "nodes[{i}].extensions.KHR_lights_punctual.light {l} names none of the {} lights",
+                lights.len()
+            )));
         }
     }
     for (i, c) in doc["cameras"].as_array().into_iter().flatten().enumerate() {
@@ -588,6 +639,7 @@ struct Gather<'a> {
     /// Per part: some primitive lacked normals.
     missing_normals: Vec<bool>,
     cameras: Vec<GltfCamera>,
+    lights: Vec<PunctualLight>,
 }
 
 impl Gather<'_> {
@@ -610,11 +662,43 @@ impl Gather<'_> {
             if let Some(c) = node.camera() {
                 self.add_camera(&c, world);
             }
+            if let Some(l) = node.light() {
+                self.add_light(&l, world);
+            }
         }
         for c in node.children() {
             self.visit(c, world, depth + 1)?;
         }
         Ok(())
+    }
+
+    fn add_light(&mut self, l: &gltf::khr_lights_punctual::Light, world: Mat4) {
+        use gltf::khr_lights_punctual::Kind;
+        let kind = match l.kind() {
+            Kind::Point => PunctualKind::Point,
+            Kind::Directional => PunctualKind::Directional,
+            Kind::Spot {
+                inner_cone_angle,
+                outer_cone_angle,
+            } => PunctualKind::Spot {
+                inner_cone: inner_cone_angle as f64,
+                outer_cone: outer_cone_angle as f64,
+            },
+        };
+        let w = world.as_dmat4();
+        let c = l.color();
+        let i = l.intensity() as f64;
+        self.lights.push(PunctualLight {
+            name: l.name().map_or_else(
+                || format!("KHR_lights_punctual.lights[{}]", l.index()),
+                str::to_string,
+            ),
+            kind,
+            intensity: [c[0] as f64 * i, c[1] as f64 * i, c[2] as f64 * i],
+            range: l.range().map(|r| r as f64),
+            position: w.transform_point3(DVec3::ZERO),
+            direction: w.transform_vector3(-DVec3::Z).normalize_or(-DVec3::Z),
+        });
     }
 
     fn add_camera(&mut self, c: &gltf::Camera, world: Mat4) {
@@ -880,6 +964,7 @@ pub fn load_gltf_asset(path: &Path, content: GltfContent) -> Result<GltfAsset> {
         parts: Vec::new(),
         missing_normals: Vec::new(),
         cameras: Vec::new(),
+        lights: Vec::new(),
     };
     let roots: Vec<gltf::Node> = match document
         .default_scene()
@@ -905,6 +990,7 @@ pub fn load_gltf_asset(path: &Path, content: GltfContent) -> Result<GltfAsset> {
         mut parts,
         missing_normals,
         cameras,
+        lights,
         ..
     } = gather;
     parts.retain(|p| !p.mesh.indices.is_empty());
@@ -929,6 +1015,7 @@ pub fn load_gltf_asset(path: &Path, content: GltfContent) -> Result<GltfAsset> {
     Ok(GltfAsset {
         parts,
         cameras,
+        lights,
         warnings,
     })
 }

@@ -29,6 +29,7 @@ pub mod camera;
 pub mod file;
 pub mod gltf_asset;
 pub mod ground;
+pub mod light;
 pub mod material;
 pub mod mesh;
 pub mod object;

@@ -63,6 +63,9 @@ pub struct Scene {
     pub environment: Environment,
     /// The objects, in file order.
     pub objects: Vec<Object>,
+    /// Punctual lights (a glTF asset's KHR_lights_punctual), world space; every renderer
+    /// adds them to the environment's light.
+    pub lights: Vec<crate::light::PunctualLight>,
     /// The camera, with the image size.
     pub camera: Camera,
     /// Maximum path length of the path tracer (Mitsuba's meaning: 1 = environment only,

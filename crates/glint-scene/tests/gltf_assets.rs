@@ -399,3 +399,55 @@ fn the_flight_helmet_has_six_materials_with_their_textures() {
         );
     }
 }
+
+#[test]
+fn punctual_lights_are_placed_by_their_nodes_and_bad_ones_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut v = quad_gltf();
+    v["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+    v["extensions"] = json!({"KHR_lights_punctual": {"lights": [
+        {"type": "spot", "color": [1.0, 0.5, 0.25], "intensity": 8.0, "range": 20.0,
+         "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}},
+        {"type": "directional", "intensity": 3.0}
+    ]}});
+    // A spot 3 above the origin looking down (rotated −90° about X: −Z becomes −Y).
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    v["nodes"].as_array_mut().unwrap().extend([
+        json!({"translation": [0.0, 3.0, 0.0], "rotation": [-h, 0.0, 0.0, h],
+               "extensions": {"KHR_lights_punctual": {"light": 0}}}),
+        json!({"extensions": {"KHR_lights_punctual": {"light": 1}}}),
+    ]);
+    v["scenes"][0]["nodes"] = json!([0, 1, 2, 3]);
+    let p = write(dir.path(), "lights.gltf", &v);
+    let asset = load_gltf_asset(&p, GltfContent::Everything).unwrap();
+    assert!(asset.warnings.is_empty(), "{:?}", asset.warnings);
+    assert_eq!(asset.lights.len(), 2);
+    let spot = &asset.lights[0];
+    assert_eq!(spot.intensity, [8.0, 4.0, 2.0]);
+    assert_eq!(spot.range, Some(20.0));
+    assert!((spot.position - glam::DVec3::new(0.0, 3.0, 0.0)).length() < 1e-6);
+    assert!(
+        (spot.direction + glam::DVec3::Y).length() < 1e-6,
+        "{:?}",
+        spot.direction
+    );
+    let sun = asset.lights[1].distant_light().unwrap();
+    // Irradiance at normal incidence: radiance × π sin²σ = 3.
+    let e = sun.radiance[0] * std::f64::consts::PI * sun.angular_radius.sin().powi(2);
+    assert!(
+        (e - 3.0).abs() < 1e-9 && sun.direction == [0.0, 0.0, 1.0],
+        "{sun:?}"
+    );
+    // A node naming a light that is not there, and a cone wider than a hemisphere.
+    let mut bad = v.clone();
+    bad["nodes"][3]["extensions"]["KHR_lights_punctual"]["light"] = json!(5);
+    let e = refused("light_index.gltf", &bad);
+    assert!(
+        e.contains("nodes[3].extensions.KHR_lights_punctual.light"),
+        "{e}"
+    );
+    let mut bad = v;
+    bad["extensions"]["KHR_lights_punctual"]["lights"][0]["spot"]["outerConeAngle"] = json!(2.0);
+    let e = refused("cone.gltf", &bad);
+    assert!(e.contains("lights[0].spot"), "{e}");
+}

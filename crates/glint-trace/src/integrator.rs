@@ -274,6 +274,34 @@ fn next_event(
     None
 }
 
+/// The radiance a punctual light sends through vertex `v` towards the previous one:
+/// f · E · cos θ_i, E the light's irradiance at the vertex (intensity × attenuation / r²,
+/// or a directional light's), times the transmittance of the segment to it; zero where
+/// the light is below either normal.
+#[inline]
+fn punctual_light(
+    scene: &TraceScene,
+    material: &Material,
+    v: &Shading,
+    light: &glint_scene::light::PunctualLight,
+) -> [f64; 3] {
+    let h = v.h;
+    let Some((wi_w, dist, e)) = light.incident(h.p) else {
+        return [0.0; 3];
+    };
+    let wi = v.frame.to_local(wi_w);
+    if wi.z <= 0.0 || wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) <= 0.0 {
+        return [0.0; 3];
+    }
+    let f = material.eval(v.wo, wi);
+    if f.iter().all(|x| *x <= 0.0) {
+        return [0.0; 3];
+    }
+    let o = offset(h.p, h.n_geo, wi_w);
+    let seen = scene.transmittance_within(o, wi_w, dist - (o - h.p).length());
+    [0, 1, 2].map(|c| f[c] * e[c] * wi.z * seen)
+}
+
 /// A vertex's continuation: the BSDF sample (in the shading frame, glass in the geometric
 /// one) with its frame, and the continuation ray traced — its world direction, its hit,
 /// and where it escapes, its point of the emitter's `table` located ahead (the map's
@@ -403,11 +431,18 @@ fn trace_path(
             wo_world,
         };
         let (s, next) = continuation(scene, &material, &shading, table, rng);
-        // Next-event estimation of the environment.
+        // Next-event estimation of the environment, then of the punctual lights (delta
+        // lights: no MIS, every light every vertex).
         if !is_glass && wo.z > 0.0 {
             if let Some((f, le, w)) = next_event(scene, &material, &shading, u_light, table) {
                 for c in 0..3 {
                     l[c] += beta[c] * f[c] * le[c] * w;
+                }
+            }
+            for light in &scene.scene.lights {
+                let e = punctual_light(scene, &material, &shading, light);
+                for c in 0..3 {
+                    l[c] += beta[c] * e[c];
                 }
             }
         }

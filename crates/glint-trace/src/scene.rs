@@ -311,6 +311,31 @@ impl<'a> TraceScene<'a> {
         0.0
     }
 
+    /// The fraction of light from a point at distance `t_max` along unit `d` that reaches
+    /// `o`: [`TraceScene::transmittance`] over the segment (surfaces beyond `t_max` do not
+    /// block).
+    pub fn transmittance_within(&self, o: DVec3, d: DVec3, t_max: f64) -> f64 {
+        if t_max.is_infinite() {
+            return self.transmittance(o, d);
+        }
+        let (mut o, mut left, mut t) = (o, t_max, 1.0);
+        for _ in 0..MAX_PASSED_SURFACES {
+            let Some(h) = self.intersect(o, d) else {
+                return t;
+            };
+            if h.t >= left * (1.0 - 1e-7) {
+                return t;
+            }
+            t *= 1.0 - self.coverage(&h);
+            if t <= 0.0 {
+                return 0.0;
+            }
+            left -= h.t;
+            o = past(h.p, h.n_geo, d);
+        }
+        0.0
+    }
+
     /// True when the segment from `o` along unit `d` (to infinity) is blocked.
     pub fn occluded(&self, o: DVec3, d: DVec3) -> bool {
         for (i, obj) in self.scene.objects.iter().enumerate() {

@@ -38,8 +38,14 @@ fn albedo(m: &Material, wo: DVec3) -> [f64; 3] {
 }
 
 /// A quad spanning [−1, 1]² at z = 0 facing +Z, u along +X, v down (−Y), and an
-/// orthographic camera looking at it head-on, `px` pixels square.
+/// orthographic camera looking at it head-on, `px` pixels square, in a furnace of
+/// radiance 1.
 fn furnace_scene(material: GltfMaterial, px: usize) -> Scene {
+    furnace_of(material, px, 1.0)
+}
+
+/// [`furnace_scene`] with the furnace's radiance `radiance`.
+fn furnace_of(material: GltfMaterial, px: usize, radiance: f32) -> Scene {
     let mesh = Mesh {
         positions: vec![
             [-1.0, -1.0, 0.0],
@@ -53,7 +59,7 @@ fn furnace_scene(material: GltfMaterial, px: usize) -> Scene {
         ..Mesh::default()
     };
     let mut white = RgbImage::new(64, 32);
-    white.pixels.iter_mut().for_each(|p| *p = [1.0; 3]);
+    white.pixels.iter_mut().for_each(|p| *p = [radiance; 3]);
     let environment = Environment::new(
         EnvMap::latlong(white, LatLongRows::Centre),
         "white furnace".into(),
@@ -85,6 +91,7 @@ fn furnace_scene(material: GltfMaterial, px: usize) -> Scene {
         reference: None,
         ground: None,
         warnings: vec![],
+        lights: vec![],
     }
 }
 
@@ -191,4 +198,86 @@ fn masked_texels_let_the_furnace_through() {
     }
     // The opaque red one does not.
     assert!(quadrant(&r, 0, 0).0[1] < 0.2);
+}
+
+#[test]
+fn a_spot_light_lights_the_quad_by_the_inverse_square_law_and_its_cone() {
+    use glint_scene::light::{PunctualKind, PunctualLight};
+    // A dark furnace (radiance 1e-9) and a spot 1 above the quad's centre pointing down,
+    // inner cone 0.3 rad, outer 0.6: each pixel's radiance is f·I·att·cos θ/r², with f
+    // the BRDF and att the cone's KHR_lights_punctual falloff, as glint-core writes them.
+    let mut m = GltfMaterial::default_material();
+    m.metallic_factor = 0.0;
+    m.roughness_factor = 0.5;
+    m.base_color_factor = [0.8, 0.6, 0.4, 1.0];
+    let mut scene = furnace_of(m, 32, 1e-9);
+    let light = PunctualLight {
+        name: "spot".into(),
+        kind: PunctualKind::Spot {
+            inner_cone: 0.3,
+            outer_cone: 0.6,
+        },
+        intensity: [10.0, 8.0, 6.0],
+        range: None,
+        position: DVec3::new(0.0, 0.0, 1.0),
+        direction: -DVec3::Z,
+    };
+    scene.lights = vec![light.clone()];
+    let ts = TraceScene::new(&scene).unwrap();
+    let settings = Settings {
+        spp: 4,
+        max_depth: 2,
+        seed: 3,
+        passes: 2,
+    };
+    let r = render(&ts, settings, &|_| {});
+    let pl = light.point_light().unwrap();
+    let material = scene.objects[0].material.clone();
+    let (mut lit, mut dark) = (0, 0);
+    for y in 0..32 {
+        for x in 0..32 {
+            // The orthographic pixel centre's point on the quad (the 4 spp jitter
+            // within the pixel is what the tolerance allows for: 1/32 of the quad).
+            let p = DVec3::new(
+                -1.0 + (x as f64 + 0.5) / 16.0,
+                1.0 - (y as f64 + 0.5) / 16.0,
+                0.0,
+            );
+            let d = light.position - p;
+            let (dist, l) = (d.length(), d.normalize());
+            let att = pl.attenuation(-l, dist);
+            let f = material.eval(DVec3::Z, l);
+            let want: Vec<f64> = (0..3)
+                .map(|c| f[c] * light.intensity[c] * att * l.z / (dist * dist))
+                .collect();
+            let got = r.rgb[y * 32 + x];
+            if want[0] > 0.0 {
+                lit += 1;
+            } else {
+                dark += 1;
+            }
+            for c in 0..3 {
+                let tol = 0.06 * want[c] + 2e-4;
+                // Pixels the cone's falloff crosses vary within the pixel: left out where
+                // the attenuation at a corner differs from the centre's by over 3%.
+                let corner = |dx: f64, dy: f64| {
+                    let q = p + DVec3::new(dx, dy, 0.0) / 32.0;
+                    let d = light.position - q;
+                    pl.attenuation(-d.normalize(), d.length())
+                };
+                let edge = [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)]
+                    .iter()
+                    .any(|&(dx, dy)| (corner(dx, dy) - att).abs() > 0.03 * att.max(1e-3));
+                if !edge {
+                    assert!(
+                        (got[c] as f64 - want[c]).abs() <= tol,
+                        "pixel ({x}, {y}) channel {c}: {} vs {}",
+                        got[c],
+                        want[c]
+                    );
+                }
+            }
+        }
+    }
+    assert!(lit > 100 && dark > 100, "{lit} lit, {dark} dark pixels");
 }

@@ -591,6 +591,7 @@ fn assemble(
     if let Some((lights, _)) = &extraction {
         view.distant_lights = lights.clone();
     }
+    add_scene_lights(&mut view, &scene);
     let self_radiance_rays = match &settings.prt {
         PrtSource::Bake { rays, .. } if settings.frame.specular_occlusion => Some((*rays).max(1)),
         _ => None,
@@ -605,6 +606,23 @@ fn assemble(
         extraction,
         self_radiance_rays,
     })
+}
+
+/// The scene's punctual lights (a glTF asset's) added to the frame: point and spot lights
+/// to its point lights (after the settings' own, at most MAX_LIGHTS in all), directional
+/// ones as distant disc lights of the sun's size (glint_scene::light), turned into the
+/// map's frame as the frame's distant lights are.
+fn add_scene_lights(view: &mut Frame, scene: &Scene) {
+    for l in &scene.lights {
+        if let Some(p) = l.point_light() {
+            if view.lights.len() < glint_gpu::uniforms::MAX_LIGHTS {
+                view.lights.push(p);
+            }
+        } else if let Some(d) = l.distant_light() {
+            view.distant_lights
+                .push(d.rotated_y(-scene.environment.rotation_deg));
+        }
+    }
 }
 
 /// Per object: the self radiance of each glossy mesh with a transfer (None for the rest,

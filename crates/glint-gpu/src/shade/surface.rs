@@ -164,8 +164,22 @@ impl Shader<'_> {
                 }
                 f += s.ks * spec / taps as f32;
             }
-            color += f * n_l * v3(g.lights[i].intensity) / r2;
+            color +=
+                f * n_l * v3(g.lights[i].intensity) * light_attenuation(&g.lights[i], l, r2) / r2;
         }
         color
     }
+}
+
+/// render/surface.wgsl's `light_attenuation`: the spot's cone and the range's window of
+/// light `li` towards a point in direction −l at squared distance r2.
+fn light_attenuation(li: &crate::uniforms::LightU, l: Vec3, r2: f32) -> f32 {
+    let a = (v3(li.spot).dot(-l) * li.cone[0] + li.cone[1]).clamp(0.0, 1.0);
+    let window = if li.spot[3] > 0.0 {
+        let q = r2 / (li.spot[3] * li.spot[3]);
+        (1.0 - q * q).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    a * a * window
 }

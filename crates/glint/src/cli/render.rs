@@ -92,10 +92,10 @@ fn parse_light(s: &str) -> Result<PointLight> {
     if v.len() != 4 || v.iter().any(|x| !x.is_finite()) || v[3] < 0.0 {
         bail!("--light must be x,y,z,I with I ≥ 0, not '{s}'");
     }
-    Ok(PointLight {
-        position: glam::DVec3::new(v[0], v[1], v[2]),
-        intensity: [v[3]; 3],
-    })
+    Ok(PointLight::new(
+        glam::DVec3::new(v[0], v[1], v[2]),
+        [v[3]; 3],
+    ))
 }
 
 impl SceneArgs {

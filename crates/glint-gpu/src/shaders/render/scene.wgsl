@@ -23,6 +23,10 @@ struct Camera {
 struct Light {
     position: vec4f,
     intensity: vec4f,
+    // spot direction (xyz), range (w; 0: unbounded)
+    spot: vec4f,
+    // cone falloff scale, offset (0, 1: no cone)
+    cone: vec4f,
 }
 
 // A disc light at infinity and its shadow map's orthographic frame (glint_gpu::uniforms::DistantU).

@@ -122,6 +122,20 @@ fn add_lights(color_in: vec3f, s: Surface) -> vec3f {
     return color + point_lights(s);
 }
 
+// KHR_lights_punctual's attenuation of light i towards a point in direction −l from it at
+// squared distance r2, besides 1/r²: the spot's smooth cone, the range's window (1 for the
+// paper's point lights: scale 0, offset 1, range 0).
+fn light_attenuation(i: u32, l: vec3f, r2: f32) -> f32 {
+    let li = g.lights[i];
+    let a = clamp(dot(li.spot.xyz, -l) * li.cone.x + li.cone.y, 0.0, 1.0);
+    var window = 1.0;
+    if li.spot.w > 0.0 {
+        let q = r2 / (li.spot.w * li.spot.w);
+        window = clamp(1.0 - q * q, 0.0, 1.0);
+    }
+    return a * a * window;
+}
+
 // The point lights' radiance leaving p (normal n) towards v: Lambert with kd, the
 // specular part with roughness m_part averaged over the footprint's taps (fp.sampled).
 fn point_lights(s: Surface) -> vec3f {
@@ -151,7 +165,7 @@ fn point_lights(s: Surface) -> vec3f {
             }
             f = f + s.ks * spec / f32(taps);
         }
-        color = color + f * n_l * g.lights[i].intensity.xyz / r2;
+        color = color + f * n_l * g.lights[i].intensity.xyz * light_attenuation(i, l, r2) / r2;
     }
     return color;
 }

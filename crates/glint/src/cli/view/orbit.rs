@@ -19,10 +19,10 @@ impl LightControl {
         }
         let (sa, ca) = self.azimuth.to_radians().sin_cos();
         let (se, ce) = self.elevation.to_radians().sin_cos();
-        Some(glint_core::brdf::shading::PointLight {
-            position: target + self.distance * DVec3::new(sa * ce, se, ca * ce),
-            intensity: [self.intensity; 3],
-        })
+        Some(glint_core::brdf::shading::PointLight::new(
+            target + self.distance * DVec3::new(sa * ce, se, ca * ce),
+            [self.intensity; 3],
+        ))
     }
 }
 
