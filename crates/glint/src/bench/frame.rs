@@ -30,6 +30,11 @@ pub struct FrameCase {
     pub ratio_to_sky: f64,
     /// frame_ms / trivial_ms.
     pub ratio_to_trivial: f64,
+    /// Scenes with glTF materials: the same geometry with one untextured material (the
+    /// first material's factors, no textures), same rounds.
+    pub untextured_ms: Option<f64>,
+    /// frame_ms / untextured_ms.
+    pub ratio_to_untextured: Option<f64>,
 }
 
 /// The sky-only baseline of one size and MSAA count.
@@ -60,6 +65,12 @@ pub struct FrameBench {
     /// the same size and samples (glint_gpu::baseline), submitted and waited for; the
     /// median over the modes of each case's `trivial_ms`.
     pub trivial: Vec<TrivialCase>,
+    /// The glTF materials' textures, per renderer made (one per size and MSAA count):
+    /// milliseconds making their mip levels on the CPU, and creating and writing the GPU
+    /// textures (0 without glTF textures).
+    pub texture_mips_ms: f64,
+    /// See `texture_mips_ms`.
+    pub texture_upload_ms: f64,
 }
 
 /// The timed modes: SH or PRT diffuse, the same without occlusion culling, FIS specular
@@ -132,6 +143,7 @@ impl FrameCase {
         (width, height, msaa): (usize, usize, u32),
         occlusion_culling: bool,
         [trivial_ms, sky_ms, ms]: [f64; 3],
+        untextured_ms: Option<f64>,
     ) -> FrameCase {
         FrameCase {
             scene: scene.to_string(),
@@ -146,6 +158,8 @@ impl FrameCase {
             trivial_ms,
             ratio_to_sky: ms / sky_ms,
             ratio_to_trivial: ms / trivial_ms,
+            untextured_ms,
+            ratio_to_untextured: untextured_ms.map(|u| ms / u),
         }
     }
 }
@@ -209,6 +223,25 @@ pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> 
     let mut cases = vec![];
     let mut sky_only = vec![];
     let mut trivial = vec![];
+    // The same geometry with one untextured material, for scenes with glTF materials.
+    let untextured: Option<Vec<glint_scene::Object>> = p
+        .scene
+        .objects
+        .iter()
+        .find_map(|o| o.gltf.as_ref())
+        .map(|first| {
+            let material = first.factors();
+            p.scene
+                .objects
+                .iter()
+                .map(|o| glint_scene::Object {
+                    gltf: None,
+                    material: material.clone(),
+                    ..o.clone()
+                })
+                .collect()
+        });
+    let (mut mips_ms, mut upload_ms) = (0.0, 0.0);
     for &(w, h) in sizes {
         for &msaa in msaa_counts {
             let pass = glint_gpu::baseline::TrivialPass::new(&gpu, w as u32, h as u32, msaa)?;
@@ -228,21 +261,50 @@ pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> 
                 &p.transfers,
                 msaa,
             )?;
+            let times = r.texture_times();
+            mips_ms += times.mips.as_secs_f64() * 1e3;
+            upload_ms += times.upload.as_secs_f64() * 1e3;
+            let mut plain = match &untextured {
+                Some(objects) => Some(Renderer::new(
+                    &gpu,
+                    objects,
+                    &camera,
+                    p.environment.clone(),
+                    &p.transfers,
+                    msaa,
+                )?),
+                None => None,
+            };
             // The adapter's default (on for CPU adapters at 4× MSAA); off for prt-nocull.
             let culling = r.occlusion_culling();
             for &mode in modes {
                 r.set_occlusion_culling(culling && mode != "prt-nocull")?;
+                if let Some(plain) = plain.as_mut() {
+                    plain.set_occlusion_culling(culling && mode != "prt-nocull")?;
+                }
                 apply_mode(&mut view, &p.view, mode, &lights);
                 crate::realtime::check_sample_shading(&view, &gpu)?;
-                let times = time_interleaved(
-                    frames,
-                    &mut [
-                        &mut || pass.render(&gpu),
-                        &mut || sky.render(&gpu, &sky_view),
-                        &mut || r.render(&gpu, &view),
-                    ],
-                )?;
+                let times = match plain.as_mut() {
+                    Some(plain) => time_interleaved(
+                        frames,
+                        &mut [
+                            &mut || pass.render(&gpu),
+                            &mut || sky.render(&gpu, &sky_view),
+                            &mut || r.render(&gpu, &view),
+                            &mut || plain.render(&gpu, &view),
+                        ],
+                    )?,
+                    None => time_interleaved(
+                        frames,
+                        &mut [
+                            &mut || pass.render(&gpu),
+                            &mut || sky.render(&gpu, &sky_view),
+                            &mut || r.render(&gpu, &view),
+                        ],
+                    )?,
+                };
                 let (trivial_ms, sky_ms, ms) = (times[0], times[1], times[2]);
+                let untextured_ms = times.get(3).copied();
                 trivial_all.push(trivial_ms);
                 sky_all.push(sky_ms);
                 let culled = r.occlusion_culling();
@@ -252,9 +314,13 @@ pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> 
                     (w, h, msaa),
                     culled,
                     [trivial_ms, sky_ms, ms],
+                    untextured_ms,
                 ));
+                let plain_note = untextured_ms
+                    .map(|u| format!(", one untextured material {u:.2} ms: {:.2}×", ms / u))
+                    .unwrap_or_default();
                 progress(&format!(
-                    "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms, trivial pass {trivial_ms:.2} ms)",
+                    "{scene} {mode} {w}x{h} {msaa}x: {ms:.2} ms ({:.1} FPS; sky only {sky_ms:.2} ms, trivial pass {trivial_ms:.2} ms{plain_note})",
                     1000.0 / ms
                 ));
             }
@@ -279,5 +345,7 @@ pub fn run(params: &FrameParams, progress: &dyn Fn(&str)) -> Result<FrameBench> 
         cases,
         sky_only,
         trivial,
+        texture_mips_ms: mips_ms,
+        texture_upload_ms: upload_ms,
     })
 }

@@ -39,12 +39,12 @@ fn print(out: &FrameBench, json: bool) -> Result<()> {
     } else {
         println!("adapter: {} ({})", out.adapter, out.backend);
         println!(
-            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8} {:>10}",
-            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky", "÷ trivial"
+            "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8} {:>10} {:>12}",
+            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky", "÷ trivial", "÷ untextured"
         );
         for c in &out.cases {
             println!(
-                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2} {:>10.2}",
+                "{:<14} {:<19} {:>10} {:>5} {:>10.2} {:>8.1} {:>8.2} {:>10.2} {:>12}",
                 c.scene,
                 c.mode,
                 format!("{}x{}", c.width, c.height),
@@ -52,7 +52,16 @@ fn print(out: &FrameBench, json: bool) -> Result<()> {
                 c.frame_ms,
                 c.fps,
                 c.ratio_to_sky,
-                c.ratio_to_trivial
+                c.ratio_to_trivial,
+                c.ratio_to_untextured
+                    .map(|r| format!("{r:.2}"))
+                    .unwrap_or("-".into())
+            );
+        }
+        if out.texture_mips_ms > 0.0 || out.texture_upload_ms > 0.0 {
+            println!(
+                "glTF textures: mip levels {:.1} ms, upload {:.1} ms (all renderers made)",
+                out.texture_mips_ms, out.texture_upload_ms
             );
         }
         for t in &out.trivial {
