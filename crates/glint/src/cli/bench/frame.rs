@@ -40,7 +40,15 @@ fn print(out: &FrameBench, json: bool) -> Result<()> {
         println!("adapter: {} ({})", out.adapter, out.backend);
         println!(
             "{:<14} {:<19} {:>10} {:>5} {:>10} {:>8} {:>8} {:>10} {:>12}",
-            "scene", "mode", "size", "MSAA", "frame ms", "FPS", "÷ sky", "÷ trivial", "÷ untextured"
+            "scene",
+            "mode",
+            "size",
+            "MSAA",
+            "frame ms",
+            "FPS",
+            "÷ sky",
+            "÷ trivial",
+            "÷ untextured"
         );
         for c in &out.cases {
             println!(

@@ -38,9 +38,19 @@ impl Running {
                 ui.separator();
                 let n = self.prepared.scene.objects.len();
                 if n > 0 {
-                    ui.add(egui::Slider::new(&mut self.selected, 0..=n - 1).text("object"));
-                    let m = &mut self.prepared.scene.objects[self.selected.min(n - 1)].material;
-                    materials_changed |= material_ui(ui, m);
+                    self.selected = self.selected.min(n - 1);
+                    object_choice(ui, &self.prepared.scene.objects, &mut self.selected);
+                    let o = &mut self.prepared.scene.objects[self.selected];
+                    materials_changed |= match &mut o.gltf {
+                        Some(g) => {
+                            let changed = gltf_material_ui(ui, g);
+                            if changed {
+                                o.material = g.factors();
+                            }
+                            changed
+                        }
+                        None => material_ui(ui, &mut o.material),
+                    };
                 }
             });
         let ppp = ui.ctx().pixels_per_point();
@@ -252,6 +262,79 @@ impl Running {
 }
 
 /// Material controls; true when something changed.
+/// A name for object `i`: its glTF material's, else its shape and material kind.
+fn object_label(i: usize, o: &glint_scene::Object) -> String {
+    let what = match (&o.gltf, &o.shape) {
+        (Some(g), _) => g.name.clone(),
+        (None, glint_scene::Shape::Sphere(_)) => "sphere".into(),
+        (None, glint_scene::Shape::Mesh { .. }) => "mesh".into(),
+    };
+    format!("{i}: {what}")
+}
+
+/// The object (and so the material) the panel edits, chosen by name from the scene's.
+fn object_choice(ui: &mut egui::Ui, objects: &[glint_scene::Object], selected: &mut usize) {
+    egui::ComboBox::from_label("object")
+        .selected_text(object_label(*selected, &objects[*selected]))
+        .show_ui(ui, |ui| {
+            for (i, o) in objects.iter().enumerate() {
+                ui.selectable_value(selected, i, object_label(i, o));
+            }
+        });
+}
+
+/// A glTF material's factors (its textures stay): base colour, metallic, roughness,
+/// emissive, normal scale, occlusion strength, alpha cutoff; the textures it binds listed.
+fn gltf_material_ui(
+    ui: &mut egui::Ui,
+    g: &mut std::sync::Arc<glint_scene::material::GltfMaterial>,
+) -> bool {
+    use glint_scene::material::AlphaMode;
+    let mut m = (**g).clone();
+    ui.label(format!("glTF material \"{}\"", m.name));
+    let mut base = m.base_color_factor;
+    ui.horizontal(|ui| {
+        ui.color_edit_button_rgba_unmultiplied(&mut base);
+        ui.label("base colour factor");
+    });
+    m.base_color_factor = base;
+    ui.add(egui::Slider::new(&mut m.metallic_factor, 0.0..=1.0).text("metallic factor"));
+    ui.add(egui::Slider::new(&mut m.roughness_factor, 0.0..=1.0).text("roughness factor"));
+    let mut e = m.emissive_factor;
+    ui.horizontal(|ui| {
+        ui.color_edit_button_rgb(&mut e);
+        ui.label("emissive factor");
+    });
+    m.emissive_factor = e;
+    if m.normal_texture.is_some() {
+        ui.add(egui::Slider::new(&mut m.normal_scale, 0.0..=2.0).text("normal scale"));
+    }
+    if m.occlusion_texture.is_some() {
+        ui.add(egui::Slider::new(&mut m.occlusion_strength, 0.0..=1.0).text("occlusion strength"));
+    }
+    if let AlphaMode::Mask { cutoff } = &mut m.alpha_mode {
+        ui.add(egui::Slider::new(cutoff, 0.0..=1.0).text("alpha cutoff"));
+    }
+    let textures: Vec<String> = m
+        .textures()
+        .map(|(slot, t)| format!("{slot}: {}×{}", t.texture.width, t.texture.height))
+        .collect();
+    if !textures.is_empty() {
+        ui.label(textures.join("\n"));
+    }
+    let changed = m.base_color_factor != g.base_color_factor
+        || m.metallic_factor != g.metallic_factor
+        || m.roughness_factor != g.roughness_factor
+        || m.emissive_factor != g.emissive_factor
+        || m.normal_scale != g.normal_scale
+        || m.occlusion_strength != g.occlusion_strength
+        || m.alpha_mode != g.alpha_mode;
+    if changed {
+        *g = std::sync::Arc::new(m);
+    }
+    changed
+}
+
 fn material_ui(ui: &mut egui::Ui, m: &mut Material) -> bool {
     let before = m.clone();
     let color = |ui: &mut egui::Ui, label: &str, c: &mut [f64; 3]| {
