@@ -322,7 +322,7 @@ fn check_structure(path: &Path, bytes: &[u8]) -> Result<Vec<String>> {
     }
     for (i, n) in doc["nodes"].as_array().into_iter().flatten().enumerate() {
         let l = &n["extensions"]["KHR_lights_punctual"]["light"];
-        if !l.is_null() && !l.as_u64().is_some_and(|l| (l as usize) < lights.len()) {
+        if !l.is_null() && l.as_u64().is_none_or(|l| (l as usize) >= lights.len()) {
             return Err(fail(format!(
                 "nodes[{i}].extensions.KHR_lights_punctual.light {l} names none of the {} lights",
                 lights.len()

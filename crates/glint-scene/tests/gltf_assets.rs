@@ -251,11 +251,14 @@ fn refused(name: &str, v: &Value) -> String {
     e
 }
 
+/// An edit of the quad's JSON.
+type Edit = Box<dyn Fn(&mut Value)>;
+
 #[test]
 fn bad_assets_are_refused_naming_the_file_and_the_gltf_path() {
     let uri = |bytes: &[u8]| format!("data:image/png;base64,{}", base64(bytes));
     let mut good_png = png(4, 4, |_, _| [9, 9, 9, 255]);
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>, &str)> = vec![
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "truncated.gltf",
             Box::new({
