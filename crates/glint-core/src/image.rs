@@ -96,3 +96,22 @@ impl RgbImage {
         }
     }
 }
+
+/// Khronos PBR Neutral tone mapping of linear RGB (the real-time output pass's `neutral`,
+/// the Render Fidelity metric's tone curve).
+pub fn pbr_neutral(c: [f32; 3]) -> [f32; 3] {
+    let start = 0.8 - 0.04;
+    let desaturation = 0.15;
+    let x = c[0].min(c[1]).min(c[2]);
+    let offset = if x < 0.08 { x - 6.25 * x * x } else { 0.04 };
+    let c = c.map(|v| v - offset);
+    let peak = c[0].max(c[1]).max(c[2]);
+    if peak < start {
+        return c;
+    }
+    let d = 1.0 - start;
+    let new_peak = 1.0 - d * d / (peak + d - start);
+    let c = c.map(|v| v * new_peak / peak);
+    let g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
+    c.map(|v| v + (new_peak - v) * g)
+}

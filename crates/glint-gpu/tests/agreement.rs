@@ -218,24 +218,6 @@ fn shared_sphere_cases_agree() {
     assert!(n >= 5, "the shared set has at least five sphere cases");
 }
 
-/// Khronos PBR Neutral (the reference formulation of the Khronos 3D Commerce group).
-fn pbr_neutral(c: [f32; 3]) -> [f32; 3] {
-    let start = 0.8 - 0.04;
-    let desat = 0.15;
-    let x = c[0].min(c[1]).min(c[2]);
-    let offset = if x < 0.08 { x - 6.25 * x * x } else { 0.04 };
-    let c = c.map(|v| v - offset);
-    let peak = c[0].max(c[1]).max(c[2]);
-    if peak < start {
-        return c;
-    }
-    let d = 1.0 - start;
-    let new_peak = 1.0 - d * d / (peak + d - start);
-    let c = c.map(|v| v * new_peak / peak);
-    let g = 1.0 - 1.0 / (desat * (peak - new_peak) + 1.0);
-    c.map(|v| v + (new_peak - v) * g)
-}
-
 fn aces(x: f32) -> f32 {
     ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
 }
@@ -276,7 +258,7 @@ fn output_pass_matches_the_tone_curves() {
             let c = p.map(|v| (v * scale).max(0.0));
             let t = match tonemap {
                 glint_gpu::Tonemap::Aces => c.map(aces),
-                glint_gpu::Tonemap::Neutral => pbr_neutral(c),
+                glint_gpu::Tonemap::Neutral => glint_core::image::pbr_neutral(c),
                 glint_gpu::Tonemap::None => c,
             };
             for ch in 0..3 {

@@ -454,3 +454,43 @@ fn punctual_lights_are_placed_by_their_nodes_and_bad_ones_refused() {
     let e = refused("cone.gltf", &bad);
     assert!(e.contains("lights[0].spot"), "{e}");
 }
+
+#[test]
+fn scene_files_keep_a_gltf_meshs_materials_unless_the_object_gives_one() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "quad.gltf", &quad_gltf());
+    let env = glint_core::testing::repo_dir().join("assets/venice_sunset_1k.hdr");
+    let case = |object: Value| {
+        json!({
+            "name": "q",
+            "env": env.display().to_string(),
+            "object": object,
+            "material": {"type": "diffuse", "albedo": 0.5},
+            "camera": {"type": "orthographic", "origin": [0, 2, 5], "target": [0, 2, 0], "up": [0, 1, 0], "half_width": 2},
+            "width": 8,
+            "height": 8
+        })
+    };
+    let p = write(
+        dir.path(),
+        "keeps.json",
+        &case(json!({"type": "mesh", "path": "quad.gltf"})),
+    );
+    let s = glint_scene::file::load_scene_file(&p).unwrap();
+    assert_eq!(s.objects.len(), 1);
+    assert_eq!(s.objects[0].gltf.as_ref().unwrap().name, "checker");
+    assert!(matches!(s.objects[0].material, Material::Gltf { .. }));
+    let p = write(
+        dir.path(),
+        "overrides.json",
+        &case(
+            json!({"type": "mesh", "path": "quad.gltf", "material": {"type": "diffuse", "albedo": 0.2}}),
+        ),
+    );
+    let s = glint_scene::file::load_scene_file(&p).unwrap();
+    assert!(s.objects[0].gltf.is_none());
+    assert_eq!(
+        s.objects[0].material,
+        Material::Diffuse { albedo: [0.2; 3] }
+    );
+}

@@ -9,23 +9,7 @@
 /// Largest YIQ difference of 8-bit colours (pixelmatch's MAX_YIQ_DIFFERENCE).
 pub const MAX_YIQ_DIFFERENCE: f64 = 35215.0;
 
-/// Khronos PBR Neutral tone mapping of linear RGB (the output pass's `neutral`).
-pub fn pbr_neutral(c: [f32; 3]) -> [f32; 3] {
-    let start = 0.8 - 0.04;
-    let desaturation = 0.15;
-    let x = c[0].min(c[1]).min(c[2]);
-    let offset = if x < 0.08 { x - 6.25 * x * x } else { 0.04 };
-    let c = c.map(|v| v - offset);
-    let peak = c[0].max(c[1]).max(c[2]);
-    if peak < start {
-        return c;
-    }
-    let d = 1.0 - start;
-    let new_peak = 1.0 - d * d / (peak + d - start);
-    let c = c.map(|v| v * new_peak / peak);
-    let g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
-    c.map(|v| v + (new_peak - v) * g)
-}
+pub use glint_core::image::pbr_neutral;
 
 /// The 8-bit sRGB code of a display value in [0, 1] (clamped; rounded to nearest).
 fn srgb8(v: f32) -> f64 {

@@ -552,25 +552,10 @@ pub fn render(scene: &TraceScene, s: Settings, progress: &(dyn Fn(usize) + Sync)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
 
-    /// ∫ g(wi) dω over the upper hemisphere by a midpoint sum in (θ, φ).
+    /// ∫ g(wi) dω over the upper hemisphere (glint-core's brute-force sum).
     fn hemisphere_sum(g: impl Fn(DVec3) -> [f64; 3]) -> [f64; 3] {
-        let (nt, np) = (768, 384);
-        let mut acc = [0.0; 3];
-        for i in 0..nt {
-            let t = (i as f64 + 0.5) / nt as f64 * 0.5 * PI;
-            for j in 0..np {
-                let p = (j as f64 + 0.5) / np as f64 * 2.0 * PI;
-                let wi = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
-                let v = g(wi);
-                let w = t.sin() * (0.5 * PI / nt as f64) * (2.0 * PI / np as f64);
-                for c in 0..3 {
-                    acc[c] += v[c] * w;
-                }
-            }
-        }
-        acc
+        glint_core::brdf::hemisphere_sum(768, 384, g)
     }
 
     fn gltf_materials() -> Vec<Material> {

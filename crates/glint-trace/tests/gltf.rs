@@ -15,26 +15,11 @@ use glint_scene::scene::{Environment, Object, Scene, Shape};
 use glint_scene::texture::{Sampler, Texture};
 use glint_trace::integrator::{render, Settings};
 use glint_trace::scene::TraceScene;
-use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// ∫ f(wo, wi) cos θ_i dω_i for the glTF BRDF, by a midpoint sum in (θ, φ).
+/// ∫ f(wo, wi) cos θ_i dω_i for the glTF BRDF (glint-core's brute-force hemisphere sum).
 fn albedo(m: &Material, wo: DVec3) -> [f64; 3] {
-    let (nt, np) = (1024, 256);
-    let mut acc = [0.0; 3];
-    for i in 0..nt {
-        let t = (i as f64 + 0.5) / nt as f64 * 0.5 * PI;
-        for j in 0..np {
-            let p = (j as f64 + 0.5) / np as f64 * 2.0 * PI;
-            let wi = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
-            let f = m.eval(wo, wi);
-            let w = t.cos() * t.sin() * (0.5 * PI / nt as f64) * (2.0 * PI / np as f64);
-            for c in 0..3 {
-                acc[c] += f[c] * w;
-            }
-        }
-    }
-    acc
+    glint_core::brdf::hemisphere_sum(1024, 256, |wi| m.eval(wo, wi).map(|f| f * wi.z))
 }
 
 /// A quad spanning [−1, 1]² at z = 0 facing +Z, u along +X, v down (−Y), and an

@@ -125,23 +125,11 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
-    /// Directional albedo ∫ f cos dω by a midpoint sum over (θ, φ) in double precision.
+    /// Directional albedo ∫ f cos dω by the brute-force hemisphere sum.
     fn albedo(base: [f64; 3], metallic: f64, roughness: f64, wo: DVec3) -> [f64; 3] {
-        let (nt, np) = (1024, 512);
-        let mut acc = [0.0; 3];
-        for i in 0..nt {
-            let t = (i as f64 + 0.5) / nt as f64 * 0.5 * PI;
-            for j in 0..np {
-                let p = (j as f64 + 0.5) / np as f64 * 2.0 * PI;
-                let wi = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
-                let f = eval(base, metallic, roughness, wo, wi);
-                let w = t.cos() * t.sin() * (0.5 * PI / nt as f64) * (2.0 * PI / np as f64);
-                for c in 0..3 {
-                    acc[c] += f[c] * w;
-                }
-            }
-        }
-        acc
+        crate::brdf::hemisphere_sum(1024, 512, |wi| {
+            eval(base, metallic, roughness, wo, wi).map(|f| f * wi.z)
+        })
     }
 
     /// Appendix B transcribed independently: the closed-form height-correlated

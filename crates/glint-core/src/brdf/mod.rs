@@ -54,6 +54,28 @@ impl Frame {
     }
 }
 
+/// ∫ g(ω) dω over the upper hemisphere (local frame, n = +Z) by a midpoint sum over
+/// `n_theta` × `n_phi` cells in (θ, φ), in double precision: the brute-force integral the
+/// BRDF tests check albedos, pdfs and samplers against.
+pub fn hemisphere_sum(n_theta: usize, n_phi: usize, g: impl Fn(DVec3) -> [f64; 3]) -> [f64; 3] {
+    use std::f64::consts::PI;
+    let (dt, dp) = (0.5 * PI / n_theta as f64, 2.0 * PI / n_phi as f64);
+    let mut acc = [0.0; 3];
+    for i in 0..n_theta {
+        let t = (i as f64 + 0.5) * dt;
+        for j in 0..n_phi {
+            let p = (j as f64 + 0.5) * dp;
+            let w = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
+            let v = g(w);
+            let a = t.sin() * dt * dp;
+            for c in 0..3 {
+                acc[c] += v[c] * a;
+            }
+        }
+    }
+    acc
+}
+
 /// Mirror reflection of `v` (pointing away from the surface) about `n`: 2(v·n)n − v.
 #[inline]
 pub fn reflect(v: DVec3, n: DVec3) -> DVec3 {
