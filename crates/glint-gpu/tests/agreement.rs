@@ -422,17 +422,10 @@ impl DomeQuad {
         view.settings.specular_occlusion = true;
         view.env_rotation_deg = 30.0;
         view.ambient = [0.05, 0.05, 0.05];
-        // A spot (KHR_lights_punctual's cone and range) whose falloff crosses the quad.
-        let position = (0.8 * self.n + 0.3 * self.a).as_dvec3();
-        view.lights = vec![PointLight {
-            spot: Some(glint_core::brdf::shading::Spot {
-                direction: -(0.8 * self.n + 0.6 * self.a).normalize().as_dvec3(),
-                inner_cone: 0.2,
-                outer_cone: 0.9,
-            }),
-            range: Some(2.5),
-            ..PointLight::new(position, [2.0, 1.8, 1.5])
-        }];
+        view.lights = vec![PointLight::new(
+            (0.8 * self.n + 0.3 * self.a).as_dvec3(),
+            [2.0, 1.8, 1.5],
+        )];
         view.settings.specular = Specular::from_samples(fis);
         if fis > 0 {
             view.distant_lights = vec![glint_core::lights::DistantLight {
@@ -1053,7 +1046,15 @@ fn gltf_mesh_fragments_agree() {
         let (objects, texels) = gltf_dome(&quad);
         let transfers = DomeQuad::transfers();
         let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
-        let view = quad.view(camera, fis);
+        let mut view = quad.view(camera, fis);
+        // The point light as a spot (KHR_lights_punctual's cone and range) whose falloff
+        // crosses the quad.
+        view.lights[0].spot = Some(glint_core::brdf::shading::Spot {
+            direction: -(0.8 * quad.n + 0.6 * quad.a).normalize().as_dvec3(),
+            inner_cone: 0.2,
+            outer_cone: 0.9,
+        });
+        view.lights[0].range = Some(2.5);
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
