@@ -751,3 +751,77 @@ fn teapot_references_stay_within_their_measured_accuracy() {
         100.0 * occluded
     );
 }
+
+/// The glTF sphere grid (tests/references/gltf/spheres.glb: metallic 0 … 1 down the rows,
+/// roughness 0.1 … 1 across) in real time against glint's path tracer (the same BSDF,
+/// single scattering; 128 spp), 256×256: block L1 of 4×4 means on each sphere's pixels,
+/// printed as a table. The real-time frame is `--preset validate` (FIS 64, no
+/// multiple-scattering compensation, so both sides render one model); the bound on each
+/// sphere is the worst measured with headroom for the reference's noise (its own block
+/// L1 against another seed is under 1.5% per sphere) — the goal is 5%, and
+/// docs/validation.md has where the grid stands.
+#[test]
+fn gltf_sphere_grid_in_real_time_against_the_path_tracer() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/gltf/cases.json");
+    let cases = cases.to_str().unwrap();
+    let traced = dir.path().join("traced.exr");
+    let realtime = dir.path().join("realtime.exr");
+    let base = [
+        "--cases",
+        cases,
+        "--case",
+        "gltf-spheres",
+        "--size",
+        "256x256",
+    ];
+    let out = glint(
+        &[&["trace"][..], &base, &["--spp", "128", "-o", traced.to_str().unwrap()]].concat(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = glint(
+        &[
+            &["render"][..],
+            &base,
+            &["--preset", "validate", "-q", "-o", realtime.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let a = glint_trace::exrio::read_channels(&realtime).unwrap();
+    let b = glint_trace::exrio::read_channels(&traced).unwrap();
+    let object = glint_trace::compare::mask_from_normals(&b).unwrap();
+    // Sphere (row, column) at world (2.5 (c − 2), 2.5 (2 − r)), radius 1; the orthographic
+    // view spans 13 units over 256 pixels.
+    let px = 256.0 / 13.0;
+    let mut worst: f64 = 0.0;
+    let mut table = String::new();
+    for r in 0..5 {
+        for c in 0..5 {
+            let (cx, cy) = ((2.5 * (c as f64 - 2.0) + 6.5) * px, (6.5 - 2.5 * (2.0 - r as f64)) * px);
+            let mask: Vec<bool> = (0..256 * 256)
+                .map(|i| {
+                    let (x, y) = ((i % 256) as f64 + 0.5, (i / 256) as f64 + 0.5);
+                    object[i] && (x - cx).hypot(y - cy) < px
+                })
+                .collect();
+            let st = glint_trace::compare::compare(&a, &b, Some(&mask)).unwrap();
+            table += &format!(
+                "metallic {:.2} roughness {:.3}: bias {:+.2}%, block L1 {:.2}%\n",
+                r as f64 / 4.0,
+                0.1 + 0.9 * c as f64 / 4.0,
+                100.0 * st.bias,
+                100.0 * st.block_l1
+            );
+            worst = worst.max(st.block_l1);
+        }
+    }
+    eprintln!("glTF sphere grid, real time (validate preset) against the path tracer:\n{table}");
+    assert!(worst < 0.14, "worst sphere {:.2}% block L1:\n{table}", 100.0 * worst);
+}

@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Writes the glTF test assets of tests/references/gltf (standard library only, so that
+it runs anywhere): `spheres.glb`, a 5 x 5 grid of UV spheres, metallic 0 ... 1 down the
+rows and roughness 0.1 ... 1 across the columns, one material each (factors only), the
+base colour (0.9, 0.5, 0.3); unit radius, centres 2.5 apart in the XY plane, facing +Z.
+
+    python3 tests/references/gltf/make_assets.py
+"""
+import json
+import math
+import struct
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+
+def uv_sphere(stacks=48, slices=96):
+    """Positions, normals, TEXCOORD_0 and u16 indices of a unit UV sphere (+Y poles)."""
+    pos, nrm, uv, idx = [], [], [], []
+    for i in range(stacks + 1):
+        v = i / stacks
+        theta = math.pi * v
+        for j in range(slices + 1):
+            u = j / slices
+            phi = 2.0 * math.pi * u
+            d = (math.sin(phi) * math.sin(theta), math.cos(theta), -math.cos(phi) * math.sin(theta))
+            pos.append(d)
+            nrm.append(d)
+            uv.append((u, v))
+    row = slices + 1
+    for i in range(stacks):
+        for j in range(slices):
+            a, b = i * row + j, i * row + j + 1
+            c, d = (i + 1) * row + j, (i + 1) * row + j + 1
+            # Counter-clockwise seen from outside.
+            if i > 0:
+                idx += [a, c, b]
+            if i < stacks - 1:
+                idx += [b, c, d]
+    return pos, nrm, uv, idx
+
+
+def pad4(b, fill=b"\0"):
+    return b + fill * ((4 - len(b) % 4) % 4)
+
+
+def write_glb(path, doc, binary):
+    js = pad4(json.dumps(doc, separators=(",", ":")).encode(), b" ")
+    binary = pad4(binary)
+    total = 12 + 8 + len(js) + 8 + len(binary)
+    out = struct.pack("<4sII", b"glTF", 2, total)
+    out += struct.pack("<I4s", len(js), b"JSON") + js
+    out += struct.pack("<I4s", len(binary), b"BIN\0") + binary
+    path.write_bytes(out)
+
+
+def spheres():
+    pos, nrm, uv, idx = uv_sphere()
+    n = len(pos)
+    blob = b"".join(struct.pack("<3f", *p) for p in pos)
+    blob += b"".join(struct.pack("<3f", *p) for p in nrm)
+    blob += b"".join(struct.pack("<2f", *t) for t in uv)
+    blob += b"".join(struct.pack("<H", i) for i in idx)
+    views = [
+        {"buffer": 0, "byteOffset": 0, "byteLength": 12 * n},
+        {"buffer": 0, "byteOffset": 12 * n, "byteLength": 12 * n},
+        {"buffer": 0, "byteOffset": 24 * n, "byteLength": 8 * n},
+        {"buffer": 0, "byteOffset": 32 * n, "byteLength": 2 * len(idx)},
+    ]
+    accessors = [
+        {"bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3",
+         "min": [-1.0, -1.0, -1.0], "max": [1.0, 1.0, 1.0]},
+        {"bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3"},
+        {"bufferView": 2, "componentType": 5126, "count": n, "type": "VEC2"},
+        {"bufferView": 3, "componentType": 5123, "count": len(idx), "type": "SCALAR"},
+    ]
+    materials, meshes, nodes = [], [], []
+    for r in range(5):
+        metallic = r / 4.0
+        for c in range(5):
+            roughness = 0.1 + 0.9 * c / 4.0
+            k = len(materials)
+            materials.append({
+                "name": f"metallic {metallic:.2f} roughness {roughness:.3f}",
+                "pbrMetallicRoughness": {
+                    "baseColorFactor": [0.9, 0.5, 0.3, 1.0],
+                    "metallicFactor": metallic,
+                    "roughnessFactor": roughness,
+                },
+            })
+            meshes.append({"primitives": [{
+                "attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2},
+                "indices": 3, "material": k}]})
+            nodes.append({"mesh": k, "translation": [2.5 * (c - 2), 2.5 * (2 - r), 0.0]})
+    doc = {
+        "asset": {"version": "2.0", "generator": "glint tests/references/gltf/make_assets.py"},
+        "scene": 0,
+        "scenes": [{"nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "buffers": [{"byteLength": len(pad4(blob))}],
+        "bufferViews": views,
+        "accessors": accessors,
+    }
+    write_glb(HERE / "spheres.glb", doc, blob)
+
+
+if __name__ == "__main__":
+    spheres()
