@@ -753,15 +753,15 @@ fn teapot_references_stay_within_their_measured_accuracy() {
 }
 
 /// The glTF sphere grid (tests/references/gltf/spheres.glb: metallic 0 … 1 down the rows,
-/// roughness 0.1 … 1 across) in real time against glint's path tracer (the same BSDF,
-/// single scattering; 128 spp), 256×256: block L1 of 4×4 means on each sphere's pixels,
-/// printed as a table. The real-time frame is `--preset validate` (FIS 64, no
-/// multiple-scattering compensation, so both sides render one model); the bound on each
-/// sphere is the worst measured with headroom for the reference's noise (its own block
-/// L1 against another seed is under 1.5% per sphere) — the goal is 5%, and
-/// docs/validation.md has where the grid stands.
+/// roughness 0.1 … 1 across) in real time against its Mitsuba reference (spheres.exr,
+/// render_reference.py's glTF BSDF, single scattering, 2048 spp), 256×256: block L1 of
+/// 4×4 means on each sphere's pixels, printed as a table. The real-time frame is
+/// `--preset validate` (FIS 64, no multiple-scattering compensation, so both sides render
+/// one model); the bound on each sphere is the worst measured with headroom (the renders
+/// are deterministic) — the goal is 5%, and docs/validation.md has where the grid
+/// stands.
 #[test]
-fn gltf_sphere_grid_in_real_time_against_the_path_tracer() {
+fn gltf_sphere_grid_in_real_time_against_its_reference() {
     if glint_core::testing::skip_slow_tests() {
         return;
     }
@@ -771,20 +771,9 @@ fn gltf_sphere_grid_in_real_time_against_the_path_tracer() {
     }
     let cases = repo_dir().join("tests/references/gltf/cases.json");
     let cases = cases.to_str().unwrap();
-    let traced = dir.path().join("traced.exr");
+    let traced = repo_dir().join("tests/references/gltf/spheres.exr");
     let realtime = dir.path().join("realtime.exr");
-    let base = [
-        "--cases",
-        cases,
-        "--case",
-        "gltf-spheres",
-        "--size",
-        "256x256",
-    ];
-    let out = glint(
-        &[&["trace"][..], &base, &["--spp", "128", "-o", traced.to_str().unwrap()]].concat(),
-    );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let base = ["--cases", cases, "--case", "gltf-spheres"];
     let out = glint(
         &[
             &["render"][..],
@@ -822,6 +811,6 @@ fn gltf_sphere_grid_in_real_time_against_the_path_tracer() {
             worst = worst.max(st.block_l1);
         }
     }
-    eprintln!("glTF sphere grid, real time (validate preset) against the path tracer:\n{table}");
+    eprintln!("glTF sphere grid, real time (validate preset) against Mitsuba:\n{table}");
     assert!(worst < 0.14, "worst sphere {:.2}% block L1:\n{table}", 100.0 * worst);
 }

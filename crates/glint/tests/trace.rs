@@ -85,6 +85,41 @@ fn validate_passes_every_shared_case() {
     assert!(o.status.success());
 }
 
+/// The glTF references of our own (tests/references/gltf: Mitsuba 3 with
+/// render_reference.py's glTF BSDF) pass with the path tracer: |bias| ≤ 1% + 3 SE and the
+/// z-scores' spread (validate's tolerances, docs/validation.md).
+#[test]
+fn gltf_references_pass_with_the_path_tracer() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
+    let cases = glint_core::testing::repo_dir().join("tests/references/gltf/cases.json");
+    let o = glint(&[
+        "validate",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--renderer",
+        "trace",
+        "--json",
+        "-q",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|_| panic!("{}", String::from_utf8_lossy(&o.stderr)));
+    let rows = v["cases"].as_array().unwrap();
+    assert!(!rows.is_empty());
+    for r in rows {
+        eprintln!(
+            "{}: bias {:+.3}% (SE {:.3}%), z std {}",
+            r["name"],
+            100.0 * r["bias"].as_f64().unwrap(),
+            100.0 * r["bias_se"].as_f64().unwrap_or(f64::NAN),
+            r["z_std"]
+        );
+        assert_eq!(r["pass"], true, "{r}");
+    }
+    assert!(o.status.success());
+}
+
 #[test]
 fn trace_writes_reference_channels_and_compare_reads_them() {
     let Some(cases) = shared_file("references/cases.json") else {

@@ -2,7 +2,8 @@
 """Writes the glTF test assets of tests/references/gltf (standard library only, so that
 it runs anywhere): `spheres.glb`, a 5 x 5 grid of UV spheres, metallic 0 ... 1 down the
 rows and roughness 0.1 ... 1 across the columns, one material each (factors only), the
-base colour (0.9, 0.5, 0.3); unit radius, centres 2.5 apart in the XY plane, facing +Z.
+base colour (0.9, 0.5, 0.3); unit radius, centres 2.5 apart in the XY plane, facing +Z;
+and `sphere.obj`, the same sphere mesh for the Mitsuba references (render_reference.py).
 
     python3 tests/references/gltf/make_assets.py
 """
@@ -54,8 +55,20 @@ def write_glb(path, doc, binary):
     path.write_bytes(out)
 
 
+def sphere_obj(pos, nrm, idx):
+    """The same sphere as OBJ (Mitsuba's reference scenes place it 25 times)."""
+    lines = ["# glint tests/references/gltf/make_assets.py: the unit UV sphere of spheres.glb"]
+    lines += [f"v {p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in pos]
+    lines += [f"vn {n[0]:.9g} {n[1]:.9g} {n[2]:.9g}" for n in nrm]
+    for k in range(0, len(idx), 3):
+        a, b, c = (i + 1 for i in idx[k:k + 3])
+        lines.append(f"f {a}//{a} {b}//{b} {c}//{c}")
+    (HERE / "sphere.obj").write_text("\n".join(lines) + "\n")
+
+
 def spheres():
     pos, nrm, uv, idx = uv_sphere()
+    sphere_obj(pos, nrm, idx)
     n = len(pos)
     blob = b"".join(struct.pack("<3f", *p) for p in pos)
     blob += b"".join(struct.pack("<3f", *p) for p in nrm)
