@@ -778,11 +778,21 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
         &[
             &["render"][..],
             &base,
-            &["--preset", "validate", "-q", "-o", realtime.to_str().unwrap()],
+            &[
+                "--preset",
+                "validate",
+                "-q",
+                "-o",
+                realtime.to_str().unwrap(),
+            ],
         ]
         .concat(),
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let a = glint_trace::exrio::read_channels(&realtime).unwrap();
     let b = glint_trace::exrio::read_channels(&traced).unwrap();
     let object = glint_trace::compare::mask_from_normals(&b).unwrap();
@@ -793,7 +803,10 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
     let mut table = String::new();
     for r in 0..5 {
         for c in 0..5 {
-            let (cx, cy) = ((2.5 * (c as f64 - 2.0) + 6.5) * px, (6.5 - 2.5 * (2.0 - r as f64)) * px);
+            let (cx, cy) = (
+                (2.5 * (c as f64 - 2.0) + 6.5) * px,
+                (6.5 - 2.5 * (2.0 - r as f64)) * px,
+            );
             let mask: Vec<bool> = (0..256 * 256)
                 .map(|i| {
                     let (x, y) = ((i % 256) as f64 + 0.5, (i / 256) as f64 + 0.5);
@@ -812,5 +825,57 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
         }
     }
     eprintln!("glTF sphere grid, real time (validate preset) against Mitsuba:\n{table}");
-    assert!(worst < 0.14, "worst sphere {:.2}% block L1:\n{table}", 100.0 * worst);
+    assert!(
+        worst < 0.14,
+        "worst sphere {:.2}% block L1:\n{table}",
+        100.0 * worst
+    );
+}
+
+/// The textured glTF sphere (tests/references/gltf/textured.glb: a checker base colour
+/// and metallic-roughness stripes) in real time, `--preset validate`, against its Mitsuba
+/// reference (textured.exr, 1024 spp): block L1 of 4×4 means over the sphere within 2.5%
+/// (measured 1.47%, bias −0.49%; the default interactive preset adds the
+/// multiple-scattering compensation the single-scattering reference has not: +8.2%).
+#[test]
+fn gltf_textured_sphere_in_real_time_against_its_reference() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/gltf/cases.json");
+    let realtime = dir.path().join("realtime.exr");
+    let out = glint(&[
+        "render",
+        "--cases",
+        cases.to_str().unwrap(),
+        "--case",
+        "gltf-textured",
+        "--preset",
+        "validate",
+        "-q",
+        "-o",
+        realtime.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a = glint_trace::exrio::read_channels(&realtime).unwrap();
+    let b =
+        glint_trace::exrio::read_channels(&repo_dir().join("tests/references/gltf/textured.exr"))
+            .unwrap();
+    let mask = glint_trace::compare::mask_from_normals(&b).unwrap();
+    let st = glint_trace::compare::compare(&a, &b, Some(&mask)).unwrap();
+    eprintln!(
+        "textured glTF sphere, real time against Mitsuba: bias {:+.2}%, block L1 {:.2}%, fidelity {:.2} dB",
+        100.0 * st.bias,
+        100.0 * st.block_l1,
+        st.fidelity_db
+    );
+    assert!(st.block_l1 < 0.025, "block L1 {:.2}%", 100.0 * st.block_l1);
 }

@@ -10,6 +10,7 @@ and `sphere.obj`, the same sphere mesh for the Mitsuba references (render_refere
 import json
 import math
 import struct
+import zlib
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -119,5 +120,96 @@ def spheres():
     write_glb(HERE / "spheres.glb", doc, blob)
 
 
+def png(w, h, texel):
+    """An 8-bit RGB PNG of texel(i, j) -> (r, g, b), row 0 at the top."""
+    rows = b"".join(b"\0" + b"".join(bytes(texel(i, j)) for i in range(w)) for j in range(h))
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
+
+
+def base_texel(i, j):
+    """A 16 x 8 checker of two colours (sRGB codes)."""
+    return (230, 90, 40) if (i + j) % 2 == 0 else (40, 120, 210)
+
+
+def mr_texel(i, j):
+    """16 x 8 stripes along u: roughness (G) 0.15 ... 0.9 and metallic (B) 0 or 1 by turns."""
+    rough = 0.15 + 0.75 * (i % 4) / 3.0
+    metal = 255 if (i // 4) % 2 == 1 else 0
+    return (255, round(rough * 255), metal)
+
+
+def textured():
+    """`textured.glb`: one unit UV sphere with a checker base colour and metallic-roughness
+    stripes (16 x 8 texels, nearest magnification so that texels stay sharp), and the PNGs
+    and OBJ (with texture coordinates, v flipped as OBJ's v runs up) the Mitsuba reference
+    reads."""
+    pos, nrm, uv, idx = uv_sphere()
+    base_png, mr_png = png(16, 8, base_texel), png(16, 8, mr_texel)
+    (HERE / "textured_base.png").write_bytes(base_png)
+    (HERE / "textured_mr.png").write_bytes(mr_png)
+    lines = ["# glint tests/references/gltf/make_assets.py: the textured sphere of textured.glb"]
+    lines += [f"v {p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in pos]
+    lines += [f"vt {t[0]:.9g} {1.0 - t[1]:.9g}" for t in uv]
+    lines += [f"vn {n[0]:.9g} {n[1]:.9g} {n[2]:.9g}" for n in nrm]
+    for k in range(0, len(idx), 3):
+        a, b, c = (i + 1 for i in idx[k:k + 3])
+        lines.append(f"f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}")
+    (HERE / "textured_sphere.obj").write_text("\n".join(lines) + "\n")
+    n = len(pos)
+    blob = b"".join(struct.pack("<3f", *p) for p in pos)
+    blob += b"".join(struct.pack("<3f", *p) for p in nrm)
+    blob += b"".join(struct.pack("<2f", *t) for t in uv)
+    blob += b"".join(struct.pack("<H", i) for i in idx)
+    at = len(blob)
+    blob = pad4(blob)
+    b0 = len(blob)
+    blob = pad4(blob + base_png)
+    b1 = len(blob)
+    blob = pad4(blob + mr_png)
+    views = [
+        {"buffer": 0, "byteOffset": 0, "byteLength": 12 * n},
+        {"buffer": 0, "byteOffset": 12 * n, "byteLength": 12 * n},
+        {"buffer": 0, "byteOffset": 24 * n, "byteLength": 8 * n},
+        {"buffer": 0, "byteOffset": 32 * n, "byteLength": at - 32 * n},
+        {"buffer": 0, "byteOffset": b0, "byteLength": len(base_png)},
+        {"buffer": 0, "byteOffset": b1, "byteLength": len(mr_png)},
+    ]
+    accessors = [
+        {"bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3",
+         "min": [-1.0, -1.0, -1.0], "max": [1.0, 1.0, 1.0]},
+        {"bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3"},
+        {"bufferView": 2, "componentType": 5126, "count": n, "type": "VEC2"},
+        {"bufferView": 3, "componentType": 5123, "count": len(idx), "type": "SCALAR"},
+    ]
+    doc = {
+        "asset": {"version": "2.0", "generator": "glint tests/references/gltf/make_assets.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{
+            "attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2},
+            "indices": 3, "material": 0}]}],
+        "materials": [{
+            "name": "checker and stripes",
+            "pbrMetallicRoughness": {
+                "baseColorTexture": {"index": 0},
+                "metallicRoughnessTexture": {"index": 1},
+            },
+        }],
+        "samplers": [{"magFilter": 9728, "minFilter": 9728}],
+        "textures": [{"source": 0, "sampler": 0}, {"source": 1, "sampler": 0}],
+        "images": [{"bufferView": 4, "mimeType": "image/png"},
+                   {"bufferView": 5, "mimeType": "image/png"}],
+        "buffers": [{"byteLength": len(blob)}],
+        "bufferViews": views,
+        "accessors": accessors,
+    }
+    write_glb(HERE / "textured.glb", doc, blob)
+
+
 if __name__ == "__main__":
     spheres()
+    textured()

@@ -42,36 +42,54 @@ def register():
             self.base = mi.Color3f(props.get('base_r', 1.0), props.get('base_g', 1.0),
                                    props.get('base_b', 1.0))
             self.metallic = mi.Float(props.get('metallic', 1.0))
-            r = props.get('roughness', 1.0)
-            self.alpha = mi.Float(max(r * r, 1e-4))
+            self.roughness = mi.Float(props.get('roughness', 1.0))
+            # Optional textures (Mitsuba bitmaps): base colour (sRGB, decoded by the
+            # bitmap) times the factor; metallic-roughness (raw: G roughness, B metal).
+            self.base_tex = props.get('base_color_texture', None)
+            self.mr_tex = props.get('metallic_roughness_texture', None)
             self.p_spec = float(props.get('p_spec', 0.5))
             self.m_flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.GlossyReflection | \
                 mi.BSDFFlags.FrontSide
             self.m_components = [mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide,
                                  mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide]
 
-        def _D(self, ch):
-            a2 = dr.square(self.alpha)
+        def _params(self, si):
+            """(base colour, metallic, alpha) at the surface point."""
+            base, metallic, rough = mi.Color3f(self.base), mi.Float(self.metallic), \
+                mi.Float(self.roughness)
+            if self.base_tex is not None:
+                base = base * self.base_tex.eval(si)
+            if self.mr_tex is not None:
+                mr = self.mr_tex.eval(si)
+                rough = rough * mr.y
+                metallic = metallic * mr.z
+            return base, metallic, dr.maximum(dr.square(rough), 1e-4)
+
+        @staticmethod
+        def _D(ch, alpha):
+            a2 = dr.square(alpha)
             t = dr.square(ch) * (a2 - 1) + 1
             return dr.select(ch > 0, a2 / (dr.pi * dr.square(t)), 0)
 
-        def _f_cos(self, wi, wo):
+        def _f_cos(self, si, wi, wo):
             """(f cos_o, specular pdf, diffuse pdf); wi towards the viewer, wo the light."""
+            base, metallic, alpha = self._params(si)
             ci, co = mi.Frame3f.cos_theta(wi), mi.Frame3f.cos_theta(wo)
             h = dr.normalize(wi + wo)
             ch, vh = mi.Frame3f.cos_theta(h), dr.clip(dr.dot(wi, h), 0, 1)
-            a2 = dr.square(self.alpha)
+            a2 = dr.square(alpha)
             cis, cos_ = dr.maximum(ci, 1e-12), dr.maximum(co, 1e-12)
             vis = 0.5 / (cos_ * dr.sqrt(cis * cis * (1 - a2) + a2)
                          + cis * dr.sqrt(cos_ * cos_ * (1 - a2) + a2))
-            spec = self._D(ch) * vis
+            d = self._D(ch, alpha)
+            spec = d * vis
             c5 = dr.power(1 - vh, 5)
-            f_metal = self.base + (1 - self.base) * c5
+            f_metal = base + (1 - base) * c5
             f_diel = 0.04 + 0.96 * c5
-            dielectric = (1 - f_diel) * self.base * dr.inv_pi + f_diel * spec
-            f = dielectric * (1 - self.metallic) + f_metal * spec * self.metallic
+            dielectric = (1 - f_diel) * base * dr.inv_pi + f_diel * spec
+            f = dielectric * (1 - metallic) + f_metal * spec * metallic
             ok = (ci > 0) & (co > 0)
-            pdf_s = self._D(ch) * ch / (4 * dr.maximum(dr.abs_dot(wo, h), 1e-12))
+            pdf_s = d * ch / (4 * dr.maximum(dr.abs_dot(wo, h), 1e-12))
             return dr.select(ok, f * co, 0), dr.select(ok, pdf_s, 0), \
                 dr.select(ok, co * dr.inv_pi, 0)
 
@@ -80,7 +98,8 @@ def register():
 
         def sample(self, ctx, si, sample1, sample2, active=True):
             wi = si.wi
-            a2 = dr.square(self.alpha)
+            _, _, alpha = self._params(si)
+            a2 = dr.square(alpha)
             ct2 = (1 - sample2.x) / dr.maximum(1 + (a2 - 1) * sample2.x, 1e-12)
             ct = dr.safe_sqrt(ct2)
             st = dr.safe_sqrt(1 - ct2)
@@ -96,7 +115,7 @@ def register():
             bs.sampled_component = dr.select(pick_s, mi.UInt32(1), mi.UInt32(0))
             bs.sampled_type = dr.select(pick_s, mi.UInt32(+mi.BSDFFlags.GlossyReflection),
                                         mi.UInt32(+mi.BSDFFlags.DiffuseReflection))
-            val, pdf_s, pdf_d = self._f_cos(wi, wo)
+            val, pdf_s, pdf_d = self._f_cos(si, wi, wo)
             bs.pdf = self._pdf_mix(pdf_s, pdf_d)
             ok = active & (mi.Frame3f.cos_theta(wi) > 0) & (mi.Frame3f.cos_theta(wo) > 0) \
                 & (bs.pdf > 0)
@@ -104,15 +123,15 @@ def register():
             return bs, dr.select(ok, val / dr.maximum(bs.pdf, 1e-20), 0)
 
         def eval(self, ctx, si, wo, active=True):
-            val, _, _ = self._f_cos(si.wi, wo)
+            val, _, _ = self._f_cos(si, si.wi, wo)
             return dr.select(active, val, 0)
 
         def pdf(self, ctx, si, wo, active=True):
-            _, pdf_s, pdf_d = self._f_cos(si.wi, wo)
+            _, pdf_s, pdf_d = self._f_cos(si, si.wi, wo)
             return dr.select(active, self._pdf_mix(pdf_s, pdf_d), 0)
 
         def eval_pdf(self, ctx, si, wo, active=True):
-            val, pdf_s, pdf_d = self._f_cos(si.wi, wo)
+            val, pdf_s, pdf_d = self._f_cos(si, si.wi, wo)
             return dr.select(active, val, 0), dr.select(active, self._pdf_mix(pdf_s, pdf_d), 0)
 
         def traverse(self, callback):
@@ -122,7 +141,7 @@ def register():
             pass
 
         def to_string(self):
-            return f'GltfBSDF[base={self.base}, metallic={self.metallic}, alpha={self.alpha}]'
+            return f'GltfBSDF[base={self.base}, metallic={self.metallic}, roughness={self.roughness}]'
 
     mi.register_bsdf('gltfpbr', lambda props: GltfBSDF(props))
     return mi, dr
@@ -202,6 +221,15 @@ def build(case, base_dir, spp):
                                       fov=cam.get('fov_deg', 40.0),
                                       ortho_half_width=cam.get('half_width', 1.0),
                                       width=case['width'], height=case['height'], spp=spp)
+    if case['name'] == 'gltf-textured':
+        bsdf = bsdf_dict([1.0, 1.0, 1.0], 1.0, 1.0)
+        tex = lambda f, raw: {'type': 'bitmap', 'filename': os.path.join(base_dir, f),
+                              'filter_type': 'nearest', 'raw': raw, 'wrap_mode': 'repeat'}
+        bsdf['bsdf']['base_color_texture'] = tex('textured_base.png', False)
+        bsdf['bsdf']['metallic_roughness_texture'] = tex('textured_mr.png', True)
+        scene['sphere'] = {'type': 'obj', 'filename': os.path.join(base_dir, 'textured_sphere.obj'),
+                           'face_normals': False, 'bsdf': bsdf}
+        return mi.load_dict(scene)
     if case['name'] != 'gltf-spheres':
         raise SystemExit(f"render_reference: no Mitsuba scene for case {case['name']!r}")
     # make_assets.py's grid: the sphere mesh at (2.5 (c - 2), 2.5 (2 - r), 0).
