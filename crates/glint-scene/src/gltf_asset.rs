@@ -928,7 +928,12 @@ fn mikktspace_tangents(pos: &[[f32; 3]], normals: &[[f32; 3]], uv: &[[f32; 2]]) 
             vert: usize,
         ) {
             if let Some(t) = tangent_space {
-                self.out[3 * face + vert] = t.tangent_encoded();
+                // MikkTSpace's sign is for texture coordinates with v up; glTF's v runs
+                // down the image and its normal maps' +Y points up it, so the sign is
+                // negated (as three.js's GLTFLoader does: computeMikkTSpaceTangents with
+                // negateSign).
+                let [x, y, z, w] = t.tangent_encoded();
+                self.out[3 * face + vert] = [x, y, z, -w];
             }
         }
     }

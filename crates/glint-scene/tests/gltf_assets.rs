@@ -228,13 +228,14 @@ fn normal_mapped_primitives_without_tangents_get_mikktspace_tangents() {
     let mesh = &asset.parts[0].mesh;
     assert_eq!(mesh.tangents.len(), mesh.positions.len());
     // u grows along +X, v (down the image) along −Y: T = +X, and B = w·(N × T) = w·(+Y)
-    // points along ∂p/∂v = −Y, so w = −1.
+    // points up the image (+Y, against ∂p/∂v), where a glTF normal map's +Y points, so
+    // w = +1 (MikkTSpace's own sign, for v up, negated).
     for t in &mesh.tangents {
         assert!(
             (t[0] - 1.0).abs() < 1e-5 && t[1].abs() < 1e-5 && t[2].abs() < 1e-5,
             "{t:?}"
         );
-        assert_eq!(t[3], -1.0);
+        assert_eq!(t[3], 1.0);
     }
     assert_eq!(asset.parts[0].material.normal_scale, 0.5);
 }
