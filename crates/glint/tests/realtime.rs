@@ -752,6 +752,45 @@ fn teapot_references_stay_within_their_measured_accuracy() {
     );
 }
 
+/// Case `case` of tests/references/gltf/cases.json rendered in real time with
+/// `--preset validate`, and its reference `reference` beside the cases: (render,
+/// reference), or None where the validation tier is off or there is no adapter.
+fn gltf_case_in_real_time(
+    case: &str,
+    reference: &str,
+) -> Option<(glint_trace::exrio::Channels, glint_trace::exrio::Channels)> {
+    if glint_core::testing::skip_slow_tests() {
+        return None;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return None;
+    }
+    let refs = repo_dir().join("tests/references/gltf");
+    let realtime = dir.path().join("realtime.exr");
+    let out = glint(&[
+        "render",
+        "--cases",
+        refs.join("cases.json").to_str().unwrap(),
+        "--case",
+        case,
+        "--preset",
+        "validate",
+        "-q",
+        "-o",
+        realtime.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some((
+        glint_trace::exrio::read_channels(&realtime).unwrap(),
+        glint_trace::exrio::read_channels(&refs.join(reference)).unwrap(),
+    ))
+}
+
 /// The glTF sphere grid (tests/references/gltf/spheres.glb: metallic 0 … 1 down the rows,
 /// roughness 0.1 … 1 across) in real time against its Mitsuba reference (spheres.exr,
 /// render_reference.py's glTF BSDF, single scattering, 2048 spp), 256×256: block L1 of
@@ -762,39 +801,9 @@ fn teapot_references_stay_within_their_measured_accuracy() {
 /// stands.
 #[test]
 fn gltf_sphere_grid_in_real_time_against_its_reference() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some((a, b)) = gltf_case_in_real_time("gltf-spheres", "spheres.exr") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    let cases = repo_dir().join("tests/references/gltf/cases.json");
-    let cases = cases.to_str().unwrap();
-    let traced = repo_dir().join("tests/references/gltf/spheres.exr");
-    let realtime = dir.path().join("realtime.exr");
-    let base = ["--cases", cases, "--case", "gltf-spheres"];
-    let out = glint(
-        &[
-            &["render"][..],
-            &base,
-            &[
-                "--preset",
-                "validate",
-                "-q",
-                "-o",
-                realtime.to_str().unwrap(),
-            ],
-        ]
-        .concat(),
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let a = glint_trace::exrio::read_channels(&realtime).unwrap();
-    let b = glint_trace::exrio::read_channels(&traced).unwrap();
+    };
     let object = glint_trace::compare::mask_from_normals(&b).unwrap();
     // Sphere (row, column) at world (2.5 (c − 2), 2.5 (2 − r)), radius 1; the orthographic
     // view spans 13 units over 256 pixels.
@@ -839,36 +848,9 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
 /// multiple-scattering compensation the single-scattering reference has not: +8.2%).
 #[test]
 fn gltf_textured_sphere_in_real_time_against_its_reference() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some((a, b)) = gltf_case_in_real_time("gltf-textured", "textured.exr") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    let cases = repo_dir().join("tests/references/gltf/cases.json");
-    let realtime = dir.path().join("realtime.exr");
-    let out = glint(&[
-        "render",
-        "--cases",
-        cases.to_str().unwrap(),
-        "--case",
-        "gltf-textured",
-        "--preset",
-        "validate",
-        "-q",
-        "-o",
-        realtime.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let a = glint_trace::exrio::read_channels(&realtime).unwrap();
-    let b =
-        glint_trace::exrio::read_channels(&repo_dir().join("tests/references/gltf/textured.exr"))
-            .unwrap();
+    };
     let mask = glint_trace::compare::mask_from_normals(&b).unwrap();
     let st = glint_trace::compare::compare(&a, &b, Some(&mask)).unwrap();
     eprintln!(

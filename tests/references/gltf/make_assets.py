@@ -67,9 +67,9 @@ def sphere_obj(pos, nrm, idx):
     (HERE / "sphere.obj").write_text("\n".join(lines) + "\n")
 
 
-def spheres():
-    pos, nrm, uv, idx = uv_sphere()
-    sphere_obj(pos, nrm, idx)
+def mesh_buffers(pos, nrm, uv, idx):
+    """The buffer bytes of a mesh (f32 positions, normals, TEXCOORD_0; u16 indices), its
+    buffer views 0-3 and accessors 0-3."""
     n = len(pos)
     blob = b"".join(struct.pack("<3f", *p) for p in pos)
     blob += b"".join(struct.pack("<3f", *p) for p in nrm)
@@ -88,6 +88,13 @@ def spheres():
         {"bufferView": 2, "componentType": 5126, "count": n, "type": "VEC2"},
         {"bufferView": 3, "componentType": 5123, "count": len(idx), "type": "SCALAR"},
     ]
+    return blob, views, accessors
+
+
+def spheres():
+    pos, nrm, uv, idx = uv_sphere()
+    sphere_obj(pos, nrm, idx)
+    blob, views, accessors = mesh_buffers(pos, nrm, uv, idx)
     materials, meshes, nodes = [], [], []
     for r in range(5):
         metallic = r / 4.0
@@ -158,31 +165,15 @@ def textured():
         a, b, c = (i + 1 for i in idx[k:k + 3])
         lines.append(f"f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}")
     (HERE / "textured_sphere.obj").write_text("\n".join(lines) + "\n")
-    n = len(pos)
-    blob = b"".join(struct.pack("<3f", *p) for p in pos)
-    blob += b"".join(struct.pack("<3f", *p) for p in nrm)
-    blob += b"".join(struct.pack("<2f", *t) for t in uv)
-    blob += b"".join(struct.pack("<H", i) for i in idx)
-    at = len(blob)
+    blob, views, accessors = mesh_buffers(pos, nrm, uv, idx)
     blob = pad4(blob)
     b0 = len(blob)
     blob = pad4(blob + base_png)
     b1 = len(blob)
     blob = pad4(blob + mr_png)
-    views = [
-        {"buffer": 0, "byteOffset": 0, "byteLength": 12 * n},
-        {"buffer": 0, "byteOffset": 12 * n, "byteLength": 12 * n},
-        {"buffer": 0, "byteOffset": 24 * n, "byteLength": 8 * n},
-        {"buffer": 0, "byteOffset": 32 * n, "byteLength": at - 32 * n},
+    views += [
         {"buffer": 0, "byteOffset": b0, "byteLength": len(base_png)},
         {"buffer": 0, "byteOffset": b1, "byteLength": len(mr_png)},
-    ]
-    accessors = [
-        {"bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3",
-         "min": [-1.0, -1.0, -1.0], "max": [1.0, 1.0, 1.0]},
-        {"bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3"},
-        {"bufferView": 2, "componentType": 5126, "count": n, "type": "VEC2"},
-        {"bufferView": 3, "componentType": 5123, "count": len(idx), "type": "SCALAR"},
     ]
     doc = {
         "asset": {"version": "2.0", "generator": "glint tests/references/gltf/make_assets.py"},
