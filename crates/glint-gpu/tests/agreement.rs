@@ -1119,3 +1119,90 @@ fn gltf_mesh_fragments_agree() {
         assert_eq!(bad, 0, "{label}: GPU and CPU glTF shading differ");
     }
 }
+
+/// glTF fragments shaded per sample (render/gltf.wgsl `fs_mesh_gltf_per_sample`) at 4× MSAA:
+/// the textured, normal-mapped dome quad of `gltf_mesh_fragments_agree` with normals leaning
+/// as in `per_sample_mesh_shading_agrees`, FIS 16 and a disc light; the port shades each of
+/// the four standard sample positions with `gltf_fragment` (normal and transfer at the
+/// sample, position at the centre, the centre normal's differences scaled by 1/√4) and
+/// averages them like the resolve.
+#[test]
+fn per_sample_gltf_shading_agrees() {
+    use glam::Vec3;
+    use glint_gpu::shade::GltfAttributes;
+    let Some(gpu) = gpu() else { return };
+    if !gpu.sample_shading_supported() {
+        eprintln!("skipped: the adapter cannot shade per sample");
+        return;
+    }
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    let quad = DomeQuad::new(1.0, 1.6);
+    let (w, h) = (40usize, 40usize);
+    let camera = ortho(w, h);
+    let (objects, texels) = gltf_dome(&quad);
+    let transfers = DomeQuad::transfers();
+    let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 4).unwrap();
+    let mut view = quad.view(camera, 16);
+    view.settings.msaa = 4;
+    view.settings.sample_shading = true;
+    let gpu_img = r.render_linear(&gpu, &view).unwrap();
+    let g = r.last_globals.unwrap();
+    let tex = Textures::new(r.environment());
+    let shader = Shader { g: &g, tex: &tex };
+    let obj = &r.object_blocks()[0];
+    let vertex: Vec<MeshVertex> = (0..4)
+        .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &QUAD_TRANSFER, None))
+        .collect();
+    let attributes = GltfAttributes {
+        tangent: quad.a.extend(1.0),
+        color: glam::Vec4::ONE,
+    };
+    let unit = |v: Vec3| v / v.length();
+    let samples = [
+        (0.375f32, 0.125f32),
+        (0.875, 0.375),
+        (0.125, 0.625),
+        (0.625, 0.875),
+    ];
+    let margin = quad.margin(&shader, w);
+    let tol = tolerance(&r, &gpu, false);
+    let (mut compared, mut bad, mut worst) = (0, 0, 0.0f64);
+    for y in 0..h {
+        for x in 0..w {
+            let (xf, yf) = (x as f32, y as f32);
+            let (p, u, v) = quad.hit(&shader, xf + 0.5, yf + 0.5);
+            if !quad.inside(u, v, margin) {
+                continue;
+            }
+            let tri = DomeQuad::triangle(u, v);
+            let at = |px: usize, py: usize| {
+                let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
+                unit(quad.lerp_normal(tri, u, v))
+            };
+            let dndx = (at(x | 1, y) - at(x & !1, y)) * 0.5;
+            let dndy = (at(x, y | 1) - at(x, y & !1)) * 0.5;
+            let mut mean = Vec3::ZERO;
+            for &(sx, sy) in &samples {
+                let (_, su, sv) = quad.hit(&shader, xf + sx, yf + sy);
+                let frag = MeshFragment {
+                    world: p,
+                    normal: quad.lerp_normal(tri, su, sv),
+                    vertex: MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, su, sv)),
+                    dndx,
+                    dndy,
+                    ng: quad.n,
+                };
+                let c = shader
+                    .gltf_fragment(obj, &frag, &attributes, &texels)
+                    .unwrap();
+                mean += c.truncate() / 4.0;
+            }
+            compared += 1;
+            bad += channels_beyond(gpu_img[y * w + x], mean.to_array(), tol, &mut worst);
+        }
+    }
+    eprintln!("per-sample glTF shading: {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
+    assert!(compared > 300, "{compared} pixels compared");
+    assert_eq!(bad, 0, "GPU and CPU per-sample glTF shading differ");
+}

@@ -53,8 +53,16 @@ pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
             wgpu::CompareFunction::LessEqual,
             k,
         ),
-        // glTF materials (per pixel also where the frame shades per sample): OPAQUE after
+        // glTF materials, per pixel or per sample: OPAQUE after
         // the pre-pass, MASK writing the depth its fragments keep, BLEND without writes.
+        PipeKind::MeshGltf(mode) if features.per_sample => stage(
+            "mesh gltf per sample",
+            "vs_mesh_gltf_per_sample",
+            "fs_mesh_gltf_per_sample",
+            mode == 1,
+            wgpu::CompareFunction::LessEqual,
+            crate::uniforms::material_kind::PAPER,
+        ),
         PipeKind::MeshGltf(mode) => stage(
             "mesh gltf",
             "vs_mesh_gltf",

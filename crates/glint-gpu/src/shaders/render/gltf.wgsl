@@ -42,6 +42,37 @@ fn vs_mesh_gltf(
     return GltfOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, uv0, uv1, tangent, color);
 }
 
+// glTF meshes shaded per sample (Frame::sample_shading; as render/mesh.wgsl's
+// MeshSampleOut): the normal, the transfer's outputs and the attributes (so the texels) at
+// each sample, the position and a copy of the normal at the pixel's centre.
+struct GltfSampleOut {
+    @builtin(position) @invariant pos: vec4f,
+    @location(0) world: vec3f,
+    @location(1) @interpolate(perspective, sample) normal: vec3f,
+    @location(2) @interpolate(perspective, sample) e_prt: vec3f,
+    @location(3) @interpolate(perspective, sample) spec_vis: f32,
+    @location(4) @interpolate(perspective, sample) self_lit: vec3f,
+    @location(5) @interpolate(perspective, sample) uv0: vec2f,
+    @location(6) @interpolate(perspective, sample) uv1: vec2f,
+    @location(7) @interpolate(perspective, sample) tangent: vec4f,
+    @location(8) @interpolate(perspective, sample) color: vec4f,
+    @location(9) normal_centre: vec3f,
+}
+
+@vertex
+fn vs_mesh_gltf_per_sample(
+    @location(0) position: vec3f,
+    @location(1) normal: vec3f,
+    @location(2) uv0: vec2f,
+    @location(3) uv1: vec2f,
+    @location(4) tangent: vec4f,
+    @location(5) color: vec4f,
+    @builtin(vertex_index) vi: u32,
+) -> GltfSampleOut {
+    let o = mesh_vertex(position, normal, vi);
+    return GltfSampleOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, uv0, uv1, tangent, color, o.normal);
+}
+
 // The texture coordinates slot k reads (bit k of gltf_mode.y: TEXCOORD_1).
 fn slot_uv(k: u32, uv0: vec2f, uv1: vec2f) -> vec2f {
     if ((obj.gltf_mode.y >> k) & 1u) != 0u {
@@ -124,6 +155,22 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
 
 @fragment
 fn fs_mesh_gltf(in: GltfOut) -> @location(0) vec4f {
+    return gltf_fragment(in, in.normal, 1.0);
+}
+
+// Per sample: the footprint from the pixel centre's normal, its extent per axis 1/√samples
+// of the pixel's (as fs_mesh_per_sample).
+@fragment
+fn fs_mesh_gltf_per_sample(s: GltfSampleOut) -> @location(0) vec4f {
+    let extent = inverseSqrt(f32(max(g.msaa_samples, 1u)));
+    let in = GltfOut(s.pos, s.world, s.normal, s.e_prt, s.spec_vis, s.self_lit, s.uv0, s.uv1, s.tangent, s.color);
+    return gltf_fragment(in, s.normal_centre, extent);
+}
+
+// A glTF fragment with the interpolated outputs `in`; the footprint's derivatives are
+// taken of `normal_d` (the pixel centre's normal), `extent` the shading sample's footprint
+// per axis in pixels (1: the pixel).
+fn gltf_fragment(in: GltfOut, normal_d: vec3f, extent: f32) -> vec4f {
     // Every texture read first, in uniform control flow (implicit derivatives).
     let bc = textureSample(base_color_tex, base_color_smp, slot_uv(0u, in.uv0, in.uv1));
     let mr = textureSample(metal_rough_tex, metal_rough_smp, slot_uv(1u, in.uv0, in.uv1));
@@ -131,7 +178,7 @@ fn fs_mesh_gltf(in: GltfOut) -> @location(0) vec4f {
     let ao = textureSample(occlusion_tex, occlusion_smp, slot_uv(3u, in.uv0, in.uv1));
     let em = textureSample(emissive_tex, emissive_smp, slot_uv(4u, in.uv0, in.uv1));
     let d = view_dir_to(in.world);
-    let fp_in = mesh_footprint(in.world, normalize_f(in.normal), 1.0, d);
+    let fp_in = mesh_footprint(in.world, normalize_f(normal_d), extent, d);
     let base = obj.gltf_base * in.color * bc;
     let metallic = clamp(obj.gltf_factors.x * mr.z, 0.0, 1.0);
     let roughness = clamp(obj.gltf_factors.y * mr.y, 0.0, 1.0);
