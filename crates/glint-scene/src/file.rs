@@ -63,15 +63,26 @@ fn vec3(v: &Value, key: &str, ctx: &str) -> Result<DVec3> {
     Ok(DVec3::new(c[0], c[1], c[2]))
 }
 
+/// What a case's objects bring: the objects, and from glTF meshes that keep their
+/// materials the files' punctual lights and warnings (extensions glint does not read).
+#[derive(Default)]
+struct Parsed {
+    objects: Vec<Object>,
+    lights: Vec<crate::light::PunctualLight>,
+    warnings: Vec<String>,
+}
+
 /// The objects of one entry of `"object"`/`"objects"`: a sphere, or a mesh file. A glTF
-/// mesh without its own `"material"` keeps the file's materials (one object per material);
-/// with one, or any other mesh or sphere, takes `material` (the object's, else the case's).
+/// mesh without its own `"material"` keeps the file's materials (one object per material)
+/// and brings its lights; with one, or any other mesh or sphere, takes `material` (the
+/// object's, else the case's).
 fn parse_object(
     o: &Value,
     material: Option<&Value>,
     base: &Path,
     ctx: &str,
-) -> Result<Vec<Object>> {
+    into: &mut Parsed,
+) -> Result<()> {
     let own = o.get("material");
     let material_of = || -> Result<Material> {
         let (m, mctx) = match own {
@@ -97,7 +108,8 @@ fn parse_object(
                 center: vec3(o, "center", ctx)?.to_array(),
                 radius,
             });
-            Ok(vec![Object::new(shape, material_of()?)])
+            into.objects.push(Object::new(shape, material_of()?));
+            Ok(())
         }
         "mesh" => {
             let p = field(o, "path", ctx)?
@@ -107,13 +119,18 @@ fn parse_object(
             if is_gltf(&path) && own.is_none() {
                 let asset = load_gltf_asset(&path, GltfContent::Everything)
                     .map_err(|e| Error::Invalid(format!("{ctx}.path: {e}")))?;
-                return Ok(asset.parts.into_iter().map(GltfPart::into_object).collect());
+                into.objects
+                    .extend(asset.parts.into_iter().map(GltfPart::into_object));
+                into.lights.extend(asset.lights);
+                into.warnings.extend(asset.warnings);
+                return Ok(());
             }
             let mesh = load_mesh(&path).map_err(|e| Error::Invalid(format!("{ctx}.path: {e}")))?;
             let shape = Shape::Mesh {
                 mesh: Arc::new(mesh),
             };
-            Ok(vec![Object::new(shape, material_of()?)])
+            into.objects.push(Object::new(shape, material_of()?));
+            Ok(())
         }
         other => Err(Error::Invalid(format!(
             "{ctx}: unknown object type '{other}' (sphere, mesh)"
@@ -123,23 +140,25 @@ fn parse_object(
 
 /// A case's `"object"` (with its `"material"`) or `"objects"` (each with its own or the
 /// case's `"material"`); glTF meshes without a `"material"` of their own keep the file's.
-fn parse_objects(c: &Value, base: &Path, ctx: &str) -> Result<Vec<Object>> {
-    let mut objects = vec![];
+fn parse_objects(c: &Value, base: &Path, ctx: &str) -> Result<Parsed> {
+    let mut parsed = Parsed::default();
     match (c.get("object"), c.get("objects")) {
-        (Some(o), _) => objects.extend(parse_object(
+        (Some(o), _) => parse_object(
             o,
             c.get("material"),
             base,
             &format!("{ctx}.object"),
-        )?),
+            &mut parsed,
+        )?,
         (None, Some(Value::Array(list))) => {
             for (i, o) in list.iter().enumerate() {
-                objects.extend(parse_object(
+                parse_object(
                     o,
                     c.get("material"),
                     base,
                     &format!("{ctx}.objects[{i}]"),
-                )?);
+                    &mut parsed,
+                )?;
             }
         }
         _ => {
@@ -148,7 +167,7 @@ fn parse_objects(c: &Value, base: &Path, ctx: &str) -> Result<Vec<Object>> {
             )))
         }
     }
-    Ok(objects)
+    Ok(parsed)
 }
 
 /// A case's camera: `"camera"` (type, origin, target, up, and the type's field of view)
@@ -216,7 +235,11 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         .and_then(|v| v.as_f64())
         .unwrap_or(0.0);
     let environment = Environment::load(&env_path, rows, rot)?;
-    let objects = parse_objects(c, base, &ctx)?;
+    let Parsed {
+        objects,
+        lights,
+        warnings: asset_warnings,
+    } = parse_objects(c, base, &ctx)?;
     let camera = parse_camera(c, &ctx)?;
     let max_depth = count(c, "max_depth", 16, MAX_DEPTH, &ctx)?;
     let max_spp = glint_core::limits::current().max_spp.min(u32::MAX as u64) as u32;
@@ -234,8 +257,11 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         spp,
         reference,
         ground: None,
-        warnings: unknown_fields(c, &ctx),
-        lights: vec![],
+        warnings: unknown_fields(c, &ctx)
+            .into_iter()
+            .chain(asset_warnings)
+            .collect(),
+        lights,
     };
     if let Some(v) = c.get("ground") {
         if let Some(g) = Ground::from_value(v, &scene.objects, &ctx)? {

@@ -459,7 +459,18 @@ fn punctual_lights_are_placed_by_their_nodes_and_bad_ones_refused() {
 #[test]
 fn scene_files_keep_a_gltf_meshs_materials_unless_the_object_gives_one() {
     let dir = tempfile::tempdir().unwrap();
-    write(dir.path(), "quad.gltf", &quad_gltf());
+    // The quad with a point light and an extension glint does not read: the scene file
+    // takes the light and the warning with the materials.
+    let mut quad = quad_gltf();
+    quad["extensionsUsed"] = json!(["KHR_lights_punctual", "KHR_materials_sheen"]);
+    quad["extensions"] =
+        json!({"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 5.0}]}});
+    quad["nodes"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({"translation": [0.0, 4.0, 1.0], "extensions": {"KHR_lights_punctual": {"light": 0}}}));
+    quad["scenes"][0]["nodes"] = json!([0, 1, 2]);
+    write(dir.path(), "quad.gltf", &quad);
     let env = glint_core::testing::repo_dir().join("assets/venice_sunset_1k.hdr");
     let case = |object: Value| {
         json!({
@@ -481,6 +492,13 @@ fn scene_files_keep_a_gltf_meshs_materials_unless_the_object_gives_one() {
     assert_eq!(s.objects.len(), 1);
     assert_eq!(s.objects[0].gltf.as_ref().unwrap().name, "checker");
     assert!(matches!(s.objects[0].material, Material::Gltf { .. }));
+    assert_eq!(s.lights.len(), 1);
+    assert!((s.lights[0].position - glam::DVec3::new(0.0, 4.0, 1.0)).length() < 1e-9);
+    assert!(
+        s.warnings.iter().any(|w| w.contains("KHR_materials_sheen")),
+        "{:?}",
+        s.warnings
+    );
     let p = write(
         dir.path(),
         "overrides.json",
