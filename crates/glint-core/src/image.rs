@@ -115,3 +115,26 @@ pub fn pbr_neutral(c: [f32; 3]) -> [f32; 3] {
     let g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
     c.map(|v| v + (new_peak - v) * g)
 }
+
+/// The sRGB electro-optical transfer function (IEC 61966-2-1): an encoded value `v` in
+/// [0, 1] to linear.
+#[inline]
+pub fn srgb_to_linear(v: f32) -> f32 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The sRGB transfer function's inverse of [`srgb_to_linear`]: a linear value, clamped to
+/// [0, 1], to its encoded value.
+#[inline]
+pub fn linear_to_srgb(v: f32) -> f32 {
+    let v = v.clamp(0.0, 1.0);
+    if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}

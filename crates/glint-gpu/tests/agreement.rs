@@ -481,6 +481,83 @@ impl DomeQuad {
     fn inside(&self, u: f32, v: f32, margin: f32) -> bool {
         u.abs() <= 1.0 - margin && v.abs() <= 1.0 - margin && (u - v).abs() >= margin
     }
+
+    /// The pixels of a `w`×`h` image the tests compare (away from the edges and the
+    /// diagonal: [`DomeQuad::margin`]), each with its triangle and the fragment the
+    /// rasterizer gives its centre: the plane hit, the interpolated normal and vertex
+    /// outputs (`vertex`, per corner), and `dpdxFine`/`dpdyFine` of the normalized normal —
+    /// the odd pixel's minus the even one's in the 2×2 quad, extrapolated in the same
+    /// triangle as the helper pixels are — times `derivative_scale`.
+    fn fragments(
+        &self,
+        shader: &Shader,
+        (w, h): (usize, usize),
+        vertex: &[MeshVertex],
+        derivative_scale: f32,
+    ) -> Vec<QuadPixel> {
+        let unit = |v: glam::Vec3| v / v.length();
+        let margin = self.margin(shader, w);
+        let mut out = vec![];
+        for y in 0..h {
+            for x in 0..w {
+                let (p, u, v) = self.hit(shader, x as f32 + 0.5, y as f32 + 0.5);
+                if !self.inside(u, v, margin) {
+                    continue;
+                }
+                let tri = DomeQuad::triangle(u, v);
+                let at = |px: usize, py: usize| {
+                    let (_, u, v) = self.hit(shader, px as f32 + 0.5, py as f32 + 0.5);
+                    unit(self.lerp_normal(tri, u, v))
+                };
+                let frag = MeshFragment {
+                    world: p,
+                    normal: self.lerp_normal(tri, u, v),
+                    vertex: MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, u, v)),
+                    dndx: (at(x | 1, y) - at(x & !1, y)) * derivative_scale,
+                    dndy: (at(x, y | 1) - at(x, y & !1)) * derivative_scale,
+                    ng: self.n,
+                };
+                out.push(QuadPixel { x, y, tri, frag });
+            }
+        }
+        out
+    }
+
+    /// The fragments of pixel `px`'s four samples at the standard 4× positions (which
+    /// llvmpipe uses on Vulkan and OpenGL alike): the normal and vertex outputs at the
+    /// sample, the position and the derivatives at the pixel's centre.
+    fn sample_fragments(
+        &self,
+        shader: &Shader,
+        px: &QuadPixel,
+        vertex: &[MeshVertex],
+    ) -> [MeshFragment; 4] {
+        const SAMPLES: [(f32, f32); 4] = [
+            (0.375, 0.125),
+            (0.875, 0.375),
+            (0.125, 0.625),
+            (0.625, 0.875),
+        ];
+        SAMPLES.map(|(sx, sy)| {
+            let (_, su, sv) = self.hit(shader, px.x as f32 + sx, px.y as f32 + sy);
+            MeshFragment {
+                normal: self.lerp_normal(px.tri, su, sv),
+                vertex: MeshVertex::blend(
+                    px.tri.map(|k| vertex[k]),
+                    DomeQuad::bary(px.tri, su, sv),
+                ),
+                ..px.frag
+            }
+        })
+    }
+}
+
+/// A compared pixel of the dome quad: its column, row, triangle and centre fragment.
+struct QuadPixel {
+    x: usize,
+    y: usize,
+    tri: &'static [usize; 3],
+    frag: MeshFragment,
 }
 
 /// A mesh with a PRT transfer, specular occlusion and specular antialiasing (render/mesh.wgsl
@@ -542,74 +619,31 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 "the self radiance is read only where bound: {vertex:?}"
             );
         }
-        let unit = |v: Vec3| v / v.length();
         let (mut compared, mut bad, mut worst, mut widened) = (0, 0, 0.0f64, 0.0f64);
         let mut self_share = 0.0f64;
         let tol = tolerance(&r, &gpu, false);
-        let margin = quad.margin(&shader, w);
-        for y in 0..h {
-            for x in 0..w {
-                let (p, u, v) = quad.hit(&shader, x as f32 + 0.5, y as f32 + 0.5);
-                if !quad.inside(u, v, margin) {
-                    continue;
-                }
-                let tri = DomeQuad::triangle(u, v);
-                let wts = DomeQuad::bary(tri, u, v);
-                let normal = quad.lerp_normal(tri, u, v);
-                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), wts);
-                let at = |px: usize, py: usize| {
-                    let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
-                    unit(quad.lerp_normal(tri, u, v))
-                };
-                let dndx = at(x | 1, y) - at(x & !1, y);
-                let dndy = at(x, y | 1) - at(x, y & !1);
-                let n = quad.n;
-                let want = shader.mesh_fragment(
-                    obj,
-                    &MeshFragment {
-                        world: p,
-                        normal,
-                        vertex: interp,
-                        dndx,
-                        dndy,
-                        ng: n,
-                    },
-                    None,
-                );
-                let flat = shader.mesh_fragment(
-                    obj,
-                    &MeshFragment {
-                        world: p,
-                        normal,
-                        vertex: interp,
-                        dndx: Vec3::ZERO,
-                        dndy: Vec3::ZERO,
-                        ng: n,
-                    },
-                    None,
-                );
-                widened = widened.max(((want - flat).length() / flat.length()) as f64);
-                let unlit = MeshVertex {
+        for px in quad.fragments(&shader, (w, h), &vertex, 1.0) {
+            let frag = px.frag;
+            let want = shader.mesh_fragment(obj, &frag, None);
+            let flat = MeshFragment {
+                dndx: Vec3::ZERO,
+                dndy: Vec3::ZERO,
+                ..frag
+            };
+            let flat = shader.mesh_fragment(obj, &flat, None);
+            widened = widened.max(((want - flat).length() / flat.length()) as f64);
+            let unlit = MeshFragment {
+                vertex: MeshVertex {
                     self_lit: Vec3::ZERO,
-                    ..interp
-                };
-                let without = shader.mesh_fragment(
-                    obj,
-                    &MeshFragment {
-                        world: p,
-                        normal,
-                        vertex: unlit,
-                        dndx,
-                        dndy,
-                        ng: n,
-                    },
-                    None,
-                );
-                self_share = self_share.max(((want - without).length() / want.length()) as f64);
-                let got = gpu_img[y * w + x];
-                compared += 1;
-                bad += channels_beyond(got, want.to_array(), tol, &mut worst);
-            }
+                    ..frag.vertex
+                },
+                ..frag
+            };
+            let without = shader.mesh_fragment(obj, &unlit, None);
+            self_share = self_share.max(((want - without).length() / want.length()) as f64);
+            let got = gpu_img[px.y * w + px.x];
+            compared += 1;
+            bad += channels_beyond(got, want.to_array(), tol, &mut worst);
         }
         assert!(
             widened > 5.0 * tol,
@@ -677,70 +711,24 @@ fn per_sample_mesh_shading_agrees() {
             )
         })
         .collect();
-    let unit = |v: Vec3| v / v.length();
-    // The standard 4× sample positions, from the pixel's top-left corner.
-    let samples = [
-        (0.375f32, 0.125f32),
-        (0.875, 0.375),
-        (0.125, 0.625),
-        (0.625, 0.875),
-    ];
-    let margin = quad.margin(&shader, w);
     let tol = tolerance(&r, &gpu, false);
     let (mut compared, mut bad, mut worst, mut per_sample_gain) = (0, 0, 0.0f64, 0.0f64);
-    let n = quad.n;
-    for y in 0..h {
-        for x in 0..w {
-            let (xf, yf) = (x as f32, y as f32);
-            let (p, u, v) = quad.hit(&shader, xf + 0.5, yf + 0.5);
-            if !quad.inside(u, v, margin) {
-                continue;
-            }
-            let tri = DomeQuad::triangle(u, v);
-            let at = |px: usize, py: usize| {
-                let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
-                unit(quad.lerp_normal(tri, u, v))
-            };
-            let dndx = (at(x | 1, y) - at(x & !1, y)) * 0.5;
-            let dndy = (at(x, y | 1) - at(x, y & !1)) * 0.5;
-            let mut mean = Vec3::ZERO;
-            for &(sx, sy) in &samples {
-                let (_, su, sv) = quad.hit(&shader, xf + sx, yf + sy);
-                let normal = quad.lerp_normal(tri, su, sv);
-                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, su, sv));
-                mean += shader.mesh_fragment(
-                    obj,
-                    &MeshFragment {
-                        world: p,
-                        normal,
-                        vertex: interp,
-                        dndx,
-                        dndy,
-                        ng: n,
-                    },
-                    None,
-                ) / 4.0;
-            }
-            let centre = MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, u, v));
-            let normal = quad.lerp_normal(tri, u, v);
-            let (dx, dy) = (dndx * 2.0, dndy * 2.0);
-            let per_pixel = shader.mesh_fragment(
-                obj,
-                &MeshFragment {
-                    world: p,
-                    normal,
-                    vertex: centre,
-                    dndx: dx,
-                    dndy: dy,
-                    ng: n,
-                },
-                None,
-            );
-            per_sample_gain =
-                per_sample_gain.max(((mean - per_pixel).length() / mean.length()) as f64);
-            compared += 1;
-            bad += channels_beyond(gpu_img[y * w + x], mean.to_array(), tol, &mut worst);
-        }
+    // The centre normal's differences scaled by 1/√4 as each sample's footprint.
+    for px in quad.fragments(&shader, (w, h), &vertex, 0.5) {
+        let mean: Vec3 = quad
+            .sample_fragments(&shader, &px, &vertex)
+            .iter()
+            .map(|f| shader.mesh_fragment(obj, f, None) / 4.0)
+            .sum();
+        let per_pixel = MeshFragment {
+            dndx: px.frag.dndx * 2.0,
+            dndy: px.frag.dndy * 2.0,
+            ..px.frag
+        };
+        let per_pixel = shader.mesh_fragment(obj, &per_pixel, None);
+        per_sample_gain = per_sample_gain.max(((mean - per_pixel).length() / mean.length()) as f64);
+        compared += 1;
+        bad += channels_beyond(gpu_img[px.y * w + px.x], mean.to_array(), tol, &mut worst);
     }
     eprintln!("per-sample mesh shading: {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}; per pixel differs by up to {per_sample_gain:.2e}");
     assert!(compared > 300, "{compared} pixels compared");
@@ -1029,7 +1017,6 @@ fn gltf_dome(
 /// interpolated tangent. Same pixels and tolerance as the paper-material quad.
 #[test]
 fn gltf_mesh_fragments_agree() {
-    use glam::Vec3;
     use glint_gpu::shade::GltfAttributes;
     let Some(gpu) = gpu() else { return };
     let map = bundled_env(LatLongRows::Poles);
@@ -1068,47 +1055,23 @@ fn gltf_mesh_fragments_agree() {
             tangent: quad.a.extend(1.0),
             color: glam::Vec4::ONE,
         };
-        let unit = |v: Vec3| v / v.length();
         let (mut compared, mut bad, mut worst, mut mapped) = (0, 0, 0.0f64, 0.0f64);
         let tol = tolerance(&r, &gpu, false);
-        let margin = quad.margin(&shader, w);
-        for y in 0..h {
-            for x in 0..w {
-                let (p, u, v) = quad.hit(&shader, x as f32 + 0.5, y as f32 + 0.5);
-                if !quad.inside(u, v, margin) {
-                    continue;
-                }
-                let tri = DomeQuad::triangle(u, v);
-                let wts = DomeQuad::bary(tri, u, v);
-                let normal = quad.lerp_normal(tri, u, v);
-                let interp = MeshVertex::blend(tri.map(|k| vertex[k]), wts);
-                let at = |px: usize, py: usize| {
-                    let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
-                    unit(quad.lerp_normal(tri, u, v))
-                };
-                let frag = MeshFragment {
-                    world: p,
-                    normal,
-                    vertex: interp,
-                    dndx: at(x | 1, y) - at(x & !1, y),
-                    dndy: at(x, y | 1) - at(x, y & !1),
-                    ng: quad.n,
-                };
-                let want = shader
-                    .gltf_fragment(obj, &frag, &attributes, &texels)
-                    .expect("opaque");
-                let flat = glint_gpu::shade::GltfTexels {
-                    normal: glam::Vec4::new(0.5, 0.5, 1.0, 1.0),
-                    ..texels
-                };
-                let unmapped = shader
-                    .gltf_fragment(obj, &frag, &attributes, &flat)
-                    .unwrap();
-                mapped = mapped.max(((want - unmapped).length() / want.length()) as f64);
-                let got = gpu_img[y * w + x];
-                compared += 1;
-                bad += channels_beyond(got, want.truncate().to_array(), tol, &mut worst);
-            }
+        for px in quad.fragments(&shader, (w, h), &vertex, 1.0) {
+            let want = shader
+                .gltf_fragment(obj, &px.frag, &attributes, &texels)
+                .expect("opaque");
+            let flat = glint_gpu::shade::GltfTexels {
+                normal: glam::Vec4::new(0.5, 0.5, 1.0, 1.0),
+                ..texels
+            };
+            let unmapped = shader
+                .gltf_fragment(obj, &px.frag, &attributes, &flat)
+                .unwrap();
+            mapped = mapped.max(((want - unmapped).length() / want.length()) as f64);
+            let got = gpu_img[px.y * w + px.x];
+            compared += 1;
+            bad += channels_beyond(got, want.truncate().to_array(), tol, &mut worst);
         }
         assert!(
             mapped > 10.0 * tol,
@@ -1158,49 +1121,22 @@ fn per_sample_gltf_shading_agrees() {
         tangent: quad.a.extend(1.0),
         color: glam::Vec4::ONE,
     };
-    let unit = |v: Vec3| v / v.length();
-    let samples = [
-        (0.375f32, 0.125f32),
-        (0.875, 0.375),
-        (0.125, 0.625),
-        (0.625, 0.875),
-    ];
-    let margin = quad.margin(&shader, w);
     let tol = tolerance(&r, &gpu, false);
     let (mut compared, mut bad, mut worst) = (0, 0, 0.0f64);
-    for y in 0..h {
-        for x in 0..w {
-            let (xf, yf) = (x as f32, y as f32);
-            let (p, u, v) = quad.hit(&shader, xf + 0.5, yf + 0.5);
-            if !quad.inside(u, v, margin) {
-                continue;
-            }
-            let tri = DomeQuad::triangle(u, v);
-            let at = |px: usize, py: usize| {
-                let (_, u, v) = quad.hit(&shader, px as f32 + 0.5, py as f32 + 0.5);
-                unit(quad.lerp_normal(tri, u, v))
-            };
-            let dndx = (at(x | 1, y) - at(x & !1, y)) * 0.5;
-            let dndy = (at(x, y | 1) - at(x, y & !1)) * 0.5;
-            let mut mean = Vec3::ZERO;
-            for &(sx, sy) in &samples {
-                let (_, su, sv) = quad.hit(&shader, xf + sx, yf + sy);
-                let frag = MeshFragment {
-                    world: p,
-                    normal: quad.lerp_normal(tri, su, sv),
-                    vertex: MeshVertex::blend(tri.map(|k| vertex[k]), DomeQuad::bary(tri, su, sv)),
-                    dndx,
-                    dndy,
-                    ng: quad.n,
-                };
-                let c = shader
-                    .gltf_fragment(obj, &frag, &attributes, &texels)
-                    .unwrap();
-                mean += c.truncate() / 4.0;
-            }
-            compared += 1;
-            bad += channels_beyond(gpu_img[y * w + x], mean.to_array(), tol, &mut worst);
-        }
+    for px in quad.fragments(&shader, (w, h), &vertex, 0.5) {
+        let mean: Vec3 = quad
+            .sample_fragments(&shader, &px, &vertex)
+            .iter()
+            .map(|f| {
+                shader
+                    .gltf_fragment(obj, f, &attributes, &texels)
+                    .unwrap()
+                    .truncate()
+                    / 4.0
+            })
+            .sum();
+        compared += 1;
+        bad += channels_beyond(gpu_img[px.y * w + px.x], mean.to_array(), tol, &mut worst);
     }
     eprintln!("per-sample glTF shading: {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
     assert!(compared > 300, "{compared} pixels compared");

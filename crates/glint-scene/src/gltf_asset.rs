@@ -20,7 +20,7 @@ use crate::material::{AlphaMode, GltfMaterial, TextureSlot};
 use crate::mesh::Mesh;
 use crate::texture::{Sampler, Texture, Wrap};
 use crate::{Error, Result};
-use glam::{DVec3, Mat3, Mat4, Vec3, Vec4};
+use glam::{DVec3, Mat4};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -768,131 +768,55 @@ impl Gather<'_> {
                 ),
             ));
         }
-        let attr = |set: u32| -> Vec<[f32; 2]> {
+        let everything = self.content == GltfContent::Everything;
+        let uv = |set: u32| -> Vec<[f32; 2]> {
             reader
                 .read_tex_coords(set)
+                .filter(|_| everything)
                 .map(|t| t.into_f32().collect())
                 .filter(|v: &Vec<[f32; 2]>| v.len() == count)
                 .unwrap_or_default()
         };
-        let (mut uv0, uv1) = match self.content {
-            GltfContent::Everything => (attr(0), attr(1)),
-            GltfContent::Geometry => (Vec::new(), Vec::new()),
-        };
-        let colors: Vec<[f32; 4]> = match self.content {
-            GltfContent::Everything => reader
+        let mut primitive = Mesh {
+            uv0: uv(0),
+            uv1: uv(1),
+            colors: reader
                 .read_colors(0)
+                .filter(|_| everything)
                 .map(|c| c.into_rgba_f32().collect())
                 .filter(|v: &Vec<[f32; 4]>| v.len() == count)
                 .unwrap_or_default(),
-            GltfContent::Geometry => Vec::new(),
-        };
-        let mut tangents: Vec<[f32; 4]> = match self.content {
-            GltfContent::Everything => reader
+            tangents: reader
                 .read_tangents()
+                .filter(|_| everything)
                 .map(|t| t.collect())
                 .filter(|v: &Vec<[f32; 4]>| v.len() == count)
                 .unwrap_or_default(),
-            GltfContent::Geometry => Vec::new(),
+            positions: pos,
+            normals,
+            indices: idx.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
         };
-        let mut pos = pos;
-        let mut normals = normals;
-        let mut uv1 = uv1;
-        let mut colors = colors;
-        let normal_mapped = self.parts[part].material.normal_texture.is_some();
-        if normal_mapped && tangents.is_empty() && normals.len() == count {
-            let set = self.parts[part]
-                .material
-                .normal_texture
-                .as_ref()
-                .map_or(0, |s| s.tex_coord);
-            let uv = if set == 0 { &uv0 } else { &uv1 };
-            if uv.len() == count {
-                // Un-index so that each corner keeps the tangent MikkTSpace gives it.
-                let corner = |v: &Vec<[f32; 3]>| idx.iter().map(|&i| v[i as usize]).collect();
-                let corner2 = |v: &Vec<[f32; 2]>| -> Vec<[f32; 2]> {
-                    if v.is_empty() {
-                        Vec::new()
-                    } else {
-                        idx.iter().map(|&i| v[i as usize]).collect()
-                    }
-                };
-                pos = corner(&pos);
-                normals = corner(&normals);
-                uv0 = corner2(&uv0);
-                uv1 = corner2(&uv1);
-                if !colors.is_empty() {
-                    colors = idx.iter().map(|&i| colors[i as usize]).collect();
-                }
-                idx = (0..pos.len() as u32).collect();
-                let uv = if set == 0 { &uv0 } else { &uv1 };
-                tangents = mikktspace_tangents(&pos, &normals, uv);
-            }
-        }
-        let count = pos.len();
-        let mesh = &mut self.parts[part].mesh;
-        let base = mesh.positions.len() as u32;
-        // Attributes absent from this primitive but present in the part (or the reverse)
-        // are filled with the specification's defaults so that every list stays per vertex.
-        let fill2 = |dst: &mut Vec<[f32; 2]>, src: Vec<[f32; 2]>, base: usize| {
-            if !src.is_empty() || !dst.is_empty() {
-                dst.resize(base, [0.0; 2]);
-                if src.is_empty() {
-                    dst.extend(std::iter::repeat_n([0.0; 2], count));
+        let has_normals = primitive.normals.len() == count;
+        if let Some(slot) = &self.parts[part].material.normal_texture {
+            let set = |m: &Mesh| if slot.tex_coord == 0 { &m.uv0 } else { &m.uv1 }.len();
+            if primitive.tangents.is_empty() && has_normals && set(&primitive) == count {
+                // Un-indexed, so that each corner keeps the tangent MikkTSpace gives it.
+                primitive = primitive.unindexed();
+                let uv = if slot.tex_coord == 0 {
+                    &primitive.uv0
                 } else {
-                    dst.extend(src);
-                }
-            }
-        };
-        fill2(&mut mesh.uv0, uv0, base as usize);
-        fill2(&mut mesh.uv1, uv1, base as usize);
-        if !colors.is_empty() || !mesh.colors.is_empty() {
-            mesh.colors.resize(base as usize, [1.0; 4]);
-            if colors.is_empty() {
-                mesh.colors.extend(std::iter::repeat_n([1.0; 4], count));
-            } else {
-                mesh.colors.extend(colors);
+                    &primitive.uv1
+                };
+                primitive.tangents =
+                    mikktspace_tangents(&primitive.positions, &primitive.normals, uv);
             }
         }
-        let linear = Mat3::from_mat4(world);
-        let flip = world.determinant() < 0.0;
-        if !tangents.is_empty() || !mesh.tangents.is_empty() {
-            mesh.tangents.resize(base as usize, [1.0, 0.0, 0.0, 1.0]);
-            if tangents.is_empty() {
-                mesh.tangents
-                    .extend(std::iter::repeat_n([1.0, 0.0, 0.0, 1.0], count));
-            } else {
-                for t in tangents {
-                    let v = (linear * Vec3::new(t[0], t[1], t[2])).normalize_or(Vec3::X);
-                    let w = if flip { -t[3] } else { t[3] };
-                    mesh.tangents
-                        .push(Vec4::new(v.x, v.y, v.z, w.signum()).to_array());
-                }
-            }
-        }
-        for p in &pos {
-            mesh.positions
-                .push(world.transform_point3(Vec3::from(*p)).to_array());
-        }
-        if normals.len() == count {
-            let nmat = linear.inverse().transpose();
-            for n in normals {
-                mesh.normals
-                    .push((nmat * Vec3::from(n)).normalize_or(Vec3::Y).to_array());
-            }
-        } else {
+        if !has_normals {
             self.missing_normals[part] = true;
-            mesh.normals
-                .extend(std::iter::repeat_n([0.0, 1.0, 0.0], count));
+            primitive.normals = vec![[0.0, 1.0, 0.0]; primitive.positions.len()];
         }
-        for t in idx.chunks_exact(3) {
-            let t = if flip {
-                [t[0], t[2], t[1]]
-            } else {
-                [t[0], t[1], t[2]]
-            };
-            mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
-        }
+        primitive.transform(world);
+        self.parts[part].mesh.append(primitive);
         Ok(())
     }
 }

@@ -118,11 +118,6 @@ impl GltfMaterial {
         }
     }
 
-    /// True when any texture is bound.
-    pub fn has_textures(&self) -> bool {
-        self.textures().next().is_some()
-    }
-
     /// The bound textures with their slot names (`baseColorTexture`, …).
     pub fn textures(&self) -> impl Iterator<Item = (&'static str, &TextureSlot)> {
         [
@@ -142,6 +137,35 @@ impl GltfMaterial {
             base_color: [0, 1, 2].map(|c| self.base_color_factor[c].clamp(0.0, 1.0) as f64),
             metallic: self.metallic_factor.clamp(0.0, 1.0) as f64,
             roughness: self.roughness_factor.clamp(0.0, 1.0) as f64,
+        }
+    }
+
+    /// The coverage at a point (what [`GltfMaterial::at`] gives as `alpha`), reading only
+    /// the base colour's alpha: 1 for OPAQUE, 0 or 1 by the cutoff for MASK, the alpha for
+    /// BLEND.
+    pub fn coverage(&self, uv: &[[f32; 2]; 2], color: [f32; 4]) -> f32 {
+        if self.alpha_mode == AlphaMode::Opaque {
+            return 1.0;
+        }
+        let texel = self
+            .base_color_texture
+            .as_ref()
+            .map_or(1.0, |t| t.sample(uv, Encoding::Srgb)[3]);
+        self.coverage_of(self.base_color_factor[3] * color[3] * texel)
+    }
+
+    /// The coverage of base-colour alpha `a` under the alpha mode.
+    fn coverage_of(&self, a: f32) -> f32 {
+        match self.alpha_mode {
+            AlphaMode::Opaque => 1.0,
+            AlphaMode::Mask { cutoff } => {
+                if a >= cutoff {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            AlphaMode::Blend => a.clamp(0.0, 1.0),
         }
     }
 
@@ -182,17 +206,7 @@ impl GltfMaterial {
                 2.0 * v[2] - 1.0,
             ]
         });
-        let alpha = match self.alpha_mode {
-            AlphaMode::Opaque => 1.0,
-            AlphaMode::Mask { cutoff } => {
-                if base[3] >= cutoff {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-            AlphaMode::Blend => base[3].clamp(0.0, 1.0),
-        };
+        let alpha = self.coverage_of(base[3]);
         MaterialSample {
             bsdf: Material::Gltf {
                 base_color: [0, 1, 2].map(|c| base[c].clamp(0.0, 1.0) as f64),

@@ -88,6 +88,53 @@ impl Mesh {
             .extend(other.indices.iter().map(|t| t.map(|i| i + base)));
     }
 
+    /// The mesh with a vertex per triangle corner (every per-vertex list expanded by the
+    /// indices), triangles 0, 1, 2, then 3, 4, 5, ….
+    pub fn unindexed(&self) -> Mesh {
+        fn corners<T: Copy>(v: &[T], indices: &[[u32; 3]]) -> Vec<T> {
+            if v.is_empty() {
+                return Vec::new();
+            }
+            indices.iter().flatten().map(|&i| v[i as usize]).collect()
+        }
+        let n = 3 * self.indices.len() as u32;
+        Mesh {
+            positions: corners(&self.positions, &self.indices),
+            normals: corners(&self.normals, &self.indices),
+            uv0: corners(&self.uv0, &self.indices),
+            uv1: corners(&self.uv1, &self.indices),
+            tangents: corners(&self.tangents, &self.indices),
+            colors: corners(&self.colors, &self.indices),
+            indices: (0..n).step_by(3).map(|i| [i, i + 1, i + 2]).collect(),
+        }
+    }
+
+    /// The mesh moved by `world`: positions transformed, normals by the inverse transpose
+    /// of its linear part (unit), tangents by the linear part (unit, the sign kept), and
+    /// where `world` mirrors the winding and the tangents' signs flipped.
+    pub fn transform(&mut self, world: glam::Mat4) {
+        use glam::{Mat3, Vec3, Vec4};
+        let linear = Mat3::from_mat4(world);
+        let nmat = linear.inverse().transpose();
+        let flip = world.determinant() < 0.0;
+        for p in &mut self.positions {
+            *p = world.transform_point3(Vec3::from(*p)).to_array();
+        }
+        for n in &mut self.normals {
+            *n = (nmat * Vec3::from(*n)).normalize_or(Vec3::Y).to_array();
+        }
+        for t in &mut self.tangents {
+            let v = (linear * Vec3::new(t[0], t[1], t[2])).normalize_or(Vec3::X);
+            let w = if flip { -t[3] } else { t[3] };
+            *t = Vec4::new(v.x, v.y, v.z, w.signum()).to_array();
+        }
+        if flip {
+            for t in &mut self.indices {
+                *t = [t[0], t[2], t[1]];
+            }
+        }
+    }
+
     /// Angle-weighted vertex normals (each face normal weighted by its corner angle).
     pub fn angle_weighted_normals(&self) -> Vec<[f32; 3]> {
         let mut acc = vec![Vec3A::ZERO; self.positions.len()];

@@ -8,6 +8,7 @@
 //! does), then weighted; wrap modes apply per texel index.
 
 use crate::{Error, Result};
+use glint_core::image::{linear_to_srgb, srgb_to_linear};
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -89,31 +90,10 @@ pub struct Texture {
     pub label: String,
 }
 
-/// The sRGB transfer function's inverse for each 8-bit code (IEC 61966-2-1).
+/// glint-core's sRGB decoding of each 8-bit code, made once.
 fn srgb_table() -> &'static [f32; 256] {
     static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        let mut t = [0.0; 256];
-        for (i, v) in t.iter_mut().enumerate() {
-            let c = i as f64 / 255.0;
-            *v = if c <= 0.04045 {
-                c / 12.92
-            } else {
-                ((c + 0.055) / 1.055).powf(2.4)
-            } as f32;
-        }
-        t
-    })
-}
-
-/// The sRGB transfer function of a linear value in [0, 1].
-fn encode_srgb(v: f32) -> f32 {
-    let v = v.clamp(0.0, 1.0) as f64;
-    (if v <= 0.0031308 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }) as f32
+    TABLE.get_or_init(|| std::array::from_fn(|i| srgb_to_linear(i as f32 / 255.0)))
 }
 
 /// How the texels' codes map to values.
@@ -226,9 +206,9 @@ impl Texture {
                     let code = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
                     match encoding {
                         Encoding::Srgb => [
-                            code(encode_srgb(t[0])),
-                            code(encode_srgb(t[1])),
-                            code(encode_srgb(t[2])),
+                            code(linear_to_srgb(t[0])),
+                            code(linear_to_srgb(t[1])),
+                            code(linear_to_srgb(t[2])),
                             code(t[3]),
                         ],
                         Encoding::Linear => [code(t[0]), code(t[1]), code(t[2]), code(t[3])],

@@ -13,13 +13,7 @@ pub use glint_core::image::pbr_neutral;
 
 /// The 8-bit sRGB code of a display value in [0, 1] (clamped; rounded to nearest).
 fn srgb8(v: f32) -> f64 {
-    let v = v.clamp(0.0, 1.0) as f64;
-    let s = if v <= 0.0031308 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    };
-    (s * 255.0).round()
+    (glint_core::image::linear_to_srgb(v) as f64 * 255.0).round()
 }
 
 /// pixelmatch's `colorDelta` of two opaque 8-bit colours: the weighted squared YIQ

@@ -98,6 +98,25 @@ fn past(p: DVec3, n: DVec3, d: DVec3) -> DVec3 {
     }
 }
 
+/// The texture coordinates (TEXCOORD_0, _1; 0 where absent) and vertex colour (white
+/// where absent) of mesh hit `h`, interpolated with its barycentrics.
+fn surface_attributes(mesh: &glint_scene::mesh::Mesh, h: &Hit) -> ([[f32; 2]; 2], [f32; 4]) {
+    let tri = mesh.indices[h.tri as usize];
+    let uv = |set: &[[f32; 2]]| {
+        if set.is_empty() {
+            [0.0; 2]
+        } else {
+            lerp3(set, tri, h.b1, h.b2)
+        }
+    };
+    let color = if mesh.colors.is_empty() {
+        [1.0; 4]
+    } else {
+        lerp3(&mesh.colors, tri, h.b1, h.b2)
+    };
+    ([uv(&mesh.uv0), uv(&mesh.uv1)], color)
+}
+
 /// Barycentric interpolation of a per-vertex attribute of triangle `tri`.
 #[inline]
 fn lerp3<const N: usize>(v: &[[f32; N]], tri: [u32; 3], b1: f32, b2: f32) -> [f32; N] {
@@ -120,23 +139,7 @@ impl<'a> TraceScene<'a> {
         };
         let tri = mesh.indices[h.tri as usize];
         let (b1, b2) = (h.b1, h.b2);
-        let uv = [
-            if mesh.uv0.is_empty() {
-                [0.0; 2]
-            } else {
-                lerp3(&mesh.uv0, tri, b1, b2)
-            },
-            if mesh.uv1.is_empty() {
-                [0.0; 2]
-            } else {
-                lerp3(&mesh.uv1, tri, b1, b2)
-            },
-        ];
-        let color = if mesh.colors.is_empty() {
-            [1.0; 4]
-        } else {
-            lerp3(&mesh.colors, tri, b1, b2)
-        };
+        let (uv, color) = surface_attributes(mesh, h);
         let sample = gltf.at(&uv, color);
         let n = h.n_shade;
         let n_shade = match (sample.normal_ts, mesh.tangents.is_empty()) {
@@ -258,9 +261,10 @@ impl<'a> TraceScene<'a> {
     /// MASK), 1 for every other object.
     pub fn coverage(&self, h: &Hit) -> f64 {
         let obj = &self.scene.objects[h.object];
-        match &obj.gltf {
-            Some(g) if g.alpha_mode != glint_scene::material::AlphaMode::Opaque => {
-                self.gltf_at(h).map_or(1.0, |p| p.sample.alpha as f64)
+        match (&obj.gltf, &obj.shape) {
+            (Some(g), Shape::Mesh { mesh }) => {
+                let (uv, color) = surface_attributes(mesh, h);
+                g.coverage(&uv, color) as f64
             }
             _ => 1.0,
         }

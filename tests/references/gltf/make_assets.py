@@ -56,15 +56,21 @@ def write_glb(path, doc, binary):
     path.write_bytes(out)
 
 
-def sphere_obj(pos, nrm, idx):
-    """The same sphere as OBJ (Mitsuba's reference scenes place it 25 times)."""
-    lines = ["# glint tests/references/gltf/make_assets.py: the unit UV sphere of spheres.glb"]
+def write_obj(name, title, pos, nrm, idx, uv=None):
+    """A mesh as OBJ for Mitsuba, with texture coordinates where `uv` is given (v flipped:
+    OBJ's v runs up, glTF's down)."""
+    lines = [f"# glint tests/references/gltf/make_assets.py: {title}"]
     lines += [f"v {p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in pos]
+    if uv is not None:
+        lines += [f"vt {t[0]:.9g} {1.0 - t[1]:.9g}" for t in uv]
     lines += [f"vn {n[0]:.9g} {n[1]:.9g} {n[2]:.9g}" for n in nrm]
     for k in range(0, len(idx), 3):
         a, b, c = (i + 1 for i in idx[k:k + 3])
-        lines.append(f"f {a}//{a} {b}//{b} {c}//{c}")
-    (HERE / "sphere.obj").write_text("\n".join(lines) + "\n")
+        if uv is None:
+            lines.append(f"f {a}//{a} {b}//{b} {c}//{c}")
+        else:
+            lines.append(f"f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}")
+    (HERE / name).write_text("\n".join(lines) + "\n")
 
 
 def mesh_buffers(pos, nrm, uv, idx):
@@ -93,7 +99,8 @@ def mesh_buffers(pos, nrm, uv, idx):
 
 def spheres():
     pos, nrm, uv, idx = uv_sphere()
-    sphere_obj(pos, nrm, idx)
+    # The same sphere as OBJ (Mitsuba's reference scenes place it 25 times).
+    write_obj("sphere.obj", "the unit UV sphere of spheres.glb", pos, nrm, idx)
     blob, views, accessors = mesh_buffers(pos, nrm, uv, idx)
     materials, meshes, nodes = [], [], []
     for r in range(5):
@@ -157,14 +164,7 @@ def textured():
     base_png, mr_png = png(16, 8, base_texel), png(16, 8, mr_texel)
     (HERE / "textured_base.png").write_bytes(base_png)
     (HERE / "textured_mr.png").write_bytes(mr_png)
-    lines = ["# glint tests/references/gltf/make_assets.py: the textured sphere of textured.glb"]
-    lines += [f"v {p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in pos]
-    lines += [f"vt {t[0]:.9g} {1.0 - t[1]:.9g}" for t in uv]
-    lines += [f"vn {n[0]:.9g} {n[1]:.9g} {n[2]:.9g}" for n in nrm]
-    for k in range(0, len(idx), 3):
-        a, b, c = (i + 1 for i in idx[k:k + 3])
-        lines.append(f"f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}")
-    (HERE / "textured_sphere.obj").write_text("\n".join(lines) + "\n")
+    write_obj("textured_sphere.obj", "the textured sphere of textured.glb", pos, nrm, idx, uv)
     blob, views, accessors = mesh_buffers(pos, nrm, uv, idx)
     blob = pad4(blob)
     b0 = len(blob)

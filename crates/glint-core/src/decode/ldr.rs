@@ -2,18 +2,9 @@
 //! to linear with the exact sRGB transfer function; alpha is ignored.
 
 use super::check_size;
+use crate::image::srgb_to_linear;
 use crate::{Error, Result, RgbImage};
 use std::path::Path;
-
-/// The sRGB electro-optical transfer function (IEC 61966-2-1), `v` in [0, 1].
-#[inline]
-pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.04045 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
-}
 
 pub(super) fn decode(path: &Path, bytes: &[u8]) -> Result<RgbImage> {
     let reader = image::ImageReader::new(std::io::Cursor::new(bytes))

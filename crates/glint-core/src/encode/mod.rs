@@ -106,14 +106,10 @@ pub fn tonemap_srgb8(rgb: &[[f32; 3]], exposure: f32) -> Vec<u8> {
         let (a, b, c, d, e) = (2.51, 0.03, 2.43, 0.59, 0.14);
         ((x * (a * x + b)) / (x * (c * x + d) + e)).clamp(0.0, 1.0)
     }
-    fn srgb(v: f32) -> f32 {
-        if v <= 0.003_130_8 {
-            12.92 * v
-        } else {
-            1.055 * v.powf(1.0 / 2.4) - 0.055
-        }
-    }
+    use crate::image::linear_to_srgb;
     rgb.iter()
-        .flat_map(|p| p.map(|v| (srgb(aces((v * exposure).max(0.0))) * 255.0 + 0.5) as u8))
+        .flat_map(|p| {
+            p.map(|v| (linear_to_srgb(aces((v * exposure).max(0.0))) * 255.0 + 0.5) as u8)
+        })
         .collect()
 }

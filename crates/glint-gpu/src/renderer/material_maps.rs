@@ -56,13 +56,6 @@ pub struct TextureTimes {
     pub upload: Duration,
 }
 
-impl std::ops::AddAssign for TextureTimes {
-    fn add_assign(&mut self, o: TextureTimes) {
-        self.mips += o.mips;
-        self.upload += o.upload;
-    }
-}
-
 /// A material's group 3 and a mesh's attribute buffer.
 pub(super) struct GpuMaterialMaps {
     pub group: wgpu::BindGroup,

@@ -55,22 +55,25 @@ pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
         ),
         // glTF materials, per pixel or per sample: OPAQUE after
         // the pre-pass, MASK writing the depth its fragments keep, BLEND without writes.
-        PipeKind::MeshGltf(mode) if features.per_sample => stage(
-            "mesh gltf per sample",
-            "vs_mesh_gltf_per_sample",
-            "fs_mesh_gltf_per_sample",
-            mode == 1,
-            wgpu::CompareFunction::LessEqual,
-            crate::uniforms::material_kind::PAPER,
-        ),
-        PipeKind::MeshGltf(mode) => stage(
-            "mesh gltf",
-            "vs_mesh_gltf",
-            "fs_mesh_gltf",
-            mode == 1,
-            wgpu::CompareFunction::LessEqual,
-            crate::uniforms::material_kind::PAPER,
-        ),
+        PipeKind::MeshGltf(mode) => {
+            let (label, vs, fs) = if features.per_sample {
+                (
+                    "mesh gltf per sample",
+                    "vs_mesh_gltf_per_sample",
+                    "fs_mesh_gltf_per_sample",
+                )
+            } else {
+                ("mesh gltf", "vs_mesh_gltf", "fs_mesh_gltf")
+            };
+            stage(
+                label,
+                vs,
+                fs,
+                mode == 1,
+                wgpu::CompareFunction::LessEqual,
+                crate::uniforms::material_kind::PAPER,
+            )
+        }
         _ => unreachable!("not a mesh pass: {kind:?}"),
     }
 }

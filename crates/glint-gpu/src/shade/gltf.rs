@@ -21,17 +21,6 @@ pub struct GltfTexels {
     pub emissive: Vec4,
 }
 
-impl GltfTexels {
-    /// What 1×1 white textures give: the factors alone.
-    pub const WHITE: GltfTexels = GltfTexels {
-        base_color: Vec4::ONE,
-        metal_rough: Vec4::ONE,
-        normal: Vec4::ONE,
-        occlusion: Vec4::ONE,
-        emissive: Vec4::ONE,
-    };
-}
-
 /// The attributes a glTF fragment interpolates beside the mesh's: the tangent (xyz, w
 /// the bitangent's sign) and the vertex colour.
 #[derive(Clone, Copy, Debug)]
@@ -82,18 +71,11 @@ impl Shader<'_> {
         let v = -d;
         let n_v = n.dot(v).clamp(1e-4, 1.0);
         let kd = mat.kd * gltf_diffuse_share(n_v);
-        let m = (mat.m * mat.m + fp.m2).sqrt();
-        let (m_fis, m_part) = if fp.sampled {
-            (
-                mat.m,
-                (mat.m * mat.m + fp.m2 / FOOTPRINT_TAPS.len() as f32).sqrt(),
-            )
-        } else {
-            (m, m)
-        };
+        let lobe = super::surface::lobe_widths(mat.m, fp);
+        let m_part = lobe[2];
         let f0 = mat.f0;
         let g = self.g;
-        let mut color = kd * v3(g.ambient);
+        let mut color = self.environment_diffuse(obj, kd, n, e_prt) * mat.occlusion;
         let mut ms = Vec3::ONE;
         let mut surface = Surface {
             p,
@@ -108,25 +90,9 @@ impl Shader<'_> {
             ms,
             fp: *fp,
         };
-        if g.flags & FLAG_DIFFUSE != 0 {
-            if obj.has_prt == 1 {
-                color += kd / PI * e_prt.max(Vec3::ZERO);
-            } else {
-                color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
-            }
-        }
-        color *= mat.occlusion;
         if g.flags & FLAG_SPECULAR != 0 {
-            let ab = self.dfg(n_v, m, model);
-            let mut spec = if g.specular_samples == 0 {
-                let r = dominant_direction(n, reflect(d, n), m);
-                self.prefiltered(r, m, obj.layer_base as i32) * (f0 * ab.x + Vec3::splat(ab.y))
-            } else {
-                self.fis_specular(&surface, m_fis, m, obj.layer_base as i32)
-            };
-            if g.flags & FLAG_MULTISCATTER != 0 {
-                ms = multiscatter(f0, ab);
-            }
+            let (mut spec, _, m_s) = self.environment_specular(obj, &surface, lobe);
+            ms = m_s;
             if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rho = (f0 + kd).min(Vec3::ONE);
                 spec *= spec_vis + (1.0 - spec_vis) * rho;

@@ -40,20 +40,12 @@ impl Shader<'_> {
             return self.glass_sphere(p, d, v3(obj.sphere), obj.sphere[3], obj.ior);
         }
         let v = -d;
-        let n_v = n.dot(v).clamp(1e-4, 1.0);
         let (kd, ks) = material_weights(obj, kind);
-        let m = (obj.m * obj.m + fp.m2).sqrt();
-        let (m_fis, m_part) = if fp.sampled {
-            (
-                obj.m,
-                (obj.m * obj.m + fp.m2 / FOOTPRINT_TAPS.len() as f32).sqrt(),
-            )
-        } else {
-            (m, m)
-        };
+        let lobe = lobe_widths(obj.m, fp);
+        let m_part = lobe[2];
         let f0 = v3(obj.f0);
         let g = self.g;
-        let mut color = kd * v3(g.ambient);
+        let mut color = self.environment_diffuse(obj, kd, n, e_prt);
         let mut ms = Vec3::ONE;
         let mut surface = Surface {
             p,
@@ -68,25 +60,9 @@ impl Shader<'_> {
             ms,
             fp: *fp,
         };
-        if g.flags & FLAG_DIFFUSE != 0 {
-            if obj.has_prt == 1 {
-                color += kd / PI * e_prt.max(Vec3::ZERO);
-            } else {
-                color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
-            }
-        }
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
-            let ab = self.dfg(n_v, m, model);
-            let spec = if g.specular_samples == 0 {
-                let r = dominant_direction(n, reflect(d, n), m);
-                let pre = self.prefiltered(r, m, obj.layer_base as i32);
-                pre * (f0 * ab.x + Vec3::splat(ab.y))
-            } else {
-                self.fis_specular(&surface, m_fis, m, obj.layer_base as i32)
-            };
-            if g.flags & FLAG_MULTISCATTER != 0 {
-                ms = multiscatter(f0, ab);
-            }
+            let (spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
+            ms = m_s;
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rays_on = obj.rays_offset > 0
                     && reflection_rays_traced(
@@ -114,6 +90,55 @@ impl Shader<'_> {
         }
         surface.ms = ms;
         self.add_lights(color, &surface)
+    }
+
+    /// render/surface.wgsl's `environment_diffuse`: the ambient term and, where the diffuse
+    /// flag is on, the PRT transfer's or the SH irradiance's diffuse light of albedo `kd`.
+    pub(super) fn environment_diffuse(
+        &self,
+        obj: &ObjectU,
+        kd: Vec3,
+        n: Vec3,
+        e_prt: Vec3,
+    ) -> Vec3 {
+        let g = self.g;
+        let mut color = kd * v3(g.ambient);
+        if g.flags & FLAG_DIFFUSE != 0 {
+            if obj.has_prt == 1 {
+                color += kd / PI * e_prt.max(Vec3::ZERO);
+            } else {
+                color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
+            }
+        }
+        color
+    }
+
+    /// render/surface.wgsl's `environment_specular`: the split sum or FIS at `s` with the
+    /// lobe widths `lobe` ([`lobe_widths`]), its DFG terms and the multiple-scattering
+    /// compensation factor: (spec, ab, ms).
+    pub(super) fn environment_specular(
+        &self,
+        obj: &ObjectU,
+        s: &Surface,
+        lobe: [f32; 3],
+    ) -> (Vec3, Vec3, Vec3) {
+        let g = self.g;
+        let m = lobe[0];
+        let n_v = s.n.dot(s.v).clamp(1e-4, 1.0);
+        let ab = self.dfg(n_v, m, s.model);
+        let spec = if g.specular_samples == 0 {
+            let r = dominant_direction(s.n, reflect(s.d, s.n), m);
+            let pre = self.prefiltered(r, m, obj.layer_base as i32);
+            pre * (s.f0 * ab.x + Vec3::splat(ab.y))
+        } else {
+            self.fis_specular(s, lobe[1], m, obj.layer_base as i32)
+        };
+        let ms = if g.flags & FLAG_MULTISCATTER != 0 {
+            multiscatter(s.f0, ab)
+        } else {
+            Vec3::ONE
+        };
+        (spec, ab, ms)
     }
 
     /// render/surface.wgsl's `add_lights`: `color` plus each distant light (its Lambert and
@@ -182,4 +207,19 @@ fn light_attenuation(li: &crate::uniforms::LightU, l: Vec3, r2: f32) -> f32 {
         1.0
     };
     a * a * window
+}
+
+/// render/surface.wgsl's `lobe_widths`: roughness `m` widened by the whole footprint, what
+/// FIS samples, and each light tap's share.
+pub(super) fn lobe_widths(m: f32, fp: &Footprint) -> [f32; 3] {
+    let wide = (m * m + fp.m2).sqrt();
+    if fp.sampled {
+        [
+            wide,
+            m,
+            (m * m + fp.m2 / FOOTPRINT_TAPS.len() as f32).sqrt(),
+        ]
+    } else {
+        [wide; 3]
+    }
 }

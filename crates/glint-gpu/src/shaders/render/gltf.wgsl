@@ -28,8 +28,8 @@ struct GltfOut {
     @location(8) color: vec4f,
 }
 
-@vertex
-fn vs_mesh_gltf(
+// A glTF mesh's vertex: position and normal (buffer 0), its attributes (buffer 1).
+struct GltfVertex {
     @location(0) position: vec3f,
     @location(1) normal: vec3f,
     @location(2) uv0: vec2f,
@@ -37,9 +37,16 @@ fn vs_mesh_gltf(
     @location(4) tangent: vec4f,
     @location(5) color: vec4f,
     @builtin(vertex_index) vi: u32,
-) -> GltfOut {
-    let o = mesh_vertex(position, normal, vi);
-    return GltfOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, uv0, uv1, tangent, color);
+}
+
+fn gltf_vertex(v: GltfVertex) -> GltfOut {
+    let o = mesh_vertex(v.position, v.normal, v.vi);
+    return GltfOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, v.uv0, v.uv1, v.tangent, v.color);
+}
+
+@vertex
+fn vs_mesh_gltf(v: GltfVertex) -> GltfOut {
+    return gltf_vertex(v);
 }
 
 // glTF meshes shaded per sample (Frame::sample_shading; as render/mesh.wgsl's
@@ -60,17 +67,9 @@ struct GltfSampleOut {
 }
 
 @vertex
-fn vs_mesh_gltf_per_sample(
-    @location(0) position: vec3f,
-    @location(1) normal: vec3f,
-    @location(2) uv0: vec2f,
-    @location(3) uv1: vec2f,
-    @location(4) tangent: vec4f,
-    @location(5) color: vec4f,
-    @builtin(vertex_index) vi: u32,
-) -> GltfSampleOut {
-    let o = mesh_vertex(position, normal, vi);
-    return GltfSampleOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, uv0, uv1, tangent, color, o.normal);
+fn vs_mesh_gltf_per_sample(v: GltfVertex) -> GltfSampleOut {
+    let o = gltf_vertex(v);
+    return GltfSampleOut(o.pos, o.world, o.normal, o.e_prt, o.spec_vis, o.self_lit, o.uv0, o.uv1, o.tangent, o.color, o.normal);
 }
 
 // The texture coordinates slot k reads (bit k of gltf_mode.y: TEXCOORD_1).
@@ -111,36 +110,15 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
     let v = -d;
     let n_v = clamp(dot(n, v), 1e-4, 1.0);
     let kd = mat.kd * gltf_diffuse_share(n_v);
-    let m = sqrt(mat.m * mat.m + fp.m2);
-    var m_fis = m;
-    var m_part = m;
-    if fp.sampled {
-        m_fis = mat.m;
-        m_part = sqrt(mat.m * mat.m + fp.m2 / f32(FOOTPRINT_TAP_COUNT));
-    }
+    let lobe = lobe_widths(mat.m, fp);
+    let m_part = lobe.z;
     let f0 = mat.f0;
-    var color = kd * g.ambient.xyz;
+    var color = environment_diffuse(kd, n, e_prt) * mat.occlusion;
     var ms = vec3f(1.0);
-    if (g.flags & FLAG_DIFFUSE) != 0u {
-        if object_has_prt() {
-            color = color + kd / PI * max(e_prt, vec3f(0.0));
-        } else {
-            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
-        }
-    }
-    color = color * mat.occlusion;
     if (g.flags & FLAG_SPECULAR) != 0u {
-        let ab = dfg(n_v, m, model);
-        var spec = vec3f(0.0);
-        if !FIS_SPECULAR || g.specular_samples == 0u {
-            let r = dominant_direction(n, reflect_f(d, n), m);
-            spec = prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y));
-        } else {
-            spec = fis_specular(Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp), m_fis, m, i32(obj.layer_base));
-        }
-        if (g.flags & FLAG_MULTISCATTER) != 0u {
-            ms = multiscatter(f0, ab);
-        }
+        let es = environment_specular(Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp), lobe);
+        var spec = es.spec;
+        ms = es.ms;
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             // The occluded share taken as lit by the environment and reflecting it with
             // the material's albedo (surface.wgsl's third case).

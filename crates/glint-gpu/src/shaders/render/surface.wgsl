@@ -36,45 +36,20 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     }
     let n = n_in;
     let v = -d;
-    let n_v = clamp(dot(n, v), 1e-4, 1.0);
     let weights = material_weights(kind);
     let kd = weights.xyz;
     let ks = weights.w;
-    // The lobe widened by the whole footprint (split sum, DFG, the lights without
-    // sampling); with the footprint sampled, FIS samples the unwidened lobe at the
-    // footprint's normals and each light's specular its quarters of it.
-    let m = sqrt(obj.m * obj.m + fp.m2);
-    var m_fis = m;
-    var m_part = m;
-    if fp.sampled {
-        m_fis = obj.m;
-        m_part = sqrt(obj.m * obj.m + fp.m2 / f32(FOOTPRINT_TAP_COUNT));
-    }
+    let lobe = lobe_widths(obj.m, fp);
+    let m_part = lobe.z;
     let f0 = obj.f0.xyz;
-    var color = kd * g.ambient.xyz;
+    var color = environment_diffuse(kd, n, e_prt);
     // Multiple-scattering compensation factor of the specular terms.
     var ms = vec3f(1.0);
-    if (g.flags & FLAG_DIFFUSE) != 0u {
-        if object_has_prt() {
-            color = color + kd / PI * max(e_prt, vec3f(0.0));
-        } else {
-            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
-        }
-    }
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
-        let ab = dfg(n_v, m, model);
-        var spec = vec3f(0.0);
-        if !FIS_SPECULAR || g.specular_samples == 0u {
-            // The split sum: one lookup with the lobe widened by the whole footprint.
-            let r = dominant_direction(n, reflect_f(d, n), m);
-            let pre = prefiltered(r, m, i32(obj.layer_base));
-            spec = pre * (f0 * ab.x + vec3f(ab.y));
-        } else {
-            spec = fis_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp), m_fis, m, i32(obj.layer_base));
-        }
-        if (g.flags & FLAG_MULTISCATTER) != 0u {
-            ms = multiscatter(f0, ab);
-        }
+        let es = environment_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp), lobe);
+        let ab = es.ab;
+        var spec = es.spec;
+        ms = es.ms;
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             if self_rays_on() && spec_vis < SELF_RAY_GATE {
                 // Reflection rays against the mesh itself, one per footprint tap, where
@@ -96,6 +71,61 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         color = color + ks * (spec * ms);
     }
     return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp));
+}
+
+// The lobe of roughness `m` widened by the footprint: (x) by the whole footprint, for the
+// split sum, the DFG and the lights without sampling; (y) what FIS samples — the unwidened
+// lobe at the footprint's normals where the footprint is sampled; (z) each light tap's
+// share, a quarter of the footprint's spread where it is sampled.
+fn lobe_widths(m: f32, fp: Footprint) -> vec3f {
+    let wide = sqrt(m * m + fp.m2);
+    if fp.sampled {
+        return vec3f(wide, m, sqrt(m * m + fp.m2 / f32(FOOTPRINT_TAP_COUNT)));
+    }
+    return vec3f(wide, wide, wide);
+}
+
+// The ambient term and, where the diffuse flag is on, the diffuse light of albedo kd at
+// normal n: the PRT transfer's e_prt where the object has one, else the SH irradiance.
+fn environment_diffuse(kd: vec3f, n: vec3f, e_prt: vec3f) -> vec3f {
+    var color = kd * g.ambient.xyz;
+    if (g.flags & FLAG_DIFFUSE) != 0u {
+        if object_has_prt() {
+            color = color + kd / PI * max(e_prt, vec3f(0.0));
+        } else {
+            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
+        }
+    }
+    return color;
+}
+
+// The environment's specular at surface s (its ms unused): the split sum with the lobe
+// widened by the whole footprint, or FIS; with its DFG terms and the multiple-scattering
+// compensation factor (1 where the flag is off).
+struct EnvironmentSpecular {
+    spec: vec3f,
+    ab: vec3f,
+    ms: vec3f,
+}
+
+fn environment_specular(s: Surface, lobe: vec3f) -> EnvironmentSpecular {
+    let m = lobe.x;
+    let n_v = clamp(dot(s.n, s.v), 1e-4, 1.0);
+    let ab = dfg(n_v, m, s.model);
+    var spec = vec3f(0.0);
+    if !FIS_SPECULAR || g.specular_samples == 0u {
+        // The split sum: one lookup with the lobe widened by the whole footprint.
+        let r = dominant_direction(s.n, reflect_f(s.d, s.n), m);
+        let pre = prefiltered(r, m, i32(obj.layer_base));
+        spec = pre * (s.f0 * ab.x + vec3f(ab.y));
+    } else {
+        spec = fis_specular(s, lobe.y, m, i32(obj.layer_base));
+    }
+    var ms = vec3f(1.0);
+    if (g.flags & FLAG_MULTISCATTER) != 0u {
+        ms = multiscatter(s.f0, ab);
+    }
+    return EnvironmentSpecular(spec, ab, ms);
 }
 
 // `color` plus the lights' radiance leaving p (normal n) towards v = −d: each extracted
