@@ -112,7 +112,7 @@ impl BakedEnvironment {
             };
             specular.push((distribution, prefilter_cube(&source, params)?));
         }
-        let dfg_samples = 1024;
+        let dfg_samples = glint_core::brdf::scattering::TABLE_SAMPLES;
         Ok(BakedEnvironment {
             rows: ll.rows(),
             latlong: ll.images()[0].clone(),

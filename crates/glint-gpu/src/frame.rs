@@ -7,6 +7,7 @@
 //! shaders' uniform blocks.
 
 use glint_core::brdf::shading::PointLight;
+use glint_core::brdf::Scattering;
 use glint_core::lights::DistantLight;
 use glint_scene::camera::Camera;
 
@@ -90,8 +91,12 @@ pub struct FrameSettings {
     pub prt: bool,
     /// The specular term.
     pub specular: Specular,
-    /// The multiple-scattering compensation of the specular term.
-    pub multiscatter: bool,
+    /// The microfacet materials' scattering: `Multiple` scales the specular terms by the
+    /// energy compensation 1 + F0(1/E_ss − 1) (glint_core::brdf::scattering), `Single`
+    /// leaves them as the model writes them. glint's entry points set it from the scene
+    /// (`Scene::scattering`: a case's, `--scattering`), so the real-time renderer and the
+    /// path tracer draw one material.
+    pub scattering: Scattering,
     /// The environment as background.
     pub skybox: bool,
     /// Shadow maps for the distant (extracted) lights.
@@ -143,7 +148,7 @@ impl FrameSettings {
             diffuse: true,
             prt: true,
             specular: Specular::SplitSum,
-            multiscatter: true,
+            scattering: Scattering::Multiple,
             skybox: true,
             shadows: true,
             specular_occlusion: true,
@@ -159,12 +164,10 @@ impl FrameSettings {
     }
 
     /// `glint validate`'s real-time renderer: [`FrameSettings::interactive`] with FIS of
-    /// 64 samples and without the multiple-scattering compensation (the path tracer and
-    /// Mitsuba's references render single scattering).
+    /// 64 samples (the scattering is the scene's, like every preset's).
     pub fn validate() -> FrameSettings {
         FrameSettings {
             specular: Specular::Fis(64),
-            multiscatter: false,
             ..FrameSettings::interactive()
         }
     }

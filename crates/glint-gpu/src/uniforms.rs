@@ -5,7 +5,7 @@
 use crate::environment::{model_index, BakedEnvironment};
 use crate::frame::{Frame, Specular, MAX_SPECULAR_SAMPLES};
 use bytemuck::{Pod, Zeroable};
-use glint_core::brdf::{gltf, Distribution, Material};
+use glint_core::brdf::{gltf, Distribution, Material, Scattering};
 use glint_core::lights::DistantLight;
 use glint_core::sh::rotate::{rotate, rotation_y};
 use glint_core::sh::{basis, cosine_lobe, ShCoeffs};
@@ -464,7 +464,7 @@ pub fn globals(
         (f.diffuse, FLAG_DIFFUSE),
         (f.specular != Specular::Off, FLAG_SPECULAR),
         (f.skybox, FLAG_SKYBOX),
-        (f.multiscatter, FLAG_MULTISCATTER),
+        (f.scattering == Scattering::Multiple, FLAG_MULTISCATTER),
         (f.shadows, FLAG_SHADOWS),
         (f.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
         (f.specular_aa, FLAG_SPECULAR_AA),

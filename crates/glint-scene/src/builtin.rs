@@ -144,6 +144,7 @@ fn scene_of(name: String, environment: Environment, objects: Vec<Object>, camera
         max_depth: 16,
         spp: 64,
         reference: None,
+        scattering: glint_core::brdf::Scattering::Multiple,
         ground: None,
         warnings: vec![],
         lights: vec![],

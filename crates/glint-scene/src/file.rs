@@ -10,7 +10,7 @@ use crate::mesh::{load_mesh, Sphere};
 use crate::scene::{Environment, Object, Scene, Shape};
 use crate::{Error, Result};
 use glam::DVec3;
-use glint_core::brdf::Material;
+use glint_core::brdf::{Material, Scattering};
 use glint_core::envmap::LatLongRows;
 use serde_json::Value;
 use std::path::Path;
@@ -248,6 +248,15 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         .get("reference")
         .and_then(|v| v.as_str())
         .map(|r| base.join(r));
+    let scattering = match c.get("scattering") {
+        None if reference.is_some() => Scattering::Single,
+        None => Scattering::Multiple,
+        Some(v) => v.as_str().and_then(Scattering::parse).ok_or_else(|| {
+            Error::Invalid(format!(
+                "{ctx}: scattering must be \"single\" or \"multiple\", not {v}"
+            ))
+        })?,
+    };
     let mut scene = Scene {
         name,
         environment,
@@ -256,6 +265,7 @@ pub fn scene_from_value(c: &Value, file: &Path) -> Result<Scene> {
         max_depth,
         spp,
         reference,
+        scattering,
         ground: None,
         warnings: unknown_fields(c, &ctx)
             .into_iter()
@@ -288,6 +298,7 @@ const CASE_FIELDS: &[&str] = &[
     "max_depth",
     "spp",
     "reference",
+    "scattering",
     "ground",
     "channels",
     "render_seconds",

@@ -6,7 +6,7 @@
 use crate::camera::Camera;
 pub use crate::object::{Object, Shape};
 use crate::Result;
-use glint_core::brdf::Material;
+use glint_core::brdf::{Material, Scattering};
 use glint_core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use std::path::{Path, PathBuf};
 
@@ -75,6 +75,11 @@ pub struct Scene {
     pub spp: u32,
     /// The reference image, when the case names one.
     pub reference: Option<PathBuf>,
+    /// Single or multiple scattering of the microfacet materials, for every renderer
+    /// (glint_core::brdf::scattering): the case's `scattering`; without one, `single`
+    /// for a case that names a reference (the references' renderer, Mitsuba, scatters
+    /// once), else `multiple`. `--scattering` replaces it.
+    pub scattering: Scattering,
     /// The ground plane, when there is one (it is also the last of `objects`).
     pub ground: Option<crate::ground::Ground>,
     /// Problems that did not stop loading, one line each naming the file and field

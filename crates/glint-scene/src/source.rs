@@ -8,6 +8,7 @@ use crate::camera::Camera;
 use crate::file::{load_case, load_scene_file};
 use crate::scene::{Environment, Scene};
 use crate::{Error, Result};
+use glint_core::brdf::Scattering;
 use glint_core::envmap::LatLongRows;
 use std::path::{Path, PathBuf};
 
@@ -76,6 +77,8 @@ pub struct SceneRequest {
     /// The glTF camera to render through (index among the cameras the scene's nodes
     /// instance; glTF mesh files only). None: the file's first, else the framing.
     pub camera: Option<usize>,
+    /// Single or multiple scattering replacing the scene's ([`Scene::scattering`]).
+    pub scattering: Option<Scattering>,
 }
 
 impl SceneRequest {
@@ -89,6 +92,7 @@ impl SceneRequest {
             size: None,
             ground: None,
             camera: None,
+            scattering: None,
         }
     }
 }
@@ -149,6 +153,9 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
     }
     if let Some(r) = req.rotation_deg {
         scene.environment.rotation_deg = r;
+    }
+    if let Some(s) = req.scattering {
+        scene.scattering = s;
     }
     if let Some(albedo) = req.ground {
         let mut g = scene

@@ -10,6 +10,8 @@
 //! (smooth glass: Fresnel reflection or refraction chosen by the Fresnel reflectance,
 //! total internal reflection, radiance scaled by (η_i/η_t)² on refraction). Mesh materials
 //! are two-sided: the shading normal is flipped towards the viewer when it faces away.
+//! With the scene's `multiple` scattering, each vertex scales its microfacet lobe by the
+//! energy compensation at its wo (glint_core::brdf::scattering; the sampling unchanged).
 //! Deterministic per seed: every (pixel, pass) has its own PCG32 stream.
 
 use crate::envlight::EnvTable;
@@ -20,7 +22,7 @@ use glint_core::brdf::microfacet::{fresnel_dielectric, fresnel_schlick};
 use glint_core::brdf::sampling::{
     cosine_hemisphere, cosine_hemisphere_pdf, microfacet_reflection, microfacet_reflection_pdf,
 };
-use glint_core::brdf::{gltf, Distribution, Frame, Material};
+use glint_core::brdf::{gltf, Distribution, EnergyCompensation, Frame, Material};
 use glint_core::image::luminance;
 use glint_scene::scene::Shape;
 use rayon::prelude::*;
@@ -120,7 +122,16 @@ struct BsdfSample {
     delta: bool,
 }
 
-fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Option<BsdfSample> {
+/// Samples `m` from `wo`; `specular_scale` multiplies its specular lobe (the
+/// multiple-scattering compensation at this wo, glint_core::brdf::scattering; the lobe's
+/// shape, so its sampling, is unchanged).
+fn sample_bsdf(
+    m: &Material,
+    wo: DVec3,
+    entering: bool,
+    specular_scale: [f64; 3],
+    rng: &mut Pcg32,
+) -> Option<BsdfSample> {
     match *m {
         Material::Dielectric { ior } => {
             // Local frame: +Z is the outward normal; `entering` says where wo is.
@@ -194,7 +205,7 @@ fn sample_bsdf(m: &Material, wo: DVec3, entering: bool, rng: &mut Pcg32) -> Opti
             if pdf <= 0.0 {
                 return None;
             }
-            let f = m.eval(wo, wi);
+            let f = m.lobes(wo, wi).with_specular_scale(specular_scale);
             let c = wi.z / pdf;
             Some(BsdfSample {
                 wi,
@@ -245,6 +256,19 @@ struct Shading<'a> {
     frame: Frame,
     wo: DVec3,
     wo_world: DVec3,
+    /// The scale of the material's specular lobe at this wo: the multiple-scattering
+    /// compensation of the scene's scattering (glint_core::brdf::scattering).
+    specular_scale: [f64; 3],
+}
+
+impl Shading<'_> {
+    /// The vertex's BSDF value towards local `wi`, the specular lobe scaled.
+    #[inline]
+    fn eval(&self, material: &Material, wi: DVec3) -> [f64; 3] {
+        material
+            .lobes(self.wo, wi)
+            .with_specular_scale(self.specular_scale)
+    }
 }
 
 /// The next-event estimate of the environment at vertex `v` (an emitter sample drawn with
@@ -262,7 +286,7 @@ fn next_event(
     let (wi_w, le, pdf_e) = scene.env.sample(u_light, table);
     let wi = v.frame.to_local(wi_w);
     if pdf_e > 0.0 && wi.z > 0.0 && wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) > 0.0 {
-        let f = material.eval(v.wo, wi);
+        let f = v.eval(material, wi);
         if f.iter().any(|x| *x > 0.0) {
             let seen = scene.transmittance(offset(h.p, h.n_geo, wi_w), wi_w);
             if seen > 0.0 {
@@ -293,7 +317,7 @@ fn punctual_light(
     if wi.z <= 0.0 || wi_w.dot(h.n_geo) * v.wo_world.dot(h.n_geo) <= 0.0 {
         return [0.0; 3];
     }
-    let f = material.eval(v.wo, wi);
+    let f = v.eval(material, wi);
     if f.iter().all(|x| *x <= 0.0) {
         return [0.0; 3];
     }
@@ -325,9 +349,9 @@ fn continuation(
     let s = if is_glass {
         let f = Frame::from_normal(h.n_geo);
         let wo_g = f.to_local(v.wo_world);
-        sample_bsdf(material, wo_g, entering, rng).map(|s| (s, f))
+        sample_bsdf(material, wo_g, entering, v.specular_scale, rng).map(|s| (s, f))
     } else {
-        sample_bsdf(material, v.wo, true, rng).map(|s| (s, v.frame))
+        sample_bsdf(material, v.wo, true, v.specular_scale, rng).map(|s| (s, v.frame))
     };
     let next = s.as_ref().and_then(|(s, f)| {
         let wi_w = f.to_world(s.wi);
@@ -424,11 +448,14 @@ fn trace_path(
         // next-event estimate: where the ray escapes, the map's texels it reads load
         // while the estimate runs (EnvLight::locate). The random numbers are drawn in
         // the same order as without the reordering (the estimate draws none).
+        let specular_scale =
+            EnergyCompensation::get().specular_scale(scene.scene.scattering, &material, wo.z);
         let shading = Shading {
             h: &h,
             frame,
             wo,
             wo_world,
+            specular_scale,
         };
         let (s, next) = continuation(scene, &material, &shading, table, rng);
         // Next-event estimation of the environment, then of the punctual lights (delta
@@ -614,7 +641,7 @@ mod tests {
             let n = 200_000;
             let (mut sum, mut sum2) = ([0.0; 3], [0.0; 3]);
             for _ in 0..n {
-                if let Some(s) = sample_bsdf(&m, wo, true, &mut rng) {
+                if let Some(s) = sample_bsdf(&m, wo, true, [1.0; 3], &mut rng) {
                     for c in 0..3 {
                         sum[c] += s.weight[c];
                         sum2[c] += s.weight[c] * s.weight[c];

@@ -74,6 +74,8 @@ fn furnace_of(material: GltfMaterial, px: usize, radiance: f32) -> Scene {
         max_depth: 2,
         spp: 256,
         reference: None,
+        // The tests compare with the single-scattering albedo of the BRDF.
+        scattering: glint_core::brdf::Scattering::Single,
         ground: None,
         warnings: vec![],
         lights: vec![],

@@ -581,6 +581,8 @@ fn assemble(
     )?;
     let prt_ms = t.elapsed().as_secs_f64() * 1e3;
     let mut view = Frame::new(scene.camera, settings.frame.clone());
+    // One material for every renderer: the scene's scattering (a case's, --scattering).
+    view.settings.scattering = scene.scattering;
     view.env_rotation_deg = scene.environment.rotation_deg;
     view.ambient = [settings.ambient; 3];
     view.lights = settings.lights.clone();

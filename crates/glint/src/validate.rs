@@ -122,9 +122,12 @@ pub struct ValidateSettings {
     /// What the real-time renderer's frames draw: by default
     /// [`glint_gpu::FrameSettings::validate`] — FIS with 64 samples, its most accurate
     /// specular mode at one shading sample per pixel (docs/validation.md, "Specular
-    /// accuracy": every metal sphere within 5% there, two at 5.2% with 32). The
-    /// multiple-scattering compensation is left out whatever this says (like for like).
+    /// accuracy": every metal sphere within 5% there, two at 5.2% with 32). Its
+    /// scattering is each case's (`scattering`).
     pub frame: glint_gpu::FrameSettings,
+    /// The scattering replacing every case's (None: the case's own, `single` for the
+    /// Mitsuba references; glint_scene::Scene::scattering).
+    pub scattering: Option<glint_core::brdf::Scattering>,
 }
 
 impl ValidateSettings {
@@ -143,6 +146,7 @@ impl ValidateSettings {
             prt_rays: 512,
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
             frame: glint_gpu::FrameSettings::validate(),
+            scattering: None,
         }
     }
 }
@@ -349,10 +353,6 @@ pub(crate) fn prepare_realtime_case(
         (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
     };
     let mut p = prepare_scene_with(scene.clone(), &settings, env)?;
-    // Like for like: the references' BSDFs scatter once (Mitsuba's cooktorrance plugin,
-    // glint's path tracer), so the multiple-scattering compensation (exact in the
-    // furnace test, glint-gpu) is left out here; it adds up to +20% at m = 0.8.
-    p.view.settings.multiscatter = false;
     if let Some(t) = transfers {
         p.transfers = t;
     }
@@ -477,7 +477,10 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
     });
     let mut env_cache = EnvironmentCache::default();
     for name in selected {
-        let scene = glint_scene::file::load_case(&s.cases, name)?;
+        let mut scene = glint_scene::file::load_case(&s.cases, name)?;
+        if let Some(scattering) = s.scattering {
+            scene.scattering = scattering;
+        }
         report.warnings.extend(scene.warnings.iter().cloned());
         let (reference, mask) = read_reference(&s.cases, name, scene.reference.as_deref())?;
         let ts = TraceScene::new(&scene)?;

@@ -104,6 +104,7 @@ def cases():
                 'max_depth': 2,
                 'spp': 1024,
                 'reference': f'{m}_{name}.exr'.replace('_1k', ''),
+                'scattering': 'single',
             })
     return out
 

@@ -60,6 +60,7 @@ def cases():
                                'up': [0, 1, 0], 'half_width': 1.1},
                     'width': 128, 'height': 128, 'max_depth': 16, 'spp': 1024,
                     'reference': f'metal_m{r}_{m}_{where}.exr',
+                    'scattering': 'single',
                     '_source_polar_deg': round(theta, 2),
                 })
     return out

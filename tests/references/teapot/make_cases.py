@@ -42,6 +42,7 @@ def cases():
             'max_depth': 16,
             'spp': 1024,
             'reference': f'polished_teapot_{m}.exr'.replace('_1k', ''),
+            'scattering': 'single',
         })
     # A glossy dielectric-coated teapot (the paper's model: red Lambert + white
     # Cook-Torrance lobe), whose occluded reflections see its dark diffuse body.
@@ -59,6 +60,7 @@ def cases():
         'max_depth': 16,
         'spp': 1024,
         'reference': 'glossy_red_teapot_venice_sunset.exr',
+        'scattering': 'single',
     })
     return out
 

@@ -51,10 +51,15 @@ pub fn dielectric_fresnel(c: f64) -> f64 {
 /// f(wo, wi) of the metallic-roughness material (unit local vectors, n = +Z); 0 below the
 /// surface.
 pub fn eval(base: [f64; 3], metallic: f64, roughness: f64, wo: DVec3, wi: DVec3) -> [f64; 3] {
+    lobes(base, metallic, roughness, wo, wi).sum()
+}
+
+/// f(wo, wi) as its diffuse and specular parts ([`eval`] is their sum).
+pub fn lobes(base: [f64; 3], metallic: f64, roughness: f64, wo: DVec3, wi: DVec3) -> super::Lobes {
     if wo.z <= 0.0 || wi.z <= 0.0 {
-        return [0.0; 3];
+        return super::Lobes::default();
     }
-    let spec = specular(
+    let specular = specular(
         Distribution::Ggx,
         alpha(roughness),
         f0(base, metallic),
@@ -63,12 +68,10 @@ pub fn eval(base: [f64; 3], metallic: f64, roughness: f64, wo: DVec3, wi: DVec3)
     );
     let v_h = wo.dot((wo + wi).normalize());
     let kd = (1.0 - dielectric_fresnel(v_h)) * FRAC_1_PI;
-    let diffuse = diffuse_color(base, metallic);
-    [
-        diffuse[0] * kd + spec[0],
-        diffuse[1] * kd + spec[1],
-        diffuse[2] * kd + spec[2],
-    ]
+    super::Lobes {
+        diffuse: diffuse_color(base, metallic).map(|d| d * kd),
+        specular,
+    }
 }
 
 /// Probability of sampling the specular lobe (else the cosine lobe) for view cosine

@@ -14,6 +14,7 @@
 //! the GGX α. F is Schlick's with the given f0.
 
 use super::microfacet::{specular, Distribution};
+use super::Lobes;
 use crate::{Error, Result};
 use glam::DVec3;
 use std::f64::consts::FRAC_1_PI;
@@ -192,32 +193,59 @@ impl Material {
     /// The BRDF f(wo, wi) in 1/sr for local unit vectors (n = +Z), without the cosine;
     /// 0 below the surface and for delta materials.
     pub fn eval(&self, wo: DVec3, wi: DVec3) -> [f64; 3] {
+        self.lobes(wo, wi).sum()
+    }
+
+    /// [`Material::eval`] as its diffuse and specular parts.
+    pub fn lobes(&self, wo: DVec3, wi: DVec3) -> Lobes {
         if wo.z <= 0.0 || wi.z <= 0.0 {
-            return [0.0; 3];
+            return Lobes::default();
         }
         match *self {
-            Material::Diffuse { albedo } => albedo.map(|a| a * FRAC_1_PI),
-            Material::CookTorrance { m, f0, model } => specular(model, m, f0, wo, wi),
+            Material::Diffuse { albedo } => Lobes {
+                diffuse: albedo.map(|a| a * FRAC_1_PI),
+                specular: [0.0; 3],
+            },
+            Material::CookTorrance { m, f0, model } => Lobes {
+                diffuse: [0.0; 3],
+                specular: specular(model, m, f0, wo, wi),
+            },
             Material::Paper {
                 kd,
                 ks,
                 m,
                 f0,
                 model,
-            } => {
-                let s = specular(model, m, f0, wo, wi);
-                [
-                    kd[0] * FRAC_1_PI + ks * s[0],
-                    kd[1] * FRAC_1_PI + ks * s[1],
-                    kd[2] * FRAC_1_PI + ks * s[2],
-                ]
-            }
-            Material::Dielectric { .. } => [0.0; 3],
+            } => Lobes {
+                diffuse: kd.map(|k| k * FRAC_1_PI),
+                specular: specular(model, m, f0, wo, wi).map(|s| ks * s),
+            },
+            Material::Dielectric { .. } => Lobes::default(),
             Material::Gltf {
                 base_color,
                 metallic,
                 roughness,
-            } => super::gltf::eval(base_color, metallic, roughness, wo, wi),
+            } => super::gltf::lobes(base_color, metallic, roughness, wo, wi),
+        }
+    }
+
+    /// The microfacet lobe's model, roughness (Beckmann m or GGX α) and Schlick F0, for
+    /// the materials that have one.
+    pub fn microfacet(&self) -> Option<(Distribution, f64, [f64; 3])> {
+        match *self {
+            Material::CookTorrance { m, f0, model } | Material::Paper { m, f0, model, .. } => {
+                Some((model, m, f0))
+            }
+            Material::Gltf {
+                base_color,
+                metallic,
+                roughness,
+            } => Some((
+                Distribution::Ggx,
+                super::gltf::alpha(roughness),
+                super::gltf::f0(base_color, metallic),
+            )),
+            Material::Diffuse { .. } | Material::Dielectric { .. } => None,
         }
     }
 }

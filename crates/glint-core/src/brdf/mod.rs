@@ -11,11 +11,36 @@ pub mod material;
 pub mod microfacet;
 pub mod occlusion;
 pub mod sampling;
+pub mod scattering;
 pub mod sequence;
 pub mod shading;
 
 pub use material::Material;
 pub use microfacet::Distribution;
+pub use scattering::{EnergyCompensation, Scattering};
+
+/// A BRDF value split into its Lambertian and microfacet parts (1/sr, per channel): the
+/// multiple-scattering compensation scales only the specular one (brdf/scattering.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lobes {
+    /// The diffuse part.
+    pub diffuse: [f64; 3],
+    /// The specular (microfacet) part.
+    pub specular: [f64; 3],
+}
+
+impl Lobes {
+    /// diffuse + specular.
+    #[inline]
+    pub fn sum(&self) -> [f64; 3] {
+        [0, 1, 2].map(|c| self.diffuse[c] + self.specular[c])
+    }
+    /// diffuse + scale · specular, per channel.
+    #[inline]
+    pub fn with_specular_scale(&self, scale: [f64; 3]) -> [f64; 3] {
+        [0, 1, 2].map(|c| self.diffuse[c] + scale[c] * self.specular[c])
+    }
+}
 
 use glam::DVec3;
 

@@ -18,8 +18,13 @@ pub struct TraceBench {
     pub samples_per_s: f64,
 }
 
-/// Path-traced samples per second on shared case 6 (the teapot).
-pub fn run(cases: Option<std::path::PathBuf>, spp: u32) -> Result<TraceBench> {
+/// Path-traced samples per second on shared case 6 (the teapot), with the case's
+/// scattering unless `scattering` replaces it.
+pub fn run(
+    cases: Option<std::path::PathBuf>,
+    spp: u32,
+    scattering: Option<glint_core::brdf::Scattering>,
+) -> Result<TraceBench> {
     use glint_trace::integrator::{default_passes, render, Settings};
     let cases = cases.unwrap_or_else(|| {
         std::path::PathBuf::from(concat!(
@@ -33,7 +38,10 @@ pub fn run(cases: Option<std::path::PathBuf>, spp: u32) -> Result<TraceBench> {
         .find(|n| n.starts_with("s6"))
         .cloned()
         .unwrap_or_else(|| names[0].clone());
-    let scene = glint_scene::file::load_case(&cases, &name)?;
+    let mut scene = glint_scene::file::load_case(&cases, &name)?;
+    if let Some(s) = scattering {
+        scene.scattering = s;
+    }
     let scene = glint_trace::scene::TraceScene::new(&scene)?;
     let s = Settings {
         spp,

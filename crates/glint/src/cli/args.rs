@@ -5,6 +5,7 @@
 
 use anyhow::{anyhow, Result};
 use clap::{Args, ValueEnum};
+use glint_core::brdf::Scattering;
 use glint_core::lights::{LightCount, MAX_LIGHTS};
 use glint_gpu::frame::{FrameSettings, Specular, Tonemap};
 use glint_scene::{SceneRequest, SceneSource};
@@ -221,6 +222,31 @@ pub struct SceneSourceArgs {
     /// instance; default: its first camera, else a framing of its bounds).
     #[arg(long, value_name = "N")]
     pub camera: Option<usize>,
+    /// Scattering of the microfacet materials in every renderer (default: the scene's;
+    /// `multiple` for built-in scenes, meshes and scene files, `single` for cases with a
+    /// Mitsuba reference; docs/conventions.md, "Scattering").
+    #[arg(long, value_enum)]
+    pub scattering: Option<ScatteringArg>,
+}
+
+/// `--scattering`: the microfacet materials' single scattering, or single scattering with
+/// the energy compensation (glint_core::brdf::scattering).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ScatteringArg {
+    /// The model as written (Mitsuba's references, the paper): rough metals lose the
+    /// energy of the microfacets' inter-reflections.
+    Single,
+    /// Energy-compensated: a white rough metal reflects all the light.
+    Multiple,
+}
+
+impl From<ScatteringArg> for Scattering {
+    fn from(s: ScatteringArg) -> Scattering {
+        match s {
+            ScatteringArg::Single => Scattering::Single,
+            ScatteringArg::Multiple => Scattering::Multiple,
+        }
+    }
 }
 
 impl SceneSourceArgs {
@@ -245,6 +271,7 @@ impl SceneSourceArgs {
             size: self.size.as_deref().map(parse_size).transpose()?,
             ground: self.ground,
             camera: self.camera,
+            scattering: self.scattering.map(Into::into),
         })
     }
 }

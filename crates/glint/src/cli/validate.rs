@@ -1,7 +1,7 @@
 //! `glint validate`: every case of a cases.json rendered and compared with its reference
 //! (the library's `glint::validate`), printed as a table or JSON.
 
-use crate::cli::args::{parse_extract_lights, FrameArgs, Preset};
+use crate::cli::args::{parse_extract_lights, FrameArgs, Preset, ScatteringArg};
 use crate::cli::progress;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -62,6 +62,10 @@ pub struct ValidateArgs {
     /// What the real-time renderer's frames draw (default preset: validate).
     #[command(flatten)]
     pub frame: FrameArgs,
+    /// Scattering of the microfacet materials in every renderer (default: each case's,
+    /// `single` for cases with a Mitsuba reference).
+    #[arg(long, value_enum)]
+    pub scattering: Option<ScatteringArg>,
     /// No progress display.
     #[arg(short, long)]
     pub quiet: bool,
@@ -115,6 +119,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
     s.frame = a.frame.settings(Preset::Validate);
+    s.scattering = a.scattering.map(Into::into);
     s.frame.check()?;
     s.extract_lights =
         parse_extract_lights(&a.extract_lights)?.map(|count| glint_core::lights::ExtractSettings {

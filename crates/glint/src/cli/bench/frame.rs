@@ -13,8 +13,10 @@ pub fn run(
     sizes: &str,
     msaa: &str,
     modes: Option<&str>,
+    scattering: Option<glint_core::brdf::Scattering>,
 ) -> Result<()> {
-    let (request, settings) = crate::cli::render::SceneArgs::new(scene.clone()).settings()?;
+    let (mut request, settings) = crate::cli::render::SceneArgs::new(scene.clone()).settings()?;
+    request.scattering = scattering;
     let params = FrameParams {
         scene,
         request,

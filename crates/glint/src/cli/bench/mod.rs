@@ -9,6 +9,7 @@ mod prt;
 mod sh;
 mod trace;
 
+use crate::cli::args::ScatteringArg;
 use anyhow::Result;
 use clap::{Args, Subcommand};
 
@@ -75,6 +76,10 @@ pub enum BenchWhat {
         /// target/mitsuba-venv, made when missing).
         #[arg(long)]
         python: Option<std::path::PathBuf>,
+        /// Scattering of the microfacet materials (default: the case's; not with --peer,
+        /// whose Mitsuba renders scatter once).
+        #[arg(long, value_enum, conflicts_with = "peer")]
+        scattering: Option<ScatteringArg>,
     },
     /// Real-time frames of a scene (default `paper`) at 1280×720 and 1920×1080, SH and PRT
     /// diffuse, 1× and 4× MSAA, on the adapter found: median of submitted-and-completed
@@ -100,6 +105,9 @@ pub enum BenchWhat {
         /// prt+fis64+per-sample, prt+fis64+quality).
         #[arg(long)]
         modes: Option<String>,
+        /// Scattering of the microfacet materials (default: the scene's).
+        #[arg(long, value_enum)]
+        scattering: Option<ScatteringArg>,
     },
     /// Each engine's roughness ladder and lookup (Bevy/Khronos, Filament, three.js, glint),
     /// baked by glint's prefilter and read by the engine's lookup, against the brute-force
@@ -178,8 +186,15 @@ pub fn run(args: BenchArgs) -> Result<()> {
             json,
         ),
         BenchWhat::Trace {
-            json, cases, spp, ..
-        } => trace::print(&glint::bench::trace::run(cases, spp.unwrap_or(64))?, json),
+            json,
+            cases,
+            spp,
+            scattering,
+            ..
+        } => trace::print(
+            &glint::bench::trace::run(cases, spp.unwrap_or(64), scattering.map(Into::into))?,
+            json,
+        ),
         BenchWhat::Frame {
             json,
             frames,
@@ -187,7 +202,16 @@ pub fn run(args: BenchArgs) -> Result<()> {
             sizes,
             msaa,
             modes,
-        } => frame::run(json, frames.max(3), scene, &sizes, &msaa, modes.as_deref()),
+            scattering,
+        } => frame::run(
+            json,
+            frames.max(3),
+            scene,
+            &sizes,
+            &msaa,
+            modes.as_deref(),
+            scattering.map(Into::into),
+        ),
         BenchWhat::Ladders {
             json,
             size,

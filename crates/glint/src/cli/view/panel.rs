@@ -5,7 +5,7 @@ use super::loader::with_env;
 use super::Running;
 use crate::cli::render::SceneArgs;
 use glint_core::brdf::microfacet::Distribution;
-use glint_core::brdf::Material;
+use glint_core::brdf::{Material, Scattering};
 use glint_gpu::{Specular, Tonemap};
 use std::path::PathBuf;
 
@@ -149,10 +149,13 @@ impl Running {
             });
         ui.checkbox(&mut v.settings.diffuse, "diffuse");
         ui.checkbox(&mut v.settings.skybox, "skybox");
-        ui.checkbox(
-            &mut v.settings.multiscatter,
-            "multiple-scattering compensation",
-        );
+        let mut multiple = v.settings.scattering == Scattering::Multiple;
+        ui.checkbox(&mut multiple, "multiple scattering (energy compensation)");
+        v.settings.scattering = if multiple {
+            Scattering::Multiple
+        } else {
+            Scattering::Single
+        };
         ui.checkbox(
             &mut v.settings.specular_aa,
             "specular antialiasing (meshes)",
