@@ -62,6 +62,11 @@ pub const ELONGATION_SPLIT: f64 = 4.0;
 pub const MAX_DISCS_PER_REGION: usize = 4;
 /// Largest angular radius of a disc light, radians.
 pub const MAX_ANGULAR_RADIUS: f64 = 1.0;
+/// Widest source whose reflections the disc stands for, radians (2°, four times the
+/// sun's radius): wider ones — a softbox, a sky's glow, a sun's aureole — keep their
+/// specular in the map ([`DistantLight::specular_in_map`]), where the prefiltered map
+/// holds their true shape (docs/realtime.md, "Extracted lights").
+pub const COMPACT_RADIUS: f64 = 0.0349;
 /// Ring texels used per fill (evenly subsampled when the ring is longer).
 const MAX_RING_SAMPLES: usize = 512;
 
@@ -74,6 +79,13 @@ pub struct DistantLight {
     pub angular_radius: f64,
     /// Mean radiance over the disc, linear RGB in the map's units.
     pub radiance: [f64; 3],
+    /// The light's specular stays in the map: a source the disc does not represent in
+    /// reflections (wider than [`COMPACT_RADIUS`], or an elongated region split into
+    /// discs) is left in [`Extraction::specular_residual`], which the real-time
+    /// renderer's specular prefilter reads, and the disc carries only its diffuse light
+    /// and shadows. False for compact sources (suns, lamps) and for lights not taken
+    /// from a map.
+    pub specular_in_map: bool,
 }
 
 impl DistantLight {
@@ -167,6 +179,10 @@ pub struct Extraction {
     /// The map with the lights' texels filled from their surroundings (same layout, size
     /// and row placement as the input).
     pub residual: EnvMap,
+    /// The map the specular reads: `residual` with the original texels of the lights
+    /// whose specular stays in the map ([`DistantLight::specular_in_map`]) put back, so
+    /// that it plus the other lights is the original map.
+    pub specular_residual: EnvMap,
     /// ∫ L dω of the original map, RGB.
     pub original_power: [f64; 3],
     /// ∫ L dω of the residual, RGB.
@@ -407,6 +423,7 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
     if total <= 0.0 {
         return Ok(Extraction {
             lights: vec![],
+            specular_residual: residual.clone(),
             residual,
             original_power,
             residual_power: original_power,
@@ -421,6 +438,8 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
     let keep = select_regions(&grid, &lum, &regions, settings.count, total, mean);
     let mut lights = vec![];
     let mut removed = 0;
+    // Texels whose original radiance the specular map keeps (the broad sources').
+    let mut in_map: Vec<usize> = vec![];
     let out = &mut residual.images_mut()[0];
     let budget = match settings.count {
         LightCount::Auto => MAX_LIGHTS,
@@ -450,7 +469,10 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
         fill_region(img, out, &grid, &texels, &ring);
         let core_pieces = remaining - usize::from(!halo.is_empty());
         let mut discs = discs_of(img, out, &grid, &core, core_pieces);
-        discs.extend(discs_of(img, out, &grid, &halo, 1));
+        mark_specular_in_map(&mut discs, &core, &mut in_map);
+        let mut halo_discs = discs_of(img, out, &grid, &halo, 1);
+        mark_specular_in_map(&mut halo_discs, &halo, &mut in_map);
+        discs.extend(halo_discs);
         if discs.is_empty() {
             // Nothing above the fill: the texels go back into the map.
             for &k in &texels {
@@ -464,13 +486,32 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
     }
     lights.sort_by(|a, b| luminance(b.irradiance()).total_cmp(&luminance(a.irradiance())));
     let residual_power = power_of(&residual.images()[0], &grid);
+    let mut specular_residual = residual.clone();
+    let spec = &mut specular_residual.images_mut()[0];
+    for k in in_map {
+        spec.pixels[k] = img.pixels[k];
+    }
     Ok(Extraction {
         lights,
+        specular_residual,
         residual,
         original_power,
         residual_power,
         removed_texels: removed,
     })
+}
+
+/// Marks the discs made from one part of a region (its core or its halo, `texels`) as
+/// keeping their specular in the map where the part is not one compact disc: split into
+/// several (elongated), or wider than [`COMPACT_RADIUS`]; their texels join `in_map`.
+fn mark_specular_in_map(discs: &mut [DistantLight], texels: &[usize], in_map: &mut Vec<usize>) {
+    let broad = discs.len() > 1 || discs.iter().any(|d| d.angular_radius > COMPACT_RADIUS);
+    if broad && !discs.is_empty() {
+        for d in discs.iter_mut() {
+            d.specular_in_map = true;
+        }
+        in_map.extend_from_slice(texels);
+    }
 }
 
 fn power_of(img: &crate::RgbImage, grid: &Grid) -> [f64; 3] {
@@ -674,6 +715,7 @@ fn discs_of(
             direction: pm.centre,
             angular_radius: sigma,
             radiance: [0.0; 3],
+            specular_in_map: false,
         };
         let omega = light.solid_angle();
         lights.push(DistantLight {
@@ -770,6 +812,10 @@ pub struct LightEntry {
     pub radiance: [f64; 3],
     /// Radiance × solid angle: irradiance on a surface facing the light, RGB.
     pub irradiance: [f64; 3],
+    /// Where glint's real-time renderer takes the light's specular from: "disc" (the
+    /// analytic light), or "map" (left in the prefiltered map: wider than 2° or
+    /// elongated; the disc then carries the diffuse light and shadows only).
+    pub specular: &'static str,
 }
 
 impl From<&DistantLight> for LightEntry {
@@ -781,6 +827,7 @@ impl From<&DistantLight> for LightEntry {
             solid_angle_sr: l.solid_angle(),
             radiance: l.radiance,
             irradiance: l.irradiance(),
+            specular: if l.specular_in_map { "map" } else { "disc" },
         }
     }
 }

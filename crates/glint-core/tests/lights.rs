@@ -81,14 +81,46 @@ fn angle_deg(a: [f64; 3], b: [f64; 3]) -> f64 {
     dot(a, b).clamp(-1.0, 1.0).acos().to_degrees()
 }
 
+/// ∫ L dω of a lat-long map with texel-centre rows, RGB.
+fn map_power(map: &EnvMap) -> [f64; 3] {
+    let img = &map.images()[0];
+    let mut p = [0.0; 3];
+    for y in 0..img.height {
+        let om = latlong::texel_solid_angle(LatLongRows::Centre, img.width, img.height, y);
+        for x in 0..img.width {
+            let t = img.get(x, y);
+            for c in 0..3 {
+                p[c] += t[c] as f64 * om;
+            }
+        }
+    }
+    p
+}
+
+/// residual + lights = original, and the specular's map + the lights that carry their
+/// specular = original, per channel within 0.5%.
 fn check_energy(e: &glint_core::lights::Extraction) {
     let lp = e.lights_power();
+    let spec = map_power(&e.specular_residual);
+    let mut compact = [0.0; 3];
+    for l in e.lights.iter().filter(|l| !l.specular_in_map) {
+        for (c, x) in l.irradiance().iter().enumerate() {
+            compact[c] += x;
+        }
+    }
     for c in 0..3 {
         let sum = e.residual_power[c] + lp[c];
         let rel = (sum - e.original_power[c]).abs() / e.original_power[c];
         assert!(
             rel < 0.005,
             "channel {c}: residual + lights {sum} vs original {}",
+            e.original_power[c]
+        );
+        let sum = spec[c] + compact[c];
+        let rel = (sum - e.original_power[c]).abs() / e.original_power[c];
+        assert!(
+            rel < 0.005,
+            "channel {c}: specular map + compact lights {sum} vs original {}",
             e.original_power[c]
         );
     }
@@ -130,6 +162,7 @@ fn disc_sun_on_a_smooth_sky() {
         direction: dir(35.0, 130.0),
         angular_radius: 1.5f64.to_radians(),
         radiance: [40000.0, 36000.0, 30000.0],
+        specular_in_map: false,
     };
     let map = map_with(&[sun]);
     let e = extract_lights(&map, &ExtractSettings::default()).unwrap();
@@ -162,6 +195,7 @@ fn sun_at_the_zenith_wraps_across_the_pole() {
         direction: [0.0, 1.0, 0.0],
         angular_radius: 2.0f64.to_radians(),
         radiance: [20000.0; 3],
+        specular_in_map: false,
     };
     let e = extract_lights(&map_with(&[sun]), &ExtractSettings::default()).unwrap();
     assert_eq!(
@@ -181,11 +215,13 @@ fn two_lamps_of_different_sizes() {
         direction: dir(50.0, 40.0),
         angular_radius: 1.0f64.to_radians(),
         radiance: [3000.0, 2500.0, 1800.0],
+        specular_in_map: false,
     };
     let large = DistantLight {
         direction: dir(20.0, 250.0),
         angular_radius: 5.0f64.to_radians(),
         radiance: [60.0, 70.0, 80.0],
+        specular_in_map: false,
     };
     let e = extract_lights(&map_with(&[small, large]), &ExtractSettings::default()).unwrap();
     assert_eq!(e.lights.len(), 2, "{:?}", e.lights);
@@ -193,6 +229,9 @@ fn two_lamps_of_different_sizes() {
         let (l, a) = nearest(&e.lights, &truth);
         check_recovered(l, a, &truth, 0.10);
     }
+    // The 1° lamp's reflections are the disc's; the 5° one's specular stays in the map.
+    assert!(!nearest(&e.lights, &small).0.specular_in_map);
+    assert!(nearest(&e.lights, &large).0.specular_in_map);
     check_energy(&e);
     // Asking for one keeps the stronger (radiance × solid angle), the small hot lamp.
     let one = extract_lights(
@@ -222,6 +261,7 @@ fn strip_light_becomes_several_discs_with_its_power() {
             direction: dir(10.0, 80.0 + 2.0 * i as f64),
             angular_radius: 1.0f64.to_radians(),
             radiance: [500.0; 3],
+            specular_in_map: false,
         });
     }
     let map = map_with(&parts);
@@ -232,6 +272,8 @@ fn strip_light_becomes_several_discs_with_its_power() {
         e.lights.len()
     );
     check_energy(&e);
+    // A strip is no disc: its reflections come from the map.
+    assert!(e.lights.iter().all(|l| l.specular_in_map), "{:?}", e.lights);
     // Every disc lies on the strip (within a degree of its axis, inside its length).
     for l in &e.lights {
         let el = 90.0 - l.direction[1].acos().to_degrees();
@@ -314,6 +356,7 @@ fn sun_with_a_glow_becomes_a_core_and_a_halo() {
         direction: dir(25.0, 300.0),
         angular_radius: 0.8f64.to_radians(),
         radiance: [80000.0, 75000.0, 70000.0],
+        specular_in_map: false,
     };
     let glow = |d: [f64; 3]| {
         let a = angle_deg(d, sun.direction);
@@ -351,6 +394,9 @@ fn sun_with_a_glow_becomes_a_core_and_a_halo() {
         "core radius {:.2}°",
         core.angular_radius.to_degrees()
     );
+    // The sun's core reflects as a disc, its aureole from the map.
+    assert!(!core.specular_in_map);
+    assert_eq!(e.lights.iter().filter(|l| l.specular_in_map).count(), 1);
     let total: f64 = e.lights.iter().map(|l| luminance(l.irradiance())).sum();
     let truth = luminance(sun.irradiance()) + glow_power;
     assert!(
@@ -372,11 +418,13 @@ fn more_sources_than_the_budget_keep_the_energy_identity() {
             direction: dir(el, az),
             angular_radius: 2.5f64.to_radians(),
             radiance: [400.0; 3],
+            specular_in_map: false,
         });
         lamps.push(DistantLight {
             direction: dir(el, az),
             angular_radius: 0.8f64.to_radians(),
             radiance: [30000.0 + 1000.0 * i as f64; 3],
+            specular_in_map: false,
         });
     }
     // Later discs overwrite earlier ones: each lamp is its glow with a hot core.

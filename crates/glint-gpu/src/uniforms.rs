@@ -78,7 +78,9 @@ pub struct DistantU {
     pub shadow_right: [f32; 4],
     /// xyz: the frame's up vector; w: the shadow map's array layer, −1 without one.
     pub shadow_up: [f32; 4],
-    /// x: tan σ; y: a shadow texel's size, world units; z: the map's edge, texels.
+    /// x: tan σ; y: a shadow texel's size, world units; z: the map's edge, texels; w: 1
+    /// where the light's specular stays in the prefiltered map
+    /// (`DistantLight::specular_in_map`: the disc adds only its diffuse light), else 0.
     pub shadow_params: [f32; 4],
 }
 
@@ -560,7 +562,7 @@ pub fn distant_block(l: &DistantLight, index: usize, bounds: [f32; 4]) -> Distan
             sigma.tan() as f32,
             (2.0 * radius / SHADOW_MAP_SIZE as f64) as f32,
             SHADOW_MAP_SIZE as f32,
-            0.0,
+            if l.specular_in_map { 1.0 } else { 0.0 },
         ],
     }
 }

@@ -99,17 +99,20 @@ fn check(
             [20.0, 18.0, 15.0],
         )];
         // Extracted-style disc lights: a small sun and a wide one straddling the
-        // horizon of many normals (the shadow maps are not ported: shadows off).
+        // horizon of many normals, whose specular stays in the map as extraction marks
+        // a source this wide (the shadow maps are not ported: shadows off).
         view.distant_lights = vec![
             glint_core::lights::DistantLight {
                 direction: [0.4, 0.8, 0.45],
                 angular_radius: 0.01,
                 radiance: [9000.0, 8500.0, 8000.0],
+                specular_in_map: false,
             },
             glint_core::lights::DistantLight {
                 direction: [-0.7, 0.1, 0.7],
                 angular_radius: 0.35,
                 radiance: [3.0, 3.5, 4.0],
+                specular_in_map: true,
             },
         ];
         view.settings.shadows = false;
@@ -432,6 +435,7 @@ impl DomeQuad {
                 direction: (self.n + 0.2 * self.b).normalize().as_dvec3().to_array(),
                 angular_radius: 0.02,
                 radiance: [400.0, 380.0, 350.0],
+                specular_in_map: false,
             }];
             view.settings.shadows = false;
         }
@@ -829,6 +833,7 @@ fn prt_mesh_reflection_rays_agree() {
         direction: [0.3, 0.8, 0.52],
         angular_radius: 0.05,
         radiance: [300.0, 280.0, 250.0],
+        specular_in_map: false,
     }];
     view.settings.shadows = false;
     let gpu_img = r.render_linear(&gpu, &view).unwrap();

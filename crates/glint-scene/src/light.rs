@@ -83,6 +83,7 @@ impl PunctualLight {
             direction: (-self.direction).to_array(),
             angular_radius: DIRECTIONAL_ANGULAR_RADIUS,
             radiance: self.intensity.map(|e| e * k),
+            specular_in_map: false,
         })
     }
 

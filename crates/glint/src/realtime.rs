@@ -440,12 +440,21 @@ fn bake_environment(
         Some(x) => Some(extract_lights(map, x)?),
         None => None,
     };
-    let baked = extraction.as_ref().map_or(map, |e| &e.residual);
+    // The specular prefilter reads the map with the broad sources left in
+    // (DistantLight::specular_in_map), the SH the map without any light.
+    let baked = extraction.as_ref().map_or(map, |e| &e.specular_residual);
     let mut environment = match (settings.gpu_bake, gpu) {
         (true, Some(g)) => glint_gpu::bake::bake_environment(g, baked, models, opts)?,
         (true, None) => return Err(Error::setting("gpu_bake", "needs a GPU")),
         _ => BakedEnvironment::bake(baked, models, opts)?,
     };
+    if let Some(e) = extraction
+        .as_ref()
+        .filter(|e| e.lights.iter().any(|l| l.specular_in_map))
+    {
+        let ll = glint_gpu::environment::lat_long(&e.residual, opts.max_sky_width)?;
+        environment.sh = glint_core::sh::project(&ll, opts.sh_order);
+    }
     if extraction.is_some() {
         // What is seen directly and through glass keeps the lights.
         let sky = glint_gpu::environment::lat_long(map, opts.max_sky_width)?;

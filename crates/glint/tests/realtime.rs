@@ -593,6 +593,62 @@ fn metal_spheres_with_extracted_lights_are_within_five_percent() {
     }
 }
 
+/// The light-extraction references of docs/validation.md ("Extracted lights on every
+/// map"): metals under the studio's softboxes, blouberg_sunrise's glow and
+/// spruit_sunrise's low sun, and a polished teapot under the glow. Extraction `auto`
+/// never costs the reflections more than a point of block L1 against leaving every light
+/// in the map (`off`), in the default mode and with FIS: a source wider than 2° keeps its
+/// specular in the prefiltered map (before: up to 114% against 8.8%). With FIS every
+/// metal is within 6% (measured worst 5.8%, the near-mirror under the softboxes) but the
+/// m = 0.3 sphere under the softboxes (measured 11.6%, held at 12%). The glass cases are
+/// left out: extraction does not touch glass.
+#[test]
+fn extraction_never_costs_the_reflections_more_than_a_point() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    if shared_file("data/hdr/polyhaven_studio.hdr").is_none() {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/lights/cases.json");
+    for preset in ["interactive", "validate"] {
+        let only = |rows: Vec<(String, f64)>| -> Vec<(String, f64)> {
+            rows.into_iter()
+                .filter(|(n, _)| !n.starts_with("glass"))
+                .collect()
+        };
+        let auto = only(validate_rows(
+            &cases,
+            &["--preset", preset, "--extract-lights", "auto"],
+        ));
+        let off = only(validate_rows(
+            &cases,
+            &["--preset", preset, "--extract-lights", "off"],
+        ));
+        assert_eq!(auto.len(), 9);
+        for ((name, l1), (_, l1_off)) in auto.iter().zip(&off) {
+            assert!(
+                *l1 <= l1_off + 0.01,
+                "{preset} {name}: auto {:.2}% vs off {:.2}%",
+                100.0 * l1,
+                100.0 * l1_off
+            );
+            if preset == "validate" {
+                let bound = if name == "silver_m0.3_studio_front" {
+                    0.12
+                } else {
+                    0.06
+                };
+                assert!(*l1 <= bound, "{name}: FIS block L1 {:.2}%", 100.0 * l1);
+            }
+        }
+    }
+}
+
 /// Shadowed PRT is the default for meshes; its bake is cached per scene geometry and
 /// settings (the second render reads it and writes the same image), and `--no-prt`
 /// turns it off (a different image: the ground darkens under the mesh only with PRT).

@@ -11,7 +11,8 @@ impl Shader<'_> {
         let c = v3(dl.direction);
         let s2 = dl.radiance[3];
         let mut col = s.kd / PI * v3(dl.radiance) * cap_clamped_cosine(s.n.dot(c), s2);
-        if s.ks > 0.0 {
+        // A broad source's specular is in the prefiltered map (shadow_params.w).
+        if s.ks > 0.0 && dl.shadow_params[3] == 0.0 {
             let sin_s = s2.sqrt();
             let m_wide = (s.m_part + 0.5 * sin_s).min(1.0);
             let norm = (s.m_part / m_wide) * (s.m_part / m_wide);

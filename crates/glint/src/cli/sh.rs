@@ -233,22 +233,25 @@ fn text_report(res: &ShResult) -> String {
     }
     if !res.lights.is_empty() {
         s += &format!(
-            "extracted lights (world frame; the coefficients above are the residual map's):\n {:>3}  {:>28}  {:>9}  {:>10}  {}\n",
-            "#", "direction", "radius°", "Ω (sr)", "irradiance = radiance × Ω (RGB)"
+            "extracted lights (world frame; the coefficients above are the residual map's):\n {:>3}  {:>28}  {:>9}  {:>10}  {:<34}  {}\n",
+            "#", "direction", "radius°", "Ω (sr)", "irradiance = radiance × Ω (RGB)", "specular (real-time renderer)"
         );
         for (i, l) in res.lights.iter().enumerate() {
             let d = l.direction;
             let e = l.irradiance();
             s += &format!(
-                " {i:>3}  ({:>7.4}, {:>7.4}, {:>7.4})  {:>9.3}  {:>10.3e}  {:.4} {:.4} {:.4}\n",
+                " {i:>3}  ({:>7.4}, {:>7.4}, {:>7.4})  {:>9.3}  {:>10.3e}  {:<34}  {}\n",
                 d[0],
                 d[1],
                 d[2],
                 l.angular_radius.to_degrees(),
                 l.solid_angle(),
-                e[0],
-                e[1],
-                e[2]
+                format!("{:.4} {:.4} {:.4}", e[0], e[1], e[2]),
+                if l.specular_in_map {
+                    "map (wider than 2° or elongated: a disc would not reflect like it)"
+                } else {
+                    "disc (compact)"
+                }
             );
         }
     }

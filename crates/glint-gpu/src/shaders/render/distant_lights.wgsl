@@ -102,7 +102,8 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
 
 // Radiance from distant light i leaving p towards v: the Lambert part from the exact cap
 // integral, the specular part from the representative point with the lobe widened by
-// the disc and renormalised (Karis 2013), both times the shadow visibility. With the
+// the disc and renormalised (Karis 2013; none where the light's specular stays in the
+// prefiltered map, shadow_params.w = 1), both times the shadow visibility. With the
 // pixel's footprint sampled (`fp.sampled`), the specular part is the mean over
 // FOOTPRINT_TAPS of the normals there, each lobe widened by its quarter of the
 // footprint (m_part).
@@ -118,7 +119,8 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
         return vec3f(0.0);
     }
     var col = s.kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(s.n, c), s2);
-    if s.ks > 0.0 {
+    // A broad source's specular is in the prefiltered map (shadow_params.w).
+    if s.ks > 0.0 && dl.shadow_params.w == 0.0 {
         let sin_s = sqrt(s2);
         let m_wide = min(s.m_part + 0.5 * sin_s, 1.0);
         let norm = (s.m_part / m_wide) * (s.m_part / m_wide);

@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Writes cases.json for the light-extraction references of docs/validation.md ("Extracted
+lights on every map") and renders each case with Mitsuba 3
+(../shared/tools/mitsuba/render_case.py).
+
+The configurations where a map's concentrated sources are not small discs, or the lobe is
+not narrow (issue 33): metal spheres under the studio map's rectangular softboxes, under
+blouberg_sunrise's broad dawn glow and spruit_sunrise's low sun (behind the sphere:
+grazing reflections at the rim), a polished teapot under the dawn glow, and glass balls
+under moonless_golf's sun (the sun behind the ball is seen through it). The brightest
+texel of each map is placed straight behind the sphere (`behind`: rotation by its azimuth
+puts it at world -Z, where the camera looks) or straight behind the camera (`front`), as
+tests/references/metal/make_cases.py does.
+
+    python3 make_cases.py                  # cases.json only (needs numpy + mitsuba)
+    python3 make_cases.py --render [--spp N] [--only NAME]   # and the references
+Run with the Mitsuba venv's python (../shared/tools/mitsuba/README.md).
+"""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SHARED = os.path.normpath(os.path.join(HERE, '../../../../shared'))
+SILVER = [0.95, 0.93, 0.88]
+GOLD = [1.0, 0.78, 0.34]
+SPHERE_CAMERA = {'type': 'orthographic', 'origin': [0, 0, 4], 'target': [0, 0, 0],
+                 'up': [0, 1, 0], 'half_width': 1.1}
+TEAPOT_CAMERA = {'type': 'perspective', 'origin': [0, 0.8, 4.5], 'target': [0, 0, 0],
+                 'up': [0, 1, 0], 'fov_deg': 35}
+
+# (name, map, where, material, spp)
+SPHERES = [
+    ('silver_m0.02_studio_front', 'polyhaven_studio', 'front', ('cooktorrance', 0.02, SILVER), 1024),
+    ('silver_m0.12_studio_front', 'polyhaven_studio', 'front', ('cooktorrance', 0.12, SILVER), 1024),
+    ('silver_m0.3_studio_front', 'polyhaven_studio', 'front', ('cooktorrance', 0.3, SILVER), 1024),
+    ('silver_m0.02_studio_behind', 'polyhaven_studio', 'behind', ('cooktorrance', 0.02, SILVER), 1024),
+    ('silver_m0.12_blouberg_front', 'blouberg_sunrise_2_1k', 'front', ('cooktorrance', 0.12, SILVER), 1024),
+    ('silver_m0.5_blouberg_behind', 'blouberg_sunrise_2_1k', 'behind', ('cooktorrance', 0.5, SILVER), 1024),
+    ('gold_m0.3_blouberg_behind', 'blouberg_sunrise_2_1k', 'behind', ('cooktorrance', 0.3, GOLD), 1024),
+    ('gold_m0.3_spruit_behind', 'spruit_sunrise_1k', 'behind', ('cooktorrance', 0.3, GOLD), 1024),
+    ('glass_1.33_moonless_golf_behind', 'moonless_golf_1k', 'behind', ('dielectric', 1.33), 2048),
+    ('glass_1.5_moonless_golf_front', 'moonless_golf_1k', 'front', ('dielectric', 1.5), 2048),
+]
+
+
+def brightest_azimuth_deg(path):
+    import mitsuba as mi
+    import numpy as np
+    mi.set_variant('scalar_rgb')
+    a = np.array(mi.Bitmap(path)).astype(np.float64)[:, :, :3]
+    lum = 0.2126 * a[:, :, 0] + 0.7152 * a[:, :, 1] + 0.0722 * a[:, :, 2]
+    j, i = np.unravel_index(np.argmax(lum), lum.shape)
+    h, w = lum.shape
+    return 360.0 * (i + 0.5) / w, math.degrees(math.pi * j / (h - 1))
+
+
+def material(spec):
+    if spec[0] == 'dielectric':
+        return {'type': 'dielectric', 'ior': spec[1]}
+    return {'type': spec[0], 'm': spec[1], 'f0': spec[2]}
+
+
+def cases():
+    out = []
+    azimuth = {}
+    for name, m, where, mat, spp in SPHERES:
+        if m not in azimuth:
+            azimuth[m] = brightest_azimuth_deg(os.path.join(SHARED, 'data/hdr', m + '.hdr'))
+        phi, theta = azimuth[m]
+        rot = phi if where == 'behind' else phi - 180.0
+        out.append({
+            'name': name,
+            'env': f'../../../../shared/data/hdr/{m}.hdr',
+            'env_latlong_rows': 'poles',
+            'env_rotation_deg': round(rot % 360.0, 4),
+            'object': {'type': 'sphere', 'center': [0, 0, 0], 'radius': 1},
+            'material': material(mat),
+            'camera': SPHERE_CAMERA,
+            'width': 128, 'height': 128, 'max_depth': 16, 'spp': spp,
+            'reference': f'{name}.exr',
+            'scattering': 'single',
+            '_source_polar_deg': round(theta, 2),
+        })
+    # The polished teapot under the dawn glow, the glow facing the camera's side.
+    m = 'blouberg_sunrise_2_1k'
+    phi, _ = azimuth[m]
+    out.append({
+        'name': 'polished_teapot_m0.12_blouberg',
+        'env': f'../../../../shared/data/hdr/{m}.hdr',
+        'env_latlong_rows': 'poles',
+        'env_rotation_deg': round((phi - 150.0) % 360.0, 4),
+        'object': {'type': 'mesh', 'path': '../../../../shared/data/mesh/teapot_newell.obj'},
+        'material': {'type': 'cooktorrance', 'm': 0.12, 'f0': SILVER},
+        'camera': TEAPOT_CAMERA,
+        'width': 160, 'height': 160, 'max_depth': 16, 'spp': 1024,
+        'reference': 'polished_teapot_m0.12_blouberg.exr',
+        'scattering': 'single',
+    })
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--render', action='store_true')
+    ap.add_argument('--spp', type=int, default=None)
+    ap.add_argument('--only', default=None)
+    a = ap.parse_args()
+    cs = cases()
+    path = os.path.join(HERE, 'cases.json')
+    with open(path, 'w') as f:
+        json.dump({'cases': cs, 'made_by': 'make_cases.py (Mitsuba 3, render_case.py)'}, f, indent=1)
+        f.write('\n')
+    if a.render:
+        script = os.path.join(SHARED, 'tools/mitsuba/render_case.py')
+        for c in cs:
+            if a.only and a.only not in c['name']:
+                continue
+            args = [sys.executable, script, path, c['name'], '-o', os.path.join(HERE, c['reference'])]
+            if a.spp:
+                args += ['--spp', str(a.spp)]
+            print(c['name'], flush=True)
+            subprocess.run(args, check=True)
+
+
+if __name__ == '__main__':
+    main()
