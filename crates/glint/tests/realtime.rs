@@ -649,6 +649,99 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
     }
 }
 
+/// `glint render` and `glint trace` draw one material with no flag: both default to
+/// multiple scattering (docs/conventions.md, "Scattering"), so on the metal references'
+/// scenes the real-time image (FIS 64) matches the path-traced one (256 spp) within 5%
+/// block L1 (measured 1.3–3.6% on these three; 4.2% worst over m ≥ 0.1 of all 36, 5.5% on
+/// the near-mirror under royal_esplanade's lamps against 2048 spp). A single-scattering
+/// trace of the rough sphere is far from the real-time default (the check can fail).
+#[test]
+fn render_and_trace_draw_one_material_by_default() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    if shared_file("data/hdr/venice_sunset_1k.hdr").is_none() {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/metal/cases.json");
+    let cases = cases.to_str().unwrap();
+    let block_l1 = |a: &Path, b: &Path| -> f64 {
+        let out = glint(&[
+            "compare",
+            a.to_str().unwrap(),
+            b.to_str().unwrap(),
+            "--mask-from-normals",
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+        v["block_l1"].as_f64().unwrap()
+    };
+    for name in [
+        "metal_m0.8_venice_sunset_1k_front",
+        "metal_m0.5_spruit_sunrise_1k_behind",
+        "metal_m0.3_royal_esplanade_1k_front",
+    ] {
+        let rt = dir.path().join(format!("{name}.rt.exr"));
+        let tr = dir.path().join(format!("{name}.tr.exr"));
+        // The cases name Mitsuba references, so their own scattering is single: ask for
+        // the commands' default for scenes without one.
+        let common = ["--cases", cases, "--case", name, "--scattering", "multiple"];
+        let out = glint(
+            &[
+                &["render", "-o", rt.to_str().unwrap(), "--specular", "fis"][..],
+                &common,
+                &["--fis-samples", "64"],
+            ]
+            .concat(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let out = glint(
+            &[
+                &["trace", "-o", tr.to_str().unwrap(), "--spp", "256"][..],
+                &common,
+            ]
+            .concat(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let l1 = block_l1(&rt, &tr);
+        assert!(l1 <= 0.05, "{name}: render vs trace {:.2}%", 100.0 * l1);
+        if name.contains("m0.8") {
+            let single = dir.path().join("single.exr");
+            let out = glint(&[
+                "trace",
+                "-o",
+                single.to_str().unwrap(),
+                "--spp",
+                "256",
+                "--cases",
+                cases,
+                "--case",
+                name,
+            ]);
+            assert!(out.status.success());
+            let l1 = block_l1(&rt, &single);
+            assert!(
+                l1 > 0.08,
+                "{name}: single-scattering trace only {:.2}% off",
+                100.0 * l1
+            );
+        }
+    }
+}
+
 /// Shadowed PRT is the default for meshes; its bake is cached per scene geometry and
 /// settings (the second render reads it and writes the same image), and `--no-prt`
 /// turns it off (a different image: the ground darkens under the mesh only with PRT).

@@ -37,7 +37,14 @@ impl Shader<'_> {
         let kind = obj.material;
         let model = obj.model;
         if kind == material_kind::DIELECTRIC {
-            return self.glass_sphere(p, d, v3(obj.sphere), obj.sphere[3], obj.ior);
+            return self.glass_sphere(
+                p,
+                d,
+                v3(obj.sphere),
+                obj.sphere[3],
+                obj.ior,
+                obj.layer_base as i32,
+            );
         }
         let v = -d;
         let (kd, ks) = material_weights(obj, kind);

@@ -12,7 +12,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     let model = object_model();
     if kind == MATERIAL_DIELECTRIC {
         if obj.shape == SHAPE_SPHERE {
-            return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.ior);
+            return glass_sphere(p, d, obj.sphere.xyz, obj.sphere.w, obj.ior, i32(obj.layer_base));
         }
         // Mesh glass (approximation, docs/realtime.md): refraction at the surface, exit
         // through the object's bounding sphere.
