@@ -231,6 +231,12 @@ pub struct Frame {
     pub env_rotation_deg: f64,
     /// Ambient radiance I_a of the paper's ambient term.
     pub ambient: [f32; 3],
+    /// The ground under analytic spheres: the radiance (RGB, the map's units) it sends
+    /// minus the map's mean radiance below the horizon, which the spheres' SH irradiance
+    /// holds instead. Every analytic sphere's irradiance gains this over the lower
+    /// hemisphere, ∫_{ω_y<0} max(0, n·ω) dω = π(1 − n_y)/2 (a uniform ground filling the
+    /// lower hemisphere: a plane under the sphere). Zero without a ground.
+    pub sphere_ground: [f32; 3],
     /// Point lights (at most [`crate::uniforms::MAX_LIGHTS`] are used).
     pub lights: Vec<PointLight>,
     /// Distant disc lights extracted from the map, in the map's frame (rotated with the
@@ -247,6 +253,7 @@ impl Frame {
             camera,
             env_rotation_deg: 0.0,
             ambient: [0.0; 3],
+            sphere_ground: [0.0; 3],
             lights: vec![],
             distant_lights: vec![],
             settings,

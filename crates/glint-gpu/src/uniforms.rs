@@ -94,6 +94,9 @@ pub struct Globals {
     pub env_rot: [[f32; 4]; 3],
     /// Ambient radiance I_a of the paper's ambient term (rgb).
     pub ambient: [f32; 4],
+    /// rgb: `Frame::sphere_ground`, the ground's radiance minus the map's below the
+    /// horizon, added over the lower hemisphere of analytic spheres' irradiance.
+    pub sphere_ground: [f32; 4],
     /// SH order of `sh_irr`.
     pub sh_order: u32,
     /// Mip levels of the prefiltered specular cube.
@@ -440,6 +443,12 @@ pub fn globals(
         g.env_rot[i] = [r[0][i] as f32, r[1][i] as f32, r[2][i] as f32, 0.0];
     }
     g.ambient = [view.ambient[0], view.ambient[1], view.ambient[2], 0.0];
+    g.sphere_ground = [
+        view.sphere_ground[0],
+        view.sphere_ground[1],
+        view.sphere_ground[2],
+        0.0,
+    ];
     let order = sh_world.order.min(MAX_SH_ORDER);
     let nl = view.lights.len().min(MAX_LIGHTS);
     g.sh_order = order as u32;

@@ -145,6 +145,9 @@ fn check(
             },
         ];
         view.settings.shadows = false;
+        // A ground under the spheres, brighter in red and darker in blue than the map's
+        // lower half.
+        view.sphere_ground = [0.3, 0.1, -0.05];
     }
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();

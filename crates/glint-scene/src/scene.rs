@@ -106,6 +106,34 @@ impl Scene {
             .position(|o| matches!(o.shape, Shape::Mesh { .. }))
     }
 
+    /// The scene's ground as (height, Lambertian albedo): its ground plane, else a
+    /// diffuse mesh that is one horizontal plane (every vertex at one height, every
+    /// normal +Y) at or below every sphere's lowest point (a ground given as a mesh, as
+    /// the references do).
+    pub fn ground_plane(&self) -> Option<(f64, [f64; 3])> {
+        if let Some(g) = &self.ground {
+            return Some((g.height, g.albedo));
+        }
+        let lowest_sphere = self
+            .objects
+            .iter()
+            .filter_map(|o| match &o.shape {
+                Shape::Sphere(s) => Some(s.center[1] - s.radius),
+                Shape::Mesh { .. } => None,
+            })
+            .fold(f64::INFINITY, f64::min);
+        self.objects.iter().find_map(|o| {
+            let (Shape::Mesh { mesh }, Material::Diffuse { albedo }) = (&o.shape, &o.material)
+            else {
+                return None;
+            };
+            let y = *mesh.positions.first()?.get(1)?;
+            let flat = mesh.positions.iter().all(|p| (p[1] - y).abs() <= 1e-5)
+                && mesh.normals.iter().all(|n| n[1] > 0.999);
+            (flat && y as f64 <= lowest_sphere + 1e-3).then_some((y as f64, *albedo))
+        })
+    }
+
     /// True when every object's material is Lambertian.
     pub fn all_diffuse(&self) -> bool {
         self.objects

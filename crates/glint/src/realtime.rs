@@ -595,6 +595,14 @@ fn assemble(
     view.env_rotation_deg = scene.environment.rotation_deg;
     view.ambient = [settings.ambient; 3];
     view.lights = settings.lights.clone();
+    view.sphere_ground = sphere_ground(
+        &scene,
+        &environment.sh,
+        extraction
+            .as_ref()
+            .map_or(&scene.environment.map, |e| &e.residual),
+        extraction.as_ref().map_or(&[][..], |e| &e.lights[..]),
+    );
     let extraction = extraction.map(|e| {
         let fraction = e.extracted_fraction();
         (e.lights, fraction)
@@ -617,6 +625,60 @@ fn assemble(
         extraction,
         self_radiance_rays,
     })
+}
+
+/// `Frame::sphere_ground` for `scene`: where it has analytic spheres over a ground
+/// (`Scene::ground_plane`), the ground's radiance minus the mean radiance of `residual`
+/// (the map the SH hold) below the horizon. The ground's radiance is its albedo × E/π
+/// with E its unshadowed irradiance at +Y from the SH `sh` and the extracted `lights`;
+/// none where the scene's paths end after direct light (max_depth ≤ 2: the ground then
+/// sends nothing). Map frame and world frame share +Y, so no rotation enters.
+fn sphere_ground(
+    scene: &Scene,
+    sh: &glint_core::sh::ShCoeffs,
+    residual: &EnvMap,
+    lights: &[DistantLight],
+) -> [f32; 3] {
+    let has_spheres = scene
+        .objects
+        .iter()
+        .any(|o| matches!(o.shape, Shape::Sphere(_)));
+    let Some((_, albedo)) = scene.ground_plane().filter(|_| has_spheres) else {
+        return [0.0; 3];
+    };
+    // The map's mean radiance over the lower hemisphere, by exact texel solid angles.
+    use glint_core::envmap::latlong::row_band;
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let img = &residual.images()[0];
+    let (w, h) = (img.width, img.height);
+    let (mut sum, mut omega) = ([0.0f64; 3], 0.0f64);
+    for j in 0..h {
+        let (t0, t1) = row_band(residual.rows(), h, j);
+        if t1 <= FRAC_PI_2 {
+            continue;
+        }
+        let o = 2.0 * PI / w as f64 * (t0.max(FRAC_PI_2).cos() - t1.cos());
+        for t in img.row(j) {
+            for c in 0..3 {
+                sum[c] += t[c] as f64 * o;
+            }
+        }
+        omega += o * w as f64;
+    }
+    let below = sum.map(|s| if omega > 0.0 { s / omega } else { 0.0 });
+    let ground = if scene.max_depth > 2 {
+        let mut e = sh.to_irradiance().eval([0.0, 1.0, 0.0]);
+        for l in lights {
+            let le = l.irradiance_at([0.0, 1.0, 0.0]);
+            for c in 0..3 {
+                e[c] += le[c];
+            }
+        }
+        [0, 1, 2].map(|c| albedo[c] * e[c].max(0.0) / PI)
+    } else {
+        [0.0; 3]
+    };
+    [0, 1, 2].map(|c| (ground[c] - below[c]) as f32)
 }
 
 /// The scene's punctual lights (a glTF asset's) added to the frame: point and spot lights

@@ -618,7 +618,7 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
     for preset in ["interactive", "validate"] {
         let only = |rows: Vec<(String, f64)>| -> Vec<(String, f64)> {
             rows.into_iter()
-                .filter(|(n, _)| !n.starts_with("glass"))
+                .filter(|(n, _)| !n.starts_with("glass") && !n.ends_with("bounces"))
                 .collect()
         };
         let auto = only(validate_rows(
@@ -646,6 +646,31 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
                 assert!(*l1 <= bound, "{name}: FIS block L1 {:.2}%", 100.0 * l1);
             }
         }
+    }
+}
+
+/// Diffuse spheres on a ground with every bounce (tests/references/lights,
+/// `ground_spheres_*_bounces`): the analytic spheres' lower halves see the ground's
+/// radiance in place of the map's lower half (`Frame::sphere_ground`), which took them
+/// from 4.4% and 7.2% block L1 to 2.8% and 5.6% (measured; held at 6%: the sphere's own
+/// shadow on the ground it sees and the spheres' light on the ground are not modelled).
+#[test]
+fn spheres_on_a_ground_see_the_ground_below_them() {
+    if glint_core::testing::skip_slow_tests() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    if shared_file("data/hdr/moonless_golf_1k.hdr").is_none() {
+        return;
+    }
+    let cases = repo_dir().join("tests/references/lights/cases.json");
+    let rows = validate_rows(&cases, &["--only", "bounces"]);
+    assert_eq!(rows.len(), 2);
+    for (name, l1) in rows {
+        assert!(l1 <= 0.06, "{name}: block L1 {:.2}%", 100.0 * l1);
     }
 }
 

@@ -6,8 +6,9 @@ lights on every map") and renders each case with Mitsuba 3
 The configurations where a map's concentrated sources are not small discs, or the lobe is
 not narrow (issue 33): metal spheres under the studio map's rectangular softboxes, under
 blouberg_sunrise's broad dawn glow and spruit_sunrise's low sun (behind the sphere:
-grazing reflections at the rim), a polished teapot under the dawn glow, and glass balls
-under moonless_golf's sun (the sun behind the ball is seen through it). The brightest
+grazing reflections at the rim), a polished teapot under the dawn glow, glass balls
+under moonless_golf's sun (the sun behind the ball is seen through it), and the diffuse
+spheres on a ground of tests/references/ground with every bounce. The brightest
 texel of each map is placed straight behind the sphere (`behind`: rotation by its azimuth
 puts it at world -Z, where the camera looks) or straight behind the camera (`front`), as
 tests/references/metal/make_cases.py does.
@@ -100,6 +101,19 @@ def cases():
         'reference': 'polished_teapot_m0.12_blouberg.exr',
         'scattering': 'single',
     })
+    # Diffuse spheres on a ground with every bounce (the ground references of
+    # tests/references/ground are direct light only): their undersides see the lit
+    # ground, not the map's lower half.
+    ground_cases = json.load(open(os.path.join(HERE, '../ground/cases.json')))['cases']
+    for m in ['royal_esplanade_1k', 'moonless_golf_1k']:
+        base = next(c for c in ground_cases if c['name'] == f'ground_spheres_{m}')
+        c = json.loads(json.dumps(base))
+        for o in c['objects']:
+            if o['type'] == 'mesh':
+                o['path'] = '../ground/ground_grid64.obj'
+        c.update({'name': f'ground_spheres_{m}_bounces', 'max_depth': 16, 'spp': 2048,
+                  'reference': f'ground_spheres_{m}_bounces.exr'.replace('_1k', '')})
+        out.append(c)
     return out
 
 

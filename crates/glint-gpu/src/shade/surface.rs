@@ -114,7 +114,12 @@ impl Shader<'_> {
             if obj.has_prt == 1 {
                 color += kd / PI * e_prt.max(Vec3::ZERO);
             } else {
-                color += kd * self.sh_sum_irr(n, g.sh_order).max(Vec3::ZERO);
+                let mut e = self.sh_sum_irr(n, g.sh_order);
+                if obj.shape == crate::uniforms::SHAPE_SPHERE {
+                    // The ground in place of the map's lower half (Frame::sphere_ground).
+                    e += v3(g.sphere_ground) * (0.5 * (1.0 - n.y));
+                }
+                color += kd * e.max(Vec3::ZERO);
             }
         }
         color

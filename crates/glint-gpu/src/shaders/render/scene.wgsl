@@ -51,6 +51,8 @@ struct Globals {
     env_rot1: vec4f,
     env_rot2: vec4f,
     ambient: vec4f,
+    // the ground's radiance minus the map's below the horizon, for analytic spheres (rgb)
+    sphere_ground: vec4f,
     // Field for field glint_gpu::uniforms::Globals (its doc comments give the units).
     sh_order: u32,
     specular_levels: u32,

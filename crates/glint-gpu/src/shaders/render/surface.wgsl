@@ -93,7 +93,12 @@ fn environment_diffuse(kd: vec3f, n: vec3f, e_prt: vec3f) -> vec3f {
         if object_has_prt() {
             color = color + kd / PI * max(e_prt, vec3f(0.0));
         } else {
-            color = color + kd * max(sh_sum_irr(n, g.sh_order), vec3f(0.0));
+            var e = sh_sum_irr(n, g.sh_order);
+            if obj.shape == SHAPE_SPHERE {
+                // The ground in place of the map's lower half (Frame::sphere_ground).
+                e = e + g.sphere_ground.xyz * (0.5 * (1.0 - n.y));
+            }
+            color = color + kd * max(e, vec3f(0.0));
         }
     }
     return color;
