@@ -505,6 +505,21 @@ fn bake_gpu_writes_a_bundle_like_the_cpu() {
     }
 }
 
+/// The set-up of a slow real-time test against references: None (the test returns) where
+/// slow tests are skipped, no adapter is found or the shared file `shared` is absent;
+/// else a temporary folder.
+fn slow_gpu_test(shared: &str) -> Option<tempfile::TempDir> {
+    if glint_core::testing::skip_slow_tests() {
+        return None;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return None;
+    }
+    shared_file(shared)?;
+    Some(dir)
+}
+
 /// Runs `glint validate --renderer realtime --prt-rays 256` on `cases` with `extra`
 /// flags; returns (name, block L1) per case.
 fn validate_rows(cases: &Path, extra: &[&str]) -> Vec<(String, f64)> {
@@ -543,16 +558,9 @@ fn validate_rows(cases: &Path, extra: &[&str]) -> Vec<(String, f64)> {
 /// reference noise ≤ 0.5%); extraction does better than SH + PRT alone on every case.
 #[test]
 fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some(_dir) = slow_gpu_test("data/hdr/royal_esplanade_1k.hdr") else {
         return;
-    }
-    if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
+    };
     let cases = repo_dir().join("tests/references/ground/cases.json");
     let with = validate_rows(&cases, &["--extract-lights", "auto"]);
     let without = validate_rows(&cases, &["--extract-lights", "off"]);
@@ -575,16 +583,9 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
 /// (the renders are deterministic; the reference block noise is ≤ 2.7%, in the figure).
 #[test]
 fn metal_spheres_with_extracted_lights_are_within_five_percent() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some(_dir) = slow_gpu_test("data/hdr/royal_esplanade_1k.hdr") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    if shared_file("data/hdr/royal_esplanade_1k.hdr").is_none() {
-        return;
-    }
+    };
     let cases = repo_dir().join("tests/references/metal/cases.json");
     let rows = validate_rows(&cases, &["--extract-lights", "auto"]);
     assert_eq!(rows.len(), 36);
@@ -604,16 +605,9 @@ fn metal_spheres_with_extracted_lights_are_within_five_percent() {
 /// left out: extraction does not touch glass.
 #[test]
 fn extraction_never_costs_the_reflections_more_than_a_point() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some(_dir) = slow_gpu_test("data/hdr/polyhaven_studio.hdr") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    if shared_file("data/hdr/polyhaven_studio.hdr").is_none() {
-        return;
-    }
+    };
     let cases = repo_dir().join("tests/references/lights/cases.json");
     for preset in ["interactive", "validate"] {
         let only = |rows: Vec<(String, f64)>| -> Vec<(String, f64)> {
@@ -656,16 +650,9 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
 /// shadow on the ground it sees and the spheres' light on the ground are not modelled).
 #[test]
 fn spheres_on_a_ground_see_the_ground_below_them() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some(_dir) = slow_gpu_test("data/hdr/moonless_golf_1k.hdr") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    if shared_file("data/hdr/moonless_golf_1k.hdr").is_none() {
-        return;
-    }
+    };
     let cases = repo_dir().join("tests/references/lights/cases.json");
     let rows = validate_rows(&cases, &["--only", "bounces"]);
     assert_eq!(rows.len(), 2);
@@ -682,16 +669,9 @@ fn spheres_on_a_ground_see_the_ground_below_them() {
 /// trace of the rough sphere is far from the real-time default (the check can fail).
 #[test]
 fn render_and_trace_draw_one_material_by_default() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some(dir) = slow_gpu_test("data/hdr/venice_sunset_1k.hdr") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    if shared_file("data/hdr/venice_sunset_1k.hdr").is_none() {
-        return;
-    }
+    };
     let cases = repo_dir().join("tests/references/metal/cases.json");
     let cases = cases.to_str().unwrap();
     let block_l1 = |a: &Path, b: &Path| -> f64 {
@@ -838,16 +818,9 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
 /// 1.75-point gain.
 #[test]
 fn teapot_references_stay_within_their_measured_accuracy() {
-    if glint_core::testing::skip_slow_tests() {
+    let Some(_dir) = slow_gpu_test("data/mesh/teapot_newell.obj") else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    if !have_gpu(dir.path()) {
-        return;
-    }
-    if shared_file("data/mesh/teapot_newell.obj").is_none() {
-        return;
-    }
+    };
     let cases = repo_dir().join("tests/references/teapot/cases.json");
     let rows = validate_rows(&cases, &[]);
     assert_eq!(rows.len(), 3);

@@ -14,29 +14,16 @@ the shadows fall back and to the left, in view.
     python3 make_cases.py --render [--spp N] [--only NAME]
 Run with the Mitsuba venv's python (../shared/tools/mitsuba/README.md).
 """
-import argparse
-import json
-import math
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SHARED = os.path.normpath(os.path.join(HERE, '../../../../shared'))
+sys.path.insert(0, os.path.dirname(HERE))
+from reference_cases import SHARED, brightest_direction_deg, write_and_render  # noqa: E402
+
 MAPS = ['moonless_golf_1k', 'royal_esplanade_1k']
 GROUND_Y = -0.489583
 SUN_AZIMUTH = 135.0
-
-
-def brightest_azimuth_deg(path):
-    import mitsuba as mi
-    import numpy as np
-    mi.set_variant('scalar_rgb')
-    a = np.array(mi.Bitmap(path)).astype(np.float64)[:, :, :3]
-    lum = 0.2126 * a[:, :, 0] + 0.7152 * a[:, :, 1] + 0.0722 * a[:, :, 2]
-    j, i = np.unravel_index(np.argmax(lum), lum.shape)
-    w = lum.shape[1]
-    return 360.0 * (i + 0.5) / w
 
 
 GRID = 64
@@ -90,7 +77,7 @@ def cases():
     out = []
     for m in MAPS:
         env = os.path.join(SHARED, 'data/hdr', m + '.hdr')
-        phi = brightest_azimuth_deg(env)
+        phi = brightest_direction_deg(env)[0]
         for name, objects in SCENES.items():
             out.append({
                 'name': f'ground_{name}_{m}',
@@ -109,28 +96,8 @@ def cases():
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument('--render', action='store_true')
-    ap.add_argument('--spp', type=int, default=2048)
-    ap.add_argument('--only')
-    a = ap.parse_args()
-    write_ground_grid()
-    cs = cases()
-    path = os.path.join(HERE, 'cases.json')
-    with open(path, 'w') as f:
-        json.dump({'version': 1, 'note': 'docs/validation.md, "Extracted lights and shadows"; made by make_cases.py',
-                   'cases': cs}, f, indent=1)
-        f.write('\n')
-    if not a.render:
-        return
-    tool = os.path.join(SHARED, 'tools/mitsuba/render_case.py')
-    for c in cs:
-        if a.only and a.only != c['name']:
-            continue
-        out = os.path.join(HERE, c['reference'])
-        subprocess.check_call([sys.executable, tool, path, c['name'], '--spp', str(a.spp), '-o', out])
-
-
 if __name__ == '__main__':
-    main()
+    write_and_render(
+        HERE, cases(),
+        {'version': 1, 'note': 'docs/validation.md, "Extracted lights and shadows"; made by make_cases.py'},
+        default_spp=2048, before=write_ground_grid)

@@ -17,15 +17,14 @@ tests/references/metal/make_cases.py does.
     python3 make_cases.py --render [--spp N] [--only NAME]   # and the references
 Run with the Mitsuba venv's python (../shared/tools/mitsuba/README.md).
 """
-import argparse
 import json
-import math
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SHARED = os.path.normpath(os.path.join(HERE, '../../../../shared'))
+sys.path.insert(0, os.path.dirname(HERE))
+from reference_cases import SHARED, brightest_direction_deg, write_and_render  # noqa: E402
+
 SILVER = [0.95, 0.93, 0.88]
 GOLD = [1.0, 0.78, 0.34]
 SPHERE_CAMERA = {'type': 'orthographic', 'origin': [0, 0, 4], 'target': [0, 0, 0],
@@ -48,17 +47,6 @@ SPHERES = [
 ]
 
 
-def brightest_azimuth_deg(path):
-    import mitsuba as mi
-    import numpy as np
-    mi.set_variant('scalar_rgb')
-    a = np.array(mi.Bitmap(path)).astype(np.float64)[:, :, :3]
-    lum = 0.2126 * a[:, :, 0] + 0.7152 * a[:, :, 1] + 0.0722 * a[:, :, 2]
-    j, i = np.unravel_index(np.argmax(lum), lum.shape)
-    h, w = lum.shape
-    return 360.0 * (i + 0.5) / w, math.degrees(math.pi * j / (h - 1))
-
-
 def material(spec):
     if spec[0] == 'dielectric':
         return {'type': 'dielectric', 'ior': spec[1]}
@@ -70,7 +58,7 @@ def cases():
     azimuth = {}
     for name, m, where, mat, spp in SPHERES:
         if m not in azimuth:
-            azimuth[m] = brightest_azimuth_deg(os.path.join(SHARED, 'data/hdr', m + '.hdr'))
+            azimuth[m] = brightest_direction_deg(os.path.join(SHARED, 'data/hdr', m + '.hdr'))
         phi, theta = azimuth[m]
         rot = phi if where == 'behind' else phi - 180.0
         out.append({
@@ -117,28 +105,5 @@ def cases():
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument('--render', action='store_true')
-    ap.add_argument('--spp', type=int, default=None)
-    ap.add_argument('--only', default=None)
-    a = ap.parse_args()
-    cs = cases()
-    path = os.path.join(HERE, 'cases.json')
-    with open(path, 'w') as f:
-        json.dump({'cases': cs, 'made_by': 'make_cases.py (Mitsuba 3, render_case.py)'}, f, indent=1)
-        f.write('\n')
-    if a.render:
-        script = os.path.join(SHARED, 'tools/mitsuba/render_case.py')
-        for c in cs:
-            if a.only and a.only not in c['name']:
-                continue
-            args = [sys.executable, script, path, c['name'], '-o', os.path.join(HERE, c['reference'])]
-            if a.spp:
-                args += ['--spp', str(a.spp)]
-            print(c['name'], flush=True)
-            subprocess.run(args, check=True)
-
-
 if __name__ == '__main__':
-    main()
+    write_and_render(HERE, cases(), {'made_by': 'make_cases.py (Mitsuba 3, render_case.py)'})

@@ -15,14 +15,13 @@ their reflections of the sky.
     python3 make_cases.py --render [--spp N] [--only NAME]
 Run with the Mitsuba venv's python (../shared/tools/mitsuba/README.md).
 """
-import argparse
-import json
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SHARED = os.path.normpath(os.path.join(HERE, '../../../../shared'))
+sys.path.insert(0, os.path.dirname(HERE))
+from reference_cases import write_and_render  # noqa: E402
+
 MAPS = [('venice_sunset_1k', 0.0), ('royal_esplanade_1k', 90.0)]
 
 
@@ -65,27 +64,8 @@ def cases():
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument('--render', action='store_true')
-    ap.add_argument('--spp', type=int, default=1024)
-    ap.add_argument('--only')
-    a = ap.parse_args()
-    cs = cases()
-    path = os.path.join(HERE, 'cases.json')
-    with open(path, 'w') as f:
-        json.dump({'version': 1, 'note': 'docs/validation.md, "Specular occlusion"; made by make_cases.py',
-                   'cases': cs}, f, indent=1)
-        f.write('\n')
-    if not a.render:
-        return
-    tool = os.path.join(SHARED, 'tools/mitsuba/render_case.py')
-    for c in cs:
-        if a.only and a.only != c['name']:
-            continue
-        out = os.path.join(HERE, c['reference'])
-        subprocess.check_call([sys.executable, tool, path, c['name'], '--spp', str(a.spp), '-o', out])
-
-
 if __name__ == '__main__':
-    main()
+    write_and_render(
+        HERE, cases(),
+        {'version': 1, 'note': 'docs/validation.md, "Specular occlusion"; made by make_cases.py'},
+        default_spp=1024)
