@@ -243,13 +243,18 @@ impl Running {
                 let d = w.direction;
                 let e = w.irradiance();
                 ui.label(format!(
-                    "#{i}: elevation {:.1}°, azimuth {:.1}°, radius {:.2}°, E = ({:.3}, {:.3}, {:.3})",
+                    "#{i}: elevation {:.1}°, azimuth {:.1}°, radius {:.2}°, E = ({:.3}, {:.3}, {:.3}); {}",
                     d[1].clamp(-1.0, 1.0).asin().to_degrees(),
                     d[0].atan2(-d[2]).to_degrees(),
                     l.angular_radius.to_degrees(),
                     e[0],
                     e[1],
-                    e[2]
+                    e[2],
+                    if l.specular_in_map {
+                        "reflections from the map (wider than 2° or elongated)"
+                    } else {
+                        "reflections from the disc (compact)"
+                    }
                 ));
             }
         } else if self.args.extract_lights == "off"
