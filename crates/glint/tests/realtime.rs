@@ -942,7 +942,7 @@ fn gltf_case_in_real_time(
 /// roughness 0.1 … 1 across) in real time against its Mitsuba reference (spheres.exr,
 /// render_reference.py's glTF BSDF, single scattering, 2048 spp), 256×256: block L1 of
 /// 4×4 means on each sphere's pixels, printed as a table. The real-time frame is
-/// `--preset validate` (FIS 64, no multiple-scattering compensation, so both sides render
+/// `--preset validate` (FIS 64) with the case's single scattering (so both sides render
 /// one model); the bound on each sphere is the worst measured with headroom (the renders
 /// are deterministic) — the goal is 5%, and docs/validation.md has where the grid
 /// stands.

@@ -16,7 +16,7 @@ use std::path::PathBuf;
 pub enum Preset {
     /// `render` and `view`: the split-sum specular, one shading sample per pixel.
     Interactive,
-    /// `validate`: FIS with 64 samples, no multiple-scattering compensation.
+    /// `validate`: FIS with 64 samples (the scattering, like every preset's, is the scene's).
     Validate,
     /// The most accurate stills: `validate`, shaded per MSAA sample and supersampled 2×.
     Quality,
