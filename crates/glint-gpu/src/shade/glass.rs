@@ -135,13 +135,15 @@ impl Shader<'_> {
             let f2 = fresnel_dielectric(cos_t, 1.0 / ior);
             let out = refract(t_dir, -n_in, ior);
             if f2 < 1.0 {
+                // Exits that carry under 1% of the pixel's light read the map unfiltered.
+                let weight = thr * (1.0 - f2);
                 let omega = footprint_solid_angle(
                     out,
                     refract(tx, -nx_in, ior),
                     refract(ty, -ny_in, ior),
-                    valid,
+                    valid && weight >= 0.01,
                 );
-                color += thr * (1.0 - f2) * self.glass_lookup(out, omega, base);
+                color += weight * self.glass_lookup(out, omega, base);
             }
             thr *= f2;
             t_dir = reflect(t_dir, -n_in);

@@ -126,8 +126,10 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32, base: i32) 
         let f2 = fresnel_dielectric(cos_t, 1.0 / ior);
         let out = refract_f(t_dir, -n_in, ior);
         if f2 < 1.0 {
-            let omega = footprint_solid_angle(out, refract_f(tx, -nx_in, ior), refract_f(ty, -ny_in, ior), valid);
-            color = color + thr * (1.0 - f2) * glass_lookup(out, omega, base);
+            // Exits that carry under 1% of the pixel's light read the map unfiltered.
+            let weight = thr * (1.0 - f2);
+            let omega = footprint_solid_angle(out, refract_f(tx, -nx_in, ior), refract_f(ty, -ny_in, ior), valid && weight >= 0.01);
+            color = color + weight * glass_lookup(out, omega, base);
         }
         thr = thr * f2;
         t_dir = reflect_f(t_dir, -n_in);
