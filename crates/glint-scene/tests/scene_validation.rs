@@ -256,3 +256,35 @@ fn ground_entries_make_a_grid_under_the_objects_or_name_the_bad_field() {
         assert!(e.contains(field) && e.contains("scene.json"), "{e}");
     }
 }
+
+/// `scattering`: `multiple` by default, `single` for a case that names a reference (the
+/// references are Mitsuba's, single scattering), what the field says otherwise, and a
+/// one-line error naming the field for anything else; a request's `scattering` replaces
+/// the scene's.
+#[test]
+fn scattering_defaults_follow_the_reference_and_bad_values_are_errors() {
+    use glint_core::brdf::Scattering;
+    assert_eq!(load(&good()).unwrap().scattering, Scattering::Multiple);
+    let with_reference = with(|v| v["reference"] = json!("ref.exr"));
+    assert_eq!(
+        load(&with_reference).unwrap().scattering,
+        Scattering::Single
+    );
+    let explicit = with(|v| {
+        v["reference"] = json!("ref.exr");
+        v["scattering"] = json!("multiple");
+    });
+    assert_eq!(load(&explicit).unwrap().scattering, Scattering::Multiple);
+    let bad = load(&with(|v| v["scattering"] = json!("double"))).unwrap_err();
+    assert!(bad.contains("scattering") && !bad.contains('\n'), "{bad}");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.json");
+    std::fs::write(&path, serde_json::to_vec(&with_reference).unwrap()).unwrap();
+    let mut request =
+        glint_scene::SceneRequest::new(glint_scene::SceneSource::SceneFile(path.clone()));
+    request.scattering = Some(Scattering::Multiple);
+    assert_eq!(
+        glint_scene::load(&request).unwrap().scattering,
+        Scattering::Multiple
+    );
+}
