@@ -328,15 +328,15 @@ impl GpuBaker {
 }
 
 /// [`BakedEnvironment::bake`] with the SH projection and the prefilter on the GPU.
-pub fn bake_environment(
+pub fn bake_environment<'a>(
     gpu: &Gpu,
-    env: &EnvMap,
+    env: impl Into<crate::environment::BakeSources<'a>>,
     models: &[Distribution],
     opts: EnvOptions,
 ) -> Result<BakedEnvironment> {
     let baker = GpuBaker::new(gpu)?;
     BakedEnvironment::bake_with(
-        env,
+        env.into(),
         models,
         opts,
         &|ll, order| baker.project_sh(gpu, ll, order),

@@ -5,6 +5,8 @@
 //! roughness k/(levels − 1)) and the DFG tables of both models.
 
 use glint_core::brdf::microfacet::Distribution;
+use glint_core::brdf::scattering::{TABLE_SAMPLES, TABLE_SIZE};
+use glint_core::brdf::EnergyCompensation;
 use glint_core::envmap::{EnvMap, LatLongRows, Layout};
 use glint_core::ibl::cubemap::CubeMips;
 use glint_core::ibl::dfg::{dfg_table, DfgTable};
@@ -64,16 +66,47 @@ pub fn model_index(d: Distribution) -> usize {
     }
 }
 
+/// The maps a bake reads: the SH (diffuse light) from `diffuse`, the prefiltered cubes and
+/// the lat-long map from `specular`. One map is both; they differ where extracted lights
+/// keep their specular in the map (glint_core::lights::Extraction::specular_residual).
+#[derive(Clone, Copy)]
+pub struct BakeSources<'a> {
+    /// The map the SH are projected from.
+    pub diffuse: &'a EnvMap,
+    /// The map the specular cubes are prefiltered from.
+    pub specular: &'a EnvMap,
+}
+
+impl<'a> From<&'a EnvMap> for BakeSources<'a> {
+    fn from(env: &'a EnvMap) -> Self {
+        BakeSources {
+            diffuse: env,
+            specular: env,
+        }
+    }
+}
+
+/// The DFG table of `dist` with `size`² entries of [`TABLE_SAMPLES`] half vectors: the
+/// process's shared table (glint_core::brdf::EnergyCompensation, the path tracer's E_ss)
+/// at its size, integrated here otherwise.
+fn dfg_of(size: usize, dist: Distribution) -> DfgTable {
+    if size == TABLE_SIZE {
+        EnergyCompensation::get().table(dist).clone()
+    } else {
+        dfg_table(size, dist, TABLE_SAMPLES)
+    }
+}
+
 impl BakedEnvironment {
-    /// Bakes `env` for the models in `models` (at least Beckmann is always baked) with
-    /// glint-core on the CPU.
-    pub fn bake(
-        env: &EnvMap,
+    /// Bakes `env` (one map, or [`BakeSources`]) for the models in `models` (at least
+    /// Beckmann is always baked) with glint-core on the CPU.
+    pub fn bake<'a>(
+        env: impl Into<BakeSources<'a>>,
         models: &[Distribution],
         opts: EnvOptions,
     ) -> Result<BakedEnvironment> {
         Self::bake_with(
-            env,
+            env.into(),
             models,
             opts,
             &|ll, order| Ok(project(ll, order)),
@@ -84,14 +117,18 @@ impl BakedEnvironment {
     /// [`BakedEnvironment::bake`] with the SH projection and the specular prefilter supplied
     /// (the GPU baker passes its compute passes).
     pub fn bake_with(
-        env: &EnvMap,
+        env: BakeSources,
         models: &[Distribution],
         opts: EnvOptions,
         project_sh: &dyn Fn(&EnvMap, usize) -> Result<ShCoeffs>,
         prefilter_cube: &dyn Fn(&CubeMips, PrefilterParams) -> Result<CubeMips>,
     ) -> Result<BakedEnvironment> {
-        let ll = lat_long(env, opts.max_sky_width)?;
-        let sh = project_sh(&ll, opts.sh_order)?;
+        let ll = lat_long(env.specular, opts.max_sky_width)?;
+        let sh = if std::ptr::eq(env.diffuse, env.specular) {
+            project_sh(&ll, opts.sh_order)?
+        } else {
+            project_sh(&lat_long(env.diffuse, opts.max_sky_width)?, opts.sh_order)?
+        };
         let source = CubeMips::from_env(&ll, opts.cube_size)?;
         let mut wanted = vec![Distribution::Beckmann];
         for m in models {
@@ -112,15 +149,14 @@ impl BakedEnvironment {
             };
             specular.push((distribution, prefilter_cube(&source, params)?));
         }
-        let dfg_samples = glint_core::brdf::scattering::TABLE_SAMPLES;
         Ok(BakedEnvironment {
             rows: ll.rows(),
             latlong: ll.images()[0].clone(),
             sh,
             specular,
             dfg: [
-                dfg_table(opts.dfg_size, Distribution::Beckmann, dfg_samples),
-                dfg_table(opts.dfg_size, Distribution::Ggx, dfg_samples),
+                dfg_of(opts.dfg_size, Distribution::Beckmann),
+                dfg_of(opts.dfg_size, Distribution::Ggx),
             ],
         })
     }

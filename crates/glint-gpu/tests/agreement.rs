@@ -697,6 +697,19 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     }
 }
 
+/// The adapter and the bundled map's order-2 environment of the per-sample shading tests;
+/// None (skipped, with a message) where the adapter cannot shade per sample.
+fn sample_shading_gpu() -> Option<(glint_gpu::Gpu, glint_gpu::environment::BakedEnvironment)> {
+    let gpu = gpu()?;
+    if !gpu.sample_shading_supported() {
+        eprintln!("skipped: the adapter cannot shade per sample");
+        return None;
+    }
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    Some((gpu, env))
+}
+
 /// Per-sample shading (Frame::sample_shading; render/mesh.wgsl `vs_mesh_per_sample`,
 /// `fs_mesh_per_sample`) at 4× MSAA: the dome-normal quad of
 /// `prt_mesh_with_specular_occlusion_agrees` with its self radiance, FIS 16 and a disc
@@ -710,13 +723,9 @@ fn prt_mesh_with_specular_occlusion_agrees() {
 #[test]
 fn per_sample_mesh_shading_agrees() {
     use glam::Vec3;
-    let Some(gpu) = gpu() else { return };
-    if !gpu.sample_shading_supported() {
-        eprintln!("skipped: the adapter cannot shade per sample");
+    let Some((gpu, env)) = sample_shading_gpu() else {
         return;
-    }
-    let map = bundled_env(LatLongRows::Poles);
-    let env = small_env_order(&map, 2);
+    };
     let self_rad = DomeQuad::self_radiance();
     // Normals that lean out more steeply than the other test's, so that a pixel's
     // samples shade visibly differently.
@@ -1130,13 +1139,9 @@ fn gltf_mesh_fragments_agree() {
 fn per_sample_gltf_shading_agrees() {
     use glam::Vec3;
     use glint_gpu::shade::GltfAttributes;
-    let Some(gpu) = gpu() else { return };
-    if !gpu.sample_shading_supported() {
-        eprintln!("skipped: the adapter cannot shade per sample");
+    let Some((gpu, env)) = sample_shading_gpu() else {
         return;
-    }
-    let map = bundled_env(LatLongRows::Poles);
-    let env = small_env_order(&map, 2);
+    };
     let quad = DomeQuad::new(1.0, 1.6);
     let (w, h) = (40usize, 40usize);
     let camera = ortho(w, h);

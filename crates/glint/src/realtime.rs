@@ -9,7 +9,7 @@ use glint_core::brdf::shading::PointLight;
 use glint_core::brdf::Material;
 use glint_core::envmap::EnvMap;
 use glint_core::lights::{extract_lights, DistantLight, ExtractSettings, Extraction};
-use glint_gpu::environment::{BakedEnvironment, EnvOptions};
+use glint_gpu::environment::{BakeSources, BakedEnvironment, EnvOptions};
 use glint_gpu::frame::{Frame, FrameSettings, Specular};
 use glint_gpu::renderer::Renderer;
 use glint_gpu::uniforms::{MAX_LIGHTS, MAX_SH_ORDER};
@@ -442,19 +442,19 @@ fn bake_environment(
     };
     // The specular prefilter reads the map with the broad sources left in
     // (DistantLight::specular_in_map), the SH the map without any light.
-    let baked = extraction.as_ref().map_or(map, |e| &e.specular_residual);
+    let baked = match &extraction {
+        None => BakeSources::from(map),
+        Some(e) if e.lights.iter().any(|l| l.specular_in_map) => BakeSources {
+            diffuse: &e.residual,
+            specular: &e.specular_residual,
+        },
+        Some(e) => BakeSources::from(&e.residual),
+    };
     let mut environment = match (settings.gpu_bake, gpu) {
         (true, Some(g)) => glint_gpu::bake::bake_environment(g, baked, models, opts)?,
         (true, None) => return Err(Error::setting("gpu_bake", "needs a GPU")),
         _ => BakedEnvironment::bake(baked, models, opts)?,
     };
-    if let Some(e) = extraction
-        .as_ref()
-        .filter(|e| e.lights.iter().any(|l| l.specular_in_map))
-    {
-        let ll = glint_gpu::environment::lat_long(&e.residual, opts.max_sky_width)?;
-        environment.sh = glint_core::sh::project(&ll, opts.sh_order);
-    }
     if extraction.is_some() {
         // What is seen directly and through glass keeps the lights.
         let sky = glint_gpu::environment::lat_long(map, opts.max_sky_width)?;

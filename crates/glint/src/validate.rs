@@ -477,10 +477,13 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
     });
     let mut env_cache = EnvironmentCache::default();
     for name in selected {
-        let mut scene = glint_scene::file::load_case(&s.cases, name)?;
-        if let Some(scattering) = s.scattering {
-            scene.scattering = scattering;
-        }
+        let scene = glint_scene::load(&glint_scene::SceneRequest {
+            scattering: s.scattering,
+            ..glint_scene::SceneRequest::new(glint_scene::SceneSource::Case {
+                cases: s.cases.clone(),
+                name: name.clone(),
+            })
+        })?;
         report.warnings.extend(scene.warnings.iter().cloned());
         let (reference, mask) = read_reference(&s.cases, name, scene.reference.as_deref())?;
         let ts = TraceScene::new(&scene)?;

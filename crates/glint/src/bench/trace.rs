@@ -38,10 +38,13 @@ pub fn run(
         .find(|n| n.starts_with("s6"))
         .cloned()
         .unwrap_or_else(|| names[0].clone());
-    let mut scene = glint_scene::file::load_case(&cases, &name)?;
-    if let Some(s) = scattering {
-        scene.scattering = s;
-    }
+    let scene = glint_scene::load(&glint_scene::SceneRequest {
+        scattering,
+        ..glint_scene::SceneRequest::new(glint_scene::SceneSource::Case {
+            cases: cases.clone(),
+            name: name.clone(),
+        })
+    })?;
     let scene = glint_trace::scene::TraceScene::new(&scene)?;
     let s = Settings {
         spp,
