@@ -6,7 +6,7 @@
 use crate::uniforms::wgsl_constants;
 
 /// The real-time shading module's files (`shaders/render/`), in the order they are joined.
-pub const RENDER_PARTS: [(&str, &str); 13] = [
+pub const RENDER_PARTS: [(&str, &str); 14] = [
     ("scene", include_str!("shaders/render/scene.wgsl")),
     (
         "environment",
@@ -14,6 +14,7 @@ pub const RENDER_PARTS: [(&str, &str); 13] = [
     ),
     ("brdf", include_str!("shaders/render/brdf.wgsl")),
     ("glass", include_str!("shaders/render/glass.wgsl")),
+    ("ltc", include_str!("shaders/render/ltc.wgsl")),
     (
         "distant_lights",
         include_str!("shaders/render/distant_lights.wgsl"),

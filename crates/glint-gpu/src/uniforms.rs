@@ -350,6 +350,11 @@ pub fn wgsl_constants() -> String {
     s += &format!("const MAX_DISTANT_LIGHTS: u32 = {MAX_DISTANT_LIGHTS}u;\n");
     s += &format!("const HDR_MAX: f32 = {:?};\n", HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
+    s += &format!(
+        "const LTC_SIZE: u32 = {}u;\nconst LTC_OCTAGON_SCALE: f32 = {:?};\n",
+        glint_core::brdf::ltc::TABLE_SIZE,
+        glint_core::brdf::ltc::OCTAGON_SCALE as f32
+    );
     s += &format!("const FOOTPRINT_MAX: f32 = {FOOTPRINT_MAX:?};\n");
     let taps: Vec<String> = FOOTPRINT_TAPS
         .iter()

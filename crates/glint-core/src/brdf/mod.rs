@@ -7,6 +7,7 @@
 //! docs/paper-corrections.md lists where the formulas differ from the paper's text.
 
 pub mod gltf;
+pub mod ltc;
 pub mod material;
 pub mod microfacet;
 pub mod occlusion;

@@ -267,6 +267,7 @@ impl Pipelines {
                 tex_entry(1, wgpu::TextureViewDimension::D2Array),
                 tex_entry(2, wgpu::TextureViewDimension::D2Array),
                 tex_entry(3, wgpu::TextureViewDimension::D2),
+                tex_entry(4, wgpu::TextureViewDimension::D2Array),
             ],
         });
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -4,6 +4,8 @@
 
 use crate::environment::BakedEnvironment;
 use crate::{Gpu, Result};
+use glint_core::brdf::ltc::{self, LtcTable};
+use glint_core::brdf::Distribution;
 use glint_scene::mesh::Mesh;
 use wgpu::util::DeviceExt;
 
@@ -189,6 +191,30 @@ pub(super) fn env_bind_group(
         2,
         &[dfg_px.iter().map(|v| v.as_slice()).collect()],
     );
+    let ltc_px: Vec<Vec<[f32; 4]>> = [Distribution::Beckmann, Distribution::Ggx]
+        .iter()
+        .map(|&d| LtcTable::get(d).data.clone())
+        .collect();
+    let ltc_bytes: Vec<f32> = ltc_px.iter().flatten().flatten().copied().collect();
+    let ltc = device.create_texture_with_data(
+        queue,
+        &wgpu::TextureDescriptor {
+            label: Some("ltc"),
+            size: wgpu::Extent3d {
+                width: ltc::TABLE_SIZE as u32,
+                height: ltc::TABLE_SIZE as u32,
+                depth_or_array_layers: 2,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        bytemuck::cast_slice(&ltc_bytes),
+    );
     let sky = upload_rgba32(
         device,
         queue,
@@ -224,6 +250,10 @@ pub(super) fn env_bind_group(
                 resource: wgpu::BindingResource::TextureView(
                     &sky.create_view(&wgpu::TextureViewDescriptor::default()),
                 ),
+            },
+            wgpu::BindGroupEntry {
+                binding: 4,
+                resource: wgpu::BindingResource::TextureView(&array_view(&ltc)),
             },
         ],
     })

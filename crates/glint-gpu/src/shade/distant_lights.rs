@@ -14,21 +14,32 @@ impl Shader<'_> {
         // A broad source's specular is in the prefiltered map (shadow_params.w).
         if s.ks > 0.0 && dl.shadow_params[3] == 0.0 {
             let sin_s = s2.sqrt();
-            let m_wide = (s.m_part + 0.5 * sin_s).min(1.0);
-            let norm = (s.m_part / m_wide) * (s.m_part / m_wide);
             let mut spec = Vec3::ZERO;
             let taps = s.fp.taps();
             for j in 0..taps {
                 let nj = s.fp.tap_normal(s.n, j);
+                let n_v = nj.dot(s.v).clamp(1e-4, 1.0);
                 let l = disc_representative(reflect(s.d, nj), c, dl.direction[3], sin_s);
                 let n_l = nj.dot(l);
+                let mut f_peak = 0.0;
                 if n_l > 0.0 {
-                    let (v_h, dv) = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part);
-                    let brdf = dv * norm;
-                    spec += schlick(s.f0, v_h) * (brdf * n_l);
+                    f_peak = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part).1 * n_l;
                 }
+                let ab = self.dfg(n_v, s.m_part, s.model);
+                let inv = ltc_inverse(n_v, s.m_part, s.model);
+                let i = ltc_disc(
+                    inv,
+                    ltc_frame(nj, s.v),
+                    c,
+                    dl.direction[3],
+                    sin_s,
+                    ab.x + ab.y,
+                    l,
+                    f_peak,
+                );
+                spec += (s.f0 * ab.x + Vec3::splat(ab.y)) * i;
             }
-            col += s.ks * s.ms * spec * (PI * s2 / taps as f32) * v3(dl.radiance);
+            col += s.ks * s.ms * spec * (1.0 / taps as f32) * v3(dl.radiance);
         }
         col
     }

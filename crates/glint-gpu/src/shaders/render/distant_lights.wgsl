@@ -101,9 +101,10 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
 }
 
 // Radiance from distant light i leaving p towards v: the Lambert part from the exact cap
-// integral, the specular part from the representative point with the lobe widened by
-// the disc and renormalised (Karis 2013; none where the light's specular stays in the
-// prefiltered map, shadow_params.w = 1), both times the shadow visibility. With the
+// integral, the specular part the lobe's integral over the disc by linearly transformed
+// cosines with the peak correction (render/ltc.wgsl; the Fresnel split from the DFG
+// table; none where the light's specular stays in the prefiltered map,
+// shadow_params.w = 1), both times the shadow visibility. With the
 // pixel's footprint sampled (`fp.sampled`), the specular part is the mean over
 // FOOTPRINT_TAPS of the normals there, each lobe widened by its quarter of the
 // footprint (m_part).
@@ -122,21 +123,23 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
     // A broad source's specular is in the prefiltered map (shadow_params.w).
     if s.ks > 0.0 && dl.shadow_params.w == 0.0 {
         let sin_s = sqrt(s2);
-        let m_wide = min(s.m_part + 0.5 * sin_s, 1.0);
-        let norm = (s.m_part / m_wide) * (s.m_part / m_wide);
         var spec = vec3f(0.0);
         let taps = tap_count(s.fp);
         for (var j = 0u; j < taps; j = j + 1u) {
             let nj = tap_normal(s.n, s.fp, j);
+            let n_v = clamp(dot(nj, s.v), 1e-4, 1.0);
             let l = disc_representative(reflect_f(s.d, nj), c, dl.direction.w, sin_s);
             let n_l = dot(nj, l);
+            var f_peak = 0.0;
             if n_l > 0.0 {
-                let dv = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part);
-                let brdf = dv.y * norm;
-                spec = spec + schlick(s.f0, dv.x) * (brdf * n_l);
+                f_peak = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part).y * n_l;
             }
+            let ab = dfg(n_v, s.m_part, s.model);
+            let inv = ltc_inverse(n_v, s.m_part, s.model);
+            let i = ltc_disc(inv, ltc_frame(nj, s.v), c, dl.direction.w, sin_s, ab.x + ab.y, l, f_peak);
+            spec = spec + (s.f0 * ab.x + vec3f(ab.y)) * i;
         }
-        col = col + s.ks * s.ms * spec * (PI * s2 / f32(taps)) * dl.radiance.xyz;
+        col = col + s.ks * s.ms * spec * (1.0 / f32(taps)) * dl.radiance.xyz;
     }
     return vis * col;
 }

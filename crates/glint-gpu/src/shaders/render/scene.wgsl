@@ -125,6 +125,8 @@ struct Object {
 @group(0) @binding(1) var spec_cube: texture_2d_array<f32>;
 @group(0) @binding(2) var dfg_lut: texture_2d_array<f32>;
 @group(0) @binding(3) var sky: texture_2d<f32>;
+// The LTC tables (glint_core::brdf::ltc), one layer per model.
+@group(0) @binding(4) var ltc_lut: texture_2d_array<f32>;
 @group(1) @binding(0) var<uniform> obj: Object;
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
 // Shadow maps of the distant lights: depth in [0, 1] as hi (f16) + lo, one layer each.
