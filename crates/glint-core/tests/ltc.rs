@@ -229,15 +229,16 @@ fn stats(v: &[f64]) -> (f64, f64) {
 
 #[test]
 fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
-    use glint_core::brdf::ltc::{disc_octagon, lobe_over_polygon};
+    use glint_core::brdf::ltc::lobe_over_disc;
     // Discs from the sun's size to a 12° lamp, lobes from near-mirror to rough, at normal,
     // oblique and grazing view, on the mirror direction and a lobe width beside it;
     // brute force by a 300 × 600 polar midpoint rule over the disc (converged to < 0.1%).
     // Each group's errors (model × small ≤ 2° / large discs) are held to the measured
-    // ones with a margin (mean, worst: Beckmann 5.3%, 26% small and 10.5%, 31% large —
-    // the fitted cosine's heavier tails against Beckmann's Gaussian lobe; GGX 0.4%, 5.4%
-    // and 3.7%, 27%, the worst at 75° with the disc on the lobe), and must beat Karis'
-    // representative point (12–45% mean, up to 385%) by half.
+    // ones with a margin (mean, worst: Beckmann 1.5%, 16% small and 5.8%, 31% large —
+    // the fitted cosine's heavier tails against Beckmann's Gaussian lobe; GGX 0.1%, 0.8%
+    // and 1.8%, 13%; the plain LTC without the 9-point ratio: Beckmann 5.2%, 10.5%, GGX
+    // 0.4%, 3.4%), and must beat Karis' representative point (12–45% mean, up to 385%)
+    // by half.
     let mut groups: std::collections::BTreeMap<(&str, bool), (Vec<f64>, Vec<f64>)> =
         Default::default();
     for dist in [Distribution::Beckmann, Distribution::Ggx] {
@@ -267,6 +268,10 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
                         if exact < 1e-4 * e_ss {
                             continue;
                         }
+                        let inv = table.inverse_matrix(v.z, m);
+                        let frame = shading_frame(DVec3::Z, v);
+                        let i = lobe_over_disc(inv, frame, c, sigma.sin(), e_ss, lobe);
+                        let rel = (e_ss * i - exact).abs() / exact;
                         // The representative point: the disc's direction nearest the
                         // mirror one.
                         let cr = refl.dot(c);
@@ -276,11 +281,6 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
                             let t = (refl - cr * c).normalize();
                             c * sigma.cos() + t * sigma.sin()
                         };
-                        let inv = table.inverse_matrix(v.z, m);
-                        let frame = shading_frame(DVec3::Z, v);
-                        let octagon = disc_octagon(c, sigma.sin());
-                        let i = lobe_over_polygon(inv, frame, &octagon, e_ss, l_peak, lobe(l_peak));
-                        let rel = (e_ss * i - exact).abs() / exact;
                         // Karis 2013: the representative point, the lobe widened by the
                         // disc and renormalised (what glint used before).
                         let m_wide = (m + 0.5 * sigma.sin()).min(1.0);
@@ -304,10 +304,10 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
             "{name} small {small}: LTC mean {mean:.3} worst {worst:.3}; Karis mean {mean_k:.3}"
         );
         let (mean_max, worst_max) = match (*name, *small) {
-            ("beckmann", true) => (0.07, 0.32),
-            ("beckmann", false) => (0.13, 0.38),
-            (_, true) => (0.01, 0.08),
-            _ => (0.05, 0.33),
+            ("beckmann", true) => (0.025, 0.2),
+            ("beckmann", false) => (0.08, 0.38),
+            (_, true) => (0.005, 0.03),
+            _ => (0.03, 0.2),
         };
         assert!(
             mean < mean_max && worst < worst_max,

@@ -351,9 +351,10 @@ pub fn wgsl_constants() -> String {
     s += &format!("const HDR_MAX: f32 = {:?};\n", HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
     s += &format!(
-        "const LTC_SIZE: u32 = {}u;\nconst LTC_OCTAGON_SCALE: f32 = {:?};\n",
+        "const LTC_SIZE: u32 = {}u;\nconst LTC_OCTAGON_SCALE: f32 = {:?};\nconst LTC_DISC_RULE_CENTRE: f32 = {:?};\n",
         glint_core::brdf::ltc::TABLE_SIZE,
-        glint_core::brdf::ltc::OCTAGON_SCALE as f32
+        glint_core::brdf::ltc::OCTAGON_SCALE as f32,
+        glint_core::brdf::ltc::DISC_RULE_CENTRE as f32
     );
     s += &format!("const FOOTPRINT_MAX: f32 = {FOOTPRINT_MAX:?};\n");
     let taps: Vec<String> = FOOTPRINT_TAPS

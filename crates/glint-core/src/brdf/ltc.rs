@@ -498,37 +498,60 @@ pub fn disc_octagon(c: DVec3, sin_s: f64) -> [DVec3; 8] {
 /// √(π / (2√2)): the circumradius of the octagon with a unit circle's area.
 pub const OCTAGON_SCALE: f64 = 1.053_896_5;
 
-/// The specular lobe over a light, as the real-time renderer evaluates it (render/ltc.wgsl),
-/// in f64: ∫_light f(l)(n·l) dl / E_ss for the single-scattering lobe with F = 1, from the
-/// polygon `verts` (world, unit) of the light. `l_peak` is the light's direction nearest
-/// the mirror direction (its representative point) and `f_peak` the lobe f·(n·l) there.
+/// Centre weight of the 9-point disc rule (centre + 8 points at √(2/3) σ, weight 3/32 each:
+/// exact for radial polynomials to r⁴ and angular orders to 7 over a uniform disc).
+pub const DISC_RULE_CENTRE: f64 = 0.25;
+
+/// The specular lobe over a disc light, as the real-time renderer evaluates it
+/// (render/ltc.wgsl's `ltc_disc`), in f64: ∫_disc f(l)(n·l) dl / E_ss for the
+/// single-scattering lobe with F = 1; `inv` the lobe's normalised M⁻¹, `frame` the shading
+/// frame ([`shading_frame`]), `c` the disc's axis (world, unit), `sin_s` sin σ, `lobe`
+/// f·(n·l) at a world direction.
 ///
-/// The LTC integral I (fitted lobe, normalised above the horizon) is corrected towards the
-/// exact lobe by the ratio c = f(l_peak)(n·l) / (E_ss D_M(l_peak)/fraction) in proportion to
-/// how little of the lobe the light covers: I·(w + (1 − w)c), w = min(I, 1). A light much
-/// smaller than the lobe gets the exact point value f·Ω; one that covers the lobe gets the
-/// LTC's, which is exact in the limit of the whole hemisphere; the fit's shape error
-/// (Beckmann's Gaussian lobe against a cosine's heavier tails, 15% at the peak) is what
-/// the ratio takes out between the two.
-pub fn lobe_over_polygon(
+/// The LTC integral I over the disc's octagon (fitted lobe, normalised above the
+/// horizon) is corrected towards the exact lobe by the ratio ρ = Σ w_k f(l_k)(n·l_k) /
+/// Σ w_k E_ss D_M(l_k) over a 9-point rule on the disc ([`DISC_RULE_CENTRE`]), in
+/// proportion to how little of the lobe the disc covers: I·(w + (1 − w)ρ), w = min(I, 1).
+/// A disc much smaller than the lobe gets the rule's value of the exact lobe; one that
+/// covers the lobe gets the LTC's, exact in the limit of the whole hemisphere; between,
+/// ρ takes out the fit's shape error (Beckmann's Gaussian lobe against the cosine's
+/// heavier tails, up to 25% over a disc the lobe's size). tests/ltc.rs measures it.
+pub fn lobe_over_disc(
     inv: DMat3,
     frame: DMat3,
-    verts: &[DVec3],
+    c: DVec3,
+    sin_s: f64,
     e_ss: f64,
-    l_peak: DVec3,
-    f_peak: f64,
+    lobe: impl Fn(DVec3) -> f64,
 ) -> f64 {
     let frac = hemisphere_fraction(inv);
-    let local: Vec<DVec3> = verts.iter().map(|&p| frame * p).collect();
+    let local = disc_octagon(c, sin_s).map(|p| frame * p);
     let i = polygon_integral(inv, &local) / frac;
-    let lp = inv * (frame * l_peak);
-    let len = lp.length();
-    let density = (lp.z / len).max(0.0) / PI * inv.determinant().abs() / (len * len * len) / frac;
+    let det = inv.determinant().abs();
+    let density = |l: DVec3| {
+        let lp = inv * (frame * l);
+        let len = lp.length();
+        (lp.z / len).max(0.0) / PI * det / (len * len * len) / frac
+    };
+    let f = super::Frame::from_normal(c);
+    let cos_s = (1.0 - sin_s * sin_s).max(0.0).sqrt();
+    // The ring at ρ = √(2/3) σ: sin and cos of it from sin σ, cos σ.
+    let rho = (2.0f64 / 3.0).sqrt() * sin_s.atan2(cos_s);
+    let (sr, cr) = rho.sin_cos();
+    let mut sf = DISC_RULE_CENTRE * lobe(c);
+    let mut sd = DISC_RULE_CENTRE * density(c);
+    let ring = (1.0 - DISC_RULE_CENTRE) / 8.0;
+    for k in 0..8 {
+        let a = k as f64 * std::f64::consts::FRAC_PI_4;
+        let l = f.to_world(DVec3::new(sr * a.cos(), sr * a.sin(), cr));
+        sf += ring * lobe(l);
+        sd += ring * density(l);
+    }
     let w = i.min(1.0);
-    let c = if density * e_ss > 0.0 {
-        f_peak / (e_ss * density)
+    let ratio = if sd * e_ss > 0.0 {
+        sf / (e_ss * sd)
     } else {
         1.0
     };
-    i * (w + (1.0 - w) * c)
+    i * (w + (1.0 - w) * ratio)
 }

@@ -19,23 +19,18 @@ impl Shader<'_> {
             for j in 0..taps {
                 let nj = s.fp.tap_normal(s.n, j);
                 let n_v = nj.dot(s.v).clamp(1e-4, 1.0);
-                let l = disc_representative(reflect(s.d, nj), c, dl.direction[3], sin_s);
-                let n_l = nj.dot(l);
-                let mut f_peak = 0.0;
-                if n_l > 0.0 {
-                    f_peak = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part).1 * n_l;
-                }
                 let ab = self.dfg(n_v, s.m_part, s.model);
                 let inv = ltc_inverse(n_v, s.m_part, s.model);
                 let i = ltc_disc(
                     inv,
-                    ltc_frame(nj, s.v),
+                    s.model,
+                    nj,
+                    s.v,
+                    s.m_part,
                     c,
                     dl.direction[3],
                     sin_s,
                     ab.x + ab.y,
-                    l,
-                    f_peak,
                 );
                 spec += (s.f0 * ab.x + Vec3::splat(ab.y)) * i;
             }
@@ -57,18 +52,4 @@ pub fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
     let y = (-x * ct / st.max(1e-6)).clamp(-1.0, 1.0);
     let sty = st * (1.0 - y * y).max(0.0).sqrt();
     ((ct * y.acos() - x * sty) * s2 + (sty / x.max(1e-6)).atan()).max(0.0)
-}
-
-/// render/distant_lights.wgsl's `disc_representative`.
-pub fn disc_representative(r: Vec3, c: Vec3, cos_s: f32, sin_s: f32) -> Vec3 {
-    let cr = r.dot(c);
-    if cr >= cos_s {
-        return r;
-    }
-    let t = r - cr * c;
-    let tl = t.dot(t).sqrt();
-    if tl < 1e-6 {
-        return c;
-    }
-    c * cos_s + (t / tl) * sin_s
 }

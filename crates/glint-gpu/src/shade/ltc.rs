@@ -3,7 +3,7 @@
 //! glint_core::brdf::ltc's, as uploaded).
 
 use glam::{Mat3, Vec3};
-use glint_core::brdf::ltc::{LtcTable, OCTAGON_SCALE, TABLE_SIZE};
+use glint_core::brdf::ltc::{LtcTable, DISC_RULE_CENTRE, OCTAGON_SCALE, TABLE_SIZE};
 use glint_core::brdf::Distribution;
 use std::f32::consts::PI;
 
@@ -119,35 +119,60 @@ pub fn ltc_frame(n: Vec3, v: Vec3) -> Mat3 {
     Mat3::from_cols(t, b, n).transpose()
 }
 
+/// `ltc_lobe`.
+pub fn ltc_lobe(model: u32, n: Vec3, v: Vec3, m: f32, l: Vec3) -> f32 {
+    let n_l = n.dot(l);
+    if n_l <= 0.0 {
+        return 0.0;
+    }
+    super::microfacet_dv(model, n, l, v, n_l, m).1 * n_l
+}
+
+/// `ltc_density`.
+pub fn ltc_density(lp: Vec3, det: f32, frac: f32) -> f32 {
+    let len = lp.length();
+    (lp.z / len).max(0.0) / PI * det / (len * len * len) / frac
+}
+
 /// `ltc_disc`.
 #[allow(clippy::too_many_arguments)]
 pub fn ltc_disc(
     inv: Mat3,
-    frame: Mat3,
+    model: u32,
+    n: Vec3,
+    v: Vec3,
+    m: f32,
     c: Vec3,
     cos_s: f32,
     sin_s: f32,
     e_ss: f32,
-    l_peak: Vec3,
-    f_peak: f32,
 ) -> f32 {
     let fr = frame_of(c);
     let rad = sin_s / cos_s.max(1e-6) * OCTAGON_SCALE as f32;
-    let im = inv * frame;
+    let im = inv * ltc_frame(n, v);
     let p: [Vec3; 8] = std::array::from_fn(|k| {
         let a = k as f32 * 0.785_398_2;
         im * normalize_f(c + rad * (a.cos() * fr.x_axis + a.sin() * fr.y_axis))
     });
     let frac = ltc_hemisphere_fraction(inv);
     let i = ltc_clipped_integral(&p, 8) / frac;
-    let lp = im * l_peak;
-    let len = lp.length();
     let det = inv.determinant().abs();
-    let density = (lp.z / len).max(0.0) / PI * det / (len * len * len) / frac;
+    let rho = (2.0f32 / 3.0).sqrt() * sin_s.atan2(cos_s);
+    let (sr, cr) = (rho.sin(), rho.cos());
+    let centre = DISC_RULE_CENTRE as f32;
+    let mut sf = centre * ltc_lobe(model, n, v, m, c);
+    let mut sd = centre * ltc_density(im * c, det, frac);
+    let ring = (1.0 - centre) / 8.0;
+    for k in 0..8 {
+        let a = k as f32 * 0.785_398_2;
+        let l = fr.x_axis * (sr * a.cos()) + fr.y_axis * (sr * a.sin()) + c * cr;
+        sf += ring * ltc_lobe(model, n, v, m, l);
+        sd += ring * ltc_density(im * l, det, frac);
+    }
     let w = i.min(1.0);
     let mut ratio = 1.0;
-    if density * e_ss > 0.0 {
-        ratio = f_peak / (e_ss * density);
+    if sd * e_ss > 0.0 {
+        ratio = sf / (e_ss * sd);
     }
     i * (w + (1.0 - w) * ratio)
 }

@@ -17,21 +17,6 @@ fn cap_clamped_cosine(ct_in: f32, s2_in: f32) -> f32 {
     return max((ct * acos(y) - x * sty) * s2 + atan(sty / max(x, 1e-6)), 0.0);
 }
 
-// The direction of the disc (axis c, cos σ, sin σ) closest to r: Karis 2013's
-// representative point for a disc at infinity.
-fn disc_representative(r: vec3f, c: vec3f, cos_s: f32, sin_s: f32) -> vec3f {
-    let cr = dot(r, c);
-    if cr >= cos_s {
-        return r;
-    }
-    let t = r - cr * c;
-    let tl = sqrt(dot(t, t));
-    if tl < 1e-6 {
-        return c;
-    }
-    return c * cos_s + (t / tl) * sin_s;
-}
-
 // Point k of n on the unit disc (Vogel's spiral).
 fn vogel(k: u32, n: u32) -> vec2f {
     let r = sqrt((f32(k) + 0.5) / f32(n));
@@ -102,7 +87,7 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
 
 // Radiance from distant light i leaving p towards v: the Lambert part from the exact cap
 // integral, the specular part the lobe's integral over the disc by linearly transformed
-// cosines with the peak correction (render/ltc.wgsl; the Fresnel split from the DFG
+// cosines with the 9-point ratio correction (render/ltc.wgsl; the Fresnel split from the DFG
 // table; none where the light's specular stays in the prefiltered map,
 // shadow_params.w = 1), both times the shadow visibility. With the
 // pixel's footprint sampled (`fp.sampled`), the specular part is the mean over
@@ -128,15 +113,9 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
         for (var j = 0u; j < taps; j = j + 1u) {
             let nj = tap_normal(s.n, s.fp, j);
             let n_v = clamp(dot(nj, s.v), 1e-4, 1.0);
-            let l = disc_representative(reflect_f(s.d, nj), c, dl.direction.w, sin_s);
-            let n_l = dot(nj, l);
-            var f_peak = 0.0;
-            if n_l > 0.0 {
-                f_peak = microfacet_dv(s.model, nj, l, s.v, n_l, s.m_part).y * n_l;
-            }
             let ab = dfg(n_v, s.m_part, s.model);
             let inv = ltc_inverse(n_v, s.m_part, s.model);
-            let i = ltc_disc(inv, ltc_frame(nj, s.v), c, dl.direction.w, sin_s, ab.x + ab.y, l, f_peak);
+            let i = ltc_disc(inv, s.model, nj, s.v, s.m_part, c, dl.direction.w, sin_s, ab.x + ab.y);
             spec = spec + (s.f0 * ab.x + vec3f(ab.y)) * i;
         }
         col = col + s.ks * s.ms * spec * (1.0 / f32(taps)) * dl.radiance.xyz;

@@ -91,28 +91,53 @@ fn ltc_disc_vertex(c: vec3f, t: vec3f, b: vec3f, rad: f32, k: u32) -> vec3f {
     return normalize_f(c + rad * (cos(a) * t + sin(a) * b));
 }
 
-// ∫_disc f(l)(n·l) dl / E_ss (F = 1) for the disc (axis c, cos σ, sin σ), with the peak
-// correction (glint_core::brdf::ltc::lobe_over_polygon): `inv` the lobe's M⁻¹, `frame` the
-// shading frame, `e_ss` its albedo, `l_peak` the representative point and `f_peak` the
-// lobe f(n·l) there.
-fn ltc_disc(inv: mat3x3f, frame: mat3x3f, c: vec3f, cos_s: f32, sin_s: f32, e_ss: f32, l_peak: vec3f, f_peak: f32) -> f32 {
+// The lobe f(l)(n·l) with F = 1 at normal n seen from v, roughness m.
+fn ltc_lobe(model: u32, n: vec3f, v: vec3f, m: f32, l: vec3f) -> f32 {
+    let n_l = dot(n, l);
+    if n_l <= 0.0 {
+        return 0.0;
+    }
+    return microfacet_dv(model, n, l, v, n_l, m).y * n_l;
+}
+
+// The fitted lobe's density D_M(l)/fraction for l already transformed by M⁻¹·frame.
+fn ltc_density(lp: vec3f, det: f32, frac: f32) -> f32 {
+    let len = length(lp);
+    return max(lp.z / len, 0.0) / PI * det / (len * len * len) / frac;
+}
+
+// ∫_disc f(l)(n·l) dl / E_ss (F = 1) for the disc (axis c, cos σ, sin σ) at normal n seen
+// from v (glint_core::brdf::ltc::lobe_over_disc): the LTC integral over the disc's
+// octagon, corrected by the 9-point rule's ratio of the exact to the fitted lobe in
+// proportion to how little of the lobe the disc covers. `inv` the lobe's M⁻¹, `e_ss` its
+// albedo.
+fn ltc_disc(inv: mat3x3f, model: u32, n: vec3f, v: vec3f, m: f32, c: vec3f, cos_s: f32, sin_s: f32, e_ss: f32) -> f32 {
     let fr = frame_of(c);
     let rad = sin_s / max(cos_s, 1e-6) * LTC_OCTAGON_SCALE;
     var p: array<vec3f, 8>;
-    let im = inv * frame;
+    let im = inv * ltc_frame(n, v);
     for (var k = 0u; k < 8u; k = k + 1u) {
         p[k] = im * ltc_disc_vertex(c, fr[0], fr[1], rad, k);
     }
     let frac = ltc_hemisphere_fraction(inv);
     let i = ltc_clipped_integral(p, 8u) / frac;
-    let lp = im * l_peak;
-    let len = length(lp);
     let det = abs(determinant(inv));
-    let density = max(lp.z / len, 0.0) / PI * det / (len * len * len) / frac;
+    let rho = sqrt(2.0 / 3.0) * atan2(sin_s, cos_s);
+    let sr = sin(rho);
+    let cr = cos(rho);
+    var sf = LTC_DISC_RULE_CENTRE * ltc_lobe(model, n, v, m, c);
+    var sd = LTC_DISC_RULE_CENTRE * ltc_density(im * c, det, frac);
+    let ring = (1.0 - LTC_DISC_RULE_CENTRE) / 8.0;
+    for (var k = 0u; k < 8u; k = k + 1u) {
+        let a = f32(k) * 0.7853981634;
+        let l = fr[0] * (sr * cos(a)) + fr[1] * (sr * sin(a)) + c * cr;
+        sf = sf + ring * ltc_lobe(model, n, v, m, l);
+        sd = sd + ring * ltc_density(im * l, det, frac);
+    }
     let w = min(i, 1.0);
     var ratio = 1.0;
-    if density * e_ss > 0.0 {
-        ratio = f_peak / (e_ss * density);
+    if sd * e_ss > 0.0 {
+        ratio = sf / (e_ss * sd);
     }
     return i * (w + (1.0 - w) * ratio);
 }
