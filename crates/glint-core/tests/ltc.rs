@@ -221,6 +221,9 @@ fn over_disc(c: DVec3, sigma: f64, k: usize, f: impl Fn(DVec3) -> f64) -> f64 {
     sum
 }
 
+/// The LTC's and Karis' relative errors of one group of discs.
+type Errors = (Vec<f64>, Vec<f64>);
+
 /// Mean and worst |relative error| of a set.
 fn stats(v: &[f64]) -> (f64, f64) {
     let mean = v.iter().sum::<f64>() / v.len() as f64;
@@ -239,8 +242,7 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
     // and 1.8%, 13%; the plain LTC without the 9-point ratio: Beckmann 5.2%, 10.5%, GGX
     // 0.4%, 3.4%), and must beat Karis' representative point (12–45% mean, up to 385%)
     // by half.
-    let mut groups: std::collections::BTreeMap<(&str, bool), (Vec<f64>, Vec<f64>)> =
-        Default::default();
+    let mut groups: std::collections::BTreeMap<(&str, bool), Errors> = Default::default();
     for dist in [Distribution::Beckmann, Distribution::Ggx] {
         let table = LtcTable::get(dist);
         for &m in &[0.02f64, 0.08, 0.2, 0.5] {

@@ -178,7 +178,6 @@ fn lobe_moments(dist: Distribution, r: f64, v: DVec3) -> (f64, DVec3) {
             dir += w * l;
         }
     }
-    let mut dir = dir;
     dir.y = 0.0;
     let dir = if dir.length_squared() > 0.0 {
         dir.normalize()
@@ -299,7 +298,7 @@ pub fn fit_entry(
         let mut p = start;
         for _ in 0..RESTARTS {
             let sc = 0.1 * p[0].abs().max(p[1].abs());
-            p = nelder_mead(&f, p, [sc, sc, sc], 300, 1e-7);
+            p = nelder_mead(f, p, [sc, sc, sc], 300, 1e-7);
         }
         let q = [p[0].abs().max(1e-7), p[1].abs().max(1e-7), p[2]];
         (Fit::new(frame, q).m, q)

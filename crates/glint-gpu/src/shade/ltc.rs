@@ -151,7 +151,7 @@ pub fn ltc_disc(
     let rad = sin_s / cos_s.max(1e-6) * OCTAGON_SCALE as f32;
     let im = inv * ltc_frame(n, v);
     let p: [Vec3; 8] = std::array::from_fn(|k| {
-        let a = k as f32 * 0.785_398_2;
+        let a = k as f32 * std::f32::consts::FRAC_PI_4;
         im * normalize_f(c + rad * (a.cos() * fr.x_axis + a.sin() * fr.y_axis))
     });
     let frac = ltc_hemisphere_fraction(inv);
@@ -164,7 +164,7 @@ pub fn ltc_disc(
     let mut sd = centre * ltc_density(im * c, det, frac);
     let ring = (1.0 - centre) / 8.0;
     for k in 0..8 {
-        let a = k as f32 * 0.785_398_2;
+        let a = k as f32 * std::f32::consts::FRAC_PI_4;
         let l = fr.x_axis * (sr * a.cos()) + fr.y_axis * (sr * a.sin()) + c * cr;
         sf += ring * ltc_lobe(model, n, v, m, l);
         sd += ring * ltc_density(im * l, det, frac);
