@@ -234,19 +234,19 @@ fn stats(v: &[f64]) -> (f64, f64) {
 fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
     use glint_core::brdf::ltc::lobe_over_disc;
     // Discs from the sun's size to a 12° lamp, lobes from near-mirror to rough, at normal,
-    // oblique and grazing view, on the mirror direction and a lobe width beside it;
+    // oblique, grazing and nearly tangent view (85°), on the mirror direction and a lobe
+    // width to either side of it (towards the horizon too, the disc then partly below it);
     // brute force by a 300 × 600 polar midpoint rule over the disc (converged to < 0.1%).
     // Each group's errors (model × small ≤ 2° / large discs) are held to the measured
-    // ones with a margin (mean, worst: Beckmann 1.5%, 16% small and 5.8%, 31% large —
-    // the fitted cosine's heavier tails against Beckmann's Gaussian lobe; GGX 0.1%, 0.8%
-    // and 1.8%, 13%; the plain LTC without the 9-point ratio: Beckmann 5.2%, 10.5%, GGX
-    // 0.4%, 3.4%), and must beat Karis' representative point (12–45% mean, up to 385%)
-    // by half.
+    // ones with a margin (mean, worst: Beckmann 1.9%, 21% small and 7.9%, 44% large —
+    // the fitted cosine's heavier tails against Beckmann's Gaussian lobe; GGX 1.0%, 28%
+    // and 6.9%, 91%, the worst at 85°, where the fitted lobe is poorest), and must beat
+    // Karis' representative point (29–125% mean here, up to 1470%) by half.
     let mut groups: std::collections::BTreeMap<(&str, bool), Errors> = Default::default();
     for dist in [Distribution::Beckmann, Distribution::Ggx] {
         let table = LtcTable::get(dist);
         for &m in &[0.02f64, 0.08, 0.2, 0.5] {
-            for &theta_deg in &[0.0f64, 45.0, 75.0] {
+            for &theta_deg in &[0.0f64, 45.0, 75.0, 85.0] {
                 let th = theta_deg.to_radians();
                 let v = DVec3::new(th.sin(), 0.0, th.cos());
                 let refl = DVec3::new(-th.sin(), 0.0, th.cos());
@@ -260,10 +260,10 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
                 };
                 for &sigma_deg in &[0.27f64, 2.0, 6.0, 12.0] {
                     let sigma = sigma_deg.to_radians();
-                    for offset in [0.0, 1.0] {
+                    for offset in [0.0, 1.0, -1.0] {
                         let side = DVec3::new(th.cos(), 0.0, th.sin());
                         let c = (refl + offset * (2.0 * m).max(sigma) * side).normalize();
-                        if c.z < sigma.sin() {
+                        if c.z < -0.5 * sigma.sin() {
                             continue;
                         }
                         let exact = over_disc(c, sigma, 300, lobe);
@@ -306,10 +306,10 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
             "{name} small {small}: LTC mean {mean:.3} worst {worst:.3}; Karis mean {mean_k:.3}"
         );
         let (mean_max, worst_max) = match (*name, *small) {
-            ("beckmann", true) => (0.025, 0.2),
-            ("beckmann", false) => (0.08, 0.38),
-            (_, true) => (0.005, 0.03),
-            _ => (0.03, 0.2),
+            ("beckmann", true) => (0.03, 0.3),
+            ("beckmann", false) => (0.11, 0.55),
+            (_, true) => (0.015, 0.35),
+            _ => (0.1, 1.1),
         };
         assert!(
             mean < mean_max && worst < worst_max,
