@@ -67,6 +67,11 @@ pub const MAX_ANGULAR_RADIUS: f64 = 1.0;
 /// specular in the map ([`DistantLight::specular_in_map`]), where the prefiltered map
 /// holds their true shape (docs/realtime.md, "Extracted lights").
 pub const COMPACT_RADIUS: f64 = 0.0349;
+/// Largest [`DistantLight::shape_error`] of a source wider than [`COMPACT_RADIUS`] whose
+/// reflections the disc still stands for (shaded by LTC, render/ltc.wgsl): a lamp or a
+/// softbox of roughly even radiance. Sources further from a uniform disc — a sky's glow,
+/// a sun's aureole, a strip — keep their specular in the map.
+pub const MAX_SHAPE_ERROR: f64 = 0.35;
 /// Ring texels used per fill (evenly subsampled when the ring is longer).
 const MAX_RING_SAMPLES: usize = 512;
 
@@ -83,9 +88,15 @@ pub struct DistantLight {
     /// reflections (wider than [`COMPACT_RADIUS`], or an elongated region split into
     /// discs) is left in [`Extraction::specular_residual`], which the real-time
     /// renderer's specular prefilter reads, and the disc carries only its diffuse light
-    /// and shadows. False for compact sources (suns, lamps) and for lights not taken
-    /// from a map.
+    /// and shadows. False for compact sources (suns, lamps), for wider single sources
+    /// that a uniform disc represents within [`MAX_SHAPE_ERROR`], and for lights not
+    /// taken from a map.
     pub specular_in_map: bool,
+    /// How far the uniform disc is from the source it was made of: the total-variation
+    /// distance (0…1) between the source's luminous power over its texels and the
+    /// disc's (texels on the disc's edge counted by the share of them inside it); 0 for
+    /// lights not taken from a map, 1 for a region split into several discs.
+    pub shape_error: f64,
 }
 
 impl DistantLight {
@@ -502,10 +513,14 @@ pub fn extract_lights(map: &EnvMap, settings: &ExtractSettings) -> Result<Extrac
 }
 
 /// Marks the discs made from one part of a region (its core or its halo, `texels`) as
-/// keeping their specular in the map where the part is not one compact disc: split into
-/// several (elongated), or wider than [`COMPACT_RADIUS`]; their texels join `in_map`.
+/// keeping their specular in the map where one disc does not represent the part: split
+/// into several (elongated), or wider than [`COMPACT_RADIUS`] and further than
+/// [`MAX_SHAPE_ERROR`] from a uniform disc; their texels join `in_map`.
 fn mark_specular_in_map(discs: &mut [DistantLight], texels: &[usize], in_map: &mut Vec<usize>) {
-    let broad = discs.len() > 1 || discs.iter().any(|d| d.angular_radius > COMPACT_RADIUS);
+    let broad = discs.len() > 1
+        || discs
+            .iter()
+            .any(|d| d.angular_radius > COMPACT_RADIUS && d.shape_error > MAX_SHAPE_ERROR);
     if broad && !discs.is_empty() {
         for d in discs.iter_mut() {
             d.specular_in_map = true;
@@ -716,14 +731,54 @@ fn discs_of(
             angular_radius: sigma,
             radiance: [0.0; 3],
             specular_in_map: false,
+            shape_error: 1.0,
         };
         let omega = light.solid_angle();
+        let shape_error = if pieces == 1 {
+            let texel = std::f64::consts::PI / grid.h as f64;
+            let pieces: Vec<([f64; 3], f64, f64)> = part
+                .iter()
+                .zip(texels)
+                .map(|((d, w, _), &k)| (*d, *w, grid.omega_row[k / grid.w]))
+                .collect();
+            disc_shape_error(&pieces, pm.centre, sigma, omega, texel)
+        } else {
+            1.0
+        };
         lights.push(DistantLight {
             radiance: power.map(|c| c / omega),
+            shape_error,
             ..light
         });
     }
     lights
+}
+
+/// [`DistantLight::shape_error`] of a disc (axis `c`, radius `sigma`, solid angle `omega`)
+/// for a source of texels (direction, luminous power, solid angle), `texel` the texels'
+/// angular size: ½ (Σ_k |P_k − P ΔΩ_k a_k / Ω| + (P − Σ_k P ΔΩ_k a_k / Ω)) / P, a_k the
+/// share of texel k inside the disc (linear across one texel at its edge); the second
+/// term is the disc's power over texels outside the source.
+fn disc_shape_error(
+    texels: &[([f64; 3], f64, f64)],
+    c: [f64; 3],
+    sigma: f64,
+    omega: f64,
+    texel: f64,
+) -> f64 {
+    let total: f64 = texels.iter().map(|t| t.1).sum();
+    if total <= 0.0 {
+        return 1.0;
+    }
+    let (mut diff, mut inside) = (0.0, 0.0);
+    for &(d, p, o) in texels {
+        let angle = dot(d, c).clamp(-1.0, 1.0).acos();
+        let a = (0.5 + (sigma - angle) / texel).clamp(0.0, 1.0);
+        let disc = total * o * a / omega;
+        diff += (p - disc).abs();
+        inside += disc;
+    }
+    (0.5 * (diff + (total - inside).max(0.0)) / total).clamp(0.0, 1.0)
 }
 
 /// Weighted centre and principal second moments of directions in the tangent plane at
@@ -813,9 +868,11 @@ pub struct LightEntry {
     /// Radiance × solid angle: irradiance on a surface facing the light, RGB.
     pub irradiance: [f64; 3],
     /// Where glint's real-time renderer takes the light's specular from: "disc" (the
-    /// analytic light), or "map" (left in the prefiltered map: wider than 2° or
-    /// elongated; the disc then carries the diffuse light and shadows only).
+    /// analytic light), or "map" (left in the prefiltered map: elongated, or wider than
+    /// 2° and uneven; the disc then carries the diffuse light and shadows only).
     pub specular: &'static str,
+    /// [`DistantLight::shape_error`]: how far the uniform disc is from the source.
+    pub shape_error: f64,
 }
 
 impl From<&DistantLight> for LightEntry {
@@ -828,6 +885,7 @@ impl From<&DistantLight> for LightEntry {
             radiance: l.radiance,
             irradiance: l.irradiance(),
             specular: if l.specular_in_map { "map" } else { "disc" },
+            shape_error: l.shape_error,
         }
     }
 }

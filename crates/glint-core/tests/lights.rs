@@ -163,6 +163,7 @@ fn disc_sun_on_a_smooth_sky() {
         angular_radius: 1.5f64.to_radians(),
         radiance: [40000.0, 36000.0, 30000.0],
         specular_in_map: false,
+        shape_error: 0.0,
     };
     let map = map_with(&[sun]);
     let e = extract_lights(&map, &ExtractSettings::default()).unwrap();
@@ -196,6 +197,7 @@ fn sun_at_the_zenith_wraps_across_the_pole() {
         angular_radius: 2.0f64.to_radians(),
         radiance: [20000.0; 3],
         specular_in_map: false,
+        shape_error: 0.0,
     };
     let e = extract_lights(&map_with(&[sun]), &ExtractSettings::default()).unwrap();
     assert_eq!(
@@ -216,12 +218,14 @@ fn two_lamps_of_different_sizes() {
         angular_radius: 1.0f64.to_radians(),
         radiance: [3000.0, 2500.0, 1800.0],
         specular_in_map: false,
+        shape_error: 0.0,
     };
     let large = DistantLight {
         direction: dir(20.0, 250.0),
         angular_radius: 5.0f64.to_radians(),
         radiance: [60.0, 70.0, 80.0],
         specular_in_map: false,
+        shape_error: 0.0,
     };
     let e = extract_lights(&map_with(&[small, large]), &ExtractSettings::default()).unwrap();
     assert_eq!(e.lights.len(), 2, "{:?}", e.lights);
@@ -229,9 +233,20 @@ fn two_lamps_of_different_sizes() {
         let (l, a) = nearest(&e.lights, &truth);
         check_recovered(l, a, &truth, 0.10);
     }
-    // The 1° lamp's reflections are the disc's; the 5° one's specular stays in the map.
-    assert!(!nearest(&e.lights, &small).0.specular_in_map);
-    assert!(nearest(&e.lights, &large).0.specular_in_map);
+    // Both lamps are even discs: their reflections are the discs' (the 5° one's too,
+    // wider than COMPACT_RADIUS but within MAX_SHAPE_ERROR of its disc).
+    let (s, _) = nearest(&e.lights, &small);
+    let (l, _) = nearest(&e.lights, &large);
+    eprintln!(
+        "shape errors: 1° {:.3}, 5° {:.3}",
+        s.shape_error, l.shape_error
+    );
+    assert!(!s.specular_in_map && !l.specular_in_map);
+    assert!(
+        l.shape_error < 0.5 * glint_core::lights::MAX_SHAPE_ERROR,
+        "{}",
+        l.shape_error
+    );
     check_energy(&e);
     // Asking for one keeps the stronger (radiance × solid angle), the small hot lamp.
     let one = extract_lights(
@@ -262,6 +277,7 @@ fn strip_light_becomes_several_discs_with_its_power() {
             angular_radius: 1.0f64.to_radians(),
             radiance: [500.0; 3],
             specular_in_map: false,
+            shape_error: 0.0,
         });
     }
     let map = map_with(&parts);
@@ -357,6 +373,7 @@ fn sun_with_a_glow_becomes_a_core_and_a_halo() {
         angular_radius: 0.8f64.to_radians(),
         radiance: [80000.0, 75000.0, 70000.0],
         specular_in_map: false,
+        shape_error: 0.0,
     };
     let glow = |d: [f64; 3]| {
         let a = angle_deg(d, sun.direction);
@@ -419,12 +436,14 @@ fn more_sources_than_the_budget_keep_the_energy_identity() {
             angular_radius: 2.5f64.to_radians(),
             radiance: [400.0; 3],
             specular_in_map: false,
+            shape_error: 0.0,
         });
         lamps.push(DistantLight {
             direction: dir(el, az),
             angular_radius: 0.8f64.to_radians(),
             radiance: [30000.0 + 1000.0 * i as f64; 3],
             specular_in_map: false,
+            shape_error: 0.0,
         });
     }
     // Later discs overwrite earlier ones: each lamp is its glow with a hot core.

@@ -136,12 +136,14 @@ fn check(
                 angular_radius: 0.01,
                 radiance: [9000.0, 8500.0, 8000.0],
                 specular_in_map: false,
+                shape_error: 0.0,
             },
             glint_core::lights::DistantLight {
                 direction: [-0.7, 0.1, 0.7],
                 angular_radius: 0.35,
                 radiance: [3.0, 3.5, 4.0],
                 specular_in_map: true,
+                shape_error: 0.0,
             },
         ];
         view.settings.shadows = false;
@@ -468,6 +470,7 @@ impl DomeQuad {
                 angular_radius: 0.02,
                 radiance: [400.0, 380.0, 350.0],
                 specular_in_map: false,
+                shape_error: 0.0,
             }];
             view.settings.shadows = false;
         }
@@ -875,6 +878,7 @@ fn prt_mesh_reflection_rays_agree() {
         angular_radius: 0.05,
         radiance: [300.0, 280.0, 250.0],
         specular_in_map: false,
+        shape_error: 0.0,
     }];
     view.settings.shadows = false;
     let gpu_img = r.render_linear(&gpu, &view).unwrap();

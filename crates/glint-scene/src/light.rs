@@ -84,6 +84,7 @@ impl PunctualLight {
             angular_radius: DIRECTIONAL_ANGULAR_RADIUS,
             radiance: self.intensity.map(|e| e * k),
             specular_in_map: false,
+            shape_error: 0.0,
         })
     }
 

@@ -578,8 +578,10 @@ fn ground_plane_scenes_with_extracted_lights_are_within_five_percent() {
 
 /// The metal-sphere references of docs/validation.md ("Specular accuracy") in validate's
 /// default mode (FIS, 64 samples, the map's lights extracted as analytic discs with the
-/// full BRDF): measured worst 4.66% block L1 over all 36 cases (mean 2.08%; 5.24% / 2.5%
-/// with 32 samples; without extraction 15.6% / 4.9%), held to the accuracy goal of 5%
+/// full BRDF, their specular by LTC, the spheres' lights sampling the pixel's footprint):
+/// measured worst 3.98% block L1 over all 36 cases (mean 1.59%; with Karis'
+/// representative point and no footprint 4.66% / 2.08%; without extraction 15.6% / 4.9%),
+/// held to the accuracy goal of 5%
 /// (the renders are deterministic; the reference block noise is ≤ 2.7%, in the figure).
 #[test]
 fn metal_spheres_with_extracted_lights_are_within_five_percent() {

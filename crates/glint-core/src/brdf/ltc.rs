@@ -552,5 +552,10 @@ pub fn lobe_over_disc(
     } else {
         1.0
     };
-    i * (w + (1.0 - w) * ratio)
+    // The rule is trusted as far as it integrates the fitted lobe over the disc like the
+    // exact LTC integral does (q = 1): a lobe narrower than the disc in some direction
+    // (grazing views) falls between its points.
+    let q = sd * 2.0 * PI * (1.0 - cos_s) / i.max(1e-30);
+    let trust = (1.0 - q.max(1e-30).ln().abs()).clamp(0.0, 1.0);
+    i * (1.0 + (1.0 - w) * trust * (ratio - 1.0))
 }

@@ -174,5 +174,7 @@ pub fn ltc_disc(
     if sd * e_ss > 0.0 {
         ratio = sf / (e_ss * sd);
     }
-    i * (w + (1.0 - w) * ratio)
+    let q = sd * 2.0 * PI * (1.0 - cos_s) / i.max(1e-30);
+    let trust = (1.0 - q.max(1e-30).ln().abs()).clamp(0.0, 1.0);
+    i * (1.0 + (1.0 - w) * trust * (ratio - 1.0))
 }

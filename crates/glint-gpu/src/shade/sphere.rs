@@ -14,6 +14,44 @@ impl Shader<'_> {
         )
     }
 
+    /// render/sphere.wgsl's `sphere_normal_at`: the unit normal where the camera ray through
+    /// pixel position `xy` meets `obj`, or `n` where it misses.
+    fn sphere_normal_at(&self, obj: &ObjectU, xy: [f32; 2], n: Vec3) -> Vec3 {
+        let r = self.camera_ray(xy[0], xy[1]);
+        let t = hit_sphere(obj, r);
+        if t <= 0.0 {
+            return n;
+        }
+        normalize(r.o + t * r.d - v3(obj.sphere))
+    }
+
+    /// render/sphere.wgsl's `sphere_footprint`: the pixel's footprint of normals (central
+    /// differences half a pixel either side), sampled by the sphere's lights.
+    pub fn sphere_footprint(&self, obj: &ObjectU, xy: [f32; 2], n: Vec3) -> Footprint {
+        if self.g.flags & FLAG_SPECULAR_AA == 0 {
+            return Footprint {
+                ng: n,
+                ..Footprint::NONE
+            };
+        }
+        let at = |dx: f32, dy: f32| self.sphere_normal_at(obj, [xy[0] + dx, xy[1] + dy], n);
+        let dndx = at(0.5, 0.0) - at(-0.5, 0.0);
+        let dndy = at(0.0, 0.5) - at(0.0, -0.5);
+        let spread = (dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE;
+        let m2 = spread.min(FOOTPRINT_MAX);
+        let mut scale = 1.0;
+        if spread > FOOTPRINT_MAX {
+            scale = (FOOTPRINT_MAX / spread).sqrt();
+        }
+        Footprint {
+            dndx: dndx * scale,
+            dndy: dndy * scale,
+            m2,
+            sampled: true,
+            ng: n,
+        }
+    }
+
     /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).
     pub(super) fn nearest_sphere(
         &self,
@@ -53,7 +91,16 @@ impl Shader<'_> {
                     Some((t, o)) => {
                         let p = ray.o + t * ray.d;
                         let n = normalize(p - v3(o.sphere));
-                        self.shade(o, p, n, ray.d)
+                        let w = self.g.cam.params[2] as usize;
+                        let xy = [(i % w) as f32 + 0.5, (i / w) as f32 + 0.5];
+                        let fp = self.sphere_footprint(o, xy, n);
+                        self.shade_surface(
+                            o,
+                            ViewHit { p, n, d: ray.d },
+                            MeshVertex::NONE,
+                            &fp,
+                            None,
+                        )
                     }
                     None if self.g.flags & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
                     None => Vec3::ZERO,

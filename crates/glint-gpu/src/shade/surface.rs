@@ -48,8 +48,18 @@ impl Shader<'_> {
         }
         let v = -d;
         let (kd, ks) = material_weights(obj, kind);
-        let lobe = lobe_widths(obj.m, fp);
+        // A sphere's footprint is sampled by its lights only (sphere_footprint).
+        let fp_env = if obj.shape == crate::uniforms::SHAPE_SPHERE {
+            Footprint {
+                ng: fp.ng,
+                ..Footprint::NONE
+            }
+        } else {
+            *fp
+        };
+        let lobe = lobe_widths(obj.m, &fp_env);
         let m_part = lobe[2];
+        let m_lights = lobe_widths(obj.m, fp)[2];
         let f0 = v3(obj.f0);
         let g = self.g;
         let mut color = self.environment_diffuse(obj, kd, n, e_prt);
@@ -65,7 +75,7 @@ impl Shader<'_> {
             model,
             m_part,
             ms,
-            fp: *fp,
+            fp: fp_env,
         };
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let (spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
@@ -96,6 +106,8 @@ impl Shader<'_> {
             color += ks * (spec * ms);
         }
         surface.ms = ms;
+        surface.fp = *fp;
+        surface.m_part = m_lights;
         self.add_lights(color, &surface)
     }
 

@@ -139,7 +139,10 @@ fn ltc_disc(inv: mat3x3f, model: u32, n: vec3f, v: vec3f, m: f32, c: vec3f, cos_
     if sd * e_ss > 0.0 {
         ratio = sf / (e_ss * sd);
     }
-    return i * (w + (1.0 - w) * ratio);
+    // Trusted as far as the rule integrates the fitted lobe like the exact integral.
+    let q = sd * 2.0 * PI * (1.0 - cos_s) / max(i, 1e-30);
+    let trust = clamp(1.0 - abs(log(max(q, 1e-30))), 0.0, 1.0);
+    return i * (1.0 + (1.0 - w) * trust * (ratio - 1.0));
 }
 
 // A tangent pair (t, b) for unit c (Duff et al. 2017), as columns 0 and 1.

@@ -63,6 +63,35 @@ struct SphereSample {
 // Standard 4× sample positions (Vulkan / D3D), relative to the pixel's top-left corner.
 const SAMPLE_POS = array<vec2f, 4>(vec2f(0.375, 0.125), vec2f(0.875, 0.375), vec2f(0.125, 0.625), vec2f(0.625, 0.875));
 
+// The unit normal where the camera ray through pixel position xy meets the sphere, or n
+// where it misses.
+fn sphere_normal_at(xy: vec2f, n: vec3f) -> vec3f {
+    let r = camera_ray(xy.x, xy.y);
+    let t = hit_sphere(r);
+    if t <= 0.0 {
+        return n;
+    }
+    return normalize_f(r.o + t * r.d - obj.sphere.xyz);
+}
+
+// The pixel's footprint of normals on the sphere: central differences of the analytic
+// normal half a pixel either side (one-sided where a neighbour misses), as mesh_footprint.
+fn sphere_footprint(xy: vec2f, n: vec3f) -> Footprint {
+    var fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
+    if (g.flags & FLAG_SPECULAR_AA) != 0u {
+        let dndx = sphere_normal_at(xy + vec2f(0.5, 0.0), n) - sphere_normal_at(xy - vec2f(0.5, 0.0), n);
+        let dndy = sphere_normal_at(xy + vec2f(0.0, 0.5), n) - sphere_normal_at(xy - vec2f(0.0, 0.5), n);
+        let spread = (dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE;
+        let m2 = min(spread, FOOTPRINT_MAX);
+        var scale = 1.0;
+        if spread > FOOTPRINT_MAX {
+            scale = sqrt(FOOTPRINT_MAX / spread);
+        }
+        fp = Footprint(dndx * scale, dndy * scale, m2, true, n);
+    }
+    return fp;
+}
+
 fn sphere_sample(pos: vec4f) -> SphereSample {
     let corner = floor(pos.xy);
     var ray = camera_ray(pos.x, pos.y);
@@ -92,9 +121,9 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
     let p = ray.o + t * ray.d;
     let n = normalize_f(p - obj.sphere.xyz);
     let clip = project(p);
-    // No specular antialiasing for spheres: measured on the 36 metal spheres it makes the
-    // near-mirror ones under small lamps worse (docs/realtime.md).
-    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    // The footprint is sampled by the sphere's lights only (render/surface.wgsl's shade;
+    // docs/realtime.md, "Specular antialiasing").
+    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), sphere_footprint(pos.xy, n)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
 }
 
 struct SphereFrag {

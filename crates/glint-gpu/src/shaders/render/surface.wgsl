@@ -5,8 +5,8 @@
 // Radiance leaving point p (normal n, unit, facing the viewer) towards -d. `e_prt` is the
 // PRT diffuse Σ T_i L_i, `spec_vis` the visible share of the specular lobe and `self_lit`
 // the lobe's mean radiance from the object itself (transfer_specular) when obj.has_prt =
-// 1; `fp` the pixel's footprint of normals (specular antialiasing of meshes; none for
-// spheres).
+// 1; `fp` the pixel's footprint of normals (specular antialiasing; a sphere's is sampled by
+// its lights only).
 fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit: vec3f, fp: Footprint) -> vec3f {
     let kind = object_kind();
     let model = object_model();
@@ -39,14 +39,21 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     let weights = material_weights(kind);
     let kd = weights.xyz;
     let ks = weights.w;
-    let lobe = lobe_widths(obj.m, fp);
+    // A sphere's footprint is sampled by its lights only (sphere_footprint): its
+    // environment lookups stay at the pixel's centre.
+    var fp_env = fp;
+    if obj.shape == SHAPE_SPHERE {
+        fp_env = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, fp.ng);
+    }
+    let lobe = lobe_widths(obj.m, fp_env);
     let m_part = lobe.z;
+    let m_lights = lobe_widths(obj.m, fp).z;
     let f0 = obj.f0.xyz;
     var color = environment_diffuse(kd, n, e_prt);
     // Multiple-scattering compensation factor of the specular terms.
     var ms = vec3f(1.0);
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
-        let es = environment_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp), lobe);
+        let es = environment_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp_env), lobe);
         let ab = es.ab;
         var spec = es.spec;
         ms = es.ms;
@@ -70,7 +77,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         }
         color = color + ks * (spec * ms);
     }
-    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp));
+    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_lights, ms, fp));
 }
 
 // The lobe of roughness `m` widened by the footprint: (x) by the whole footprint, for the
