@@ -54,6 +54,13 @@ pub struct BakedEnvironment {
     pub sh: ShCoeffs,
     /// Prefiltered cubes, one per model in use.
     pub specular: Vec<(Distribution, CubeMips)>,
+    /// Where some extracted lights keep their specular in the map but a uniform disc
+    /// stands for them (`DistantLight::specular_in_map` with a `shape_error` < 1): the
+    /// same cubes prefiltered from the map without any extracted light, which the split
+    /// sum reads instead of `specular` as far as a lobe is wide enough for the disc to
+    /// stand for the source (render/surface.wgsl's `disc_share`); the same models in the
+    /// same order.
+    pub specular_without_lights: Option<Vec<(Distribution, CubeMips)>>,
     /// DFG tables: [Beckmann, GGX].
     pub dfg: [DfgTable; 2],
 }
@@ -154,6 +161,7 @@ impl BakedEnvironment {
             latlong: ll.images()[0].clone(),
             sh,
             specular,
+            specular_without_lights: None,
             dfg: [
                 dfg_of(opts.dfg_size, Distribution::Beckmann),
                 dfg_of(opts.dfg_size, Distribution::Ggx),

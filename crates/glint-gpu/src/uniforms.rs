@@ -130,6 +130,11 @@ pub struct Globals {
     pub specular_samples: u32,
     /// Distant lights in `distant`.
     pub distant_count: u32,
+    /// Array layer of the prefiltered cube where `BakedEnvironment::specular_without_lights`
+    /// starts (0: none).
+    pub without_lights_layer: u32,
+    /// Padding to the next 16 bytes.
+    pub pad_globals: [u32; 3],
     /// Point lights (the first `light_count` are used).
     pub lights: [LightU; MAX_LIGHTS],
     /// Distant disc lights (the first `distant_count` are used).
@@ -351,6 +356,9 @@ pub fn wgsl_constants() -> String {
     s += &format!("const HDR_MAX: f32 = {:?};\n", HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
     s += &format!(
+        "const DISC_SHARE_LOW: f32 = {DISC_SHARE_LOW:?};\nconst DISC_SHARE_HIGH: f32 = {DISC_SHARE_HIGH:?};\n"
+    );
+    s += &format!(
         "const LTC_SIZE: u32 = {}u;\nconst LTC_OCTAGON_SCALE: f32 = {:?};\nconst LTC_DISC_RULE_CENTRE: f32 = {:?};\n",
         glint_core::brdf::ltc::TABLE_SIZE,
         glint_core::brdf::ltc::OCTAGON_SCALE as f32,
@@ -469,6 +477,11 @@ pub fn globals(
     }
     g.light_count = nl as u32;
     g.dfg_size = env.dfg[0].size as u32;
+    g.without_lights_layer = if env.specular_without_lights.is_some() {
+        6 * env.specular.len() as u32
+    } else {
+        0
+    };
     g.latlong_width = env.latlong.width as u32;
     g.latlong_height = env.latlong.height as u32;
     g.latlong_rows = match env.rows {
@@ -577,9 +590,32 @@ pub fn distant_block(l: &DistantLight, index: usize, bounds: [f32; 4]) -> Distan
             sigma.tan() as f32,
             (2.0 * radius / SHADOW_MAP_SIZE as f64) as f32,
             SHADOW_MAP_SIZE as f32,
-            if l.specular_in_map { 1.0 } else { 0.0 },
+            if disc_shares_specular(l) {
+                2.0
+            } else if l.specular_in_map {
+                1.0
+            } else {
+                0.0
+            },
         ],
     }
+}
+
+/// `disc_share`: below this lobe roughness ÷ the disc's angular radius, a disc-like light's
+/// reflections are the map's alone; measured on the studio's ring light (3.6°) and
+/// umbrella (12.7°) with the split sum (tests/references/lights): at m 0.02 (0.09 × the
+/// umbrella's radius) the map's image is better (8.8% against 16.4% block L1 as discs),
+/// at m 0.12 (0.54 ×) and 0.3 (1.35 ×) the discs (10.2% and 5.8% against 22.8% and 29.3%).
+pub const DISC_SHARE_LOW: f32 = 0.1;
+/// `disc_share`: from this lobe roughness ÷ the disc's angular radius, a disc-like light's
+/// reflections are its disc's ([`DISC_SHARE_LOW`]).
+pub const DISC_SHARE_HIGH: f32 = 0.5;
+
+/// A light whose specular is in the map but that a uniform disc stands for
+/// (`shape_error` < 1: one disc, not a split region): the split sum hands its reflections
+/// to the disc as the lobe widens (shadow_params.w = 2; render/surface.wgsl's `disc_share`).
+pub fn disc_shares_specular(l: &DistantLight) -> bool {
+    l.specular_in_map && l.shape_error < 1.0
 }
 
 /// The globals of the shadow pass of distant light `index`: `main` with its camera

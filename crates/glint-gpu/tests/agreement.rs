@@ -115,7 +115,23 @@ fn check(
 ) {
     let Some(gpu) = gpu() else { return };
     let map = bundled_env(LatLongRows::Poles);
-    let env = small_env_order(&map, sh_order);
+    let mut env = small_env_order(&map, sh_order);
+    if lights {
+        // The cubes without the extracted lights, which the split sum blends towards
+        // for the disc-like light below (disc_share): here the same cubes, dimmed and
+        // tinted so the blend shows.
+        let mut without = env.specular.clone();
+        for (_, c) in &mut without {
+            for level in &mut c.levels {
+                for face in level.iter_mut() {
+                    for p in &mut face.pixels {
+                        *p = [0.5 * p[0], 0.6 * p[1], 0.8 * p[2]];
+                    }
+                }
+            }
+        }
+        env.specular_without_lights = Some(without);
+    }
     let objects = four_spheres();
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
     let mut view = frame_of(camera);
@@ -127,9 +143,10 @@ fn check(
             glam::DVec3::new(2.0, 3.0, 3.0),
             [20.0, 18.0, 15.0],
         )];
-        // Extracted-style disc lights: a small sun and a wide one straddling the
-        // horizon of many normals, whose specular stays in the map as extraction marks
-        // a source this wide (the shadow maps are not ported: shadows off).
+        // Extracted-style disc lights: a small sun, a wide one straddling the horizon of
+        // many normals whose specular stays in the map as extraction marks an uneven
+        // source this wide, and a wide disc-like one whose reflections the split sum
+        // shares with its disc (the shadow maps are not ported: shadows off).
         view.distant_lights = vec![
             glint_core::lights::DistantLight {
                 direction: [0.4, 0.8, 0.45],
@@ -143,7 +160,14 @@ fn check(
                 angular_radius: 0.35,
                 radiance: [3.0, 3.5, 4.0],
                 specular_in_map: true,
-                shape_error: 0.0,
+                shape_error: 1.0,
+            },
+            glint_core::lights::DistantLight {
+                direction: [0.6, 0.5, -0.62],
+                angular_radius: 0.25,
+                radiance: [6.0, 5.0, 4.0],
+                specular_in_map: true,
+                shape_error: 0.4,
             },
         ];
         view.settings.shadows = false;
@@ -155,6 +179,18 @@ fn check(
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
     let shader = Shader { g: &g, tex: &tex };
+    if lights && specular_samples == 0 {
+        // The disc-like light's share is between 0 and 1 for the spheres' lobes.
+        let (narrow, mid, wide) = (
+            shader.disc_share(0.01),
+            shader.disc_share(0.06),
+            shader.disc_share(0.3),
+        );
+        assert!(
+            narrow == 0.0 && mid > 0.0 && mid < 1.0 && wide == 1.0,
+            "{narrow} {mid} {wide}"
+        );
+    }
     let cpu_img = shader.render_spheres(r.object_blocks());
     let bad = compare(name, &r, &gpu, &shader, &gpu_img, &cpu_img);
     assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");

@@ -455,6 +455,21 @@ fn bake_environment(
         (true, None) => return Err(Error::setting("gpu_bake", "needs a GPU")),
         _ => BakedEnvironment::bake(baked, models, opts)?,
     };
+    // Lights whose specular is in the map but that a disc stands for: the split sum
+    // blends towards the map without them and their discs as the lobe widens.
+    if let Some(e) = &extraction {
+        if e.lights
+            .iter()
+            .any(glint_gpu::uniforms::disc_shares_specular)
+        {
+            let without = BakeSources::from(&e.residual);
+            let second = match (settings.gpu_bake, gpu) {
+                (true, Some(g)) => glint_gpu::bake::bake_environment(g, without, models, opts)?,
+                _ => BakedEnvironment::bake(without, models, opts)?,
+            };
+            environment.specular_without_lights = Some(second.specular);
+        }
+    }
     if extraction.is_some() {
         // What is seen directly and through glass keeps the lights.
         let sky = glint_gpu::environment::lat_long(map, opts.max_sky_width)?;

@@ -603,8 +603,11 @@ fn metal_spheres_with_extracted_lights_are_within_five_percent() {
 /// in the map (`off`), in the default mode and with FIS: a source wider than 2° keeps its
 /// specular in the prefiltered map (before: up to 114% against 8.8%). With FIS every
 /// metal is within 6% (measured worst 5.8%, the near-mirror under the softboxes) but the
-/// m = 0.3 sphere under the softboxes (measured 11.6%, held at 12%). The glass cases are
-/// left out: extraction does not touch glass.
+/// m = 0.3 sphere under the softboxes (measured 11.6%, held at 12%). In the default mode
+/// (the split sum) the softboxes' discs take over their reflections as the lobe widens
+/// (`disc_share`): the m = 0.12 and 0.3 spheres under them are within 11% and 6.5%
+/// (measured 10.1% and 5.7%; 22.8% and 29.3% with their reflections from the map alone).
+/// The glass cases are left out: extraction does not touch glass.
 #[test]
 fn extraction_never_costs_the_reflections_more_than_a_point() {
     let Some(_dir) = slow_gpu_test("data/hdr/polyhaven_studio.hdr") else {
@@ -633,6 +636,18 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
                 100.0 * l1,
                 100.0 * l1_off
             );
+            let softbox = match name.as_str() {
+                "silver_m0.12_studio_front" => Some(0.11),
+                "silver_m0.3_studio_front" => Some(0.065),
+                _ => None,
+            };
+            if let (Some(bound), "interactive") = (softbox, preset) {
+                assert!(
+                    *l1 <= bound,
+                    "{name}: split-sum block L1 {:.2}%",
+                    100.0 * l1
+                );
+            }
             if preset == "validate" {
                 let bound = if name == "silver_m0.3_studio_front" {
                     0.12

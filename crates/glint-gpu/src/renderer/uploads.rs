@@ -146,6 +146,7 @@ pub(super) fn env_bind_group(
     let atlases: Vec<Vec<[f32; 3]>> = env
         .specular
         .iter()
+        .chain(env.specular_without_lights.iter().flatten())
         .flat_map(|(_, c)| (0..6).map(move |f| (c, f)))
         .map(|(c, f)| {
             let mut atlas = vec![[0.0f32; 3]; width * n];

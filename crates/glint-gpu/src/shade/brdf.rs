@@ -117,6 +117,8 @@ pub struct Surface {
     pub ms: Vec3,
     /// The pixel's footprint of normals.
     pub fp: Footprint,
+    /// The share of the disc-like lights' reflections their discs take (`disc_share`).
+    pub disc_t: f32,
 }
 
 impl Footprint {

@@ -11,8 +11,16 @@ impl Shader<'_> {
         let c = v3(dl.direction);
         let s2 = dl.radiance[3];
         let mut col = s.kd / PI * v3(dl.radiance) * cap_clamped_cosine(s.n.dot(c), s2);
-        // A broad source's specular is in the prefiltered map (shadow_params.w).
-        if s.ks > 0.0 && dl.shadow_params[3] == 0.0 {
+        // A broad source's specular is in the prefiltered map (shadow_params.w = 1); a
+        // disc-like one's (w = 2) the disc takes its share disc_t of.
+        let spec_weight = if dl.shadow_params[3] == 2.0 {
+            s.disc_t
+        } else if dl.shadow_params[3] != 0.0 {
+            0.0
+        } else {
+            1.0
+        };
+        if s.ks > 0.0 && spec_weight > 0.0 {
             let sin_s = s2.sqrt();
             let mut spec = Vec3::ZERO;
             let taps = s.fp.taps();
@@ -34,10 +42,43 @@ impl Shader<'_> {
                 );
                 spec += (s.f0 * ab.x + Vec3::splat(ab.y)) * i;
             }
-            col += s.ks * s.ms * spec * (1.0 / taps as f32) * v3(dl.radiance);
+            col += s.ks * s.ms * spec * (spec_weight / taps as f32) * v3(dl.radiance);
         }
         col
     }
+
+    /// render/distant_lights.wgsl's `disc_share`.
+    pub fn disc_share(&self, m: f32) -> f32 {
+        let g = self.g;
+        if g.without_lights_layer == 0 || g.specular_samples > 0 {
+            return 0.0;
+        }
+        let mut t = 1.0f32;
+        let mut found = false;
+        for dl in &g.distant[..g.distant_count as usize] {
+            if dl.shadow_params[3] == 2.0 {
+                let sigma = dl.radiance[3].clamp(0.0, 1.0).sqrt().asin();
+                let x = m / sigma.max(1e-6);
+                t = t.min(smoothstep(
+                    crate::uniforms::DISC_SHARE_LOW,
+                    crate::uniforms::DISC_SHARE_HIGH,
+                    x,
+                ));
+                found = true;
+            }
+        }
+        if found {
+            t
+        } else {
+            0.0
+        }
+    }
+}
+
+/// WGSL's `smoothstep`.
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// render/distant_lights.wgsl's `cap_clamped_cosine` (glint_core::lights::cap_clamped_cosine in f32).

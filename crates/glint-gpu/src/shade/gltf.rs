@@ -89,6 +89,7 @@ impl Shader<'_> {
             m_part,
             ms,
             fp: *fp,
+            disc_t: self.disc_share(lobe[0]),
         };
         if g.flags & FLAG_SPECULAR != 0 {
             let (mut spec, _, m_s) = self.environment_specular(obj, &surface, lobe);

@@ -63,6 +63,7 @@ impl Textures {
             .map(|k| {
                 env.specular
                     .iter()
+                    .chain(env.specular_without_lights.iter().flatten())
                     .flat_map(|(_, c)| c.levels[k].iter().map(|f| f.pixels.clone()))
                     .collect()
             })

@@ -111,6 +111,7 @@ impl Shader<'_> {
                 m_part: m,
                 ms,
                 fp,
+                disc_t: 0.0,
             },
         )
     }

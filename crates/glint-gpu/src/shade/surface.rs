@@ -76,6 +76,7 @@ impl Shader<'_> {
             m_part,
             ms,
             fp: fp_env,
+            disc_t: self.disc_share(lobe[0]),
         };
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let (spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
@@ -152,7 +153,11 @@ impl Shader<'_> {
         let ab = self.dfg(n_v, m, s.model);
         let spec = if g.specular_samples == 0 {
             let r = dominant_direction(s.n, reflect(s.d, s.n), m);
-            let pre = self.prefiltered(r, m, obj.layer_base as i32);
+            let mut pre = self.prefiltered(r, m, obj.layer_base as i32);
+            if s.disc_t > 0.0 {
+                let base = g.without_lights_layer as i32 + obj.layer_base as i32;
+                pre = mix(pre, self.prefiltered(r, m, base), s.disc_t);
+            }
             pre * (s.f0 * ab.x + Vec3::splat(ab.y))
         } else {
             self.fis_specular(s, lobe[1], m, obj.layer_base as i32)

@@ -31,6 +31,8 @@ struct Surface {
     m_part: f32,
     ms: vec3f,
     fp: Footprint,
+    // the share of the disc-like lights' reflections their discs take (disc_share)
+    disc_t: f32,
 }
 
 // The lights' microfacet lobe: for light direction l at normal n seen from v (n·l = n_l

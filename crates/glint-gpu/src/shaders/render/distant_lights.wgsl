@@ -105,8 +105,15 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
         return vec3f(0.0);
     }
     var col = s.kd / PI * dl.radiance.xyz * cap_clamped_cosine(dot(s.n, c), s2);
-    // A broad source's specular is in the prefiltered map (shadow_params.w).
-    if s.ks > 0.0 && dl.shadow_params.w == 0.0 {
+    // A broad source's specular is in the prefiltered map (shadow_params.w = 1); a
+    // disc-like one's (w = 2) the disc takes its share disc_t of.
+    var spec_weight = 1.0;
+    if dl.shadow_params.w == 2.0 {
+        spec_weight = s.disc_t;
+    } else if dl.shadow_params.w != 0.0 {
+        spec_weight = 0.0;
+    }
+    if s.ks > 0.0 && spec_weight > 0.0 {
         let sin_s = sqrt(s2);
         var spec = vec3f(0.0);
         let taps = tap_count(s.fp);
@@ -118,7 +125,30 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
             let i = ltc_disc(inv, s.model, nj, s.v, s.m_part, c, dl.direction.w, sin_s, ab.x + ab.y);
             spec = spec + (s.f0 * ab.x + vec3f(ab.y)) * i;
         }
-        col = col + s.ks * s.ms * spec * (1.0 / f32(taps)) * dl.radiance.xyz;
+        col = col + s.ks * s.ms * spec * (spec_weight / f32(taps)) * dl.radiance.xyz;
     }
     return vis * col;
+}
+
+// The share of the split sum's reflections of the disc-like lights (shadow_params.w = 2:
+// their specular in the map, a uniform disc standing for them) that their discs take at
+// roughness m: 0 where the lobe is narrower than DISC_SHARE_LOW × a disc's angular radius
+// (the map holds the source's true image), 1 from DISC_SHARE_HIGH × (the lobe blurs it
+// into a disc), smoothstep between; the smallest over those lights. 0 without the cubes
+// without the lights, and with FIS (which reads the map's own image at every width).
+fn disc_share(m: f32) -> f32 {
+    if g.without_lights_layer == 0u || (FIS_SPECULAR && g.specular_samples > 0u) {
+        return 0.0;
+    }
+    var t = 1.0;
+    var found = false;
+    for (var i = 0u; i < g.distant_count; i = i + 1u) {
+        let dl = g.distant[i];
+        if dl.shadow_params.w == 2.0 {
+            let sigma = asin(sqrt(clamp(dl.radiance.w, 0.0, 1.0)));
+            t = min(t, smoothstep(DISC_SHARE_LOW, DISC_SHARE_HIGH, m / max(sigma, 1e-6)));
+            found = true;
+        }
+    }
+    return select(0.0, t, found);
 }

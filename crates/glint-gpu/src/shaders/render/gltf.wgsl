@@ -112,11 +112,12 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
     let kd = mat.kd * gltf_diffuse_share(n_v);
     let lobe = lobe_widths(mat.m, fp);
     let m_part = lobe.z;
+    let disc_t = disc_share(lobe.x);
     let f0 = mat.f0;
     var color = environment_diffuse(kd, n, e_prt) * mat.occlusion;
     var ms = vec3f(1.0);
     if (g.flags & FLAG_SPECULAR) != 0u {
-        let es = environment_specular(Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp), lobe);
+        let es = environment_specular(Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp, disc_t), lobe);
         var spec = es.spec;
         ms = es.ms;
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
@@ -128,7 +129,7 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
         color = color + spec * ms * mat.occlusion;
     }
     color = color + mat.emission;
-    return add_lights(color, Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp));
+    return add_lights(color, Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp, disc_t));
 }
 
 @fragment

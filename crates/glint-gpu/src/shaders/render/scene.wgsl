@@ -75,6 +75,11 @@ struct Globals {
     // 0: split sum; K > 0: filtered importance sampling with K samples
     specular_samples: u32,
     distant_count: u32,
+    // first array layer of the cubes without the extracted lights (0: none)
+    without_lights_layer: u32,
+    pad_globals0: u32,
+    pad_globals1: u32,
+    pad_globals2: u32,
     lights: array<Light, MAX_LIGHTS>,
     distant: array<DistantLight, MAX_DISTANT_LIGHTS>,
     // K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π

@@ -173,7 +173,7 @@ fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
         color = color + ks * (prefiltered(r, m, i32(obj.layer_base)) * (f0 * ab.x + vec3f(ab.y)) * ms);
     }
     let fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
-    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m, ms, fp));
+    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m, ms, fp, 0.0));
 }
 
 // Reflection rays against the mesh itself, one per footprint tap from p (offset along the

@@ -48,12 +48,13 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
     let lobe = lobe_widths(obj.m, fp_env);
     let m_part = lobe.z;
     let m_lights = lobe_widths(obj.m, fp).z;
+    let disc_t = disc_share(lobe.x);
     let f0 = obj.f0.xyz;
     var color = environment_diffuse(kd, n, e_prt);
     // Multiple-scattering compensation factor of the specular terms.
     var ms = vec3f(1.0);
     if ks > 0.0 && (g.flags & FLAG_SPECULAR) != 0u {
-        let es = environment_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp_env), lobe);
+        let es = environment_specular(Surface(p, n, d, v, kd, ks, f0, model, m_part, ms, fp_env, disc_t), lobe);
         let ab = es.ab;
         var spec = es.spec;
         ms = es.ms;
@@ -77,7 +78,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         }
         color = color + ks * (spec * ms);
     }
-    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_lights, ms, fp));
+    return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_lights, ms, fp, disc_t));
 }
 
 // The lobe of roughness `m` widened by the footprint: (x) by the whole footprint, for the
@@ -128,7 +129,13 @@ fn environment_specular(s: Surface, lobe: vec3f) -> EnvironmentSpecular {
     if !FIS_SPECULAR || g.specular_samples == 0u {
         // The split sum: one lookup with the lobe widened by the whole footprint.
         let r = dominant_direction(s.n, reflect_f(s.d, s.n), m);
-        let pre = prefiltered(r, m, i32(obj.layer_base));
+        var pre = prefiltered(r, m, i32(obj.layer_base));
+        if s.disc_t > 0.0 {
+            // The disc-like lights' share goes to their discs (distant_light): that much
+            // of the map without them.
+            let without = prefiltered(r, m, i32(g.without_lights_layer) + i32(obj.layer_base));
+            pre = mix(pre, without, s.disc_t);
+        }
         spec = pre * (s.f0 * ab.x + vec3f(ab.y));
     } else {
         spec = fis_specular(s, lobe.y, m, i32(obj.layer_base));
