@@ -100,6 +100,29 @@ pub struct DistantLight {
 }
 
 impl DistantLight {
+    /// Why glint's real-time renderer takes the light's specular from the disc or from the
+    /// map ([`COMPACT_RADIUS`], [`MAX_SHAPE_ERROR`]), for reports (`glint sh`, the viewer).
+    pub fn specular_reason(&self) -> String {
+        if !self.specular_in_map {
+            if self.angular_radius <= COMPACT_RADIUS {
+                "disc (compact)".into()
+            } else {
+                format!(
+                    "disc (wider than 2°, but a uniform disc within {:.0}% of it)",
+                    100.0 * self.shape_error
+                )
+            }
+        } else if self.shape_error >= 1.0 {
+            "map (elongated: split into discs, which would not reflect like it)".into()
+        } else {
+            format!(
+                "map for narrow lobes, the disc for wide ones (wider than 2° and {:.0}% from a uniform disc, over {:.0}%)",
+                100.0 * self.shape_error,
+                100.0 * MAX_SHAPE_ERROR
+            )
+        }
+    }
+
     /// Solid angle of the disc, sr: 2π(1 − cos σ).
     pub fn solid_angle(&self) -> f64 {
         cap_solid_angle(self.angular_radius)

@@ -247,7 +247,7 @@ fn text_report(res: &ShResult) -> String {
                 l.angular_radius.to_degrees(),
                 l.solid_angle(),
                 format!("{:.4} {:.4} {:.4}", e[0], e[1], e[2]),
-                specular_reason(l)
+                l.specular_reason()
             );
         }
     }
@@ -333,28 +333,4 @@ pub fn run(args: ShArgs) -> Result<()> {
         None => print!("{text}"),
     }
     Ok(())
-}
-
-/// Why the real-time renderer takes a light's specular from the disc or from the map
-/// (glint_core::lights::MAX_SHAPE_ERROR, COMPACT_RADIUS).
-fn specular_reason(l: &glint_core::lights::DistantLight) -> String {
-    use glint_core::lights::{COMPACT_RADIUS, MAX_SHAPE_ERROR};
-    if !l.specular_in_map {
-        if l.angular_radius <= COMPACT_RADIUS {
-            "disc (compact)".into()
-        } else {
-            format!(
-                "disc (wider than 2°, but a uniform disc within {:.0}% of it)",
-                100.0 * l.shape_error
-            )
-        }
-    } else if l.shape_error >= 1.0 {
-        "map (elongated: split into discs, which would not reflect like it)".into()
-    } else {
-        format!(
-            "map (wider than 2° and {:.0}% from a uniform disc, over {:.0}%)",
-            100.0 * l.shape_error,
-            100.0 * MAX_SHAPE_ERROR
-        )
-    }
 }

@@ -250,11 +250,7 @@ impl Running {
                     e[0],
                     e[1],
                     e[2],
-                    if l.specular_in_map {
-                        "reflections from the map (wider than 2° or elongated)"
-                    } else {
-                        "reflections from the disc (compact)"
-                    }
+                    format!("reflections: {}", l.specular_reason())
                 ));
             }
         } else if self.args.extract_lights == "off"
