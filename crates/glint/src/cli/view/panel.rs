@@ -243,14 +243,14 @@ impl Running {
                 let d = w.direction;
                 let e = w.irradiance();
                 ui.label(format!(
-                    "#{i}: elevation {:.1}°, azimuth {:.1}°, radius {:.2}°, E = ({:.3}, {:.3}, {:.3}); {}",
+                    "#{i}: elevation {:.1}°, azimuth {:.1}°, radius {:.2}°, E = ({:.3}, {:.3}, {:.3}); reflections: {}",
                     d[1].clamp(-1.0, 1.0).asin().to_degrees(),
                     d[0].atan2(-d[2]).to_degrees(),
                     l.angular_radius.to_degrees(),
                     e[0],
                     e[1],
                     e[2],
-                    format!("reflections: {}", l.specular_reason())
+                    l.specular_reason()
                 ));
             }
         } else if self.args.extract_lights == "off"
