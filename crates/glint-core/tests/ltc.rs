@@ -238,9 +238,9 @@ fn discs_reflect_like_the_brdf_at_every_size_roughness_and_angle() {
     // width to either side of it (towards the horizon too, the disc then partly below it);
     // brute force by a 300 × 600 polar midpoint rule over the disc (converged to < 0.1%).
     // Each group's errors (model × small ≤ 2° / large discs) are held to the measured
-    // ones with a margin (mean, worst: Beckmann 1.9%, 21% small and 7.9%, 44% large —
-    // the fitted cosine's heavier tails against Beckmann's Gaussian lobe; GGX 1.0%, 28%
-    // and 6.9%, 91%, the worst at 85°, where the fitted lobe is poorest), and must beat
+    // ones with a margin (mean, worst: Beckmann 1.7%, 15% small and 6.8%, 33% large —
+    // the fitted cosine's heavier tails against Beckmann's Gaussian lobe; GGX 0.8%, 22%
+    // and 6.9%, 89%, the worst at 85°, where the fitted lobe is poorest), and must beat
     // Karis' representative point (29–125% mean here, up to 1470%) by half.
     let mut groups: std::collections::BTreeMap<(&str, bool), Errors> = Default::default();
     for dist in [Distribution::Beckmann, Distribution::Ggx] {
