@@ -356,7 +356,7 @@ pub fn wgsl_constants() -> String {
     s += &format!("const HDR_MAX: f32 = {:?};\n", HDR_MAX);
     s += &format!("const FOOTPRINT_VARIANCE: f32 = {FOOTPRINT_VARIANCE:?};\n");
     s += &format!(
-        "const DISC_SHARE_LOW: f32 = {DISC_SHARE_LOW:?};\nconst DISC_SHARE_HIGH: f32 = {DISC_SHARE_HIGH:?};\n"
+        "const DISC_SHARE_LOW: f32 = {DISC_SHARE_LOW:?};\nconst DISC_SHARE_HIGH: f32 = {DISC_SHARE_HIGH:?};\nconst DISC_SHARE_FIS_LOW: f32 = {DISC_SHARE_FIS_LOW:?};\nconst DISC_SHARE_FIS_HIGH: f32 = {DISC_SHARE_FIS_HIGH:?};\n"
     );
     s += &format!(
         "const LTC_SIZE: u32 = {}u;\nconst LTC_OCTAGON_SCALE: f32 = {:?};\nconst LTC_DISC_RULE_CENTRE: f32 = {:?};\n",
@@ -610,6 +610,14 @@ pub const DISC_SHARE_LOW: f32 = 0.1;
 /// `disc_share`: from this lobe roughness ÷ the disc's angular radius, a disc-like light's
 /// reflections are its disc's ([`DISC_SHARE_LOW`]).
 pub const DISC_SHARE_HIGH: f32 = 0.5;
+
+/// [`DISC_SHARE_LOW`] with FIS, whose samples follow the map's image of a source more
+/// closely than the split sum's one lookup: measured on the studio's umbrella, at m 0.12
+/// (0.54 × its radius) the map is better (5.4% against 8.8% as discs), at m 0.3 (1.35 ×)
+/// the discs (3.7% against 11.6%).
+pub const DISC_SHARE_FIS_LOW: f32 = 0.6;
+/// [`DISC_SHARE_HIGH`] with FIS ([`DISC_SHARE_FIS_LOW`]).
+pub const DISC_SHARE_FIS_HIGH: f32 = 1.2;
 
 /// A light whose specular is in the map but that a uniform disc stands for
 /// (`shape_error` < 1: one disc, not a split region): the split sum hands its reflections

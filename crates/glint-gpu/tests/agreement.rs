@@ -179,16 +179,18 @@ fn check(
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
     let shader = Shader { g: &g, tex: &tex };
-    if lights && specular_samples == 0 {
-        // The disc-like light's share is between 0 and 1 for the spheres' lobes.
-        let (narrow, mid, wide) = (
-            shader.disc_share(0.01),
-            shader.disc_share(0.06),
-            shader.disc_share(0.3),
-        );
+    if lights {
+        // The disc-like light's share is between 0 and 1 for a mid lobe (disc_share; FIS
+        // hands over at wider lobes than the split sum).
+        let m = if specular_samples == 0 {
+            [0.01, 0.06, 0.3]
+        } else {
+            [0.1, 0.2, 0.5]
+        };
+        let t = m.map(|m| shader.disc_share(m));
         assert!(
-            narrow == 0.0 && mid > 0.0 && mid < 1.0 && wide == 1.0,
-            "{narrow} {mid} {wide}"
+            t[0] == 0.0 && t[1] > 0.0 && t[1] < 1.0 && t[2] == 1.0,
+            "{t:?}"
         );
     }
     let cpu_img = shader.render_spheres(r.object_blocks());
@@ -205,6 +207,19 @@ fn orthographic_spheres_agree() {
         2,
         0,
         "orthographic, SH order 2 (unrolled)",
+    );
+}
+
+/// The lit spheres with FIS (16 samples), the disc-like light's share read per sample.
+#[test]
+fn perspective_lit_spheres_with_fis_agree() {
+    check(
+        perspective(200, 150),
+        70.0,
+        true,
+        2,
+        16,
+        "perspective, rotated 70°, point light and disc lights, FIS 16",
     );
 }
 

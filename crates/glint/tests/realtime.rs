@@ -601,12 +601,12 @@ fn metal_spheres_with_extracted_lights_are_within_five_percent() {
 /// spruit_sunrise's low sun, and a polished teapot under the glow. Extraction `auto`
 /// never costs the reflections more than a point of block L1 against leaving every light
 /// in the map (`off`), in the default mode and with FIS: a source wider than 2° keeps its
-/// specular in the prefiltered map (before: up to 114% against 8.8%). With FIS every
-/// metal is within 6% (measured worst 5.8%, the near-mirror under the softboxes) but the
-/// m = 0.3 sphere under the softboxes (measured 11.6%, held at 12%). In the default mode
-/// (the split sum) the softboxes' discs take over their reflections as the lobe widens
-/// (`disc_share`): the m = 0.12 and 0.3 spheres under them are within 11% and 6.5%
-/// (measured 10.1% and 5.7%; 22.8% and 29.3% with their reflections from the map alone).
+/// specular in the prefiltered map (before: up to 114% against 8.8%), and the softboxes'
+/// discs take over their reflections as the lobe widens (`disc_share`). With FIS every
+/// metal is within 6% (measured worst 5.8%, the near-mirror under the softboxes; the m =
+/// 0.3 sphere under them 3.6%, 11.6% with its reflections from the map alone). In the
+/// default mode (the split sum) the m = 0.12 and 0.3 spheres under the softboxes are
+/// within 11% and 6.5% (measured 10.1% and 5.7%; 22.8% and 29.3% from the map alone).
 /// The glass cases are left out: extraction does not touch glass.
 #[test]
 fn extraction_never_costs_the_reflections_more_than_a_point() {
@@ -649,12 +649,7 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
                 );
             }
             if preset == "validate" {
-                let bound = if name == "silver_m0.3_studio_front" {
-                    0.12
-                } else {
-                    0.06
-                };
-                assert!(*l1 <= bound, "{name}: FIS block L1 {:.2}%", 100.0 * l1);
+                assert!(*l1 <= 0.06, "{name}: FIS block L1 {:.2}%", 100.0 * l1);
             }
         }
     }

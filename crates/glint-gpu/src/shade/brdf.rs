@@ -48,7 +48,12 @@ impl Shader<'_> {
                 let pdf = distribution(s.model, c_w, m_wide) * c_w / (4.0 * v_h);
                 let a_s = (1.0 / (kf * pdf * 4.0 * PI)).sqrt().clamp(0.0, 1.0);
                 let w = 4.0 * visibility(s.model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
-                acc += self.prefiltered(l, a_s, base) * schlick(s.f0, v_h) * w;
+                let mut pre = self.prefiltered(l, a_s, base);
+                if s.disc_t > 0.0 {
+                    let without = self.g.without_lights_layer as i32 + base;
+                    pre = mix(pre, self.prefiltered(l, a_s, without), s.disc_t);
+                }
+                acc += pre * schlick(s.f0, v_h) * w;
             }
         }
         acc / kf

@@ -50,20 +50,27 @@ impl Shader<'_> {
     /// render/distant_lights.wgsl's `disc_share`.
     pub fn disc_share(&self, m: f32) -> f32 {
         let g = self.g;
-        if g.without_lights_layer == 0 || g.specular_samples > 0 {
+        if g.without_lights_layer == 0 {
             return 0.0;
         }
+        let (lo, hi) = if g.specular_samples > 0 {
+            (
+                crate::uniforms::DISC_SHARE_FIS_LOW,
+                crate::uniforms::DISC_SHARE_FIS_HIGH,
+            )
+        } else {
+            (
+                crate::uniforms::DISC_SHARE_LOW,
+                crate::uniforms::DISC_SHARE_HIGH,
+            )
+        };
         let mut t = 1.0f32;
         let mut found = false;
         for dl in &g.distant[..g.distant_count as usize] {
             if dl.shadow_params[3] == 2.0 {
                 let sigma = dl.radiance[3].clamp(0.0, 1.0).sqrt().asin();
                 let x = m / sigma.max(1e-6);
-                t = t.min(smoothstep(
-                    crate::uniforms::DISC_SHARE_LOW,
-                    crate::uniforms::DISC_SHARE_HIGH,
-                    x,
-                ));
+                t = t.min(smoothstep(lo, hi, x));
                 found = true;
             }
         }

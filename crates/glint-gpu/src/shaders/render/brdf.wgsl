@@ -178,7 +178,12 @@ fn fis_specular(s: Surface, m: f32, m_wide: f32, base: i32) -> vec3f {
             let pdf = distribution(s.model, c_w, m_wide) * c_w / (4.0 * v_h);
             let a_s = clamp(sqrt(1.0 / (kf * pdf * 4.0 * PI)), 0.0, 1.0);
             let w = 4.0 * visibility(s.model, cos_t, n_v, n_l, v_h, m) * v_h * n_l / cos_t;
-            acc = acc + prefiltered(l, a_s, base) * schlick(s.f0, v_h) * w;
+            var pre = prefiltered(l, a_s, base);
+            if s.disc_t > 0.0 {
+                // The disc-like lights' share goes to their discs (disc_share).
+                pre = mix(pre, prefiltered(l, a_s, i32(g.without_lights_layer) + base), s.disc_t);
+            }
+            acc = acc + pre * schlick(s.f0, v_h) * w;
         }
     }
     return acc / kf;

@@ -134,19 +134,23 @@ fn distant_light(i: u32, s: Surface) -> vec3f {
 // their specular in the map, a uniform disc standing for them) that their discs take at
 // roughness m: 0 where the lobe is narrower than DISC_SHARE_LOW × a disc's angular radius
 // (the map holds the source's true image), 1 from DISC_SHARE_HIGH × (the lobe blurs it
-// into a disc), smoothstep between; the smallest over those lights. 0 without the cubes
-// without the lights, and with FIS (which reads the map's own image at every width).
+// into a disc), smoothstep between; the smallest over those lights; with FIS, whose
+// samples follow the map's image more closely, from DISC_SHARE_FIS_LOW to _HIGH. 0 without
+// the cubes without the lights.
 fn disc_share(m: f32) -> f32 {
-    if g.without_lights_layer == 0u || (FIS_SPECULAR && g.specular_samples > 0u) {
+    if g.without_lights_layer == 0u {
         return 0.0;
     }
+    let fis = FIS_SPECULAR && g.specular_samples > 0u;
+    let lo = select(DISC_SHARE_LOW, DISC_SHARE_FIS_LOW, fis);
+    let hi = select(DISC_SHARE_HIGH, DISC_SHARE_FIS_HIGH, fis);
     var t = 1.0;
     var found = false;
     for (var i = 0u; i < g.distant_count; i = i + 1u) {
         let dl = g.distant[i];
         if dl.shadow_params.w == 2.0 {
             let sigma = asin(sqrt(clamp(dl.radiance.w, 0.0, 1.0)));
-            t = min(t, smoothstep(DISC_SHARE_LOW, DISC_SHARE_HIGH, m / max(sigma, 1e-6)));
+            t = min(t, smoothstep(lo, hi, m / max(sigma, 1e-6)));
             found = true;
         }
     }
