@@ -605,8 +605,9 @@ fn metal_spheres_with_extracted_lights_are_within_five_percent() {
 /// discs take over their reflections as the lobe widens (`disc_share`). With FIS every
 /// metal is within 6% (measured worst 5.8%, the near-mirror under the softboxes; the m =
 /// 0.3 sphere under them 3.6%, 11.6% with its reflections from the map alone). In the
-/// default mode (the split sum) the m = 0.12 and 0.3 spheres under the softboxes are
-/// within 11% and 6.5% (measured 10.1% and 5.7%; 22.8% and 29.3% from the map alone).
+/// default mode (the split sum, read at the grazing lobe's width) the m = 0.12 and 0.3
+/// spheres under the softboxes are within 10% and 5% (measured 9.1% and 4.2%; 22.8% and
+/// 29.3% from the map alone and the isotropic lookup).
 /// The glass cases are left out: extraction does not touch glass.
 #[test]
 fn extraction_never_costs_the_reflections_more_than_a_point() {
@@ -637,8 +638,8 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
                 100.0 * l1_off
             );
             let softbox = match name.as_str() {
-                "silver_m0.12_studio_front" => Some(0.11),
-                "silver_m0.3_studio_front" => Some(0.065),
+                "silver_m0.12_studio_front" => Some(0.10),
+                "silver_m0.3_studio_front" => Some(0.05),
                 _ => None,
             };
             if let (Some(bound), "interactive") = (softbox, preset) {

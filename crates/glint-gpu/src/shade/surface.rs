@@ -153,10 +153,11 @@ impl Shader<'_> {
         let ab = self.dfg(n_v, m, s.model);
         let spec = if g.specular_samples == 0 {
             let r = dominant_direction(s.n, reflect(s.d, s.n), m);
-            let mut pre = self.prefiltered(r, m, obj.layer_base as i32);
+            let m_look = m * lerp(n_v.sqrt(), 1.0, smoothstep(0.5, 1.0, m));
+            let mut pre = self.prefiltered(r, m_look, obj.layer_base as i32);
             if s.disc_t > 0.0 {
                 let base = g.without_lights_layer as i32 + obj.layer_base as i32;
-                pre = mix(pre, self.prefiltered(r, m, base), s.disc_t);
+                pre = mix(pre, self.prefiltered(r, m_look, base), s.disc_t);
             }
             pre * (s.f0 * ab.x + Vec3::splat(ab.y))
         } else {
@@ -251,4 +252,9 @@ pub(super) fn lobe_widths(m: f32, fp: &Footprint) -> [f32; 3] {
     } else {
         [wide; 3]
     }
+}
+
+/// WGSL's scalar `mix`.
+fn lerp(a: f32, b: f32, t: f32) -> f32 {
+    a * (1.0 - t) + b * t
 }

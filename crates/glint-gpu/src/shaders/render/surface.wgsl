@@ -129,11 +129,16 @@ fn environment_specular(s: Surface, lobe: vec3f) -> EnvironmentSpecular {
     if !FIS_SPECULAR || g.specular_samples == 0u {
         // The split sum: one lookup with the lobe widened by the whole footprint.
         let r = dominant_direction(s.n, reflect_f(s.d, s.n), m);
-        var pre = prefiltered(r, m, i32(obj.layer_base));
+        // The lookup's width: a lobe seen at θ_v is narrower across the plane of
+        // incidence by cos θ_v (its in-plane width m), so the isotropic prefilter is read
+        // at the geometric mean, m √(n·v) — the lobe's solid angle; rough lobes (m → 1),
+        // cut by the horizon, keep m (docs/realtime.md, "Split sum at grazing angles").
+        let m_look = m * mix(sqrt(n_v), 1.0, smoothstep(0.5, 1.0, m));
+        var pre = prefiltered(r, m_look, i32(obj.layer_base));
         if s.disc_t > 0.0 {
             // The disc-like lights' share goes to their discs (distant_light): that much
             // of the map without them.
-            let without = prefiltered(r, m, i32(g.without_lights_layer) + i32(obj.layer_base));
+            let without = prefiltered(r, m_look, i32(g.without_lights_layer) + i32(obj.layer_base));
             pre = mix(pre, without, s.disc_t);
         }
         spec = pre * (s.f0 * ab.x + vec3f(ab.y));
