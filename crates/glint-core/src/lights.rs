@@ -759,12 +759,12 @@ fn discs_of(
         let omega = light.solid_angle();
         let shape_error = if pieces == 1 {
             let texel = std::f64::consts::PI / grid.h as f64;
-            let pieces: Vec<([f64; 3], f64, f64)> = part
+            let texel_powers: Vec<([f64; 3], f64, f64)> = part
                 .iter()
                 .zip(texels)
                 .map(|((d, w, _), &k)| (*d, *w, grid.omega_row[k / grid.w]))
                 .collect();
-            disc_shape_error(&pieces, pm.centre, sigma, omega, texel)
+            disc_shape_error(&texel_powers, pm.centre, sigma, omega, texel)
         } else {
             1.0
         };

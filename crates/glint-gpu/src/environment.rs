@@ -82,6 +82,10 @@ pub struct BakeSources<'a> {
     pub diffuse: &'a EnvMap,
     /// The map the specular cubes are prefiltered from.
     pub specular: &'a EnvMap,
+    /// The map without any extracted light, prefiltered as well into
+    /// [`BakedEnvironment::specular_without_lights`] where disc-like lights share their
+    /// reflections with their discs (glint_gpu::uniforms::disc_shares_specular).
+    pub specular_without_lights: Option<&'a EnvMap>,
 }
 
 impl<'a> From<&'a EnvMap> for BakeSources<'a> {
@@ -89,6 +93,7 @@ impl<'a> From<&'a EnvMap> for BakeSources<'a> {
         BakeSources {
             diffuse: env,
             specular: env,
+            specular_without_lights: None,
         }
     }
 }
@@ -136,32 +141,41 @@ impl BakedEnvironment {
         } else {
             project_sh(&lat_long(env.diffuse, opts.max_sky_width)?, opts.sh_order)?
         };
-        let source = CubeMips::from_env(&ll, opts.cube_size)?;
         let mut wanted = vec![Distribution::Beckmann];
         for m in models {
             if !wanted.contains(m) {
                 wanted.push(*m);
             }
         }
-        let mut specular = vec![];
-        for distribution in wanted {
-            let params = PrefilterParams {
-                size: opts.cube_size,
-                samples: opts.samples,
-                // A fixed count: the real-time tolerances were measured with it.
-                error_target: 0.0,
-                distribution,
-                ladder: RoughnessLadder::TexelMatched,
-                min_face: TEXEL_MATCHED_LAST_FACE.min(opts.cube_size),
-            };
-            specular.push((distribution, prefilter_cube(&source, params)?));
-        }
+        // One prefiltered cube per wanted model from the lat-long map `ll`.
+        let cubes = |ll: &EnvMap| -> Result<Vec<(Distribution, CubeMips)>> {
+            let source = CubeMips::from_env(ll, opts.cube_size)?;
+            let mut out = vec![];
+            for &distribution in &wanted {
+                let params = PrefilterParams {
+                    size: opts.cube_size,
+                    samples: opts.samples,
+                    // A fixed count: the real-time tolerances were measured with it.
+                    error_target: 0.0,
+                    distribution,
+                    ladder: RoughnessLadder::TexelMatched,
+                    min_face: TEXEL_MATCHED_LAST_FACE.min(opts.cube_size),
+                };
+                out.push((distribution, prefilter_cube(&source, params)?));
+            }
+            Ok(out)
+        };
+        let specular = cubes(&ll)?;
+        let specular_without_lights = match env.specular_without_lights {
+            Some(map) => Some(cubes(&lat_long(map, opts.max_sky_width)?)?),
+            None => None,
+        };
         Ok(BakedEnvironment {
             rows: ll.rows(),
             latlong: ll.images()[0].clone(),
             sh,
             specular,
-            specular_without_lights: None,
+            specular_without_lights,
             dfg: [
                 dfg_of(opts.dfg_size, Distribution::Beckmann),
                 dfg_of(opts.dfg_size, Distribution::Ggx),

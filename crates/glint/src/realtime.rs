@@ -441,12 +441,19 @@ fn bake_environment(
         None => None,
     };
     // The specular prefilter reads the map with the broad sources left in
-    // (DistantLight::specular_in_map), the SH the map without any light.
+    // (DistantLight::specular_in_map), the SH the map without any light; where some of
+    // them are disc-like, the map without any light is prefiltered too (the split sum
+    // blends towards it and their discs as the lobe widens).
     let baked = match &extraction {
         None => BakeSources::from(map),
         Some(e) if e.lights.iter().any(|l| l.specular_in_map) => BakeSources {
             diffuse: &e.residual,
             specular: &e.specular_residual,
+            specular_without_lights: e
+                .lights
+                .iter()
+                .any(glint_gpu::uniforms::disc_shares_specular)
+                .then_some(&e.residual),
         },
         Some(e) => BakeSources::from(&e.residual),
     };
@@ -455,21 +462,6 @@ fn bake_environment(
         (true, None) => return Err(Error::setting("gpu_bake", "needs a GPU")),
         _ => BakedEnvironment::bake(baked, models, opts)?,
     };
-    // Lights whose specular is in the map but that a disc stands for: the split sum
-    // blends towards the map without them and their discs as the lobe widens.
-    if let Some(e) = &extraction {
-        if e.lights
-            .iter()
-            .any(glint_gpu::uniforms::disc_shares_specular)
-        {
-            let without = BakeSources::from(&e.residual);
-            let second = match (settings.gpu_bake, gpu) {
-                (true, Some(g)) => glint_gpu::bake::bake_environment(g, without, models, opts)?,
-                _ => BakedEnvironment::bake(without, models, opts)?,
-            };
-            environment.specular_without_lights = Some(second.specular);
-        }
-    }
     if extraction.is_some() {
         // What is seen directly and through glass keeps the lights.
         let sky = glint_gpu::environment::lat_long(map, opts.max_sky_width)?;

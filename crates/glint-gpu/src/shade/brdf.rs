@@ -136,6 +136,31 @@ impl Footprint {
         ng: Vec3::ZERO,
     };
 
+    /// render/brdf.wgsl's `footprint_of`: the footprint of a pixel whose unit normal
+    /// changes by `dndx`, `dndy` per pixel (geometric normal `ng`) under the `flags`.
+    pub fn from_differences(flags: u32, dndx: Vec3, dndy: Vec3, ng: Vec3) -> Footprint {
+        if flags & FLAG_SPECULAR_AA == 0 {
+            return Footprint {
+                ng,
+                ..Footprint::NONE
+            };
+        }
+        let spread = (dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE;
+        let m2 = spread.min(FOOTPRINT_MAX);
+        let scale = if spread > FOOTPRINT_MAX {
+            (FOOTPRINT_MAX / spread).sqrt()
+        } else {
+            1.0
+        };
+        Footprint {
+            dndx: dndx * scale,
+            dndy: dndy * scale,
+            m2,
+            sampled: true,
+            ng,
+        }
+    }
+
     /// `footprint_normal`: the normal at offset `o` (pixels) from the centre, whose normal
     /// is `n`.
     pub fn normal_at(&self, n: Vec3, o: [f32; 2]) -> Vec3 {

@@ -114,26 +114,6 @@ impl Shader<'_> {
         if ng.dot(d) > 0.0 {
             ng = -ng;
         }
-        let mut fp = Footprint {
-            ng,
-            ..Footprint::NONE
-        };
-        if self.g.flags & FLAG_SPECULAR_AA != 0 {
-            let spread = (dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE;
-            let m2 = spread.min(FOOTPRINT_MAX);
-            let scale = if spread > FOOTPRINT_MAX {
-                (FOOTPRINT_MAX / spread).sqrt()
-            } else {
-                1.0
-            };
-            fp = Footprint {
-                dndx: dndx * scale,
-                dndy: dndy * scale,
-                m2,
-                sampled: true,
-                ng,
-            };
-        }
-        fp
+        Footprint::from_differences(self.g.flags, dndx, dndy, ng)
     }
 }

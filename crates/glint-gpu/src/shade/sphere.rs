@@ -37,19 +37,7 @@ impl Shader<'_> {
         let at = |dx: f32, dy: f32| self.sphere_normal_at(obj, [xy[0] + dx, xy[1] + dy], n);
         let dndx = at(0.5, 0.0) - at(-0.5, 0.0);
         let dndy = at(0.0, 0.5) - at(0.0, -0.5);
-        let spread = (dndx.dot(dndx) + dndy.dot(dndy)) * FOOTPRINT_VARIANCE;
-        let m2 = spread.min(FOOTPRINT_MAX);
-        let mut scale = 1.0;
-        if spread > FOOTPRINT_MAX {
-            scale = (FOOTPRINT_MAX / spread).sqrt();
-        }
-        Footprint {
-            dndx: dndx * scale,
-            dndy: dndy * scale,
-            m2,
-            sampled: true,
-            ng: n,
-        }
+        Footprint::from_differences(self.g.flags, dndx, dndy, n)
     }
 
     /// The nearest sphere hit by the ray through pixel `i` (row-major): (distance, index).

@@ -109,6 +109,23 @@ fn footprint_normal(n: vec3f, dndx: vec3f, dndy: vec3f, o: vec2f) -> vec3f {
     return normalize_f(n + o.x * dndx + o.y * dndy);
 }
 
+// The footprint of a pixel whose unit normal changes by dndx, dndy per pixel (geometric
+// normal ng): the m² it adds to the lobe (FOOTPRINT_VARIANCE, at most FOOTPRINT_MAX, the
+// differences scaled to match), sampled by the specular terms; none without
+// FLAG_SPECULAR_AA. Rust port: shade::Footprint::from_differences.
+fn footprint_of(dndx: vec3f, dndy: vec3f, ng: vec3f) -> Footprint {
+    if (g.flags & FLAG_SPECULAR_AA) == 0u {
+        return Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, ng);
+    }
+    let spread = (dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE;
+    let m2 = min(spread, FOOTPRINT_MAX);
+    var scale = 1.0;
+    if spread > FOOTPRINT_MAX {
+        scale = sqrt(FOOTPRINT_MAX / spread);
+    }
+    return Footprint(dndx * scale, dndy * scale, m2, true, ng);
+}
+
 // How many footprint taps the lights and the reflection rays take: FOOTPRINT_TAP_COUNT
 // where the footprint is sampled, else one (at n).
 fn tap_count(fp: Footprint) -> u32 {

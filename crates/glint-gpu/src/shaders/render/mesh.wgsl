@@ -159,15 +159,5 @@ fn mesh_footprint(world: vec3f, nd: vec3f, extent: f32, d: vec3f) -> Footprint {
     if dot(ng, d) > 0.0 {
         ng = -ng;
     }
-    var fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, ng);
-    if (g.flags & FLAG_SPECULAR_AA) != 0u {
-        let spread = (dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE;
-        let m2 = min(spread, FOOTPRINT_MAX);
-        var scale = 1.0;
-        if spread > FOOTPRINT_MAX {
-            scale = sqrt(FOOTPRINT_MAX / spread);
-        }
-        fp = Footprint(dndx * scale, dndy * scale, m2, true, ng);
-    }
-    return fp;
+    return footprint_of(dndx, dndy, ng);
 }

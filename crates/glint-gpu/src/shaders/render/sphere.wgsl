@@ -77,19 +77,12 @@ fn sphere_normal_at(xy: vec2f, n: vec3f) -> vec3f {
 // The pixel's footprint of normals on the sphere: central differences of the analytic
 // normal half a pixel either side (one-sided where a neighbour misses), as mesh_footprint.
 fn sphere_footprint(xy: vec2f, n: vec3f) -> Footprint {
-    var fp = Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
-    if (g.flags & FLAG_SPECULAR_AA) != 0u {
-        let dndx = sphere_normal_at(xy + vec2f(0.5, 0.0), n) - sphere_normal_at(xy - vec2f(0.5, 0.0), n);
-        let dndy = sphere_normal_at(xy + vec2f(0.0, 0.5), n) - sphere_normal_at(xy - vec2f(0.0, 0.5), n);
-        let spread = (dot(dndx, dndx) + dot(dndy, dndy)) * FOOTPRINT_VARIANCE;
-        let m2 = min(spread, FOOTPRINT_MAX);
-        var scale = 1.0;
-        if spread > FOOTPRINT_MAX {
-            scale = sqrt(FOOTPRINT_MAX / spread);
-        }
-        fp = Footprint(dndx * scale, dndy * scale, m2, true, n);
+    if (g.flags & FLAG_SPECULAR_AA) == 0u {
+        return Footprint(vec3f(0.0), vec3f(0.0), 0.0, false, n);
     }
-    return fp;
+    let dndx = sphere_normal_at(xy + vec2f(0.5, 0.0), n) - sphere_normal_at(xy - vec2f(0.5, 0.0), n);
+    let dndy = sphere_normal_at(xy + vec2f(0.0, 0.5), n) - sphere_normal_at(xy - vec2f(0.0, 0.5), n);
+    return footprint_of(dndx, dndy, n);
 }
 
 fn sphere_sample(pos: vec4f) -> SphereSample {
