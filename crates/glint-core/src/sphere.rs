@@ -10,7 +10,8 @@ pub fn fibonacci_sphere(n: usize) -> Vec<[f64; 3]> {
             let y = 1.0 - (2.0 * i as f64 + 1.0) / n as f64;
             let r = (1.0 - y * y).max(0.0).sqrt();
             let phi = golden_angle * i as f64;
-            [r * phi.cos(), y, r * phi.sin()]
+            let (s, c) = crate::portable::sin_cos(phi);
+            [r * c, y, r * s]
         })
         .collect()
 }

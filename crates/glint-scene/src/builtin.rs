@@ -261,7 +261,7 @@ pub fn framing(objects: &[Object], width: usize, height: usize) -> Camera {
 /// repository's.
 pub fn default_environment_path() -> PathBuf {
     let local = PathBuf::from("assets/venice_sunset_1k.hdr");
-    if local.is_file() {
+    if glint_core::files::is_file(&local) {
         return local;
     }
     PathBuf::from(concat!(

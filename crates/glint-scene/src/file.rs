@@ -343,7 +343,7 @@ fn unknown_fields(c: &Value, ctx: &str) -> Vec<String> {
 }
 
 fn read_json(path: &Path) -> Result<Value> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = glint_core::files::read(path).map_err(|e| Error::io(path, e))?;
     serde_json::from_slice(&bytes).map_err(|e| Error::decode(path, format!("invalid JSON: {e}")))
 }
 

@@ -433,31 +433,69 @@ fn image_bytes(
                     )
                 })
         }
-        gltf::image::Source::Uri { uri, .. } => {
-            if let Some(rest) = uri.strip_prefix("data:") {
-                let (meta, data) = rest.split_once(',').ok_or_else(|| {
-                    Error::decode(path, format!("{at}: data URI without a comma"))
-                })?;
-                if !meta.ends_with(";base64") {
-                    return Err(Error::decode(
-                        path,
-                        format!("{at}: data URI is not base64 ('{meta}')"),
-                    ));
-                }
-                base64_decode(data).map_err(|e| {
-                    Error::decode(path, format!("{at}: data URI is not valid base64: {e}"))
-                })
-            } else {
-                let file = path
-                    .parent()
-                    .unwrap_or(Path::new("."))
-                    .join(percent_decode(uri));
-                std::fs::read(&file).map_err(|e| {
-                    Error::decode(path, format!("{at}: cannot read {}: {e}", file.display()))
-                })
-            }
-        }
+        gltf::image::Source::Uri { uri, .. } => uri_bytes(path, &at, uri),
     }
+}
+
+/// The bytes a URI of the asset at `path` names: a base64 data URI, or a file beside the
+/// asset (percent-decoded, read through `glint_core::files`); `at` names the referrer in
+/// messages.
+fn uri_bytes(path: &Path, at: &str, uri: &str) -> Result<Vec<u8>> {
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let (meta, data) = rest
+            .split_once(',')
+            .ok_or_else(|| Error::decode(path, format!("{at}: data URI without a comma")))?;
+        if !meta.ends_with(";base64") {
+            return Err(Error::decode(
+                path,
+                format!("{at}: data URI is not base64 ('{meta}')"),
+            ));
+        }
+        base64_decode(data)
+            .map_err(|e| Error::decode(path, format!("{at}: data URI is not valid base64: {e}")))
+    } else {
+        let file = path
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join(percent_decode(uri));
+        glint_core::files::read(&file)
+            .map_err(|e| Error::decode(path, format!("{at}: cannot read {}: {e}", file.display())))
+    }
+}
+
+/// The asset's buffers: the GLB's binary chunk, data URIs and files beside it (through
+/// `glint_core::files`, so in-memory assets find theirs), each at least its declared
+/// `byteLength` and padded to four bytes as the glTF loaders do.
+fn import_buffers(
+    path: &Path,
+    document: &gltf::Document,
+    mut blob: Option<Vec<u8>>,
+) -> Result<Vec<gltf::buffer::Data>> {
+    let mut out = Vec::new();
+    for buffer in document.buffers() {
+        let at = format!("buffers[{}]", buffer.index());
+        let mut data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob
+                .take()
+                .ok_or_else(|| Error::decode(path, format!("{at}: the GLB has no binary chunk")))?,
+            gltf::buffer::Source::Uri(uri) => uri_bytes(path, &at, uri)?,
+        };
+        if data.len() < buffer.length() {
+            return Err(Error::decode(
+                path,
+                format!(
+                    "{at}: {} bytes where byteLength says {}",
+                    data.len(),
+                    buffer.length()
+                ),
+            ));
+        }
+        while data.len() % 4 != 0 {
+            data.push(0);
+        }
+        out.push(gltf::buffer::Data(data));
+    }
+    Ok(out)
 }
 
 /// The glint sampler of a glTF sampler.
@@ -874,12 +912,11 @@ fn mikktspace_tangents(pos: &[[f32; 3]], normals: &[[f32; 3]], uv: &[[f32; 2]]) 
 
 /// Loads the asset at `path`: its default scene (else the first, else every root node).
 pub fn load_gltf_asset(path: &Path, content: GltfContent) -> Result<GltfAsset> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = glint_core::files::read(path).map_err(|e| Error::io(path, e))?;
     let unread = check_structure(path, &bytes)?;
     let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(&bytes)
         .map_err(|e| Error::decode(path, format!("invalid glTF: {e}")))?;
-    let buffers = gltf::import_buffers(&document, path.parent(), blob)
-        .map_err(|e| Error::decode(path, format!("invalid glTF buffers: {e}")))?;
+    let buffers = import_buffers(path, &document, blob)?;
     let mut gather = Gather {
         buffers: &buffers,
         content,

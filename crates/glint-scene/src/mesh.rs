@@ -260,7 +260,7 @@ fn check_obj_text(path: &Path, text: &str) -> Result<()> {
 /// Loads an OBJ file: every object, triangulated, with its `vn` normals when every vertex
 /// has one, else angle-weighted normals. Errors name the file and, where it can, the line.
 pub fn load_obj(path: &Path) -> Result<Mesh> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = glint_core::files::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let name = path.display().to_string();
     check_obj_text(path, &text)?;
     let opts = tobj::LoadOptions {

@@ -44,7 +44,7 @@ impl SceneSource {
         let path = Path::new(name);
         if is_mesh_file(path) {
             SceneSource::MeshFile(path.to_path_buf())
-        } else if is_builtin(name) && !path.exists() {
+        } else if is_builtin(name) && !path.exists() && !glint_core::files::is_file(path) {
             SceneSource::Builtin(name.to_string())
         } else {
             SceneSource::SceneFile(path.to_path_buf())
@@ -122,7 +122,7 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
                 .environment
                 .clone()
                 .unwrap_or_else(default_environment_path);
-            if !path.is_file() {
+            if !glint_core::files::is_file(&path) {
                 return Err(Error::setting(
                     "env",
                     format!("{}: environment map not found", path.display()),
@@ -137,7 +137,7 @@ pub fn load(req: &SceneRequest) -> Result<Scene> {
             }
         }
         SceneSource::SceneFile(p) => {
-            if !p.is_file() {
+            if !glint_core::files::is_file(p) {
                 return Err(Error::Invalid(format!(
                     "unknown scene '{}' (built-in scenes: {}; or a mesh or scene JSON file)",
                     p.display(),

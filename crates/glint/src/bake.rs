@@ -5,16 +5,16 @@
 //! (each stage uses every core), reports each map's failure without stopping the rest.
 
 use crate::core::encode::temporaries::Temporary;
-use crate::core::encode::write_atomic;
 use crate::core::envmap::{EnvMap, LatLongRows, Layout, LoadOptions};
 use crate::core::ibl::bundle::{
-    bake_bundle, write_bundle, BakeBackend, BundleSettings, SourceInfo, WriteSettings,
+    bake_bundle, write_bundle, BakeBackend, BundleSettings, FileSink, FolderFiles, SourceInfo,
+    WriteSettings,
 };
 use crate::core::lights::{extract_lights, ExtractSettings, LightsJson};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use web_time::Instant;
 
 /// What to bake and how to write it (every map of a batch alike).
 #[derive(Clone, Copy, Debug)]
@@ -92,6 +92,32 @@ pub fn bake_map(
 ) -> Result<MapReport> {
     let started = Instant::now();
     settings.bundle.check()?;
+    let (files, invalid_texels) = write_folder_atomically(output, |dir| {
+        bake_into(input, &mut FolderFiles(dir), settings, backend, stage)
+    })?;
+    Ok(MapReport {
+        input: input.to_path_buf(),
+        output: output.to_path_buf(),
+        error: None,
+        invalid_texels,
+        total_ms: started.elapsed().as_secs_f64() * 1e3,
+        files,
+    })
+}
+
+/// Bakes `input` (read through `glint_core::files`, so a provided in-memory file works)
+/// into `out_files`: the bundle's files by name, lights.json after them when lights are
+/// extracted. Returns the names written and the map's invalid (NaN, infinite, negative)
+/// texels. [`bake_map`] is this into a folder; the web page bakes into memory.
+pub fn bake_into(
+    input: &Path,
+    out_files: &mut dyn FileSink,
+    settings: &BakeSettings,
+    backend: Option<&dyn BakeBackend>,
+    stage: &dyn Fn(&str),
+) -> Result<(Vec<&'static str>, usize)> {
+    let started = Instant::now();
+    settings.bundle.check()?;
     let t = Instant::now();
     stage("decoding");
     let loaded = EnvMap::load(
@@ -130,25 +156,15 @@ pub fn bake_map(
         invalid_texels: loaded.invalid_texels,
     };
     stage("writing");
-    let files = write_folder_atomically(output, |dir| {
-        let mut files = write_bundle(dir, &mut bundle, &source, settings.write, started)?;
-        if let Some((lights, _)) = &extraction {
-            let mut text = serde_json::to_string_pretty(lights)
-                .map_err(|e| Error::Invalid(format!("lights.json: {e}")))?;
-            text.push('\n');
-            write_atomic(&dir.join("lights.json"), text.as_bytes())?;
-            files.push("lights.json");
-        }
-        Ok(files)
-    })?;
-    Ok(MapReport {
-        input: input.to_path_buf(),
-        output: output.to_path_buf(),
-        error: None,
-        invalid_texels: loaded.invalid_texels,
-        total_ms: started.elapsed().as_secs_f64() * 1e3,
-        files,
-    })
+    let mut files = write_bundle(out_files, &mut bundle, &source, settings.write, started)?;
+    if let Some((lights, _)) = &extraction {
+        let mut text = serde_json::to_string_pretty(lights)
+            .map_err(|e| Error::Invalid(format!("lights.json: {e}")))?;
+        text.push('\n');
+        out_files.put("lights.json", text.as_bytes())?;
+        files.push("lights.json");
+    }
+    Ok((files, loaded.invalid_texels))
 }
 
 /// Bakes every map into `out/<stem>/`, one after the other; `progress(i, n, map)` is called

@@ -28,7 +28,7 @@ use glint_trace::integrator::{default_passes, render, Rendered, Settings};
 use glint_trace::scene::TraceScene;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use web_time::Instant;
 
 /// What `glint bench paper` measures.
 #[derive(Clone, Debug)]

@@ -17,7 +17,7 @@ use glint_gpu::Gpu;
 use glint_scene::prt::{Mode, PrtParams, SelfRadiance, Transfer};
 use glint_scene::{Scene, SceneRequest, Shape};
 use std::path::PathBuf;
-use std::time::Instant;
+use web_time::Instant;
 
 use crate::{Error, Result};
 

@@ -14,7 +14,7 @@ use glint_trace::integrator::{default_passes, render, Rendered, Settings};
 use glint_trace::scene::TraceScene;
 use serde::Serialize;
 use std::path::PathBuf;
-use std::time::Instant;
+use web_time::Instant;
 
 /// Tolerances of the path tracer: |bias| ≤ 1% + 3 SE(bias) and z std ≤ 1.5. SE(bias) is
 /// the bias estimate's own standard error from both images' per-pixel standard errors

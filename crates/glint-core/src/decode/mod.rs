@@ -89,7 +89,7 @@ pub fn sniff(bytes: &[u8]) -> Option<Format> {
 
 /// Reads and decodes the image at `path`, then sanitises it.
 pub fn load(path: &Path) -> Result<Decoded> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::files::read(path).map_err(|e| Error::io(path, e))?;
     decode_bytes(path, &bytes)
 }
 

@@ -74,7 +74,7 @@ pub fn row_band(rows: LatLongRows, h: usize, j: usize) -> (f64, f64) {
 #[inline]
 pub fn texel_solid_angle(rows: LatLongRows, w: usize, h: usize, j: usize) -> f64 {
     let (t0, t1) = row_band(rows, h, j);
-    2.0 * PI / w as f64 * (t0.cos() - t1.cos())
+    2.0 * PI / w as f64 * (crate::portable::cos(t0) - crate::portable::cos(t1))
 }
 
 /// φ of column position `i` (texel centre at integer i).
@@ -86,8 +86,8 @@ pub fn column_phi(w: usize, i: f64) -> f64 {
 /// World direction for (θ, φ).
 #[inline]
 pub fn direction(theta: f64, phi: f64) -> [f64; 3] {
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = phi.sin_cos();
+    let (st, ct) = crate::portable::sin_cos(theta);
+    let (sp, cp) = crate::portable::sin_cos(phi);
     [sp * st, ct, -cp * st]
 }
 

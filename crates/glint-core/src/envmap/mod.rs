@@ -604,7 +604,7 @@ fn face_paths(path: &Path) -> Result<Vec<PathBuf>> {
             FACE_EXTENSIONS
                 .iter()
                 .map(|e| path.join(format!("{f}.{e}")))
-                .find(|p| p.is_file())
+                .find(|p| crate::files::is_file(p))
                 .ok_or_else(|| {
                     Error::layout(
                         path,
@@ -620,7 +620,7 @@ fn load_faces(path: &Path) -> Result<Loaded> {
     let mut faces = Vec::with_capacity(6);
     let mut invalid = 0;
     for (f, p) in paths.iter().enumerate() {
-        if !p.is_file() {
+        if !crate::files::is_file(p) {
             return Err(Error::layout(
                 p,
                 format!("face {} is missing", cube::FACE_NAMES[f]),

@@ -22,7 +22,7 @@ use crate::sh::{self, ShCoeffs};
 use crate::{Error, Result, RgbImage};
 use serde::Serialize;
 use std::path::Path;
-use std::time::Instant;
+use web_time::Instant;
 
 /// SH order of the bundle's sh.json and irradiance cube.
 pub const BUNDLE_SH_ORDER: usize = 2;
@@ -387,17 +387,48 @@ pub(super) fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>> {
     Ok((s + "\n").into_bytes())
 }
 
-/// Writes the bundle's files for its target ([`BundleSettings::target`]) into `dir`
-/// (which must exist), each atomically, bake.json last; `started` is when the caller began
+/// Where a bundle's files go, by name: a folder ([`FolderFiles`], each file written
+/// atomically) or memory (a `Vec` of (name, bytes), in the order written: the web page's
+/// .zip).
+pub trait FileSink {
+    /// Stores the file `name` (a plain file name, no folders).
+    fn put(&mut self, name: &str, bytes: &[u8]) -> Result<()>;
+}
+
+/// A folder (which must exist) receiving each file atomically (temporary file, then rename).
+pub struct FolderFiles<'a>(pub &'a Path);
+
+impl FileSink for FolderFiles<'_> {
+    fn put(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        write_atomic(&self.0.join(name), bytes)
+    }
+}
+
+impl FileSink for Vec<(String, Vec<u8>)> {
+    fn put(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        self.push((name.to_string(), bytes.to_vec()));
+        Ok(())
+    }
+}
+
+/// Writes the bundle's files for its target ([`BundleSettings::target`]) into
+/// `out_files`, bake.json last; `started` is when the caller began
 /// (for `timings.total_ms`). Returns the names written.
 pub fn write_bundle(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     out: WriteSettings,
     started: Instant,
 ) -> Result<Vec<&'static str>> {
-    super::target::write(bundle.settings.target, dir, bundle, source, out, started)
+    super::target::write(
+        bundle.settings.target,
+        out_files,
+        bundle,
+        source,
+        out,
+        started,
+    )
 }
 
 /// What bake.json says about a target's files beyond the common fields.
@@ -413,7 +444,7 @@ pub(super) struct BakeJsonExtras {
 /// The end of every target's writer: the write and total timings (writing began at
 /// `write_started`, the bake at `started`), then bake.json listing `names` and itself.
 pub(super) fn finish_bundle(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     extras: BakeJsonExtras,
@@ -431,17 +462,17 @@ pub(super) fn finish_bundle(
         extras.dfg_layout,
         names.clone(),
     );
-    write_atomic(&dir.join("bake.json"), &json_bytes(&json)?)?;
+    out_files.put("bake.json", &json_bytes(&json)?)?;
     Ok(names)
 }
 
-/// Writes each (name, bytes) into `dir` atomically; returns the names.
+/// Puts each (name, bytes) into `out_files`; returns the names.
 pub(super) fn write_files(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     files: &[(&'static str, Vec<u8>)],
 ) -> Result<Vec<&'static str>> {
     for (name, bytes) in files {
-        write_atomic(&dir.join(name), bytes)?;
+        out_files.put(name, bytes)?;
     }
     Ok(files.iter().map(|f| f.0).collect())
 }

@@ -519,7 +519,7 @@ fn column_tables(w: usize, order: usize) -> ColumnTables {
     // (rounding error ~k·1e-16, far below the f32 the tables are stored in).
     let base: Vec<(f64, f64)> = (0..cols)
         .map(|i| {
-            let (s, c) = latlong::column_phi(w, i as f64).sin_cos();
+            let (s, c) = crate::portable::sin_cos(latlong::column_phi(w, i as f64));
             (c, s)
         })
         .collect();
@@ -558,11 +558,19 @@ fn fourier_points(order: usize) -> FourierPoints {
     let phi = |s: usize| 2.0 * PI * s as f64 / p as f64;
     FourierPoints {
         p,
-        phi_cs: (0..p).map(|s| (phi(s).cos(), phi(s).sin())).collect(),
+        phi_cs: (0..p)
+            .map(|s| {
+                let (sn, cs) = crate::portable::sin_cos(phi(s));
+                (cs, sn)
+            })
+            .collect(),
         harmonics: (0..p)
             .map(|s| {
                 (0..=order)
-                    .map(|k| ((k as f64 * phi(s)).cos(), (k as f64 * phi(s)).sin()))
+                    .map(|k| {
+                        let (sn, cs) = crate::portable::sin_cos(k as f64 * phi(s));
+                        (cs, sn)
+                    })
                     .collect()
             })
             .collect(),
@@ -585,7 +593,7 @@ fn row_fourier(
     let h = order + 1;
     a.fill(0.0);
     b.fill(0.0);
-    let (st, ct) = theta.sin_cos();
+    let (st, ct) = crate::portable::sin_cos(theta);
     for s in 0..fp.p {
         let (cp, sp) = fp.phi_cs[s];
         basis::eval_with(order, k_norm, [sp * st, ct, -cp * st], y);

@@ -9,7 +9,7 @@
 use glint_scene::material::{GltfMaterial, TextureSlot};
 use glint_scene::mesh::Mesh;
 use glint_scene::texture::{Encoding, Sampler, Texture, Wrap};
-use std::time::{Duration, Instant};
+use web_time::{Duration, Instant};
 use wgpu::util::DeviceExt;
 
 /// Bytes per vertex of the attribute buffer: uv0 (2 f32), uv1 (2), tangent (4), colour (4).

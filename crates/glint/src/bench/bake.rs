@@ -5,7 +5,7 @@ use anyhow::Result;
 use glint_core::envmap::EnvMap;
 use glint_core::RgbImage;
 use serde::Serialize;
-use std::time::Instant;
+use web_time::Instant;
 
 /// The report (fields: docs/cli.md, `glint bench bake --json`).
 #[allow(missing_docs)]

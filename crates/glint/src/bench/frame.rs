@@ -6,7 +6,7 @@ use crate::realtime::RealtimeSettings;
 use anyhow::Result;
 use glint_scene::SceneRequest;
 use serde::Serialize;
-use std::time::Instant;
+use web_time::Instant;
 
 /// One scene, mode, size and MSAA count.
 #[allow(missing_docs)]

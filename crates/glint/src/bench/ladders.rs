@@ -21,7 +21,7 @@ use glint_core::ibl::{CubeMips, RoughnessLadder};
 use glint_core::image::luminance;
 use glint_core::reference::texels;
 use serde::Serialize;
-use std::time::Instant;
+use web_time::Instant;
 
 /// A peer: its ladder, last face and lookup (perceptual r, levels) → lod.
 struct Peer {

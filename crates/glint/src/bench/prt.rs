@@ -5,7 +5,7 @@ use super::median;
 use anyhow::Result;
 use serde::Serialize;
 use std::hint::black_box;
-use std::time::Instant;
+use web_time::Instant;
 
 /// One traversal kernel's shadow-ray rate (fields: docs/cli.md).
 #[allow(missing_docs)]

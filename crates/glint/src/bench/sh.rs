@@ -7,7 +7,7 @@ use glint_core::envmap::{EnvMap, LatLongRows};
 use glint_core::sh::project::{project, streaming_sum};
 use serde::Serialize;
 use std::hint::black_box;
-use std::time::Instant;
+use web_time::Instant;
 
 /// One map size and order (fields: docs/cli.md, `glint bench sh --json`).
 #[allow(missing_docs)]

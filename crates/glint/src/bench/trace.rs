@@ -4,7 +4,7 @@ use anyhow::Result;
 use glint_core::image::luminance;
 use serde::Serialize;
 use std::hint::black_box;
-use std::time::Instant;
+use web_time::Instant;
 
 /// The report of `run` (fields: docs/cli.md, `glint bench trace --json`).
 #[allow(missing_docs)]

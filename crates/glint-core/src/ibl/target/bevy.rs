@@ -17,15 +17,14 @@
 use super::{scaled, target_metadata, Target};
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture};
 use crate::ibl::bundle::{
-    finish_bundle, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
+    finish_bundle, write_files, BakeJsonExtras, Bundle, FileSink, SourceInfo, WriteSettings,
 };
 use crate::ibl::cubemap::mirror_z;
 use crate::{Result, RgbImage};
-use std::path::Path;
-use std::time::Instant;
+use web_time::Instant;
 
 pub(super) fn write(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     out: WriteSettings,
@@ -57,11 +56,11 @@ pub(super) fn write(
             })?,
         ),
     ];
-    let names = write_files(dir, &files)?;
+    let names = write_files(out_files, &files)?;
     let extras = BakeJsonExtras {
         format: out.format.name(),
         diffuse: Some("diffuse.ktx2: E/pi, what Bevy multiplies by the diffuse colour"),
         dfg_layout: None,
     };
-    finish_bundle(dir, bundle, source, extras, names, (t, started))
+    finish_bundle(out_files, bundle, source, extras, names, (t, started))
 }

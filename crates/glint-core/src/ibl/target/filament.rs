@@ -24,12 +24,11 @@
 use super::{target_metadata, Target};
 use crate::encode::ktx1::encode_ktx1_cube;
 use crate::ibl::bundle::{
-    finish_bundle, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings,
+    finish_bundle, write_files, BakeJsonExtras, Bundle, FileSink, SourceInfo, WriteSettings,
 };
 use crate::sh::export::{filament, filament_text};
 use crate::Result;
-use std::path::Path;
-use std::time::Instant;
+use web_time::Instant;
 
 /// The `sh` value of ibl.ktx: the 9 pre-scaled coefficients, one "r g b" line each (what
 /// cmgen writes and Filament's `Ktx1Bundle::getSphericalHarmonics` and filament.js's
@@ -42,7 +41,7 @@ pub fn sh_metadata(bundle: &Bundle) -> String {
 }
 
 pub(super) fn write(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     out: WriteSettings,
@@ -68,7 +67,7 @@ pub(super) fn write(
         ),
         ("sh.txt", filament_text(&bundle.sh).into_bytes()),
     ];
-    let names = write_files(dir, &files)?;
+    let names = write_files(out_files, &files)?;
     let extras = BakeJsonExtras {
         format: out.format.name(),
         diffuse: Some(
@@ -77,5 +76,5 @@ multiplies by the diffuse colour",
         ),
         dfg_layout: None,
     };
-    finish_bundle(dir, bundle, source, extras, names, (t, started))
+    finish_bundle(out_files, bundle, source, extras, names, (t, started))
 }

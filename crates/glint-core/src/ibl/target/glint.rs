@@ -3,26 +3,24 @@
 //! (docs/cli.md lists every file and field).
 
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
-use crate::encode::{encode, write_atomic, ImageFormat};
+use crate::encode::{encode, ImageFormat};
 use crate::envmap::{EnvMap, Layout};
 use crate::ibl::bundle::{
-    dfg_image, finish_bundle, json_bytes, metadata, write_files, BakeJsonExtras, Bundle,
+    dfg_image, finish_bundle, json_bytes, metadata, write_files, BakeJsonExtras, Bundle, FileSink,
     SourceInfo, WriteSettings, BUNDLE_SH_ORDER, DFG_LAYOUT,
 };
 use crate::sh::json::{ShJson, BASIS, FRAME};
 use crate::{Error, Result};
-use std::path::Path;
-use std::time::Instant;
+use web_time::Instant;
 
 pub(super) fn write(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     out: WriteSettings,
     started: Instant,
 ) -> Result<Vec<&'static str>> {
     let t = Instant::now();
-    let path = |name: &str| dir.join(name);
     let model_name = bundle.settings.model.name();
     let ladder = bundle.settings.target.ladder();
     let rough_json = serde_json::to_string(&bundle.roughness)
@@ -70,7 +68,7 @@ pub(super) fn write(
             encode(&dfg_image(&bundle.dfg), ImageFormat::Exr)?,
         ),
     ];
-    let mut names = write_files(dir, &files)?;
+    let mut names = write_files(out_files, &files)?;
     let sh_json = ShJson {
         input: source.input.clone(),
         layout: source.layout.name(),
@@ -88,20 +86,20 @@ pub(super) fn write(
         report_without_extraction: None,
         chosen: None,
     };
-    write_atomic(&path("sh.json"), &json_bytes(&sh_json)?)?;
+    out_files.put("sh.json", &json_bytes(&sh_json)?)?;
     names.push("sh.json");
     if out.previews {
         for (k, level) in bundle.specular.levels.iter().enumerate() {
             let cube = EnvMap::cube(level.clone(), Layout::CrossHorizontal)?;
             let img = &cube.to_files()[0].1;
-            write_atomic(
-                &path(&format!("preview_specular_{k}.exr")),
+            out_files.put(
+                &format!("preview_specular_{k}.exr"),
                 &encode(img, ImageFormat::Exr)?,
             )?;
         }
         let cube = EnvMap::cube(bundle.irradiance.clone(), Layout::CrossHorizontal)?;
-        write_atomic(
-            &path("preview_irradiance.exr"),
+        out_files.put(
+            "preview_irradiance.exr",
             &encode(&cube.to_files()[0].1, ImageFormat::Exr)?,
         )?;
         names.push("preview_*.exr");
@@ -111,5 +109,5 @@ pub(super) fn write(
         diffuse: Some("irradiance.ktx2: irradiance E(n), W/m² per unit radiance of the map"),
         dfg_layout: Some(DFG_LAYOUT),
     };
-    finish_bundle(dir, bundle, source, extras, names, (t, started))
+    finish_bundle(out_files, bundle, source, extras, names, (t, started))
 }

@@ -24,13 +24,13 @@ use super::{scaled, target_metadata, Target};
 use crate::brdf::Distribution;
 use crate::encode::ktx2::{encode_ktx2, Ktx2Texture, TexelFormat};
 use crate::ibl::bundle::{
-    finish_bundle, write_files, BakeJsonExtras, Bundle, SourceInfo, WriteSettings, DFG_SAMPLES,
+    finish_bundle, write_files, BakeJsonExtras, Bundle, FileSink, SourceInfo, WriteSettings,
+    DFG_SAMPLES,
 };
 use crate::ibl::cubemap::turn_about_y;
 use crate::ibl::dfg::dfg_grid;
 use crate::{Result, RgbImage};
-use std::path::Path;
-use std::time::Instant;
+use web_time::Instant;
 
 /// How ggx_lut.ktx2 is laid out (its metadata and bake.json).
 pub const KHRONOS_LUT_LAYOUT: &str = "R = scale, G = bias of F0 (B = E_ss); texel (i, j): \
@@ -50,7 +50,7 @@ pub fn khronos_lut(size: usize, samples: u32) -> RgbImage {
 }
 
 pub(super) fn write(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     out: WriteSettings,
@@ -104,11 +104,11 @@ pub(super) fn write(
             })?,
         ),
     ];
-    let names = write_files(dir, &files)?;
+    let names = write_files(out_files, &files)?;
     let extras = BakeJsonExtras {
         format: out.format.name(),
         diffuse: Some("lambertian.ktx2: E/pi, what the viewer multiplies by the diffuse colour"),
         dfg_layout: Some(KHRONOS_LUT_LAYOUT),
     };
-    finish_bundle(dir, bundle, source, extras, names, (t, started))
+    finish_bundle(out_files, bundle, source, extras, names, (t, started))
 }

@@ -23,7 +23,6 @@ use super::ladder::{RoughnessLadder, TEXEL_MATCHED_LAST_FACE};
 use crate::brdf::Distribution;
 use crate::encode::ktx2::TexelFormat;
 use crate::{Error, Result, RgbImage};
-use std::path::Path;
 
 /// The engine a bake is for (`glint bake --target`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -207,18 +206,18 @@ pub(super) fn target_metadata(
 /// atomically, bake.json last. Returns the names written.
 pub(super) fn write(
     target: Target,
-    dir: &Path,
+    out_files: &mut dyn super::bundle::FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     out: WriteSettings,
-    started: std::time::Instant,
+    started: web_time::Instant,
 ) -> Result<Vec<&'static str>> {
     target.check_format(out.format)?;
     match target {
-        Target::Glint => glint::write(dir, bundle, source, out, started),
-        Target::Bevy => bevy::write(dir, bundle, source, out, started),
-        Target::Khronos => khronos::write(dir, bundle, source, out, started),
-        Target::Filament => filament::write(dir, bundle, source, out, started),
-        Target::Three => three::write(dir, bundle, source, started),
+        Target::Glint => glint::write(out_files, bundle, source, out, started),
+        Target::Bevy => bevy::write(out_files, bundle, source, out, started),
+        Target::Khronos => khronos::write(out_files, bundle, source, out, started),
+        Target::Filament => filament::write(out_files, bundle, source, out, started),
+        Target::Three => three::write(out_files, bundle, source, started),
     }
 }

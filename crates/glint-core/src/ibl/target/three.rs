@@ -10,13 +10,11 @@
 //! ([`crate::sh::export::three_js`]). three.js builds its specular PMREM from the map
 //! itself at run time, so no cube is written.
 
-use crate::encode::write_atomic;
-use crate::ibl::bundle::{finish_bundle, json_bytes, BakeJsonExtras, Bundle, SourceInfo};
+use crate::ibl::bundle::{finish_bundle, json_bytes, BakeJsonExtras, Bundle, FileSink, SourceInfo};
 use crate::sh::export::three_js;
 use crate::Result;
 use serde::Serialize;
-use std::path::Path;
-use std::time::Instant;
+use web_time::Instant;
 
 /// lightprobe.json: a three.js JSON object document holding one `LightProbe`.
 #[derive(Serialize)]
@@ -54,7 +52,7 @@ struct UserData {
 }
 
 pub(super) fn write(
-    dir: &Path,
+    out_files: &mut dyn FileSink,
     bundle: &mut Bundle,
     source: &SourceInfo,
     started: Instant,
@@ -83,14 +81,14 @@ pub(super) fn write(
             },
         },
     };
-    write_atomic(&dir.join("lightprobe.json"), &json_bytes(&probe)?)?;
+    out_files.put("lightprobe.json", &json_bytes(&probe)?)?;
     let extras = BakeJsonExtras {
         format: "json",
         diffuse: None,
         dfg_layout: None,
     };
     finish_bundle(
-        dir,
+        out_files,
         bundle,
         source,
         extras,

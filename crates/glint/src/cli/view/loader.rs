@@ -1,10 +1,10 @@
 //! Loading scenes and maps for the viewer: a worker thread bakes the new scene while the
 //! old one keeps drawing; dropped files; the maps offered in the panel.
 
-use super::orbit::Orbit;
 use super::{centre_of, Running};
 use crate::cli::render::SceneArgs;
 use anyhow::Result;
+use glint::orbit::Orbit;
 use glint::realtime::Prepared;
 use glint_core::brdf::Material;
 use std::path::PathBuf;

@@ -19,11 +19,12 @@ use crate::cli::render::SceneArgs;
 use anyhow::{anyhow, Result};
 use clap::Args;
 use glam::DVec3;
+use glint::orbit::Orbit;
 use glint::realtime::Prepared;
 use glint_gpu::renderer::Renderer;
 use glint_gpu::Gpu;
 use loader::{nearby_maps, prepare, prepared_env_text, Loaded};
-use orbit::{LightControl, Orbit};
+use orbit::LightControl;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::mpsc::Receiver;
@@ -91,19 +92,7 @@ struct App {
 }
 
 fn centre_of(p: &Prepared) -> DVec3 {
-    let s: Vec<[f32; 4]> = p
-        .scene
-        .objects
-        .iter()
-        .map(glint_gpu::uniforms::bounding_sphere)
-        .collect();
-    if s.is_empty() {
-        return DVec3::ZERO;
-    }
-    s.iter()
-        .map(|b| DVec3::new(b[0] as f64, b[1] as f64, b[2] as f64))
-        .sum::<DVec3>()
-        / s.len() as f64
+    glint::orbit::centre_of(&p.scene.objects)
 }
 
 impl Running {
@@ -241,15 +230,8 @@ impl ApplicationHandler for App {
                 if let Some((button, last)) = r.drag {
                     let (dx, dy) = (p.0 - last.0, p.1 - last.1);
                     match button {
-                        MouseButton::Left => {
-                            r.orbit.yaw -= dx * 0.01;
-                            r.orbit.pitch = (r.orbit.pitch + dy * 0.01).clamp(-1.5, 1.5);
-                        }
-                        MouseButton::Right => {
-                            let c = r.orbit.camera(1, 1);
-                            let s = r.orbit.distance * 0.002;
-                            r.orbit.target += (-dx * c.right + dy * c.up) * s;
-                        }
+                        MouseButton::Left => r.orbit.turn(dx, dy),
+                        MouseButton::Right => r.orbit.pan(dx, dy),
                         _ => {}
                     }
                     r.drag = Some((button, p));
@@ -261,7 +243,7 @@ impl ApplicationHandler for App {
                     MouseScrollDelta::LineDelta(_, y) => y as f64,
                     MouseScrollDelta::PixelDelta(p) => p.y / 40.0,
                 };
-                r.orbit.distance = (r.orbit.distance * (1.0 - 0.1 * lines)).clamp(0.05, 1e4);
+                r.orbit.zoom(lines);
             }
             WindowEvent::RedrawRequested => {
                 if self.args.reload_test && r.frames == 1 && r.pending.is_none() {

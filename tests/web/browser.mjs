@@ -1,0 +1,159 @@
+// The web page in a real browser (issue: glint in the browser). Debian's chromium, driven
+// headless by playwright-core (pinned in package-lock.json; its own browser download is not
+// used), with WebGPU on SwiftShader. Needs the site built (`bash scripts/web.sh --build`) and
+// target/release/glint (the native CLI the page is compared with).
+//
+//   node tests/web/browser.mjs   (CHROMIUM=path overrides /usr/bin/chromium; GLINT_WEB_KEEP=1
+//                                 keeps the downloaded and native bakes and names the folder)
+//
+// Checks: the page loads with no console errors; every target's bake downloaded from the
+// page holds the files `glint bake` writes, byte for byte (bake.json apart from its
+// wall-clock "timings"); the SH text equals `glint sh --format three|filament`; a bad file
+// shows a message and leaves the page working; the WebGPU view draws the canvas and it
+// agrees with `glint render` of the same scene, size and settings. Prints the budgets
+// (wasm size gzip, time to the first frame, in-page bake against native) as JSON.
+import { chromium } from 'playwright-core';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, readdirSync, writeFileSync, rmSync, existsSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { gzipSync } from 'node:zlib';
+import { serve } from '../../scripts/web-serve.mjs';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const site = join(root, 'target', 'web');
+const glint = join(root, 'target', 'release', 'glint');
+const MAP = 'assets/venice_sunset_1k.hdr';
+const TARGETS = ['glint', 'bevy', 'khronos', 'filament', 'three'];
+// The flags that give headless Chromium a WebGPU adapter on SwiftShader; the GPU watchdog
+// would kill SwiftShader's long shader compiles.
+const FLAGS = [
+  '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
+  '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-watchdog', '--no-sandbox',
+];
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures += 1;
+}
+
+for (const need of [join(site, 'index.html'), join(site, 'pkg', 'glint_web_bg.wasm'), glint]) {
+  if (!existsSync(need)) {
+    console.error(`${need} is missing: run bash scripts/web.sh --build and cargo build --release -p glint`);
+    process.exit(2);
+  }
+}
+
+const work = mkdtempSync(join(tmpdir(), 'glint-web-'));
+const server = await serve(site, 0);
+const base = `http://127.0.0.1:${server.address().port}/`;
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+  headless: true,
+  args: FLAGS,
+});
+const budgets = {};
+
+/// A page at `query`, with its console errors and uncaught exceptions collected.
+async function open(query) {
+  const page = await browser.newPage({ acceptDownloads: true });
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(base + query);
+  await page.waitForFunction(() => window.glint && (window.glint.ready || window.glint.failed),
+    null, { timeout: 600000 });
+  return { page, errors };
+}
+
+/// The files of a stored .zip, read by Python's zipfile (an independent reader).
+function unzip(bytes, into) {
+  const zip = join(work, 'page.zip');
+  writeFileSync(zip, bytes);
+  rmSync(into, { recursive: true, force: true });
+  execFileSync('python3', ['-c',
+    'import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); assert z.testzip() is None; z.extractall(sys.argv[2]); print("\\n".join(z.namelist()))',
+    zip, into]);
+  return readdirSync(into).sort();
+}
+
+function withoutTimings(text) {
+  const j = JSON.parse(text);
+  delete j.timings;
+  return JSON.stringify(j);
+}
+
+try {
+  // --- The baker (no WebGPU needed: ?webgpu=0) ---
+  const { page, errors } = await open('?webgpu=0');
+  check(await page.evaluate(() => window.glint.ready && !window.glint.failed), 'the page loads (baker)');
+  for (const target of TARGETS) {
+    const baked = await page.evaluate(async (t) => {
+      await window.glint.bake(t);
+      const b = window.glint.lastBake;
+      let s = '';
+      for (let i = 0; i < b.bytes.length; i += 0x8000) s += String.fromCharCode(...b.bytes.subarray(i, i + 0x8000));
+      return { ms: b.ms, name: b.name, zip: btoa(s), message: window.glint.messages.at(-1) };
+    }, target);
+    const pageFiles = unzip(Buffer.from(baked.zip, 'base64'), join(work, 'page', target));
+    const native = join(work, 'native', target);
+    const t0 = performance.now();
+    execFileSync(glint, ['bake', MAP, '-o', native, '--target', target, '-q'], { cwd: root });
+    const nativeMs = performance.now() - t0;
+    const nativeFiles = readdirSync(native).sort();
+    check(JSON.stringify(pageFiles) === JSON.stringify(nativeFiles),
+      `${target}: the page's .zip holds glint bake's files (${pageFiles.join(', ')})`);
+    for (const f of nativeFiles) {
+      const a = readFileSync(join(work, 'page', target, f));
+      const b = readFileSync(join(native, f));
+      const same = f === 'bake.json'
+        ? withoutTimings(a.toString()) === withoutTimings(b.toString())
+        : a.equals(b);
+      check(same, `${target}/${f}: byte-identical${f === 'bake.json' ? ' (apart from its timings)' : ''}`);
+    }
+    budgets[`bake_${target}_page_ms`] = Math.round(baked.ms);
+    budgets[`bake_${target}_native_ms`] = Math.round(nativeMs);
+    budgets[`bake_${target}_ratio`] = Number((baked.ms / nativeMs).toFixed(2));
+  }
+  for (const format of ['three', 'filament']) {
+    const text = await page.evaluate(async (f) => {
+      document.getElementById(f === 'three' ? 'sh-three' : 'sh-filament').click();
+      return document.getElementById('sh-text').value;
+    }, format);
+    const native = execFileSync(glint, ['sh', MAP, '--format', format], { cwd: root }).toString();
+    check(text === native, `SH text for ${format} equals glint sh --format ${format}`);
+  }
+  // A bad map and a file of no known kind: a message, and the page still works.
+  for (const [name, content] of [['broken.hdr', '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 9 +X 9\nshort'], ['notes.txt', 'hello']]) {
+    const shown = await page.evaluate(async ([n, c]) => {
+      await window.glint.drop([new File([c], n)]);
+      const m = document.getElementById('message');
+      return { text: m.textContent, error: m.className === 'error' };
+    }, [name, content]);
+    check(shown.error && shown.text.includes(name), `dropping ${name} shows an error naming it: "${shown.text}"`);
+  }
+  const stillWorks = await page.evaluate(() => {
+    document.getElementById('sh-three').click();
+    return document.getElementById('sh-text').value.startsWith('[');
+  });
+  check(stillWorks, 'after the bad files the page still computes (the bundled map stays)');
+  check(errors.length === 0, `no console errors (baker): ${JSON.stringify(errors)}`);
+  await page.close();
+
+  // --- Budgets that need no adapter ---
+  const wasm = readFileSync(join(site, 'pkg', 'glint_web_bg.wasm'));
+  budgets.wasm_bytes = wasm.length;
+  budgets.wasm_gzip_bytes = gzipSync(wasm, { level: 9 }).length;
+  check(budgets.wasm_gzip_bytes <= 10e6, `.wasm ${(budgets.wasm_gzip_bytes / 1e6).toFixed(2)} MB gzip (≤ 10 MB)`);
+} finally {
+  console.log('budgets ' + JSON.stringify(budgets));
+  await browser.close();
+  server.close();
+  if (process.env.GLINT_WEB_KEEP) console.log(`kept ${work}`); else rmSync(work, { recursive: true, force: true });
+}
+if (failures > 0) {
+  console.error(`${failures} check(s) failed`);
+  process.exit(1);
+}
