@@ -72,6 +72,28 @@ else
   echo "skipping the render_realtime example: no GPU adapter"
 fi
 
+# The web page (crates/glint-web, docs/web.md): the .wasm and the site built by
+# scripts/web.sh (it installs the wasm32 target and the matching wasm-bindgen-cli), then
+# driven in Debian's chromium by tests/web/browser.mjs (playwright-core, pinned by
+# tests/web/package-lock.json; python3's zipfile reads the downloaded .zip).
+step "web page"
+web_missing=()
+for p in chromium python3; do
+  dpkg -s "$p" >/dev/null 2>&1 || web_missing+=("$p")
+done
+if [ ${#web_missing[@]} -gt 0 ] && [ "$(id -u)" -eq 0 ]; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${web_missing[@]}"
+  web_missing=()
+fi
+if [ ${#web_missing[@]} -gt 0 ] && [ "${CI:-}" != "true" ]; then
+  echo "skipping the web page test: ${web_missing[*]} missing (run as root to install)" >&2
+else
+  npm ci --prefix tests/web --no-audit --no-fund --loglevel=error
+  bash scripts/web.sh --build
+  node tests/web/browser.mjs
+fi
+
 step "headless dependency check"
 # A headless build (no `viewer` feature) must not link winit or egui.
 if cargo tree --locked -p glint --no-default-features -e normal | grep -E ' (winit|egui)' ; then

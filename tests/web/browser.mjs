@@ -18,7 +18,7 @@ import { mkdtempSync, readFileSync, readdirSync, writeFileSync, rmSync, existsSy
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { gzipSync } from 'node:zlib';
+import { gzipSync, inflateSync } from 'node:zlib';
 import { serve } from '../../scripts/web-serve.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -32,6 +32,13 @@ const FLAGS = [
   '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
   '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-watchdog', '--no-sandbox',
 ];
+
+// The view compared with `glint render`: the paper scene's teapot, unshadowed SH diffuse,
+// no MSAA, at a size SwiftShader draws in seconds. (SwiftShader compiles the glass balls'
+// shader path for minutes, past any test's time: docs/web.md.) Tolerance: both sides are
+// the same WGSL on two float implementations (Tint → SwiftShader against naga → lavapipe),
+// tone-mapped and quantised to 8 bits; 0.5% is the issue's bound.
+const VIEW = { scene: 'paper-teapot', size: [320, 180], msaa: 1, prt: false, tolerance: 0.005 };
 
 let failures = 0;
 function check(ok, what) {
@@ -77,6 +84,61 @@ function unzip(bytes, into) {
     'import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); assert z.testzip() is None; z.extractall(sys.argv[2]); print("\\n".join(z.namelist()))',
     zip, into]);
   return readdirSync(into).sort();
+}
+
+/// The pixels of an 8-bit RGB or RGBA PNG (non-interlaced), as RGB: the five scanline
+/// filters of the PNG specification, section 9.
+function decodePng(buf) {
+  let pos = 8;
+  let width = 0;
+  let height = 0;
+  let channels = 0;
+  const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos);
+    const type = buf.toString('latin1', pos + 4, pos + 8);
+    const data = buf.subarray(pos + 8, pos + 8 + len);
+    if (type === 'IHDR') {
+      width = data.readUInt32BE(0);
+      height = data.readUInt32BE(4);
+      const [depth, colour, , , interlace] = data.subarray(8, 13);
+      if (depth !== 8 || interlace !== 0 || (colour !== 2 && colour !== 6)) throw new Error(`PNG kind ${depth}/${colour}/${interlace}`);
+      channels = colour === 2 ? 3 : 4;
+    } else if (type === 'IDAT') {
+      idat.push(data);
+    }
+    pos += 12 + len;
+  }
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = width * channels;
+  const out = new Uint8Array(width * height * 3);
+  let prev = new Uint8Array(stride);
+  for (let y = 0; y < height; y++) {
+    const filter = raw[y * (stride + 1)];
+    const line = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    const cur = new Uint8Array(stride);
+    for (let i = 0; i < stride; i++) {
+      const a = i >= channels ? cur[i - channels] : 0;
+      const b = prev[i];
+      const c = i >= channels ? prev[i - channels] : 0;
+      let p = 0;
+      if (filter === 1) p = a;
+      else if (filter === 2) p = b;
+      else if (filter === 3) p = (a + b) >> 1;
+      else if (filter === 4) {
+        const pa = Math.abs(b - c);
+        const pb = Math.abs(a - c);
+        const pc = Math.abs(a + b - 2 * c);
+        p = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      }
+      cur[i] = (line[i] + p) & 0xff;
+    }
+    for (let x = 0; x < width; x++) {
+      for (let k = 0; k < 3; k++) out[(y * width + x) * 3 + k] = cur[x * channels + k];
+    }
+    prev = cur;
+  }
+  return { width, height, rgb: out };
 }
 
 function withoutTimings(text) {
@@ -141,6 +203,43 @@ try {
   check(stillWorks, 'after the bad files the page still computes (the bundled map stays)');
   check(errors.length === 0, `no console errors (baker): ${JSON.stringify(errors)}`);
   await page.close();
+
+  // --- The WebGPU view against glint render (SwiftShader: see VIEW below) ---
+  const [w, h] = VIEW.size;
+  const view = await open(`?size=${w}x${h}&scene=${VIEW.scene}&msaa=${VIEW.msaa}&prt=${VIEW.prt ? 1 : 0}`);
+  const state = await view.page.evaluate(() => ({ view: window.glint.view, failed: window.glint.failed,
+    first: window.glint.firstFrameMs, timeline: window.glint.timeline, timings: window.glint.timings, adapter: document.getElementById('adapter').textContent }));
+  check(state.view === true && !state.failed, `the WebGPU view starts (${state.adapter}${state.failed ? ': ' + state.failed : ''})`);
+  if (state.view) {
+    budgets.first_frame_ms = Math.round(state.first);
+    budgets.page_startup_ms = state.timings;
+    const t0 = Date.now();
+    const url = await view.page.evaluate(() => window.glint.drawAndRead());
+    budgets.page_frame_and_readback_ms = Date.now() - t0;
+    const pagePng = decodePng(Buffer.from(url.split(',')[1], 'base64'));
+    const nativePath = join(work, 'native.png');
+    const args = ['render', '--scene', VIEW.scene, '--size', `${w}x${h}`, '--msaa', String(VIEW.msaa), '-o', nativePath, '--json'];
+    if (!VIEW.prt) args.push('--no-prt');
+    const summary = JSON.parse(execFileSync(glint, args, { cwd: root, env: { ...process.env, NODEVICE_SELECT: '1' } }).toString());
+    budgets.native_frame_ms = Math.round(summary.frame_ms);
+    const nativePng = decodePng(readFileSync(nativePath));
+    check(pagePng.width === w && pagePng.height === h, `the canvas is ${pagePng.width}x${pagePng.height}`);
+    let diff = 0;
+    let sum = 0;
+    let worst = 0;
+    for (let i = 0; i < nativePng.rgb.length; i++) {
+      const d = Math.abs(pagePng.rgb[i] - nativePng.rgb[i]);
+      diff += d;
+      sum += nativePng.rgb[i];
+      worst = Math.max(worst, d);
+    }
+    const rel = diff / sum;
+    budgets.canvas_vs_native_mean_rel = Number(rel.toExponential(3));
+    budgets.canvas_vs_native_worst_8bit = worst;
+    check(rel <= VIEW.tolerance, `the canvas agrees with glint render: mean relative difference ${(rel * 100).toFixed(3)}% (≤ ${VIEW.tolerance * 100}%), worst channel ${worst}/255`);
+  }
+  check(view.errors.length === 0, `no console errors (view): ${JSON.stringify(view.errors)}`);
+  await view.page.close();
 
   // --- Budgets that need no adapter ---
   const wasm = readFileSync(join(site, 'pkg', 'glint_web_bg.wasm'));

@@ -252,9 +252,15 @@ impl Viewer {
         Ok(t.elapsed().as_secs_f64() * 1e3)
     }
 
-    /// The adapter and backend, e.g. "SwiftShader Device (Subzero) (browserwebgpu)".
+    /// The adapter and backend, e.g. "WebGPU adapter (browserwebgpu)".
     pub fn adapter(&self) -> String {
         let (name, backend) = self.gpu.describe();
+        // Browsers may keep the adapter's name to themselves.
+        let name = if name.is_empty() {
+            "WebGPU adapter"
+        } else {
+            &name
+        };
         format!("{name} ({backend})")
     }
 
