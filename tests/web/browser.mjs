@@ -238,6 +238,18 @@ try {
     budgets.canvas_vs_native_worst_8bit = worst;
     check(rel <= VIEW.tolerance, `the canvas agrees with glint render: mean relative difference ${(rel * 100).toFixed(3)}% (≤ ${VIEW.tolerance * 100}%), worst channel ${worst}/255`);
   }
+  if (state.view) {
+    // A drag on a slow adapter: the frames hold the 50 ms budget at a lower resolution,
+    // and the frame after release is full resolution.
+    // (The first frames return at once: the adapter queues up to two; a frame time
+    // arrives once the queue is full.)
+    const drag = await view.page.evaluate(() => window.glint.dragFrames(8));
+    budgets.drag = drag;
+    const firstSlow = drag.times.findIndex((t, i) => i > 0 && t > 50);
+    const lowered = firstSlow < 0 || drag.divisors.slice(firstSlow + 1).some((d) => d > 1);
+    check(lowered && firstSlow < drag.times.length - 1, `moving frames of ${drag.times.map((t) => t.toFixed(0)).join(', ')} ms drawn at 1/${drag.divisors.join(', 1/')} resolution`);
+    check(drag.after === 1, 'the frame after the drag is full resolution');
+  }
   check(view.errors.length === 0, `no console errors (view): ${JSON.stringify(view.errors)}`);
   await view.page.close();
 

@@ -5,6 +5,7 @@
 
 use crate::options::PageOptions;
 use crate::session;
+use glint::interactive::{reduced_size, DynamicResolution};
 use glint::orbit::{centre_of, Orbit};
 use glint::realtime::Prepared;
 use glint_gpu::renderer::{Output, Renderer};
@@ -75,6 +76,12 @@ pub struct Viewer {
     device_ms: f64,
     /// Milliseconds to make the last renderer (pipelines, uploads).
     renderer_ms: f64,
+    /// The drawing resolution while the camera moves.
+    resolution: DynamicResolution,
+    /// Whether the camera is moving (the page says so: a drag or the wheel).
+    moving: bool,
+    /// When the last frame was drawn, and whether it was a moving one.
+    last_draw: Option<(Instant, bool)>,
 }
 
 /// Whether `b` needs the scene prepared again (bakes, PRT, scene, size) rather than only
@@ -153,6 +160,9 @@ impl Viewer {
             last_prepare_ms: prepare_ms,
             device_ms,
             renderer_ms,
+            resolution: DynamicResolution::default(),
+            moving: false,
+            last_draw: None,
         };
         v.apply_frame_settings();
         v.gpu.check("preparing the scene").map_err(js)?;
@@ -218,12 +228,35 @@ impl Viewer {
         self.orbit.zoom(lines);
     }
 
-    /// Draws one frame into the canvas. Returns the milliseconds spent recording and
-    /// submitting it.
+    /// Says whether the camera is moving: while it is, frames are drawn at a fraction of
+    /// the resolution that holds 50 ms a frame (`glint::interactive`); the first frame
+    /// after it stops is full resolution.
+    pub fn set_moving(&mut self, moving: bool) {
+        self.moving = moving;
+    }
+
+    /// The resolution divisor of the last frame (1: full).
+    pub fn resolution_divisor(&self) -> u32 {
+        self.resolution.divisor()
+    }
+
+    /// Draws one frame into the canvas. Returns the milliseconds since the previous frame
+    /// when both were moving ones (what the page shows as the frame time), else the
+    /// milliseconds spent recording and submitting this one.
     pub fn draw(&mut self) -> Result<f64, JsError> {
         let t = Instant::now();
+        // The time between two moving frames drawn back to back is the frame time the
+        // adapter sustains (getCurrentTexture waits for a free texture).
+        let between = match self.last_draw {
+            Some((last, true)) if self.moving => Some(last.elapsed().as_secs_f64() * 1e3),
+            _ => None,
+        };
+        let d = self
+            .resolution
+            .next(self.moving, between.filter(|ms| *ms < 1000.0));
         let (w, h) = (self.config.width as usize, self.config.height as usize);
-        self.prepared.view.camera = self.orbit.camera(w, h);
+        let (rw, rh) = reduced_size(w, h, d);
+        self.prepared.view.camera = self.orbit.camera(rw, rh);
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
             | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
@@ -244,12 +277,14 @@ impl Viewer {
                 view: &view,
                 format: self.view_format,
                 offset: [0, 0],
+                display: Some([w as u32, h as u32]),
             }),
         );
         self.gpu.queue.submit([enc.finish()]);
         self.gpu.check("drawing a frame").map_err(js)?;
         self.gpu.queue.present(frame);
-        Ok(t.elapsed().as_secs_f64() * 1e3)
+        self.last_draw = Some((Instant::now(), self.moving));
+        Ok(between.unwrap_or_else(|| t.elapsed().as_secs_f64() * 1e3))
     }
 
     /// The adapter and backend, e.g. "WebGPU adapter (browserwebgpu)".

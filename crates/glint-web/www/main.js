@@ -115,7 +115,8 @@ function draw() {
   state.frameMs.push(ms);
   if (state.frameMs.length > 30) state.frameMs.shift();
   const mean = state.frameMs.reduce((a, b) => a + b, 0) / state.frameMs.length;
-  $('frame-time').textContent = `${mean.toFixed(1)} ms/frame (CPU side)`;
+  const d = state.viewer.resolution_divisor();
+  $('frame-time').textContent = `${mean.toFixed(1)} ms/frame` + (d > 1 ? ` at 1/${d} resolution while moving` : '');
   if (hooks.firstFrameMs === null) hooks.firstFrameMs = performance.now() - hooks.startedAt;
 }
 
@@ -136,6 +137,22 @@ function loop() {
 hooks.drawAndRead = () => {
   draw();
   return canvas.toDataURL('image/png');
+};
+/// Drags the camera for `n` frames (5 px each), then releases it: the divisors the frames
+/// were drawn at, the frame times, and the divisor of the frame after release.
+hooks.dragFrames = async (n) => {
+  const divisors = [];
+  const times = [];
+  state.viewer.set_moving(true);
+  for (let i = 0; i < n; i++) {
+    state.viewer.turn(5, 0);
+    times.push(state.viewer.draw());
+    divisors.push(state.viewer.resolution_divisor());
+    await new Promise((r) => requestAnimationFrame(() => r()));
+  }
+  state.viewer.set_moving(false);
+  state.viewer.draw();
+  return { divisors, times, after: state.viewer.resolution_divisor() };
 };
 hooks.setOptions = (patch) => {
   for (const [k, v] of Object.entries(patch)) {
@@ -251,9 +268,18 @@ function wire() {
   }
   $('exposure_ev').addEventListener('input', () => applyOptions(''));
   let drag = null;
+  // While the camera moves, frames hold 50 ms at a lower resolution; when it stops, one
+  // full-resolution frame.
+  let still = null;
+  const moving = () => {
+    state.viewer.set_moving(true);
+    clearTimeout(still);
+    still = setTimeout(() => { if (!drag) { state.viewer.set_moving(false); state.dirty = true; } }, 150);
+  };
   canvas.addEventListener('pointerdown', (e) => {
     drag = { x: e.clientX, y: e.clientY, pan: e.button === 2 || e.shiftKey };
     canvas.setPointerCapture(e.pointerId);
+    state.viewer.set_moving(true);
   });
   canvas.addEventListener('pointermove', (e) => {
     if (!drag || state.busy) return;
@@ -264,11 +290,16 @@ function wire() {
     if (drag.pan) state.viewer.pan(dx, dy); else state.viewer.turn(dx, dy);
     state.dirty = true;
   });
-  canvas.addEventListener('pointerup', () => { drag = null; });
+  canvas.addEventListener('pointerup', () => {
+    drag = null;
+    state.viewer.set_moving(false);
+    state.dirty = true;
+  });
   canvas.addEventListener('contextmenu', (e) => e.preventDefault());
   canvas.addEventListener('wheel', (e) => {
     e.preventDefault();
     state.viewer.zoom(-e.deltaY / 100);
+    moving();
     state.dirty = true;
   }, { passive: false });
 }

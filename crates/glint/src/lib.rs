@@ -26,6 +26,7 @@
 
 pub mod bake;
 pub mod bench;
+pub mod interactive;
 pub mod orbit;
 pub mod paper;
 pub mod realtime;

@@ -116,6 +116,11 @@ pub struct Output<'a> {
     pub format: wgpu::TextureFormat,
     /// Top-left corner of the image in the view, pixels.
     pub offset: [u32; 2],
+    /// The size the image is shown at, pixels; None: the camera's. Larger than the camera's
+    /// image, each rendered pixel covers a block of shown ones (nearest): the viewers draw
+    /// at a fraction of the resolution while the camera moves on slow adapters
+    /// (`glint::interactive::DynamicResolution`).
+    pub display: Option<[u32; 2]>,
 }
 
 pub use material_maps::TextureTimes;

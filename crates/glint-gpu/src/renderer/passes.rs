@@ -58,6 +58,14 @@ impl Renderer {
         }
         self.hdr_pass(encoder, culled, &features);
         let offset = output.as_ref().map(|o| o.offset).unwrap_or([0, 0]);
+        // Shown at `display`: the rendered pixel of a shown one is at (p − offset)·w/display
+        // (exactly 1 when shown at the camera's size).
+        let shown = output
+            .as_ref()
+            .and_then(|o| o.display)
+            .filter(|d| d[0] > 0 && d[1] > 0)
+            .unwrap_or([w, h]);
+        let to_rendered = w as f32 / shown[0] as f32;
         self.queue.write_buffer(
             &self.post_buf,
             0,
@@ -67,12 +75,12 @@ impl Renderer {
                 offset[0] as f32,
                 offset[1] as f32,
                 k as f32,
-                0.0,
-                0.0,
+                to_rendered,
+                h as f32 / shown[1] as f32,
                 0.0,
             ]),
         );
-        self.output_pass(encoder, output, offset, [w, h], g.tonemap as u32);
+        self.output_pass(encoder, output, offset, shown, g.tonemap as u32);
     }
 
     /// The depth pre-pass with occlusion culling (renderer/culling.rs): depth and each

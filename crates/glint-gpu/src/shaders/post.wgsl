@@ -11,7 +11,8 @@ fn vs_post(@builtin(vertex_index) vi: u32) -> PostIn {
 
 
 // params.x: exposure scale, y: tone mapper, zw: the viewport's top-left corner (pixels);
-// scale.x: the supersampling factor k (hdr is k × the output's size).
+// scale.x: the supersampling factor k (hdr is k × the output's size); scale.yz: rendered
+// over shown pixels per axis (1, or below 1 where a smaller image is shown enlarged).
 struct Post {
     params: vec4f,
     scale: vec4f,
@@ -67,7 +68,7 @@ fn fs_post(in: PostIn) -> @location(0) vec4f {
     // The mean of the output pixel's k × k rendered pixels (linear radiance, before
     // exposure and tone mapping; renderer::box_downsample does the same for readback).
     let k = i32(post.scale.x);
-    let corner = vec2i(in.pos.xy - post.params.zw) * k;
+    let corner = vec2i(floor((in.pos.xy - post.params.zw) * post.scale.yz)) * k;
     var sum = vec3f(0.0);
     for (var j = 0; j < k; j = j + 1) {
         for (var i = 0; i < k; i = i + 1) {

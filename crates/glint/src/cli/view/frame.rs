@@ -41,6 +41,7 @@ impl Running {
                 view: &view,
                 format: self.config.format,
                 offset: [self.panel_px.min(self.config.width - 1), 0],
+                display: Some(self.shown),
             }),
         );
         let extra = self.encode_panel(&mut enc, &view, out);
@@ -57,15 +58,27 @@ impl Running {
         Ok(())
     }
 
-    /// The camera for the area right of the panel (its width from the last frame) and the
-    /// point lights (the panel's light replaces the command line's first one).
+    /// The camera for the area right of the panel (its width from the last frame), drawn
+    /// at a fraction of the resolution while a drag moves it and frames are slow
+    /// (glint::interactive), and the point lights (the panel's light replaces the command
+    /// line's first one).
     fn update_view(&mut self) {
         let px = self.panel_px.min(self.config.width - 1);
         let (w, h) = (
             (self.config.width - px) as usize,
             self.config.height as usize,
         );
-        self.prepared.view.camera = self.orbit.camera(w, h);
+        let moving = self.drag.is_some();
+        let last = self
+            .frame_ms
+            .back()
+            .copied()
+            .filter(|_| moving && self.last_moving);
+        let d = self.resolution.next(moving, last);
+        self.last_moving = moving;
+        let (rw, rh) = glint::interactive::reduced_size(w, h, d);
+        self.shown = [w as u32, h as u32];
+        self.prepared.view.camera = self.orbit.camera(rw, rh);
         let mut lights = self.args_lights.clone();
         if let Some(l) = self.light.light(self.orbit.target) {
             if lights.is_empty() {

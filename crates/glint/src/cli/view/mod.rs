@@ -66,6 +66,11 @@ struct Running {
     pending: Option<(Receiver<Result<Loaded>>, String)>,
     message: String,
     frame_ms: VecDeque<f64>,
+    /// The drawing resolution while the camera moves (a drag): glint::interactive.
+    resolution: glint::interactive::DynamicResolution,
+    /// Whether the last frame was drawn while moving, and its shown size.
+    last_moving: bool,
+    shown: [u32; 2],
     last: Instant,
     drag: Option<(MouseButton, (f64, f64))>,
     cursor: (f64, f64),
@@ -165,6 +170,9 @@ impl Running {
             egui_renderer,
             pending: None,
             frame_ms: VecDeque::new(),
+            resolution: glint::interactive::DynamicResolution::default(),
+            last_moving: false,
+            shown: [1, 1],
             last: Instant::now(),
             drag: None,
             cursor: (0.0, 0.0),

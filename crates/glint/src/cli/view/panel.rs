@@ -72,6 +72,10 @@ impl Running {
             "{ms:.2} ms/frame  {:.1} FPS",
             if ms > 0.0 { 1000.0 / ms } else { 0.0 }
         ));
+        let d = self.resolution.divisor();
+        if d > 1 {
+            ui.label(format!("moving: drawn at 1/{d} resolution"));
+        }
         if let Some((_, label)) = &self.pending {
             ui.horizontal(|ui| {
                 ui.spinner();
