@@ -141,6 +141,37 @@ function decodePng(buf) {
   return { width, height, rgb: out };
 }
 
+/// Draws the page's canvas and compares it with `glint render` of `scene` at the view's
+/// size and settings (mean relative difference of the 8-bit channels).
+async function compareWithNative(page, scene, label) {
+  const [w, h] = VIEW.size;
+  const t0 = Date.now();
+  const url = await page.evaluate(() => window.glint.drawAndRead());
+  budgets[`${label}_page_frame_and_readback_ms`] = Date.now() - t0;
+  const pagePng = decodePng(Buffer.from(url.split(',')[1], 'base64'));
+  const nativePath = join(work, 'native.png');
+  const args = ['render', '--scene', scene, '--size', `${w}x${h}`, '--msaa', String(VIEW.msaa), '-o', nativePath, '--json'];
+  if (!VIEW.prt) args.push('--no-prt');
+  const summary = JSON.parse(execFileSync(glint, args, { cwd: root, env: { ...process.env, NODEVICE_SELECT: '1' } }).toString());
+  budgets[`${label}_native_frame_ms`] = Math.round(summary.frame_ms);
+  const nativePng = decodePng(readFileSync(nativePath));
+  check(pagePng.width === w && pagePng.height === h, `${label}: the canvas is ${pagePng.width}x${pagePng.height}`);
+  let diff = 0;
+  let sum = 0;
+  let worst = 0;
+  for (let i = 0; i < nativePng.rgb.length; i++) {
+    const d = Math.abs(pagePng.rgb[i] - nativePng.rgb[i]);
+    diff += d;
+    sum += nativePng.rgb[i];
+    worst = Math.max(worst, d);
+  }
+  const rel = diff / sum;
+  budgets[`${label}_canvas_vs_native_mean_rel`] = Number(rel.toExponential(3));
+  budgets[`${label}_canvas_vs_native_worst_8bit`] = worst;
+  if (process.env.GLINT_WEB_KEEP) writeFileSync(join(work, `${label}_page.png`), Buffer.from(url.split(',')[1], 'base64'));
+  check(rel <= VIEW.tolerance, `${label}: the canvas agrees with glint render: mean relative difference ${(rel * 100).toFixed(3)}% (≤ ${VIEW.tolerance * 100}%), worst channel ${worst}/255`);
+}
+
 function withoutTimings(text) {
   const j = JSON.parse(text);
   delete j.timings;
@@ -213,30 +244,7 @@ try {
   if (state.view) {
     budgets.first_frame_ms = Math.round(state.first);
     budgets.page_startup_ms = state.timings;
-    const t0 = Date.now();
-    const url = await view.page.evaluate(() => window.glint.drawAndRead());
-    budgets.page_frame_and_readback_ms = Date.now() - t0;
-    const pagePng = decodePng(Buffer.from(url.split(',')[1], 'base64'));
-    const nativePath = join(work, 'native.png');
-    const args = ['render', '--scene', VIEW.scene, '--size', `${w}x${h}`, '--msaa', String(VIEW.msaa), '-o', nativePath, '--json'];
-    if (!VIEW.prt) args.push('--no-prt');
-    const summary = JSON.parse(execFileSync(glint, args, { cwd: root, env: { ...process.env, NODEVICE_SELECT: '1' } }).toString());
-    budgets.native_frame_ms = Math.round(summary.frame_ms);
-    const nativePng = decodePng(readFileSync(nativePath));
-    check(pagePng.width === w && pagePng.height === h, `the canvas is ${pagePng.width}x${pagePng.height}`);
-    let diff = 0;
-    let sum = 0;
-    let worst = 0;
-    for (let i = 0; i < nativePng.rgb.length; i++) {
-      const d = Math.abs(pagePng.rgb[i] - nativePng.rgb[i]);
-      diff += d;
-      sum += nativePng.rgb[i];
-      worst = Math.max(worst, d);
-    }
-    const rel = diff / sum;
-    budgets.canvas_vs_native_mean_rel = Number(rel.toExponential(3));
-    budgets.canvas_vs_native_worst_8bit = worst;
-    check(rel <= VIEW.tolerance, `the canvas agrees with glint render: mean relative difference ${(rel * 100).toFixed(3)}% (≤ ${VIEW.tolerance * 100}%), worst channel ${worst}/255`);
+    await compareWithNative(view.page, VIEW.scene, 'paper-teapot');
   }
   if (state.view) {
     // A drag on a slow adapter: the frames hold the 50 ms budget at a lower resolution,
@@ -249,6 +257,18 @@ try {
     const lowered = firstSlow < 0 || drag.divisors.slice(firstSlow + 1).some((d) => d > 1);
     check(lowered && firstSlow < drag.times.length - 1, `moving frames of ${drag.times.map((t) => t.toFixed(0)).join(', ')} ms drawn at 1/${drag.divisors.join(', 1/')} resolution`);
     check(drag.after === 1, 'the frame after the drag is full resolution');
+  }
+  if (state.view) {
+    // A dropped .glb (textured: base colour, metallic-roughness, normal map) drawn as
+    // `glint render` draws the file.
+    const glb = 'tests/references/gltf/textured.glb';
+    const loaded = await view.page.evaluate(async (b64) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      await window.glint.drop([new File([bytes], 'textured.glb')]);
+      return document.getElementById('message').textContent;
+    }, readFileSync(join(root, glb)).toString('base64'));
+    check(loaded.startsWith('loaded textured.glb'), `dropping a .glb loads it: "${loaded}"`);
+    await compareWithNative(view.page, glb, 'textured.glb');
   }
   check(view.errors.length === 0, `no console errors (view): ${JSON.stringify(view.errors)}`);
   await view.page.close();

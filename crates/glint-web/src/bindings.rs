@@ -251,9 +251,10 @@ impl Viewer {
             Some((last, true)) if self.moving => Some(last.elapsed().as_secs_f64() * 1e3),
             _ => None,
         };
+        // Over 5 s between two moving frames: the pointer rested, not a frame's time.
         let d = self
             .resolution
-            .next(self.moving, between.filter(|ms| *ms < 1000.0));
+            .next(self.moving, between.filter(|ms| *ms < 5000.0));
         let (w, h) = (self.config.width as usize, self.config.height as usize);
         let (rw, rh) = reduced_size(w, h, d);
         self.prepared.view.camera = self.orbit.camera(rw, rh);
