@@ -13,6 +13,8 @@ pub struct DynamicResolution {
     /// The largest divisor (1/d of the resolution per axis).
     pub max_divisor: u32,
     divisor: u32,
+    /// The moving frame before the last: its time and divisor.
+    previous: Option<(f64, u32)>,
 }
 
 /// The viewers' budget: 50 ms a frame (20 frames a second) while the camera moves.
@@ -25,6 +27,7 @@ impl DynamicResolution {
             budget_ms,
             max_divisor: 4,
             divisor: 1,
+            previous: None,
         }
     }
 
@@ -34,18 +37,26 @@ impl DynamicResolution {
     }
 
     /// The divisor for the next frame: 1 when the camera is still; while it moves, from
-    /// the last moving frame's time at the current divisor (a frame's cost goes with its
-    /// pixels, 1/d²): the smallest d whose predicted time is within the budget, lowered
-    /// only when the prediction at d − 1 is under 70% of it (no flicker between two).
+    /// the slower of the last two moving frames (each brought to the current divisor: a
+    /// frame's cost goes with its pixels, 1/d²; a frame the adapter only queued returns
+    /// at once, the next one waits for it): the smallest d whose predicted time is within
+    /// the budget, lowered only when the prediction at d − 1 is under 70% of it (no
+    /// flicker between two).
     pub fn next(&mut self, moving: bool, last_moving_frame_ms: Option<f64>) -> u32 {
         if !moving {
             self.divisor = 1;
+            self.previous = None;
             return 1;
         }
-        let Some(t) = last_moving_frame_ms.filter(|t| t.is_finite() && *t > 0.0) else {
+        let Some(last) = last_moving_frame_ms.filter(|t| t.is_finite() && *t > 0.0) else {
             return self.divisor;
         };
         let d = self.divisor as f64;
+        let t = match self.previous {
+            Some((p, pd)) => last.max(p * (pd as f64 / d) * (pd as f64 / d)),
+            None => last,
+        };
+        self.previous = Some((last, self.divisor));
         // Predicted time at divisor e: t · (d/e)².
         let at = |e: f64| t * (d / e) * (d / e);
         let mut e = 1u32;
@@ -84,7 +95,8 @@ mod tests {
         assert_eq!(g.next(true, Some(400.0)), 3);
         // Measured 44 ms at 3: within the budget; at 2 it would be 100: stay.
         assert_eq!(g.next(true, Some(44.0)), 3);
-        // The adapter got faster (10 ms at 3 → 22.5 at 2, 90 at 1): 2.
+        // The adapter got faster (10 ms at 3 → 22.5 at 2, 90 at 1), twice: 2.
+        assert_eq!(g.next(true, Some(10.0)), 3);
         assert_eq!(g.next(true, Some(10.0)), 2);
         // Too slow even at the largest divisor: the largest.
         assert_eq!(g.next(true, Some(5000.0)), 4);
@@ -110,8 +122,18 @@ mod tests {
         assert_eq!(g.next(true, Some(36.0)), 2);
         // 9 ms at 2 predicts 36 at 1, over 70% of the budget (35): stay at 2.
         assert_eq!(g.next(true, Some(9.0)), 2);
-        // 8 ms at 2 predicts 32 at 1: lower.
+        // 8 ms at 2 after 9: the slower predicts 36 at 1: stay; 8 again: 32: lower.
+        assert_eq!(g.next(true, Some(8.0)), 2);
         assert_eq!(g.next(true, Some(8.0)), 1);
+    }
+
+    #[test]
+    fn a_queued_frame_does_not_raise_the_resolution() {
+        let mut g = DynamicResolution::new(50.0);
+        assert_eq!(g.next(true, Some(2600.0)), 4);
+        // The next frame only queued (4 ms): the one before still counts (2600 at 1 is
+        // 162 at 4): stay at 4.
+        assert_eq!(g.next(true, Some(4.0)), 4);
     }
 
     #[test]
