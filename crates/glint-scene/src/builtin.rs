@@ -257,10 +257,13 @@ pub fn framing(objects: &[Object], width: usize, height: usize) -> Camera {
     )
 }
 
-/// The bundled map (assets/venice_sunset_1k.hdr): the working directory's copy, else the
+/// The bundled map's path, relative to the repository root (and to where `glint` runs).
+pub const BUNDLED_MAP: &str = "assets/venice_sunset_1k.hdr";
+
+/// The bundled map ([`BUNDLED_MAP`]): the working directory's copy, else the
 /// repository's.
 pub fn default_environment_path() -> PathBuf {
-    let local = PathBuf::from("assets/venice_sunset_1k.hdr");
+    let local = PathBuf::from(BUNDLED_MAP);
     if glint_core::files::is_file(&local) {
         return local;
     }

@@ -11,9 +11,8 @@ use glint_scene::{SceneRequest, SceneSource};
 use serde::Deserialize;
 use std::path::PathBuf;
 
-/// Where the bundled map is provided in the page (the path `glint render` reads it from,
-/// relative to the repository root; `glint_scene::builtin::default_environment_path`).
-pub const BUNDLED_MAP: &str = "assets/venice_sunset_1k.hdr";
+/// Where the bundled map is provided in the page: the path `glint render` reads it from.
+pub use glint_scene::builtin::BUNDLED_MAP;
 
 /// The folder the page provides dropped files under (`glint_core::files`).
 pub const DROPPED: &str = "dropped";

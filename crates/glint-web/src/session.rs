@@ -80,12 +80,7 @@ pub fn sh_text(map: &Path, format: &str) -> Result<String> {
     };
     let res = compute(map, &loaded, &settings, &|_| {})?;
     match format {
-        "three" => {
-            let v = export::three_js(&res.radiance);
-            serde_json::to_string(&v.to_vec())
-                .map(|s| s + "\n")
-                .map_err(|e| Error::Invalid(format!("SH text: {e}")))
-        }
+        "three" => Ok(export::three_js_text(&res.radiance)),
         "filament" => Ok(export::filament_text(&res.radiance)),
         f => Err(Error::setting(
             "format",

@@ -53,6 +53,13 @@ pub fn three_js(radiance: &ShCoeffs) -> [f64; 27] {
     out
 }
 
+/// [`three_js`] as the text `glint sh --format three` prints and the web page shows: a
+/// JSON array of the 27 numbers, then a newline.
+pub fn three_js_text(radiance: &ShCoeffs) -> String {
+    let v = three_js(radiance).to_vec();
+    serde_json::to_string(&v).expect("finite numbers encode") + "\n"
+}
+
 /// Filament's pre-scaled irradiance coefficients (see the module doc).
 pub fn filament(radiance: &ShCoeffs) -> [[f64; 3]; 9] {
     assert_eq!(radiance.kind, Kind::Radiance);

@@ -321,10 +321,7 @@ pub fn run(args: ShArgs) -> Result<()> {
     let res = compute(&args)?;
     let text = match args.format {
         FormatArg::Json => serde_json::to_string_pretty(&res.json)? + "\n",
-        FormatArg::Three => {
-            let v = sh::export::three_js(&res.radiance);
-            serde_json::to_string(&v.to_vec())? + "\n"
-        }
+        FormatArg::Three => sh::export::three_js_text(&res.radiance),
         FormatArg::Filament => sh::export::filament_text(&res.radiance),
         FormatArg::Text => text_report(&res),
     };
