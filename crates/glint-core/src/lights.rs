@@ -143,6 +143,37 @@ impl DistantLight {
         self.radiance.map(|l| l * k)
     }
 
+    /// The disc's SH radiance coefficients up to `order` (docs/conventions.md' basis, the
+    /// light's frame), exact for a uniform cap of half-angle σ: by Funk–Hecke,
+    /// c_lm = 2π L Y_lm(ω₀) ∫_{cos σ}^1 P_l(t) dt, with ∫_c^1 P_0 = 1 − c and
+    /// ∫_c^1 P_l = (P_{l−1}(c) − P_{l+1}(c))/(2l + 1). RGB per coefficient, index l² + l + m.
+    pub fn sh(&self, order: usize) -> Vec<[f64; 3]> {
+        let n = crate::sh::basis::num_coeffs(order);
+        let k = crate::sh::basis::normalisation(order);
+        let mut y = vec![0.0; n];
+        crate::sh::basis::eval_with(order, &k, self.direction, &mut y);
+        let c = self.angular_radius.clamp(0.0, MAX_ANGULAR_RADIUS).cos();
+        // P_0 … P_{order+1} at c.
+        let mut p = vec![1.0, c];
+        for l in 1..=order {
+            let next = ((2 * l + 1) as f64 * c * p[l] - l as f64 * p[l - 1]) / (l + 1) as f64;
+            p.push(next);
+        }
+        let mut out = vec![[0.0; 3]; n];
+        for l in 0..=order {
+            let band = if l == 0 {
+                1.0 - c
+            } else {
+                (p[l - 1] - p[l + 1]) / (2 * l + 1) as f64
+            };
+            for i in l * l..(l + 1) * (l + 1) {
+                let w = 2.0 * std::f64::consts::PI * band * y[i];
+                out[i] = self.radiance.map(|r| r * w);
+            }
+        }
+        out
+    }
+
     /// The light rotated about +Y by `deg` degrees (world = R_y(deg) · map).
     pub fn rotated_y(&self, deg: f64) -> DistantLight {
         let (s, c) = deg.to_radians().sin_cos();

@@ -474,3 +474,63 @@ fn more_sources_than_the_budget_keep_the_energy_identity() {
         check_energy(&e);
     }
 }
+
+/// A disc's SH coefficients (`DistantLight::sh`, Funk–Hecke) against a brute-force f64
+/// projection of the cap: a fine grid in the light's own polar frame (cap and the rest
+/// of the sphere sampled apart), the basis evaluated at each direction.
+#[test]
+fn disc_sh_matches_a_brute_force_projection_of_the_cap() {
+    use glint_core::sh::basis;
+    for (sigma_deg, elevation, azimuth) in [(0.5f64, 35.0, 130.0), (8.0, -20.0, 10.0), (30.0, 80.0, 250.0)] {
+        let light = DistantLight {
+            direction: dir(elevation, azimuth),
+            angular_radius: sigma_deg.to_radians(),
+            radiance: [3.0, 2.0, 1.0],
+            specular_in_map: false,
+            shape_error: 0.0,
+        };
+        let order = 4;
+        let got = light.sh(order);
+        // The light's frame: w towards the light, u and v across it.
+        let w = light.direction;
+        let a = if w[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+        let cross = |p: [f64; 3], q: [f64; 3]| [p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]];
+        let u = cross(a, w);
+        let ul = dot(u, u).sqrt();
+        let u = u.map(|x| x / ul);
+        let v = cross(w, u);
+        let n = basis::num_coeffs(order);
+        let k = basis::normalisation(order);
+        let mut y = vec![0.0; n];
+        let mut want = vec![0.0f64; n];
+        let sigma = light.angular_radius;
+        let (nt, np) = (400usize, 400usize);
+        for it in 0..nt {
+            // Midpoint rule in θ over [0, σ] (the cap).
+            let t = (it as f64 + 0.5) / nt as f64 * sigma;
+            let dt = sigma / nt as f64;
+            for ip in 0..np {
+                let phi = (ip as f64 + 0.5) / np as f64 * 2.0 * std::f64::consts::PI;
+                let dphi = 2.0 * std::f64::consts::PI / np as f64;
+                let (st, ct) = t.sin_cos();
+                let (sp, cp) = phi.sin_cos();
+                let d = [0, 1, 2].map(|c| w[c] * ct + u[c] * st * cp + v[c] * st * sp);
+                basis::eval_with(order, &k, d, &mut y);
+                for i in 0..n {
+                    want[i] += y[i] * st * dt * dphi;
+                }
+            }
+        }
+        for i in 0..n {
+            for c in 0..3 {
+                let expect = want[i] * light.radiance[c];
+                let tol = 1e-5 * light.radiance[c] * light.solid_angle().max(1e-6) + 1e-12;
+                assert!(
+                    (got[i][c] - expect).abs() <= tol.max(1e-4 * expect.abs()),
+                    "σ {sigma_deg}°, coefficient {i}, channel {c}: {} vs {expect}",
+                    got[i][c]
+                );
+            }
+        }
+    }
+}

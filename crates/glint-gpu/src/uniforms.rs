@@ -143,6 +143,11 @@ pub struct Globals {
     pub sh_irr: [[f32; 4]; NC],
     /// L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis).
     pub sh_rad: [[f32; 4]; NC],
+    /// The whole lighting's L_lm in the world frame: `sh_rad` plus the extracted distant
+    /// lights' discs ([`glint_core::lights::DistantLight::sh`]), which the coloured bounce
+    /// transfer (glint_scene::prt::Bounce) multiplies: the light the scene sends on comes
+    /// from the map and its lights alike.
+    pub sh_bounce: [[f32; 4]; NC],
     /// Row of each prefiltered level's origin in the cube atlas ([`cube_atlas_rows`];
     /// level k at [k / 4][k % 4]).
     pub spec_level_y: [[u32; 4]; 4],
@@ -209,8 +214,9 @@ pub struct ObjectU {
     /// (floats), 0 when none is bound: the specular occlusion then traces reflection rays
     /// against the mesh (docs/realtime.md, "Ray-traced self reflections").
     pub rays_offset: u32,
-    /// Padding.
-    pub pad0: u32,
+    /// Where the mesh's coloured bounce transfer (glint_scene::prt::Bounce) starts in its
+    /// transfer buffer (floats), 0 when none is bound.
+    pub bounce_offset: u32,
     /// glTF materials (render/gltf.wgsl): `baseColorFactor`, linear RGBA.
     pub gltf_base: [f32; 4],
     /// glTF: metallic factor, roughness factor, normal scale, occlusion strength.
@@ -545,9 +551,24 @@ pub fn globals(
             ];
         }
     }
-    for i in 0..basis::num_coeffs(prt_order.min(sh_world.order)) {
+    let nc = basis::num_coeffs(prt_order.min(sh_world.order));
+    let mut whole: Vec<[f64; 3]> = sh_world.coeffs[..nc].to_vec();
+    for l in view.distant_lights.iter().take(nd) {
+        let world = l.rotated_y(view.env_rotation_deg);
+        for (w, c) in whole
+            .iter_mut()
+            .zip(world.sh(prt_order.min(sh_world.order)))
+        {
+            for k in 0..3 {
+                w[k] += c[k];
+            }
+        }
+    }
+    for i in 0..nc {
         let c = sh_world.coeffs[i];
         g.sh_rad[i] = [c[0] as f32, c[1] as f32, c[2] as f32, 0.0];
+        let b = whole[i];
+        g.sh_bounce[i] = [b[0] as f32, b[1] as f32, b[2] as f32, 0.0];
     }
     g
 }

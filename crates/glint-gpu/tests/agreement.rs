@@ -481,7 +481,22 @@ impl DomeQuad {
             mode: glint_scene::prt::Mode::Shadowed,
             vertices: 4,
             data: QUAD_TRANSFER.repeat(4),
+            bounce: Some(glint_scene::prt::Bounce {
+                rays: 1,
+                data: DomeQuad::bounce(),
+            }),
         })]
+    }
+
+    /// A coloured bounce transfer for the four vertices (9 coefficients × RGB each),
+    /// different per vertex and channel, its band-0 term a few tenths of the transfer's.
+    fn bounce() -> Vec<f32> {
+        (0..4 * 27)
+            .map(|i| {
+                let band0 = (i % 27) < 3;
+                (if band0 { 0.4 } else { 0.05 }) * (1.0 + 0.5 * (i as f32 * 1.37).sin())
+            })
+            .collect()
     }
 
     /// A self radiance for each vertex: 9 coefficients × RGB, positive at the lobe.
@@ -670,6 +685,7 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     let env = small_env_order(&map, 2);
     let t = QUAD_TRANSFER;
     let self_rad = DomeQuad::self_radiance();
+    let bounce = DomeQuad::bounce();
     for (label, normal_sign, with_self, fis) in [
         ("front", 1.0f32, false, 0u32),
         ("front, self radiance", 1.0, true, 0),
@@ -693,8 +709,18 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let obj = &r.object_blocks()[0];
         assert_eq!(obj.has_prt, 1);
         assert_eq!(obj.self_offset > 0, with_self);
+        assert!(obj.bounce_offset > 0, "the renderer binds the bounce transfer");
         let vertex: Vec<MeshVertex> = (0..4)
-            .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &t, Some(&self_rad)))
+            .map(|i| {
+                shader.mesh_vertex(
+                    obj,
+                    quad.corner(i),
+                    quad.normals[i],
+                    &t,
+                    Some(&bounce[i * 27..(i + 1) * 27]),
+                    Some(&self_rad),
+                )
+            })
             .collect();
         if normal_sign > 0.0 {
             assert!(
@@ -806,6 +832,7 @@ fn per_sample_mesh_shading_agrees() {
                 quad.corner(i),
                 quad.normals[i],
                 &QUAD_TRANSFER,
+                Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]),
                 Some(&self_rad),
             )
         })
@@ -909,11 +936,19 @@ fn prt_mesh_reflection_rays_agree() {
     }];
     let t = [0.62f32, 0.28, 0.41, 0.17, 0.06, -0.09, 0.05, 0.11, -0.04];
     let transfer = t.repeat(positions.len());
+    // A bounce per vertex, so that the hits' diffuse reads it too (self_hit_radiance).
+    let bounce: Vec<f32> = (0..positions.len() * 27)
+        .map(|i| 0.1 + 0.05 * (i as f32 * 0.37).sin())
+        .collect();
     let transfers = vec![Some(Transfer {
         order: 2,
         mode: Mode::Shadowed,
         vertices: positions.len(),
         data: transfer.clone(),
+        bounce: Some(glint_scene::prt::Bounce {
+            rays: 1,
+            data: bounce.clone(),
+        }),
     })];
     let (w, h) = (64usize, 64usize);
     let camera = ortho(w, h);
@@ -941,10 +976,11 @@ fn prt_mesh_reflection_rays_agree() {
     let bvh = Bvh::build(&mesh);
     let rays = ObjectRays {
         transfer: &transfer,
+        bounce: Some(&bounce),
         bvh: &bvh,
     };
     let vertex: Vec<MeshVertex> = (0..positions.len())
-        .map(|i| shader.mesh_vertex(obj, positions[i], normals[i], &t, None))
+        .map(|i| shader.mesh_vertex(obj, positions[i], normals[i], &t, Some(&bounce[i * 27..(i + 1) * 27]), None))
         .collect();
     // The camera ray of pixel (x, y) against the mesh: (triangle index, barycentrics).
     let pick = |x: f32, y: f32| {
@@ -1150,7 +1186,7 @@ fn gltf_mesh_fragments_agree() {
         let obj = &r.object_blocks()[0];
         assert_eq!((obj.has_prt, obj.gltf_mode[2], obj.gltf_mode[3]), (1, 1, 1));
         let vertex: Vec<MeshVertex> = (0..4)
-            .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &t, None))
+            .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &t, Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]), None))
             .collect();
         let attributes = GltfAttributes {
             tangent: quad.a.extend(1.0),
@@ -1227,7 +1263,7 @@ fn per_sample_gltf_shading_agrees() {
     let shader = Shader { g: &g, tex: &tex };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)
-        .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &QUAD_TRANSFER, None))
+        .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &QUAD_TRANSFER, Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]), None))
         .collect();
     let attributes = GltfAttributes {
         tangent: quad.a.extend(1.0),

@@ -56,6 +56,24 @@ pub struct Transfer {
     pub vertices: usize,
     /// Coefficients, vertex-major.
     pub data: Vec<f32>,
+    /// The coloured light one bounce off the scene brings (glint-trace's
+    /// `prt::bake_bounce`), if baked.
+    pub bounce: Option<Bounce>,
+}
+
+/// Per-vertex coloured bounce transfer: at vertex x, the irradiance the scene's surfaces
+/// (the mesh itself and every other object) send after one bounce of the lighting,
+/// E_bounce,c(x) ≈ Σ_i B_ic(x) L_ic for channel c and the lighting's SH radiance
+/// coefficients L (world frame, docs/conventions.md). It depends on the scene's geometry
+/// and materials (the albedos that tint the bounce), not on the lighting; the real-time
+/// renderer adds it to the shadowed transfer's Σ_i T_i L_i. `data[(v·n + i)·3 + c]`,
+/// n = (order+1)² (the transfer's order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bounce {
+    /// Rays per vertex it was baked with.
+    pub rays: u32,
+    /// Coefficients, vertex-major, then coefficient, then channel.
+    pub data: Vec<f32>,
 }
 
 impl Transfer {
@@ -87,17 +105,19 @@ pub struct SelfRadiance {
 
 /// File magic of .prt files.
 pub const MAGIC: &[u8; 8] = b"GLINTPRT";
-/// Format version.
-pub const VERSION: u32 = 1;
+/// Format version (2: the coloured bounce block; docs/prt-format.md).
+pub const VERSION: u32 = 2;
 /// Header size in bytes.
-pub const HEADER_LEN: usize = 40;
+pub const HEADER_LEN: usize = 48;
 
-/// Serialises transfer vectors (docs/prt-format.md): a 40-byte little-endian header —
+/// Serialises transfer vectors (docs/prt-format.md): a 48-byte little-endian header —
 /// magic "GLINTPRT", version u32, order u32, vertex count u32, mode u32 (0 unshadowed,
 /// 1 shadowed, 2 interreflected), rays u32, bounces u32, albedo f32, coefficient count
-/// u32 — then vertex count × (order+1)² f32, vertex-major.
+/// u32, bounce channels u32 (0: no bounce block, 3: one), bounce rays u32 — then vertex
+/// count × (order+1)² f32, vertex-major, then the [`Bounce`] block where there is one.
 pub fn encode(t: &Transfer, p: &PrtParams) -> Vec<u8> {
-    let mut out = Vec::with_capacity(HEADER_LEN + t.data.len() * 4);
+    let bounce_len = t.bounce.as_ref().map_or(0, |b| b.data.len());
+    let mut out = Vec::with_capacity(HEADER_LEN + (t.data.len() + bounce_len) * 4);
     out.extend_from_slice(MAGIC);
     for v in [
         VERSION,
@@ -111,23 +131,40 @@ pub fn encode(t: &Transfer, p: &PrtParams) -> Vec<u8> {
     }
     out.extend_from_slice(&(p.albedo as f32).to_le_bytes());
     out.extend_from_slice(&(basis::num_coeffs(t.order) as u32).to_le_bytes());
+    let (channels, bounce_rays) = t.bounce.as_ref().map_or((0u32, 0u32), |b| (3, b.rays));
+    out.extend_from_slice(&channels.to_le_bytes());
+    out.extend_from_slice(&bounce_rays.to_le_bytes());
     for v in &t.data {
         out.extend_from_slice(&v.to_le_bytes());
+    }
+    if let Some(b) = &t.bounce {
+        for v in &b.data {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
     }
     out
 }
 
 /// Reads a .prt file.
 pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
-    if bytes.len() < HEADER_LEN || &bytes[..8] != MAGIC {
+    if bytes.len() < 12 || &bytes[..8] != MAGIC {
         return Err(Error::decode(path, "not a glint PRT file (wrong magic)"));
     }
     let u = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().unwrap());
+    if u(8) == 1 {
+        return Err(Error::decode(
+            path,
+            "PRT format version 1 (from a glint without the coloured bounce): bake it again with `glint prt`",
+        ));
+    }
     if u(8) != VERSION {
         return Err(Error::decode(
             path,
-            format!("unsupported PRT version {}", u(8)),
+            format!("unsupported PRT version {} (this glint reads {VERSION})", u(8)),
         ));
+    }
+    if bytes.len() < HEADER_LEN {
+        return Err(Error::decode(path, "PRT file shorter than its header"));
     }
     let (order, nv, mode, nc) = (u(12) as usize, u(16) as usize, u(20), u(36) as usize);
     if !(2..=5).contains(&order) || nc != basis::num_coeffs(order) {
@@ -139,23 +176,97 @@ pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
         2 => Mode::Interreflected,
         m => return Err(Error::decode(path, format!("bad PRT mode {m}"))),
     };
-    let need = HEADER_LEN
-        + nv.checked_mul(nc * 4)
-            .ok_or_else(|| Error::decode(path, "vertex count overflows"))?;
+    let channels = u(40) as usize;
+    if channels != 0 && channels != 3 {
+        return Err(Error::decode(
+            path,
+            format!("bad PRT bounce channel count {channels} (0 or 3)"),
+        ));
+    }
+    let floats = nv
+        .checked_mul(nc * (1 + channels))
+        .ok_or_else(|| Error::decode(path, "vertex count overflows"))?;
+    let need = floats
+        .checked_mul(4)
+        .and_then(|b| b.checked_add(HEADER_LEN))
+        .ok_or_else(|| Error::decode(path, "vertex count overflows"))?;
     if bytes.len() != need {
         return Err(Error::decode(
             path,
             format!("PRT file is {} bytes, header says {need}", bytes.len()),
         ));
     }
-    let data = bytes[HEADER_LEN..]
+    let mut all: Vec<f32> = bytes[HEADER_LEN..]
         .chunks_exact(4)
         .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
         .collect();
+    let bounce = (channels == 3).then(|| Bounce {
+        rays: u(44),
+        data: all.split_off(nv * nc),
+    });
     Ok(Transfer {
         order,
         mode,
         vertices: nv,
-        data,
+        data: all,
+        bounce,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params() -> PrtParams {
+        PrtParams {
+            order: 2,
+            rays: 16,
+            bounces: 0,
+            mode: Mode::Shadowed,
+            albedo: 0.0,
+        }
+    }
+
+    #[test]
+    fn files_round_trip_with_and_without_the_bounce() {
+        let data: Vec<f32> = (0..18).map(|i| i as f32 * 0.25 - 1.0).collect();
+        let mut t = Transfer {
+            order: 2,
+            mode: Mode::Shadowed,
+            vertices: 2,
+            data,
+            bounce: None,
+        };
+        let path = Path::new("t.prt");
+        let plain = decode(path, &encode(&t, &params())).unwrap();
+        assert_eq!((plain.data.clone(), plain.bounce), (t.data.clone(), None));
+        t.bounce = Some(Bounce {
+            rays: 64,
+            data: (0..54).map(|i| i as f32 * 0.5).collect(),
+        });
+        let bytes = encode(&t, &params());
+        assert_eq!(bytes.len(), HEADER_LEN + (18 + 54) * 4);
+        let back = decode(path, &bytes).unwrap();
+        assert_eq!(back.data, t.data);
+        assert_eq!(back.bounce, t.bounce);
+        // A truncated bounce block is refused.
+        let e = decode(path, &bytes[..bytes.len() - 4]).unwrap_err();
+        assert!(e.to_string().contains("header says"), "{e}");
+    }
+
+    #[test]
+    fn version_1_files_are_refused_with_what_to_do() {
+        let t = Transfer {
+            order: 2,
+            mode: Mode::Shadowed,
+            vertices: 1,
+            data: vec![0.0; 9],
+            bounce: None,
+        };
+        let mut bytes = encode(&t, &params());
+        bytes[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let e = decode(Path::new("old.prt"), &bytes).unwrap_err().to_string();
+        assert!(e.contains("version 1") && e.contains("glint prt"), "{e}");
+        assert!(e.contains("old.prt"), "{e}");
+    }
 }

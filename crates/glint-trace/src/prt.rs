@@ -20,7 +20,7 @@
 
 use crate::bvh::{Bvh, HemisphereCut, Ray};
 use crate::{Error, Result};
-use glam::Vec3A;
+use glam::{DVec3, Vec3A};
 use glint_core::brdf::sampling::cosine_hemisphere_f32_batch;
 use glint_core::brdf::sequence::SobolOwen;
 use glint_core::brdf::Frame;
@@ -207,6 +207,7 @@ fn bake_impl(
         mode: p.mode,
         vertices: nv,
         data: total.iter().map(|v| *v as f32).collect(),
+        bounce: None,
     })
 }
 
@@ -327,6 +328,220 @@ pub fn bake_self_radiance(
     Ok(SelfRadiance {
         order,
         vertices: mesh.positions.len(),
+        data: per_vertex.concat(),
+    })
+}
+
+/// What the surface at a bounce ray's hit sends back along the ray, as weights on the
+/// lighting (world frame, per channel), for [`bake_bounce`]:
+/// L_c ≈ diffuse_c · Σ_i T_i(y) L_ic + specular_c · Σ_lm g_l(m) Y_lm(reflected) L_lm,c
+/// + through_c · Σ_i Y_i(d) L_ic, with T(y) the hit's irradiance transfer (its shadowed
+/// transfer where baked, else the unshadowed cosine lobe at its normal) and
+/// g_l(m) = exp(−(l m)²) the SH attenuation of a reflected lobe of roughness m.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HitResponse {
+    /// ρ_d/π: the diffuse albedo over π (1/sr), multiplying the hit's irradiance.
+    pub diffuse: [f64; 3],
+    /// The specular lobe's directional albedo (F0·A + B of the DFG table).
+    pub specular: [f64; 3],
+    /// The lobe's reflected direction (unit, world) and roughness (Beckmann m or GGX α).
+    pub reflected: DVec3,
+    /// The lobe's roughness.
+    pub m: f64,
+    /// What a smooth dielectric lets through along the ray (the lighting behind it).
+    pub through: [f64; 3],
+}
+
+/// The [`HitResponse`] of the surface at `h` seen along unit `d` (the ray's direction):
+/// the object's material, or its glTF material evaluated there (textures, vertex colour,
+/// normal map). Diffuse: albedo/π (glTF: (1 − metallic)(1 − 0.04)·base/π, the dielectric
+/// Fresnel's share at normal incidence); microfacet lobes: F0·A + B at the hit's view
+/// cosine; glass: (1 − F)² of the entry and exit (a straight path through, F the exact
+/// Fresnel at the hit's cosine) as `through` and F as a mirror lobe. A hit on the back of
+/// a surface sends no diffuse light (the inside of a closed mesh).
+pub fn hit_response(ts: &crate::scene::TraceScene<'_>, h: &crate::scene::Hit, d: DVec3) -> HitResponse {
+    use glint_core::brdf::scattering::EnergyCompensation;
+    use glint_core::brdf::Material;
+    let obj = &ts.scene.objects[h.object];
+    let (material, mut n) = match ts.gltf_at(h) {
+        Some(gp) => (gp.sample.bsdf, gp.n_shade),
+        None => (obj.material.clone(), h.n_shade),
+    };
+    let front = n.dot(d) < 0.0;
+    if !front {
+        n = -n;
+    }
+    let cos_o = (-n.dot(d)).clamp(1e-4, 1.0);
+    let reflected = d - 2.0 * n.dot(d) * n;
+    let mut out = HitResponse {
+        reflected,
+        ..HitResponse::default()
+    };
+    let inv_pi = std::f64::consts::FRAC_1_PI;
+    let lobe = |f0: [f64; 3], dist, m: f64, ks: f64| {
+        let [a, b, _] = EnergyCompensation::get().table(dist).lookup(cos_o, m);
+        f0.map(|f| ks * (f * a + b))
+    };
+    match material {
+        Material::Diffuse { albedo } => {
+            out.diffuse = albedo.map(|a| a * inv_pi);
+        }
+        Material::CookTorrance { m, f0, model } => {
+            out.specular = lobe(f0, model, m, 1.0);
+            out.m = m;
+        }
+        Material::Paper {
+            kd,
+            ks,
+            m,
+            f0,
+            model,
+        } => {
+            out.diffuse = kd.map(|k| k * inv_pi);
+            out.specular = lobe(f0, model, m, ks);
+            out.m = m;
+        }
+        Material::Gltf {
+            base_color,
+            metallic,
+            roughness,
+        } => {
+            out.diffuse = base_color.map(|c| (1.0 - metallic) * (1.0 - 0.04) * c * inv_pi);
+            out.m = glint_core::brdf::gltf::alpha(roughness);
+            out.specular = lobe(
+                glint_core::brdf::gltf::f0(base_color, metallic),
+                glint_core::brdf::Distribution::Ggx,
+                out.m,
+                1.0,
+            );
+        }
+        Material::Dielectric { ior } => {
+            let f = glint_core::brdf::microfacet::fresnel_dielectric(cos_o, ior).0;
+            out.specular = [f; 3];
+            out.through = [(1.0 - f) * (1.0 - f); 3];
+            return out;
+        }
+    }
+    if !front {
+        out.diffuse = [0.0; 3];
+    }
+    out
+}
+
+/// Bakes the coloured one-bounce transfer ([`Bounce`]) of mesh object `object` of `ts`:
+/// per vertex, `rays` cosine-distributed rays (the vertex's Owen-scrambled Sobol
+/// sequence, as the shadowed transfer's) traced against the whole scene; each that hits a
+/// surface y adds what y sends back along it ([`hit_response`], the hit's irradiance
+/// transfer from `transfers` where the hit object has one), so that
+/// B_ic ≈ (π/R) Σ_{k hits} w_ic(y_k) and E_bounce,c = Σ_i B_ic L_ic. One bounce: the light
+/// y receives is its direct (shadowed) transfer, without y's own bounce. Deterministic.
+pub fn bake_bounce(
+    ts: &crate::scene::TraceScene<'_>,
+    transfers: &[Option<Transfer>],
+    object: usize,
+    order: usize,
+    rays: u32,
+) -> Result<glint_scene::prt::Bounce> {
+    use glint_scene::scene::Shape;
+    let Shape::Mesh { mesh } = &ts.scene.objects[object].shape else {
+        return Err(Error::Invalid(format!(
+            "object {object}: the bounce transfer is baked for meshes"
+        )));
+    };
+    if !(2..=5).contains(&order) || rays == 0 {
+        return Err(Error::Invalid(format!(
+            "bounce transfer of order {order} with {rays} rays: the order must be 2..=5 and the rays at least 1"
+        )));
+    }
+    for (i, t) in transfers.iter().enumerate() {
+        if let (Some(t), Some(o)) = (t, ts.scene.objects.get(i)) {
+            let nv = match &o.shape {
+                Shape::Mesh { mesh } => mesh.positions.len(),
+                Shape::Sphere(_) => 0,
+            };
+            if t.order != order || t.vertices != nv {
+                return Err(Error::Invalid(format!(
+                    "object {i}: its transfer (order {}, {} vertices) does not match the bounce's order {order} and its mesh ({nv} vertices)",
+                    t.order, t.vertices
+                )));
+            }
+        }
+    }
+    let n = basis::num_coeffs(order);
+    let k = basis::normalisation(order);
+    let eps = ray_offset(mesh);
+    let w = std::f64::consts::PI / rays as f64;
+    let scratch = || (RayScratch::default(), vec![0.0f64; n], vec![0.0f64; n]);
+    let per_vertex: Vec<Vec<f32>> = (0..mesh.positions.len())
+        .into_par_iter()
+        .map_init(scratch, |(buf, y, ty), v| {
+            vertex_rays(mesh, v, eps, rays, buf);
+            let mut acc = vec![[0.0f64; 3]; n];
+            for ray in &buf.rays {
+                let d = ray.dir.as_dvec3();
+                let Some(h) = ts.intersect(ray.origin.as_dvec3(), d) else {
+                    continue;
+                };
+                let r = hit_response(ts, &h, d);
+                if r.diffuse.iter().any(|&c| c > 0.0) {
+                    // The hit's irradiance transfer: its bake, interpolated, or the
+                    // unshadowed cosine lobe at its normal.
+                    match (&transfers.get(h.object).and_then(|t| t.as_ref()), &ts.scene.objects[h.object].shape) {
+                        (Some(t), Shape::Mesh { mesh: hm }) => {
+                            let tri = hm.indices[h.tri as usize];
+                            let bw = [1.0 - h.b1 as f64 - h.b2 as f64, h.b1 as f64, h.b2 as f64];
+                            ty.iter_mut().for_each(|x| *x = 0.0);
+                            for (c, &vi) in tri.iter().enumerate() {
+                                for (x, tv) in ty.iter_mut().zip(t.vertex(vi as usize)) {
+                                    *x += bw[c] * *tv as f64;
+                                }
+                            }
+                        }
+                        _ => {
+                            let mut nn = h.n_shade;
+                            if nn.dot(d) > 0.0 {
+                                nn = -nn;
+                            }
+                            basis::eval_with(order, &k, nn.to_array(), ty);
+                            for l in 0..=order {
+                                for m in 0..(2 * l + 1) {
+                                    ty[l * l + m] *= cosine_lobe(l);
+                                }
+                            }
+                        }
+                    }
+                    for (a, t) in acc.iter_mut().zip(ty.iter()) {
+                        for c in 0..3 {
+                            a[c] += w * r.diffuse[c] * t;
+                        }
+                    }
+                }
+                if r.specular.iter().any(|&c| c > 0.0) {
+                    basis::eval_with(order, &k, r.reflected.to_array(), y);
+                    for l in 0..=order {
+                        let g = (-(l as f64 * r.m).powi(2)).exp();
+                        for m in 0..(2 * l + 1) {
+                            let i = l * l + m;
+                            for c in 0..3 {
+                                acc[i][c] += w * r.specular[c] * g * y[i];
+                            }
+                        }
+                    }
+                }
+                if r.through.iter().any(|&c| c > 0.0) {
+                    basis::eval_with(order, &k, d.to_array(), y);
+                    for (a, yi) in acc.iter_mut().zip(y.iter()) {
+                        for c in 0..3 {
+                            a[c] += w * r.through[c] * yi;
+                        }
+                    }
+                }
+            }
+            acc.iter().flat_map(|a| a.map(|x| x as f32)).collect()
+        })
+        .collect();
+    Ok(glint_scene::prt::Bounce {
+        rays,
         data: per_vertex.concat(),
     })
 }

@@ -150,6 +150,7 @@ impl PageOptions {
             // `glint render`'s 256 rays per vertex; no cache in the page.
             PrtSource::Bake {
                 rays: 256,
+                bounce_rays: glint::realtime::DEFAULT_BOUNCE_RAYS,
                 cache: None,
             }
         } else {

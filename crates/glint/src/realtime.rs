@@ -31,6 +31,10 @@ pub enum PrtSource {
     Bake {
         /// Rays per vertex.
         rays: u32,
+        /// Rays per vertex of the coloured bounce transfer (glint_scene::prt::Bounce: the
+        /// light one bounce off the scene's surfaces brings each mesh with a diffuse part);
+        /// 0: none.
+        bounce_rays: u32,
         /// A folder caching the bakes (one .prt file per mesh, scene geometry and
         /// settings; [`prt_cache_dir`]); None bakes every time.
         cache: Option<PathBuf>,
@@ -38,6 +42,10 @@ pub enum PrtSource {
     /// A .prt file (from `glint prt`) for the first mesh.
     File(PathBuf),
 }
+
+/// Rays per vertex of the coloured bounce transfer by default (render, view, validate,
+/// the web page): its noise on the red teapot's bounce is below 1% of the bounce.
+pub const DEFAULT_BOUNCE_RAYS: u32 = 128;
 
 /// How to prepare a scene for the real-time renderer: the bakes (environment, PRT), the
 /// lights, and what its frames draw ([`FrameSettings`]).
@@ -331,7 +339,11 @@ fn transfers(
             })?;
             transfers[i] = Some(tr);
         }
-        PrtSource::Bake { rays, cache } => {
+        PrtSource::Bake {
+            rays,
+            bounce_rays,
+            cache,
+        } => {
             let params = PrtParams {
                 order: sh_order.clamp(2, 5),
                 rays: (*rays).max(1),
@@ -396,9 +408,43 @@ fn transfers(
                     transfers[i] = Some(t);
                 }
             }
+            if *bounce_rays > 0 {
+                add_bounces(scene, &mut transfers, params.order, *bounce_rays)?;
+            }
         }
     }
     Ok(transfers)
+}
+
+/// Bakes the coloured bounce transfer (glint_trace::prt::bake_bounce, `rays` per vertex)
+/// of every mesh whose transfer feeds a diffuse part, from the scene's transfers.
+fn add_bounces(
+    scene: &Scene,
+    transfers: &mut [Option<Transfer>],
+    order: usize,
+    rays: u32,
+) -> Result<()> {
+    let wanted: Vec<usize> = (0..scene.objects.len())
+        .filter(|&i| {
+            let o = &scene.objects[i];
+            // A glTF material's textures may give it a diffuse part its factors lack.
+            transfers[i].is_some() && (has_diffuse(&o.material) || o.gltf.is_some())
+        })
+        .collect();
+    if wanted.is_empty() {
+        return Ok(());
+    }
+    let ts = glint_trace::scene::TraceScene::new(scene)?;
+    let mut bounces = vec![];
+    for &i in &wanted {
+        bounces.push(glint_trace::prt::bake_bounce(&ts, transfers, i, order, rays)?);
+    }
+    for (i, b) in wanted.into_iter().zip(bounces) {
+        if let Some(t) = transfers[i].as_mut() {
+            t.bounce = Some(b);
+        }
+    }
+    Ok(())
 }
 
 /// The environment half of a prepared scene: the lights extracted from the map (if
@@ -730,7 +776,16 @@ pub fn self_radiances(
         let (Shape::Mesh { mesh }, Some(Some(t))) = (&o.shape, transfers.get(i)) else {
             continue;
         };
-        let obj = object_block(o, environment, true);
+        let mut obj = object_block(o, environment, true);
+        // The hits' diffuse includes the bounce where the renderer binds one (any
+        // non-zero offset: the port reads the slices given).
+        obj.bounce_offset = t.bounce.is_some() as u32;
+        let nc = (t.order + 1) * (t.order + 1);
+        let bounce_of = |v: usize| {
+            t.bounce
+                .as_ref()
+                .map(|b| &b.data[v * nc * 3..(v + 1) * nc * 3])
+        };
         // Glass reads no transfer; a surface without a specular part no lobe; a polished
         // one whose occlusion traces reflection rays against its mesh no self radiance.
         if o.material.is_delta()
@@ -761,6 +816,7 @@ pub fn self_radiances(
                     Vec3::from(mesh.positions[v]),
                     Vec3::from(mesh.normals[v]),
                     t.vertex(v),
+                    bounce_of(v),
                     None,
                 )
             })

@@ -117,6 +117,8 @@ pub struct ValidateSettings {
     pub prt_order: usize,
     /// Rays per vertex of the PRT bakes.
     pub prt_rays: u32,
+    /// Rays per vertex of the real-time renderer's coloured bounce transfer (0: none).
+    pub bounce_rays: u32,
     /// Light extraction for the real-time renderer (docs/realtime.md).
     pub extract_lights: Option<glint_core::lights::ExtractSettings>,
     /// What the real-time renderer's frames draw: by default
@@ -144,6 +146,7 @@ impl ValidateSettings {
             keep: None,
             prt_order: 5,
             prt_rays: 512,
+            bounce_rays: crate::realtime::DEFAULT_BOUNCE_RAYS,
             extract_lights: Some(glint_core::lights::ExtractSettings::default()),
             frame: glint_gpu::FrameSettings::validate(),
             scattering: None,
@@ -328,6 +331,7 @@ pub(crate) fn prepare_realtime_case(
         } else {
             crate::realtime::PrtSource::Bake {
                 rays: s.prt_rays,
+                bounce_rays: s.bounce_rays,
                 cache: None,
             }
         },

@@ -67,6 +67,8 @@ struct Item {
     has_transfer: bool,
     /// The bound transfer's coefficients (kept to rebind them with a self radiance).
     transfer: Option<Vec<f32>>,
+    /// The bound transfer's coloured bounce (glint_scene::prt::Bounce's data), if baked.
+    bounce: Option<Vec<f32>>,
     /// The mesh itself (kept to make the occlusion culling's data when it is turned on).
     mesh: Option<std::sync::Arc<glint_scene::mesh::Mesh>>,
     /// The bound self radiance's coefficients (kept to rebind them with a BVH).
@@ -79,32 +81,47 @@ struct Item {
     rays: Option<Vec<f32>>,
 }
 
-/// An object's storage data: its transfer, then its self radiance and its packed BVH
-/// where present, with their offsets (floats; 0: absent).
+/// Where the parts of an object's storage data start (floats; 0: absent).
+#[derive(Clone, Copy, Debug, Default)]
+struct DataOffsets {
+    bounce: u32,
+    self_radiance: u32,
+    rays: u32,
+}
+
+impl DataOffsets {
+    /// Sets `block`'s offsets to these.
+    fn write(self, block: &mut ObjectU) {
+        block.bounce_offset = self.bounce;
+        block.self_offset = self.self_radiance;
+        block.rays_offset = self.rays;
+    }
+}
+
+/// An object's storage data: its transfer, then its coloured bounce, its self radiance
+/// and its packed BVH where present, with their offsets.
 fn object_data(
     transfer: &[f32],
+    bounce: Option<&[f32]>,
     self_radiance: Option<&[f32]>,
     rays: Option<&[f32]>,
-) -> (Vec<f32>, u32, u32) {
+) -> (Vec<f32>, DataOffsets) {
     let mut data = transfer.to_vec();
     // The transfer is never empty (≥ 1 vertex × 9 coefficients): offset 0 is "none".
-    let self_offset = match self_radiance {
-        Some(s) => {
+    let mut append = |part: Option<&[f32]>| match part {
+        Some(p) => {
             let at = data.len() as u32;
-            data.extend_from_slice(s);
+            data.extend_from_slice(p);
             at
         }
         None => 0,
     };
-    let rays_offset = match rays {
-        Some(r) => {
-            let at = data.len() as u32;
-            data.extend_from_slice(r);
-            at
-        }
-        None => 0,
+    let offsets = DataOffsets {
+        bounce: append(bounce),
+        self_radiance: append(self_radiance),
+        rays: append(rays),
     };
-    (data, self_offset, rays_offset)
+    (data, offsets)
 }
 
 /// Where the output pass draws: a view of `format`, the image's top-left corner at
@@ -263,14 +280,19 @@ impl Renderer {
         self.object_blocks.clear();
         for (i, o) in objects.iter().enumerate() {
             let tr = transfers.get(i).and_then(|t| t.as_ref());
-            self.object_blocks
-                .push(object_block(o, &self.env, tr.is_some()));
+            let bounce = tr.and_then(|t| t.bounce.as_ref()).map(|b| b.data.clone());
+            let mut block = object_block(o, &self.env, tr.is_some());
+            let data = tr.map(|t| object_data(&t.data, bounce.as_deref(), None, None));
+            if let Some((_, offsets)) = &data {
+                offsets.write(&mut block);
+            }
+            self.object_blocks.push(block);
             let group = object_group(
                 device,
                 &self.pipelines.object_layout,
                 &self.objects_buf,
                 i,
-                tr.map(|t| &t.data[..]),
+                data.as_ref().map(|(d, _)| &d[..]),
             );
             let draw = match &o.shape {
                 Shape::Sphere(_) => Draw::Sphere,
@@ -301,6 +323,7 @@ impl Renderer {
                 pipe,
                 has_transfer: tr.is_some(),
                 transfer: tr.map(|t| t.data.clone()),
+                bounce,
                 mesh: match &o.shape {
                     Shape::Mesh { mesh, .. } => Some(mesh.clone()),
                     Shape::Sphere(_) => None,
@@ -401,12 +424,12 @@ impl Renderer {
                 ));
                 self.pipelines.ensure(PipeKind::MeshDepth);
             }
-            let (self_offset, triangle_base, rays_offset) =
-                (block.self_offset, block.triangle_base, block.rays_offset);
+            let kept = *block;
             *block = object_block(o, &self.env, block.has_prt == 1);
-            block.self_offset = self_offset;
-            block.triangle_base = triangle_base;
-            block.rays_offset = rays_offset;
+            block.bounce_offset = kept.bounce_offset;
+            block.self_offset = kept.self_offset;
+            block.triangle_base = kept.triangle_base;
+            block.rays_offset = kept.rays_offset;
         }
         self.write_objects();
     }
@@ -450,16 +473,18 @@ impl Renderer {
         Ok(())
     }
 
-    /// Rebinds object `i`'s storage data (its transfer, self radiance and BVH, as its item
-    /// holds them) and sets its block's offsets (the caller writes the blocks).
+    /// Rebinds object `i`'s storage data (its transfer, bounce, self radiance and BVH, as
+    /// its item holds them) and sets its block's offsets (the caller writes the blocks).
     fn bind_object_data(&mut self, i: usize) {
         let item = &mut self.items[i];
         let Some(t) = &item.transfer else { return };
-        let (data, self_offset, rays_offset) =
-            object_data(t, item.self_radiance.as_deref(), item.rays.as_deref());
-        let block = &mut self.object_blocks[i];
-        block.self_offset = self_offset;
-        block.rays_offset = rays_offset;
+        let (data, offsets) = object_data(
+            t,
+            item.bounce.as_deref(),
+            item.self_radiance.as_deref(),
+            item.rays.as_deref(),
+        );
+        offsets.write(&mut self.object_blocks[i]);
         item.group = object_group(
             &self.device,
             &self.pipelines.object_layout,
@@ -721,6 +746,15 @@ fn transfer_order(objects: &[Object], transfers: &[Option<Transfer>]) -> Result<
                     "PRT transfer has {} vertices, the mesh {}",
                     t.vertices,
                     mesh.positions.len()
+                )));
+            }
+        }
+        if let Some(b) = &t.bounce {
+            if b.data.len() != t.data.len() * 3 {
+                return Err(Error::Invalid(format!(
+                    "object {i}: its bounce transfer has {} coefficients, 3 × its transfer's {}",
+                    b.data.len(),
+                    t.data.len()
                 )));
             }
         }

@@ -35,13 +35,16 @@ impl Shader<'_> {
     /// render/mesh.wgsl's `vs_mesh` per vertex: the PRT diffuse `e_prt` (the vertex's transfer
     /// `t` dotted with the lighting), the specular visibility and the lobe's radiance from
     /// the object itself (from the vertex's self radiance `s`, where the object has one
-    /// bound: `obj.self_offset` > 0), for a vertex at `position` with `normal`.
+    /// bound: `obj.self_offset` > 0), for a vertex at `position` with `normal`; `b` the
+    /// vertex's coloured bounce transfer (coefficient-major, 3 channels; read where
+    /// `obj.bounce_offset` > 0), added to `e_prt` with the whole lighting's SH.
     pub fn mesh_vertex(
         &self,
         obj: &ObjectU,
         position: Vec3,
         normal: Vec3,
         t: &[f32],
+        b: Option<&[f32]>,
         s: Option<&[f32]>,
     ) -> MeshVertex {
         let g = self.g;
@@ -55,6 +58,9 @@ impl Shader<'_> {
             let nc = ((order + 1) * (order + 1)) as usize;
             for (i, ti) in t.iter().enumerate().take(nc) {
                 out.e_prt += *ti * v3(g.sh_rad[i]);
+            }
+            if let Some(b) = b.filter(|_| obj.bounce_offset > 0) {
+                out.e_prt += bounce_irradiance(g, b, nc);
             }
             if g.flags & FLAG_SPECULAR_OCCLUSION != 0 && obj.ks > 0.0 {
                 let d = self.view_dir_to(position);
@@ -116,4 +122,15 @@ impl Shader<'_> {
         }
         Footprint::from_differences(self.g.flags, dndx, dndy, ng)
     }
+}
+
+/// render/mesh.wgsl's `bounce_irradiance`: Σ_i B_ic · sh_bounce_ic for one vertex's
+/// coloured bounce transfer `b` (`nc` coefficients × 3 channels).
+pub(super) fn bounce_irradiance(g: &Globals, b: &[f32], nc: usize) -> Vec3 {
+    let mut e = Vec3::ZERO;
+    for i in 0..nc {
+        let w = g.sh_bounce[i];
+        e += Vec3::new(b[3 * i] * w[0], b[3 * i + 1] * w[1], b[3 * i + 2] * w[2]);
+    }
+    e
 }

@@ -72,6 +72,12 @@ impl Shader<'_> {
                 + b2 * t[i2 as usize * nc + i];
             e += ti * v3(g.sh_rad[i]);
         }
+        if let Some(b) = rays.bounce.filter(|_| obj.bounce_offset > 0) {
+            let at = |v: u32| &b[v as usize * nc * 3..(v as usize + 1) * nc * 3];
+            e += b0 * super::mesh::bounce_irradiance(g, at(i0), nc)
+                + b1 * super::mesh::bounce_irradiance(g, at(i1), nc)
+                + b2 * super::mesh::bounce_irradiance(g, at(i2), nc);
+        }
         let v = -d;
         let n_v = n.dot(v).clamp(1e-4, 1.0);
         let (kd, ks) = material_weights(obj, obj.material);
@@ -122,6 +128,8 @@ impl Shader<'_> {
 pub struct ObjectRays<'a> {
     /// The transfer, vertex-major.
     pub transfer: &'a [f32],
+    /// The coloured bounce transfer (glint_scene::prt::Bounce's data), where bound.
+    pub bounce: Option<&'a [f32]>,
     /// The mesh's packed BVH.
     pub bvh: &'a Bvh,
 }

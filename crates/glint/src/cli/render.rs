@@ -40,6 +40,10 @@ pub struct SceneArgs {
     /// Rays per vertex of the PRT bake.
     #[arg(long, default_value_t = 256)]
     pub prt_rays: u32,
+    /// Rays per vertex of the coloured bounce transfer (the light one bounce off the
+    /// scene's surfaces brings each mesh; docs/realtime.md); 0: none.
+    #[arg(long, default_value_t = glint::realtime::DEFAULT_BOUNCE_RAYS)]
+    pub bounce_rays: u32,
     /// Bake the environment on the GPU (compute passes) instead of the CPU.
     #[arg(long)]
     pub gpu_bake: bool,
@@ -106,6 +110,7 @@ impl SceneArgs {
             (Some(f), _) => PrtSource::File(f.clone()),
             (None, false) => PrtSource::Bake {
                 rays: self.prt_rays,
+                bounce_rays: self.bounce_rays,
                 cache: glint::realtime::prt_cache_dir(),
             },
             (None, true) => PrtSource::None,

@@ -55,6 +55,9 @@ pub struct ValidateArgs {
     /// Rays per vertex of the PRT renderer's bakes.
     #[arg(long, default_value_t = 512)]
     pub prt_rays: u32,
+    /// Rays per vertex of the real-time renderer's coloured bounce transfer (0: none).
+    #[arg(long, default_value_t = glint::realtime::DEFAULT_BOUNCE_RAYS)]
+    pub bounce_rays: u32,
     /// Real-time renderer: the maps' concentrated lights as analytic disc lights with
     /// shadow maps: `auto`, a count, or `off`.
     #[arg(long, value_name = "auto|K|off", default_value = "auto")]
@@ -118,6 +121,7 @@ pub fn run(a: ValidateArgs) -> Result<()> {
     s.keep = a.keep.clone();
     s.prt_order = a.prt_order;
     s.prt_rays = a.prt_rays;
+    s.bounce_rays = a.bounce_rays;
     s.frame = a.frame.settings(Preset::Validate);
     s.scattering = a.scattering.map(Into::into);
     s.frame.check()?;

@@ -51,6 +51,9 @@ fn mesh_vertex(position: vec3f, normal: vec3f, vi: u32) -> MeshOut {
         for (var i = 0u; i < nc; i = i + 1u) {
             e = e + transfer[vi * nc + i] * g.sh_rad[i].xyz;
         }
+        if obj.bounce_offset > 0u {
+            e = e + bounce_irradiance(obj.bounce_offset + vi * nc * 3u, nc);
+        }
         if (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u && obj.ks > 0.0 {
             // Per vertex, for the side the transfer was baked for (a vertex seen from
             // behind keeps 1).
@@ -69,6 +72,17 @@ fn mesh_vertex(position: vec3f, normal: vec3f, vi: u32) -> MeshOut {
         }
     }
     return MeshOut(project(position), position, normal, e, spec_vis, self_lit);
+}
+
+// The coloured bounce transfer's irradiance Σ_i B_ic · sh_bounce_ic, its coefficients
+// from float `at` of `transfer` (nc × 3 channels; glint_scene::prt::Bounce).
+fn bounce_irradiance(at: u32, nc: u32) -> vec3f {
+    var e = vec3f(0.0);
+    for (var i = 0u; i < nc; i = i + 1u) {
+        let k = at + 3u * i;
+        e = e + vec3f(transfer[k], transfer[k + 1u], transfer[k + 2u]) * g.sh_bounce[i].xyz;
+    }
+    return e;
 }
 
 struct DepthOut {

@@ -86,6 +86,9 @@ struct Globals {
     sh_irr: array<vec4f, MAX_SH_COEFFS>,
     // L_lm in the world frame (PRT: Σ T_i L_i with T baked in the same basis)
     sh_rad: array<vec4f, MAX_SH_COEFFS>,
+    // sh_rad plus the extracted distant lights' discs: what the coloured bounce
+    // transfer multiplies
+    sh_bounce: array<vec4f, MAX_SH_COEFFS>,
     // row of each prefiltered level in the cube atlas (glint_gpu::uniforms::cube_atlas_rows)
     spec_level_y: array<vec4<u32>, 4>,
 }
@@ -115,7 +118,8 @@ struct Object {
     triangle_base: u32,
     // where the mesh's packed BVH starts in `transfer` (floats; mesh_bvh.rs); 0: none
     rays_offset: u32,
-    pad0: u32,
+    // where the mesh's coloured bounce transfer starts in `transfer` (floats); 0: none
+    bounce_offset: u32,
     // glTF materials (render/gltf.wgsl): baseColorFactor
     gltf_base: vec4f,
     // metallic, roughness, normal scale, occlusion strength

@@ -152,6 +152,10 @@ fn self_hit_radiance(h: MeshHit, d: vec3f, m_ray: f32) -> vec3f {
         let t = b0 * transfer[i0 * nc + i] + h.b1 * transfer[i1 * nc + i] + h.b2 * transfer[i2 * nc + i];
         e = e + t * g.sh_rad[i].xyz;
     }
+    if obj.bounce_offset > 0u {
+        let bo = obj.bounce_offset;
+        e = e + b0 * bounce_irradiance(bo + i0 * nc * 3u, nc) + h.b1 * bounce_irradiance(bo + i1 * nc * 3u, nc) + h.b2 * bounce_irradiance(bo + i2 * nc * 3u, nc);
+    }
     let v = -d;
     let n_v = clamp(dot(n, v), 1e-4, 1.0);
     let weights = material_weights(object_kind());
