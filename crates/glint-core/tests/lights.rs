@@ -481,7 +481,11 @@ fn more_sources_than_the_budget_keep_the_energy_identity() {
 #[test]
 fn disc_sh_matches_a_brute_force_projection_of_the_cap() {
     use glint_core::sh::basis;
-    for (sigma_deg, elevation, azimuth) in [(0.5f64, 35.0, 130.0), (8.0, -20.0, 10.0), (30.0, 80.0, 250.0)] {
+    for (sigma_deg, elevation, azimuth) in [
+        (0.5f64, 35.0, 130.0),
+        (8.0, -20.0, 10.0),
+        (30.0, 80.0, 250.0),
+    ] {
         let light = DistantLight {
             direction: dir(elevation, azimuth),
             angular_radius: sigma_deg.to_radians(),
@@ -493,8 +497,18 @@ fn disc_sh_matches_a_brute_force_projection_of_the_cap() {
         let got = light.sh(order);
         // The light's frame: w towards the light, u and v across it.
         let w = light.direction;
-        let a = if w[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
-        let cross = |p: [f64; 3], q: [f64; 3]| [p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]];
+        let a = if w[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let cross = |p: [f64; 3], q: [f64; 3]| {
+            [
+                p[1] * q[2] - p[2] * q[1],
+                p[2] * q[0] - p[0] * q[2],
+                p[0] * q[1] - p[1] * q[0],
+            ]
+        };
         let u = cross(a, w);
         let ul = dot(u, u).sqrt();
         let u = u.map(|x| x / ul);

@@ -709,7 +709,10 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let obj = &r.object_blocks()[0];
         assert_eq!(obj.has_prt, 1);
         assert_eq!(obj.self_offset > 0, with_self);
-        assert!(obj.bounce_offset > 0, "the renderer binds the bounce transfer");
+        assert!(
+            obj.bounce_offset > 0,
+            "the renderer binds the bounce transfer"
+        );
         let vertex: Vec<MeshVertex> = (0..4)
             .map(|i| {
                 shader.mesh_vertex(
@@ -980,7 +983,16 @@ fn prt_mesh_reflection_rays_agree() {
         bvh: &bvh,
     };
     let vertex: Vec<MeshVertex> = (0..positions.len())
-        .map(|i| shader.mesh_vertex(obj, positions[i], normals[i], &t, Some(&bounce[i * 27..(i + 1) * 27]), None))
+        .map(|i| {
+            shader.mesh_vertex(
+                obj,
+                positions[i],
+                normals[i],
+                &t,
+                Some(&bounce[i * 27..(i + 1) * 27]),
+                None,
+            )
+        })
         .collect();
     // The camera ray of pixel (x, y) against the mesh: (triangle index, barycentrics).
     let pick = |x: f32, y: f32| {
@@ -1186,7 +1198,16 @@ fn gltf_mesh_fragments_agree() {
         let obj = &r.object_blocks()[0];
         assert_eq!((obj.has_prt, obj.gltf_mode[2], obj.gltf_mode[3]), (1, 1, 1));
         let vertex: Vec<MeshVertex> = (0..4)
-            .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &t, Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]), None))
+            .map(|i| {
+                shader.mesh_vertex(
+                    obj,
+                    quad.corner(i),
+                    quad.normals[i],
+                    &t,
+                    Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]),
+                    None,
+                )
+            })
             .collect();
         let attributes = GltfAttributes {
             tangent: quad.a.extend(1.0),
@@ -1263,7 +1284,16 @@ fn per_sample_gltf_shading_agrees() {
     let shader = Shader { g: &g, tex: &tex };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)
-        .map(|i| shader.mesh_vertex(obj, quad.corner(i), quad.normals[i], &QUAD_TRANSFER, Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]), None))
+        .map(|i| {
+            shader.mesh_vertex(
+                obj,
+                quad.corner(i),
+                quad.normals[i],
+                &QUAD_TRANSFER,
+                Some(&DomeQuad::bounce()[i * 27..(i + 1) * 27]),
+                None,
+            )
+        })
         .collect();
     let attributes = GltfAttributes {
         tangent: quad.a.extend(1.0),

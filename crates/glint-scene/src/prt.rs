@@ -160,7 +160,10 @@ pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
     if u(8) != VERSION {
         return Err(Error::decode(
             path,
-            format!("unsupported PRT version {} (this glint reads {VERSION})", u(8)),
+            format!(
+                "unsupported PRT version {} (this glint reads {VERSION})",
+                u(8)
+            ),
         ));
     }
     if bytes.len() < HEADER_LEN {
@@ -265,7 +268,9 @@ mod tests {
         };
         let mut bytes = encode(&t, &params());
         bytes[8..12].copy_from_slice(&1u32.to_le_bytes());
-        let e = decode(Path::new("old.prt"), &bytes).unwrap_err().to_string();
+        let e = decode(Path::new("old.prt"), &bytes)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("version 1") && e.contains("glint prt"), "{e}");
         assert!(e.contains("old.prt"), "{e}");
     }

@@ -359,7 +359,11 @@ pub struct HitResponse {
 /// cosine; glass: (1 − F)² of the entry and exit (a straight path through, F the exact
 /// Fresnel at the hit's cosine) as `through` and F as a mirror lobe. A hit on the back of
 /// a surface sends no diffuse light (the inside of a closed mesh).
-pub fn hit_response(ts: &crate::scene::TraceScene<'_>, h: &crate::scene::Hit, d: DVec3) -> HitResponse {
+pub fn hit_response(
+    ts: &crate::scene::TraceScene<'_>,
+    h: &crate::scene::Hit,
+    d: DVec3,
+) -> HitResponse {
     use glint_core::brdf::scattering::EnergyCompensation;
     use glint_core::brdf::Material;
     let obj = &ts.scene.objects[h.object];
@@ -433,8 +437,10 @@ pub fn hit_response(ts: &crate::scene::TraceScene<'_>, h: &crate::scene::Hit, d:
 /// sequence, as the shadowed transfer's) traced against the whole scene; each that hits a
 /// surface y adds what y sends back along it ([`hit_response`], the hit's irradiance
 /// transfer from `transfers` where the hit object has one), so that
-/// B_ic ≈ (π/R) Σ_{k hits} w_ic(y_k) and E_bounce,c = Σ_i B_ic L_ic. One bounce: the light
-/// y receives is its direct (shadowed) transfer, without y's own bounce. Deterministic.
+/// B_ic ≈ (π/R) Σ_{k hits} w_ic(y_k) and E_bounce,c = Σ_i B_ic L_ic. The light y receives
+/// is its shadowed transfer plus the bounce `transfers` already hold for it: baked from
+/// transfers without bounces it is one bounce, and baked again from its own result, two
+/// (and so on). Deterministic.
 pub fn bake_bounce(
     ts: &crate::scene::TraceScene<'_>,
     transfers: &[Option<Transfer>],
@@ -484,16 +490,30 @@ pub fn bake_bounce(
                 };
                 let r = hit_response(ts, &h, d);
                 if r.diffuse.iter().any(|&c| c > 0.0) {
-                    // The hit's irradiance transfer: its bake, interpolated, or the
-                    // unshadowed cosine lobe at its normal.
-                    match (&transfers.get(h.object).and_then(|t| t.as_ref()), &ts.scene.objects[h.object].shape) {
+                    // The hit's irradiance transfer: its bake (with its own bounce where
+                    // it has one: one more bounce), interpolated, or the unshadowed
+                    // cosine lobe at its normal.
+                    let hit_transfer = transfers.get(h.object).and_then(|t| t.as_ref());
+                    match (hit_transfer, &ts.scene.objects[h.object].shape) {
                         (Some(t), Shape::Mesh { mesh: hm }) => {
                             let tri = hm.indices[h.tri as usize];
                             let bw = [1.0 - h.b1 as f64 - h.b2 as f64, h.b1 as f64, h.b2 as f64];
-                            ty.iter_mut().for_each(|x| *x = 0.0);
                             for (c, &vi) in tri.iter().enumerate() {
-                                for (x, tv) in ty.iter_mut().zip(t.vertex(vi as usize)) {
-                                    *x += bw[c] * *tv as f64;
+                                let vi = vi as usize;
+                                for (i, tv) in t.vertex(vi).iter().enumerate() {
+                                    let wt = w * bw[c] * *tv as f64;
+                                    for ch in 0..3 {
+                                        acc[i][ch] += wt * r.diffuse[ch];
+                                    }
+                                }
+                                if let Some(b) = &t.bounce {
+                                    let bv = &b.data[vi * n * 3..(vi + 1) * n * 3];
+                                    for i in 0..n {
+                                        for ch in 0..3 {
+                                            acc[i][ch] +=
+                                                w * bw[c] * r.diffuse[ch] * bv[3 * i + ch] as f64;
+                                        }
+                                    }
                                 }
                             }
                         }
@@ -505,14 +525,12 @@ pub fn bake_bounce(
                             basis::eval_with(order, &k, nn.to_array(), ty);
                             for l in 0..=order {
                                 for m in 0..(2 * l + 1) {
-                                    ty[l * l + m] *= cosine_lobe(l);
+                                    let i = l * l + m;
+                                    for ch in 0..3 {
+                                        acc[i][ch] += w * r.diffuse[ch] * cosine_lobe(l) * ty[i];
+                                    }
                                 }
                             }
-                        }
-                    }
-                    for (a, t) in acc.iter_mut().zip(ty.iter()) {
-                        for c in 0..3 {
-                            a[c] += w * r.diffuse[c] * t;
                         }
                     }
                 }

@@ -362,25 +362,59 @@ fn transfers(
                 })
                 .collect();
             let geometry = geometry_key(scene);
-            let cached = |i: usize| {
-                cache.as_ref().map(|d| {
-                    d.join(format!(
-                        "{:016x}.prt",
-                        fnv1a(
-                            geometry,
-                            format!("{i} {} {} shadowed", params.order, params.rays).as_bytes()
-                        )
-                    ))
-                })
+            // The cache's file for object i: its shadowed transfer (`bounce` None), or
+            // that with the bounce of these materials.
+            let cached = |i: usize, bounce: Option<u64>| {
+                let what = match bounce {
+                    None => format!("{i} {} {} shadowed", params.order, params.rays),
+                    Some(m) => format!(
+                        "{i} {} {} shadowed, bounce {bounce_rays}×{BOUNCES} {m:016x}",
+                        params.order, params.rays
+                    ),
+                };
+                cache
+                    .as_ref()
+                    .map(|d| d.join(format!("{:016x}.prt", fnv1a(geometry, what.as_bytes()))))
             };
+            let read = |f: Option<PathBuf>| {
+                f.and_then(|f| std::fs::read(&f).ok().map(|b| (f, b)))
+                    .and_then(|(f, b)| glint_scene::prt::decode(&f, &b).ok())
+                    .filter(|t| t.order == params.order)
+            };
+            let write = |f: Option<PathBuf>, t: &Transfer| {
+                if let Some(f) = f {
+                    // A cache that cannot be written is no error: the bake is in hand.
+                    let _ = std::fs::create_dir_all(f.parent().unwrap_or(&f))
+                        .map_err(|e| e.to_string())
+                        .and_then(|_| {
+                            glint_core::encode::write_atomic(
+                                &f,
+                                &glint_scene::prt::encode(t, &params),
+                            )
+                            .map_err(|e| e.to_string())
+                        });
+                }
+            };
+            // The bounce depends on the materials too: cached where they hash cheaply.
+            let bounce_key = (*bounce_rays > 0).then(|| materials_key(scene)).flatten();
+            if let Some(m) = bounce_key {
+                let all: Vec<Option<Transfer>> =
+                    wanted.iter().map(|&i| read(cached(i, Some(m)))).collect();
+                if all
+                    .iter()
+                    .all(|t| t.as_ref().is_some_and(|t| t.bounce.is_some()))
+                {
+                    for (&i, t) in wanted.iter().zip(all) {
+                        transfers[i] = t;
+                    }
+                    return Ok(transfers);
+                }
+            }
             let mut missing = vec![];
             for &i in &wanted {
-                let hit = cached(i)
-                    .and_then(|f| std::fs::read(&f).ok().map(|b| (f, b)))
-                    .and_then(|(f, b)| glint_scene::prt::decode(&f, &b).ok());
-                match hit {
-                    Some(t) if t.order == params.order => transfers[i] = Some(t),
-                    _ => missing.push(i),
+                match read(cached(i, None)) {
+                    Some(t) => transfers[i] = Some(t),
+                    None => missing.push(i),
                 }
             }
             if !missing.is_empty() {
@@ -393,31 +427,65 @@ fn transfers(
                     };
                     let bvh = ts.bvh(i).expect("meshes have a BVH");
                     let t = glint_trace::prt::bake_in_scene(mesh, bvh, params, &others, &|_| {})?;
-                    if let Some(f) = cached(i) {
-                        // A cache that cannot be written is no error: the bake is in hand.
-                        let _ = std::fs::create_dir_all(f.parent().unwrap_or(&f))
-                            .map_err(|e| e.to_string())
-                            .and_then(|_| {
-                                glint_core::encode::write_atomic(
-                                    &f,
-                                    &glint_scene::prt::encode(&t, &params),
-                                )
-                                .map_err(|e| e.to_string())
-                            });
-                    }
+                    write(cached(i, None), &t);
                     transfers[i] = Some(t);
                 }
             }
             if *bounce_rays > 0 {
                 add_bounces(scene, &mut transfers, params.order, *bounce_rays)?;
+                if let Some(m) = bounce_key {
+                    for &i in &wanted {
+                        if let Some(t) = &transfers[i] {
+                            write(cached(i, Some(m)), t);
+                        }
+                    }
+                }
             }
         }
     }
     Ok(transfers)
 }
 
-/// Bakes the coloured bounce transfer (glint_trace::prt::bake_bounce, `rays` per vertex)
-/// of every mesh whose transfer feeds a diffuse part, from the scene's transfers.
+/// A hash of every object's material (what tints the bounce), or None where a glTF
+/// material has textures (their texels would have to be hashed; such scenes bake their
+/// bounce every time).
+fn materials_key(scene: &Scene) -> Option<u64> {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for o in &scene.objects {
+        h = fnv1a(h, format!("{:?}", o.material).as_bytes());
+        if let Some(g) = &o.gltf {
+            if g.base_color_texture.is_some()
+                || g.metallic_roughness_texture.is_some()
+                || g.normal_texture.is_some()
+                || g.occlusion_texture.is_some()
+                || g.emissive_texture.is_some()
+            {
+                return None;
+            }
+            h = fnv1a(
+                h,
+                format!(
+                    "{:?} {} {} {:?} {}",
+                    g.base_color_factor,
+                    g.metallic_factor,
+                    g.roughness_factor,
+                    g.alpha_mode,
+                    g.double_sided
+                )
+                .as_bytes(),
+            );
+        }
+    }
+    Some(h)
+}
+
+/// Bounces of the coloured bounce transfer: the second brings the glossy red teapot's
+/// bias from −0.51% to −0.35% (one bounce: −1.9% → −0.51%; docs/realtime.md).
+const BOUNCES: usize = 2;
+
+/// Bakes the coloured bounce transfer (glint_trace::prt::bake_bounce, `rays` per vertex,
+/// [`BOUNCES`] bounces) of every mesh whose transfer feeds a diffuse part, from the
+/// scene's transfers.
 fn add_bounces(
     scene: &Scene,
     transfers: &mut [Option<Transfer>],
@@ -435,13 +503,18 @@ fn add_bounces(
         return Ok(());
     }
     let ts = glint_trace::scene::TraceScene::new(scene)?;
-    let mut bounces = vec![];
-    for &i in &wanted {
-        bounces.push(glint_trace::prt::bake_bounce(&ts, transfers, i, order, rays)?);
-    }
-    for (i, b) in wanted.into_iter().zip(bounces) {
-        if let Some(t) = transfers[i].as_mut() {
-            t.bounce = Some(b);
+    // Each pass bakes one bounce more from the previous pass's (bake_bounce).
+    for _ in 0..BOUNCES {
+        let mut bounces = vec![];
+        for &i in &wanted {
+            bounces.push(glint_trace::prt::bake_bounce(
+                &ts, transfers, i, order, rays,
+            )?);
+        }
+        for (&i, b) in wanted.iter().zip(bounces) {
+            if let Some(t) = transfers[i].as_mut() {
+                t.bounce = Some(b);
+            }
         }
     }
     Ok(())
