@@ -117,6 +117,12 @@ pub struct FrameSettings {
     /// (docs/realtime.md, "Ray-traced self reflections"). Off, and with the split sum: the
     /// SH occlusion and self radiance for every lobe.
     pub reflection_rays: bool,
+    /// Light between objects: glossy and mirror surfaces (lobes up to
+    /// [`crate::uniforms::SCENE_RAY_MAX_M`]) trace a reflection ray per footprint tap
+    /// against the other objects, and the share that hits sees the hit object's real-time
+    /// shading (docs/realtime.md, "Light between objects"). Off: every object sees only
+    /// the environment in its reflections.
+    pub scene_rays: bool,
     /// Meshes shaded once per MSAA sample (at 4× MSAA, four shading samples per pixel,
     /// each with a quarter of the pixel's footprint) instead of once per pixel
     /// (docs/realtime.md, "Per-sample shading"). Needs the adapter's
@@ -154,6 +160,7 @@ impl FrameSettings {
             specular_occlusion: true,
             specular_aa: true,
             reflection_rays: true,
+            scene_rays: true,
             sample_shading: false,
             supersample: 1,
             msaa: 4,

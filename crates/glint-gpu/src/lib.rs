@@ -44,6 +44,7 @@ pub mod frame;
 pub mod mesh_bvh;
 mod pass;
 pub mod renderer;
+pub mod scene_bvh;
 pub mod shade;
 pub mod shaders;
 pub mod uniforms;

@@ -53,15 +53,15 @@ pub struct Bvh {
 /// A packed node: `count` 0 is an inner node with children `a` and `a + 1`, otherwise a
 /// leaf of triangles `a .. a + count` of the list.
 #[derive(Clone, Copy)]
-struct Node {
-    bounds: Aabb,
-    a: u32,
-    count: u32,
+pub(crate) struct Node {
+    pub(crate) bounds: Aabb,
+    pub(crate) a: u32,
+    pub(crate) count: u32,
 }
 
 /// The nodes of `tree` with every inner node's children side by side, each pair placed
 /// when its parent is (children after their parents, left before right).
-fn pack_nodes(tree: &BinaryTree) -> Vec<Node> {
+pub(crate) fn pack_nodes(tree: &BinaryTree) -> Vec<Node> {
     let empty = Node {
         bounds: Aabb::empty(),
         a: 0,

@@ -6,7 +6,7 @@
 use crate::uniforms::wgsl_constants;
 
 /// The real-time shading module's files (`shaders/render/`), in the order they are joined.
-pub const RENDER_PARTS: [(&str, &str); 14] = [
+pub const RENDER_PARTS: [(&str, &str); 15] = [
     ("scene", include_str!("shaders/render/scene.wgsl")),
     (
         "environment",
@@ -21,6 +21,7 @@ pub const RENDER_PARTS: [(&str, &str); 14] = [
     ),
     ("occlusion", include_str!("shaders/render/occlusion.wgsl")),
     ("self_rays", include_str!("shaders/render/self_rays.wgsl")),
+    ("scene_rays", include_str!("shaders/render/scene_rays.wgsl")),
     ("surface", include_str!("shaders/render/surface.wgsl")),
     ("sky", include_str!("shaders/render/sky.wgsl")),
     ("mesh", include_str!("shaders/render/mesh.wgsl")),

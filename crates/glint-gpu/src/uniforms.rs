@@ -133,8 +133,11 @@ pub struct Globals {
     /// Array layer of the prefiltered cube where `BakedEnvironment::specular_without_lights`
     /// starts (0: none).
     pub without_lights_layer: u32,
+    /// Objects in the scene's ray structure (render/scene_rays.wgsl; 0 when none is
+    /// bound).
+    pub scene_objects: u32,
     /// Padding to the next 16 bytes.
-    pub pad_globals: [u32; 3],
+    pub pad_globals: [u32; 2],
     /// Point lights (the first `light_count` are used).
     pub lights: [LightU; MAX_LIGHTS],
     /// Distant disc lights (the first `distant_count` are used).
@@ -227,8 +230,12 @@ pub struct ObjectU {
     /// k for slot k: base colour, metallic-roughness, normal, occlusion, emissive),
     /// whether a normal map is bound, whether the mesh has tangents.
     pub gltf_mode: [u32; 4],
+    /// The object's index in the scene's ray structure (its own rays skip it).
+    pub scene_index: u32,
+    /// Padding.
+    pub pad_object: [u32; 3],
     /// Padding to 256 bytes.
-    pub pad: [[f32; 4]; 6],
+    pub pad: [[f32; 4]; 5],
 }
 
 /// Material kind codes of [`ObjectU::material`] and of the shader's `SHADE_KIND`, defined
@@ -282,6 +289,15 @@ pub const FLAG_REFLECTION_RAYS: u32 = 128;
 /// at 1× MSAA and where the adapter cannot shade per sample; docs/realtime.md,
 /// "Per-sample shading").
 pub const FLAG_SAMPLE_SHADING: u32 = 256;
+/// Flag bit: glossy and mirror surfaces trace reflection rays against the other objects
+/// (render/scene_rays.wgsl; docs/realtime.md, "Light between objects").
+pub const FLAG_SCENE_RAYS: u32 = 512;
+
+/// Rays between objects: the roughest lobe (m, with the footprint's widening) whose
+/// specular traces a ray per footprint tap against the other objects; rougher lobes keep
+/// the environment (their view of the other objects is a blur their diffuse-like bounce
+/// carries, glint_scene::prt::Bounce).
+pub const SCENE_RAY_MAX_M: f32 = 0.35;
 
 /// Variance of a one-pixel box filter per unit of screen-space change: a pixel of a mesh
 /// whose unit normal changes by ∂n/∂x, ∂n/∂y per pixel spreads its normals' slopes with
@@ -354,6 +370,7 @@ pub fn wgsl_constants() -> String {
         ("FLAG_SPECULAR_AA", FLAG_SPECULAR_AA),
         ("FLAG_REFLECTION_RAYS", FLAG_REFLECTION_RAYS),
         ("FLAG_SAMPLE_SHADING", FLAG_SAMPLE_SHADING),
+        ("FLAG_SCENE_RAYS", FLAG_SCENE_RAYS),
     ] {
         s += &format!("const {name}: u32 = {v}u;\n");
     }
@@ -398,6 +415,15 @@ pub fn wgsl_constants() -> String {
     s += &format!(
         "const SELF_RAY_STACK: u32 = {}u;\n",
         crate::mesh_bvh::STACK_SIZE
+    );
+    s += &format!("const SCENE_RAY_MAX_M: f32 = {SCENE_RAY_MAX_M:?};\n");
+    s += &format!(
+        "const SCENE_RAY_STACK: u32 = {}u;\n",
+        crate::scene_bvh::TOP_STACK_SIZE
+    );
+    s += &format!(
+        "const SCENE_RECORD_WORDS: u32 = {}u;\n",
+        crate::scene_bvh::RECORD_WORDS
     );
     // K_lm of the PRT orders (≤ 5): Y_i = K_i P̄_i (glint_core::sh::basis).
     let k = glint_core::sh::basis::normalisation(5);
@@ -505,6 +531,7 @@ pub fn globals(
         (f.specular_occlusion, FLAG_SPECULAR_OCCLUSION),
         (f.specular_aa, FLAG_SPECULAR_AA),
         (f.reflection_rays, FLAG_REFLECTION_RAYS),
+        (f.scene_rays, FLAG_SCENE_RAYS),
         (f.sample_shading, FLAG_SAMPLE_SHADING),
     ] {
         if on {

@@ -178,7 +178,11 @@ fn check(
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
-    let shader = Shader { g: &g, tex: &tex };
+    let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
     if lights {
         // The disc-like light's share is between 0 and 1 for a mid lobe (disc_share; FIS
         // hands over at wider lobes than the split sum).
@@ -298,7 +302,11 @@ fn shared_sphere_cases_agree() {
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
-        let shader = Shader { g: &g, tex: &tex };
+        let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
         let cpu_img = shader.render_spheres(r.object_blocks());
         let bad = compare(&name, &r, &gpu, &shader, &gpu_img, &cpu_img);
         assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
@@ -705,7 +713,11 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
-        let shader = Shader { g: &g, tex: &tex };
+        let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
         let obj = &r.object_blocks()[0];
         assert_eq!(obj.has_prt, 1);
         assert_eq!(obj.self_offset > 0, with_self);
@@ -826,7 +838,11 @@ fn per_sample_mesh_shading_agrees() {
     let g = r.last_globals.unwrap();
     assert_ne!(g.flags & glint_gpu::uniforms::FLAG_SAMPLE_SHADING, 0);
     let tex = Textures::new(r.environment());
-    let shader = Shader { g: &g, tex: &tex };
+    let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)
         .map(|i| {
@@ -973,7 +989,11 @@ fn prt_mesh_reflection_rays_agree() {
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
-    let shader = Shader { g: &g, tex: &tex };
+    let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
     let obj = &r.object_blocks()[0];
     assert!(obj.rays_offset > 0, "the renderer binds the mesh's BVH");
     let bvh = Bvh::build(&mesh);
@@ -1194,7 +1214,11 @@ fn gltf_mesh_fragments_agree() {
         let gpu_img = r.render_linear(&gpu, &view).unwrap();
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
-        let shader = Shader { g: &g, tex: &tex };
+        let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
         let obj = &r.object_blocks()[0];
         assert_eq!((obj.has_prt, obj.gltf_mode[2], obj.gltf_mode[3]), (1, 1, 1));
         let vertex: Vec<MeshVertex> = (0..4)
@@ -1281,7 +1305,11 @@ fn per_sample_gltf_shading_agrees() {
     let gpu_img = r.render_linear(&gpu, &view).unwrap();
     let g = r.last_globals.unwrap();
     let tex = Textures::new(r.environment());
-    let shader = Shader { g: &g, tex: &tex };
+    let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)
         .map(|i| {

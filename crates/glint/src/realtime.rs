@@ -881,7 +881,11 @@ pub fn self_radiances(
             1.0,
             scene_bounds(&scene.objects),
         );
-        let shader = Shader { g: &g, tex };
+        let shader = Shader {
+            g: &g,
+            tex,
+            scene: None,
+        };
         let vertex: Vec<MeshVertex> = (0..mesh.positions.len())
             .map(|v| {
                 shader.mesh_vertex(

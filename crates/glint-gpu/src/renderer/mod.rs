@@ -14,6 +14,7 @@ mod material_maps;
 mod mesh;
 mod passes;
 mod pipelines;
+mod scene_rays;
 mod shadows;
 mod sky;
 mod sphere;
@@ -167,6 +168,8 @@ pub struct Renderer {
     bounds: [f32; 4],
     /// Shadow maps of the distant lights.
     shadows: shadows::ShadowMaps,
+    /// The scene's ray structure (rays between objects).
+    scene_rays: scene_rays::SceneRays,
     targets: Option<Targets>,
     /// Environment data the uniforms are filled from.
     env: BakedEnvironment,
@@ -225,11 +228,13 @@ impl Renderer {
         let env_group = env_bind_group(&device, &queue, &pipelines.env_layout, &globals_buf, &env);
         let objects_buf = objects_buffer(&device, objects.len());
         let dummy_group = object_group(&device, &pipelines.object_layout, &objects_buf, 0, None);
+        let scene_rays = scene_rays::SceneRays::new(&device);
         let shadows = shadows::ShadowMaps::new(
             &device,
             &pipelines.shadow_layout,
             &pipelines.shadow_globals_layout,
             0,
+            &scene_rays.buf,
         );
         let culling_supported = Culling::supported(gpu, msaa);
         let culling_on =
@@ -254,6 +259,7 @@ impl Renderer {
             far: far_plane(objects, camera),
             bounds: scene_bounds(objects),
             shadows,
+            scene_rays,
             targets: None,
             env,
             sh_cache: None,
@@ -282,6 +288,7 @@ impl Renderer {
             let tr = transfers.get(i).and_then(|t| t.as_ref());
             let bounce = tr.and_then(|t| t.bounce.as_ref()).map(|b| b.data.clone());
             let mut block = object_block(o, &self.env, tr.is_some());
+            block.scene_index = i as u32;
             let data = tr.map(|t| object_data(&t.data, bounce.as_deref(), None, None));
             if let Some((_, offsets)) = &data {
                 offsets.write(&mut block);
@@ -333,6 +340,7 @@ impl Renderer {
                 rays: None,
             });
         }
+        self.reset_scene_rays();
         // The culling's data follows the objects; where culling is off it is made when
         // it is turned on.
         if self.culling_on {
@@ -430,6 +438,7 @@ impl Renderer {
             block.self_offset = kept.self_offset;
             block.triangle_base = kept.triangle_base;
             block.rays_offset = kept.rays_offset;
+            block.scene_index = kept.scene_index;
         }
         self.write_objects();
     }
@@ -601,6 +610,20 @@ impl Renderer {
             &self.pipelines.post_layout,
             &self.post_buf,
         ));
+    }
+
+    /// Binds group 2 again (the shadow maps with the scene's ray structure).
+    fn rebind_frame_group(&mut self) {
+        self.shadows.rebind(
+            &self.device,
+            &self.pipelines.shadow_layout,
+            &self.scene_rays.buf,
+        );
+    }
+
+    /// The scene's ray structure the last frame bound (rays between objects), if any.
+    pub fn scene_bvh(&self) -> Option<&crate::scene_bvh::SceneBvh> {
+        self.scene_rays.bound()
     }
 
     /// The uniforms for `view` (SH rotated on the CPU, cached per rotation).

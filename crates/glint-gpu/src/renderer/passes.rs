@@ -37,8 +37,9 @@ impl Renderer {
         let (rw, rh) = (w * k, h * k);
         self.ensure_targets(w, h, k);
         self.sync_prt(view.settings.prt);
-        let g = self.globals_for(view);
+        let mut g = self.globals_for(view);
         self.ensure_rays(&g);
+        self.ensure_scene_rays(&mut g);
         self.queue
             .write_buffer(&self.globals_buf, 0, bytemuck::bytes_of(&g));
         self.last_globals = Some(g);

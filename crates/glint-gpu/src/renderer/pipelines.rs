@@ -102,6 +102,10 @@ pub(super) struct FrameFeatures {
     /// m ≤ SELF_RAY_MAX_M);
     /// None: read from its block.
     pub self_rays: Option<bool>,
+    /// Whether the object's specular traces rays against the other objects
+    /// (`Globals::scene_objects` > 1, `FLAG_SCENE_RAYS`, a lobe narrow enough); None: read
+    /// from the globals.
+    pub scene_rays: Option<bool>,
     /// Meshes shaded per sample (`FLAG_SAMPLE_SHADING`): the mesh pipeline's entry points
     /// `vs_mesh_per_sample` and `fs_mesh_per_sample`.
     pub per_sample: bool,
@@ -120,6 +124,7 @@ impl FrameFeatures {
         prt: None,
         model: None,
         self_rays: None,
+        scene_rays: None,
         per_sample: false,
         prt_order: None,
     };
@@ -145,13 +150,18 @@ impl FrameFeatures {
                         b.m,
                     ),
             ),
+            scene_rays: Some(
+                g.scene_objects > 1
+                    && g.flags & crate::uniforms::FLAG_SCENE_RAYS != 0
+                    && super::scene_rays::traces_scene_rays(b),
+            ),
             per_sample: g.flags & FLAG_SAMPLE_SHADING != 0 && b.shape == SHAPE_MESH,
             prt_order: has_prt.then_some(g.prt_order),
         }
     }
 
     /// The override constants.
-    fn constants(&self) -> [(&'static str, f64); 8] {
+    fn constants(&self) -> [(&'static str, f64); 9] {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         [
             ("FIS_SPECULAR", b(self.fis_specular)),
@@ -161,6 +171,7 @@ impl FrameFeatures {
             ("PRT_STATE", self.prt.map_or(2.0, b)),
             ("MODEL", self.model.map_or(255.0, f64::from)),
             ("SELF_RAYS", self.self_rays.map_or(2.0, b)),
+            ("SCENE_RAYS", self.scene_rays.map_or(2.0, b)),
             ("PRT_ORDER", self.prt_order.map_or(255.0, f64::from)),
         ]
     }
@@ -294,8 +305,20 @@ impl Pipelines {
             ],
         });
         let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow maps"),
-            entries: &[tex_entry(0, wgpu::TextureViewDimension::D2Array)],
+            label: Some("shadow maps and scene rays"),
+            entries: &[
+                tex_entry(0, wgpu::TextureViewDimension::D2Array),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ],
         });
         let shadow_globals_layout =
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -461,7 +484,7 @@ impl Pipelines {
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
-        let [c0, c1, c2, c3, c4, c5, c6, c7] = features.constants();
+        let [c0, c1, c2, c3, c4, c5, c6, c7, c8] = features.constants();
         let constants = [
             ("SHADE_KIND", st.shade_kind as f64),
             c0,
@@ -472,6 +495,7 @@ impl Pipelines {
             c5,
             c6,
             c7,
+            c8,
         ];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,

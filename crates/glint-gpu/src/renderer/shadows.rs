@@ -16,7 +16,9 @@ pub(super) struct ShadowMaps {
     pub layers: u32,
     color: wgpu::Texture,
     depth: Option<wgpu::Texture>,
-    /// Group 2 of the HDR pass.
+    /// The maps' array view, as group 2 binds it.
+    view: wgpu::TextureView,
+    /// Group 2 of the HDR pass: the maps and the scene's ray structure.
     pub group: wgpu::BindGroup,
     /// Per layer: the light's globals and group 0 of its pass.
     lights: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
@@ -30,6 +32,7 @@ impl ShadowMaps {
         layout: &wgpu::BindGroupLayout,
         globals_layout: &wgpu::BindGroupLayout,
         layers: u32,
+        scene_rays: &wgpu::Buffer,
     ) -> ShadowMaps {
         let size = if layers == 0 { 1 } else { SHADOW_MAP_SIZE };
         let extent = |l: u32| wgpu::Extent3d {
@@ -63,14 +66,7 @@ impl ShadowMaps {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
         });
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow maps"),
-            layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&view),
-            }],
-        });
+        let group = frame_group(device, layout, &view, scene_rays);
         let lights = (0..layers)
             .map(|_| {
                 let buf = uniform_buffer(device, "shadow globals", size_of::<Globals>() as u64);
@@ -89,10 +85,44 @@ impl ShadowMaps {
             layers,
             color,
             depth,
+            view,
             group,
             lights,
         }
     }
+
+    /// Binds group 2 again with `scene_rays` (the scene's ray structure changed).
+    pub fn rebind(
+        &mut self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        scene_rays: &wgpu::Buffer,
+    ) {
+        self.group = frame_group(device, layout, &self.view, scene_rays);
+    }
+}
+
+/// Group 2 of the HDR pass: the shadow maps' array `view` and the scene's ray structure.
+fn frame_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    view: &wgpu::TextureView,
+    scene_rays: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("shadow maps and scene rays"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: scene_rays.as_entire_binding(),
+            },
+        ],
+    })
 }
 
 /// Distant lights of `g` that get a shadow map.
@@ -140,6 +170,7 @@ impl Renderer {
                 &self.pipelines.shadow_layout,
                 &self.pipelines.shadow_globals_layout,
                 n,
+                &self.scene_rays.buf,
             );
         }
         self.pipelines.ensure(PipeKind::ShadowMesh);

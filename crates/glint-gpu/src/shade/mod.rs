@@ -12,6 +12,7 @@ mod gltf;
 mod ltc;
 mod mesh;
 mod occlusion;
+mod scene_rays;
 mod self_rays;
 mod sphere;
 mod surface;
@@ -31,7 +32,8 @@ use crate::environment::BakedEnvironment;
 use crate::mesh_bvh::Bvh;
 use crate::uniforms::{
     material_kind, reflection_rays_traced, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER,
-    FLAG_REFLECTION_RAYS, FLAG_SKYBOX, FLAG_SPECULAR, FLAG_SPECULAR_AA, FLAG_SPECULAR_OCCLUSION,
+    FLAG_REFLECTION_RAYS, FLAG_SCENE_RAYS, FLAG_SKYBOX, FLAG_SPECULAR, FLAG_SPECULAR_AA,
+    FLAG_SPECULAR_OCCLUSION,
     FOOTPRINT_MAX, FOOTPRINT_TAPS, FOOTPRINT_VARIANCE, SELF_LOBE_MIN, SELF_MEAN_BOUND,
     SELF_RAY_GATE, SELF_RAY_OFFSET,
 };
@@ -163,6 +165,8 @@ pub struct Shader<'a> {
     pub g: &'a Globals,
     /// The textures.
     pub tex: &'a Textures,
+    /// The scene's ray structure, where bound (`Globals::scene_objects` > 0).
+    pub scene: Option<&'a crate::scene_bvh::SceneBvh>,
 }
 
 impl Shader<'_> {
@@ -230,7 +234,11 @@ mod tests {
         for levels in [1u32, 2, 5, 7, 9] {
             let mut g = <Globals as bytemuck::Zeroable>::zeroed();
             g.specular_levels = levels;
-            let shader = Shader { g: &g, tex: &tex };
+            let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: None,
+    };
             for i in 0..=200 {
                 let r = i as f64 / 200.0;
                 let want = RoughnessLadder::TexelMatched.level(r, levels as usize);

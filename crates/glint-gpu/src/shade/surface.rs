@@ -79,8 +79,18 @@ impl Shader<'_> {
             disc_t: self.disc_share(lobe[0]),
         };
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
-            let (spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
+            let (mut spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
             ms = m_s;
+            if let Some(scene) = self.scene.filter(|_| {
+                g.flags & FLAG_SCENE_RAYS != 0
+                    && g.scene_objects > 1
+                    && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M
+            }) {
+                // Rays against the other objects (render/surface.wgsl).
+                let (hits, lit) = self.scene_rays(obj, scene, at, &fp_env, m_part);
+                let tf = fp_env.taps() as f32;
+                spec = spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + Vec3::splat(ab.y));
+            }
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rays_on = obj.rays_offset > 0
                     && reflection_rays_traced(

@@ -109,6 +109,10 @@ pub struct FrameArgs {
     /// self reflections").
     #[arg(long)]
     pub no_reflection_rays: bool,
+    /// No reflection rays between objects (each object's reflections show the environment
+    /// only; docs/realtime.md, "Light between objects").
+    #[arg(long)]
+    pub no_scene_rays: bool,
     /// Meshes shaded once per MSAA sample, not once per pixel (4 shading samples per pixel
     /// at 4× MSAA, 4–7× the mesh pass on llvmpipe; docs/realtime.md, "Per-sample
     /// shading").
@@ -156,6 +160,7 @@ impl FrameArgs {
         f.specular_occlusion &= !self.no_specular_occlusion;
         f.specular_aa &= !self.no_specular_aa;
         f.reflection_rays &= !self.no_reflection_rays;
+        f.scene_rays &= !self.no_scene_rays;
         f.sample_shading |= self.sample_shading;
         if let Some(k) = self.supersample {
             f.supersample = k;

@@ -77,7 +77,8 @@ struct Globals {
     distant_count: u32,
     // first array layer of the cubes without the extracted lights (0: none)
     without_lights_layer: u32,
-    pad_globals0: u32,
+    // objects in the scene's ray structure (scene_words; 0: none bound)
+    scene_objects: u32,
     pad_globals1: u32,
     pad_globals2: u32,
     lights: array<Light, MAX_LIGHTS>,
@@ -128,6 +129,8 @@ struct Object {
     gltf_emissive: vec4f,
     // alpha mode, TEXCOORD_1 slot bits, normal map bound, mesh has tangents
     gltf_mode: vec4u,
+    // the object's index in the scene's ray structure
+    scene_index: u32,
 }
 
 @group(0) @binding(0) var<uniform> g: Globals;
@@ -140,6 +143,8 @@ struct Object {
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
 // Shadow maps of the distant lights: depth in [0, 1] as hi (f16) + lo, one layer each.
 @group(2) @binding(0) var shadow_maps: texture_2d_array<f32>;
+// The scene's ray structure (scene_bvh.rs): objects, their BVHs and transfers.
+@group(2) @binding(1) var<storage, read> scene_words: array<f32>;
 
 // Material kind this pipeline is specialised for (a MATERIAL_* code), or 255: read it
 // from the object block. The renderer creates one pipeline
@@ -168,6 +173,9 @@ override SELF_RAYS: u32 = 2u;
 // the compiler unroll the transfer loops and keep the SH basis of transfer_specular in
 // registers (llvmpipe: a local array indexed at run time is memory, per lane).
 override PRT_ORDER: u32 = 255u;
+// 0: the object traces no rays against the other objects, 1: it does, 2: read the
+// globals (render/scene_rays.wgsl).
+override SCENE_RAYS: u32 = 2u;
 
 fn prt_order() -> u32 {
     if PRT_ORDER == 255u {

@@ -1,0 +1,150 @@
+//! render/scene_rays.wgsl in Rust — reflection rays between objects: a hit on another object
+//! shaded with that object's real-time shading (the traversal: [`crate::scene_bvh`];
+//! docs/realtime.md, "Light between objects").
+
+use super::*;
+use crate::scene_bvh::{SceneBvh, SceneHit};
+use crate::uniforms::SHAPE_SPHERE;
+use super::self_rays::edge_curvature;
+
+impl Shader<'_> {
+    /// render/scene_rays.wgsl's `scene_rays`: reflection rays against the objects of
+    /// `scene` but `obj` itself (`ObjectU::scene_index`), one per footprint tap from `p`
+    /// (offset along the geometric normal), in the dominant direction of lobe `m_part`
+    /// about each tap's normal; the number that hit and the sum of the radiance they bring
+    /// back.
+    pub(super) fn scene_rays(
+        &self,
+        obj: &ObjectU,
+        scene: &SceneBvh,
+        at: ViewHit,
+        fp: &Footprint,
+        m_part: f32,
+    ) -> (f32, Vec3) {
+        let ViewHit { p, n, d } = at;
+        let mut hits = 0.0f32;
+        let mut lit = Vec3::ZERO;
+        let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere[3]);
+        for j in 0..fp.taps() {
+            let nj = fp.tap_normal(n, j);
+            let r = dominant_direction(nj, reflect(d, nj), m_part);
+            if r.dot(fp.ng) > 0.0 {
+                if let Some(h) = scene.trace(o, r, 0.0, obj.scene_index) {
+                    hits += 1.0;
+                    lit += self.scene_hit_radiance(scene, h, o, r, m_part);
+                }
+            }
+        }
+        (hits, lit)
+    }
+
+    /// render/scene_rays.wgsl's `scene_hit_radiance`: the radiance the object of hit `h`
+    /// (of [`SceneBvh::trace`] from `o` along `d`) sends back along −d, seen through a ray
+    /// lobe of roughness `m_ray`.
+    pub fn scene_hit_radiance(&self, scene: &SceneBvh, h: SceneHit, o: Vec3, d: Vec3, m_ray: f32) -> Vec3 {
+        let g = self.g;
+        let r = scene.record(h.object);
+        let mut p = o + h.t * d;
+        let centre = Vec3::new(r.sphere[0], r.sphere[1], r.sphere[2]);
+        let nc = ((g.prt_order + 1) * (g.prt_order + 1)) as usize;
+        let mut e = Vec3::ZERO;
+        let (mut n, mut kappa);
+        if r.shape == SHAPE_SPHERE {
+            n = normalize(p - centre);
+            kappa = 1.0 / r.sphere[3];
+            if r.material == material_kind::DIELECTRIC {
+                return self.glass_sphere(p, d, centre, r.sphere[3], r.ior, r.layer_base as i32);
+            }
+        } else {
+            if r.material == material_kind::DIELECTRIC {
+                return self.env_radiance(d);
+            }
+            let [i0, i1, i2] = scene.triangle(r.blas, h.tri);
+            let (q0, n0) = scene.vertex(r.blas, i0);
+            let (q1, n1) = scene.vertex(r.blas, i1);
+            let (q2, n2) = scene.vertex(r.blas, i2);
+            let b0 = 1.0 - h.b1 - h.b2;
+            p = b0 * q0 + h.b1 * q1 + h.b2 * q2;
+            n = normalize(b0 * n0 + h.b1 * n1 + h.b2 * n2);
+            kappa = (edge_curvature(q0, q1, n0, n1)
+                + edge_curvature(q1, q2, n1, n2)
+                + edge_curvature(q2, q0, n2, n0))
+                / 3.0;
+            if r.transfer > 0 {
+                let w = &scene.words;
+                let t = |v: u32, i: usize| w[r.transfer as usize + v as usize * nc + i];
+                for i in 0..nc {
+                    let ti = b0 * t(i0, i) + h.b1 * t(i1, i) + h.b2 * t(i2, i);
+                    e += ti * v3(g.sh_rad[i]);
+                }
+                if r.bounce > 0 {
+                    let at = |v: u32| {
+                        let s = r.bounce as usize + v as usize * nc * 3;
+                        &w[s..s + nc * 3]
+                    };
+                    e += b0 * super::mesh::bounce_irradiance(g, at(i0), nc)
+                        + h.b1 * super::mesh::bounce_irradiance(g, at(i1), nc)
+                        + h.b2 * super::mesh::bounce_irradiance(g, at(i2), nc);
+                }
+            }
+        }
+        if n.dot(d) > 0.0 {
+            n = -n;
+            kappa = -kappa;
+        }
+        let (kd, ks) = match r.material {
+            material_kind::DIFFUSE => (r.kd, 0.0),
+            material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
+            _ => (r.kd, r.ks),
+        };
+        let spread = m_ray * (1.0 + 2.0 * kappa * h.t).abs();
+        let m = (r.m * r.m + spread * spread).sqrt();
+        let v = -d;
+        let n_v = n.dot(v).clamp(1e-4, 1.0);
+        let mut color = kd * v3(g.ambient);
+        if g.flags & FLAG_DIFFUSE != 0 {
+            if r.transfer > 0 {
+                color += kd / PI * e.max(Vec3::ZERO);
+            } else {
+                let mut irr = self.sh_sum_irr(n, g.sh_order);
+                if r.shape == SHAPE_SPHERE {
+                    irr += v3(g.sphere_ground) * (0.5 * (1.0 - n.y));
+                }
+                color += kd * irr.max(Vec3::ZERO);
+            }
+        }
+        let mut ms = Vec3::ONE;
+        if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
+            let ab = self.dfg(n_v, r.m, r.model);
+            if g.flags & FLAG_MULTISCATTER != 0 {
+                ms = multiscatter(r.f0, ab);
+            }
+            let rr = dominant_direction(n, reflect(d, n), m);
+            color += ks
+                * (self.prefiltered(rr, m, r.layer_base as i32)
+                    * (r.f0 * ab.x + Vec3::splat(ab.y))
+                    * ms);
+        }
+        let fp = Footprint {
+            ng: n,
+            ..Footprint::NONE
+        };
+        self.add_lights(
+            color,
+            &Surface {
+                p,
+                n,
+                d,
+                v,
+                kd,
+                ks,
+                f0: r.f0,
+                model: r.model,
+                m_part: m,
+                ms,
+                fp,
+                disc_t: 0.0,
+            },
+        )
+    }
+}
