@@ -23,7 +23,6 @@ use crate::uniforms::{ObjectU, SHAPE_SPHERE};
 use glam::Vec3;
 use glint_bvh::{Aabb, BinaryTree, BuildParams};
 use glint_scene::mesh::Mesh;
-use glint_scene::scene::{Object, Shape};
 
 /// Words of the header.
 pub const SCENE_HEADER_WORDS: usize = 8;
@@ -260,7 +259,14 @@ impl SceneBvh {
 
     /// The nearest hit of o + t d, t > `t_min`, against the mesh whose block starts at
     /// `base`, nearer than `t_max` (render/scene_rays.wgsl's `trace_blas`).
-    fn trace_blas(&self, base: u32, o: Vec3, d: Vec3, t_min: f32, t_max: f32) -> Option<(f32, f32, f32, u32)> {
+    fn trace_blas(
+        &self,
+        base: u32,
+        o: Vec3,
+        d: Vec3,
+        t_min: f32,
+        t_max: f32,
+    ) -> Option<(f32, f32, f32, u32)> {
         let b = base as usize;
         let inv = Vec3::new(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));
         let mut stack = [0u32; crate::mesh_bvh::STACK_SIZE];
@@ -351,7 +357,8 @@ impl SceneBvh {
                             b2: 0.0,
                         });
                     }
-                } else if let Some((t, b1, b2, tri)) = self.trace_blas(r.blas, o, d, t_min, best_t) {
+                } else if let Some((t, b1, b2, tri)) = self.trace_blas(r.blas, o, d, t_min, best_t)
+                {
                     best_t = t;
                     best = Some(SceneHit {
                         t,
@@ -389,10 +396,118 @@ pub fn hit_sphere(o: Vec3, d: Vec3, c: Vec3, r: f32) -> f32 {
     -1.0
 }
 
-/// The mesh BVH block of `object` for the scene's structure (its own [`Bvh`]'s words).
-pub fn mesh_block(object: &Object) -> Option<Vec<f32>> {
-    match &object.shape {
-        Shape::Mesh { mesh } => Some(Bvh::build(mesh).words),
-        Shape::Sphere(_) => None,
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uniforms::{ObjectU, SHAPE_MESH};
+    use bytemuck::Zeroable;
+
+    /// Two spheres and a closed box mesh: the structure's nearest hit (skipping one
+    /// object) is brute force's over every object, for random rays.
+    #[test]
+    fn nearest_hit_matches_brute_force() {
+        let corners: Vec<[f32; 3]> = (0..8)
+            .map(|i| {
+                let b = |k: u32| if i & (1 << k) != 0 { 0.5 } else { -0.5 };
+                [b(0) + 1.5, b(1), b(2) - 0.5]
+            })
+            .collect();
+        let faces = [
+            [0u32, 1, 3, 2],
+            [4, 6, 7, 5],
+            [0, 4, 5, 1],
+            [2, 3, 7, 6],
+            [0, 2, 6, 4],
+            [1, 5, 7, 3],
+        ];
+        let indices: Vec<[u32; 3]> = faces
+            .iter()
+            .flat_map(|f| [[f[0], f[1], f[2]], [f[0], f[2], f[3]]])
+            .collect();
+        let mesh = Mesh {
+            normals: corners
+                .iter()
+                .map(|p| glam::Vec3::from(*p).normalize().to_array())
+                .collect(),
+            positions: corners,
+            indices,
+            ..Default::default()
+        };
+        let bvh = Bvh::build(&mesh);
+        let sphere_block = |c: [f32; 3], r: f32| {
+            let mut b = ObjectU::zeroed();
+            b.shape = SHAPE_SPHERE;
+            b.sphere = [c[0], c[1], c[2], r];
+            b
+        };
+        let mut mesh_block = ObjectU::zeroed();
+        mesh_block.shape = SHAPE_MESH;
+        let blocks = [
+            sphere_block([-1.0, 0.0, 0.0], 0.6),
+            sphere_block([0.2, 0.9, 0.4], 0.3),
+            mesh_block,
+        ];
+        let objects: Vec<SceneObject<'_>> = blocks
+            .iter()
+            .enumerate()
+            .map(|(i, b)| SceneObject {
+                mesh: (i == 2).then_some(&mesh),
+                block: b,
+                bvh: (i == 2).then_some(&bvh.words[..]),
+                transfer: None,
+                bounce: None,
+            })
+            .collect();
+        let scene = SceneBvh::build(&objects);
+        assert_eq!(
+            scene.words,
+            SceneBvh::build(&objects).words,
+            "deterministic"
+        );
+        assert_eq!(scene.object_count(), 3);
+        let mut state = 777u32;
+        let mut rnd = || {
+            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
+            (state >> 8) as f32 / (1u32 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut hits = [0usize; 3];
+        for k in 0..3000 {
+            let o = Vec3::new(rnd(), rnd(), rnd()) * 3.0;
+            let d = Vec3::new(rnd(), rnd(), rnd()).normalize();
+            let skip = (k % 4) as u32; // 3: skips none
+            let mut want: Option<(f32, u32)> = None;
+            for (i, b) in blocks.iter().enumerate() {
+                if i as u32 == skip {
+                    continue;
+                }
+                let t = if i == 2 {
+                    bvh.trace(o, d, 0.0).map_or(-1.0, |h| h.0)
+                } else {
+                    hit_sphere(
+                        o,
+                        d,
+                        Vec3::new(b.sphere[0], b.sphere[1], b.sphere[2]),
+                        b.sphere[3],
+                    )
+                };
+                if t > 0.0 && want.is_none_or(|(w, _)| t < w) {
+                    want = Some((t, i as u32));
+                }
+            }
+            let got = scene.trace(o, d, 0.0, skip).map(|h| (h.t, h.object));
+            match (got, want) {
+                (Some(g), Some(w)) => {
+                    assert_eq!(g.1, w.1, "ray {k}: object");
+                    assert!(
+                        (g.0 - w.0).abs() <= 1e-5 * w.0.max(1.0),
+                        "ray {k}: {g:?} against {w:?}"
+                    );
+                    hits[w.1 as usize] += 1;
+                }
+                (None, None) => {}
+                _ => panic!("ray {k}: {got:?} against {want:?}"),
+            }
+        }
+        assert!(hits.iter().all(|&h| h > 10), "{hits:?}");
     }
 }

@@ -132,7 +132,10 @@ fn check(
         }
         env.specular_without_lights = Some(without);
     }
-    let objects = four_spheres();
+    // The four spheres, and behind the camera a red wall that only their reflections and
+    // refractions show (rays between objects: the top level, a mesh's BVH, a diffuse hit).
+    let mut objects = four_spheres();
+    objects.push(wall_behind_the_camera());
     let mut r = Renderer::new(&gpu, &objects, &camera, env, &[], 1).unwrap();
     let mut view = frame_of(camera);
     view.env_rotation_deg = rotation;
@@ -181,7 +184,7 @@ fn check(
     let shader = Shader {
         g: &g,
         tex: &tex,
-        scene: None,
+        scene: r.scene_bvh(),
     };
     if lights {
         // The disc-like light's share is between 0 and 1 for a mid lobe (disc_share; FIS
@@ -197,9 +200,54 @@ fn check(
             "{t:?}"
         );
     }
-    let cpu_img = shader.render_spheres(r.object_blocks());
+    let spheres = &r.object_blocks()[..4];
+    let cpu_img = shader.render_spheres(spheres);
     let bad = compare(name, &r, &gpu, &shader, &gpu_img, &cpu_img);
     assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
+    // The rays between objects are exercised: the spheres show each other and the wall.
+    assert_eq!(
+        g.scene_objects, 5,
+        "{name}: the scene's ray structure is bound"
+    );
+    let alone = Shader {
+        scene: None,
+        ..shader
+    }
+    .render_spheres(spheres);
+    let changed = cpu_img
+        .iter()
+        .zip(&alone)
+        .filter(|(a, b)| (0..3).any(|c| (a[c] - b[c]).abs() > 0.01 * b[c].abs().max(0.05)))
+        .count();
+    assert!(
+        changed > cpu_img.len() / 50,
+        "{name}: only {changed} pixels see another object"
+    );
+}
+
+/// A diffuse red quad (two triangles) facing the spheres from behind the camera (z = 6).
+fn wall_behind_the_camera() -> glint_scene::scene::Object {
+    let positions = vec![
+        [-4.0, -4.0, 6.0],
+        [4.0, -4.0, 6.0],
+        [4.0, 4.0, 6.0],
+        [-4.0, 4.0, 6.0],
+    ];
+    let mesh = glint_scene::mesh::Mesh {
+        normals: vec![[0.0, 0.0, -1.0]; 4],
+        positions,
+        indices: vec![[0, 2, 1], [0, 3, 2]],
+        ..Default::default()
+    };
+    glint_scene::scene::Object {
+        shape: glint_scene::scene::Shape::Mesh {
+            mesh: std::sync::Arc::new(mesh),
+        },
+        material: Material::Diffuse {
+            albedo: [0.9, 0.1, 0.1],
+        },
+        gltf: None,
+    }
 }
 
 #[test]
@@ -303,10 +351,10 @@ fn shared_sphere_cases_agree() {
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
         let shader = Shader {
-        g: &g,
-        tex: &tex,
-        scene: None,
-    };
+            g: &g,
+            tex: &tex,
+            scene: r.scene_bvh(),
+        };
         let cpu_img = shader.render_spheres(r.object_blocks());
         let bad = compare(&name, &r, &gpu, &shader, &gpu_img, &cpu_img);
         assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
@@ -714,10 +762,10 @@ fn prt_mesh_with_specular_occlusion_agrees() {
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
         let shader = Shader {
-        g: &g,
-        tex: &tex,
-        scene: None,
-    };
+            g: &g,
+            tex: &tex,
+            scene: r.scene_bvh(),
+        };
         let obj = &r.object_blocks()[0];
         assert_eq!(obj.has_prt, 1);
         assert_eq!(obj.self_offset > 0, with_self);
@@ -841,7 +889,7 @@ fn per_sample_mesh_shading_agrees() {
     let shader = Shader {
         g: &g,
         tex: &tex,
-        scene: None,
+        scene: r.scene_bvh(),
     };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)
@@ -992,7 +1040,7 @@ fn prt_mesh_reflection_rays_agree() {
     let shader = Shader {
         g: &g,
         tex: &tex,
-        scene: None,
+        scene: r.scene_bvh(),
     };
     let obj = &r.object_blocks()[0];
     assert!(obj.rays_offset > 0, "the renderer binds the mesh's BVH");
@@ -1215,10 +1263,10 @@ fn gltf_mesh_fragments_agree() {
         let g = r.last_globals.unwrap();
         let tex = Textures::new(r.environment());
         let shader = Shader {
-        g: &g,
-        tex: &tex,
-        scene: None,
-    };
+            g: &g,
+            tex: &tex,
+            scene: r.scene_bvh(),
+        };
         let obj = &r.object_blocks()[0];
         assert_eq!((obj.has_prt, obj.gltf_mode[2], obj.gltf_mode[3]), (1, 1, 1));
         let vertex: Vec<MeshVertex> = (0..4)
@@ -1308,7 +1356,7 @@ fn per_sample_gltf_shading_agrees() {
     let shader = Shader {
         g: &g,
         tex: &tex,
-        scene: None,
+        scene: r.scene_bvh(),
     };
     let obj = &r.object_blocks()[0];
     let vertex: Vec<MeshVertex> = (0..4)

@@ -523,6 +523,20 @@ fn slow_gpu_test(shared: &str) -> Option<tempfile::TempDir> {
 /// Runs `glint validate --renderer realtime --prt-rays 256` on `cases` with `extra`
 /// flags; returns (name, block L1) per case.
 fn validate_rows(cases: &Path, extra: &[&str]) -> Vec<(String, f64)> {
+    validate_json(cases, extra)
+        .iter()
+        .map(|r| {
+            (
+                r["name"].as_str().unwrap().to_string(),
+                r["block_l1"].as_f64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// `glint validate --json`'s rows of the real-time renderer on `cases` (256 PRT rays),
+/// with `extra` arguments.
+fn validate_json(cases: &Path, extra: &[&str]) -> Vec<serde_json::Value> {
     let mut args = vec![
         "validate",
         "--cases",
@@ -538,17 +552,7 @@ fn validate_rows(cases: &Path, extra: &[&str]) -> Vec<(String, f64)> {
     let out = glint(&args);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
-    v["cases"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            (
-                r["name"].as_str().unwrap().to_string(),
-                r["block_l1"].as_f64().unwrap(),
-            )
-        })
-        .collect()
+    v["cases"].as_array().unwrap().clone()
 }
 
 /// The ground-plane references of docs/validation.md ("Extracted lights and shadows"):
@@ -806,8 +810,8 @@ fn prt_is_the_default_for_meshes_and_its_bake_is_cached() {
     let files: Vec<_> = std::fs::read_dir(cache.join("prt")).unwrap().collect();
     assert_eq!(
         files.len(),
-        2,
-        "one cached transfer per diffuse mesh (sphere, ground)"
+        4,
+        "per diffuse mesh (sphere, ground), its shadowed transfer and that with its bounce"
     );
     let (second, _) = render("b.png", &[]);
     assert_eq!(first, second, "the cached transfer renders the same image");
@@ -835,15 +839,36 @@ fn teapot_references_stay_within_their_measured_accuracy() {
         return;
     };
     let cases = repo_dir().join("tests/references/teapot/cases.json");
-    let rows = validate_rows(&cases, &[]);
+    let json = validate_json(&cases, &[]);
+    let rows: Vec<(String, f64)> = json
+        .iter()
+        .map(|r| {
+            (
+                r["name"].as_str().unwrap().to_string(),
+                r["block_l1"].as_f64().unwrap(),
+            )
+        })
+        .collect();
     assert_eq!(rows.len(), 3);
+    // The glossy red teapot's own red bounce (the coloured bounce transfer, two bounces):
+    // bias −1.9% without it, −0.35% with it (block L1 3.03% → 1.52%).
+    let red = json
+        .iter()
+        .find(|r| r["name"].as_str().unwrap().starts_with("glossy_red"))
+        .expect("the red teapot");
+    let bias = red["bias"].as_f64().unwrap();
+    assert!(
+        bias.abs() <= 0.005,
+        "glossy red teapot: bias {:.2}%",
+        100.0 * bias
+    );
     for (name, l1) in rows.iter().cloned() {
         let bound = if name.starts_with("polished_teapot_royal") {
             0.15
         } else if name.starts_with("polished_teapot_venice") {
             0.024
         } else {
-            0.035
+            0.02
         };
         assert!(
             l1 <= bound,

@@ -142,6 +142,7 @@ pub struct Output<'a> {
 }
 
 pub use material_maps::TextureTimes;
+pub use scene_rays::traces_scene_rays;
 
 /// A scene on the GPU.
 pub struct Renderer {

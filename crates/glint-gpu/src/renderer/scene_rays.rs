@@ -42,13 +42,14 @@ fn placeholder(device: &wgpu::Device) -> wgpu::Buffer {
     })
 }
 
-/// Whether an object of block `b` traces rays between objects in a frame with these
-/// flags: a specular part with a lobe (before the footprint's widening) of at most
-/// [`SCENE_RAY_MAX_M`].
-pub(crate) fn traces_scene_rays(b: &ObjectU) -> bool {
+/// Whether an object of block `b` traces rays between objects: glass spheres (their
+/// reflection and refraction), and a specular part with a lobe (before the footprint's
+/// widening) of at most [`SCENE_RAY_MAX_M`].
+pub fn traces_scene_rays(b: &ObjectU) -> bool {
     let glossy = b.material == material_kind::COOK_TORRANCE
         || (b.material == material_kind::PAPER && b.ks > 0.0);
-    glossy && b.m <= SCENE_RAY_MAX_M
+    (glossy && b.m <= SCENE_RAY_MAX_M)
+        || (b.material == material_kind::DIELECTRIC && b.shape == crate::uniforms::SHAPE_SPHERE)
 }
 
 impl Renderer {
@@ -72,12 +73,10 @@ impl Renderer {
             return;
         }
         g.scene_objects = self.items.len() as u32;
-        if self
-            .scene_rays
-            .built
-            .as_ref()
-            .is_some_and(|(_, blocks)| bytemuck::cast_slice::<_, u8>(blocks) == bytemuck::cast_slice::<_, u8>(&self.object_blocks))
-        {
+        if self.scene_rays.built.as_ref().is_some_and(|(_, blocks)| {
+            bytemuck::cast_slice::<_, u8>(blocks)
+                == bytemuck::cast_slice::<_, u8>(&self.object_blocks)
+        }) {
             return;
         }
         if self.scene_rays.blas.len() != self.items.len() {

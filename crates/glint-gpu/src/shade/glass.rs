@@ -82,17 +82,56 @@ impl Shader<'_> {
         col
     }
 
-    /// `glass_sphere`.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn glass_sphere(
+    /// render/glass.wgsl's `glass_lookup_scene`: the other object the ray from `o` along
+    /// `e` hits where `trace` and the frame traces rays between objects for `obj`, else
+    /// the environment over the footprint.
+    fn glass_lookup_scene(
         &self,
-        p: Vec3,
-        d: Vec3,
-        c: Vec3,
-        radius: f32,
-        ior: f32,
+        obj: &ObjectU,
+        o: Vec3,
+        e: Vec3,
+        omega: f32,
         base: i32,
+        trace: bool,
     ) -> Vec3 {
+        if let Some(scene) = self.scene.filter(|_| trace && self.scene_rays_on(obj)) {
+            if let Some(h) = scene.trace(o, e, 0.0, obj.scene_index) {
+                return self.scene_hit_radiance(scene, h, o, e, (omega / 8.0).sqrt());
+            }
+        }
+        self.glass_lookup(e, omega, base)
+    }
+
+    /// render/glass.wgsl's `glass_through`: a glass sphere seen by a ray between objects,
+    /// with point lookups of the environment.
+    pub(super) fn glass_through(&self, p: Vec3, d: Vec3, c: Vec3, radius: f32, ior: f32) -> Vec3 {
+        let n = (p - c) / radius;
+        let f = fresnel_dielectric(-d.dot(n), ior);
+        let mut color = f * self.env_radiance(reflect(d, n));
+        let mut t_dir = refract(d, n, 1.0 / ior);
+        let mut q = p;
+        let mut thr = 1.0 - f;
+        for _ in 0..self.g.glass_bounces {
+            q += (-2.0 * (q - c).dot(t_dir)) * t_dir;
+            let n_in = (q - c) / radius;
+            let f2 = fresnel_dielectric(t_dir.dot(n_in), 1.0 / ior);
+            if f2 < 1.0 {
+                color += thr * (1.0 - f2) * self.env_radiance(refract(t_dir, -n_in, ior));
+            }
+            thr *= f2;
+            t_dir = reflect(t_dir, -n_in);
+        }
+        color
+    }
+
+    /// `glass_sphere` of object `obj` (its sphere, IOR and prefiltered cube).
+    pub(super) fn glass_sphere(&self, obj: &ObjectU, p: Vec3, d: Vec3) -> Vec3 {
+        let (c, radius, ior, base) = (
+            v3(obj.sphere),
+            obj.sphere[3],
+            obj.ior,
+            obj.layer_base as i32,
+        );
         // The next pixel right (left where that one misses the ball) and down (up).
         let (px, py) = self.pixel_of(p);
         let mut rx = self.camera_ray(px + 1.0, py);
@@ -117,7 +156,7 @@ impl Shader<'_> {
         let f = fresnel_dielectric(cos_i, ior);
         let e0 = reflect(d, n);
         let omega = footprint_solid_angle(e0, reflect(rx.d, nx), reflect(ry.d, ny), valid);
-        let mut color = f * self.glass_lookup(e0, omega, base);
+        let mut color = f * self.glass_lookup_scene(obj, p, e0, omega, base, true);
         let mut t_dir = refract(d, n, 1.0 / ior);
         let mut tx = refract(rx.d, nx, 1.0 / ior);
         let mut ty = refract(ry.d, ny, 1.0 / ior);
@@ -143,7 +182,7 @@ impl Shader<'_> {
                     refract(ty, -ny_in, ior),
                     valid && weight >= 0.01,
                 );
-                color += weight * self.glass_lookup(out, omega, base);
+                color += weight * self.glass_lookup_scene(obj, q, out, omega, base, weight >= 0.01);
             }
             thr *= f2;
             t_dir = reflect(t_dir, -n_in);

@@ -33,9 +33,8 @@ use crate::mesh_bvh::Bvh;
 use crate::uniforms::{
     material_kind, reflection_rays_traced, Globals, ObjectU, FLAG_DIFFUSE, FLAG_MULTISCATTER,
     FLAG_REFLECTION_RAYS, FLAG_SCENE_RAYS, FLAG_SKYBOX, FLAG_SPECULAR, FLAG_SPECULAR_AA,
-    FLAG_SPECULAR_OCCLUSION,
-    FOOTPRINT_MAX, FOOTPRINT_TAPS, FOOTPRINT_VARIANCE, SELF_LOBE_MIN, SELF_MEAN_BOUND,
-    SELF_RAY_GATE, SELF_RAY_OFFSET,
+    FLAG_SPECULAR_OCCLUSION, FOOTPRINT_MAX, FOOTPRINT_TAPS, FOOTPRINT_VARIANCE, SELF_LOBE_MIN,
+    SELF_MEAN_BOUND, SELF_RAY_GATE, SELF_RAY_OFFSET,
 };
 use glam::Vec3;
 use rayon::prelude::*;
@@ -160,6 +159,7 @@ impl MeshVertex {
 }
 
 /// The shading context: uniforms and textures.
+#[derive(Clone, Copy)]
 pub struct Shader<'a> {
     /// The uniforms.
     pub g: &'a Globals,
@@ -235,10 +235,10 @@ mod tests {
             let mut g = <Globals as bytemuck::Zeroable>::zeroed();
             g.specular_levels = levels;
             let shader = Shader {
-        g: &g,
-        tex: &tex,
-        scene: None,
-    };
+                g: &g,
+                tex: &tex,
+                scene: None,
+            };
             for i in 0..=200 {
                 let r = i as f64 / 200.0;
                 let want = RoughnessLadder::TexelMatched.level(r, levels as usize);

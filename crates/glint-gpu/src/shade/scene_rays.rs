@@ -2,12 +2,22 @@
 //! shaded with that object's real-time shading (the traversal: [`crate::scene_bvh`];
 //! docs/realtime.md, "Light between objects").
 
+use super::self_rays::edge_curvature;
 use super::*;
 use crate::scene_bvh::{SceneBvh, SceneHit};
 use crate::uniforms::SHAPE_SPHERE;
-use super::self_rays::edge_curvature;
 
 impl Shader<'_> {
+    /// render/scene_rays.wgsl's `scene_rays_on` as the pipeline specialises it
+    /// (renderer/pipelines.rs, `FrameFeatures::scene_rays`): a structure bound with more
+    /// than one object, the flag on, and `obj` a tracing object.
+    pub(super) fn scene_rays_on(&self, obj: &ObjectU) -> bool {
+        self.scene.is_some()
+            && self.g.flags & FLAG_SCENE_RAYS != 0
+            && self.g.scene_objects > 1
+            && crate::renderer::traces_scene_rays(obj)
+    }
+
     /// render/scene_rays.wgsl's `scene_rays`: reflection rays against the objects of
     /// `scene` but `obj` itself (`ObjectU::scene_index`), one per footprint tap from `p`
     /// (offset along the geometric normal), in the dominant direction of lobe `m_part`
@@ -41,7 +51,14 @@ impl Shader<'_> {
     /// render/scene_rays.wgsl's `scene_hit_radiance`: the radiance the object of hit `h`
     /// (of [`SceneBvh::trace`] from `o` along `d`) sends back along −d, seen through a ray
     /// lobe of roughness `m_ray`.
-    pub fn scene_hit_radiance(&self, scene: &SceneBvh, h: SceneHit, o: Vec3, d: Vec3, m_ray: f32) -> Vec3 {
+    pub fn scene_hit_radiance(
+        &self,
+        scene: &SceneBvh,
+        h: SceneHit,
+        o: Vec3,
+        d: Vec3,
+        m_ray: f32,
+    ) -> Vec3 {
         let g = self.g;
         let r = scene.record(h.object);
         let mut p = o + h.t * d;
@@ -53,7 +70,7 @@ impl Shader<'_> {
             n = normalize(p - centre);
             kappa = 1.0 / r.sphere[3];
             if r.material == material_kind::DIELECTRIC {
-                return self.glass_sphere(p, d, centre, r.sphere[3], r.ior, r.layer_base as i32);
+                return self.glass_through(p, d, centre, r.sphere[3], r.ior);
             }
         } else {
             if r.material == material_kind::DIELECTRIC {

@@ -37,14 +37,7 @@ impl Shader<'_> {
         let kind = obj.material;
         let model = obj.model;
         if kind == material_kind::DIELECTRIC {
-            return self.glass_sphere(
-                p,
-                d,
-                v3(obj.sphere),
-                obj.sphere[3],
-                obj.ior,
-                obj.layer_base as i32,
-            );
+            return self.glass_sphere(obj, p, d);
         }
         let v = -d;
         let (kd, ks) = material_weights(obj, kind);
@@ -81,11 +74,10 @@ impl Shader<'_> {
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
             let (mut spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
             ms = m_s;
-            if let Some(scene) = self.scene.filter(|_| {
-                g.flags & FLAG_SCENE_RAYS != 0
-                    && g.scene_objects > 1
-                    && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M
-            }) {
+            if let Some(scene) = self
+                .scene
+                .filter(|_| self.scene_rays_on(obj) && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M)
+            {
                 // Rays against the other objects (render/surface.wgsl).
                 let (hits, lit) = self.scene_rays(obj, scene, at, &fp_env, m_part);
                 let tf = fp_env.taps() as f32;

@@ -78,12 +78,51 @@ fn glass_lookup(e: vec3f, omega: f32, base: i32) -> vec3f {
     return col;
 }
 
+// What a ray leaving the glass at o along e brings back over a footprint of omega sr:
+// where `trace` and the frame traces rays between objects, the other object it hits,
+// shaded (scene_hit_radiance, its lobe widened by the footprint's m = √(omega/8)); else,
+// and where it hits none, the environment (glass_lookup).
+fn glass_lookup_scene(o: vec3f, e: vec3f, omega: f32, base: i32, trace: bool) -> vec3f {
+    if trace && scene_rays_on() {
+        let h = trace_scene(o, e, obj.scene_index);
+        if h.t > 0.0 {
+            return scene_hit_radiance(h, o, e, sqrt(omega / 8.0));
+        }
+    }
+    return glass_lookup(e, omega, base);
+}
+
+// A glass sphere seen by a ray between objects (centre c, radius r, hit at p from d):
+// glass_sphere's paths with point lookups of the environment (no footprint, no rays
+// beyond: one level of glass in glass).
+fn glass_through(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
+    let n = (p - c) / radius;
+    let f = fresnel_dielectric(-dot(d, n), ior);
+    var color = f * env_radiance(reflect_f(d, n));
+    var t_dir = refract_f(d, n, 1.0 / ior);
+    var q = p;
+    var thr = 1.0 - f;
+    for (var k = 0u; k < g.glass_bounces; k = k + 1u) {
+        q = q + (-2.0 * dot(q - c, t_dir)) * t_dir;
+        let n_in = (q - c) / radius;
+        let f2 = fresnel_dielectric(dot(t_dir, n_in), 1.0 / ior);
+        if f2 < 1.0 {
+            color = color + thr * (1.0 - f2) * env_radiance(refract_f(t_dir, -n_in, ior));
+        }
+        thr = thr * f2;
+        t_dir = reflect_f(t_dir, -n_in);
+    }
+    return color;
+}
+
 // Smooth glass sphere (centre c, radius r) hit at p from direction d: Fresnel reflection
 // plus the exact refracted path through both interfaces; inside a sphere every internal
 // hit has the same angle, so each internal bounce k adds (1−F)² F^k L(out_k). Each
 // lookup is filtered over the pixel's footprint (`glass_lookup`): the rays through the
 // next pixels right and down follow the same path (ray differentials by finite
 // differences), so a sun's image through the ball keeps its energy however small it is.
+// With rays between objects, the reflected ray and each exit carrying at least 1% of the
+// pixel's light show the other objects they hit (glass_lookup_scene).
 fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32, base: i32) -> vec3f {
     // The next pixel right (left where that one misses the ball) and down (up).
     let pix = pixel_of(p);
@@ -108,7 +147,7 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32, base: i32) 
     let cos_i = -dot(d, n);
     let f = fresnel_dielectric(cos_i, ior);
     let e0 = reflect_f(d, n);
-    var color = f * glass_lookup(e0, footprint_solid_angle(e0, reflect_f(rx.d, nx), reflect_f(ry.d, ny), valid), base);
+    var color = f * glass_lookup_scene(p, e0, footprint_solid_angle(e0, reflect_f(rx.d, nx), reflect_f(ry.d, ny), valid), base, true);
     var t_dir = refract_f(d, n, 1.0 / ior);
     var tx = refract_f(rx.d, nx, 1.0 / ior);
     var ty = refract_f(ry.d, ny, 1.0 / ior);
@@ -129,7 +168,7 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32, base: i32) 
             // Exits that carry under 1% of the pixel's light read the map unfiltered.
             let weight = thr * (1.0 - f2);
             let omega = footprint_solid_angle(out, refract_f(tx, -nx_in, ior), refract_f(ty, -ny_in, ior), valid && weight >= 0.01);
-            color = color + weight * glass_lookup(out, omega, base);
+            color = color + weight * glass_lookup_scene(q, out, omega, base, weight >= 0.01);
         }
         thr = thr * f2;
         t_dir = reflect_f(t_dir, -n_in);

@@ -214,8 +214,8 @@ fn trace_scene(o: vec3f, d: vec3f, skip: u32) -> SceneHit {
 // interpolated normal facing the ray; its PRT diffuse and bounce where it has a
 // transfer, else the SH irradiance; the split sum with the hit's lobe widened by the
 // ray's, as self_hit_radiance does; the lights with their shadows), without occlusion
-// there (one bounce). Glass spheres refract (glass_sphere); glass meshes pass the
-// environment straight through.
+// there (one bounce). Glass spheres refract the environment (glass_through); glass
+// meshes pass it straight through.
 fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
     let r = scene_record(h.object);
     var p = o + h.t * d;
@@ -228,7 +228,7 @@ fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
         n = normalize_f(p - r.sphere.xyz);
         kappa = 1.0 / r.sphere.w;
         if r.material == MATERIAL_DIELECTRIC {
-            return glass_sphere(p, d, r.sphere.xyz, r.sphere.w, r.ior, i32(r.layer_base));
+            return glass_through(p, d, r.sphere.xyz, r.sphere.w, r.ior);
         }
     } else {
         if r.material == MATERIAL_DIELECTRIC {
