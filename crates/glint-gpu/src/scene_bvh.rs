@@ -18,7 +18,7 @@
 //!
 //! [`SceneBvh::trace`] is render/scene_rays.wgsl's `trace_scene`, operation for operation.
 
-use crate::mesh_bvh::{hit_triangle, pack_nodes, safe_inv, Bvh, HEADER_WORDS, NODE_WORDS};
+use crate::mesh_bvh::{hit_triangle, pack_nodes, safe_inv, HEADER_WORDS, NODE_WORDS};
 use crate::uniforms::{ObjectU, SHAPE_SPHERE};
 use glam::Vec3;
 use glint_bvh::{Aabb, BinaryTree, BuildParams};
@@ -399,6 +399,7 @@ pub fn hit_sphere(o: Vec3, d: Vec3, c: Vec3, r: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh_bvh::Bvh;
     use crate::uniforms::{ObjectU, SHAPE_MESH};
     use bytemuck::Zeroable;
 

@@ -136,8 +136,10 @@ pub struct Globals {
     /// Objects in the scene's ray structure (render/scene_rays.wgsl; 0 when none is
     /// bound).
     pub scene_objects: u32,
-    /// Padding to the next 16 bytes.
-    pub pad_globals: [u32; 2],
+    /// Meshes among them.
+    pub scene_meshes: u32,
+    /// Objects among them that are not glass.
+    pub scene_opaque: u32,
     /// Point lights (the first `light_count` are used).
     pub lights: [LightU; MAX_LIGHTS],
     /// Distant disc lights (the first `distant_count` are used).

@@ -486,7 +486,7 @@ const BOUNCES: usize = 2;
 /// Bakes the coloured bounce transfer (glint_trace::prt::bake_bounce, `rays` per vertex,
 /// [`BOUNCES`] bounces) of every mesh whose transfer feeds a diffuse part, from the
 /// scene's transfers.
-fn add_bounces(
+pub(crate) fn add_bounces(
     scene: &Scene,
     transfers: &mut [Option<Transfer>],
     order: usize,

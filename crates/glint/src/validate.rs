@@ -246,15 +246,36 @@ fn predicted_lit_error(
 /// PRT transfers for the diffuse meshes of a case, in the mode its max_depth asks for
 /// (shadowed for direct light only, interreflected otherwise).
 fn case_transfers(ts: &TraceScene, order: usize, rays: u32) -> Result<Vec<Option<Transfer>>> {
+    diffuse_transfers(ts, order, rays, ts.scene.max_depth > 2)
+}
+
+/// [`case_transfers`] shadowed whatever the case's depth (the coloured bounce adds the
+/// interreflection).
+fn case_transfers_shadowed(
+    ts: &TraceScene,
+    order: usize,
+    rays: u32,
+) -> Result<Vec<Option<Transfer>>> {
+    diffuse_transfers(ts, order, rays, false)
+}
+
+/// The transfer of each diffuse mesh of `ts`, shadowed by every object, and with
+/// `interreflected` its own interreflection at its mean albedo.
+fn diffuse_transfers(
+    ts: &TraceScene,
+    order: usize,
+    rays: u32,
+    interreflected: bool,
+) -> Result<Vec<Option<Transfer>>> {
     let scene = ts.scene;
     let mut transfers = vec![];
     for (i, o) in scene.objects.iter().enumerate() {
         transfers.push(match (&o.shape, &o.material) {
             (Shape::Mesh { mesh }, Material::Diffuse { albedo }) => {
-                let mode = if scene.max_depth <= 2 {
-                    Mode::Shadowed
-                } else {
+                let mode = if interreflected {
                     Mode::Interreflected
+                } else {
+                    Mode::Shadowed
                 };
                 let params = PrtParams {
                     order,
@@ -345,7 +366,15 @@ pub(crate) fn prepare_realtime_case(
             Some(x) => predicted_lit_error(scene, REALTIME_SH_ORDER, x),
             None => predicted_sh_error(scene, REALTIME_SH_ORDER).1,
         };
-        let transfers = case_transfers(ts, REALTIME_SH_ORDER, s.prt_rays)?;
+        let transfers = if ts.scene.max_depth > 2 && s.bounce_rays > 0 {
+            // Interreflection as the real-time renderer bakes it by default: the shadowed
+            // transfer with the coloured bounce off every surface.
+            let mut t = case_transfers_shadowed(ts, REALTIME_SH_ORDER, s.prt_rays)?;
+            crate::realtime::add_bounces(ts.scene, &mut t, REALTIME_SH_ORDER, s.bounce_rays)?;
+            t
+        } else {
+            case_transfers(ts, REALTIME_SH_ORDER, s.prt_rays)?
+        };
         (
             predicted + PRT_BIAS_MARGIN,
             predicted + PRT_MEAN_MARGIN,

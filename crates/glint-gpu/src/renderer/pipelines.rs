@@ -106,6 +106,12 @@ pub(super) struct FrameFeatures {
     /// (`Globals::scene_objects` > 1, `FLAG_SCENE_RAYS`, a lobe narrow enough); None: read
     /// from the globals.
     pub scene_rays: Option<bool>,
+    /// Whether the other objects of the scene's ray structure include a mesh
+    /// (`Globals::scene_meshes`); None: assume so.
+    pub scene_meshes: Option<bool>,
+    /// Whether the other objects include one that is not glass (`Globals::scene_opaque`);
+    /// None: assume so.
+    pub scene_opaque: Option<bool>,
     /// Meshes shaded per sample (`FLAG_SAMPLE_SHADING`): the mesh pipeline's entry points
     /// `vs_mesh_per_sample` and `fs_mesh_per_sample`.
     pub per_sample: bool,
@@ -125,6 +131,8 @@ impl FrameFeatures {
         model: None,
         self_rays: None,
         scene_rays: None,
+        scene_meshes: None,
+        scene_opaque: None,
         per_sample: false,
         prt_order: None,
     };
@@ -155,13 +163,17 @@ impl FrameFeatures {
                     && g.flags & crate::uniforms::FLAG_SCENE_RAYS != 0
                     && super::scene_rays::traces_scene_rays(b),
             ),
+            scene_meshes: Some(g.scene_meshes > (b.shape == SHAPE_MESH) as u32),
+            scene_opaque: Some(
+                g.scene_opaque > (b.material != crate::uniforms::material_kind::DIELECTRIC) as u32,
+            ),
             per_sample: g.flags & FLAG_SAMPLE_SHADING != 0 && b.shape == SHAPE_MESH,
             prt_order: has_prt.then_some(g.prt_order),
         }
     }
 
     /// The override constants.
-    fn constants(&self) -> [(&'static str, f64); 9] {
+    fn constants(&self) -> [(&'static str, f64); 11] {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         [
             ("FIS_SPECULAR", b(self.fis_specular)),
@@ -172,6 +184,8 @@ impl FrameFeatures {
             ("MODEL", self.model.map_or(255.0, f64::from)),
             ("SELF_RAYS", self.self_rays.map_or(2.0, b)),
             ("SCENE_RAYS", self.scene_rays.map_or(2.0, b)),
+            ("SCENE_MESHES", b(self.scene_meshes.unwrap_or(true))),
+            ("SCENE_OPAQUE", b(self.scene_opaque.unwrap_or(true))),
             ("PRT_ORDER", self.prt_order.map_or(255.0, f64::from)),
         ]
     }
@@ -484,7 +498,7 @@ impl Pipelines {
         } else {
             (self.msaa, self.hdr_format, &self.layout)
         };
-        let [c0, c1, c2, c3, c4, c5, c6, c7, c8] = features.constants();
+        let [c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10] = features.constants();
         let constants = [
             ("SHADE_KIND", st.shade_kind as f64),
             c0,
@@ -496,6 +510,8 @@ impl Pipelines {
             c6,
             c7,
             c8,
+            c9,
+            c10,
         ];
         let options = wgpu::PipelineCompilationOptions {
             constants: &constants,

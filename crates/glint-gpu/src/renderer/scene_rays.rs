@@ -70,9 +70,17 @@ impl Renderer {
             && self.object_blocks.iter().any(traces_scene_rays);
         if !wanted {
             g.scene_objects = 0;
+            g.scene_meshes = 0;
+            g.scene_opaque = 0;
             return;
         }
         g.scene_objects = self.items.len() as u32;
+        g.scene_meshes = self.items.iter().filter(|i| i.mesh.is_some()).count() as u32;
+        g.scene_opaque = self
+            .object_blocks
+            .iter()
+            .filter(|b| b.material != material_kind::DIELECTRIC)
+            .count() as u32;
         if self.scene_rays.built.as_ref().is_some_and(|(_, blocks)| {
             bytemuck::cast_slice::<_, u8>(blocks)
                 == bytemuck::cast_slice::<_, u8>(&self.object_blocks)

@@ -162,7 +162,7 @@ impl Shader<'_> {
         let mut ty = refract(ry.d, ny, 1.0 / ior);
         let mut q = p;
         let mut thr = 1.0 - f;
-        for _ in 0..self.g.glass_bounces {
+        for k in 0..self.g.glass_bounces {
             let t = -2.0 * (q - c).dot(t_dir);
             q += t * t_dir;
             qx += (-2.0 * (qx - c).dot(tx)) * tx;
@@ -182,7 +182,7 @@ impl Shader<'_> {
                     refract(ty, -ny_in, ior),
                     valid && weight >= 0.01,
                 );
-                color += weight * self.glass_lookup_scene(obj, q, out, omega, base, weight >= 0.01);
+                color += weight * self.glass_lookup_scene(obj, q, out, omega, base, k == 0);
             }
             thr *= f2;
             t_dir = reflect(t_dir, -n_in);

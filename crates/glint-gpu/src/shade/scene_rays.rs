@@ -18,34 +18,30 @@ impl Shader<'_> {
             && crate::renderer::traces_scene_rays(obj)
     }
 
-    /// render/scene_rays.wgsl's `scene_rays`: reflection rays against the objects of
-    /// `scene` but `obj` itself (`ObjectU::scene_index`), one per footprint tap from `p`
-    /// (offset along the geometric normal), in the dominant direction of lobe `m_part`
-    /// about each tap's normal; the number that hit and the sum of the radiance they bring
-    /// back.
-    pub(super) fn scene_rays(
+    /// render/scene_rays.wgsl's `scene_ray`: the reflection ray against the objects of
+    /// `scene` but `obj` itself (`ObjectU::scene_index`) from `p` (offset along `ng`) in
+    /// the dominant direction of lobe `m` about `n`: the radiance it brings back and
+    /// whether it hit (1 or 0).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn scene_ray(
         &self,
         obj: &ObjectU,
         scene: &SceneBvh,
-        at: ViewHit,
-        fp: &Footprint,
-        m_part: f32,
-    ) -> (f32, Vec3) {
-        let ViewHit { p, n, d } = at;
-        let mut hits = 0.0f32;
-        let mut lit = Vec3::ZERO;
-        let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere[3]);
-        for j in 0..fp.taps() {
-            let nj = fp.tap_normal(n, j);
-            let r = dominant_direction(nj, reflect(d, nj), m_part);
-            if r.dot(fp.ng) > 0.0 {
-                if let Some(h) = scene.trace(o, r, 0.0, obj.scene_index) {
-                    hits += 1.0;
-                    lit += self.scene_hit_radiance(scene, h, o, r, m_part);
-                }
-            }
+        p: Vec3,
+        n: Vec3,
+        ng: Vec3,
+        d: Vec3,
+        m: f32,
+    ) -> (Vec3, f32) {
+        let r = dominant_direction(n, reflect(d, n), m);
+        if r.dot(ng) <= 0.0 {
+            return (Vec3::ZERO, 0.0);
         }
-        (hits, lit)
+        let o = p + ng * (SELF_RAY_OFFSET * obj.sphere[3]);
+        match scene.trace(o, r, 0.0, obj.scene_index) {
+            Some(h) => (self.scene_hit_radiance(scene, h, o, r, m), 1.0),
+            None => (Vec3::ZERO, 0.0),
+        }
     }
 
     /// render/scene_rays.wgsl's `scene_hit_radiance`: the radiance the object of hit `h`

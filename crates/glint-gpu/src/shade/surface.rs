@@ -78,10 +78,9 @@ impl Shader<'_> {
                 .scene
                 .filter(|_| self.scene_rays_on(obj) && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M)
             {
-                // Rays against the other objects (render/surface.wgsl).
-                let (hits, lit) = self.scene_rays(obj, scene, at, &fp_env, m_part);
-                let tf = fp_env.taps() as f32;
-                spec = spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + Vec3::splat(ab.y));
+                // A ray against the other objects (render/surface.wgsl).
+                let (lit, hit) = self.scene_ray(obj, scene, p, n, fp.ng, d, lobe[0]);
+                spec = spec * (1.0 - hit) + lit * (f0 * ab.x + Vec3::splat(ab.y));
             }
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rays_on = obj.rays_offset > 0

@@ -74,14 +74,17 @@ pub struct FrameBench {
 }
 
 /// The timed modes: SH or PRT diffuse, the same without occlusion culling, FIS specular
-/// (with 64 samples also without its reflection rays), extracted lights, their shadows.
-pub const MODES: [&str; 8] = [
+/// (with 64 samples also without its reflection rays), without the rays between objects
+/// (`-noscene`), extracted lights, their shadows.
+pub const MODES: [&str; 10] = [
     "sh",
     "prt",
+    "prt-noscene",
     "prt-nocull",
     "prt+fis16",
     "prt+fis64",
     "prt+fis64-norays",
+    "prt+fis64-noscene",
     "prt+lights",
     "prt+lights+shadows",
 ];
@@ -173,6 +176,8 @@ fn apply_mode(
     lights: &[glint_core::lights::DistantLight],
 ) {
     frame.settings.prt = mode != "sh";
+    // Rays between objects (the default), off for the -noscene modes.
+    frame.settings.scene_rays = prepared.settings.scene_rays && !mode.ends_with("-noscene");
     // The specular occlusion's reflection rays against the mesh with FIS (the
     // paper teapot's m = 0.08 traces them), off for prt+fis64-norays.
     frame.settings.reflection_rays =

@@ -121,8 +121,9 @@ fn glass_through(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32) -> vec3f {
 // lookup is filtered over the pixel's footprint (`glass_lookup`): the rays through the
 // next pixels right and down follow the same path (ray differentials by finite
 // differences), so a sun's image through the ball keeps its energy however small it is.
-// With rays between objects, the reflected ray and each exit carrying at least 1% of the
-// pixel's light show the other objects they hit (glass_lookup_scene).
+// With rays between objects, the reflected ray and the first exit (most of the light
+// through: (1 − F)²) show the other objects they hit (glass_lookup_scene); the later
+// exits keep the environment.
 fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32, base: i32) -> vec3f {
     // The next pixel right (left where that one misses the ball) and down (up).
     let pix = pixel_of(p);
@@ -168,7 +169,7 @@ fn glass_sphere(p: vec3f, d: vec3f, c: vec3f, radius: f32, ior: f32, base: i32) 
             // Exits that carry under 1% of the pixel's light read the map unfiltered.
             let weight = thr * (1.0 - f2);
             let omega = footprint_solid_angle(out, refract_f(tx, -nx_in, ior), refract_f(ty, -ny_in, ior), valid && weight >= 0.01);
-            color = color + weight * glass_lookup_scene(q, out, omega, base, weight >= 0.01);
+            color = color + weight * glass_lookup_scene(q, out, omega, base, k == 0u);
         }
         thr = thr * f2;
         t_dir = reflect_f(t_dir, -n_in);

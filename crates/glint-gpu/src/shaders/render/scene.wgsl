@@ -79,8 +79,10 @@ struct Globals {
     without_lights_layer: u32,
     // objects in the scene's ray structure (scene_words; 0: none bound)
     scene_objects: u32,
-    pad_globals1: u32,
-    pad_globals2: u32,
+    // meshes among them
+    scene_meshes: u32,
+    // objects among them that are not glass
+    scene_opaque: u32,
     lights: array<Light, MAX_LIGHTS>,
     distant: array<DistantLight, MAX_DISTANT_LIGHTS>,
     // K_lm · A_l/π · L_lm: Σ sh_irr · P̄_lm(n) = E(n)/π
@@ -176,6 +178,13 @@ override PRT_ORDER: u32 = 255u;
 // 0: the object traces no rays against the other objects, 1: it does, 2: read the
 // globals (render/scene_rays.wgsl).
 override SCENE_RAYS: u32 = 2u;
+// Whether the other objects of the scene's ray structure include a mesh: false compiles
+// the mesh traversal out of this object's rays (llvmpipe runs every loop body at least
+// once).
+override SCENE_MESHES: bool = true;
+// Whether the other objects include one that is not glass: false compiles the opaque
+// shading of a hit out of this object's rays.
+override SCENE_OPAQUE: bool = true;
 
 fn prt_order() -> u32 {
     if PRT_ORDER == 255u {

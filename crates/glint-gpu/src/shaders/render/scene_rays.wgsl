@@ -197,7 +197,7 @@ fn trace_scene(o: vec3f, d: vec3f, skip: u32) -> SceneHit {
                     best_t = t;
                     best = SceneHit(t, object, 0u, 0.0, 0.0);
                 }
-            } else {
+            } else if SCENE_MESHES {
                 let h = trace_blas(r.blas, o, d, inv, best_t);
                 if h.t > 0.0 {
                     best_t = h.t;
@@ -230,7 +230,7 @@ fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
         if r.material == MATERIAL_DIELECTRIC {
             return glass_through(p, d, r.sphere.xyz, r.sphere.w, r.ior);
         }
-    } else {
+    } else if SCENE_MESHES {
         if r.material == MATERIAL_DIELECTRIC {
             return env_radiance(d);
         }
@@ -258,6 +258,9 @@ fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
                 e = e + b0 * scene_bounce(r.bounce + i0 * nc * 3u, nc) + h.b1 * scene_bounce(r.bounce + i1 * nc * 3u, nc) + h.b2 * scene_bounce(r.bounce + i2 * nc * 3u, nc);
             }
         }
+    }
+    if !SCENE_OPAQUE {
+        return vec3f(0.0);
     }
     if dot(n, d) > 0.0 {
         n = -n;
@@ -311,25 +314,20 @@ fn scene_bounce(at: u32, nc: u32) -> vec3f {
     return e;
 }
 
-// Reflection rays against the other objects, one per footprint tap from p (offset along
-// the geometric normal), in the dominant direction of lobe m_part about each tap's
-// normal: the sum of the radiance they bring back (xyz) and the number that hit (w).
-// Directions behind the triangle's plane keep the environment.
-fn scene_rays(p: vec3f, n: vec3f, d: vec3f, fp: Footprint, m_part: f32) -> vec4f {
-    let taps = tap_count(fp);
-    var hits = 0.0;
-    var lit = vec3f(0.0);
-    let o = p + fp.ng * (SELF_RAY_OFFSET * obj.sphere.w);
-    for (var j = 0u; j < taps; j = j + 1u) {
-        let nj = tap_normal(n, fp, j);
-        let r = dominant_direction(nj, reflect_f(d, nj), m_part);
-        if dot(r, fp.ng) > 0.0 {
-            let h = trace_scene(o, r, obj.scene_index);
-            if h.t > 0.0 {
-                hits = hits + 1.0;
-                lit = lit + scene_hit_radiance(h, o, r, m_part);
-            }
-        }
+// The reflection ray against the other objects from p (offset along the geometric
+// normal ng) in the dominant direction of lobe m about n: the radiance it brings back,
+// seen through the lobe (xyz), and whether it hit (w: 1 or 0). A direction behind the
+// triangle's plane keeps the environment. One ray per pixel: the footprint's spread is
+// in m, which widens the hit's lobe.
+fn scene_ray(p: vec3f, n: vec3f, ng: vec3f, d: vec3f, m: f32) -> vec4f {
+    let r = dominant_direction(n, reflect_f(d, n), m);
+    if dot(r, ng) <= 0.0 {
+        return vec4f(0.0);
     }
-    return vec4f(lit, hits);
+    let o = p + ng * (SELF_RAY_OFFSET * obj.sphere.w);
+    let h = trace_scene(o, r, obj.scene_index);
+    if h.t <= 0.0 {
+        return vec4f(0.0);
+    }
+    return vec4f(scene_hit_radiance(h, o, r, m), 1.0);
 }

@@ -59,12 +59,11 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         var spec = es.spec;
         ms = es.ms;
         if scene_rays_on() && lobe.x <= SCENE_RAY_MAX_M {
-            // Rays against the other objects, one per footprint tap: the share that hits
-            // sees the hit's radiance instead of the environment (docs/realtime.md,
-            // "Light between objects").
-            let traced = scene_rays(p, n, d, fp_env, m_part);
-            let tf = f32(tap_count(fp_env));
-            spec = spec * (1.0 - traced.w / tf) + (traced.xyz / tf) * (f0 * ab.x + vec3f(ab.y));
+            // A ray against the other objects: where it hits, the lobe sees the hit's
+            // radiance instead of the environment (docs/realtime.md, "Light between
+            // objects").
+            let traced = scene_ray(p, n, fp.ng, d, lobe.x);
+            spec = spec * (1.0 - traced.w) + traced.xyz * (f0 * ab.x + vec3f(ab.y));
         }
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             if self_rays_on() && spec_vis < SELF_RAY_GATE {
