@@ -315,10 +315,12 @@ fn bench_frame_reports_frame_times() {
     let modes = [
         "sh",
         "prt",
+        "prt-noscene",
         "prt-nocull",
         "prt+fis16",
         "prt+fis64",
         "prt+fis64-norays",
+        "prt+fis64-noscene",
         "prt+lights",
         "prt+lights+shadows",
     ];
@@ -663,8 +665,9 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
 /// Diffuse spheres on a ground with every bounce (tests/references/lights,
 /// `ground_spheres_*_bounces`): the analytic spheres' lower halves see the ground's
 /// radiance in place of the map's lower half (`Frame::sphere_ground`), which took them
-/// from 4.4% and 7.2% block L1 to 2.8% and 5.6% (measured; held at 6%: the sphere's own
-/// shadow on the ground it sees and the spheres' light on the ground are not modelled).
+/// from 4.4% and 7.2% block L1 to 2.8% and 5.6%; the ground's coloured bounce transfer
+/// (the spheres' light on it) to 1.99% and 3.01% (measured; held at 2.5% and 3.6%, and
+/// without the bounce at least a point worse on moonless_golf: the check can fail).
 #[test]
 fn spheres_on_a_ground_see_the_ground_below_them() {
     let Some(_dir) = slow_gpu_test("data/hdr/moonless_golf_1k.hdr") else {
@@ -673,8 +676,100 @@ fn spheres_on_a_ground_see_the_ground_below_them() {
     let cases = repo_dir().join("tests/references/lights/cases.json");
     let rows = validate_rows(&cases, &["--only", "bounces"]);
     assert_eq!(rows.len(), 2);
-    for (name, l1) in rows {
-        assert!(l1 <= 0.06, "{name}: block L1 {:.2}%", 100.0 * l1);
+    for (name, l1) in &rows {
+        let bound = if name.contains("moonless") {
+            0.036
+        } else {
+            0.025
+        };
+        assert!(*l1 <= bound, "{name}: block L1 {:.2}%", 100.0 * l1);
+    }
+    let plain = validate_rows(
+        &cases,
+        &["--only", "moonless_golf_1k_bounces", "--bounce-rays", "0"],
+    );
+    let with = rows.iter().find(|(n, _)| n.contains("moonless")).unwrap().1;
+    assert!(
+        plain[0].1 - with >= 0.01,
+        "the bounce: {:.2}% without, {:.2}% with",
+        100.0 * plain[0].1,
+        100.0 * with
+    );
+}
+
+/// Light between objects (tests/references/between, docs/validation.md "Light between
+/// objects"; Mitsuba, full interreflection): measured block L1 per preset, each held with
+/// headroom for the adapters' float differences, and without the rays between objects and
+/// the coloured bounce (`--no-scene-rays --bounce-rays 0`, what glint drew before) the
+/// scenes whose light comes from other objects are far worse (the checks can fail).
+///
+/// | case | validate | interactive | quality | validate, neither |
+/// |---|---|---|---|---|
+/// | mirror sphere on a ground | 6.88% | 14.72% | 4.54% | 17.25% |
+/// | glass and chrome by the red teapot | 1.35% | 1.62% | | 10.06% |
+/// | red and white spheres on a ground | 3.78% | 3.78% | | 8.13% |
+/// | the paper scene | 2.36% | 4.65% | 1.78% | 4.44% |
+#[test]
+fn light_between_objects_against_the_references() {
+    let Some(_dir) = slow_gpu_test("data/hdr/moonless_golf_1k.hdr") else {
+        return;
+    };
+    let cases = repo_dir().join("tests/references/between/cases.json");
+    let check = |extra: &[&str], bounds: &[(&str, f64)]| {
+        let rows = validate_rows(&cases, extra);
+        for (prefix, bound) in bounds {
+            let (name, l1) = rows
+                .iter()
+                .find(|(n, _)| n.starts_with(prefix))
+                .unwrap_or_else(|| panic!("no case {prefix}"));
+            assert!(
+                *l1 <= *bound,
+                "{name} ({extra:?}): block L1 {:.2}% > {:.1}%",
+                100.0 * l1,
+                100.0 * bound
+            );
+        }
+        rows
+    };
+    check(
+        &[],
+        &[
+            ("mirror", 0.075),
+            ("glass_chrome", 0.02),
+            ("red_white", 0.045),
+            ("paper", 0.03),
+        ],
+    );
+    check(
+        &["--preset", "interactive", "--only", "glass_chrome"],
+        &[("glass_chrome", 0.022)],
+    );
+    check(
+        &["--preset", "interactive", "--only", "paper"],
+        &[("paper", 0.055)],
+    );
+    check(
+        &["--preset", "interactive", "--only", "mirror"],
+        &[("mirror", 0.16)],
+    );
+    check(
+        &["--preset", "quality", "--only", "mirror"],
+        &[("mirror", 0.05)],
+    );
+    let before = validate_rows(&cases, &["--no-scene-rays", "--bounce-rays", "0"]);
+    for (name, l1) in before {
+        let floor = match name.as_str() {
+            n if n.starts_with("mirror") => 0.15,
+            n if n.starts_with("glass_chrome") => 0.08,
+            n if n.starts_with("red_white") => 0.07,
+            _ => 0.038,
+        };
+        assert!(
+            l1 >= floor,
+            "{name} without: block L1 {:.2}% < {:.1}%",
+            100.0 * l1,
+            100.0 * floor
+        );
     }
 }
 
@@ -983,7 +1078,9 @@ fn gltf_case_in_real_time(
 /// `--preset validate` (FIS 64) with the case's single scattering (so both sides render
 /// one model); the bound on each sphere is the worst measured with headroom (the renders
 /// are deterministic) — the issue's goal is 5%, and docs/validation.md has where the grid
-/// stands.
+/// stands: worst 12.3% before the spheres' light on each other (the coloured bounce
+/// transfer and the rays between objects), 7.66% with it (metallic 0.75, roughness
+/// 0.325).
 #[test]
 fn gltf_sphere_grid_in_real_time_against_its_reference() {
     let Some((a, b)) = gltf_case_in_real_time("gltf-spheres", "spheres.exr") else {
@@ -1020,7 +1117,7 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
     }
     eprintln!("glTF sphere grid, real time (validate preset) against Mitsuba:\n{table}");
     assert!(
-        worst < 0.14,
+        worst < 0.09,
         "worst sphere {:.2}% block L1:\n{table}",
         100.0 * worst
     );
