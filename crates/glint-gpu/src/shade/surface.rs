@@ -72,16 +72,16 @@ impl Shader<'_> {
             disc_t: self.disc_share(lobe[0]),
         };
         if ks > 0.0 && g.flags & FLAG_SPECULAR != 0 {
-            let (mut spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
+            let (spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
             ms = m_s;
-            if let Some(scene) = self
+            // A ray against the other objects (render/surface.wgsl).
+            let (lit, hit) = match self
                 .scene
                 .filter(|_| self.scene_rays_on(obj) && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M)
             {
-                // A ray against the other objects (render/surface.wgsl).
-                let (lit, hit) = self.scene_ray(obj, scene, p, n, fp.ng, d, lobe[0]);
-                spec = spec * (1.0 - hit) + lit * (f0 * ab.x + Vec3::splat(ab.y));
-            }
+                Some(scene) => self.scene_ray(obj, scene, p, n, fp.ng, d, lobe[0]),
+                None => (Vec3::ZERO, 0.0),
+            };
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rays_on = obj.rays_offset > 0
                     && reflection_rays_traced(
@@ -105,6 +105,7 @@ impl Shader<'_> {
             } else {
                 spec
             };
+            let spec = spec * (1.0 - hit) + lit * (f0 * ab.x + Vec3::splat(ab.y));
             color += ks * (spec * ms);
         }
         surface.ms = ms;

@@ -58,12 +58,12 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         let ab = es.ab;
         var spec = es.spec;
         ms = es.ms;
+        // A ray against the other objects: where it hits, the lobe sees the hit's
+        // radiance instead of the environment and its occlusion (docs/realtime.md, "Light
+        // between objects").
+        var traced = vec4f(0.0);
         if scene_rays_on() && lobe.x <= SCENE_RAY_MAX_M {
-            // A ray against the other objects: where it hits, the lobe sees the hit's
-            // radiance instead of the environment (docs/realtime.md, "Light between
-            // objects").
-            let traced = scene_ray(p, n, fp.ng, d, lobe.x);
-            spec = spec * (1.0 - traced.w) + traced.xyz * (f0 * ab.x + vec3f(ab.y));
+            traced = scene_ray(p, n, fp.ng, d, lobe.x);
         }
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             if self_rays_on() && spec_vis < SELF_RAY_GATE {
@@ -83,6 +83,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
                 spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
             }
         }
+        spec = spec * (1.0 - traced.w) + traced.xyz * (f0 * ab.x + vec3f(ab.y));
         color = color + ks * (spec * ms);
     }
     return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_lights, ms, fp, disc_t));
