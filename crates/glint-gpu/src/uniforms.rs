@@ -420,6 +420,11 @@ pub fn wgsl_constants() -> String {
     );
     s += &format!("const SCENE_RAY_MAX_M: f32 = {SCENE_RAY_MAX_M:?};\n");
     s += &format!(
+        "const SPHERE_GRID_ROWS: u32 = {}u;\nconst SPHERE_GRID_COLUMNS: u32 = {}u;\n",
+        glint_scene::prt::SPHERE_GRID_ROWS,
+        glint_scene::prt::SPHERE_GRID_COLUMNS
+    );
+    s += &format!(
         "const SCENE_RAY_STACK: u32 = {}u;\n",
         crate::scene_bvh::TOP_STACK_SIZE
     );

@@ -1396,3 +1396,80 @@ fn per_sample_gltf_shading_agrees() {
     assert!(compared > 300, "{compared} pixels compared");
     assert_eq!(bad, 0, "GPU and CPU per-sample glTF shading differ");
 }
+
+/// Analytic spheres with a PRT transfer on their grid of normals (and a coloured bounce):
+/// render/sphere.wgsl's `sphere_grid_transfer` against its port, the diffuse and paper
+/// spheres reading a transfer that changes from grid point to grid point, so that the
+/// bilinear blend is exercised (and the rays between objects read the grid spheres' blocks).
+#[test]
+fn spheres_with_grid_transfers_agree() {
+    use glint_scene::prt::{Bounce, Mode, Transfer, SPHERE_GRID_POINTS};
+    let Some(gpu) = gpu() else { return };
+    let map = bundled_env(LatLongRows::Poles);
+    let env = small_env_order(&map, 2);
+    let camera = perspective(160, 120);
+    let objects = four_spheres();
+    let grid = |seed: f32| -> (Vec<f32>, Vec<f32>) {
+        let t = (0..SPHERE_GRID_POINTS * 9)
+            .map(|i| {
+                let k = i % 9;
+                let base = [1.6, 0.9, 0.5, 0.2, 0.1, -0.05, 0.04, 0.08, -0.03][k];
+                base * (1.0 + 0.4 * ((i / 9) as f32 * 0.37 + seed).sin())
+            })
+            .collect();
+        let b = (0..SPHERE_GRID_POINTS * 27)
+            .map(|i| {
+                0.1 * (1.0 + 0.5 * (i as f32 * 0.11 + seed).cos())
+                    * if i % 27 < 3 { 1.0 } else { 0.2 }
+            })
+            .collect();
+        (t, b)
+    };
+    let data = [grid(0.3), grid(1.7)];
+    let transfer = |(t, b): &(Vec<f32>, Vec<f32>)| {
+        Some(Transfer {
+            order: 2,
+            mode: Mode::Shadowed,
+            vertices: SPHERE_GRID_POINTS,
+            data: t.clone(),
+            bounce: Some(Bounce {
+                rays: 1,
+                data: b.clone(),
+            }),
+        })
+    };
+    let transfers = vec![transfer(&data[0]), None, transfer(&data[1]), None];
+    let mut r = Renderer::new(&gpu, &objects, &camera, env, &transfers, 1).unwrap();
+    let mut view = frame_of(camera);
+    view.settings.prt = true;
+    view.env_rotation_deg = 40.0;
+    let gpu_img = r.render_linear(&gpu, &view).unwrap();
+    let g = r.last_globals.unwrap();
+    let tex = Textures::new(r.environment());
+    let shader = Shader {
+        g: &g,
+        tex: &tex,
+        scene: r.scene_bvh(),
+    };
+    let blocks = r.object_blocks();
+    assert_eq!((blocks[0].has_prt, blocks[2].has_prt), (1, 1));
+    assert!(blocks[0].bounce_offset > 0);
+    let bound: Vec<Option<(&[f32], Option<&[f32]>)>> = vec![
+        Some((&data[0].0, Some(&data[0].1))),
+        None,
+        Some((&data[1].0, Some(&data[1].1))),
+        None,
+    ];
+    let cpu_img = shader.render_spheres_with(blocks, &bound);
+    let bad = compare("grid transfers", &r, &gpu, &shader, &gpu_img, &cpu_img);
+    assert_eq!(
+        bad, 0,
+        "spheres with grid transfers: GPU and CPU shading differ"
+    );
+    let plain = shader.render_spheres(blocks);
+    let changed = cpu_img.iter().zip(&plain).filter(|(a, b)| a != b).count();
+    assert!(
+        changed > cpu_img.len() / 20,
+        "the transfers are read: {changed} pixels"
+    );
+}

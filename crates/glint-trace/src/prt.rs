@@ -449,10 +449,14 @@ pub fn bake_bounce(
     rays: u32,
 ) -> Result<glint_scene::prt::Bounce> {
     use glint_scene::scene::Shape;
-    let Shape::Mesh { mesh } = &ts.scene.objects[object].shape else {
-        return Err(Error::Invalid(format!(
-            "object {object}: the bounce transfer is baked for meshes"
-        )));
+    // A sphere's transfer lives on its grid's points (glint_scene::prt::sphere_grid_mesh).
+    let grid;
+    let mesh = match &ts.scene.objects[object].shape {
+        Shape::Mesh { mesh } => &**mesh,
+        Shape::Sphere(s) => {
+            grid = glint_scene::prt::sphere_grid_mesh(s.center, s.radius);
+            &grid
+        }
     };
     if !(2..=5).contains(&order) || rays == 0 {
         return Err(Error::Invalid(format!(
@@ -463,7 +467,7 @@ pub fn bake_bounce(
         if let (Some(t), Some(o)) = (t, ts.scene.objects.get(i)) {
             let nv = match &o.shape {
                 Shape::Mesh { mesh } => mesh.positions.len(),
-                Shape::Sphere(_) => 0,
+                Shape::Sphere(_) => glint_scene::prt::SPHERE_GRID_POINTS,
             };
             if t.order != order || t.vertices != nv {
                 return Err(Error::Invalid(format!(
@@ -494,14 +498,36 @@ pub fn bake_bounce(
                     // it has one: one more bounce), interpolated, or the unshadowed
                     // cosine lobe at its normal.
                     let hit_transfer = transfers.get(h.object).and_then(|t| t.as_ref());
-                    match (hit_transfer, &ts.scene.objects[h.object].shape) {
-                        (Some(t), Shape::Mesh { mesh: hm }) => {
-                            let tri = hm.indices[h.tri as usize];
-                            let bw = [1.0 - h.b1 as f64 - h.b2 as f64, h.b1 as f64, h.b2 as f64];
-                            for (c, &vi) in tri.iter().enumerate() {
-                                let vi = vi as usize;
+                    // The hit's transfer points and their weights: its triangle's
+                    // corners, or a sphere's grid points about its normal.
+                    let corners: Option<[(usize, f64); 4]> =
+                        match (hit_transfer, &ts.scene.objects[h.object].shape) {
+                            (Some(_), Shape::Mesh { mesh: hm }) => {
+                                let tri = hm.indices[h.tri as usize];
+                                let b0 = 1.0 - h.b1 as f64 - h.b2 as f64;
+                                Some([
+                                    (tri[0] as usize, b0),
+                                    (tri[1] as usize, h.b1 as f64),
+                                    (tri[2] as usize, h.b2 as f64),
+                                    (tri[0] as usize, 0.0),
+                                ])
+                            }
+                            (Some(_), Shape::Sphere(_)) => {
+                                let w = glint_scene::prt::sphere_grid_weights(
+                                    h.n_shade.as_vec3().to_array(),
+                                );
+                                Some(w.map(|(k, x)| (k, x as f64)))
+                            }
+                            _ => None,
+                        };
+                    match (hit_transfer, corners) {
+                        (Some(t), Some(corners)) => {
+                            for (vi, bw) in corners {
+                                if bw == 0.0 {
+                                    continue;
+                                }
                                 for (i, tv) in t.vertex(vi).iter().enumerate() {
-                                    let wt = w * bw[c] * *tv as f64;
+                                    let wt = w * bw * *tv as f64;
                                     for ch in 0..3 {
                                         acc[i][ch] += wt * r.diffuse[ch];
                                     }
@@ -511,7 +537,7 @@ pub fn bake_bounce(
                                     for i in 0..n {
                                         for ch in 0..3 {
                                             acc[i][ch] +=
-                                                w * bw[c] * r.diffuse[ch] * bv[3 * i + ch] as f64;
+                                                w * bw * r.diffuse[ch] * bv[3 * i + ch] as f64;
                                         }
                                     }
                                 }

@@ -354,11 +354,16 @@ fn transfers(
             let wanted: Vec<usize> = (0..scene.objects.len())
                 .filter(|&i| {
                     let o = &scene.objects[i];
-                    // Diffuse parts read the transfer; specular parts, with specular
-                    // occlusion on, its visibility. Glass reads neither.
-                    matches!(o.shape, Shape::Mesh { .. })
-                        && (has_diffuse(&o.material)
-                            || (specular_occlusion && !o.material.is_delta()))
+                    // Diffuse parts read the transfer; specular parts of meshes, with
+                    // specular occlusion on, its visibility. Glass reads neither. Analytic
+                    // spheres carry theirs on a grid of normals (sphere_grid_mesh).
+                    match o.shape {
+                        Shape::Mesh { .. } => {
+                            has_diffuse(&o.material)
+                                || (specular_occlusion && !o.material.is_delta())
+                        }
+                        Shape::Sphere(_) => has_diffuse(&o.material),
+                    }
                 })
                 .collect();
             let geometry = geometry_key(scene);
@@ -422,11 +427,17 @@ fn transfers(
                 let ts = glint_trace::scene::TraceScene::new(scene)?;
                 let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
                 for i in missing {
-                    let Shape::Mesh { mesh } = &scene.objects[i].shape else {
-                        continue;
+                    let t = match &scene.objects[i].shape {
+                        Shape::Mesh { mesh } => {
+                            let bvh = ts.bvh(i).expect("meshes have a BVH");
+                            glint_trace::prt::bake_in_scene(mesh, bvh, params, &others, &|_| {})?
+                        }
+                        Shape::Sphere(s) => {
+                            let grid = glint_scene::prt::sphere_grid_mesh(s.center, s.radius);
+                            let bvh = glint_trace::bvh::Bvh::build(&grid);
+                            glint_trace::prt::bake_in_scene(&grid, &bvh, params, &others, &|_| {})?
+                        }
                     };
-                    let bvh = ts.bvh(i).expect("meshes have a BVH");
-                    let t = glint_trace::prt::bake_in_scene(mesh, bvh, params, &others, &|_| {})?;
                     write(cached(i, None), &t);
                     transfers[i] = Some(t);
                 }

@@ -250,13 +250,36 @@ fn case_transfers(ts: &TraceScene, order: usize, rays: u32) -> Result<Vec<Option
 }
 
 /// [`case_transfers`] shadowed whatever the case's depth (the coloured bounce adds the
-/// interreflection).
+/// interreflection), analytic spheres' on their grids too (as the real-time renderer
+/// bakes them by default).
 fn case_transfers_shadowed(
     ts: &TraceScene,
     order: usize,
     rays: u32,
 ) -> Result<Vec<Option<Transfer>>> {
-    diffuse_transfers(ts, order, rays, false)
+    let mut t = diffuse_transfers(ts, order, rays, false)?;
+    let params = PrtParams {
+        order,
+        rays,
+        bounces: 0,
+        mode: Mode::Shadowed,
+        albedo: 0.0,
+    };
+    let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
+    for (i, o) in ts.scene.objects.iter().enumerate() {
+        if let (Shape::Sphere(s), Material::Diffuse { .. }) = (&o.shape, &o.material) {
+            let grid = glint_scene::prt::sphere_grid_mesh(s.center, s.radius);
+            let bvh = glint_trace::bvh::Bvh::build(&grid);
+            t[i] = Some(glint_trace::prt::bake_in_scene(
+                &grid,
+                &bvh,
+                params,
+                &others,
+                &|_| {},
+            )?);
+        }
+    }
+    Ok(t)
 }
 
 /// The transfer of each diffuse mesh of `ts`, shadowed by every object, and with

@@ -760,18 +760,16 @@ fn transfer_order(objects: &[Object], transfers: &[Option<Transfer>]) -> Result<
     let mut order = None;
     for (i, t) in transfers.iter().enumerate() {
         let Some(t) = t else { continue };
-        if let Some(Object {
-            shape: Shape::Mesh { mesh, .. },
-            ..
-        }) = objects.get(i)
-        {
-            if t.vertices != mesh.positions.len() {
-                return Err(Error::Invalid(format!(
-                    "PRT transfer has {} vertices, the mesh {}",
-                    t.vertices,
-                    mesh.positions.len()
-                )));
-            }
+        let (points, what) = match objects.get(i).map(|o| &o.shape) {
+            Some(Shape::Mesh { mesh, .. }) => (mesh.positions.len(), "the mesh"),
+            Some(Shape::Sphere(_)) => (glint_scene::prt::SPHERE_GRID_POINTS, "a sphere's grid"),
+            None => (t.vertices, ""),
+        };
+        if t.vertices != points {
+            return Err(Error::Invalid(format!(
+                "PRT transfer has {} vertices, {what} {points}",
+                t.vertices
+            )));
         }
         if let Some(b) = &t.bounce {
             if b.data.len() != t.data.len() * 3 {

@@ -67,28 +67,87 @@ impl Shader<'_> {
             .collect()
     }
 
+    /// render/sphere.wgsl's `sphere_grid_transfer`: the PRT diffuse of a sphere's grid
+    /// transfer `t` (and coloured bounce `b`, read where `obj.bounce_offset` > 0) at unit
+    /// normal `n`.
+    pub fn sphere_grid_transfer(
+        &self,
+        obj: &ObjectU,
+        t: &[f32],
+        b: Option<&[f32]>,
+        n: Vec3,
+    ) -> Vec3 {
+        use glint_scene::prt::{SPHERE_GRID_COLUMNS as COLS, SPHERE_GRID_ROWS as ROWS};
+        let theta = n.y.clamp(-1.0, 1.0).acos();
+        let mut phi = n.x.atan2(-n.z);
+        if phi < 0.0 {
+            phi += 2.0 * PI;
+        }
+        let fy = theta / PI * (ROWS - 1) as f32;
+        let fx = phi / (2.0 * PI) * COLS as f32;
+        let j0 = (fy.floor() as usize).min(ROWS - 2);
+        let i0 = (fx.floor() as usize) % COLS;
+        let ty = (fy - j0 as f32).clamp(0.0, 1.0);
+        let tx = (fx - fx.floor()).clamp(0.0, 1.0);
+        let i1 = (i0 + 1) % COLS;
+        let k = [
+            j0 * COLS + i0,
+            j0 * COLS + i1,
+            (j0 + 1) * COLS + i0,
+            (j0 + 1) * COLS + i1,
+        ];
+        let w = [
+            (1.0 - ty) * (1.0 - tx),
+            (1.0 - ty) * tx,
+            ty * (1.0 - tx),
+            ty * tx,
+        ];
+        let g = self.g;
+        let nc = ((g.prt_order + 1) * (g.prt_order + 1)) as usize;
+        let mut e = Vec3::ZERO;
+        for c in 0..4 {
+            let mut ec = Vec3::ZERO;
+            for i in 0..nc {
+                ec += t[k[c] * nc + i] * v3(g.sh_rad[i]);
+            }
+            if let Some(b) = b.filter(|_| obj.bounce_offset > 0) {
+                ec += super::mesh::bounce_irradiance(g, &b[k[c] * nc * 3..(k[c] + 1) * nc * 3], nc);
+            }
+            e += w[c] * ec;
+        }
+        e
+    }
+
     /// Renders spheres over the skybox, one ray per pixel centre. Returns row-major RGB.
     pub fn render_spheres(&self, objects: &[ObjectU]) -> Vec<[f32; 3]> {
+        self.render_spheres_with(objects, &[])
+    }
+
+    /// [`Shader::render_spheres`] with each sphere's grid transfer and coloured bounce
+    /// where it has them (`transfers[k]`, read where its block's `has_prt` is 1).
+    pub fn render_spheres_with(
+        &self,
+        objects: &[ObjectU],
+        transfers: &[Option<(&[f32], Option<&[f32]>)>],
+    ) -> Vec<[f32; 3]> {
         let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
         (0..w * h)
             .into_par_iter()
             .map(|i| {
                 let (ray, best) = self.nearest_sphere(objects, i);
-                let best = best.map(|(t, k)| (t, &objects[k]));
                 let c = match best {
-                    Some((t, o)) => {
+                    Some((t, k)) => {
+                        let o = &objects[k];
                         let p = ray.o + t * ray.d;
                         let n = normalize(p - v3(o.sphere));
                         let w = self.g.cam.params[2] as usize;
                         let xy = [(i % w) as f32 + 0.5, (i / w) as f32 + 0.5];
                         let fp = self.sphere_footprint(o, xy, n);
-                        self.shade_surface(
-                            o,
-                            ViewHit { p, n, d: ray.d },
-                            MeshVertex::NONE,
-                            &fp,
-                            None,
-                        )
+                        let mut vertex = MeshVertex::NONE;
+                        if let Some(Some((tr, b))) = transfers.get(k).filter(|_| o.has_prt == 1) {
+                            vertex.e_prt = self.sphere_grid_transfer(o, tr, *b, n);
+                        }
+                        self.shade_surface(o, ViewHit { p, n, d: ray.d }, vertex, &fp, None)
                     }
                     None if self.g.flags & FLAG_SKYBOX != 0 => self.env_radiance(ray.d),
                     None => Vec3::ZERO,

@@ -114,9 +114,48 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
     let p = ray.o + t * ray.d;
     let n = normalize_f(p - obj.sphere.xyz);
     let clip = project(p);
+    var e_prt = vec3f(0.0);
+    if object_has_prt() {
+        e_prt = sphere_grid_transfer(n);
+    }
     // The footprint is sampled by the sphere's lights only (render/surface.wgsl's shade;
     // docs/realtime.md, "Specular antialiasing").
-    return SphereSample(vec4f(min(shade(p, n, ray.d, vec3f(0.0), 1.0, vec3f(0.0), sphere_footprint(pos.xy, n)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+    return SphereSample(vec4f(min(shade(p, n, ray.d, e_prt, 1.0, vec3f(0.0), sphere_footprint(pos.xy, n)), vec3f(HDR_MAX)), 1.0), clip.z / clip.w, mask);
+}
+
+// The PRT diffuse Σ T_i L_i (plus the coloured bounce where bound) of the sphere's
+// transfer at unit normal n: the bilinear blend of its grid's four points about n
+// (glint_scene::prt::sphere_grid_weights; rows from +Y, columns from −Z as the lat-long
+// map's).
+fn sphere_grid_transfer(n: vec3f) -> vec3f {
+    let theta = acos(clamp(n.y, -1.0, 1.0));
+    var phi = atan2(n.x, -n.z);
+    if phi < 0.0 {
+        phi = phi + 2.0 * PI;
+    }
+    let fy = theta / PI * f32(SPHERE_GRID_ROWS - 1u);
+    let fx = phi / (2.0 * PI) * f32(SPHERE_GRID_COLUMNS);
+    let j0 = min(u32(floor(fy)), SPHERE_GRID_ROWS - 2u);
+    let i0 = u32(floor(fx)) % SPHERE_GRID_COLUMNS;
+    let ty = clamp(fy - f32(j0), 0.0, 1.0);
+    let tx = clamp(fx - floor(fx), 0.0, 1.0);
+    let i1 = (i0 + 1u) % SPHERE_GRID_COLUMNS;
+    let k = array<u32, 4>(j0 * SPHERE_GRID_COLUMNS + i0, j0 * SPHERE_GRID_COLUMNS + i1, (j0 + 1u) * SPHERE_GRID_COLUMNS + i0, (j0 + 1u) * SPHERE_GRID_COLUMNS + i1);
+    let w = array<f32, 4>((1.0 - ty) * (1.0 - tx), (1.0 - ty) * tx, ty * (1.0 - tx), ty * tx);
+    let order = prt_order();
+    let nc = (order + 1u) * (order + 1u);
+    var e = vec3f(0.0);
+    for (var c = 0u; c < 4u; c = c + 1u) {
+        var ec = vec3f(0.0);
+        for (var i = 0u; i < nc; i = i + 1u) {
+            ec = ec + transfer[k[c] * nc + i] * g.sh_rad[i].xyz;
+        }
+        if obj.bounce_offset > 0u {
+            ec = ec + bounce_irradiance(obj.bounce_offset + k[c] * nc * 3u, nc);
+        }
+        e = e + w[c] * ec;
+    }
+    return e;
 }
 
 struct SphereFrag {
