@@ -666,7 +666,8 @@ fn extraction_never_costs_the_reflections_more_than_a_point() {
 /// `ground_spheres_*_bounces`): the analytic spheres' lower halves see the ground's
 /// radiance in place of the map's lower half (`Frame::sphere_ground`), which took them
 /// from 4.4% and 7.2% block L1 to 2.8% and 5.6%; the ground's coloured bounce transfer
-/// (the spheres' light on it) to 1.99% and 3.01% (measured; held at 2.5% and 3.6%, and
+/// (the spheres' light on it) to 1.99% and 3.01%, the spheres' own grid transfers
+/// (visibility and bounce) to 0.61% and 2.63% (measured; held at 1.2% and 3.2%, and
 /// without the bounce at least a point worse on moonless_golf: the check can fail).
 #[test]
 fn spheres_on_a_ground_see_the_ground_below_them() {
