@@ -679,9 +679,9 @@ fn spheres_on_a_ground_see_the_ground_below_them() {
     assert_eq!(rows.len(), 2);
     for (name, l1) in &rows {
         let bound = if name.contains("moonless") {
-            0.036
+            0.032
         } else {
-            0.025
+            0.012
         };
         assert!(*l1 <= bound, "{name}: block L1 {:.2}%", 100.0 * l1);
     }
@@ -708,8 +708,8 @@ fn spheres_on_a_ground_see_the_ground_below_them() {
 /// |---|---|---|---|---|
 /// | mirror sphere on a ground | 6.88% | 14.72% | 4.54% | 17.25% |
 /// | glass and chrome by the red teapot | 1.35% | 1.62% | | 10.06% |
-/// | red and white spheres on a ground | 3.78% | 3.78% | | 8.13% |
-/// | the paper scene | 2.36% | 4.65% | 1.78% | 4.44% |
+/// | red and white spheres on a ground | 3.14% | 3.14% | | 8.13% |
+/// | the paper scene | 2.36% | 3.83% | 1.78% | 4.44% |
 #[test]
 fn light_between_objects_against_the_references() {
     let Some(_dir) = slow_gpu_test("data/hdr/moonless_golf_1k.hdr") else {
@@ -737,7 +737,7 @@ fn light_between_objects_against_the_references() {
         &[
             ("mirror", 0.075),
             ("glass_chrome", 0.02),
-            ("red_white", 0.045),
+            ("red_white", 0.038),
             ("paper", 0.03),
         ],
     );
@@ -747,7 +747,7 @@ fn light_between_objects_against_the_references() {
     );
     check(
         &["--preset", "interactive", "--only", "paper"],
-        &[("paper", 0.055)],
+        &[("paper", 0.046)],
     );
     check(
         &["--preset", "interactive", "--only", "mirror"],
