@@ -210,8 +210,9 @@ fn check(
         "{name}: the scene's ray structure is bound"
     );
     let alone = Shader {
+        g: &g,
+        tex: &tex,
         scene: None,
-        ..shader
     }
     .render_spheres(spheres);
     let changed = cpu_img
@@ -1454,7 +1455,7 @@ fn spheres_with_grid_transfers_agree() {
     let blocks = r.object_blocks();
     assert_eq!((blocks[0].has_prt, blocks[2].has_prt), (1, 1));
     assert!(blocks[0].bounce_offset > 0);
-    let bound: Vec<Option<(&[f32], Option<&[f32]>)>> = vec![
+    let bound: Vec<Option<glint_gpu::shade::SphereTransfer>> = vec![
         Some((&data[0].0, Some(&data[0].1))),
         None,
         Some((&data[1].0, Some(&data[1].1))),

@@ -216,6 +216,82 @@ pub fn decode(path: &Path, bytes: &[u8]) -> Result<Transfer> {
     })
 }
 
+/// The transfer of an analytic sphere is baked at the normals of a latitude–longitude grid
+/// of [`SPHERE_GRID_ROWS`] × [`SPHERE_GRID_COLUMNS`] points (row j at θ = π j/(rows − 1)
+/// from +Y, column i at φ = 2π i/columns, the lat-long convention of docs/conventions.md:
+/// n = (sin φ sin θ, cos θ, −cos φ sin θ)), point j·columns + i; a normal's transfer is the
+/// bilinear blend of its four grid points ([`sphere_grid_weights`], φ wrapping).
+pub const SPHERE_GRID_ROWS: usize = 17;
+/// See [`SPHERE_GRID_ROWS`].
+pub const SPHERE_GRID_COLUMNS: usize = 32;
+/// Points of the sphere grid.
+pub const SPHERE_GRID_POINTS: usize = SPHERE_GRID_ROWS * SPHERE_GRID_COLUMNS;
+
+/// The unit normal of sphere-grid point (row j, column i).
+pub fn sphere_grid_normal(j: usize, i: usize) -> [f32; 3] {
+    let theta = std::f64::consts::PI * j as f64 / (SPHERE_GRID_ROWS - 1) as f64;
+    let phi = 2.0 * std::f64::consts::PI * i as f64 / SPHERE_GRID_COLUMNS as f64;
+    let (st, ct) = glint_core::portable::sin_cos(theta);
+    let (sp, cp) = glint_core::portable::sin_cos(phi);
+    [(sp * st) as f32, ct as f32, (-cp * st) as f32]
+}
+
+/// The four grid points (indices) and bilinear weights whose blend is the transfer at unit
+/// normal `n` (render/sphere.wgsl's `sphere_grid_transfer` places them alike).
+pub fn sphere_grid_weights(n: [f32; 3]) -> [(usize, f32); 4] {
+    let y = n[1].clamp(-1.0, 1.0);
+    let theta = y.acos();
+    let mut phi = n[0].atan2(-n[2]);
+    if phi < 0.0 {
+        phi += 2.0 * std::f32::consts::PI;
+    }
+    let fy = theta / std::f32::consts::PI * (SPHERE_GRID_ROWS - 1) as f32;
+    let fx = phi / (2.0 * std::f32::consts::PI) * SPHERE_GRID_COLUMNS as f32;
+    let j0 = (fy.floor() as usize).min(SPHERE_GRID_ROWS - 2);
+    let i0 = (fx.floor() as usize) % SPHERE_GRID_COLUMNS;
+    let (ty, tx) = (
+        (fy - j0 as f32).clamp(0.0, 1.0),
+        (fx - fx.floor()).clamp(0.0, 1.0),
+    );
+    let i1 = (i0 + 1) % SPHERE_GRID_COLUMNS;
+    let at = |j: usize, i: usize| j * SPHERE_GRID_COLUMNS + i;
+    [
+        (at(j0, i0), (1.0 - ty) * (1.0 - tx)),
+        (at(j0, i1), (1.0 - ty) * tx),
+        (at(j0 + 1, i0), ty * (1.0 - tx)),
+        (at(j0 + 1, i1), ty * tx),
+    ]
+}
+
+/// The sphere of centre `c` and radius `r` as the mesh of its grid points (positions on
+/// the sphere, their normals, the grid's quads as triangles): what the PRT bakes trace
+/// from, point for point the sphere's transfer.
+pub fn sphere_grid_mesh(c: [f64; 3], r: f64) -> crate::mesh::Mesh {
+    let mut positions = Vec::with_capacity(SPHERE_GRID_POINTS);
+    let mut normals = Vec::with_capacity(SPHERE_GRID_POINTS);
+    for j in 0..SPHERE_GRID_ROWS {
+        for i in 0..SPHERE_GRID_COLUMNS {
+            let n = sphere_grid_normal(j, i);
+            positions.push([0, 1, 2].map(|k| (c[k] + r * n[k] as f64) as f32));
+            normals.push(n);
+        }
+    }
+    let mut indices = vec![];
+    let at = |j: usize, i: usize| (j * SPHERE_GRID_COLUMNS + i % SPHERE_GRID_COLUMNS) as u32;
+    for j in 0..SPHERE_GRID_ROWS - 1 {
+        for i in 0..SPHERE_GRID_COLUMNS {
+            indices.push([at(j, i), at(j + 1, i), at(j + 1, i + 1)]);
+            indices.push([at(j, i), at(j + 1, i + 1), at(j, i + 1)]);
+        }
+    }
+    crate::mesh::Mesh {
+        positions,
+        normals,
+        indices,
+        ..Default::default()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -314,81 +390,5 @@ mod tests {
             .to_string();
         assert!(e.contains("version 1") && e.contains("glint prt"), "{e}");
         assert!(e.contains("old.prt"), "{e}");
-    }
-}
-
-/// The transfer of an analytic sphere is baked at the normals of a latitude–longitude grid
-/// of [`SPHERE_GRID_ROWS`] × [`SPHERE_GRID_COLUMNS`] points (row j at θ = π j/(rows − 1)
-/// from +Y, column i at φ = 2π i/columns, the lat-long convention of docs/conventions.md:
-/// n = (sin φ sin θ, cos θ, −cos φ sin θ)), point j·columns + i; a normal's transfer is the
-/// bilinear blend of its four grid points ([`sphere_grid_weights`], φ wrapping).
-pub const SPHERE_GRID_ROWS: usize = 17;
-/// See [`SPHERE_GRID_ROWS`].
-pub const SPHERE_GRID_COLUMNS: usize = 32;
-/// Points of the sphere grid.
-pub const SPHERE_GRID_POINTS: usize = SPHERE_GRID_ROWS * SPHERE_GRID_COLUMNS;
-
-/// The unit normal of sphere-grid point (row j, column i).
-pub fn sphere_grid_normal(j: usize, i: usize) -> [f32; 3] {
-    let theta = std::f64::consts::PI * j as f64 / (SPHERE_GRID_ROWS - 1) as f64;
-    let phi = 2.0 * std::f64::consts::PI * i as f64 / SPHERE_GRID_COLUMNS as f64;
-    let (st, ct) = glint_core::portable::sin_cos(theta);
-    let (sp, cp) = glint_core::portable::sin_cos(phi);
-    [(sp * st) as f32, ct as f32, (-cp * st) as f32]
-}
-
-/// The four grid points (indices) and bilinear weights whose blend is the transfer at unit
-/// normal `n` (render/sphere.wgsl's `sphere_grid_transfer` places them alike).
-pub fn sphere_grid_weights(n: [f32; 3]) -> [(usize, f32); 4] {
-    let y = n[1].clamp(-1.0, 1.0);
-    let theta = y.acos();
-    let mut phi = n[0].atan2(-n[2]);
-    if phi < 0.0 {
-        phi += 2.0 * std::f32::consts::PI;
-    }
-    let fy = theta / std::f32::consts::PI * (SPHERE_GRID_ROWS - 1) as f32;
-    let fx = phi / (2.0 * std::f32::consts::PI) * SPHERE_GRID_COLUMNS as f32;
-    let j0 = (fy.floor() as usize).min(SPHERE_GRID_ROWS - 2);
-    let i0 = (fx.floor() as usize) % SPHERE_GRID_COLUMNS;
-    let (ty, tx) = (
-        (fy - j0 as f32).clamp(0.0, 1.0),
-        (fx - fx.floor()).clamp(0.0, 1.0),
-    );
-    let i1 = (i0 + 1) % SPHERE_GRID_COLUMNS;
-    let at = |j: usize, i: usize| j * SPHERE_GRID_COLUMNS + i;
-    [
-        (at(j0, i0), (1.0 - ty) * (1.0 - tx)),
-        (at(j0, i1), (1.0 - ty) * tx),
-        (at(j0 + 1, i0), ty * (1.0 - tx)),
-        (at(j0 + 1, i1), ty * tx),
-    ]
-}
-
-/// The sphere of centre `c` and radius `r` as the mesh of its grid points (positions on
-/// the sphere, their normals, the grid's quads as triangles): what the PRT bakes trace
-/// from, point for point the sphere's transfer.
-pub fn sphere_grid_mesh(c: [f64; 3], r: f64) -> crate::mesh::Mesh {
-    let mut positions = Vec::with_capacity(SPHERE_GRID_POINTS);
-    let mut normals = Vec::with_capacity(SPHERE_GRID_POINTS);
-    for j in 0..SPHERE_GRID_ROWS {
-        for i in 0..SPHERE_GRID_COLUMNS {
-            let n = sphere_grid_normal(j, i);
-            positions.push([0, 1, 2].map(|k| (c[k] + r * n[k] as f64) as f32));
-            normals.push(n);
-        }
-    }
-    let mut indices = vec![];
-    let at = |j: usize, i: usize| (j * SPHERE_GRID_COLUMNS + i % SPHERE_GRID_COLUMNS) as u32;
-    for j in 0..SPHERE_GRID_ROWS - 1 {
-        for i in 0..SPHERE_GRID_COLUMNS {
-            indices.push([at(j, i), at(j + 1, i), at(j + 1, i + 1)]);
-            indices.push([at(j, i), at(j + 1, i + 1), at(j, i + 1)]);
-        }
-    }
-    crate::mesh::Mesh {
-        positions,
-        normals,
-        indices,
-        ..Default::default()
     }
 }

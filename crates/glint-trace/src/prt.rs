@@ -334,10 +334,11 @@ pub fn bake_self_radiance(
 
 /// What the surface at a bounce ray's hit sends back along the ray, as weights on the
 /// lighting (world frame, per channel), for [`bake_bounce`]:
-/// L_c ≈ diffuse_c · Σ_i T_i(y) L_ic + specular_c · Σ_lm g_l(m) Y_lm(reflected) L_lm,c
-/// + through_c · Σ_i Y_i(d) L_ic, with T(y) the hit's irradiance transfer (its shadowed
-/// transfer where baked, else the unshadowed cosine lobe at its normal) and
-/// g_l(m) = exp(−(l m)²) the SH attenuation of a reflected lobe of roughness m.
+/// L_c ≈ diffuse_c · Σ_i T_i(y) L_ic plus specular_c · Σ_lm g_l(m) Y_lm(reflected) L_lm,c
+/// plus through_c · Σ_i Y_i(d) L_ic, with T(y) the hit's irradiance transfer (its shadowed
+/// transfer where baked, its grid's for an analytic sphere, else the unshadowed cosine
+/// lobe at its normal) and g_l(m) = exp(−(l m)²) the SH attenuation of a reflected lobe of
+/// roughness m.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HitResponse {
     /// ρ_d/π: the diffuse albedo over π (1/sr), multiplying the hit's irradiance.

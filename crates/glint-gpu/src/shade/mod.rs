@@ -159,7 +159,6 @@ impl MeshVertex {
 }
 
 /// The shading context: uniforms and textures.
-#[derive(Clone, Copy)]
 pub struct Shader<'a> {
     /// The uniforms.
     pub g: &'a Globals,

@@ -128,7 +128,7 @@ impl Shader<'_> {
     pub fn render_spheres_with(
         &self,
         objects: &[ObjectU],
-        transfers: &[Option<(&[f32], Option<&[f32]>)>],
+        transfers: &[Option<SphereTransfer<'_>>],
     ) -> Vec<[f32; 3]> {
         let (w, h) = (self.g.cam.params[2] as usize, self.g.cam.params[3] as usize);
         (0..w * h)
@@ -157,6 +157,10 @@ impl Shader<'_> {
             .collect()
     }
 }
+
+/// A sphere's grid transfer and coloured bounce (glint_scene::prt: the transfer's and the
+/// bounce's coefficients), as [`Shader::render_spheres_with`] reads them.
+pub type SphereTransfer<'a> = (&'a [f32], Option<&'a [f32]>);
 
 /// `hit_sphere`.
 pub fn hit_sphere(obj: &ObjectU, ray: Ray) -> f32 {
