@@ -433,7 +433,7 @@ pub fn hit_response(
     out
 }
 
-/// Bakes the coloured one-bounce transfer ([`Bounce`]) of mesh object `object` of `ts`:
+/// Bakes the coloured one-bounce transfer ([`glint_scene::prt::Bounce`]) of object `object` of `ts` (a mesh, or an analytic sphere on its grid):
 /// per vertex, `rays` cosine-distributed rays (the vertex's Owen-scrambled Sobol
 /// sequence, as the shadowed transfer's) traced against the whole scene; each that hits a
 /// surface y adds what y sends back along it ([`hit_response`], the hit's irradiance
