@@ -144,44 +144,61 @@ impl Bvh {
     /// render/self_rays.wgsl's `trace_mesh`: the nearest hit of o + t d, t > `t_min`: (t, b1, b2,
     /// triangle) with barycentrics b1, b2 of vertices 1 and 2, or None.
     pub fn trace(&self, o: Vec3, d: Vec3, t_min: f32) -> Option<(f32, f32, f32, u32)> {
-        let inv = Vec3::new(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));
-        let mut stack = [0u32; STACK_SIZE];
-        let mut sp = 1usize;
-        let mut best_t = f32::INFINITY;
-        let mut best: Option<(f32, f32, f32, u32)> = None;
-        while sp > 0 {
-            sp -= 1;
-            let k = HEADER_WORDS + NODE_WORDS * stack[sp] as usize;
-            let t0 = (self.v3(k) - o) * inv;
-            let t1 = (self.v3(k + 4) - o) * inv;
-            let near = t0.min(t1).max_element().max(t_min);
-            let far = t0.max(t1).min_element().min(best_t);
-            if near > far {
-                continue;
-            }
-            let a = self.u(k + 3);
-            let count = self.u(k + 7);
-            if count == 0 {
-                stack[sp] = a + 1;
-                stack[sp + 1] = a;
-                sp += 2;
-                continue;
-            }
-            for tri in a..a + count {
-                let [i0, i1, i2] = self.triangle(tri);
-                let (p0, _) = self.vertex(i0);
-                let (p1, _) = self.vertex(i1);
-                let (p2, _) = self.vertex(i2);
-                if let Some((t, b1, b2)) = hit_triangle(o, d, p0, p1, p2) {
-                    if t > t_min && t < best_t {
-                        best_t = t;
-                        best = Some((t, b1, b2, tri));
-                    }
+        trace_block(&self.words, 0, o, d, t_min, f32::INFINITY)
+    }
+}
+
+/// The traversal of a packed BVH block starting at word `base` of `words` (a [`Bvh`]'s
+/// words, or a mesh's block inside the scene's structure, crate::scene_bvh): the nearest
+/// hit of o + t d with `t_min` < t < `t_max`, as (t, b1, b2, triangle). Render/self_rays.wgsl's
+/// `trace_mesh` and render/scene_rays.wgsl's `trace_blas`, operation for operation.
+pub(crate) fn trace_block(
+    words: &[f32],
+    base: usize,
+    o: Vec3,
+    d: Vec3,
+    t_min: f32,
+    t_max: f32,
+) -> Option<(f32, f32, f32, u32)> {
+    let u = |i: usize| words[base + i].to_bits();
+    let v3 = |i: usize| Vec3::new(words[base + i], words[base + i + 1], words[base + i + 2]);
+    let (tri_start, vert_start) = (u(1) as usize, u(2) as usize);
+    let position = |i: u32| v3(vert_start + 6 * i as usize);
+    let inv = Vec3::new(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));
+    let mut stack = [0u32; STACK_SIZE];
+    let mut sp = 1usize;
+    let mut best_t = t_max;
+    let mut best: Option<(f32, f32, f32, u32)> = None;
+    while sp > 0 {
+        sp -= 1;
+        let k = HEADER_WORDS + NODE_WORDS * stack[sp] as usize;
+        let t0 = (v3(k) - o) * inv;
+        let t1 = (v3(k + 4) - o) * inv;
+        let near = t0.min(t1).max_element().max(t_min);
+        let far = t0.max(t1).min_element().min(best_t);
+        if near > far {
+            continue;
+        }
+        let a = u(k + 3);
+        let count = u(k + 7);
+        if count == 0 {
+            stack[sp] = a + 1;
+            stack[sp + 1] = a;
+            sp += 2;
+            continue;
+        }
+        for tri in a..a + count {
+            let t = tri_start + 3 * tri as usize;
+            let (p0, p1, p2) = (position(u(t)), position(u(t + 1)), position(u(t + 2)));
+            if let Some((t, b1, b2)) = hit_triangle(o, d, p0, p1, p2) {
+                if t > t_min && t < best_t {
+                    best_t = t;
+                    best = Some((t, b1, b2, tri));
                 }
             }
         }
-        best
     }
+    best
 }
 
 /// 1/x, with ±0 taken as a tiny number of the same sign (the slab test's infinities).

@@ -18,7 +18,7 @@
 //!
 //! [`SceneBvh::trace`] is render/scene_rays.wgsl's `trace_scene`, operation for operation.
 
-use crate::mesh_bvh::{hit_triangle, pack_nodes, safe_inv, HEADER_WORDS, NODE_WORDS};
+use crate::mesh_bvh::{pack_nodes, safe_inv, NODE_WORDS};
 use crate::uniforms::{ObjectU, SHAPE_SPHERE};
 use glam::Vec3;
 use glint_bvh::{Aabb, BinaryTree, BuildParams};
@@ -267,44 +267,7 @@ impl SceneBvh {
         t_min: f32,
         t_max: f32,
     ) -> Option<(f32, f32, f32, u32)> {
-        let b = base as usize;
-        let inv = Vec3::new(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z));
-        let mut stack = [0u32; crate::mesh_bvh::STACK_SIZE];
-        let mut sp = 1usize;
-        let mut best_t = t_max;
-        let mut best = None;
-        while sp > 0 {
-            sp -= 1;
-            let k = b + HEADER_WORDS + NODE_WORDS * stack[sp] as usize;
-            let t0 = (self.v3(k) - o) * inv;
-            let t1 = (self.v3(k + 4) - o) * inv;
-            let near = t0.min(t1).max_element().max(t_min);
-            let far = t0.max(t1).min_element().min(best_t);
-            if near > far {
-                continue;
-            }
-            let a = self.u(k + 3);
-            let count = self.u(k + 7);
-            if count == 0 {
-                stack[sp] = a + 1;
-                stack[sp + 1] = a;
-                sp += 2;
-                continue;
-            }
-            for tri in a..a + count {
-                let [i0, i1, i2] = self.triangle(base, tri);
-                let (p0, _) = self.vertex(base, i0);
-                let (p1, _) = self.vertex(base, i1);
-                let (p2, _) = self.vertex(base, i2);
-                if let Some((t, b1, b2)) = hit_triangle(o, d, p0, p1, p2) {
-                    if t > t_min && t < best_t {
-                        best_t = t;
-                        best = Some((t, b1, b2, tri));
-                    }
-                }
-            }
-        }
-        best
+        crate::mesh_bvh::trace_block(&self.words, base as usize, o, d, t_min, t_max)
     }
 
     /// render/scene_rays.wgsl's `trace_scene`: the nearest hit of o + t d, t > `t_min`,
