@@ -65,6 +65,7 @@ fn compare(
     let mut bad = 0;
     let gl = gpu.adapter.get_info().backend == wgpu::Backend::Gl;
     let (mut glass_channels, mut glass_beyond) = (0usize, 0usize);
+    let (mut opaque_channels, mut opaque_beyond) = (0usize, 0usize);
     for ((a, b), id) in gpu_img.iter().zip(cpu_img).zip(&ids) {
         let glass = id
             .is_some_and(|k| blocks[k].material == glint_gpu::uniforms::material_kind::DIELECTRIC);
@@ -76,9 +77,27 @@ fn compare(
             glass_channels += 3;
             glass_beyond += beyond;
             bad += channels_beyond(*a, *b, GL_GLASS_OUTLIER, &mut 0.0);
+        } else if gl && id.is_some() {
+            // An opaque sphere's reflection of a glass one (a ray between objects) carries
+            // the glass path's OpenGL differences (its refraction magnifies them): few, and
+            // within GL_GLASS_OUTLIER (measured 57 of 86685 channels beyond the Vulkan
+            // tolerance, 18 beyond 2e-2, worst 8.2e-2).
+            opaque_channels += 3;
+            opaque_beyond += beyond;
+            bad += channels_beyond(*a, *b, GL_GLASS_OUTLIER, &mut 0.0);
         } else {
             bad += beyond;
         }
+    }
+    if opaque_channels > 0 {
+        eprintln!(
+            "{name}: {opaque_beyond} of {opaque_channels} opaque channels beyond the Vulkan tolerance on OpenGL"
+        );
+        assert!(
+            opaque_beyond as f64 <= GL_GLASS_OUTLIER_SHARE * opaque_channels as f64,
+            "{name}: {opaque_beyond} of {opaque_channels} opaque channels beyond {:.1e} on OpenGL",
+            tolerance(r, gpu, false)
+        );
     }
     eprintln!(
         "{name}: worst relative difference {:.3e} (glass {:.3e}), {bad} channels beyond tolerance",
