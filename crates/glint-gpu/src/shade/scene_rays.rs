@@ -68,6 +68,15 @@ impl Shader<'_> {
             if r.material == material_kind::DIELECTRIC {
                 return self.glass_through(p, d, centre, r.sphere[3], r.ior);
             }
+            if r.transfer > 0 {
+                // Its grid transfer at the hit's normal.
+                let grid = glint_scene::prt::SPHERE_GRID_POINTS;
+                let w = &scene.words;
+                let t = &w[r.transfer as usize..r.transfer as usize + grid * nc];
+                let b = (r.bounce > 0)
+                    .then(|| &w[r.bounce as usize..r.bounce as usize + grid * nc * 3]);
+                e = self.grid_irradiance(t, b, n);
+            }
         } else {
             if r.material == material_kind::DIELECTRIC {
                 return self.env_radiance(d);

@@ -77,6 +77,12 @@ impl Shader<'_> {
         b: Option<&[f32]>,
         n: Vec3,
     ) -> Vec3 {
+        self.grid_irradiance(t, b.filter(|_| obj.bounce_offset > 0), n)
+    }
+
+    /// The grid transfer `t` (and bounce `b`) blended at unit normal `n`: render/sphere.wgsl's
+    /// `sphere_grid_corners` and the sums over them.
+    pub(super) fn grid_irradiance(&self, t: &[f32], b: Option<&[f32]>, n: Vec3) -> Vec3 {
         use glint_scene::prt::{SPHERE_GRID_COLUMNS as COLS, SPHERE_GRID_ROWS as ROWS};
         let theta = n.y.clamp(-1.0, 1.0).acos();
         let mut phi = n.x.atan2(-n.z);
@@ -110,7 +116,7 @@ impl Shader<'_> {
             for i in 0..nc {
                 ec += t[k[c] * nc + i] * v3(g.sh_rad[i]);
             }
-            if let Some(b) = b.filter(|_| obj.bounce_offset > 0) {
+            if let Some(b) = b {
                 ec += super::mesh::bounce_irradiance(g, &b[k[c] * nc * 3..(k[c] + 1) * nc * 3], nc);
             }
             e += w[c] * ec;

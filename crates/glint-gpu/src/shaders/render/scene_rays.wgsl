@@ -230,6 +230,21 @@ fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
         if r.material == MATERIAL_DIELECTRIC {
             return glass_through(p, d, r.sphere.xyz, r.sphere.w, r.ior);
         }
+        if r.transfer > 0u {
+            // Its grid transfer at the hit's normal (sphere_grid_transfer's, from the
+            // scene's words).
+            let c = sphere_grid_corners(n);
+            for (var q = 0u; q < 4u; q = q + 1u) {
+                var ec = vec3f(0.0);
+                for (var i = 0u; i < nc; i = i + 1u) {
+                    ec = ec + scene_words[r.transfer + c.k[q] * nc + i] * g.sh_rad[i].xyz;
+                }
+                if r.bounce > 0u {
+                    ec = ec + scene_bounce(r.bounce + c.k[q] * nc * 3u, nc);
+                }
+                e = e + c.w[q] * ec;
+            }
+        }
     } else if SCENE_MESHES {
         if r.material == MATERIAL_DIELECTRIC {
             return env_radiance(d);

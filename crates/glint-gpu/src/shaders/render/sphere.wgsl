@@ -128,6 +128,30 @@ fn sphere_sample(pos: vec4f) -> SphereSample {
 // (glint_scene::prt::sphere_grid_weights; rows from +Y, columns from −Z as the lat-long
 // map's).
 fn sphere_grid_transfer(n: vec3f) -> vec3f {
+    let c = sphere_grid_corners(n);
+    let order = prt_order();
+    let nc = (order + 1u) * (order + 1u);
+    var e = vec3f(0.0);
+    for (var q = 0u; q < 4u; q = q + 1u) {
+        var ec = vec3f(0.0);
+        for (var i = 0u; i < nc; i = i + 1u) {
+            ec = ec + transfer[c.k[q] * nc + i] * g.sh_rad[i].xyz;
+        }
+        if obj.bounce_offset > 0u {
+            ec = ec + bounce_irradiance(obj.bounce_offset + c.k[q] * nc * 3u, nc);
+        }
+        e = e + c.w[q] * ec;
+    }
+    return e;
+}
+
+// The four grid points about unit normal n and their bilinear weights.
+struct GridCorners {
+    k: array<u32, 4>,
+    w: array<f32, 4>,
+}
+
+fn sphere_grid_corners(n: vec3f) -> GridCorners {
     let theta = acos(clamp(n.y, -1.0, 1.0));
     var phi = atan2(n.x, -n.z);
     if phi < 0.0 {
@@ -142,20 +166,7 @@ fn sphere_grid_transfer(n: vec3f) -> vec3f {
     let i1 = (i0 + 1u) % SPHERE_GRID_COLUMNS;
     let k = array<u32, 4>(j0 * SPHERE_GRID_COLUMNS + i0, j0 * SPHERE_GRID_COLUMNS + i1, (j0 + 1u) * SPHERE_GRID_COLUMNS + i0, (j0 + 1u) * SPHERE_GRID_COLUMNS + i1);
     let w = array<f32, 4>((1.0 - ty) * (1.0 - tx), (1.0 - ty) * tx, ty * (1.0 - tx), ty * tx);
-    let order = prt_order();
-    let nc = (order + 1u) * (order + 1u);
-    var e = vec3f(0.0);
-    for (var c = 0u; c < 4u; c = c + 1u) {
-        var ec = vec3f(0.0);
-        for (var i = 0u; i < nc; i = i + 1u) {
-            ec = ec + transfer[k[c] * nc + i] * g.sh_rad[i].xyz;
-        }
-        if obj.bounce_offset > 0u {
-            ec = ec + bounce_irradiance(obj.bounce_offset + k[c] * nc * 3u, nc);
-        }
-        e = e + w[c] * ec;
-    }
-    return e;
+    return GridCorners(k, w);
 }
 
 struct SphereFrag {
