@@ -422,9 +422,11 @@ fn transfers(
                     None => missing.push(i),
                 }
             }
+            // The scene's BVHs, made once for the transfers and the bounce.
+            let mut trace: Option<glint_trace::scene::TraceScene> = None;
             if !missing.is_empty() {
                 // Every object shadows every mesh (a ground under a teapot).
-                let ts = glint_trace::scene::TraceScene::new(scene)?;
+                let ts = trace.insert(glint_trace::scene::TraceScene::new(scene)?);
                 let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
                 for i in missing {
                     let t = match &scene.objects[i].shape {
@@ -442,8 +444,13 @@ fn transfers(
                     transfers[i] = Some(t);
                 }
             }
-            if *bounce_rays > 0 {
-                add_bounces(scene, &mut transfers, params.order, *bounce_rays)?;
+            let targets = bounce_targets(scene, &transfers);
+            if *bounce_rays > 0 && !targets.is_empty() {
+                let ts = match trace {
+                    Some(ref ts) => ts,
+                    None => trace.insert(glint_trace::scene::TraceScene::new(scene)?),
+                };
+                add_bounces(ts, &targets, &mut transfers, params.order, *bounce_rays)?;
                 if let Some(m) = bounce_key {
                     for &i in &wanted {
                         if let Some(t) = &transfers[i] {
@@ -494,35 +501,36 @@ fn materials_key(scene: &Scene) -> Option<u64> {
 /// bias from −0.51% to −0.35% (one bounce: −1.9% → −0.51%; docs/realtime.md).
 const BOUNCES: usize = 2;
 
-/// Bakes the coloured bounce transfer (glint_trace::prt::bake_bounce, `rays` per vertex,
-/// [`BOUNCES`] bounces) of every mesh whose transfer feeds a diffuse part, from the
-/// scene's transfers.
-pub(crate) fn add_bounces(
-    scene: &Scene,
-    transfers: &mut [Option<Transfer>],
-    order: usize,
-    rays: u32,
-) -> Result<()> {
-    let wanted: Vec<usize> = (0..scene.objects.len())
+/// The objects whose transfer feeds a diffuse part: those the coloured bounce is baked for.
+pub(crate) fn bounce_targets(scene: &Scene, transfers: &[Option<Transfer>]) -> Vec<usize> {
+    (0..scene.objects.len())
         .filter(|&i| {
             let o = &scene.objects[i];
             // A glTF material's textures may give it a diffuse part its factors lack.
             transfers[i].is_some() && (has_diffuse(&o.material) || o.gltf.is_some())
         })
-        .collect();
-    if wanted.is_empty() {
-        return Ok(());
-    }
-    let ts = glint_trace::scene::TraceScene::new(scene)?;
+        .collect()
+}
+
+/// Bakes the coloured bounce transfer (glint_trace::prt::bake_bounce, `rays` per vertex,
+/// [`BOUNCES`] bounces) of the objects `targets` of `ts`'s scene ([`bounce_targets`]),
+/// from the scene's transfers.
+pub(crate) fn add_bounces(
+    ts: &glint_trace::scene::TraceScene<'_>,
+    targets: &[usize],
+    transfers: &mut [Option<Transfer>],
+    order: usize,
+    rays: u32,
+) -> Result<()> {
     // Each pass bakes one bounce more from the previous pass's (bake_bounce).
     for _ in 0..BOUNCES {
         let mut bounces = vec![];
-        for &i in &wanted {
+        for &i in targets {
             bounces.push(glint_trace::prt::bake_bounce(
-                &ts, transfers, i, order, rays,
+                ts, transfers, i, order, rays,
             )?);
         }
-        for (&i, b) in wanted.iter().zip(bounces) {
+        for (&i, b) in targets.iter().zip(bounces) {
             if let Some(t) = transfers[i].as_mut() {
                 t.bounce = Some(b);
             }

@@ -393,7 +393,8 @@ pub(crate) fn prepare_realtime_case(
             // Interreflection as the real-time renderer bakes it by default: the shadowed
             // transfer with the coloured bounce off every surface.
             let mut t = case_transfers_shadowed(ts, REALTIME_SH_ORDER, s.prt_rays)?;
-            crate::realtime::add_bounces(ts.scene, &mut t, REALTIME_SH_ORDER, s.bounce_rays)?;
+            let targets = crate::realtime::bounce_targets(ts.scene, &t);
+            crate::realtime::add_bounces(ts, &targets, &mut t, REALTIME_SH_ORDER, s.bounce_rays)?;
             t
         } else {
             case_transfers(ts, REALTIME_SH_ORDER, s.prt_rays)?

@@ -27,8 +27,8 @@ pub(crate) use uploads::upload_rgba32;
 use crate::environment::BakedEnvironment;
 use crate::frame::Frame;
 use crate::uniforms::{
-    far_plane, globals, material_kind, object_block, reflection_rays_traced, scene_bounds,
-    world_sh, Globals, ObjectU, FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION,
+    far_plane, globals, object_block, reflection_rays_traced, scene_bounds, world_sh, Globals,
+    ObjectU, FLAG_REFLECTION_RAYS, FLAG_SAMPLE_SHADING, FLAG_SPECULAR_OCCLUSION,
 };
 use crate::{Error, Gpu, Result};
 use culling::Culling;
@@ -515,9 +515,7 @@ impl Renderer {
         let mut made = false;
         for i in 0..self.items.len() {
             let b = &self.object_blocks[i];
-            let glossy = b.material == material_kind::COOK_TORRANCE
-                || (b.material == material_kind::PAPER && b.ks > 0.0);
-            let wanted = glossy
+            let wanted = scene_rays::is_glossy(b)
                 && b.has_prt == 1
                 && reflection_rays_traced(
                     g.flags & FLAG_REFLECTION_RAYS != 0,

@@ -42,13 +42,17 @@ fn placeholder(device: &wgpu::Device) -> wgpu::Buffer {
     })
 }
 
+/// Whether block `b`'s material has a microfacet lobe (a metal, or the paper's mix with
+/// k_s > 0): what the reflection rays, against the mesh itself or the scene, serve.
+pub(crate) fn is_glossy(b: &ObjectU) -> bool {
+    b.material == material_kind::COOK_TORRANCE || (b.material == material_kind::PAPER && b.ks > 0.0)
+}
+
 /// Whether an object of block `b` traces rays between objects: glass spheres (their
 /// reflection and refraction), and a specular part with a lobe (before the footprint's
 /// widening) of at most [`SCENE_RAY_MAX_M`].
 pub fn traces_scene_rays(b: &ObjectU) -> bool {
-    let glossy = b.material == material_kind::COOK_TORRANCE
-        || (b.material == material_kind::PAPER && b.ks > 0.0);
-    (glossy && b.m <= SCENE_RAY_MAX_M)
+    (is_glossy(b) && b.m <= SCENE_RAY_MAX_M)
         || (b.material == material_kind::DIELECTRIC && b.shape == crate::uniforms::SHAPE_SPHERE)
 }
 

@@ -201,10 +201,16 @@ impl Shader<'_> {
 /// render/scene.wgsl's `material_weights`: the diffuse albedo and specular weight of `obj` as
 /// a material of `kind` (not glass).
 fn material_weights(obj: &ObjectU, kind: u32) -> (Vec3, f32) {
+    material_weights_of(kind, v3(obj.kd), obj.ks)
+}
+
+/// render/scene.wgsl's `material_weights_of`: (kd, ks) of a material of `kind` whose block
+/// holds `kd` and `ks`.
+fn material_weights_of(kind: u32, kd: Vec3, ks: f32) -> (Vec3, f32) {
     match kind {
-        material_kind::DIFFUSE => (v3(obj.kd), 0.0),
+        material_kind::DIFFUSE => (kd, 0.0),
         material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
-        _ => (v3(obj.kd), obj.ks),
+        _ => (kd, ks),
     }
 }
 

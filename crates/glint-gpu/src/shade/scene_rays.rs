@@ -114,11 +114,7 @@ impl Shader<'_> {
             n = -n;
             kappa = -kappa;
         }
-        let (kd, ks) = match r.material {
-            material_kind::DIFFUSE => (r.kd, 0.0),
-            material_kind::COOK_TORRANCE => (Vec3::ZERO, 1.0),
-            _ => (r.kd, r.ks),
-        };
+        let (kd, ks) = material_weights_of(r.material, r.kd, r.ks);
         let spread = m_ray * (1.0 + 2.0 * kappa * h.t).abs();
         let m = (r.m * r.m + spread * spread).sqrt();
         let v = -d;

@@ -208,15 +208,22 @@ fn object_kind() -> u32 {
     return obj.material;
 }
 
-// The diffuse albedo (xyz) and specular weight (w) of a material of `kind` (not glass).
+// The diffuse albedo (xyz) and specular weight (w) of the object's material of `kind`
+// (not glass).
 fn material_weights(kind: u32) -> vec4f {
+    return material_weights_of(kind, obj.kd.xyz, obj.ks);
+}
+
+// The diffuse albedo (xyz) and specular weight (w) of a material of `kind` (not glass)
+// whose block holds kd and ks.
+fn material_weights_of(kind: u32, kd: vec3f, ks: f32) -> vec4f {
     if kind == MATERIAL_DIFFUSE {
-        return vec4f(obj.kd.xyz, 0.0);
+        return vec4f(kd, 0.0);
     }
     if kind == MATERIAL_COOK_TORRANCE {
         return vec4f(0.0, 0.0, 0.0, 1.0);
     }
-    return vec4f(obj.kd.xyz, obj.ks);
+    return vec4f(kd, ks);
 }
 
 // The multiple-scattering compensation factor of the specular terms for F0 = f0 and the

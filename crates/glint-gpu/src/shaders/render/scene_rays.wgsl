@@ -281,14 +281,9 @@ fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
         n = -n;
         kappa = -kappa;
     }
-    var kd = r.kd;
-    var ks = r.ks;
-    if r.material == MATERIAL_DIFFUSE {
-        ks = 0.0;
-    } else if r.material == MATERIAL_COOK_TORRANCE {
-        kd = vec3f(0.0);
-        ks = 1.0;
-    }
+    let weights = material_weights_of(r.material, r.kd, r.ks);
+    let kd = weights.xyz;
+    let ks = weights.w;
     let spread = m_ray * abs(1.0 + 2.0 * kappa * h.t);
     let m = sqrt(r.m * r.m + spread * spread);
     let v = -d;
