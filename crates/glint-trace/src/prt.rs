@@ -59,7 +59,33 @@ pub fn bake_in_scene(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Transfer> {
     let all: Vec<usize> = (0..mesh.positions.len()).collect();
-    bake_impl(mesh, bvh, p, &all, Some(others), progress)
+    bake_impl(mesh, bvh, p, &all, Others::Opaque(others), progress)
+}
+
+/// What a scene lets through along a ray: `(origin, unit direction)` → the fraction of
+/// the light from that direction that reaches the origin, in [0, 1] (0: blocked; glint
+/// trace's `TraceScene::transmittance`).
+pub type Transmission<'a> = &'a (dyn Fn(glam::DVec3, glam::DVec3) -> f64 + Sync);
+
+/// [`bake`] (shadowed) with a visibility in [0, 1] taken from `through` alone, which must
+/// see the mesh itself too: for scenes with surfaces that pass part of the light (glTF
+/// MASK cut-outs and BLEND coverage), T_lm ≈ (π/R) Σ_k V(ω_k) Y_lm(ω_k) with V the
+/// transmittance along ray k. `bvh` (the mesh's) only orders the work; the answers do not
+/// depend on it.
+pub fn bake_through(
+    mesh: &Mesh,
+    bvh: &Bvh,
+    p: PrtParams,
+    through: Transmission<'_>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Transfer> {
+    if p.mode != Mode::Shadowed {
+        return Err(Error::Invalid(
+            "a transfer through partly covering surfaces is baked shadowed only".into(),
+        ));
+    }
+    let all: Vec<usize> = (0..mesh.positions.len()).collect();
+    bake_impl(mesh, bvh, p, &all, Others::Through(through), progress)
 }
 
 /// Bakes transfer vectors for the listed vertices only (unshadowed or shadowed; the
@@ -72,7 +98,18 @@ pub fn bake_vertices(
     vertices: &[usize],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Transfer> {
-    bake_impl(mesh, bvh, p, vertices, None, progress)
+    bake_impl(mesh, bvh, p, vertices, Others::None, progress)
+}
+
+/// What blocks a bake's rays besides the mesh's own BVH.
+#[derive(Clone, Copy)]
+enum Others<'a> {
+    /// Nothing: the mesh alone.
+    None,
+    /// Opaque occluders, on top of the mesh.
+    Opaque(Occluder<'a>),
+    /// Everything, the mesh included, with partial transmittance.
+    Through(Transmission<'a>),
 }
 
 /// The direct transfer's rays at one vertex: (triangle, b1, b2) of each blocked ray's
@@ -122,7 +159,7 @@ fn bake_impl(
     bvh: &Bvh,
     p: PrtParams,
     vertices: &[usize],
-    others: Option<Occluder<'_>>,
+    others: Others<'_>,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Transfer> {
     if !(2..=5).contains(&p.order) {
@@ -168,24 +205,41 @@ fn bake_impl(
                 let w = std::f64::consts::PI / p.rays as f64;
                 blocked.clear();
                 blocked.resize(rays.len(), false);
-                if p.mode == Mode::Interreflected {
-                    for (b, ray) in blocked.iter_mut().zip(rays.iter()) {
-                        if let Some(h) = bvh.closest_cut(cut, ray) {
-                            rec.hits.push((h.tri, h.b1, h.b2));
-                            *b = true;
+                if let Others::Through(through) = others {
+                    for ray in rays {
+                        let d = ray.dir.as_dvec3();
+                        let v = through(origin.as_dvec3(), d).clamp(0.0, 1.0);
+                        if v > 0.0 {
+                            basis::eval_with(p.order, &k, d.to_array(), y);
+                            for i in 0..n {
+                                t[i] += w * v * y[i];
+                            }
                         }
                     }
                 } else {
-                    // Shadow rays interleaved, from the vertex's cut where it has one
-                    // (Bvh::any_hit_stream_cut): same answers as the whole tree.
-                    bvh.any_hit_stream_cut(cut, rays, blocked);
-                }
-                for (ray, b) in rays.iter().zip(blocked.iter()) {
-                    let d = ray.dir.as_dvec3();
-                    if !(*b || others.is_some_and(|f| f(origin.as_dvec3(), d))) {
-                        basis::eval_with(p.order, &k, d.to_array(), y);
-                        for i in 0..n {
-                            t[i] += w * y[i];
+                    if p.mode == Mode::Interreflected {
+                        for (b, ray) in blocked.iter_mut().zip(rays.iter()) {
+                            if let Some(h) = bvh.closest_cut(cut, ray) {
+                                rec.hits.push((h.tri, h.b1, h.b2));
+                                *b = true;
+                            }
+                        }
+                    } else {
+                        // Shadow rays interleaved, from the vertex's cut where it has one
+                        // (Bvh::any_hit_stream_cut): same answers as the whole tree.
+                        bvh.any_hit_stream_cut(cut, rays, blocked);
+                    }
+                    let opaque = |d: DVec3| match others {
+                        Others::Opaque(f) => f(origin.as_dvec3(), d),
+                        _ => false,
+                    };
+                    for (ray, b) in rays.iter().zip(blocked.iter()) {
+                        let d = ray.dir.as_dvec3();
+                        if !(*b || opaque(d)) {
+                            basis::eval_with(p.order, &k, d.to_array(), y);
+                            for i in 0..n {
+                                t[i] += w * y[i];
+                            }
                         }
                     }
                 }

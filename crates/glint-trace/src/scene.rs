@@ -257,6 +257,12 @@ impl<'a> TraceScene<'a> {
         best
     }
 
+    /// Whether some surface can pass part of the light (a glTF MASK or BLEND material):
+    /// then [`TraceScene::transmittance`] differs from [`TraceScene::occluded`].
+    pub fn has_partial_coverage(&self) -> bool {
+        self.has_alpha
+    }
+
     /// The coverage of the surface at `h`: its glTF material's alpha there (0 or 1 for
     /// MASK), 1 for every other object.
     pub fn coverage(&self, h: &Hit) -> f64 {

@@ -282,3 +282,49 @@ fn self_radiance_of_an_enclosed_floor_is_the_cosine_projection_of_what_it_sees()
     assert!(bake_self_radiance(&mesh, &bvh, 6, 64, &|_, _, _, _| rgb).is_err());
     assert!(bake_self_radiance(&mesh, &bvh, 2, 0, &|_, _, _, _| rgb).is_err());
 }
+
+#[test]
+fn a_transfer_through_partial_cover_weights_each_ray_by_its_transmittance() {
+    // An upward-facing floor under a cover that passes a quarter of the light from +x
+    // and all from −x: T_lm = ∫_{y>0} V(ω) cos θ Y_lm(ω) dω, in closed form T_00 =
+    // Y_00 (π/2)(1/4 + 1) and T_{1,1} = 0.488603 (2/3)(1/4 − 1) (∫ y·x over the quarter
+    // sphere x, y > 0 is 2/3).
+    let mesh = floor_in_box(false);
+    let bvh = Bvh::build(&mesh);
+    let p = params(2, Mode::Shadowed, 4096);
+    let through = |_: glam::DVec3, d: glam::DVec3| if d.x > 0.0 { 0.25 } else { 1.0 };
+    let t = glint_trace::prt::bake_through(&mesh, &bvh, p, &through, &|_| {}).unwrap();
+    let y00 = 0.5 / std::f64::consts::PI.sqrt();
+    let want_00 = y00 * std::f64::consts::FRAC_PI_2 * 1.25;
+    let want_11 = 0.488603 * (2.0 / 3.0) * (0.25 - 1.0);
+    for v in 0..4 {
+        let c = t.vertex(v);
+        // 4096 scrambled Sobol directions over a step in V: ≲ 1e-2 of T_00.
+        assert!(
+            (c[0] as f64 - want_00).abs() < 0.01,
+            "T_00 {} vs {want_00}",
+            c[0]
+        );
+        assert!(
+            (c[3] as f64 - want_11).abs() < 0.01,
+            "T_11 {} vs {want_11}",
+            c[3]
+        );
+    }
+    // Passing everything is the plain shadowed bake (the floor does not shadow itself).
+    let all = |_: glam::DVec3, _: glam::DVec3| 1.0;
+    let a = glint_trace::prt::bake_through(&mesh, &bvh, p, &all, &|_| {}).unwrap();
+    let s = bake(&mesh, &bvh, p, &|_| {}).unwrap();
+    for (x, y) in a.data.iter().zip(&s.data) {
+        assert!((x - y).abs() < 1e-6, "{x} vs {y}");
+    }
+    // Only the shadowed mode is baked this way.
+    let r = glint_trace::prt::bake_through(
+        &mesh,
+        &bvh,
+        params(2, Mode::Interreflected, 64),
+        &all,
+        &|_| {},
+    );
+    assert!(r.is_err());
+}

@@ -313,6 +313,41 @@ fn geometry_key(scene: &Scene) -> u64 {
                 }
             }
         }
+        h = coverage_key(h, o);
+    }
+    h
+}
+
+/// `h` updated with what decides how much light object `o` passes, which the shadowed
+/// transfers see through (glint_trace::prt::bake_through): a glTF material's alpha mode,
+/// its alpha factor, the base colour texture's alpha texels and the texture coordinates
+/// and vertex alphas they are read with; nothing for opaque objects.
+fn coverage_key(mut h: u64, o: &glint_scene::object::Object) -> u64 {
+    let (Some(g), Shape::Mesh { mesh }) = (&o.gltf, &o.shape) else {
+        return h;
+    };
+    if g.alpha_mode == glint_scene::material::AlphaMode::Opaque {
+        return h;
+    }
+    h = fnv1a(
+        h,
+        format!("{:?} {}", g.alpha_mode, g.base_color_factor[3]).as_bytes(),
+    );
+    if let Some(t) = &g.base_color_texture {
+        let alpha: Vec<u8> = t.texture.rgba8.iter().skip(3).step_by(4).copied().collect();
+        h = fnv1a(h, &alpha);
+        h = fnv1a(
+            h,
+            format!("{} {:?}", t.tex_coord, t.texture.sampler).as_bytes(),
+        );
+        for uv in mesh.uv0.iter().chain(&mesh.uv1) {
+            for c in uv {
+                h = fnv1a(h, &c.to_le_bytes());
+            }
+        }
+    }
+    for c in &mesh.colors {
+        h = fnv1a(h, &c[3].to_le_bytes());
     }
     h
 }
@@ -428,11 +463,30 @@ fn transfers(
                 // Every object shadows every mesh (a ground under a teapot).
                 let ts = trace.insert(glint_trace::scene::TraceScene::new(scene)?);
                 let others = |o: glam::DVec3, d: glam::DVec3| ts.occluded(o, d);
+                let through = |o: glam::DVec3, d: glam::DVec3| ts.transmittance(o, d);
                 for i in missing {
                     let t = match &scene.objects[i].shape {
                         Shape::Mesh { mesh } => {
                             let bvh = ts.bvh(i).expect("meshes have a BVH");
-                            glint_trace::prt::bake_in_scene(mesh, bvh, params, &others, &|_| {})?
+                            if ts.has_partial_coverage() {
+                                // MASK cut-outs and BLEND coverage pass their share of
+                                // the light, as in the path tracer's shadow rays.
+                                glint_trace::prt::bake_through(
+                                    mesh,
+                                    bvh,
+                                    params,
+                                    &through,
+                                    &|_| {},
+                                )?
+                            } else {
+                                glint_trace::prt::bake_in_scene(
+                                    mesh,
+                                    bvh,
+                                    params,
+                                    &others,
+                                    &|_| {},
+                                )?
+                            }
                         }
                         Shape::Sphere(s) => {
                             let grid = glint_scene::prt::sphere_grid_mesh(s.center, s.radius);
