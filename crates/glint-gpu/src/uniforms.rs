@@ -229,7 +229,8 @@ pub struct ObjectU {
     /// glTF: emissive factor (rgb), alpha cutoff (MASK; else 0).
     pub gltf_emissive: [f32; 4],
     /// glTF: alpha mode (0 OPAQUE, 1 MASK, 2 BLEND), the slots reading TEXCOORD_1 (bit
-    /// k for slot k: base colour, metallic-roughness, normal, occlusion, emissive),
+    /// k for slot k: base colour, metallic-roughness, normal, occlusion, emissive) and
+    /// those whose sampler magnifies nearest (bit 8 + k),
     /// whether a normal map is bound, whether the mesh has tangents.
     pub gltf_mode: [u32; 4],
     /// The object's index in the scene's ray structure (its own rays skip it).
@@ -867,7 +868,9 @@ fn gltf_fields(u: &mut ObjectU, o: &Object) {
     .iter()
     .enumerate()
     .fold(0u32, |bits, (k, s)| {
-        bits | (s.as_ref().is_some_and(|s| s.tex_coord == 1) as u32) << k
+        let uv1 = s.as_ref().is_some_and(|s| s.tex_coord == 1) as u32;
+        let nearest = s.as_ref().is_some_and(|s| s.texture.sampler.mag_nearest) as u32;
+        bits | uv1 << k | nearest << (8 + k)
     });
     let has_tangents = match &o.shape {
         Shape::Mesh { mesh } => !mesh.tangents.is_empty(),

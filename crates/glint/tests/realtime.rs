@@ -1127,8 +1127,10 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
 /// The textured glTF sphere (tests/references/gltf/textured.glb: a checker base colour
 /// and metallic-roughness stripes) in real time, `--preset validate`, against its Mitsuba
 /// reference (textured.exr, 1024 spp): block L1 of 4×4 means over the sphere within 2.5%
-/// (measured 1.47%, bias −0.49%; the default interactive preset adds the
-/// multiple-scattering compensation the single-scattering reference has not: +8.2%).
+/// (measured 1.37%, bias −0.44%), and the Render Fidelity metric within −30 dB (measured
+/// −33.5 dB; −21.4 dB before the nearest-magnified checker was read as the pixel
+/// footprint's mean, render/gltf.wgsl `magnified_coordinate`: its texel edges inside
+/// pixels held 98% of the metric).
 #[test]
 fn gltf_textured_sphere_in_real_time_against_its_reference() {
     let Some((a, b)) = gltf_case_in_real_time("gltf-textured", "textured.exr") else {
@@ -1143,4 +1145,5 @@ fn gltf_textured_sphere_in_real_time_against_its_reference() {
         st.fidelity_db
     );
     assert!(st.block_l1 < 0.025, "block L1 {:.2}%", 100.0 * st.block_l1);
+    assert!(st.fidelity_db < -30.0, "fidelity {:.2} dB", st.fidelity_db);
 }

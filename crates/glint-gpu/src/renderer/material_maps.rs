@@ -83,7 +83,9 @@ fn sampler(device: &wgpu::Device, s: &Sampler, levels: u32) -> wgpu::Sampler {
         address_mode_u: address(s.wrap_u),
         address_mode_v: address(s.wrap_v),
         address_mode_w: wgpu::AddressMode::Repeat,
-        mag_filter: filter(s.mag_nearest),
+        // Nearest magnification is the shader's (render/gltf.wgsl `slot_coord`: the
+        // footprint's mean of the nearest texels, through a linear filter).
+        mag_filter: wgpu::FilterMode::Linear,
         min_filter: filter(s.min_nearest),
         mipmap_filter: if s.mip_linear {
             wgpu::MipmapFilterMode::Linear

@@ -55,6 +55,44 @@ pub fn gltf_diffuse_share(n_v: f32) -> f32 {
     t[i] + (t[i + 1] - t[i]) * f
 }
 
+/// render/gltf.wgsl's `footprint_cdf`: P(X < s) for X = A + B, A and B uniform and
+/// centred of widths `a` and `b` (texels): the share of a pixel's footprint, along one
+/// texel axis, within `s` of its centre's side.
+pub fn footprint_cdf(s: f32, a: f32, b: f32) -> f32 {
+    let (hi, lo) = (a.max(b), a.min(b));
+    let (outer, inner) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+    if s >= outer {
+        return 1.0;
+    }
+    if s <= -outer {
+        return 0.0;
+    }
+    if s.abs() <= inner {
+        return 0.5 + s / hi;
+    }
+    let r = outer - s.abs();
+    let tail = r * r / (2.0 * hi * lo);
+    if s > 0.0 {
+        1.0 - tail
+    } else {
+        tail
+    }
+}
+
+/// render/gltf.wgsl's `magnified_coordinate`: texel coordinate `x` (texel k spans
+/// [k, k + 1)) of a nearest-magnified texture moved so that a linear filter returns the
+/// mean of the nearest texels over a footprint of widths `a` and `b` texels (the pixel's
+/// two edges projected on the axis); `x` itself where the footprint spans a texel.
+pub fn magnified_coordinate(x: f32, a: f32, b: f32) -> f32 {
+    if a + b >= 1.0 {
+        return x;
+    }
+    // WGSL's round() takes ties to even: at a texel's centre both edges are beyond the
+    // footprint, so the tie does not matter.
+    let e = x.round_ties_even();
+    e - 0.5 + footprint_cdf(x - e, a, b)
+}
+
 impl Shader<'_> {
     /// render/gltf.wgsl's `shade_gltf`.
     pub fn shade_gltf(
@@ -184,5 +222,79 @@ impl Shader<'_> {
             .shade_gltf(obj, at, frag.vertex.e_prt, spec_vis, &mat, &fp)
             .min(Vec3::splat(crate::uniforms::HDR_MAX));
         Some(c.extend(alpha))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The footprint's mean of a nearest-magnified 1-D texture, brute force: the pixel's
+    /// square sampled on a 400 × 400 grid, each point's texel read nearest.
+    fn brute_mean(texels: &[f32], x: f32, a: f32, b: f32) -> f64 {
+        let n = 400;
+        let mut sum = 0.0f64;
+        for i in 0..n {
+            for j in 0..n {
+                let (p, q) = (
+                    (i as f32 + 0.5) / n as f32 - 0.5,
+                    (j as f32 + 0.5) / n as f32 - 0.5,
+                );
+                let k = (x + p * a + q * b).floor() as usize;
+                sum += texels[k.min(texels.len() - 1)] as f64;
+            }
+        }
+        sum / (n * n) as f64
+    }
+
+    /// A linear filter's read of `texels` at texel coordinate `c` (clamped to the edge).
+    fn linear(texels: &[f32], c: f32) -> f64 {
+        let t = c - 0.5;
+        let k = t.floor();
+        let w = (t - k) as f64;
+        let at = |i: f32| texels[(i.max(0.0) as usize).min(texels.len() - 1)] as f64;
+        (1.0 - w) * at(k) + w * at(k + 1.0)
+    }
+
+    #[test]
+    fn a_magnified_read_is_the_footprints_mean_of_the_nearest_texels() {
+        let texels = [0.1f32, 0.9, 0.3, 0.7, 0.2];
+        let mut worst = 0.0f64;
+        for &(a, b) in &[
+            (0.3f32, 0.0f32),
+            (0.2, 0.15),
+            (0.05, 0.4),
+            (0.45, 0.5),
+            (0.01, 0.01),
+        ] {
+            for i in 0..200 {
+                let x = 1.0 + 3.0 * (i as f32 + 0.37) / 200.0;
+                let got = linear(&texels, magnified_coordinate(x, a, b));
+                let want = brute_mean(&texels, x, a, b);
+                worst = worst.max((got - want).abs());
+            }
+        }
+        // The grid's own error: a step crossing 400 rows leaves at most 1/400 per step
+        // (times the texels' largest step, 0.8).
+        assert!(worst < 0.8 / 400.0 + 1e-4, "worst {worst}");
+    }
+
+    #[test]
+    fn a_footprint_of_a_texel_or_more_reads_linearly_and_the_cdf_is_a_distribution() {
+        assert_eq!(magnified_coordinate(2.3, 0.7, 0.4), 2.3);
+        assert_eq!(magnified_coordinate(2.3, 0.0, 0.0), 2.5);
+        for &(a, b) in &[(0.3f32, 0.1f32), (0.2, 0.2), (0.0, 0.5)] {
+            let mut prev = 0.0;
+            for i in -60..=60 {
+                let s = i as f32 / 100.0;
+                let f = footprint_cdf(s, a, b);
+                assert!(f >= prev && (0.0..=1.0).contains(&f));
+                assert!(
+                    (f + footprint_cdf(-s, a, b) - 1.0).abs() < 1e-6,
+                    "symmetric"
+                );
+                prev = f;
+            }
+        }
     }
 }

@@ -80,6 +80,57 @@ fn slot_uv(k: u32, uv0: vec2f, uv1: vec2f) -> vec2f {
     return uv0;
 }
 
+// P(X < s) for the offset X = A + B of a point of the pixel's footprint from its centre
+// along one texel axis, A and B uniform of widths a and b texels (the axis's share of the
+// pixel's two edges, |∂x/∂px| and |∂x/∂py|): the trapezoid's CDF. shade/gltf.rs
+// `footprint_cdf`.
+fn footprint_cdf(s: f32, a: f32, b: f32) -> f32 {
+    let hi = max(a, b);
+    let lo = min(a, b);
+    let outer = 0.5 * (hi + lo);
+    let inner = 0.5 * (hi - lo);
+    if s >= outer {
+        return 1.0;
+    }
+    if s <= -outer {
+        return 0.0;
+    }
+    if abs(s) <= inner {
+        return 0.5 + s / hi;
+    }
+    let r = outer - abs(s);
+    let tail = r * r / (2.0 * hi * lo);
+    return select(tail, 1.0 - tail, s > 0.0);
+}
+
+// A nearest-magnified texture read as the footprint's mean (what the path tracer's box
+// filter sees): the texel coordinate x (texel k spans [k, k + 1)) moved so that a linear
+// filter weighs the two texels beside the nearest edge by the footprint's share of each;
+// unchanged where the footprint spans a texel or more (minified, the sampler's own
+// filter). shade/gltf.rs `magnified_coordinate`.
+fn magnified_coordinate(x: f32, a: f32, b: f32) -> f32 {
+    if a + b >= 1.0 {
+        return x;
+    }
+    let e = round(x);
+    return e - 0.5 + footprint_cdf(x - e, a, b);
+}
+
+// Where slot k samples its texture of level-0 size `size` at coordinates `uv` with
+// screen derivatives (dx, dy) scaled by `extent`: `uv` itself, or where the slot's sampler
+// magnifies nearest (bit 8 + k of gltf_mode.y; its GPU sampler magnifies linearly)
+// `magnified_coordinate` per axis.
+fn slot_coord(k: u32, uv: vec2f, dx: vec2f, dy: vec2f, size: vec2u, extent: f32) -> vec2f {
+    if ((obj.gltf_mode.y >> (8u + k)) & 1u) == 0u {
+        return uv;
+    }
+    let sz = vec2f(size);
+    let x = uv * sz;
+    let a = abs(dx) * sz * extent;
+    let b = abs(dy) * sz * extent;
+    return vec2f(magnified_coordinate(x.x, a.x, b.x), magnified_coordinate(x.y, a.y, b.y)) / sz;
+}
+
 // The material at a fragment (shade/gltf.rs GltfShading).
 struct GltfShading {
     // diffuse colour (1 − metallic)·base
@@ -150,12 +201,30 @@ fn fs_mesh_gltf_per_sample(s: GltfSampleOut) -> @location(0) vec4f {
 // taken of `normal_d` (the pixel centre's normal), `extent` the shading sample's footprint
 // per axis in pixels (1: the pixel).
 fn gltf_fragment(in: GltfOut, normal_d: vec3f, extent: f32) -> vec4f {
-    // Every texture read first, in uniform control flow (implicit derivatives).
-    let bc = textureSample(base_color_tex, base_color_smp, slot_uv(0u, in.uv0, in.uv1));
-    let mr = textureSample(metal_rough_tex, metal_rough_smp, slot_uv(1u, in.uv0, in.uv1));
-    let nt = textureSample(normal_tex, normal_smp, slot_uv(2u, in.uv0, in.uv1));
-    let ao = textureSample(occlusion_tex, occlusion_smp, slot_uv(3u, in.uv0, in.uv1));
-    let em = textureSample(emissive_tex, emissive_smp, slot_uv(4u, in.uv0, in.uv1));
+    // The coordinates' derivatives first, in uniform control flow; every texture read
+    // with them (the mip level as an implicit read's), at `slot_coord`.
+    let d0x = dpdx(in.uv0);
+    let d0y = dpdy(in.uv0);
+    let d1x = dpdx(in.uv1);
+    let d1y = dpdy(in.uv1);
+    var uvs: array<vec2f, 5>;
+    var dxs: array<vec2f, 5>;
+    var dys: array<vec2f, 5>;
+    for (var k = 0u; k < 5u; k = k + 1u) {
+        uvs[k] = slot_uv(k, in.uv0, in.uv1);
+        dxs[k] = slot_uv(k, d0x, d1x);
+        dys[k] = slot_uv(k, d0y, d1y);
+    }
+    let c0 = slot_coord(0u, uvs[0], dxs[0], dys[0], textureDimensions(base_color_tex), extent);
+    let c1 = slot_coord(1u, uvs[1], dxs[1], dys[1], textureDimensions(metal_rough_tex), extent);
+    let c2 = slot_coord(2u, uvs[2], dxs[2], dys[2], textureDimensions(normal_tex), extent);
+    let c3 = slot_coord(3u, uvs[3], dxs[3], dys[3], textureDimensions(occlusion_tex), extent);
+    let c4 = slot_coord(4u, uvs[4], dxs[4], dys[4], textureDimensions(emissive_tex), extent);
+    let bc = textureSampleGrad(base_color_tex, base_color_smp, c0, dxs[0], dys[0]);
+    let mr = textureSampleGrad(metal_rough_tex, metal_rough_smp, c1, dxs[1], dys[1]);
+    let nt = textureSampleGrad(normal_tex, normal_smp, c2, dxs[2], dys[2]);
+    let ao = textureSampleGrad(occlusion_tex, occlusion_smp, c3, dxs[3], dys[3]);
+    let em = textureSampleGrad(emissive_tex, emissive_smp, c4, dxs[4], dys[4]);
     let d = view_dir_to(in.world);
     let fp_in = mesh_footprint(in.world, normalize_f(normal_d), extent, d);
     let base = obj.gltf_base * in.color * bc;
