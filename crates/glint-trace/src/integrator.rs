@@ -416,7 +416,10 @@ fn trace_path(
             break;
         };
         let obj = &scene.scene.objects[h.object];
-        let two_sided = matches!(obj.shape, Shape::Mesh { .. });
+        // Meshes are two-sided, but for single-sided glTF materials (whose back faces
+        // the rays pass, TraceScene::coverage_along).
+        let two_sided = matches!(obj.shape, Shape::Mesh { .. })
+            && obj.gltf.as_ref().is_none_or(|g| g.double_sided);
         let wo_world = -d;
         // A glTF material's values at the hit (textures, normal map, emission).
         let point = scene.gltf_at(&h);

@@ -17,7 +17,8 @@ pub struct TraceScene<'a> {
     pub env: EnvLight,
     /// One BVH per mesh object (None for spheres), by object index.
     bvhs: Vec<Option<Bvh>>,
-    /// Some object has a glTF material whose coverage can be below one (MASK, BLEND).
+    /// Some object has a glTF material whose coverage can be below one (MASK, BLEND, or
+    /// the back faces of a single-sided one).
     has_alpha: bool,
 }
 
@@ -177,9 +178,9 @@ impl<'a> TraceScene<'a> {
             })
             .collect();
         let has_alpha = scene.objects.iter().any(|o| {
-            o.gltf
-                .as_ref()
-                .is_some_and(|g| g.alpha_mode != glint_scene::material::AlphaMode::Opaque)
+            o.gltf.as_ref().is_some_and(|g| {
+                g.alpha_mode != glint_scene::material::AlphaMode::Opaque || !g.double_sided
+            })
         });
         Ok(TraceScene {
             scene,
@@ -257,8 +258,9 @@ impl<'a> TraceScene<'a> {
         best
     }
 
-    /// Whether some surface can pass part of the light (a glTF MASK or BLEND material):
-    /// then [`TraceScene::transmittance`] differs from [`TraceScene::occluded`].
+    /// Whether some surface can pass part of the light (a glTF MASK or BLEND material, a
+    /// single-sided one's back faces): then [`TraceScene::transmittance`] differs from
+    /// [`TraceScene::occluded`].
     pub fn has_partial_coverage(&self) -> bool {
         self.has_alpha
     }
@@ -276,6 +278,20 @@ impl<'a> TraceScene<'a> {
         }
     }
 
+    /// The coverage of the surface at `h` met along unit `d`: 0 on the back face (d
+    /// along the winding's normal) of a single-sided glTF material — glTF's back-face
+    /// culling, for every ray — else [`TraceScene::coverage`].
+    pub fn coverage_along(&self, h: &Hit, d: DVec3) -> f64 {
+        let single_sided = self.scene.objects[h.object]
+            .gltf
+            .as_ref()
+            .is_some_and(|g| !g.double_sided);
+        if single_sided && d.dot(h.n_geo) > 0.0 {
+            return 0.0;
+        }
+        self.coverage(h)
+    }
+
     /// The closest surface along (o, d) that the ray does not pass: a surface of coverage
     /// a stops it with probability a (stochastic transparency; MASK's 0 or 1 exactly), or
     /// the ray continues from it. Draws from `rng` only at surfaces of partial coverage.
@@ -291,7 +307,7 @@ impl<'a> TraceScene<'a> {
             if !self.has_alpha {
                 return Some(h);
             }
-            let a = self.coverage(&h);
+            let a = self.coverage_along(&h, d);
             if a >= 1.0 || (a > 0.0 && rng.next_f64() < a) {
                 return Some(h);
             }
@@ -312,7 +328,7 @@ impl<'a> TraceScene<'a> {
             let Some(h) = self.intersect(o, d) else {
                 return t;
             };
-            t *= 1.0 - self.coverage(&h);
+            t *= 1.0 - self.coverage_along(&h, d);
             if t <= 0.0 {
                 return 0.0;
             }
@@ -336,7 +352,7 @@ impl<'a> TraceScene<'a> {
             if h.t >= left * (1.0 - 1e-7) {
                 return t;
             }
-            t *= 1.0 - self.coverage(&h);
+            t *= 1.0 - self.coverage_along(&h, d);
             if t <= 0.0 {
                 return 0.0;
             }

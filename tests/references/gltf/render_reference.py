@@ -47,11 +47,45 @@ def register():
             # bitmap) times the factor; metallic-roughness (raw: G roughness, B metal).
             self.base_tex = props.get('base_color_texture', None)
             self.mr_tex = props.get('metallic_roughness_texture', None)
+            # Optional normal map (raw) with its scale, read in the glTF tangent frame of
+            # the mesh's `vertex_tangent` (xyz) and `vertex_tsign` (w) attributes.
+            self.normal_tex = props.get('normal_texture', None)
+            self.normal_scale = float(props.get('normal_scale', 1.0))
+            # glint's path tracer's rules for shading normals (glint-trace
+            # integrator.rs): both directions above the (mapped) shading normal and on
+            # the same side of the geometric normal; `double_sided` flips the mapped
+            # normal towards the viewer. Off: the shading frame's z alone (the rules of
+            # the spheres' references, wrapped in `twosided`).
+            self.glint_sides = bool(props.get('glint_sides', False))
+            self.double_sided = bool(props.get('double_sided', False))
             self.p_spec = float(props.get('p_spec', 0.5))
-            self.m_flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.GlossyReflection | \
-                mi.BSDFFlags.FrontSide
-            self.m_components = [mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.FrontSide,
-                                 mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide]
+            sides = mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide if self.double_sided \
+                else mi.BSDFFlags.FrontSide
+            self.m_flags = mi.BSDFFlags.DiffuseReflection | mi.BSDFFlags.GlossyReflection | sides
+            self.m_components = [mi.BSDFFlags.DiffuseReflection | sides,
+                                 mi.BSDFFlags.GlossyReflection | sides]
+
+        def _normals(self, si):
+            """(n, ng): the shading normal (the normal map's, where there is one) and the
+            geometric normal, in si's shading frame; n flipped towards wi where the
+            material is double-sided."""
+            n = mi.Vector3f(0, 0, 1)
+            if self.normal_tex is not None:
+                t = si.sh_frame.to_local(si.shape.eval_attribute_3('vertex_tangent', si))
+                w = si.shape.eval_attribute_1('vertex_tsign', si)
+                t = t - n * t.z
+                tl = dr.norm(t)
+                t = t / dr.maximum(tl, 1e-20)
+                b = dr.select(w < 0, -1.0, 1.0) * dr.cross(n, t)
+                c = self.normal_tex.eval(si)
+                ts = mi.Vector3f((2 * c[0] - 1) * self.normal_scale,
+                                 (2 * c[1] - 1) * self.normal_scale, 2 * c[2] - 1)
+                mapped = dr.normalize(t * ts.x + b * ts.y + n * ts.z)
+                n = dr.select(tl > 0, mapped, n)
+            ng = si.to_local(si.n)
+            if self.double_sided:
+                n = dr.select(dr.dot(n, si.wi) < 0, -n, n)
+            return n, ng
 
         def _params(self, si):
             """(base colour, metallic, alpha) at the surface point."""
@@ -74,9 +108,10 @@ def register():
         def _f_cos(self, si, wi, wo):
             """(f cos_o, specular pdf, diffuse pdf); wi towards the viewer, wo the light."""
             base, metallic, alpha = self._params(si)
-            ci, co = mi.Frame3f.cos_theta(wi), mi.Frame3f.cos_theta(wo)
+            n, ng = self._normals(si) if self.glint_sides else (mi.Vector3f(0, 0, 1), None)
+            ci, co = dr.dot(n, wi), dr.dot(n, wo)
             h = dr.normalize(wi + wo)
-            ch, vh = mi.Frame3f.cos_theta(h), dr.clip(dr.dot(wi, h), 0, 1)
+            ch, vh = dr.dot(n, h), dr.clip(dr.dot(wi, h), 0, 1)
             a2 = dr.square(alpha)
             cis, cos_ = dr.maximum(ci, 1e-12), dr.maximum(co, 1e-12)
             vis = 0.5 / (cos_ * dr.sqrt(cis * cis * (1 - a2) + a2)
@@ -89,6 +124,8 @@ def register():
             dielectric = (1 - f_diel) * base * dr.inv_pi + f_diel * spec
             f = dielectric * (1 - metallic) + f_metal * spec * metallic
             ok = (ci > 0) & (co > 0)
+            if ng is not None:
+                ok &= dr.dot(wi, ng) * dr.dot(wo, ng) > 0
             pdf_s = d * ch / (4 * dr.maximum(dr.abs_dot(wo, h), 1e-12))
             return dr.select(ok, f * co, 0), dr.select(ok, pdf_s, 0), \
                 dr.select(ok, co * dr.inv_pi, 0)
@@ -97,7 +134,9 @@ def register():
             return self.p_spec * pdf_s + (1 - self.p_spec) * pdf_d
 
         def sample(self, ctx, si, sample1, sample2, active=True):
-            wi = si.wi
+            n, _ = self._normals(si) if self.glint_sides else (mi.Vector3f(0, 0, 1), None)
+            frame = mi.Frame3f(n)
+            wi = frame.to_local(si.wi)
             _, _, alpha = self._params(si)
             a2 = dr.square(alpha)
             ct2 = (1 - sample2.x) / dr.maximum(1 + (a2 - 1) * sample2.x, 1e-12)
@@ -108,17 +147,16 @@ def register():
             wo_s = 2 * dr.dot(wi, m) * m - wi
             wo_d = mi.warp.square_to_cosine_hemisphere(sample2)
             pick_s = sample1 < self.p_spec
-            wo = dr.select(pick_s, wo_s, wo_d)
+            wo = frame.to_world(dr.select(pick_s, wo_s, wo_d))
             bs = dr.zeros(mi.BSDFSample3f)
             bs.wo = wo
             bs.eta = 1.0
             bs.sampled_component = dr.select(pick_s, mi.UInt32(1), mi.UInt32(0))
             bs.sampled_type = dr.select(pick_s, mi.UInt32(+mi.BSDFFlags.GlossyReflection),
                                         mi.UInt32(+mi.BSDFFlags.DiffuseReflection))
-            val, pdf_s, pdf_d = self._f_cos(si, wi, wo)
+            val, pdf_s, pdf_d = self._f_cos(si, si.wi, wo)
             bs.pdf = self._pdf_mix(pdf_s, pdf_d)
-            ok = active & (mi.Frame3f.cos_theta(wi) > 0) & (mi.Frame3f.cos_theta(wo) > 0) \
-                & (bs.pdf > 0)
+            ok = active & (dr.dot(n, si.wi) > 0) & (dr.dot(n, wo) > 0) & (bs.pdf > 0)
             bs.pdf = dr.select(ok, bs.pdf, 0)
             return bs, dr.select(ok, val / dr.maximum(bs.pdf, 1e-20), 0)
 
@@ -144,6 +182,72 @@ def register():
             return f'GltfBSDF[base={self.base}, metallic={self.metallic}, roughness={self.roughness}]'
 
     mi.register_bsdf('gltfpbr', lambda props: GltfBSDF(props))
+
+    class CoverBSDF(mi.BSDF):
+        """glTF coverage around a nested BSDF, as glint's path tracer has it
+        (glint-trace scene.rs `coverage_along`): the surface passes the light (a null
+        interaction) with probability 1 - c, c the base colour's alpha (`opacity`; 1
+        without) on front faces and 0 on the back faces (against the winding's normal)
+        of `single_sided` materials — glTF's back-face culling, for every ray. Mitsuba's
+        `mask` without the culling; `volpath` applies `eval_null_transmission` to its
+        shadow rays."""
+
+        def __init__(self, props):
+            mi.BSDF.__init__(self, props)
+            self.nested = props['bsdf']
+            self.opacity = props.get('opacity', None)
+            self.single_sided = bool(props.get('single_sided', False))
+            null = mi.BSDFFlags.Null | mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
+            self.m_components = [self.nested.flags(i) for i in range(self.nested.component_count())] + [null]
+            self.m_flags = self.nested.flags() | null
+
+        def _cover(self, si):
+            c = mi.Float(1.0)
+            if self.opacity is not None:
+                c = dr.clip(self.opacity.eval_1(si), 0, 1)
+            if self.single_sided:
+                back = dr.dot(si.wi, si.to_local(si.n)) < 0
+                c = dr.select(back, 0.0, c)
+            return c
+
+        def sample(self, ctx, si, sample1, sample2, active=True):
+            c = self._cover(si)
+            pick = sample1 < c
+            bs, w = self.nested.sample(ctx, si, sample1 / dr.maximum(c, 1e-20), sample2, active & pick)
+            null = dr.zeros(mi.BSDFSample3f)
+            null.wo = -si.wi
+            null.pdf = 1 - c
+            null.eta = 1.0
+            null.sampled_component = mi.UInt32(len(self.m_components) - 1)
+            null.sampled_type = mi.UInt32(+mi.BSDFFlags.Null)
+            bs.pdf = bs.pdf * c
+            out = dr.select(pick, bs, null)
+            return out, dr.select(active, dr.select(pick, w, 1.0), 0)
+
+        def eval(self, ctx, si, wo, active=True):
+            return self.nested.eval(ctx, si, wo, active) * self._cover(si)
+
+        def pdf(self, ctx, si, wo, active=True):
+            return self.nested.pdf(ctx, si, wo, active) * self._cover(si)
+
+        def eval_pdf(self, ctx, si, wo, active=True):
+            v, p = self.nested.eval_pdf(ctx, si, wo, active)
+            c = self._cover(si)
+            return v * c, p * c
+
+        def eval_null_transmission(self, si, active=True):
+            return mi.Color3f(1 - self._cover(si))
+
+        def traverse(self, callback):
+            pass
+
+        def parameters_changed(self, keys):
+            pass
+
+        def to_string(self):
+            return f'CoverBSDF[single_sided={self.single_sided}]'
+
+    mi.register_bsdf('gltfcover', lambda props: CoverBSDF(props))
     return mi, dr
 
 
@@ -207,6 +311,170 @@ def check():
               f'albedo {albedo.round(4)} sampled {mean.round(4)} +- {se.round(4)}')
 
 
+def gltf_accessor(doc, blob, index):
+    """Accessor `index` of a glTF document with binary buffer `blob` as a numpy array
+    (count × components), any byteStride."""
+    a = doc['accessors'][index]
+    view = doc['bufferViews'][a['bufferView']]
+    dtype = {5126: np.float32, 5125: np.uint32, 5123: np.uint16, 5121: np.uint8}[a['componentType']]
+    comps = {'SCALAR': 1, 'VEC2': 2, 'VEC3': 3, 'VEC4': 4}[a['type']]
+    item = np.dtype(dtype).itemsize * comps
+    stride = view.get('byteStride', item)
+    start = view.get('byteOffset', 0) + a.get('byteOffset', 0)
+    raw = np.frombuffer(blob, np.uint8, count=stride * (a['count'] - 1) + item, offset=start)
+    rows = np.lib.stride_tricks.as_strided(raw, (a['count'], item), (stride, 1))
+    return np.ascontiguousarray(rows).view(dtype).reshape(a['count'], comps)
+
+
+def gltf_shapes(mi, path):
+    """The meshes of a glTF file without node transforms (the Flight Helmet's nodes have
+    none; checked) as Mitsuba meshes with their materials as `gltfpbr` with glint's
+    rules for shading normals: textures as bitmaps (base colour sRGB-decoded, the
+    others raw; bilinear, repeat, the top level as glint's path tracer reads them), the
+    glTF coordinates as they are (Mitsuba's bitmaps, like glTF, put v = 0 at the top
+    row), TANGENT as the `vertex_tangent` and `vertex_tsign` attributes, and BLEND or
+    BLEND coverage and single-sided materials' culled back faces through `gltfcover`
+    (stochastic transparency, which `volpath` also applies to shadow rays)."""
+    doc = json.load(open(path))
+    folder = os.path.dirname(path)
+    blob = open(os.path.join(folder, doc['buffers'][0]['uri']), 'rb').read()
+    for node in doc['nodes']:
+        if any(k in node for k in ('matrix', 'translation', 'rotation', 'scale', 'children')):
+            raise SystemExit(f'{path}: node transforms are not exported here')
+    textures = {}
+
+    def bitmap(slot, raw, channel=None):
+        image = doc['images'][doc['textures'][slot['index']]['source']]
+        f = os.path.join(folder, image['uri'])
+        key = (f, raw, channel)
+        if key not in textures:
+            if channel is None:
+                textures[key] = mi.load_dict({'type': 'bitmap', 'filename': f, 'raw': raw,
+                                              'filter_type': 'bilinear', 'wrap_mode': 'repeat'})
+            else:
+                # One channel as its own raw bitmap (the base colour's alpha).
+                b = np.array(mi.Bitmap(f))[..., channel].astype(np.float32) / 255.0
+                textures[key] = mi.load_dict({'type': 'bitmap', 'bitmap': mi.Bitmap(b[..., None]),
+                                              'raw': True, 'filter_type': 'bilinear',
+                                              'wrap_mode': 'repeat'})
+        return textures[key]
+
+    shapes = {}
+    for mi_index, mesh in enumerate(doc['meshes']):
+        for pi, prim in enumerate(mesh['primitives']):
+            attr = prim['attributes']
+            pos = gltf_accessor(doc, blob, attr['POSITION']).astype(np.float32)
+            nrm = gltf_accessor(doc, blob, attr['NORMAL']).astype(np.float32)
+            uv = gltf_accessor(doc, blob, attr['TEXCOORD_0']).astype(np.float32)
+            tan = gltf_accessor(doc, blob, attr['TANGENT']).astype(np.float32)
+            idx = gltf_accessor(doc, blob, prim['indices']).astype(np.uint32).reshape(-1)
+            m = doc['materials'][prim['material']]
+            pbr = m.get('pbrMetallicRoughness', {})
+            factor = pbr.get('baseColorFactor', [1.0, 1.0, 1.0, 1.0])
+            bsdf = {'type': 'gltfpbr', 'base_r': factor[0], 'base_g': factor[1],
+                    'base_b': factor[2], 'metallic': pbr.get('metallicFactor', 1.0),
+                    'roughness': pbr.get('roughnessFactor', 1.0), 'glint_sides': True,
+                    'double_sided': bool(m.get('doubleSided', False))}
+            if 'baseColorTexture' in pbr:
+                bsdf['base_color_texture'] = bitmap(pbr['baseColorTexture'], False)
+            if 'metallicRoughnessTexture' in pbr:
+                bsdf['metallic_roughness_texture'] = bitmap(pbr['metallicRoughnessTexture'], True)
+            if 'normalTexture' in m:
+                bsdf['normal_texture'] = bitmap(m['normalTexture'], True)
+                bsdf['normal_scale'] = m['normalTexture'].get('scale', 1.0)
+            bsdf = mi.load_dict(bsdf)
+            mode = m.get('alphaMode', 'OPAQUE')
+            cover = {'type': 'gltfcover', 'bsdf': bsdf,
+                     'single_sided': not m.get('doubleSided', False)}
+            if mode != 'OPAQUE':
+                if mode == 'MASK' or factor[3] != 1.0 or 'baseColorTexture' not in pbr:
+                    raise SystemExit(f'{path}: only BLEND by the base colour alpha is exported')
+                cover['opacity'] = bitmap(pbr['baseColorTexture'], True, 3)
+            if mode != 'OPAQUE' or cover['single_sided']:
+                bsdf = mi.load_dict(cover)
+            props = mi.Properties()
+            props['bsdf'] = bsdf
+            shape = mi.Mesh(f"{mesh.get('name', mi_index)}_{pi}", len(pos), len(idx) // 3, props,
+                            has_vertex_normals=True, has_vertex_texcoords=True)
+            params = mi.traverse(shape)
+            params['vertex_positions'] = mi.Float(pos.ravel())
+            params['vertex_normals'] = mi.Float(nrm.ravel())
+            params['vertex_texcoords'] = mi.Float(uv.ravel())
+            params['faces'] = mi.UInt32(idx)
+            params.update()
+            shape.add_attribute('vertex_tangent', 3, mi.Float(tan[:, :3].ravel()))
+            shape.add_attribute('vertex_tsign', 1, mi.Float(tan[:, 3].copy()))
+            shapes[f'gltf_{mi_index}_{pi}'] = shape
+    return shapes
+
+
+def check_normal_map():
+    """gltfpbr's normal mapping at a real intersection (one triangle in z = 0 facing +z,
+    TANGENT +x with w = +1, a constant normal-map texel) against numpy_f in the mapped
+    frame n' = normalize(T ts.x + B ts.y + N ts.z), B = w N x T, with glint's rules
+    (both directions above n' and above the geometric normal), eval and sampling."""
+    mi, dr = register()
+    code = np.array([0.75, 0.35, 0.9], np.float32)
+    scale = 0.8
+    ts = np.array([(2 * code[0] - 1) * scale, (2 * code[1] - 1) * scale, 2 * code[2] - 1])
+    n_map = ts / np.linalg.norm(ts)  # T = +x, B = +y, N = +z
+    base, metallic, roughness = [0.9, 0.5, 0.3], 0.3, 0.45
+    bsdf = mi.load_dict({
+        'type': 'gltfpbr', 'base_r': base[0], 'base_g': base[1], 'base_b': base[2],
+        'metallic': metallic, 'roughness': roughness, 'glint_sides': True,
+        'normal_scale': scale,
+        'normal_texture': {'type': 'bitmap', 'bitmap': mi.Bitmap(code.reshape(1, 1, 3)),
+                           'raw': True, 'filter_type': 'nearest'}})
+    props = mi.Properties()
+    props['bsdf'] = bsdf
+    mesh = mi.Mesh('tri', 3, 1, props, has_vertex_normals=True, has_vertex_texcoords=True)
+    params = mi.traverse(mesh)
+    params['vertex_positions'] = mi.Float(np.array([-5, -5, 0, 5, -5, 0, 0, 5, 0], np.float32))
+    params['vertex_normals'] = mi.Float(np.array([0, 0, 1] * 3, np.float32))
+    params['vertex_texcoords'] = mi.Float(np.array([0, 0, 1, 0, 0, 1], np.float32))
+    params['faces'] = mi.UInt32([0, 1, 2])
+    params.update()
+    mesh.add_attribute('vertex_tangent', 3, mi.Float(np.array([1, 0, 0] * 3, np.float32)))
+    mesh.add_attribute('vertex_tsign', 1, mi.Float(np.ones(3, np.float32)))
+    scene = mi.load_dict({'type': 'scene', 'tri': mesh})
+    v = np.array([-0.3, 0.5, 0.8]); v /= np.linalg.norm(v)
+    si = scene.ray_intersect(mi.Ray3f(mi.Point3f(*map(float, v)), mi.Vector3f(*map(float, -v))))
+    assert bool(si.is_valid()[0])
+    ctx = mi.BSDFContext()
+    # numpy in the mapped frame
+    t = np.cross([0.0, 1.0, 0.0], n_map); t /= np.linalg.norm(t)
+    b = np.cross(n_map, t)
+    to_map = np.stack([t, b, n_map])
+
+    def want(l):
+        if l @ n_map <= 0 or v @ n_map <= 0 or l[2] * v[2] <= 0:
+            return np.zeros(3)
+        return numpy_f(base, metallic, roughness, to_map @ v, to_map @ l) * (l @ n_map)
+    rng = np.random.default_rng(2)
+    for _ in range(40):
+        l = rng.normal(size=3); l /= np.linalg.norm(l)
+        wo = si.to_local(mi.Vector3f(*map(float, l)))
+        got = np.array(bsdf.eval(ctx, si, wo)).ravel()
+        assert np.allclose(got, want(l), rtol=1e-4, atol=1e-6), (l, got, want(l))
+    # the albedo over world directions by quadrature against the sample weights' mean
+    nt, npp = 512, 512
+    albedo = np.zeros(3)
+    for ti in (np.arange(nt) + 0.5) / nt * np.pi / 2:
+        for pj in (np.arange(npp) + 0.5) / npp * 2 * np.pi:
+            l = np.array([np.sin(ti) * np.cos(pj), np.sin(ti) * np.sin(pj), np.cos(ti)])
+            albedo += want(l) * np.sin(ti)
+    albedo *= (np.pi / 2 / nt) * (2 * np.pi / npp)
+    n = 1 << 16
+    si_n = dr.gather(type(si), si, mi.UInt32(np.zeros(n, np.uint32)))
+    _, w = bsdf.sample(ctx, si_n, mi.Float(rng.random(n)),
+                       mi.Point2f(rng.random(n), rng.random(n)))
+    w = np.array(w).reshape(3, -1) if np.array(w).shape[0] == 3 else np.array(w).T
+    mean, se = w.mean(axis=1), w.std(axis=1) / np.sqrt(n)
+    assert np.all(np.abs(mean - albedo) < 4 * se + 2e-3), (mean, se, albedo)
+    print(f'gltfpbr normal-mapped (n\' = {n_map.round(3)}): eval matches; albedo '
+          f'{albedo.round(4)} sampled {mean.round(4)} +- {se.round(4)}')
+
+
 def build(case, base_dir, spp):
     mi, _ = register()
     scene = {'type': 'scene',
@@ -230,6 +498,12 @@ def build(case, base_dir, spp):
         scene['sphere'] = {'type': 'obj', 'filename': os.path.join(base_dir, 'textured_sphere.obj'),
                            'face_normals': False, 'bsdf': bsdf}
         return mi.load_dict(scene)
+    if case['name'] == 'gltf-flight-helmet':
+        # Mitsuba's volpath: its shadow rays pass null (gltfcover) surfaces with their
+        # transmission, as glint's path tracer's do; path treats them as opaque.
+        scene['integrator']['img']['type'] = 'volpath'
+        scene.update(gltf_shapes(mi, os.path.join(base_dir, case['object']['path'])))
+        return mi.load_dict(scene)
     if case['name'] != 'gltf-spheres':
         raise SystemExit(f"render_reference: no Mitsuba scene for case {case['name']!r}")
     # make_assets.py's grid: the sphere mesh at (2.5 (c - 2), 2.5 (2 - r), 0).
@@ -252,6 +526,7 @@ def main():
     a = ap.parse_args()
     if a.check:
         check()
+        check_normal_map()
         return
     cases = {c['name']: c for c in json.load(open(os.path.join(HERE, 'cases.json')))['cases']}
     case = cases[a.case]
