@@ -140,6 +140,19 @@ impl GltfMaterial {
         }
     }
 
+    /// Whether any of the five core textures is bound.
+    pub fn has_textures(&self) -> bool {
+        [
+            &self.base_color_texture,
+            &self.metallic_roughness_texture,
+            &self.normal_texture,
+            &self.occlusion_texture,
+            &self.emissive_texture,
+        ]
+        .iter()
+        .any(|t| t.is_some())
+    }
+
     /// The coverage at a point (what [`GltfMaterial::at`] gives as `alpha`), reading only
     /// the base colour's alpha: 1 for OPAQUE, 0 or 1 by the cutoff for MASK, the alpha for
     /// BLEND.

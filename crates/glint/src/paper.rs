@@ -353,7 +353,7 @@ fn time_to_error(s: &PaperSettings, stage: &dyn Fn(&str)) -> Result<Vec<TimeToEr
         let (reference, mask) =
             crate::validate::read_reference(&s.cases, &name, scene.reference.as_deref())?;
         let ts = TraceScene::new(&scene)?;
-        let (p, _, _) = prepare_realtime_case(&gpu, &ts, &vs, &mut cache)?;
+        let (p, _) = prepare_realtime_case(&gpu, &ts, &vs, &mut cache)?;
         let (w, h) = (p.scene.camera.width, p.scene.camera.height);
         let mut r = p.renderer(&gpu)?;
         for _ in 0..2 {

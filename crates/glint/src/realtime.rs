@@ -526,12 +526,7 @@ fn materials_key(scene: &Scene) -> Option<u64> {
     for o in &scene.objects {
         h = fnv1a(h, format!("{:?}", o.material).as_bytes());
         if let Some(g) = &o.gltf {
-            if g.base_color_texture.is_some()
-                || g.metallic_roughness_texture.is_some()
-                || g.normal_texture.is_some()
-                || g.occlusion_texture.is_some()
-                || g.emissive_texture.is_some()
-            {
+            if g.has_textures() {
                 return None;
             }
             h = fnv1a(

@@ -48,6 +48,51 @@ pub fn deterministic_passes(st: &glint_trace::compare::Stats, bias: f64, mean: f
         && st.mean_rel_err <= mean + st.ref_noise_rel.unwrap_or(0.0)
 }
 
+/// A deterministic renderer's tolerance on a case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Tolerance {
+    /// Max |bias| and max mean relative error per pixel ([`deterministic_passes`]).
+    PerPixel {
+        /// Max |bias|.
+        bias: f64,
+        /// Max mean relative error.
+        mean: f64,
+    },
+    /// Max |bias| and max block L1 of 4×4 means ([`blocks_pass`]): scenes with glTF
+    /// textures, whose per-pixel error measures the filtering of detail finer than a
+    /// pixel (mip levels against the pixel's box) more than the shading.
+    Blocks {
+        /// Max |bias|.
+        bias: f64,
+        /// Max block L1.
+        block_l1: f64,
+    },
+}
+
+impl Tolerance {
+    /// Whether `st` is within it.
+    pub fn passes(&self, st: &glint_trace::compare::Stats) -> bool {
+        match *self {
+            Tolerance::PerPixel { bias, mean } => deterministic_passes(st, bias, mean),
+            Tolerance::Blocks { bias, block_l1 } => blocks_pass(st, bias, block_l1),
+        }
+    }
+}
+
+/// Whether a deterministic renderer's image is within `bias` on |bias| (widened by 3
+/// standard errors of the bias estimate, as [`deterministic_passes`]) and `block_l1` on
+/// the block L1 of 4×4 means (widened by the reference's noise floor over 16 pixels:
+/// `ref_noise_rel` / 4).
+pub fn blocks_pass(st: &glint_trace::compare::Stats, bias: f64, block_l1: f64) -> bool {
+    st.bias.abs() <= bias + TRACE_BIAS_SE_FACTOR * st.bias_se.unwrap_or(0.0)
+        && st.block_l1 <= block_l1 + st.ref_noise_rel.unwrap_or(0.0) / 4.0
+}
+
+/// Real-time tolerances of scenes with glTF textures ([`Tolerance::Blocks`]): |bias| ≤ 5%
+/// as glossy scenes, block L1 ≤ 10% (the Flight Helmet: 6.9%, its per-pixel mean error
+/// 21%; issue 30's goal for it is 8%).
+pub const REALTIME_TEXTURED_BLOCK_L1: f64 = 0.10;
+
 /// PRT renderer tolerances: the SH irradiance error that `glint sh --report` predicts for
 /// the case's map at the PRT order (mean over 2000 normals), plus margins for the
 /// reference's noise, the transfer's Monte Carlo error and silhouette pixels:
@@ -353,14 +398,13 @@ fn render_prt_case(
 }
 
 /// Prepares a case for the real-time GPU renderer as validation renders it; returns the
-/// prepared scene and its tolerances (max |bias|, max mean relative error). Cases sharing
-/// a map share its bake (`cache`).
+/// prepared scene and its tolerance. Cases sharing a map share its bake (`cache`).
 pub(crate) fn prepare_realtime_case(
     gpu: &glint_gpu::Gpu,
     ts: &TraceScene,
     s: &ValidateSettings,
     cache: &mut EnvironmentCache,
-) -> Result<(crate::realtime::Prepared, f64, f64)> {
+) -> Result<(crate::realtime::Prepared, Tolerance)> {
     let scene = ts.scene;
     let settings = RealtimeSettings {
         sh_order: REALTIME_SH_ORDER,
@@ -384,6 +428,10 @@ pub(crate) fn prepare_realtime_case(
     let models = crate::realtime::models(scene, settings.all_models);
     let env = cache.get(&scene.environment.map, &models, &settings, Some(gpu))?;
     let glass = scene.objects.iter().any(|o| o.material.is_delta());
+    let textured = scene
+        .objects
+        .iter()
+        .any(|o| o.gltf.as_ref().is_some_and(|g| g.has_textures()));
     let (bias, mean, transfers) = if scene.all_diffuse() {
         let predicted = match &env.extraction {
             Some(x) => predicted_lit_error(scene, REALTIME_SH_ORDER, x),
@@ -406,6 +454,8 @@ pub(crate) fn prepare_realtime_case(
         )
     } else if glass {
         (REALTIME_GLASS_BIAS, REALTIME_GLASS_MEAN, None)
+    } else if textured {
+        (REALTIME_GLOSSY_BIAS, REALTIME_TEXTURED_BLOCK_L1, None)
     } else {
         (REALTIME_GLOSSY_BIAS, REALTIME_GLOSSY_MEAN, None)
     };
@@ -413,7 +463,15 @@ pub(crate) fn prepare_realtime_case(
     if let Some(t) = transfers {
         p.transfers = t;
     }
-    Ok((p, bias, mean))
+    let tolerance = if textured && !scene.all_diffuse() {
+        Tolerance::Blocks {
+            bias,
+            block_l1: mean,
+        }
+    } else {
+        Tolerance::PerPixel { bias, mean }
+    };
+    Ok((p, tolerance))
 }
 
 /// A real-time image as a [`Rendered`] (no standard errors, no normals).
@@ -435,11 +493,11 @@ fn render_realtime_case(
     ts: &TraceScene,
     s: &ValidateSettings,
     cache: &mut EnvironmentCache,
-) -> Result<(Rendered, f64, f64)> {
-    let (p, bias, mean) = prepare_realtime_case(gpu, ts, s, cache)?;
+) -> Result<(Rendered, Tolerance)> {
+    let (p, tolerance) = prepare_realtime_case(gpu, ts, s, cache)?;
     let (w, h) = (p.scene.camera.width, p.scene.camera.height);
     let rgb = p.render_linear(gpu)?;
-    Ok((rendered_from_rgb(w, h, rgb), bias, mean))
+    Ok((rendered_from_rgb(w, h, rgb), tolerance))
 }
 
 /// The reference image of case `name` of `cases` at `path`, and its object mask (from its
@@ -476,12 +534,12 @@ impl CaseResult {
         name: &str,
         renderer: RendererKind,
         st: &glint_trace::compare::Stats,
-        tolerance: Option<(f64, f64)>,
+        tolerance: Option<Tolerance>,
         took: std::time::Duration,
     ) -> CaseResult {
         let pass = match tolerance {
             None => trace_passes(st),
-            Some((bias, mean)) => deterministic_passes(st, bias, mean),
+            Some(t) => t.passes(st),
         };
         CaseResult {
             name: name.to_string(),
@@ -560,11 +618,17 @@ pub fn run(s: &ValidateSettings, observer: &dyn Observer) -> Result<Report> {
                 }
                 RendererKind::Realtime => {
                     let g = gpu.as_ref().expect("GPU opened above");
-                    let (r, b, m) = render_realtime_case(g, &ts, s, &mut env_cache)?;
-                    (Some(r), Some((b, m)))
+                    let (r, tolerance) = render_realtime_case(g, &ts, s, &mut env_cache)?;
+                    (Some(r), Some(tolerance))
                 }
                 RendererKind::Prt => match render_prt_case(&ts, s.prt_order, s.prt_rays, s.seed)? {
-                    Some((r, p)) => (Some(r), Some((p + PRT_BIAS_MARGIN, p + PRT_MEAN_MARGIN))),
+                    Some((r, p)) => (
+                        Some(r),
+                        Some(Tolerance::PerPixel {
+                            bias: p + PRT_BIAS_MARGIN,
+                            mean: p + PRT_MEAN_MARGIN,
+                        }),
+                    ),
                     None => (None, None),
                 },
             };

@@ -34,11 +34,12 @@ def uv_sphere(stacks=48, slices=96):
         for j in range(slices):
             a, b = i * row + j, i * row + j + 1
             c, d = (i + 1) * row + j, (i + 1) * row + j + 1
-            # Counter-clockwise seen from outside.
+            # Counter-clockwise seen from outside (glTF's front faces; j runs to +x
+            # seen from -z, i downwards).
             if i > 0:
-                idx += [a, c, b]
+                idx += [a, b, c]
             if i < stacks - 1:
-                idx += [b, c, d]
+                idx += [b, d, c]
     return pos, nrm, uv, idx
 
 

@@ -8,17 +8,22 @@ use super::{Draw, PipeKind, Renderer};
 
 /// The pipelines of the mesh passes.
 pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
+    let cull = kind.culls_back()
+        || matches!(
+            kind,
+            PipeKind::MeshDepth(true) | PipeKind::MeshVisibility(true)
+        );
     let stage = |label, vs, fs, write, compare, shade_kind| PipeStage {
         label,
         vs,
         fs,
-        cull: None,
+        cull: cull.then_some(wgpu::Face::Back),
         write,
         compare,
         shade_kind,
     };
     match kind {
-        PipeKind::MeshDepth => stage(
+        PipeKind::MeshDepth(_) => stage(
             "mesh depth",
             "vs_mesh_depth",
             "fs_depth_only",
@@ -28,7 +33,7 @@ pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
         ),
         // LessEqual: of triangles at the same depth the last drawn keeps the sample, as
         // it does in the mesh pass (LessEqual) without culling.
-        PipeKind::MeshVisibility => stage(
+        PipeKind::MeshVisibility(_) => stage(
             "mesh visibility",
             "vs_mesh_visibility",
             "fs_mesh_visibility",
@@ -55,7 +60,7 @@ pub(super) fn stage(kind: PipeKind, features: FrameFeatures) -> PipeStage {
         ),
         // glTF materials, per pixel or per sample: OPAQUE after
         // the pre-pass, MASK writing the depth its fragments keep, BLEND without writes.
-        PipeKind::MeshGltf(mode) => {
+        PipeKind::MeshGltf(mode, _) => {
             let (label, vs, fs) = if features.per_sample {
                 (
                     "mesh gltf per sample",
@@ -90,7 +95,10 @@ impl Renderer {
             }) = &item.draw
             {
                 pass.set_bind_group(1, &item.group, &[]);
-                pass.set_pipeline(self.pipelines.scene(PipeKind::MeshDepth));
+                pass.set_pipeline(
+                    self.pipelines
+                        .scene(PipeKind::MeshDepth(item.pipe.culls_back())),
+                );
                 pass.set_vertex_buffer(0, vertices.slice(..));
                 pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..*count, 0, 0..1);

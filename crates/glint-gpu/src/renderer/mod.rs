@@ -308,11 +308,12 @@ impl Renderer {
             };
             let pipe = PipeKind::of(o);
             self.pipelines.ensure(pipe);
-            if matches!(pipe, PipeKind::Mesh(_) | PipeKind::MeshGltf(_)) {
-                self.pipelines.ensure(PipeKind::MeshDepth);
+            if matches!(pipe, PipeKind::Mesh(_) | PipeKind::MeshGltf(..)) {
+                self.pipelines
+                    .ensure(PipeKind::MeshDepth(pipe.culls_back()));
             }
             let maps = match (&o.shape, pipe) {
-                (Shape::Mesh { mesh }, PipeKind::MeshGltf(_)) => {
+                (Shape::Mesh { mesh }, PipeKind::MeshGltf(..)) => {
                     let default = glint_scene::material::GltfMaterial::default_material();
                     Some(material_maps::upload(
                         device,
@@ -375,7 +376,8 @@ impl Renderer {
             for (block, base) in self.object_blocks.iter_mut().zip(bases) {
                 block.triangle_base = base;
             }
-            self.pipelines.ensure(PipeKind::MeshVisibility);
+            self.pipelines.ensure(PipeKind::MeshVisibility(false));
+            self.pipelines.ensure(PipeKind::MeshVisibility(true));
         }
     }
 
@@ -419,7 +421,7 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
-            if let (PipeKind::MeshGltf(_), None, Shape::Mesh { mesh }) =
+            if let (PipeKind::MeshGltf(..), None, Shape::Mesh { mesh }) =
                 (item.pipe, &item.maps, &o.shape)
             {
                 let default = glint_scene::material::GltfMaterial::default_material();
@@ -431,7 +433,8 @@ impl Renderer {
                     mesh,
                     &mut self.texture_times,
                 ));
-                self.pipelines.ensure(PipeKind::MeshDepth);
+                self.pipelines.ensure(PipeKind::MeshDepth(false));
+                self.pipelines.ensure(PipeKind::MeshDepth(true));
             }
             let kept = *block;
             *block = object_block(o, &self.env, block.has_prt == 1);

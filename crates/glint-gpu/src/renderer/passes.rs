@@ -106,9 +106,12 @@ impl Renderer {
             let mut pass = crate::pass::begin(encoder, "visibility", color, Some(depth));
             pass.set_bind_group(0, &self.env_group, &[]);
             pass.set_bind_group(2, &self.shadows.group, &[]);
-            pass.set_pipeline(self.pipelines.scene(super::PipeKind::MeshVisibility));
             for (i, item) in self.items.iter().enumerate() {
                 if let Some((positions, vertices)) = culling.positions(i) {
+                    pass.set_pipeline(
+                        self.pipelines
+                            .scene(super::PipeKind::MeshVisibility(item.pipe.culls_back())),
+                    );
                     pass.set_bind_group(1, &item.group, &[]);
                     pass.set_vertex_buffer(0, positions.slice(..));
                     pass.draw(0..vertices, 0..1);
@@ -176,8 +179,8 @@ impl Renderer {
             glam::Vec3::from_slice(&g.cam.origin[..3])
         });
         let rank = |i: usize| match self.items[i].pipe {
-            super::PipeKind::MeshGltf(1) => 1,
-            super::PipeKind::MeshGltf(2) => 2,
+            super::PipeKind::MeshGltf(1, _) => 1,
+            super::PipeKind::MeshGltf(2, _) => 2,
             _ => 0,
         };
         let mut order: Vec<usize> = (0..self.items.len()).collect();

@@ -34,8 +34,9 @@ pub(super) enum PipeKind {
     Mesh(u32),
     /// Meshes of glTF metallic-roughness materials with their textures (render/gltf.wgsl),
     /// by alpha mode: 0 OPAQUE (after the depth pre-pass), 1 MASK (cut-outs, writing their
-    /// own depth), 2 BLEND (blended over what is drawn, last, without depth writes).
-    MeshGltf(u32),
+    /// own depth), 2 BLEND (blended over what is drawn, last, without depth writes); and
+    /// whether the material is single-sided (`doubleSided` false: back faces culled).
+    MeshGltf(u32, bool),
     /// Ray-cast sphere impostors of material kind k.
     Sphere(u32),
     /// Meshes into a shadow map.
@@ -45,11 +46,11 @@ pub(super) enum PipeKind {
     /// The depth pre-pass of the meshes: depth only, so that the mesh pass that follows
     /// shades each covered sample once (compare LessEqual, no depth write) instead of
     /// once per overlapping triangle (llvmpipe shades before it tests when the triangles
-    /// come back to front).
-    MeshDepth,
+    /// come back to front). With back faces culled (for single-sided glTF meshes) or not.
+    MeshDepth(bool),
     /// The depth pre-pass with occlusion culling: depth, and each sample's nearest
-    /// triangle into an Rgba8Unorm target (renderer/culling.rs).
-    MeshVisibility,
+    /// triangle into an Rgba8Unorm target (renderer/culling.rs); back faces culled or not.
+    MeshVisibility(bool),
 }
 
 impl PipeKind {
@@ -60,13 +61,14 @@ impl PipeKind {
         let gltf = o.gltf.is_some() || matches!(o.material, Material::Gltf { .. });
         match o.shape {
             Shape::Sphere(_) => PipeKind::Sphere(kind),
-            Shape::Mesh { .. } if gltf => {
-                PipeKind::MeshGltf(match o.gltf.as_ref().map(|g| g.alpha_mode) {
+            Shape::Mesh { .. } if gltf => PipeKind::MeshGltf(
+                match o.gltf.as_ref().map(|g| g.alpha_mode) {
                     Some(AlphaMode::Mask { .. }) => 1,
                     Some(AlphaMode::Blend) => 2,
                     _ => 0,
-                })
-            }
+                },
+                o.gltf.as_ref().is_some_and(|g| !g.double_sided),
+            ),
             Shape::Mesh { .. } => PipeKind::Mesh(kind),
         }
     }
@@ -74,7 +76,12 @@ impl PipeKind {
     /// True for meshes the depth pre-pass and occlusion culling leave out (glTF MASK and
     /// BLEND: their coverage is known only to their own fragments).
     pub fn without_pre_pass(self) -> bool {
-        matches!(self, PipeKind::MeshGltf(1 | 2))
+        matches!(self, PipeKind::MeshGltf(1 | 2, _))
+    }
+
+    /// Whether the pipeline culls back faces: glTF's `doubleSided` false.
+    pub fn culls_back(self) -> bool {
+        matches!(self, PipeKind::MeshGltf(_, true))
     }
 }
 
@@ -405,7 +412,7 @@ impl Pipelines {
 
     fn key(kind: PipeKind, features: FrameFeatures) -> (PipeKind, FrameFeatures) {
         match kind {
-            PipeKind::Mesh(_) | PipeKind::MeshGltf(_) | PipeKind::Sphere(_) => (kind, features),
+            PipeKind::Mesh(_) | PipeKind::MeshGltf(..) | PipeKind::Sphere(_) => (kind, features),
             _ => (kind, FrameFeatures::GENERIC),
         }
     }
@@ -445,10 +452,10 @@ impl Pipelines {
     fn stage(&self, kind: PipeKind, features: FrameFeatures) -> PipeStage {
         match kind {
             PipeKind::Sky => super::sky::STAGE,
-            PipeKind::MeshDepth
-            | PipeKind::MeshVisibility
+            PipeKind::MeshDepth(_)
+            | PipeKind::MeshVisibility(_)
             | PipeKind::Mesh(_)
-            | PipeKind::MeshGltf(_) => super::mesh::stage(kind, features),
+            | PipeKind::MeshGltf(..) => super::mesh::stage(kind, features),
             PipeKind::Sphere(k) => super::sphere::stage(k, self.coverage),
             PipeKind::ShadowMesh | PipeKind::ShadowSphere => super::shadows::stage(kind),
         }
@@ -484,16 +491,16 @@ impl Pipelines {
             }),
         ];
         let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
-            PipeKind::MeshGltf(_) => &gltf_buffers,
-            PipeKind::Mesh(_) | PipeKind::ShadowMesh | PipeKind::MeshDepth => &vlayout,
-            PipeKind::MeshVisibility => &positions,
+            PipeKind::MeshGltf(..) => &gltf_buffers,
+            PipeKind::Mesh(_) | PipeKind::ShadowMesh | PipeKind::MeshDepth(_) => &vlayout,
+            PipeKind::MeshVisibility(_) => &positions,
             _ => &[],
         };
         let (msaa, format, layout) = if shadow {
             (1, SHADOW_FORMAT, &self.shadow_pipeline_layout)
-        } else if kind == PipeKind::MeshVisibility {
+        } else if matches!(kind, PipeKind::MeshVisibility(_)) {
             (self.msaa, super::culling::TRIANGLE_ID_FORMAT, &self.layout)
-        } else if matches!(kind, PipeKind::MeshGltf(_)) {
+        } else if matches!(kind, PipeKind::MeshGltf(..)) {
             (self.msaa, self.hdr_format, &self.gltf_layout)
         } else {
             (self.msaa, self.hdr_format, &self.layout)
@@ -551,9 +558,9 @@ impl Pipelines {
                     compilation_options: options,
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: (kind == PipeKind::MeshGltf(2))
+                        blend: matches!(kind, PipeKind::MeshGltf(2, _))
                             .then_some(wgpu::BlendState::ALPHA_BLENDING),
-                        write_mask: if kind == PipeKind::MeshDepth {
+                        write_mask: if matches!(kind, PipeKind::MeshDepth(_)) {
                             wgpu::ColorWrites::empty()
                         } else {
                             wgpu::ColorWrites::ALL
