@@ -45,7 +45,10 @@ pub const TOP_PARAMS: BuildParams = BuildParams {
 /// its mesh BVH block starts (0: a sphere), `[4..8]` bounding sphere (centre, radius; the
 /// sphere itself for spheres), `[8..12]` kd rgb, ks, `[12..16]` f0 rgb, m, `[16]` ior,
 /// `[17]` first layer of its model's prefiltered cube, `[18]` where its transfer starts
-/// (0: none), `[19]` where its coloured bounce starts (0: none), `[20..24]` zero.
+/// (0: none), `[19]` where its coloured bounce starts (0: none), `[20]` where its
+/// vertices' glTF materials start (0: none; 5 words per vertex: base colour rgb,
+/// metallic, roughness — glint_scene's `GltfMaterial::vertex_materials`), `[21..24]`
+/// zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Record {
     /// `SHAPE_MESH` or `SHAPE_SPHERE`.
@@ -74,6 +77,8 @@ pub struct Record {
     pub transfer: u32,
     /// Where the coloured bounce starts (words; 0: none).
     pub bounce: u32,
+    /// Where the vertices' glTF materials start (words; 0: none).
+    pub vertex_material: u32,
 }
 
 /// A hit of [`SceneBvh::trace`]: distance, object, and for meshes the triangle (BVH
@@ -112,6 +117,8 @@ pub struct SceneObject<'a> {
     pub transfer: Option<&'a [f32]>,
     /// Its coloured bounce, where on.
     pub bounce: Option<&'a [f32]>,
+    /// Its vertices' glTF materials, for a textured glTF material.
+    pub vertex_materials: Option<&'a [f32]>,
 }
 
 /// The bounds of `o`: its mesh's, or its block's sphere's.
@@ -174,6 +181,7 @@ impl SceneBvh {
             let blas = append(o.bvh);
             let transfer = append(o.transfer);
             let bounce = append(o.bounce);
+            let vertex_material = append(o.vertex_materials);
             let b = o.block;
             let rec = [
                 bits(b.shape),
@@ -196,6 +204,7 @@ impl SceneBvh {
                 b.layer_base,
                 bits(transfer),
                 bits(bounce),
+                bits(vertex_material),
             ];
             let at = record_start + RECORD_WORDS * i;
             words[at..at + rec.len()].copy_from_slice(&rec);
@@ -239,6 +248,7 @@ impl SceneBvh {
             layer_base: f(17),
             transfer: u(18),
             bounce: u(19),
+            vertex_material: u(20),
         }
     }
 
@@ -420,6 +430,7 @@ mod tests {
                 bvh: (i == 2).then_some(&bvh.words[..]),
                 transfer: None,
                 bounce: None,
+                vertex_materials: None,
             })
             .collect();
         let scene = SceneBvh::build(&objects);

@@ -230,7 +230,8 @@ pub struct ObjectU {
     pub gltf_emissive: [f32; 4],
     /// glTF: alpha mode (0 OPAQUE, 1 MASK, 2 BLEND), the slots reading TEXCOORD_1 (bit
     /// k for slot k: base colour, metallic-roughness, normal, occlusion, emissive) and
-    /// those whose sampler magnifies nearest (bit 8 + k),
+    /// those whose sampler magnifies nearest (bit 8 + k), whether a metallic-roughness
+    /// texture is bound (bit [`GLTF_ROUGHNESS_TEXTURE_BIT`]),
     /// whether a normal map is bound, whether the mesh has tangents.
     pub gltf_mode: [u32; 4],
     /// The object's index in the scene's ray structure (its own rays skip it).
@@ -295,6 +296,10 @@ pub const FLAG_SAMPLE_SHADING: u32 = 256;
 /// Flag bit: glossy and mirror surfaces trace reflection rays against the other objects
 /// (render/scene_rays.wgsl; docs/realtime.md, "Light between objects").
 pub const FLAG_SCENE_RAYS: u32 = 512;
+
+/// Bit of `ObjectU::gltf_mode[1]`: a glTF material's metallic-roughness texture is bound
+/// (its roughness is known per texel only, so the block's `m` bounds nothing).
+pub const GLTF_ROUGHNESS_TEXTURE_BIT: u32 = 16;
 
 /// Rays between objects: the roughest lobe (m, with the footprint's widening) whose
 /// specular traces a ray per footprint tap against the other objects; rougher lobes keep
@@ -871,7 +876,7 @@ fn gltf_fields(u: &mut ObjectU, o: &Object) {
         let uv1 = s.as_ref().is_some_and(|s| s.tex_coord == 1) as u32;
         let nearest = s.as_ref().is_some_and(|s| s.texture.sampler.mag_nearest) as u32;
         bits | uv1 << k | nearest << (8 + k)
-    });
+    }) | (m.metallic_roughness_texture.is_some() as u32) << GLTF_ROUGHNESS_TEXTURE_BIT;
     let has_tangents = match &o.shape {
         Shape::Mesh { mesh } => !mesh.tangents.is_empty(),
         Shape::Sphere(_) => false,

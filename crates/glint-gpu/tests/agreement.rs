@@ -222,7 +222,24 @@ fn check(
     let spheres = &r.object_blocks()[..4];
     let cpu_img = shader.render_spheres(spheres);
     let bad = compare(name, &r, &gpu, &shader, &gpu_img, &cpu_img);
-    assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
+    let gl = gpu.adapter.get_info().backend == wgpu::Backend::Gl;
+    if lights && !gl {
+        // The disc lights on the glTF wall's specular, seen in the spheres: their LTC edge
+        // sums cancel in f32 as gltf_mesh_fragments_agree's (measured 3 channels, worst
+        // 3.2e-3), within the same outlier bounds (OpenGL's wider ones are compare's).
+        let mut worst = 0.0f64;
+        let far = gpu_img
+            .iter()
+            .zip(&cpu_img)
+            .map(|(a, b)| channels_beyond(*a, *b, LTC_OUTLIER, &mut worst))
+            .sum::<usize>();
+        assert!(
+            (bad as f64) <= LTC_OUTLIER_SHARE * (3 * gpu_img.len()) as f64 && far == 0,
+            "{name}: GPU and CPU shading differ ({bad} channels, {far} beyond {LTC_OUTLIER})"
+        );
+    } else {
+        assert_eq!(bad, 0, "{name}: GPU and CPU shading differ");
+    }
     // The rays between objects are exercised: the spheres show each other and the wall.
     assert_eq!(
         g.scene_objects, 5,
@@ -245,8 +262,50 @@ fn check(
     );
 }
 
-/// A diffuse red quad (two triangles) facing the spheres from behind the camera (z = 6).
+/// A quad (two triangles) facing the spheres from behind the camera (z = 6) with a
+/// textured glTF material: a 2×2 red, white, green and blue base colour over it and
+/// stripes of metallic and roughness, so the rays that hit it read its vertices'
+/// materials (scene_bvh.rs, glint_scene `GltfMaterial::vertex_materials`), different at
+/// each corner.
 fn wall_behind_the_camera() -> glint_scene::scene::Object {
+    use glint_scene::material::{GltfMaterial, TextureSlot};
+    use glint_scene::texture::Texture;
+    use std::sync::Arc;
+    let texture = |rgba8: Vec<u8>| {
+        Some(TextureSlot {
+            texture: Arc::new(Texture {
+                width: 2,
+                height: 2,
+                rgba8,
+                ..Texture::solid([0; 4])
+            }),
+            tex_coord: 0,
+        })
+    };
+    let mut m = GltfMaterial::default_material();
+    m.base_color_texture = texture(vec![
+        230, 40, 30, 255, 240, 240, 240, 255, //
+        40, 200, 60, 255, 40, 60, 220, 255,
+    ]);
+    // G roughness, B metallic; rough enough that the lights' highlights on it stay broad
+    // (a sharp one reflected in a sphere magnifies f32's differences past the tolerance).
+    m.metallic_roughness_texture = texture(vec![
+        0, 255, 0, 255, 0, 170, 200, 255, //
+        0, 220, 60, 255, 0, 150, 255, 255,
+    ]);
+    let mut object = wall_mesh();
+    if let glint_scene::scene::Shape::Mesh { mesh } = &mut object.shape {
+        let mut with_uv = (**mesh).clone();
+        with_uv.uv0 = vec![[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]];
+        *mesh = Arc::new(with_uv);
+    }
+    object.material = m.factors();
+    object.gltf = Some(Arc::new(m));
+    object
+}
+
+/// The wall's quad, diffuse red.
+fn wall_mesh() -> glint_scene::scene::Object {
     let positions = vec![
         [-4.0, -4.0, 6.0],
         [4.0, -4.0, 6.0],

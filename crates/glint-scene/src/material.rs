@@ -140,6 +140,56 @@ impl GltfMaterial {
         }
     }
 
+    /// The material at each vertex of `mesh` as rays between objects read it (the
+    /// real-time renderer's hits, which cannot read the textures): base colour (linear
+    /// RGB, × factor × COLOR_0), metallic and roughness, 5 floats per vertex — the mean of
+    /// [`GltfMaterial::at`] at the vertex's coordinates and at the centroids of the
+    /// triangles around it (a prefilter over the vertex's neighbourhood: texture detail
+    /// finer than the mesh averages out instead of aliasing).
+    pub fn vertex_materials(&self, mesh: &crate::mesh::Mesh) -> Vec<f32> {
+        let n = mesh.positions.len();
+        let uv_of = |uv: &[[f32; 2]], i: usize| uv.get(i).copied().unwrap_or([0.0; 2]);
+        let color_of = |i: usize| mesh.colors.get(i).copied().unwrap_or([1.0; 4]);
+        let mut sum = vec![[0.0f64; 5]; n];
+        let mut count = vec![0u32; n];
+        let mut add = |v: usize, uv: [[f32; 2]; 2], color: [f32; 4]| {
+            if let Material::Gltf {
+                base_color,
+                metallic,
+                roughness,
+            } = self.at(&uv, color).bsdf
+            {
+                let s = &mut sum[v];
+                for c in 0..3 {
+                    s[c] += base_color[c];
+                }
+                s[3] += metallic;
+                s[4] += roughness;
+                count[v] += 1;
+            }
+        };
+        for v in 0..n {
+            add(v, [uv_of(&mesh.uv0, v), uv_of(&mesh.uv1, v)], color_of(v));
+        }
+        for t in &mesh.indices {
+            let [a, b, c] = t.map(|i| i as usize);
+            let mean2 = |uv: &[[f32; 2]]| {
+                let (p, q, r) = (uv_of(uv, a), uv_of(uv, b), uv_of(uv, c));
+                [(p[0] + q[0] + r[0]) / 3.0, (p[1] + q[1] + r[1]) / 3.0]
+            };
+            let centroid = [mean2(&mesh.uv0), mean2(&mesh.uv1)];
+            let (ca, cb, cc) = (color_of(a), color_of(b), color_of(c));
+            let color = std::array::from_fn(|k| (ca[k] + cb[k] + cc[k]) / 3.0);
+            for v in [a, b, c] {
+                add(v, centroid, color);
+            }
+        }
+        sum.iter()
+            .zip(&count)
+            .flat_map(|(s, &k)| s.map(|x| (x / k.max(1) as f64) as f32))
+            .collect()
+    }
+
     /// Whether any of the five core textures is bound.
     pub fn has_textures(&self) -> bool {
         [
@@ -288,5 +338,51 @@ mod tests {
         assert_eq!(m.at(&[[0.0; 2]; 2], [1.0; 4]).alpha, 1.0);
         m.alpha_mode = AlphaMode::Blend;
         assert!((m.at(&[[0.0; 2]; 2], [1.0; 4]).alpha - 0.4).abs() < 1e-7);
+    }
+
+    #[test]
+    fn vertex_materials_average_the_texels_around_each_vertex() {
+        use crate::texture::Texture;
+        // A quad whose base colour texture is black on the left half, white on the
+        // right (linear codes 0 and 255 decode to 0 and 1 either way), nearest.
+        let mut tex = Texture {
+            width: 2,
+            height: 1,
+            rgba8: vec![0, 0, 0, 255, 255, 255, 255, 255],
+            ..Texture::solid([0; 4])
+        };
+        tex.sampler.mag_nearest = true;
+        let mut m = GltfMaterial::default_material();
+        m.metallic_factor = 0.25;
+        m.roughness_factor = 0.5;
+        m.base_color_texture = Some(TextureSlot {
+            texture: std::sync::Arc::new(tex),
+            tex_coord: 0,
+        });
+        let mesh = crate::mesh::Mesh {
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            normals: vec![[0.0, 0.0, 1.0]; 4],
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+            uv0: vec![[0.01, 0.5], [0.99, 0.5], [0.99, 0.5], [0.01, 0.5]],
+            ..Default::default()
+        };
+        let v = m.vertex_materials(&mesh);
+        assert_eq!(v.len(), 4 * 5);
+        // Vertex 0: its own texel (black) and the centroids of both triangles (u = 0.663
+        // and 0.337: white, black): 1/3. Vertex 1: white and triangle 0's centroid
+        // (white): 1. Vertex 2: white, both centroids: 2/3. Vertex 3: black, triangle
+        // 1's (black): 0.
+        let want = [1.0 / 3.0, 1.0, 2.0 / 3.0, 0.0];
+        for (k, w) in want.iter().enumerate() {
+            let got = &v[5 * k..5 * k + 5];
+            assert!((got[0] - w).abs() < 1e-6, "vertex {k}: {got:?}");
+            assert_eq!(got[0], got[1]);
+            assert_eq!((got[3], got[4]), (0.25, 0.5));
+        }
     }
 }

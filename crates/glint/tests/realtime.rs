@@ -1040,6 +1040,15 @@ fn gltf_case_in_real_time(
     case: &str,
     reference: &str,
 ) -> Option<(glint_trace::exrio::Channels, glint_trace::exrio::Channels)> {
+    gltf_case_in_real_time_with(case, reference, "validate")
+}
+
+/// [`gltf_case_in_real_time`] with `preset`.
+fn gltf_case_in_real_time_with(
+    case: &str,
+    reference: &str,
+    preset: &str,
+) -> Option<(glint_trace::exrio::Channels, glint_trace::exrio::Channels)> {
     if glint_core::testing::skip_slow_tests() {
         return None;
     }
@@ -1056,7 +1065,7 @@ fn gltf_case_in_real_time(
         "--case",
         case,
         "--preset",
-        "validate",
+        preset,
         "-q",
         "-o",
         realtime.to_str().unwrap(),
@@ -1146,4 +1155,30 @@ fn gltf_textured_sphere_in_real_time_against_its_reference() {
     );
     assert!(st.block_l1 < 0.025, "block L1 {:.2}%", 100.0 * st.block_l1);
     assert!(st.fidelity_db < -30.0, "fidelity {:.2} dB", st.fidelity_db);
+}
+
+/// The Flight Helmet (../shared/data/gltf/FlightHelmet: six textured, normal-mapped
+/// materials, a BLEND lens) in real time, default (interactive) mode, against its Mitsuba
+/// reference (tests/references/gltf/flight_helmet.exr, 2048 spp; glint's path tracer
+/// within noise of it, tests/trace.rs): block L1 of 4×4 means within issue 30's 8%
+/// (measured 6.23%, bias −2.51%; at SH order 4, validate's, 5.65% and −0.61%; 6.93% and
+/// +2.0% before the rays between objects read textured glTF materials at their hits),
+/// |bias| within 3% (the default SH order 3's transfer is the −2.5%).
+#[test]
+fn gltf_flight_helmet_in_real_time_against_its_reference() {
+    let Some((a, b)) =
+        gltf_case_in_real_time_with("gltf-flight-helmet", "flight_helmet.exr", "interactive")
+    else {
+        return;
+    };
+    let mask = glint_trace::compare::mask_from_normals(&b).unwrap();
+    let st = glint_trace::compare::compare(&a, &b, Some(&mask)).unwrap();
+    eprintln!(
+        "Flight Helmet, real time against Mitsuba: bias {:+.2}%, block L1 {:.2}%, fidelity {:.2} dB",
+        100.0 * st.bias,
+        100.0 * st.block_l1,
+        st.fidelity_db
+    );
+    assert!(st.block_l1 < 0.08, "block L1 {:.2}%", 100.0 * st.block_l1);
+    assert!(st.bias.abs() < 0.03, "bias {:+.2}%", 100.0 * st.bias);
 }

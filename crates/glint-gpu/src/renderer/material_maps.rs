@@ -94,6 +94,13 @@ fn sampler(device: &wgpu::Device, s: &Sampler, levels: u32) -> wgpu::Sampler {
         },
         lod_min_clamp: 0.0,
         lod_max_clamp: if s.mipmaps { levels as f32 } else { 0.0 },
+        // Anisotropic filtering where every filter is linear (WebGPU's rule): the
+        // footprint's long axis, which a trilinear read blurs at grazing angles.
+        anisotropy_clamp: if s.mipmaps && s.mip_linear && !s.min_nearest {
+            16
+        } else {
+            1
+        },
         ..Default::default()
     })
 }

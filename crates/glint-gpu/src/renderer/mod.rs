@@ -76,6 +76,9 @@ struct Item {
     self_radiance: Option<Vec<f32>>,
     /// The glTF material's textures and the mesh's attributes (glTF pipelines only).
     maps: Option<material_maps::GpuMaterialMaps>,
+    /// A textured glTF material at the mesh's vertices, for the rays between objects
+    /// that hit it (glint_scene's `GltfMaterial::vertex_materials`).
+    vertex_materials: Option<Vec<f32>>,
     /// The mesh's packed BVH (crate::mesh_bvh) for the specular occlusion's reflection
     /// rays, bound after the transfer and the self radiance; made by the first frame that
     /// traces rays for this object (`ensure_rays`).
@@ -96,6 +99,14 @@ impl DataOffsets {
         block.bounce_offset = self.bounce;
         block.self_offset = self.self_radiance;
         block.rays_offset = self.rays;
+    }
+}
+
+/// The vertex materials of `o` where it is a mesh with a textured glTF material.
+fn vertex_materials_of(o: &Object) -> Option<Vec<f32>> {
+    match (&o.gltf, &o.shape) {
+        (Some(g), Shape::Mesh { mesh }) if g.has_textures() => Some(g.vertex_materials(mesh)),
+        _ => None,
     }
 }
 
@@ -339,6 +350,7 @@ impl Renderer {
                 },
                 self_radiance: None,
                 maps,
+                vertex_materials: vertex_materials_of(o),
                 rays: None,
             });
         }
@@ -421,6 +433,7 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
+            item.vertex_materials = vertex_materials_of(o);
             if let (PipeKind::MeshGltf(..), None, Shape::Mesh { mesh }) =
                 (item.pipe, &item.maps, &o.shape)
             {

@@ -52,7 +52,8 @@ pub(crate) fn is_glossy(b: &ObjectU) -> bool {
 /// reflection and refraction), and a specular part with a lobe (before the footprint's
 /// widening) of at most [`SCENE_RAY_MAX_M`].
 pub fn traces_scene_rays(b: &ObjectU) -> bool {
-    (is_glossy(b) && b.m <= SCENE_RAY_MAX_M)
+    let per_texel = b.gltf_mode[1] >> crate::uniforms::GLTF_ROUGHNESS_TEXTURE_BIT & 1 == 1;
+    (is_glossy(b) && (b.m <= SCENE_RAY_MAX_M || per_texel))
         || (b.material == material_kind::DIELECTRIC && b.shape == crate::uniforms::SHAPE_SPHERE)
 }
 
@@ -112,6 +113,7 @@ impl Renderer {
                     bvh: blas.as_deref(),
                     transfer: item.transfer.as_deref().filter(|_| prt),
                     bounce: item.bounce.as_deref().filter(|_| prt),
+                    vertex_materials: item.vertex_materials.as_deref(),
                 }
             })
             .collect();

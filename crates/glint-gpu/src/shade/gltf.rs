@@ -130,12 +130,21 @@ impl Shader<'_> {
             disc_t: self.disc_share(lobe[0]),
         };
         if g.flags & FLAG_SPECULAR != 0 {
-            let (mut spec, _, m_s) = self.environment_specular(obj, &surface, lobe);
+            let (mut spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
             ms = m_s;
+            // A ray against the other objects (render/gltf.wgsl, as `shade`).
+            let (lit, hit) = match self
+                .scene
+                .filter(|_| self.scene_rays_on(obj) && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M)
+            {
+                Some(scene) => self.scene_ray(obj, scene, p, n, fp.ng, at.d, lobe[0]),
+                None => (Vec3::ZERO, 0.0),
+            };
             if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rho = (f0 + kd).min(Vec3::ONE);
                 spec *= spec_vis + (1.0 - spec_vis) * rho;
             }
+            spec = spec * (1.0 - hit) + lit * (f0 * ab.x + Vec3::splat(ab.y));
             color += spec * ms * mat.occlusion;
         }
         color += mat.emission;

@@ -56,7 +56,7 @@ impl Shader<'_> {
         m_ray: f32,
     ) -> Vec3 {
         let g = self.g;
-        let r = scene.record(h.object);
+        let mut r = scene.record(h.object);
         let mut p = o + h.t * d;
         let centre = Vec3::new(r.sphere[0], r.sphere[1], r.sphere[2]);
         let nc = ((g.prt_order + 1) * (g.prt_order + 1)) as usize;
@@ -92,6 +92,18 @@ impl Shader<'_> {
                 + edge_curvature(q1, q2, n1, n2)
                 + edge_curvature(q2, q0, n2, n0))
                 / 3.0;
+            if r.vertex_material > 0 {
+                // A textured glTF material: its values at the hit from its vertices'.
+                let w = &scene.words;
+                let vm = |v: u32, k: usize| w[r.vertex_material as usize + 5 * v as usize + k];
+                let at = |k: usize| b0 * vm(i0, k) + h.b1 * vm(i1, k) + h.b2 * vm(i2, k);
+                let base = Vec3::new(at(0), at(1), at(2));
+                let (metal, rough) = (at(3), at(4));
+                r.kd = base * (1.0 - metal);
+                r.ks = 1.0;
+                r.f0 = Vec3::splat(0.04) + (base - Vec3::splat(0.04)) * metal;
+                r.m = rough * rough;
+            }
             if r.transfer > 0 {
                 let w = &scene.words;
                 let t = |v: u32, i: usize| w[r.transfer as usize + v as usize * nc + i];

@@ -171,12 +171,18 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
         let es = environment_specular(Surface(p, n, d, v, kd, 1.0, f0, model, m_part, ms, fp, disc_t), lobe);
         var spec = es.spec;
         ms = es.ms;
+        // A ray against the other objects, as surface.wgsl's `shade`.
+        var traced = vec4f(0.0);
+        if scene_rays_on() && lobe.x <= SCENE_RAY_MAX_M {
+            traced = scene_ray(p, n, fp.ng, d, lobe.x);
+        }
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             // The occluded share taken as lit by the environment and reflecting it with
             // the material's albedo (surface.wgsl's third case).
             let rho = min(f0 + kd, vec3f(1.0));
             spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
         }
+        spec = spec * (1.0 - traced.w) + traced.xyz * (f0 * es.ab.x + vec3f(es.ab.y));
         color = color + spec * ms * mat.occlusion;
     }
     color = color + mat.emission;

@@ -47,6 +47,7 @@ struct SceneRecord {
     layer_base: f32,
     transfer: u32,
     bounce: u32,
+    vertex_material: u32,
 }
 
 fn scene_record(i: u32) -> SceneRecord {
@@ -65,7 +66,18 @@ fn scene_record(i: u32) -> SceneRecord {
         scene_words[at + 17u],
         scene_u(at + 18u),
         scene_u(at + 19u),
+        scene_u(at + 20u),
     );
+}
+
+// The glTF material of mesh vertex i whose materials start at word `at` (base colour rgb,
+// metallic, roughness; scene_bvh.rs).
+fn scene_vertex_base(at: u32, i: u32) -> vec3f {
+    return scene_v3(at + 5u * i);
+}
+
+fn scene_vertex_metal_rough(at: u32, i: u32) -> vec2f {
+    return vec2f(scene_words[at + 5u * i + 3u], scene_words[at + 5u * i + 4u]);
 }
 
 // The nearest t > 0 of o + t d (d unit) on the sphere of centre c and radius r, or −1
@@ -217,7 +229,7 @@ fn trace_scene(o: vec3f, d: vec3f, skip: u32) -> SceneHit {
 // there (one bounce). Glass spheres refract the environment (glass_through); glass
 // meshes pass it straight through.
 fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
-    let r = scene_record(h.object);
+    var r = scene_record(h.object);
     var p = o + h.t * d;
     var n = vec3f(0.0, 1.0, 0.0);
     var kappa = 0.0;
@@ -264,6 +276,17 @@ fn scene_hit_radiance(h: SceneHit, o: vec3f, d: vec3f, m_ray: f32) -> vec3f {
         p = b0 * q0 + h.b1 * q1 + h.b2 * q2;
         n = normalize_f(b0 * n0 + h.b1 * n1 + h.b2 * n2);
         kappa = (edge_curvature(q0, q1, n0, n1) + edge_curvature(q1, q2, n1, n2) + edge_curvature(q2, q0, n2, n0)) / 3.0;
+        if r.vertex_material > 0u {
+            // A textured glTF material: its values at the hit from its vertices' (the
+            // textures are the object's own pass's only).
+            let vm = r.vertex_material;
+            let base = b0 * scene_vertex_base(vm, i0) + h.b1 * scene_vertex_base(vm, i1) + h.b2 * scene_vertex_base(vm, i2);
+            let mr = b0 * scene_vertex_metal_rough(vm, i0) + h.b1 * scene_vertex_metal_rough(vm, i1) + h.b2 * scene_vertex_metal_rough(vm, i2);
+            r.kd = base * (1.0 - mr.x);
+            r.ks = 1.0;
+            r.f0 = vec3f(0.04) + (base - vec3f(0.04)) * mr.x;
+            r.m = mr.y * mr.y;
+        }
         if r.transfer > 0u {
             for (var i = 0u; i < nc; i = i + 1u) {
                 let t = b0 * scene_words[r.transfer + i0 * nc + i] + h.b1 * scene_words[r.transfer + i1 * nc + i] + h.b2 * scene_words[r.transfer + i2 * nc + i];
