@@ -319,13 +319,15 @@ fn geometry_key(scene: &Scene) -> u64 {
 }
 
 /// `h` updated with what decides how much light object `o` passes, which the shadowed
-/// transfers see through (glint_trace::prt::bake_through): a glTF material's alpha mode,
-/// its alpha factor, the base colour texture's alpha texels and the texture coordinates
-/// and vertex alphas they are read with; nothing for opaque objects.
+/// transfers see through (glint_trace::prt::bake_through): a glTF material's sidedness,
+/// its alpha mode, its alpha factor, the base colour texture's alpha texels and the
+/// texture coordinates and vertex alphas they are read with; nothing for other objects.
 fn coverage_key(mut h: u64, o: &glint_scene::object::Object) -> u64 {
     let (Some(g), Shape::Mesh { mesh }) = (&o.gltf, &o.shape) else {
         return h;
     };
+    // Single-sided materials' back faces pass the transfer's rays too.
+    h = fnv1a(h, if g.double_sided { b"two-sided" } else { b"one-sided" });
     if g.alpha_mode == glint_scene::material::AlphaMode::Opaque {
         return h;
     }
