@@ -207,8 +207,11 @@ fn fs_mesh_gltf_per_sample(s: GltfSampleOut) -> @location(0) vec4f {
 // taken of `normal_d` (the pixel centre's normal), `extent` the shading sample's footprint
 // per axis in pixels (1: the pixel).
 fn gltf_fragment(in: GltfOut, normal_d: vec3f, extent: f32) -> vec4f {
-    // The coordinates' derivatives first, in uniform control flow; every texture read
-    // with them (the mip level as an implicit read's), at `slot_coord`.
+    // Every texture read first, in uniform control flow (implicit derivatives, so mip
+    // levels and anisotropy as the hardware picks them; llvmpipe ignores the gradients of
+    // textureSampleGrad: measured, every level 0), at `slot_coord` (which needs the
+    // coordinates' derivatives for its footprint; where it moves them the texture is
+    // magnified, level 0 either way).
     let d0x = dpdx(in.uv0);
     let d0y = dpdy(in.uv0);
     let d1x = dpdx(in.uv1);
@@ -226,11 +229,11 @@ fn gltf_fragment(in: GltfOut, normal_d: vec3f, extent: f32) -> vec4f {
     let c2 = slot_coord(2u, uvs[2], dxs[2], dys[2], textureDimensions(normal_tex), extent);
     let c3 = slot_coord(3u, uvs[3], dxs[3], dys[3], textureDimensions(occlusion_tex), extent);
     let c4 = slot_coord(4u, uvs[4], dxs[4], dys[4], textureDimensions(emissive_tex), extent);
-    let bc = textureSampleGrad(base_color_tex, base_color_smp, c0, dxs[0], dys[0]);
-    let mr = textureSampleGrad(metal_rough_tex, metal_rough_smp, c1, dxs[1], dys[1]);
-    let nt = textureSampleGrad(normal_tex, normal_smp, c2, dxs[2], dys[2]);
-    let ao = textureSampleGrad(occlusion_tex, occlusion_smp, c3, dxs[3], dys[3]);
-    let em = textureSampleGrad(emissive_tex, emissive_smp, c4, dxs[4], dys[4]);
+    let bc = textureSample(base_color_tex, base_color_smp, c0);
+    let mr = textureSample(metal_rough_tex, metal_rough_smp, c1);
+    let nt = textureSample(normal_tex, normal_smp, c2);
+    let ao = textureSample(occlusion_tex, occlusion_smp, c3);
+    let em = textureSample(emissive_tex, emissive_smp, c4);
     let d = view_dir_to(in.world);
     let fp_in = mesh_footprint(in.world, normalize_f(normal_d), extent, d);
     let base = obj.gltf_base * in.color * bc;
