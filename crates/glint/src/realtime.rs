@@ -327,7 +327,14 @@ fn coverage_key(mut h: u64, o: &glint_scene::object::Object) -> u64 {
         return h;
     };
     // Single-sided materials' back faces pass the transfer's rays too.
-    h = fnv1a(h, if g.double_sided { b"two-sided" } else { b"one-sided" });
+    h = fnv1a(
+        h,
+        if g.double_sided {
+            b"two-sided"
+        } else {
+            b"one-sided"
+        },
+    );
     if g.alpha_mode == glint_scene::material::AlphaMode::Opaque {
         return h;
     }
