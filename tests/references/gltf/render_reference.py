@@ -13,12 +13,19 @@ numpy transcription (eval, 1e-5) and its sampling against a numpy quadrature of 
 albedo (the sample weights' mean within 4 standard errors).
 
 Cases: `gltf-spheres` of cases.json (spheres.glb: its sphere mesh is written as
-sphere.obj beside it by make_assets.py, placed 25 times with the file's materials).
+sphere.obj beside it by make_assets.py, placed 25 times with the file's materials),
+`gltf-textured` and `gltf-flight-helmet`.
 Uses ../../../../shared/tools/mitsuba/reference.py for the variant, the camera, the
 render passes and the EXR (R, G, B, SE.*, N.*).
 
     mitsuba-venv/bin/python tests/references/gltf/render_reference.py --check
     mitsuba-venv/bin/python tests/references/gltf/render_reference.py gltf-spheres --spp 1024 -o tests/references/gltf/spheres.exr
+    mitsuba-venv/bin/python tests/references/gltf/render_reference.py gltf-flight-helmet --spp 2048 -o tests/references/gltf/flight_helmet.exr
+
+`gltf-flight-helmet` reads ../shared/data/gltf/FlightHelmet/FlightHelmet.gltf itself
+(`gltf_shapes`): normal maps in the glTF tangent frame with glint's rules for shading
+normals (`glint_sides`), BLEND coverage and single-sided materials' culled back faces as
+null interactions (`gltfcover`), rendered with `volpath` (docs/validation.md).
 """
 import argparse
 import json
