@@ -1162,9 +1162,8 @@ fn gltf_textured_sphere_in_real_time_against_its_reference() {
 /// materials, a BLEND lens) in real time, default (interactive) mode, against its Mitsuba
 /// reference (tests/references/gltf/flight_helmet.exr, 2048 spp; glint's path tracer
 /// within noise of it, tests/trace.rs): block L1 of 4×4 means within issue 30's 8%
-/// (measured 6.23%, bias −2.51%; at SH order 4, validate's, 5.65% and −0.61%; 6.93% and
-/// +2.0% before the rays between objects read textured glTF materials at their hits),
-/// |bias| within 3% (the default SH order 3's transfer is the −2.5%).
+/// (measured 5.80%, bias −0.64%; 6.93% and +2.0% before the rays between objects read
+/// textured glTF materials at their hits), |bias| within 2%.
 #[test]
 fn gltf_flight_helmet_in_real_time_against_its_reference() {
     let Some((a, b)) =
@@ -1181,5 +1180,5 @@ fn gltf_flight_helmet_in_real_time_against_its_reference() {
         st.fidelity_db
     );
     assert!(st.block_l1 < 0.08, "block L1 {:.2}%", 100.0 * st.block_l1);
-    assert!(st.bias.abs() < 0.03, "bias {:+.2}%", 100.0 * st.bias);
+    assert!(st.bias.abs() < 0.02, "bias {:+.2}%", 100.0 * st.bias);
 }
