@@ -3,11 +3,15 @@
 
 use std::process::{Command, Output};
 
-/// Runs the `glint` binary built for these tests (Mesa's device-select warning silenced).
+/// Runs the `glint` binary built for these tests (Mesa's device-select warning silenced),
+/// with a PRT cache of its own, empty (a user's cache from another build of glint must not
+/// answer for this one's bakes).
 pub fn glint(args: &[&str]) -> Output {
+    let cache = tempfile::tempdir().expect("a temporary cache folder");
     Command::new(env!("CARGO_BIN_EXE_glint"))
         .args(args)
         .env("NODEVICE_SELECT", "1")
+        .env("GLINT_CACHE_DIR", cache.path())
         .output()
         .expect("run glint")
 }
