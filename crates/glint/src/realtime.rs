@@ -415,9 +415,12 @@ fn transfers(
             // that with the bounce of these materials.
             let cached = |i: usize, bounce: Option<u64>| {
                 let what = match bounce {
-                    None => format!("{i} {} {} shadowed", params.order, params.rays),
+                    None => format!(
+                        "{PRT_CACHE_RULES} {i} {} {} shadowed",
+                        params.order, params.rays
+                    ),
                     Some(m) => format!(
-                        "{i} {} {} shadowed, bounce {bounce_rays}×{BOUNCES} {m:016x}",
+                        "{PRT_CACHE_RULES} {i} {} {} shadowed, bounce {bounce_rays}×{BOUNCES} {m:016x}",
                         params.order, params.rays
                     ),
                 };
@@ -526,6 +529,11 @@ fn transfers(
     }
     Ok(transfers)
 }
+
+/// The bakes' rules, part of every cached file's key: changed whenever a bake's answer
+/// for the same scene changes (a cache written by another version of glint is then not
+/// read). 2: rays pass MASK/BLEND coverage and single-sided glTF back faces.
+const PRT_CACHE_RULES: &str = "rules 2";
 
 /// A hash of every object's material (what tints the bounce), or None where a glTF
 /// material has textures (their texels would have to be hashed; such scenes bake their
