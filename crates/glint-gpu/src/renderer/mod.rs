@@ -232,7 +232,12 @@ impl Renderer {
         }
         let device = gpu.device.clone();
         let queue = gpu.queue.clone();
-        let hdr_format = hdr_format(gpu, msaa);
+        let blends = objects.iter().any(|o| {
+            o.gltf
+                .as_ref()
+                .is_some_and(|g| g.alpha_mode == glint_scene::material::AlphaMode::Blend)
+        });
+        let hdr_format = hdr_format(gpu, msaa, blends);
         let coverage = SphereCoverage::for_backend(gpu.adapter.get_info().backend);
         let pipelines = Pipelines::new(&device, msaa, hdr_format, coverage);
         let globals_buf = uniform_buffer(&device, "globals", size_of::<Globals>() as u64);
@@ -750,14 +755,16 @@ pub fn box_downsample(image: Vec<[f32; 3]>, width: usize, k: usize) -> Vec<[f32;
 }
 
 /// The HDR target's format: Rgba32Float at 1× MSAA for exact comparisons where the
-/// adapter can render to it (wgpu's OpenGL backend may not), else Rgba16Float.
-fn hdr_format(gpu: &Gpu, msaa: u32) -> wgpu::TextureFormat {
+/// adapter can render to it (wgpu's OpenGL backend may not), else Rgba16Float — also
+/// where some object blends (glTF BLEND: Rgba32Float is not blendable without an
+/// optional feature).
+fn hdr_format(gpu: &Gpu, msaa: u32, blends: bool) -> wgpu::TextureFormat {
     let f32_renderable = gpu
         .adapter
         .get_texture_format_features(wgpu::TextureFormat::Rgba32Float)
         .allowed_usages
         .contains(wgpu::TextureUsages::RENDER_ATTACHMENT);
-    if msaa == 1 && f32_renderable {
+    if msaa == 1 && f32_renderable && !blends {
         wgpu::TextureFormat::Rgba32Float
     } else {
         wgpu::TextureFormat::Rgba16Float

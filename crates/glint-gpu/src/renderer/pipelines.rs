@@ -41,6 +41,9 @@ pub(super) enum PipeKind {
     Sphere(u32),
     /// Meshes into a shadow map.
     ShadowMesh,
+    /// glTF MASK and BLEND meshes into a shadow map, with their coverage
+    /// (render/shadow.wgsl `fs_shadow_gltf`).
+    ShadowMeshGltf,
     /// Sphere impostors into a shadow map.
     ShadowSphere,
     /// The depth pre-pass of the meshes: depth only, so that the mesh pass that follows
@@ -268,6 +271,9 @@ pub(super) struct Pipelines {
     pub material_layout: wgpu::BindGroupLayout,
     /// Groups 0–3 of the glTF mesh pipelines.
     gltf_layout: wgpu::PipelineLayout,
+    /// The glTF shadow pipeline's groups: the light's globals, the object, none, the
+    /// material.
+    shadow_gltf_layout: wgpu::PipelineLayout,
     /// Group 0 of the shadow passes: the light's globals only.
     pub shadow_globals_layout: wgpu::BindGroupLayout,
     layout: wgpu::PipelineLayout,
@@ -372,6 +378,16 @@ impl Pipelines {
                 bind_group_layouts: &[Some(&shadow_globals_layout), Some(&object_layout)],
                 immediate_size: 0,
             });
+        let shadow_gltf_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow gltf"),
+            bind_group_layouts: &[
+                Some(&shadow_globals_layout),
+                Some(&object_layout),
+                None,
+                Some(&material_layout),
+            ],
+            immediate_size: 0,
+        });
         let mut p = Pipelines {
             device: device.clone(),
             msaa,
@@ -385,6 +401,7 @@ impl Pipelines {
             shadow_layout,
             material_layout,
             gltf_layout,
+            shadow_gltf_layout,
             shadow_globals_layout,
             layout,
             shadow_pipeline_layout,
@@ -457,7 +474,9 @@ impl Pipelines {
             | PipeKind::Mesh(_)
             | PipeKind::MeshGltf(..) => super::mesh::stage(kind, features),
             PipeKind::Sphere(k) => super::sphere::stage(k, self.coverage),
-            PipeKind::ShadowMesh | PipeKind::ShadowSphere => super::shadows::stage(kind),
+            PipeKind::ShadowMesh | PipeKind::ShadowMeshGltf | PipeKind::ShadowSphere => {
+                super::shadows::stage(kind)
+            }
         }
     }
 
@@ -466,7 +485,10 @@ impl Pipelines {
         kind: PipeKind,
         features: FrameFeatures,
     ) -> wgpu::RenderPipeline {
-        let shadow = matches!(kind, PipeKind::ShadowMesh | PipeKind::ShadowSphere);
+        let shadow = matches!(
+            kind,
+            PipeKind::ShadowMesh | PipeKind::ShadowMeshGltf | PipeKind::ShadowSphere
+        );
         let st = self.stage(kind, features);
         let vlayout = [Some(wgpu::VertexBufferLayout {
             array_stride: 24,
@@ -491,12 +513,14 @@ impl Pipelines {
             }),
         ];
         let buffers: &[Option<wgpu::VertexBufferLayout>] = match kind {
-            PipeKind::MeshGltf(..) => &gltf_buffers,
+            PipeKind::MeshGltf(..) | PipeKind::ShadowMeshGltf => &gltf_buffers,
             PipeKind::Mesh(_) | PipeKind::ShadowMesh | PipeKind::MeshDepth(_) => &vlayout,
             PipeKind::MeshVisibility(_) => &positions,
             _ => &[],
         };
-        let (msaa, format, layout) = if shadow {
+        let (msaa, format, layout) = if kind == PipeKind::ShadowMeshGltf {
+            (1, SHADOW_FORMAT, &self.shadow_gltf_layout)
+        } else if shadow {
             (1, SHADOW_FORMAT, &self.shadow_pipeline_layout)
         } else if matches!(kind, PipeKind::MeshVisibility(_)) {
             (self.msaa, super::culling::TRIANGLE_ID_FORMAT, &self.layout)

@@ -137,6 +137,7 @@ pub(super) fn shadowed_lights(g: &Globals) -> u32 {
 pub(super) fn stage(kind: PipeKind) -> PipeStage {
     let (label, vs, fs, cull) = match kind {
         PipeKind::ShadowMesh => ("shadow mesh", "vs_shadow_mesh", "fs_shadow_mesh", None),
+        PipeKind::ShadowMeshGltf => ("shadow gltf", "vs_shadow_gltf", "fs_shadow_gltf", None),
         PipeKind::ShadowSphere => (
             "shadow sphere",
             "vs_sphere",
@@ -174,6 +175,7 @@ impl Renderer {
             );
         }
         self.pipelines.ensure(PipeKind::ShadowMesh);
+        self.pipelines.ensure(PipeKind::ShadowMeshGltf);
         self.pipelines.ensure(PipeKind::ShadowSphere);
         let depth_view = self
             .shadows
@@ -220,7 +222,16 @@ impl Renderer {
                         indices,
                         count,
                     }) => {
-                        pass.set_pipeline(self.pipelines.scene(PipeKind::ShadowMesh));
+                        // MASK and BLEND meshes with their coverage (the material's
+                        // textures bound as in the mesh pass).
+                        match (&item.maps, item.pipe.without_pre_pass()) {
+                            (Some(maps), true) => {
+                                pass.set_pipeline(self.pipelines.scene(PipeKind::ShadowMeshGltf));
+                                pass.set_bind_group(3, &maps.group, &[]);
+                                pass.set_vertex_buffer(1, maps.attributes.slice(..));
+                            }
+                            _ => pass.set_pipeline(self.pipelines.scene(PipeKind::ShadowMesh)),
+                        }
                         pass.set_vertex_buffer(0, vertices.slice(..));
                         pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
                         pass.draw_indexed(0..*count, 0, 0..1);

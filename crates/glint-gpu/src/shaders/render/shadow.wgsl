@@ -21,6 +21,44 @@ fn fs_shadow_mesh(in: MeshOut) -> @location(0) vec4f {
     return pack_depth(in.pos.z);
 }
 
+// glTF MASK and BLEND meshes: their base colour's coverage (gltf.wgsl's texture and
+// factors). MASK keeps the fragments at or above the cutoff, as its mesh pass does; BLEND
+// keeps each with probability α (a hash of its shadow-map texel against α), so the
+// filtered shadow lookups pass about 1 − α, as the path tracer's shadow rays do.
+struct ShadowGltfOut {
+    @builtin(position) pos: vec4f,
+    @location(0) uv0: vec2f,
+    @location(1) uv1: vec2f,
+    @location(2) color: vec4f,
+}
+
+@vertex
+fn vs_shadow_gltf(v: GltfVertex) -> ShadowGltfOut {
+    return ShadowGltfOut(project(v.position), v.uv0, v.uv1, v.color);
+}
+
+// A hash of a texel in [0, 1) (integer mixing; the same texel, the same value).
+fn texel_hash(p: vec2f) -> f32 {
+    var h = u32(p.x) * 73856093u ^ u32(p.y) * 19349663u;
+    h = (h ^ (h >> 16u)) * 0x45d9f3bu;
+    h = (h ^ (h >> 16u)) * 0x45d9f3bu;
+    h = h ^ (h >> 16u);
+    return f32(h >> 8u) / 16777216.0;
+}
+
+@fragment
+fn fs_shadow_gltf(in: ShadowGltfOut) -> @location(0) vec4f {
+    let bc = textureSample(base_color_tex, base_color_smp, slot_uv(0u, in.uv0, in.uv1));
+    let a = obj.gltf_base.w * in.color.w * bc.w;
+    if obj.gltf_mode.x == 1u && a < obj.gltf_emissive.w {
+        discard;
+    }
+    if obj.gltf_mode.x == 2u && a <= texel_hash(in.pos.xy) {
+        discard;
+    }
+    return pack_depth(in.pos.z);
+}
+
 struct ShadowFrag {
     @location(0) color: vec4f,
     @builtin(frag_depth) depth: f32,
