@@ -39,7 +39,7 @@ fn vs_shadow_gltf(v: GltfVertex) -> ShadowGltfOut {
 
 // A hash of a texel in [0, 1) (integer mixing; the same texel, the same value).
 fn texel_hash(p: vec2f) -> f32 {
-    var h = u32(p.x) * 73856093u ^ u32(p.y) * 19349663u;
+    var h = (u32(p.x) * 73856093u) ^ (u32(p.y) * 19349663u);
     h = (h ^ (h >> 16u)) * 0x45d9f3bu;
     h = (h ^ (h >> 16u)) * 0x45d9f3bu;
     h = h ^ (h >> 16u);
