@@ -133,13 +133,7 @@ impl Shader<'_> {
             let (mut spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
             ms = m_s;
             // A ray against the other objects (render/gltf.wgsl, as `shade`).
-            let (lit, hit) = match self
-                .scene
-                .filter(|_| self.scene_rays_on(obj) && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M)
-            {
-                Some(scene) => self.scene_ray(obj, scene, p, n, fp.ng, at.d, lobe[0]),
-                None => (Vec3::ZERO, 0.0),
-            };
+            let (lit, hit) = self.scene_ray(obj, p, n, fp.ng, at.d, lobe[0]);
             if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rho = (f0 + kd).min(Vec3::ONE);
                 spec *= spec_vis + (1.0 - spec_vis) * rho;

@@ -18,21 +18,28 @@ impl Shader<'_> {
             && crate::renderer::traces_scene_rays(obj)
     }
 
-    /// render/scene_rays.wgsl's `scene_ray`: the reflection ray against the objects of
-    /// `scene` but `obj` itself (`ObjectU::scene_index`) from `p` (offset along `ng`) in
+    /// render/scene_rays.wgsl's `scene_ray`: where the frame traces rays between objects
+    /// and `m` is at most SCENE_RAY_MAX_M, the reflection ray against the scene's objects
+    /// but `obj` itself (`ObjectU::scene_index`) from `p` (offset along `ng`) in
     /// the dominant direction of lobe `m` about `n`: the radiance it brings back and
     /// whether it hit (1 or 0).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn scene_ray(
         &self,
         obj: &ObjectU,
-        scene: &SceneBvh,
         p: Vec3,
         n: Vec3,
         ng: Vec3,
         d: Vec3,
         m: f32,
     ) -> (Vec3, f32) {
+        // Only where the frame traces them and the lobe is glossy enough.
+        let Some(scene) = self
+            .scene
+            .filter(|_| self.scene_rays_on(obj) && m <= crate::uniforms::SCENE_RAY_MAX_M)
+        else {
+            return (Vec3::ZERO, 0.0);
+        };
         let r = dominant_direction(n, reflect(d, n), m);
         if r.dot(ng) <= 0.0 {
             return (Vec3::ZERO, 0.0);

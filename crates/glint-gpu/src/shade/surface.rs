@@ -75,13 +75,7 @@ impl Shader<'_> {
             let (spec, ab, m_s) = self.environment_specular(obj, &surface, lobe);
             ms = m_s;
             // A ray against the other objects (render/surface.wgsl).
-            let (lit, hit) = match self
-                .scene
-                .filter(|_| self.scene_rays_on(obj) && lobe[0] <= crate::uniforms::SCENE_RAY_MAX_M)
-            {
-                Some(scene) => self.scene_ray(obj, scene, p, n, fp.ng, d, lobe[0]),
-                None => (Vec3::ZERO, 0.0),
-            };
+            let (lit, hit) = self.scene_ray(obj, p, n, fp.ng, d, lobe[0]);
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rays_on = obj.rays_offset > 0
                     && reflection_rays_traced(

@@ -116,18 +116,30 @@ fn magnified_coordinate(x: f32, a: f32, b: f32) -> f32 {
     return e - 0.5 + footprint_cdf(x - e, a, b);
 }
 
-// Where slot k samples its texture of level-0 size `size` at coordinates `uv` with
-// screen derivatives (dx, dy) scaled by `extent`: `uv` itself, or where the slot's sampler
-// magnifies nearest (bit 8 + k of gltf_mode.y; its GPU sampler magnifies linearly)
-// `magnified_coordinate` per axis.
-fn slot_coord(k: u32, uv: vec2f, dx: vec2f, dy: vec2f, size: vec2u, extent: f32) -> vec2f {
+// A fragment's texture coordinates (both sets), their screen derivatives, and the
+// shading sample's footprint per axis in pixels.
+struct SlotCoords {
+    uv0: vec2f,
+    uv1: vec2f,
+    dx0: vec2f,
+    dx1: vec2f,
+    dy0: vec2f,
+    dy1: vec2f,
+    extent: f32,
+}
+
+// Where slot k samples its texture of level-0 size `size`: its coordinates (slot_uv), or
+// where the slot's sampler magnifies nearest (bit 8 + k of gltf_mode.y; its GPU sampler
+// magnifies linearly) `magnified_coordinate` per axis over the footprint.
+fn slot_coord(k: u32, c: SlotCoords, size: vec2u) -> vec2f {
+    let uv = slot_uv(k, c.uv0, c.uv1);
     if ((obj.gltf_mode.y >> (8u + k)) & 1u) == 0u {
         return uv;
     }
     let sz = vec2f(size);
     let x = uv * sz;
-    let a = abs(dx) * sz * extent;
-    let b = abs(dy) * sz * extent;
+    let a = abs(slot_uv(k, c.dx0, c.dx1)) * sz * c.extent;
+    let b = abs(slot_uv(k, c.dy0, c.dy1)) * sz * c.extent;
     return vec2f(magnified_coordinate(x.x, a.x, b.x), magnified_coordinate(x.y, a.y, b.y)) / sz;
 }
 
@@ -172,10 +184,7 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
         var spec = es.spec;
         ms = es.ms;
         // A ray against the other objects, as surface.wgsl's `shade`.
-        var traced = vec4f(0.0);
-        if scene_rays_on() && lobe.x <= SCENE_RAY_MAX_M {
-            traced = scene_ray(p, n, fp.ng, d, lobe.x);
-        }
+        let traced = scene_ray(p, n, fp.ng, d, lobe.x);
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             // The occluded share taken as lit by the environment and reflecting it with
             // the material's albedo (surface.wgsl's third case).
@@ -212,23 +221,12 @@ fn gltf_fragment(in: GltfOut, normal_d: vec3f, extent: f32) -> vec4f {
     // textureSampleGrad: measured, every level 0), at `slot_coord` (which needs the
     // coordinates' derivatives for its footprint; where it moves them the texture is
     // magnified, level 0 either way).
-    let d0x = dpdx(in.uv0);
-    let d0y = dpdy(in.uv0);
-    let d1x = dpdx(in.uv1);
-    let d1y = dpdy(in.uv1);
-    var uvs: array<vec2f, 5>;
-    var dxs: array<vec2f, 5>;
-    var dys: array<vec2f, 5>;
-    for (var k = 0u; k < 5u; k = k + 1u) {
-        uvs[k] = slot_uv(k, in.uv0, in.uv1);
-        dxs[k] = slot_uv(k, d0x, d1x);
-        dys[k] = slot_uv(k, d0y, d1y);
-    }
-    let c0 = slot_coord(0u, uvs[0], dxs[0], dys[0], textureDimensions(base_color_tex), extent);
-    let c1 = slot_coord(1u, uvs[1], dxs[1], dys[1], textureDimensions(metal_rough_tex), extent);
-    let c2 = slot_coord(2u, uvs[2], dxs[2], dys[2], textureDimensions(normal_tex), extent);
-    let c3 = slot_coord(3u, uvs[3], dxs[3], dys[3], textureDimensions(occlusion_tex), extent);
-    let c4 = slot_coord(4u, uvs[4], dxs[4], dys[4], textureDimensions(emissive_tex), extent);
+    let uv = SlotCoords(in.uv0, in.uv1, dpdx(in.uv0), dpdx(in.uv1), dpdy(in.uv0), dpdy(in.uv1), extent);
+    let c0 = slot_coord(0u, uv, textureDimensions(base_color_tex));
+    let c1 = slot_coord(1u, uv, textureDimensions(metal_rough_tex));
+    let c2 = slot_coord(2u, uv, textureDimensions(normal_tex));
+    let c3 = slot_coord(3u, uv, textureDimensions(occlusion_tex));
+    let c4 = slot_coord(4u, uv, textureDimensions(emissive_tex));
     let bc = textureSample(base_color_tex, base_color_smp, c0);
     let mr = textureSample(metal_rough_tex, metal_rough_smp, c1);
     let nt = textureSample(normal_tex, normal_smp, c2);

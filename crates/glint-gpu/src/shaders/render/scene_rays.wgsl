@@ -353,6 +353,10 @@ fn scene_bounce(at: u32, nc: u32) -> vec3f {
 // triangle's plane keeps the environment. One ray per pixel: the footprint's spread is
 // in m, which widens the hit's lobe.
 fn scene_ray(p: vec3f, n: vec3f, ng: vec3f, d: vec3f, m: f32) -> vec4f {
+    // Only where the frame traces them and the lobe is glossy enough (SCENE_RAY_MAX_M).
+    if !scene_rays_on() || m > SCENE_RAY_MAX_M {
+        return vec4f(0.0);
+    }
     let r = dominant_direction(n, reflect_f(d, n), m);
     if dot(r, ng) <= 0.0 {
         return vec4f(0.0);

@@ -61,10 +61,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         // A ray against the other objects: where it hits, the lobe sees the hit's
         // radiance instead of the environment and its occlusion (docs/realtime.md, "Light
         // between objects").
-        var traced = vec4f(0.0);
-        if scene_rays_on() && lobe.x <= SCENE_RAY_MAX_M {
-            traced = scene_ray(p, n, fp.ng, d, lobe.x);
-        }
+        let traced = scene_ray(p, n, fp.ng, d, lobe.x);
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
             if self_rays_on() && spec_vis < SELF_RAY_GATE {
                 // Reflection rays against the mesh itself, one per footprint tap, where
