@@ -650,6 +650,23 @@ impl DomeQuad {
         .unwrap();
     }
 
+    /// A diffuse sphere behind the camera, about the quad's mirror direction of the view,
+    /// that part of the quad's reflection rays between objects hit (render/scene_rays.wgsl:
+    /// the hit's share of the lobe from the PRT visibility, `scene_hit_share`), with no
+    /// transfer of its own.
+    fn reflected_sphere(&self) -> glint_scene::scene::Object {
+        let r = glam::Vec3::new(0.0, 0.0, -1.0).reflect(self.n);
+        // Far and large: 36° across from the quad, clear of the camera's view.
+        let c = 30.0 * r + glam::Vec3::new(0.0, 0.0, 2.0);
+        sphere(
+            c.as_dvec3().to_array(),
+            18.0,
+            Material::Diffuse {
+                albedo: [0.7, 0.3, 0.2],
+            },
+        )
+    }
+
     /// The tests' view: PRT, specular occlusion, a rotated map, ambient, a point light
     /// close to the quad (so that every pixel's shading differs), and with FIS (`fis`
     /// samples) a disc light, so that the footprint's normals are sampled by the FIS
@@ -821,17 +838,28 @@ fn prt_mesh_with_specular_occlusion_agrees() {
     let t = QUAD_TRANSFER;
     let self_rad = DomeQuad::self_radiance();
     let bounce = DomeQuad::bounce();
-    for (label, normal_sign, with_self, fis) in [
-        ("front", 1.0f32, false, 0u32),
-        ("front, self radiance", 1.0, true, 0),
-        ("behind", -1.0, true, 0),
-        ("front, self radiance, FIS 16, disc lights", 1.0, true, 16),
+    for (label, normal_sign, with_self, fis, with_sphere) in [
+        ("front", 1.0f32, false, 0u32, false),
+        ("front, self radiance", 1.0, true, 0, false),
+        ("behind", -1.0, true, 0, false),
+        (
+            "front, self radiance, FIS 16, disc lights",
+            1.0,
+            true,
+            16,
+            false,
+        ),
+        ("front, a sphere in its reflections", 1.0, true, 0, true),
     ] {
         let quad = DomeQuad::new(normal_sign, 0.9);
         let (w, h) = (48usize, 48usize);
         let camera = ortho(w, h);
-        let objects = quad.objects();
-        let transfers = DomeQuad::transfers();
+        let mut objects = quad.objects();
+        let mut transfers = DomeQuad::transfers();
+        if with_sphere {
+            objects.push(quad.reflected_sphere());
+            transfers.push(None);
+        }
         let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
         if with_self {
             DomeQuad::bind_self_radiance(&mut r);
@@ -878,11 +906,19 @@ fn prt_mesh_with_specular_occlusion_agrees() {
             );
         }
         let (mut compared, mut bad, mut worst, mut widened) = (0, 0, 0.0f64, 0.0f64);
-        let mut self_share = 0.0f64;
+        let (mut self_share, mut reflecting) = (0.0f64, 0usize);
         let tol = tolerance(&r, &gpu, false);
+        let no_scene = Shader {
+            scene: None,
+            ..shader
+        };
         for px in quad.fragments(&shader, (w, h), &vertex, 1.0) {
             let frag = px.frag;
             let want = shader.mesh_fragment(obj, &frag, None);
+            let env_only = no_scene.mesh_fragment(obj, &frag, None);
+            if ((want - env_only).length() / want.length()) as f64 > 10.0 * tol {
+                reflecting += 1;
+            }
             let flat = MeshFragment {
                 dndx: Vec3::ZERO,
                 dndy: Vec3::ZERO,
@@ -913,7 +949,15 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 "{label}: the self radiance changes the shading by {self_share:.2e} only"
             );
         }
-        eprintln!("PRT mesh ({label}): {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
+        if with_sphere {
+            assert!(
+                reflecting > 50 && reflecting + 100 < compared,
+                "{label}: {reflecting} of {compared} pixels reflect the sphere"
+            );
+        } else {
+            assert_eq!(reflecting, 0, "{label}: a scene ray without another object");
+        }
+        eprintln!("PRT mesh ({label}): {compared} pixels, {reflecting} reflecting another object, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
         assert!(compared > 600, "{label}: {compared} pixels compared");
         assert_eq!(bad, 0, "{label}: GPU and CPU mesh shading differ");
     }
@@ -1318,16 +1362,21 @@ fn gltf_mesh_fragments_agree() {
     let map = bundled_env(LatLongRows::Poles);
     let env = small_env_order(&map, 2);
     let t = QUAD_TRANSFER;
-    for (label, normal_sign, fis) in [
-        ("front", 1.0f32, 0u32),
-        ("behind", -1.0, 0),
-        ("front, FIS 16, disc lights", 1.0, 16),
+    for (label, normal_sign, fis, with_sphere) in [
+        ("front", 1.0f32, 0u32, false),
+        ("behind", -1.0, 0, false),
+        ("front, FIS 16, disc lights", 1.0, 16, false),
+        ("front, a sphere in its reflections", 1.0, 0, true),
     ] {
         let quad = DomeQuad::new(normal_sign, 0.9);
         let (w, h) = (48usize, 48usize);
         let camera = ortho(w, h);
-        let (objects, texels) = gltf_dome(&quad);
-        let transfers = DomeQuad::transfers();
+        let (mut objects, texels) = gltf_dome(&quad);
+        let mut transfers = DomeQuad::transfers();
+        if with_sphere {
+            objects.push(quad.reflected_sphere());
+            transfers.push(None);
+        }
         let mut r = Renderer::new(&gpu, &objects, &camera, env.clone(), &transfers, 1).unwrap();
         let mut view = quad.view(camera, fis);
         // The point light as a spot (KHR_lights_punctual's cone and range) whose falloff
@@ -1365,11 +1414,22 @@ fn gltf_mesh_fragments_agree() {
             color: glam::Vec4::ONE,
         };
         let (mut compared, mut bad, mut worst, mut mapped) = (0, 0, 0.0f64, 0.0f64);
+        let mut reflecting = 0usize;
         let tol = tolerance(&r, &gpu, false);
+        let no_scene = Shader {
+            scene: None,
+            ..shader
+        };
         for px in quad.fragments(&shader, (w, h), &vertex, 1.0) {
             let want = shader
                 .gltf_fragment(obj, &px.frag, &attributes, &texels)
                 .expect("opaque");
+            let env_only = no_scene
+                .gltf_fragment(obj, &px.frag, &attributes, &texels)
+                .unwrap();
+            if ((want - env_only).length() / want.length()) as f64 > 10.0 * tol {
+                reflecting += 1;
+            }
             let flat = glint_gpu::shade::GltfTexels {
                 normal: glam::Vec4::new(0.5, 0.5, 1.0, 1.0),
                 ..texels
@@ -1386,7 +1446,15 @@ fn gltf_mesh_fragments_agree() {
             mapped > 10.0 * tol,
             "{label}: the normal map changes the shading by {mapped:.2e} only"
         );
-        eprintln!("glTF mesh ({label}): {compared} pixels, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
+        if with_sphere {
+            assert!(
+                reflecting > 50 && reflecting + 100 < compared,
+                "{label}: {reflecting} of {compared} pixels reflect the sphere"
+            );
+        } else {
+            assert_eq!(reflecting, 0, "{label}: a scene ray without another object");
+        }
+        eprintln!("glTF mesh ({label}): {compared} pixels, {reflecting} reflecting another object, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
         assert!(compared > 600, "{label}: {compared} pixels compared");
         if fis > 0 {
             // The disc lights' LTC edge sums cancel in f32 (render/ltc.wgsl): a few

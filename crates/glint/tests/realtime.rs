@@ -1090,8 +1090,11 @@ fn gltf_case_in_real_time_with(
 /// are deterministic) — the goal is 5%, and docs/validation.md has where the grid
 /// stands: worst 12.3% before the spheres' light on each other (the coloured bounce
 /// transfer and the rays between objects), 7.66% with it (metallic 0.75, roughness
-/// 0.325), 8.88% (metallic 1, roughness 0.55) once glTF meshes trace those rays too
-/// (their hits see one bounce: docs/validation.md).
+/// 0.325), 8.88% (metallic 1, roughness 0.55) once glTF meshes traced those rays too, their
+/// hits taking the whole lobe; 8.19% (metallic 1, roughness 0.325) since a hit takes only
+/// the share of the lobe the PRT visibility finds occluded (render/scene_rays.wgsl
+/// `scene_hit_share`). `glint render`'s SH order 2 is this frame's transfer order too
+/// (`glint validate`'s order 4 gives 5.27%).
 #[test]
 fn gltf_sphere_grid_in_real_time_against_its_reference() {
     let Some((a, b)) = gltf_case_in_real_time("gltf-spheres", "spheres.exr") else {
@@ -1128,7 +1131,7 @@ fn gltf_sphere_grid_in_real_time_against_its_reference() {
     }
     eprintln!("glTF sphere grid, real time (validate preset) against Mitsuba:\n{table}");
     assert!(
-        worst < 0.095,
+        worst < 0.088,
         "worst sphere {:.2}% block L1:\n{table}",
         100.0 * worst
     );

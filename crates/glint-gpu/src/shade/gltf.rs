@@ -134,11 +134,17 @@ impl Shader<'_> {
             ms = m_s;
             // A ray against the other objects (render/gltf.wgsl, as `shade`).
             let (lit, hit) = self.scene_ray(obj, p, n, fp.ng, at.d, lobe[0]);
+            let mut share = hit;
             if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
-                let rho = (f0 + kd).min(Vec3::ONE);
-                spec *= spec_vis + (1.0 - spec_vis) * rho;
+                if hit > 0.0 {
+                    // The hit seen by the lobe's share the visibility finds occluded.
+                    share = self.scene_hit_share(lobe[0], spec_vis);
+                } else {
+                    let rho = (f0 + kd).min(Vec3::ONE);
+                    spec *= spec_vis + (1.0 - spec_vis) * rho;
+                }
             }
-            spec = spec * (1.0 - hit) + lit * (f0 * ab.x + Vec3::splat(ab.y));
+            spec = spec * (1.0 - share) + share * lit * (f0 * ab.x + Vec3::splat(ab.y));
             color += spec * ms * mat.occlusion;
         }
         color += mat.emission;

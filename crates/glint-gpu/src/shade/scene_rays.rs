@@ -51,6 +51,16 @@ impl Shader<'_> {
         }
     }
 
+    /// render/scene_rays.wgsl's `scene_hit_share`: the share of a lobe of roughness `m`
+    /// that sees its scene ray's hit, for an object whose PRT visibility finds the share
+    /// `spec_vis` of the lobe unoccluded — g + (1 − g)(1 − spec_vis), with g = exp(−(L+1)(L+2)
+    /// m²) the lobe's first band beyond the transfer's order L.
+    pub(super) fn scene_hit_share(&self, m: f32, spec_vis: f32) -> f32 {
+        let l = self.g.prt_order as f32 + 1.0;
+        let g = (-l * (l + 1.0) * m * m).exp();
+        g + (1.0 - g) * (1.0 - spec_vis)
+    }
+
     /// render/scene_rays.wgsl's `scene_hit_radiance`: the radiance the object of hit `h`
     /// (of [`SceneBvh::trace`] from `o` along `d`) sends back along −d, seen through a ray
     /// lobe of roughness `m_ray`.

@@ -76,6 +76,7 @@ impl Shader<'_> {
             ms = m_s;
             // A ray against the other objects (render/surface.wgsl).
             let (lit, hit) = self.scene_ray(obj, p, n, fp.ng, d, lobe[0]);
+            let mut share = hit;
             let spec = if obj.has_prt == 1 && g.flags & FLAG_SPECULAR_OCCLUSION != 0 {
                 let rays_on = obj.rays_offset > 0
                     && reflection_rays_traced(
@@ -83,7 +84,12 @@ impl Shader<'_> {
                         g.specular_samples,
                         obj.m,
                     );
-                if let Some(rays) = rays.filter(|_| rays_on && spec_vis < SELF_RAY_GATE) {
+                let self_rays_here = rays.filter(|_| rays_on && spec_vis < SELF_RAY_GATE);
+                if hit > 0.0 && self_rays_here.is_none() {
+                    // The hit seen by the lobe's share the visibility finds occluded.
+                    share = self.scene_hit_share(lobe[0], spec_vis);
+                    spec
+                } else if let Some(rays) = self_rays_here {
                     let (hits, lit) = self.self_rays(obj, rays, at, fp, m_part);
                     let tf = fp.taps() as f32;
                     spec * (1.0 - hits / tf) + (lit / tf) * (f0 * ab.x + Vec3::splat(ab.y))
@@ -99,7 +105,7 @@ impl Shader<'_> {
             } else {
                 spec
             };
-            let spec = spec * (1.0 - hit) + lit * (f0 * ab.x + Vec3::splat(ab.y));
+            let spec = spec * (1.0 - share) + share * lit * (f0 * ab.x + Vec3::splat(ab.y));
             color += ks * (spec * ms);
         }
         surface.ms = ms;

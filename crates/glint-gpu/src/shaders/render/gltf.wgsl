@@ -185,13 +185,19 @@ fn shade_gltf(p: vec3f, n: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, mat: Gl
         ms = es.ms;
         // A ray against the other objects, as surface.wgsl's `shade`.
         let traced = scene_ray(p, n, fp.ng, d, lobe.x);
+        var share = traced.w;
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
-            // The occluded share taken as lit by the environment and reflecting it with
-            // the material's albedo (surface.wgsl's third case).
-            let rho = min(f0 + kd, vec3f(1.0));
-            spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+            if traced.w > 0.0 {
+                // The hit seen by the lobe's share the visibility finds occluded.
+                share = scene_hit_share(lobe.x, spec_vis);
+            } else {
+                // The occluded share taken as lit by the environment and reflecting it
+                // with the material's albedo (surface.wgsl's third case).
+                let rho = min(f0 + kd, vec3f(1.0));
+                spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
+            }
         }
-        spec = spec * (1.0 - traced.w) + traced.xyz * (f0 * es.ab.x + vec3f(es.ab.y));
+        spec = spec * (1.0 - share) + share * traced.xyz * (f0 * es.ab.x + vec3f(es.ab.y));
         color = color + spec * ms * mat.occlusion;
     }
     color = color + mat.emission;

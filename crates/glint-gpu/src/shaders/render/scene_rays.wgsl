@@ -368,3 +368,16 @@ fn scene_ray(p: vec3f, n: vec3f, ng: vec3f, d: vec3f, m: f32) -> vec4f {
     }
     return vec4f(scene_hit_radiance(h, o, r, m), 1.0);
 }
+
+// The share of a lobe of roughness m that sees the hit of its scene ray, for an object
+// whose PRT visibility finds the share spec_vis of the lobe unoccluded: the occluded
+// share 1 − spec_vis where the transfer's order resolves the lobe, the whole lobe (the
+// one ray's) where it does not, weighed by the lobe's first band beyond the transfer,
+// g = exp(−(L+1)(L+2) m²) (the band factors of transfer_specular). Wide lobes thus see
+// the hit only over their occluded part, a mirror's over all of it (docs/realtime.md,
+// "Light between objects").
+fn scene_hit_share(m: f32, spec_vis: f32) -> f32 {
+    let l = f32(prt_order()) + 1.0;
+    let g = exp(-l * (l + 1.0) * m * m);
+    return g + (1.0 - g) * (1.0 - spec_vis);
+}

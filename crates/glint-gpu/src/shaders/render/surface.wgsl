@@ -62,8 +62,13 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
         // radiance instead of the environment and its occlusion (docs/realtime.md, "Light
         // between objects").
         let traced = scene_ray(p, n, fp.ng, d, lobe.x);
+        var share = traced.w;
         if object_has_prt() && (g.flags & FLAG_SPECULAR_OCCLUSION) != 0u {
-            if self_rays_on() && spec_vis < SELF_RAY_GATE {
+            let self_rays_here = self_rays_on() && spec_vis < SELF_RAY_GATE;
+            if traced.w > 0.0 && !self_rays_here {
+                // The hit seen by the lobe's share the visibility finds occluded.
+                share = scene_hit_share(lobe.x, spec_vis);
+            } else if self_rays_here {
                 // Reflection rays against the mesh itself, one per footprint tap, where
                 // the SH visibility finds the lobe partly occluded: the share that hits
                 // sees the hit's radiance.
@@ -80,7 +85,7 @@ fn shade(p: vec3f, n_in: vec3f, d: vec3f, e_prt: vec3f, spec_vis: f32, self_lit:
                 spec = spec * (spec_vis + (1.0 - spec_vis) * rho);
             }
         }
-        spec = spec * (1.0 - traced.w) + traced.xyz * (f0 * ab.x + vec3f(ab.y));
+        spec = spec * (1.0 - share) + share * traced.xyz * (f0 * ab.x + vec3f(ab.y));
         color = color + ks * (spec * ms);
     }
     return add_lights(color, Surface(p, n, d, v, kd, ks, f0, model, m_lights, ms, fp, disc_t));
