@@ -76,8 +76,12 @@ struct Item {
     self_radiance: Option<Vec<f32>>,
     /// The glTF material's textures and the mesh's attributes (glTF pipelines only).
     maps: Option<material_maps::GpuMaterialMaps>,
-    /// A textured glTF material at the mesh's vertices, for the rays between objects
-    /// that hit it (glint_scene's `GltfMaterial::vertex_materials`).
+    /// The object's glTF material where it has textures (its vertex materials are made
+    /// from it when a frame first traces rays between objects).
+    textured_gltf: Option<std::sync::Arc<glint_scene::material::GltfMaterial>>,
+    /// The textured glTF material at the mesh's vertices, for the rays between objects
+    /// that hit it (glint_scene's `GltfMaterial::vertex_materials`), made by the first
+    /// frame that traces them (`ensure_scene_rays`).
     vertex_materials: Option<Vec<f32>>,
     /// The mesh's packed BVH (crate::mesh_bvh) for the specular occlusion's reflection
     /// rays, bound after the transfer and the self radiance; made by the first frame that
@@ -102,10 +106,11 @@ impl DataOffsets {
     }
 }
 
-/// The vertex materials of `o` where it is a mesh with a textured glTF material.
-fn vertex_materials_of(o: &Object) -> Option<Vec<f32>> {
+/// The glTF material of `o` where it is a mesh with a textured one (whose vertex
+/// materials the rays between objects read).
+fn textured_gltf_of(o: &Object) -> Option<std::sync::Arc<glint_scene::material::GltfMaterial>> {
     match (&o.gltf, &o.shape) {
-        (Some(g), Shape::Mesh { mesh }) if g.has_textures() => Some(g.vertex_materials(mesh)),
+        (Some(g), Shape::Mesh { .. }) if g.has_textures() => Some(g.clone()),
         _ => None,
     }
 }
@@ -355,7 +360,8 @@ impl Renderer {
                 },
                 self_radiance: None,
                 maps,
-                vertex_materials: vertex_materials_of(o),
+                textured_gltf: textured_gltf_of(o),
+                vertex_materials: None,
                 rays: None,
             });
         }
@@ -438,7 +444,8 @@ impl Renderer {
         {
             item.pipe = PipeKind::of(o);
             self.pipelines.ensure(item.pipe);
-            item.vertex_materials = vertex_materials_of(o);
+            item.textured_gltf = textured_gltf_of(o);
+            item.vertex_materials = None;
             if let (PipeKind::MeshGltf(..), None, Shape::Mesh { mesh }) =
                 (item.pipe, &item.maps, &o.shape)
             {

@@ -95,9 +95,14 @@ impl Renderer {
         if self.scene_rays.blas.len() != self.items.len() {
             self.scene_rays.blas = vec![None; self.items.len()];
         }
-        for (i, item) in self.items.iter().enumerate() {
+        for (i, item) in self.items.iter_mut().enumerate() {
             if let (None, Some(mesh)) = (&self.scene_rays.blas[i], &item.mesh) {
                 self.scene_rays.blas[i] = Some(crate::mesh_bvh::Bvh::build(mesh).words);
+            }
+            if let (None, Some(g), Some(mesh)) =
+                (&item.vertex_materials, &item.textured_gltf, &item.mesh)
+            {
+                item.vertex_materials = Some(g.vertex_materials(mesh));
             }
         }
         let objects: Vec<SceneObject<'_>> = self
