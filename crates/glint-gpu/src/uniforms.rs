@@ -26,6 +26,20 @@ pub const MAX_DISTANT_LIGHTS: usize = glint_core::lights::MAX_LIGHTS;
 pub const MAX_SHADOWED_LIGHTS: usize = 4;
 /// Edge of each shadow map, texels.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
+/// Edge of each face of a point or spot light's cube of shadow maps, texels (90° across:
+/// a texel is 2·d/size wide at distance d along the face's axis).
+pub const PUNCTUAL_SHADOW_SIZE: u32 = 512;
+/// The faces of a point or spot light's cube of shadow maps: (forward, up), world frame;
+/// each face's right is forward × up, as a camera's (`Camera::look_at`), so the shadow
+/// passes keep the triangles' winding. Face k looks along ±X, ±Y, ±Z (k = 0 … 5).
+pub const CUBE_SHADOW_FACES: [([f32; 3], [f32; 3]); 6] = [
+    ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+    ([-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+    ([0.0, 1.0, 0.0], [0.0, 0.0, -1.0]),
+    ([0.0, -1.0, 0.0], [0.0, 0.0, 1.0]),
+    ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
+    ([0.0, 0.0, -1.0], [0.0, 1.0, 0.0]),
+];
 const NC: usize = (MAX_SH_ORDER + 1) * (MAX_SH_ORDER + 1);
 
 /// `Camera` of the shader.
@@ -57,7 +71,9 @@ pub struct LightU {
     /// The spot's unit direction (xyz) and the range (w; 0: unbounded).
     pub spot: [f32; 4],
     /// The cone falloff's scale and offset (PointLight::cone_scale_offset; 0, 1 for a
-    /// point light).
+    /// point light), z: the first layer of its cube of shadow maps (six layers of the
+    /// punctual shadow maps; −1: unshadowed), w: their depth range (world units: the
+    /// farthest the scene's bounds reach from the light).
     pub cone: [f32; 4],
 }
 
@@ -426,6 +442,26 @@ pub fn wgsl_constants() -> String {
     );
     s += &format!("const SCENE_RAY_MAX_M: f32 = {SCENE_RAY_MAX_M:?};\n");
     s += &format!(
+        "const PUNCTUAL_SHADOW_SIZE: f32 = {:?};\n",
+        PUNCTUAL_SHADOW_SIZE as f32
+    );
+    let vec = |v: [f32; 3]| format!("vec3f({:?}, {:?}, {:?})", v[0], v[1], v[2]);
+    let faces = |pick: &dyn Fn(([f32; 3], [f32; 3])) -> [f32; 3]| {
+        CUBE_SHADOW_FACES
+            .iter()
+            .map(|&face| vec(pick(face)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let cross =
+        |(f, u): ([f32; 3], [f32; 3])| glam::Vec3::from(f).cross(glam::Vec3::from(u)).to_array();
+    s += &format!(
+        "const CUBE_FORWARD = array<vec3f, 6>({});\nconst CUBE_UP = array<vec3f, 6>({});\nconst CUBE_RIGHT = array<vec3f, 6>({});\n",
+        faces(&|(f, _)| f),
+        faces(&|(_, u)| u),
+        faces(&cross)
+    );
+    s += &format!(
         "const SPHERE_GRID_ROWS: u32 = {}u;\nconst SPHERE_GRID_COLUMNS: u32 = {}u;\n",
         glint_scene::prt::SPHERE_GRID_ROWS,
         glint_scene::prt::SPHERE_GRID_COLUMNS
@@ -570,7 +606,12 @@ pub fn globals(
                 0.0,
             ],
             spot: v4(dir, l.range.unwrap_or(0.0) as f32),
-            cone: [scale as f32, offset as f32, 0.0, 0.0],
+            cone: [
+                scale as f32,
+                offset as f32,
+                if f.shadows { (6 * i) as f32 } else { -1.0 },
+                punctual_shadow_range(l.position, bounds),
+            ],
         };
     }
     let nd = view.distant_lights.len().min(MAX_DISTANT_LIGHTS);
@@ -685,6 +726,38 @@ pub const DISC_SHARE_FIS_HIGH: f32 = 1.2;
 /// to the disc as the lobe widens (shadow_params.w = 2; render/surface.wgsl's `disc_share`).
 pub fn disc_shares_specular(l: &DistantLight) -> bool {
     l.specular_in_map && l.shape_error < 1.0
+}
+
+/// The depth range of a point or spot light's shadow maps at `position`: the farthest
+/// point of the scene's bounding sphere `bounds` from it, world units.
+pub fn punctual_shadow_range(position: glam::DVec3, bounds: [f32; 4]) -> f32 {
+    let c = glam::DVec3::new(bounds[0] as f64, bounds[1] as f64, bounds[2] as f64);
+    ((position - c).length() + (bounds[3] as f64).max(1e-3) * 1.02) as f32
+}
+
+/// The globals of the shadow pass of face `face` (CUBE_SHADOW_FACES) of point light
+/// `index`: `main` with its camera replaced by a 90° perspective frame at the light
+/// (near plane at 1e-4 of the depth range), whose passes write the depth along the face's
+/// axis ÷ the range (render/shadow.wgsl).
+pub fn punctual_shadow_globals(main: &Globals, index: usize, face: usize) -> Globals {
+    let l = &main.lights[index];
+    let (forward, up) = CUBE_SHADOW_FACES[face];
+    let f = glam::Vec3::from(forward);
+    let u = glam::Vec3::from(up);
+    let right = f.cross(u);
+    let range = l.cone[3];
+    let size = PUNCTUAL_SHADOW_SIZE as f32;
+    let mut g = *main;
+    g.cam = CameraU {
+        origin: [l.position[0], l.position[1], l.position[2], 1.0],
+        forward: [f.x, f.y, f.z, 0.0],
+        right: [right.x, right.y, right.z, 0.0],
+        up: [u.x, u.y, u.z, 0.0],
+        params: [1.0, 1.0, size, size],
+        clip: [1e-4 * range, range, 0.0, 0.0],
+    };
+    g.msaa_samples = 1;
+    g
 }
 
 /// The globals of the shadow pass of distant light `index`: `main` with its camera

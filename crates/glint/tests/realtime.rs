@@ -1185,3 +1185,87 @@ fn gltf_flight_helmet_in_real_time_against_its_reference() {
     assert!(st.block_l1 < 0.08, "block L1 {:.2}%", 100.0 * st.block_l1);
     assert!(st.bias.abs() < 0.02, "bias {:+.2}%", 100.0 * st.bias);
 }
+
+/// The point and spot lights of a glTF file (KHR_lights_punctual) cast shadows in real time
+/// as in the path tracer: tests/references/gltf/lamps.glb (make_assets.py: a grey ball over a
+/// grey ground, a point light beside it and a spot light above, the file's camera) under a
+/// dim uniform map (dark.hdr, 0.01), `glint render` against `glint trace` (64 spp, every
+/// bounce), 320×240: block L1 of 4×4 means within 3% (measured 1.92%, bias −1.9%: the
+/// light the lit ground sends the ball's shadowed side, which the real-time point lights do
+/// not bounce; 0.75% of it the trace's noise), and without the shadow maps (`--no-shadows`)
+/// beyond 5% (measured 6.69%: the ball's shadows from both lamps missing).
+#[test]
+fn point_and_spot_lights_of_a_gltf_file_cast_shadows_in_real_time() {
+    let dir = tempfile::tempdir().unwrap();
+    if !have_gpu(dir.path()) {
+        return;
+    }
+    let assets = repo_dir().join("tests/references/gltf");
+    let scene = assets.join("lamps.glb");
+    let env = assets.join("dark.hdr");
+    let common = [
+        "--scene",
+        scene.to_str().unwrap(),
+        "--env",
+        env.to_str().unwrap(),
+        "--size",
+        "320x240",
+        "-q",
+    ];
+    let run = |args: &[&str]| {
+        let out = glint(&[args, &common[..]].concat());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    let (rt, flat, tr) = (
+        dir.path().join("rt.exr"),
+        dir.path().join("flat.exr"),
+        dir.path().join("tr.exr"),
+    );
+    run(&["render", "-o", rt.to_str().unwrap()]);
+    run(&["render", "--no-shadows", "-o", flat.to_str().unwrap()]);
+    run(&["trace", "--spp", "64", "-o", tr.to_str().unwrap()]);
+    let block_l1 = |a: &Path| -> f64 {
+        let out = glint(&[
+            "compare",
+            a.to_str().unwrap(),
+            tr.to_str().unwrap(),
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+        v["block_l1"].as_f64().unwrap()
+    };
+    let (shadowed, unshadowed) = (block_l1(&rt), block_l1(&flat));
+    eprintln!(
+        "lamps.glb, render vs trace: {:.2}% block L1 with the shadow maps, {:.2}% without",
+        100.0 * shadowed,
+        100.0 * unshadowed
+    );
+    assert!(shadowed <= 0.03, "with shadows {:.2}%", 100.0 * shadowed);
+    assert!(
+        unshadowed > 0.05,
+        "without shadows {:.2}%",
+        100.0 * unshadowed
+    );
+    // The same on OpenGL (whose backend once read the six-layer cube of maps as zeros).
+    let gl = dir.path().join("gl.exr");
+    let out = Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args([&["render", "-o", gl.to_str().unwrap()][..], &common[..]].concat())
+        .env("NODEVICE_SELECT", "1")
+        .env("WGPU_BACKEND", "gl")
+        .env("GLINT_CACHE_DIR", dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    if !out.status.success() && err.contains("no GPU adapter") && !ci() {
+        eprintln!("skipping OpenGL: no OpenGL adapter: {err}");
+        return;
+    }
+    assert!(out.status.success(), "WGPU_BACKEND=gl glint render: {err}");
+    let on_gl = block_l1(&gl);
+    assert!(on_gl <= 0.03, "OpenGL, with shadows {:.2}%", 100.0 * on_gl);
+}

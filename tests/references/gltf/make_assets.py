@@ -202,6 +202,98 @@ def textured():
     write_glb(HERE / "textured.glb", doc, blob)
 
 
+def grid_quad(n=16, half=6.0):
+    """Positions, normals, TEXCOORD_0 and u16 indices of a square n x n grid on y = 0
+    facing +Y (counter-clockwise seen from above)."""
+    pos, nrm, uv, idx = [], [], [], []
+    for i in range(n + 1):
+        for j in range(n + 1):
+            x, z = -half + 2 * half * j / n, -half + 2 * half * i / n
+            pos.append((x, 0.0, z))
+            nrm.append((0.0, 1.0, 0.0))
+            uv.append((j / n, i / n))
+    for i in range(n):
+        for j in range(n):
+            a, b = i * (n + 1) + j, i * (n + 1) + j + 1
+            c, d = a + n + 1, b + n + 1
+            idx += [a, c, b, b, c, d]
+    return pos, nrm, uv, idx
+
+
+def lamps():
+    """`lamps.glb`: a grey diffuse ball (radius 0.6, centre 0.9 above the ground) on a 12 x
+    12 grey ground, lit by a KHR_lights_punctual point light and a spot light that both cast
+    its shadow on the ground, seen by the file's perspective camera; and `dark.hdr`, a dim
+    uniform environment (0.01) that leaves the lamps nearly all the light."""
+    ball = uv_sphere(24, 48)
+    ball = ([(0.6 * x, 0.6 * y + 0.9, 0.6 * z) for x, y, z in ball[0]], ball[1], ball[2], ball[3])
+    ground = grid_quad()
+    blob = b""
+    views, accessors, meshes = [], [], []
+    for k, (pos, nrm, uv, idx) in enumerate([ground, ball]):
+        part, v, a = mesh_buffers(pos, nrm, uv, idx)
+        base = len(blob)
+        for view in v:
+            view["byteOffset"] += base
+        lo = [min(p[c] for p in pos) for c in range(3)]
+        hi = [max(p[c] for p in pos) for c in range(3)]
+        a[0]["min"], a[0]["max"] = lo, hi
+        for acc in a:
+            acc["bufferView"] += len(views)
+        meshes.append({"primitives": [{
+            "attributes": {"POSITION": len(accessors), "NORMAL": len(accessors) + 1,
+                           "TEXCOORD_0": len(accessors) + 2},
+            "indices": len(accessors) + 3, "material": k}]})
+        views += v
+        accessors += a
+        blob = pad4(blob + part)
+    s45 = math.sqrt(0.5)
+    tilt = math.radians(-28.0) / 2
+    doc = {
+        "asset": {"version": "2.0", "generator": "glint tests/references/gltf/make_assets.py"},
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": {"KHR_lights_punctual": {"lights": [
+            {"type": "point", "color": [1.0, 0.9, 0.8], "intensity": 12.0},
+            {"type": "spot", "color": [0.8, 0.9, 1.0], "intensity": 30.0,
+             "spot": {"innerConeAngle": 0.3, "outerConeAngle": 0.6}},
+        ]}},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 1, 2, 3, 4]}],
+        "nodes": [
+            {"mesh": 0, "name": "ground"},
+            {"mesh": 1, "name": "ball"},
+            {"name": "point light", "translation": [-1.6, 2.4, 0.6],
+             "extensions": {"KHR_lights_punctual": {"light": 0}}},
+            {"name": "spot light", "translation": [1.2, 3.2, -0.4],
+             "rotation": [-s45, 0.0, 0.0, s45],
+             "extensions": {"KHR_lights_punctual": {"light": 1}}},
+            {"name": "camera", "camera": 0, "translation": [0.0, 3.2, 6.0],
+             "rotation": [math.sin(tilt), 0.0, 0.0, math.cos(tilt)]},
+        ],
+        "cameras": [{"type": "perspective",
+                     "perspective": {"yfov": 0.75, "aspectRatio": 4 / 3, "znear": 0.05}}],
+        "meshes": meshes,
+        "materials": [
+            {"name": "ground", "pbrMetallicRoughness": {
+                "baseColorFactor": [0.6, 0.6, 0.6, 1.0], "metallicFactor": 0.0,
+                "roughnessFactor": 1.0}},
+            {"name": "ball", "pbrMetallicRoughness": {
+                "baseColorFactor": [0.3, 0.3, 0.3, 1.0], "metallicFactor": 0.0,
+                "roughnessFactor": 1.0}},
+        ],
+        "buffers": [{"byteLength": len(blob)}],
+        "bufferViews": views,
+        "accessors": accessors,
+    }
+    write_glb(HERE / "lamps.glb", doc, blob)
+    # A 16 x 8 Radiance map of radiance 0.01 (flat scanlines of RGBE texels).
+    m, e = math.frexp(0.01)
+    texel = bytes([int(m * 256)] * 3 + [e + 128])
+    header = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8 +X 16\n"
+    (HERE / "dark.hdr").write_bytes(header + texel * 16 * 8)
+
+
 if __name__ == "__main__":
     spheres()
     textured()
+    lamps()

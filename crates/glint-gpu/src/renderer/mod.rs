@@ -256,6 +256,7 @@ impl Renderer {
             &pipelines.shadow_layout,
             &pipelines.shadow_globals_layout,
             0,
+            0,
             &scene_rays.buf,
         );
         let culling_supported = Culling::supported(gpu, msaa);

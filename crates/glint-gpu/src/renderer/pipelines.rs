@@ -335,8 +335,9 @@ impl Pipelines {
             label: Some("shadow maps and scene rays"),
             entries: &[
                 tex_entry(0, wgpu::TextureViewDimension::D2Array),
+                tex_entry(1, wgpu::TextureViewDimension::D2Array),
                 wgpu::BindGroupLayoutEntry {
-                    binding: 1,
+                    binding: 2,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Storage { read_only: true },

@@ -145,8 +145,11 @@ struct Object {
 @group(1) @binding(1) var<storage, read> transfer: array<f32>;
 // Shadow maps of the distant lights: depth in [0, 1] as hi (f16) + lo, one layer each.
 @group(2) @binding(0) var shadow_maps: texture_2d_array<f32>;
+// Shadow maps of the point and spot lights: six layers (CUBE_FORWARD's faces) per light,
+// depth along the face's axis ÷ the light's range, as hi (f16) + lo.
+@group(2) @binding(1) var punctual_shadow_maps: texture_2d_array<f32>;
 // The scene's ray structure (scene_bvh.rs): objects, their BVHs and transfers.
-@group(2) @binding(1) var<storage, read> scene_words: array<f32>;
+@group(2) @binding(2) var<storage, read> scene_words: array<f32>;
 
 // Material kind this pipeline is specialised for (a MATERIAL_* code), or 255: read it
 // from the object block. The renderer creates one pipeline

@@ -1,6 +1,6 @@
-// render/shadow.wgsl — the shadow passes (the globals' camera is the light's orthographic
-// frame). No Rust port (the agreement test renders no shadow maps). Part of the render module,
-// assembled by shaders.rs.
+// render/shadow.wgsl — the shadow passes (the globals' camera is a distant light's
+// orthographic frame, or a 90° perspective face of a point light's cube). No Rust port (the
+// agreement test renders no shadow maps). Part of the render module, assembled by shaders.rs.
 
 // Depth in [0, 1] as an f16 part and the remainder (an Rgba16Float target renders on
 // every backend; the two parts keep ~22 bits).
@@ -16,9 +16,19 @@ fn vs_shadow_mesh(@location(0) position: vec3f, @location(1) normal: vec3f) -> M
     return MeshOut(project(position), position, normal, vec3f(0.0), 1.0, vec3f(0.0));
 }
 
+// What a shadow pass stores for a fragment at `world` whose depth is frag_z: that depth
+// (an orthographic frame's, linear already), or for a perspective face the depth along its
+// axis ÷ the range (linear, as punctual_shadow reads it).
+fn shadow_texel(frag_z: f32, world: vec3f) -> vec4f {
+    if g.cam.params.x < 0.5 {
+        return pack_depth(frag_z);
+    }
+    return pack_depth(dot(world - g.cam.origin.xyz, g.cam.forward.xyz) / g.cam.clip.y);
+}
+
 @fragment
 fn fs_shadow_mesh(in: MeshOut) -> @location(0) vec4f {
-    return pack_depth(in.pos.z);
+    return shadow_texel(in.pos.z, in.world);
 }
 
 // glTF MASK and BLEND meshes: their base colour's coverage (gltf.wgsl's texture and
@@ -30,11 +40,12 @@ struct ShadowGltfOut {
     @location(0) uv0: vec2f,
     @location(1) uv1: vec2f,
     @location(2) color: vec4f,
+    @location(3) world: vec3f,
 }
 
 @vertex
 fn vs_shadow_gltf(v: GltfVertex) -> ShadowGltfOut {
-    return ShadowGltfOut(project(v.position), v.uv0, v.uv1, v.color);
+    return ShadowGltfOut(project(v.position), v.uv0, v.uv1, v.color, v.position);
 }
 
 // A hash of a texel in [0, 1) (integer mixing; the same texel, the same value).
@@ -56,7 +67,7 @@ fn fs_shadow_gltf(in: ShadowGltfOut) -> @location(0) vec4f {
     if obj.gltf_mode.x == 2u && a <= texel_hash(in.pos.xy) {
         discard;
     }
-    return pack_depth(in.pos.z);
+    return shadow_texel(in.pos.z, in.world);
 }
 
 struct ShadowFrag {
@@ -71,7 +82,8 @@ fn fs_shadow_sphere(in: SphereOut) -> ShadowFrag {
     if t <= 0.0 {
         discard;
     }
-    let clip = project(ray.o + t * ray.d);
+    let world = ray.o + t * ray.d;
+    let clip = project(world);
     let z = clip.z / clip.w;
-    return ShadowFrag(pack_depth(z), z);
+    return ShadowFrag(shadow_texel(z, world), z);
 }

@@ -229,7 +229,52 @@ fn point_lights(s: Surface) -> vec3f {
             }
             f = f + s.ks * spec / f32(taps);
         }
-        color = color + f * n_l * g.lights[i].intensity.xyz * light_attenuation(i, l, r2) / r2;
+        var vis = 1.0;
+        if (g.flags & FLAG_SHADOWS) != 0u && g.lights[i].cone.z >= 0.0 {
+            vis = punctual_shadow(s.p, s.n, i);
+        }
+        color = color + f * n_l * g.lights[i].intensity.xyz * (vis * light_attenuation(i, l, r2)) / r2;
     }
     return color;
+}
+
+fn punctual_shadow_depth(layer: i32, x: f32, y: f32) -> f32 {
+    let size = i32(PUNCTUAL_SHADOW_SIZE);
+    let t = textureLoad(punctual_shadow_maps, vec2i(clamp(i32(floor(x)), 0, size - 1), clamp(i32(floor(y)), 0, size - 1)), layer, 0);
+    return t.x + t.y;
+}
+
+// Fraction of point light i visible from p (normal n): its cube of shadow maps (the face
+// of rel's major axis), 3×3 percentage-closer filtering, the lookup offset along n by 1.5
+// texels and a bias of 2 texels (a texel is 2·d/size wide at depth d).
+fn punctual_shadow(p: vec3f, n: vec3f, i: u32) -> f32 {
+    let li = g.lights[i];
+    let range = li.cone.w;
+    let texel = 2.0 * length(p - li.position.xyz) / PUNCTUAL_SHADOW_SIZE;
+    let rel = p + n * (1.5 * texel) - li.position.xyz;
+    let a = abs(rel);
+    var face = 4u;
+    if a.x >= a.y && a.x >= a.z {
+        face = select(1u, 0u, rel.x > 0.0);
+    } else if a.y >= a.z {
+        face = select(3u, 2u, rel.y > 0.0);
+    } else {
+        face = select(5u, 4u, rel.z > 0.0);
+    }
+    let zc = dot(rel, CUBE_FORWARD[face]);
+    if zc <= 0.0 || zc >= range {
+        return 1.0;
+    }
+    let u = (dot(rel, CUBE_RIGHT[face]) / zc * 0.5 + 0.5) * PUNCTUAL_SHADOW_SIZE;
+    let v = (0.5 - dot(rel, CUBE_UP[face]) / zc * 0.5) * PUNCTUAL_SHADOW_SIZE;
+    let z = zc / range - 2.0 * texel / range;
+    let layer = i32(li.cone.z) + i32(face);
+    var lit = 0.0;
+    for (var k = 0; k < 9; k = k + 1) {
+        let o = vec2f(f32(k % 3 - 1), f32(k / 3 - 1));
+        if punctual_shadow_depth(layer, u + o.x, v + o.y) >= z {
+            lit = lit + 1.0;
+        }
+    }
+    return lit / 9.0;
 }
