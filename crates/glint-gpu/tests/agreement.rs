@@ -949,17 +949,23 @@ fn prt_mesh_with_specular_occlusion_agrees() {
                 "{label}: the self radiance changes the shading by {self_share:.2e} only"
             );
         }
-        if with_sphere {
-            assert!(
-                reflecting > 50 && reflecting + 100 < compared,
-                "{label}: {reflecting} of {compared} pixels reflect the sphere"
-            );
-        } else {
-            assert_eq!(reflecting, 0, "{label}: a scene ray without another object");
-        }
+        check_reflecting(label, with_sphere, reflecting, compared);
         eprintln!("PRT mesh ({label}): {compared} pixels, {reflecting} reflecting another object, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
         assert!(compared > 600, "{label}: {compared} pixels compared");
         assert_eq!(bad, 0, "{label}: GPU and CPU mesh shading differ");
+    }
+}
+
+/// With the sphere of [`DomeQuad::reflected_sphere`], part of the quad's pixels (and not
+/// all) reflect it: `reflecting` of `compared` changed by it; without, none.
+fn check_reflecting(label: &str, with_sphere: bool, reflecting: usize, compared: usize) {
+    if with_sphere {
+        assert!(
+            reflecting > 50 && reflecting + 100 < compared,
+            "{label}: {reflecting} of {compared} pixels reflect the sphere"
+        );
+    } else {
+        assert_eq!(reflecting, 0, "{label}: a scene ray without another object");
     }
 }
 
@@ -1446,14 +1452,7 @@ fn gltf_mesh_fragments_agree() {
             mapped > 10.0 * tol,
             "{label}: the normal map changes the shading by {mapped:.2e} only"
         );
-        if with_sphere {
-            assert!(
-                reflecting > 50 && reflecting + 100 < compared,
-                "{label}: {reflecting} of {compared} pixels reflect the sphere"
-            );
-        } else {
-            assert_eq!(reflecting, 0, "{label}: a scene ray without another object");
-        }
+        check_reflecting(label, with_sphere, reflecting, compared);
         eprintln!("glTF mesh ({label}): {compared} pixels, {reflecting} reflecting another object, worst relative difference {worst:.3e}, {bad} beyond {tol:.1e}");
         assert!(compared > 600, "{label}: {compared} pixels compared");
         if fis > 0 {
