@@ -1165,8 +1165,12 @@ fn gltf_textured_sphere_in_real_time_against_its_reference() {
 /// materials, a BLEND lens) in real time, default (interactive) mode, against its Mitsuba
 /// reference (tests/references/gltf/flight_helmet.exr, 2048 spp; glint's path tracer
 /// within noise of it, tests/trace.rs): block L1 of 4×4 means within issue 30's 8%
-/// (measured 5.80%, bias −0.64%; 6.93% and +2.0% before the rays between objects read
-/// textured glTF materials at their hits), |bias| within 2%.
+/// (measured 5.88%, bias +0.08%; 6.93% and +2.0% before the rays between objects read
+/// textured glTF materials at their hits), |bias| within 2%, and the Render Fidelity
+/// metric over its pixels within issue 30's −25 dB (measured −25.37 dB; −23.8 dB while
+/// pixels that MSAA shades at their centre outside a sliver triangle read its
+/// extrapolated lobe visibility, −9 at worst: two such pixels of negative light held half
+/// of the metric, which is the RMS of squared colour differences).
 #[test]
 fn gltf_flight_helmet_in_real_time_against_its_reference() {
     let Some((a, b)) =
@@ -1184,6 +1188,7 @@ fn gltf_flight_helmet_in_real_time_against_its_reference() {
     );
     assert!(st.block_l1 < 0.08, "block L1 {:.2}%", 100.0 * st.block_l1);
     assert!(st.bias.abs() < 0.02, "bias {:+.2}%", 100.0 * st.bias);
+    assert!(st.fidelity_db < -25.0, "fidelity {:.2} dB", st.fidelity_db);
 }
 
 /// The point and spot lights of a glTF file (KHR_lights_punctual) cast shadows in real time

@@ -206,7 +206,7 @@ impl Shader<'_> {
             }
         }
         let mut fp = fp_in;
-        let mut spec_vis = frag.vertex.spec_vis;
+        let mut spec_vis = frag.vertex.spec_vis.clamp(0.0, 1.0);
         if interpolated.dot(d) > 0.0 {
             n = -n;
             fp.dndx = -fp.dndx;

@@ -98,7 +98,13 @@ impl Shader<'_> {
         let d = self.view_dir_to(world);
         let mut n = normalize(normal);
         let mut fp = self.mesh_footprint(frag, d);
-        let mut v = vertex;
+        // The vertex outputs in their range (render/mesh.wgsl: extrapolated at pixel
+        // centres outside the triangle).
+        let mut v = MeshVertex {
+            spec_vis: vertex.spec_vis.clamp(0.0, 1.0),
+            self_lit: vertex.self_lit.max(Vec3::ZERO),
+            ..vertex
+        };
         if n.dot(d) > 0.0 {
             n = -n;
             fp.dndx = -fp.dndx;

@@ -276,7 +276,8 @@ fn gltf_fragment(in: GltfOut, normal_d: vec3f, extent: f32) -> vec4f {
         }
     }
     var fp = fp_in;
-    var spec_vis = in.spec_vis;
+    // In its range where the pixel's centre lies outside the triangle (mesh_fragment).
+    var spec_vis = clamp(in.spec_vis, 0.0, 1.0);
     // Two-sided: the normal (mapped) reversed where the interpolated one faces away.
     if dot(normalize_f(in.normal), d) > 0.0 {
         n = -n;

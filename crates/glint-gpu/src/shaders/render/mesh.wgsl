@@ -146,8 +146,11 @@ fn mesh_fragment(world: vec3f, normal: vec3f, e_prt: vec3f, spec_vis_in: f32, se
     let d = view_dir_to(world);
     var n = normalize_f(normal);
     var fp = mesh_footprint(world, normalize_f(normal_d), extent, d);
-    var spec_vis = spec_vis_in;
-    var self_lit = self_lit_in;
+    // The vertex outputs in their range: a pixel that MSAA shades at its centre outside
+    // the triangle it partly covers reads them extrapolated (a sliver's visibility was
+    // −9 on the Flight Helmet: negative light).
+    var spec_vis = clamp(spec_vis_in, 0.0, 1.0);
+    var self_lit = max(self_lit_in, vec3f(0.0));
     // Two-sided: the shading normal faces the viewer. The transfer was baked for the
     // vertex normal's side; seen from the other side it says nothing.
     if dot(n, d) > 0.0 {
