@@ -40,6 +40,19 @@ pub const CUBE_SHADOW_FACES: [([f32; 3], [f32; 3]); 6] = [
     ([0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
     ([0.0, 0.0, -1.0], [0.0, 1.0, 0.0]),
 ];
+
+/// Face `face` of [`CUBE_SHADOW_FACES`] as its camera's (forward, right, up).
+pub fn cube_face_frame(face: usize) -> [glam::Vec3; 3] {
+    let (forward, up) = CUBE_SHADOW_FACES[face];
+    let (f, u) = (glam::Vec3::from(forward), glam::Vec3::from(up));
+    [f, f.cross(u), u]
+}
+
+/// The radius the shadow maps cover about the scene's bounding sphere `bounds`: its own,
+/// at least 1e-3, with 2% to spare, world units.
+fn shadow_radius(bounds: [f32; 4]) -> f64 {
+    (bounds[3] as f64).max(1e-3) * 1.02
+}
 const NC: usize = (MAX_SH_ORDER + 1) * (MAX_SH_ORDER + 1);
 
 /// `Camera` of the shader.
@@ -445,22 +458,15 @@ pub fn wgsl_constants() -> String {
         "const PUNCTUAL_SHADOW_SIZE: f32 = {:?};\n",
         PUNCTUAL_SHADOW_SIZE as f32
     );
-    let vec = |v: [f32; 3]| format!("vec3f({:?}, {:?}, {:?})", v[0], v[1], v[2]);
-    let faces = |pick: &dyn Fn(([f32; 3], [f32; 3])) -> [f32; 3]| {
-        CUBE_SHADOW_FACES
-            .iter()
-            .map(|&face| vec(pick(face)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let cross =
-        |(f, u): ([f32; 3], [f32; 3])| glam::Vec3::from(f).cross(glam::Vec3::from(u)).to_array();
-    s += &format!(
-        "const CUBE_FORWARD = array<vec3f, 6>({});\nconst CUBE_UP = array<vec3f, 6>({});\nconst CUBE_RIGHT = array<vec3f, 6>({});\n",
-        faces(&|(f, _)| f),
-        faces(&|(_, u)| u),
-        faces(&cross)
-    );
+    for (name, axis) in [("CUBE_FORWARD", 0), ("CUBE_RIGHT", 1), ("CUBE_UP", 2)] {
+        let faces: Vec<String> = (0..6)
+            .map(|k| {
+                let v = cube_face_frame(k)[axis];
+                format!("vec3f({:?}, {:?}, {:?})", v.x, v.y, v.z)
+            })
+            .collect();
+        s += &format!("const {name} = array<vec3f, 6>({});\n", faces.join(", "));
+    }
     s += &format!(
         "const SPHERE_GRID_ROWS: u32 = {}u;\nconst SPHERE_GRID_COLUMNS: u32 = {}u;\n",
         glint_scene::prt::SPHERE_GRID_ROWS,
@@ -662,7 +668,7 @@ pub fn distant_block(l: &DistantLight, index: usize, bounds: [f32; 4]) -> Distan
         .angular_radius
         .clamp(0.0, glint_core::lights::MAX_ANGULAR_RADIUS);
     let centre = glam::DVec3::new(bounds[0] as f64, bounds[1] as f64, bounds[2] as f64);
-    let radius = (bounds[3] as f64).max(1e-3) * 1.02;
+    let radius = shadow_radius(bounds);
     let forward = -c;
     let helper = if forward.y.abs() < 0.99 {
         glam::DVec3::Y
@@ -732,7 +738,7 @@ pub fn disc_shares_specular(l: &DistantLight) -> bool {
 /// point of the scene's bounding sphere `bounds` from it, world units.
 pub fn punctual_shadow_range(position: glam::DVec3, bounds: [f32; 4]) -> f32 {
     let c = glam::DVec3::new(bounds[0] as f64, bounds[1] as f64, bounds[2] as f64);
-    ((position - c).length() + (bounds[3] as f64).max(1e-3) * 1.02) as f32
+    ((position - c).length() + shadow_radius(bounds)) as f32
 }
 
 /// The globals of the shadow pass of face `face` (CUBE_SHADOW_FACES) of point light
@@ -741,10 +747,7 @@ pub fn punctual_shadow_range(position: glam::DVec3, bounds: [f32; 4]) -> f32 {
 /// axis ÷ the range (render/shadow.wgsl).
 pub fn punctual_shadow_globals(main: &Globals, index: usize, face: usize) -> Globals {
     let l = &main.lights[index];
-    let (forward, up) = CUBE_SHADOW_FACES[face];
-    let f = glam::Vec3::from(forward);
-    let u = glam::Vec3::from(up);
-    let right = f.cross(u);
+    let [f, right, u] = cube_face_frame(face);
     let range = l.cone[3];
     let size = PUNCTUAL_SHADOW_SIZE as f32;
     let mut g = *main;

@@ -16,18 +16,17 @@ use crate::uniforms::{
     SHADOW_MAP_SIZE,
 };
 
-/// One array of shadow maps (a layer per map) and its passes' globals.
+/// One array of shadow maps (a layer per map) and its passes' targets and globals, made
+/// once with the array.
 struct MapArray {
     /// Layers with a map (0 for the placeholder bound when no light casts shadows).
     layers: u32,
-    /// Edge of each layer, texels.
-    size: u32,
-    color: wgpu::Texture,
-    depth: Option<wgpu::Texture>,
     /// The maps' array view, as group 2 binds it.
     view: wgpu::TextureView,
-    /// Per layer: the pass's globals and group 0 of its pass.
-    passes: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
+    /// The passes' depth buffer (None for the placeholder).
+    depth: Option<wgpu::TextureView>,
+    /// Per layer: its view as a pass's target, the pass's globals and its group 0.
+    passes: Vec<(wgpu::TextureView, wgpu::Buffer, wgpu::BindGroup)>,
 }
 
 impl MapArray {
@@ -61,23 +60,31 @@ impl MapArray {
             view_formats: &[],
         });
         let depth = (layers > 0).then(|| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("shadow depth"),
-                size: extent(1),
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: DEPTH_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            })
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("shadow depth"),
+                    size: extent(1),
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: DEPTH_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
         });
         let view = color.create_view(&wgpu::TextureViewDescriptor {
             dimension: Some(wgpu::TextureViewDimension::D2Array),
             ..Default::default()
         });
         let passes = (0..layers)
-            .map(|_| {
+            .map(|layer| {
+                let target = color.create_view(&wgpu::TextureViewDescriptor {
+                    dimension: Some(wgpu::TextureViewDimension::D2),
+                    base_array_layer: layer,
+                    array_layer_count: Some(1),
+                    ..Default::default()
+                });
                 let buf = uniform_buffer(device, "shadow globals", size_of::<Globals>() as u64);
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("shadow globals"),
@@ -87,15 +94,13 @@ impl MapArray {
                         resource: buf.as_entire_binding(),
                     }],
                 });
-                (buf, group)
+                (target, buf, group)
             })
             .collect();
         MapArray {
             layers,
-            size,
-            color,
-            depth,
             view,
+            depth,
             passes,
         }
     }
@@ -185,13 +190,13 @@ pub(super) fn shadowed_lights(g: &Globals) -> u32 {
     (g.distant_count as usize).min(MAX_SHADOWED_LIGHTS) as u32
 }
 
-/// Point lights of `g` that get a cube of shadow maps (`LightU::cone[2]` ≥ 0: all of them
-/// where the frame has shadows).
+/// Point lights of `g` that get a cube of shadow maps: those whose block names its first
+/// layer (`LightU::cone[2]` ≥ 0, as `globals` sets it where the frame has shadows).
 pub(super) fn shadowed_point_lights(g: &Globals) -> u32 {
-    if g.flags & crate::uniforms::FLAG_SHADOWS == 0 {
-        return 0;
-    }
-    g.light_count
+    g.lights[..g.light_count as usize]
+        .iter()
+        .take_while(|l| l.cone[2] >= 0.0)
+        .count() as u32
 }
 
 /// The shadow passes' pipelines (depth into the light's orthographic frame).
@@ -268,24 +273,16 @@ impl Renderer {
         } else {
             &self.shadows.distant
         };
-        debug_assert!(maps.size > 1);
         let depth_view = maps
             .depth
             .as_ref()
-            .expect("maps with layers have a depth buffer")
-            .create_view(&Default::default());
-        let (buf, group) = &maps.passes[layer];
+            .expect("maps with layers have a depth buffer");
+        let (target, buf, group) = &maps.passes[layer];
         self.queue
             .write_buffer(buf, 0, bytemuck::bytes_of(pass_globals));
-        let layer_view = maps.color.create_view(&wgpu::TextureViewDescriptor {
-            dimension: Some(wgpu::TextureViewDimension::D2),
-            base_array_layer: layer as u32,
-            array_layer_count: Some(1),
-            ..Default::default()
-        });
         // The far plane everywhere nothing is drawn (packed depth 1 + 0).
         let color = ColorTarget {
-            view: &layer_view,
+            view: target,
             resolve: None,
             clear: wgpu::Color {
                 r: 1.0,
@@ -295,7 +292,7 @@ impl Renderer {
             },
         };
         let depth = DepthTarget {
-            view: &depth_view,
+            view: depth_view,
             load: false,
             store: false,
         };

@@ -28,8 +28,10 @@ const SHADOW_BLOCKER_SAMPLES: u32 = 16u;
 const SHADOW_FILTER_SAMPLES: u32 = 32u;
 const SHADOW_MAX_RADIUS: f32 = 64.0;
 
-fn shadow_depth(layer: i32, x: f32, y: f32, size: i32) -> f32 {
-    let t = textureLoad(shadow_maps, vec2i(clamp(i32(floor(x)), 0, size - 1), clamp(i32(floor(y)), 0, size - 1)), layer, 0);
+// The depth layer `layer` of the shadow-map array `maps` (of size² texels) holds at texel
+// (x, y), clamped to the map (pack_depth's hi + lo). The point lights' maps too.
+fn shadow_depth(maps: texture_2d_array<f32>, layer: i32, x: f32, y: f32, size: i32) -> f32 {
+    let t = textureLoad(maps, vec2i(clamp(i32(floor(x)), 0, size - 1), clamp(i32(floor(y)), 0, size - 1)), layer, 0);
     return t.x + t.y;
 }
 
@@ -64,7 +66,7 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
     var depth_sum = 0.0;
     for (var k = 0u; k < SHADOW_BLOCKER_SAMPLES; k = k + 1u) {
         let o = vogel(k, SHADOW_BLOCKER_SAMPLES) * search;
-        let dz = shadow_depth(layer, u + o.x, v + o.y, isize);
+        let dz = shadow_depth(shadow_maps, layer, u + o.x, v + o.y, isize);
         if dz < z + gx * o.x + gy * o.y - bias {
             blockers = blockers + 1.0;
             depth_sum = depth_sum + dz;
@@ -78,7 +80,7 @@ fn shadow_visibility(p: vec3f, n: vec3f, i: u32) -> f32 {
     var lit = 0.0;
     for (var k = 0u; k < SHADOW_FILTER_SAMPLES; k = k + 1u) {
         let o = vogel(k, SHADOW_FILTER_SAMPLES) * radius;
-        if shadow_depth(layer, u + o.x, v + o.y, isize) >= z + gx * o.x + gy * o.y - bias {
+        if shadow_depth(shadow_maps, layer, u + o.x, v + o.y, isize) >= z + gx * o.x + gy * o.y - bias {
             lit = lit + 1.0;
         }
     }

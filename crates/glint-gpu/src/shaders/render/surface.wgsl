@@ -238,12 +238,6 @@ fn point_lights(s: Surface) -> vec3f {
     return color;
 }
 
-fn punctual_shadow_depth(layer: i32, x: f32, y: f32) -> f32 {
-    let size = i32(PUNCTUAL_SHADOW_SIZE);
-    let t = textureLoad(punctual_shadow_maps, vec2i(clamp(i32(floor(x)), 0, size - 1), clamp(i32(floor(y)), 0, size - 1)), layer, 0);
-    return t.x + t.y;
-}
-
 // Fraction of point light i visible from p (normal n): its cube of shadow maps (the face
 // of rel's major axis), 3×3 percentage-closer filtering, the lookup offset along n by 1.5
 // texels and a bias of 2 texels (a texel is 2·d/size wide at depth d).
@@ -272,7 +266,7 @@ fn punctual_shadow(p: vec3f, n: vec3f, i: u32) -> f32 {
     var lit = 0.0;
     for (var k = 0; k < 9; k = k + 1) {
         let o = vec2f(f32(k % 3 - 1), f32(k / 3 - 1));
-        if punctual_shadow_depth(layer, u + o.x, v + o.y) >= z {
+        if shadow_depth(punctual_shadow_maps, layer, u + o.x, v + o.y, i32(PUNCTUAL_SHADOW_SIZE)) >= z {
             lit = lit + 1.0;
         }
     }
